@@ -1,0 +1,274 @@
+//! Equations of motion of the arm (../shared/spec/plant-model.md, "Mass matrix", "Velocity
+//! terms F", "Equations of motion and damping", "Energy"), paper eq. (1):
+//!
+//!   M(th2, q) [th_ddot; q_ddot] + F(Q, Qdot) + [E1 th_dot; E2 q_dot + K q] = [u + d; 0].
+//!
+//! Generalised coordinates Q = (th1, th2, q_1..q_MAX). Matrices are fixed-size; modes beyond
+//! `n_modes` are padded as decoupled unit-mass coordinates with no force, so they stay exactly 0.
+
+use super::integrals::{ModalIntegrals, ModeMat, ModeVec};
+use super::modes::ModeSet;
+use super::params::{ArmParams, MAX_MODES, ParamError};
+use nalgebra::{DMatrix, SMatrix, SVector};
+use serde::{Deserialize, Serialize};
+
+/// Degrees of freedom: two joints plus MAX_MODES modal coordinates.
+pub const DOF: usize = 2 + MAX_MODES;
+pub type GVec = SVector<f64, DOF>;
+pub type GMat = SMatrix<f64, DOF, DOF>;
+
+/// Positions Q and velocities Qdot.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ArmState {
+    pub pos: GVec,
+    pub vel: GVec,
+}
+
+impl ArmState {
+    pub fn at_rest() -> Self {
+        ArmState {
+            pos: GVec::zeros(),
+            vel: GVec::zeros(),
+        }
+    }
+    pub fn q(&self) -> ModeVec {
+        self.pos.fixed_rows::<MAX_MODES>(2).into_owned()
+    }
+    pub fn q_dot(&self) -> ModeVec {
+        self.vel.fixed_rows::<MAX_MODES>(2).into_owned()
+    }
+    pub fn theta_dot(&self) -> [f64; 2] {
+        [self.vel[0], self.vel[1]]
+    }
+}
+
+/// The arm's physics for one parameter set: modes, modal integrals and damping, precomputed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArmModel {
+    pub params: ArmParams,
+    pub modes: ModeSet,
+    pub ints: ModalIntegrals,
+    /// Structural damping delta_i = 2 zeta_i omega_i m_i (E2 = diag(delta)).
+    pub delta: ModeVec,
+}
+
+impl ArmModel {
+    pub fn new(params: &ArmParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        let modes = ModeSet::compute(params)?;
+        let ints = ModalIntegrals::compute(params, &modes);
+        let mut delta = ModeVec::zeros();
+        for i in 0..params.n_modes {
+            delta[i] = 2.0 * params.zeta[i] * modes.modes[i].omega * ints.mqq[(i, i)];
+        }
+        Ok(ArmModel {
+            params: params.clone(),
+            modes,
+            ints,
+            delta,
+        })
+    }
+
+    pub fn n_modes(&self) -> usize {
+        self.params.n_modes
+    }
+
+    fn is_active(&self, i: usize) -> bool {
+        i < self.params.n_modes
+    }
+
+    /// M(th2, q), symmetric positive definite, order 2 + MAX_MODES.
+    pub fn mass_matrix(&self, pos: &GVec) -> GMat {
+        let k = &self.ints;
+        let th2 = pos[1];
+        let q: ModeVec = pos.fixed_rows::<MAX_MODES>(2).into_owned();
+        let (s2, c2) = th2.sin_cos();
+        let l1 = self.params.l1;
+        let b = k.i2 + q.dot(&(k.mb * q));
+        let h = l1 * (k.s2 * c2 - k.c.dot(&q) * s2);
+        let mut m = GMat::zeros();
+        m[(0, 0)] = k.a + b + 2.0 * h;
+        m[(0, 1)] = b + h;
+        m[(1, 0)] = b + h;
+        m[(1, 1)] = b;
+        for i in 0..MAX_MODES {
+            let m1q = k.v[i] + l1 * k.c[i] * c2;
+            m[(0, 2 + i)] = m1q;
+            m[(2 + i, 0)] = m1q;
+            m[(1, 2 + i)] = k.v[i];
+            m[(2 + i, 1)] = k.v[i];
+            for j in 0..MAX_MODES {
+                m[(2 + i, 2 + j)] = k.mqq[(i, j)];
+            }
+            if !self.is_active(i) {
+                m[(2 + i, 2 + i)] = 1.0;
+            }
+        }
+        m
+    }
+
+    /// Velocity terms F = [F_th1, F_th2, F_q] (Coriolis and centrifugal).
+    pub fn velocity_terms(&self, pos: &GVec, vel: &GVec) -> GVec {
+        let k = &self.ints;
+        let l1 = self.params.l1;
+        let (s2, c2) = pos[1].sin_cos();
+        let q: ModeVec = pos.fixed_rows::<MAX_MODES>(2).into_owned();
+        let qd: ModeVec = vel.fixed_rows::<MAX_MODES>(2).into_owned();
+        let (t1d, t2d) = (vel[0], vel[1]);
+        let omega = t1d + t2d;
+        let g = l1 * (k.s2 * s2 + k.c.dot(&q) * c2);
+        let mbq = k.mb * q;
+        let qmbqd = mbq.dot(&qd);
+        let mut f = GVec::zeros();
+        f[0] = 2.0 * qmbqd * omega
+            - g * (2.0 * t1d * t2d + t2d * t2d)
+            - 2.0 * l1 * s2 * k.c.dot(&qd) * omega;
+        f[1] = 2.0 * qmbqd * omega + g * t1d * t1d;
+        for i in 0..MAX_MODES {
+            f[2 + i] = l1 * k.c[i] * s2 * t1d * t1d - mbq[i] * omega * omega;
+        }
+        f
+    }
+
+    /// Right-hand side without M and F: [tau - E1 th_dot; -E2 q_dot - K q].
+    pub fn applied_forces(&self, state: &ArmState, tau: [f64; 2]) -> GVec {
+        let mut r = GVec::zeros();
+        r[0] = tau[0] - self.params.mu[0] * state.vel[0];
+        r[1] = tau[1] - self.params.mu[1] * state.vel[1];
+        let kq = self.ints.k * state.q();
+        for i in 0..MAX_MODES {
+            r[2 + i] = -self.delta[i] * state.vel[2 + i] - kq[i];
+        }
+        r
+    }
+
+    /// Accelerations Qddot for joint torques tau = u + d. Non-finite if M is singular, which
+    /// cannot happen for validated parameters; the caller checks finiteness.
+    pub fn acceleration(&self, state: &ArmState, tau: [f64; 2]) -> GVec {
+        let m = self.mass_matrix(&state.pos);
+        let rhs = self.applied_forces(state, tau) - self.velocity_terms(&state.pos, &state.vel);
+        match m.cholesky() {
+            Some(ch) => ch.solve(&rhs),
+            None => GVec::repeat(f64::NAN),
+        }
+    }
+
+    /// H = 1/2 Qdot^T M Qdot + 1/2 q^T K q.
+    pub fn energy(&self, state: &ArmState) -> f64 {
+        self.kinetic_energy(state) + self.elastic_energy(state)
+    }
+
+    pub fn kinetic_energy(&self, state: &ArmState) -> f64 {
+        0.5 * state.vel.dot(&(self.mass_matrix(&state.pos) * state.vel))
+    }
+
+    pub fn elastic_energy(&self, state: &ArmState) -> f64 {
+        let q = state.q();
+        0.5 * q.dot(&(self.ints.k * q))
+    }
+
+    /// th_dot^T tau: power delivered by the joint torques.
+    pub fn input_power(&self, state: &ArmState, tau: [f64; 2]) -> f64 {
+        state.vel[0] * tau[0] + state.vel[1] * tau[1]
+    }
+
+    /// th_dot^T E1 th_dot + q_dot^T E2 q_dot.
+    pub fn dissipation_power(&self, state: &ArmState) -> f64 {
+        let mut p =
+            self.params.mu[0] * state.vel[0].powi(2) + self.params.mu[1] * state.vel[1].powi(2);
+        for i in 0..MAX_MODES {
+            p += self.delta[i] * state.vel[2 + i].powi(2);
+        }
+        p
+    }
+
+    /// w(x) = sum phi_i(x) q_i over the active modes.
+    pub fn deflection(&self, x: f64, q: &ModeVec) -> f64 {
+        (0..self.n_modes())
+            .map(|i| self.modes.modes[i].phi(x) * q[i])
+            .sum()
+    }
+
+    /// w''(x): curvature of link 2.
+    pub fn curvature(&self, x: f64, q: &ModeVec) -> f64 {
+        (0..self.n_modes())
+            .map(|i| self.modes.modes[i].derivative(2, x) * q[i])
+            .sum()
+    }
+
+    /// w(L2).
+    pub fn tip_deflection(&self, q: &ModeVec) -> f64 {
+        self.ints.phi_tip.dot(q)
+    }
+
+    /// Tip position in the plane.
+    pub fn tip_position(&self, pos: &GVec) -> [f64; 2] {
+        let p = &self.params;
+        let w = self.tip_deflection(&pos.fixed_rows::<MAX_MODES>(2).into_owned());
+        let (s1, c1) = pos[0].sin_cos();
+        let (s12, c12) = (pos[0] + pos[1]).sin_cos();
+        [
+            p.l1 * c1 + p.l2 * c12 - w * s12,
+            p.l1 * s1 + p.l2 * s12 + w * c12,
+        ]
+    }
+
+    /// Redefined outputs y = th + D q, y2 = th2 + (alpha/L2) w(L2) (paper eqs. 4-6).
+    pub fn redefined_output(&self, pos: &GVec, alpha: f64) -> [f64; 2] {
+        let w = self.tip_deflection(&pos.fixed_rows::<MAX_MODES>(2).into_owned());
+        [pos[0], pos[1] + alpha / self.params.l2 * w]
+    }
+
+    /// alpha* = L2 / (phi(L2)^T Mqq^-1 v) over the active modes: the zero dynamics of the
+    /// redefined output are stable for alpha < alpha* (spec "Output redefinition").
+    pub fn alpha_star(&self) -> f64 {
+        let n = self.n_modes();
+        let mqq = DMatrix::from_fn(n, n, |i, j| self.ints.mqq[(i, j)]);
+        let v = nalgebra::DVector::from_fn(n, |i, _| self.ints.v[i]);
+        let phi = nalgebra::DVector::from_fn(n, |i, _| self.ints.phi_tip[i]);
+        match mqq.cholesky() {
+            Some(ch) => self.params.l2 / phi.dot(&ch.solve(&v)),
+            None => f64::NAN,
+        }
+    }
+
+    /// The link-2 rate Omega at which K - Omega^2 Mb stops being positive definite: the
+    /// onset of the spurious centrifugal-softening instability (spec "Validity domain").
+    pub fn softening_rate(&self) -> f64 {
+        let n = self.n_modes();
+        let mb = DMatrix::from_fn(n, n, |i, j| self.ints.mb[(i, j)]);
+        let k = DMatrix::from_fn(n, n, |i, j| self.ints.k[(i, j)]);
+        // Smallest s with det(K - s Mb) = 0: s = 1 / lambda_max(Lk^-1 Mb Lk^-T), K = Lk Lk^T.
+        let Some(ch) = k.cholesky() else { return 0.0 };
+        let l = ch.l();
+        let Some(linv) = l.clone().try_inverse() else {
+            return 0.0;
+        };
+        let a = &linv * mb * linv.transpose();
+        let sym = (&a + a.transpose()) * 0.5;
+        let lmax = sym.symmetric_eigenvalues().max();
+        if lmax <= 0.0 {
+            f64::INFINITY
+        } else {
+            (1.0 / lmax).sqrt()
+        }
+    }
+
+    /// Highest natural frequency among the active modes (rad/s).
+    pub fn highest_mode_frequency(&self) -> f64 {
+        self.modes.modes[..self.n_modes()]
+            .iter()
+            .map(|m| m.omega)
+            .fold(0.0, f64::max)
+    }
+
+    /// Natural frequencies of all computed modes (rad/s), also the inactive ones.
+    pub fn mode_frequencies(&self) -> [f64; MAX_MODES] {
+        std::array::from_fn(|i| self.modes.modes[i].omega)
+    }
+
+    /// Stiffness matrix (inactive entries zero).
+    pub fn stiffness(&self) -> &ModeMat {
+        &self.ints.k
+    }
+}

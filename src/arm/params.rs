@@ -1,0 +1,120 @@
+//! Physical parameters of the arm (../shared/spec/plant-model.md, "Default parameters").
+
+use serde::{Deserialize, Serialize};
+
+/// Largest number of assumed modes the model supports. The matrices are fixed-size
+/// (2 + MAX_MODES); a model with fewer active modes pads the unused ones (see dynamics.rs).
+pub const MAX_MODES: usize = 2;
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ArmParams {
+    /// Length of the rigid link 1 (m).
+    pub l1: f64,
+    /// Length of the flexible link 2 (m).
+    pub l2: f64,
+    /// Inertia of hub 1 plus link 1 about joint 1 (kg m^2).
+    pub j1: f64,
+    /// Hub mass at joint 2, the paper's m1 (kg).
+    pub m_hub: f64,
+    /// Hub inertia at joint 2 (kg m^2).
+    pub j_hub: f64,
+    /// Linear density of link 2 (kg/m).
+    pub rho: f64,
+    /// Bending stiffness of link 2 (N m^2).
+    pub ei: f64,
+    /// Tip mass, the paper's m2 (kg).
+    pub m_tip: f64,
+    /// Tip inertia (kg m^2).
+    pub j_tip: f64,
+    /// Structural damping ratio per mode; delta_i = 2 zeta_i omega_i m_i.
+    pub zeta: [f64; MAX_MODES],
+    /// Joint viscous damping (N m s/rad), E1 = diag(mu1, mu2).
+    pub mu: [f64; 2],
+    /// Number of active assumed modes, 1..=MAX_MODES.
+    pub n_modes: usize,
+}
+
+/// A parameter value the model cannot work with, naming the parameter.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParamError {
+    pub parameter: &'static str,
+    pub message: String,
+}
+
+impl std::fmt::Display for ParamError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.parameter, self.message)
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+impl ArmParams {
+    /// Set A: De Luca and Siciliano (IEEE SMC 1991) with link 1 rigid. The damping values are
+    /// this project's choice (the spec leaves them open): zeta_i = 0.02, mu_i = 0.01 N m s.
+    pub fn set_a() -> Self {
+        ArmParams {
+            l1: 0.5,
+            l2: 0.5,
+            j1: 0.1 + 0.1 * 0.5 * 0.5 / 3.0,
+            m_hub: 1.0,
+            j_hub: 0.1,
+            rho: 0.2,
+            ei: 1.0,
+            m_tip: 0.1,
+            j_tip: 5e-4,
+            zeta: [0.02; MAX_MODES],
+            mu: [0.01; 2],
+            n_modes: 2,
+        }
+    }
+
+    /// The same arm with all damping removed (for conservation checks).
+    pub fn undamped(mut self) -> Self {
+        self.zeta = [0.0; MAX_MODES];
+        self.mu = [0.0; 2];
+        self
+    }
+
+    /// Checks that every value is finite and physical.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let err = |parameter, message: String| Err(ParamError { parameter, message });
+        let positive = [
+            ("L1", self.l1),
+            ("L2", self.l2),
+            ("rho", self.rho),
+            ("EI", self.ei),
+        ];
+        for (name, x) in positive {
+            if !(x.is_finite() && x > 0.0) {
+                return err(name, format!("must be finite and > 0, got {x}"));
+            }
+        }
+        let nonneg = [
+            ("J1", self.j1),
+            ("m_hub", self.m_hub),
+            ("J_hub", self.j_hub),
+            ("m_tip", self.m_tip),
+            ("J_tip", self.j_tip),
+            ("zeta1", self.zeta[0]),
+            ("zeta2", self.zeta[1]),
+            ("mu1", self.mu[0]),
+            ("mu2", self.mu[1]),
+        ];
+        for (name, x) in nonneg {
+            if !(x.is_finite() && x >= 0.0) {
+                return err(
+                    name,
+                    format!("must be finite and >= 0 (not physical otherwise), got {x}"),
+                );
+            }
+        }
+        if !(1..=MAX_MODES).contains(&self.n_modes) {
+            return err(
+                "n_modes",
+                format!("must be in 1..={MAX_MODES}, got {}", self.n_modes),
+            );
+        }
+        Ok(())
+    }
+}

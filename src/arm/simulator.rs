@@ -1,0 +1,174 @@
+//! Time integration of the arm over one communication step, with the energy bookkeeping and
+//! the validity monitor. Used by the FMU (src/arm/fmu.rs) and by in-process loops alike.
+//!
+//! Integrator: classical fixed-step RK4 with the inputs held over the step (zero-order hold).
+//! A communication step `dt` is split into `ceil(dt / h)` equal sub-steps with
+//! h = min(max_internal_step, STABILITY_FACTOR / omega_max), so the master never has to take
+//! small steps and a mode added by the user cannot push RK4 out of its accurate range. With
+//! the default h = 0.25 ms on set A the global error is of order (omega_2 h)^4 ~ 4e-7 relative
+//! per mode period; tests/arm_physics.rs measures the state error of one 2 ms step against a
+//! 64x finer run and the fourth-order fall of the energy drift.
+
+use super::dynamics::{ArmModel, ArmState, GVec};
+use super::validity::{ValidityEvent, ValidityMonitor};
+use nalgebra::SVector;
+use serde::{Deserialize, Serialize};
+
+/// omega_max * h never exceeds this (RK4 is stable to 2.8; 0.2 keeps it accurate).
+pub const STABILITY_FACTOR: f64 = 0.2;
+
+/// Integrated state: Q (DOF), Qdot (DOF), work input, dissipated energy.
+const NX: usize = 2 * super::dynamics::DOF + 2;
+type X = SVector<f64, NX>;
+
+/// One RK4 step of x' = f(x).
+pub fn rk4_step<const N: usize>(
+    x: &SVector<f64, N>,
+    h: f64,
+    f: impl Fn(&SVector<f64, N>) -> SVector<f64, N>,
+) -> SVector<f64, N> {
+    let k1 = f(x);
+    let k2 = f(&(x + k1 * (0.5 * h)));
+    let k3 = f(&(x + k2 * (0.5 * h)));
+    let k4 = f(&(x + k3 * h));
+    x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
+}
+
+/// The integrated quantities besides the mechanical state.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct EnergyLedger {
+    /// int th_dot^T (u + d) dt since the start.
+    pub work_input: f64,
+    /// int (th_dot^T E1 th_dot + q_dot^T E2 q_dot) dt since the start.
+    pub dissipated: f64,
+    /// H at the start.
+    pub initial_energy: f64,
+}
+
+/// Mechanical state plus ledger and validity bookkeeping: everything that evolves in time.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ArmRun {
+    pub state: ArmState,
+    pub ledger: EnergyLedger,
+    pub validity: ValidityMonitor,
+}
+
+/// Why a step could not be completed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StepError {
+    NonFiniteState { time: f64 },
+    BadStep(String),
+}
+
+impl std::fmt::Display for StepError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            StepError::NonFiniteState { time } => {
+                write!(f, "the arm state became non-finite near t = {time} s")
+            }
+            StepError::BadStep(m) => f.write_str(m),
+        }
+    }
+}
+
+impl ArmRun {
+    pub fn new(model: &ArmModel, state: ArmState, deflection_limit: f64) -> Self {
+        let validity = ValidityMonitor::new(model, deflection_limit);
+        let mut run = ArmRun {
+            state,
+            ledger: EnergyLedger {
+                initial_energy: model.energy(&state),
+                ..Default::default()
+            },
+            validity,
+        };
+        let _ = run.validity.observe(model, &run.state);
+        run
+    }
+
+    /// Sub-step size used for a communication step of length `dt`.
+    pub fn substeps(model: &ArmModel, dt: f64, max_internal_step: f64) -> usize {
+        let h = max_internal_step.min(STABILITY_FACTOR / model.highest_mode_frequency().max(1e-12));
+        ((dt / h).ceil() as usize).max(1)
+    }
+
+    /// Advance by `dt` with joint torques `tau` (= u + d) held constant. Returns the validity
+    /// events that happened inside the step (entering or leaving the validity domain).
+    pub fn step(
+        &mut self,
+        model: &ArmModel,
+        tau: [f64; 2],
+        dt: f64,
+        max_internal_step: f64,
+        t0: f64,
+    ) -> Result<Vec<ValidityEvent>, StepError> {
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(StepError::BadStep(format!(
+                "step size must be finite and > 0, got {dt}"
+            )));
+        }
+        let n = Self::substeps(model, dt, max_internal_step);
+        let h = dt / n as f64;
+        let mut x = pack(&self.state, &self.ledger);
+        let mut events = Vec::new();
+        for k in 0..n {
+            x = rk4_step(&x, h, |x| derivative(model, x, tau));
+            let (state, _) = unpack(&x);
+            if !x.iter().all(|v| v.is_finite()) {
+                return Err(StepError::NonFiniteState {
+                    time: t0 + (k + 1) as f64 * h,
+                });
+            }
+            events.extend(self.validity.observe(model, &state).map(|mut e| {
+                e.time = t0 + (k + 1) as f64 * h;
+                e
+            }));
+        }
+        let (state, ledger) = unpack(&x);
+        self.state = state;
+        self.ledger = EnergyLedger {
+            initial_energy: self.ledger.initial_energy,
+            ..ledger
+        };
+        Ok(events)
+    }
+}
+
+fn pack(s: &ArmState, l: &EnergyLedger) -> X {
+    let mut x = X::zeros();
+    x.fixed_rows_mut::<{ super::dynamics::DOF }>(0)
+        .copy_from(&s.pos);
+    x.fixed_rows_mut::<{ super::dynamics::DOF }>(super::dynamics::DOF)
+        .copy_from(&s.vel);
+    x[NX - 2] = l.work_input;
+    x[NX - 1] = l.dissipated;
+    x
+}
+
+fn unpack(x: &X) -> (ArmState, EnergyLedger) {
+    let d = super::dynamics::DOF;
+    let pos: GVec = x.fixed_rows::<{ super::dynamics::DOF }>(0).into_owned();
+    let vel: GVec = x.fixed_rows::<{ super::dynamics::DOF }>(d).into_owned();
+    (
+        ArmState { pos, vel },
+        EnergyLedger {
+            work_input: x[NX - 2],
+            dissipated: x[NX - 1],
+            initial_energy: 0.0,
+        },
+    )
+}
+
+fn derivative(model: &ArmModel, x: &X, tau: [f64; 2]) -> X {
+    let (state, _) = unpack(x);
+    let acc = model.acceleration(&state, tau);
+    let mut dx = X::zeros();
+    let d = super::dynamics::DOF;
+    dx.fixed_rows_mut::<{ super::dynamics::DOF }>(0)
+        .copy_from(&state.vel);
+    dx.fixed_rows_mut::<{ super::dynamics::DOF }>(d)
+        .copy_from(&acc);
+    dx[NX - 2] = model.input_power(&state, tau);
+    dx[NX - 1] = model.dissipation_power(&state);
+    dx
+}
