@@ -11,6 +11,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 fn main() {
+    generate_fmi2_bindings();
     let dir = Path::new("modelDescription");
     println!("cargo::rerun-if-changed=modelDescription");
     let mut entries: Vec<_> = std::fs::read_dir(dir)
@@ -31,6 +32,26 @@ fn main() {
         let file = Path::new(&out_dir).join(format!("model_description_{}.rs", snake(&stem)));
         std::fs::write(file, code).expect("writable OUT_DIR");
     }
+}
+
+/// Rust types of the official FMI 2.0.4 headers (src/fmi2/headers, BSD-2-Clause, Modelica
+/// Association), by bindgen: the fmi2*TYPE function typedefs that export.rs asserts every entry
+/// point against, and the status, type and callback definitions. Only the typedef header is
+/// bound, so no C function is declared or linked. (The fmi-sys crate binds the same headers but
+/// also exports a `callback_log` symbol from any cdylib linking it, so an FMU must not.)
+fn generate_fmi2_bindings() {
+    let header = "src/fmi2/headers/fmi2FunctionTypes.h";
+    println!("cargo::rerun-if-changed=src/fmi2/headers");
+    let bindings = bindgen::Builder::default()
+        .header(header)
+        .clang_arg("-Isrc/fmi2/headers")
+        .allowlist_type("fmi2.*")
+        .allowlist_var("fmi2.*")
+        .derive_default(true)
+        .generate()
+        .expect("bindgen of the FMI 2.0 headers (libclang must be installed)");
+    let out = Path::new(&std::env::var("OUT_DIR").expect("OUT_DIR")).join("fmi2_types.rs");
+    bindings.write_to_file(out).expect("writable OUT_DIR");
 }
 
 fn snake(s: &str) -> String {

@@ -11,6 +11,6 @@ pub mod logger;
 pub mod model;
 pub mod state_machine;
 
-pub use fmi_sys::fmi2 as sys;
+pub mod sys;
 pub use logger::Logger;
 pub use model::{Fmi2Model, ModelResult, StepOutcome};

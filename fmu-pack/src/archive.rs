@@ -1,0 +1,59 @@
+//! Writing a .fmu (zip) archive and the checks made before it.
+
+use std::io::Write;
+use std::path::Path;
+use zip::write::SimpleFileOptions;
+
+/// The CoSimulation modelIdentifier of a model description.
+pub fn model_identifier(xml: &str) -> Result<String, String> {
+    let doc = roxmltree::Document::parse(xml).map_err(|e| format!("XML parse error: {e}"))?;
+    doc.root_element()
+        .children()
+        .find(|n| n.has_tag_name("CoSimulation"))
+        .and_then(|n| n.attribute("modelIdentifier"))
+        .map(str::to_string)
+        .ok_or_else(|| "no CoSimulation/@modelIdentifier".into())
+}
+
+/// Loads the library and checks that every symbol is exported.
+pub fn check_exports(lib: &Path, symbols: &[&str]) -> Result<(), String> {
+    // SAFETY: loading our own freshly built FMU library; its initialisers are Rust statics only.
+    let library = unsafe { libloading::Library::new(lib) }
+        .map_err(|e| format!("cannot load {}: {e}", lib.display()))?;
+    let missing: Vec<&str> = symbols
+        .iter()
+        .copied()
+        // SAFETY: only the address is looked up, nothing is called.
+        .filter(|s| unsafe { library.get::<*const ()>(s.as_bytes()) }.is_err())
+        .collect();
+    if missing.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "{} does not export {}",
+            lib.display(),
+            missing.join(", ")
+        ))
+    }
+}
+
+/// Writes the archive with forward-slash relative paths only.
+pub fn write_fmu(path: &Path, id: &str, xml: &str, lib: &Path, docs: &str) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let binary = std::fs::read(lib).map_err(|e| format!("{}: {e}", lib.display()))?;
+    let file = std::fs::File::create(path).map_err(|e| err(&e))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let opts = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    let so_opts = opts.unix_permissions(0o755);
+    let entries: [(String, &[u8], SimpleFileOptions); 3] = [
+        ("modelDescription.xml".into(), xml.as_bytes(), opts),
+        (format!("binaries/linux64/{id}.so"), &binary, so_opts),
+        ("documentation/index.html".into(), docs.as_bytes(), opts),
+    ];
+    for (name, bytes, o) in entries {
+        zip.start_file(name, o).map_err(|e| err(&e))?;
+        zip.write_all(bytes).map_err(|e| err(&e))?;
+    }
+    zip.finish().map_err(|e| err(&e))?;
+    Ok(())
+}
