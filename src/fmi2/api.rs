@@ -604,12 +604,17 @@ pub unsafe fn deserialize_fmu_state<M: Fmi2Model>(
             let bytes = slice(data as *const u8, size, "serializedState")?;
             let mut snapshot = fmu_state::deserialize::<M>(bytes)?;
             snapshot.model.restored()?;
-            let b = Box::new(BoxedState {
-                magic: STATE_MAGIC,
-                guid: M::DESCRIPTION.guid,
-                snapshot,
-            });
-            *state = Box::into_raw(b) as fmi2FMUstate;
+            if (*state).is_null() {
+                let b = Box::new(BoxedState {
+                    magic: STATE_MAGIC,
+                    guid: M::DESCRIPTION.guid,
+                    snapshot,
+                });
+                *state = Box::into_raw(b) as fmi2FMUstate;
+            } else {
+                // The importer hands back a state of ours for re-use (FMI 2.0 allows it).
+                boxed_state::<M>(*state)?.snapshot = snapshot;
+            }
             Ok(OK)
         })
     }

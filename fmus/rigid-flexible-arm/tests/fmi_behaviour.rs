@@ -606,6 +606,18 @@ fn fmu_state_get_set_and_serialize_continue_bit_for_bit() {
     assert_eq!(unsafe { (b.api.set_fmu_state)(b.c, st2) }, OK);
     run_steps(&b, 300, 600);
     assert_eq!(b.get_reals(OUTPUTS), reference);
+    // Deserializing into an existing state re-uses it (no new allocation, no leak).
+    let before = st2;
+    assert_eq!(
+        unsafe {
+            (b.api.deserialize_fmu_state)(b.c, bytes.as_ptr() as *const fmi2Byte, size, &mut st2)
+        },
+        OK
+    );
+    assert_eq!(st2, before);
+    assert_eq!(unsafe { (b.api.set_fmu_state)(b.c, st2) }, OK);
+    run_steps(&b, 300, 600);
+    assert_eq!(b.get_reals(OUTPUTS), reference);
     unsafe { (b.api.free_fmu_state)(b.c, &mut st2) };
 
     // Corrupt, foreign and future states are errors.

@@ -1,0 +1,115 @@
+//! The torque-pulse run of the arm FMU.
+
+use anyhow::{Context, Result, bail};
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation, Common};
+use fmi::schema::fmi2::{Causality, ScalarVariableElement};
+use fmi::traits::FmiImport;
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(clap::Args)]
+pub struct PulseArgs {
+    /// The arm FMU.
+    #[arg(long, default_value = "target/fmu/RigidFlexibleArm.fmu")]
+    pub fmu: PathBuf,
+    /// Output CSV (time column plus every Real output).
+    #[arg(long, default_value = "out/pulse.csv")]
+    pub out: PathBuf,
+    /// Simulated time (s).
+    #[arg(long, default_value_t = 5.0)]
+    pub duration: f64,
+    /// Communication step (s).
+    #[arg(long, default_value_t = 0.002)]
+    pub step: f64,
+    /// Pulse torque on joint 1 (N m).
+    #[arg(long, default_value_t = 0.1)]
+    pub torque1: f64,
+    /// Pulse torque on joint 2 (N m).
+    #[arg(long, default_value_t = 0.05)]
+    pub torque2: f64,
+    /// Pulse length (s), starting at t = 0.
+    #[arg(long, default_value_t = 0.2)]
+    pub width: f64,
+}
+
+pub fn run(a: &PulseArgs) -> Result<()> {
+    if !(a.step > 0.0 && a.duration > 0.0 && a.width >= 0.0) {
+        bail!("--step and --duration must be > 0 and --width >= 0");
+    }
+    let import: Fmi2Import = fmi::import::from_path(&a.fmu)
+        .with_context(|| format!("cannot load FMU {}", a.fmu.display()))?;
+    let md = import.model_description();
+    let find = |name: &str| {
+        md.get_model_variables()
+            .find(|v| v.name == name)
+            .map(|v| v.value_reference)
+            .with_context(|| format!("{}: the FMU has no variable {name}", a.fmu.display()))
+    };
+    let (u1, u2) = (find("u1")?, find("u2")?);
+    let outputs: Vec<(String, u32)> = md
+        .get_model_variables()
+        .filter(|v| {
+            v.causality == Causality::Output && matches!(v.elem, ScalarVariableElement::Real(_))
+        })
+        .map(|v| (v.name.clone(), v.value_reference))
+        .collect();
+    let vrs: Vec<u32> = outputs.iter().map(|o| o.1).collect();
+    let mut inst = import
+        .instantiate_cs("pulse", false, false)
+        .context("fmi2Instantiate failed")?;
+    Common::setup_experiment(&mut inst, None, 0.0, None).context("fmi2SetupExperiment")?;
+    Common::enter_initialization_mode(&mut inst).context("fmi2EnterInitializationMode")?;
+    Common::exit_initialization_mode(&mut inst).context("fmi2ExitInitializationMode")?;
+
+    if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    }
+    let mut csv = csv::Writer::from_path(&a.out)
+        .with_context(|| format!("cannot write {}", a.out.display()))?;
+    let mut header = vec!["time".to_string()];
+    header.extend(outputs.iter().map(|o| o.0.clone()));
+    csv.write_record(&header)?;
+    let mut values = vec![0.0; vrs.len()];
+    let steps = (a.duration / a.step).round() as usize;
+    let w_tip = outputs.iter().position(|o| o.0 == "w_tip");
+    let mut peak_w: f64 = 0.0;
+    let started = Instant::now();
+    let mut record =
+        |inst: &mut fmi::fmi2::instance::InstanceCS, t: f64, peak: &mut f64| -> Result<()> {
+            inst.get_real(&vrs, &mut values).context("fmi2GetReal")?;
+            if let Some(i) = w_tip {
+                *peak = peak.max(values[i].abs());
+            }
+            let mut row = vec![format!("{t:.6}")];
+            row.extend(values.iter().map(|v| format!("{v:.12e}")));
+            csv.write_record(&row)?;
+            Ok(())
+        };
+    record(&mut inst, 0.0, &mut peak_w)?;
+    for k in 0..steps {
+        let t = k as f64 * a.step;
+        let on = t < a.width - 1e-12;
+        let tau = if on {
+            [a.torque1, a.torque2]
+        } else {
+            [0.0, 0.0]
+        };
+        inst.set_real(&[u1, u2], &tau).context("fmi2SetReal")?;
+        inst.do_step(t, a.step, true)
+            .with_context(|| format!("fmi2DoStep at t = {t}"))?;
+        record(&mut inst, t + a.step, &mut peak_w)?;
+    }
+    let elapsed = started.elapsed();
+    Common::terminate(&mut inst).context("fmi2Terminate")?;
+    drop(csv);
+    println!(
+        "{}: {steps} steps of {} s ({} s simulated) in {:.3} s wall; peak |w_tip| = {:.4e} m",
+        a.out.display(),
+        a.step,
+        a.duration,
+        elapsed.as_secs_f64(),
+        peak_w
+    );
+    Ok(())
+}

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs what building and testing need on a fresh Debian machine (run as root, as CI does):
+# libclang for bindgen, valgrind for the leak check, and a Python venv (.venv) with fmpy.
+# Idempotent: installs only what is missing.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+need=()
+[ -e /usr/lib/llvm-14/lib/libclang.so ] || ls /usr/lib/llvm-*/lib/libclang.so >/dev/null 2>&1 || need+=(libclang-dev)
+command -v valgrind >/dev/null 2>&1 || need+=(valgrind)
+command -v cc >/dev/null 2>&1 || need+=(gcc)
+if [ ${#need[@]} -gt 0 ]; then
+  echo "setup: installing ${need[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  timeout 600 apt-get update -qq
+  timeout 900 apt-get install -y -qq "${need[@]}" >/dev/null
+fi
+
+if [ ! -x .venv/bin/python ]; then
+  python3 -m venv .venv || { timeout 600 apt-get install -y -qq python3-venv >/dev/null && python3 -m venv .venv; }
+fi
+if ! .venv/bin/python -c "import fmpy, pytest, numpy" >/dev/null 2>&1 \
+   || [ "$(.venv/bin/python -c 'import fmpy; print(fmpy.__version__)')" != "0.3.32" ]; then
+  echo "setup: installing the Python test requirements into .venv"
+  timeout 900 .venv/bin/pip install -q --disable-pip-version-check -r tests/fmpy/requirements.txt
+fi

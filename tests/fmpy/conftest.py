@@ -1,0 +1,14 @@
+"""Shared fixtures of the fmpy tests: the packed FMUs (built by `cargo run --release -p fmu-pack`)."""
+import pathlib
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+FMU_DIR = ROOT / "target" / "fmu"
+
+
+@pytest.fixture(scope="session")
+def arm_fmu() -> str:
+    path = FMU_DIR / "RigidFlexibleArm.fmu"
+    assert path.exists(), f"{path} is missing: run `cargo run --release -p fmu-pack` first"
+    return str(path)
