@@ -385,111 +385,373 @@ fn instance_in(state: &str) -> Slave {
     s
 }
 
+/// A valid FMU state and its serialization, made by a helper instance (states are not bound
+/// to the instance that made them).
+struct StateFixture {
+    donor: Slave,
+    state: fmi2FMUstate,
+    bytes: Vec<u8>,
+}
+
+impl StateFixture {
+    fn new() -> Self {
+        let donor = slave("state-donor");
+        donor.initialize();
+        let mut state: fmi2FMUstate = std::ptr::null_mut();
+        let mut size = 0;
+        unsafe {
+            assert_eq!((donor.api.get_fmu_state)(donor.c, &mut state), OK);
+            assert_eq!(
+                (donor.api.serialized_fmu_state_size)(donor.c, state, &mut size),
+                OK
+            );
+        }
+        let mut bytes = vec![0u8; size];
+        assert_eq!(
+            unsafe {
+                (donor.api.serialize_fmu_state)(
+                    donor.c,
+                    state,
+                    bytes.as_mut_ptr() as *mut fmi2Byte,
+                    size,
+                )
+            },
+            OK
+        );
+        StateFixture {
+            donor,
+            state,
+            bytes,
+        }
+    }
+}
+
+impl Drop for StateFixture {
+    fn drop(&mut self) {
+        unsafe { (self.donor.api.free_fmu_state)(self.donor.c, &mut self.state) };
+    }
+}
+
 #[test]
 fn every_function_called_in_a_state_it_is_not_allowed_in_is_an_illegal_call_sequence() {
-    type Probe = fn(&Slave) -> fmi2Status;
-    let u1 = [vr::real::U1];
-    let _ = u1;
-    let probes: &[(&str, &[&str], Probe)] = &[
-        ("fmi2SetupExperiment", &["instantiated"], |s| s.setup(0.0)),
-        ("fmi2EnterInitializationMode", &["instantiated"], |s| {
-            s.enter_init()
-        }),
-        ("fmi2ExitInitializationMode", &["initializationMode"], |s| {
-            s.exit_init()
-        }),
-        ("fmi2Terminate", &["stepComplete"], |s| unsafe {
-            (s.api.terminate)(s.c)
-        }),
-        ("fmi2DoStep", &["stepComplete"], |s| s.do_step(0.0, 0.002)),
-        ("fmi2CancelStep", &[], |s| unsafe {
-            (s.api.cancel_step)(s.c)
-        }),
+    // The table of ../shared/spec/fmi2-cs.md, written out independently of the layer's own
+    // table. The states stepInProgress, stepFailed and stepCanceled cannot be reached with this
+    // FMU (no asynchronous steps, no fmi2Discard), so the reachable five are probed.
+    const I: &str = "instantiated";
+    const IM: &str = "initializationMode";
+    const SC: &str = "stepComplete";
+    const T: &str = "terminated";
+    const E: &str = "error";
+    let fixture = StateFixture::new();
+    let st = fixture.state as usize;
+    let bytes = fixture.bytes.clone();
+    type Probe<'a> = Box<dyn Fn(&Slave) -> fmi2Status + 'a>;
+    let vr_theta1 = [vr::real::THETA1];
+    let vr_n = [vr::integer::N_MODES];
+    let vr_flag = [vr::boolean::VALIDITY_WARNING];
+    // (function, allowed states, supported: OK expected where allowed)
+    let probes: Vec<(&str, &[&str], bool, Probe)> = vec![
+        (
+            "fmi2SetDebugLogging",
+            &[I, IM, SC, T, E],
+            true,
+            Box::new(|s| unsafe { (s.api.set_debug_logging)(s.c, 0, 0, std::ptr::null()) }),
+        ),
+        (
+            "fmi2SetupExperiment",
+            &[I],
+            true,
+            Box::new(|s| s.setup(0.0)),
+        ),
+        (
+            "fmi2EnterInitializationMode",
+            &[I],
+            true,
+            Box::new(|s| s.enter_init()),
+        ),
+        (
+            "fmi2ExitInitializationMode",
+            &[IM],
+            true,
+            Box::new(|s| s.exit_init()),
+        ),
+        (
+            "fmi2Terminate",
+            &[SC],
+            true,
+            Box::new(|s| unsafe { (s.api.terminate)(s.c) }),
+        ),
+        (
+            "fmi2Reset",
+            &[I, IM, SC, T, E],
+            true,
+            Box::new(|s| unsafe { (s.api.reset)(s.c) }),
+        ),
         (
             "fmi2GetReal",
-            &["initializationMode", "stepComplete", "terminated", "error"],
-            |s| s.get_real(vr::real::THETA1).err().unwrap_or(OK),
+            &[IM, SC, T, E],
+            true,
+            Box::new(move |s| {
+                let mut x = [0.0];
+                unsafe { (s.api.get_real)(s.c, vr_theta1.as_ptr(), 1, x.as_mut_ptr()) }
+            }),
+        ),
+        (
+            "fmi2GetInteger",
+            &[IM, SC, T, E],
+            true,
+            Box::new(move |s| {
+                let mut x = [0];
+                unsafe { (s.api.get_integer)(s.c, vr_n.as_ptr(), 1, x.as_mut_ptr()) }
+            }),
+        ),
+        (
+            "fmi2GetBoolean",
+            &[IM, SC, T, E],
+            true,
+            Box::new(move |s| {
+                let mut x = [0];
+                unsafe { (s.api.get_boolean)(s.c, vr_flag.as_ptr(), 1, x.as_mut_ptr()) }
+            }),
+        ),
+        (
+            "fmi2GetString",
+            &[IM, SC, T, E],
+            true,
+            Box::new(|s| unsafe {
+                (s.api.get_string)(s.c, std::ptr::null(), 0, std::ptr::null_mut())
+            }),
         ),
         (
             "fmi2SetReal",
-            &["instantiated", "initializationMode", "stepComplete"],
-            |s| s.set_real(vr::real::U1, 0.1),
+            &[I, IM, SC],
+            true,
+            Box::new(|s| s.set_real(vr::real::U1, 0.1)),
         ),
         (
-            "fmi2GetBooleanStatus",
-            &["stepComplete", "terminated"],
-            |s| {
-                let mut b = 0;
-                unsafe { (s.api.get_boolean_status)(s.c, fmi2StatusKind_fmi2Terminated, &mut b) }
-            },
+            "fmi2SetInteger",
+            &[I, IM, SC],
+            true,
+            Box::new(|s| unsafe {
+                (s.api.set_integer)(s.c, std::ptr::null(), 0, std::ptr::null())
+            }),
         ),
-        ("fmi2GetRealStatus", &["stepComplete", "terminated"], |s| {
-            let mut t = 0.0;
-            unsafe { (s.api.get_real_status)(s.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t) }
-        }),
         (
-            "fmi2Reset",
-            &[
-                "instantiated",
-                "initializationMode",
-                "stepComplete",
-                "terminated",
-                "error",
-            ],
-            |s| unsafe { (s.api.reset)(s.c) },
+            "fmi2SetBoolean",
+            &[I, IM, SC],
+            true,
+            Box::new(|s| unsafe {
+                (s.api.set_boolean)(s.c, std::ptr::null(), 0, std::ptr::null())
+            }),
+        ),
+        (
+            "fmi2SetString",
+            &[I, IM, SC],
+            true,
+            Box::new(|s| unsafe { (s.api.set_string)(s.c, std::ptr::null(), 0, std::ptr::null()) }),
         ),
         (
             "fmi2GetFMUstate",
-            &[
-                "instantiated",
-                "initializationMode",
-                "stepComplete",
-                "terminated",
-                "error",
-            ],
-            |s| {
+            &[I, IM, SC, T, E],
+            true,
+            Box::new(|s| {
                 let mut st: fmi2FMUstate = std::ptr::null_mut();
                 let r = unsafe { (s.api.get_fmu_state)(s.c, &mut st) };
                 if r == OK {
                     unsafe { (s.api.free_fmu_state)(s.c, &mut st) };
                 }
                 r
-            },
+            }),
         ),
         (
-            "fmi2SetDebugLogging",
-            &[
-                "instantiated",
-                "initializationMode",
-                "stepComplete",
-                "terminated",
-                "error",
-            ],
-            |s| unsafe { (s.api.set_debug_logging)(s.c, 1, 0, std::ptr::null()) },
+            "fmi2SetFMUstate",
+            &[I, IM, SC, T, E],
+            true,
+            Box::new(move |s| unsafe { (s.api.set_fmu_state)(s.c, st as fmi2FMUstate) }),
+        ),
+        (
+            "fmi2FreeFMUstate",
+            &[I, IM, SC, T, E],
+            true,
+            Box::new(|s| {
+                let mut null: fmi2FMUstate = std::ptr::null_mut();
+                unsafe { (s.api.free_fmu_state)(s.c, &mut null) }
+            }),
+        ),
+        (
+            "fmi2SerializedFMUstateSize",
+            &[I, IM, SC, T, E],
+            true,
+            Box::new(move |s| {
+                let mut n = 0;
+                unsafe { (s.api.serialized_fmu_state_size)(s.c, st as fmi2FMUstate, &mut n) }
+            }),
+        ),
+        (
+            "fmi2SerializeFMUstate",
+            &[I, IM, SC, T, E],
+            true,
+            Box::new(move |s| {
+                let mut buf = vec![0u8; 4096];
+                unsafe {
+                    (s.api.serialize_fmu_state)(
+                        s.c,
+                        st as fmi2FMUstate,
+                        buf.as_mut_ptr() as *mut fmi2Byte,
+                        buf.len(),
+                    )
+                }
+            }),
+        ),
+        (
+            "fmi2DeSerializeFMUstate",
+            &[I, IM, SC, T, E],
+            true,
+            Box::new(move |s| {
+                let mut out: fmi2FMUstate = std::ptr::null_mut();
+                let r = unsafe {
+                    (s.api.deserialize_fmu_state)(
+                        s.c,
+                        bytes.as_ptr() as *const fmi2Byte,
+                        bytes.len(),
+                        &mut out,
+                    )
+                };
+                if r == OK {
+                    unsafe { (s.api.free_fmu_state)(s.c, &mut out) };
+                }
+                r
+            }),
+        ),
+        (
+            "fmi2GetDirectionalDerivative",
+            &[IM, SC, T, E],
+            false,
+            Box::new(|s| unsafe {
+                (s.api.get_directional_derivative)(
+                    s.c,
+                    std::ptr::null(),
+                    0,
+                    std::ptr::null(),
+                    0,
+                    std::ptr::null(),
+                    std::ptr::null_mut(),
+                )
+            }),
+        ),
+        (
+            "fmi2SetRealInputDerivatives",
+            &[I, IM, SC],
+            false,
+            Box::new(|s| unsafe {
+                (s.api.set_real_input_derivatives)(
+                    s.c,
+                    std::ptr::null(),
+                    0,
+                    std::ptr::null(),
+                    std::ptr::null(),
+                )
+            }),
+        ),
+        (
+            "fmi2GetRealOutputDerivatives",
+            &[SC, T, E],
+            false,
+            Box::new(|s| unsafe {
+                (s.api.get_real_output_derivatives)(
+                    s.c,
+                    std::ptr::null(),
+                    0,
+                    std::ptr::null(),
+                    std::ptr::null_mut(),
+                )
+            }),
+        ),
+        (
+            "fmi2DoStep",
+            &[SC],
+            true,
+            Box::new(|s| s.do_step(0.0, 0.002)),
+        ),
+        (
+            "fmi2CancelStep",
+            &[],
+            false,
+            Box::new(|s| unsafe { (s.api.cancel_step)(s.c) }),
+        ),
+        (
+            "fmi2GetStatus",
+            &[SC, T],
+            false,
+            Box::new(|s| {
+                let mut x = OK;
+                unsafe { (s.api.get_status)(s.c, fmi2StatusKind_fmi2DoStepStatus, &mut x) }
+            }),
+        ),
+        (
+            "fmi2GetRealStatus",
+            &[SC, T],
+            true,
+            Box::new(|s| {
+                let mut x = 0.0;
+                unsafe {
+                    (s.api.get_real_status)(s.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut x)
+                }
+            }),
+        ),
+        (
+            "fmi2GetIntegerStatus",
+            &[SC, T],
+            false,
+            Box::new(|s| {
+                let mut x = 0;
+                unsafe { (s.api.get_integer_status)(s.c, fmi2StatusKind_fmi2DoStepStatus, &mut x) }
+            }),
+        ),
+        (
+            "fmi2GetBooleanStatus",
+            &[SC, T],
+            true,
+            Box::new(|s| {
+                let mut x = 0;
+                unsafe { (s.api.get_boolean_status)(s.c, fmi2StatusKind_fmi2Terminated, &mut x) }
+            }),
+        ),
+        (
+            "fmi2GetStringStatus",
+            &[SC, T],
+            false,
+            Box::new(|s| {
+                let mut x: fmi2String = std::ptr::null();
+                unsafe { (s.api.get_string_status)(s.c, fmi2StatusKind_fmi2PendingStatus, &mut x) }
+            }),
         ),
     ];
-    let states = [
-        "instantiated",
-        "initializationMode",
-        "stepComplete",
-        "terminated",
-        "error",
-    ];
-    for (function, allowed, probe) in probes {
-        for state in states {
+    assert_eq!(
+        probes.len() + 4,
+        34,
+        "every entry point except GetVersion, GetTypesPlatform, Instantiate/FreeInstance is probed"
+    );
+    for (function, allowed, supported, probe) in &probes {
+        for state in [I, IM, SC, T, E] {
             let s = instance_in(state);
             let status = probe(&s);
+            let illegal = s.log.find(&[function, "illegal call sequence"]);
             if allowed.contains(&state) {
-                assert_eq!(
-                    status,
-                    OK,
-                    "{function} in {state} must be allowed; log:\n{}",
+                assert!(
+                    illegal.is_none(),
+                    "{function} in {state} is allowed; log:\n{}",
                     s.log.dump()
                 );
+                if *supported {
+                    assert_eq!(status, OK, "{function} in {state}; log:\n{}", s.log.dump());
+                } else {
+                    assert_error_logged(&s, status, &[function]);
+                }
             } else {
                 assert_eq!(status, ERROR, "{function} in {state} must be refused");
                 assert!(
-                    s.log.find(&[function, "illegal call sequence"]).is_some(),
+                    illegal.is_some(),
                     "{function} in {state}: no 'illegal call sequence' message; log:\n{}",
                     s.log.dump()
                 );
