@@ -181,6 +181,36 @@ fn generate(text: &str) -> Result<String, String> {
             .unwrap_or(default_initial(&causality, &variability))
             .to_string();
         let start = tnode.attribute("start").map(str::to_string);
+        let (mut min, mut max) = (
+            tnode.attribute("min").map(str::to_string),
+            tnode.attribute("max").map(str::to_string),
+        );
+        if tnode.tag_name().name() == "Enumeration" {
+            // An enumeration's legal values are its items: min/max from the declared type.
+            let declared = tnode
+                .attribute("declaredType")
+                .ok_or(format!("{name}: Enumeration without declaredType"))?;
+            let items: Vec<i64> = root
+                .descendants()
+                .filter(|n| n.has_tag_name("SimpleType") && n.attribute("name") == Some(declared))
+                .flat_map(|t| t.descendants().filter(|n| n.has_tag_name("Item")))
+                .filter_map(|i| i.attribute("value").and_then(|v| v.parse().ok()))
+                .collect();
+            let (lo, hi) = (
+                items
+                    .iter()
+                    .min()
+                    .ok_or(format!("{name}: type {declared} has no items"))?,
+                items.iter().max().unwrap(),
+            );
+            if (*hi - *lo + 1) as usize != items.len() {
+                return Err(format!(
+                    "{name}: the items of {declared} must be contiguous values"
+                ));
+            }
+            min = min.or(Some(lo.to_string()));
+            max = max.or(Some(hi.to_string()));
+        }
         if (initial == "exact" || initial == "approx" || causality == "input") && start.is_none() {
             return Err(format!(
                 "{name}: initial={initial} (causality {causality}) needs a start value"
@@ -194,8 +224,8 @@ fn generate(text: &str) -> Result<String, String> {
             variability,
             initial,
             start,
-            min: tnode.attribute("min").map(str::to_string),
-            max: tnode.attribute("max").map(str::to_string),
+            min,
+            max,
             description: sv.attribute("description").unwrap_or("").to_string(),
         });
     }

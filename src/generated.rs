@@ -6,3 +6,7 @@ pub mod rigid_flexible_arm {
         "/model_description_rigid_flexible_arm.rs"
     ));
 }
+
+pub mod ifntsmc {
+    include!(concat!(env!("OUT_DIR"), "/model_description_ifntsmc.rs"));
+}

@@ -18,11 +18,18 @@ struct FmuCrate {
     xml: &'static str,
 }
 
-const FMUS: &[FmuCrate] = &[FmuCrate {
-    package: "rigid-flexible-arm-fmu",
-    lib_name: "rigid_flexible_arm",
-    xml: "modelDescription/RigidFlexibleArm.xml",
-}];
+const FMUS: &[FmuCrate] = &[
+    FmuCrate {
+        package: "rigid-flexible-arm-fmu",
+        lib_name: "rigid_flexible_arm",
+        xml: "modelDescription/RigidFlexibleArm.xml",
+    },
+    FmuCrate {
+        package: "ifntsmc-fmu",
+        lib_name: "ifntsmc",
+        xml: "modelDescription/IFNTSMC.xml",
+    },
+];
 
 /// Every FMI 2.0 common and Co-Simulation function (fmpy binds all of them).
 pub const FMI2_CS_SYMBOLS: &[&str] = &[

@@ -45,7 +45,6 @@ pub struct ModalIntegrals {
 
 impl ModalIntegrals {
     /// Integrals of the first `p.n_modes` modes; entries of inactive modes are zero.
-    #[allow(clippy::needless_range_loop)] // i, j index several parallel arrays
     pub fn compute(p: &ArmParams, modes: &ModeSet) -> Self {
         let quad = quadrature();
         let n = p.n_modes.min(MAX_MODES);

@@ -1,0 +1,115 @@
+//! The closed loop in-process: plant (`ArmRun`) and controller (`Controller`) code coupled with a
+//! zero-order hold at the communication step, in the order a Gauss-Seidel master uses:
+//! at each t_k the controller reads the plant outputs, its torque is applied, the plant steps
+//! to t_k+1 and the controller commits its memory. The FMU pair coupled by a master must give
+//! the same numbers (tests/fmpy/test_closed_loop.py). Also the metrics of a step response.
+
+use crate::arm::{ArmModel, ArmRun, ArmState};
+use crate::control::{ControlInputs, Controller, Memory};
+
+pub struct LoopConfig<'a> {
+    /// Communication step (s).
+    pub h: f64,
+    pub duration: f64,
+    pub plant: &'a ArmModel,
+    pub initial: ArmState,
+    pub max_internal_step: f64,
+    pub yd: [f64; 2],
+    /// Disturbance torque d(t) on the joints.
+    pub disturbance: &'a dyn Fn(f64) -> [f64; 2],
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Sample {
+    pub t: f64,
+    pub theta: [f64; 2],
+    pub y: [f64; 2],
+    pub u: [f64; 2],
+    pub u_m: [f64; 2],
+    pub s: [f64; 2],
+    pub w_tip: f64,
+}
+
+/// Runs the loop; samples are taken at every t_k (the torque is the one applied from t_k).
+pub fn simulate(c: &Controller, cfg: &LoopConfig) -> Result<Vec<Sample>, String> {
+    let mut run = ArmRun::new(cfg.plant, cfg.initial, 0.1);
+    let mut mem = Memory::default();
+    let steps = (cfg.duration / cfg.h).round() as usize;
+    let mut trace = Vec::with_capacity(steps + 1);
+    for k in 0..=steps {
+        let t = k as f64 * cfg.h;
+        let inp = ControlInputs {
+            state: run.state,
+            yd: cfg.yd,
+            dyd: [0.0; 2],
+            ddyd: [0.0; 2],
+        };
+        let out = c.evaluate(&inp, &mem);
+        trace.push(Sample {
+            t,
+            theta: [run.state.pos[0], run.state.pos[1]],
+            y: out.y,
+            u: out.u,
+            u_m: out.u_m,
+            s: out.s,
+            w_tip: cfg.plant.tip_deflection(&run.state.q()),
+        });
+        if k == steps {
+            break;
+        }
+        let d = (cfg.disturbance)(t);
+        run.step(
+            cfg.plant,
+            [out.u[0] + d[0], out.u[1] + d[1]],
+            cfg.h,
+            cfg.max_internal_step,
+            t,
+        )
+        .map_err(|e| e.to_string())?;
+        mem = Controller::commit(&out, cfg.h);
+    }
+    Ok(trace)
+}
+
+/// Figures of a step response (README, "Metrics"): per joint settling time to the 2 % band of
+/// the step and overshoot in % of the step; peak and RMS of w(L2) over the run; torque total
+/// variation per second sum |u_k - u_k-1| / T; final joint error.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepMetrics {
+    pub settling_time: [f64; 2],
+    pub overshoot_pct: [f64; 2],
+    pub peak_tip: f64,
+    pub rms_tip: f64,
+    pub torque_tv_per_s: [f64; 2],
+    pub final_error: [f64; 2],
+    pub peak_torque: [f64; 2],
+}
+pub fn step_metrics(trace: &[Sample], target: [f64; 2]) -> StepMetrics {
+    let mut m = StepMetrics::default();
+    let (first, last) = (trace[0], trace[trace.len() - 1]);
+    let duration = last.t - first.t;
+    for j in 0..2 {
+        let step = target[j] - first.theta[j];
+        let band = 0.02 * step.abs();
+        m.settling_time[j] = trace
+            .iter()
+            .rev()
+            .find(|s| (s.theta[j] - target[j]).abs() > band)
+            .map_or(0.0, |s| s.t + (trace[1].t - trace[0].t));
+        let peak = trace
+            .iter()
+            .map(|s| (s.theta[j] - first.theta[j]) / step)
+            .fold(f64::NEG_INFINITY, f64::max);
+        m.overshoot_pct[j] = ((peak - 1.0) * 100.0).max(0.0);
+        m.torque_tv_per_s[j] = trace
+            .windows(2)
+            .map(|w| (w[1].u[j] - w[0].u[j]).abs())
+            .sum::<f64>()
+            / duration;
+        m.final_error[j] = target[j] - last.theta[j];
+        m.peak_torque[j] = trace.iter().map(|s| s.u[j].abs()).fold(0.0, f64::max);
+    }
+    m.peak_tip = trace.iter().map(|s| s.w_tip.abs()).fold(0.0, f64::max);
+    m.rms_tip = (trace.iter().map(|s| s.w_tip * s.w_tip).sum::<f64>() / trace.len() as f64).sqrt();
+    m
+}
