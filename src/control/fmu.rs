@@ -12,10 +12,9 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use super::fuzzy;
-use super::io_form::gamma_and_z;
 use super::law::{ControlInputs, ControlOutput, Controller, Memory};
 use super::params::{ControllerParams, Method, Switching};
-use super::stability::{eigenvalues, linearised_closed_loop, pi_b};
+use super::stability::{check_z, eigenvalues, linearised_closed_loop, pi_b};
 use crate::arm::{ArmModel, ArmState};
 use crate::fmi2::{Fmi2Model, Logger, ModelResult, StepOutcome};
 use crate::generated::ifntsmc as md;
@@ -140,18 +139,7 @@ impl ControllerFmu {
             self.max_internal_step,
         );
         let c = self.ensure_controller()?.clone();
-        let mut at_target = ArmState::at_rest();
-        at_target.pos[0] = target[0];
-        at_target.pos[1] = target[1];
-        let (_, z) = gamma_and_z(&c.nominal, &c.d, &at_target);
-        let det = z.determinant();
-        let scale = z.abs().max().powi(2);
-        if !(det.abs() > 1e-9 * scale) {
-            return Err(format!(
-                "Z is singular at the target y_d = ({}, {}): det Z = {det:e}",
-                target[0], target[1]
-            ));
-        }
+        let z = check_z(&c, target)?;
         let pib_max_real = eigenvalues(&pi_b(&c, target[1]))
             .iter()
             .map(|l| l.re)

@@ -32,8 +32,8 @@ pub fn membership(k: i8, x: f64) -> f64 {
     (1.0 - (x - k as f64 * WIDTH).abs() / WIDTH).max(0.0)
 }
 
-/// Points of the output-universe grid used for the centroid.
-const GRID: usize = 601;
+/// The centroid is computed on 2 HALF + 1 points of the output universe.
+const HALF: usize = 300;
 
 /// Mamdani inference with centroid defuzzification on normalised inputs; result in [-1, 1].
 pub fn infer_normalised(ns: f64, nsd: f64) -> f64 {
@@ -53,17 +53,21 @@ pub fn infer_normalised(ns: f64, nsd: f64) -> f64 {
             strength[o] = strength[o].max(w);
         }
     }
-    let (mut num, mut den) = (0.0, 0.0);
-    for g in 0..GRID {
-        let z = -1.0 + 2.0 * g as f64 / (GRID - 1) as f64;
-        let mut mu: f64 = 0.0;
-        for (o, &w) in strength.iter().enumerate() {
-            if w > 0.0 {
-                mu = mu.max(w.min(membership(o as i8 - 3, z)));
-            }
-        }
-        num += z * mu;
-        den += mu;
+    // Grid z = g/HALF, g = -HALF..HALF, summed in mirrored pairs so that the map is exactly odd.
+    let mu = |z: f64| -> f64 {
+        strength
+            .iter()
+            .enumerate()
+            .filter(|(_, w)| **w > 0.0)
+            .map(|(o, &w)| w.min(membership(o as i8 - 3, z)))
+            .fold(0.0, f64::max)
+    };
+    let (mut num, mut den) = (0.0, mu(0.0));
+    for g in 1..=HALF {
+        let z = g as f64 / HALF as f64;
+        let (plus, minus) = (mu(z), mu(-z));
+        num += z * (plus - minus);
+        den += plus + minus;
     }
     if den > 0.0 { num / den } else { 0.0 }
 }

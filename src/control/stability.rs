@@ -9,9 +9,9 @@
 //!   switching term eps sw(s) is left out (bounded by eps, discontinuous at the target).
 
 use super::law::{ControlInputs, Controller, Memory};
+use crate::arm::ArmState;
 use crate::arm::simulator::ArmRun;
-use crate::arm::{ArmState, DOF};
-use nalgebra::{Complex, DMatrix};
+use nalgebra::{Complex, DMatrix, Matrix2};
 
 /// H = M^-1 at rest at joint angle th2 (q = 0).
 fn inverse_mass_at_rest(c: &Controller, th2: f64) -> DMatrix<f64> {
@@ -127,11 +127,28 @@ pub fn linearised_closed_loop(
         .iter()
         .map(|l| l.norm().ln() / h)
         .fold(f64::NEG_INFINITY, f64::max);
-    let _ = DOF;
     ClosedLoopLinearisation {
         jacobian: jac,
         eigenvalues,
         spectral_radius,
         slowest_rate,
+    }
+}
+
+/// Z at rest at the target; an error naming det Z when it is (numerically) singular.
+pub fn check_z(c: &Controller, target: [f64; 2]) -> Result<Matrix2<f64>, String> {
+    let mut at_target = ArmState::at_rest();
+    at_target.pos[0] = target[0];
+    at_target.pos[1] = target[1];
+    let (_, z) = super::io_form::gamma_and_z(&c.nominal, &c.d, &at_target);
+    let det = z.determinant();
+    let scale = z.abs().max().powi(2);
+    if det.abs() > 1e-9 * scale {
+        Ok(z)
+    } else {
+        Err(format!(
+            "Z is singular at the target y_d = ({}, {}): det Z = {det:e} (alpha = {})",
+            target[0], target[1], c.params.alpha
+        ))
     }
 }
