@@ -152,7 +152,7 @@ proptest! {
         let cases = [
             ControlInputs { state, yd, dyd: [0.0; 2], ddyd: [0.0; 2] },
             ControlInputs { state, yd: [y[0], y[1]], dyd: [y_dot[0], y_dot[1]], ddyd: [0.0; 2] },
-            { at_target.vel = at_target.vel * 0.0; ControlInputs { state: at_target, yd, dyd: [0.0; 2], ddyd: [0.0; 2] } },
+            { at_target.vel.fill(0.0); ControlInputs { state: at_target, yd, dyd: [0.0; 2], ddyd: [0.0; 2] } },
         ];
         for inp in cases {
             let out = c.evaluate(&inp, &Memory { s_prev, h_prev: 0.002 });
