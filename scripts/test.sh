@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Runs every test of the project on a fresh machine: set-up, format and lint checks, the FMU
 # packer, the Rust tests (physics, FMI behaviour through the C ABI, fmi-crate import, valgrind
-# leak check) and the fmpy tests.
+# leak check, controller laws and closed loops) and the fmpy tests (validation, CS runs,
+# cross-process FMU state, the plant + controller pair against the in-process loop).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 cargo fmt --all -- --check
 cargo clippy --locked --workspace --all-targets -- -D warnings
 cargo run --locked --release -p fmu-pack
+cargo build --locked --release -p flexarm-cosim
 cargo test --locked --workspace
 .venv/bin/python -m pytest -q tests/fmpy

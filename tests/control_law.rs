@@ -393,5 +393,21 @@ fn the_tuning_procedure_reproduces_the_defaults() {
     assert_eq!(start("fz_Y"), t.y_ifntsmc);
     assert_eq!(start("vu_tau"), t.tau);
     assert_eq!(start("vu_xi"), t.xi);
-    let _ = fuzzy::LABELS;
+    // the 1-mode set
+    let t1 = flexarm::control::tuning::tune(&ControllerParams::paper_one_mode()).unwrap();
+    let p1 = ControllerParams::paper_one_mode();
+    assert_eq!(
+        (p1.kq[(1, 0)], p1.kqd[(1, 0)], p1.c),
+        (t1.kq21, t1.kqd21, [t1.c; 2])
+    );
+    assert_eq!(
+        p1.fuzzy,
+        FuzzyParams {
+            d_s: t1.d_s,
+            d_sd: t1.d_sd,
+            y: t1.y_ifntsmc,
+            tau: t1.tau,
+            xi: t1.xi
+        }
+    );
 }

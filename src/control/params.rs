@@ -131,7 +131,7 @@ impl ControllerParams {
     }
 
     /// The paper's 1-mode set: alpha 0.7, beta 0.8, p/v = 5/3, Ks 65, eps 0.015, with a 1-mode
-    /// nominal model.
+    /// nominal model, and the tuning procedure's gains for it.
     pub fn paper_one_mode() -> Self {
         let mut p = Self::paper_two_mode();
         p.alpha = 0.7;
@@ -141,6 +141,17 @@ impl ControllerParams {
         p.ks = [65.0; 2];
         p.eps = 0.015;
         p.nominal.n_modes = 1;
+        // The tuning procedure's result for this set (`flexarm-cosim tune`).
+        p.kq = GainMat::zeros();
+        p.kqd = GainMat::zeros();
+        p.c = [1.0; 2];
+        p.fuzzy = FuzzyParams {
+            d_s: 0.5,
+            d_sd: 11603.850647372685,
+            y: 10.0,
+            tau: 0.7,
+            xi: 0.05,
+        };
         p
     }
 }

@@ -12,3 +12,17 @@ def arm_fmu() -> str:
     path = FMU_DIR / "RigidFlexibleArm.fmu"
     assert path.exists(), f"{path} is missing: run `cargo run --release -p fmu-pack` first"
     return str(path)
+
+
+@pytest.fixture(scope="session")
+def controller_fmu() -> str:
+    path = FMU_DIR / "IFNTSMC.fmu"
+    assert path.exists(), f"{path} is missing: run `cargo run --release -p fmu-pack` first"
+    return str(path)
+
+
+@pytest.fixture(scope="session")
+def cosim_binary() -> str:
+    path = ROOT / "target" / "release" / "flexarm-cosim"
+    assert path.exists(), f"{path} is missing: run `cargo build --release -p flexarm-cosim` first"
+    return str(path)

@@ -1,14 +1,14 @@
-//! valgrind over 1000 instantiate/step/state/free cycles of the release RigidFlexibleArm
-//! library: no definitely or indirectly lost bytes, no invalid access. Needs valgrind and the
-//! release library (`cargo run --release -p fmu-pack`); the README's test command has both.
+//! valgrind over instantiate/step/state/free cycles of the release FMU libraries (1000 for the
+//! plant, 100 for the controller, whose initialisation runs the closed-loop linearisation): no
+//! definitely or indirectly lost bytes, no invalid access. Needs valgrind and the release
+//! libraries (`cargo run --release -p fmu-pack`); the README's test command has both.
 
 use std::path::PathBuf;
 use std::process::Command;
 
-#[test]
-fn thousand_cycles_lose_nothing_under_valgrind() {
+fn cycles_lose_nothing_under_valgrind(lib_name: &str, guid: &str, cycles: usize) {
     let lib = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../target/release/librigid_flexible_arm.so");
+        .join(format!("../../target/release/lib{lib_name}.so"));
     assert!(
         lib.exists(),
         "{} is missing: run `cargo run --release -p fmu-pack` first",
@@ -24,8 +24,8 @@ fn thousand_cycles_lose_nothing_under_valgrind() {
         ])
         .arg(env!("CARGO_BIN_EXE_fmu-cycles"))
         .arg(&lib)
-        .arg(flexarm::generated::rigid_flexible_arm::GUID)
-        .arg("1000")
+        .arg(guid)
+        .arg(cycles.to_string())
         .output()
         .expect("valgrind must be installed (apt-get install valgrind)");
     let stderr = String::from_utf8_lossy(&out.stderr);
@@ -35,5 +35,22 @@ fn thousand_cycles_lose_nothing_under_valgrind() {
         "valgrind found problems ({}):\n{stderr}",
         out.status
     );
-    assert!(stdout.contains("1000 cycles done"), "{stdout}\n{stderr}");
+    assert!(
+        stdout.contains(&format!("{cycles} cycles done")),
+        "{stdout}\n{stderr}"
+    );
+}
+
+#[test]
+fn plant_cycles_lose_nothing_under_valgrind() {
+    cycles_lose_nothing_under_valgrind(
+        "rigid_flexible_arm",
+        flexarm::generated::rigid_flexible_arm::GUID,
+        1000,
+    );
+}
+
+#[test]
+fn controller_cycles_lose_nothing_under_valgrind() {
+    cycles_lose_nothing_under_valgrind("ifntsmc", flexarm::generated::ifntsmc::GUID, 100);
 }

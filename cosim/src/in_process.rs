@@ -1,0 +1,92 @@
+//! `flexarm-cosim loop`: the closed loop in-process (plant and controller code, no FMI), the
+//! reference the FMU co-simulations are compared with (tests/fmpy/test_closed_loop.py).
+
+use anyhow::{Context, Result, bail};
+use flexarm::arm::{ArmModel, ArmParams, ArmState};
+use flexarm::closed_loop::{LoopConfig, simulate, step_metrics};
+use flexarm::control::{Controller, ControllerParams, Method};
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct LoopArgs {
+    /// Control law: SMC, NTSMC, FNTSMC or IFNTSMC.
+    #[arg(long, default_value = "IFNTSMC")]
+    pub method: String,
+    /// Number of modes of plant and controller model (1 uses the paper's 1-mode gains).
+    #[arg(long, default_value_t = 2)]
+    pub modes: usize,
+    /// Simulated time (s).
+    #[arg(long, default_value_t = 5.0)]
+    pub duration: f64,
+    /// Communication step (s).
+    #[arg(long, default_value_t = 0.002)]
+    pub step: f64,
+    /// Output CSV.
+    #[arg(long, default_value = "out/loop.csv")]
+    pub out: PathBuf,
+}
+
+pub fn method_by_name(name: &str) -> Result<Method> {
+    (1..=4)
+        .filter_map(Method::from_index)
+        .find(|m| m.name().eq_ignore_ascii_case(name))
+        .with_context(|| format!("unknown method {name:?} (SMC, NTSMC, FNTSMC, IFNTSMC)"))
+}
+
+pub fn run(a: &LoopArgs) -> Result<()> {
+    if !(a.step > 0.0 && a.duration > 0.0) {
+        bail!("--step and --duration must be > 0");
+    }
+    let mut params = match a.modes {
+        1 => ControllerParams::paper_one_mode(),
+        2 => ControllerParams::paper_two_mode(),
+        n => bail!("--modes must be 1 or 2, got {n}"),
+    };
+    params.method = method_by_name(&a.method)?;
+    let mut plant_params = ArmParams::set_a();
+    plant_params.n_modes = a.modes;
+    let plant = ArmModel::new(&plant_params).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let nominal = ArmModel::new(&params.nominal).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let yd = [0.5, 0.5];
+    let c = Controller::new(params, nominal);
+    let cfg = LoopConfig {
+        h: a.step,
+        duration: a.duration,
+        plant: &plant,
+        initial: ArmState::at_rest(),
+        max_internal_step: 2.5e-4,
+        yd,
+        disturbance: &|_| [0.0, 0.0],
+    };
+    let trace = simulate(&c, &cfg).map_err(|e| anyhow::anyhow!("{e}"))?;
+    if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    }
+    let mut w = csv::Writer::from_path(&a.out)
+        .with_context(|| format!("cannot write {}", a.out.display()))?;
+    w.write_record([
+        "time", "theta1", "theta2", "u1", "u2", "w_tip", "s1", "s2", "um1", "um2",
+    ])?;
+    for s in &trace {
+        let row = [
+            s.t, s.theta[0], s.theta[1], s.u[0], s.u[1], s.w_tip, s.s[0], s.s[1], s.u_m[0],
+            s.u_m[1],
+        ];
+        w.write_record(row.iter().map(|v| format!("{v:e}")))?;
+    }
+    w.flush()?;
+    let m = step_metrics(&trace, yd);
+    println!(
+        "{}: {} {}-mode, settling {:.3} / {:.3} s, overshoot {:.2} / {:.2} %, peak |w_tip| {:.4} m ({:.1} % of L2)",
+        a.out.display(),
+        c.params.method.name(),
+        a.modes,
+        m.settling_time[0],
+        m.settling_time[1],
+        m.overshoot_pct[0],
+        m.overshoot_pct[1],
+        m.peak_tip,
+        100.0 * m.peak_tip / plant.params.l2
+    );
+    Ok(())
+}

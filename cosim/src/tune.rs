@@ -1,0 +1,39 @@
+//! `flexarm-cosim tune`: runs the tuning procedure of src/control/tuning.rs for the paper's
+//! 2-mode and 1-mode parameter sets and prints the gains, the costs of every method, and the
+//! start-value lines for modelDescription/IFNTSMC.xml (2-mode set).
+
+use anyhow::{Result, anyhow};
+use flexarm::control::ControllerParams;
+use flexarm::control::tuning::tune;
+
+#[derive(clap::Args)]
+pub struct TuneArgs {}
+
+pub fn run(_: &TuneArgs) -> Result<()> {
+    for (name, base) in [
+        ("2-mode", ControllerParams::paper_two_mode()),
+        ("1-mode", ControllerParams::paper_one_mode()),
+    ] {
+        let started = std::time::Instant::now();
+        let t = tune(&base).map_err(|e| anyhow!("{name}: {e}"))?;
+        println!(
+            "{name} set (paper section 6), tuned in {:.2} s:",
+            started.elapsed().as_secs_f64()
+        );
+        println!(
+            "  kq21 = {:?}  kqd21 = {:?}  (slowest linearised closed-loop rate {:.4} 1/s)",
+            t.kq21, t.kqd21, t.slowest_rate
+        );
+        println!("  SMC slope c = {:?}", t.c);
+        println!(
+            "  fuzzy: D_s = {:?}, G_max = {:.4}, FNTSMC Y = {:?}; IFNTSMC Y = {:?}, tau = {:?}, xi = {:?}, D_sd = {:?}",
+            t.d_s, t.g_max, t.y_fntsmc, t.y_ifntsmc, t.tau, t.xi, t.d_sd
+        );
+        print!("  cost J:");
+        for (m, j) in &t.costs {
+            print!("  {} {:.4}", m.name(), j);
+        }
+        println!();
+    }
+    Ok(())
+}
