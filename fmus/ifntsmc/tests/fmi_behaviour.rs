@@ -174,7 +174,8 @@ fn alpha_at_or_beyond_alpha_star_is_refused_at_initialization() {
 
 #[test]
 fn p_over_v_outside_one_two_or_even_exponents_are_refused() {
-    let cases: &[(&[(u32, i32)], &[&str])] = &[
+    type Case<'a> = (&'a [(u32, i32)], &'a [&'a str]);
+    let cases: &[Case] = &[
         (&[(vr::integer::P1, 8)], &["p1 = 8", "odd"]),
         (&[(vr::integer::V2, 4)], &["v2 = 4", "odd"]),
         (
