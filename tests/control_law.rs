@@ -5,9 +5,7 @@
 
 use flexarm::arm::{ArmModel, ArmParams, ArmState};
 use flexarm::closed_loop::{LoopConfig, Sample, simulate, step_metrics};
-use flexarm::control::fuzzy::{
-    self, LABELS, TABLE_1_AS_PRINTED, compensation, infer_normalised, rule,
-};
+use flexarm::control::fuzzy::{LABELS, TABLE_1_AS_PRINTED, compensation, infer_normalised, rule};
 use flexarm::control::stability::{check_z, linearised_closed_loop};
 use flexarm::control::{ControlInputs, Controller, ControllerParams, FuzzyParams, Memory, Method};
 use proptest::prelude::*;
