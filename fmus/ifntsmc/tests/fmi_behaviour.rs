@@ -6,7 +6,7 @@ use flexarm::arm::{ArmModel, ArmState};
 use flexarm::control::{ControlInputs, Controller, ControllerParams, Memory};
 use flexarm::generated::ifntsmc::{self as md, vr};
 use fmi_test_support::sys::*;
-use fmi_test_support::{ERROR, Fmi2Api, OK, Slave, fmi2_api};
+use fmi_test_support::{ERROR, Fmi2Api, OK, Slave, assert_error_logged, fmi2_api};
 
 fn api() -> Fmi2Api {
     fmi2_api!(ifntsmc)
@@ -14,18 +14,6 @@ fn api() -> Fmi2Api {
 
 fn slave(name: &str) -> Slave {
     Slave::new(api(), name, md::GUID)
-}
-
-fn assert_error_logged(s: &Slave, status: fmi2Status, needles: &[&str]) {
-    assert_eq!(status, ERROR, "expected fmi2Error; log:\n{}", s.log.dump());
-    let e = s
-        .log
-        .find(needles)
-        .unwrap_or_else(|| panic!("no log message with {needles:?}; log:\n{}", s.log.dump()));
-    assert_eq!(
-        (e.status, e.category.as_str(), e.format.as_str()),
-        (fmi2Status_fmi2Error, "logStatusError", "%s")
-    );
 }
 
 const STATE_INPUTS: [u32; 8] = [

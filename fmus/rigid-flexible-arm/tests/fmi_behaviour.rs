@@ -5,7 +5,7 @@
 use flexarm::arm::{ArmModel, ArmParams, ArmRun, ArmState};
 use flexarm::generated::rigid_flexible_arm::{self as md, vr};
 use fmi_test_support::sys::*;
-use fmi_test_support::{ERROR, Fmi2Api, OK, Slave, WARNING, fmi2_api};
+use fmi_test_support::{ERROR, Fmi2Api, OK, Slave, WARNING, assert_error_logged, fmi2_api};
 use std::ffi::CString;
 
 fn api() -> Fmi2Api {
@@ -28,21 +28,6 @@ const OUTPUTS: &[u32] = &[
     vr::real::W_TIP,
     vr::real::ENERGY,
 ];
-
-fn assert_error_logged(s: &Slave, status: fmi2Status, needles: &[&str]) {
-    assert_eq!(status, ERROR, "expected fmi2Error; log:\n{}", s.log.dump());
-    let e = s
-        .log
-        .find(needles)
-        .unwrap_or_else(|| panic!("no log message with {needles:?}; log:\n{}", s.log.dump()));
-    assert_eq!(e.status, fmi2Status_fmi2Error);
-    assert_eq!(e.category, "logStatusError");
-    assert_eq!(
-        e.format, "%s",
-        "the message must be passed as the argument of a %s format"
-    );
-    assert_eq!(e.instance, s.name);
-}
 
 #[test]
 fn xml_start_values_are_parameter_set_a() {

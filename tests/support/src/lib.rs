@@ -424,3 +424,21 @@ impl Drop for Slave {
         unsafe { (self.api.free_instance)(self.c) };
     }
 }
+
+/// Asserts that a call returned fmi2Error and logged, in `logStatusError` through a "%s"
+/// format and under the instance's name, a message containing every needle.
+#[track_caller]
+pub fn assert_error_logged(s: &Slave, status: fmi2Status, needles: &[&str]) {
+    assert_eq!(status, ERROR, "expected fmi2Error; log:\n{}", s.log.dump());
+    let e = s
+        .log
+        .find(needles)
+        .unwrap_or_else(|| panic!("no log message with {needles:?}; log:\n{}", s.log.dump()));
+    assert_eq!(e.status, fmi2Status_fmi2Error);
+    assert_eq!(e.category, "logStatusError");
+    assert_eq!(
+        e.format, "%s",
+        "the message must be passed as the argument of a %s format"
+    );
+    assert_eq!(e.instance, s.name);
+}
