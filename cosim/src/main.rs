@@ -3,8 +3,14 @@
 //! unzip, parse modelDescription.xml, dlopen), written as CSV. The co-simulation master of
 //! plant + controller (SSP systems, comparison) replaces this as the main job later.
 
+mod fmu_loader;
 mod in_process;
+mod master;
+mod model_info;
 mod pulse;
+mod simulate;
+mod ssp;
+mod system;
 mod tune;
 
 use clap::{Parser, Subcommand};
@@ -23,6 +29,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Run an SSP system (.ssp, .ssd or a directory) and write its outputs as CSV.
+    Simulate(simulate::SimulateArgs),
     /// Simulate RigidFlexibleArm.fmu under a joint-torque pulse and write every output as CSV.
     Pulse(pulse::PulseArgs),
     /// Run plant and controller code in-process (no FMI) for the 0.5 rad step; write CSV.
@@ -33,7 +41,10 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    log::set_logger(&FMU_LOG).ok();
+    log::set_max_level(log::LevelFilter::Warn);
     let result = match cli.command {
+        Command::Simulate(args) => simulate::run_cli(&args),
         Command::Pulse(args) => pulse::run(&args),
         Command::Loop(args) => in_process::run(&args),
         Command::Tune(args) => tune::run(&args),
@@ -45,4 +56,20 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// Prints the FMUs' warnings and errors (forwarded by the fmi crate's logger callback) on stderr.
+struct FmuLog;
+static FMU_LOG: FmuLog = FmuLog;
+
+impl log::Log for FmuLog {
+    fn enabled(&self, m: &log::Metadata) -> bool {
+        m.level() <= log::Level::Warn
+    }
+    fn log(&self, r: &log::Record) {
+        if self.enabled(r.metadata()) {
+            eprintln!("[{} {}] {}", r.level(), r.target(), r.args());
+        }
+    }
+    fn flush(&self) {}
 }

@@ -26,8 +26,8 @@ pub fn run(_: &TuneArgs) -> Result<()> {
         );
         println!("  SMC slope c = {:?}", t.c);
         println!(
-            "  fuzzy: D_s = {:?}, G_max = {:.4}, FNTSMC Y = {:?}; IFNTSMC Y = {:?}, tau = {:?}, xi = {:?}, D_sd = {:?}",
-            t.d_s, t.g_max, t.y_fntsmc, t.y_ifntsmc, t.tau, t.xi, t.d_sd
+            "  fuzzy: D_s = {:?}, G_max = {:.4}, FNTSMC Y = {:?}, D_sd = {:?}; IFNTSMC Y = {:?}, tau = {:?}, xi = {:?}, D_sd = {:?}",
+            t.d_s, t.g_max, t.y_fntsmc, t.d_sd_fntsmc, t.y_ifntsmc, t.tau, t.xi, t.d_sd
         );
         print!("  cost J:");
         for (m, j) in &t.costs {

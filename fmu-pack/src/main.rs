@@ -3,10 +3,12 @@
 //! "Exports and packaging"): modelDescription.xml at the root, the library renamed to
 //! binaries/linux64/<modelIdentifier>.so, documentation/index.html made from the XML.
 //! Before packing it checks that the XML's modelIdentifier matches and that the library
-//! exports every FMI 2.0 common and Co-Simulation function.
+//! exports every FMI 2.0 common and Co-Simulation function. Then it assembles every system of
+//! systems/ into target/ssp/<name>.ssp (ssp.rs).
 
 mod archive;
 mod docs;
+mod ssp;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -29,44 +31,6 @@ const FMUS: &[FmuCrate] = &[
         lib_name: "ifntsmc",
         xml: "modelDescription/IFNTSMC.xml",
     },
-];
-
-/// Every FMI 2.0 common and Co-Simulation function (fmpy binds all of them).
-pub const FMI2_CS_SYMBOLS: &[&str] = &[
-    "fmi2GetTypesPlatform",
-    "fmi2GetVersion",
-    "fmi2SetDebugLogging",
-    "fmi2Instantiate",
-    "fmi2FreeInstance",
-    "fmi2SetupExperiment",
-    "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode",
-    "fmi2Terminate",
-    "fmi2Reset",
-    "fmi2GetReal",
-    "fmi2GetInteger",
-    "fmi2GetBoolean",
-    "fmi2GetString",
-    "fmi2SetReal",
-    "fmi2SetInteger",
-    "fmi2SetBoolean",
-    "fmi2SetString",
-    "fmi2GetFMUstate",
-    "fmi2SetFMUstate",
-    "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize",
-    "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative",
-    "fmi2SetRealInputDerivatives",
-    "fmi2GetRealOutputDerivatives",
-    "fmi2DoStep",
-    "fmi2CancelStep",
-    "fmi2GetStatus",
-    "fmi2GetRealStatus",
-    "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus",
-    "fmi2GetStringStatus",
 ];
 
 fn main() -> ExitCode {
@@ -124,11 +88,33 @@ fn run() -> Result<(), String> {
         let id =
             archive::model_identifier(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
         let lib = target.join("release").join(format!("lib{}.so", f.lib_name));
-        archive::check_exports(&lib, FMI2_CS_SYMBOLS)?;
+        archive::check_exports(&lib, flexarm::fmi2::ENTRY_POINTS)?;
         let docs = docs::index_html(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
         let fmu = out_dir.join(format!("{id}.fmu"));
         archive::write_fmu(&fmu, &id, &xml, &lib, &docs)?;
         println!("{}", fmu.display());
+    }
+    // Systems: every systems/<name>/SystemStructure.ssd becomes target/ssp/<name>.ssp.
+    let ssp_dir = target.join("ssp");
+    std::fs::create_dir_all(&ssp_dir)
+        .map_err(|e| format!("cannot create {}: {e}", ssp_dir.display()))?;
+    let systems = root.join("systems");
+    let mut names: Vec<_> = std::fs::read_dir(&systems)
+        .map_err(|e| format!("{}: {e}", systems.display()))?
+        .filter_map(|e| e.ok())
+        .filter(|e| e.path().join("SystemStructure.ssd").is_file())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    for name in names {
+        let out = ssp_dir.join(format!("{name}.ssp"));
+        ssp::assemble(
+            &systems.join(&name),
+            &systems.join("params"),
+            &out_dir,
+            &out,
+        )?;
+        println!("{}", out.display());
     }
     Ok(())
 }

@@ -108,7 +108,9 @@ pub struct Tuned {
     pub slowest_rate: f64,
     pub c: f64,
     pub d_s: f64,
+    /// D_sd of IFNTSMC (variable universes) and of FNTSMC (fixed universes).
     pub d_sd: f64,
+    pub d_sd_fntsmc: f64,
     pub g_max: f64,
     pub y_fntsmc: f64,
     pub y_ifntsmc: f64,
@@ -242,6 +244,7 @@ pub fn tune(base: &ControllerParams) -> Result<Tuned, String> {
         c: c_best,
         d_s,
         d_sd: d_sd_for(y_if, tau, xi, true),
+        d_sd_fntsmc: d_sd_for(y_f, base.fuzzy.tau, base.fuzzy.xi, false),
         g_max,
         y_fntsmc: y_f,
         y_ifntsmc: y_if,

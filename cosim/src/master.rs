@@ -1,0 +1,294 @@
+//! The co-simulation master: fixed communication step, Gauss-Seidel propagation along the
+//! feedthrough order (default) or Jacobi, initialisation in dependency order, CSV results,
+//! optional real-time pacing with overrun and step-time statistics. An FMU that returns Error
+//! or Discard stops the run; everything recorded until then is written.
+
+use crate::model_info::VarType;
+use crate::ssp::Value;
+use crate::system::{Link, System};
+use anyhow::{Context, Result, anyhow, bail};
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ordering {
+    /// Outputs that depend on inputs are propagated in topological order before the FMUs step.
+    GaussSeidel,
+    /// All outputs are read first, then all inputs are set.
+    Jacobi,
+}
+
+impl Ordering {
+    pub fn parse(s: &str) -> Result<Self> {
+        match s {
+            "gauss-seidel" | "gs" => Ok(Ordering::GaussSeidel),
+            "jacobi" => Ok(Ordering::Jacobi),
+            other => bail!("unknown ordering {other:?} (gauss-seidel or jacobi)"),
+        }
+    }
+}
+
+pub struct RunOptions {
+    pub start: f64,
+    pub stop: f64,
+    pub step: f64,
+    pub ordering: Ordering,
+    /// Real-time factor: simulated seconds per wall second (1.0 = real time).
+    pub realtime: Option<f64>,
+    pub progress: bool,
+}
+
+#[derive(Debug, Default)]
+pub struct RunReport {
+    pub steps: usize,
+    pub rows: usize,
+    pub wall: Duration,
+    pub step_time_max: Duration,
+    pub step_time_mean: Duration,
+    pub step_time_p99: Duration,
+    pub overruns: usize,
+}
+
+/// A value travelling along a link.
+#[derive(Clone, Copy)]
+enum Sample {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+}
+
+fn read(inst: &mut InstanceCS, ty: VarType, vr: u32) -> Result<Sample> {
+    Ok(match ty {
+        VarType::Real => {
+            let mut v = [0.0];
+            inst.get_real(&[vr], &mut v)
+                .map_err(|e| anyhow!("fmi2GetReal: {e}"))?;
+            Sample::Real(v[0])
+        }
+        VarType::Integer => {
+            let mut v = [0];
+            inst.get_integer(&[vr], &mut v)
+                .map_err(|e| anyhow!("fmi2GetInteger: {e}"))?;
+            Sample::Integer(v[0])
+        }
+        VarType::Boolean => {
+            let mut v = [0];
+            inst.get_boolean(&[vr], &mut v)
+                .map_err(|e| anyhow!("fmi2GetBoolean: {e}"))?;
+            Sample::Boolean(v[0] != 0)
+        }
+        VarType::String => bail!("String connections are not supported"),
+    })
+}
+
+fn write(inst: &mut InstanceCS, vr: u32, s: Sample) -> Result<()> {
+    match s {
+        Sample::Real(x) => inst
+            .set_real(&[vr], &[x])
+            .map_err(|e| anyhow!("fmi2SetReal: {e}")),
+        Sample::Integer(x) => inst
+            .set_integer(&[vr], &[x])
+            .map_err(|e| anyhow!("fmi2SetInteger: {e}")),
+        Sample::Boolean(x) => inst
+            .set_boolean(&[vr], &[x as i32])
+            .map_err(|e| anyhow!("fmi2SetBoolean: {e}")),
+    }
+    .map(|_| ())
+}
+
+fn propagate(instances: &mut [InstanceCS], links: &[Link], ordering: Ordering) -> Result<()> {
+    match ordering {
+        Ordering::GaussSeidel => {
+            for l in links {
+                let v = read(&mut instances[l.from.0], l.ty, l.from.1)
+                    .with_context(|| l.label.clone())?;
+                write(&mut instances[l.to.0], l.to.1, v).with_context(|| l.label.clone())?;
+            }
+        }
+        Ordering::Jacobi => {
+            let values = links
+                .iter()
+                .map(|l| {
+                    read(&mut instances[l.from.0], l.ty, l.from.1).with_context(|| l.label.clone())
+                })
+                .collect::<Result<Vec<_>>>()?;
+            for (l, v) in links.iter().zip(values) {
+                write(&mut instances[l.to.0], l.to.1, v).with_context(|| l.label.clone())?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The recorded variables: every output of every component, as "component.variable".
+struct Recorder {
+    columns: Vec<(usize, u32, VarType)>,
+    writer: csv::Writer<std::fs::File>,
+    rows: usize,
+}
+
+impl Recorder {
+    fn new(system: &System, out: &Path) -> Result<Self> {
+        if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir)
+                .with_context(|| format!("cannot create {}", dir.display()))?;
+        }
+        let mut writer = csv::Writer::from_path(out)
+            .with_context(|| format!("cannot write {}", out.display()))?;
+        let mut header = vec!["time".to_string()];
+        let mut columns = Vec::new();
+        for (ci, c) in system.components.iter().enumerate() {
+            for v in c.fmu.info.outputs().filter(|v| v.ty != VarType::String) {
+                header.push(format!("{}.{}", c.name, v.name));
+                columns.push((ci, v.vr, v.ty));
+            }
+        }
+        writer.write_record(&header)?;
+        Ok(Recorder {
+            columns,
+            writer,
+            rows: 0,
+        })
+    }
+
+    fn record(&mut self, t: f64, instances: &mut [InstanceCS]) -> Result<()> {
+        let mut row = Vec::with_capacity(self.columns.len() + 1);
+        row.push(format!("{t:e}"));
+        for &(ci, vr, ty) in &self.columns {
+            row.push(match read(&mut instances[ci], ty, vr)? {
+                Sample::Real(x) => format!("{x:e}"),
+                Sample::Integer(x) => x.to_string(),
+                Sample::Boolean(x) => (x as i32).to_string(),
+            });
+        }
+        self.writer.write_record(&row)?;
+        self.rows += 1;
+        Ok(())
+    }
+}
+
+pub fn run(system: &System, opts: &RunOptions, out: &Path) -> Result<RunReport> {
+    if !(opts.step > 0.0 && opts.step.is_finite()) {
+        bail!("the communication step must be > 0, got {}", opts.step);
+    }
+    if opts.stop <= opts.start || opts.stop.is_nan() {
+        bail!(
+            "stop time {} must be after start time {}",
+            opts.stop,
+            opts.start
+        );
+    }
+    let mut instances = Vec::with_capacity(system.components.len());
+    for c in &system.components {
+        instances.push(c.fmu.instantiate(&c.name)?);
+    }
+    for (c, inst) in system.components.iter().zip(instances.iter_mut()) {
+        Common::setup_experiment(inst, None, opts.start, None)
+            .map_err(|e| anyhow!("{}: fmi2SetupExperiment: {e}", c.name))?;
+        for (v, value, at) in &c.parameters {
+            let s = match value {
+                Value::Real(x) => Sample::Real(*x),
+                Value::Integer(x) => Sample::Integer(*x),
+                Value::Boolean(x) => Sample::Boolean(*x),
+            };
+            write(inst, v.vr, s)
+                .with_context(|| format!("{}: parameter {} from {at}", c.name, v.name))?;
+        }
+    }
+    for (c, inst) in system.components.iter().zip(instances.iter_mut()) {
+        Common::enter_initialization_mode(inst).map_err(|e| {
+            anyhow!(
+                "{}: fmi2EnterInitializationMode: {e} (see the FMU's log above)",
+                c.name
+            )
+        })?;
+    }
+    // Initial values of the inputs, in dependency order, before the FMUs leave initialisation.
+    propagate(&mut instances, &system.links, Ordering::GaussSeidel).context("initialisation")?;
+    for (c, inst) in system.components.iter().zip(instances.iter_mut()) {
+        Common::exit_initialization_mode(inst).map_err(|e| {
+            anyhow!(
+                "{}: fmi2ExitInitializationMode: {e} (see the FMU's log above)",
+                c.name
+            )
+        })?;
+    }
+    let mut rec = Recorder::new(system, out)?;
+    let steps = ((opts.stop - opts.start) / opts.step).round() as usize;
+    let bar = if opts.progress {
+        let b = indicatif::ProgressBar::new(steps as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} steps {eta}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        Some(b)
+    } else {
+        None
+    };
+    let started = Instant::now();
+    let mut step_times = Vec::with_capacity(steps);
+    let mut overruns = 0;
+    let mut failure = None;
+    for k in 0..=steps {
+        let t = opts.start + k as f64 * opts.step;
+        let t0 = Instant::now();
+        if let Err(e) = propagate(&mut instances, &system.links, opts.ordering) {
+            failure = Some(e.context(format!("t = {t}")));
+            break;
+        }
+        rec.record(t, &mut instances)?;
+        if k == steps {
+            break;
+        }
+        for (c, inst) in system.components.iter().zip(instances.iter_mut()) {
+            if let Err(e) = inst.do_step(t, opts.step, true) {
+                failure = Some(anyhow!(
+                    "{}: fmi2DoStep at t = {t} returned {e}; the run stopped, the results up to t = {t} are written",
+                    c.name
+                ));
+                break;
+            }
+        }
+        if failure.is_some() {
+            break;
+        }
+        step_times.push(t0.elapsed());
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
+        if let Some(f) = opts.realtime {
+            let due = Duration::from_secs_f64((k + 1) as f64 * opts.step / f);
+            let now = started.elapsed();
+            if now > due {
+                overruns += 1;
+            } else {
+                std::thread::sleep(due - now);
+            }
+        }
+    }
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    rec.writer.flush().context("writing the results")?;
+    for (c, inst) in system.components.iter().zip(instances.iter_mut()) {
+        if failure.is_none() {
+            Common::terminate(inst).map_err(|e| anyhow!("{}: fmi2Terminate: {e}", c.name))?;
+        }
+    }
+    if let Some(e) = failure {
+        return Err(e);
+    }
+    let mut sorted = step_times.clone();
+    sorted.sort();
+    let n = sorted.len().max(1);
+    Ok(RunReport {
+        steps,
+        rows: rec.rows,
+        wall: started.elapsed(),
+        step_time_max: sorted.last().copied().unwrap_or_default(),
+        step_time_mean: sorted.iter().sum::<Duration>() / n as u32,
+        step_time_p99: sorted.get((n * 99) / 100).copied().unwrap_or_default(),
+        overruns,
+    })
+}

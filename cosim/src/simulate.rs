@@ -1,0 +1,91 @@
+//! `flexarm-cosim simulate SYSTEM`: runs an SSP system (directory, .ssd or .ssp) and writes the
+//! results as CSV.
+
+use crate::master::{Ordering, RunOptions, run};
+use crate::ssp;
+use crate::system::System;
+use anyhow::{Context, Result};
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct SimulateArgs {
+    /// The system: an .ssp archive, a SystemStructure.ssd, or a directory holding one.
+    pub system: PathBuf,
+    /// Communication step (s); default: the SSD's stepping annotation, else the FMUs'
+    /// DefaultExperiment stepSize, else 0.002.
+    #[arg(long)]
+    pub step: Option<f64>,
+    /// Stop time (s); default: the SSD's DefaultExperiment stopTime.
+    #[arg(long)]
+    pub stop: Option<f64>,
+    /// gauss-seidel (default: along the feedthrough order) or jacobi.
+    #[arg(long)]
+    pub ordering: Option<String>,
+    /// Pace the run: simulated seconds per wall second (1 = real time); reports overruns.
+    #[arg(long)]
+    pub realtime: Option<f64>,
+    /// Output CSV; default out/<system name>.csv.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Draw a progress bar on stderr.
+    #[arg(long)]
+    pub progress: bool,
+}
+
+pub fn run_cli(a: &SimulateArgs) -> Result<()> {
+    let spec = ssp::open(&a.system)?;
+    let name = spec.name.clone();
+    let system = System::resolve(spec)?;
+    let step = a
+        .step
+        .or(system.spec.step_size)
+        .or_else(|| {
+            system
+                .components
+                .iter()
+                .filter_map(|c| c.fmu.info.default_step)
+                .reduce(f64::min)
+        })
+        .unwrap_or(0.002);
+    let stop = a.stop.or(system.spec.stop_time).with_context(|| {
+        format!(
+            "{}: no stop time (DefaultExperiment stopTime or --stop)",
+            system.spec.ssd_path.display()
+        )
+    })?;
+    let ordering = Ordering::parse(
+        a.ordering
+            .as_deref()
+            .or(system.spec.ordering.as_deref())
+            .unwrap_or("gauss-seidel"),
+    )?;
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("out/{name}.csv")));
+    let opts = RunOptions {
+        start: system.spec.start_time,
+        stop,
+        step,
+        ordering,
+        realtime: a.realtime,
+        progress: a.progress,
+    };
+    let report = run(&system, &opts, &out)?;
+    println!(
+        "{}: {} steps of {step} s ({:?}), {} rows, {:.3} s wall; step time mean {:.1} us, p99 {:.1} us, max {:.1} us{}",
+        out.display(),
+        report.steps,
+        ordering,
+        report.rows,
+        report.wall.as_secs_f64(),
+        report.step_time_mean.as_secs_f64() * 1e6,
+        report.step_time_p99.as_secs_f64() * 1e6,
+        report.step_time_max.as_secs_f64() * 1e6,
+        match a.realtime {
+            Some(f) => format!("; real-time factor {f}: {} overruns", report.overruns),
+            None => String::new(),
+        }
+    );
+    Ok(())
+}

@@ -1,0 +1,380 @@
+//! SSP 1.0 system descriptions (../shared/reference/ssp/): an `.ssp` archive or a directory with
+//! SystemStructure.ssd, components referencing `.fmu` files, connections, parameter bindings
+//! to `.ssv` files, DefaultExperiment. Errors name the file, the element (with its line) and
+//! the connector at fault.
+//!
+//! Supported subset: one flat system of FMU components; connectors of type Real, Integer,
+//! Boolean; parameter bindings on the system or on a component, each naming an .ssv file whose
+//! parameters are matched by variable name (a binding on the system applies to every
+//! component; a parameter no bound component has is an error). The communication step and the
+//! ordering come from the annotation `org.flexarm.stepping` of DefaultExperiment
+//! (`<flexarm:Stepping stepSize="0.002" ordering="gauss-seidel"/>`), the command line, or the
+//! FMUs' DefaultExperiment stepSize, in that order of precedence (command line first).
+
+use anyhow::{Context, Result, bail};
+use std::path::{Path, PathBuf};
+
+pub const STEPPING_ANNOTATION: &str = "org.flexarm.stepping";
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ConnectorKind {
+    Input,
+    Output,
+    Parameter,
+    CalculatedParameter,
+    Other,
+}
+
+#[derive(Clone, Debug)]
+pub struct ConnectorSpec {
+    pub name: String,
+    pub kind: ConnectorKind,
+    /// "Real", "Integer", "Boolean", "String" or "Enumeration" when the SSD declares it.
+    pub ty: Option<String>,
+    pub unit: Option<String>,
+}
+
+#[derive(Clone, Debug)]
+pub struct ComponentSpec {
+    pub name: String,
+    pub source: String,
+    pub connectors: Vec<ConnectorSpec>,
+    pub parameter_sources: Vec<String>,
+    pub line: u32,
+}
+
+#[derive(Clone, Debug)]
+pub struct ConnectionSpec {
+    pub start_element: String,
+    pub start_connector: String,
+    pub end_element: String,
+    pub end_connector: String,
+    pub line: u32,
+}
+
+#[derive(Clone, Debug)]
+pub struct ParameterValue {
+    pub name: String,
+    pub value: Value,
+    pub unit: Option<String>,
+    pub file: String,
+    pub line: u32,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+}
+
+#[derive(Clone, Debug)]
+pub struct SystemSpec {
+    pub name: String,
+    /// Directory the relative sources resolve against (the unpacked .ssp).
+    pub root: PathBuf,
+    pub ssd_path: PathBuf,
+    pub components: Vec<ComponentSpec>,
+    pub connections: Vec<ConnectionSpec>,
+    pub system_parameter_sources: Vec<String>,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    pub step_size: Option<f64>,
+    pub ordering: Option<String>,
+    /// Keeps an unpacked archive alive.
+    _unpacked: Option<std::sync::Arc<TempDir>>,
+}
+
+/// A temporary directory removed on drop.
+#[derive(Debug)]
+pub struct TempDir(PathBuf);
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn line_of(doc: &roxmltree::Document, node: roxmltree::Node) -> u32 {
+    doc.text_pos_at(node.range().start).row
+}
+
+/// Opens `path`: a directory containing SystemStructure.ssd, an .ssd file, or an .ssp archive.
+pub fn open(path: &Path) -> Result<SystemSpec> {
+    if !path.exists() {
+        bail!("system not found: {}", path.display());
+    }
+    if path.is_dir() {
+        return read_ssd(&path.join("SystemStructure.ssd"), path.to_path_buf(), None);
+    }
+    if path.extension().is_some_and(|e| e == "ssd") {
+        let root = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+        return read_ssd(path, root, None);
+    }
+    let file =
+        std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
+    let mut zip = zip::ZipArchive::new(file)
+        .with_context(|| format!("{}: broken archive (not a zip file)", path.display()))?;
+    let dir = std::env::temp_dir().join(format!("flexarm-ssp-{}-{}", std::process::id(), unique()));
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let guard = std::sync::Arc::new(TempDir(dir.clone()));
+    zip.extract(&dir)
+        .with_context(|| format!("{}: broken archive", path.display()))?;
+    let mut spec = read_ssd(&dir.join("SystemStructure.ssd"), dir.clone(), Some(guard))?;
+    spec.ssd_path = path.join("SystemStructure.ssd");
+    Ok(spec)
+}
+
+fn unique() -> u64 {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static N: AtomicU64 = AtomicU64::new(0);
+    N.fetch_add(1, Ordering::Relaxed)
+}
+
+fn read_ssd(
+    ssd: &Path,
+    root: PathBuf,
+    unpacked: Option<std::sync::Arc<TempDir>>,
+) -> Result<SystemSpec> {
+    let text =
+        std::fs::read_to_string(ssd).with_context(|| format!("cannot read {}", ssd.display()))?;
+    let doc = roxmltree::Document::parse(&text)
+        .with_context(|| format!("{}: not well-formed XML", ssd.display()))?;
+    let f = ssd.display();
+    let top = doc.root_element();
+    if top.tag_name().name() != "SystemStructureDescription" {
+        bail!(
+            "{f}: the root element is {}, not SystemStructureDescription",
+            top.tag_name().name()
+        );
+    }
+    let system = top
+        .children()
+        .find(|n| n.has_tag_name("System"))
+        .with_context(|| format!("{f}: no System element"))?;
+    let mut components = Vec::new();
+    if let Some(elements) = system.children().find(|n| n.has_tag_name("Elements")) {
+        for e in elements.children().filter(|n| n.is_element()) {
+            let line = line_of(&doc, e);
+            match e.tag_name().name() {
+                "Component" => {}
+                other => bail!(
+                    "{f}:{line}: element {other} is not supported (only flat systems of FMU components)"
+                ),
+            }
+            let name = e
+                .attribute("name")
+                .with_context(|| format!("{f}:{line}: Component without name"))?
+                .to_string();
+            let ty = e
+                .attribute("type")
+                .unwrap_or("application/x-fmu-sharedlibrary");
+            if ty != "application/x-fmu-sharedlibrary" {
+                bail!(
+                    "{f}:{line}: component {name} has type {ty}; only FMUs (application/x-fmu-sharedlibrary) are supported"
+                );
+            }
+            let source = e
+                .attribute("source")
+                .with_context(|| format!("{f}:{line}: component {name} has no source"))?
+                .to_string();
+            let connectors = read_connectors(&doc, e, &f.to_string(), &name)?;
+            let parameter_sources = read_bindings(&doc, e, &f.to_string(), &name)?;
+            if components.iter().any(|c: &ComponentSpec| c.name == name) {
+                bail!("{f}:{line}: component name {name} is used twice");
+            }
+            components.push(ComponentSpec {
+                name,
+                source,
+                connectors,
+                parameter_sources,
+                line,
+            });
+        }
+    }
+    if components.is_empty() {
+        bail!("{f}: the system has no components");
+    }
+    let mut connections = Vec::new();
+    if let Some(conns) = system.children().find(|n| n.has_tag_name("Connections")) {
+        for c in conns.children().filter(|n| n.has_tag_name("Connection")) {
+            let line = line_of(&doc, c);
+            let get = |a: &str| c.attribute(a).map(str::to_string);
+            let (Some(se), Some(ee)) = (get("startElement"), get("endElement")) else {
+                bail!(
+                    "{f}:{line}: connections to system connectors (no startElement or endElement) are not supported"
+                );
+            };
+            connections.push(ConnectionSpec {
+                start_element: se,
+                start_connector: get("startConnector")
+                    .with_context(|| format!("{f}:{line}: Connection without startConnector"))?,
+                end_element: ee,
+                end_connector: get("endConnector")
+                    .with_context(|| format!("{f}:{line}: Connection without endConnector"))?,
+                line,
+            });
+        }
+    }
+    let system_parameter_sources = read_bindings(&doc, system, &f.to_string(), "the system")?;
+    let (mut start_time, mut stop_time, mut step_size, mut ordering) = (0.0, None, None, None);
+    if let Some(de) = top.children().find(|n| n.has_tag_name("DefaultExperiment")) {
+        let line = line_of(&doc, de);
+        let num = |a: &str| -> Result<Option<f64>> {
+            de.attribute(a)
+                .map(|v| {
+                    v.parse::<f64>().with_context(|| {
+                        format!("{f}:{line}: DefaultExperiment {a}=\"{v}\" is not a number")
+                    })
+                })
+                .transpose()
+        };
+        start_time = num("startTime")?.unwrap_or(0.0);
+        stop_time = num("stopTime")?;
+        let annotations = de.descendants().filter(|n| {
+            n.has_tag_name("Annotation") && n.attribute("type") == Some(STEPPING_ANNOTATION)
+        });
+        for s in annotations.flat_map(|a| a.children().filter(|n| n.has_tag_name("Stepping"))) {
+            let line = line_of(&doc, s);
+            if let Some(v) = s.attribute("stepSize") {
+                step_size = Some(v.parse::<f64>().with_context(|| {
+                    format!("{f}:{line}: Stepping stepSize=\"{v}\" is not a number")
+                })?);
+            }
+            ordering = s.attribute("ordering").map(str::to_string);
+        }
+    }
+    Ok(SystemSpec {
+        name: system.attribute("name").unwrap_or("system").to_string(),
+        root,
+        ssd_path: ssd.to_path_buf(),
+        components,
+        connections,
+        system_parameter_sources,
+        start_time,
+        stop_time,
+        step_size,
+        ordering,
+        _unpacked: unpacked,
+    })
+}
+
+fn read_connectors(
+    doc: &roxmltree::Document,
+    e: roxmltree::Node,
+    f: &str,
+    owner: &str,
+) -> Result<Vec<ConnectorSpec>> {
+    let mut out = Vec::new();
+    let Some(list) = e.children().find(|n| n.has_tag_name("Connectors")) else {
+        return Ok(out);
+    };
+    for c in list.children().filter(|n| n.has_tag_name("Connector")) {
+        let line = line_of(doc, c);
+        let name = c
+            .attribute("name")
+            .with_context(|| format!("{f}:{line}: Connector of {owner} without name"))?
+            .to_string();
+        let kind = match c.attribute("kind") {
+            Some("input") => ConnectorKind::Input,
+            Some("output") => ConnectorKind::Output,
+            Some("parameter") => ConnectorKind::Parameter,
+            Some("calculatedParameter") => ConnectorKind::CalculatedParameter,
+            Some(_) => ConnectorKind::Other,
+            None => bail!("{f}:{line}: connector {owner}.{name} has no kind"),
+        };
+        let t = c.children().find(|n| {
+            n.is_element()
+                && ["Real", "Integer", "Boolean", "String", "Enumeration"]
+                    .contains(&n.tag_name().name())
+        });
+        out.push(ConnectorSpec {
+            name,
+            kind,
+            ty: t.map(|t| t.tag_name().name().to_string()),
+            unit: t.and_then(|t| t.attribute("unit")).map(str::to_string),
+        });
+    }
+    Ok(out)
+}
+
+fn read_bindings(
+    doc: &roxmltree::Document,
+    e: roxmltree::Node,
+    f: &str,
+    owner: &str,
+) -> Result<Vec<String>> {
+    let mut out = Vec::new();
+    let Some(list) = e.children().find(|n| n.has_tag_name("ParameterBindings")) else {
+        return Ok(out);
+    };
+    for b in list
+        .children()
+        .filter(|n| n.has_tag_name("ParameterBinding"))
+    {
+        let line = line_of(doc, b);
+        match b.attribute("source") {
+            Some(s) => out.push(s.to_string()),
+            None => bail!(
+                "{f}:{line}: inline ParameterValues of {owner} are not supported; reference an .ssv file with source"
+            ),
+        }
+    }
+    Ok(out)
+}
+
+/// Reads an .ssv parameter set.
+pub fn read_ssv(path: &Path, shown_as: &str) -> Result<Vec<ParameterValue>> {
+    let text = std::fs::read_to_string(path).with_context(|| {
+        format!(
+            "parameter file {shown_as} not found or unreadable ({})",
+            path.display()
+        )
+    })?;
+    let doc = roxmltree::Document::parse(&text)
+        .with_context(|| format!("{shown_as}: not well-formed XML"))?;
+    let top = doc.root_element();
+    if top.tag_name().name() != "ParameterSet" {
+        bail!(
+            "{shown_as}: the root element is {}, not ParameterSet",
+            top.tag_name().name()
+        );
+    }
+    let mut out = Vec::new();
+    for p in top.descendants().filter(|n| n.has_tag_name("Parameter")) {
+        let line = line_of(&doc, p);
+        let name = p
+            .attribute("name")
+            .with_context(|| format!("{shown_as}:{line}: Parameter without name"))?
+            .to_string();
+        let v = p
+            .children()
+            .find(|n| n.is_element())
+            .with_context(|| format!("{shown_as}:{line}: parameter {name} has no value"))?;
+        let raw = v.attribute("value").with_context(|| {
+            format!("{shown_as}:{line}: parameter {name} has no value attribute")
+        })?;
+        let bad =
+            |t: &str| format!("{shown_as}:{line}: parameter {name}: \"{raw}\" is not a valid {t}");
+        let value = match v.tag_name().name() {
+            "Real" => Value::Real(raw.parse().with_context(|| bad("Real"))?),
+            "Integer" => Value::Integer(raw.parse().with_context(|| bad("Integer"))?),
+            "Boolean" => Value::Boolean(match raw {
+                "true" | "1" => true,
+                "false" | "0" => false,
+                _ => bail!(bad("Boolean")),
+            }),
+            other => bail!(
+                "{shown_as}:{line}: parameter {name}: type {other} is not supported (Real, Integer, Boolean)"
+            ),
+        };
+        out.push(ParameterValue {
+            name,
+            value,
+            unit: v.attribute("unit").map(str::to_string),
+            file: shown_as.to_string(),
+            line,
+        });
+    }
+    Ok(out)
+}
