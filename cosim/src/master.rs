@@ -37,6 +37,8 @@ pub struct RunOptions {
     /// Real-time factor: simulated seconds per wall second (1.0 = real time).
     pub realtime: Option<f64>,
     pub progress: bool,
+    /// Recorded variables as component.variable; None: every output.
+    pub variables: Option<Vec<String>>,
 }
 
 #[derive(Debug, Default)]
@@ -121,7 +123,8 @@ fn propagate(instances: &mut [InstanceCS], links: &[Link], ordering: Ordering) -
     Ok(())
 }
 
-/// The recorded variables: every output of every component, as "component.variable".
+/// The recorded variables: the chosen ones, or every output of every component, as
+/// "component.variable".
 struct Recorder {
     columns: Vec<(usize, u32, VarType)>,
     writer: csv::Writer<std::fs::File>,
@@ -129,21 +132,47 @@ struct Recorder {
 }
 
 impl Recorder {
-    fn new(system: &System, out: &Path) -> Result<Self> {
+    fn new(system: &System, out: &Path, chosen: Option<&[String]>) -> Result<Self> {
+        let mut header = vec!["time".to_string()];
+        let mut columns = Vec::new();
+        match chosen {
+            None => {
+                for (ci, c) in system.components.iter().enumerate() {
+                    for v in c.fmu.info.outputs().filter(|v| v.ty != VarType::String) {
+                        header.push(format!("{}.{}", c.name, v.name));
+                        columns.push((ci, v.vr, v.ty));
+                    }
+                }
+            }
+            Some(names) => {
+                for n in names {
+                    let (comp, var) = n
+                        .split_once('.')
+                        .with_context(|| format!("variable {n:?}: write component.variable"))?;
+                    let ci = system
+                        .components
+                        .iter()
+                        .position(|c| c.name == comp)
+                        .with_context(|| format!("variable {n}: no component {comp}"))?;
+                    let v = system.components[ci]
+                        .fmu
+                        .info
+                        .variable(var)
+                        .with_context(|| format!("variable {n}: {comp} has no variable {var}"))?;
+                    if v.ty == VarType::String {
+                        bail!("variable {n}: String variables are not recorded");
+                    }
+                    header.push(n.clone());
+                    columns.push((ci, v.vr, v.ty));
+                }
+            }
+        }
         if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir)
                 .with_context(|| format!("cannot create {}", dir.display()))?;
         }
         let mut writer = csv::Writer::from_path(out)
             .with_context(|| format!("cannot write {}", out.display()))?;
-        let mut header = vec!["time".to_string()];
-        let mut columns = Vec::new();
-        for (ci, c) in system.components.iter().enumerate() {
-            for v in c.fmu.info.outputs().filter(|v| v.ty != VarType::String) {
-                header.push(format!("{}.{}", c.name, v.name));
-                columns.push((ci, v.vr, v.ty));
-            }
-        }
         writer.write_record(&header)?;
         Ok(Recorder {
             columns,
@@ -214,7 +243,7 @@ pub fn run(system: &System, opts: &RunOptions, out: &Path) -> Result<RunReport> 
             )
         })?;
     }
-    let mut rec = Recorder::new(system, out)?;
+    let mut rec = Recorder::new(system, out, opts.variables.as_deref())?;
     let steps = ((opts.stop - opts.start) / opts.step).round() as usize;
     let bar = if opts.progress {
         let b = indicatif::ProgressBar::new(steps as u64);

@@ -30,6 +30,9 @@ pub struct SimulateArgs {
     /// Draw a progress bar on stderr.
     #[arg(long)]
     pub progress: bool,
+    /// Recorded variables, comma-separated component.variable (default: every output).
+    #[arg(long, value_delimiter = ',')]
+    pub variables: Option<Vec<String>>,
 }
 
 pub fn run_cli(a: &SimulateArgs) -> Result<()> {
@@ -70,6 +73,7 @@ pub fn run_cli(a: &SimulateArgs) -> Result<()> {
         ordering,
         realtime: a.realtime,
         progress: a.progress,
+        variables: a.variables.clone(),
     };
     let report = run(&system, &opts, &out)?;
     println!(

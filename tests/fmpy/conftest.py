@@ -26,3 +26,10 @@ def cosim_binary() -> str:
     path = ROOT / "target" / "release" / "flexarm-cosim"
     assert path.exists(), f"{path} is missing: run `cargo build --release -p flexarm-cosim` first"
     return str(path)
+
+
+@pytest.fixture(scope="session")
+def ssp_dir() -> pathlib.Path:
+    path = ROOT / "target" / "ssp"
+    assert (path / "ifntsmc2.ssp").exists(), f"{path} has no systems: run `cargo run --release -p fmu-pack` first"
+    return path

@@ -1,0 +1,120 @@
+//! The master on the assembled systems: Jacobi ordering runs and differs from Gauss-Seidel by
+//! the one-sample delay it adds; real-time pacing reports its statistics; every subcommand has
+//! --help. (Gauss-Seidel against fmpy: tests/fmpy/test_systems.py.)
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn ssp(name: &str) -> PathBuf {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../target/ssp/{name}.ssp"));
+    assert!(
+        p.exists(),
+        "{} is missing: run `cargo run --release -p fmu-pack` first",
+        p.display()
+    );
+    p
+}
+
+fn run(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_flexarm-cosim"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+fn column(csv: &str, name: &str) -> Vec<f64> {
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let k = header.iter().position(|h| *h == name).unwrap();
+    lines
+        .map(|l| l.split(',').nth(k).unwrap().parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn jacobi_runs_and_feeds_the_plant_the_previous_samples_torque() {
+    let dir = std::env::temp_dir().join(format!("flexarm-master-runs-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (gs, js) = (dir.join("gs.csv"), dir.join("jacobi.csv"));
+    let sys = ssp("ifntsmc2");
+    let s = sys.to_str().unwrap();
+    let vars = "--variables=plant.u1,controller.u1,plant.theta2";
+    let (ok, out, err) = run(&[
+        "simulate",
+        s,
+        "--stop",
+        "1.0",
+        vars,
+        "--out",
+        gs.to_str().unwrap(),
+    ]);
+    assert!(ok && out.contains("GaussSeidel"), "{err}");
+    let (ok, out, err) = run(&[
+        "simulate",
+        s,
+        "--stop",
+        "1.0",
+        vars,
+        "--ordering",
+        "jacobi",
+        "--out",
+        js.to_str().unwrap(),
+    ]);
+    assert!(ok && out.contains("Jacobi"), "{err}");
+    let (a, b) = (
+        std::fs::read_to_string(gs).unwrap(),
+        std::fs::read_to_string(js).unwrap(),
+    );
+    let (ua, ub) = (column(&a, "plant.u1"), column(&b, "plant.u1"));
+    // Gauss-Seidel: the plant gets the torque computed from its own current outputs. Jacobi:
+    // the torque read before the controller's inputs were updated, i.e. from the previous sample.
+    assert_eq!(ua, column(&a, "controller.u1"));
+    let cb = column(&b, "controller.u1");
+    assert_eq!(
+        ub[0], cb[0],
+        "initialisation propagates in dependency order for both"
+    );
+    assert!(ub[1..].iter().zip(&cb[1..]).all(|(p, c)| p != c));
+    let (ta, tb) = (column(&a, "plant.theta2"), column(&b, "plant.theta2"));
+    assert!(ta.last() != tb.last() && (ta.last().unwrap() - tb.last().unwrap()).abs() < 0.05);
+    let (ok, _, err) = run(&["simulate", s, "--ordering", "sideways"]);
+    assert!(!ok && err.contains("unknown ordering"));
+    let (ok, _, err) = run(&["simulate", s, "--variables=plant.nothing"]);
+    assert!(
+        !ok && err.contains("plant has no variable nothing"),
+        "{err}"
+    );
+}
+
+#[test]
+fn real_time_pacing_reports_step_statistics() {
+    let out_csv = std::env::temp_dir().join(format!("flexarm-rt-{}.csv", std::process::id()));
+    let (ok, out, err) = run(&[
+        "simulate",
+        ssp("ifntsmc2").to_str().unwrap(),
+        "--stop",
+        "0.2",
+        "--realtime",
+        "2.0",
+        "--out",
+        out_csv.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(
+        out.contains("real-time factor 2: ") && out.contains("overruns") && out.contains("p99"),
+        "{out}"
+    );
+}
+
+#[test]
+fn every_subcommand_has_help() {
+    for sub in ["simulate", "pulse", "loop", "tune"] {
+        let (ok, out, _) = run(&[sub, "--help"]);
+        assert!(ok && out.contains("Usage"), "{sub} --help: {out}");
+    }
+}
