@@ -82,10 +82,8 @@ fn rewrite_fmu(path: &Path, edit: impl Fn(String) -> String, binary: Option<&[u8
         f.read_to_end(&mut data).unwrap();
         if name == "modelDescription.xml" {
             data = edit(String::from_utf8(data).unwrap()).into_bytes();
-        } else if name.starts_with("binaries/") {
-            if let Some(b) = binary {
-                data = b.to_vec();
-            }
+        } else if let (true, Some(b)) = (name.starts_with("binaries/"), binary) {
+            data = b.to_vec();
         }
         zout.start_file(name, zip::write::SimpleFileOptions::default())
             .unwrap();
