@@ -3,10 +3,12 @@
 //! unzip, parse modelDescription.xml, dlopen), written as CSV. The co-simulation master of
 //! plant + controller (SSP systems, comparison) replaces this as the main job later.
 
+mod compare;
 mod fmu_loader;
 mod in_process;
 mod master;
 mod model_info;
+mod plots;
 mod pulse;
 mod simulate;
 mod ssp;
@@ -29,6 +31,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Run the paper's comparison (Table 4 form, sensitivity, torque-limited case, plots).
+    Compare(compare::CompareArgs),
     /// Run an SSP system (.ssp, .ssd or a directory) and write its outputs as CSV.
     Simulate(simulate::SimulateArgs),
     /// Simulate RigidFlexibleArm.fmu under a joint-torque pulse and write every output as CSV.
@@ -45,6 +49,7 @@ fn main() -> ExitCode {
     log::set_max_level(log::LevelFilter::Warn);
     let result = match cli.command {
         Command::Simulate(args) => simulate::run_cli(&args),
+        Command::Compare(args) => compare::run_cli(&args),
         Command::Pulse(args) => pulse::run(&args),
         Command::Loop(args) => in_process::run(&args),
         Command::Tune(args) => tune::run(&args),
