@@ -5,24 +5,8 @@
 use anyhow::{Context, Result, bail};
 use std::collections::HashMap;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum VarType {
-    Real,
-    Integer,
-    Boolean,
-    String,
-}
-
-impl VarType {
-    pub fn name(self) -> &'static str {
-        match self {
-            VarType::Real => "Real",
-            VarType::Integer => "Integer",
-            VarType::Boolean => "Boolean",
-            VarType::String => "String",
-        }
-    }
-}
+/// The FMI 2.0 variable types, shared with the FMUs' own layer.
+pub use flexarm::fmi2::description::VarType;
 
 #[derive(Clone, Debug)]
 pub struct VarInfo {
