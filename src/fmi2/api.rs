@@ -479,6 +479,31 @@ unsafe fn boxed_state<'a, M: Fmi2Model>(state: fmi2FMUstate) -> CallResult<&'a m
     Ok(s)
 }
 
+/// Stores a snapshot behind `*slot`: a new boxed state when `*slot` is NULL, otherwise the
+/// existing state of ours is overwritten (FMI 2.0 lets an importer hand a state back for re-use).
+///
+/// # Safety
+/// `slot` is a valid, non-null pointer; `*slot` is NULL or a state of this FMU.
+unsafe fn put_state<M: Fmi2Model>(
+    slot: *mut fmi2FMUstate,
+    snapshot: super::instance::Snapshot<M>,
+) -> CallResult {
+    // SAFETY: per the contract.
+    unsafe {
+        if (*slot).is_null() {
+            let b = Box::new(BoxedState {
+                magic: STATE_MAGIC,
+                guid: M::DESCRIPTION.guid,
+                snapshot,
+            });
+            *slot = Box::into_raw(b) as fmi2FMUstate;
+        } else {
+            boxed_state::<M>(*slot)?.snapshot = snapshot;
+        }
+    }
+    Ok(())
+}
+
 /// # Safety
 /// FMI 2.0 contract.
 pub unsafe fn get_fmu_state<M: Fmi2Model>(
@@ -492,16 +517,7 @@ pub unsafe fn get_fmu_state<M: Fmi2Model>(
                 return Err(Fault::error("FMUstate pointer is NULL"));
             }
             let snapshot = inst.snapshot();
-            if (*state).is_null() {
-                let b = Box::new(BoxedState {
-                    magic: STATE_MAGIC,
-                    guid: M::DESCRIPTION.guid,
-                    snapshot,
-                });
-                *state = Box::into_raw(b) as fmi2FMUstate;
-            } else {
-                boxed_state::<M>(*state)?.snapshot = snapshot;
-            }
+            put_state::<M>(state, snapshot)?;
             Ok(OK)
         })
     }
@@ -604,17 +620,7 @@ pub unsafe fn deserialize_fmu_state<M: Fmi2Model>(
             let bytes = slice(data as *const u8, size, "serializedState")?;
             let mut snapshot = fmu_state::deserialize::<M>(bytes)?;
             snapshot.model.restored()?;
-            if (*state).is_null() {
-                let b = Box::new(BoxedState {
-                    magic: STATE_MAGIC,
-                    guid: M::DESCRIPTION.guid,
-                    snapshot,
-                });
-                *state = Box::into_raw(b) as fmi2FMUstate;
-            } else {
-                // The importer hands back a state of ours for re-use (FMI 2.0 allows it).
-                boxed_state::<M>(*state)?.snapshot = snapshot;
-            }
+            put_state::<M>(state, snapshot)?;
             Ok(OK)
         })
     }
