@@ -182,13 +182,6 @@ impl ArmModel {
         p
     }
 
-    /// w(x) = sum phi_i(x) q_i over the active modes.
-    pub fn deflection(&self, x: f64, q: &ModeVec) -> f64 {
-        (0..self.n_modes())
-            .map(|i| self.modes.modes[i].phi(x) * q[i])
-            .sum()
-    }
-
     /// w''(x): curvature of link 2.
     pub fn curvature(&self, x: f64, q: &ModeVec) -> f64 {
         (0..self.n_modes())
@@ -265,10 +258,5 @@ impl ArmModel {
     /// Natural frequencies of all computed modes (rad/s), also the inactive ones.
     pub fn mode_frequencies(&self) -> [f64; MAX_MODES] {
         std::array::from_fn(|i| self.modes.modes[i].omega)
-    }
-
-    /// Stiffness matrix (inactive entries zero).
-    pub fn stiffness(&self) -> &ModeMat {
-        &self.ints.k
     }
 }

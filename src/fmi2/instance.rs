@@ -76,10 +76,6 @@ impl<M: Fmi2Model> Instance<M> {
         })
     }
 
-    pub fn description() -> &'static super::description::ModelDescription {
-        &M::DESCRIPTION
-    }
-
     /// Checks the state machine for `call`.
     pub fn check_state(&self, call: Call) -> CallResult {
         if call.is_allowed_in(self.machine) {

@@ -72,10 +72,6 @@ impl Logger {
         }
     }
 
-    pub fn instance_name(&self) -> &str {
-        self.instance_name.to_str().unwrap_or("?")
-    }
-
     fn index(&self, category: &str) -> Option<usize> {
         self.categories.iter().position(|c| *c == category)
     }
