@@ -6,7 +6,7 @@
 //! Generalised coordinates Q = (th1, th2, q_1..q_MAX). Matrices are fixed-size; modes beyond
 //! `n_modes` are padded as decoupled unit-mass coordinates with no force, so they stay exactly 0.
 
-use super::integrals::{ModalIntegrals, ModeMat, ModeVec};
+use super::integrals::{ModalIntegrals, ModeVec};
 use super::modes::ModeSet;
 use super::params::{ArmParams, MAX_MODES, ParamError};
 use nalgebra::{DMatrix, SMatrix, SVector};
