@@ -127,8 +127,12 @@ fn propagate(instances: &mut [InstanceCS], links: &[Link], ordering: Ordering) -
 /// "component.variable".
 struct Recorder {
     columns: Vec<(usize, u32, VarType)>,
+    /// Consecutive Real columns of one component, read with one fmi2GetReal: (component,
+    /// first column, value references).
+    real_runs: Vec<(usize, usize, Vec<u32>)>,
     writer: csv::Writer<std::fs::File>,
     rows: usize,
+    buffer: Vec<f64>,
 }
 
 impl Recorder {
@@ -174,22 +178,46 @@ impl Recorder {
         let mut writer = csv::Writer::from_path(out)
             .with_context(|| format!("cannot write {}", out.display()))?;
         writer.write_record(&header)?;
+        let mut real_runs: Vec<(usize, usize, Vec<u32>)> = Vec::new();
+        for (k, &(ci, vr, ty)) in columns.iter().enumerate() {
+            if ty != VarType::Real {
+                continue;
+            }
+            match real_runs.last_mut() {
+                Some((c, first, vrs)) if *c == ci && *first + vrs.len() == k => vrs.push(vr),
+                _ => real_runs.push((ci, k, vec![vr])),
+            }
+        }
         Ok(Recorder {
             columns,
+            real_runs,
             writer,
             rows: 0,
+            buffer: Vec::new(),
         })
     }
 
     fn record(&mut self, t: f64, instances: &mut [InstanceCS]) -> Result<()> {
-        let mut row = Vec::with_capacity(self.columns.len() + 1);
-        row.push(format!("{t:e}"));
-        for &(ci, vr, ty) in &self.columns {
-            row.push(match read(&mut instances[ci], ty, vr)? {
-                Sample::Real(x) => format!("{x:e}"),
-                Sample::Integer(x) => x.to_string(),
-                Sample::Boolean(x) => (x as i32).to_string(),
-            });
+        let mut row = vec![String::new(); self.columns.len() + 1];
+        row[0] = format!("{t:e}");
+        for (ci, first, vrs) in &self.real_runs {
+            self.buffer.resize(vrs.len(), 0.0);
+            instances[*ci]
+                .get_real(vrs, &mut self.buffer)
+                .map_err(|e| anyhow!("fmi2GetReal: {e}"))?;
+            for (k, x) in self.buffer.iter().enumerate() {
+                row[1 + first + k] = format!("{x:e}");
+            }
+        }
+        for (k, &(ci, vr, ty)) in self.columns.iter().enumerate() {
+            row[1 + k] = match ty {
+                VarType::Real => continue,
+                _ => match read(&mut instances[ci], ty, vr)? {
+                    Sample::Real(x) => format!("{x:e}"),
+                    Sample::Integer(x) => x.to_string(),
+                    Sample::Boolean(x) => (x as i32).to_string(),
+                },
+            };
         }
         self.writer.write_record(&row)?;
         self.rows += 1;
