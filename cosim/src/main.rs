@@ -1,7 +1,6 @@
-//! `flexarm-cosim`: runs the project's FMUs. For now one subcommand, `pulse`: the arm FMU's
-//! response to a joint-torque pulse, loaded like any importer would load it (the `fmi` crate:
-//! unzip, parse modelDescription.xml, dlopen), written as CSV. The co-simulation master of
-//! plant + controller (SSP systems, comparison) replaces this as the main job later.
+//! `flexarm-cosim`: the co-simulation master of the project. `simulate` runs an SSP system,
+//! `compare` the paper's comparison; `loop` (in-process reference), `tune` (the tuning
+//! procedure) and `pulse` (the plant FMU under a torque pulse) are the helpers.
 
 mod compare;
 mod fmu_loader;

@@ -1,10 +1,9 @@
 //! The torque-pulse run of the arm FMU.
 
+use crate::fmu_loader::LoadedFmu;
+use crate::model_info::VarType;
 use anyhow::{Context, Result, bail};
-use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common};
-use fmi::schema::fmi2::{Causality, ScalarVariableElement};
-use fmi::traits::FmiImport;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -37,27 +36,23 @@ pub fn run(a: &PulseArgs) -> Result<()> {
     if !(a.step > 0.0 && a.duration > 0.0 && a.width >= 0.0) {
         bail!("--step and --duration must be > 0 and --width >= 0");
     }
-    let import: Fmi2Import = fmi::import::from_path(&a.fmu)
-        .with_context(|| format!("cannot load FMU {}", a.fmu.display()))?;
-    let md = import.model_description();
+    // The same loading path and checks as the master's components.
+    let fmu = LoadedFmu::load(&a.fmu)?;
     let find = |name: &str| {
-        md.get_model_variables()
-            .find(|v| v.name == name)
-            .map(|v| v.value_reference)
+        fmu.info
+            .variable(name)
+            .map(|v| v.vr)
             .with_context(|| format!("{}: the FMU has no variable {name}", a.fmu.display()))
     };
     let (u1, u2) = (find("u1")?, find("u2")?);
-    let outputs: Vec<(String, u32)> = md
-        .get_model_variables()
-        .filter(|v| {
-            v.causality == Causality::Output && matches!(v.elem, ScalarVariableElement::Real(_))
-        })
-        .map(|v| (v.name.clone(), v.value_reference))
+    let outputs: Vec<(String, u32)> = fmu
+        .info
+        .outputs()
+        .filter(|v| v.ty == VarType::Real)
+        .map(|v| (v.name.clone(), v.vr))
         .collect();
     let vrs: Vec<u32> = outputs.iter().map(|o| o.1).collect();
-    let mut inst = import
-        .instantiate_cs("pulse", false, false)
-        .context("fmi2Instantiate failed")?;
+    let mut inst = fmu.instantiate("pulse")?;
     Common::setup_experiment(&mut inst, None, 0.0, None).context("fmi2SetupExperiment")?;
     Common::enter_initialization_mode(&mut inst).context("fmi2EnterInitializationMode")?;
     Common::exit_initialization_mode(&mut inst).context("fmi2ExitInitializationMode")?;
