@@ -1,12 +1,12 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- Single source of truth for the variables of IFNTSMC.fmu (build.rs -> src/control/fmu.rs).
-     Law: ../shared/spec/controller.md; defaults: the paper's 2-mode set (section 6) and, for the
+<!-- Single source of truth for the variables of IFNTSMC.fmu (fmi2-codegen -> fmus/ifntsmc/src/adapter.rs).
+     Law: docs/controller.md; defaults: the paper's 2-mode set (section 6) and, for the
      gains the paper leaves open, the output of `flexarm-cosim tune` (README "Tuning").
      Sampling: u depends directly on the inputs (evaluated at fmi2GetReal from the inputs set);
      fmi2DoStep stores s and the step length for the next backward-difference sdot. -->
 <fmiModelDescription fmiVersion="2.0" modelName="IFNTSMC" guid="{3e7d2c91-6a4b-4f08-b1d5-9c2e8f4a7b63}"
   description="Improved fuzzy non-singular terminal sliding mode controller (Xu et al. 2022) with output redefinition and PD stabilisation of the flexible dynamics; baselines SMC, NTSMC, FNTSMC selectable by the method parameter."
-  author="rigid-flexible arm co-simulation project" version="0.1.0" generationTool="hand-written, checked by build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
+  author="rigid-flexible arm co-simulation project" version="0.1.0" generationTool="hand-written, checked by fmi2-codegen" variableNamingConvention="flat" numberOfEventIndicators="0">
 <CoSimulation modelIdentifier="IFNTSMC" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
 <UnitDefinitions>
   <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
@@ -25,22 +25,6 @@
   <Unit name="N.m.s/rad"><BaseUnit kg="1" m="2" s="-1" rad="-1"/></Unit>
   <Unit name="s"><BaseUnit s="1"/></Unit>
 </UnitDefinitions>
-<TypeDefinitions>
-  <SimpleType name="Method">
-    <Enumeration>
-      <Item name="SMC" value="1" description="linear surface, exponential reaching law"/>
-      <Item name="NTSMC" value="2" description="non-singular terminal sliding mode"/>
-      <Item name="FNTSMC" value="3" description="NTSMC + fuzzy compensator, fixed universes"/>
-      <Item name="IFNTSMC" value="4" description="NTSMC + fuzzy compensator, variable universes"/>
-    </Enumeration>
-  </SimpleType>
-  <SimpleType name="Switching">
-    <Enumeration>
-      <Item name="sign" value="1" description="sgn(s)"/>
-      <Item name="boundaryLayer" value="2" description="sat(s/phi)"/>
-    </Enumeration>
-  </SimpleType>
-</TypeDefinitions>
 <LogCategories>
   <Category name="logStatusError" description="errors: always reported"/>
   <Category name="logStatusWarning" description="warnings"/>
@@ -282,11 +266,11 @@
   <ScalarVariable name="v2" valueReference="4" description="v of joint 2" causality="parameter" variability="fixed" initial="exact">
     <Integer min="1" start="7"/>
   </ScalarVariable>
-  <ScalarVariable name="method" valueReference="5" description="control law" causality="parameter" variability="fixed" initial="exact">
-    <Enumeration declaredType="Method" start="4"/>
+  <ScalarVariable name="method" valueReference="5" description="control law: 1 SMC (linear surface, exponential reaching law), 2 NTSMC (non-singular terminal sliding mode), 3 FNTSMC (NTSMC + fuzzy compensator, fixed universes), 4 IFNTSMC (NTSMC + fuzzy compensator, variable universes). An Integer, not an Enumeration, so that importers without Enumeration support (libcosim) can set it" causality="parameter" variability="fixed" initial="exact">
+    <Integer min="1" max="4" start="4"/>
   </ScalarVariable>
-  <ScalarVariable name="switching" valueReference="6" description="switching function of the reaching law" causality="parameter" variability="fixed" initial="exact">
-    <Enumeration declaredType="Switching" start="1"/>
+  <ScalarVariable name="switching" valueReference="6" description="switching function of the reaching law: 1 sgn(s), 2 boundary layer sat(s/phi) (an Integer for the same reason as method)" causality="parameter" variability="fixed" initial="exact">
+    <Integer min="1" max="2" start="1"/>
   </ScalarVariable>
   <ScalarVariable name="law_invalid" valueReference="0" description="the unsaturated torque was not finite at this sample (set to 0)" causality="output" variability="discrete">
     <Boolean/>
@@ -311,26 +295,26 @@
     <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
   </Outputs>
   <InitialUnknowns>
-    <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="19" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="20" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="21" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="22" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="23" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="24" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="29" dependencies=""/>
-    <Unknown index="30" dependencies=""/>
-    <Unknown index="31" dependencies=""/>
-    <Unknown index="32" dependencies=""/>
-    <Unknown index="33" dependencies=""/>
-    <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
+    <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 62 63 64 65 66 67 68 69 70 71 72 74 75 76 77 78 79 80"/>
+    <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 62 63 64 65 66 67 68 69 70 71 72 74 75 76 77 78 79 80"/>
+    <Unknown index="17" dependencies="1 3 9 11 35 40 75 77 79"/>
+    <Unknown index="18" dependencies="2 4 5 6 7 8 10 12 34 36 41 61 65 67 68 74 76 78 79"/>
+    <Unknown index="19" dependencies="1 3 9 11 35 40 50 51 52 53 54 75 77 79"/>
+    <Unknown index="20" dependencies="2 4 5 6 7 8 10 12 34 36 41 50 51 52 53 54 61 65 67 68 74 76 78 79"/>
+    <Unknown index="21" dependencies="1"/>
+    <Unknown index="22" dependencies="2 5 6 34 61 65 67 68 74"/>
+    <Unknown index="23" dependencies=""/>
+    <Unknown index="24" dependencies=""/>
+    <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 62 63 64 65 66 67 68 69 70 71 72 74 75 76 77 78 79 80"/>
+    <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 62 63 64 65 66 67 68 69 70 71 72 74 75 76 77 78 79 80"/>
+    <Unknown index="27" dependencies="5 6 7 8 42 43 46 47"/>
+    <Unknown index="28" dependencies="5 6 7 8 44 45 48 49"/>
+    <Unknown index="29" dependencies="61 65 67 68 74"/>
+    <Unknown index="30" dependencies="10 42 43 44 45 46 47 48 49 60 61 62 63 64 65 66 67 68 69 70 74"/>
+    <Unknown index="31" dependencies="9 10 34 35 36 37 38 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
+    <Unknown index="32" dependencies="9 10 34 35 36 37 38 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
+    <Unknown index="33" dependencies="10 34 50 51 52 53 54 60 61 62 63 64 65 66 67 68 74 79"/>
+    <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 62 63 64 65 66 67 68 69 70 71 72 74 75 76 77 78 79 80"/>
   </InitialUnknowns>
 </ModelStructure>
 </fmiModelDescription>

@@ -1,11 +1,11 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- Single source of truth for the variables of RigidFlexibleArm.fmu: build.rs turns this file into
-     the Rust value-reference table (src/arm/fmu.rs uses it), fmu-pack copies it into the archive.
-     Physics: ../shared/spec/plant-model.md. Default parameters: set A of that spec, the De Luca and
+<!-- Single source of truth for the variables of RigidFlexibleArm.fmu: fmi2-codegen turns this file
+     into the Rust value-reference table of fmus/rigid-flexible-arm (its adapter uses it), fmu-pack
+     copies it into the archive. Physics: docs/model.md. Default parameters: set A, the De Luca and
      Siciliano (IEEE SMC 1991) two-link example with link 1 made rigid. -->
 <fmiModelDescription fmiVersion="2.0" modelName="RigidFlexibleArm" guid="{8c5a1f3e-2b7d-4e61-9a0c-5d3f7b2e9a41}"
   description="Planar two-link rigid-flexible manipulator, assumed-modes model (1 or 2 clamped-mass modes). Default parameters: set A (De Luca and Siciliano 1991, link 1 rigid)."
-  author="rigid-flexible arm co-simulation project" version="0.1.0" generationTool="hand-written, checked by build.rs" variableNamingConvention="flat" numberOfEventIndicators="0">
+  author="rigid-flexible arm co-simulation project" version="0.1.0" generationTool="hand-written, checked by fmi2-codegen" variableNamingConvention="flat" numberOfEventIndicators="0">
 <CoSimulation modelIdentifier="RigidFlexibleArm" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
 <UnitDefinitions>
   <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
@@ -195,6 +195,9 @@
   <ScalarVariable name="deflection_limit" valueReference="126" description="validity bound of |w_tip| as a fraction of L2" causality="parameter" variability="fixed" initial="exact">
     <Real min="0.0" start="0.1"/>
   </ScalarVariable>
+  <ScalarVariable name="validity_hold_time" valueReference="127" description="a validity limit crossed again within this time of the last crossing belongs to the same episode (reported once)" causality="parameter" variability="fixed" initial="exact">
+    <Real unit="s" min="0.0" start="0.5"/>
+  </ScalarVariable>
   <ScalarVariable name="n_modes" valueReference="0" description="number of assumed modes of link 2 (1 or 2)" causality="parameter" variability="fixed" initial="exact">
     <Integer min="1" max="2" start="2"/>
   </ScalarVariable>
@@ -230,38 +233,38 @@
     <Unknown index="22" dependencies=""/>
     <Unknown index="23" dependencies=""/>
     <Unknown index="24" dependencies=""/>
-    <Unknown index="57" dependencies=""/>
     <Unknown index="58" dependencies=""/>
     <Unknown index="59" dependencies=""/>
+    <Unknown index="60" dependencies=""/>
   </Outputs>
   <InitialUnknowns>
-    <Unknown index="5" dependencies=""/>
-    <Unknown index="6" dependencies=""/>
-    <Unknown index="7" dependencies=""/>
-    <Unknown index="8" dependencies=""/>
-    <Unknown index="9" dependencies=""/>
-    <Unknown index="10" dependencies=""/>
-    <Unknown index="11" dependencies=""/>
-    <Unknown index="12" dependencies=""/>
-    <Unknown index="13" dependencies=""/>
-    <Unknown index="14" dependencies=""/>
-    <Unknown index="15" dependencies=""/>
-    <Unknown index="16" dependencies=""/>
-    <Unknown index="17" dependencies=""/>
-    <Unknown index="18" dependencies=""/>
-    <Unknown index="19" dependencies=""/>
-    <Unknown index="20" dependencies=""/>
+    <Unknown index="5" dependencies="46"/>
+    <Unknown index="6" dependencies="47"/>
+    <Unknown index="7" dependencies="48"/>
+    <Unknown index="8" dependencies="49"/>
+    <Unknown index="9" dependencies="50"/>
+    <Unknown index="10" dependencies="51"/>
+    <Unknown index="11" dependencies="52"/>
+    <Unknown index="12" dependencies="53"/>
+    <Unknown index="13" dependencies="30 34 36 37 50 51 57"/>
+    <Unknown index="14" dependencies="29 30 34 36 37 46 47 50 51 57"/>
+    <Unknown index="15" dependencies="29 30 34 36 37 46 47 50 51 57"/>
+    <Unknown index="16" dependencies="46"/>
+    <Unknown index="17" dependencies="30 34 36 37 42 47 50 51 57"/>
+    <Unknown index="18" dependencies="29 30 31 32 33 34 35 36 37 47 48 49 50 51 52 53 57"/>
+    <Unknown index="19" dependencies="30 34 36 37 43 44 50 51 57"/>
+    <Unknown index="20" dependencies="30 34 36 37 43 45 50 51 57"/>
     <Unknown index="21" dependencies=""/>
     <Unknown index="22" dependencies=""/>
-    <Unknown index="23" dependencies=""/>
-    <Unknown index="24" dependencies=""/>
-    <Unknown index="25" dependencies=""/>
-    <Unknown index="26" dependencies=""/>
-    <Unknown index="27" dependencies=""/>
-    <Unknown index="28" dependencies=""/>
-    <Unknown index="57" dependencies=""/>
-    <Unknown index="58" dependencies=""/>
-    <Unknown index="59" dependencies=""/>
+    <Unknown index="23" dependencies="30 34 35 36 37 48 49 57"/>
+    <Unknown index="24" dependencies="30 34 36 37 50 51 55 57"/>
+    <Unknown index="25" dependencies="30 34 35 36 37 57"/>
+    <Unknown index="26" dependencies="30 34 35 36 37 57"/>
+    <Unknown index="27" dependencies="30 34 35 36 37 57"/>
+    <Unknown index="28" dependencies="30 34 36 37 57"/>
+    <Unknown index="58" dependencies="30 34 35 36 37 48 49 50 51 55 57"/>
+    <Unknown index="59" dependencies="30 34 35 36 37 48 49 57"/>
+    <Unknown index="60" dependencies="30 34 36 37 50 51 55 57"/>
   </InitialUnknowns>
 </ModelStructure>
 </fmiModelDescription>

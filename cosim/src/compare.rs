@@ -9,6 +9,7 @@
 //! ts2(SMC-2); vibration reduction = (RMS_w(SMC-2) - RMS_w(X)) / RMS_w(SMC-2).
 
 use crate::master::{Ordering, RunOptions, run};
+use crate::metrics::{Figures, Series, figures};
 use crate::plots;
 use crate::ssp;
 use crate::system::System;
@@ -44,35 +45,15 @@ pub struct CompareArgs {
     /// Where the assembled systems are (fmu-pack writes target/ssp).
     #[arg(long, default_value = "target/ssp")]
     pub ssp_dir: PathBuf,
+    /// Print every FMU message as it arrives (they always go to a .log beside each CSV).
+    #[arg(long)]
+    pub verbose: bool,
     /// Output directory for CSVs, tables and plots.
     #[arg(long, default_value = "out/compare")]
     pub out_dir: PathBuf,
     /// Simulated time per run (s); the paper's case is 5 s.
     #[arg(long, default_value_t = 5.0)]
     pub duration: f64,
-}
-
-/// Time series of one run.
-pub struct Series {
-    pub name: String,
-    pub t: Vec<f64>,
-    pub theta: [Vec<f64>; 2],
-    pub w_tip: Vec<f64>,
-    pub u: [Vec<f64>; 2],
-    pub target: [f64; 2],
-    pub l2: f64,
-    pub left_validity: bool,
-}
-
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Figures {
-    pub settle: [f64; 2],
-    pub overshoot: [f64; 2],
-    pub rms_w: f64,
-    pub peak_w: f64,
-    pub peak_w_rel: f64,
-    pub tv: [f64; 2],
-    pub peak_u: [f64; 2],
 }
 
 fn read_series(name: &str, path: &std::path::Path) -> Result<Series> {
@@ -111,31 +92,8 @@ fn read_series(name: &str, path: &std::path::Path) -> Result<Series> {
     })
 }
 
-pub fn figures(s: &Series) -> Figures {
-    let mut f = Figures::default();
-    let h = s.t[1] - s.t[0];
-    let duration = s.t[s.t.len() - 1] - s.t[0];
-    for j in 0..2 {
-        let (th, target) = (&s.theta[j], s.target[j]);
-        let step = target - th[0];
-        let band = 0.02 * step.abs();
-        f.settle[j] = th
-            .iter()
-            .rposition(|x| (x - target).abs() > band)
-            .map_or(0.0, |k| s.t[k] + h);
-        let peak = th
-            .iter()
-            .map(|x| (x - th[0]) / step)
-            .fold(f64::NEG_INFINITY, f64::max);
-        f.overshoot[j] = ((peak - 1.0) * 100.0).max(0.0);
-        f.tv[j] = s.u[j].windows(2).map(|w| (w[1] - w[0]).abs()).sum::<f64>() / duration;
-        f.peak_u[j] = s.u[j].iter().map(|x| x.abs()).fold(0.0, f64::max);
-    }
-    f.rms_w = (s.w_tip.iter().map(|w| w * w).sum::<f64>() / s.w_tip.len() as f64).sqrt();
-    f.peak_w = s.w_tip.iter().map(|w| w.abs()).fold(0.0, f64::max);
-    f.peak_w_rel = f.peak_w / s.l2;
-    f
-}
+/// One line per system whose FMUs logged something, for the report's last section.
+static MESSAGES: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
 
 fn run_system(
     ssp_dir: &std::path::Path,
@@ -156,8 +114,15 @@ fn run_system(
     };
     let csv = out_dir.join(format!("{name}.csv"));
     let started = Instant::now();
-    run(&system, &opts, &csv).with_context(|| format!("system {name}"))?;
+    let report = run(&system, &opts, &csv).with_context(|| format!("system {name}"))?;
     let wall = started.elapsed().as_secs_f64();
+    let line = report.messages.summary_line();
+    if !line.is_empty() {
+        MESSAGES
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .push(format!("{name}: {line}"));
+    }
     Ok((read_series(name, &csv)?, wall))
 }
 
@@ -264,16 +229,10 @@ fn in_process_figures(params: ControllerParams, duration: f64) -> Result<Figures
         disturbance: &|_| [0.0, 0.0],
     };
     let tr = simulate(&c, &cfg).map_err(|e| anyhow::anyhow!("{e}"))?;
-    let m = step_metrics(&tr, [0.5, 0.5]);
-    Ok(Figures {
-        settle: m.settling_time,
-        overshoot: m.overshoot_pct,
-        rms_w: m.rms_tip,
-        peak_w: m.peak_tip,
-        peak_w_rel: m.peak_tip / 0.5,
-        tv: m.torque_tv_per_s,
-        peak_u: m.peak_torque,
-    })
+    Ok(Figures::from_step_metrics(
+        &step_metrics(&tr, [0.5, 0.5]),
+        ArmParams::set_a().l2,
+    ))
 }
 
 fn sensitivity(duration: f64) -> Result<String> {
@@ -320,6 +279,7 @@ fn sensitivity(duration: f64) -> Result<String> {
 }
 
 pub fn run_cli(a: &CompareArgs) -> Result<()> {
+    crate::fmu_log::install(a.verbose);
     if !a.ssp_dir.join("smc2.ssp").exists() {
         bail!(
             "{} has no systems: run `cargo run --release -p fmu-pack` first",
@@ -374,6 +334,19 @@ pub fn run_cli(a: &CompareArgs) -> Result<()> {
     )
     .unwrap();
     writeln!(report, "## Sensitivity to the choices the paper leaves open (in-process loop, bit-identical to the FMU pair)\n\n{}", sensitivity(a.duration)?).unwrap();
+    let messages = std::mem::take(&mut *MESSAGES.lock().unwrap_or_else(|p| p.into_inner()));
+    if !messages.is_empty() {
+        writeln!(
+            report,
+            "## FMU messages (validity warnings and summaries; one .log beside each CSV)\n\n{}\n",
+            messages
+                .iter()
+                .map(|m| format!("- {m}"))
+                .collect::<Vec<_>>()
+                .join("\n")
+        )
+        .unwrap();
+    }
     writeln!(
         report,
         "Total time of the comparison: {:.2} s",

@@ -42,7 +42,7 @@ impl LoadedFmu {
         // SAFETY: loading the FMU's own library to look up symbols, as any importer does.
         let library = unsafe { libloading::Library::new(&lib) }
             .map_err(|e| anyhow!("{shown}: cannot load {binary}: {e}"))?;
-        let missing: Vec<&str> = flexarm::fmi2::ENTRY_POINTS
+        let missing: Vec<&str> = fmi2_slave::ENTRY_POINTS
             .iter()
             .copied()
             // SAFETY: only the address is looked up.

@@ -2,19 +2,8 @@
 //! `compare` the paper's comparison; `loop` (in-process reference), `tune` (the tuning
 //! procedure) and `pulse` (the plant FMU under a torque pulse) are the helpers.
 
-mod compare;
-mod fmu_loader;
-mod in_process;
-mod master;
-mod model_info;
-mod plots;
-mod pulse;
-mod simulate;
-mod ssp;
-mod system;
-mod tune;
-
 use clap::{Parser, Subcommand};
+use flexarm_cosim::{compare, in_process, pulse, simulate, tune};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -44,8 +33,7 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    log::set_logger(&FMU_LOG).ok();
-    log::set_max_level(log::LevelFilter::Warn);
+    flexarm_cosim::fmu_log::install(false);
     let result = match cli.command {
         Command::Simulate(args) => simulate::run_cli(&args),
         Command::Compare(args) => compare::run_cli(&args),
@@ -60,20 +48,4 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
-}
-
-/// Prints the FMUs' warnings and errors (forwarded by the fmi crate's logger callback) on stderr.
-struct FmuLog;
-static FMU_LOG: FmuLog = FmuLog;
-
-impl log::Log for FmuLog {
-    fn enabled(&self, m: &log::Metadata) -> bool {
-        m.level() <= log::Level::Warn
-    }
-    fn log(&self, r: &log::Record) {
-        if self.enabled(r.metadata()) {
-            eprintln!("[{} {}] {}", r.level(), r.target(), r.args());
-        }
-    }
-    fn flush(&self) {}
 }

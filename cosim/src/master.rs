@@ -50,6 +50,8 @@ pub struct RunReport {
     pub step_time_mean: Duration,
     pub step_time_p99: Duration,
     pub overruns: usize,
+    /// What the FMUs logged, and the file it was written to.
+    pub messages: crate::fmu_log::Messages,
 }
 
 /// A value travelling along a link.
@@ -225,7 +227,30 @@ impl Recorder {
     }
 }
 
+/// Runs `system` and writes the results to `out` and the FMUs' messages to `out` with the
+/// extension `.log` (fmu_log), also when the run fails: the error then ends with the first
+/// messages and the file's name.
 pub fn run(system: &System, opts: &RunOptions, out: &Path) -> Result<RunReport> {
+    crate::fmu_log::Messages::take(); // anything logged before this run is not its business
+    let result = run_collecting(system, opts, out);
+    let mut messages = crate::fmu_log::Messages::take();
+    let log_path = crate::fmu_log::log_path(out);
+    if let Some(dir) = log_path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        let _ = std::fs::create_dir_all(dir);
+    }
+    let written = messages.write(&log_path);
+    match result {
+        Ok(mut report) => {
+            written.with_context(|| format!("cannot write {}", log_path.display()))?;
+            report.messages = messages;
+            Ok(report)
+        }
+        Err(e) if messages.messages.is_empty() => Err(e),
+        Err(e) => Err(e.context(messages.summary())),
+    }
+}
+
+fn run_collecting(system: &System, opts: &RunOptions, out: &Path) -> Result<RunReport> {
     if !(opts.step > 0.0 && opts.step.is_finite()) {
         bail!("the communication step must be > 0, got {}", opts.step);
     }
@@ -256,7 +281,7 @@ pub fn run(system: &System, opts: &RunOptions, out: &Path) -> Result<RunReport> 
     for (c, inst) in system.components.iter().zip(instances.iter_mut()) {
         Common::enter_initialization_mode(inst).map_err(|e| {
             anyhow!(
-                "{}: fmi2EnterInitializationMode: {e} (see the FMU's log above)",
+                "{}: fmi2EnterInitializationMode: {e} (see the FMU's messages)",
                 c.name
             )
         })?;
@@ -266,7 +291,7 @@ pub fn run(system: &System, opts: &RunOptions, out: &Path) -> Result<RunReport> 
     for (c, inst) in system.components.iter().zip(instances.iter_mut()) {
         Common::exit_initialization_mode(inst).map_err(|e| {
             anyhow!(
-                "{}: fmi2ExitInitializationMode: {e} (see the FMU's log above)",
+                "{}: fmi2ExitInitializationMode: {e} (see the FMU's messages)",
                 c.name
             )
         })?;
@@ -347,5 +372,6 @@ pub fn run(system: &System, opts: &RunOptions, out: &Path) -> Result<RunReport> 
         step_time_mean: sorted.iter().sum::<Duration>() / n as u32,
         step_time_p99: sorted.get((n * 99) / 100).copied().unwrap_or_default(),
         overruns,
+        messages: Default::default(),
     })
 }

@@ -6,7 +6,7 @@ use anyhow::{Context, Result, bail};
 use std::collections::HashMap;
 
 /// The FMI 2.0 variable types, shared with the FMUs' own layer.
-pub use flexarm::fmi2::description::VarType;
+pub use fmi2_slave::description::VarType;
 
 #[derive(Clone, Debug)]
 pub struct VarInfo {

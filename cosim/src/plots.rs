@@ -1,7 +1,7 @@
 //! Overlaid plots of several runs, drawn with plotters (SVG: no font files needed): joint angles
 //! (paper Fig. 4), torques (Fig. 3) and tip deflection (Fig. 5).
 
-use crate::compare::Series;
+use crate::metrics::Series;
 use anyhow::{Result, anyhow};
 use plotters::prelude::*;
 use std::path::Path;

@@ -33,6 +33,9 @@ pub struct SimulateArgs {
     /// Recorded variables, comma-separated component.variable (default: every output).
     #[arg(long, value_delimiter = ',')]
     pub variables: Option<Vec<String>>,
+    /// Print every FMU message as it arrives (they always go to <out>.log beside the CSV).
+    #[arg(long)]
+    pub verbose: bool,
 }
 
 pub fn run_cli(a: &SimulateArgs) -> Result<()> {
@@ -75,7 +78,12 @@ pub fn run_cli(a: &SimulateArgs) -> Result<()> {
         progress: a.progress,
         variables: a.variables.clone(),
     };
+    crate::fmu_log::install(a.verbose);
     let report = run(&system, &opts, &out)?;
+    let summary = report.messages.summary();
+    if !summary.is_empty() && !a.verbose {
+        eprintln!("{summary}");
+    }
     println!(
         "{}: {} steps of {step} s ({:?}), {} rows, {:.3} s wall; step time mean {:.1} us, p99 {:.1} us, max {:.1} us{}",
         out.display(),

@@ -1,4 +1,4 @@
-//! SSP 1.0 system descriptions (../shared/reference/ssp/): an `.ssp` archive or a directory with
+//! SSP 1.0 system descriptions (SSP 1.0, Modelica Association): an `.ssp` archive or a directory with
 //! SystemStructure.ssd, components referencing `.fmu` files, connections, parameter bindings
 //! to `.ssv` files, DefaultExperiment. Errors name the file, the element (with its line) and
 //! the connector at fault.

@@ -23,7 +23,7 @@ fn packed_fmu() -> PathBuf {
 fn packed_fmu_loads_and_steps_through_the_fmi_crate() {
     let import: Fmi2Import = fmi::import::from_path(packed_fmu()).expect("import");
     let md = import.model_description();
-    assert_eq!(md.guid, flexarm::generated::rigid_flexible_arm::GUID);
+    assert_eq!(md.guid, rigid_flexible_arm::description::GUID);
     let vr = |name: &str| {
         md.get_model_variables()
             .find(|v| v.name == name)

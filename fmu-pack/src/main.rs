@@ -1,6 +1,6 @@
 //! `cargo run --release -p fmu-pack`: builds every FMU cdylib of the workspace in release mode
-//! and writes `target/fmu/<modelIdentifier>.fmu` for each (../shared/spec/fmi2-cs.md,
-//! "Exports and packaging"): modelDescription.xml at the root, the library renamed to
+//! and writes `target/fmu/<modelIdentifier>.fmu` for each (FMI 2.0.4 section 2.3; docs/fmi.md,
+//! "Exports"): modelDescription.xml at the root, the library renamed to
 //! binaries/linux64/<modelIdentifier>.so, documentation/index.html made from the XML.
 //! Before packing it checks that the XML's modelIdentifier matches and that the library
 //! exports every FMI 2.0 common and Co-Simulation function. Then it assembles every system of
@@ -13,25 +13,62 @@ mod ssp;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
-/// One FMU of the workspace: its cdylib crate and its model description.
+/// One FMU of the workspace: a cdylib crate with `[package.metadata.fmu] model-description`.
 struct FmuCrate {
-    package: &'static str,
-    lib_name: &'static str,
-    xml: &'static str,
+    package: String,
+    lib_name: String,
+    xml: PathBuf,
 }
 
-const FMUS: &[FmuCrate] = &[
-    FmuCrate {
-        package: "rigid-flexible-arm-fmu",
-        lib_name: "rigid_flexible_arm",
-        xml: "modelDescription/RigidFlexibleArm.xml",
-    },
-    FmuCrate {
-        package: "ifntsmc-fmu",
-        lib_name: "ifntsmc",
-        xml: "modelDescription/IFNTSMC.xml",
-    },
-];
+/// The FMU crates of the workspace, found from `cargo metadata`: every member whose
+/// Cargo.toml has `[package.metadata.fmu] model-description = "<file under modelDescription/>"`
+/// and a cdylib target. Adding an FMU needs no change here.
+fn fmu_crates(cargo: &str, root: &Path) -> Result<Vec<FmuCrate>, String> {
+    let out = Command::new(cargo)
+        .current_dir(root)
+        .args(["metadata", "--format-version", "1", "--no-deps", "--locked"])
+        .output()
+        .map_err(|e| format!("cannot run {cargo} metadata: {e}"))?;
+    if !out.status.success() {
+        return Err(format!(
+            "cargo metadata failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        ));
+    }
+    let meta: serde_json::Value = serde_json::from_slice(&out.stdout)
+        .map_err(|e| format!("cargo metadata printed no JSON: {e}"))?;
+    let mut fmus = Vec::new();
+    for p in meta["packages"].as_array().into_iter().flatten() {
+        let Some(xml) = p["metadata"]["fmu"]["model-description"].as_str() else {
+            continue;
+        };
+        let name = p["name"].as_str().unwrap_or("?").to_string();
+        let lib_name = p["targets"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .find(|t| {
+                t["crate_types"]
+                    .as_array()
+                    .is_some_and(|k| k.iter().any(|k| k == "cdylib"))
+            })
+            .and_then(|t| t["name"].as_str())
+            .ok_or(format!(
+                "{name}: [package.metadata.fmu] but no cdylib target"
+            ))?
+            .replace('-', "_");
+        fmus.push(FmuCrate {
+            package: name,
+            lib_name,
+            xml: root.join("modelDescription").join(xml),
+        });
+    }
+    if fmus.is_empty() {
+        return Err("no workspace crate declares [package.metadata.fmu]".into());
+    }
+    fmus.sort_by(|a, b| a.package.cmp(&b.package));
+    Ok(fmus)
+}
 
 fn main() -> ExitCode {
     match run() {
@@ -59,17 +96,21 @@ fn target_dir(root: &Path) -> PathBuf {
 fn run() -> Result<(), String> {
     if std::env::args().any(|a| a == "--help" || a == "-h") {
         println!(
-            "usage: cargo run --release -p fmu-pack\n\nBuilds the FMU cdylibs (release) and writes target/fmu/<modelIdentifier>.fmu."
+            "usage: cargo run --release -p fmu-pack [-- --quiet]\n\nBuilds the FMU cdylibs (release), writes target/fmu/<modelIdentifier>.fmu and target/ssp/<system>.ssp.\n--quiet: no cargo progress output."
         );
         return Ok(());
     }
     let root = workspace_root();
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let fmus = fmu_crates(&cargo, &root)?;
     let mut cmd = Command::new(&cargo);
     cmd.current_dir(&root)
         .args(["build", "--release", "--locked"]);
-    for f in FMUS {
-        cmd.args(["-p", f.package]);
+    if std::env::args().any(|a| a == "--quiet" || a == "-q") {
+        cmd.arg("--quiet");
+    }
+    for f in &fmus {
+        cmd.args(["-p", &f.package]);
     }
     let status = cmd
         .status()
@@ -81,18 +122,20 @@ fn run() -> Result<(), String> {
     let out_dir = target.join("fmu");
     std::fs::create_dir_all(&out_dir)
         .map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
-    for f in FMUS {
-        let xml_path = root.join(f.xml);
-        let xml = std::fs::read_to_string(&xml_path)
+    let mut packed = Vec::new();
+    for f in &fmus {
+        let xml_path = &f.xml;
+        let xml = std::fs::read_to_string(xml_path)
             .map_err(|e| format!("{}: {e}", xml_path.display()))?;
         let id =
             archive::model_identifier(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
         let lib = target.join("release").join(format!("lib{}.so", f.lib_name));
-        archive::check_exports(&lib, flexarm::fmi2::ENTRY_POINTS)?;
+        archive::check_exports(&lib, fmi2_slave::ENTRY_POINTS)?;
         let docs = docs::index_html(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
         let fmu = out_dir.join(format!("{id}.fmu"));
         archive::write_fmu(&fmu, &id, &xml, &lib, &docs)?;
-        println!("{}", fmu.display());
+        let size = std::fs::metadata(&fmu).map(|m| m.len()).unwrap_or(0);
+        packed.push(format!("{id}.fmu ({:.0} kB)", size as f64 / 1e3));
     }
     // Systems: every systems/<name>/SystemStructure.ssd becomes target/ssp/<name>.ssp.
     let ssp_dir = target.join("ssp");
@@ -106,6 +149,7 @@ fn run() -> Result<(), String> {
         .map(|e| e.file_name().to_string_lossy().into_owned())
         .collect();
     names.sort();
+    let mut assembled = Vec::new();
     for name in names {
         let out = ssp_dir.join(format!("{name}.ssp"));
         ssp::assemble(
@@ -114,7 +158,14 @@ fn run() -> Result<(), String> {
             &out_dir,
             &out,
         )?;
-        println!("{}", out.display());
+        assembled.push(name);
     }
+    println!("{}: {}", out_dir.display(), packed.join(", "));
+    println!(
+        "{}: {} systems ({})",
+        ssp_dir.display(),
+        assembled.len(),
+        assembled.join(", ")
+    );
     Ok(())
 }

@@ -1,4 +1,4 @@
-//! Equations of motion of the arm (../shared/spec/plant-model.md, "Mass matrix", "Velocity
+//! Equations of motion of the arm (docs/model.md, "Equations of motion", "Velocity
 //! terms F", "Equations of motion and damping", "Energy"), paper eq. (1):
 //!
 //!   M(th2, q) [th_ddot; q_ddot] + F(Q, Qdot) + [E1 th_dot; E2 q_dot + K q] = [u + d; 0].

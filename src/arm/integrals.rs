@@ -1,20 +1,15 @@
-//! Constants and modal integrals of the arm (../shared/spec/plant-model.md, "Constants and
+//! Constants and modal integrals of the arm (docs/model.md, "Constants and
 //! modal integrals"). Integrals over link 2 use Gauss-Legendre quadrature of degree 48, which
 //! is exact to rounding for the hyperbolic/trigonometric shapes of the first modes.
 
 use super::modes::ModeSet;
 use super::params::{ArmParams, MAX_MODES};
-use gauss_quad::GaussLegendre;
+use super::quadrature::quadrature;
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
-use std::num::NonZeroUsize;
 
 pub type ModeVec = SVector<f64, MAX_MODES>;
 pub type ModeMat = SMatrix<f64, MAX_MODES, MAX_MODES>;
-
-pub(crate) fn quadrature() -> GaussLegendre {
-    GaussLegendre::new(NonZeroUsize::new(48).expect("48 is non-zero"))
-}
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ModalIntegrals {

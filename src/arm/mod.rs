@@ -1,12 +1,12 @@
 //! The rigid-flexible two-link arm: parameters, clamped-mass modes, modal integrals, equations
-//! of motion, time integration and validity domain (../shared/spec/plant-model.md).
-//! Nothing here knows about FMI; `fmu` adapts it to the generic slave layer in `crate::fmi2`.
+//! of motion, time integration and validity domain (docs/model.md).
+//! Nothing here knows about FMI; fmus/rigid-flexible-arm adapts it to the slave layer.
 
 pub mod dynamics;
-pub mod fmu;
 pub mod integrals;
 pub mod modes;
 pub mod params;
+mod quadrature;
 pub mod simulator;
 pub mod validity;
 

@@ -1,4 +1,4 @@
-//! Clamped-mass mode shapes of link 2 (../shared/spec/plant-model.md, "Mode shapes").
+//! Clamped-mass mode shapes of link 2 (docs/model.md, "Mode shapes").
 //!
 //! phi(x) = A [cosh(bx) - cos(bx) - sigma (sinh(bx) - sin(bx))], b^4 = rho omega^2 / EI, with
 //! phi(0) = phi'(0) = 0, EI phi''(L) = omega^2 J_tip phi'(L), EI phi'''(L) = -omega^2 m_tip phi(L).
@@ -132,7 +132,7 @@ impl ModeSet {
             parameter: "EI",
             message,
         })?;
-        let quad = super::integrals::quadrature();
+        let quad = super::quadrature::quadrature();
         let mut modes = [Mode {
             lambda: 0.0,
             beta: 0.0,

@@ -1,4 +1,4 @@
-//! Physical parameters of the arm (../shared/spec/plant-model.md, "Default parameters").
+//! Physical parameters of the arm (docs/model.md, "Parameter set A").
 
 use serde::{Deserialize, Serialize};
 

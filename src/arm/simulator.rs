@@ -1,8 +1,8 @@
 //! Time integration of the arm over one communication step, with the energy bookkeeping and
-//! the validity monitor. Used by the FMU (src/arm/fmu.rs) and by in-process loops alike.
+//! the validity monitor. Used by the FMU (fmus/rigid-flexible-arm) and by in-process loops alike.
 //!
 //! Integrator: classical fixed-step RK4 with the inputs held over the step (zero-order hold).
-//! A communication step `dt` is split into `ceil(dt / h)` equal sub-steps with
+//! A communication step `dt` is split into `ceil(dt / h - 1e-9)` equal sub-steps with
 //! h = min(max_internal_step, STABILITY_FACTOR / omega_max), so the master never has to take
 //! small steps and a mode added by the user cannot push RK4 out of its accurate range. With
 //! the default h = 0.25 ms on set A the global error is of order (omega_2 h)^4 ~ 4e-7 relative
@@ -16,6 +16,10 @@ use serde::{Deserialize, Serialize};
 
 /// omega_max * h never exceeds this (RK4 is stable to 2.8; 0.2 keeps it accurate).
 pub const STABILITY_FACTOR: f64 = 0.2;
+
+/// Relative slack in the sub-step count: `dt / h` within this of an integer needs no extra
+/// sub-step.
+pub const SUBSTEP_TOLERANCE: f64 = 1e-9;
 
 /// Integrated state: Q (DOF), Qdot (DOF), work input, dissipated energy.
 const NX: usize = 2 * super::dynamics::DOF + 2;
@@ -82,14 +86,16 @@ impl ArmRun {
             },
             validity,
         };
-        let _ = run.validity.observe(model, &run.state);
+        let _ = run.validity.observe(model, &run.state, 0.0);
         run
     }
 
     /// Sub-step size used for a communication step of length `dt`.
     pub fn substeps(model: &ArmModel, dt: f64, max_internal_step: f64) -> usize {
         let h = max_internal_step.min(STABILITY_FACTOR / model.highest_mode_frequency().max(1e-12));
-        ((dt / h).ceil() as usize).max(1)
+        // The tolerance keeps floating-point noise in dt (0.002 * (1 + 1e-15) from an
+        // importer's time arithmetic) from adding a sub-step.
+        ((dt / h - SUBSTEP_TOLERANCE).ceil() as usize).max(1)
     }
 
     /// Advance by `dt` with joint torques `tau` (= u + d) held constant. Returns the validity
@@ -119,7 +125,7 @@ impl ArmRun {
                     time: t0 + (k + 1) as f64 * h,
                 });
             }
-            events.extend(self.validity.observe(model, &state).map(|mut e| {
+            events.extend(self.validity.observe(model, &state, h).map(|mut e| {
                 e.time = t0 + (k + 1) as f64 * h;
                 e
             }));

@@ -1,8 +1,11 @@
-//! The model's validity domain (../shared/spec/plant-model.md, "Validity domain"): the
+//! The model's validity domain (docs/model.md, "Validity domain"): the
 //! assumed-modes model has centrifugal softening but no geometric stiffening, so above
 //! omega_soft (K - Omega^2 Mb indefinite) it predicts a spurious instability; and it is linear
 //! in the deflection, so |w(L2)| beyond `deflection_limit * L2` is outside its assumptions.
-//! The monitor keeps the current ratios, latched flags, and reports each entry and exit.
+//! The monitor keeps the current ratios, latched flags and per-limit statistics (time spent
+//! outside, peak ratio, number of episodes). An episode starts when a limit is crossed and
+//! ends only after the run has stayed inside for `hold_time` seconds, so an oscillation that
+//! grazes a bound twice per period is one episode, reported once, not a flood.
 
 use super::dynamics::{ArmModel, ArmState};
 use serde::{Deserialize, Serialize};
@@ -23,8 +26,30 @@ pub struct ValidityEvent {
     pub time: f64,
 }
 
+/// Default of `hold_time` (s): long against the arm's slowest vibration period (0.46 s for set A).
+pub const DEFAULT_HOLD_TIME: f64 = 0.5;
+
+/// What the monitor has seen of one limit over a run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct LimitStats {
+    /// Reported episodes (entries separated by at least `hold_time` inside).
+    pub episodes: u32,
+    /// Total time outside the domain (s).
+    pub time_outside: f64,
+    /// Largest ratio value / bound seen.
+    pub peak_ratio: f64,
+    /// Inside an episode (crossed and not yet `hold_time` back inside).
+    in_episode: bool,
+    /// Time back inside since the last crossing, while in an episode (s).
+    inside_for: f64,
+}
+
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ValidityMonitor {
+    /// How long a run must stay inside before a new crossing counts as a new episode (s).
+    pub hold_time: f64,
+    /// Statistics of the softening and the deflection limit.
+    pub stats: [LimitStats; 2],
     /// omega_soft (rad/s).
     pub omega_soft: f64,
     /// Absolute deflection bound (m).
@@ -36,21 +61,19 @@ pub struct ValidityMonitor {
     /// Latched: the run has been outside the domain at some sub-step.
     pub softening_exceeded: bool,
     pub deflection_exceeded: bool,
-    outside_softening: bool,
-    outside_deflection: bool,
 }
 
 impl ValidityMonitor {
     pub fn new(model: &ArmModel, deflection_limit: f64) -> Self {
         ValidityMonitor {
+            hold_time: DEFAULT_HOLD_TIME,
+            stats: [LimitStats::default(); 2],
             omega_soft: model.softening_rate(),
             deflection_bound: deflection_limit * model.params.l2,
             omega_ratio: 0.0,
             deflection_ratio: 0.0,
             softening_exceeded: false,
             deflection_exceeded: false,
-            outside_softening: false,
-            outside_deflection: false,
         }
     }
 
@@ -58,41 +81,60 @@ impl ValidityMonitor {
         self.softening_exceeded || self.deflection_exceeded
     }
 
-    /// Updates the ratios for `state`; returns the transitions (at most one per limit).
+    /// Updates the ratios for `state`, reached after `dt` seconds (0 for the initial state);
+    /// returns the episode starts and ends (at most one event per limit).
     pub fn observe(
         &mut self,
         model: &ArmModel,
         state: &ArmState,
+        dt: f64,
     ) -> impl Iterator<Item = ValidityEvent> + use<> {
         self.omega_ratio = (state.vel[0] + state.vel[1]).abs() / self.omega_soft;
         self.deflection_ratio = model.tip_deflection(&state.q()).abs() / self.deflection_bound;
         let mut events = [None, None];
+        let hold = self.hold_time;
+        let [soft, defl] = &mut self.stats;
         let checks = [
             (
                 ValidityLimit::Softening,
                 self.omega_ratio,
-                &mut self.outside_softening,
+                soft,
                 &mut self.softening_exceeded,
             ),
             (
                 ValidityLimit::Deflection,
                 self.deflection_ratio,
-                &mut self.outside_deflection,
+                defl,
                 &mut self.deflection_exceeded,
             ),
         ];
-        for (slot, (limit, ratio, outside, latched)) in events.iter_mut().zip(checks) {
-            let now_outside = ratio >= 1.0;
-            if now_outside != *outside {
-                *outside = now_outside;
-                *slot = Some(ValidityEvent {
+        for (slot, (limit, ratio, stats, latched)) in events.iter_mut().zip(checks) {
+            let outside = ratio >= 1.0;
+            stats.peak_ratio = stats.peak_ratio.max(ratio);
+            let event = |entered| {
+                Some(ValidityEvent {
                     limit,
-                    entered: now_outside,
+                    entered,
                     ratio,
                     time: 0.0,
-                });
+                })
+            };
+            if outside {
+                stats.time_outside += dt;
+                stats.inside_for = 0.0;
+                if !stats.in_episode {
+                    stats.in_episode = true;
+                    stats.episodes += 1;
+                    *slot = event(true);
+                }
+            } else if stats.in_episode {
+                stats.inside_for += dt;
+                if stats.inside_for >= hold {
+                    stats.in_episode = false;
+                    *slot = event(false);
+                }
             }
-            *latched |= now_outside;
+            *latched |= outside;
         }
         events.into_iter().flatten()
     }

@@ -1,4 +1,4 @@
-//! The fuzzy compensator of FNTSMC and IFNTSMC (../shared/spec/controller.md, paper section 5.3
+//! The fuzzy compensator of FNTSMC and IFNTSMC (docs/controller.md, paper section 5.3
 //! and Table 1): inputs s and s_dot, output u_m; seven labels NB..PB with triangular memberships
 //! on the normalised universe [-1, 1], Mamdani (min) inference, max aggregation, centre of
 //! gravity defuzzification; fixed or variable universes (eq. 23).

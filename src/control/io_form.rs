@@ -1,4 +1,4 @@
-//! Output redefinition and the input-output form (../shared/spec/controller.md, paper eqs. 6-9):
+//! Output redefinition and the input-output form (docs/controller.md, paper eqs. 6-9):
 //! y = th + D q and y_ddot = Gamma + Z u, with H = M^-1 partitioned like M,
 //!   Gamma = -(H_thth + D H_qth)(F1 + E1 th_dot) - (H_thq + D H_qq)(F2 + E2 q_dot + K q)
 //!   Z     =  H_thth + D H_qth

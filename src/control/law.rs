@@ -1,4 +1,4 @@
-//! The control law (../shared/spec/controller.md): u = u_ex + u_in (+ u_m), saturated.
+//! The control law (docs/controller.md): u = u_ex + u_in (+ u_m), saturated.
 //!
 //! u_ex from the non-singular form of the NTSM law (Feng, Yu & Man, Automatica 2002) instead of
 //! the paper's eqs. 20-21, which divide by |e_dot|^(p/v - 1) and are singular at e_dot = 0:

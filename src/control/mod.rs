@@ -1,10 +1,9 @@
-//! The IFNTSMC controller of the paper and its baselines (../shared/spec/controller.md):
+//! The IFNTSMC controller of the paper and its baselines (docs/controller.md):
 //! output redefinition, input-output form from a nominal model, sliding surfaces, the
 //! non-singular law, PD stabilisation of the flexible dynamics, fuzzy compensator with fixed or
 //! variable universes, torque limits, and the stability checks. Nothing here knows about FMI;
-//! `fmu` adapts it to the generic slave layer.
+//! fmus/ifntsmc adapts it to the slave layer.
 
-pub mod fmu;
 pub mod fuzzy;
 pub mod io_form;
 pub mod law;

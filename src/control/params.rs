@@ -1,4 +1,4 @@
-//! Parameters of the controller (../shared/spec/controller.md): method, sliding surfaces, reaching
+//! Parameters of the controller (docs/controller.md): method, sliding surfaces, reaching
 //! law, PD stabiliser of the flexible dynamics, fuzzy compensator and variable universe,
 //! switching function, torque limits, and the controller's own nominal arm model.
 

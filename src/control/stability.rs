@@ -1,4 +1,4 @@
-//! Stability checks at a target configuration (../shared/spec/controller.md, "Pitfalls"):
+//! Stability checks at a target configuration (docs/controller.md, "Checks at initialisation"):
 //! - Pi_B of paper eq. 17 with the printed typo corrected (lower-right block
 //!   -H_qq0 E2 + H_qth0 Kqd), reported as the paper defines it;
 //! - the eigenvalues of the linearised *sampled* closed loop: nominal plant (RK4 over one

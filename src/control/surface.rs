@@ -1,4 +1,4 @@
-//! Sliding surfaces (../shared/spec/controller.md, paper eqs. 15 and 18), error e = y_d - y.
+//! Sliding surfaces (docs/controller.md, paper eqs. 15 and 18), error e = y_d - y.
 
 /// sig(x)^r = |x|^r sgn(x), computed without pow() of a negative base.
 pub fn sig(x: f64, r: f64) -> f64 {

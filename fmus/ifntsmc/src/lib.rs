@@ -1,4 +1,13 @@
 //! IFNTSMC.fmu: the controller of `flexarm::control` as an FMI 2.0 Co-Simulation slave.
-//! Variables: modelDescription/IFNTSMC.xml. Packed by `cargo run --release -p fmu-pack`.
+//! Variables: modelDescription/IFNTSMC.xml (its table is generated into `description`).
+//! `adapter` says what each variable means; everything else is the layer's.
+//! Packed by `cargo run --release -p fmu-pack`.
 
-flexarm::export_fmi2!(flexarm::control::fmu::ControllerFmu);
+pub mod adapter;
+
+/// The variable table generated from modelDescription/IFNTSMC.xml.
+pub mod description {
+    include!(concat!(env!("OUT_DIR"), "/model_description.rs"));
+}
+
+fmi2_slave::export_fmi2!(adapter::ControllerFmu);

@@ -1,0 +1,31 @@
+//! Rust types of the official FMI 2.0.4 headers (headers/, BSD-2-Clause, Modelica
+//! Association), by bindgen: the fmi2*TYPE function typedefs that the export macro asserts
+//! every entry point against, and the status, type and callback definitions. Only the typedef
+//! header is bound, so no C function is declared or linked. (The fmi-sys crate binds the same
+//! headers but also exports a `callback_log` symbol from any cdylib linking it, so an FMU
+//! must not.) With the `conformance` feature, the test harness's variadic C logger is
+//! compiled too.
+
+use std::path::Path;
+
+fn main() {
+    println!("cargo::rerun-if-changed=headers");
+    let bindings = bindgen::Builder::default()
+        .header("headers/fmi2FunctionTypes.h")
+        .clang_arg("-Iheaders")
+        .allowlist_type("fmi2.*")
+        .allowlist_var("fmi2.*")
+        .derive_default(true)
+        .generate()
+        .expect("bindgen of the FMI 2.0 headers (libclang must be installed)");
+    let out = Path::new(&std::env::var("OUT_DIR").expect("OUT_DIR")).join("fmi2_types.rs");
+    bindings.write_to_file(out).expect("writable OUT_DIR");
+
+    #[cfg(feature = "conformance")]
+    {
+        println!("cargo::rerun-if-changed=src/conformance/logger.c");
+        cc::Build::new()
+            .file("src/conformance/logger.c")
+            .compile("fmi2_conformance_logger");
+    }
+}

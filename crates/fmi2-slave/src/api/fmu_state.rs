@@ -1,0 +1,177 @@
+//! fmi2GetFMUstate and its relatives: boxed snapshots behind the opaque pointer, and their
+//! serialised form (crate::fmu_state).
+
+use super::*;
+use crate::fmu_state::{self, BoxedState, STATE_MAGIC};
+
+/// # Safety
+/// `state` must be NULL or a pointer produced by this FMU's get/deserialize functions.
+unsafe fn boxed_state<'a, M: Fmi2Model>(state: fmi2FMUstate) -> CallResult<&'a mut BoxedState<M>> {
+    if state.is_null() {
+        return Err(Fault::error("FMUstate is NULL"));
+    }
+    let foreign = || Fault::error("FMUstate was not created by this FMU (or was already freed)");
+    // SAFETY: BoxedState is repr(C) with the magic first; per the contract `state` points to
+    // at least one word, and only that word is read before the magic is checked.
+    if unsafe { (state as *const u64).read_unaligned() } != STATE_MAGIC {
+        return Err(foreign());
+    }
+    // SAFETY: the magic matched, so `state` is a live BoxedState of this layer; the guid is
+    // at the same offset for every model type (repr(C)) and read through the raw pointer.
+    if unsafe { (*(state as *const BoxedState<M>)).guid } != M::DESCRIPTION.guid {
+        return Err(foreign());
+    }
+    // SAFETY: magic and guid matched: a live BoxedState<M>.
+    Ok(unsafe { &mut *(state as *mut BoxedState<M>) })
+}
+
+/// Stores a snapshot behind `*slot`: a new boxed state when `*slot` is NULL, otherwise the
+/// existing state of ours is overwritten (FMI 2.0 lets an importer hand a state back for re-use).
+///
+/// # Safety
+/// `slot` is NULL or valid; `*slot` is NULL or a state of this FMU.
+unsafe fn put_state<M: Fmi2Model>(
+    slot: *mut fmi2FMUstate,
+    snapshot: crate::instance::Snapshot<M>,
+) -> CallResult {
+    if slot.is_null() {
+        return Err(Fault::error("FMUstate pointer is NULL"));
+    }
+    // SAFETY: `slot` is non-null and valid per the contract.
+    let current = unsafe { *slot };
+    if current.is_null() {
+        let b = Box::new(BoxedState {
+            magic: STATE_MAGIC,
+            guid: M::DESCRIPTION.guid,
+            snapshot,
+        });
+        // SAFETY: as above.
+        unsafe { *slot = Box::into_raw(b) as fmi2FMUstate };
+    } else {
+        // SAFETY: `*slot` is NULL (handled) or a state of ours per the contract.
+        unsafe { boxed_state::<M>(current) }?.snapshot = snapshot;
+    }
+    Ok(())
+}
+
+/// # Safety
+/// FMI 2.0 contract: `c` NULL or ours; `state` NULL or valid, `*state` NULL or ours.
+pub unsafe fn get_fmu_state<M: Fmi2Model>(
+    c: fmi2Component,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    let f = |inst: &mut Instance<M>| {
+        // SAFETY: per the contract.
+        unsafe { put_state::<M>(state, inst.snapshot())? };
+        Ok(OK)
+    };
+    // SAFETY: `c` is NULL or ours per the contract.
+    unsafe { call::<M>(c, "fmi2GetFMUstate", Call::FmuState, f) }
+}
+
+/// # Safety
+/// FMI 2.0 contract: `c` NULL or ours; `state` NULL or a state of ours.
+pub unsafe fn set_fmu_state<M: Fmi2Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    let f = |inst: &mut Instance<M>| {
+        // SAFETY: per the contract.
+        let s = unsafe { boxed_state::<M>(state)? };
+        inst.restore(s.snapshot.clone());
+        Ok(OK)
+    };
+    // SAFETY: `c` is NULL or ours per the contract.
+    unsafe { call::<M>(c, "fmi2SetFMUstate", Call::FmuState, f) }
+}
+
+/// # Safety
+/// FMI 2.0 contract: `c` NULL or ours; `state` NULL or valid, `*state` NULL or ours.
+pub unsafe fn free_fmu_state<M: Fmi2Model>(
+    c: fmi2Component,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    let f = |_: &mut Instance<M>| {
+        // SAFETY: `state` is NULL or valid per the contract.
+        if state.is_null() || unsafe { (*state).is_null() } {
+            return Ok(OK);
+        }
+        // SAFETY: `*state` is a state of ours per the contract; the magic is checked.
+        let s = unsafe { boxed_state::<M>(*state)? };
+        s.magic = 0;
+        // SAFETY: the pointer came from Box::into_raw in `put_state` and is freed once: the
+        // magic is cleared and the importer's pointer set to NULL.
+        unsafe {
+            drop(Box::from_raw(*state as *mut BoxedState<M>));
+            *state = std::ptr::null_mut();
+        }
+        Ok(OK)
+    };
+    // SAFETY: `c` is NULL or ours per the contract.
+    unsafe { call::<M>(c, "fmi2FreeFMUstate", Call::FmuState, f) }
+}
+
+/// # Safety
+/// FMI 2.0 contract: `c` NULL or ours; `state` NULL or ours; `size` NULL or writable.
+pub unsafe fn serialized_fmu_state_size<M: Fmi2Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    let f = |_: &mut Instance<M>| {
+        // SAFETY: per the contract.
+        let s = unsafe { boxed_state::<M>(state)? };
+        // SAFETY: `size` is NULL (checked) or writable per the contract.
+        let size = unsafe { size.as_mut() }.ok_or_else(|| Fault::error("size is NULL"))?;
+        *size = fmu_state::serialize(&s.snapshot)?.len();
+        Ok(OK)
+    };
+    // SAFETY: `c` is NULL or ours per the contract.
+    unsafe { call::<M>(c, "fmi2SerializedFMUstateSize", Call::FmuState, f) }
+}
+
+/// # Safety
+/// FMI 2.0 contract: `c` NULL or ours; `state` NULL or ours; `out` NULL or `size` bytes.
+pub unsafe fn serialize_fmu_state<M: Fmi2Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    out: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    let f = |_: &mut Instance<M>| {
+        // SAFETY: per the contract.
+        let s = unsafe { boxed_state::<M>(state)? };
+        let bytes = fmu_state::serialize(&s.snapshot)?;
+        if size < bytes.len() {
+            return Err(Fault::error(format!(
+                "buffer of {size} bytes is too small, {} needed",
+                bytes.len()
+            )));
+        }
+        // SAFETY: `out` holds `size` >= bytes.len() bytes per the contract (NULL checked).
+        let out = unsafe { slice_mut(out as *mut u8, bytes.len(), "serializedState")? };
+        out.copy_from_slice(&bytes);
+        Ok(OK)
+    };
+    // SAFETY: `c` is NULL or ours per the contract.
+    unsafe { call::<M>(c, "fmi2SerializeFMUstate", Call::FmuState, f) }
+}
+
+/// # Safety
+/// FMI 2.0 contract: `c` NULL or ours; `data` NULL or `size` bytes; `state` NULL or valid,
+/// `*state` NULL or ours.
+pub unsafe fn deserialize_fmu_state<M: Fmi2Model>(
+    c: fmi2Component,
+    data: *const fmi2Byte,
+    size: usize,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    let f = |_: &mut Instance<M>| {
+        // SAFETY: `data` holds `size` bytes per the contract (NULL checked).
+        let bytes = unsafe { slice(data as *const u8, size, "serializedState")? };
+        let mut snapshot = fmu_state::deserialize::<M>(bytes)?;
+        snapshot.model.restored()?;
+        // SAFETY: per the contract.
+        unsafe { put_state::<M>(state, snapshot)? };
+        Ok(OK)
+    };
+    // SAFETY: `c` is NULL or ours per the contract.
+    unsafe { call::<M>(c, "fmi2DeSerializeFMUstate", Call::FmuState, f) }
+}

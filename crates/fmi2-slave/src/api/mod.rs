@@ -1,0 +1,388 @@
+//! The body of every fmi2 Co-Simulation entry point, generic over the model. `export_fmi2!`
+//! (export.rs) wraps each in a `#[no_mangle] extern "C"` function of the FMU's cdylib.
+//!
+//! Every state-dependent function goes through `call`: it checks the component pointer,
+//! traces the call, checks the state table, catches panics (a panic becomes fmi2Error with a
+//! log message and the instance goes to the error state, never crossing the C boundary), and
+//! logs a failure as "<function>: <reason>". The per-function code is only what differs:
+//! turning its C arguments into slices (each `unsafe` block says why that is sound) and the
+//! instance method it calls. The typed get/set paths are written once (`get`, `set`), generic
+//! over `value_type::FmiType`.
+
+use crate::description::ModelDescription;
+use crate::instance::{CallResult, Fault, Instance};
+use crate::logger::{CATEGORY_ERROR, Level, Logger};
+use crate::model::{Fmi2Model, StepOutcome};
+use crate::state_machine::{Call, MachineState};
+use crate::sys::*;
+use std::ffi::{CStr, CString, c_char};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+mod fmu_state;
+mod status_kind;
+mod values;
+
+pub use fmu_state::{
+    deserialize_fmu_state, free_fmu_state, get_fmu_state, serialize_fmu_state,
+    serialized_fmu_state_size, set_fmu_state,
+};
+pub use status_kind::{get_status, status};
+pub use values::{decode, get, set};
+
+const INSTANCE_MAGIC: u64 = 0x464c_5841_524d_494e; // "FLXARMIN"
+
+/// What fmi2Component points to.
+#[repr(C)]
+pub struct Component<M: Fmi2Model> {
+    magic: u64,
+    guid: &'static str,
+    pub instance: Instance<M>,
+}
+
+const OK: fmi2Status = fmi2Status_fmi2OK;
+const WARNING: fmi2Status = fmi2Status_fmi2Warning;
+const ERROR: fmi2Status = fmi2Status_fmi2Error;
+const FATAL: fmi2Status = fmi2Status_fmi2Fatal;
+
+fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = p.downcast_ref::<&str>() {
+        s.to_string()
+    } else if let Some(s) = p.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "unknown panic payload".into()
+    }
+}
+
+/// Resolves the component pointer, or None for NULL or a pointer that is not one of ours.
+///
+/// # Safety
+/// `c` must be NULL or a pointer returned by `instantiate::<M>` and not yet freed.
+unsafe fn component<'a, M: Fmi2Model>(c: fmi2Component) -> Option<&'a mut Component<M>> {
+    if c.is_null() {
+        return None;
+    }
+    // SAFETY: per the contract `c` points to at least a Component (repr(C), the magic first);
+    // only that first word is read before the magic says the rest is one of ours.
+    if unsafe { (c as *const u64).read_unaligned() } != INSTANCE_MAGIC {
+        return None;
+    }
+    // SAFETY: the magic matched: `c` is a live Component of some FMU of this layer, and the
+    // guid sits at the same offset for every model type (repr(C)); it is read through the raw
+    // pointer, no reference is made before it says the type is `M`.
+    let guid = unsafe { (*(c as *const Component<M>)).guid };
+    if guid != M::DESCRIPTION.guid {
+        return None;
+    }
+    // SAFETY: magic and guid matched: `c` is a live Component<M>, used by one thread at a time.
+    Some(unsafe { &mut *(c as *mut Component<M>) })
+}
+
+/// The one place that every state-dependent entry point goes through: resolves the component,
+/// traces the call (`logCalls`), checks the state machine for `allowed`, runs `f` with panic
+/// protection, and turns a fault or a panic into a logged fmi2Error (or fmi2Fatal) with the
+/// state transition the standard prescribes.
+///
+/// # Safety
+/// As for `component`.
+unsafe fn call<M: Fmi2Model>(
+    c: fmi2Component,
+    function: &str,
+    allowed: Call,
+    f: impl FnOnce(&mut Instance<M>) -> CallResult<fmi2Status>,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    let Some(comp) = (unsafe { component::<M>(c) }) else {
+        return ERROR;
+    };
+    let inst = &mut comp.instance;
+    if inst.machine == MachineState::Fatal {
+        return FATAL;
+    }
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        inst.trace(function, String::new);
+        inst.check_state(allowed)?;
+        f(inst)
+    }));
+    match result {
+        Ok(Ok(status)) => status,
+        Ok(Err(fault)) => {
+            inst.fail(function, &fault);
+            if fault.fatal { FATAL } else { ERROR }
+        }
+        Err(panic) => {
+            let fault = Fault::error(format!(
+                "internal error (panic): {}",
+                panic_message(&*panic)
+            ));
+            inst.fail(function, &fault);
+            ERROR
+        }
+    }
+}
+
+/// A slice from a C array, or a fault naming the argument when it is NULL with n > 0.
+///
+/// # Safety
+/// `ptr` must be NULL or point to `n` valid elements.
+unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> CallResult<&'a [T]> {
+    if n == 0 {
+        return Ok(&[]);
+    }
+    if ptr.is_null() {
+        return Err(Fault::error(format!("{what} is NULL with {n} elements")));
+    }
+    // SAFETY: non-null and, per the FMI contract, n elements long.
+    Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
+}
+
+/// # Safety
+/// As for `slice`, writable.
+unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> CallResult<&'a mut [T]> {
+    if n == 0 {
+        return Ok(&mut []);
+    }
+    if ptr.is_null() {
+        return Err(Fault::error(format!("{what} is NULL with {n} elements")));
+    }
+    // SAFETY: non-null and, per the FMI contract, n writable elements.
+    Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
+}
+
+/// # Safety
+/// `p` must be NULL or a NUL-terminated string.
+unsafe fn c_str<'a>(p: *const c_char) -> Option<&'a str> {
+    if p.is_null() {
+        return None;
+    }
+    // SAFETY: non-null NUL-terminated string per the FMI contract.
+    unsafe { CStr::from_ptr(p) }.to_str().ok()
+}
+
+fn ok_or_warning(outcome: StepOutcome) -> fmi2Status {
+    match outcome {
+        StepOutcome::Ok => OK,
+        StepOutcome::Warning => WARNING,
+    }
+}
+
+pub fn types_platform() -> *const c_char {
+    c"default".as_ptr()
+}
+
+pub fn version() -> *const c_char {
+    c"2.0".as_ptr()
+}
+
+/// # Safety
+/// FMI 2.0 fmi2Instantiate contract.
+pub unsafe fn instantiate<M: Fmi2Model>(
+    instance_name: fmi2String,
+    fmu_type: fmi2Type,
+    guid: fmi2String,
+    _resource_location: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    _visible: fmi2Boolean,
+    logging_on: fmi2Boolean,
+) -> fmi2Component {
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        if functions.is_null() {
+            return std::ptr::null_mut();
+        }
+        // SAFETY: non-null, points to the importer's callback struct; we copy what we need.
+        let functions = unsafe { &*functions };
+        if functions.logger.is_none() {
+            return std::ptr::null_mut();
+        }
+        let desc: &ModelDescription = &M::DESCRIPTION;
+        // SAFETY: NUL-terminated strings per the FMI contract (or NULL, handled).
+        let name = unsafe { c_str(instance_name) }.unwrap_or("");
+        let logger = Logger::new(
+            functions.logger,
+            functions.componentEnvironment,
+            CString::new(if name.is_empty() { "?" } else { name }).unwrap_or_default(),
+            desc.log_categories,
+            logging_on != 0,
+        );
+        let reject = |msg: String| {
+            logger.log(
+                Level::Error,
+                CATEGORY_ERROR,
+                &format!("fmi2Instantiate: {msg}"),
+            );
+            std::ptr::null_mut()
+        };
+        if name.is_empty() {
+            return reject("instanceName is NULL or empty".into());
+        }
+        if fmu_type != fmi2Type_fmi2CoSimulation {
+            return reject(format!(
+                "fmuType {fmu_type} is not supported: {} provides Co-Simulation only",
+                desc.model_identifier
+            ));
+        }
+        // SAFETY: as above.
+        match unsafe { c_str(guid) } {
+            Some(g) if g == desc.guid => {}
+            Some(g) => return reject(format!("wrong guid {g}, this FMU is {}", desc.guid)),
+            None => return reject("fmuGUID is NULL".into()),
+        }
+        match Instance::<M>::new(logger) {
+            Ok(instance) => {
+                let comp = Box::new(Component {
+                    magic: INSTANCE_MAGIC,
+                    guid: desc.guid,
+                    instance,
+                });
+                Box::into_raw(comp) as fmi2Component
+            }
+            Err((logger, e)) => {
+                logger.log(
+                    Level::Error,
+                    CATEGORY_ERROR,
+                    &format!("fmi2Instantiate: {e}"),
+                );
+                std::ptr::null_mut()
+            }
+        }
+    }));
+    result.unwrap_or(std::ptr::null_mut())
+}
+
+/// # Safety
+/// `c` is NULL or from `instantiate::<M>`; it must not be used afterwards.
+pub unsafe fn free_instance<M: Fmi2Model>(c: fmi2Component) {
+    // SAFETY: forwarded contract.
+    if let Some(comp) = unsafe { component::<M>(c) } {
+        comp.instance.trace("fmi2FreeInstance", String::new);
+        comp.magic = 0;
+        // SAFETY: the pointer came from Box::into_raw in `instantiate`.
+        let boxed = unsafe { Box::from_raw(c as *mut Component<M>) };
+        let _ = catch_unwind(AssertUnwindSafe(move || drop(boxed)));
+    }
+}
+
+/// # Safety
+/// FMI 2.0 contract for fmi2SetDebugLogging: `c` NULL or ours, `categories` NULL or `n`
+/// NUL-terminated strings.
+pub unsafe fn set_debug_logging<M: Fmi2Model>(
+    c: fmi2Component,
+    on: fmi2Boolean,
+    n: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    let f = |inst: &mut Instance<M>| {
+        // SAFETY: `categories` holds `n` pointers per the contract (NULL checked in `slice`).
+        let cats = unsafe { slice(categories, n, "categories")? };
+        let names = cats
+            .iter()
+            .map(|&p| {
+                // SAFETY: each entry is NULL or a NUL-terminated string per the contract.
+                unsafe { c_str(p) }
+                    .map(str::to_string)
+                    .ok_or_else(|| Fault::error("a category name is NULL or not UTF-8"))
+            })
+            .collect::<CallResult<Vec<_>>>()?;
+        inst.logger.set_debug_logging(on != 0, &names)?;
+        Ok(OK)
+    };
+    // SAFETY: `c` is NULL or ours per the contract.
+    unsafe { call::<M>(c, "fmi2SetDebugLogging", Call::SetDebugLogging, f) }
+}
+
+/// # Safety
+/// FMI 2.0 contract: `c` NULL or ours.
+pub unsafe fn setup_experiment<M: Fmi2Model>(
+    c: fmi2Component,
+    tolerance_defined: fmi2Boolean,
+    tolerance: fmi2Real,
+    start: fmi2Real,
+    stop_defined: fmi2Boolean,
+    stop: fmi2Real,
+) -> fmi2Status {
+    let f = |inst: &mut Instance<M>| {
+        inst.setup_experiment(
+            (tolerance_defined != 0).then_some(tolerance),
+            start,
+            (stop_defined != 0).then_some(stop),
+        )?;
+        Ok(OK)
+    };
+    // SAFETY: `c` is NULL or ours per the contract.
+    unsafe { call::<M>(c, "fmi2SetupExperiment", Call::SetupExperiment, f) }
+}
+
+/// # Safety
+/// FMI 2.0 contract: `c` NULL or ours.
+pub unsafe fn enter_initialization_mode<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
+    let f = |inst: &mut Instance<M>| inst.enter_initialization_mode().map(|_| OK);
+    // SAFETY: `c` is NULL or ours per the contract.
+    unsafe {
+        call::<M>(
+            c,
+            "fmi2EnterInitializationMode",
+            Call::EnterInitializationMode,
+            f,
+        )
+    }
+}
+
+/// # Safety
+/// FMI 2.0 contract: `c` NULL or ours.
+pub unsafe fn exit_initialization_mode<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
+    let f = |inst: &mut Instance<M>| inst.exit_initialization_mode().map(|_| OK);
+    // SAFETY: `c` is NULL or ours per the contract.
+    unsafe {
+        call::<M>(
+            c,
+            "fmi2ExitInitializationMode",
+            Call::ExitInitializationMode,
+            f,
+        )
+    }
+}
+
+/// # Safety
+/// FMI 2.0 contract: `c` NULL or ours.
+pub unsafe fn terminate<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
+    let f = |inst: &mut Instance<M>| inst.terminate().map(|_| OK);
+    // SAFETY: `c` is NULL or ours per the contract.
+    unsafe { call::<M>(c, "fmi2Terminate", Call::Terminate, f) }
+}
+
+/// # Safety
+/// FMI 2.0 contract: `c` NULL or ours.
+pub unsafe fn reset<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
+    let f = |inst: &mut Instance<M>| inst.reset().map(|_| OK);
+    // SAFETY: `c` is NULL or ours per the contract.
+    unsafe { call::<M>(c, "fmi2Reset", Call::Reset, f) }
+}
+
+/// An entry point whose capability this layer does not provide: legal-state check, then
+/// fmi2Error with the reason.
+///
+/// # Safety
+/// `c` NULL or ours.
+pub unsafe fn unsupported<M: Fmi2Model>(
+    c: fmi2Component,
+    function: &str,
+    allowed: Call,
+    reason: &'static str,
+) -> fmi2Status {
+    let f = |_: &mut Instance<M>| Err(Fault::error(format!("not supported: {reason}")));
+    // SAFETY: `c` is NULL or ours per the contract.
+    unsafe { call::<M>(c, function, allowed, f) }
+}
+
+/// # Safety
+/// FMI 2.0 contract: `c` NULL or ours.
+pub unsafe fn do_step<M: Fmi2Model>(
+    c: fmi2Component,
+    t: fmi2Real,
+    h: fmi2Real,
+    _no_set_prior: fmi2Boolean,
+) -> fmi2Status {
+    let f = |inst: &mut Instance<M>| inst.do_step(t, h).map(ok_or_warning);
+    // SAFETY: `c` is NULL or ours per the contract.
+    unsafe { call::<M>(c, "fmi2DoStep", Call::DoStep, f) }
+}

@@ -1,0 +1,78 @@
+//! fmi2Get<Type> and fmi2Set<Type>, written once for all four types (`value_type::FmiType`).
+
+use super::*;
+use crate::value_type::FmiType;
+
+/// fmi2Get<Type>, for every type.
+///
+/// # Safety
+/// FMI 2.0 contract: `c` NULL or ours; `vr` and `value` NULL or `n` elements long.
+pub unsafe fn get<M: Fmi2Model, T: FmiType>(
+    c: fmi2Component,
+    function: &str,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *mut T::C,
+) -> fmi2Status {
+    let f = |inst: &mut Instance<M>| {
+        // SAFETY: both arrays hold `n` elements per the contract (NULL checked in `slice`).
+        let (vrs, out) = unsafe { (slice(vr, n, "vr")?, slice_mut(value, n, "value")?) };
+        inst.get::<T>(vrs, out)?;
+        Ok(OK)
+    };
+    // SAFETY: `c` is NULL or ours per the contract.
+    unsafe { call::<M>(c, function, Call::Get, f) }
+}
+
+/// fmi2Set<Type>, for every type; `decode` turns one C element into the model's value.
+///
+/// # Safety
+/// FMI 2.0 contract: `c` NULL or ours; `vr` and `value` NULL or `n` elements long; `decode`
+/// is sound for every element of `value`.
+pub unsafe fn set<M: Fmi2Model, T: FmiType>(
+    c: fmi2Component,
+    function: &str,
+    vr: *const fmi2ValueReference,
+    n: usize,
+    value: *const T::C,
+    decode: unsafe fn(T::C) -> CallResult<T::Value>,
+) -> fmi2Status {
+    let f = |inst: &mut Instance<M>| {
+        // SAFETY: both arrays hold `n` elements per the contract (NULL checked in `slice`).
+        let (vrs, values) = unsafe { (slice(vr, n, "vr")?, slice(value, n, "value")?) };
+        // SAFETY: `decode` is sound for the elements of `value` per the contract.
+        let decoded = values.iter().map(|&x| unsafe { decode(x) });
+        inst.set::<T>(vrs, decoded)?;
+        Ok(OK)
+    };
+    // SAFETY: `c` is NULL or ours per the contract.
+    unsafe { call::<M>(c, function, Call::Set, f) }
+}
+
+/// Decoders for `set`: the numeric ones are plain conversions.
+pub mod decode {
+    use super::*;
+    /// # Safety
+    /// Always sound (a plain value).
+    pub unsafe fn real(x: fmi2Real) -> CallResult<f64> {
+        Ok(x)
+    }
+    /// # Safety
+    /// Always sound (a plain value).
+    pub unsafe fn integer(x: fmi2Integer) -> CallResult<i32> {
+        Ok(x)
+    }
+    /// # Safety
+    /// Always sound (a plain value).
+    pub unsafe fn boolean(x: fmi2Boolean) -> CallResult<bool> {
+        Ok(x != 0)
+    }
+    /// # Safety
+    /// `p` is NULL or a NUL-terminated string.
+    pub unsafe fn string(p: fmi2String) -> CallResult<String> {
+        // SAFETY: per the contract.
+        unsafe { c_str(p) }
+            .map(str::to_string)
+            .ok_or_else(|| Fault::error("a string value is NULL or not UTF-8"))
+    }
+}

@@ -1,0 +1,100 @@
+//! FMU state: round trips, re-use, and refused states.
+
+use super::*;
+
+pub fn fmu_state_round_trips_bit_for_bit(t: &Target) {
+    let outputs = t.real_outputs();
+    let a = t.slave("state-a");
+    a.initialize();
+    t.run_steps(&a, 0, 150, 0);
+    let mut st = a.get_state().unwrap();
+    let bytes = a.serialize(st);
+    t.run_steps(&a, 150, 300, 0);
+    let reference = a.get_reals(&outputs);
+    // Back in time on the same instance: the outputs right after the restore equal those at
+    // the time of the snapshot, and the continuation equals the first run.
+    let b = t.slave("state-b");
+    b.initialize();
+    t.run_steps(&b, 0, 150, 0);
+    let at_snapshot = b.get_reals(&outputs);
+    assert_eq!(a.set_state(st), OK);
+    assert_eq!(
+        a.get_reals(&outputs),
+        at_snapshot,
+        "outputs right after fmi2SetFMUstate"
+    );
+    t.run_steps(&a, 150, 300, 0);
+    assert_eq!(a.get_reals(&outputs), reference);
+    assert_eq!(a.free_state(&mut st), OK);
+    assert!(st.is_null());
+    // A fresh instance restored from the bytes.
+    let c = t.slave("state-c");
+    let mut st2: fmi2FMUstate = std::ptr::null_mut();
+    assert_eq!(c.deserialize(&bytes, &mut st2), OK, "{}", c.log.dump());
+    assert_eq!(c.set_state(st2), OK);
+    assert_eq!(
+        c.get_reals(&outputs),
+        at_snapshot,
+        "outputs right after a deserialized restore"
+    );
+    t.run_steps(&c, 150, 300, 0);
+    assert_eq!(c.get_reals(&outputs), reference);
+    // Deserializing into an existing state re-uses it (no new allocation, no leak).
+    let before = st2;
+    assert_eq!(c.deserialize(&bytes, &mut st2), OK);
+    assert_eq!(st2, before);
+    assert_eq!(c.set_state(st2), OK);
+    t.run_steps(&c, 150, 300, 0);
+    assert_eq!(c.get_reals(&outputs), reference);
+    c.free_state(&mut st2);
+}
+
+const FUTURE: &str = "is not supported (this FMU reads version";
+
+pub fn corrupt_foreign_and_future_states_are_refused(t: &Target) {
+    let d = t.slave("state-donor");
+    d.initialize();
+    let mut st = d.get_state().unwrap();
+    let bytes = d.serialize(st);
+    let size = bytes.len();
+    let guid = t.description.guid.as_bytes();
+    let cases: Vec<(Vec<u8>, &str)> = vec![
+        (bytes[..size / 2].to_vec(), "corrupt"),
+        (b"not a state at all".to_vec(), "not a serialized state"),
+        (
+            {
+                let mut v = bytes.clone();
+                // the format version: a postcard varint right after the 8-byte magic
+                v[8] = crate::fmu_state::FORMAT_VERSION as u8 + 1;
+                v
+            },
+            FUTURE,
+        ),
+        (
+            {
+                let mut v = bytes.clone();
+                let pos = v.windows(guid.len()).position(|w| w == guid).unwrap();
+                v[pos + 1] ^= 0x01;
+                v
+            },
+            "belongs to guid",
+        ),
+    ];
+    for (k, (data, needle)) in cases.into_iter().enumerate() {
+        let c = t.slave(&format!("state-bad-{k}"));
+        let mut st3: fmi2FMUstate = std::ptr::null_mut();
+        let status = c.deserialize(&data, &mut st3);
+        assert_error_logged(&c, status, &["fmi2DeSerializeFMUstate", needle]);
+        assert!(st3.is_null());
+    }
+    let mut small = [0u8; 4];
+    // SAFETY: d.c is live; the buffer is 4 bytes, as passed.
+    let status =
+        unsafe { (d.api.serialize_fmu_state)(d.c, st, small.as_mut_ptr() as *mut fmi2Byte, 4) };
+    assert_error_logged(&d, status, &["fmi2SerializeFMUstate", "too small"]);
+    let e = t.slave("state-foreign-pointer");
+    let mut fake = [0u64; 8];
+    let status = e.set_state(fake.as_mut_ptr() as fmi2FMUstate);
+    assert_error_logged(&e, status, &["fmi2SetFMUstate", "not created by this FMU"]);
+    d.free_state(&mut st);
+}

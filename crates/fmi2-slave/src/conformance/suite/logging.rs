@@ -1,0 +1,70 @@
+//! Unsupported capabilities and the debug-logging categories.
+
+use super::*;
+
+pub fn unsupported_capabilities_answer_error(t: &Target) {
+    let s = t.slave("caps");
+    s.initialize();
+    // SAFETY: s.c is live; n = 0 arrays.
+    let st = unsafe {
+        (s.api.get_directional_derivative)(
+            s.c,
+            std::ptr::null(),
+            0,
+            std::ptr::null(),
+            0,
+            std::ptr::null(),
+            std::ptr::null_mut(),
+        )
+    };
+    assert_error_logged(
+        &s,
+        st,
+        &[
+            "fmi2GetDirectionalDerivative",
+            "providesDirectionalDerivative",
+        ],
+    );
+    let s = t.slave("caps2");
+    s.initialize();
+    let mut status = OK;
+    // SAFETY: s.c is live; the value pointer is a local.
+    let st = unsafe { (s.api.get_status)(s.c, fmi2StatusKind_fmi2DoStepStatus, &mut status) };
+    assert_error_logged(&s, st, &["fmi2GetStatus", "fmi2DoStepStatus"]);
+    let s = t.slave("caps3");
+    s.initialize();
+    let mut time = f64::NAN;
+    // SAFETY: s.c is live; the value pointer is a local.
+    let st =
+        unsafe { (s.api.get_real_status)(s.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut time) };
+    assert_eq!((st, time), (OK, 0.0));
+}
+
+pub fn set_debug_logging(t: &Target) {
+    let s = t.slave("cats");
+    s.initialize();
+    let good = [c"logCalls".as_ptr()];
+    // SAFETY: s.c is live; one valid category string.
+    let st = unsafe { (s.api.set_debug_logging)(s.c, 1, 1, good.as_ptr()) };
+    assert_eq!(st, OK);
+    assert_eq!(s.do_step(0.0, t.step), OK);
+    assert!(
+        s.log
+            .find(&["fmi2DoStep("])
+            .is_some_and(|e| e.category == "logCalls"),
+        "{}",
+        s.log.dump()
+    );
+    let bad = [c"no#such".as_ptr()];
+    // SAFETY: as above.
+    let st = unsafe { (s.api.set_debug_logging)(s.c, 1, 1, bad.as_ptr()) };
+    assert_error_logged(&s, st, &["fmi2SetDebugLogging", "\"no##such\""]);
+    for e in s.log.entries() {
+        assert!(
+            t.description.log_categories.contains(&e.category.as_str()),
+            "undeclared category {}",
+            e.category
+        );
+        assert_eq!(e.format, "%s", "messages go through a %s format");
+    }
+}

@@ -1,0 +1,136 @@
+//! Get and set: unknown value references, non-finite values, causality and variability, min/max.
+
+use super::*;
+
+pub fn unknown_value_references_are_named(t: &Target) {
+    let s = t.slave("unknown-vr");
+    s.initialize();
+    let vr = t.unknown_vr(VarType::Real);
+    let st = s.set_real(vr, 1.0);
+    assert_error_logged(
+        &s,
+        st,
+        &["fmi2SetReal", &format!("unknown value reference {vr}")],
+    );
+    let s = t.slave("unknown-vr-get");
+    s.initialize();
+    let st = s.get_real(vr).unwrap_err();
+    assert_error_logged(&s, st, &["fmi2GetReal", &vr.to_string()]);
+    let s = t.slave("unknown-vr-bool");
+    s.initialize();
+    let vr = t.unknown_vr(VarType::Boolean);
+    let st = s.get_boolean(vr).unwrap_err();
+    assert_error_logged(&s, st, &["fmi2GetBoolean", &vr.to_string(), "Boolean"]);
+    let s = t.slave("unknown-vr-int");
+    s.initialize();
+    let vr = t.unknown_vr(VarType::Integer);
+    let st = s.set_integer(vr, 1);
+    assert_error_logged(&s, st, &["fmi2SetInteger", &vr.to_string(), "Integer"]);
+}
+
+pub fn non_finite_values_are_rejected(t: &Target) {
+    let Some(v) = t.first(|v| {
+        v.ty == VarType::Real && matches!(v.causality, Causality::Input | Causality::Parameter)
+    }) else {
+        return;
+    };
+    for (i, bad) in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY]
+        .into_iter()
+        .enumerate()
+    {
+        let s = t.slave(&format!("nan-{i}"));
+        let st = s.set_real(v.vr, bad);
+        assert_error_logged(
+            &s,
+            st,
+            &["fmi2SetReal", &format!("({})", v.name), "not finite"],
+        );
+    }
+}
+
+pub fn causality_and_variability_decide_what_is_settable(t: &Target) {
+    if let Some(p) = t.first(|v| {
+        v.ty == VarType::Real
+            && v.causality == Causality::Parameter
+            && v.variability == Variability::Fixed
+    }) {
+        let s = t.slave("fixed");
+        s.initialize();
+        let x = s.get_real(p.vr).unwrap();
+        let st = s.set_real(p.vr, x);
+        assert_error_logged(
+            &s,
+            st,
+            &["fmi2SetReal", &format!("({})", p.name), "fixed parameter"],
+        );
+    }
+    if let Some(p) = t.first(|v| {
+        v.ty == VarType::Real
+            && v.causality == Causality::Parameter
+            && v.variability == Variability::Tunable
+    }) {
+        let s = t.slave("tunable");
+        s.initialize();
+        let x = s.get_real(p.vr).unwrap();
+        assert_eq!(
+            s.set_real(p.vr, x),
+            OK,
+            "{} is tunable: {}",
+            p.name,
+            s.log.dump()
+        );
+    }
+    if let Some(o) = t.first(|v| v.ty == VarType::Real && v.causality == Causality::Output) {
+        let s = t.slave("output-set");
+        s.initialize();
+        let st = s.set_real(o.vr, 1.0);
+        assert_error_logged(&s, st, &["fmi2SetReal", &format!("({})", o.name), "output"]);
+    }
+    if let Some(c) =
+        t.first(|v| v.ty == VarType::Real && v.causality == Causality::CalculatedParameter)
+    {
+        let s = t.slave("calc-set");
+        let st = s.set_real(c.vr, 1.0);
+        assert_error_logged(
+            &s,
+            st,
+            &[
+                "fmi2SetReal",
+                &format!("({})", c.name),
+                "calculated parameter",
+            ],
+        );
+    }
+}
+
+pub fn values_outside_min_max_are_rejected(t: &Target) {
+    let bounded = t.vars().filter(|v| {
+        matches!(v.causality, Causality::Input | Causality::Parameter)
+            && matches!(v.ty, VarType::Real | VarType::Integer)
+            && (v.min.is_some() || v.max.is_some())
+    });
+    let mut probed = 0;
+    for (k, v) in bounded.enumerate() {
+        for (side, x) in [
+            ("min", v.min.map(|m| m - 1.0)),
+            ("max", v.max.map(|m| m + 1.0)),
+        ] {
+            let Some(x) = x else { continue };
+            let s = t.slave(&format!("range-{k}-{side}"));
+            let (st, function) = match v.ty {
+                VarType::Real => (s.set_real(v.vr, x), "fmi2SetReal"),
+                _ => (s.set_integer(v.vr, x as i32), "fmi2SetInteger"),
+            };
+            assert_error_logged(&s, st, &[function, &format!("({})", v.name), "outside"]);
+            probed += 1;
+        }
+    }
+    let declared = t
+        .vars()
+        .filter(|v| v.min.is_some() || v.max.is_some())
+        .count();
+    assert!(
+        declared == 0 || probed > 0,
+        "bounded variables exist but none was probed"
+    );
+}

@@ -1,0 +1,112 @@
+//! `export_fmi2!(Model)` defines every FMI 2.0 common and Co-Simulation entry point of an FMU
+//! cdylib as a `#[no_mangle] extern "C"` function forwarding to `fmi2_slave::api`, and
+//! asserts at compile time that each signature equals the bindgen typedef of the official
+//! headers (FMI 2.0.4 section 2.1; docs/fmi.md, "Exports").
+
+#[macro_export]
+macro_rules! export_fmi2 {
+    ($model:ty) => {
+        #[allow(unused_imports)]
+        use $crate::sys::{
+            fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer, fmi2Real,
+            fmi2Status, fmi2StatusKind, fmi2String, fmi2Type, fmi2ValueReference,
+        };
+        use $crate::api as __api;
+        use $crate::value_type as __vt;
+        use $crate::state_machine::Call as __Call;
+
+        $crate::export_fmi2!(@fn fmi2GetTypesPlatform [fmi2GetTypesPlatformTYPE] () -> *const ::std::ffi::c_char
+            => __api::types_platform());
+        $crate::export_fmi2!(@fn fmi2GetVersion [fmi2GetVersionTYPE] () -> *const ::std::ffi::c_char
+            => __api::version());
+        $crate::export_fmi2!(@unsafe_fn fmi2SetDebugLogging [fmi2SetDebugLoggingTYPE] (c: fmi2Component, on: fmi2Boolean, n: usize, cats: *const fmi2String) -> fmi2Status
+            => __api::set_debug_logging::<$model>(c, on, n, cats));
+        $crate::export_fmi2!(@unsafe_fn fmi2Instantiate [fmi2InstantiateTYPE] (name: fmi2String, ty: fmi2Type, guid: fmi2String, res: fmi2String, f: *const fmi2CallbackFunctions, vis: fmi2Boolean, log: fmi2Boolean) -> fmi2Component
+            => __api::instantiate::<$model>(name, ty, guid, res, f, vis, log));
+        $crate::export_fmi2!(@unsafe_fn fmi2FreeInstance [fmi2FreeInstanceTYPE] (c: fmi2Component) -> ()
+            => __api::free_instance::<$model>(c));
+        $crate::export_fmi2!(@unsafe_fn fmi2SetupExperiment [fmi2SetupExperimentTYPE] (c: fmi2Component, td: fmi2Boolean, tol: fmi2Real, t0: fmi2Real, sd: fmi2Boolean, t1: fmi2Real) -> fmi2Status
+            => __api::setup_experiment::<$model>(c, td, tol, t0, sd, t1));
+        $crate::export_fmi2!(@unsafe_fn fmi2EnterInitializationMode [fmi2EnterInitializationModeTYPE] (c: fmi2Component) -> fmi2Status
+            => __api::enter_initialization_mode::<$model>(c));
+        $crate::export_fmi2!(@unsafe_fn fmi2ExitInitializationMode [fmi2ExitInitializationModeTYPE] (c: fmi2Component) -> fmi2Status
+            => __api::exit_initialization_mode::<$model>(c));
+        $crate::export_fmi2!(@unsafe_fn fmi2Terminate [fmi2TerminateTYPE] (c: fmi2Component) -> fmi2Status
+            => __api::terminate::<$model>(c));
+        $crate::export_fmi2!(@unsafe_fn fmi2Reset [fmi2ResetTYPE] (c: fmi2Component) -> fmi2Status
+            => __api::reset::<$model>(c));
+        $crate::export_fmi2!(@unsafe_fn fmi2GetReal [fmi2GetRealTYPE] (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Real) -> fmi2Status
+            => __api::get::<$model, __vt::Real>(c, "fmi2GetReal", vr, n, v));
+        $crate::export_fmi2!(@unsafe_fn fmi2GetInteger [fmi2GetIntegerTYPE] (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Integer) -> fmi2Status
+            => __api::get::<$model, __vt::Integer>(c, "fmi2GetInteger", vr, n, v));
+        $crate::export_fmi2!(@unsafe_fn fmi2GetBoolean [fmi2GetBooleanTYPE] (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Boolean) -> fmi2Status
+            => __api::get::<$model, __vt::Boolean>(c, "fmi2GetBoolean", vr, n, v));
+        $crate::export_fmi2!(@unsafe_fn fmi2GetString [fmi2GetStringTYPE] (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2String) -> fmi2Status
+            => __api::get::<$model, __vt::Str>(c, "fmi2GetString", vr, n, v));
+        $crate::export_fmi2!(@unsafe_fn fmi2SetReal [fmi2SetRealTYPE] (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Real) -> fmi2Status
+            => __api::set::<$model, __vt::Real>(c, "fmi2SetReal", vr, n, v, __api::decode::real));
+        $crate::export_fmi2!(@unsafe_fn fmi2SetInteger [fmi2SetIntegerTYPE] (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Integer) -> fmi2Status
+            => __api::set::<$model, __vt::Integer>(c, "fmi2SetInteger", vr, n, v, __api::decode::integer));
+        $crate::export_fmi2!(@unsafe_fn fmi2SetBoolean [fmi2SetBooleanTYPE] (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2Boolean) -> fmi2Status
+            => __api::set::<$model, __vt::Boolean>(c, "fmi2SetBoolean", vr, n, v, __api::decode::boolean));
+        $crate::export_fmi2!(@unsafe_fn fmi2SetString [fmi2SetStringTYPE] (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2String) -> fmi2Status
+            => __api::set::<$model, __vt::Str>(c, "fmi2SetString", vr, n, v, __api::decode::string));
+        $crate::export_fmi2!(@unsafe_fn fmi2GetFMUstate [fmi2GetFMUstateTYPE] (c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status
+            => __api::get_fmu_state::<$model>(c, s));
+        $crate::export_fmi2!(@unsafe_fn fmi2SetFMUstate [fmi2SetFMUstateTYPE] (c: fmi2Component, s: fmi2FMUstate) -> fmi2Status
+            => __api::set_fmu_state::<$model>(c, s));
+        $crate::export_fmi2!(@unsafe_fn fmi2FreeFMUstate [fmi2FreeFMUstateTYPE] (c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status
+            => __api::free_fmu_state::<$model>(c, s));
+        $crate::export_fmi2!(@unsafe_fn fmi2SerializedFMUstateSize [fmi2SerializedFMUstateSizeTYPE] (c: fmi2Component, s: fmi2FMUstate, size: *mut usize) -> fmi2Status
+            => __api::serialized_fmu_state_size::<$model>(c, s, size));
+        $crate::export_fmi2!(@unsafe_fn fmi2SerializeFMUstate [fmi2SerializeFMUstateTYPE] (c: fmi2Component, s: fmi2FMUstate, b: *mut fmi2Byte, size: usize) -> fmi2Status
+            => __api::serialize_fmu_state::<$model>(c, s, b, size));
+        $crate::export_fmi2!(@unsafe_fn fmi2DeSerializeFMUstate [fmi2DeSerializeFMUstateTYPE] (c: fmi2Component, b: *const fmi2Byte, size: usize, s: *mut fmi2FMUstate) -> fmi2Status
+            => __api::deserialize_fmu_state::<$model>(c, b, size, s));
+        $crate::export_fmi2!(@unsafe_fn fmi2DoStep [fmi2DoStepTYPE] (c: fmi2Component, t: fmi2Real, h: fmi2Real, np: fmi2Boolean) -> fmi2Status
+            => __api::do_step::<$model>(c, t, h, np));
+        $crate::export_fmi2!(@unsafe_fn fmi2GetStatus [fmi2GetStatusTYPE] (c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Status) -> fmi2Status
+            => __api::get_status::<$model, fmi2Status>(c, "fmi2GetStatus", k, v, __api::status::none));
+        $crate::export_fmi2!(@unsafe_fn fmi2GetRealStatus [fmi2GetRealStatusTYPE] (c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Real) -> fmi2Status
+            => __api::get_status::<$model, fmi2Real>(c, "fmi2GetRealStatus", k, v, __api::status::real));
+        $crate::export_fmi2!(@unsafe_fn fmi2GetIntegerStatus [fmi2GetIntegerStatusTYPE] (c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Integer) -> fmi2Status
+            => __api::get_status::<$model, fmi2Integer>(c, "fmi2GetIntegerStatus", k, v, __api::status::none));
+        $crate::export_fmi2!(@unsafe_fn fmi2GetBooleanStatus [fmi2GetBooleanStatusTYPE] (c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Boolean) -> fmi2Status
+            => __api::get_status::<$model, fmi2Boolean>(c, "fmi2GetBooleanStatus", k, v, __api::status::boolean));
+        $crate::export_fmi2!(@unsafe_fn fmi2GetStringStatus [fmi2GetStringStatusTYPE] (c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2String) -> fmi2Status
+            => __api::get_status::<$model, fmi2String>(c, "fmi2GetStringStatus", k, v, __api::status::none));
+
+        // Capabilities this FMU does not provide: the entry points exist (fmpy binds them all)
+        // and answer fmi2Error with a log message.
+        $crate::export_fmi2!(@unsafe_fn fmi2GetDirectionalDerivative [fmi2GetDirectionalDerivativeTYPE] (c: fmi2Component, _u: *const fmi2ValueReference, _nu: usize, _k: *const fmi2ValueReference, _nk: usize, _dk: *const fmi2Real, _du: *mut fmi2Real) -> fmi2Status
+            => __api::unsupported::<$model>(c, "fmi2GetDirectionalDerivative", __Call::GetDirectionalDerivative, "providesDirectionalDerivative is false"));
+        $crate::export_fmi2!(@unsafe_fn fmi2SetRealInputDerivatives [fmi2SetRealInputDerivativesTYPE] (c: fmi2Component, _vr: *const fmi2ValueReference, _n: usize, _o: *const fmi2Integer, _v: *const fmi2Real) -> fmi2Status
+            => __api::unsupported::<$model>(c, "fmi2SetRealInputDerivatives", __Call::SetRealInputDerivatives, "canInterpolateInputs is false"));
+        $crate::export_fmi2!(@unsafe_fn fmi2GetRealOutputDerivatives [fmi2GetRealOutputDerivativesTYPE] (c: fmi2Component, _vr: *const fmi2ValueReference, _n: usize, _o: *const fmi2Integer, _v: *mut fmi2Real) -> fmi2Status
+            => __api::unsupported::<$model>(c, "fmi2GetRealOutputDerivatives", __Call::GetRealOutputDerivatives, "maxOutputDerivativeOrder is 0"));
+        $crate::export_fmi2!(@unsafe_fn fmi2CancelStep [fmi2CancelStepTYPE] (c: fmi2Component) -> fmi2Status
+            => __api::unsupported::<$model>(c, "fmi2CancelStep", __Call::CancelStep, "no asynchronous step is in progress (canRunAsynchronuously is false)"));
+    };
+
+    (@fn $name:ident [$tyname:ident] () -> $ret:ty => $body:expr) => {
+        #[unsafe(no_mangle)]
+        #[allow(non_snake_case)]
+        pub extern "C" fn $name() -> $ret {
+            $body
+        }
+        const _: $crate::sys::$tyname = Some($name);
+    };
+
+    (@unsafe_fn $name:ident [$tyname:ident] ( $($arg:ident : $ty:ty),* ) -> $ret:ty => $body:expr) => {
+        /// # Safety
+        /// The FMI 2.0 contract of this function (valid or NULL pointers as the standard says).
+        #[unsafe(no_mangle)]
+        #[allow(non_snake_case)]
+        pub unsafe extern "C" fn $name($($arg: $ty),*) -> $ret {
+            // SAFETY: the importer calls with the FMI 2.0 contract of this function, which is
+            // the contract of the layer function it forwards to.
+            unsafe { $body }
+        }
+        const _: $crate::sys::$tyname = Some($name);
+    };
+}

@@ -1,0 +1,72 @@
+//! FMU states (FMI 2.0.4 section 2.1.8; docs/fmi.md, "FMU state"): a boxed snapshot behind the opaque
+//! fmi2FMUstate pointer, and its serialized form: a header (magic, format version, guid)
+//! followed by the snapshot, both encoded with postcard (plain data, f64 as its bits, so a
+//! state restored in another process continues bit-for-bit).
+
+use super::instance::Snapshot;
+use super::model::Fmi2Model;
+use serde::{Deserialize, Serialize};
+
+/// First field of every boxed state, checked before the pointer is trusted any further.
+pub const STATE_MAGIC: u64 = 0x464c_5841_524d_5354; // "FLXARMST"
+/// Bumped whenever the serialized layout of the header or of a model changes incompatibly.
+pub const FORMAT_VERSION: u32 = 2;
+const SERIAL_MAGIC: [u8; 8] = *b"FLXFMU2S";
+
+#[repr(C)]
+pub struct BoxedState<M> {
+    pub magic: u64,
+    pub guid: &'static str,
+    pub snapshot: Snapshot<M>,
+}
+
+#[derive(Serialize, Deserialize)]
+struct Header {
+    magic: [u8; 8],
+    format_version: u32,
+    guid: String,
+}
+
+pub fn serialize<M: Fmi2Model>(snapshot: &Snapshot<M>) -> Result<Vec<u8>, String> {
+    let header = Header {
+        magic: SERIAL_MAGIC,
+        format_version: FORMAT_VERSION,
+        guid: M::DESCRIPTION.guid.to_string(),
+    };
+    let mut bytes =
+        postcard::to_stdvec(&header).map_err(|e| format!("cannot encode the state header: {e}"))?;
+    let body =
+        postcard::to_stdvec(snapshot).map_err(|e| format!("cannot encode the state: {e}"))?;
+    bytes.extend_from_slice(&body);
+    Ok(bytes)
+}
+
+pub fn deserialize<M: Fmi2Model>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
+    let (header, rest): (Header, &[u8]) = postcard::take_from_bytes(bytes)
+        .map_err(|e| format!("not a serialized state of this FMU ({e})"))?;
+    if header.magic != SERIAL_MAGIC {
+        return Err("not a serialized state of this FMU (bad magic)".into());
+    }
+    if header.guid != M::DESCRIPTION.guid {
+        return Err(format!(
+            "the state belongs to guid {}, this FMU is {}",
+            header.guid,
+            M::DESCRIPTION.guid
+        ));
+    }
+    if header.format_version != FORMAT_VERSION {
+        return Err(format!(
+            "state format version {} is not supported (this FMU reads version {FORMAT_VERSION})",
+            header.format_version
+        ));
+    }
+    let (snapshot, tail): (Snapshot<M>, &[u8]) =
+        postcard::take_from_bytes(rest).map_err(|e| format!("corrupt serialized state: {e}"))?;
+    if !tail.is_empty() {
+        return Err(format!(
+            "corrupt serialized state: {} trailing bytes",
+            tail.len()
+        ));
+    }
+    Ok(snapshot)
+}

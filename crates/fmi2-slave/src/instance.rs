@@ -1,0 +1,340 @@
+//! One FMU instance: the state machine, the checks every call needs, and value-reference
+//! dispatch to the model. Safe Rust only; api.rs turns C pointers into the slices used here
+//! and checks the state machine (`api::call`) before any method here runs.
+
+use super::description::{Causality, VarType, Variability, Variable};
+use super::logger::{CATEGORY_CALLS, Level, Logger};
+use super::model::{Fmi2Model, StepOutcome};
+use super::state_machine::{Call, MachineState};
+use super::value_type::FmiType;
+use serde::{Deserialize, Serialize};
+
+/// An error of an FMI call: logged as "<function>: <message>", returned as fmi2Error (the
+/// instance then goes to the error state) or, for `fatal`, fmi2Fatal.
+#[derive(Debug)]
+pub struct Fault {
+    pub message: String,
+    pub fatal: bool,
+}
+
+impl Fault {
+    pub fn error(message: impl Into<String>) -> Self {
+        Fault {
+            message: message.into(),
+            fatal: false,
+        }
+    }
+}
+
+impl From<String> for Fault {
+    fn from(message: String) -> Self {
+        Fault::error(message)
+    }
+}
+
+pub type CallResult<T = ()> = Result<T, Fault>;
+
+/// Relative tolerance for "the communication point equals the end of the last step".
+pub const TIME_TOLERANCE: f64 = 1e-9;
+
+/// What of an instance an FMU state holds: the model and the simulation clock.
+#[derive(Clone, Serialize, Deserialize)]
+pub struct Snapshot<M> {
+    pub machine: MachineState,
+    pub time: f64,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    pub terminated: bool,
+    pub model: M,
+}
+
+pub struct Instance<M: Fmi2Model> {
+    pub logger: Logger,
+    pub machine: MachineState,
+    pub time: f64,
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    pub terminated: bool,
+    pub model: M,
+    /// Keeps the strings returned by fmi2GetString alive until the next call.
+    pub string_buffer: Vec<std::ffi::CString>,
+}
+
+impl<M: Fmi2Model> Instance<M> {
+    pub fn new(logger: Logger) -> Result<Self, (Logger, String)> {
+        let model = match fresh_model::<M>() {
+            Ok(m) => m,
+            Err(e) => return Err((logger, e)),
+        };
+        Ok(Instance {
+            logger,
+            machine: MachineState::Instantiated,
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            terminated: false,
+            model,
+            string_buffer: Vec::new(),
+        })
+    }
+
+    /// Checks the state machine for `call`.
+    pub fn check_state(&self, call: Call) -> CallResult {
+        if call.is_allowed_in(self.machine) {
+            Ok(())
+        } else {
+            Err(Fault::error(format!(
+                "illegal call sequence (called in state {})",
+                self.machine.name()
+            )))
+        }
+    }
+
+    /// Logs a call when `logCalls` is on.
+    pub fn trace(&self, function: &str, detail: impl FnOnce() -> String) {
+        if self.logger.is_enabled(CATEGORY_CALLS) {
+            self.logger.log(
+                Level::Ok,
+                CATEGORY_CALLS,
+                &format!("{function}({})", detail()),
+            );
+        }
+    }
+
+    /// Logs a fault and applies its state transition (fmi2Error -> error, fmi2Fatal -> fatal).
+    pub fn fail(&mut self, function: &str, fault: &Fault) {
+        let level = if fault.fatal {
+            Level::Fatal
+        } else {
+            Level::Error
+        };
+        self.logger
+            .log(level, "", &format!("{function}: {}", fault.message));
+        self.machine = if fault.fatal {
+            MachineState::Fatal
+        } else {
+            MachineState::Error
+        };
+    }
+
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> CallResult {
+        if !start.is_finite() {
+            return Err(Fault::error(format!(
+                "startTime must be finite, got {start}"
+            )));
+        }
+        if let Some(stop) = stop
+            && !(stop.is_finite() && stop >= start)
+        {
+            return Err(Fault::error(format!(
+                "stopTime {stop} must be finite and >= startTime {start}"
+            )));
+        }
+        if let Some(tol) = tolerance
+            && !(tol.is_finite() && tol > 0.0)
+        {
+            return Err(Fault::error(format!(
+                "tolerance must be finite and > 0, got {tol}"
+            )));
+        }
+        self.start_time = start;
+        self.time = start;
+        self.stop_time = stop;
+        Ok(())
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> CallResult {
+        self.model
+            .enter_initialization(self.start_time, &self.logger)?;
+        self.machine = MachineState::InitializationMode;
+        Ok(())
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> CallResult {
+        self.model.exit_initialization(&self.logger)?;
+        self.machine = MachineState::StepComplete;
+        Ok(())
+    }
+
+    pub fn terminate(&mut self) -> CallResult {
+        self.model.terminate(&self.logger)?;
+        self.machine = MachineState::Terminated;
+        Ok(())
+    }
+
+    pub fn reset(&mut self) -> CallResult {
+        self.model = fresh_model::<M>()?;
+        self.machine = MachineState::Instantiated;
+        self.time = 0.0;
+        self.start_time = 0.0;
+        self.stop_time = None;
+        self.terminated = false;
+        Ok(())
+    }
+
+    fn variable(&self, ty: VarType, vr: u32) -> CallResult<&'static Variable> {
+        M::DESCRIPTION.variable(ty, vr).ok_or_else(|| {
+            Fault::error(format!(
+                "unknown value reference {vr} for type {}",
+                ty.name()
+            ))
+        })
+    }
+
+    /// Whether `var` may be set in the current state (FMI 2.0 section 4.2.4 and the table in
+    /// docs/fmi.md).
+    fn check_settable(&self, var: &Variable) -> CallResult {
+        let what = |reason: &str| {
+            Fault::error(format!(
+                "value reference {} ({}): {reason}",
+                var.vr, var.name
+            ))
+        };
+        if var.variability == Variability::Constant {
+            return Err(what("is a constant and cannot be set"));
+        }
+        match var.causality {
+            Causality::Parameter | Causality::Input => {}
+            Causality::Output => return Err(what("is an output and cannot be set")),
+            Causality::CalculatedParameter => {
+                return Err(what("is a calculated parameter and cannot be set"));
+            }
+            Causality::Local | Causality::Independent => return Err(what("cannot be set")),
+        }
+        if self.machine == MachineState::StepComplete
+            && var.causality == Causality::Parameter
+            && var.variability != Variability::Tunable
+        {
+            return Err(what(
+                "is a fixed parameter and cannot be set after initialization",
+            ));
+        }
+        Ok(())
+    }
+
+    fn check_range(var: &Variable, x: f64) -> CallResult {
+        if !x.is_finite() {
+            return Err(Fault::error(format!(
+                "value reference {} ({}): value {x} is not finite",
+                var.vr, var.name
+            )));
+        }
+        if var.min.is_some_and(|min| x < min) || var.max.is_some_and(|max| x > max) {
+            return Err(Fault::error(format!(
+                "value reference {} ({}): value {x} is outside [{}, {}]",
+                var.vr,
+                var.name,
+                var.min.map_or("-inf".into(), |m| m.to_string()),
+                var.max.map_or("inf".into(), |m| m.to_string())
+            )));
+        }
+        Ok(())
+    }
+
+    fn named(var: &Variable, e: String) -> Fault {
+        Fault::error(format!("value reference {} ({}): {e}", var.vr, var.name))
+    }
+
+    /// fmi2Set<Type>: each value is checked (known reference, settable now, finite and inside
+    /// min/max) before the model sees it. `values` yields the decoded C values lazily (a string
+    /// that is NULL or not UTF-8 is an error there).
+    pub fn set<T: FmiType>(
+        &mut self,
+        vrs: &[u32],
+        values: impl IntoIterator<Item = CallResult<T::Value>>,
+    ) -> CallResult {
+        for (&vr, x) in vrs.iter().zip(values) {
+            let var = self.variable(T::TYPE, vr)?;
+            self.check_settable(var)?;
+            let x = x?;
+            if let Some(number) = T::as_number(&x) {
+                Self::check_range(var, number)?;
+            }
+            T::model_set(&mut self.model, vr, x).map_err(|e| Self::named(var, e))?;
+        }
+        Ok(())
+    }
+
+    /// fmi2Get<Type> into `out` (as long as `vrs`).
+    pub fn get<T: FmiType>(&mut self, vrs: &[u32], out: &mut [T::C]) -> CallResult {
+        self.string_buffer.clear();
+        for (&vr, slot) in vrs.iter().zip(out) {
+            let var = self.variable(T::TYPE, vr)?;
+            let value = T::model_get(&mut self.model, vr).map_err(|e| Self::named(var, e))?;
+            *slot = T::encode(value, &mut self.string_buffer);
+        }
+        Ok(())
+    }
+
+    pub fn do_step(&mut self, t: f64, h: f64) -> CallResult<StepOutcome> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(Fault::error(format!(
+                "communicationStepSize must be finite and > 0, got {h}"
+            )));
+        }
+        let tol = TIME_TOLERANCE * self.time.abs().max(h).max(1.0);
+        if !t.is_finite() || (t - self.time).abs() > tol {
+            return Err(Fault::error(format!(
+                "currentCommunicationPoint {t} does not match the end of the last step {} (tolerance {tol:e})",
+                self.time
+            )));
+        }
+        if let Some(stop) = self.stop_time
+            && t + h > stop + TIME_TOLERANCE * stop.abs().max(1.0)
+        {
+            return Err(Fault::error(format!(
+                "step to {} would pass stopTime {stop}",
+                t + h
+            )));
+        }
+        let outcome = self.model.do_step(t, h, &self.logger)?;
+        self.time = t + h;
+        self.machine = MachineState::StepComplete;
+        Ok(outcome)
+    }
+
+    pub fn snapshot(&self) -> Snapshot<M> {
+        Snapshot {
+            machine: self.machine,
+            time: self.time,
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            terminated: self.terminated,
+            model: self.model.clone(),
+        }
+    }
+
+    pub fn restore(&mut self, s: Snapshot<M>) {
+        self.machine = s.machine;
+        self.time = s.time;
+        self.start_time = s.start_time;
+        self.stop_time = s.stop_time;
+        self.terminated = s.terminated;
+        self.model = s.model;
+    }
+}
+
+/// A new model with every start value of the XML applied through the model's setters.
+pub fn fresh_model<M: Fmi2Model>() -> Result<M, String> {
+    use super::description::Start;
+    let mut m = M::new();
+    for v in M::DESCRIPTION.variables {
+        if !matches!(v.causality, Causality::Parameter | Causality::Input) {
+            continue;
+        }
+        let r = match v.start {
+            Start::Real(x) => m.set_real(v.vr, x),
+            Start::Integer(x) => m.set_integer(v.vr, x),
+            Start::Boolean(x) => m.set_boolean(v.vr, x),
+            Start::String(x) => m.set_string(v.vr, x),
+            Start::None => Ok(()),
+        };
+        r.map_err(|e| format!("start value of {} rejected by the model: {e}", v.name))?;
+    }
+    Ok(m)
+}

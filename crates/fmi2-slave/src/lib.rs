@@ -1,0 +1,65 @@
+//! A generic FMI 2.0 Co-Simulation slave layer, written once for every FMU of the project
+//! (FMI 2.0.4, chapters 2 and 4; the project's notes are in docs/fmi.md). A model implements
+//! [`Fmi2Model`] against the variable table that `fmi2-codegen` generates from its
+//! modelDescription.xml; its cdylib calls [`export_fmi2!`]. Nothing here knows what the model
+//! simulates.
+//!
+//! All `unsafe` code of the project's slave side lives in this crate (`api`, `logger`), each
+//! block with the reason it is sound (`clippy::undocumented_unsafe_blocks` is denied).
+
+pub mod api;
+pub mod description;
+pub mod export;
+pub mod fmu_state;
+pub mod instance;
+pub mod logger;
+pub mod model;
+pub mod state_machine;
+pub mod value_type;
+
+#[cfg(feature = "conformance")]
+pub mod conformance;
+pub mod sys;
+
+pub use description::ModelDescription;
+pub use logger::Logger;
+pub use model::{Fmi2Model, ModelResult, StepOutcome};
+
+/// Every FMI 2.0 common and Co-Simulation function: what an FMU of this project exports and what
+/// an importer (fmpy among them) binds.
+pub const ENTRY_POINTS: &[&str] = &[
+    "fmi2GetTypesPlatform",
+    "fmi2GetVersion",
+    "fmi2SetDebugLogging",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
+];

@@ -1,0 +1,158 @@
+//! Logging through the importer's fmi2CallbackLogger (FMI 2.0.4 section 2.1.5; docs/fmi.md, "Errors and
+//! logging"). The text always goes through a "%s" format (never as the format itself), '#'
+//! is escaped as "##" (importers expand #r12# value references), only declared categories
+//! are used, and errors are always reported.
+//!
+//! Category switches: at fmi2Instantiate every declared category is on except `logCalls`,
+//! which follows `loggingOn`. fmi2SetDebugLogging(on, 0, NULL) switches all categories;
+//! with a list it switches the named ones. `logStatusError` cannot be switched off.
+
+use super::sys;
+use std::ffi::{CString, c_char};
+
+pub const CATEGORY_ERROR: &str = "logStatusError";
+pub const CATEGORY_WARNING: &str = "logStatusWarning";
+pub const CATEGORY_CALLS: &str = "logCalls";
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Level {
+    Ok,
+    Warning,
+    Error,
+    Fatal,
+}
+
+impl Level {
+    fn status(self) -> sys::fmi2Status {
+        match self {
+            Level::Ok => sys::fmi2Status_fmi2OK,
+            Level::Warning => sys::fmi2Status_fmi2Warning,
+            Level::Error => sys::fmi2Status_fmi2Error,
+            Level::Fatal => sys::fmi2Status_fmi2Fatal,
+        }
+    }
+}
+
+pub struct Logger {
+    callback: sys::fmi2CallbackLogger,
+    environment: sys::fmi2ComponentEnvironment,
+    instance_name: CString,
+    categories: &'static [&'static str],
+    category_names: Vec<CString>,
+    enabled: Vec<bool>,
+}
+
+// SAFETY: the environment pointer belongs to the importer, which calls us from one thread at a time
+// per instance (FMI 2.0); the logger itself holds no shared mutable state.
+unsafe impl Send for Logger {}
+
+impl Logger {
+    pub fn new(
+        callback: sys::fmi2CallbackLogger,
+        environment: sys::fmi2ComponentEnvironment,
+        instance_name: CString,
+        categories: &'static [&'static str],
+        logging_on: bool,
+    ) -> Self {
+        let category_names = categories
+            .iter()
+            .map(|c| CString::new(*c).unwrap_or_default())
+            .collect();
+        let enabled = categories
+            .iter()
+            .map(|c| *c != CATEGORY_CALLS || logging_on)
+            .collect();
+        Logger {
+            callback,
+            environment,
+            instance_name,
+            categories,
+            category_names,
+            enabled,
+        }
+    }
+
+    fn index(&self, category: &str) -> Option<usize> {
+        self.categories.iter().position(|c| *c == category)
+    }
+
+    pub fn is_enabled(&self, category: &str) -> bool {
+        self.index(category).is_some_and(|i| self.enabled[i])
+    }
+
+    /// fmi2SetDebugLogging. Unknown category names are an error naming the category.
+    pub fn set_debug_logging(&mut self, on: bool, names: &[String]) -> Result<(), String> {
+        if names.is_empty() {
+            self.enabled.iter_mut().for_each(|e| *e = on);
+        } else {
+            for n in names {
+                let i = self.index(n).ok_or_else(|| {
+                    format!(
+                        "unknown log category \"{n}\" (declared: {})",
+                        self.categories.join(", ")
+                    )
+                })?;
+                self.enabled[i] = on;
+            }
+        }
+        if let Some(i) = self.index(CATEGORY_ERROR) {
+            self.enabled[i] = true;
+        }
+        Ok(())
+    }
+
+    /// Sends a message in a declared category. Errors and fatal errors go out always, in
+    /// `logStatusError`; anything else only when its category is switched on.
+    pub fn log(&self, level: Level, category: &str, message: &str) {
+        let category = if matches!(level, Level::Error | Level::Fatal) {
+            CATEGORY_ERROR
+        } else {
+            category
+        };
+        let Some(i) = self.index(category) else {
+            // A model asked for an undeclared category: report under warnings instead.
+            if category != CATEGORY_WARNING {
+                self.log(
+                    level,
+                    CATEGORY_WARNING,
+                    &format!("[undeclared category {category}] {message}"),
+                );
+            }
+            return;
+        };
+        if !(self.enabled[i] || matches!(level, Level::Error | Level::Fatal)) {
+            return;
+        }
+        let Some(callback) = self.callback else {
+            return;
+        };
+        let escaped = message.replace('#', "##").replace('\0', "\\0");
+        let text = CString::new(escaped).unwrap_or_default();
+        // SAFETY: the callback comes from the importer's fmi2CallbackFunctions; every pointer
+        // passed is a valid NUL-terminated string that outlives the call, and the message is
+        // passed as the argument of a "%s" format.
+        unsafe {
+            callback(
+                self.environment,
+                self.instance_name.as_ptr(),
+                level.status(),
+                self.category_names[i].as_ptr(),
+                c"%s".as_ptr() as *const c_char,
+                text.as_ptr(),
+            );
+        }
+    }
+
+    /// An informational message (status fmi2OK) in a declared category.
+    pub fn info(&self, category: &str, message: &str) {
+        self.log(Level::Ok, category, message);
+    }
+
+    pub fn warning(&self, category: &str, message: &str) {
+        self.log(Level::Warning, category, message);
+    }
+
+    pub fn error(&self, message: &str) {
+        self.log(Level::Error, CATEGORY_ERROR, message);
+    }
+}

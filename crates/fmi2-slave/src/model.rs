@@ -1,0 +1,71 @@
+//! What a model implements to become an FMI 2.0 Co-Simulation slave. The generic layer
+//! (instance.rs, api.rs) owns the state machine, the argument checks and the logging; a
+//! model only sees value references it declared in its XML, already checked for causality,
+//! variability, range and finiteness.
+
+use super::description::ModelDescription;
+use super::logger::Logger;
+use serde::{Serialize, de::DeserializeOwned};
+
+/// How a step ended, when it did not fail.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StepOutcome {
+    Ok,
+    /// Completed, but something worth a warning happened (already logged by the model).
+    Warning,
+}
+
+/// A model error: the layer logs it with the function name and returns fmi2Error.
+pub type ModelResult<T> = Result<T, String>;
+
+pub trait Fmi2Model: Clone + Serialize + DeserializeOwned + Send + 'static {
+    /// The variable table generated from the model's XML by build.rs.
+    const DESCRIPTION: ModelDescription;
+
+    /// A fresh model. The layer applies every declared start value through the setters right
+    /// after (at fmi2Instantiate and fmi2Reset), so start values live only in the XML.
+    fn new() -> Self;
+
+    fn get_real(&mut self, vr: u32) -> ModelResult<f64>;
+    fn set_real(&mut self, vr: u32, value: f64) -> ModelResult<()>;
+
+    fn get_integer(&mut self, vr: u32) -> ModelResult<i32> {
+        Err(format!("no Integer variable with value reference {vr}"))
+    }
+    fn set_integer(&mut self, vr: u32, _value: i32) -> ModelResult<()> {
+        Err(format!("no Integer variable with value reference {vr}"))
+    }
+    fn get_boolean(&mut self, vr: u32) -> ModelResult<bool> {
+        Err(format!("no Boolean variable with value reference {vr}"))
+    }
+    fn set_boolean(&mut self, vr: u32, _value: bool) -> ModelResult<()> {
+        Err(format!("no Boolean variable with value reference {vr}"))
+    }
+    fn get_string(&mut self, vr: u32) -> ModelResult<String> {
+        Err(format!("no String variable with value reference {vr}"))
+    }
+    fn set_string(&mut self, vr: u32, _value: &str) -> ModelResult<()> {
+        Err(format!("no String variable with value reference {vr}"))
+    }
+
+    /// fmi2EnterInitializationMode: parameters are final enough to compute initial outputs.
+    /// Parameters may still change until exit; a model recomputes what depends on them.
+    fn enter_initialization(&mut self, start_time: f64, log: &Logger) -> ModelResult<()>;
+
+    /// fmi2ExitInitializationMode: last chance to reject the parameter set.
+    fn exit_initialization(&mut self, log: &Logger) -> ModelResult<()>;
+
+    /// fmi2Terminate: the run is over; a model may log a summary here.
+    fn terminate(&mut self, _log: &Logger) -> ModelResult<()> {
+        Ok(())
+    }
+
+    /// fmi2DoStep from `t` to `t + h` with the inputs set before the call.
+    fn do_step(&mut self, t: f64, h: f64, log: &Logger) -> ModelResult<StepOutcome>;
+
+    /// Called after the model was restored from a serialized FMU state, to rebuild anything
+    /// marked `#[serde(skip)]`. The rebuild must be deterministic (bit-for-bit continuation).
+    fn restored(&mut self) -> ModelResult<()> {
+        Ok(())
+    }
+}

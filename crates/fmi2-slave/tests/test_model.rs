@@ -1,0 +1,269 @@
+//! A tiny model for the layer's own tests: an integrator x' = k (u - x), y = gain x, with one
+//! variable of each kind the suite probes (input, fixed and tunable parameters, outputs, a
+//! calculated parameter, an Integer, a Boolean and a String), and the whole conformance suite
+//! run against it. Knowing nothing of the arm, it shows the layer alone is conformant.
+
+use fmi2_slave::description::*;
+use fmi2_slave::{Fmi2Model, Logger, ModelResult, StepOutcome};
+use serde::{Deserialize, Serialize};
+
+#[allow(clippy::too_many_arguments)]
+const fn var(
+    name: &'static str,
+    vr: u32,
+    ty: VarType,
+    causality: Causality,
+    variability: Variability,
+    initial: Initial,
+    start: Start,
+    min: Option<f64>,
+    max: Option<f64>,
+) -> Variable {
+    Variable {
+        name,
+        vr,
+        ty,
+        causality,
+        variability,
+        initial,
+        start,
+        min,
+        max,
+        description: "",
+    }
+}
+
+use Causality as C;
+use Initial as In;
+use VarType as T;
+use Variability as V;
+
+const VARS: &[Variable] = &[
+    var(
+        "u",
+        0,
+        T::Real,
+        C::Input,
+        V::Continuous,
+        In::Exact,
+        Start::Real(0.0),
+        Some(-100.0),
+        Some(100.0),
+    ),
+    var(
+        "k",
+        1,
+        T::Real,
+        C::Parameter,
+        V::Fixed,
+        In::Exact,
+        Start::Real(2.0),
+        Some(0.0),
+        None,
+    ),
+    var(
+        "gain",
+        2,
+        T::Real,
+        C::Parameter,
+        V::Tunable,
+        In::Exact,
+        Start::Real(1.0),
+        None,
+        None,
+    ),
+    var(
+        "x",
+        3,
+        T::Real,
+        C::Output,
+        V::Continuous,
+        In::Calculated,
+        Start::None,
+        None,
+        None,
+    ),
+    var(
+        "y",
+        4,
+        T::Real,
+        C::Output,
+        V::Continuous,
+        In::Calculated,
+        Start::None,
+        None,
+        None,
+    ),
+    var(
+        "tau",
+        5,
+        T::Real,
+        C::CalculatedParameter,
+        V::Fixed,
+        In::Calculated,
+        Start::None,
+        None,
+        None,
+    ),
+    var(
+        "order",
+        0,
+        T::Integer,
+        C::Parameter,
+        V::Fixed,
+        In::Exact,
+        Start::Integer(1),
+        Some(1.0),
+        Some(3.0),
+    ),
+    var(
+        "positive",
+        0,
+        T::Boolean,
+        C::Output,
+        V::Discrete,
+        In::Calculated,
+        Start::None,
+        None,
+        None,
+    ),
+    var(
+        "label",
+        0,
+        T::String,
+        C::Parameter,
+        V::Fixed,
+        In::Exact,
+        Start::String("tiny"),
+        None,
+        None,
+    ),
+];
+
+fn lookup(ty: VarType, vr: u32) -> Option<&'static Variable> {
+    VARS.iter().find(|v| v.ty == ty && v.vr == vr)
+}
+
+#[derive(Clone, Serialize, Deserialize)]
+pub struct Tiny {
+    u: f64,
+    k: f64,
+    gain: f64,
+    x: f64,
+    order: i32,
+    label: String,
+}
+
+impl Fmi2Model for Tiny {
+    const DESCRIPTION: ModelDescription = ModelDescription {
+        guid: "{tiny-test-model}",
+        model_name: "Tiny",
+        model_identifier: "Tiny",
+        log_categories: &["logStatusError", "logStatusWarning", "logCalls"],
+        variables: VARS,
+        outputs: &[
+            Unknown {
+                index: 4,
+                dependencies: Some(&[]),
+            },
+            Unknown {
+                index: 5,
+                dependencies: Some(&[]),
+            },
+            Unknown {
+                index: 8,
+                dependencies: Some(&[]),
+            },
+        ],
+        initial_unknowns: &[],
+        lookup,
+    };
+    fn new() -> Self {
+        Tiny {
+            u: 0.0,
+            k: 0.0,
+            gain: 0.0,
+            x: 0.0,
+            order: 0,
+            label: String::new(),
+        }
+    }
+    fn get_real(&mut self, vr: u32) -> ModelResult<f64> {
+        Ok(match vr {
+            0 => self.u,
+            1 => self.k,
+            2 => self.gain,
+            3 => self.x,
+            4 => self.gain * self.x,
+            5 => 1.0 / self.k,
+            _ => return Err(format!("no Real {vr}")),
+        })
+    }
+    fn set_real(&mut self, vr: u32, value: f64) -> ModelResult<()> {
+        match vr {
+            0 => self.u = value,
+            1 => self.k = value,
+            2 => self.gain = value,
+            _ => return Err(format!("Real {vr} is not settable")),
+        }
+        Ok(())
+    }
+    fn get_integer(&mut self, _vr: u32) -> ModelResult<i32> {
+        Ok(self.order)
+    }
+    fn set_integer(&mut self, _vr: u32, value: i32) -> ModelResult<()> {
+        self.order = value;
+        Ok(())
+    }
+    fn get_boolean(&mut self, _vr: u32) -> ModelResult<bool> {
+        Ok(self.x > 0.0)
+    }
+    fn get_string(&mut self, _vr: u32) -> ModelResult<String> {
+        Ok(self.label.clone())
+    }
+    fn set_string(&mut self, _vr: u32, value: &str) -> ModelResult<()> {
+        self.label = value.to_string();
+        Ok(())
+    }
+    fn enter_initialization(&mut self, _t: f64, _log: &Logger) -> ModelResult<()> {
+        Ok(())
+    }
+    fn exit_initialization(&mut self, _log: &Logger) -> ModelResult<()> {
+        Ok(())
+    }
+    fn do_step(&mut self, _t: f64, h: f64, _log: &Logger) -> ModelResult<StepOutcome> {
+        // exact solution over the step with u held
+        self.x = self.u + (self.x - self.u) * (-self.k * h).exp();
+        Ok(StepOutcome::Ok)
+    }
+}
+
+fmi2_slave::export_fmi2!(Tiny);
+
+fn target() -> fmi2_slave::conformance::suite::Target {
+    fmi2_slave::conformance::suite::Target {
+        api: fmi2_slave::fmi2_api!(self),
+        description: Tiny::DESCRIPTION,
+        step: 0.01,
+    }
+}
+
+fmi2_slave::conformance_tests!(target());
+
+#[test]
+fn strings_round_trip_through_the_c_abi() {
+    let s = target().slave("strings");
+    let v = [0u32];
+    let value = [c"a # label".as_ptr()];
+    // SAFETY: s.c is live; one vr and one string.
+    let st = unsafe { (s.api.set_string)(s.c, v.as_ptr(), 1, value.as_ptr()) };
+    assert_eq!(st, 0);
+    s.initialize();
+    let mut out = [std::ptr::null()];
+    // SAFETY: as above; the FMU keeps the string alive until the next call.
+    let st = unsafe { (s.api.get_string)(s.c, v.as_ptr(), 1, out.as_mut_ptr()) };
+    assert_eq!(st, 0);
+    // SAFETY: a NUL-terminated string from the FMU, read before the next call.
+    let got = unsafe { std::ffi::CStr::from_ptr(out[0]) };
+    assert_eq!(got.to_str().unwrap(), "a # label");
+}

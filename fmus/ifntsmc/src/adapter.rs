@@ -1,0 +1,463 @@
+//! The controller as an FMI model: maps modelDescription/IFNTSMC.xml onto `ControllerParams`,
+//! `Controller` and its memory, and runs the initialisation checks of
+//! docs/controller.md (alpha < alpha*, 1 < p/v < 2 with p, v odd, Z invertible at the
+//! target, linearised sampled closed loop stable; Pi_B reported).
+//!
+//! Sampling semantics: u (and every other output) is evaluated from the inputs currently set and
+//! the memory of the previous sample, so a master that sets the inputs and then reads u in the
+//! same communication point adds no sample of delay. fmi2DoStep(t, h) stores s(t) and h as the
+//! memory: s_dot at the next point is (s(t + h) - s(t)) / h; at the first point it is 0.
+
+// `!(x < bound)` is deliberate throughout: a NaN must fail the check.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+#![forbid(unsafe_code)]
+
+use crate::description as md;
+use flexarm::arm::{ArmModel, ArmState};
+use flexarm::control::fuzzy;
+use flexarm::control::law::{ControlInputs, ControlOutput, Controller, Memory};
+use flexarm::control::params::{ControllerParams, Method, Switching};
+use flexarm::control::stability::{check_z, eigenvalues, linearised_closed_loop, pi_b};
+use fmi2_slave::{Fmi2Model, Logger, ModelResult, StepOutcome};
+use md::vr::{boolean as b, integer as i, real as r};
+use serde::{Deserialize, Serialize};
+
+/// Figures computed at initialisation (calculated parameters).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Diagnostics {
+    pub alpha_star: f64,
+    pub pib_max_real: f64,
+    pub cl_spectral_radius: f64,
+    pub cl_slowest_rate: f64,
+    pub fuzzy_loop_gain: f64,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ControllerFmu {
+    params: ControllerParams,
+    phi: f64,
+    switching_index: i32,
+    lin_amplitude: f64,
+    check_step: f64,
+    max_internal_step: f64,
+    state: ArmState,
+    yd: [f64; 2],
+    dyd: [f64; 2],
+    ddyd: [f64; 2],
+    memory: Memory,
+    diagnostics: Option<Diagnostics>,
+    #[serde(skip)]
+    controller: Option<Controller>,
+    #[serde(skip)]
+    cache: Option<ControlOutput>,
+}
+
+fn odd_positive(name: &str, x: i32) -> ModelResult<()> {
+    if x > 0 && x % 2 == 1 {
+        Ok(())
+    } else {
+        Err(format!("{name} = {x} must be a positive odd integer"))
+    }
+}
+
+impl ControllerFmu {
+    fn build(&self) -> ModelResult<Controller> {
+        let p = &self.params;
+        let nominal =
+            ArmModel::new(&p.nominal).map_err(|e| format!("nominal model parameter {e}"))?;
+        for j in 0..2 {
+            odd_positive(&format!("p{}", j + 1), p.p[j])?;
+            odd_positive(&format!("v{}", j + 1), p.v[j])?;
+            let ratio = p.p[j] as f64 / p.v[j] as f64;
+            if p.method.uses_ntsm() && !(ratio > 1.0 && ratio < 2.0) {
+                return Err(format!(
+                    "p{0}/v{0} = {1}/{2} = {ratio:.4} must lie in (1, 2)",
+                    j + 1,
+                    p.p[j],
+                    p.v[j]
+                ));
+            }
+        }
+        let alpha_star = nominal.alpha_star();
+        if !(p.alpha < alpha_star) {
+            return Err(format!(
+                "alpha = {} is at or beyond alpha* = {alpha_star:.6} of the nominal model ({} modes): the zero dynamics of y2 are unstable",
+                p.alpha,
+                nominal.n_modes()
+            ));
+        }
+        Ok(Controller::new(p.clone(), nominal))
+    }
+
+    fn ensure_controller(&mut self) -> ModelResult<&Controller> {
+        if self.controller.is_none() {
+            let mut p = self.params.clone();
+            p.switching = match self.switching_index {
+                2 => Switching::BoundaryLayer { phi: self.phi },
+                _ => Switching::Sign,
+            };
+            self.params = p;
+            self.controller = Some(self.build()?);
+        }
+        Ok(self.controller.as_ref().expect("built above"))
+    }
+
+    fn invalidate(&mut self) {
+        self.controller = None;
+        self.cache = None;
+        self.diagnostics = None;
+    }
+
+    fn inputs(&self) -> ControlInputs {
+        ControlInputs {
+            state: self.state,
+            yd: self.yd,
+            dyd: self.dyd,
+            ddyd: self.ddyd,
+        }
+    }
+
+    fn output(&mut self) -> ModelResult<ControlOutput> {
+        if let Some(out) = self.cache {
+            return Ok(out);
+        }
+        let inputs = self.inputs();
+        let memory = self.memory;
+        let out = self.ensure_controller()?.evaluate(&inputs, &memory);
+        self.cache = Some(out);
+        Ok(out)
+    }
+
+    /// The initialisation checks; errors carry the computed value.
+    fn diagnose(&mut self) -> ModelResult<Diagnostics> {
+        if let Some(d) = self.diagnostics {
+            return Ok(d);
+        }
+        let (target, h, amp, hi) = (
+            self.yd,
+            self.check_step,
+            self.lin_amplitude,
+            self.max_internal_step,
+        );
+        let c = self.ensure_controller()?.clone();
+        let z = check_z(&c, target)?;
+        let pib_max_real = eigenvalues(&pi_b(&c, target[1]))
+            .iter()
+            .map(|l| l.re)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let lin = linearised_closed_loop(&c, target, h, hi, amp);
+        if !(lin.spectral_radius < 1.0) {
+            return Err(format!(
+                "the linearised sampled closed loop (nominal plant + {} law, h = {h} s) is unstable at the target y_d = ({}, {}): spectral radius {:.6} (slowest rate {:.4} 1/s); Pi_B max real part {pib_max_real:.4} 1/s",
+                c.params.method.name(),
+                target[0],
+                target[1],
+                lin.spectral_radius,
+                lin.slowest_rate
+            ));
+        }
+        let fuzzy_loop_gain = if c.params.method.uses_fuzzy() {
+            let z_inf = (0..2)
+                .map(|k| z[(k, 0)].abs() + z[(k, 1)].abs())
+                .fold(0.0, f64::max);
+            2.0 * z_inf
+                * fuzzy::max_slope_in_s_dot(&c.params.fuzzy, c.params.method == Method::Ifntsmc)
+        } else {
+            0.0
+        };
+        let d = Diagnostics {
+            alpha_star: c.nominal.alpha_star(),
+            pib_max_real,
+            cl_spectral_radius: lin.spectral_radius,
+            cl_slowest_rate: lin.slowest_rate,
+            fuzzy_loop_gain,
+        };
+        self.diagnostics = Some(d);
+        Ok(d)
+    }
+}
+
+impl Fmi2Model for ControllerFmu {
+    const DESCRIPTION: fmi2_slave::ModelDescription = md::DESCRIPTION;
+
+    fn new() -> Self {
+        ControllerFmu {
+            params: ControllerParams::paper_two_mode(),
+            phi: 0.05,
+            switching_index: 1,
+            lin_amplitude: 1e-4,
+            check_step: 0.002,
+            max_internal_step: 2.5e-4,
+            state: ArmState::at_rest(),
+            yd: [0.0; 2],
+            dyd: [0.0; 2],
+            ddyd: [0.0; 2],
+            memory: Memory::default(),
+            diagnostics: None,
+            controller: None,
+            cache: None,
+        }
+    }
+
+    fn set_real(&mut self, vr: u32, x: f64) -> ModelResult<()> {
+        self.cache = None;
+        let inputs = [(r::THETA1, 0), (r::THETA2, 1), (r::Q1, 2), (r::Q2, 3)];
+        if let Some(&(_, k)) = inputs.iter().find(|(v, _)| *v == vr) {
+            self.state.pos[k] = x;
+            return Ok(());
+        }
+        match vr {
+            r::DTHETA1 => self.state.vel[0] = x,
+            r::DTHETA2 => self.state.vel[1] = x,
+            r::DQ1 => self.state.vel[2] = x,
+            r::DQ2 => self.state.vel[3] = x,
+            r::YD1 => self.yd[0] = x,
+            r::YD2 => self.yd[1] = x,
+            r::DYD1 => self.dyd[0] = x,
+            r::DYD2 => self.dyd[1] = x,
+            r::DDYD1 => self.ddyd[0] = x,
+            r::DDYD2 => self.ddyd[1] = x,
+            _ => {
+                let p = &mut self.params;
+                let n = &mut p.nominal;
+                match vr {
+                    r::ALPHA => p.alpha = x,
+                    r::BETA1 => p.beta[0] = x,
+                    r::BETA2 => p.beta[1] = x,
+                    r::KS1 => p.ks[0] = x,
+                    r::KS2 => p.ks[1] = x,
+                    r::EPS => p.eps = x,
+                    r::C1 => p.c[0] = x,
+                    r::C2 => p.c[1] = x,
+                    r::KQ11 => p.kq[(0, 0)] = x,
+                    r::KQ12 => p.kq[(0, 1)] = x,
+                    r::KQ21 => p.kq[(1, 0)] = x,
+                    r::KQ22 => p.kq[(1, 1)] = x,
+                    r::KQD11 => p.kqd[(0, 0)] = x,
+                    r::KQD12 => p.kqd[(0, 1)] = x,
+                    r::KQD21 => p.kqd[(1, 0)] = x,
+                    r::KQD22 => p.kqd[(1, 1)] = x,
+                    r::FZ_DS => p.fuzzy.d_s = positive("fz_Ds", x)?,
+                    r::FZ_DSD => p.fuzzy.d_sd = positive("fz_Dsd", x)?,
+                    r::FZ_Y => p.fuzzy.y = x,
+                    r::VU_TAU => {
+                        if !(x > 0.0 && x < 1.0) {
+                            return Err(format!("vu_tau must lie in (0, 1), got {x}"));
+                        }
+                        p.fuzzy.tau = x
+                    }
+                    r::VU_XI => p.fuzzy.xi = positive("vu_xi", x)?,
+                    r::PHI => self.phi = positive("phi", x)?,
+                    r::TORQUE_LIMIT1 => p.torque_limit[0] = positive("torque_limit1", x)?,
+                    r::TORQUE_LIMIT2 => p.torque_limit[1] = positive("torque_limit2", x)?,
+                    r::LIN_AMPLITUDE => self.lin_amplitude = positive("lin_amplitude", x)?,
+                    r::CHECK_STEP => self.check_step = positive("check_step", x)?,
+                    r::MAX_INTERNAL_STEP => {
+                        self.max_internal_step = positive("max_internal_step", x)?
+                    }
+                    r::L1 => n.l1 = positive("L1", x)?,
+                    r::L2 => n.l2 = positive("L2", x)?,
+                    r::J1 => n.j1 = x,
+                    r::M_HUB => n.m_hub = x,
+                    r::J_HUB => n.j_hub = x,
+                    r::RHO => n.rho = positive("rho", x)?,
+                    r::EI => n.ei = positive("EI", x)?,
+                    r::M_TIP => n.m_tip = x,
+                    r::J_TIP => n.j_tip = x,
+                    r::ZETA1 => n.zeta[0] = x,
+                    r::ZETA2 => n.zeta[1] = x,
+                    r::MU1 => n.mu[0] = x,
+                    r::MU2 => n.mu[1] = x,
+                    _ => return Err(format!("value reference {vr} is not settable")),
+                }
+                self.invalidate();
+            }
+        }
+        Ok(())
+    }
+
+    fn get_real(&mut self, vr: u32) -> ModelResult<f64> {
+        let p = &self.params;
+        let n = &p.nominal;
+        let direct = match vr {
+            r::THETA1 => Some(self.state.pos[0]),
+            r::THETA2 => Some(self.state.pos[1]),
+            r::Q1 => Some(self.state.pos[2]),
+            r::Q2 => Some(self.state.pos[3]),
+            r::DTHETA1 => Some(self.state.vel[0]),
+            r::DTHETA2 => Some(self.state.vel[1]),
+            r::DQ1 => Some(self.state.vel[2]),
+            r::DQ2 => Some(self.state.vel[3]),
+            r::YD1 => Some(self.yd[0]),
+            r::YD2 => Some(self.yd[1]),
+            r::DYD1 => Some(self.dyd[0]),
+            r::DYD2 => Some(self.dyd[1]),
+            r::DDYD1 => Some(self.ddyd[0]),
+            r::DDYD2 => Some(self.ddyd[1]),
+            r::ALPHA => Some(p.alpha),
+            r::BETA1 => Some(p.beta[0]),
+            r::BETA2 => Some(p.beta[1]),
+            r::KS1 => Some(p.ks[0]),
+            r::KS2 => Some(p.ks[1]),
+            r::EPS => Some(p.eps),
+            r::C1 => Some(p.c[0]),
+            r::C2 => Some(p.c[1]),
+            r::KQ11 => Some(p.kq[(0, 0)]),
+            r::KQ12 => Some(p.kq[(0, 1)]),
+            r::KQ21 => Some(p.kq[(1, 0)]),
+            r::KQ22 => Some(p.kq[(1, 1)]),
+            r::KQD11 => Some(p.kqd[(0, 0)]),
+            r::KQD12 => Some(p.kqd[(0, 1)]),
+            r::KQD21 => Some(p.kqd[(1, 0)]),
+            r::KQD22 => Some(p.kqd[(1, 1)]),
+            r::FZ_DS => Some(p.fuzzy.d_s),
+            r::FZ_DSD => Some(p.fuzzy.d_sd),
+            r::FZ_Y => Some(p.fuzzy.y),
+            r::VU_TAU => Some(p.fuzzy.tau),
+            r::VU_XI => Some(p.fuzzy.xi),
+            r::PHI => Some(self.phi),
+            r::TORQUE_LIMIT1 => Some(p.torque_limit[0]),
+            r::TORQUE_LIMIT2 => Some(p.torque_limit[1]),
+            r::LIN_AMPLITUDE => Some(self.lin_amplitude),
+            r::CHECK_STEP => Some(self.check_step),
+            r::MAX_INTERNAL_STEP => Some(self.max_internal_step),
+            r::L1 => Some(n.l1),
+            r::L2 => Some(n.l2),
+            r::J1 => Some(n.j1),
+            r::M_HUB => Some(n.m_hub),
+            r::J_HUB => Some(n.j_hub),
+            r::RHO => Some(n.rho),
+            r::EI => Some(n.ei),
+            r::M_TIP => Some(n.m_tip),
+            r::J_TIP => Some(n.j_tip),
+            r::ZETA1 => Some(n.zeta[0]),
+            r::ZETA2 => Some(n.zeta[1]),
+            r::MU1 => Some(n.mu[0]),
+            r::MU2 => Some(n.mu[1]),
+            _ => None,
+        };
+        if let Some(v) = direct {
+            return Ok(v);
+        }
+        let diag = |s: &mut Self| s.diagnose();
+        Ok(match vr {
+            r::ALPHA_STAR => diag(self)?.alpha_star,
+            r::PIB_MAX_REAL => diag(self)?.pib_max_real,
+            r::CL_SPECTRAL_RADIUS => diag(self)?.cl_spectral_radius,
+            r::CL_SLOWEST_RATE => diag(self)?.cl_slowest_rate,
+            r::FUZZY_LOOP_GAIN => diag(self)?.fuzzy_loop_gain,
+            _ => {
+                let o = self.output()?;
+                match vr {
+                    r::U1 => o.u[0],
+                    r::U2 => o.u[1],
+                    r::S1 => o.s[0],
+                    r::S2 => o.s[1],
+                    r::UM1 => o.u_m[0],
+                    r::UM2 => o.u_m[1],
+                    r::Y1 => o.y[0],
+                    r::Y2 => o.y[1],
+                    r::SDOT1 => o.s_dot[0],
+                    r::SDOT2 => o.s_dot[1],
+                    r::UEX1 => o.u_ex[0],
+                    r::UEX2 => o.u_ex[1],
+                    r::UIN1 => o.u_in[0],
+                    r::UIN2 => o.u_in[1],
+                    _ => return Err(format!("value reference {vr} has no getter")),
+                }
+            }
+        })
+    }
+
+    fn set_integer(&mut self, vr: u32, x: i32) -> ModelResult<()> {
+        let p = &mut self.params;
+        match vr {
+            i::N_MODES => {
+                p.nominal.n_modes =
+                    usize::try_from(x).map_err(|_| format!("n_modes must be 1 or 2, got {x}"))?
+            }
+            i::P1 => p.p[0] = x,
+            i::P2 => p.p[1] = x,
+            i::V1 => p.v[0] = x,
+            i::V2 => p.v[1] = x,
+            i::METHOD => {
+                p.method = Method::from_index(x).ok_or_else(|| format!("method {x} is not 1..4"))?
+            }
+            i::SWITCHING => self.switching_index = x,
+            _ => return Err(format!("value reference {vr} is not settable")),
+        }
+        self.invalidate();
+        Ok(())
+    }
+
+    fn get_integer(&mut self, vr: u32) -> ModelResult<i32> {
+        let p = &self.params;
+        Ok(match vr {
+            i::N_MODES => p.nominal.n_modes as i32,
+            i::P1 => p.p[0],
+            i::P2 => p.p[1],
+            i::V1 => p.v[0],
+            i::V2 => p.v[1],
+            i::METHOD => p.method as i32,
+            i::SWITCHING => self.switching_index,
+            _ => return Err(format!("value reference {vr} has no getter")),
+        })
+    }
+
+    fn get_boolean(&mut self, vr: u32) -> ModelResult<bool> {
+        match vr {
+            b::LAW_INVALID => Ok(self.output()?.invalid),
+            _ => Err(format!("value reference {vr} has no getter")),
+        }
+    }
+
+    fn enter_initialization(&mut self, _start_time: f64, _log: &Logger) -> ModelResult<()> {
+        self.ensure_controller().map(|_| ())
+    }
+
+    fn exit_initialization(&mut self, log: &Logger) -> ModelResult<()> {
+        let d = self.diagnose()?;
+        log.log(
+            fmi2_slave::logger::Level::Ok,
+            fmi2_slave::logger::CATEGORY_CALLS,
+            &format!(
+                "initialised {}: alpha* = {:.4}, Pi_B max Re = {:.4} 1/s, closed-loop spectral radius {:.6} (slowest {:.4} 1/s), fuzzy loop gain bound {:.3}",
+                self.params.method.name(),
+                d.alpha_star,
+                d.pib_max_real,
+                d.cl_spectral_radius,
+                d.cl_slowest_rate,
+                d.fuzzy_loop_gain
+            ),
+        );
+        Ok(())
+    }
+
+    fn do_step(&mut self, _t: f64, h: f64, log: &Logger) -> ModelResult<StepOutcome> {
+        let out = self.output()?;
+        self.memory = Controller::commit(&out, h);
+        self.cache = None;
+        if out.invalid {
+            log.warning(
+                fmi2_slave::logger::CATEGORY_WARNING,
+                "the unsaturated torque was not finite; u was set to 0",
+            );
+            return Ok(StepOutcome::Warning);
+        }
+        Ok(StepOutcome::Ok)
+    }
+
+    fn restored(&mut self) -> ModelResult<()> {
+        self.controller = None;
+        self.cache = None;
+        self.ensure_controller().map(|_| ())
+    }
+}
+
+fn positive(name: &str, x: f64) -> ModelResult<f64> {
+    if x > 0.0 {
+        Ok(x)
+    } else {
+        Err(format!("{name} must be > 0, got {x}"))
+    }
+}

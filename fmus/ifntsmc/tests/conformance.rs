@@ -1,0 +1,14 @@
+//! The layer's FMI 2.0 conformance suite (state table for every entry point, bad input,
+//! FMU state, threads, ...) run against IFNTSMC.fmu through its C entry points.
+
+use fmi2_slave::conformance::suite::Target;
+
+fn target() -> Target {
+    Target {
+        api: fmi2_slave::fmi2_api!(ifntsmc),
+        description: ifntsmc::description::DESCRIPTION,
+        step: 0.002,
+    }
+}
+
+fmi2_slave::conformance_tests!(target());

@@ -1,0 +1,342 @@
+//! The arm as an FMI model: maps the value references of modelDescription/RigidFlexibleArm.xml
+//! onto `ArmParams`, `ArmModel` and `ArmRun`. The FMI mechanics (state machine, checks,
+//! logging, FMU state) are in `fmi2_slave`; this file only says what each variable means.
+#![forbid(unsafe_code)]
+
+use crate::description as md;
+use flexarm::arm::dynamics::{ArmModel, ArmState};
+use flexarm::arm::params::ArmParams;
+use flexarm::arm::simulator::ArmRun;
+use flexarm::arm::validity::{ValidityEvent, ValidityLimit};
+use fmi2_slave::{Fmi2Model, Logger, ModelResult, StepOutcome};
+use md::vr::{boolean as b, integer as i, real as r};
+use serde::{Deserialize, Serialize};
+
+const CATEGORY_VALIDITY: &str = "logValidity";
+
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ArmFmu {
+    params: ArmParams,
+    /// Output-redefinition parameter of y2 (tunable).
+    alpha: f64,
+    thickness: f64,
+    gauge_x: [f64; 2],
+    initial: ArmState,
+    max_internal_step: f64,
+    deflection_limit: f64,
+    validity_hold_time: f64,
+    /// Inputs u and d, held over a communication step.
+    u: [f64; 2],
+    d: [f64; 2],
+    /// Time-dependent part; None until the parameters are final enough to build it.
+    run: Option<ArmRun>,
+    /// Derived from `params`; rebuilt after deserialization (deterministic).
+    #[serde(skip)]
+    model: Option<ArmModel>,
+}
+
+impl ArmFmu {
+    /// Builds the model and the run from the current parameters if they are not built yet.
+    fn ensure_ready(&mut self) -> ModelResult<(&ArmModel, &ArmRun)> {
+        if self.model.is_none() {
+            self.run = None;
+            self.model = Some(self.build_model()?);
+        }
+        let model = self.model.as_ref().expect("built above");
+        if self.run.is_none() {
+            let mut run = ArmRun::new(model, self.initial, self.deflection_limit);
+            run.validity.hold_time = self.validity_hold_time;
+            self.run = Some(run);
+        }
+        Ok((model, self.run.as_ref().expect("built above")))
+    }
+
+    fn build_model(&self) -> ModelResult<ArmModel> {
+        let model = ArmModel::new(&self.params).map_err(|e| format!("parameter {e}"))?;
+        for (k, &x) in self.gauge_x.iter().enumerate() {
+            if !(0.0..=self.params.l2).contains(&x) {
+                return Err(format!(
+                    "parameter gauge{}_x = {x} m lies outside link 2 [0, L2 = {}]",
+                    k + 1,
+                    self.params.l2
+                ));
+            }
+        }
+        if self.params.n_modes < 2 && (self.initial.pos[3] != 0.0 || self.initial.vel[3] != 0.0) {
+            return Err(format!(
+                "parameters q2_0 = {} and dq2_0 = {} must be 0 when n_modes = 1",
+                self.initial.pos[3], self.initial.vel[3]
+            ));
+        }
+        Ok(model)
+    }
+
+    /// A parameter that the model depends on changed: rebuild lazily.
+    fn invalidate(&mut self) {
+        self.model = None;
+        self.run = None;
+    }
+
+    /// The start of an episode outside the validity domain (its end is not logged: the
+    /// summary at fmi2Terminate says how long the run spent outside).
+    fn log_entry(log: &Logger, e: &ValidityEvent, omega_soft: f64, bound: f64, hold: f64) {
+        let text = match e.limit {
+            ValidityLimit::Softening => format!(
+                "t = {:.6} s: |dtheta1 + dtheta2| reached {:.3} x omega_soft = {omega_soft:.4} rad/s; beyond it the model (no geometric stiffening) predicts a spurious centrifugal-softening instability (further crossings within {hold} s are not reported again)",
+                e.time, e.ratio
+            ),
+            ValidityLimit::Deflection => format!(
+                "t = {:.6} s: |w_tip| reached {:.3} x the small-deflection bound {bound:.4} m; results beyond it are outside the model's assumptions (further crossings within {hold} s are not reported again)",
+                e.time, e.ratio
+            ),
+        };
+        log.warning(CATEGORY_VALIDITY, &text);
+    }
+}
+
+fn positive(name: &str, x: f64) -> ModelResult<f64> {
+    if x > 0.0 {
+        Ok(x)
+    } else {
+        Err(format!(
+            "{name} must be > 0 (not physical otherwise), got {x}"
+        ))
+    }
+}
+
+impl Fmi2Model for ArmFmu {
+    const DESCRIPTION: fmi2_slave::ModelDescription = md::DESCRIPTION;
+
+    fn new() -> Self {
+        ArmFmu {
+            params: ArmParams::set_a(),
+            alpha: 0.0,
+            thickness: 0.0,
+            gauge_x: [0.0; 2],
+            initial: ArmState::at_rest(),
+            max_internal_step: 2.5e-4,
+            deflection_limit: 0.1,
+            validity_hold_time: 0.5,
+            u: [0.0; 2],
+            d: [0.0; 2],
+            run: None,
+            model: None,
+        }
+    }
+
+    fn set_real(&mut self, vr: u32, x: f64) -> ModelResult<()> {
+        let p = &mut self.params;
+        match vr {
+            r::U1 => self.u[0] = x,
+            r::U2 => self.u[1] = x,
+            r::D1 => self.d[0] = x,
+            r::D2 => self.d[1] = x,
+            r::ALPHA => self.alpha = x,
+            _ => {
+                match vr {
+                    r::L1 => p.l1 = positive("L1", x)?,
+                    r::L2 => p.l2 = positive("L2", x)?,
+                    r::J1 => p.j1 = x,
+                    r::M_HUB => p.m_hub = x,
+                    r::J_HUB => p.j_hub = x,
+                    r::RHO => p.rho = positive("rho", x)?,
+                    r::EI => p.ei = positive("EI", x)?,
+                    r::M_TIP => p.m_tip = x,
+                    r::J_TIP => p.j_tip = x,
+                    r::ZETA1 => p.zeta[0] = x,
+                    r::ZETA2 => p.zeta[1] = x,
+                    r::MU1 => p.mu[0] = x,
+                    r::MU2 => p.mu[1] = x,
+                    r::THICKNESS => self.thickness = x,
+                    r::GAUGE1_X => self.gauge_x[0] = x,
+                    r::GAUGE2_X => self.gauge_x[1] = x,
+                    r::THETA1_0 => self.initial.pos[0] = x,
+                    r::THETA2_0 => self.initial.pos[1] = x,
+                    r::Q1_0 => self.initial.pos[2] = x,
+                    r::Q2_0 => self.initial.pos[3] = x,
+                    r::DTHETA1_0 => self.initial.vel[0] = x,
+                    r::DTHETA2_0 => self.initial.vel[1] = x,
+                    r::DQ1_0 => self.initial.vel[2] = x,
+                    r::DQ2_0 => self.initial.vel[3] = x,
+                    r::MAX_INTERNAL_STEP => {
+                        self.max_internal_step = positive("max_internal_step", x)?
+                    }
+                    r::DEFLECTION_LIMIT => self.deflection_limit = positive("deflection_limit", x)?,
+                    r::VALIDITY_HOLD_TIME => self.validity_hold_time = x,
+                    _ => return Err(format!("value reference {vr} is not settable")),
+                }
+                self.invalidate();
+            }
+        }
+        Ok(())
+    }
+
+    fn get_real(&mut self, vr: u32) -> ModelResult<f64> {
+        let p = &self.params;
+        // Parameters and inputs first: they need no model.
+        let value = match vr {
+            r::U1 => Some(self.u[0]),
+            r::U2 => Some(self.u[1]),
+            r::D1 => Some(self.d[0]),
+            r::D2 => Some(self.d[1]),
+            r::L1 => Some(p.l1),
+            r::L2 => Some(p.l2),
+            r::J1 => Some(p.j1),
+            r::M_HUB => Some(p.m_hub),
+            r::J_HUB => Some(p.j_hub),
+            r::RHO => Some(p.rho),
+            r::EI => Some(p.ei),
+            r::M_TIP => Some(p.m_tip),
+            r::J_TIP => Some(p.j_tip),
+            r::ZETA1 => Some(p.zeta[0]),
+            r::ZETA2 => Some(p.zeta[1]),
+            r::MU1 => Some(p.mu[0]),
+            r::MU2 => Some(p.mu[1]),
+            r::ALPHA => Some(self.alpha),
+            r::THICKNESS => Some(self.thickness),
+            r::GAUGE1_X => Some(self.gauge_x[0]),
+            r::GAUGE2_X => Some(self.gauge_x[1]),
+            r::THETA1_0 => Some(self.initial.pos[0]),
+            r::THETA2_0 => Some(self.initial.pos[1]),
+            r::Q1_0 => Some(self.initial.pos[2]),
+            r::Q2_0 => Some(self.initial.pos[3]),
+            r::DTHETA1_0 => Some(self.initial.vel[0]),
+            r::DTHETA2_0 => Some(self.initial.vel[1]),
+            r::DQ1_0 => Some(self.initial.vel[2]),
+            r::DQ2_0 => Some(self.initial.vel[3]),
+            r::MAX_INTERNAL_STEP => Some(self.max_internal_step),
+            r::DEFLECTION_LIMIT => Some(self.deflection_limit),
+            r::VALIDITY_HOLD_TIME => Some(self.validity_hold_time),
+            _ => None,
+        };
+        if let Some(v) = value {
+            return Ok(v);
+        }
+        let (alpha, thickness, gauge_x) = (self.alpha, self.thickness, self.gauge_x);
+        let (model, run) = self.ensure_ready()?;
+        let s = &run.state;
+        let two_pi = 2.0 * std::f64::consts::PI;
+        Ok(match vr {
+            r::THETA1 => s.pos[0],
+            r::THETA2 => s.pos[1],
+            r::DTHETA1 => s.vel[0],
+            r::DTHETA2 => s.vel[1],
+            r::Q1 => s.pos[2],
+            r::Q2 => s.pos[3],
+            r::DQ1 => s.vel[2],
+            r::DQ2 => s.vel[3],
+            r::W_TIP => model.tip_deflection(&s.q()),
+            r::X_TIP => model.tip_position(&s.pos)[0],
+            r::Y_TIP => model.tip_position(&s.pos)[1],
+            r::Y1 => model.redefined_output(&s.pos, alpha)[0],
+            r::Y2 => model.redefined_output(&s.pos, alpha)[1],
+            r::ENERGY => model.energy(s),
+            // strain = (thickness/2) w''(x_g) (spec "What the plant must expose")
+            r::STRAIN1 => 0.5 * thickness * model.curvature(gauge_x[0], &s.q()),
+            r::STRAIN2 => 0.5 * thickness * model.curvature(gauge_x[1], &s.q()),
+            r::WORK_INPUT => run.ledger.work_input,
+            r::ENERGY_DISSIPATED => run.ledger.dissipated,
+            r::OMEGA_RATIO => run.validity.omega_ratio,
+            r::DEFLECTION_RATIO => run.validity.deflection_ratio,
+            r::F1 => model.mode_frequencies()[0] / two_pi,
+            r::F2 => model.mode_frequencies()[1] / two_pi,
+            r::OMEGA_SOFT => run.validity.omega_soft,
+            r::ALPHA_STAR => model.alpha_star(),
+            _ => return Err(format!("value reference {vr} has no getter")),
+        })
+    }
+
+    fn set_integer(&mut self, vr: u32, x: i32) -> ModelResult<()> {
+        match vr {
+            i::N_MODES => {
+                self.params.n_modes =
+                    usize::try_from(x).map_err(|_| format!("n_modes must be 1 or 2, got {x}"))?;
+                self.invalidate();
+                Ok(())
+            }
+            _ => Err(format!("value reference {vr} is not settable")),
+        }
+    }
+
+    fn get_integer(&mut self, vr: u32) -> ModelResult<i32> {
+        match vr {
+            i::N_MODES => Ok(self.params.n_modes as i32),
+            _ => Err(format!("value reference {vr} has no getter")),
+        }
+    }
+
+    fn get_boolean(&mut self, vr: u32) -> ModelResult<bool> {
+        let (_, run) = self.ensure_ready()?;
+        let v = &run.validity;
+        match vr {
+            b::VALIDITY_WARNING => Ok(v.any_exceeded()),
+            b::SOFTENING_EXCEEDED => Ok(v.softening_exceeded),
+            b::DEFLECTION_EXCEEDED => Ok(v.deflection_exceeded),
+            _ => Err(format!("value reference {vr} has no getter")),
+        }
+    }
+
+    fn enter_initialization(&mut self, _start_time: f64, _log: &Logger) -> ModelResult<()> {
+        self.ensure_ready().map(|_| ())
+    }
+
+    fn exit_initialization(&mut self, log: &Logger) -> ModelResult<()> {
+        let (_, run) = self.ensure_ready()?;
+        let v = &run.validity;
+        if v.omega_ratio >= 1.0 || v.deflection_ratio >= 1.0 {
+            log.warning(
+                CATEGORY_VALIDITY,
+                &format!(
+                    "the initial state is outside the validity domain (omega ratio {:.3}, deflection ratio {:.3})",
+                    v.omega_ratio, v.deflection_ratio
+                ),
+            );
+        }
+        Ok(())
+    }
+
+    fn do_step(&mut self, t: f64, h: f64, log: &Logger) -> ModelResult<StepOutcome> {
+        let tau = [self.u[0] + self.d[0], self.u[1] + self.d[1]];
+        let max_step = self.max_internal_step;
+        self.ensure_ready()?;
+        let model = self.model.as_ref().expect("ensured");
+        let run = self.run.as_mut().expect("ensured");
+        let events = run
+            .step(model, tau, h, max_step, t)
+            .map_err(|e| e.to_string())?;
+        let v = &run.validity;
+        for e in events.iter().filter(|e| e.entered) {
+            Self::log_entry(log, e, v.omega_soft, v.deflection_bound, v.hold_time);
+        }
+        Ok(if events.iter().any(|e| e.entered) {
+            StepOutcome::Warning
+        } else {
+            StepOutcome::Ok
+        })
+    }
+
+    fn terminate(&mut self, log: &Logger) -> ModelResult<()> {
+        let Some(run) = &self.run else { return Ok(()) };
+        let v = &run.validity;
+        for (stats, what) in v.stats.iter().zip([
+            format!("omega_soft = {:.4} rad/s", v.omega_soft),
+            format!("the small-deflection bound {:.4} m", v.deflection_bound),
+        ]) {
+            if stats.episodes > 0 {
+                log.info(
+                    CATEGORY_VALIDITY,
+                    &format!(
+                        "validity summary: {what} exceeded in {} episode(s), {:.3} s outside in total, peak ratio {:.3}",
+                        stats.episodes, stats.time_outside, stats.peak_ratio
+                    ),
+                );
+            }
+        }
+        Ok(())
+    }
+
+    fn restored(&mut self) -> ModelResult<()> {
+        self.model = Some(self.build_model()?);
+        Ok(())
+    }
+}

@@ -1,0 +1,140 @@
+//! RigidFlexibleArm through its C entry points agrees with the physics core: XML start values
+//! are set A, a torque run equals `flexarm::arm` bit for bit, the energy ledger closes, and
+//! one mode keeps the padded coordinate at zero.
+
+mod common;
+use common::*;
+
+use flexarm::arm::{ArmModel, ArmParams, ArmRun, ArmState};
+use fmi2_slave::conformance::{OK, assert_error_logged};
+use fmi2_slave::sys::*;
+use rigid_flexible_arm::description::vr;
+
+const OUTPUTS: &[u32] = &[
+    vr::real::THETA1,
+    vr::real::THETA2,
+    vr::real::DTHETA1,
+    vr::real::DTHETA2,
+    vr::real::Q1,
+    vr::real::Q2,
+    vr::real::DQ1,
+    vr::real::DQ2,
+    vr::real::W_TIP,
+    vr::real::ENERGY,
+];
+
+#[test]
+fn xml_start_values_are_parameter_set_a() {
+    let s = slave("starts");
+    assert_eq!(s.setup(0.0), OK);
+    assert_eq!(s.enter_init(), OK);
+    let p = ArmParams::set_a();
+    let pairs = [
+        (vr::real::L1, p.l1),
+        (vr::real::L2, p.l2),
+        (vr::real::J1, p.j1),
+        (vr::real::M_HUB, p.m_hub),
+        (vr::real::J_HUB, p.j_hub),
+        (vr::real::RHO, p.rho),
+        (vr::real::EI, p.ei),
+        (vr::real::M_TIP, p.m_tip),
+        (vr::real::J_TIP, p.j_tip),
+        (vr::real::ZETA1, p.zeta[0]),
+        (vr::real::ZETA2, p.zeta[1]),
+        (vr::real::MU1, p.mu[0]),
+        (vr::real::MU2, p.mu[1]),
+    ];
+    for (r, expected) in pairs {
+        assert_eq!(s.get_real(r).unwrap(), expected, "start value of vr {r}");
+    }
+    // Calculated parameters are available in initialization mode.
+    let f1 = s.get_real(vr::real::F1).unwrap();
+    assert!((f1 - 2.178).abs() < 1e-3, "f1 = {f1}");
+    let alpha_star = s.get_real(vr::real::ALPHA_STAR).unwrap();
+    assert!((alpha_star - 0.99).abs() < 0.005, "alpha* = {alpha_star}");
+}
+
+#[test]
+fn a_torque_run_equals_the_physics_core_bit_for_bit() {
+    let s = slave("core");
+    assert_eq!(s.set_real(vr::real::THETA2_0, 0.2), OK);
+    s.initialize();
+    let model = ArmModel::new(&ArmParams::set_a()).unwrap();
+    let mut init = ArmState::at_rest();
+    init.pos[1] = 0.2;
+    let mut run = ArmRun::new(&model, init, 0.1);
+    let h = 0.002;
+    for k in 0..1000 {
+        let t = k as f64 * h;
+        let u = if t < 0.2 { [0.05, 0.02] } else { [0.0, 0.0] };
+        assert_eq!(s.set_real(vr::real::U1, u[0]), OK);
+        assert_eq!(s.set_real(vr::real::U2, u[1]), OK);
+        assert_eq!(s.do_step(t, h), OK, "{}", s.log.dump());
+        run.step(&model, u, h, 2.5e-4, t).unwrap();
+    }
+    let out = s.get_reals(OUTPUTS);
+    let expected = [
+        run.state.pos[0],
+        run.state.pos[1],
+        run.state.vel[0],
+        run.state.vel[1],
+        run.state.pos[2],
+        run.state.pos[3],
+        run.state.vel[2],
+        run.state.vel[3],
+        model.tip_deflection(&run.state.q()),
+        model.energy(&run.state),
+    ];
+    assert_eq!(out, expected);
+    assert!(out[0] > 0.01, "the torque pulse moved joint 1: {}", out[0]);
+    // energy bookkeeping outputs: H - H0 = W - D
+    let [w, d, e] = [
+        vr::real::WORK_INPUT,
+        vr::real::ENERGY_DISSIPATED,
+        vr::real::ENERGY,
+    ]
+    .map(|r| s.get_real(r).unwrap());
+    assert!(
+        (e - (w - d)).abs() < 1e-9 * w.abs(),
+        "H = {e}, W - D = {}",
+        w - d
+    );
+    let mut t_end = 0.0;
+    assert_eq!(
+        unsafe { (s.api.get_real_status)(s.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t_end) },
+        OK
+    );
+    assert!((t_end - 2.0).abs() < 1e-9);
+}
+
+#[test]
+fn one_mode_keeps_q2_at_zero_and_n_modes_out_of_range_is_an_error() {
+    let s = slave("one-mode");
+    assert_eq!(s.set_integer(vr::integer::N_MODES, 1), OK);
+    s.initialize();
+    assert_eq!(s.set_real(vr::real::U2, 0.1), OK);
+    for k in 0..100 {
+        assert_eq!(s.do_step(k as f64 * 0.002, 0.002), OK);
+    }
+    assert_eq!(s.get_real(vr::real::Q2).unwrap(), 0.0);
+    assert_eq!(s.get_real(vr::real::DQ2).unwrap(), 0.0);
+    assert!(s.get_real(vr::real::Q1).unwrap() != 0.0);
+    for bad in [0, 3, -1] {
+        let s = slave(&format!("n-modes-{bad}"));
+        let st = s.set_integer(vr::integer::N_MODES, bad);
+        assert_error_logged(&s, st, &["fmi2SetInteger", "n_modes", &bad.to_string()]);
+    }
+}
+
+#[test]
+fn reset_returns_to_start_values() {
+    let s = slave("reset");
+    assert_eq!(s.set_real(vr::real::THETA1_0, 0.4), OK);
+    s.initialize();
+    run_steps(&s, 0, 10);
+    assert_eq!(unsafe { (s.api.reset)(s.c) }, OK);
+    s.initialize();
+    assert_eq!(s.get_real(vr::real::THETA1).unwrap(), 0.0);
+    assert_eq!(s.get_real(vr::real::THETA1_0).unwrap(), 0.0);
+    run_steps(&s, 0, 10);
+}

@@ -1,0 +1,194 @@
+//! Time integration of the arm (docs/model.md): energy conservation and balance, the
+//! integrator's order and one-step accuracy, one mode, the sub-step count, and the validity
+//! monitor.
+
+mod common;
+use common::*;
+
+use flexarm::arm::simulator::ArmRun;
+use flexarm::arm::{ArmModel, ArmParams, ArmState};
+
+/// Max |H(t) - H(0)| / H(0) over a free run of `seconds` with RK4 sub-step `h`.
+fn free_run_drift(h: f64, seconds: f64) -> f64 {
+    let m = ArmModel::new(&ArmParams::set_a().undamped()).unwrap();
+    let s0 = excited_state();
+    let h0 = m.energy(&s0);
+    let mut run = ArmRun::new(&m, s0, 0.1);
+    let dt = 0.002;
+    let steps = (seconds / dt).round() as usize;
+    let mut worst: f64 = 0.0;
+    for k in 0..steps {
+        run.step(&m, [0.0, 0.0], dt, h, k as f64 * dt).unwrap();
+        worst = worst.max((m.energy(&run.state) - h0).abs() / h0);
+    }
+    worst
+}
+
+#[test]
+fn free_undamped_energy_drift_is_small_and_falls_at_fourth_order() {
+    let default = free_run_drift(2.5e-4, 10.0);
+    assert!(
+        default < 1e-6,
+        "energy drift with default settings over 10 s: {default:e}"
+    );
+    let coarse = free_run_drift(1e-3, 10.0);
+    let half = free_run_drift(5e-4, 10.0);
+    let order1 = (coarse / half).log2();
+    let order2 = (half / default).log2();
+    println!(
+        "drift: h=1ms {coarse:e}, 0.5ms {half:e}, 0.25ms {default:e}; observed orders {order1:.2}, {order2:.2}"
+    );
+    // RK4's global error is O(h^4) in phase; its error in the energy (amplitude) of an
+    // oscillation is O(h^5). The drift must fall at least at the method's order 4.
+    for order in [order1, order2] {
+        assert!(
+            (3.8..5.5).contains(&order),
+            "observed order {order} (drifts {coarse:e}, {half:e}, {default:e})"
+        );
+    }
+}
+
+#[test]
+fn energy_balance_holds_with_damping_and_input() {
+    let m = set_a();
+    let s0 = excited_state();
+    let mut run = ArmRun::new(&m, s0, 0.1);
+    let h0 = m.energy(&s0);
+    let dt = 0.002;
+    let mut scale: f64 = h0;
+    for k in 0..2500 {
+        let t = k as f64 * dt;
+        let tau = [0.3 * (3.0 * t).sin(), -0.2 * (5.0 * t).cos() + 0.05];
+        run.step(&m, tau, dt, 2.5e-4, t).unwrap();
+        let h = m.energy(&run.state);
+        scale = scale.max(h);
+        let balance = h - h0 - (run.ledger.work_input - run.ledger.dissipated);
+        assert!(
+            balance.abs() < 1e-8 * scale,
+            "t = {t}: H - H0 - (W - D) = {balance:e}"
+        );
+    }
+    assert!(run.ledger.dissipated > 0.0 && run.ledger.work_input.abs() > 1e-3);
+}
+
+#[test]
+fn one_communication_step_is_accurate_to_the_stated_tolerance() {
+    // README: with the default sub-step (0.25 ms) one 2 ms step of set A from an excited
+    // state is within 5e-10 (rad, m, rad/s, m/s) of a 64x finer integration.
+    let m = set_a();
+    let s0 = excited_state();
+    let mut coarse = ArmRun::new(&m, s0, 0.1);
+    let mut fine = ArmRun::new(&m, s0, 0.1);
+    coarse.step(&m, [0.2, -0.1], 0.002, 2.5e-4, 0.0).unwrap();
+    fine.step(&m, [0.2, -0.1], 0.002, 2.5e-4 / 64.0, 0.0)
+        .unwrap();
+    let err = (coarse.state.pos - fine.state.pos)
+        .abs()
+        .max()
+        .max((coarse.state.vel - fine.state.vel).abs().max());
+    println!("one 2 ms step, default sub-step: max state error {err:e}");
+    assert!(err < 5e-10, "state error of one step {err:e}");
+}
+
+#[test]
+fn with_one_mode_the_second_modal_coordinate_stays_exactly_zero() {
+    let mut p = ArmParams::set_a();
+    p.n_modes = 1;
+    let m = ArmModel::new(&p).unwrap();
+    let mut s = excited_state();
+    s.pos[3] = 0.0;
+    s.vel[3] = 0.0;
+    let mut run = ArmRun::new(&m, s, 0.1);
+    for k in 0..500 {
+        run.step(&m, [0.1, 0.1], 0.002, 2.5e-4, k as f64 * 0.002)
+            .unwrap();
+        assert_eq!(run.state.pos[3], 0.0);
+        assert_eq!(run.state.vel[3], 0.0);
+    }
+    assert!(run.state.pos[2] != 0.0);
+}
+
+#[test]
+fn global_state_error_falls_at_fourth_order() {
+    let m = set_a();
+    let run_with = |h: f64| {
+        let mut run = ArmRun::new(&m, excited_state(), 0.1);
+        for k in 0..250 {
+            run.step(&m, [0.2, -0.1], 0.002, h, k as f64 * 0.002)
+                .unwrap();
+        }
+        run.state
+    };
+    let reference = run_with(1e-3 / 32.0);
+    let err = |h: f64| {
+        let s = run_with(h);
+        (s.pos - reference.pos)
+            .abs()
+            .max()
+            .max((s.vel - reference.vel).abs().max())
+    };
+    let (e1, e2) = (err(1e-3), err(5e-4));
+    let order = (e1 / e2).log2();
+    println!("state error after 0.5 s: h=1ms {e1:e}, 0.5ms {e2:e}, order {order:.2}");
+    assert!((3.7..4.4).contains(&order), "observed order {order}");
+}
+
+#[test]
+fn substep_count_tolerates_floating_point_noise_in_the_step() {
+    let model = ArmModel::new(&ArmParams::set_a()).unwrap();
+    // 0.002 / 0.00025 = 8 sub-steps; an importer's time arithmetic may hand over h one ulp
+    // above 0.002 (0.0020000000000000018 was seen), which must not add a ninth.
+    assert_eq!(ArmRun::substeps(&model, 0.002, 2.5e-4), 8);
+    assert_eq!(ArmRun::substeps(&model, 0.002 * (1.0 + 1e-15), 2.5e-4), 8);
+    assert_eq!(ArmRun::substeps(&model, 0.0020000000000000018, 2.5e-4), 8);
+    // a step really longer than 8 sub-steps still gets 9
+    assert_eq!(ArmRun::substeps(&model, 0.002 * (1.0 + 1e-6), 2.5e-4), 9);
+}
+
+#[test]
+fn validity_monitor_flags_fast_spin_and_large_deflection_but_not_a_gentle_run() {
+    let m = set_a();
+    let omega_soft = m.softening_rate();
+    assert!(
+        (13.5..14.5).contains(&omega_soft),
+        "spec: about 14 rad/s, got {omega_soft}"
+    );
+    // gentle: small torque pulse
+    let mut run = ArmRun::new(&m, ArmState::at_rest(), 0.1);
+    let mut events = vec![];
+    for k in 0..1000 {
+        let tau = if k < 50 { [0.1, 0.05] } else { [0.0, 0.0] };
+        events.extend(run.step(&m, tau, 0.002, 2.5e-4, k as f64 * 0.002).unwrap());
+    }
+    assert!(
+        events.is_empty() && !run.validity.any_exceeded(),
+        "gentle run flagged: {events:?}"
+    );
+    // fast spin: strong constant torque on joint 2 spins link 2 past omega_soft
+    let mut run = ArmRun::new(&m, ArmState::at_rest(), 0.1);
+    let mut events = vec![];
+    for k in 0..1000 {
+        events.extend(
+            run.step(&m, [0.0, 2.0], 0.002, 2.5e-4, k as f64 * 0.002)
+                .unwrap(),
+        );
+        if run.validity.softening_exceeded {
+            break;
+        }
+    }
+    assert!(
+        run.validity.softening_exceeded,
+        "omega ratio only {}",
+        run.validity.omega_ratio
+    );
+    assert!(
+        events
+            .iter()
+            .any(|e| e.entered && e.limit == flexarm::arm::validity::ValidityLimit::Softening)
+    );
+    // large deflection: start with w_tip beyond L2/10
+    let mut s = ArmState::at_rest();
+    s.pos[2] = 0.07 / m.ints.phi_tip[0];
+    let run = ArmRun::new(&m, s, 0.1);
+    assert!(run.validity.deflection_exceeded && run.validity.deflection_ratio > 1.0);
+}

@@ -1,0 +1,52 @@
+//! `fmu-cycles LIB.so GUID N`: loads an FMU library with dlopen and runs N cycles of
+//! instantiate / set up / initialise / 10 steps / get, serialize, deserialize and free an FMU
+//! state / free instance, then unloads the library. Run under valgrind or LeakSanitizer by the
+//! leak test (tests/leak-check/tests/leak_check.rs).
+
+use fmi2_slave::conformance::{ERROR, LoadedFmu, OK, Slave};
+use fmi2_slave::sys::*;
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    if args.len() != 4 {
+        eprintln!("usage: fmu-cycles LIB.so GUID N");
+        std::process::exit(2);
+    }
+    let n: usize = args[3].parse().expect("N must be a count");
+    // SAFETY: a library of this project.
+    let fmu = unsafe { LoadedFmu::load(std::path::Path::new(&args[1])) }.unwrap_or_else(|e| {
+        eprintln!("fmu-cycles: {e}");
+        std::process::exit(2)
+    });
+    for k in 0..n {
+        let s = Slave::new(fmu.api, &format!("cycle-{k}"), &args[2]);
+        s.initialize();
+        for i in 0..10 {
+            assert_eq!(s.do_step(i as f64 * 0.002, 0.002), OK);
+        }
+        unsafe {
+            let mut st: fmi2FMUstate = std::ptr::null_mut();
+            assert_eq!((s.api.get_fmu_state)(s.c, &mut st), OK);
+            let mut size = 0;
+            assert_eq!((s.api.serialized_fmu_state_size)(s.c, st, &mut size), OK);
+            let mut buf = vec![0u8; size];
+            assert_eq!(
+                (s.api.serialize_fmu_state)(s.c, st, buf.as_mut_ptr() as *mut fmi2Byte, size),
+                OK
+            );
+            let mut st2: fmi2FMUstate = std::ptr::null_mut();
+            assert_eq!(
+                (s.api.deserialize_fmu_state)(s.c, buf.as_ptr() as *const fmi2Byte, size, &mut st2),
+                OK
+            );
+            assert_eq!((s.api.set_fmu_state)(s.c, st2), OK);
+            assert_eq!((s.api.free_fmu_state)(s.c, &mut st), OK);
+            assert_eq!((s.api.free_fmu_state)(s.c, &mut st2), OK);
+        }
+        // an error path too: its message allocation must not leak either
+        assert_eq!(s.set_real(987_654, 1.0), ERROR);
+        drop(s);
+    }
+    drop(fmu);
+    println!("fmu-cycles: {n} cycles done");
+}

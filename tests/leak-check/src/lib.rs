@@ -1,0 +1,1 @@
+//! Runs `fmu-cycles` (src/bin) under valgrind; see tests/leak_check.rs.

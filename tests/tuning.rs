@@ -1,0 +1,52 @@
+//! The tuning procedure (README, "Tuning") reproduces the controller's defaults and the start
+//! values of modelDescription/IFNTSMC.xml.
+
+use flexarm::control::{ControllerParams, FuzzyParams};
+
+#[test]
+fn the_tuning_procedure_reproduces_the_defaults() {
+    let t = flexarm::control::tuning::tune(&ControllerParams::paper_two_mode()).unwrap();
+    println!("{t:#?}");
+    let p = ControllerParams::paper_two_mode();
+    assert_eq!(p.kq[(1, 0)], t.kq21);
+    assert_eq!(p.kqd[(1, 0)], t.kqd21);
+    assert_eq!(p.c, [t.c; 2]);
+    assert_eq!(
+        p.fuzzy,
+        FuzzyParams {
+            d_s: t.d_s,
+            d_sd: t.d_sd,
+            y: t.y_ifntsmc,
+            tau: t.tau,
+            xi: t.xi
+        }
+    );
+    // and the XML's start values are the same numbers
+    let start = |name: &str| flexarm::declared::ifntsmc::start(name).unwrap();
+    assert_eq!(start("kq21"), t.kq21);
+    assert_eq!(start("kqd21"), t.kqd21);
+    assert_eq!(start("c1"), t.c);
+    assert_eq!(start("c2"), t.c);
+    assert_eq!(start("fz_Ds"), t.d_s);
+    assert_eq!(start("fz_Dsd"), t.d_sd);
+    assert_eq!(start("fz_Y"), t.y_ifntsmc);
+    assert_eq!(start("vu_tau"), t.tau);
+    assert_eq!(start("vu_xi"), t.xi);
+    // the 1-mode set
+    let t1 = flexarm::control::tuning::tune(&ControllerParams::paper_one_mode()).unwrap();
+    let p1 = ControllerParams::paper_one_mode();
+    assert_eq!(
+        (p1.kq[(1, 0)], p1.kqd[(1, 0)], p1.c),
+        (t1.kq21, t1.kqd21, [t1.c; 2])
+    );
+    assert_eq!(
+        p1.fuzzy,
+        FuzzyParams {
+            d_s: t1.d_s,
+            d_sd: t1.d_sd,
+            y: t1.y_ifntsmc,
+            tau: t1.tau,
+            xi: t1.xi
+        }
+    );
+}
