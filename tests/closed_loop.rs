@@ -70,10 +70,19 @@ fn every_method_converges_to_the_step_and_the_tip_vibration_decays() {
                 method.name(),
                 m.final_error[j]
             );
+            // Regression bounds, 10 % above the figures measured on this code (README: SMC
+            // 3.91 / 4.09 s, the NTSM laws 2.07 / 2.72 s); an 8 s run would let anything pass.
+            let bound = match (method, j) {
+                (Method::Smc, 0) => 4.3,
+                (Method::Smc, _) => 4.5,
+                (_, 0) => 2.3,
+                _ => 3.0,
+            };
             assert!(
-                m.settling_time[j] < 8.0,
-                "{}: joint {j} did not settle",
-                method.name()
+                m.settling_time[j] < bound,
+                "{}: joint {j} settles in {} s, bound {bound} s",
+                method.name(),
+                m.settling_time[j]
             );
         }
         let late: Vec<f64> = trace

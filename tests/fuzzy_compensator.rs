@@ -89,3 +89,67 @@ fn fuzzy_map_is_zero_at_the_origin_odd_bounded_and_monotone_within_tolerance() {
     assert!(worst <= tol, "not monotone within {tol}: decrease {worst}");
     assert!(infer_normalised(1.0, 1.0) > 0.5 && infer_normalised(0.5, 0.0) > 0.0);
 }
+
+#[test]
+fn the_fuzzy_map_has_the_analytic_centroids() {
+    // Independent values: single rules fire, so the aggregated output is one triangle (or two
+    // symmetric ones), whose centroid is known in closed form. The 601-point grid of the
+    // implementation approximates them to about 1e-3.
+    // (1, 1): PB x PB -> PB; the PB triangle on [2/3, 1] cut at the universe's edge has its
+    // centroid at 2/3 + (2/3)(1/3) = 8/9.
+    assert!(
+        (infer_normalised(1.0, 1.0) - 8.0 / 9.0).abs() < 2e-3,
+        "{}",
+        infer_normalised(1.0, 1.0)
+    );
+    // (1/3, 0): PS x ZO -> PS, a whole triangle centred at 1/3.
+    assert!(
+        (infer_normalised(1.0 / 3.0, 0.0) - 1.0 / 3.0).abs() < 1e-9,
+        "{}",
+        infer_normalised(1.0 / 3.0, 0.0)
+    );
+    // (1/6, 0): ZO and PS half active -> ZO and PS at height 1/2, symmetric about 1/6.
+    assert!(
+        (infer_normalised(1.0 / 6.0, 0.0) - 1.0 / 6.0).abs() < 1e-9,
+        "{}",
+        infer_normalised(1.0 / 6.0, 0.0)
+    );
+    // (1/3, -1/3): PS x NS -> ZO: zero.
+    assert_eq!(infer_normalised(1.0 / 3.0, -1.0 / 3.0), 0.0);
+    // saturation of the inputs: beyond the universe the map stays at its edge value
+    assert_eq!(infer_normalised(5.0, 7.0), infer_normalised(1.0, 1.0));
+}
+
+#[test]
+fn fixed_and_variable_universes_scale_as_documented() {
+    let f = FuzzyParams {
+        d_s: 0.5,
+        d_sd: 4.0,
+        y: 2.0,
+        tau: 0.3,
+        xi: 0.2,
+    };
+    for (s, sd) in [(0.2, 1.0), (-0.1, 3.0), (0.4, -0.5), (0.7, 6.0)] {
+        // FNTSMC: u_m = Y * F(s / D_s, s_dot / D_sd)
+        let fixed = compensation(s, sd, &f, false);
+        assert_eq!(fixed, f.y * infer_normalised(s / f.d_s, sd / f.d_sd));
+        assert!(fixed != 0.0);
+        // IFNTSMC: inputs contracted by a(x) = min(|x|/D, 1)^tau + xi, output by
+        // b = ((min(|s|/D_s, 1) + min(|s_dot|/D_sd, 1)) / 2)^tau + xi (docs/controller.md),
+        // written out here independently of the implementation.
+        let a = |x: f64, d: f64| (x.abs() / d).min(1.0).powf(f.tau) + f.xi;
+        let b =
+            (((s.abs() / f.d_s).min(1.0) + (sd.abs() / f.d_sd).min(1.0)) / 2.0).powf(f.tau) + f.xi;
+        let expected =
+            b * f.y * infer_normalised(s / (a(s, f.d_s) * f.d_s), sd / (a(sd, f.d_sd) * f.d_sd));
+        let variable = compensation(s, sd, &f, true);
+        assert!(
+            (variable - expected).abs() <= 1e-15 * expected.abs().max(1.0),
+            "{variable} vs {expected}"
+        );
+        assert!(
+            variable != fixed,
+            "the variable universe changes u_m at ({s}, {sd})"
+        );
+    }
+}

@@ -24,6 +24,15 @@ pub struct LoopArgs {
     /// Output CSV.
     #[arg(long, default_value = "out/loop.csv")]
     pub out: PathBuf,
+    /// Override the SMC slope c of both joints (the FMU parameters c1, c2).
+    #[arg(long)]
+    pub c: Option<f64>,
+    /// Override the joint-2 torque gain on the mode-1 rate (the FMU parameter kqd21).
+    #[arg(long)]
+    pub kqd21: Option<f64>,
+    /// Override the fuzzy output universe Y (the FMU parameter fz_Y).
+    #[arg(long)]
+    pub fuzzy_y: Option<f64>,
 }
 
 pub fn method_by_name(name: &str) -> Result<Method> {
@@ -43,6 +52,15 @@ pub fn run(a: &LoopArgs) -> Result<()> {
         n => bail!("--modes must be 1 or 2, got {n}"),
     };
     params.method = method_by_name(&a.method)?;
+    if let Some(c) = a.c {
+        params.c = [c; 2];
+    }
+    if let Some(k) = a.kqd21 {
+        params.kqd[(1, 0)] = k;
+    }
+    if let Some(y) = a.fuzzy_y {
+        params.fuzzy.y = y;
+    }
     let mut plant_params = ArmParams::set_a();
     plant_params.n_modes = a.modes;
     let plant = ArmModel::new(&plant_params).map_err(|e| anyhow::anyhow!("{e}"))?;

@@ -53,4 +53,40 @@ fn compare_writes_the_tables_and_the_plots() {
         );
     }
     assert!(out.join("ifntsmc1.csv").exists());
+
+    // The verdict says what its own numbers say: "holds" exactly when a < b < c.
+    for line in report.lines().filter(|l| l.starts_with("Ordering ")) {
+        for (what, unit) in [("joint-2 settling ", " s)"), ("RMS tip vibration ", " m)")] {
+            let at = line.find(what).unwrap() + what.len();
+            let rest = &line[at..];
+            let holds = rest.starts_with("holds");
+            assert!(holds || rest.starts_with("does NOT hold"), "{line}");
+            let open = rest.find('(').unwrap() + 1;
+            let close = rest.find(unit).unwrap();
+            let v: Vec<f64> = rest[open..close]
+                .split(" / ")
+                .map(|x| x.parse().unwrap())
+                .collect();
+            assert_eq!(holds, v[0] < v[1] && v[1] < v[2], "{line}");
+        }
+    }
+    // A figure of the table recomputed from the run's CSV: RMS of the tip deflection.
+    let csv = std::fs::read_to_string(out.join("smc2.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "plant.w_tip").unwrap();
+    let w: Vec<f64> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(col).unwrap().parse().unwrap())
+        .collect();
+    let rms = (w.iter().map(|x| x * x).sum::<f64>() / w.len() as f64).sqrt();
+    let row = report
+        .lines()
+        .find(|l| l.starts_with("| smc2 | ") && l.contains("e-"))
+        .unwrap();
+    let printed: f64 = row.split('|').nth(4).unwrap().trim().parse().unwrap();
+    assert!(
+        (printed - rms).abs() <= 0.0005 * rms,
+        "table RMS w {printed}, recomputed {rms}"
+    );
 }

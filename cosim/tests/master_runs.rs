@@ -41,7 +41,9 @@ fn jacobi_runs_and_feeds_the_plant_the_previous_samples_torque() {
     let dir = std::env::temp_dir().join(format!("flexarm-master-runs-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let (gs, js) = (dir.join("gs.csv"), dir.join("jacobi.csv"));
-    let sys = ssp("ifntsmc2");
+    // NTSMC: its torque does not depend on the controller's memory, so under Jacobi the
+    // plant's torque at sample k is exactly the controller's torque of sample k - 1.
+    let sys = ssp("ntsmc2");
     let s = sys.to_str().unwrap();
     let vars = "--variables=plant.u1,controller.u1,plant.theta2";
     let (ok, out, err) = run(&[
@@ -80,6 +82,11 @@ fn jacobi_runs_and_feeds_the_plant_the_previous_samples_torque() {
         "initialisation propagates in dependency order for both"
     );
     assert!(ub[1..].iter().zip(&cb[1..]).all(|(p, c)| p != c));
+    assert_eq!(
+        &ub[1..],
+        &cb[..cb.len() - 1],
+        "Jacobi delays the torque by exactly one sample"
+    );
     let (ta, tb) = (column(&a, "plant.theta2"), column(&b, "plant.theta2"));
     assert!(ta.last() != tb.last() && (ta.last().unwrap() - tb.last().unwrap()).abs() < 0.05);
     let (ok, _, err) = run(&["simulate", s, "--ordering", "sideways"]);
@@ -109,6 +116,15 @@ fn real_time_pacing_reports_step_statistics() {
         out.contains("real-time factor 2: ") && out.contains("overruns") && out.contains("p99"),
         "{out}"
     );
+    // 0.2 s simulated at twice real time cannot take less than 0.1 s of wall time (unpaced,
+    // the run takes about 1 ms)
+    let wall: f64 = out
+        .split(" s wall")
+        .next()
+        .and_then(|head| head.rsplit(' ').next())
+        .and_then(|w| w.parse().ok())
+        .unwrap_or_else(|| panic!("no wall time in {out}"));
+    assert!(wall >= 0.099, "paced run took {wall} s");
 }
 
 #[test]

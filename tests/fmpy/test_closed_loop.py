@@ -1,6 +1,6 @@
 """IFNTSMC.fmu in fmpy 0.3.32: validation, and the closed loop RigidFlexibleArm.fmu + IFNTSMC.fmu
 coupled with two FMU2Slave instances at 2 ms, controller outputs propagated before the plant
-steps, matching the in-process Rust loop (`flexarm-cosim loop`) to 1e-9."""
+steps, equal to the in-process Rust loop (`flexarm-cosim loop`) bit for bit."""
 import csv
 import shutil
 import subprocess
@@ -34,13 +34,15 @@ class Slave:
         shutil.rmtree(self.dir, ignore_errors=True)
 
 
-def fmu_loop(plant_path, controller_path, method):
+def fmu_loop(plant_path, controller_path, method, reals=None):
     plant = Slave(plant_path, "plant")
     ctl = Slave(controller_path, "controller")
     for s in (plant, ctl):
         s.fmu.instantiate()
         s.fmu.setupExperiment(startTime=0.0)
     ctl.fmu.setInteger([ctl.vr["method"]], [method])
+    for name, value in (reals or {}).items():
+        ctl.fmu.setReal([ctl.vr[name]], [value])
     for s in (plant, ctl):
         s.fmu.enterInitializationMode()
         s.fmu.exitInitializationMode()
@@ -65,25 +67,36 @@ def fmu_loop(plant_path, controller_path, method):
     return np.array(rows)
 
 
-def rust_loop(binary, method_name, tmp_path):
+def rust_loop(binary, method_name, tmp_path, extra=()):
     out = tmp_path / f"{method_name}.csv"
     subprocess.run([binary, "loop", "--method", method_name, "--duration", str(DURATION),
-                    "--step", str(H), "--out", str(out)], check=True, timeout=300)
+                    "--step", str(H), "--out", str(out), *extra], check=True, timeout=300)
     with open(out) as f:
         reader = csv.DictReader(f)
         return np.array([[float(r[c]) for c in ("time", "theta1", "theta2", "u1", "u2", "w_tip")]
                          for r in reader])
 
 
-@pytest.mark.parametrize("method,name", [(1, "SMC"), (2, "NTSMC"), (3, "FNTSMC"), (4, "IFNTSMC")])
-def test_fmu_pair_in_fmpy_matches_the_in_process_loop(arm_fmu, controller_fmu, cosim_binary,
-                                                       tmp_path, method, name):
-    fmu = fmu_loop(arm_fmu, controller_fmu, method)
-    ref = rust_loop(cosim_binary, name, tmp_path)
+# The FMU pair and the in-process loop run the same code on the same numbers, so they agree
+# bit for bit (the CSV carries shortest round-trip floats): at the defaults and away from them.
+CASES = [
+    (1, "SMC", {}, ()),
+    (2, "NTSMC", {}, ()),
+    (3, "FNTSMC", {}, ()),
+    (4, "IFNTSMC", {}, ()),
+    (1, "SMC", {"c1": 2.5, "c2": 2.5}, ("--c", "2.5")),
+    (4, "IFNTSMC", {"kqd21": 0.5, "fz_Y": 0.3}, ("--kqd21", "0.5", "--fuzzy-y", "0.3")),
+]
+
+
+@pytest.mark.parametrize("method,name,reals,extra", CASES)
+def test_fmu_pair_in_fmpy_equals_the_in_process_loop_bit_for_bit(arm_fmu, controller_fmu, cosim_binary,
+                                                                 tmp_path, method, name, reals, extra):
+    fmu = fmu_loop(arm_fmu, controller_fmu, method, reals)
+    ref = rust_loop(cosim_binary, name, tmp_path, extra)
     assert fmu.shape == ref.shape
     diff = np.abs(fmu - ref)
-    tol = 1e-9 * (1.0 + np.abs(ref))
-    worst = np.unravel_index(np.argmax(diff / tol), diff.shape)
-    assert (diff <= tol).all(), f"{name}: largest deviation {diff[worst]} at row {worst[0]} column {worst[1]}"
+    worst = np.unravel_index(np.argmax(diff), diff.shape)
+    assert (fmu == ref).all(), f"{name} {reals}: largest deviation {diff[worst]} at row {worst[0]} column {worst[1]}"
     # the step converged in this run
     assert abs(fmu[-1, 1] - 0.5) < 5e-3 and abs(fmu[-1, 2] - 0.5) < 5e-3

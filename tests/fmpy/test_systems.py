@@ -1,6 +1,7 @@
-"""The assembled systems (target/ssp/*.ssp) in fmpy 0.3.32 (schema-validated by read_ssd, run by
-simulate_ssp), and the Rust master's result for plant + IFNTSMC against the FMU2Slave loop of
-test_closed_loop.py (same Gauss-Seidel ordering) to 1e-9."""
+"""The assembled systems (target/ssp/*.ssp) in fmpy 0.3.32: every one schema-validated by read_ssd
+and run by simulate_ssp with its parameter bindings applied (simulate_ssp ignores the bindings
+itself; they are passed as its parameter_set), and the Rust master's result for plant + IFNTSMC
+against the FMU2Slave loop of test_closed_loop.py (same Gauss-Seidel ordering), bit for bit."""
 import csv
 import subprocess
 
@@ -9,20 +10,68 @@ import pytest
 from fmpy.ssp.simulation import simulate_ssp
 from fmpy.ssp.ssd import read_ssd
 
+from fmpy import read_model_description
+
+from conftest import FMU_DIR
 from test_closed_loop import DURATION, fmu_loop
 
-SYSTEMS = ["smc2", "ntsmc2", "fntsmc2", "ifntsmc2", "ifntsmc1", "rig-ifntsmc2"]
+
+def _starts(fmu, prefix):
+    return {f"{prefix}.{v.name}": v.start for v in read_model_description(str(FMU_DIR / fmu)).modelVariables
+            if v.causality == "parameter" and v.start is not None}
+
+
+DEFAULT_CONTROLLER = _starts("IFNTSMC.fmu", "controller")
+DEFAULT_PLANT = _starts("RigidFlexibleArm.fmu", "plant")
+
+SYSTEMS = ["smc2", "ntsmc2", "fntsmc2", "ifntsmc2", "ifntsmc1", "smc2-limited", "ntsmc2-limited",
+           "fntsmc2-limited", "ifntsmc2-limited", "rig-ifntsmc2"]
+
+
+class _Parameter:
+    def __init__(self, name, value):
+        self.name, self.value = name, value
+
+
+class _ParameterSet:
+    """What simulate_ssp's parameter_set expects: parameters named component.variable."""
+    def __init__(self, ssd):
+        self.parameters = []
+        for c in ssd.system.elements:
+            for binding in c.parameterBindings:
+                for ps in binding.parameterValues:
+                    self.parameters += [_Parameter(f"{c.name}.{p.name}", p.value) for p in ps.parameters]
+
+
+def test_every_system_source_is_shipped(ssp_dir):
+    import pathlib
+    sources = {p.name for p in (pathlib.Path(__file__).parents[2] / "systems").iterdir()
+               if (p / "SystemStructure.ssd").exists()}
+    assert sources == set(SYSTEMS)
+    assert {p.stem for p in ssp_dir.glob("*.ssp")} == sources
 
 
 @pytest.mark.parametrize("name", SYSTEMS)
-def test_system_validates_and_runs_in_fmpy_simulate_ssp(ssp_dir, name):
+def test_system_validates_and_runs_in_fmpy_simulate_ssp_with_its_parameters(ssp_dir, name):
     path = str(ssp_dir / f"{name}.ssp")
     ssd = read_ssd(path)  # validates SystemStructure.ssd and the .ssv files against the SSP schemas
     assert {c.name for c in ssd.system.elements} == {"plant", "controller"}
-    result = simulate_ssp(path, stop_time=1.0, step_size=0.002)
-    assert len(result) == 500
-    theta = result["plant.theta2"]
-    assert np.isfinite(theta).all() and theta[-1] > 0.1  # the arm moves towards the target
+    params = _ParameterSet(ssd)
+    controller = {p.name: p.value for p in params.parameters if p.name.startswith("controller.")}
+    bound = simulate_ssp(path, stop_time=1.0, step_size=0.002, parameter_set=params)
+    defaults = simulate_ssp(path, stop_time=1.0, step_size=0.002)
+    assert len(bound) == 500
+    theta = bound["plant.theta2"]
+    assert np.isfinite(theta).all()
+    # every system's controller is the default IFNTSMC-2 except where its .ssv says otherwise:
+    # the bindings must change the run exactly when they change a controller parameter
+    changes = {k: v for k, v in controller.items() if k not in DEFAULT_CONTROLLER or
+               float(DEFAULT_CONTROLLER[k]) != float(v)}
+    # (the plant's alpha only changes its output y2, which no system connects or records)
+    plant_changes = [p.name for p in params.parameters if p.name.startswith("plant.") and
+                     p.name != "plant.alpha" and float(p.value) != float(DEFAULT_PLANT.get(p.name, p.value))]
+    same = np.array_equal(bound["plant.theta2"], defaults["plant.theta2"])
+    assert same == (not changes and not plant_changes), (name, changes, plant_changes)
 
 
 def test_master_equals_the_fmu2slave_loop(arm_fmu, controller_fmu, cosim_binary, ssp_dir, tmp_path):
@@ -35,5 +84,4 @@ def test_master_equals_the_fmu2slave_loop(arm_fmu, controller_fmu, cosim_binary,
                                               "controller.u2", "plant.w_tip")] for r in rows])
     reference = fmu_loop(arm_fmu, controller_fmu, 4)
     assert master.shape == reference.shape
-    diff = np.abs(master - reference)
-    assert (diff <= 1e-9 * (1.0 + np.abs(reference))).all(), diff.max()
+    assert (master == reference).all(), np.abs(master - reference).max()

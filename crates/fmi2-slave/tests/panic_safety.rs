@@ -34,7 +34,7 @@ const VARS: &[Variable] = &[
         start: Start::Real(0.0),
         min: None,
         max: None,
-        description: "1 get_real, 2 set_real, 3 do_step, 4 get_boolean, 5 exit_initialization",
+        description: "1 get_real, 2 set_real, 3 do_step, 4 get_boolean, 5 exit_initialization, 6 enter_initialization, 7 terminate",
     },
     Variable {
         name: "flag",
@@ -99,10 +99,15 @@ impl Fmi2Model for Faulty {
         Ok(false)
     }
     fn enter_initialization(&mut self, _t: f64, _log: &Logger) -> ModelResult<()> {
+        self.maybe_panic(6.0);
         Ok(())
     }
     fn exit_initialization(&mut self, _log: &Logger) -> ModelResult<()> {
         self.maybe_panic(5.0);
+        Ok(())
+    }
+    fn terminate(&mut self, _log: &Logger) -> ModelResult<()> {
+        self.maybe_panic(7.0);
         Ok(())
     }
     fn do_step(&mut self, _t: f64, _h: f64, _log: &Logger) -> ModelResult<StepOutcome> {
@@ -130,10 +135,6 @@ fn panics_become_errors(at: f64, function: &str, probe: impl Fn(fmi2Component) -
         );
         assert!(!c.is_null());
         assert_eq!(api::setup_experiment::<Faulty>(c, 0, 0.0, 0.0, 0, 0.0), OK);
-        assert_eq!(api::enter_initialization_mode::<Faulty>(c), OK);
-        if at != 5.0 {
-            assert_eq!(api::exit_initialization_mode::<Faulty>(c), OK);
-        }
         assert_eq!(
             api::set::<Faulty, Real>(c, "fmi2SetReal", w.as_ptr(), 1, &at, api::decode::real),
             OK
@@ -142,6 +143,12 @@ fn panics_become_errors(at: f64, function: &str, probe: impl Fn(fmi2Component) -
             api::set::<Faulty, Real>(c, "fmi2SetReal", x.as_ptr(), 1, &13.0, api::decode::real),
             OK
         );
+        if at != 6.0 {
+            assert_eq!(api::enter_initialization_mode::<Faulty>(c), OK);
+        }
+        if at != 5.0 && at != 6.0 {
+            assert_eq!(api::exit_initialization_mode::<Faulty>(c), OK);
+        }
         assert_eq!(probe(c), ERROR, "{function}: {}", sink.dump());
         let e = sink
             .find(&[function, "panic", "x = 13"])
@@ -187,6 +194,14 @@ fn a_panic_in_any_model_method_becomes_fmi2error_and_reset_recovers() {
         let mut v = 0;
         // SAFETY: as above.
         unsafe { api::get::<Faulty, Boolean>(c, "fmi2GetBoolean", x.as_ptr(), 1, &mut v) }
+    });
+    panics_become_errors(6.0, "fmi2EnterInitializationMode", |c| {
+        // SAFETY: as above.
+        unsafe { api::enter_initialization_mode::<Faulty>(c) }
+    });
+    panics_become_errors(7.0, "fmi2Terminate", |c| {
+        // SAFETY: as above.
+        unsafe { api::terminate::<Faulty>(c) }
     });
     panics_become_errors(5.0, "fmi2ExitInitializationMode", |c| {
         // SAFETY: as above.

@@ -77,7 +77,8 @@ fn defaults_are_the_paper_two_mode_set_with_tuned_gains_and_pass_the_checks() {
     let a = s.get_real(vr::real::ALPHA_STAR).unwrap();
     assert!((a - 0.9905).abs() < 1e-3, "alpha* {a}");
     let g = s.get_real(vr::real::FUZZY_LOOP_GAIN).unwrap();
-    assert!(g > 0.0 && g < 1.0, "fuzzy loop gain bound {g}");
+    // the tuning designs D_sd for a one-sample loop gain of at most 0.5 (README "Tuning")
+    assert!(g > 0.0 && g <= 0.5, "fuzzy loop gain {g}");
 }
 
 #[test]

@@ -11,15 +11,21 @@ pub fn fmu_state_round_trips_bit_for_bit(t: &Target) {
     let bytes = a.serialize(st);
     t.run_steps(&a, 150, 300, 0);
     let reference = a.get_reals(&outputs);
-    // Back in time on the same instance: the outputs right after the restore equal those at
-    // the time of the snapshot, and the continuation equals the first run.
+    // Back in time on the same instance: right after the restore, with the next inputs set,
+    // the outputs equal those of an uninterrupted run at that point (a direct-feedthrough
+    // output that depends on memory, such as a backward difference, must see the restored
+    // memory, not a reset one), and the continuation equals the first run.
     let b = t.slave("state-b");
     b.initialize();
     t.run_steps(&b, 0, 150, 0);
-    let at_snapshot = b.get_reals(&outputs);
+    let after_restore = |s: &Slave| {
+        t.stimulate(s, 150, 0);
+        s.get_reals(&outputs)
+    };
+    let at_snapshot = after_restore(&b);
     assert_eq!(a.set_state(st), OK);
     assert_eq!(
-        a.get_reals(&outputs),
+        after_restore(&a),
         at_snapshot,
         "outputs right after fmi2SetFMUstate"
     );
@@ -33,7 +39,7 @@ pub fn fmu_state_round_trips_bit_for_bit(t: &Target) {
     assert_eq!(c.deserialize(&bytes, &mut st2), OK, "{}", c.log.dump());
     assert_eq!(c.set_state(st2), OK);
     assert_eq!(
-        c.get_reals(&outputs),
+        after_restore(&c),
         at_snapshot,
         "outputs right after a deserialized restore"
     );

@@ -1,0 +1,45 @@
+//! The release FMU libraries export the 34 FMI 2.0 common and Co-Simulation functions and
+//! nothing else (`nm -D --defined-only`, binutils): no Rust symbol, no stray C symbol such as
+//! fmi-sys's `callback_log`. Needs the release libraries (`cargo run --release -p fmu-pack`).
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn exported(lib_name: &str) -> Vec<String> {
+    let lib = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join(format!("../../target/release/lib{lib_name}.so"));
+    assert!(
+        lib.exists(),
+        "{} is missing: run `cargo run --release -p fmu-pack` first",
+        lib.display()
+    );
+    let out = Command::new("nm")
+        .args(["-D", "--defined-only"])
+        .arg(&lib)
+        .output()
+        .expect("nm (binutils) must be installed");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut names: Vec<String> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .filter_map(|l| l.split_whitespace().nth(2).map(str::to_string))
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn each_fmu_library_exports_exactly_the_fmi2_entry_points() {
+    let mut expected: Vec<String> = fmi2_slave::ENTRY_POINTS
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    expected.sort();
+    assert_eq!(expected.len(), 34);
+    for lib in ["rigid_flexible_arm", "ifntsmc"] {
+        assert_eq!(exported(lib), expected, "lib{lib}.so");
+    }
+}
