@@ -56,3 +56,38 @@ fn mass_matrix_is_symmetric_positive_definite() {
     assert!((mm - mm.transpose()).abs().max() == 0.0);
     assert!(mm.cholesky().is_some());
 }
+
+#[test]
+fn tip_kinematics_curvature_and_redefined_output_follow_their_definitions() {
+    // docs/model.md: x_tip = L1 cos th1 + L2 cos(th1 + th2) - w(L2) sin(th1 + th2),
+    // y_tip = L1 sin th1 + L2 sin(th1 + th2) + w(L2) cos(th1 + th2), w(x) = sum phi_i(x) q_i,
+    // y = (th1, th2 + alpha / L2 w(L2)); strain needs w''(x) = sum phi_i''(x) q_i, checked
+    // here against a central difference of phi itself.
+    let m = set_a();
+    let s = excited_state();
+    let (l1, l2) = (m.params.l1, m.params.l2);
+    let q = s.q();
+    let w = |x: f64| (0..2).map(|i| m.modes.modes[i].phi(x) * q[i]).sum::<f64>();
+    assert!((m.tip_deflection(&q) - w(l2)).abs() < 1e-12);
+    let (th1, th2) = (s.pos[0], s.pos[1]);
+    let [x, y] = m.tip_position(&s.pos);
+    assert!(
+        (x - (l1 * th1.cos() + l2 * (th1 + th2).cos() - w(l2) * (th1 + th2).sin())).abs() < 1e-12
+    );
+    assert!(
+        (y - (l1 * th1.sin() + l2 * (th1 + th2).sin() + w(l2) * (th1 + th2).cos())).abs() < 1e-12
+    );
+    let alpha = 0.65;
+    let out = m.redefined_output(&s.pos, alpha);
+    assert_eq!(out[0], th1);
+    assert!((out[1] - (th2 + alpha / l2 * w(l2))).abs() < 1e-12);
+    for xg in [0.02, 0.25, 0.4] {
+        let h = 1e-4;
+        let fd = (w(xg + h) - 2.0 * w(xg) + w(xg - h)) / (h * h);
+        let c = m.curvature(xg, &q);
+        assert!(
+            (c - fd).abs() < 1e-5 * c.abs().max(1e-3),
+            "w''({xg}) = {c}, difference quotient {fd}"
+        );
+    }
+}

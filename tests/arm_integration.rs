@@ -192,3 +192,18 @@ fn validity_monitor_flags_fast_spin_and_large_deflection_but_not_a_gentle_run() 
     let run = ArmRun::new(&m, s, 0.1);
     assert!(run.validity.deflection_exceeded && run.validity.deflection_ratio > 1.0);
 }
+
+#[test]
+fn a_stiff_beam_gets_the_stability_bound_on_the_sub_step() {
+    // h_int = min(max_internal_step, 0.2 / omega_max): for set A the first bound rules (8
+    // sub-steps of 0.25 ms); a beam 10^4 times stiffer has omega_max 100 times higher, and the
+    // second bound must take over so that RK4 stays accurate.
+    let mut p = ArmParams::set_a();
+    p.ei *= 1e4;
+    let stiff = ArmModel::new(&p).unwrap();
+    let omega = stiff.highest_mode_frequency();
+    let expected = (0.002 / (0.2 / omega) - 1e-9).ceil() as usize;
+    assert!(expected > 8);
+    assert_eq!(ArmRun::substeps(&stiff, 0.002, 2.5e-4), expected);
+    assert_eq!(ArmRun::substeps(&set_a(), 0.002, 2.5e-4), 8);
+}

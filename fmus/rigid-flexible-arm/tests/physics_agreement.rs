@@ -87,6 +87,21 @@ fn a_torque_run_equals_the_physics_core_bit_for_bit() {
     ];
     assert_eq!(out, expected);
     assert!(out[0] > 0.01, "the torque pulse moved joint 1: {}", out[0]);
+    // the derived outputs, from the core's functions with the XML's start values of alpha
+    // (0.7), thickness (1.5 mm) and the gauges (0.02 m, 0.25 m)
+    let derived = s.get_reals(&[
+        vr::real::X_TIP,
+        vr::real::Y_TIP,
+        vr::real::Y1,
+        vr::real::Y2,
+        vr::real::STRAIN1,
+        vr::real::STRAIN2,
+    ]);
+    let tip = model.tip_position(&run.state.pos);
+    let y = model.redefined_output(&run.state.pos, 0.7);
+    let strain = |x: f64| 0.5 * 1.5e-3 * model.curvature(x, &run.state.q());
+    assert_eq!(derived, [tip[0], tip[1], y[0], y[1], strain(0.02), strain(0.25)]);
+    assert!(derived[4] != 0.0 && derived[4] != derived[5], "the gauges see the bending");
     // energy bookkeeping outputs: H - H0 = W - D
     let [w, d, e] = [
         vr::real::WORK_INPUT,
