@@ -33,46 +33,46 @@
 <DefaultExperiment startTime="0.0" stopTime="5.0" stepSize="0.002"/>
 <ModelVariables>
   <ScalarVariable name="theta1" valueReference="0" description="measured theta1" causality="input" variability="continuous">
-    <Real unit="rad" start="0.0"/>
+    <Real unit="rad" min="-1000000.0" max="1000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="theta2" valueReference="1" description="measured theta2" causality="input" variability="continuous">
-    <Real unit="rad" start="0.0"/>
+    <Real unit="rad" min="-1000000.0" max="1000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="dtheta1" valueReference="2" description="measured dtheta1" causality="input" variability="continuous">
-    <Real unit="rad/s" start="0.0"/>
+    <Real unit="rad/s" min="-1000000.0" max="1000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="dtheta2" valueReference="3" description="measured dtheta2" causality="input" variability="continuous">
-    <Real unit="rad/s" start="0.0"/>
+    <Real unit="rad/s" min="-1000000.0" max="1000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="q1" valueReference="4" description="modal coordinate 1 (from the plant or an estimator)" causality="input" variability="continuous">
-    <Real unit="m" start="0.0"/>
+    <Real unit="m" min="-100.0" max="100.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="q2" valueReference="5" description="modal coordinate 2" causality="input" variability="continuous">
-    <Real unit="m" start="0.0"/>
+    <Real unit="m" min="-100.0" max="100.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="dq1" valueReference="6" description="rate of q1" causality="input" variability="continuous">
-    <Real unit="m/s" start="0.0"/>
+    <Real unit="m/s" min="-1000000.0" max="1000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="dq2" valueReference="7" description="rate of q2" causality="input" variability="continuous">
-    <Real unit="m/s" start="0.0"/>
+    <Real unit="m/s" min="-1000000.0" max="1000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="yd1" valueReference="8" description="reference of y1" causality="input" variability="continuous">
-    <Real unit="rad" start="0.5"/>
+    <Real unit="rad" min="-1000000.0" max="1000000.0" start="0.5"/>
   </ScalarVariable>
   <ScalarVariable name="yd2" valueReference="9" description="reference of y2" causality="input" variability="continuous">
-    <Real unit="rad" start="0.5"/>
+    <Real unit="rad" min="-1000000.0" max="1000000.0" start="0.5"/>
   </ScalarVariable>
   <ScalarVariable name="dyd1" valueReference="10" description="first derivative of yd1" causality="input" variability="continuous">
-    <Real unit="rad/s" start="0.0"/>
+    <Real unit="rad/s" min="-1000000000.0" max="1000000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="dyd2" valueReference="11" description="first derivative of yd2" causality="input" variability="continuous">
-    <Real unit="rad/s" start="0.0"/>
+    <Real unit="rad/s" min="-1000000000.0" max="1000000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="ddyd1" valueReference="12" description="second derivative of yd1" causality="input" variability="continuous">
-    <Real unit="rad/s2" start="0.0"/>
+    <Real unit="rad/s2" min="-1000000000.0" max="1000000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="ddyd2" valueReference="13" description="second derivative of yd2" causality="input" variability="continuous">
-    <Real unit="rad/s2" start="0.0"/>
+    <Real unit="rad/s2" min="-1000000000.0" max="1000000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="u1" valueReference="20" description="joint 1 torque command u_ex + u_in + u_m, limited" causality="output" variability="continuous">
     <Real unit="N.m"/>
@@ -135,136 +135,136 @@
     <Real min="-1.0" max="1.0" start="0.65"/>
   </ScalarVariable>
   <ScalarVariable name="beta1" valueReference="101" description="NTSM surface coefficient of joint 1" causality="parameter" variability="fixed" initial="exact">
-    <Real min="0.0" start="0.9"/>
+    <Real min="0.000000001" max="1000000.0" start="0.9"/>
   </ScalarVariable>
   <ScalarVariable name="beta2" valueReference="102" description="NTSM surface coefficient of joint 2" causality="parameter" variability="fixed" initial="exact">
-    <Real min="0.0" start="0.9"/>
+    <Real min="0.000000001" max="1000000.0" start="0.9"/>
   </ScalarVariable>
   <ScalarVariable name="ks1" valueReference="103" description="reaching-law gain Ks of joint 1" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="1/s" min="0.0" start="80.0"/>
+    <Real unit="1/s" min="0.0" max="1000000.0" start="80.0"/>
   </ScalarVariable>
   <ScalarVariable name="ks2" valueReference="104" description="reaching-law gain Ks of joint 2" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="1/s" min="0.0" start="80.0"/>
+    <Real unit="1/s" min="0.0" max="1000000.0" start="80.0"/>
   </ScalarVariable>
   <ScalarVariable name="eps" valueReference="105" description="switching gain eps of the reaching law" causality="parameter" variability="fixed" initial="exact">
-    <Real min="0.0" start="0.01"/>
+    <Real min="0.0" max="1000000.0" start="0.01"/>
   </ScalarVariable>
   <ScalarVariable name="c1" valueReference="106" description="SMC slope of joint 1 (tuned)" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="1/s" min="0.0" start="1.0"/>
+    <Real unit="1/s" min="0.0" max="1000000.0" start="1.0"/>
   </ScalarVariable>
   <ScalarVariable name="c2" valueReference="107" description="SMC slope of joint 2 (tuned)" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="1/s" min="0.0" start="1.0"/>
+    <Real unit="1/s" min="0.0" max="1000000.0" start="1.0"/>
   </ScalarVariable>
   <ScalarVariable name="kq11" valueReference="108" description="Kq entry joint 1, mode 1" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="N/m" start="0.0"/>
+    <Real unit="N/m" min="-1000000.0" max="1000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="kq12" valueReference="109" description="Kq entry joint 1, mode 2" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="N/m" start="0.0"/>
+    <Real unit="N/m" min="-1000000.0" max="1000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="kq21" valueReference="110" description="Kq entry joint 2, mode 1 (tuned)" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="N/m" start="0.0"/>
+    <Real unit="N/m" min="-1000000.0" max="1000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="kq22" valueReference="111" description="Kq entry joint 2, mode 2" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="N/m" start="0.0"/>
+    <Real unit="N/m" min="-1000000.0" max="1000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="kqd11" valueReference="112" description="Kqd entry joint 1, mode 1" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="N.s/m" start="0.0"/>
+    <Real unit="N.s/m" min="-1000000.0" max="1000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="kqd12" valueReference="113" description="Kqd entry joint 1, mode 2" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="N.s/m" start="0.0"/>
+    <Real unit="N.s/m" min="-1000000.0" max="1000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="kqd21" valueReference="114" description="Kqd entry joint 2, mode 1 (tuned)" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="N.s/m" start="1.0"/>
+    <Real unit="N.s/m" min="-1000000.0" max="1000000.0" start="1.0"/>
   </ScalarVariable>
   <ScalarVariable name="kqd22" valueReference="115" description="Kqd entry joint 2, mode 2" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="N.s/m" start="0.0"/>
+    <Real unit="N.s/m" min="-1000000.0" max="1000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="fz_Ds" valueReference="116" description="initial fuzzy input universe half-width D for s (tuned)" causality="parameter" variability="fixed" initial="exact">
-    <Real min="0.0" start="0.5"/>
+    <Real min="0.000000000001" max="1000000.0" start="0.5"/>
   </ScalarVariable>
   <ScalarVariable name="fz_Dsd" valueReference="117" description="initial fuzzy input universe half-width D for sdot (loop-gain bound)" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="1/s" min="0.0" start="3.1352916584599386"/>
+    <Real unit="1/s" min="0.000000000001" max="1000000.0" start="3.1352916584599386"/>
   </ScalarVariable>
   <ScalarVariable name="fz_Y" valueReference="118" description="initial fuzzy output universe half-width Y (tuned)" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="N.m" min="0.0" start="0.01"/>
+    <Real unit="N.m" min="0.000000000001" max="1000000.0" start="0.01"/>
   </ScalarVariable>
   <ScalarVariable name="vu_tau" valueReference="119" description="variable-universe exponent tau, 0 &lt; tau &lt; 1 (tuned)" causality="parameter" variability="fixed" initial="exact">
     <Real min="0.0" max="1.0" start="0.3"/>
   </ScalarVariable>
   <ScalarVariable name="vu_xi" valueReference="120" description="variable-universe floor xi &gt; 0 (tuned)" causality="parameter" variability="fixed" initial="exact">
-    <Real min="0.0" start="0.2"/>
+    <Real min="0.0" max="10.0" start="0.2"/>
   </ScalarVariable>
   <ScalarVariable name="phi" valueReference="121" description="boundary-layer half-width of sat(s/phi) when switching = boundaryLayer" causality="parameter" variability="fixed" initial="exact">
-    <Real min="0.0" start="0.05"/>
+    <Real min="0.000000000001" max="1000000.0" start="0.05"/>
   </ScalarVariable>
   <ScalarVariable name="torque_limit1" valueReference="122" description="|u1| limit" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="N.m" min="0.0" start="100.0"/>
+    <Real unit="N.m" min="0.0" max="1000000.0" start="100.0"/>
   </ScalarVariable>
   <ScalarVariable name="torque_limit2" valueReference="123" description="|u2| limit" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="N.m" min="0.0" start="100.0"/>
+    <Real unit="N.m" min="0.0" max="1000000.0" start="100.0"/>
   </ScalarVariable>
   <ScalarVariable name="lin_amplitude" valueReference="124" description="secant amplitude of the closed-loop linearisation check" causality="parameter" variability="fixed" initial="exact">
-    <Real min="0.0" start="0.0001"/>
+    <Real min="0.000000000001" max="1.0" start="0.0001"/>
   </ScalarVariable>
   <ScalarVariable name="check_step" valueReference="125" description="sample period of the closed-loop linearisation check" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="s" min="0.0" start="0.002"/>
+    <Real unit="s" min="0.000001" max="1.0" start="0.002"/>
   </ScalarVariable>
   <ScalarVariable name="L1" valueReference="126" description="nominal model: length of link 1" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="m" min="0.0" start="0.5"/>
+    <Real unit="m" min="0.001" max="100.0" start="0.5"/>
   </ScalarVariable>
   <ScalarVariable name="L2" valueReference="127" description="nominal model: length of link 2" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="m" min="0.0" start="0.5"/>
+    <Real unit="m" min="0.001" max="100.0" start="0.5"/>
   </ScalarVariable>
   <ScalarVariable name="J1" valueReference="128" description="nominal model: hub 1 plus link 1 inertia" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="kg.m2" min="0.0" start="0.10833333333333334"/>
+    <Real unit="kg.m2" min="0.0" max="1000000.0" start="0.10833333333333334"/>
   </ScalarVariable>
   <ScalarVariable name="m_hub" valueReference="129" description="nominal model: hub mass" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="kg" min="0.0" start="1.0"/>
+    <Real unit="kg" min="0.0" max="1000000.0" start="1.0"/>
   </ScalarVariable>
   <ScalarVariable name="J_hub" valueReference="130" description="nominal model: hub inertia" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="kg.m2" min="0.0" start="0.1"/>
+    <Real unit="kg.m2" min="0.0" max="1000000.0" start="0.1"/>
   </ScalarVariable>
   <ScalarVariable name="rho" valueReference="131" description="nominal model: linear density of link 2" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="kg/m" min="0.0" start="0.2"/>
+    <Real unit="kg/m" min="0.000001" max="1000000.0" start="0.2"/>
   </ScalarVariable>
   <ScalarVariable name="EI" valueReference="132" description="nominal model: bending stiffness" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="N.m2" min="0.0" start="1.0"/>
+    <Real unit="N.m2" min="0.000001" max="1000000000.0" start="1.0"/>
   </ScalarVariable>
   <ScalarVariable name="m_tip" valueReference="133" description="nominal model: tip mass" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="kg" min="0.0" start="0.1"/>
+    <Real unit="kg" min="0.0" max="1000000.0" start="0.1"/>
   </ScalarVariable>
   <ScalarVariable name="J_tip" valueReference="134" description="nominal model: tip inertia" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="kg.m2" min="0.0" start="0.0005"/>
+    <Real unit="kg.m2" min="0.0" max="1000000.0" start="0.0005"/>
   </ScalarVariable>
   <ScalarVariable name="zeta1" valueReference="135" description="nominal model: damping ratio of mode 1" causality="parameter" variability="fixed" initial="exact">
-    <Real min="0.0" start="0.02"/>
+    <Real min="0.0" max="10.0" start="0.02"/>
   </ScalarVariable>
   <ScalarVariable name="zeta2" valueReference="136" description="nominal model: damping ratio of mode 2" causality="parameter" variability="fixed" initial="exact">
-    <Real min="0.0" start="0.02"/>
+    <Real min="0.0" max="10.0" start="0.02"/>
   </ScalarVariable>
   <ScalarVariable name="mu1" valueReference="137" description="nominal model: joint 1 damping" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="N.m.s/rad" min="0.0" start="0.01"/>
+    <Real unit="N.m.s/rad" min="0.0" max="1000000.0" start="0.01"/>
   </ScalarVariable>
   <ScalarVariable name="mu2" valueReference="138" description="nominal model: joint 2 damping" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="N.m.s/rad" min="0.0" start="0.01"/>
+    <Real unit="N.m.s/rad" min="0.0" max="1000000.0" start="0.01"/>
   </ScalarVariable>
   <ScalarVariable name="max_internal_step" valueReference="139" description="RK4 sub-step of the nominal model in the linearisation check" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="s" min="0.0" start="0.00025"/>
+    <Real unit="s" min="0.0000001" max="1.0" start="0.00025"/>
   </ScalarVariable>
   <ScalarVariable name="n_modes" valueReference="0" description="modes of the nominal model (1 or 2)" causality="parameter" variability="fixed" initial="exact">
     <Integer min="1" max="2" start="2"/>
   </ScalarVariable>
   <ScalarVariable name="p1" valueReference="1" description="NTSM exponent numerator p of joint 1 (odd)" causality="parameter" variability="fixed" initial="exact">
-    <Integer min="1" start="9"/>
+    <Integer min="1" max="99" start="9"/>
   </ScalarVariable>
   <ScalarVariable name="p2" valueReference="2" description="p of joint 2" causality="parameter" variability="fixed" initial="exact">
-    <Integer min="1" start="9"/>
+    <Integer min="1" max="99" start="9"/>
   </ScalarVariable>
   <ScalarVariable name="v1" valueReference="3" description="NTSM exponent denominator v of joint 1 (odd, 1 &lt; p/v &lt; 2)" causality="parameter" variability="fixed" initial="exact">
-    <Integer min="1" start="7"/>
+    <Integer min="1" max="99" start="7"/>
   </ScalarVariable>
   <ScalarVariable name="v2" valueReference="4" description="v of joint 2" causality="parameter" variability="fixed" initial="exact">
-    <Integer min="1" start="7"/>
+    <Integer min="1" max="99" start="7"/>
   </ScalarVariable>
   <ScalarVariable name="method" valueReference="5" description="control law: 1 SMC (linear surface, exponential reaching law), 2 NTSMC (non-singular terminal sliding mode), 3 FNTSMC (NTSMC + fuzzy compensator, fixed universes), 4 IFNTSMC (NTSMC + fuzzy compensator, variable universes). An Integer, not an Enumeration, so that importers without Enumeration support (libcosim) can set it" causality="parameter" variability="fixed" initial="exact">
     <Integer min="1" max="4" start="4"/>

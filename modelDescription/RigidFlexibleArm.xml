@@ -31,16 +31,16 @@
 <DefaultExperiment startTime="0.0" stopTime="10.0" stepSize="0.002"/>
 <ModelVariables>
   <ScalarVariable name="u1" valueReference="0" description="joint 1 motor torque" causality="input" variability="continuous">
-    <Real unit="N.m" start="0.0"/>
+    <Real unit="N.m" min="-1000000000.0" max="1000000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="u2" valueReference="1" description="joint 2 motor torque" causality="input" variability="continuous">
-    <Real unit="N.m" start="0.0"/>
+    <Real unit="N.m" min="-1000000000.0" max="1000000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="d1" valueReference="2" description="external disturbance torque on joint 1" causality="input" variability="continuous">
-    <Real unit="N.m" start="0.0"/>
+    <Real unit="N.m" min="-1000000000.0" max="1000000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="d2" valueReference="3" description="external disturbance torque on joint 2" causality="input" variability="continuous">
-    <Real unit="N.m" start="0.0"/>
+    <Real unit="N.m" min="-1000000000.0" max="1000000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="theta1" valueReference="10" description="angle of link 1 from the x axis" causality="output" variability="continuous">
     <Real unit="rad"/>
@@ -115,91 +115,97 @@
     <Real/>
   </ScalarVariable>
   <ScalarVariable name="L1" valueReference="100" description="length of rigid link 1" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="m" min="0.0" start="0.5"/>
+    <Real unit="m" min="0.001" max="100.0" start="0.5"/>
   </ScalarVariable>
   <ScalarVariable name="L2" valueReference="101" description="length of flexible link 2" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="m" min="0.0" start="0.5"/>
+    <Real unit="m" min="0.001" max="100.0" start="0.5"/>
   </ScalarVariable>
   <ScalarVariable name="J1" valueReference="102" description="inertia of hub 1 plus link 1 about joint 1" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="kg.m2" min="0.0" start="0.10833333333333334"/>
+    <Real unit="kg.m2" min="0.0" max="1000000.0" start="0.10833333333333334"/>
   </ScalarVariable>
   <ScalarVariable name="m_hub" valueReference="103" description="hub mass at joint 2 (paper m1)" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="kg" min="0.0" start="1.0"/>
+    <Real unit="kg" min="0.0" max="1000000.0" start="1.0"/>
   </ScalarVariable>
   <ScalarVariable name="J_hub" valueReference="104" description="hub inertia at joint 2" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="kg.m2" min="0.0" start="0.1"/>
+    <Real unit="kg.m2" min="0.0" max="1000000.0" start="0.1"/>
   </ScalarVariable>
   <ScalarVariable name="rho" valueReference="105" description="linear density of link 2" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="kg/m" min="0.0" start="0.2"/>
+    <Real unit="kg/m" min="0.000001" max="1000000.0" start="0.2"/>
   </ScalarVariable>
   <ScalarVariable name="EI" valueReference="106" description="bending stiffness of link 2" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="N.m2" min="0.0" start="1.0"/>
+    <Real unit="N.m2" min="0.000001" max="1000000000.0" start="1.0"/>
   </ScalarVariable>
   <ScalarVariable name="m_tip" valueReference="107" description="tip mass (paper m2)" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="kg" min="0.0" start="0.1"/>
+    <Real unit="kg" min="0.0" max="1000000.0" start="0.1"/>
   </ScalarVariable>
   <ScalarVariable name="J_tip" valueReference="108" description="tip inertia" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="kg.m2" min="0.0" start="0.0005"/>
+    <Real unit="kg.m2" min="0.0" max="1000000.0" start="0.0005"/>
   </ScalarVariable>
   <ScalarVariable name="zeta1" valueReference="109" description="structural damping ratio of mode 1" causality="parameter" variability="fixed" initial="exact">
-    <Real min="0.0" start="0.02"/>
+    <Real min="0.0" max="10.0" start="0.02"/>
   </ScalarVariable>
   <ScalarVariable name="zeta2" valueReference="110" description="structural damping ratio of mode 2" causality="parameter" variability="fixed" initial="exact">
-    <Real min="0.0" start="0.02"/>
+    <Real min="0.0" max="10.0" start="0.02"/>
   </ScalarVariable>
   <ScalarVariable name="mu1" valueReference="111" description="viscous damping of joint 1" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="N.m.s/rad" min="0.0" start="0.01"/>
+    <Real unit="N.m.s/rad" min="0.0" max="1000000.0" start="0.01"/>
   </ScalarVariable>
   <ScalarVariable name="mu2" valueReference="112" description="viscous damping of joint 2" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="N.m.s/rad" min="0.0" start="0.01"/>
+    <Real unit="N.m.s/rad" min="0.0" max="1000000.0" start="0.01"/>
   </ScalarVariable>
   <ScalarVariable name="alpha" valueReference="113" description="output-redefinition parameter of y2 (tunable)" causality="parameter" variability="tunable" initial="exact">
     <Real min="-1.0" max="1.0" start="0.7"/>
   </ScalarVariable>
   <ScalarVariable name="thickness" valueReference="114" description="thickness of link 2 for the strain outputs" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="m" min="0.0" start="0.0015"/>
+    <Real unit="m" min="0.0" max="1.0" start="0.0015"/>
   </ScalarVariable>
   <ScalarVariable name="gauge1_x" valueReference="115" description="position of strain gauge 1 along link 2" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="m" min="0.0" start="0.02"/>
+    <Real unit="m" min="0.0" max="100.0" start="0.02"/>
   </ScalarVariable>
   <ScalarVariable name="gauge2_x" valueReference="116" description="position of strain gauge 2 along link 2" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="m" min="0.0" start="0.25"/>
+    <Real unit="m" min="0.0" max="100.0" start="0.25"/>
   </ScalarVariable>
   <ScalarVariable name="theta1_0" valueReference="117" description="initial theta1" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="rad" start="0.0"/>
+    <Real unit="rad" min="-1000000.0" max="1000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="theta2_0" valueReference="118" description="initial theta2" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="rad" start="0.0"/>
+    <Real unit="rad" min="-1000000.0" max="1000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="dtheta1_0" valueReference="119" description="initial dtheta1" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="rad/s" start="0.0"/>
+    <Real unit="rad/s" min="-1000000.0" max="1000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="dtheta2_0" valueReference="120" description="initial dtheta2" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="rad/s" start="0.0"/>
+    <Real unit="rad/s" min="-1000000.0" max="1000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="q1_0" valueReference="121" description="initial q1" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="m" start="0.0"/>
+    <Real unit="m" min="-100.0" max="100.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="q2_0" valueReference="122" description="initial q2 (must be 0 when n_modes = 1)" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="m" start="0.0"/>
+    <Real unit="m" min="-100.0" max="100.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="dq1_0" valueReference="123" description="initial dq1" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="m/s" start="0.0"/>
+    <Real unit="m/s" min="-1000000.0" max="1000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="dq2_0" valueReference="124" description="initial dq2 (must be 0 when n_modes = 1)" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="m/s" start="0.0"/>
+    <Real unit="m/s" min="-1000000.0" max="1000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="max_internal_step" valueReference="125" description="largest RK4 sub-step inside doStep (each communication step is split evenly)" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="s" min="0.0" start="0.00025"/>
+    <Real unit="s" min="0.0000001" max="1.0" start="0.00025"/>
   </ScalarVariable>
   <ScalarVariable name="deflection_limit" valueReference="126" description="validity bound of |w_tip| as a fraction of L2" causality="parameter" variability="fixed" initial="exact">
-    <Real min="0.0" start="0.1"/>
+    <Real min="0.000001" max="10.0" start="0.1"/>
   </ScalarVariable>
   <ScalarVariable name="validity_hold_time" valueReference="127" description="a validity limit crossed again within this time of the last crossing belongs to the same episode (reported once)" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="s" min="0.0" start="0.5"/>
+    <Real unit="s" min="0.0" max="1000000.0" start="0.5"/>
+  </ScalarVariable>
+  <ScalarVariable name="min_internal_step" valueReference="128" description="smallest RK4 sub-step doStep accepts: a beam so stiff that the stability bound 0.2 / omega_max falls below it is an error, not an endless step" causality="parameter" variability="fixed" initial="exact">
+    <Real unit="s" min="0.000000000001" max="1.0" start="0.0000001"/>
   </ScalarVariable>
   <ScalarVariable name="n_modes" valueReference="0" description="number of assumed modes of link 2 (1 or 2)" causality="parameter" variability="fixed" initial="exact">
     <Integer min="1" max="2" start="2"/>
+  </ScalarVariable>
+  <ScalarVariable name="max_substeps" valueReference="1" description="most RK4 sub-steps one doStep may take (a longer communication step is an error naming the count it would need)" causality="parameter" variability="fixed" initial="exact">
+    <Integer min="1" max="10000000" start="100000"/>
   </ScalarVariable>
   <ScalarVariable name="validity_warning" valueReference="0" description="latched: the run has left the model's validity domain (either reason below)" causality="output" variability="discrete">
     <Boolean/>
@@ -233,9 +239,9 @@
     <Unknown index="22" dependencies=""/>
     <Unknown index="23" dependencies=""/>
     <Unknown index="24" dependencies=""/>
-    <Unknown index="58" dependencies=""/>
-    <Unknown index="59" dependencies=""/>
     <Unknown index="60" dependencies=""/>
+    <Unknown index="61" dependencies=""/>
+    <Unknown index="62" dependencies=""/>
   </Outputs>
   <InitialUnknowns>
     <Unknown index="5" dependencies="46"/>
@@ -246,25 +252,25 @@
     <Unknown index="10" dependencies="51"/>
     <Unknown index="11" dependencies="52"/>
     <Unknown index="12" dependencies="53"/>
-    <Unknown index="13" dependencies="30 34 36 37 50 51 57"/>
-    <Unknown index="14" dependencies="29 30 34 36 37 46 47 50 51 57"/>
-    <Unknown index="15" dependencies="29 30 34 36 37 46 47 50 51 57"/>
+    <Unknown index="13" dependencies="30 34 36 37 50 51 58"/>
+    <Unknown index="14" dependencies="29 30 34 36 37 46 47 50 51 58"/>
+    <Unknown index="15" dependencies="29 30 34 36 37 46 47 50 51 58"/>
     <Unknown index="16" dependencies="46"/>
-    <Unknown index="17" dependencies="30 34 36 37 42 47 50 51 57"/>
-    <Unknown index="18" dependencies="29 30 31 32 33 34 35 36 37 47 48 49 50 51 52 53 57"/>
-    <Unknown index="19" dependencies="30 34 36 37 43 44 50 51 57"/>
-    <Unknown index="20" dependencies="30 34 36 37 43 45 50 51 57"/>
+    <Unknown index="17" dependencies="30 34 36 37 42 47 50 51 58"/>
+    <Unknown index="18" dependencies="29 30 31 32 33 34 35 36 37 47 48 49 50 51 52 53 58"/>
+    <Unknown index="19" dependencies="30 34 36 37 43 44 50 51 58"/>
+    <Unknown index="20" dependencies="30 34 36 37 43 45 50 51 58"/>
     <Unknown index="21" dependencies=""/>
     <Unknown index="22" dependencies=""/>
-    <Unknown index="23" dependencies="30 34 35 36 37 48 49 57"/>
-    <Unknown index="24" dependencies="30 34 36 37 50 51 55 57"/>
-    <Unknown index="25" dependencies="30 34 35 36 37 57"/>
-    <Unknown index="26" dependencies="30 34 35 36 37 57"/>
-    <Unknown index="27" dependencies="30 34 35 36 37 57"/>
-    <Unknown index="28" dependencies="30 34 36 37 57"/>
-    <Unknown index="58" dependencies="30 34 35 36 37 48 49 50 51 55 57"/>
-    <Unknown index="59" dependencies="30 34 35 36 37 48 49 57"/>
-    <Unknown index="60" dependencies="30 34 36 37 50 51 55 57"/>
+    <Unknown index="23" dependencies="30 34 35 36 37 48 49 58"/>
+    <Unknown index="24" dependencies="30 34 36 37 50 51 55 58"/>
+    <Unknown index="25" dependencies="30 34 35 36 37 58"/>
+    <Unknown index="26" dependencies="30 34 35 36 37 58"/>
+    <Unknown index="27" dependencies="30 34 35 36 37 58"/>
+    <Unknown index="28" dependencies="30 34 36 37 58"/>
+    <Unknown index="60" dependencies="30 34 35 36 37 48 49 50 51 55 58"/>
+    <Unknown index="61" dependencies="30 34 35 36 37 48 49 58"/>
+    <Unknown index="62" dependencies="30 34 36 37 50 51 55 58"/>
   </InitialUnknowns>
 </ModelStructure>
 </fmiModelDescription>

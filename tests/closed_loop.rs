@@ -151,11 +151,11 @@ fn ifntsmc_is_robust_to_a_20_percent_tip_mass_error_and_a_bounded_disturbance() 
 #[test]
 fn linearised_closed_loop_separates_stable_from_unstable_pd_gains() {
     let c = controller(Method::Ntsmc);
-    let stable = linearised_closed_loop(&c, [0.5, 0.5], 0.002, 2.5e-4, 1e-4);
+    let stable = linearised_closed_loop(&c, [0.5, 0.5], 0.002, 2.5e-4, 1e-4).unwrap();
     assert!(stable.spectral_radius < 1.0, "{}", stable.spectral_radius);
     let mut bad = c.clone();
     bad.params.kqd[(1, 0)] = -4.0;
-    let unstable = linearised_closed_loop(&bad, [0.5, 0.5], 0.002, 2.5e-4, 1e-4);
+    let unstable = linearised_closed_loop(&bad, [0.5, 0.5], 0.002, 2.5e-4, 1e-4).unwrap();
     assert!(
         unstable.spectral_radius > 1.0,
         "{}",

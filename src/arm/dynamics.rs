@@ -61,12 +61,50 @@ impl ArmModel {
         for i in 0..params.n_modes {
             delta[i] = 2.0 * params.zeta[i] * modes.modes[i].omega * ints.mqq[(i, i)];
         }
-        Ok(ArmModel {
+        let model = ArmModel {
             params: params.clone(),
             modes,
             ints,
             delta,
-        })
+        };
+        model.check_finite()?;
+        Ok(model)
+    }
+
+    /// Every derived quantity the equations use is finite (and omega_soft is a number): a
+    /// parameter set at the edge of the representable range (EI = 5e-324) must fail here,
+    /// not leave NaN in the validity monitor or the state.
+    fn check_finite(&self) -> Result<(), ParamError> {
+        let bad = |what: &str, x: f64| ParamError {
+            parameter: "the parameter set",
+            message: format!(
+                "{what} is not finite ({x}): the parameters are outside what the model can represent"
+            ),
+        };
+        for (i, m) in self.modes.modes[..self.n_modes()].iter().enumerate() {
+            if !(m.omega.is_finite() && m.omega > 0.0) {
+                return Err(bad(&format!("omega_{}", i + 1), m.omega));
+            }
+        }
+        let ints = &self.ints;
+        let all = [ints.a, ints.i2, ints.s2]
+            .into_iter()
+            .chain(ints.c.iter().copied())
+            .chain(ints.v.iter().copied())
+            .chain(ints.mb.iter().copied())
+            .chain(ints.mqq.iter().copied())
+            .chain(ints.k.iter().copied())
+            .chain(self.delta.iter().copied());
+        for x in all {
+            if !x.is_finite() {
+                return Err(bad("a modal integral", x));
+            }
+        }
+        let soft = self.softening_rate();
+        if soft.is_nan() {
+            return Err(bad("omega_soft", soft));
+        }
+        Ok(())
     }
 
     pub fn n_modes(&self) -> usize {

@@ -12,4 +12,4 @@ pub mod validity;
 
 pub use dynamics::{ArmModel, ArmState, DOF, GMat, GVec};
 pub use params::{ArmParams, MAX_MODES, ParamError};
-pub use simulator::{ArmRun, StepError};
+pub use simulator::{ArmRun, StepError, StepLimits};

@@ -57,11 +57,44 @@ pub struct ArmRun {
     pub validity: ValidityMonitor,
 }
 
+/// What bounds the work of one communication step (docs/limits.md).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StepLimits {
+    /// Largest RK4 sub-step (s).
+    pub max_internal_step: f64,
+    /// Smallest sub-step accepted: a stability bound 0.2 / omega_max below it is an error.
+    pub min_internal_step: f64,
+    /// Most sub-steps in one communication step.
+    pub max_substeps: usize,
+}
+
+impl StepLimits {
+    /// The FMU's defaults: 0.25 ms, 1e-7 s, 100 000 sub-steps.
+    pub const DEFAULT: StepLimits = StepLimits {
+        max_internal_step: 2.5e-4,
+        min_internal_step: 1e-7,
+        max_substeps: 100_000,
+    };
+
+    /// The defaults with another largest sub-step.
+    pub fn with_max_internal_step(max_internal_step: f64) -> Self {
+        StepLimits {
+            max_internal_step,
+            ..Self::DEFAULT
+        }
+    }
+}
+
 /// Why a step could not be completed.
 #[derive(Clone, Debug, PartialEq)]
 pub enum StepError {
-    NonFiniteState { time: f64 },
+    NonFiniteState {
+        time: f64,
+    },
     BadStep(String),
+    /// The step would need more sub-steps than `max_substeps`, or a sub-step below
+    /// `min_internal_step`.
+    TooMuchWork(String),
 }
 
 impl std::fmt::Display for StepError {
@@ -70,7 +103,7 @@ impl std::fmt::Display for StepError {
             StepError::NonFiniteState { time } => {
                 write!(f, "the arm state became non-finite near t = {time} s")
             }
-            StepError::BadStep(m) => f.write_str(m),
+            StepError::BadStep(m) | StepError::TooMuchWork(m) => f.write_str(m),
         }
     }
 }
@@ -90,12 +123,44 @@ impl ArmRun {
         run
     }
 
-    /// Sub-step size used for a communication step of length `dt`.
+    /// Number of sub-steps for a communication step of length `dt`.
     pub fn substeps(model: &ArmModel, dt: f64, max_internal_step: f64) -> usize {
-        let h = max_internal_step.min(STABILITY_FACTOR / model.highest_mode_frequency().max(1e-12));
+        Self::substeps_within(
+            model,
+            dt,
+            &StepLimits::with_max_internal_step(max_internal_step),
+        )
+        .unwrap_or(usize::MAX)
+    }
+
+    /// Number of sub-steps for a step of `dt`, or why the limits forbid it. Computed in f64
+    /// and compared before any conversion, so an absurd `dt` cannot overflow.
+    // `!(x <= bound)` on purpose: a NaN must fail the check.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    pub fn substeps_within(
+        model: &ArmModel,
+        dt: f64,
+        limits: &StepLimits,
+    ) -> Result<usize, StepError> {
+        let stability = STABILITY_FACTOR / model.highest_mode_frequency().max(1e-12);
+        let h = limits.max_internal_step.min(stability);
+        if !(h >= limits.min_internal_step) {
+            return Err(StepError::TooMuchWork(format!(
+                "the sub-step the model needs ({h:e} s, 0.2 / omega_max with omega_max = {:e} rad/s) is below min_internal_step = {:e} s",
+                model.highest_mode_frequency(),
+                limits.min_internal_step
+            )));
+        }
         // The tolerance keeps floating-point noise in dt (0.002 * (1 + 1e-15) from an
         // importer's time arithmetic) from adding a sub-step.
-        ((dt / h - SUBSTEP_TOLERANCE).ceil() as usize).max(1)
+        let n = (dt / h - SUBSTEP_TOLERANCE).ceil().max(1.0);
+        if !(n <= limits.max_substeps as f64) {
+            return Err(StepError::TooMuchWork(format!(
+                "a step of {dt:e} s needs {n:e} sub-steps of {h:e} s, more than max_substeps = {}",
+                limits.max_substeps
+            )));
+        }
+        Ok(n as usize)
     }
 
     /// Advance by `dt` with joint torques `tau` (= u + d) held constant. Returns the validity
@@ -108,12 +173,25 @@ impl ArmRun {
         max_internal_step: f64,
         t0: f64,
     ) -> Result<Vec<ValidityEvent>, StepError> {
+        let limits = StepLimits::with_max_internal_step(max_internal_step);
+        self.step_within(model, tau, dt, &limits, t0)
+    }
+
+    /// `step` with explicit work limits.
+    pub fn step_within(
+        &mut self,
+        model: &ArmModel,
+        tau: [f64; 2],
+        dt: f64,
+        limits: &StepLimits,
+        t0: f64,
+    ) -> Result<Vec<ValidityEvent>, StepError> {
         if !(dt > 0.0 && dt.is_finite()) {
             return Err(StepError::BadStep(format!(
                 "step size must be finite and > 0, got {dt}"
             )));
         }
-        let n = Self::substeps(model, dt, max_internal_step);
+        let n = Self::substeps_within(model, dt, limits)?;
         let h = dt / n as f64;
         let mut x = pack(&self.state, &self.ledger);
         let mut events = Vec::new();

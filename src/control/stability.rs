@@ -10,7 +10,7 @@
 
 use super::law::{ControlInputs, Controller, Memory};
 use crate::arm::ArmState;
-use crate::arm::simulator::ArmRun;
+use crate::arm::simulator::{ArmRun, StepLimits};
 use nalgebra::{Complex, DMatrix, Matrix2};
 
 /// H = M^-1 at rest at joint angle th2 (q = 0).
@@ -44,7 +44,12 @@ pub fn pi_b(c: &Controller, th2: f64) -> DMatrix<f64> {
     pb
 }
 
+/// The eigenvalues of `m`; a single NaN when `m` has a non-finite entry (nalgebra's Schur
+/// iteration does not terminate on such a matrix, so it is never called with one).
 pub fn eigenvalues(m: &DMatrix<f64>) -> Vec<Complex<f64>> {
+    if !m.iter().all(|x| x.is_finite()) {
+        return vec![Complex::new(f64::NAN, 0.0)];
+    }
     m.complex_eigenvalues().iter().copied().collect()
 }
 
@@ -59,13 +64,19 @@ pub struct ClosedLoopLinearisation {
     pub slowest_rate: f64,
 }
 
+/// The linearisation, or why it would take unbounded work: the nominal model integrated over
+/// one sample `h` must fit `StepLimits::DEFAULT` (min sub-step 1e-7 s, 100 000 sub-steps) with
+/// `max_internal_step`, since the map is evaluated 2 x (2 (2 + n) + 2) times.
 pub fn linearised_closed_loop(
     c: &Controller,
     target: [f64; 2],
     h: f64,
     max_internal_step: f64,
     amplitude: f64,
-) -> ClosedLoopLinearisation {
+) -> Result<ClosedLoopLinearisation, String> {
+    let limits = StepLimits::with_max_internal_step(max_internal_step);
+    ArmRun::substeps_within(&c.nominal, h, &limits)
+        .map_err(|e| format!("closed-loop check over one sample of {h} s: {e}"))?;
     let n = c.nominal.n_modes();
     let dof = 2 + n;
     let dim = 2 * dof + 2;
@@ -90,7 +101,7 @@ pub fn linearised_closed_loop(
         let out = smooth.evaluate(&inp, &mem);
         let mut run = ArmRun::new(&smooth.nominal, st, f64::INFINITY);
         let ok = run
-            .step(&smooth.nominal, out.u, h, max_internal_step, 0.0)
+            .step_within(&smooth.nominal, out.u, h, &limits, 0.0)
             .is_ok();
         let mut next = vec![f64::NAN; dim];
         if ok {
@@ -117,22 +128,18 @@ pub fn linearised_closed_loop(
             jac[(row, col)] = (fp[row] - fm[row]) / (2.0 * amplitude);
         }
     }
-    let eigenvalues = if jac.iter().all(|x| x.is_finite()) {
-        eigenvalues(&jac)
-    } else {
-        vec![Complex::new(f64::NAN, 0.0)]
-    };
+    let eigenvalues = eigenvalues(&jac);
     let spectral_radius = eigenvalues.iter().map(|l| l.norm()).fold(0.0, f64::max);
     let slowest_rate = eigenvalues
         .iter()
         .map(|l| l.norm().ln() / h)
         .fold(f64::NEG_INFINITY, f64::max);
-    ClosedLoopLinearisation {
+    Ok(ClosedLoopLinearisation {
         jacobian: jac,
         eigenvalues,
         spectral_radius,
         slowest_rate,
-    }
+    })
 }
 
 /// Z at rest at the target; an error naming det Z when it is (numerically) singular.

@@ -131,7 +131,7 @@ pub fn tune(base: &ControllerParams) -> Result<Tuned, String> {
                 p.kq[(1, 0)] = kq;
                 p.kqd[(1, 0)] = kqd;
             });
-            let lin = linearised_closed_loop(&c, STEP_TARGET, H, MAX_INTERNAL_STEP, 1e-4);
+            let lin = linearised_closed_loop(&c, STEP_TARGET, H, MAX_INTERNAL_STEP, 1e-4)?;
             if lin.spectral_radius < 1.0 {
                 stable.push((lin.slowest_rate, kq, kqd));
             }

@@ -260,12 +260,23 @@ impl<M: Fmi2Model> Instance<M> {
         Ok(())
     }
 
-    /// fmi2Get<Type> into `out` (as long as `vrs`).
+    /// fmi2Get<Type> into `out` (as long as `vrs`). A non-finite number is an error naming the
+    /// variable, never an fmi2OK with NaN or infinity in it.
     pub fn get<T: FmiType>(&mut self, vrs: &[u32], out: &mut [T::C]) -> CallResult {
         self.string_buffer.clear();
         for (&vr, slot) in vrs.iter().zip(out) {
             let var = self.variable(T::TYPE, vr)?;
             let value = T::model_get(&mut self.model, vr).map_err(|e| Self::named(var, e))?;
+            if let Some(x) = T::as_number(&value)
+                && !x.is_finite()
+            {
+                return Err(Self::named(
+                    var,
+                    format!(
+                        "the model computed a non-finite value ({x}) from the current inputs and parameters"
+                    ),
+                ));
+            }
             *slot = T::encode(value, &mut self.string_buffer);
         }
         Ok(())
@@ -277,7 +288,14 @@ impl<M: Fmi2Model> Instance<M> {
                 "communicationStepSize must be finite and > 0, got {h}"
             )));
         }
-        let tol = TIME_TOLERANCE * self.time.abs().max(h).max(1.0);
+        if !(t + h).is_finite() {
+            return Err(Fault::error(format!(
+                "currentCommunicationPoint {t} + communicationStepSize {h} is not finite"
+            )));
+        }
+        // Relative to the clock only: a huge h must not widen what counts as "the end of the
+        // last step".
+        let tol = TIME_TOLERANCE * self.time.abs().max(1.0);
         if !t.is_finite() || (t - self.time).abs() > tol {
             return Err(Fault::error(format!(
                 "currentCommunicationPoint {t} does not match the end of the last step {} (tolerance {tol:e})",

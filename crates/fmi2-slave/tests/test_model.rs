@@ -267,3 +267,14 @@ fn strings_round_trip_through_the_c_abi() {
     let got = unsafe { std::ffi::CStr::from_ptr(out[0]) };
     assert_eq!(got.to_str().unwrap(), "a # label");
 }
+
+#[test]
+fn a_non_finite_output_is_an_error_naming_the_variable_not_ok_with_nan() {
+    let s = target().slave("overflow");
+    s.initialize();
+    assert_eq!(s.set_real(0, 100.0), 0); // u
+    assert_eq!(s.set_real(2, 1e308), 0); // gain (tunable, unbounded)
+    assert_eq!(s.do_step(0.0, 1.0), 0);
+    let st = s.get_real(4).unwrap_err(); // y = gain * x = inf
+    fmi2_slave::conformance::assert_error_logged(&s, st, &["fmi2GetReal", "(y)", "non-finite"]);
+}

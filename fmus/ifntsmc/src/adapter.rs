@@ -145,7 +145,7 @@ impl ControllerFmu {
             .iter()
             .map(|l| l.re)
             .fold(f64::NEG_INFINITY, f64::max);
-        let lin = linearised_closed_loop(&c, target, h, hi, amp);
+        let lin = linearised_closed_loop(&c, target, h, hi, amp)?;
         if !(lin.spectral_radius < 1.0) {
             return Err(format!(
                 "the linearised sampled closed loop (nominal plant + {} law, h = {h} s) is unstable at the target y_d = ({}, {}): spectral radius {:.6} (slowest rate {:.4} 1/s); Pi_B max real part {pib_max_real:.4} 1/s",
@@ -448,9 +448,11 @@ impl Fmi2Model for ControllerFmu {
     }
 
     fn restored(&mut self) -> ModelResult<()> {
+        // Rebuilt on demand (ensure_controller), so a state taken with a pending parameter
+        // that initialisation would refuse restores as it does through fmi2SetFMUstate.
         self.controller = None;
         self.cache = None;
-        self.ensure_controller().map(|_| ())
+        Ok(())
     }
 }
 

@@ -6,7 +6,7 @@
 use crate::description as md;
 use flexarm::arm::dynamics::{ArmModel, ArmState};
 use flexarm::arm::params::ArmParams;
-use flexarm::arm::simulator::ArmRun;
+use flexarm::arm::simulator::{ArmRun, StepLimits};
 use flexarm::arm::validity::{ValidityEvent, ValidityLimit};
 use fmi2_slave::{Fmi2Model, Logger, ModelResult, StepOutcome};
 use md::vr::{boolean as b, integer as i, real as r};
@@ -23,6 +23,8 @@ pub struct ArmFmu {
     gauge_x: [f64; 2],
     initial: ArmState,
     max_internal_step: f64,
+    min_internal_step: f64,
+    max_substeps: usize,
     deflection_limit: f64,
     validity_hold_time: f64,
     /// Inputs u and d, held over a communication step.
@@ -115,6 +117,8 @@ impl Fmi2Model for ArmFmu {
             gauge_x: [0.0; 2],
             initial: ArmState::at_rest(),
             max_internal_step: 2.5e-4,
+            min_internal_step: 1e-7,
+            max_substeps: 100_000,
             deflection_limit: 0.1,
             validity_hold_time: 0.5,
             u: [0.0; 2],
@@ -163,6 +167,7 @@ impl Fmi2Model for ArmFmu {
                     }
                     r::DEFLECTION_LIMIT => self.deflection_limit = positive("deflection_limit", x)?,
                     r::VALIDITY_HOLD_TIME => self.validity_hold_time = x,
+                    r::MIN_INTERNAL_STEP => self.min_internal_step = x,
                     _ => return Err(format!("value reference {vr} is not settable")),
                 }
                 self.invalidate();
@@ -207,6 +212,7 @@ impl Fmi2Model for ArmFmu {
             r::MAX_INTERNAL_STEP => Some(self.max_internal_step),
             r::DEFLECTION_LIMIT => Some(self.deflection_limit),
             r::VALIDITY_HOLD_TIME => Some(self.validity_hold_time),
+            r::MIN_INTERNAL_STEP => Some(self.min_internal_step),
             _ => None,
         };
         if let Some(v) = value {
@@ -254,6 +260,11 @@ impl Fmi2Model for ArmFmu {
                 self.invalidate();
                 Ok(())
             }
+            // the XML bounds it to 1..=10^7
+            i::MAX_SUBSTEPS => {
+                self.max_substeps = usize::try_from(x).unwrap_or(1);
+                Ok(())
+            }
             _ => Err(format!("value reference {vr} is not settable")),
         }
     }
@@ -261,6 +272,7 @@ impl Fmi2Model for ArmFmu {
     fn get_integer(&mut self, vr: u32) -> ModelResult<i32> {
         match vr {
             i::N_MODES => Ok(self.params.n_modes as i32),
+            i::MAX_SUBSTEPS => Ok(self.max_substeps as i32),
             _ => Err(format!("value reference {vr} has no getter")),
         }
     }
@@ -297,12 +309,16 @@ impl Fmi2Model for ArmFmu {
 
     fn do_step(&mut self, t: f64, h: f64, log: &Logger) -> ModelResult<StepOutcome> {
         let tau = [self.u[0] + self.d[0], self.u[1] + self.d[1]];
-        let max_step = self.max_internal_step;
+        let limits = StepLimits {
+            max_internal_step: self.max_internal_step,
+            min_internal_step: self.min_internal_step,
+            max_substeps: self.max_substeps,
+        };
         self.ensure_ready()?;
         let model = self.model.as_ref().expect("ensured");
         let run = self.run.as_mut().expect("ensured");
         let events = run
-            .step(model, tau, h, max_step, t)
+            .step_within(model, tau, h, &limits, t)
             .map_err(|e| e.to_string())?;
         let v = &run.validity;
         for e in events.iter().filter(|e| e.entered) {
@@ -336,7 +352,13 @@ impl Fmi2Model for ArmFmu {
     }
 
     fn restored(&mut self) -> ModelResult<()> {
-        self.model = Some(self.build_model()?);
+        // Before initialisation there is no run to keep: the model is built lazily (and a
+        // pending parameter that initialisation would refuse is refused there, as without a
+        // restore). After it, the parameters were accepted, so the rebuild succeeds.
+        self.model = match self.run {
+            None => None,
+            Some(_) => Some(self.build_model()?),
+        };
         Ok(())
     }
 }

@@ -100,8 +100,14 @@ fn a_torque_run_equals_the_physics_core_bit_for_bit() {
     let tip = model.tip_position(&run.state.pos);
     let y = model.redefined_output(&run.state.pos, 0.7);
     let strain = |x: f64| 0.5 * 1.5e-3 * model.curvature(x, &run.state.q());
-    assert_eq!(derived, [tip[0], tip[1], y[0], y[1], strain(0.02), strain(0.25)]);
-    assert!(derived[4] != 0.0 && derived[4] != derived[5], "the gauges see the bending");
+    assert_eq!(
+        derived,
+        [tip[0], tip[1], y[0], y[1], strain(0.02), strain(0.25)]
+    );
+    assert!(
+        derived[4] != 0.0 && derived[4] != derived[5],
+        "the gauges see the bending"
+    );
     // energy bookkeeping outputs: H - H0 = W - D
     let [w, d, e] = [
         vr::real::WORK_INPUT,

@@ -1,5 +1,6 @@
 //! FMU state: round trips, re-use, and refused states.
 
+use super::state_table::{E, I, IM, SC, T, instance_in};
 use super::*;
 
 pub fn fmu_state_round_trips_bit_for_bit(t: &Target) {
@@ -103,4 +104,52 @@ pub fn corrupt_foreign_and_future_states_are_refused(t: &Target) {
     let status = e.set_state(fake.as_mut_ptr() as fmi2FMUstate);
     assert_error_logged(&e, status, &["fmi2SetFMUstate", "not created by this FMU"]);
     d.free_state(&mut st);
+}
+
+/// A state taken in any reachable state, with inputs changed since the last step (pending
+/// values), restores the same way through fmi2SetFMUstate and through its own serialisation:
+/// fmi2DeSerializeFMUstate accepts whatever fmi2GetFMUstate captured.
+pub fn states_from_every_state_restore_by_set_and_by_deserialize(t: &Target) {
+    let knowns: Vec<u32> = t
+        .vars()
+        .filter(|v| {
+            v.ty == VarType::Real && matches!(v.causality, Causality::Input | Causality::Parameter)
+        })
+        .map(|v| v.vr)
+        .collect();
+    for state in [I, IM, SC, T, E] {
+        let a = instance_in(t, state);
+        if matches!(state, I | IM | SC) {
+            t.stimulate(&a, 7, 2); // pending inputs, not yet stepped with
+        }
+        let mut st = a.get_state().unwrap();
+        let bytes = a.serialize(st);
+        let by_set = t.slave("restored-by-set");
+        assert_eq!(by_set.set_state(st), OK, "{state}: {}", by_set.log.dump());
+        let by_bytes = t.slave("restored-by-bytes");
+        let mut st2: fmi2FMUstate = std::ptr::null_mut();
+        let r = by_bytes.deserialize(&bytes, &mut st2);
+        assert_eq!(
+            r,
+            OK,
+            "a state taken in {state} must deserialise: {}",
+            by_bytes.log.dump()
+        );
+        assert_eq!(
+            by_bytes.set_state(st2),
+            OK,
+            "{state}: {}",
+            by_bytes.log.dump()
+        );
+        if state != I {
+            assert_eq!(
+                by_set.get_reals(&knowns),
+                by_bytes.get_reals(&knowns),
+                "{state}"
+            );
+            assert_eq!(a.get_reals(&knowns), by_bytes.get_reals(&knowns), "{state}");
+        }
+        by_bytes.free_state(&mut st2);
+        a.free_state(&mut st);
+    }
 }

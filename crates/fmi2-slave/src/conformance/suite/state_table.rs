@@ -2,14 +2,14 @@
 
 use super::*;
 
-const I: &str = "instantiated";
-const IM: &str = "initializationMode";
-const SC: &str = "stepComplete";
-const T: &str = "terminated";
-const E: &str = "error";
+pub(super) const I: &str = "instantiated";
+pub(super) const IM: &str = "initializationMode";
+pub(super) const SC: &str = "stepComplete";
+pub(super) const T: &str = "terminated";
+pub(super) const E: &str = "error";
 
 /// A fresh instance driven into `state`.
-fn instance_in(t: &Target, state: &str) -> Slave {
+pub(super) fn instance_in(t: &Target, state: &str) -> Slave {
     let s = t.slave(&format!("state-{state}"));
     match state {
         I => {}

@@ -1,0 +1,113 @@
+//! Hostile input to the plant through its C entry points (docs/limits.md): every case ends in
+//! its named fmi2Error, each within a bounded time (the call runs on a thread that must answer
+//! within 20 s; before the limits, several of these never returned).
+
+mod common;
+use common::*;
+
+use fmi2_slave::conformance::{OK, Slave, assert_error_logged};
+use rigid_flexible_arm::description::vr;
+use std::time::Duration;
+
+/// Runs `f` on another thread and fails the test if it does not finish within 20 s.
+fn bounded<T: Send + 'static>(what: &str, f: impl FnOnce() -> T + Send + 'static) -> T {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(f());
+    });
+    rx.recv_timeout(Duration::from_secs(20))
+        .unwrap_or_else(|_| panic!("{what}: no answer within 20 s"))
+}
+
+#[test]
+fn a_huge_communication_step_is_refused_by_the_sub_step_limit() {
+    let s = bounded("doStep h = 1e6", || {
+        let s = slave("huge-h");
+        s.initialize();
+        let st = s.do_step(0.0, 1e6);
+        (s, st)
+    });
+    assert_error_logged(
+        &s.0,
+        s.1,
+        &["fmi2DoStep", "sub-steps", "max_substeps = 100000"],
+    );
+    // and a limit the user sets is the one that applies
+    let s = slave("limit");
+    assert_eq!(s.set_integer(vr::integer::MAX_SUBSTEPS, 4), OK);
+    s.initialize();
+    let st = s.do_step(0.0, 0.002);
+    assert_error_logged(
+        &s,
+        st,
+        &["fmi2DoStep", "needs 8e0 sub-steps", "max_substeps = 4"],
+    );
+}
+
+#[test]
+fn denormal_and_absurd_parameters_are_refused_at_set() {
+    for (r, x, name) in [
+        (vr::real::MAX_INTERNAL_STEP, 5e-324, "(max_internal_step)"),
+        (vr::real::EI, 5e-324, "(EI)"),
+        (vr::real::EI, 1e12, "(EI)"),
+        (vr::real::RHO, 1e300, "(rho)"),
+        (vr::real::U1, 1.7e308, "(u1)"),
+        (vr::real::Q1_0, 1e3, "(q1_0)"),
+    ] {
+        let s = slave("absurd");
+        let st = s.set_real(r, x);
+        assert_error_logged(&s, st, &["fmi2SetReal", name, "outside"]);
+    }
+}
+
+#[test]
+fn a_beam_too_stiff_for_the_smallest_sub_step_is_an_error_not_an_endless_step() {
+    let (s, st) = bounded("stiff beam", || {
+        let s = slave("stiff");
+        assert_eq!(s.set_real(vr::real::EI, 1e9), OK);
+        assert_eq!(s.set_real(vr::real::L2, 0.05), OK);
+        assert_eq!(s.set_real(vr::real::GAUGE2_X, 0.04), OK);
+        s.initialize();
+        let st = s.do_step(0.0, 0.002);
+        (s, st)
+    });
+    assert_error_logged(&s, st, &["fmi2DoStep", "below min_internal_step"]);
+}
+
+#[test]
+fn a_stale_communication_point_is_refused_whatever_the_step_size() {
+    let s = slave("stale");
+    s.initialize();
+    assert_eq!(s.do_step(0.0, 0.002), OK);
+    let st = s.do_step(5.0, 1e300);
+    assert_error_logged(
+        &s,
+        st,
+        &["fmi2DoStep", "does not match the end of the last step"],
+    );
+    let s = slave("overflow");
+    s.initialize();
+    let st = s.do_step(0.0, f64::MAX);
+    assert_error_logged(&s, st, &["fmi2DoStep"]);
+}
+
+#[test]
+fn a_state_with_a_pending_parameter_that_initialisation_refuses_still_deserialises() {
+    // gauge2_x = 0.8 m lies beyond L2 = 0.5 m, which only initialisation can know: the state
+    // taken before it restores by bytes as it does by fmi2SetFMUstate, and initialising the
+    // restored instance refuses the gauge as the original would.
+    let a = slave("pending");
+    assert_eq!(a.set_real(vr::real::GAUGE2_X, 0.8), OK);
+    let mut st = a.get_state().unwrap();
+    let bytes = a.serialize(st);
+    let b = slave("restored");
+    let mut st2 = std::ptr::null_mut();
+    assert_eq!(b.deserialize(&bytes, &mut st2), OK, "{}", b.log.dump());
+    assert_eq!(b.set_state(st2), OK);
+    assert_eq!(b.setup(0.0), OK);
+    let r = b.enter_init();
+    assert_error_logged(&b, r, &["fmi2EnterInitializationMode", "gauge2_x", "0.8"]);
+    b.free_state(&mut st2);
+    a.free_state(&mut st);
+    let _: &Slave = &a;
+}

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Mutation testing (cargo-mutants, from crates.io): breaks the code on purpose, one mutant at a
+# time, and reports the mutants no test catches. Not part of the test command (a full sweep
+# takes hours on 2 cores); run it after changing a file and read docs/mutants.md for the
+# mutants listed as equivalent.
+#
+#   bash scripts/mutants.sh                      # the default set of files below
+#   bash scripts/mutants.sh src/control/law.rs   # one or more files
+#
+# Each file is mutated against the tests of the crate that owns it (the FMI layer's files also
+# against both FMUs' conformance suites). Results: mutants.out/<file>/ (outcomes.json,
+# missed.txt, caught.txt, unviable.txt).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+VERSION=27.1.0
+if ! cargo mutants --version 2>/dev/null | grep -q "$VERSION"; then
+  echo "mutants: installing cargo-mutants $VERSION"
+  cargo install --locked cargo-mutants --version "$VERSION"
+fi
+files=("$@")
+if [ ${#files[@]} -eq 0 ]; then
+  files=(src/control/surface.rs src/control/law.rs src/control/fuzzy.rs src/arm/dynamics.rs
+         src/arm/simulator.rs src/arm/validity.rs crates/fmi2-slave/src/state_machine.rs
+         crates/fmi2-slave/src/instance.rs cosim/src/master.rs)
+fi
+for f in "${files[@]}"; do
+  case "$f" in
+    src/*) pkgs=(-p flexarm) ;;
+    crates/fmi2-slave/*) pkgs=(-p fmi2-slave -p rigid-flexible-arm-fmu -p ifntsmc-fmu) ;;
+    cosim/*) pkgs=(-p flexarm-cosim) ;;
+    fmus/rigid-flexible-arm/*) pkgs=(-p rigid-flexible-arm-fmu) ;;
+    fmus/ifntsmc/*) pkgs=(-p ifntsmc-fmu) ;;
+    *) echo "mutants: no test set for $f" >&2; exit 2 ;;
+  esac
+  out="mutants.out/${f//\//_}"
+  echo "mutants: $f (tests of ${pkgs[*]})"
+  args=()
+  for p in "${pkgs[@]}"; do [ "$p" = -p ] || args+=(--test-package "$p"); done
+  cargo mutants --file "$f" "${args[@]}" --output "$out" --timeout-multiplier 3 --jobs 1 \
+    --cargo-test-arg=--release || true
+  for k in caught missed unviable timeout; do
+    [ -f "$out/mutants.out/$k.txt" ] && printf '  %s: %s\n' "$k" "$(wc -l < "$out/mutants.out/$k.txt")"
+  done
+done
