@@ -33,11 +33,11 @@ for f in "${files[@]}"; do
     *) echo "mutants: no test set for $f" >&2; exit 2 ;;
   esac
   out="mutants.out/${f//\//_}"
+  mkdir -p "$out"
   echo "mutants: $f (tests of ${pkgs[*]})"
   args=()
   for p in "${pkgs[@]}"; do [ "$p" = -p ] || args+=(--test-package "$p"); done
-  cargo mutants --file "$f" "${args[@]}" --output "$out" --timeout-multiplier 3 --jobs 1 \
-    --cargo-test-arg=--release || true
+  cargo mutants --file "$f" "${args[@]}" --output "$out" --timeout-multiplier 3 --jobs 1 || true
   for k in caught missed unviable timeout; do
     [ -f "$out/mutants.out/$k.txt" ] && printf '  %s: %s\n' "$k" "$(wc -l < "$out/mutants.out/$k.txt")"
   done

@@ -30,11 +30,22 @@ pub struct Sample {
     pub w_tip: f64,
 }
 
+/// Most samples one in-process run keeps (about 180 MB of trace): a longer run is an error
+/// before anything is allocated.
+pub const MAX_SAMPLES: usize = 2_000_000;
+
 /// Runs the loop; samples are taken at every t_k (the torque is the one applied from t_k).
 pub fn simulate(c: &Controller, cfg: &LoopConfig) -> Result<Vec<Sample>, String> {
+    let n = (cfg.duration / cfg.h).round();
+    if !(cfg.h > 0.0 && cfg.h.is_finite() && cfg.duration > 0.0 && n < MAX_SAMPLES as f64) {
+        return Err(format!(
+            "a run of {} s at {} s per sample is {n:e} samples; it must be positive and below {MAX_SAMPLES}",
+            cfg.duration, cfg.h
+        ));
+    }
     let mut run = ArmRun::new(cfg.plant, cfg.initial, 0.1);
     let mut mem = Memory::default();
-    let steps = (cfg.duration / cfg.h).round() as usize;
+    let steps = n as usize;
     let mut trace = Vec::with_capacity(steps + 1);
     for k in 0..=steps {
         let t = k as f64 * cfg.h;

@@ -111,6 +111,7 @@ fn run_system(
         realtime: None,
         progress: false,
         variables: Some(RECORDED.iter().map(|s| s.to_string()).collect()),
+        max_steps: crate::limits::DEFAULT_MAX_STEPS,
     };
     let csv = out_dir.join(format!("{name}.csv"));
     let started = Instant::now();

@@ -8,7 +8,6 @@ use anyhow::{Context, Result, anyhow, bail};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::InstanceCS;
 use fmi::traits::FmiImport;
-use std::io::Read;
 use std::path::{Path, PathBuf};
 
 pub struct LoadedFmu {
@@ -26,11 +25,25 @@ impl LoadedFmu {
         let file = std::fs::File::open(path).with_context(|| format!("cannot open {shown}"))?;
         let mut zip =
             zip::ZipArchive::new(file).map_err(|e| anyhow!("{shown}: broken archive ({e})"))?;
-        let mut xml = String::new();
-        zip.by_name("modelDescription.xml")
-            .map_err(|_| anyhow!("{shown}: broken archive: no modelDescription.xml at its root"))?
-            .read_to_string(&mut xml)
-            .with_context(|| format!("{shown}: modelDescription.xml is not readable UTF-8"))?;
+        // The importer unpacks the whole archive: refuse one whose members declare more than
+        // the limit before it does (docs/limits.md).
+        let declared: u64 = (0..zip.len())
+            .filter_map(|i| zip.by_index_raw(i).ok().map(|f| f.size()))
+            .sum();
+        if declared > crate::limits::MAX_SSP_MEMBER_BYTES {
+            bail!(
+                "{shown}: the archive unpacks to {declared} bytes, more than the limit of {}",
+                crate::limits::MAX_SSP_MEMBER_BYTES
+            );
+        }
+        let member = zip
+            .by_name("modelDescription.xml")
+            .map_err(|_| anyhow!("{shown}: broken archive: no modelDescription.xml at its root"))?;
+        let xml = crate::limits::read_capped_from(
+            member,
+            crate::limits::MAX_MODEL_DESCRIPTION_BYTES,
+            &format!("{shown}: modelDescription.xml"),
+        )?;
         let info = ModelInfo::parse(&xml, &shown.to_string())?;
         let binary = format!("binaries/linux64/{}.so", info.model_identifier);
         if zip.by_name(&binary).is_err() {

@@ -8,6 +8,7 @@ pub mod compare;
 pub mod fmu_loader;
 pub mod fmu_log;
 pub mod in_process;
+pub mod limits;
 pub mod master;
 pub mod metrics;
 pub mod model_info;

@@ -39,6 +39,8 @@ pub struct RunOptions {
     pub progress: bool,
     /// Recorded variables as component.variable; None: every output.
     pub variables: Option<Vec<String>>,
+    /// Most communication steps a run may take (checked before the run starts).
+    pub max_steps: u64,
 }
 
 #[derive(Debug, Default)]
@@ -52,6 +54,60 @@ pub struct RunReport {
     pub overruns: usize,
     /// What the FMUs logged, and the file it was written to.
     pub messages: crate::fmu_log::Messages,
+}
+
+/// Step-time statistics in bounded memory, whatever the number of steps: count, sum, max and
+/// a histogram of 1 us buckets up to 100 ms (longer steps in the last bucket), so the p99 has
+/// a resolution of 1 us.
+struct StepTimes {
+    count: u64,
+    sum: Duration,
+    max: Duration,
+    buckets: Vec<u32>,
+}
+
+const STEP_TIME_BUCKETS: usize = 100_000;
+
+impl Default for StepTimes {
+    fn default() -> Self {
+        StepTimes {
+            count: 0,
+            sum: Duration::ZERO,
+            max: Duration::ZERO,
+            buckets: vec![0; STEP_TIME_BUCKETS],
+        }
+    }
+}
+
+impl StepTimes {
+    fn add(&mut self, d: Duration) {
+        self.count += 1;
+        self.sum += d;
+        self.max = self.max.max(d);
+        let us = (d.as_micros() as usize).min(STEP_TIME_BUCKETS - 1);
+        self.buckets[us] = self.buckets[us].saturating_add(1);
+    }
+
+    fn mean(&self) -> Duration {
+        if self.count == 0 {
+            Duration::ZERO
+        } else {
+            Duration::from_secs_f64(self.sum.as_secs_f64() / self.count as f64)
+        }
+    }
+
+    /// The upper edge of the bucket holding the q-quantile.
+    fn quantile(&self, q: f64) -> Duration {
+        let rank = (q * self.count as f64).ceil().max(1.0) as u64;
+        let mut seen = 0u64;
+        for (us, &n) in self.buckets.iter().enumerate() {
+            seen += n as u64;
+            if seen >= rank {
+                return Duration::from_micros(us as u64 + 1).min(self.max);
+            }
+        }
+        self.max
+    }
 }
 
 /// A value travelling along a link.
@@ -251,15 +307,10 @@ pub fn run(system: &System, opts: &RunOptions, out: &Path) -> Result<RunReport> 
 }
 
 fn run_collecting(system: &System, opts: &RunOptions, out: &Path) -> Result<RunReport> {
-    if !(opts.step > 0.0 && opts.step.is_finite()) {
-        bail!("the communication step must be > 0, got {}", opts.step);
-    }
-    if opts.stop <= opts.start || opts.stop.is_nan() {
-        bail!(
-            "stop time {} must be after start time {}",
-            opts.stop,
-            opts.start
-        );
+    let steps =
+        crate::limits::step_count(opts.start, opts.stop, opts.step, opts.max_steps)? as usize;
+    if let Some(f) = opts.realtime {
+        crate::limits::check_realtime(f)?;
     }
     let mut instances = Vec::with_capacity(system.components.len());
     for c in &system.components {
@@ -297,7 +348,6 @@ fn run_collecting(system: &System, opts: &RunOptions, out: &Path) -> Result<RunR
         })?;
     }
     let mut rec = Recorder::new(system, out, opts.variables.as_deref())?;
-    let steps = ((opts.stop - opts.start) / opts.step).round() as usize;
     let bar = if opts.progress {
         let b = indicatif::ProgressBar::new(steps as u64);
         b.set_style(
@@ -309,7 +359,7 @@ fn run_collecting(system: &System, opts: &RunOptions, out: &Path) -> Result<RunR
         None
     };
     let started = Instant::now();
-    let mut step_times = Vec::with_capacity(steps);
+    let mut step_times = StepTimes::default();
     let mut overruns = 0;
     let mut failure = None;
     for k in 0..=steps {
@@ -335,12 +385,14 @@ fn run_collecting(system: &System, opts: &RunOptions, out: &Path) -> Result<RunR
         if failure.is_some() {
             break;
         }
-        step_times.push(t0.elapsed());
+        step_times.add(t0.elapsed());
         if let Some(b) = &bar {
             b.inc(1);
         }
         if let Some(f) = opts.realtime {
-            let due = Duration::from_secs_f64((k + 1) as f64 * opts.step / f);
+            // f is inside limits::REALTIME_RANGE, so this is finite and >= 0
+            let due = Duration::try_from_secs_f64((k + 1) as f64 * opts.step / f)
+                .unwrap_or(Duration::MAX);
             let now = started.elapsed();
             if now > due {
                 overruns += 1;
@@ -361,16 +413,13 @@ fn run_collecting(system: &System, opts: &RunOptions, out: &Path) -> Result<RunR
     if let Some(e) = failure {
         return Err(e);
     }
-    let mut sorted = step_times.clone();
-    sorted.sort();
-    let n = sorted.len().max(1);
     Ok(RunReport {
         steps,
         rows: rec.rows,
         wall: started.elapsed(),
-        step_time_max: sorted.last().copied().unwrap_or_default(),
-        step_time_mean: sorted.iter().sum::<Duration>() / n as u32,
-        step_time_p99: sorted.get((n * 99) / 100).copied().unwrap_or_default(),
+        step_time_max: step_times.max,
+        step_time_mean: step_times.mean(),
+        step_time_p99: step_times.quantile(0.99),
         overruns,
         messages: Default::default(),
     })

@@ -66,7 +66,9 @@ pub fn run(a: &PulseArgs) -> Result<()> {
     header.extend(outputs.iter().map(|o| o.0.clone()));
     csv.write_record(&header)?;
     let mut values = vec![0.0; vrs.len()];
-    let steps = (a.duration / a.step).round() as usize;
+    let steps =
+        crate::limits::step_count(0.0, a.duration, a.step, crate::limits::DEFAULT_MAX_STEPS)?
+            as usize;
     let w_tip = outputs.iter().position(|o| o.0 == "w_tip");
     let mut peak_w: f64 = 0.0;
     let started = Instant::now();

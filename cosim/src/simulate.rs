@@ -21,7 +21,8 @@ pub struct SimulateArgs {
     /// gauss-seidel (default: along the feedthrough order) or jacobi.
     #[arg(long)]
     pub ordering: Option<String>,
-    /// Pace the run: simulated seconds per wall second (1 = real time); reports overruns.
+    /// Pace the run: simulated seconds per wall second (1 = real time, within [1e-6, 1e9]);
+    /// reports overruns.
     #[arg(long)]
     pub realtime: Option<f64>,
     /// Output CSV; default out/<system name>.csv.
@@ -36,10 +37,18 @@ pub struct SimulateArgs {
     /// Print every FMU message as it arrives (they always go to <out>.log beside the CSV).
     #[arg(long)]
     pub verbose: bool,
+    /// Most communication steps the run may take; a longer run is refused before it starts.
+    #[arg(long, default_value_t = crate::limits::DEFAULT_MAX_STEPS)]
+    pub max_steps: u64,
+    /// Accept component sources and parameter files outside the system's folder or archive
+    /// (absolute paths, ..). Without it they are an error: a system file cannot make the master
+    /// load code you did not hand it.
+    #[arg(long)]
+    pub allow_outside_references: bool,
 }
 
 pub fn run_cli(a: &SimulateArgs) -> Result<()> {
-    let spec = ssp::open(&a.system)?;
+    let spec = ssp::open_with(&a.system, a.allow_outside_references)?;
     let name = spec.name.clone();
     let system = System::resolve(spec)?;
     let step = a
@@ -77,6 +86,7 @@ pub fn run_cli(a: &SimulateArgs) -> Result<()> {
         realtime: a.realtime,
         progress: a.progress,
         variables: a.variables.clone(),
+        max_steps: a.max_steps,
     };
     crate::fmu_log::install(a.verbose);
     let report = run(&system, &opts, &out)?;

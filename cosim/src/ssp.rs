@@ -95,21 +95,52 @@ impl Drop for TempDir {
     }
 }
 
-fn line_of(doc: &roxmltree::Document, node: roxmltree::Node) -> u32 {
-    doc.text_pos_at(node.range().start).row
+/// Line numbers of a text, found by binary search over the line starts computed once, so
+/// that naming the line of every element costs O(log n), not a scan from the start each time
+/// (which made a 40 000-connection SSD take 13 s).
+pub struct Lines(Vec<usize>);
+
+impl Lines {
+    pub fn new(text: &str) -> Self {
+        let starts = std::iter::once(0)
+            .chain(text.match_indices('\n').map(|(i, _)| i + 1))
+            .collect();
+        Lines(starts)
+    }
+
+    /// The 1-based line of `node`'s start.
+    pub fn of(&self, node: roxmltree::Node) -> u32 {
+        let pos = node.range().start;
+        self.0.partition_point(|&start| start <= pos) as u32
+    }
 }
 
 /// Opens `path`: a directory containing SystemStructure.ssd, an .ssd file, or an .ssp archive.
+/// Components and parameter files must lie inside the system (see `open_with`).
 pub fn open(path: &Path) -> Result<SystemSpec> {
+    open_with(path, false)
+}
+
+/// `open`, optionally accepting component sources and parameter files outside the system's
+/// folder (absolute paths, `..`): without `allow_outside` they are an error, so that a system
+/// file cannot make the master load code the user did not hand it. An archive is never
+/// extracted whole: only the members the SSD references, each and all together within
+/// `limits::MAX_SSP_MEMBER_BYTES` and `MAX_SSP_TOTAL_BYTES`.
+pub fn open_with(path: &Path, allow_outside: bool) -> Result<SystemSpec> {
     if !path.exists() {
         bail!("system not found: {}", path.display());
     }
     if path.is_dir() {
-        return read_ssd(&path.join("SystemStructure.ssd"), path.to_path_buf(), None);
+        return read_ssd(
+            &path.join("SystemStructure.ssd"),
+            path.to_path_buf(),
+            None,
+            allow_outside,
+        );
     }
     if path.extension().is_some_and(|e| e == "ssd") {
         let root = path.parent().unwrap_or(Path::new(".")).to_path_buf();
-        return read_ssd(path, root, None);
+        return read_ssd(path, root, None, allow_outside);
     }
     let file =
         std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
@@ -118,11 +149,73 @@ pub fn open(path: &Path) -> Result<SystemSpec> {
     let dir = std::env::temp_dir().join(format!("flexarm-ssp-{}-{}", std::process::id(), unique()));
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let guard = std::sync::Arc::new(TempDir(dir.clone()));
-    zip.extract(&dir)
-        .with_context(|| format!("{}: broken archive", path.display()))?;
-    let mut spec = read_ssd(&dir.join("SystemStructure.ssd"), dir.clone(), Some(guard))?;
+    let shown = path.display().to_string();
+    let ssd_text = {
+        let member = zip.by_name("SystemStructure.ssd").map_err(|_| {
+            anyhow::anyhow!("{shown}: broken archive: no SystemStructure.ssd at its root")
+        })?;
+        crate::limits::read_capped_from(
+            member,
+            crate::limits::MAX_SSD_BYTES,
+            &format!("{shown}: SystemStructure.ssd"),
+        )?
+    };
+    std::fs::write(dir.join("SystemStructure.ssd"), &ssd_text)
+        .with_context(|| format!("cannot write into {}", dir.display()))?;
+    let mut total = 0u64;
+    for reference in referenced_sources(&ssd_text) {
+        let name = reference.trim_start_matches("./");
+        if !crate::limits::stays_inside(name) {
+            continue; // read_ssd names it (or accepts it with allow_outside)
+        }
+        let Ok(member) = zip.by_name(name) else {
+            continue; // a dangling reference: System::resolve names it
+        };
+        let cap =
+            crate::limits::MAX_SSP_MEMBER_BYTES.min(crate::limits::MAX_SSP_TOTAL_BYTES - total);
+        let target = dir.join(name);
+        if let Some(parent) = target.parent() {
+            std::fs::create_dir_all(parent)
+                .with_context(|| format!("cannot create {}", parent.display()))?;
+        }
+        let mut out = std::fs::File::create(&target)
+            .with_context(|| format!("cannot write {}", target.display()))?;
+        let copied = std::io::copy(&mut std::io::Read::take(member, cap + 1), &mut out)
+            .with_context(|| format!("{shown}: broken archive member {name}"))?;
+        if copied > cap {
+            bail!(
+                "{shown}: member {name} is larger than the limit of {cap} bytes (at most {} per member, {} per archive)",
+                crate::limits::MAX_SSP_MEMBER_BYTES,
+                crate::limits::MAX_SSP_TOTAL_BYTES
+            );
+        }
+        total += copied;
+    }
+    let mut spec = read_ssd(
+        &dir.join("SystemStructure.ssd"),
+        dir.clone(),
+        Some(guard),
+        allow_outside,
+    )?;
     spec.ssd_path = path.join("SystemStructure.ssd");
     Ok(spec)
+}
+
+/// Every `source` of a Component or ParameterBinding in an SSD text (best effort: an SSD that
+/// does not parse yields none, and read_ssd reports why).
+fn referenced_sources(ssd: &str) -> Vec<String> {
+    let Ok(doc) = roxmltree::Document::parse(ssd) else {
+        return Vec::new();
+    };
+    let mut out: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("Component") || n.has_tag_name("ParameterBinding"))
+        .filter_map(|n| n.attribute("source"))
+        .map(str::to_string)
+        .collect();
+    out.sort();
+    out.dedup();
+    out
 }
 
 fn unique() -> u64 {
@@ -135,11 +228,16 @@ fn read_ssd(
     ssd: &Path,
     root: PathBuf,
     unpacked: Option<std::sync::Arc<TempDir>>,
+    allow_outside: bool,
 ) -> Result<SystemSpec> {
-    let text =
-        std::fs::read_to_string(ssd).with_context(|| format!("cannot read {}", ssd.display()))?;
+    let text = crate::limits::read_capped(
+        ssd,
+        crate::limits::MAX_SSD_BYTES,
+        &ssd.display().to_string(),
+    )?;
     let doc = roxmltree::Document::parse(&text)
         .with_context(|| format!("{}: not well-formed XML", ssd.display()))?;
+    let lines = Lines::new(&text);
     let f = ssd.display();
     let top = doc.root_element();
     if top.tag_name().name() != "SystemStructureDescription" {
@@ -155,7 +253,7 @@ fn read_ssd(
     let mut components = Vec::new();
     if let Some(elements) = system.children().find(|n| n.has_tag_name("Elements")) {
         for e in elements.children().filter(|n| n.is_element()) {
-            let line = line_of(&doc, e);
+            let line = lines.of(e);
             match e.tag_name().name() {
                 "Component" => {}
                 other => bail!(
@@ -178,8 +276,13 @@ fn read_ssd(
                 .attribute("source")
                 .with_context(|| format!("{f}:{line}: component {name} has no source"))?
                 .to_string();
-            let connectors = read_connectors(&doc, e, &f.to_string(), &name)?;
-            let parameter_sources = read_bindings(&doc, e, &f.to_string(), &name)?;
+            if !allow_outside && !crate::limits::stays_inside(&source) {
+                bail!(
+                    "{f}:{line}: component {name}: source {source} points outside the system (an absolute path or ..); run with --allow-outside-references to load it"
+                );
+            }
+            let connectors = read_connectors(&lines, e, &f.to_string(), &name)?;
+            let parameter_sources = read_bindings(&lines, e, &f.to_string(), &name, allow_outside)?;
             if components.iter().any(|c: &ComponentSpec| c.name == name) {
                 bail!("{f}:{line}: component name {name} is used twice");
             }
@@ -198,7 +301,7 @@ fn read_ssd(
     let mut connections = Vec::new();
     if let Some(conns) = system.children().find(|n| n.has_tag_name("Connections")) {
         for c in conns.children().filter(|n| n.has_tag_name("Connection")) {
-            let line = line_of(&doc, c);
+            let line = lines.of(c);
             let get = |a: &str| c.attribute(a).map(str::to_string);
             let (Some(se), Some(ee)) = (get("startElement"), get("endElement")) else {
                 bail!(
@@ -216,10 +319,11 @@ fn read_ssd(
             });
         }
     }
-    let system_parameter_sources = read_bindings(&doc, system, &f.to_string(), "the system")?;
+    let system_parameter_sources =
+        read_bindings(&lines, system, &f.to_string(), "the system", allow_outside)?;
     let (mut start_time, mut stop_time, mut step_size, mut ordering) = (0.0, None, None, None);
     if let Some(de) = top.children().find(|n| n.has_tag_name("DefaultExperiment")) {
-        let line = line_of(&doc, de);
+        let line = lines.of(de);
         let num = |a: &str| -> Result<Option<f64>> {
             de.attribute(a)
                 .map(|v| {
@@ -235,7 +339,7 @@ fn read_ssd(
             n.has_tag_name("Annotation") && n.attribute("type") == Some(STEPPING_ANNOTATION)
         });
         for s in annotations.flat_map(|a| a.children().filter(|n| n.has_tag_name("Stepping"))) {
-            let line = line_of(&doc, s);
+            let line = lines.of(s);
             if let Some(v) = s.attribute("stepSize") {
                 step_size = Some(v.parse::<f64>().with_context(|| {
                     format!("{f}:{line}: Stepping stepSize=\"{v}\" is not a number")
@@ -260,7 +364,7 @@ fn read_ssd(
 }
 
 fn read_connectors(
-    doc: &roxmltree::Document,
+    lines: &Lines,
     e: roxmltree::Node,
     f: &str,
     owner: &str,
@@ -270,7 +374,7 @@ fn read_connectors(
         return Ok(out);
     };
     for c in list.children().filter(|n| n.has_tag_name("Connector")) {
-        let line = line_of(doc, c);
+        let line = lines.of(c);
         let name = c
             .attribute("name")
             .with_context(|| format!("{f}:{line}: Connector of {owner} without name"))?
@@ -299,10 +403,11 @@ fn read_connectors(
 }
 
 fn read_bindings(
-    doc: &roxmltree::Document,
+    lines: &Lines,
     e: roxmltree::Node,
     f: &str,
     owner: &str,
+    allow_outside: bool,
 ) -> Result<Vec<String>> {
     let mut out = Vec::new();
     let Some(list) = e.children().find(|n| n.has_tag_name("ParameterBindings")) else {
@@ -312,8 +417,11 @@ fn read_bindings(
         .children()
         .filter(|n| n.has_tag_name("ParameterBinding"))
     {
-        let line = line_of(doc, b);
+        let line = lines.of(b);
         match b.attribute("source") {
+            Some(s) if !allow_outside && !crate::limits::stays_inside(s) => bail!(
+                "{f}:{line}: parameter file {s} of {owner} points outside the system (an absolute path or ..); run with --allow-outside-references to read it"
+            ),
             Some(s) => out.push(s.to_string()),
             None => bail!(
                 "{f}:{line}: inline ParameterValues of {owner} are not supported; reference an .ssv file with source"
@@ -325,14 +433,20 @@ fn read_bindings(
 
 /// Reads an .ssv parameter set.
 pub fn read_ssv(path: &Path, shown_as: &str) -> Result<Vec<ParameterValue>> {
-    let text = std::fs::read_to_string(path).with_context(|| {
-        format!(
+    if !path.is_file() {
+        bail!(
             "parameter file {shown_as} not found or unreadable ({})",
             path.display()
-        )
-    })?;
+        );
+    }
+    let text = crate::limits::read_capped(
+        path,
+        crate::limits::MAX_SSV_BYTES,
+        &format!("parameter file {shown_as}"),
+    )?;
     let doc = roxmltree::Document::parse(&text)
         .with_context(|| format!("{shown_as}: not well-formed XML"))?;
+    let lines = Lines::new(&text);
     let top = doc.root_element();
     if top.tag_name().name() != "ParameterSet" {
         bail!(
@@ -342,7 +456,7 @@ pub fn read_ssv(path: &Path, shown_as: &str) -> Result<Vec<ParameterValue>> {
     }
     let mut out = Vec::new();
     for p in top.descendants().filter(|n| n.has_tag_name("Parameter")) {
-        let line = line_of(&doc, p);
+        let line = lines.of(p);
         let name = p
             .attribute("name")
             .with_context(|| format!("{shown_as}:{line}: Parameter without name"))?

@@ -343,3 +343,269 @@ fn an_fmu_error_mid_run_stops_cleanly_with_the_results_so_far() {
     let rows = csv.lines().count() - 1;
     assert!(rows > 10 && rows < 2501, "{rows} rows written");
 }
+
+/// `simulate` with extra arguments, on a watchdog: a hang fails the test after `secs`.
+fn simulate_args(system: &Path, args: &[&str], secs: u64) -> (Option<i32>, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_flexarm-cosim"))
+        .arg("simulate")
+        .arg(system)
+        .args(args)
+        .arg("--out")
+        .arg(system.join("out.csv"))
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            let mut err = String::new();
+            child
+                .stderr
+                .take()
+                .unwrap()
+                .read_to_string(&mut err)
+                .unwrap();
+            return (status.code(), err);
+        }
+        if started.elapsed().as_secs() >= secs {
+            let _ = child.kill();
+            panic!("flexarm-cosim simulate {args:?} did not finish within {secs} s");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
+#[track_caller]
+fn refused(system: &Path, args: &[&str], needles: &[&str]) {
+    let (code, err) = simulate_args(system, args, 30);
+    assert_eq!(
+        code,
+        Some(1),
+        "a named error, not a panic (101) or a crash: {err}"
+    );
+    for n in needles {
+        assert!(err.contains(n), "{args:?}: stderr lacks {n:?}:\n{err}");
+    }
+}
+
+#[test]
+fn absurd_stop_times_steps_and_pacing_are_refused_before_the_run() {
+    let d = fixture("absurd-run", |s| s);
+    refused(&d, &["--stop", "inf"], &["must be finite"]);
+    refused(&d, &["--stop", "1e308"], &["more than --max-steps"]);
+    refused(&d, &["--stop", "1e12"], &["more than --max-steps"]);
+    refused(
+        &d,
+        &["--stop", "1", "--step", "1e-300"],
+        &["more than --max-steps"],
+    );
+    refused(
+        &d,
+        &["--stop", "1", "--step", "1e-12"],
+        &["more than --max-steps"],
+    );
+    refused(
+        &d,
+        &["--stop", "1", "--max-steps", "10"],
+        &["is 5e2 steps, more than --max-steps = 10"],
+    );
+    for f in ["0", "nan", "1e-300", "-1"] {
+        let arg = format!("--realtime={f}");
+        refused(&d, &["--stop", "0.01", &arg], &["--realtime", "outside"]);
+    }
+}
+
+#[test]
+fn references_outside_the_system_are_refused_unless_allowed() {
+    let d = fixture("outside-fmu", |s| {
+        s.replacen(
+            "resources/RigidFlexibleArm.fmu",
+            "../elsewhere/RigidFlexibleArm.fmu",
+            1,
+        )
+    });
+    refused(
+        &d,
+        &[],
+        &[
+            "component plant",
+            "points outside the system",
+            "--allow-outside-references",
+        ],
+    );
+    let d = fixture("outside-ssv", |s| {
+        s.replacen(
+            r#"source="resources/setA-2modes.ssv""#,
+            r#"source="/dev/zero""#,
+            1,
+        )
+    });
+    refused(
+        &d,
+        &[],
+        &["parameter file /dev/zero", "points outside the system"],
+    );
+    // allowed, an endless device is still no parameter file: refused without reading it
+    refused(
+        &d,
+        &["--allow-outside-references"],
+        &["parameter file /dev/zero not found or unreadable"],
+    );
+    // allowed, a real file outside is read
+    let other = scratch("outside-target");
+    std::fs::copy(
+        d.join("resources/RigidFlexibleArm.fmu"),
+        other.join("Plant.fmu"),
+    )
+    .unwrap();
+    let at = other.join("Plant.fmu");
+    let d = fixture("outside-allowed", |s| {
+        s.replacen("resources/RigidFlexibleArm.fmu", at.to_str().unwrap(), 1)
+    });
+    refused(&d, &[], &["points outside the system"]);
+    let (code, err) = simulate_args(&d, &["--stop", "0.01", "--allow-outside-references"], 60);
+    assert_eq!(code, Some(0), "{err}");
+}
+
+#[test]
+fn an_oversized_ssd_in_an_archive_is_refused_without_reading_it_all() {
+    // 70 MB of whitespace inside the SSD compresses to a small archive; the cap is 64 MiB.
+    let d = scratch("ssd-bomb");
+    let ssp = d.join("bomb.ssp");
+    let mut z = zip::ZipWriter::new(std::fs::File::create(&ssp).unwrap());
+    let opts = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .large_file(true);
+    z.start_file("SystemStructure.ssd", opts).unwrap();
+    let chunk = vec![b' '; 1 << 20];
+    for _ in 0..70 {
+        z.write_all(&chunk).unwrap();
+    }
+    z.finish().unwrap();
+    refused(
+        &ssp,
+        &[],
+        &["SystemStructure.ssd is larger than the limit of 67108864 bytes"],
+    );
+}
+
+#[test]
+fn naming_lines_stays_linear_in_the_size_of_the_ssd() {
+    // 200 000 connections, the last one to an unknown component: locating lines by a scan from
+    // the start (as before) is quadratic and took minutes at this size; now it is one pass.
+    let d = fixture("many-connections", |s| {
+        let mut extra = String::with_capacity(200_000 * 140);
+        for _ in 0..200_000 {
+            extra.push_str(r#"      <ssd:Connection startElement="plant" startConnector="theta1" endElement="controller" endConnector="theta1"/>
+"#);
+        }
+        extra.push_str(r#"      <ssd:Connection startElement="nobody" startConnector="x" endElement="controller" endConnector="theta1"/>
+"#);
+        s.replacen(
+            "    </ssd:Connections>",
+            &format!("{extra}    </ssd:Connections>"),
+            1,
+        )
+    });
+    let (code, err) = simulate_args(&d, &[], 60);
+    assert_eq!(code, Some(1), "{err}");
+    assert!(err.contains("nobody") || err.contains("fed twice"), "{err}");
+}
+
+/// A small deterministic generator (xorshift64*), so the mutation harness needs no crate and
+/// every run mutates the same way.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n.max(1) as u64) as usize
+    }
+}
+
+/// One random edit of an SSD: cut a span, duplicate a line, or replace an attribute value with
+/// something hostile (huge numbers, NaN, paths outside, empty, markup).
+fn mutate(ssd: &str, rng: &mut Rng) -> String {
+    const HOSTILE: &[&str] = &[
+        "",
+        "nan",
+        "inf",
+        "-1",
+        "1e308",
+        "1e-300",
+        "../x.fmu",
+        "/dev/zero",
+        "resources/none.fmu",
+        "&amp;",
+        "plant",
+        "controller",
+        "u1",
+        "0",
+        "9999999999999999999999",
+    ];
+    let mut s = ssd.to_string();
+    match rng.below(3) {
+        0 => {
+            let a = rng.below(s.len());
+            let b = (a + rng.below(200)).min(s.len());
+            if s.is_char_boundary(a) && s.is_char_boundary(b) {
+                s.replace_range(a..b, "");
+            }
+        }
+        1 => {
+            let lines: Vec<&str> = s.lines().collect();
+            let k = rng.below(lines.len());
+            let mut out = lines.clone();
+            out.insert(k, lines[k]);
+            s = out.join("\n");
+        }
+        _ => {
+            let quotes: Vec<usize> = s.match_indices("=\"").map(|(i, _)| i + 2).collect();
+            if !quotes.is_empty() {
+                let at = quotes[rng.below(quotes.len())];
+                if let Some(end) = s[at..].find('"') {
+                    let v = HOSTILE[rng.below(HOSTILE.len())];
+                    s.replace_range(at..at + end, v);
+                }
+            }
+        }
+    }
+    s
+}
+
+#[test]
+fn mutated_system_files_give_a_named_error_or_a_run_never_a_panic_or_a_hang() {
+    // 40 mutants of the ifntsmc2 system, one to three edits each, each run under a 30 s
+    // watchdog: exit 0 (the mutation was harmless) or 1 (a named error); a panic (101), a
+    // signal or a hang fails the test.
+    let base =
+        std::fs::read_to_string(root().join("systems/ifntsmc2/SystemStructure.ssd")).unwrap();
+    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    let (mut ran, mut refused_count) = (0, 0);
+    for case in 0..40 {
+        let mut ssd = base.clone();
+        for _ in 0..1 + rng.below(3) {
+            ssd = mutate(&ssd, &mut rng);
+        }
+        let d = fixture(&format!("mutant-{case}"), |_| ssd.clone());
+        let (code, err) = simulate_args(&d, &["--stop", "0.01"], 30);
+        match code {
+            Some(0) => ran += 1,
+            Some(1) => {
+                refused_count += 1;
+                assert!(err.contains("flexarm-cosim: error:"), "case {case}: {err}");
+            }
+            other => {
+                panic!("case {case}: exit {other:?} (panic or signal)\n{err}\n--- SSD ---\n{ssd}")
+            }
+        }
+    }
+    println!("SSD mutants: {ran} ran, {refused_count} refused with a named error");
+    assert!(refused_count > 0, "the mutations should break something");
+}

@@ -15,6 +15,7 @@ pub(crate) use std::ffi::CString;
 
 mod dependencies;
 mod fmu_state;
+mod fuzz;
 mod lifecycle;
 mod logging;
 mod state_table;
@@ -23,6 +24,7 @@ mod values;
 
 pub use dependencies::*;
 pub use fmu_state::*;
+pub use fuzz::*;
 pub use lifecycle::*;
 pub use logging::*;
 pub use state_table::*;
@@ -120,7 +122,8 @@ macro_rules! conformance_tests {
             fmu_state_round_trips_bit_for_bit corrupt_foreign_and_future_states_are_refused
             reset_returns_to_start_values threads_equal_serial_runs
             initial_unknowns_declare_their_dependencies
-            states_from_every_state_restore_by_set_and_by_deserialize);
+            states_from_every_state_restore_by_set_and_by_deserialize
+            random_call_sequences_end_in_defined_states);
     };
     (@each $target:expr; $($check:ident)*) => {
         $(
