@@ -74,7 +74,7 @@ fn op() -> impl Strategy<Value = Op> {
 /// A value reference of type `ty`: mostly declared ones, sometimes an unknown one.
 fn pick(t: &Target, ty: VarType, i: usize) -> u32 {
     let vrs: Vec<u32> = t.vars().filter(|v| v.ty == ty).map(|v| v.vr).collect();
-    if vrs.is_empty() || i % 7 == 0 {
+    if vrs.is_empty() || i.is_multiple_of(7) {
         t.unknown_vr(ty)
     } else {
         vrs[i % vrs.len()]
