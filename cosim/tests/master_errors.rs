@@ -351,7 +351,11 @@ fn simulate_args(system: &Path, args: &[&str], secs: u64) -> (Option<i32>, Strin
         .arg(system)
         .args(args)
         .arg("--out")
-        .arg(system.join("out.csv"))
+        .arg(if system.is_dir() {
+            system.join("out.csv")
+        } else {
+            system.with_extension("csv")
+        })
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::piped())
         .spawn()
@@ -608,4 +612,43 @@ fn mutated_system_files_give_a_named_error_or_a_run_never_a_panic_or_a_hang() {
     }
     println!("SSD mutants: {ran} ran, {refused_count} refused with a named error");
     assert!(refused_count > 0, "the mutations should break something");
+}
+
+#[test]
+fn an_archive_member_the_system_does_not_reference_is_never_extracted() {
+    // The fixture packed as an .ssp plus a member nobody references whose bytes are corrupt
+    // (CRC mismatch): extracting the whole archive (as before) fails on it or writes it out;
+    // extracting only what the SSD references runs.
+    let d = fixture("unused-member", |s| s);
+    let ssp = d.join("packed.ssp");
+    let mut z = zip::ZipWriter::new(std::fs::File::create(&ssp).unwrap());
+    let stored =
+        zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
+    z.start_file("SystemStructure.ssd", stored).unwrap();
+    z.write_all(&std::fs::read(d.join("SystemStructure.ssd")).unwrap())
+        .unwrap();
+    for e in std::fs::read_dir(d.join("resources")).unwrap() {
+        let p = e.unwrap().path();
+        z.start_file(
+            format!("resources/{}", p.file_name().unwrap().to_string_lossy()),
+            stored,
+        )
+        .unwrap();
+        z.write_all(&std::fs::read(&p).unwrap()).unwrap();
+    }
+    z.start_file("unused/junk.bin", stored).unwrap();
+    let marker = b"UNREFERENCED-MEMBER-PAYLOAD";
+    for _ in 0..1000 {
+        z.write_all(marker).unwrap();
+    }
+    z.finish().unwrap();
+    let mut bytes = std::fs::read(&ssp).unwrap();
+    let at = bytes
+        .windows(marker.len())
+        .position(|w| w == marker)
+        .unwrap();
+    bytes[at] ^= 0xff; // the CRC no longer matches
+    std::fs::write(&ssp, &bytes).unwrap();
+    let (code, err) = simulate_args(&ssp, &["--stop", "0.01"], 60);
+    assert_eq!(code, Some(0), "{err}");
 }
