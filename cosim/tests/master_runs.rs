@@ -91,7 +91,14 @@ fn jacobi_runs_and_feeds_the_plant_the_previous_samples_torque() {
     assert!(ta.last() != tb.last() && (ta.last().unwrap() - tb.last().unwrap()).abs() < 0.05);
     let (ok, _, err) = run(&["simulate", s, "--ordering", "sideways"]);
     assert!(!ok && err.contains("unknown ordering"));
-    let (ok, _, err) = run(&["simulate", s, "--variables=plant.nothing"]);
+    let bad_out = dir.join("bad.csv");
+    let (ok, _, err) = run(&[
+        "simulate",
+        s,
+        "--variables=plant.nothing",
+        "--out",
+        bad_out.to_str().unwrap(),
+    ]);
     assert!(
         !ok && err.contains("plant has no variable nothing"),
         "{err}"
