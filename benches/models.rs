@@ -1,0 +1,57 @@
+//! The models without FMI: one RK4 communication step of the arm (2 ms, every n_modes) and one
+//! evaluation of the control law per method. `bash scripts/bench.sh` runs every benchmark and
+//! prints the figures side by side.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use flexarm::arm::{ArmModel, ArmParams, ArmRun, ArmState};
+use flexarm::control::{ControlInputs, Controller, ControllerParams, Memory, Method};
+use std::hint::black_box;
+
+fn plant_step(c: &mut Criterion) {
+    for n in [1, 2] {
+        let mut p = ArmParams::set_a();
+        p.n_modes = n;
+        let model = ArmModel::new(&p).unwrap();
+        let mut run = ArmRun::new(&model, ArmState::at_rest(), 0.1);
+        let mut t = 0.0;
+        c.bench_function(&format!("core/plant step 2 ms n_modes={n}"), |b| {
+            b.iter(|| {
+                run.step(&model, black_box([0.01, 0.005]), 0.002, 2.5e-4, t)
+                    .unwrap();
+                t += 0.002;
+            })
+        });
+    }
+}
+
+fn controller_evaluation(c: &mut Criterion) {
+    let mut state = ArmState::at_rest();
+    state.pos[0] = 0.2;
+    state.pos[1] = 0.1;
+    state.vel[0] = 0.3;
+    state.vel[1] = 0.5;
+    state.pos[2] = 0.004;
+    let inp = ControlInputs {
+        state,
+        yd: [0.5, 0.5],
+        dyd: [0.0; 2],
+        ddyd: [0.0; 2],
+    };
+    let mem = Memory {
+        s_prev: Some([0.28, 0.35]),
+        h_prev: 0.002,
+    };
+    for method in [Method::Smc, Method::Ntsmc, Method::Fntsmc, Method::Ifntsmc] {
+        let mut p = ControllerParams::paper_two_mode();
+        p.method = method;
+        let nominal = ArmModel::new(&p.nominal).unwrap();
+        let ctl = Controller::new(p, nominal);
+        c.bench_function(
+            &format!("core/controller evaluate {}", method.name()),
+            |b| b.iter(|| ctl.evaluate(black_box(&inp), black_box(&mem))),
+        );
+    }
+}
+
+criterion_group!(benches, plant_step, controller_evaluation);
+criterion_main!(benches);

@@ -1,0 +1,146 @@
+//! The master on the shipped ifntsmc2 system: runs of 0.2 s and 2.2 s recording only time (the
+//! stepping and propagation cost) and recording every output, and the paper's 5 s case end to
+//! end from the .ssp archive to the CSV. Needs `cargo run --release -p fmu-pack` (scripts/bench.sh does it).
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use flexarm_cosim::master::{Ordering, RunOptions, run};
+use flexarm_cosim::system::System;
+use flexarm_cosim::{limits, ssp};
+use std::path::PathBuf;
+
+fn system_path() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../target/ssp/ifntsmc2.ssp")
+}
+
+fn options(stop: f64, variables: Option<Vec<String>>) -> RunOptions {
+    RunOptions {
+        start: 0.0,
+        stop,
+        step: 0.002,
+        ordering: Ordering::GaussSeidel,
+        realtime: None,
+        progress: false,
+        variables,
+        max_steps: limits::DEFAULT_MAX_STEPS,
+    }
+}
+
+fn master(c: &mut Criterion) {
+    let path = system_path();
+    assert!(
+        path.exists(),
+        "{} is missing: run `cargo run --release -p fmu-pack`",
+        path.display()
+    );
+    let out = std::env::temp_dir().join(format!("flexarm-bench-{}.csv", std::process::id()));
+    let system = System::resolve(ssp::open(&path).unwrap()).unwrap();
+    let mut g = c.benchmark_group("master");
+    g.sample_size(20);
+    // Two lengths per recording mode: the difference divided by 1000 steps is the cost of a
+    // step without instantiation and initialisation (which includes the controller's
+    // closed-loop check).
+    for (label, vars) in [("time only", Some(Vec::new())), ("every output", None)] {
+        for stop in [0.2, 2.2] {
+            g.bench_function(format!("run of {stop} s, recording {label}"), |b| {
+                b.iter(|| run(&system, &options(stop, vars.clone()), &out).unwrap())
+            });
+        }
+    }
+    g.bench_function("5 s paper case end to end, .ssp to CSV", |b| {
+        b.iter(|| {
+            let system = System::resolve(ssp::open(&path).unwrap()).unwrap();
+            run(&system, &options(5.0, None), &out).unwrap()
+        })
+    });
+    g.finish();
+    let _ = std::fs::remove_file(&out);
+    let _ = std::fs::remove_file(out.with_extension("log"));
+}
+
+/// The floor any master can reach: both FMU libraries loaded with dlopen and the
+/// Gauss-Seidel exchange of one step written out by hand over their C entry points (8 plant
+/// outputs to the controller, 2 torques back, two doSteps), nothing recorded.
+fn bare_loop(c: &mut Criterion) {
+    use fmi2_slave::conformance::{LoadedFmu, OK, Slave};
+    let lib = |name: &str| {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../target/release/lib{name}.so"))
+    };
+    let xml = |name: &str| {
+        std::fs::read_to_string(
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../modelDescription/{name}")),
+        )
+        .unwrap()
+    };
+    let (plant_xml, ctl_xml) = (xml("RigidFlexibleArm.xml"), xml("IFNTSMC.xml"));
+    let guid = |text: &str| {
+        let doc = roxmltree::Document::parse(text).unwrap();
+        doc.root_element().attribute("guid").unwrap().to_string()
+    };
+    let vrs = |text: &str, names: &[&str]| -> Vec<u32> {
+        let doc = roxmltree::Document::parse(text).unwrap();
+        names
+            .iter()
+            .map(|n| {
+                doc.descendants()
+                    .find(|v| v.has_tag_name("ScalarVariable") && v.attribute("name") == Some(n))
+                    .and_then(|v| v.attribute("valueReference"))
+                    .unwrap()
+                    .parse()
+                    .unwrap()
+            })
+            .collect()
+    };
+    // SAFETY: the project's own FMU libraries, built by fmu-pack.
+    let (plant_lib, ctl_lib) = unsafe {
+        (
+            LoadedFmu::load(&lib("rigid_flexible_arm")).unwrap(),
+            LoadedFmu::load(&lib("ifntsmc")).unwrap(),
+        )
+    };
+    let plant = Slave::new(plant_lib.api, "plant", &guid(&plant_xml));
+    let ctl = Slave::new(ctl_lib.api, "controller", &guid(&ctl_xml));
+    plant.initialize();
+    ctl.initialize();
+    let state = [
+        "theta1", "theta2", "dtheta1", "dtheta2", "q1", "q2", "dq1", "dq2",
+    ];
+    let (plant_out, ctl_in) = (vrs(&plant_xml, &state), vrs(&ctl_xml, &state));
+    let (u_ctl, u_plant) = (vrs(&ctl_xml, &["u1", "u2"]), vrs(&plant_xml, &["u1", "u2"]));
+    let mut x = vec![0.0; 8];
+    let mut u = [0.0; 2];
+    let mut k = 0u64;
+    c.bench_function(
+        "bare loop/one 2 ms step of plant + IFNTSMC over the C ABI",
+        |b| {
+            b.iter(|| {
+                let t = k as f64 * 0.002;
+                // SAFETY: live instances; arrays of the stated lengths.
+                unsafe {
+                    assert_eq!(
+                        (plant.api.get_real)(plant.c, plant_out.as_ptr(), 8, x.as_mut_ptr()),
+                        OK
+                    );
+                    assert_eq!(
+                        (ctl.api.set_real)(ctl.c, ctl_in.as_ptr(), 8, x.as_ptr()),
+                        OK
+                    );
+                    assert_eq!(
+                        (ctl.api.get_real)(ctl.c, u_ctl.as_ptr(), 2, u.as_mut_ptr()),
+                        OK
+                    );
+                    assert_eq!(
+                        (plant.api.set_real)(plant.c, u_plant.as_ptr(), 2, u.as_ptr()),
+                        OK
+                    );
+                }
+                // fmi2Warning (1) when the plant enters a validity episode
+                assert!(ctl.do_step(t, 0.002) <= 1);
+                assert!(plant.do_step(t, 0.002) <= 1);
+                k += 1;
+            })
+        },
+    );
+}
+
+criterion_group!(benches, master, bare_loop);
+criterion_main!(benches);

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# The benchmarks, one command (not part of the test command): criterion benches of the models
+# (plant step per n_modes, controller evaluation per method), the plant FMU's doStep through its
+# C ABI, the master (a 1 s run recording time only and every output, the paper's 5 s case end
+# to end from .ssp to CSV), a bare hand-written loop over the two FMUs' C entry points (the
+# floor for any master), and the same 5 s case as an fmpy FMU2Slave loop, printed side by side.
+# Extra arguments go to criterion (e.g. a filter).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+cargo run --locked --release -q -p fmu-pack -- --quiet >/dev/null
+cargo bench --locked -q -p flexarm -p rigid-flexible-arm-fmu -p flexarm-cosim \
+  --bench models --bench do_step --bench master -- \
+  --warm-up-time 1 --measurement-time 3 "$@" >target/bench.log 2>&1 \
+  || { tail -40 target/bench.log; exit 1; }
+fmpy_json=$(cd tests/fmpy && ../../.venv/bin/python bench_fmpy.py 3 2>/dev/null | tail -1)
+.venv/bin/python - "$fmpy_json" <<'PY'
+import json, pathlib, sys
+root = pathlib.Path("target/criterion")
+est = {}
+for f in root.glob("**/new/estimates.json"):
+    bench = json.loads((f.parent / "benchmark.json").read_text())
+    est[bench["full_id"]] = json.loads(f.read_text())["median"]["point_estimate"] * 1e-9
+fmpy = json.loads(sys.argv[1])
+def us(x): return f"{x * 1e6:10.2f} us"
+print(f"{'benchmark (median)':68} {'time':>13}")
+for name in sorted(est):
+    print(f"{name:68} {us(est[name])}")
+bare = est.get("bare loop/one 2 ms step of plant + IFNTSMC over the C ABI")
+def per_step(label):
+    a, b = est.get(f"master/run of 0.2 s, recording {label}"), est.get(f"master/run of 2.2 s, recording {label}")
+    return None if a is None or b is None else (b - a) / 1000
+m0, m1 = per_step("time only"), per_step("every output")
+e2e = est.get("master/5 s paper case end to end, .ssp to CSV")
+f = fmpy["fmpy 5 s paper case (FMU2Slave loop)"]
+print()
+if bare and m0 and m1:
+    print(f"master step, recording time only:   {us(m0)}  = {m0 / bare:.2f} x the bare loop ({us(bare).strip()})")
+    print(f"master step, recording every output:{us(m1)}  (+{(m1 - m0) * 1e6:.2f} us for the CSV)")
+if e2e:
+    print(f"5 s case end to end (.ssp to CSV):  {e2e * 1e3:10.2f} ms  real-time factor {5.0 / e2e:,.0f}")
+print(f"5 s case as an fmpy loop:           {f * 1e3:10.2f} ms  real-time factor {5.0 / f:,.0f}")
+if e2e:
+    print(f"fmpy / master:                      {f / e2e:10.2f} x")
+PY
