@@ -210,3 +210,34 @@ fn the_boundary_layer_replaces_sgn_inside_the_layer_only() {
         assert!((thin.u_ex[j] - s.u_ex[j]).abs() <= 1e-12 * s.u_ex[j].abs().max(1.0));
     }
 }
+
+#[test]
+fn a_memory_without_a_step_length_gives_no_s_dot() {
+    // s_dot is the backward difference (s - s_prev) / h_prev; a memory whose step length is
+    // not positive (never produced by commit, but constructible) must give s_dot = 0, not a
+    // division by zero.
+    let (inp, _) = moving();
+    let c = controller(Method::Ifntsmc);
+    for h_prev in [0.0, -0.002] {
+        let out = c.evaluate(
+            &inp,
+            &Memory {
+                s_prev: Some([0.28, 0.35]),
+                h_prev,
+            },
+        );
+        assert_eq!(out.s_dot, [0.0; 2], "h_prev = {h_prev}");
+        assert!(out.u.iter().all(|u| u.is_finite()));
+    }
+    let out = c.evaluate(
+        &inp,
+        &Memory {
+            s_prev: Some([0.28, 0.35]),
+            h_prev: 0.002,
+        },
+    );
+    assert!(
+        out.s_dot.iter().all(|x| *x != 0.0),
+        "a positive step length gives a difference"
+    );
+}

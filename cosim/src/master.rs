@@ -191,6 +191,7 @@ struct Recorder {
     writer: csv::Writer<std::fs::File>,
     rows: usize,
     buffer: Vec<f64>,
+    values: Vec<Sample>,
 }
 
 impl Recorder {
@@ -252,32 +253,39 @@ impl Recorder {
             writer,
             rows: 0,
             buffer: Vec::new(),
+            values: Vec::new(),
         })
     }
 
+    /// One row: the numbers go through ryu (shortest round-trip decimal, no allocation) field
+    /// by field into the csv writer's own buffer; the values read back are bit-identical.
     fn record(&mut self, t: f64, instances: &mut [InstanceCS]) -> Result<()> {
-        let mut row = vec![String::new(); self.columns.len() + 1];
-        row[0] = format!("{t:e}");
+        self.values.resize(self.columns.len(), Sample::Real(0.0));
         for (ci, first, vrs) in &self.real_runs {
             self.buffer.resize(vrs.len(), 0.0);
             instances[*ci]
                 .get_real(vrs, &mut self.buffer)
                 .map_err(|e| anyhow!("fmi2GetReal: {e}"))?;
             for (k, x) in self.buffer.iter().enumerate() {
-                row[1 + first + k] = format!("{x:e}");
+                self.values[first + k] = Sample::Real(*x);
             }
         }
         for (k, &(ci, vr, ty)) in self.columns.iter().enumerate() {
-            row[1 + k] = match ty {
-                VarType::Real => continue,
-                _ => match read(&mut instances[ci], ty, vr)? {
-                    Sample::Real(x) => format!("{x:e}"),
-                    Sample::Integer(x) => x.to_string(),
-                    Sample::Boolean(x) => (x as i32).to_string(),
-                },
-            };
+            if ty != VarType::Real {
+                self.values[k] = read(&mut instances[ci], ty, vr)?;
+            }
         }
-        self.writer.write_record(&row)?;
+        let mut number = ryu::Buffer::new();
+        let mut int = itoa::Buffer::new();
+        self.writer.write_field(number.format(t))?;
+        for v in &self.values {
+            match *v {
+                Sample::Real(x) => self.writer.write_field(number.format(x))?,
+                Sample::Integer(x) => self.writer.write_field(int.format(x))?,
+                Sample::Boolean(x) => self.writer.write_field(if x { "1" } else { "0" })?,
+            }
+        }
+        self.writer.write_record(None::<&[u8]>)?;
         self.rows += 1;
         Ok(())
     }
