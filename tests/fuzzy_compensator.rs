@@ -2,7 +2,9 @@
 //! (tests/fixtures/table1.txt), and the normalised map's zero, oddness, bounds and monotonicity.
 
 use flexarm::control::FuzzyParams;
-use flexarm::control::fuzzy::{LABELS, TABLE_1_AS_PRINTED, compensation, infer_normalised, rule};
+use flexarm::control::fuzzy::{
+    LABELS, TABLE_1_AS_PRINTED, compensation, infer_normalised, membership, rule,
+};
 
 #[test]
 fn rule_table_equals_table_1_of_the_paper_cell_by_cell() {
@@ -93,24 +95,25 @@ fn fuzzy_map_is_zero_at_the_origin_odd_bounded_and_monotone_within_tolerance() {
 #[test]
 fn the_fuzzy_map_has_the_analytic_centroids() {
     // Independent values: single rules fire, so the aggregated output is one triangle (or two
-    // symmetric ones), whose centroid is known in closed form. The 601-point grid of the
-    // implementation approximates them to about 1e-3.
+    // symmetric ones), whose centroid is known in closed form. The implementation integrates
+    // the piecewise-linear aggregate exactly (the 601-point grid it replaced was off by
+    // 1.4e-3 at (1, 1)), so the values hold to rounding.
     // (1, 1): PB x PB -> PB; the PB triangle on [2/3, 1] cut at the universe's edge has its
     // centroid at 2/3 + (2/3)(1/3) = 8/9.
     assert!(
-        (infer_normalised(1.0, 1.0) - 8.0 / 9.0).abs() < 2e-3,
+        (infer_normalised(1.0, 1.0) - 8.0 / 9.0).abs() < 1e-12,
         "{}",
         infer_normalised(1.0, 1.0)
     );
     // (1/3, 0): PS x ZO -> PS, a whole triangle centred at 1/3.
     assert!(
-        (infer_normalised(1.0 / 3.0, 0.0) - 1.0 / 3.0).abs() < 1e-9,
+        (infer_normalised(1.0 / 3.0, 0.0) - 1.0 / 3.0).abs() < 1e-12,
         "{}",
         infer_normalised(1.0 / 3.0, 0.0)
     );
     // (1/6, 0): ZO and PS half active -> ZO and PS at height 1/2, symmetric about 1/6.
     assert!(
-        (infer_normalised(1.0 / 6.0, 0.0) - 1.0 / 6.0).abs() < 1e-9,
+        (infer_normalised(1.0 / 6.0, 0.0) - 1.0 / 6.0).abs() < 1e-12,
         "{}",
         infer_normalised(1.0 / 6.0, 0.0)
     );
@@ -150,6 +153,53 @@ fn fixed_and_variable_universes_scale_as_documented() {
         assert!(
             variable != fixed,
             "the variable universe changes u_m at ({s}, {sd})"
+        );
+    }
+}
+
+#[test]
+fn the_exact_centroid_agrees_with_a_fine_numerical_integration() {
+    // An independent check of the closed form: the centroid of the same aggregate by the
+    // midpoint rule on 200 001 points, over a grid of inputs with two to four rules firing.
+    let reference = |ns: f64, nsd: f64| -> f64 {
+        let act = |x: f64| -> Vec<(i8, f64)> {
+            (-3..=3)
+                .map(|k| (k, membership(k, x)))
+                .filter(|(_, m)| *m > 0.0)
+                .collect()
+        };
+        let mut w = [0.0f64; 7];
+        for (i, mi) in act(ns) {
+            for (j, mj) in act(nsd) {
+                let o = (rule(i, j) + 3) as usize;
+                w[o] = w[o].max(mi.min(mj));
+            }
+        }
+        let n = 200_001;
+        let (mut num, mut den) = (0.0, 0.0);
+        for g in 0..n {
+            let z = -1.0 + 2.0 * (g as f64 + 0.5) / n as f64;
+            let m = (0..7)
+                .map(|o| w[o].min(membership(o as i8 - 3, z)))
+                .fold(0.0, f64::max);
+            num += z * m;
+            den += m;
+        }
+        num / den
+    };
+    for (ns, nsd) in [
+        (0.1, 0.2),
+        (0.45, -0.8),
+        (-0.9, 0.35),
+        (0.7, 0.7),
+        (0.05, -0.05),
+        (1.0, -0.2),
+    ] {
+        let exact = infer_normalised(ns, nsd);
+        let num = reference(ns, nsd);
+        assert!(
+            (exact - num).abs() < 1e-8,
+            "({ns}, {nsd}): exact {exact}, numerical {num}"
         );
     }
 }

@@ -32,13 +32,21 @@ pub fn membership(k: i8, x: f64) -> f64 {
     (1.0 - (x - k as f64 * WIDTH).abs() / WIDTH).max(0.0)
 }
 
-/// The centroid is computed on 2 HALF + 1 points of the output universe.
-const HALF: usize = 300;
-
 /// Mamdani inference with centroid defuzzification on normalised inputs; result in [-1, 1].
+///
+/// The centroid is exact: the aggregated output membership mu(z) = max_o min(w_o, tri_o(z))
+/// is piecewise linear, with kinks only at the label centres k/3, at the points where an edge
+/// of a triangle crosses a firing level w (k/3 +- (1 - w)/3), and where two neighbouring
+/// edges cross ((2k + 1)/6). Between consecutive kinks mu is linear, so int mu and int z mu
+/// are sums of closed-form terms. The map is made exactly odd by construction,
+/// F(s, sd) = (G(s, sd) - G(-s, -sd)) / 2 with G the centroid above.
 pub fn infer_normalised(ns: f64, nsd: f64) -> f64 {
-    let ns = ns.clamp(-1.0, 1.0);
-    let nsd = nsd.clamp(-1.0, 1.0);
+    let (ns, nsd) = (ns.clamp(-1.0, 1.0), nsd.clamp(-1.0, 1.0));
+    0.5 * (centroid(ns, nsd) - centroid(-ns, -nsd))
+}
+
+/// The centroid of the aggregated output for inputs already in [-1, 1].
+fn centroid(ns: f64, nsd: f64) -> f64 {
     // At most two adjacent labels of each input are active.
     let active = |x: f64| -> [(i8, f64); 2] {
         let lo = ((x / WIDTH).floor() as i8).clamp(-3, 2);
@@ -53,23 +61,58 @@ pub fn infer_normalised(ns: f64, nsd: f64) -> f64 {
             strength[o] = strength[o].max(w);
         }
     }
-    // Grid z = g/HALF, g = -HALF..HALF, summed in mirrored pairs so that the map is exactly odd.
+    // The fired output labels (centre, level): at most four.
+    let mut fired = [(0.0f64, 0.0f64); 7];
+    let mut m = 0;
+    for (o, &w) in strength.iter().enumerate() {
+        if w > 0.0 {
+            fired[m] = ((o as i8 - 3) as f64 * WIDTH, w);
+            m += 1;
+        }
+    }
+    let fired = &fired[..m];
     let mu = |z: f64| -> f64 {
-        strength
+        fired
             .iter()
-            .enumerate()
-            .filter(|(_, w)| **w > 0.0)
-            .map(|(o, &w)| w.min(membership(o as i8 - 3, z)))
+            .map(|&(c, w)| w.min((1.0 - (z - c).abs() / WIDTH).max(0.0)))
             .fold(0.0, f64::max)
     };
-    let (mut num, mut den) = (0.0, mu(0.0));
-    for g in 1..=HALF {
-        let z = g as f64 / HALF as f64;
-        let (plus, minus) = (mu(z), mu(-z));
-        num += z * (plus - minus);
-        den += plus + minus;
+    // Every kink of mu (a superset is harmless: mu is linear between any two): the feet,
+    // clip points and centre of each fired triangle, where an edge of one reaches the level of
+    // another, and the midpoints between neighbouring centres.
+    let mut kinks = [0.0f64; 7 * 5 + 7 * 7 * 2 + 7];
+    let mut n = 0;
+    let mut push = |z: f64| {
+        if (-1.0..=1.0).contains(&z) {
+            kinks[n] = z;
+            n += 1;
+        }
+    };
+    for &(c, w) in fired {
+        for z in [c - WIDTH, c, c + WIDTH, c + 0.5 * WIDTH, c - 0.5 * WIDTH] {
+            push(z);
+        }
+        for &(c2, _) in fired {
+            push(c2 - (1.0 - w) * WIDTH);
+            push(c2 + (1.0 - w) * WIDTH);
+        }
     }
-    if den > 0.0 { num / den } else { 0.0 }
+    let kinks = &mut kinks[..n];
+    kinks.sort_by(f64::total_cmp);
+    let (mut area, mut moment) = (0.0, 0.0);
+    let mut prev = (kinks[0], mu(kinks[0]));
+    for &b in &kinks[1..] {
+        let (a, ma) = prev;
+        if b == a {
+            continue;
+        }
+        let mb = mu(b);
+        let h = b - a;
+        area += 0.5 * h * (ma + mb);
+        moment += h / 6.0 * (a * (2.0 * ma + mb) + b * (ma + 2.0 * mb));
+        prev = (b, mb);
+    }
+    if area > 0.0 { moment / area } else { 0.0 }
 }
 
 /// Contraction-expansion factor a(x) = min(|x|/d, 1)^tau + xi.

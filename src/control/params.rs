@@ -119,7 +119,7 @@ impl ControllerParams {
             kqd: GainMat::from_row_slice(&[0.0, 0.0, 1.0, 0.0]),
             fuzzy: FuzzyParams {
                 d_s: 0.5,
-                d_sd: 3.1352916584599386,
+                d_sd: 3.1569064099071196,
                 y: 0.01,
                 tau: 0.3,
                 xi: 0.2,
@@ -147,7 +147,7 @@ impl ControllerParams {
         p.c = [1.0; 2];
         p.fuzzy = FuzzyParams {
             d_s: 0.5,
-            d_sd: 11603.850647372685,
+            d_sd: 11683.028088992249,
             y: 10.0,
             tau: 0.7,
             xi: 0.05,
