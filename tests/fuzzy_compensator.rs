@@ -3,7 +3,8 @@
 
 use flexarm::control::FuzzyParams;
 use flexarm::control::fuzzy::{
-    LABELS, TABLE_1_AS_PRINTED, compensation, infer_normalised, membership, rule,
+    LABELS, TABLE_1_AS_PRINTED, compensation, infer_normalised, max_slope_in_s_dot, membership,
+    rule,
 };
 
 #[test]
@@ -200,6 +201,47 @@ fn the_exact_centroid_agrees_with_a_fine_numerical_integration() {
         assert!(
             (exact - num).abs() < 1e-8,
             "({ns}, {nsd}): exact {exact}, numerical {num}"
+        );
+    }
+}
+
+#[test]
+fn the_loop_gain_slope_is_the_maximum_over_its_documented_grid() {
+    // max |d u_m / d s_dot| as the tuning uses it to choose D_sd: central differences with
+    // h = 1e-4 D_sd on a 41 x 41 grid over |s| <= 1.2 D_s, |s_dot| <= 1.2 D_sd, written out
+    // here independently. A sampled maximum under-estimates the supremum: finer scans find
+    // about 2.1 (fixed universes) and 5.0 (variable) where this grid finds 1.54 and 2.86 for
+    // the parameters below, so the designed loop-gain bound of 0.5 is not a guaranteed bound
+    // (the closed-loop check at initialisation is what decides; see the README).
+    for variable in [false, true] {
+        let f = FuzzyParams {
+            d_s: 0.5,
+            d_sd: 4.0,
+            y: 2.0,
+            tau: 0.3,
+            xi: 0.2,
+        };
+        let mut worst: f64 = 0.0;
+        let n = 41;
+        for a in 0..n {
+            let s = f.d_s * (-1.2 + 2.4 * a as f64 / (n - 1) as f64);
+            for b in 0..n {
+                let sd = f.d_sd * (-1.2 + 2.4 * b as f64 / (n - 1) as f64);
+                let h = 1e-4 * f.d_sd;
+                let up = compensation(s, sd + h, &f, variable);
+                let down = compensation(s, sd - h, &f, variable);
+                worst = worst.max(((up - down) / (2.0 * h)).abs());
+            }
+        }
+        let got = max_slope_in_s_dot(&f, variable);
+        assert!(
+            (got - worst).abs() <= 1e-12 * worst,
+            "variable {variable}: {got} vs {worst}"
+        );
+        let expected = if variable { 2.86 } else { 1.54 };
+        assert!(
+            (got - expected).abs() < 0.01,
+            "variable {variable}: {got} (regression value {expected})"
         );
     }
 }

@@ -137,7 +137,10 @@ pub fn compensation(s: f64, s_dot: f64, f: &FuzzyParams, variable: bool) -> f64 
 }
 
 /// Largest |d u_m / d s_dot| over a grid of the operating region (finite differences), the
-/// fuzzy path's gain in the one-sample loop u_m,k -> s_k+1 - s_k -> u_m,k+1.
+/// fuzzy path's gain in the one-sample loop u_m,k -> s_k+1 - s_k -> u_m,k+1. A sampled
+/// estimate: the map's slope peaks near the edges of the universes, and finer scans find
+/// larger values (about 1.4 x for fixed, 1.75 x for variable universes; see
+/// tests/fuzzy_compensator.rs), so the bound the tuning designs with is not a guarantee.
 pub fn max_slope_in_s_dot(f: &FuzzyParams, variable: bool) -> f64 {
     let mut worst: f64 = 0.0;
     let n = 41;
