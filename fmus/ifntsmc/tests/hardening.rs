@@ -5,18 +5,8 @@
 mod common;
 use common::*;
 
-use fmi2_slave::conformance::{ERROR, OK, assert_error_logged};
+use fmi2_slave::conformance::{ERROR, OK, assert_error_logged, within};
 use ifntsmc::description::vr;
-use std::time::Duration;
-
-fn bounded<T: Send + 'static>(what: &str, f: impl FnOnce() -> T + Send + 'static) -> T {
-    let (tx, rx) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        let _ = tx.send(f());
-    });
-    rx.recv_timeout(Duration::from_secs(20))
-        .unwrap_or_else(|_| panic!("{what}: no answer within 20 s"))
-}
 
 #[test]
 fn absurd_gains_sub_steps_and_stiffness_are_refused_at_set() {
@@ -35,7 +25,7 @@ fn absurd_gains_sub_steps_and_stiffness_are_refused_at_set() {
 
 #[test]
 fn a_nominal_model_too_stiff_for_the_closed_loop_check_is_an_error_in_bounded_time() {
-    let (s, st) = bounded("stiff nominal model", || {
+    let (s, st) = within(20, "stiff nominal model", || {
         let s = slave("stiff");
         assert_eq!(s.set_real(vr::real::EI, 1e9), OK);
         assert_eq!(s.setup(0.0), OK);
@@ -57,7 +47,7 @@ fn a_nominal_model_too_stiff_for_the_closed_loop_check_is_an_error_in_bounded_ti
 #[test]
 fn the_largest_allowed_gains_and_inputs_give_an_answer_in_bounded_time() {
     // kq22 at its bound makes Pi_B huge but finite: the eigenvalue solve must return.
-    let (s, st) = bounded("kq22 = 1e6", || {
+    let (s, st) = within(20, "kq22 = 1e6", || {
         let s = slave("big-gain");
         assert_eq!(s.set_real(vr::real::KQ22, 1e6), OK);
         assert_eq!(s.setup(0.0), OK);

@@ -5,23 +5,12 @@
 mod common;
 use common::*;
 
-use fmi2_slave::conformance::{OK, Slave, assert_error_logged};
+use fmi2_slave::conformance::{OK, Slave, assert_error_logged, within};
 use rigid_flexible_arm::description::vr;
-use std::time::Duration;
-
-/// Runs `f` on another thread and fails the test if it does not finish within 20 s.
-fn bounded<T: Send + 'static>(what: &str, f: impl FnOnce() -> T + Send + 'static) -> T {
-    let (tx, rx) = std::sync::mpsc::channel();
-    std::thread::spawn(move || {
-        let _ = tx.send(f());
-    });
-    rx.recv_timeout(Duration::from_secs(20))
-        .unwrap_or_else(|_| panic!("{what}: no answer within 20 s"))
-}
 
 #[test]
 fn a_huge_communication_step_is_refused_by_the_sub_step_limit() {
-    let s = bounded("doStep h = 1e6", || {
+    let s = within(20, "doStep h = 1e6", || {
         let s = slave("huge-h");
         s.initialize();
         let st = s.do_step(0.0, 1e6);
@@ -62,7 +51,7 @@ fn denormal_and_absurd_parameters_are_refused_at_set() {
 
 #[test]
 fn a_beam_too_stiff_for_the_smallest_sub_step_is_an_error_not_an_endless_step() {
-    let (s, st) = bounded("stiff beam", || {
+    let (s, st) = within(20, "stiff beam", || {
         let s = slave("stiff");
         assert_eq!(s.set_real(vr::real::EI, 1e9), OK);
         assert_eq!(s.set_real(vr::real::L2, 0.05), OK);

@@ -2,17 +2,10 @@
 //! nothing else (`nm -D --defined-only`, binutils): no Rust symbol, no stray C symbol such as
 //! fmi-sys's `callback_log`. Needs the release libraries (`cargo run --release -p fmu-pack`).
 
-use std::path::PathBuf;
 use std::process::Command;
 
 fn exported(lib_name: &str) -> Vec<String> {
-    let lib = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join(format!("../../target/release/lib{lib_name}.so"));
-    assert!(
-        lib.exists(),
-        "{} is missing: run `cargo run --release -p fmu-pack` first",
-        lib.display()
-    );
+    let lib = fmu_leak_check::release_library(lib_name);
     let out = Command::new("nm")
         .args(["-D", "--defined-only"])
         .arg(&lib)

@@ -3,17 +3,10 @@
 //! definitely or indirectly lost bytes, no invalid access. Needs valgrind and the release
 //! libraries (`cargo run --release -p fmu-pack`); the README's test command has both.
 
-use std::path::PathBuf;
 use std::process::Command;
 
 fn cycles_lose_nothing_under_valgrind(lib_name: &str, guid: &str, cycles: usize) {
-    let lib = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join(format!("../../target/release/lib{lib_name}.so"));
-    assert!(
-        lib.exists(),
-        "{} is missing: run `cargo run --release -p fmu-pack` first",
-        lib.display()
-    );
+    let lib = fmu_leak_check::release_library(lib_name);
     let out = Command::new("valgrind")
         .args([
             "--leak-check=full",

@@ -524,3 +524,18 @@ pub fn assert_error_logged(s: &Slave, status: fmi2Status, needles: &[&str]) {
     );
     assert_eq!(e.instance, s.name);
 }
+
+/// Runs `f` on another thread and panics if it does not answer within `secs` seconds: a
+/// call that never returns fails the test instead of hanging it.
+pub fn within<T: Send + 'static>(
+    secs: u64,
+    what: &str,
+    f: impl FnOnce() -> T + Send + 'static,
+) -> T {
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(f());
+    });
+    rx.recv_timeout(std::time::Duration::from_secs(secs))
+        .unwrap_or_else(|_| panic!("{what}: no answer within {secs} s"))
+}
