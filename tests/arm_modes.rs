@@ -126,3 +126,33 @@ fn invalid_parameters_name_the_parameter() {
     p.n_modes = 3;
     assert_eq!(ArmModel::new(&p).unwrap_err().parameter, "n_modes");
 }
+
+#[test]
+fn parameters_at_the_edge_of_the_representable_range_are_refused_when_the_model_is_built() {
+    // Denormal values pass the simple sign checks but leave frequencies or modal integrals
+    // non-finite; the model refuses them instead of carrying NaN into the validity monitor.
+    for (what, edit, expected) in [
+        (
+            "rho = 5e-324",
+            Box::new(|p: &mut ArmParams| p.rho = 5e-324) as Box<dyn Fn(&mut ArmParams)>,
+            "roots of the frequency equation",
+        ),
+        (
+            "EI = 5e-324",
+            Box::new(|p: &mut ArmParams| p.ei = 5e-324),
+            "omega_soft is not finite",
+        ),
+        (
+            "EI = 1e308",
+            Box::new(|p: &mut ArmParams| p.ei = 1e308),
+            "omega_1 is not finite",
+        ),
+    ] {
+        let mut p = ArmParams::set_a();
+        edit(&mut p);
+        match ArmModel::new(&p) {
+            Err(e) => assert!(e.to_string().contains(expected), "{what}: {e}"),
+            Ok(m) => panic!("{what}: accepted, omega_soft = {}", m.softening_rate()),
+        }
+    }
+}

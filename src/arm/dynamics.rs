@@ -37,9 +37,6 @@ impl ArmState {
     pub fn q_dot(&self) -> ModeVec {
         self.vel.fixed_rows::<MAX_MODES>(2).into_owned()
     }
-    pub fn theta_dot(&self) -> [f64; 2] {
-        [self.vel[0], self.vel[1]]
-    }
 }
 
 /// The arm's physics for one parameter set: modes, modal integrals and damping, precomputed.
