@@ -9,6 +9,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 cargo run --locked --release -q -p fmu-pack -- --quiet >/dev/null
+cargo build --locked --release -q -p flexarm-cosim
 cargo bench --locked -q -p flexarm -p rigid-flexible-arm-fmu -p flexarm-cosim \
   --bench models --bench do_step --bench master -- \
   --warm-up-time 1 --measurement-time 3 "$@" >target/bench.log 2>&1 \
@@ -42,4 +43,11 @@ if e2e:
 print(f"5 s case as an fmpy loop:           {f * 1e3:10.2f} ms  real-time factor {5.0 / f:,.0f}")
 if e2e:
     print(f"fmpy / master:                      {f / e2e:10.2f} x")
+# Peak resident memory of the master for the 5 s case (a child process, so the figure is its own).
+import resource, subprocess, tempfile
+with tempfile.TemporaryDirectory() as d:
+    subprocess.run(["target/release/flexarm-cosim", "simulate", "target/ssp/ifntsmc2.ssp",
+                    "--out", f"{d}/run.csv"], check=True, capture_output=True)
+    peak_kb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+print(f"master peak resident memory, 5 s case: {peak_kb / 1024:8.1f} MiB")
 PY
