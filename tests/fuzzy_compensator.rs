@@ -98,7 +98,7 @@ fn the_fuzzy_map_has_the_analytic_centroids() {
     // Independent values: single rules fire, so the aggregated output is one triangle (or two
     // symmetric ones), whose centroid is known in closed form. The implementation integrates
     // the piecewise-linear aggregate exactly (the 601-point grid it replaced was off by
-    // 1.4e-3 at (1, 1)), so the values hold to rounding.
+    // 1.1e-3 at (1, 1): 0.8900 against 8/9), so the values hold to rounding.
     // (1, 1): PB x PB -> PB; the PB triangle on [2/3, 1] cut at the universe's edge has its
     // centroid at 2/3 + (2/3)(1/3) = 8/9.
     assert!(
