@@ -156,3 +156,41 @@ fn parameters_at_the_edge_of_the_representable_range_are_refused_when_the_model_
         }
     }
 }
+
+#[test]
+fn alpha_star_and_the_mode_frequencies_match_docs_model_md() {
+    // alpha* = L2 / (phi(L2)^T Mqq^-1 v): about 0.98 (one mode), 0.99 (two modes), 0.88 with
+    // one mode and no tip load (docs/model.md); for two modes Mqq is diagonal (m_i = rho L2),
+    // so the formula written out here needs no solver.
+    let m = set_a();
+    let k = &m.ints;
+    let by_hand = m.params.l2
+        / (0..2)
+            .map(|i| k.phi_tip[i] * k.v[i] / k.mqq[(i, i)])
+            .sum::<f64>();
+    assert!(
+        (m.alpha_star() - by_hand).abs() < 1e-12,
+        "{} vs {by_hand}",
+        m.alpha_star()
+    );
+    sig4(m.alpha_star(), "0.99", "alpha* (2 modes)");
+    let mut p = ArmParams::set_a();
+    p.n_modes = 1;
+    sig4(
+        ArmModel::new(&p).unwrap().alpha_star(),
+        "0.98",
+        "alpha* (1 mode)",
+    );
+    p.m_tip = 0.0;
+    p.j_tip = 0.0;
+    sig4(
+        ArmModel::new(&p).unwrap().alpha_star(),
+        "0.88",
+        "alpha* (1 mode, no tip load)",
+    );
+    // mode_frequencies are the omegas in rad/s: 2 pi x (2.178, 15.915) Hz
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let w = m.mode_frequencies();
+    sig4(w[0] / two_pi, "2.178", "f1");
+    sig4(w[1] / two_pi, "15.915", "f2");
+}
