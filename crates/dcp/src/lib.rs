@@ -6,10 +6,12 @@
 //! knows what the slave simulates; docs/dcp.md has the project's notes on the standard and on
 //! interoperability with DCPLib.
 //!
-//! The slave and master state machines, the UDP transport and the heartbeat build on this.
+//! `slave_state` is the slave state machine as a table (section 3.2.5). The master side, the
+//! UDP transport and the heartbeat build on this.
 
 pub mod ids;
 pub mod pdu;
+pub mod slave_state;
 
 pub use ids::{DataType, ErrorCode, OpMode, Scope, State, TransportProtocol};
 pub use pdu::{DecodeError, MAX_PDU_SIZE, Pdu};
