@@ -5,7 +5,7 @@
 mod common;
 use common::*;
 
-use flexarm::arm::simulator::ArmRun;
+use flexarm::arm::simulator::{ArmRun, StepError};
 use flexarm::arm::{ArmModel, ArmParams, ArmState};
 
 /// Max |H(t) - H(0)| / H(0) over a free run of `seconds` with RK4 sub-step `h`.
@@ -206,4 +206,25 @@ fn a_stiff_beam_gets_the_stability_bound_on_the_sub_step() {
     assert!(expected > 8);
     assert_eq!(ArmRun::substeps(&stiff, 0.002, 2.5e-4), expected);
     assert_eq!(ArmRun::substeps(&set_a(), 0.002, 2.5e-4), 8);
+}
+
+#[test]
+fn a_step_of_no_length_or_of_an_unusable_length_is_an_error_naming_it() {
+    let m = set_a();
+    for dt in [0.0, -0.002, f64::NAN, f64::INFINITY] {
+        let mut run = ArmRun::new(&m, ArmState::at_rest(), 0.1);
+        let e = run.step(&m, [0.1, 0.0], dt, 2.5e-4, 0.0).unwrap_err();
+        assert!(matches!(e, StepError::BadStep(_)), "dt = {dt}: {e:?}");
+        assert!(
+            e.to_string().contains("step size must be finite and > 0"),
+            "dt = {dt}: {e}"
+        );
+        assert_eq!(run.state, ArmState::at_rest(), "nothing moved");
+    }
+    let mut run = ArmRun::new(&m, ArmState::at_rest(), 0.1);
+    let e = run.step(&m, [0.1, 0.0], 1e6, 2.5e-4, 0.0).unwrap_err();
+    assert!(
+        e.to_string().contains("more than max_substeps = 100000"),
+        "{e}"
+    );
 }
