@@ -228,3 +228,48 @@ fn a_step_of_no_length_or_of_an_unusable_length_is_an_error_naming_it() {
         "{e}"
     );
 }
+
+#[test]
+fn a_state_that_blows_up_is_reported_at_the_sub_step_where_it_did() {
+    // 1e300 N m makes the accelerations overflow in the first RK4 sub-step (0.25 ms) of the
+    // step that starts at t0 = 1 s.
+    let m = set_a();
+    let mut run = ArmRun::new(&m, ArmState::at_rest(), 0.1);
+    let e = run.step(&m, [1e300, 0.0], 0.002, 2.5e-4, 1.0).unwrap_err();
+    let StepError::NonFiniteState { time } = e else {
+        panic!("{e:?}")
+    };
+    assert!((time - 1.00025).abs() < 1e-12, "reported at {time}");
+    assert!(e.to_string().contains("near t = 1.00025 s"), "{e}");
+}
+
+#[test]
+fn validity_events_carry_the_time_of_the_sub_step_they_happened_in() {
+    // A bent start with a velocity that takes the tip past the bound during the run: every
+    // event lies inside its communication step, on the 0.25 ms sub-step grid.
+    let m = set_a();
+    let mut s = ArmState::at_rest();
+    s.pos[2] = 0.05;
+    s.vel[2] = 0.8;
+    let mut run = ArmRun::new(&m, s, 0.1);
+    run.validity.hold_time = 0.0;
+    let mut seen = 0;
+    for k in 0..500 {
+        let t0 = k as f64 * 0.002;
+        for e in run.step(&m, [0.0, 0.0], 0.002, 2.5e-4, t0).unwrap() {
+            seen += 1;
+            assert!(
+                e.time > t0 && e.time <= t0 + 0.002 + 1e-12,
+                "event at {} in step {t0}",
+                e.time
+            );
+            let j = (e.time - t0) / 2.5e-4;
+            assert!(
+                (j - j.round()).abs() < 1e-9 && j.round() >= 1.0,
+                "{} is not on the sub-step grid",
+                e.time
+            );
+        }
+    }
+    assert!(seen >= 2, "the run crosses the bound ({seen} events)");
+}

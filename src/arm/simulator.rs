@@ -45,8 +45,6 @@ pub struct EnergyLedger {
     pub work_input: f64,
     /// int (th_dot^T E1 th_dot + q_dot^T E2 q_dot) dt since the start.
     pub dissipated: f64,
-    /// H at the start.
-    pub initial_energy: f64,
 }
 
 /// Mechanical state plus ledger and validity bookkeeping: everything that evolves in time.
@@ -113,10 +111,7 @@ impl ArmRun {
         let validity = ValidityMonitor::new(model, deflection_limit);
         let mut run = ArmRun {
             state,
-            ledger: EnergyLedger {
-                initial_energy: model.energy(&state),
-                ..Default::default()
-            },
+            ledger: EnergyLedger::default(),
             validity,
         };
         let _ = run.validity.observe(model, &run.state, 0.0);
@@ -210,10 +205,7 @@ impl ArmRun {
         }
         let (state, ledger) = unpack(&x);
         self.state = state;
-        self.ledger = EnergyLedger {
-            initial_energy: self.ledger.initial_energy,
-            ..ledger
-        };
+        self.ledger = ledger;
         Ok(events)
     }
 }
@@ -238,7 +230,6 @@ fn unpack(x: &X) -> (ArmState, EnergyLedger) {
         EnergyLedger {
             work_input: x[NX - 2],
             dissipated: x[NX - 1],
-            initial_energy: 0.0,
         },
     )
 }
