@@ -35,7 +35,9 @@ for f in "${files[@]}"; do
   out="mutants.out/${f//\//_}"
   mkdir -p "$out"
   echo "mutants: $f (tests of ${pkgs[*]})"
-  args=()
+  # The first package owns the file and is the one mutated (without --package, cargo-mutants
+  # mutates only the root package and finds nothing in the others' files); all of them test.
+  args=(--package "${pkgs[1]}")
   for p in "${pkgs[@]}"; do [ "$p" = -p ] || args+=(--test-package "$p"); done
   cargo mutants --file "$f" "${args[@]}" --output "$out" --timeout-multiplier 3 --jobs 1 || true
   for k in caught missed unviable timeout; do
