@@ -1,0 +1,612 @@
+//! The DCP slave description (.dcpx, DCP 1.0 section 4): what a slave offers. Read with
+//! `SlaveDescription::parse`, written with `SlaveDescription::to_xml`.
+//!
+//! The schemas are XSD 1.1. What XSD 1.0 can say (element names, required attributes, value
+//! types) a validator checks on the files the project ships; the rules XSD 1.0 cannot say
+//! are checked here, in `parse`: unique variable names and value references, a start value
+//! on every input and parameter, at least one operating mode, at least one time resolution,
+//! non-zero denominators, a UDP port range with from <= to. Only the parts a master needs
+//! are kept: identity, operating modes, time resolutions, heartbeat, the UDP/IPv4 endpoints
+//! and the variables. Input is bounded (`MAX_DCPX_BYTES`).
+
+use crate::ids::{DataType, OpMode};
+use std::fmt::Write as _;
+
+/// The largest .dcpx accepted (a description of thousands of variables is far smaller).
+pub const MAX_DCPX_BYTES: usize = 4 << 20;
+
+/// A .dcpx that cannot be used, with what is wrong and where.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DcpxError(pub String);
+
+impl std::fmt::Display for DcpxError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "slave description: {}", self.0)
+    }
+}
+
+impl std::error::Error for DcpxError {}
+
+fn err<T>(msg: impl Into<String>) -> Result<T, DcpxError> {
+    Err(DcpxError(msg.into()))
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    Input,
+    Output,
+    Parameter,
+}
+
+impl Causality {
+    fn element(self) -> &'static str {
+        match self {
+            Causality::Input => "Input",
+            Causality::Output => "Output",
+            Causality::Parameter => "Parameter",
+        }
+    }
+}
+
+/// One variable of the slave.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Variable {
+    pub name: String,
+    pub vr: u64,
+    pub causality: Causality,
+    pub data_type: DataType,
+    /// The start value (required for inputs and parameters), numeric types only.
+    pub start: Option<f64>,
+    pub description: String,
+}
+
+/// UDP/IPv4 endpoints of the slave (the `TransportProtocols/UDP_IPv4` element).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UdpEndpoints {
+    pub control_host: Option<String>,
+    pub control_port: Option<u16>,
+    /// Ports the slave can receive DAT_input_output on (ranges expanded lazily: from, to).
+    pub data_ports: Vec<(u16, u16)>,
+    pub max_pdu_size: u32,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct SlaveDescription {
+    pub name: String,
+    pub uuid: [u8; 16],
+    pub description: String,
+    pub op_modes: Vec<OpMode>,
+    /// Fixed resolutions offered, (numerator, denominator) seconds per tick.
+    pub resolutions: Vec<(u32, u32)>,
+    /// NRT: steps per STC_do_step by default.
+    pub default_steps: u32,
+    /// The longest interval between two heartbeats (INF_state) the slave tolerates, seconds.
+    pub heartbeat: Option<(u32, u32)>,
+    pub udp: Option<UdpEndpoints>,
+    pub can_monitor_heartbeat: bool,
+    pub can_handle_reset: bool,
+    pub variables: Vec<Variable>,
+}
+
+/// The element name of a data type in a .dcpx (`<Float64 .../>`).
+pub fn type_element(t: DataType) -> &'static str {
+    use DataType::*;
+    match t {
+        Uint8 => "Uint8",
+        Uint16 => "Uint16",
+        Uint32 => "Uint32",
+        Uint64 => "Uint64",
+        Int8 => "Int8",
+        Int16 => "Int16",
+        Int32 => "Int32",
+        Int64 => "Int64",
+        Float32 => "Float32",
+        Float64 => "Float64",
+        String => "String",
+        Binary => "Binary",
+    }
+}
+
+fn type_from_element(name: &str) -> Option<DataType> {
+    DataType::ALL
+        .iter()
+        .copied()
+        .find(|&t| type_element(t) == name)
+}
+
+/// Parses a uuid written as 8-4-4-4-12 hex digits into its 16 bytes (in writing order).
+pub fn parse_uuid(s: &str) -> Option<[u8; 16]> {
+    let hex: Vec<u8> = s.bytes().filter(|&b| b != b'-').collect();
+    let groups: Vec<usize> = s.split('-').map(str::len).collect();
+    if hex.len() != 32 || groups != [8, 4, 4, 4, 12] {
+        return None;
+    }
+    let mut out = [0u8; 16];
+    for (k, pair) in hex.chunks(2).enumerate() {
+        let txt = std::str::from_utf8(pair).ok()?;
+        out[k] = u8::from_str_radix(txt, 16).ok()?;
+    }
+    Some(out)
+}
+
+pub fn format_uuid(u: &[u8; 16]) -> String {
+    let h: String = u.iter().map(|b| format!("{b:02x}")).collect();
+    format!(
+        "{}-{}-{}-{}-{}",
+        &h[0..8],
+        &h[8..12],
+        &h[12..16],
+        &h[16..20],
+        &h[20..32]
+    )
+}
+
+fn attr<T: std::str::FromStr>(
+    node: roxmltree::Node,
+    name: &str,
+    what: &str,
+) -> Result<Option<T>, DcpxError> {
+    match node.attribute(name) {
+        None => Ok(None),
+        Some(s) => s
+            .trim()
+            .parse()
+            .map(Some)
+            .map_err(|_| DcpxError(format!("{what}: attribute {name}=\"{s}\" is not valid"))),
+    }
+}
+
+fn child<'a, 'i>(node: roxmltree::Node<'a, 'i>, name: &str) -> Option<roxmltree::Node<'a, 'i>> {
+    node.children().find(|c| c.has_tag_name(name))
+}
+
+impl SlaveDescription {
+    pub fn parse(text: &str) -> Result<SlaveDescription, DcpxError> {
+        if text.len() > MAX_DCPX_BYTES {
+            return err(format!(
+                "{} bytes, more than the {MAX_DCPX_BYTES} accepted",
+                text.len()
+            ));
+        }
+        let doc = roxmltree::Document::parse(text).map_err(|e| DcpxError(e.to_string()))?;
+        let root = doc.root_element();
+        if !root.has_tag_name("dcpSlaveDescription") {
+            return err(format!(
+                "the root element is <{}>, not <dcpSlaveDescription>",
+                root.tag_name().name()
+            ));
+        }
+        let major: Option<u8> = attr(root, "dcpMajorVersion", "dcpSlaveDescription")?;
+        if major != Some(1) {
+            return err(format!("dcpMajorVersion {major:?}, only 1 is supported"));
+        }
+        let name = root
+            .attribute("dcpSlaveName")
+            .ok_or_else(|| DcpxError("dcpSlaveName is missing".into()))?
+            .to_string();
+        let uuid_text = root
+            .attribute("uuid")
+            .ok_or_else(|| DcpxError("uuid is missing".into()))?;
+        let uuid = parse_uuid(uuid_text)
+            .ok_or_else(|| DcpxError(format!("uuid \"{uuid_text}\" is not 8-4-4-4-12 hex")))?;
+
+        let op = child(root, "OpMode").ok_or_else(|| DcpxError("<OpMode> is missing".into()))?;
+        let mut op_modes = Vec::new();
+        let mut default_steps = 1;
+        for (tag, mode) in [
+            ("HardRealTime", OpMode::Hrt),
+            ("SoftRealTime", OpMode::Srt),
+            ("NonRealTime", OpMode::Nrt),
+        ] {
+            if let Some(n) = child(op, tag) {
+                op_modes.push(mode);
+                if mode == OpMode::Nrt {
+                    default_steps = attr(n, "defaultSteps", "NonRealTime")?.unwrap_or(1);
+                }
+            }
+        }
+        if op_modes.is_empty() {
+            return err("<OpMode> offers no operating mode");
+        }
+
+        let time_res =
+            child(root, "TimeRes").ok_or_else(|| DcpxError("<TimeRes> is missing".into()))?;
+        let mut resolutions = Vec::new();
+        for r in time_res.children().filter(|c| c.has_tag_name("Resolution")) {
+            let num = attr(r, "numerator", "Resolution")?.unwrap_or(1u32);
+            let den = attr(r, "denominator", "Resolution")?.unwrap_or(1000u32);
+            if num == 0 || den == 0 {
+                return err(format!("Resolution {num}/{den} s has a zero part"));
+            }
+            resolutions.push((num, den));
+        }
+        if resolutions.is_empty() {
+            return err("<TimeRes> offers no fixed <Resolution> (ranges are not supported)");
+        }
+
+        let heartbeat =
+            match child(root, "Heartbeat").and_then(|h| child(h, "MaximumPeriodicInterval")) {
+                None => None,
+                Some(m) => {
+                    let num = attr(m, "numerator", "MaximumPeriodicInterval")?.unwrap_or(1u32);
+                    let den = attr(m, "denominator", "MaximumPeriodicInterval")?.unwrap_or(1u32);
+                    if num == 0 || den == 0 {
+                        return err(format!("heartbeat interval {num}/{den} s has a zero part"));
+                    }
+                    Some((num, den))
+                }
+            };
+
+        let udp = match child(root, "TransportProtocols").and_then(|t| child(t, "UDP_IPv4")) {
+            None => None,
+            Some(u) => {
+                let control = child(u, "Control");
+                let mut data_ports = Vec::new();
+                if let Some(d) = child(u, "DAT_input_output") {
+                    for p in d.children().filter(|c| c.is_element()) {
+                        let range = match p.tag_name().name() {
+                            "AvailablePort" => {
+                                let x = attr(p, "port", "AvailablePort")?.unwrap_or(0u16);
+                                (x, x)
+                            }
+                            "AvailablePortRange" => (
+                                attr(p, "from", "AvailablePortRange")?.unwrap_or(0u16),
+                                attr(p, "to", "AvailablePortRange")?.unwrap_or(0u16),
+                            ),
+                            _ => continue,
+                        };
+                        if range.0 > range.1 {
+                            return err(format!(
+                                "AvailablePortRange from {} > to {}",
+                                range.0, range.1
+                            ));
+                        }
+                        data_ports.push(range);
+                    }
+                }
+                Some(UdpEndpoints {
+                    control_host: control.and_then(|c| c.attribute("host")).map(String::from),
+                    control_port: match control {
+                        Some(c) => attr(c, "port", "Control")?,
+                        None => None,
+                    },
+                    data_ports,
+                    max_pdu_size: attr(u, "maxPduSize", "UDP_IPv4")?.unwrap_or(65_507),
+                })
+            }
+        };
+
+        let flags = child(root, "CapabilityFlags");
+        let flag = |n: &str| {
+            flags
+                .and_then(|f| f.attribute(n))
+                .is_some_and(|v| v == "true" || v == "1")
+        };
+
+        let vars =
+            child(root, "Variables").ok_or_else(|| DcpxError("<Variables> is missing".into()))?;
+        let mut variables: Vec<Variable> = Vec::new();
+        for v in vars.children().filter(|c| c.has_tag_name("Variable")) {
+            let vname = v
+                .attribute("name")
+                .ok_or_else(|| DcpxError("a <Variable> has no name".into()))?
+                .to_string();
+            let what = format!("variable {vname}");
+            let vr: u64 = attr(v, "valueReference", &what)?
+                .ok_or_else(|| DcpxError(format!("{what} has no valueReference")))?;
+            let kind = v
+                .children()
+                .find(|c| c.is_element())
+                .ok_or_else(|| DcpxError(format!("{what} has no causality element")))?;
+            let causality = match kind.tag_name().name() {
+                "Input" => Causality::Input,
+                "Output" => Causality::Output,
+                "Parameter" => Causality::Parameter,
+                other => {
+                    return err(format!(
+                        "{what}: causality <{other}> is not supported (Input, Output, Parameter)"
+                    ));
+                }
+            };
+            let ty_node = kind
+                .children()
+                .find(|c| c.is_element())
+                .ok_or_else(|| DcpxError(format!("{what} has no data type element")))?;
+            let data_type = type_from_element(ty_node.tag_name().name()).ok_or_else(|| {
+                DcpxError(format!(
+                    "{what}: <{}> is not a DCP data type",
+                    ty_node.tag_name().name()
+                ))
+            })?;
+            let start: Option<f64> = if data_type.size().is_some() {
+                attr(ty_node, "start", &what)?
+            } else {
+                None
+            };
+            if causality != Causality::Output && data_type.size().is_some() && start.is_none() {
+                return err(format!("{what}: an input or parameter needs a start value"));
+            }
+            if variables.iter().any(|x| x.name == vname) {
+                return err(format!("{what} is declared twice"));
+            }
+            if let Some(x) = variables.iter().find(|x| x.vr == vr) {
+                return err(format!(
+                    "{what} has valueReference {vr}, already used by {}",
+                    x.name
+                ));
+            }
+            variables.push(Variable {
+                name: vname,
+                vr,
+                causality,
+                data_type,
+                start,
+                description: v.attribute("description").unwrap_or("").to_string(),
+            });
+        }
+
+        Ok(SlaveDescription {
+            name,
+            uuid,
+            description: root.attribute("description").unwrap_or("").to_string(),
+            op_modes,
+            resolutions,
+            default_steps,
+            heartbeat,
+            udp,
+            can_monitor_heartbeat: flag("canMonitorHeartbeat"),
+            can_handle_reset: flag("canHandleReset"),
+            variables,
+        })
+    }
+
+    pub fn variable(&self, name: &str) -> Option<&Variable> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+
+    pub fn by_vr(&self, vr: u64) -> Option<&Variable> {
+        self.variables.iter().find(|v| v.vr == vr)
+    }
+
+    /// The heartbeat interval in seconds, if the slave asks for one.
+    pub fn heartbeat_seconds(&self) -> Option<f64> {
+        self.heartbeat.map(|(n, d)| n as f64 / d as f64)
+    }
+
+    /// Writes the description as a .dcpx (the element order of the schema's sequence).
+    pub fn to_xml(&self) -> String {
+        let esc = |s: &str| {
+            s.replace('&', "&amp;")
+                .replace('<', "&lt;")
+                .replace('>', "&gt;")
+                .replace('"', "&quot;")
+        };
+        let mut x = String::new();
+        let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+        let _ = writeln!(
+            x,
+            r#"<dcpSlaveDescription dcpMajorVersion="1" dcpMinorVersion="0" dcpSlaveName="{}" uuid="{}" description="{}" variableNamingConvention="flat">"#,
+            esc(&self.name),
+            format_uuid(&self.uuid),
+            esc(&self.description)
+        );
+        x.push_str("  <OpMode>\n");
+        for (mode, tag) in [
+            (OpMode::Hrt, "HardRealTime"),
+            (OpMode::Srt, "SoftRealTime"),
+            (OpMode::Nrt, "NonRealTime"),
+        ] {
+            if self.op_modes.contains(&mode) {
+                if mode == OpMode::Nrt {
+                    let _ = writeln!(x, r#"    <{tag} defaultSteps="{}"/>"#, self.default_steps);
+                } else {
+                    let _ = writeln!(x, "    <{tag}/>");
+                }
+            }
+        }
+        x.push_str("  </OpMode>\n  <TimeRes>\n");
+        for (n, d) in &self.resolutions {
+            let _ = writeln!(
+                x,
+                r#"    <Resolution numerator="{n}" denominator="{d}" fixed="true"/>"#
+            );
+        }
+        x.push_str("  </TimeRes>\n");
+        if let Some((n, d)) = self.heartbeat {
+            let _ = writeln!(
+                x,
+                "  <Heartbeat>\n    <MaximumPeriodicInterval numerator=\"{n}\" denominator=\"{d}\"/>\n  </Heartbeat>"
+            );
+        }
+        x.push_str("  <TransportProtocols>\n");
+        if let Some(u) = &self.udp {
+            let _ = writeln!(x, r#"    <UDP_IPv4 maxPduSize="{}">"#, u.max_pdu_size);
+            let host = u
+                .control_host
+                .as_deref()
+                .map(|h| format!(r#" host="{}""#, esc(h)))
+                .unwrap_or_default();
+            let port = u
+                .control_port
+                .map(|p| format!(r#" port="{p}""#))
+                .unwrap_or_default();
+            let _ = writeln!(x, "      <Control{host}{port}/>");
+            let _ = writeln!(x, "      <DAT_input_output{host}>");
+            for &(a, b) in &u.data_ports {
+                if a == b {
+                    let _ = writeln!(x, r#"        <AvailablePort port="{a}"/>"#);
+                } else {
+                    let _ = writeln!(x, r#"        <AvailablePortRange from="{a}" to="{b}"/>"#);
+                }
+            }
+            x.push_str("      </DAT_input_output>\n    </UDP_IPv4>\n");
+        }
+        x.push_str("  </TransportProtocols>\n");
+        let _ = writeln!(
+            x,
+            r#"  <CapabilityFlags canAcceptConfigPdus="true" canHandleReset="{}" canHandleVariableSteps="false" canMonitorHeartbeat="{}"/>"#,
+            self.can_handle_reset, self.can_monitor_heartbeat
+        );
+        x.push_str("  <Variables>\n");
+        for v in &self.variables {
+            let desc = if v.description.is_empty() {
+                String::new()
+            } else {
+                format!(r#" description="{}""#, esc(&v.description))
+            };
+            let _ = writeln!(
+                x,
+                r#"    <Variable name="{}" valueReference="{}"{desc}>"#,
+                esc(&v.name),
+                v.vr
+            );
+            let start = v
+                .start
+                .map(|s| format!(r#" start="{}""#, fmt_start(s, v.data_type)))
+                .unwrap_or_default();
+            let _ = writeln!(
+                x,
+                "      <{c}><{t}{start}/></{c}>",
+                c = v.causality.element(),
+                t = type_element(v.data_type)
+            );
+            x.push_str("    </Variable>\n");
+        }
+        x.push_str("  </Variables>\n</dcpSlaveDescription>\n");
+        x
+    }
+}
+
+/// A start value as the schema's lexical form: shortest round-trip for floats, integer digits
+/// for the integer types.
+fn fmt_start(x: f64, t: DataType) -> String {
+    match t {
+        DataType::Float32 | DataType::Float64 => format!("{x:?}"),
+        _ => format!("{}", x as i64),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> SlaveDescription {
+        SlaveDescription {
+            name: "demo".into(),
+            uuid: parse_uuid("01234567-89ab-cdef-0123-456789abcdef").unwrap(),
+            description: "a <demo> & more".into(),
+            op_modes: vec![OpMode::Srt, OpMode::Nrt],
+            resolutions: vec![(1, 1000)],
+            default_steps: 2,
+            heartbeat: Some((1, 100)),
+            udp: Some(UdpEndpoints {
+                control_host: Some("127.0.0.1".into()),
+                control_port: Some(8100),
+                data_ports: vec![(8100, 8100), (8101, 8110)],
+                max_pdu_size: 65_507,
+            }),
+            can_monitor_heartbeat: true,
+            can_handle_reset: true,
+            variables: vec![
+                Variable {
+                    name: "u".into(),
+                    vr: 1,
+                    causality: Causality::Input,
+                    data_type: DataType::Float64,
+                    start: Some(0.1),
+                    description: String::new(),
+                },
+                Variable {
+                    name: "y".into(),
+                    vr: 2,
+                    causality: Causality::Output,
+                    data_type: DataType::Float64,
+                    start: None,
+                    description: "out".into(),
+                },
+                Variable {
+                    name: "n".into(),
+                    vr: 3,
+                    causality: Causality::Parameter,
+                    data_type: DataType::Int32,
+                    start: Some(2.0),
+                    description: String::new(),
+                },
+            ],
+        }
+    }
+
+    #[test]
+    fn written_descriptions_read_back_equal() {
+        let d = sample();
+        let back = SlaveDescription::parse(&d.to_xml()).unwrap();
+        assert_eq!(back, d);
+        assert_eq!(back.heartbeat_seconds(), Some(0.01));
+        assert_eq!(format_uuid(&d.uuid), "01234567-89ab-cdef-0123-456789abcdef");
+    }
+
+    #[test]
+    fn the_rules_xsd_1_0_cannot_say_are_checked() {
+        let text = sample().to_xml();
+        let cases = [
+            (
+                text.replace(
+                    r#"name="y" valueReference="2""#,
+                    r#"name="y" valueReference="1""#,
+                ),
+                "valueReference 1, already used by u",
+            ),
+            (
+                text.replace(r#"name="y""#, r#"name="u""#),
+                "variable u is declared twice",
+            ),
+            (
+                text.replace(r#"<Float64 start="0.1"/>"#, "<Float64/>"),
+                "needs a start value",
+            ),
+            (
+                text.replace(r#"denominator="1000""#, r#"denominator="0""#),
+                "zero part",
+            ),
+            (
+                text.replace(r#"from="8101" to="8110""#, r#"from="8111" to="8110""#),
+                "from 8111 > to 8110",
+            ),
+            (
+                text.replace("01234567-89ab", "0123456-789ab"),
+                "is not 8-4-4-4-12 hex",
+            ),
+            (
+                text.replace("<Float64/>", "<Float65/>"),
+                "not a DCP data type",
+            ),
+            (
+                text.replace(
+                    "    <SoftRealTime/>\n    <NonRealTime defaultSteps=\"2\"/>\n",
+                    "",
+                ),
+                "no operating mode",
+            ),
+            (
+                text.replace("dcpMajorVersion=\"1\"", "dcpMajorVersion=\"2\""),
+                "only 1",
+            ),
+            (
+                "<fmiModelDescription/>".to_string(),
+                "not <dcpSlaveDescription>",
+            ),
+            ("<dcp".to_string(), ""),
+        ];
+        for (bad, expect) in cases {
+            let e = SlaveDescription::parse(&bad).expect_err(expect).to_string();
+            assert!(e.contains(expect), "{e} should say {expect}");
+        }
+        let huge = " ".repeat(MAX_DCPX_BYTES + 1);
+        assert!(
+            SlaveDescription::parse(&huge)
+                .unwrap_err()
+                .0
+                .contains("more than")
+        );
+    }
+}

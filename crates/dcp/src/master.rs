@@ -1,0 +1,745 @@
+//! The DCP master toward one slave, over UDP/IPv4, blocking with bounded waits. Every request
+//! is sent, and resent as the same bytes after `reply_timeout`, at most `retries` times, then
+//! the call fails with `LinkError::Timeout` naming the request. Recovery rules (docs/dcp.md):
+//! - an RSP_nack INVALID_SEQUENCE_ID whose expected id is ours + 1 means our earlier copy was
+//!   executed and its RSP_ack lost: the request counts as done;
+//! - a refusal for INVALID_STATE_ID (our view of the slave's state was stale because an
+//!   NTF_state_changed was lost) asks the state (INF_state) and sends the request again;
+//! - a state the master waits for is taken from NTF_state_changed, or asked for with
+//!   INF_state when no notification came within `reply_timeout`;
+//! - NRT: STC_do_step refused with PROTOCOL_ERROR_GENERIC (this project's slaves: an input
+//!   PDU was lost) sends the inputs again and then the step; outputs that did not arrive are
+//!   asked again by resending the same STC_send_outputs.
+//!
+//! Datagrams from anyone but the slave's address are dropped and counted.
+
+use crate::dcpx::{Causality, SlaveDescription};
+use crate::ids::{DataType, ErrorCode, OpMode, Scope, State, TransportProtocol};
+use crate::payload;
+use crate::pdu::{Ipv4Endpoint, Pdu};
+use crate::udp::{pdu_buffer, recv_within};
+use std::net::{SocketAddrV4, UdpSocket};
+use std::time::{Duration, Instant};
+
+/// The data id of the master's inputs to the slave, and of the slave's outputs.
+pub const INPUT_DATA_ID: u16 = 0;
+pub const OUTPUT_DATA_ID: u16 = 1;
+
+#[derive(Clone, Debug)]
+pub struct MasterSettings {
+    pub slave: SocketAddrV4,
+    /// The slave's data port (DAT_input_output); often its control port.
+    pub slave_data_port: u16,
+    pub bind: SocketAddrV4,
+    pub op_mode: OpMode,
+    /// Seconds per tick, as numerator / denominator.
+    pub time_res: (u32, u32),
+    /// Ticks per communication step.
+    pub steps: u32,
+    pub reply_timeout: Duration,
+    pub retries: u32,
+}
+
+/// Which slave variables the master exchanges: value references with their types, in the
+/// order of the values passed to and returned from `step`.
+#[derive(Clone, Debug, Default)]
+pub struct Binding {
+    pub inputs: Vec<(u64, DataType)>,
+    pub outputs: Vec<(u64, DataType)>,
+    pub parameters: Vec<(u64, DataType, f64)>,
+}
+
+/// Why a link call failed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LinkError {
+    /// No answer after every resend.
+    Timeout {
+        request: String,
+        attempts: u32,
+        waited: Duration,
+    },
+    /// The slave refused a request.
+    Refused {
+        request: String,
+        code: ErrorCode,
+    },
+    /// The slave is in its error state (or left the run).
+    SlaveState {
+        expected: State,
+        actual: State,
+    },
+    Io(String),
+    /// A configuration the master cannot carry out (names the variable or setting).
+    Config(String),
+}
+
+impl std::fmt::Display for LinkError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LinkError::Timeout {
+                request,
+                attempts,
+                waited,
+            } => write!(
+                f,
+                "{request}: no answer from the slave after {attempts} attempts ({:.0} ms)",
+                waited.as_secs_f64() * 1e3
+            ),
+            LinkError::Refused { request, code } => {
+                write!(
+                    f,
+                    "{request} refused by the slave: {code:?} (0x{:04X})",
+                    *code as u16
+                )
+            }
+            LinkError::SlaveState { expected, actual } => {
+                write!(f, "the slave is in state {actual:?}, expected {expected:?}")
+            }
+            LinkError::Io(e) => write!(f, "socket: {e}"),
+            LinkError::Config(e) => write!(f, "configuration: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for LinkError {}
+
+fn io(e: std::io::Error) -> LinkError {
+    LinkError::Io(e.to_string())
+}
+
+/// What the master saw, for reports.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct MasterCounters {
+    /// Datagrams from other senders (dropped).
+    pub foreign: u64,
+    /// Undecodable datagrams from the slave.
+    pub malformed: u64,
+    /// Requests sent again after a timeout.
+    pub resends: u64,
+    /// Input PDUs sent again because the slave did not have them.
+    pub input_resends: u64,
+    /// Output PDUs that arrived older than the newest one (dropped).
+    pub stale_outputs: u64,
+    /// State queries (INF_state) because a notification did not come.
+    pub state_polls: u64,
+}
+
+pub struct Master {
+    sock: UdpSocket,
+    s: MasterSettings,
+    seq: u16,
+    register_seq: u16,
+    state: State,
+    input_types: Vec<DataType>,
+    output_types: Vec<DataType>,
+    in_seq: u16,
+    out_last: Option<u16>,
+    outputs: Vec<f64>,
+    fresh_outputs: bool,
+    buf: Vec<u8>,
+    counters: MasterCounters,
+    last_error_code: ErrorCode,
+}
+
+enum Reply {
+    Ack,
+    StateAck(u8),
+    ErrorAck(u16),
+}
+
+impl Master {
+    /// Registers with the slave and configures it for `binding`: time resolution, steps,
+    /// inputs, outputs, scopes, network information, parameters; then STC_prepare and
+    /// STC_configure. The slave is CONFIGURED on return.
+    pub fn connect(
+        s: MasterSettings,
+        desc: &SlaveDescription,
+        binding: &Binding,
+    ) -> Result<Master, LinkError> {
+        let sock = UdpSocket::bind(s.bind).map_err(io)?;
+        let local = match sock.local_addr().map_err(io)? {
+            std::net::SocketAddr::V4(a) => a,
+            std::net::SocketAddr::V6(a) => {
+                return Err(LinkError::Config(format!("bound to an IPv6 address {a}")));
+            }
+        };
+        // the address the slave sends our data to: the bound one, or loopback for 0.0.0.0
+        let reply_to = if local.ip().is_unspecified() {
+            SocketAddrV4::new(*s.slave.ip(), local.port())
+        } else {
+            local
+        };
+        if !desc.op_modes.contains(&s.op_mode) {
+            return Err(LinkError::Config(format!(
+                "the slave {} does not offer operating mode {:?} (it offers {:?})",
+                desc.name, s.op_mode, desc.op_modes
+            )));
+        }
+        if !desc.resolutions.contains(&s.time_res) {
+            return Err(LinkError::Config(format!(
+                "the slave {} does not offer the time resolution {}/{} s (it offers {:?})",
+                desc.name, s.time_res.0, s.time_res.1, desc.resolutions
+            )));
+        }
+        for (what, list, want) in [
+            ("input", &binding.inputs, Causality::Input),
+            ("output", &binding.outputs, Causality::Output),
+        ] {
+            for &(vr, t) in list.iter() {
+                let ok = desc
+                    .by_vr(vr)
+                    .is_some_and(|v| v.causality == want && v.data_type == t);
+                if !ok || !payload::supported(t) {
+                    return Err(LinkError::Config(format!(
+                        "the slave {} has no {what} with value reference {vr} of type {t:?}",
+                        desc.name
+                    )));
+                }
+            }
+        }
+        let mut m = Master {
+            sock,
+            input_types: binding.inputs.iter().map(|x| x.1).collect(),
+            output_types: binding.outputs.iter().map(|x| x.1).collect(),
+            s,
+            seq: 0,
+            register_seq: 0,
+            state: State::Alive,
+            in_seq: 0,
+            out_last: None,
+            outputs: vec![0.0; binding.outputs.len()],
+            fresh_outputs: false,
+            buf: pdu_buffer(),
+            counters: MasterCounters::default(),
+            last_error_code: ErrorCode::None,
+        };
+        let uuid = desc.uuid;
+        let op_mode = m.s.op_mode as u8;
+        m.register_seq = m.seq;
+        m.stc("STC_register", |seq, st| Pdu::StcRegister {
+            pdu_seq_id: seq,
+            receiver: 0,
+            state_id: st,
+            slave_uuid: uuid,
+            op_mode,
+            major_version: 1,
+            minor_version: 0,
+        })?;
+        m.wait_state(State::Configuration)?;
+        let (n, d) = m.s.time_res;
+        m.cfg("CFG_time_res", |seq| Pdu::CfgTimeRes {
+            pdu_seq_id: seq,
+            receiver: 0,
+            numerator: n,
+            denominator: d,
+        })?;
+        let endpoint_slave = Ipv4Endpoint::new(
+            TransportProtocol::UdpIpv4 as u8,
+            SocketAddrV4::new(*m.s.slave.ip(), m.s.slave_data_port),
+        );
+        let endpoint_master = Ipv4Endpoint::new(TransportProtocol::UdpIpv4 as u8, reply_to);
+        if !binding.inputs.is_empty() {
+            for (pos, &(vr, t)) in binding.inputs.iter().enumerate() {
+                m.cfg("CFG_input", |seq| Pdu::CfgInput {
+                    pdu_seq_id: seq,
+                    receiver: 0,
+                    data_id: INPUT_DATA_ID,
+                    pos: pos as u16,
+                    target_vr: vr,
+                    source_data_type: t as u8,
+                })?;
+            }
+            m.cfg("CFG_scope", |seq| Pdu::CfgScope {
+                pdu_seq_id: seq,
+                receiver: 0,
+                data_id: INPUT_DATA_ID,
+                scope: Scope::InitializationRunNonRealTime as u8,
+            })?;
+            m.cfg("CFG_source_network_information", |seq| {
+                Pdu::CfgSourceNetworkInformation {
+                    pdu_seq_id: seq,
+                    receiver: 0,
+                    data_id: INPUT_DATA_ID,
+                    endpoint: endpoint_slave,
+                }
+            })?;
+        }
+        if !binding.outputs.is_empty() {
+            for (pos, &(vr, _)) in binding.outputs.iter().enumerate() {
+                m.cfg("CFG_output", |seq| Pdu::CfgOutput {
+                    pdu_seq_id: seq,
+                    receiver: 0,
+                    data_id: OUTPUT_DATA_ID,
+                    pos: pos as u16,
+                    source_vr: vr,
+                })?;
+            }
+            let steps = m.s.steps;
+            m.cfg("CFG_steps", |seq| Pdu::CfgSteps {
+                pdu_seq_id: seq,
+                receiver: 0,
+                steps,
+                data_id: OUTPUT_DATA_ID,
+            })?;
+            m.cfg("CFG_scope", |seq| Pdu::CfgScope {
+                pdu_seq_id: seq,
+                receiver: 0,
+                data_id: OUTPUT_DATA_ID,
+                scope: Scope::InitializationRunNonRealTime as u8,
+            })?;
+            m.cfg("CFG_target_network_information", |seq| {
+                Pdu::CfgTargetNetworkInformation {
+                    pdu_seq_id: seq,
+                    receiver: 0,
+                    data_id: OUTPUT_DATA_ID,
+                    endpoint: endpoint_master,
+                }
+            })?;
+        }
+        for &(vr, t, x) in &binding.parameters {
+            let mut bytes = Vec::with_capacity(8);
+            payload::put(&mut bytes, t, x);
+            m.cfg("CFG_parameter", |seq| Pdu::CfgParameter {
+                pdu_seq_id: seq,
+                receiver: 0,
+                parameter_vr: vr,
+                source_data_type: t as u8,
+                payload: bytes.clone(),
+            })?;
+        }
+        m.stc("STC_prepare", |seq, st| Pdu::StcPrepare {
+            pdu_seq_id: seq,
+            receiver: 0,
+            state_id: st,
+        })?;
+        m.wait_state(State::Prepared)?;
+        m.stc("STC_configure", |seq, st| Pdu::StcConfigure {
+            pdu_seq_id: seq,
+            receiver: 0,
+            state_id: st,
+        })?;
+        m.wait_state(State::Configured)?;
+        Ok(m)
+    }
+
+    pub fn counters(&self) -> MasterCounters {
+        self.counters
+    }
+
+    /// The slave's state as last seen.
+    pub fn slave_state(&self) -> State {
+        self.state
+    }
+
+    /// The error code the slave reported last (INF_error), if asked.
+    pub fn last_error_code(&self) -> ErrorCode {
+        self.last_error_code
+    }
+
+    /// Initial outputs: STC_initialize, then STC_send_outputs from INITIALIZED. `inputs` are
+    /// sent first (scope initialization).
+    pub fn initialize(&mut self, inputs: &[f64]) -> Result<Vec<f64>, LinkError> {
+        self.send_inputs(inputs)?;
+        self.stc("STC_initialize", |seq, st| Pdu::StcInitialize {
+            pdu_seq_id: seq,
+            receiver: 0,
+            state_id: st,
+        })?;
+        self.wait_state(State::Initialized)?;
+        self.fetch_outputs(State::Configured)?;
+        Ok(self.outputs.clone())
+    }
+
+    /// STC_run (twice, as DCPLib: CONFIGURED -> SYNCHRONIZING -> SYNCHRONIZED -> RUNNING).
+    /// `start` is the start time sent (0: now).
+    pub fn run(&mut self, start: i64) -> Result<(), LinkError> {
+        for target in [State::Synchronized, State::Running] {
+            if self.state == State::Running {
+                break;
+            }
+            self.stc("STC_run", |seq, st| Pdu::StcRun {
+                pdu_seq_id: seq,
+                receiver: 0,
+                state_id: st,
+                time: start,
+            })?;
+            self.wait_state(target)?;
+        }
+        Ok(())
+    }
+
+    /// NRT: one lock-step communication step of `steps` ticks with these inputs; returns the
+    /// outputs at its end.
+    pub fn step(&mut self, inputs: &[f64], steps: u32) -> Result<Vec<f64>, LinkError> {
+        let mut attempts = 0;
+        loop {
+            self.send_inputs(inputs)?;
+            let r = self.stc("STC_do_step", |seq, st| Pdu::StcDoStep {
+                pdu_seq_id: seq,
+                receiver: 0,
+                state_id: st,
+                steps,
+            });
+            match r {
+                Err(LinkError::Refused {
+                    code: ErrorCode::ProtocolErrorGeneric,
+                    ..
+                }) if attempts < self.s.retries => {
+                    attempts += 1;
+                    self.counters.input_resends += 1;
+                }
+                other => {
+                    other?;
+                    break;
+                }
+            }
+        }
+        self.wait_state(State::Computed)?;
+        self.fetch_outputs(State::Running)?;
+        Ok(self.outputs.clone())
+    }
+
+    /// SRT: sends the inputs now and returns the newest outputs that arrived until `until`
+    /// (None if none arrived since the last call).
+    pub fn exchange(
+        &mut self,
+        inputs: &[f64],
+        until: Instant,
+    ) -> Result<Option<Vec<f64>>, LinkError> {
+        self.send_inputs(inputs)?;
+        self.fresh_outputs = false;
+        while let Some(wait) = until.checked_duration_since(Instant::now()) {
+            self.receive_one(wait)?;
+        }
+        if matches!(
+            self.state,
+            State::ErrorHandling | State::ErrorResolved | State::Alive
+        ) {
+            return Err(LinkError::SlaveState {
+                expected: State::Running,
+                actual: self.state,
+            });
+        }
+        Ok(self.fresh_outputs.then(|| self.outputs.clone()))
+    }
+
+    /// The heartbeat: INF_state, answered with the slave's state.
+    pub fn heartbeat(&mut self) -> Result<State, LinkError> {
+        self.poll_state()?;
+        Ok(self.state)
+    }
+
+    /// STC_stop (from any running state), waiting for STOPPED.
+    pub fn stop(&mut self) -> Result<(), LinkError> {
+        if matches!(
+            self.state,
+            State::Stopped | State::Alive | State::ErrorResolved
+        ) {
+            return Ok(());
+        }
+        self.stc("STC_stop", |seq, st| Pdu::StcStop {
+            pdu_seq_id: seq,
+            receiver: 0,
+            state_id: st,
+        })?;
+        self.wait_state(State::Stopped)
+    }
+
+    /// STC_reset (from STOPPED or ERROR_RESOLVED) then STC_deregister: the slave is ALIVE.
+    pub fn deregister(&mut self) -> Result<(), LinkError> {
+        if self.state == State::Alive {
+            return Ok(());
+        }
+        if matches!(self.state, State::Stopped | State::ErrorResolved) {
+            self.stc("STC_reset", |seq, st| Pdu::StcReset {
+                pdu_seq_id: seq,
+                receiver: 0,
+                state_id: st,
+            })?;
+            // after STC_reset the slave expects the STC_register's id + 1 again (DCPLib)
+            self.seq = self.register_seq.wrapping_add(1);
+            self.wait_state(State::Configuration)?;
+        }
+        self.stc("STC_deregister", |seq, st| Pdu::StcDeregister {
+            pdu_seq_id: seq,
+            receiver: 0,
+            state_id: st,
+        })?;
+        self.wait_state(State::Alive)
+    }
+
+    /// Asks the slave why it is in its error state (INF_error).
+    pub fn query_error(&mut self) -> Result<ErrorCode, LinkError> {
+        let seq = self.seq;
+        let bytes = Pdu::InfError {
+            pdu_seq_id: seq,
+            receiver: 0,
+        }
+        .encode();
+        if let Reply::ErrorAck(code) = self.exchange_request("INF_error", &bytes)? {
+            self.last_error_code =
+                ErrorCode::from_repr(code).unwrap_or(ErrorCode::ProtocolErrorGeneric);
+        }
+        Ok(self.last_error_code)
+    }
+
+    fn send_inputs(&mut self, inputs: &[f64]) -> Result<(), LinkError> {
+        if self.input_types.is_empty() {
+            return Ok(());
+        }
+        if inputs.len() != self.input_types.len() {
+            return Err(LinkError::Config(format!(
+                "{} input values for {} configured inputs",
+                inputs.len(),
+                self.input_types.len()
+            )));
+        }
+        let mut bytes = Vec::with_capacity(8 * inputs.len());
+        for (&t, &x) in self.input_types.iter().zip(inputs) {
+            payload::put(&mut bytes, t, x);
+        }
+        let pdu = Pdu::DatInputOutput {
+            pdu_seq_id: self.in_seq,
+            data_id: INPUT_DATA_ID,
+            payload: bytes,
+        };
+        self.in_seq = self.in_seq.wrapping_add(1);
+        let to = SocketAddrV4::new(*self.s.slave.ip(), self.s.slave_data_port);
+        self.sock.send_to(&pdu.encode(), to).map_err(io)?;
+        Ok(())
+    }
+
+    /// STC_send_outputs from `COMPUTED`/`INITIALIZED`, waiting for the outputs and for the
+    /// state `then`; a lost output PDU is asked again by resending the same request.
+    fn fetch_outputs(&mut self, then: State) -> Result<(), LinkError> {
+        self.fresh_outputs = false;
+        let seq = self.seq;
+        let bytes = Pdu::StcSendOutputs {
+            pdu_seq_id: seq,
+            receiver: 0,
+            state_id: self.state as u8,
+        }
+        .encode();
+        self.exchange_request("STC_send_outputs", &bytes)?;
+        let mut attempts = 0;
+        loop {
+            let end = Instant::now() + self.s.reply_timeout;
+            while !(self.fresh_outputs && self.state == then) {
+                let Some(wait) = end.checked_duration_since(Instant::now()) else {
+                    break;
+                };
+                self.receive_one(wait)?;
+            }
+            if self.fresh_outputs && self.state == then {
+                return Ok(());
+            }
+            if !self.fresh_outputs && self.output_types.is_empty() {
+                self.fresh_outputs = true;
+            }
+            if self.fresh_outputs {
+                // the outputs are in; only the notification is missing
+                self.wait_state(then)?;
+                return Ok(());
+            }
+            if attempts >= self.s.retries {
+                return Err(LinkError::Timeout {
+                    request: "STC_send_outputs (the outputs)".into(),
+                    attempts: attempts + 1,
+                    waited: self.s.reply_timeout * (attempts + 1),
+                });
+            }
+            attempts += 1;
+            self.counters.resends += 1;
+            self.sock.send_to(&bytes, self.s.slave).map_err(io)?;
+        }
+    }
+
+    fn cfg(&mut self, name: &str, build: impl Fn(u16) -> Pdu) -> Result<(), LinkError> {
+        let bytes = build(self.seq).encode();
+        self.exchange_request(name, &bytes).map(|_| ())
+    }
+
+    /// An STC request built for the current sequence id and slave state; a stale state id is
+    /// corrected once after asking the slave.
+    fn stc(&mut self, name: &str, build: impl Fn(u16, u8) -> Pdu) -> Result<(), LinkError> {
+        for attempt in 0..2 {
+            let bytes = build(self.seq, self.state as u8).encode();
+            match self.exchange_request(name, &bytes) {
+                Err(LinkError::Refused {
+                    code: ErrorCode::InvalidStateId,
+                    ..
+                }) if attempt == 0 => self.poll_state()?,
+                other => return other.map(|_| ()),
+            }
+        }
+        unreachable!("the loop returns on its second pass")
+    }
+
+    fn poll_state(&mut self) -> Result<(), LinkError> {
+        self.counters.state_polls += 1;
+        let bytes = Pdu::InfState {
+            pdu_seq_id: self.seq,
+            receiver: 0,
+        }
+        .encode();
+        if let Reply::StateAck(s) = self.exchange_request("INF_state", &bytes)? {
+            self.set_state(s);
+        }
+        Ok(())
+    }
+
+    fn set_state(&mut self, s: u8) {
+        if let Some(st) = State::from_repr(s) {
+            self.state = st;
+        }
+    }
+
+    /// Waits for the slave to reach `target`, asking with INF_state when no notification
+    /// comes; fails when the slave is in its error state or nothing answers.
+    fn wait_state(&mut self, target: State) -> Result<(), LinkError> {
+        for _ in 0..=self.s.retries {
+            let end = Instant::now() + self.s.reply_timeout;
+            while self.state != target {
+                if matches!(self.state, State::ErrorHandling | State::ErrorResolved) {
+                    return Err(LinkError::SlaveState {
+                        expected: target,
+                        actual: self.state,
+                    });
+                }
+                let Some(wait) = end.checked_duration_since(Instant::now()) else {
+                    break;
+                };
+                self.receive_one(wait)?;
+            }
+            if self.state == target {
+                return Ok(());
+            }
+            self.poll_state()?;
+            if self.state == target {
+                return Ok(());
+            }
+        }
+        Err(LinkError::SlaveState {
+            expected: target,
+            actual: self.state,
+        })
+    }
+
+    /// Sends a request (the same bytes on every attempt) and waits for its response.
+    fn exchange_request(&mut self, name: &str, bytes: &[u8]) -> Result<Reply, LinkError> {
+        let seq = self.seq;
+        let started = Instant::now();
+        for attempt in 0..=self.s.retries {
+            if attempt > 0 {
+                self.counters.resends += 1;
+            }
+            self.sock.send_to(bytes, self.s.slave).map_err(io)?;
+            let end = Instant::now() + self.s.reply_timeout;
+            while let Some(wait) = end.checked_duration_since(Instant::now()) {
+                let Some(reply) = self.receive_one(wait)? else {
+                    continue;
+                };
+                match reply {
+                    Pdu::RspAck { resp_seq_id, .. } if resp_seq_id == seq => {
+                        self.seq = seq.wrapping_add(1);
+                        return Ok(Reply::Ack);
+                    }
+                    Pdu::RspStateAck {
+                        resp_seq_id,
+                        state_id,
+                        ..
+                    } if resp_seq_id == seq => {
+                        self.seq = seq.wrapping_add(1);
+                        self.set_state(state_id);
+                        return Ok(Reply::StateAck(state_id));
+                    }
+                    Pdu::RspErrorAck {
+                        resp_seq_id,
+                        error_code,
+                        ..
+                    } if resp_seq_id == seq => {
+                        self.seq = seq.wrapping_add(1);
+                        return Ok(Reply::ErrorAck(error_code));
+                    }
+                    Pdu::RspNack {
+                        resp_seq_id,
+                        exp_seq_id,
+                        error_code,
+                        ..
+                    } if resp_seq_id == seq => {
+                        let code = ErrorCode::from_repr(error_code)
+                            .unwrap_or(ErrorCode::ProtocolErrorGeneric);
+                        if code == ErrorCode::InvalidSequenceId && exp_seq_id == seq.wrapping_add(1)
+                        {
+                            // our earlier copy was executed; its answer was lost
+                            self.seq = exp_seq_id;
+                            return Ok(Reply::Ack);
+                        }
+                        self.seq = exp_seq_id;
+                        return Err(LinkError::Refused {
+                            request: name.to_string(),
+                            code,
+                        });
+                    }
+                    _ => {}
+                }
+            }
+        }
+        Err(LinkError::Timeout {
+            request: name.to_string(),
+            attempts: self.s.retries + 1,
+            waited: started.elapsed(),
+        })
+    }
+
+    /// Receives at most one datagram within `wait`; notifications and data are taken in
+    /// here, responses are returned to the caller.
+    fn receive_one(&mut self, wait: Duration) -> Result<Option<Pdu>, LinkError> {
+        let Some((n, from)) = recv_within(&self.sock, &mut self.buf, wait).map_err(io)? else {
+            return Ok(None);
+        };
+        if from.ip() != self.s.slave.ip()
+            || (from.port() != self.s.slave.port() && from.port() != self.s.slave_data_port)
+        {
+            self.counters.foreign += 1;
+            return Ok(None);
+        }
+        let pdu = match Pdu::decode(&self.buf[..n]) {
+            Ok(p) => p,
+            Err(_) => {
+                self.counters.malformed += 1;
+                return Ok(None);
+            }
+        };
+        match &pdu {
+            Pdu::NtfStateChanged { state_id, .. } => {
+                self.set_state(*state_id);
+                Ok(None)
+            }
+            Pdu::DatInputOutput {
+                pdu_seq_id,
+                data_id,
+                payload: bytes,
+            } if *data_id == OUTPUT_DATA_ID => {
+                if let Some(last) = self.out_last {
+                    let d = pdu_seq_id.wrapping_sub(last);
+                    if d == 0 || d >= 0x8000 {
+                        self.counters.stale_outputs += 1;
+                        return Ok(None);
+                    }
+                }
+                match payload::read(&self.output_types, bytes) {
+                    Ok(v) => {
+                        self.outputs = v;
+                        self.out_last = Some(*pdu_seq_id);
+                        self.fresh_outputs = true;
+                    }
+                    Err(_) => self.counters.malformed += 1,
+                }
+                Ok(None)
+            }
+            Pdu::DatInputOutput { .. } | Pdu::NtfLog { .. } => Ok(None),
+            _ => Ok(Some(pdu)),
+        }
+    }
+}

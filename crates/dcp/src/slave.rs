@@ -1,0 +1,936 @@
+//! A DCP slave without input or output of its own ("sans I/O"): `Slave::handle` takes one
+//! received datagram and its sender, `Slave::poll` the passing of time; both append the
+//! datagrams to send to an `Outbox` and may return an `Event` for the application (the rig
+//! program or the emulator), which answers through `set_output`, `initialized`, `step_done`
+//! and `fail`. `crate::udp::SlaveSocket` runs it on a UDP socket.
+//!
+//! What it enforces (section 3.2.5 through `slave_state`, section 3.3.7 for the PDUs, and the
+//! interop notes of docs/dcp.md):
+//! - requests only from the master that registered, data only from its address: anything
+//!   else is dropped and counted (`Counters::foreign`);
+//! - control sequence ids exactly last + 1, else RSP_nack INVALID_SEQUENCE_ID with the
+//!   expected id (and nothing executed); every STC_* must carry the current state id;
+//! - the configuration is complete before STC_prepare is acknowledged (time resolution, a
+//!   scope for every data id, steps for every output, gap-free positions, network
+//!   information), each CFG_* is checked against the slave description when it arrives;
+//! - NRT lock-step, strict: STC_do_step is refused (RSP_nack PROTOCOL_ERROR_GENERIC) unless a
+//!   new DAT_input_output arrived for every input data id since the previous step, so a lost
+//!   input PDU can never make the slave compute with stale inputs (an extension: the standard
+//!   says nothing about it; a master that does not resend sees the refusal, not a wrong step);
+//! - data PDUs older than the newest one received (reordered or duplicated) are dropped;
+//! - the watchdog: once registered, a master that sends nothing (no request, no data, no
+//!   heartbeat) for `silence_timeout` puts the slave into its error state, and the
+//!   application gets `Event::Fault` at once (command safe values: zero torque). A master
+//!   that stays silent for another `silence_timeout` is forgotten (the slave goes back to
+//!   ALIVE, a project rule outside the state table), so a restarted master can register.
+
+use crate::dcpx::{Causality, SlaveDescription};
+use crate::ids::{DataType, ErrorCode, OpMode, Scope, State};
+use crate::payload;
+use crate::pdu::{Pdu, type_id};
+use crate::slave_state::{self, Signal};
+use std::collections::{BTreeMap, HashMap};
+use std::net::SocketAddrV4;
+use std::time::{Duration, Instant};
+
+/// What the application must do now.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Event {
+    /// CONFIGURING: the parameters the master sent are in (`value`); build the model.
+    Configure,
+    /// INITIALIZING: compute the initial outputs (`set_output`), then call `initialized`.
+    Initialize,
+    /// NRT: the master asked for `steps` ticks; SRT: the slave's own clock ticked `steps`
+    /// (more than the configured steps after a missed deadline). Read the inputs (`value`),
+    /// compute, `set_output`, then call `step_done`.
+    Step { steps: u32 },
+    /// The run started (RUNNING).
+    Running,
+    /// STC_stop: the run is over; hold safe values.
+    Stopped,
+    /// The error state was entered: command safe values now (zero torque).
+    Fault { code: ErrorCode, cause: String },
+    /// STC_reset, STC_deregister, or a master that was forgotten: drop the run.
+    Reset,
+}
+
+/// Datagrams to send, in order.
+#[derive(Debug, Default)]
+pub struct Outbox {
+    pub datagrams: Vec<(SocketAddrV4, Vec<u8>)>,
+}
+
+impl Outbox {
+    fn push(&mut self, to: SocketAddrV4, pdu: &Pdu) {
+        self.datagrams.push((to, pdu.encode()));
+    }
+}
+
+/// What was dropped, by reason.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Counters {
+    /// From an address or port other than the registered master's.
+    pub foreign: u64,
+    /// Not a PDU (wrong length, unknown type), or a response/notification sent to a slave.
+    pub malformed: u64,
+    /// Data PDUs older than the newest one received for their data id.
+    pub stale_data: u64,
+    /// Requests refused (every RSP_nack sent).
+    pub refused: u64,
+    /// SRT: ticks whose deadline had passed before they were served.
+    pub missed_ticks: u64,
+}
+
+#[derive(Clone, Debug)]
+pub struct SlaveSettings {
+    pub description: SlaveDescription,
+    /// The UDP port the slave receives on (the only port CFG_source_network_information may
+    /// name for its inputs).
+    pub local_port: u16,
+    /// Master silence after which the slave enters its error state. Defaults to the
+    /// description's heartbeat interval.
+    pub silence_timeout: Duration,
+}
+
+impl SlaveSettings {
+    pub fn new(description: SlaveDescription, local_port: u16) -> Self {
+        let silence_timeout =
+            Duration::from_secs_f64(description.heartbeat_seconds().unwrap_or(1.0));
+        SlaveSettings {
+            description,
+            local_port,
+            silence_timeout,
+        }
+    }
+}
+
+#[derive(Clone, Debug, Default)]
+struct Config {
+    time_res: Option<(u32, u32)>,
+    steps: BTreeMap<u16, u32>,
+    /// data id -> position -> (value reference, source type)
+    inputs: BTreeMap<u16, BTreeMap<u16, (u64, DataType)>>,
+    outputs: BTreeMap<u16, BTreeMap<u16, u64>>,
+    scopes: BTreeMap<u16, Scope>,
+    targets: BTreeMap<u16, SocketAddrV4>,
+    sources: BTreeMap<u16, u16>,
+}
+
+pub struct Slave {
+    settings: SlaveSettings,
+    state: State,
+    op_mode: OpMode,
+    master: Option<SocketAddrV4>,
+    register_seq: u16,
+    next_seq: u16,
+    config: Config,
+    values: HashMap<u64, f64>,
+    out_seq: BTreeMap<u16, u16>,
+    last_in_seq: BTreeMap<u16, u16>,
+    fresh: BTreeMap<u16, bool>,
+    resume: State,
+    last_contact: Instant,
+    next_tick: Option<Instant>,
+    last_error: ErrorCode,
+    counters: Counters,
+    /// The last request answered (its sequence id and bytes) and what was sent for it.
+    last_request: Option<(u16, Vec<u8>)>,
+    last_replies: Vec<(SocketAddrV4, Vec<u8>)>,
+}
+
+fn nack(resp_seq_id: u16, exp_seq_id: u16, code: ErrorCode) -> Pdu {
+    Pdu::RspNack {
+        resp_seq_id,
+        sender: 0,
+        exp_seq_id,
+        error_code: code as u16,
+    }
+}
+
+/// The control sequence id and the state id of a request PDU, if it is one.
+fn request_header(p: &Pdu) -> Option<(u16, Option<u8>)> {
+    use Pdu::*;
+    Some(match p {
+        StcRegister {
+            pdu_seq_id,
+            state_id,
+            ..
+        }
+        | StcDeregister {
+            pdu_seq_id,
+            state_id,
+            ..
+        }
+        | StcPrepare {
+            pdu_seq_id,
+            state_id,
+            ..
+        }
+        | StcConfigure {
+            pdu_seq_id,
+            state_id,
+            ..
+        }
+        | StcInitialize {
+            pdu_seq_id,
+            state_id,
+            ..
+        }
+        | StcRun {
+            pdu_seq_id,
+            state_id,
+            ..
+        }
+        | StcDoStep {
+            pdu_seq_id,
+            state_id,
+            ..
+        }
+        | StcSendOutputs {
+            pdu_seq_id,
+            state_id,
+            ..
+        }
+        | StcStop {
+            pdu_seq_id,
+            state_id,
+            ..
+        }
+        | StcReset {
+            pdu_seq_id,
+            state_id,
+            ..
+        } => (*pdu_seq_id, Some(*state_id)),
+        InfState { pdu_seq_id, .. }
+        | InfError { pdu_seq_id, .. }
+        | InfLog { pdu_seq_id, .. }
+        | CfgTimeRes { pdu_seq_id, .. }
+        | CfgSteps { pdu_seq_id, .. }
+        | CfgInput { pdu_seq_id, .. }
+        | CfgOutput { pdu_seq_id, .. }
+        | CfgClear { pdu_seq_id, .. }
+        | CfgTargetNetworkInformation { pdu_seq_id, .. }
+        | CfgSourceNetworkInformation { pdu_seq_id, .. }
+        | CfgParameter { pdu_seq_id, .. }
+        | CfgTunableParameter { pdu_seq_id, .. }
+        | CfgParamNetworkInformation { pdu_seq_id, .. }
+        | CfgLogging { pdu_seq_id, .. }
+        | CfgScope { pdu_seq_id, .. } => (*pdu_seq_id, None),
+        _ => return None,
+    })
+}
+
+/// `a` is newer than `b` in uint16 sequence arithmetic.
+fn newer(a: u16, b: u16) -> bool {
+    let d = a.wrapping_sub(b);
+    d != 0 && d < 0x8000
+}
+
+impl Slave {
+    pub fn new(settings: SlaveSettings, now: Instant) -> Self {
+        let mut s = Slave {
+            settings,
+            state: State::Alive,
+            op_mode: OpMode::Nrt,
+            master: None,
+            register_seq: 0,
+            next_seq: 0,
+            config: Config::default(),
+            values: HashMap::new(),
+            out_seq: BTreeMap::new(),
+            last_in_seq: BTreeMap::new(),
+            fresh: BTreeMap::new(),
+            resume: State::Running,
+            last_contact: now,
+            next_tick: None,
+            last_error: ErrorCode::None,
+            counters: Counters::default(),
+            last_request: None,
+            last_replies: Vec::new(),
+        };
+        s.load_start_values();
+        s
+    }
+
+    fn load_start_values(&mut self) {
+        self.values = self
+            .settings
+            .description
+            .variables
+            .iter()
+            .map(|v| (v.vr, v.start.unwrap_or(0.0)))
+            .collect();
+    }
+
+    pub fn state(&self) -> State {
+        self.state
+    }
+    pub fn op_mode(&self) -> OpMode {
+        self.op_mode
+    }
+    pub fn master(&self) -> Option<SocketAddrV4> {
+        self.master
+    }
+    pub fn counters(&self) -> Counters {
+        self.counters
+    }
+    pub fn description(&self) -> &SlaveDescription {
+        &self.settings.description
+    }
+    /// Seconds per tick, once configured.
+    pub fn time_resolution(&self) -> Option<f64> {
+        self.config.time_res.map(|(n, d)| n as f64 / d as f64)
+    }
+
+    /// The current value of a variable (input, output or parameter).
+    pub fn value(&self, vr: u64) -> Option<f64> {
+        self.values.get(&vr).copied()
+    }
+
+    /// Sets an output (or any variable; the application owns its outputs).
+    pub fn set_output(&mut self, vr: u64, x: f64) {
+        if let Some(v) = self.values.get_mut(&vr) {
+            *v = x;
+        }
+    }
+
+    /// When the slave must next be polled even if nothing arrives.
+    pub fn next_deadline(&self) -> Instant {
+        let watchdog = self.last_contact + self.settings.silence_timeout;
+        match self.next_tick {
+            Some(t) if self.state == State::Running => t.min(watchdog),
+            _ => watchdog,
+        }
+    }
+
+    fn notify(&mut self, out: &mut Outbox) {
+        if let Some(m) = self.master {
+            out.push(
+                m,
+                &Pdu::NtfStateChanged {
+                    sender: 0,
+                    state_id: self.state as u8,
+                },
+            );
+        }
+    }
+
+    fn enter(&mut self, s: State, out: &mut Outbox) {
+        self.state = s;
+        self.notify(out);
+    }
+
+    fn signal(&mut self, sig: Signal, out: &mut Outbox) {
+        if let Some(s) = slave_state::on_signal(self.state, sig, self.resume) {
+            self.enter(s, out);
+        }
+    }
+
+    /// The application finished the initial outputs (INITIALIZING -> INITIALIZED).
+    pub fn initialized(&mut self, out: &mut Outbox) {
+        self.signal(Signal::Initialized, out);
+    }
+
+    /// The application finished a step: NRT COMPUTING -> COMPUTED; SRT the outputs leave now.
+    pub fn step_done(&mut self, out: &mut Outbox) {
+        match (self.op_mode, self.state) {
+            (OpMode::Nrt, State::Computing) => self.signal(Signal::StepDone, out),
+            (OpMode::Srt | OpMode::Hrt, State::Running) => self.send_outputs(false, out),
+            _ => {}
+        }
+    }
+
+    /// The application failed: the error state, with `cause` kept for INF_error.
+    pub fn fail(&mut self, code: ErrorCode, out: &mut Outbox) {
+        self.last_error = code;
+        self.signal(Signal::Error, out);
+        self.signal(Signal::Resolved, out);
+    }
+
+    fn send_outputs(&mut self, initialization: bool, out: &mut Outbox) {
+        for (&id, positions) in &self.config.outputs {
+            let scope = self.config.scopes.get(&id).copied();
+            let wanted = match scope {
+                Some(Scope::InitializationRunNonRealTime) | None => true,
+                Some(Scope::Initialization) => initialization,
+                Some(Scope::RunNonRealTime) => !initialization,
+            };
+            let Some(&to) = self.config.targets.get(&id) else {
+                continue;
+            };
+            if !wanted {
+                continue;
+            }
+            let desc = &self.settings.description;
+            let mut payload_bytes = Vec::with_capacity(8 * positions.len());
+            for &vr in positions.values() {
+                let t = desc.by_vr(vr).map_or(DataType::Float64, |v| v.data_type);
+                payload::put(
+                    &mut payload_bytes,
+                    t,
+                    self.values.get(&vr).copied().unwrap_or(0.0),
+                );
+            }
+            let seq = self.out_seq.entry(id).or_insert(0);
+            let pdu = Pdu::DatInputOutput {
+                pdu_seq_id: *seq,
+                data_id: id,
+                payload: payload_bytes,
+            };
+            *seq = seq.wrapping_add(1);
+            out.push(to, &pdu);
+        }
+    }
+
+    fn reset_run(&mut self) {
+        self.config = Config::default();
+        self.out_seq.clear();
+        self.last_in_seq.clear();
+        self.fresh.clear();
+        self.next_tick = None;
+        self.load_start_values();
+    }
+
+    /// The passing of time: the watchdog and, in SRT, the slave's clock.
+    pub fn poll(&mut self, now: Instant, out: &mut Outbox) -> Option<Event> {
+        let silent = now.saturating_duration_since(self.last_contact);
+        if self.master.is_some() && silent > self.settings.silence_timeout {
+            match self.state {
+                State::Alive => {}
+                State::ErrorHandling | State::ErrorResolved => {
+                    // forgotten: a restarted master may register again
+                    self.master = None;
+                    self.state = State::Alive;
+                    self.reset_run();
+                    self.last_contact = now;
+                    return Some(Event::Reset);
+                }
+                _ => {
+                    self.last_error = ErrorCode::ProtocolErrorHeartbeatMissed;
+                    self.signal(Signal::Error, out);
+                    self.signal(Signal::Resolved, out);
+                    self.last_contact = now;
+                    return Some(Event::Fault {
+                        code: ErrorCode::ProtocolErrorHeartbeatMissed,
+                        cause: format!(
+                            "master silent for {:.1} ms (limit {:.1} ms): safe state",
+                            silent.as_secs_f64() * 1e3,
+                            self.settings.silence_timeout.as_secs_f64() * 1e3
+                        ),
+                    });
+                }
+            }
+        }
+        if self.state == State::Running
+            && self.op_mode != OpMode::Nrt
+            && let (Some(tick), Some(period)) = (self.next_tick, self.tick_period())
+            && now >= tick
+        {
+            // serve every tick that is due as one step of several ticks
+            let mut steps = 0u32;
+            let mut t = tick;
+            while t <= now && steps < 1_000_000 {
+                t += period;
+                steps += 1;
+            }
+            self.counters.missed_ticks += u64::from(steps - 1);
+            self.next_tick = Some(t);
+            let base = self.run_steps();
+            return Some(Event::Step {
+                steps: base * steps,
+            });
+        }
+        None
+    }
+
+    /// Ticks per run step (the smallest CFG_steps of the outputs).
+    fn run_steps(&self) -> u32 {
+        self.config
+            .steps
+            .values()
+            .copied()
+            .min()
+            .unwrap_or(1)
+            .max(1)
+    }
+
+    fn tick_period(&self) -> Option<Duration> {
+        let (n, d) = self.config.time_res?;
+        Some(Duration::from_secs_f64(
+            f64::from(n) / f64::from(d) * f64::from(self.run_steps()),
+        ))
+    }
+
+    /// One received datagram.
+    pub fn handle(
+        &mut self,
+        bytes: &[u8],
+        from: SocketAddrV4,
+        now: Instant,
+        out: &mut Outbox,
+    ) -> Option<Event> {
+        if let Some(m) = self.master
+            && from != m
+        {
+            self.counters.foreign += 1;
+            return None;
+        }
+        let pdu = match Pdu::decode(bytes) {
+            Ok(p) => p,
+            Err(e) => {
+                self.counters.malformed += 1;
+                // a request whose header is readable gets the error code
+                if let (Some(m), true) = (self.master, bytes.len() >= 3 && bytes[0] < 0xB0) {
+                    let seq = u16::from_le_bytes([bytes[1], bytes[2]]);
+                    self.counters.refused += 1;
+                    out.push(m, &nack(seq, self.next_seq, e.code));
+                }
+                return None;
+            }
+        };
+        if let Pdu::DatInputOutput {
+            pdu_seq_id,
+            data_id,
+            payload,
+        } = &pdu
+        {
+            if self.master.is_none() {
+                self.counters.foreign += 1;
+                return None;
+            }
+            self.last_contact = now;
+            self.on_data(*pdu_seq_id, *data_id, payload);
+            return None;
+        }
+        let Some((seq, state_id)) = request_header(&pdu) else {
+            self.counters.malformed += 1;
+            return None;
+        };
+        let Some(master) = self.master.or(match pdu {
+            Pdu::StcRegister { .. } => Some(from),
+            _ => None,
+        }) else {
+            // not registered: only STC_register is heard
+            self.counters.foreign += 1;
+            return None;
+        };
+        let is_register = matches!(pdu, Pdu::StcRegister { .. }) && self.master.is_none();
+        if !is_register && seq != self.next_seq {
+            self.counters.refused += 1;
+            self.last_contact = now;
+            // A resent copy of the last request (its answer was lost) gets the same answer
+            // again, and a resent STC_send_outputs the same output PDUs (same data sequence
+            // ids); nothing is executed twice. DCPLib answers INVALID_SEQUENCE_ID instead,
+            // which the master here also understands (docs/dcp.md).
+            if self
+                .last_request
+                .as_ref()
+                .is_some_and(|(s, b)| *s == seq && b == bytes)
+            {
+                for d in &self.last_replies {
+                    out.datagrams.push(d.clone());
+                }
+                return None;
+            }
+            out.push(
+                master,
+                &nack(seq, self.next_seq, ErrorCode::InvalidSequenceId),
+            );
+            return None;
+        }
+        if let Some(sid) = state_id
+            && sid != self.state as u8
+        {
+            self.counters.refused += 1;
+            let answer = nack(seq, seq.wrapping_add(1), ErrorCode::InvalidStateId);
+            if !is_register {
+                self.last_contact = now;
+                self.next_seq = seq.wrapping_add(1);
+                self.last_request = Some((seq, bytes.to_vec()));
+                self.last_replies = vec![(master, answer.encode())];
+            }
+            out.push(master, &answer);
+            return None;
+        }
+        match self.execute(&pdu, master, now) {
+            Err(code) => {
+                self.counters.refused += 1;
+                if !is_register {
+                    self.next_seq = seq.wrapping_add(1);
+                    self.last_contact = now;
+                }
+                let answer = nack(seq, self.next_seq, code);
+                out.push(master, &answer);
+                if !is_register {
+                    self.last_request = Some((seq, bytes.to_vec()));
+                    self.last_replies = vec![(master, answer.encode())];
+                }
+                None
+            }
+            Ok(reply) => {
+                if is_register {
+                    self.master = Some(from);
+                    self.register_seq = seq;
+                }
+                self.next_seq = seq.wrapping_add(1);
+                if matches!(pdu, Pdu::CfgClear { .. }) {
+                    // after CFG_clear the slave expects the STC_register's id + 1 again
+                    self.next_seq = self.register_seq.wrapping_add(1);
+                }
+                self.last_contact = now;
+                let first = out.datagrams.len();
+                out.push(master, &reply);
+                let event = self.after(&pdu, out);
+                self.last_request = Some((seq, bytes.to_vec()));
+                // the answer and any output PDUs, for a resent copy (not the notifications)
+                self.last_replies = out.datagrams[first..]
+                    .iter()
+                    .filter(|d| d.1.first() != Some(&type_id::NTF_STATE_CHANGED))
+                    .cloned()
+                    .collect();
+                event
+            }
+        }
+    }
+
+    fn on_data(&mut self, seq: u16, data_id: u16, payload_bytes: &[u8]) {
+        let Some(positions) = self.config.inputs.get(&data_id) else {
+            self.counters.malformed += 1;
+            return;
+        };
+        let receiving = matches!(
+            self.state,
+            State::Configured
+                | State::Initializing
+                | State::Initialized
+                | State::Synchronizing
+                | State::Synchronized
+                | State::Running
+                | State::Computing
+                | State::Computed
+        );
+        if !receiving {
+            self.counters.malformed += 1;
+            return;
+        }
+        if let Some(&last) = self.last_in_seq.get(&data_id)
+            && !newer(seq, last)
+        {
+            self.counters.stale_data += 1;
+            return;
+        }
+        let types: Vec<DataType> = positions.values().map(|&(_, t)| t).collect();
+        let Ok(values) = payload::read(&types, payload_bytes) else {
+            self.counters.malformed += 1;
+            return;
+        };
+        self.last_in_seq.insert(data_id, seq);
+        for (&(vr, _), x) in positions.values().zip(values) {
+            self.values.insert(vr, x);
+        }
+        self.fresh.insert(data_id, true);
+    }
+
+    /// Checks and carries out a request; returns the response to send, or the error code.
+    fn execute(&mut self, pdu: &Pdu, master: SocketAddrV4, now: Instant) -> Result<Pdu, ErrorCode> {
+        let seq = request_header(pdu).map_or(0, |h| h.0);
+        let ack = Pdu::RspAck {
+            resp_seq_id: seq,
+            sender: 0,
+        };
+        let desc = &self.settings.description;
+        let configuring = self.state == State::Configuration;
+        let cfg_allowed = || {
+            if configuring {
+                Ok(())
+            } else {
+                Err(ErrorCode::ProtocolErrorPduNotAllowedInThisState)
+            }
+        };
+        match pdu {
+            Pdu::InfState { .. } => {
+                return Ok(Pdu::RspStateAck {
+                    resp_seq_id: seq,
+                    sender: 0,
+                    state_id: self.state as u8,
+                });
+            }
+            Pdu::InfError { .. } => {
+                return Ok(Pdu::RspErrorAck {
+                    resp_seq_id: seq,
+                    sender: 0,
+                    error_code: self.last_error as u16,
+                });
+            }
+            Pdu::InfLog { .. } => return Err(ErrorCode::NotSupportedLogOnRequest),
+            Pdu::CfgTimeRes {
+                numerator,
+                denominator,
+                ..
+            } => {
+                cfg_allowed()?;
+                if !desc.resolutions.contains(&(*numerator, *denominator)) {
+                    return Err(ErrorCode::InvalidTimeResolution);
+                }
+                self.config.time_res = Some((*numerator, *denominator));
+            }
+            Pdu::CfgSteps { steps, data_id, .. } => {
+                cfg_allowed()?;
+                if *steps == 0 {
+                    return Err(ErrorCode::InvalidSteps);
+                }
+                self.config.steps.insert(*data_id, *steps);
+            }
+            Pdu::CfgInput {
+                data_id,
+                pos,
+                target_vr,
+                source_data_type,
+                ..
+            } => {
+                cfg_allowed()?;
+                let v = desc
+                    .by_vr(*target_vr)
+                    .filter(|v| v.causality == Causality::Input)
+                    .ok_or(ErrorCode::InvalidValueReference)?;
+                let t = DataType::from_repr(*source_data_type)
+                    .filter(|&t| t == v.data_type && payload::supported(t))
+                    .ok_or(ErrorCode::InvalidSourceDataType)?;
+                self.config
+                    .inputs
+                    .entry(*data_id)
+                    .or_default()
+                    .insert(*pos, (*target_vr, t));
+            }
+            Pdu::CfgOutput {
+                data_id,
+                pos,
+                source_vr,
+                ..
+            } => {
+                cfg_allowed()?;
+                desc.by_vr(*source_vr)
+                    .filter(|v| v.causality == Causality::Output && payload::supported(v.data_type))
+                    .ok_or(ErrorCode::InvalidValueReference)?;
+                self.config
+                    .outputs
+                    .entry(*data_id)
+                    .or_default()
+                    .insert(*pos, *source_vr);
+            }
+            Pdu::CfgScope { data_id, scope, .. } => {
+                cfg_allowed()?;
+                let s = Scope::from_repr(*scope).ok_or(ErrorCode::InvalidScope)?;
+                self.config.scopes.insert(*data_id, s);
+            }
+            Pdu::CfgTargetNetworkInformation {
+                data_id, endpoint, ..
+            } => {
+                cfg_allowed()?;
+                if endpoint.transport_protocol != 0 {
+                    return Err(ErrorCode::InvalidTransportProtocol);
+                }
+                if endpoint.port == 0 {
+                    return Err(ErrorCode::InvalidNetworkInformation);
+                }
+                self.config.targets.insert(*data_id, endpoint.socket_addr());
+            }
+            Pdu::CfgSourceNetworkInformation {
+                data_id, endpoint, ..
+            } => {
+                cfg_allowed()?;
+                if endpoint.transport_protocol != 0 {
+                    return Err(ErrorCode::InvalidTransportProtocol);
+                }
+                if endpoint.port != self.settings.local_port {
+                    return Err(ErrorCode::InvalidNetworkInformation);
+                }
+                self.config.sources.insert(*data_id, endpoint.port);
+            }
+            Pdu::CfgParameter {
+                parameter_vr,
+                source_data_type,
+                payload: bytes,
+                ..
+            } => {
+                cfg_allowed()?;
+                let v = desc
+                    .by_vr(*parameter_vr)
+                    .filter(|v| v.causality == Causality::Parameter)
+                    .ok_or(ErrorCode::InvalidValueReference)?;
+                let t = DataType::from_repr(*source_data_type)
+                    .filter(|&t| t == v.data_type)
+                    .ok_or(ErrorCode::InvalidSourceDataType)?;
+                let x = payload::read(&[t], bytes).map_err(|_| ErrorCode::InvalidPayload)?;
+                self.values.insert(*parameter_vr, x[0]);
+            }
+            Pdu::CfgClear { .. } => {
+                cfg_allowed()?;
+                self.reset_run();
+            }
+            Pdu::CfgTunableParameter { .. }
+            | Pdu::CfgParamNetworkInformation { .. }
+            | Pdu::CfgLogging { .. } => {
+                cfg_allowed()?;
+                return Err(ErrorCode::NotSupportedPdu);
+            }
+            Pdu::StcRegister {
+                slave_uuid,
+                op_mode,
+                major_version,
+                ..
+            } => {
+                slave_state::on_request(self.state, type_id::STC_REGISTER, OpMode::Nrt)?;
+                if *slave_uuid != desc.uuid {
+                    return Err(ErrorCode::InvalidUuid);
+                }
+                if *major_version != 1 {
+                    return Err(ErrorCode::InvalidMajorVersion);
+                }
+                let mode = OpMode::from_repr(*op_mode)
+                    .filter(|m| desc.op_modes.contains(m) && *m != OpMode::Hrt)
+                    .ok_or(ErrorCode::InvalidOpMode)?;
+                self.op_mode = mode;
+                let _ = master;
+            }
+            Pdu::StcPrepare { .. } => {
+                slave_state::on_request(self.state, type_id::STC_PREPARE, self.op_mode)?;
+                self.check_complete()?;
+            }
+            Pdu::StcDoStep { steps, .. } => {
+                slave_state::on_request(self.state, type_id::STC_DO_STEP, self.op_mode)?;
+                if *steps == 0 {
+                    return Err(ErrorCode::InvalidSteps);
+                }
+                let stale = self.config.inputs.keys().any(|id| {
+                    let run = !matches!(self.config.scopes.get(id), Some(Scope::Initialization));
+                    run && !self.fresh.get(id).copied().unwrap_or(false)
+                });
+                if stale {
+                    return Err(ErrorCode::ProtocolErrorGeneric);
+                }
+            }
+            Pdu::StcRun { time, .. } => {
+                slave_state::on_request(self.state, type_id::STC_RUN, self.op_mode)?;
+                if *time < 0 {
+                    return Err(ErrorCode::InvalidStartTime);
+                }
+                let _ = now;
+            }
+            other => {
+                let next = slave_state::on_request(self.state, other.type_id(), self.op_mode)?;
+                let _ = next;
+            }
+        }
+        Ok(ack)
+    }
+
+    fn check_complete(&self) -> Result<(), ErrorCode> {
+        let c = &self.config;
+        if c.time_res.is_none() {
+            return Err(ErrorCode::IncompleteConfigTimeResolution);
+        }
+        let ids: Vec<u16> = c.inputs.keys().chain(c.outputs.keys()).copied().collect();
+        if ids.iter().any(|id| !c.scopes.contains_key(id)) {
+            return Err(ErrorCode::IncompleteConfigScope);
+        }
+        if c.outputs.keys().any(|id| !c.steps.contains_key(id)) {
+            return Err(ErrorCode::IncompleteConfigSteps);
+        }
+        let gap_free =
+            |keys: &mut dyn Iterator<Item = u16>| keys.enumerate().all(|(k, p)| k == p as usize);
+        if !c.inputs.values().all(|m| gap_free(&mut m.keys().copied())) {
+            return Err(ErrorCode::IncompleteConfigGapInputPos);
+        }
+        if !c.outputs.values().all(|m| gap_free(&mut m.keys().copied())) {
+            return Err(ErrorCode::IncompleteConfigGapOutputPos);
+        }
+        if c.outputs.keys().any(|id| !c.targets.contains_key(id)) {
+            return Err(ErrorCode::IncompleteConfigNwInfoOutput);
+        }
+        if c.inputs.keys().any(|id| !c.sources.contains_key(id)) {
+            return Err(ErrorCode::IncompleteConfigNwInfoInput);
+        }
+        // every input and output of the description is configured at most once
+        let mut seen = std::collections::HashSet::new();
+        let all_in = c.inputs.values().flat_map(|m| m.values().map(|x| x.0));
+        let all_out = c.outputs.values().flat_map(|m| m.values().copied());
+        for vr in all_in.chain(all_out) {
+            if !seen.insert(vr) {
+                return Err(ErrorCode::InvalidValueReference);
+            }
+        }
+        Ok(())
+    }
+
+    /// The state changes an acknowledged request causes, and the event for the application.
+    fn after(&mut self, pdu: &Pdu, out: &mut Outbox) -> Option<Event> {
+        use State::*;
+        let next = slave_state::on_request(self.state, pdu.type_id(), self.op_mode).ok()?;
+        match pdu {
+            Pdu::StcRegister { .. } => {
+                self.enter(next, out);
+                None
+            }
+            Pdu::StcPrepare { .. } => {
+                self.enter(next, out);
+                self.signal(Signal::Prepared, out);
+                None
+            }
+            Pdu::StcConfigure { .. } => {
+                self.enter(next, out);
+                self.signal(Signal::Configured, out);
+                Some(Event::Configure)
+            }
+            Pdu::StcInitialize { .. } => {
+                self.enter(next, out);
+                Some(Event::Initialize)
+            }
+            Pdu::StcSendOutputs { .. } => {
+                self.enter(next, out);
+                let init = next == SendingI;
+                self.send_outputs(init, out);
+                self.signal(Signal::SendComplete, out);
+                None
+            }
+            Pdu::StcRun { .. } => {
+                self.enter(next, out);
+                if next == Synchronizing {
+                    self.signal(Signal::Synchronized, out);
+                    None
+                } else {
+                    self.next_tick = self.tick_period().map(|p| self.last_contact + p);
+                    self.fresh.clear();
+                    Some(Event::Running)
+                }
+            }
+            Pdu::StcDoStep { steps, .. } => {
+                self.resume = self.state;
+                self.enter(next, out);
+                for f in self.fresh.values_mut() {
+                    *f = false;
+                }
+                Some(Event::Step { steps: *steps })
+            }
+            Pdu::StcStop { .. } => {
+                self.enter(next, out);
+                self.signal(Signal::Stopped, out);
+                Some(Event::Stopped)
+            }
+            Pdu::StcReset { .. } => {
+                self.reset_run();
+                self.enter(next, out);
+                self.next_seq = self.register_seq.wrapping_add(1);
+                self.last_error = ErrorCode::None;
+                Some(Event::Reset)
+            }
+            Pdu::StcDeregister { .. } => {
+                self.enter(next, out);
+                self.master = None;
+                self.reset_run();
+                Some(Event::Reset)
+            }
+            _ => None,
+        }
+    }
+}

@@ -1,0 +1,187 @@
+//! DCP over UDP/IPv4 (section 5.2 of the standard: one PDU per datagram). Every receive has
+//! a timeout; datagrams from anyone but the expected peer are dropped and counted by the
+//! caller; a datagram longer than `MAX_PDU_SIZE` cannot be received whole and is dropped.
+
+use crate::pdu::MAX_PDU_SIZE;
+use crate::slave::{Event, Outbox, Slave};
+use std::io;
+use std::net::{SocketAddr, SocketAddrV4, UdpSocket};
+use std::time::{Duration, Instant};
+
+/// The shortest receive timeout used (a zero timeout means "block forever" to std).
+const MIN_WAIT: Duration = Duration::from_micros(100);
+
+/// Receives one datagram from an IPv4 sender, waiting at most `wait`. Ok(None) on timeout.
+pub fn recv_within(
+    sock: &UdpSocket,
+    buf: &mut [u8],
+    wait: Duration,
+) -> io::Result<Option<(usize, SocketAddrV4)>> {
+    sock.set_read_timeout(Some(wait.max(MIN_WAIT)))?;
+    match sock.recv_from(buf) {
+        Ok((n, SocketAddr::V4(a))) => Ok(Some((n, a))),
+        Ok((_, SocketAddr::V6(_))) => Ok(None),
+        Err(e)
+            if matches!(
+                e.kind(),
+                io::ErrorKind::WouldBlock | io::ErrorKind::TimedOut
+            ) =>
+        {
+            Ok(None)
+        }
+        // an ICMP port-unreachable from an earlier send surfaces here on Linux
+        Err(e) if e.kind() == io::ErrorKind::ConnectionRefused => Ok(None),
+        Err(e) => Err(e),
+    }
+}
+
+/// A receive buffer one byte larger than the largest PDU, so that an oversized datagram is
+/// seen as oversized (and refused by the decoder) instead of silently truncated.
+pub fn pdu_buffer() -> Vec<u8> {
+    vec![0u8; MAX_PDU_SIZE + 1]
+}
+
+/// Faults injected on the slave's side of the link, in both directions, from a seeded
+/// generator (the same seed gives the same faults for the same traffic). For tests and for
+/// the rig emulator; `Faults::none()` injects nothing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Faults {
+    /// Probability that a datagram (received or sent) is lost.
+    pub loss: f64,
+    /// Probability that a datagram is delivered twice.
+    pub duplicate: f64,
+    /// Probability that a sent datagram is held back and sent after the next one.
+    pub reorder: f64,
+    /// Probability that the slave stalls for `spike` before handling a received datagram.
+    pub spike_probability: f64,
+    pub spike: Duration,
+    /// After this many received datagrams the slave neither receives nor sends (a dead rig).
+    pub mute_after: Option<u64>,
+    pub seed: u64,
+}
+
+impl Faults {
+    pub fn none() -> Self {
+        Faults {
+            loss: 0.0,
+            duplicate: 0.0,
+            reorder: 0.0,
+            spike_probability: 0.0,
+            spike: Duration::ZERO,
+            mute_after: None,
+            seed: 1,
+        }
+    }
+}
+
+/// A `Slave` on a UDP socket.
+pub struct SlaveSocket {
+    pub socket: UdpSocket,
+    buf: Vec<u8>,
+    outbox: Outbox,
+    faults: Faults,
+    rng: fastrand::Rng,
+    held: Option<(SocketAddrV4, Vec<u8>)>,
+    received: u64,
+}
+
+impl SlaveSocket {
+    pub fn bind(addr: SocketAddrV4) -> io::Result<Self> {
+        Ok(SlaveSocket {
+            socket: UdpSocket::bind(addr)?,
+            buf: pdu_buffer(),
+            outbox: Outbox::default(),
+            faults: Faults::none(),
+            rng: fastrand::Rng::with_seed(1),
+            held: None,
+            received: 0,
+        })
+    }
+
+    pub fn set_faults(&mut self, faults: Faults) {
+        self.faults = faults;
+        self.rng = fastrand::Rng::with_seed(faults.seed);
+    }
+
+    fn muted(&self) -> bool {
+        self.faults.mute_after.is_some_and(|n| self.received >= n)
+    }
+
+    pub fn local_port(&self) -> io::Result<u16> {
+        Ok(self.socket.local_addr()?.port())
+    }
+
+    /// Sends what the slave queued. A send that fails is dropped (UDP gives no guarantee
+    /// anyway; the master resends).
+    pub fn flush(&mut self) {
+        let f = self.faults;
+        let muted = self.muted();
+        for (to, bytes) in std::mem::take(&mut self.outbox.datagrams) {
+            if muted || (f.loss > 0.0 && self.rng.f64() < f.loss) {
+                continue;
+            }
+            if f.reorder > 0.0 && self.held.is_none() && self.rng.f64() < f.reorder {
+                self.held = Some((to, bytes));
+                continue;
+            }
+            let _ = self.socket.send_to(&bytes, to);
+            if f.duplicate > 0.0 && self.rng.f64() < f.duplicate {
+                let _ = self.socket.send_to(&bytes, to);
+            }
+            if let Some((t, b)) = self.held.take() {
+                let _ = self.socket.send_to(&b, t);
+            }
+        }
+    }
+
+    pub fn outbox(&mut self) -> &mut Outbox {
+        &mut self.outbox
+    }
+
+    /// Serves the slave until it has an event for the application or `max_wait` has passed.
+    pub fn next_event(
+        &mut self,
+        slave: &mut Slave,
+        max_wait: Duration,
+    ) -> io::Result<Option<Event>> {
+        let end = Instant::now() + max_wait;
+        loop {
+            let now = Instant::now();
+            if let Some(e) = slave.poll(now, &mut self.outbox) {
+                self.flush();
+                return Ok(Some(e));
+            }
+            if now >= end {
+                return Ok(None);
+            }
+            let wait = slave
+                .next_deadline()
+                .min(end)
+                .saturating_duration_since(now);
+            if let Some((n, from)) = recv_within(&self.socket, &mut self.buf, wait)? {
+                self.received += 1;
+                let f = self.faults;
+                if self.muted() || (f.loss > 0.0 && self.rng.f64() < f.loss) {
+                    continue;
+                }
+                if f.spike_probability > 0.0 && self.rng.f64() < f.spike_probability {
+                    std::thread::sleep(f.spike);
+                }
+                let copies = if f.duplicate > 0.0 && self.rng.f64() < f.duplicate {
+                    2
+                } else {
+                    1
+                };
+                let mut event = None;
+                for _ in 0..copies {
+                    let ev = slave.handle(&self.buf[..n], from, Instant::now(), &mut self.outbox);
+                    event = event.or(ev);
+                }
+                self.flush();
+                if event.is_some() {
+                    return Ok(event);
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,321 @@
+//! A master and a slave on loopback: the whole NRT life cycle, the configuration checks, and
+//! the recovery rules under injected faults. The slave is a toy (y += k u dt): the protocol
+//! is under test, not a model. Every wait is bounded by the settings below.
+
+use dcp::dcpx::{Causality, UdpEndpoints, Variable};
+use dcp::master::{Binding, LinkError, Master, MasterSettings};
+use dcp::udp::{Faults, SlaveSocket};
+use dcp::{DataType, ErrorCode, Event, OpMode, Slave, SlaveDescription, SlaveSettings, State};
+use std::net::{Ipv4Addr, SocketAddrV4};
+use std::thread;
+use std::time::{Duration, Instant};
+
+const U: u64 = 1;
+const Y: u64 = 2;
+const K: u64 = 3;
+
+fn description(port: u16) -> SlaveDescription {
+    let var = |name: &str, vr, causality, start| Variable {
+        name: name.into(),
+        vr,
+        causality,
+        data_type: DataType::Float64,
+        start,
+        description: String::new(),
+    };
+    SlaveDescription {
+        name: "toy".into(),
+        uuid: *b"0123456789abcdef",
+        description: String::new(),
+        op_modes: vec![OpMode::Nrt, OpMode::Srt],
+        resolutions: vec![(1, 1000)],
+        default_steps: 2,
+        heartbeat: Some((1, 2)),
+        udp: Some(UdpEndpoints {
+            control_host: Some("127.0.0.1".into()),
+            control_port: Some(port),
+            data_ports: vec![(port, port)],
+            max_pdu_size: 65_507,
+        }),
+        can_monitor_heartbeat: true,
+        can_handle_reset: true,
+        variables: vec![
+            var("u", U, Causality::Input, Some(0.0)),
+            var("y", Y, Causality::Output, None),
+            var("k", K, Causality::Parameter, Some(1.0)),
+        ],
+    }
+}
+
+/// Runs the toy slave for at most `life`; returns its final state and counters.
+fn spawn_slave(
+    faults: Faults,
+    life: Duration,
+) -> (
+    u16,
+    thread::JoinHandle<(State, dcp::slave::Counters, Vec<Event>)>,
+) {
+    let mut sock = SlaveSocket::bind(SocketAddrV4::new(Ipv4Addr::LOCALHOST, 0)).unwrap();
+    sock.set_faults(faults);
+    let port = sock.local_port().unwrap();
+    let h = thread::spawn(move || {
+        let mut slave = Slave::new(SlaveSettings::new(description(port), port), Instant::now());
+        let end = Instant::now() + life;
+        let mut events = Vec::new();
+        let mut y = 0.0;
+        while Instant::now() < end {
+            let Some(ev) = sock
+                .next_event(&mut slave, Duration::from_millis(20))
+                .unwrap()
+            else {
+                continue;
+            };
+            match &ev {
+                Event::Initialize => {
+                    y = 0.0;
+                    slave.set_output(Y, y);
+                    slave.initialized(sock.outbox());
+                }
+                Event::Step { steps } => {
+                    let dt = slave.time_resolution().unwrap() * f64::from(*steps);
+                    y += slave.value(K).unwrap() * slave.value(U).unwrap() * dt;
+                    slave.set_output(Y, y);
+                    slave.step_done(sock.outbox());
+                }
+                _ => {}
+            }
+            sock.flush();
+            let done = ev == Event::Reset && slave.state() == State::Alive;
+            events.push(ev);
+            if done {
+                break;
+            }
+        }
+        (slave.state(), slave.counters(), events)
+    });
+    (port, h)
+}
+
+fn settings(port: u16) -> MasterSettings {
+    MasterSettings {
+        slave: SocketAddrV4::new(Ipv4Addr::LOCALHOST, port),
+        slave_data_port: port,
+        bind: SocketAddrV4::new(Ipv4Addr::LOCALHOST, 0),
+        op_mode: OpMode::Nrt,
+        time_res: (1, 1000),
+        steps: 2,
+        reply_timeout: Duration::from_millis(30),
+        retries: 8,
+    }
+}
+
+fn binding(k: f64) -> Binding {
+    Binding {
+        inputs: vec![(U, DataType::Float64)],
+        outputs: vec![(Y, DataType::Float64)],
+        parameters: vec![(K, DataType::Float64, k)],
+    }
+}
+
+/// The toy's exact result for n steps of u = 1..n, k, dt = 2 ms (same float operations).
+fn expected(n: usize, k: f64) -> Vec<f64> {
+    let mut y = 0.0;
+    (1..=n)
+        .map(|i| {
+            y += k * (i as f64) * 0.002;
+            y
+        })
+        .collect()
+}
+
+fn run_steps(m: &mut Master, n: usize) -> Result<Vec<f64>, LinkError> {
+    (1..=n)
+        .map(|i| m.step(&[i as f64], 2).map(|o| o[0]))
+        .collect()
+}
+
+#[test]
+fn an_nrt_run_from_register_to_deregister_is_exact() {
+    let (port, slave) = spawn_slave(Faults::none(), Duration::from_secs(3));
+    let desc = description(port);
+    let mut m = Master::connect(settings(port), &desc, &binding(0.5)).unwrap();
+    assert_eq!(m.slave_state(), State::Configured);
+    assert_eq!(m.initialize(&[0.0]).unwrap(), vec![0.0]);
+    m.run(0).unwrap();
+    assert_eq!(m.slave_state(), State::Running);
+    let ys = run_steps(&mut m, 200).unwrap();
+    assert_eq!(ys, expected(200, 0.5), "float64 carried exactly, lock-step");
+    m.stop().unwrap();
+    m.deregister().unwrap();
+    assert_eq!(m.slave_state(), State::Alive);
+    let c = m.counters();
+    assert_eq!((c.resends, c.input_resends, c.foreign), (0, 0, 0), "{c:?}");
+    drop(m);
+    let (state, counters, events) = slave.join().unwrap();
+    assert_eq!(state, State::Alive);
+    assert_eq!(counters.refused, 0, "{counters:?}");
+    let steps = events
+        .iter()
+        .filter(|e| matches!(e, Event::Step { steps: 2 }))
+        .count();
+    assert_eq!(steps, 200);
+    assert_eq!(events.first(), Some(&Event::Configure));
+}
+
+#[test]
+fn loss_duplication_and_reordering_are_recovered_bit_for_bit() {
+    for seed in [7, 8, 9] {
+        lossy_run(seed);
+    }
+}
+
+fn lossy_run(seed: u64) {
+    let faults = Faults {
+        loss: 0.10,
+        duplicate: 0.05,
+        reorder: 0.05,
+        seed,
+        ..Faults::none()
+    };
+    let (port, slave) = spawn_slave(faults, Duration::from_secs(20));
+    let desc = description(port);
+    let mut s = settings(port);
+    s.reply_timeout = Duration::from_millis(8);
+    s.retries = 20;
+    let mut m = Master::connect(s, &desc, &binding(2.0)).unwrap();
+    m.initialize(&[0.0]).unwrap();
+    m.run(0).unwrap();
+    let ys = run_steps(&mut m, 200).unwrap();
+    assert_eq!(ys, expected(200, 2.0), "seed {seed}");
+    let c = m.counters();
+    assert!(
+        c.resends > 10 && c.input_resends > 0,
+        "faults were injected: {c:?}"
+    );
+    m.stop().unwrap();
+    m.deregister().unwrap();
+    drop(m);
+    let (_, counters, _) = slave.join().unwrap();
+    assert!(
+        counters.stale_data > 0 || counters.refused > 0,
+        "{counters:?}"
+    );
+}
+
+#[test]
+fn configuration_errors_name_the_cause() {
+    let (port, _slave) = spawn_slave(Faults::none(), Duration::from_secs(2));
+    let desc = description(port);
+    // an output the slave does not have
+    let mut b = binding(1.0);
+    b.outputs.push((99, DataType::Float64));
+    let e = Master::connect(settings(port), &desc, &b).err().unwrap();
+    assert!(
+        e.to_string().contains("no output with value reference 99"),
+        "{e}"
+    );
+    // a resolution the slave does not offer
+    let mut s = settings(port);
+    s.time_res = (1, 500);
+    let e = Master::connect(s, &desc, &binding(1.0)).err().unwrap();
+    assert!(e.to_string().contains("time resolution 1/500"), "{e}");
+    // the slave refuses a wrong uuid with INVALID_UUID
+    let mut wrong = desc.clone();
+    wrong.uuid = *b"fedcba9876543210";
+    let e = Master::connect(settings(port), &wrong, &binding(1.0))
+        .err()
+        .unwrap();
+    assert_eq!(
+        e,
+        LinkError::Refused {
+            request: "STC_register".into(),
+            code: ErrorCode::InvalidUuid
+        }
+    );
+}
+
+#[test]
+fn a_silent_slave_is_a_timeout_that_names_the_request() {
+    // a bound socket that never answers
+    let mute = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    let port = mute.local_addr().unwrap().port();
+    let mut s = settings(port);
+    s.retries = 2;
+    s.reply_timeout = Duration::from_millis(20);
+    let t0 = Instant::now();
+    let e = Master::connect(s, &description(port), &binding(1.0))
+        .err()
+        .unwrap();
+    assert!(
+        matches!(&e, LinkError::Timeout { request, attempts: 3, .. } if request == "STC_register"),
+        "{e}"
+    );
+    assert!(t0.elapsed() < Duration::from_secs(2));
+    // the mute socket got the same bytes three times
+    let mut buf = [0u8; 64];
+    let mut got = Vec::new();
+    mute.set_read_timeout(Some(Duration::from_millis(50)))
+        .unwrap();
+    while let Ok(n) = mute.recv(&mut buf) {
+        got.push(buf[..n].to_vec());
+    }
+    assert_eq!(got.len(), 3);
+    assert!(got.iter().all(|g| *g == got[0]));
+}
+
+#[test]
+fn a_silent_master_trips_the_watchdog_and_is_forgotten() {
+    let (port, slave) = spawn_slave(Faults::none(), Duration::from_millis(2500));
+    let desc = description(port);
+    let mut m = Master::connect(settings(port), &desc, &binding(1.0)).unwrap();
+    m.initialize(&[0.0]).unwrap();
+    m.run(0).unwrap();
+    run_steps(&mut m, 5).unwrap();
+    drop(m); // silence: heartbeat 0.5 s in the description
+    let (state, _, events) = slave.join().unwrap();
+    let fault = events
+        .iter()
+        .find_map(|e| match e {
+            Event::Fault { code, cause } => Some((*code, cause.clone())),
+            _ => None,
+        })
+        .expect("the watchdog fired");
+    assert_eq!(fault.0, ErrorCode::ProtocolErrorHeartbeatMissed);
+    assert!(fault.1.contains("master silent"), "{}", fault.1);
+    assert_eq!(events.last(), Some(&Event::Reset), "then forgotten");
+    assert_eq!(state, State::Alive);
+    // a new master can register
+}
+
+#[test]
+fn a_spoofed_sender_is_dropped_and_counted() {
+    let (port, slave) = spawn_slave(Faults::none(), Duration::from_secs(2));
+    let desc = description(port);
+    let mut m = Master::connect(settings(port), &desc, &binding(1.0)).unwrap();
+    m.initialize(&[0.0]).unwrap();
+    m.run(0).unwrap();
+    // another socket on the same host sends a stop and inputs
+    let spoof = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    let to = SocketAddrV4::new(Ipv4Addr::LOCALHOST, port);
+    for seq in 0..20u16 {
+        let stop = dcp::Pdu::StcStop {
+            pdu_seq_id: seq,
+            receiver: 0,
+            state_id: State::Running as u8,
+        };
+        spoof.send_to(&stop.encode(), to).unwrap();
+        let dat = dcp::Pdu::DatInputOutput {
+            pdu_seq_id: 1000 + seq,
+            data_id: 0,
+            payload: 1e6f64.to_le_bytes().to_vec(),
+        };
+        spoof.send_to(&dat.encode(), to).unwrap();
+    }
+    let ys = run_steps(&mut m, 10).unwrap();
+    assert_eq!(ys, expected(10, 1.0), "the spoofed inputs were not used");
+    m.stop().unwrap();
+    m.deregister().unwrap();
+    drop(m);
+    let (_, counters, _) = slave.join().unwrap();
+    assert_eq!(counters.foreign, 40);
+}
