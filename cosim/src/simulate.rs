@@ -45,12 +45,61 @@ pub struct SimulateArgs {
     /// load code you did not hand it.
     #[arg(long)]
     pub allow_outside_references: bool,
+    /// Set a parameter after the system's parameter files: component.variable=value (Real,
+    /// Integer or Boolean; repeatable), e.g. --set plant.rig_port=8401.
+    #[arg(long = "set", value_name = "COMPONENT.VARIABLE=VALUE")]
+    pub set: Vec<String>,
+}
+
+/// Applies one --set: the component and variable must exist, the variable must be a
+/// parameter, the value must parse as its type.
+fn apply_set(system: &mut System, item: &str) -> Result<()> {
+    use crate::model_info::VarType;
+    use crate::ssp::Value;
+    let (lhs, value) = item
+        .split_once('=')
+        .with_context(|| format!("--set {item}: expected component.variable=value"))?;
+    let (comp, var) = lhs
+        .split_once('.')
+        .with_context(|| format!("--set {item}: expected component.variable=value"))?;
+    let c = system
+        .components
+        .iter_mut()
+        .find(|c| c.name == comp)
+        .with_context(|| format!("--set {item}: no component {comp}"))?;
+    let v = c
+        .fmu
+        .info
+        .variable(var)
+        .with_context(|| format!("--set {item}: {comp} has no variable {var}"))?
+        .clone();
+    anyhow::ensure!(
+        v.causality == "parameter",
+        "--set {item}: {comp}.{var} is a {}, not a parameter",
+        v.causality
+    );
+    let bad = || anyhow::anyhow!("--set {item}: {value:?} is not a {:?} value", v.ty);
+    let value = match v.ty {
+        VarType::Real => Value::Real(value.trim().parse().map_err(|_| bad())?),
+        VarType::Integer => Value::Integer(value.trim().parse().map_err(|_| bad())?),
+        VarType::Boolean => Value::Boolean(match value.trim() {
+            "true" | "1" => true,
+            "false" | "0" => false,
+            _ => return Err(bad()),
+        }),
+        VarType::String => anyhow::bail!("--set {item}: String parameters are not supported"),
+    };
+    c.parameters.push((v, value, "--set".into()));
+    Ok(())
 }
 
 pub fn run_cli(a: &SimulateArgs) -> Result<()> {
     let spec = ssp::open_with(&a.system, a.allow_outside_references)?;
     let name = spec.name.clone();
-    let system = System::resolve(spec)?;
+    let mut system = System::resolve(spec)?;
+    for item in &a.set {
+        apply_set(&mut system, item)?;
+    }
     let step = a
         .step
         .or(system.spec.step_size)

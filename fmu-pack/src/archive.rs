@@ -1,7 +1,7 @@
 //! Writing a .fmu (zip) archive and the checks made before it.
 
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
 
 /// The CoSimulation modelIdentifier of a model description.
@@ -38,21 +38,40 @@ pub fn check_exports(lib: &Path, symbols: &[&str]) -> Result<(), String> {
 }
 
 /// Writes the archive with forward-slash relative paths only.
-pub fn write_fmu(path: &Path, id: &str, xml: &str, lib: &Path, docs: &str) -> Result<(), String> {
+pub fn write_fmu(
+    path: &Path,
+    id: &str,
+    xml: &str,
+    lib: &Path,
+    docs: &str,
+    resources: &[PathBuf],
+) -> Result<(), String> {
     let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
     let binary = std::fs::read(lib).map_err(|e| format!("{}: {e}", lib.display()))?;
     let file = std::fs::File::create(path).map_err(|e| err(&e))?;
     let mut zip = zip::ZipWriter::new(file);
     let opts = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     let so_opts = opts.unix_permissions(0o755);
-    let entries: [(String, &[u8], SimpleFileOptions); 3] = [
-        ("modelDescription.xml".into(), xml.as_bytes(), opts),
-        (format!("binaries/linux64/{id}.so"), &binary, so_opts),
-        ("documentation/index.html".into(), docs.as_bytes(), opts),
+    let mut entries: Vec<(String, Vec<u8>, SimpleFileOptions)> = vec![
+        ("modelDescription.xml".into(), xml.as_bytes().to_vec(), opts),
+        (format!("binaries/linux64/{id}.so"), binary, so_opts),
+        (
+            "documentation/index.html".into(),
+            docs.as_bytes().to_vec(),
+            opts,
+        ),
     ];
+    for r in resources {
+        let name = r
+            .file_name()
+            .and_then(|n| n.to_str())
+            .ok_or_else(|| format!("resource {} has no file name", r.display()))?;
+        let bytes = std::fs::read(r).map_err(|e| format!("resource {}: {e}", r.display()))?;
+        entries.push((format!("resources/{name}"), bytes, opts));
+    }
     for (name, bytes, o) in entries {
         zip.start_file(name, o).map_err(|e| err(&e))?;
-        zip.write_all(bytes).map_err(|e| err(&e))?;
+        zip.write_all(&bytes).map_err(|e| err(&e))?;
     }
     zip.finish().map_err(|e| err(&e))?;
     Ok(())

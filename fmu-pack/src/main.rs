@@ -18,6 +18,9 @@ struct FmuCrate {
     package: String,
     lib_name: String,
     xml: PathBuf,
+    /// Files copied into the archive's resources/ (`[package.metadata.fmu] resources`,
+    /// paths relative to the crate).
+    resources: Vec<PathBuf>,
 }
 
 /// The FMU crates of the workspace, found from `cargo metadata`: every member whose
@@ -57,10 +60,25 @@ fn fmu_crates(cargo: &str, root: &Path) -> Result<Vec<FmuCrate>, String> {
                 "{name}: [package.metadata.fmu] but no cdylib target"
             ))?
             .replace('-', "_");
+        let crate_dir = p["manifest_path"]
+            .as_str()
+            .map(|m| Path::new(m).parent().unwrap_or(root).to_path_buf())
+            .unwrap_or_else(|| root.to_path_buf());
+        let resources = p["metadata"]["fmu"]["resources"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .map(|r| {
+                r.as_str().map(|r| crate_dir.join(r)).ok_or(format!(
+                    "{name}: [package.metadata.fmu] resources must be strings"
+                ))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
         fmus.push(FmuCrate {
             package: name,
             lib_name,
             xml: root.join("modelDescription").join(xml),
+            resources,
         });
     }
     if fmus.is_empty() {
@@ -133,7 +151,7 @@ fn run() -> Result<(), String> {
         archive::check_exports(&lib, fmi2_slave::ENTRY_POINTS)?;
         let docs = docs::index_html(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
         let fmu = out_dir.join(format!("{id}.fmu"));
-        archive::write_fmu(&fmu, &id, &xml, &lib, &docs)?;
+        archive::write_fmu(&fmu, &id, &xml, &lib, &docs, &f.resources)?;
         let size = std::fs::metadata(&fmu).map(|m| m.len()).unwrap_or(0);
         packed.push(format!("{id}.fmu ({:.0} kB)", size as f64 / 1e3));
     }

@@ -57,6 +57,9 @@ pub struct Variable {
     pub data_type: DataType,
     /// The start value (required for inputs and parameters), numeric types only.
     pub start: Option<f64>,
+    /// The range the slave accepts (numeric types): a slave clamps inputs to it.
+    pub min: Option<f64>,
+    pub max: Option<f64>,
     pub description: String,
 }
 
@@ -326,6 +329,16 @@ impl SlaveDescription {
             if causality != Causality::Output && data_type.size().is_some() && start.is_none() {
                 return err(format!("{what}: an input or parameter needs a start value"));
             }
+            let (min, max): (Option<f64>, Option<f64>) = if data_type.size().is_some() {
+                (attr(ty_node, "min", &what)?, attr(ty_node, "max", &what)?)
+            } else {
+                (None, None)
+            };
+            if let (Some(lo), Some(hi)) = (min, max)
+                && lo > hi
+            {
+                return err(format!("{what}: min {lo} > max {hi}"));
+            }
             if variables.iter().any(|x| x.name == vname) {
                 return err(format!("{what} is declared twice"));
             }
@@ -341,6 +354,8 @@ impl SlaveDescription {
                 causality,
                 data_type,
                 start,
+                min,
+                max,
                 description: v.attribute("description").unwrap_or("").to_string(),
             });
         }
@@ -460,10 +475,12 @@ impl SlaveDescription {
                 esc(&v.name),
                 v.vr
             );
-            let start = v
-                .start
-                .map(|s| format!(r#" start="{}""#, fmt_start(s, v.data_type)))
-                .unwrap_or_default();
+            let mut start = String::new();
+            for (name, x) in [("start", v.start), ("min", v.min), ("max", v.max)] {
+                if let Some(x) = x {
+                    let _ = write!(start, r#" {name}="{}""#, fmt_start(x, v.data_type));
+                }
+            }
             let _ = writeln!(
                 x,
                 "      <{c}><{t}{start}/></{c}>",
@@ -514,6 +531,8 @@ mod tests {
                     causality: Causality::Input,
                     data_type: DataType::Float64,
                     start: Some(0.1),
+                    min: Some(-2.0),
+                    max: Some(2.5),
                     description: String::new(),
                 },
                 Variable {
@@ -522,6 +541,8 @@ mod tests {
                     causality: Causality::Output,
                     data_type: DataType::Float64,
                     start: None,
+                    min: None,
+                    max: None,
                     description: "out".into(),
                 },
                 Variable {
@@ -530,6 +551,8 @@ mod tests {
                     causality: Causality::Parameter,
                     data_type: DataType::Int32,
                     start: Some(2.0),
+                    min: None,
+                    max: None,
                     description: String::new(),
                 },
             ],
@@ -561,8 +584,15 @@ mod tests {
                 "variable u is declared twice",
             ),
             (
-                text.replace(r#"<Float64 start="0.1"/>"#, "<Float64/>"),
+                text.replace(
+                    r#"<Float64 start="0.1" min="-2.0" max="2.5"/>"#,
+                    "<Float64/>",
+                ),
                 "needs a start value",
+            ),
+            (
+                text.replace(r#"max="2.5""#, r#"max="-3""#),
+                "min -2 > max -3",
             ),
             (
                 text.replace(r#"denominator="1000""#, r#"denominator="0""#),

@@ -92,6 +92,13 @@ impl std::fmt::Display for LinkError {
                     *code as u16
                 )
             }
+            LinkError::SlaveState {
+                expected,
+                actual: State::Alive,
+            } => write!(
+                f,
+                "the slave is ALIVE, expected {expected:?}: it restarted, or dropped this master"
+            ),
             LinkError::SlaveState { expected, actual } => {
                 write!(f, "the slave is in state {actual:?}, expected {expected:?}")
             }
@@ -569,6 +576,29 @@ impl Master {
                     code: ErrorCode::InvalidStateId,
                     ..
                 }) if attempt == 0 => self.poll_state()?,
+                Err(LinkError::Refused {
+                    code: ErrorCode::ProtocolErrorPduNotAllowedInThisState,
+                    request,
+                }) => {
+                    // say why: a slave that restarted (ALIVE) or fell into its error state
+                    let before = self.state;
+                    self.poll_state()?;
+                    if self.state != before
+                        || matches!(
+                            self.state,
+                            State::Alive | State::ErrorHandling | State::ErrorResolved
+                        )
+                    {
+                        return Err(LinkError::SlaveState {
+                            expected: before,
+                            actual: self.state,
+                        });
+                    }
+                    return Err(LinkError::Refused {
+                        request,
+                        code: ErrorCode::ProtocolErrorPduNotAllowedInThisState,
+                    });
+                }
                 other => return other.map(|_| ()),
             }
         }

@@ -7,7 +7,9 @@
 //! What it enforces (section 3.2.5 through `slave_state`, section 3.3.7 for the PDUs, and the
 //! interop notes of docs/dcp.md):
 //! - requests only from the master that registered, data only from its address: anything
-//!   else is dropped and counted (`Counters::foreign`);
+//!   else is dropped and counted (`Counters::foreign`); before a master registers, INF_state
+//!   is answered and every request but STC_register refused (0x1003), so that a master
+//!   whose slave restarted finds out at once;
 //! - control sequence ids exactly last + 1, else RSP_nack INVALID_SEQUENCE_ID with the
 //!   expected id (and nothing executed); every STC_* must carry the current state id;
 //! - the configuration is complete before STC_prepare is acknowledged (time resolution, a
@@ -136,6 +138,8 @@ pub struct Slave {
     /// The last request answered (its sequence id and bytes) and what was sent for it.
     last_request: Option<(u16, Vec<u8>)>,
     last_replies: Vec<(SocketAddrV4, Vec<u8>)>,
+    /// The master silence measured when the watchdog last fired.
+    last_silence: Option<Duration>,
 }
 
 fn nack(resp_seq_id: u16, exp_seq_id: u16, code: ErrorCode) -> Pdu {
@@ -247,6 +251,7 @@ impl Slave {
             counters: Counters::default(),
             last_request: None,
             last_replies: Vec::new(),
+            last_silence: None,
         };
         s.load_start_values();
         s
@@ -292,6 +297,12 @@ impl Slave {
         if let Some(v) = self.values.get_mut(&vr) {
             *v = x;
         }
+    }
+
+    /// The master silence measured when the watchdog last fired (the time from the master's
+    /// last PDU to the error state, where the inputs read zero).
+    pub fn last_silence(&self) -> Option<Duration> {
+        self.last_silence
     }
 
     /// When the slave must next be polled even if nothing arrives.
@@ -407,6 +418,7 @@ impl Slave {
                 }
                 _ => {
                     self.last_error = ErrorCode::ProtocolErrorHeartbeatMissed;
+                    self.last_silence = Some(silent);
                     self.signal(Signal::Error, out);
                     self.signal(Signal::Resolved, out);
                     self.last_contact = now;
@@ -510,8 +522,19 @@ impl Slave {
             Pdu::StcRegister { .. } => Some(from),
             _ => None,
         }) else {
-            // not registered: only STC_register is heard
-            self.counters.foreign += 1;
+            // Not registered: only STC_register is executed. INF_state is answered and any
+            // other request refused with 0x1003, so that a master whose slave restarted
+            // learns it at once instead of timing out.
+            self.counters.refused += 1;
+            let answer = match pdu {
+                Pdu::InfState { .. } => Pdu::RspStateAck {
+                    resp_seq_id: seq,
+                    sender: 0,
+                    state_id: self.state as u8,
+                },
+                _ => nack(seq, 0, ErrorCode::ProtocolErrorPduNotAllowedInThisState),
+            };
+            out.push(from, &answer);
             return None;
         };
         let is_register = matches!(pdu, Pdu::StcRegister { .. }) && self.master.is_none();

@@ -21,6 +21,8 @@ fn description(port: u16) -> SlaveDescription {
         causality,
         data_type: DataType::Float64,
         start,
+        min: None,
+        max: None,
         description: String::new(),
     };
     SlaveDescription {

@@ -61,10 +61,10 @@ pub struct Instance<M: Fmi2Model> {
 }
 
 impl<M: Fmi2Model> Instance<M> {
-    pub fn new(logger: Logger) -> Result<Self, (Logger, String)> {
+    pub fn new(logger: Logger) -> Result<Self, Box<(Logger, String)>> {
         let model = match fresh_model::<M>() {
             Ok(m) => m,
-            Err(e) => return Err((logger, e)),
+            Err(e) => return Err(Box::new((logger, e))),
         };
         Ok(Instance {
             logger,

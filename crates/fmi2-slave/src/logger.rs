@@ -33,8 +33,13 @@ impl Level {
     }
 }
 
+/// A Rust receiver of log messages (level, category, text), for running a model outside an
+/// FMI importer (the rig emulator).
+pub type Sink = std::sync::Arc<dyn Fn(Level, &str, &str) + Send + Sync>;
+
 pub struct Logger {
     callback: sys::fmi2CallbackLogger,
+    sink: Option<Sink>,
     environment: sys::fmi2ComponentEnvironment,
     instance_name: CString,
     categories: &'static [&'static str],
@@ -64,12 +69,26 @@ impl Logger {
             .collect();
         Logger {
             callback,
+            sink: None,
             environment,
             instance_name,
             categories,
             category_names,
             enabled,
         }
+    }
+
+    /// A logger that hands every enabled message to `sink` instead of an importer's callback.
+    pub fn to_sink(categories: &'static [&'static str], logging_on: bool, sink: Sink) -> Self {
+        let mut l = Logger::new(
+            None,
+            std::ptr::null_mut(),
+            CString::default(),
+            categories,
+            logging_on,
+        );
+        l.sink = Some(sink);
+        l
     }
 
     fn index(&self, category: &str) -> Option<usize> {
@@ -121,6 +140,10 @@ impl Logger {
             return;
         };
         if !(self.enabled[i] || matches!(level, Level::Error | Level::Fatal)) {
+            return;
+        }
+        if let Some(sink) = &self.sink {
+            sink(level, category, message);
             return;
         }
         let Some(callback) = self.callback else {

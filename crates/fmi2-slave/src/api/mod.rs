@@ -102,6 +102,12 @@ unsafe fn call<M: Fmi2Model>(
     let result = catch_unwind(AssertUnwindSafe(|| {
         inst.trace(function, String::new);
         inst.check_state(allowed)?;
+        if allowed == Call::FmuState && !M::CAN_GET_AND_SET_FMU_STATE {
+            return Err(Fault::error(format!(
+                "{} declares canGetAndSetFMUstate=\"false\"",
+                M::DESCRIPTION.model_identifier
+            )));
+        }
         f(inst)
     }));
     match result {
@@ -236,7 +242,8 @@ pub unsafe fn instantiate<M: Fmi2Model>(
                 });
                 Box::into_raw(comp) as fmi2Component
             }
-            Err((logger, e)) => {
+            Err(failed) => {
+                let (logger, e) = *failed;
                 logger.log(
                     Level::Error,
                     CATEGORY_ERROR,

@@ -1,0 +1,384 @@
+//! The proxy as an FMI model: the plant's variables held as values, exchanged with the DCP
+//! slave through `link`. The rig is configured at the first moment the slave's values are
+//! needed: an output read during initialisation, or fmi2ExitInitializationMode. From then on
+//! the parameters are the slave's and cannot change (an error naming the parameter).
+#![forbid(unsafe_code)]
+
+use crate::description::{self as md, DESCRIPTION};
+use crate::link::{Link, LinkSettings};
+use crate::ports::{Port, Ports, match_ports};
+use dcp::{OpMode, SlaveDescription};
+use fmi2_slave::description::{Causality, VarType};
+use fmi2_slave::{Fmi2Model, Logger, ModelResult, StepOutcome};
+use md::vr::{integer as i, real as r, string as s};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::time::Duration;
+
+const CATEGORY_RIG: &str = "logRig";
+
+/// The live connection; never cloned or serialised (the FMU cannot get or set its state).
+#[derive(Default)]
+struct LinkSlot(Option<Box<(Link, Ports)>>);
+
+impl Clone for LinkSlot {
+    fn clone(&self) -> Self {
+        LinkSlot(None)
+    }
+}
+
+#[derive(Clone, Serialize, Deserialize)]
+pub struct RigProxy {
+    reals: BTreeMap<u32, f64>,
+    integers: BTreeMap<u32, i32>,
+    booleans: BTreeMap<u32, bool>,
+    strings: BTreeMap<u32, String>,
+    start_time: f64,
+    initializing: bool,
+    /// Messages from a connection made where no logger is at hand (a getter), logged at
+    /// fmi2ExitInitializationMode.
+    pending_log: Vec<String>,
+    #[serde(skip)]
+    link: LinkSlot,
+}
+
+impl RigProxy {
+    fn real(&self, vr: u32) -> f64 {
+        self.reals.get(&vr).copied().unwrap_or(0.0)
+    }
+
+    fn value_of(&self, p: &Port) -> f64 {
+        match p.ty {
+            VarType::Real => self.real(p.fmi_vr),
+            VarType::Integer => f64::from(self.integers.get(&p.fmi_vr).copied().unwrap_or(0)),
+            VarType::Boolean => f64::from(u8::from(
+                self.booleans.get(&p.fmi_vr).copied().unwrap_or(false),
+            )),
+            VarType::String => 0.0,
+        }
+    }
+
+    fn store(&mut self, p: &Port, x: f64) {
+        match p.ty {
+            VarType::Real => {
+                self.reals.insert(p.fmi_vr, x);
+            }
+            VarType::Integer => {
+                self.integers.insert(p.fmi_vr, x as i32);
+            }
+            VarType::Boolean => {
+                self.booleans.insert(p.fmi_vr, x != 0.0);
+            }
+            VarType::String => {}
+        }
+    }
+
+    fn slave_description(&self) -> ModelResult<SlaveDescription> {
+        let path = self
+            .strings
+            .get(&s::RIG_DESCRIPTION)
+            .cloned()
+            .unwrap_or_default();
+        let (text, from) = if path.is_empty() {
+            (
+                crate::BUILT_IN_DCPX.to_string(),
+                "the built-in rig description".to_string(),
+            )
+        } else {
+            let len = std::fs::metadata(&path)
+                .map_err(|e| format!("rig_description {path}: {e}"))?
+                .len();
+            if len > dcp::dcpx::MAX_DCPX_BYTES as u64 {
+                return Err(format!("rig_description {path}: {len} bytes is too large"));
+            }
+            let t = std::fs::read_to_string(&path)
+                .map_err(|e| format!("rig_description {path}: {e}"))?;
+            (t, format!("rig_description {path}"))
+        };
+        SlaveDescription::parse(&text).map_err(|e| format!("{from}: {e}"))
+    }
+
+    fn settings(&self, desc: &SlaveDescription) -> ModelResult<LinkSettings> {
+        let host_text = self.strings.get(&s::RIG_HOST).cloned().unwrap_or_default();
+        let host = host_text
+            .parse()
+            .map_err(|_| format!("rig_host \"{host_text}\" is not an IPv4 address"))?;
+        let port = match self.integers.get(&i::RIG_PORT).copied().unwrap_or(0) {
+            0 => desc
+                .udp
+                .as_ref()
+                .and_then(|u| u.control_port)
+                .ok_or("rig_port is 0 and the slave description names no Control port")?,
+            p => u16::try_from(p).map_err(|_| format!("rig_port {p} is not a UDP port"))?,
+        };
+        let mode_id = self.integers.get(&i::RIG_MODE).copied().unwrap_or(2);
+        let mode = u8::try_from(mode_id)
+            .ok()
+            .and_then(OpMode::from_repr)
+            .filter(|m| *m != OpMode::Hrt)
+            .ok_or(format!("rig_mode {mode_id}: 2 (NRT) or 1 (SRT)"))?;
+        let hb = match self.real(r::RIG_HEARTBEAT_PERIOD) {
+            x if x > 0.0 => x,
+            _ => desc.heartbeat_seconds().map_or(0.25, |t| t / 2.0),
+        };
+        Ok(LinkSettings {
+            host,
+            port,
+            mode,
+            reply_timeout: Duration::from_secs_f64(self.real(r::RIG_REPLY_TIMEOUT)),
+            retries: self
+                .integers
+                .get(&i::RIG_RETRIES)
+                .copied()
+                .unwrap_or(10)
+                .max(0) as u32,
+            heartbeat: Duration::from_secs_f64(hb),
+        })
+    }
+
+    /// Registers with and configures the slave (once), and takes the initial outputs.
+    fn connect(&mut self) -> ModelResult<()> {
+        if self.link.0.is_some() {
+            return Ok(());
+        }
+        let desc = self.slave_description()?;
+        let settings = self.settings(&desc)?;
+        let ports = match_ports(&DESCRIPTION, &desc)?;
+        let binding = ports.binding(|p| self.value_of(p));
+        let inputs: Vec<f64> = ports.inputs.iter().map(|p| self.value_of(p)).collect();
+        let (link, outputs) = Link::open(&settings, &desc, &binding, &inputs).map_err(|e| {
+            format!(
+                "the rig {} at {}:{}: {e}",
+                desc.name, settings.host, settings.port
+            )
+        })?;
+        for (p, x) in ports.outputs.clone().iter().zip(outputs) {
+            self.store(p, x);
+        }
+        self.pending_log.push(format!(
+            "connected to {} at {}:{} ({:?}, {} s per tick): {} inputs, {} outputs, {} parameters exchanged",
+            desc.name,
+            settings.host,
+            settings.port,
+            settings.mode,
+            link.resolution,
+            ports.inputs.len(),
+            ports.outputs.len(),
+            ports.parameters.len()
+        ));
+        if !ports.missing.is_empty() {
+            self.pending_log.push(format!(
+                "not offered by the slave (kept at their start values): {}",
+                ports.missing.join(", ")
+            ));
+        }
+        self.link = LinkSlot(Some(Box::new((link, ports))));
+        Ok(())
+    }
+
+    fn flush_log(&mut self, log: &Logger) {
+        for m in self.pending_log.drain(..) {
+            log.info(CATEGORY_RIG, &m);
+        }
+    }
+
+    /// A parameter may not change once the slave has it.
+    fn settable(&self, ty: VarType, vr: u32) -> ModelResult<()> {
+        let is_param = DESCRIPTION
+            .variable(ty, vr)
+            .is_some_and(|v| v.causality == Causality::Parameter);
+        if is_param && self.link.0.is_some() {
+            let name = DESCRIPTION.variable(ty, vr).map_or("?", |v| v.name);
+            return Err(format!(
+                "parameter {name} cannot change: the rig is already configured with its value"
+            ));
+        }
+        Ok(())
+    }
+
+    fn output_read(&mut self, ty: VarType, vr: u32) -> ModelResult<()> {
+        let is_out = DESCRIPTION.variable(ty, vr).is_some_and(|v| {
+            matches!(
+                v.causality,
+                Causality::Output | Causality::CalculatedParameter
+            )
+        });
+        if is_out && self.initializing {
+            self.connect()?;
+        }
+        Ok(())
+    }
+}
+
+impl Fmi2Model for RigProxy {
+    const DESCRIPTION: fmi2_slave::ModelDescription = md::DESCRIPTION;
+    const CAN_GET_AND_SET_FMU_STATE: bool = false;
+
+    fn new() -> Self {
+        let mut m = RigProxy {
+            reals: BTreeMap::new(),
+            integers: BTreeMap::new(),
+            booleans: BTreeMap::new(),
+            strings: BTreeMap::new(),
+            start_time: 0.0,
+            initializing: false,
+            pending_log: Vec::new(),
+            link: LinkSlot::default(),
+        };
+        for v in DESCRIPTION.variables {
+            match v.ty {
+                VarType::Real => {
+                    m.reals.insert(v.vr, 0.0);
+                }
+                VarType::Integer => {
+                    m.integers.insert(v.vr, 0);
+                }
+                VarType::Boolean => {
+                    m.booleans.insert(v.vr, false);
+                }
+                VarType::String => {
+                    m.strings.insert(v.vr, String::new());
+                }
+            }
+        }
+        m
+    }
+
+    fn get_real(&mut self, vr: u32) -> ModelResult<f64> {
+        self.output_read(VarType::Real, vr)?;
+        self.reals
+            .get(&vr)
+            .copied()
+            .ok_or_else(|| format!("no Real variable with value reference {vr}"))
+    }
+
+    fn set_real(&mut self, vr: u32, x: f64) -> ModelResult<()> {
+        self.settable(VarType::Real, vr)?;
+        self.reals.insert(vr, x);
+        Ok(())
+    }
+
+    fn get_integer(&mut self, vr: u32) -> ModelResult<i32> {
+        self.output_read(VarType::Integer, vr)?;
+        self.integers
+            .get(&vr)
+            .copied()
+            .ok_or_else(|| format!("no Integer variable with value reference {vr}"))
+    }
+
+    fn set_integer(&mut self, vr: u32, x: i32) -> ModelResult<()> {
+        self.settable(VarType::Integer, vr)?;
+        self.integers.insert(vr, x);
+        Ok(())
+    }
+
+    fn get_boolean(&mut self, vr: u32) -> ModelResult<bool> {
+        self.output_read(VarType::Boolean, vr)?;
+        self.booleans
+            .get(&vr)
+            .copied()
+            .ok_or_else(|| format!("no Boolean variable with value reference {vr}"))
+    }
+
+    fn set_boolean(&mut self, vr: u32, x: bool) -> ModelResult<()> {
+        self.settable(VarType::Boolean, vr)?;
+        self.booleans.insert(vr, x);
+        Ok(())
+    }
+
+    fn get_string(&mut self, vr: u32) -> ModelResult<String> {
+        self.strings
+            .get(&vr)
+            .cloned()
+            .ok_or_else(|| format!("no String variable with value reference {vr}"))
+    }
+
+    fn set_string(&mut self, vr: u32, x: &str) -> ModelResult<()> {
+        self.settable(VarType::String, vr)?;
+        self.strings.insert(vr, x.to_string());
+        Ok(())
+    }
+
+    fn enter_initialization(&mut self, start_time: f64, _log: &Logger) -> ModelResult<()> {
+        self.start_time = start_time;
+        self.initializing = true;
+        Ok(())
+    }
+
+    fn exit_initialization(&mut self, log: &Logger) -> ModelResult<()> {
+        let r = self.connect();
+        self.flush_log(log);
+        r?;
+        self.initializing = false;
+        let slot = self
+            .link
+            .0
+            .as_deref_mut()
+            .ok_or("the rig is not connected")?;
+        slot.0.start().map_err(|e| format!("the rig: {e}"))
+    }
+
+    fn do_step(&mut self, t: f64, h: f64, _log: &Logger) -> ModelResult<StepOutcome> {
+        let start_time = self.start_time;
+        let slot = self.link.0.take().ok_or("the rig is not connected")?;
+        let (mut link, ports) = *slot;
+        let res = link.resolution;
+        let steps = (h / res).round();
+        let result = if !(steps >= 1.0 && (steps * res - h).abs() <= 1e-9 * h.max(res)) {
+            Err(format!(
+                "communication step {h} s is not a whole number of the slave's ticks ({res} s)"
+            ))
+        } else {
+            let inputs: Vec<f64> = ports.inputs.iter().map(|p| self.value_of(p)).collect();
+            link.step(&inputs, steps as u32, t + h - start_time)
+                .map_err(|e| format!("the rig at t = {t} s: {e}"))
+        };
+        // the link is kept either way, for fmi2Terminate's report
+        match result {
+            Ok(values) => {
+                for (p, x) in ports.outputs.iter().zip(values) {
+                    self.store(p, x);
+                }
+                self.link = LinkSlot(Some(Box::new((link, ports))));
+                Ok(StepOutcome::Ok)
+            }
+            Err(e) => {
+                self.link = LinkSlot(Some(Box::new((link, ports))));
+                Err(e)
+            }
+        }
+    }
+
+    fn terminate(&mut self, log: &Logger) -> ModelResult<()> {
+        self.flush_log(log);
+        let Some(slot) = self.link.0.take() else {
+            return Ok(());
+        };
+        let (mut link, _) = *slot;
+        let problems = link.close();
+        let c = link.counters();
+        let st = &link.stats;
+        let ms = |d: Duration| d.as_secs_f64() * 1e3;
+        log.info(
+            CATEGORY_RIG,
+            &format!(
+                "rig link: {} steps, step time mean {:.3} ms, p99 {:.3} ms, max {:.3} ms; resends {}, input resends {}, state polls {}, heartbeats {}, foreign datagrams dropped {}, SRT late steps {}, SRT steps without new outputs {}",
+                st.step_times.count,
+                ms(st.step_times.mean()),
+                ms(st.step_times.quantile(0.99)),
+                ms(st.step_times.max),
+                c.resends,
+                c.input_resends,
+                c.state_polls,
+                st.heartbeats,
+                c.foreign,
+                st.late_steps,
+                st.stale_steps
+            ),
+        );
+        for p in problems {
+            log.warning(CATEGORY_RIG, &format!("closing the rig link: {p}"));
+        }
+        Ok(())
+    }
+}

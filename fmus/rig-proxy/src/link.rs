@@ -1,0 +1,296 @@
+//! The proxy's DCP link: the master toward the slave, shared with a heartbeat thread that
+//! sends INF_state whenever the importer has been away for a heartbeat period (so that a
+//! slow importer does not trip the rig's watchdog), and step-time statistics.
+//!
+//! NRT: each doStep is one lock-step exchange (inputs, STC_do_step, outputs). SRT: the slave
+//! runs on its own clock from STC_run on; doStep sends the inputs and returns at the wall
+//! time of the step's end with the newest outputs that arrived (the previous ones if none
+//! did, counted).
+
+use dcp::master::{Master, MasterCounters, MasterSettings};
+use dcp::{Binding, OpMode, SlaveDescription, State};
+use std::net::{Ipv4Addr, SocketAddrV4};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+#[derive(Clone, Debug)]
+pub struct LinkSettings {
+    pub host: Ipv4Addr,
+    pub port: u16,
+    pub mode: OpMode,
+    pub reply_timeout: Duration,
+    pub retries: u32,
+    pub heartbeat: Duration,
+}
+
+struct Shared {
+    master: Mutex<Master>,
+    last_use: Mutex<Instant>,
+    stop: AtomicBool,
+    failure: Mutex<Option<String>>,
+}
+
+/// Step times in 1 us buckets up to 100 ms (longer ones in the last bucket): bounded memory
+/// for any run length.
+#[derive(Clone, Debug)]
+pub struct StepTimes {
+    buckets: Vec<u32>,
+    pub count: u64,
+    pub sum: Duration,
+    pub max: Duration,
+}
+
+impl Default for StepTimes {
+    fn default() -> Self {
+        StepTimes {
+            buckets: vec![0; 100_001],
+            count: 0,
+            sum: Duration::ZERO,
+            max: Duration::ZERO,
+        }
+    }
+}
+
+impl StepTimes {
+    pub fn add(&mut self, d: Duration) {
+        let us = (d.as_micros() as usize).min(self.buckets.len() - 1);
+        self.buckets[us] += 1;
+        self.count += 1;
+        self.sum += d;
+        self.max = self.max.max(d);
+    }
+
+    /// The q-quantile (0..=1), to the microsecond.
+    pub fn quantile(&self, q: f64) -> Duration {
+        let want = ((self.count as f64) * q).ceil().max(1.0) as u64;
+        let mut seen = 0u64;
+        for (us, &n) in self.buckets.iter().enumerate() {
+            seen += u64::from(n);
+            if seen >= want {
+                return Duration::from_micros(us as u64);
+            }
+        }
+        self.max
+    }
+
+    pub fn mean(&self) -> Duration {
+        if self.count == 0 {
+            Duration::ZERO
+        } else {
+            self.sum / self.count as u32
+        }
+    }
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct LinkStats {
+    pub step_times: StepTimes,
+    /// SRT: steps whose end the importer reached after its wall-clock time.
+    pub late_steps: u64,
+    /// SRT: steps in which no new outputs arrived (the previous ones were kept).
+    pub stale_steps: u64,
+    pub heartbeats: u64,
+}
+
+pub struct Link {
+    shared: Arc<Shared>,
+    thread: Option<JoinHandle<u64>>,
+    mode: OpMode,
+    /// Seconds per tick.
+    pub resolution: f64,
+    t0: Option<Instant>,
+    outputs: Vec<f64>,
+    pub stats: LinkStats,
+    closed: bool,
+}
+
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    // a poisoned lock only means the other thread panicked; the data is still consistent
+    // for our use (counters and a master whose every call is self-contained)
+    m.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+impl Link {
+    /// Registers and configures the slave, and fetches the initial outputs for `inputs`.
+    pub fn open(
+        s: &LinkSettings,
+        desc: &SlaveDescription,
+        binding: &Binding,
+        inputs: &[f64],
+    ) -> Result<(Link, Vec<f64>), String> {
+        let (n, d) = *desc
+            .resolutions
+            .first()
+            .ok_or("the slave description offers no time resolution")?;
+        // the data port: the description's first AvailablePort, unless that is its Control
+        // port (one socket for both), in which case it follows the port actually used
+        let udp = desc.udp.as_ref();
+        let data_port = match (
+            udp.and_then(|u| u.data_ports.first()),
+            udp.and_then(|u| u.control_port),
+        ) {
+            (Some(&(p, _)), Some(c)) if p != c => p,
+            (Some(&(p, _)), None) => p,
+            _ => s.port,
+        };
+        let settings = MasterSettings {
+            slave: SocketAddrV4::new(s.host, s.port),
+            slave_data_port: if data_port == 0 { s.port } else { data_port },
+            bind: SocketAddrV4::new(
+                if s.host.is_loopback() {
+                    Ipv4Addr::LOCALHOST
+                } else {
+                    Ipv4Addr::UNSPECIFIED
+                },
+                0,
+            ),
+            op_mode: s.mode,
+            time_res: (n, d),
+            steps: desc.default_steps.max(1),
+            reply_timeout: s.reply_timeout,
+            retries: s.retries,
+        };
+        let mut master = Master::connect(settings, desc, binding).map_err(|e| e.to_string())?;
+        let outputs = master.initialize(inputs).map_err(|e| e.to_string())?;
+        let shared = Arc::new(Shared {
+            master: Mutex::new(master),
+            last_use: Mutex::new(Instant::now()),
+            stop: AtomicBool::new(false),
+            failure: Mutex::new(None),
+        });
+        let thread = {
+            let shared = shared.clone();
+            let period = s.heartbeat;
+            std::thread::Builder::new()
+                .name("rig-heartbeat".into())
+                .spawn(move || heartbeat_loop(&shared, period))
+                .map_err(|e| format!("cannot start the heartbeat thread: {e}"))?
+        };
+        Ok((
+            Link {
+                shared,
+                thread: Some(thread),
+                mode: s.mode,
+                resolution: f64::from(n) / f64::from(d),
+                t0: None,
+                outputs: outputs.clone(),
+                stats: LinkStats::default(),
+                closed: false,
+            },
+            outputs,
+        ))
+    }
+
+    fn check_failure(&self) -> Result<(), String> {
+        match lock(&self.shared.failure).as_ref() {
+            Some(f) => Err(format!("heartbeat: {f}")),
+            None => Ok(()),
+        }
+    }
+
+    /// STC_run: the run starts now (SRT: the wall clock of the steps starts here).
+    pub fn start(&mut self) -> Result<(), String> {
+        self.check_failure()?;
+        let mut m = lock(&self.shared.master);
+        m.run(0).map_err(|e| e.to_string())?;
+        *lock(&self.shared.last_use) = Instant::now();
+        self.t0 = Some(Instant::now());
+        Ok(())
+    }
+
+    /// One communication step of `steps` ticks ending at `t_end` seconds after the start.
+    pub fn step(&mut self, inputs: &[f64], steps: u32, t_end: f64) -> Result<Vec<f64>, String> {
+        self.check_failure()?;
+        let began = Instant::now();
+        let mut m = lock(&self.shared.master);
+        let r = match self.mode {
+            OpMode::Nrt => m.step(inputs, steps).map_err(|e| e.to_string()),
+            _ => {
+                let t0 = self.t0.ok_or("doStep before the run started")?;
+                let until = t0 + Duration::from_secs_f64(t_end.max(0.0));
+                if until < began {
+                    self.stats.late_steps += 1;
+                }
+                match m.exchange(inputs, until) {
+                    Ok(Some(out)) => Ok(out),
+                    Ok(None) => {
+                        self.stats.stale_steps += 1;
+                        Ok(self.outputs.clone())
+                    }
+                    Err(e) => Err(e.to_string()),
+                }
+            }
+        };
+        drop(m);
+        *lock(&self.shared.last_use) = Instant::now();
+        self.stats.step_times.add(began.elapsed());
+        let out = r?;
+        self.outputs.clone_from(&out);
+        Ok(out)
+    }
+
+    pub fn counters(&self) -> MasterCounters {
+        lock(&self.shared.master).counters()
+    }
+
+    /// Stops the heartbeat, then STC_stop, STC_reset, STC_deregister (each bounded); returns
+    /// what failed, for the log. Idempotent.
+    pub fn close(&mut self) -> Vec<String> {
+        if self.closed {
+            return Vec::new();
+        }
+        self.closed = true;
+        self.shared.stop.store(true, Ordering::SeqCst);
+        if let Some(t) = self.thread.take() {
+            self.stats.heartbeats = t.join().unwrap_or(0);
+        }
+        let mut m = lock(&self.shared.master);
+        let mut problems = Vec::new();
+        if !matches!(m.slave_state(), State::ErrorHandling | State::ErrorResolved)
+            && let Err(e) = m.stop()
+        {
+            problems.push(e.to_string());
+        }
+        if let Err(e) = m.deregister() {
+            problems.push(e.to_string());
+        }
+        problems
+    }
+}
+
+impl Drop for Link {
+    fn drop(&mut self) {
+        let _ = self.close();
+    }
+}
+
+fn heartbeat_loop(shared: &Shared, period: Duration) -> u64 {
+    let nap = (period / 4).clamp(Duration::from_millis(1), Duration::from_millis(50));
+    let mut beats = 0;
+    while !shared.stop.load(Ordering::SeqCst) {
+        std::thread::sleep(nap);
+        if lock(&shared.last_use).elapsed() < period {
+            continue;
+        }
+        // the importer's thread has the master: it is talking to the slave, no beat needed
+        let Ok(mut m) = shared.master.try_lock() else {
+            continue;
+        };
+        match m.heartbeat() {
+            Ok(State::ErrorHandling | State::ErrorResolved) => {
+                *lock(&shared.failure) = Some("the slave is in its error state".into());
+                return beats;
+            }
+            Ok(_) => beats += 1,
+            Err(e) => {
+                *lock(&shared.failure) = Some(e.to_string());
+                return beats;
+            }
+        }
+        drop(m);
+        *lock(&shared.last_use) = Instant::now();
+    }
+    beats
+}

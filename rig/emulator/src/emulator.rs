@@ -1,0 +1,342 @@
+//! The emulator's loop: one `RigSlave`, the plant adapter behind it, masters served one
+//! after another.
+
+use crate::sensors::{SensorModel, Sensors};
+use dcp::dcpx::{Causality, SlaveDescription};
+use dcp::udp::Faults;
+use dcp::{ErrorCode, State};
+use fmi2_slave::Fmi2Model;
+use fmi2_slave::description::VarType;
+use fmi2_slave::logger::{Level, Logger, Sink};
+use rig_slave::{RigConfig, RigEvent, RigSlave};
+use rigid_flexible_arm::adapter::ArmFmu;
+use rigid_flexible_arm::description::DESCRIPTION;
+use std::net::SocketAddrV4;
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+#[derive(Clone, Debug)]
+pub struct EmulatorConfig {
+    pub bind: SocketAddrV4,
+    pub description: SlaveDescription,
+    /// Master silence that trips the watchdog (None: the description's heartbeat).
+    pub silence_timeout: Option<Duration>,
+    pub faults: Faults,
+    pub sensors: SensorModel,
+    /// A rig restart: after this many steps of a run the slave is closed and opened again on
+    /// the same port (it forgets its master, as a rebooted rig does).
+    pub restart_after_steps: Option<u64>,
+    /// Return after this many runs (a run ends when its master deregisters or is forgotten).
+    pub max_runs: Option<u32>,
+    /// Return after this long, whatever happens.
+    pub max_time: Duration,
+}
+
+/// What happened, for the report and the tests.
+#[derive(Clone, Debug, Default)]
+pub struct Summary {
+    pub runs: u32,
+    pub steps: u64,
+    pub restarts: u32,
+    /// Causes of every error state entered.
+    pub faults: Vec<String>,
+    /// Master silence measured when the watchdog fired (the time until zero torque).
+    pub watchdog_reactions: Vec<Duration>,
+    /// Model messages (validity warnings and the like), "category: text".
+    pub messages: Vec<String>,
+    pub dropped_foreign: u64,
+    pub refused: u64,
+    pub clamped_inputs: u64,
+    /// Torque inputs the drive was given in the last step (zero after a fault).
+    pub last_torques: [f64; 2],
+}
+
+/// One emulator variable: its DCP value reference and the plant variable behind it.
+#[derive(Clone, Copy, Debug)]
+struct Port {
+    dcp_vr: u64,
+    ty: VarType,
+    fmi_vr: u32,
+    causality: Causality,
+    sensor: Option<SensorKind>,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum SensorKind {
+    Encoder,
+    Strain,
+}
+
+pub struct Emulator {
+    config: EmulatorConfig,
+    rig: RigSlave,
+    ports: Vec<Port>,
+    torque_vrs: [u64; 2],
+}
+
+fn open(config: &EmulatorConfig) -> std::io::Result<RigSlave> {
+    RigSlave::open(RigConfig {
+        description: config.description.clone(),
+        bind: config.bind,
+        silence_timeout: config.silence_timeout,
+        faults: config.faults,
+    })
+}
+
+impl Emulator {
+    /// Binds the slave's socket. Every variable of the description must be a plant variable
+    /// of the same name (a description may offer fewer).
+    pub fn new(mut config: EmulatorConfig) -> anyhow::Result<Emulator> {
+        let mut ports = Vec::new();
+        for v in &config.description.variables {
+            let p = DESCRIPTION.by_name(&v.name).ok_or_else(|| {
+                anyhow::anyhow!(
+                    "the description's variable {} is not a plant variable",
+                    v.name
+                )
+            })?;
+            let sensor = match v.name.as_str() {
+                "theta1" | "theta2" => Some(SensorKind::Encoder),
+                "strain1" | "strain2" => Some(SensorKind::Strain),
+                _ => None,
+            };
+            ports.push(Port {
+                dcp_vr: v.vr,
+                ty: p.ty,
+                fmi_vr: p.vr,
+                causality: v.causality,
+                sensor,
+            });
+        }
+        let vr_of = |name: &str| config.description.variable(name).map(|v| v.vr);
+        let torque_vrs = [
+            vr_of("u1").unwrap_or(u64::MAX),
+            vr_of("u2").unwrap_or(u64::MAX),
+        ];
+        let rig = open(&config)?;
+        // a port-0 bind is pinned to the port it got, so that a restart reopens the same one
+        config.bind.set_port(rig.port());
+        Ok(Emulator {
+            config,
+            rig,
+            ports,
+            torque_vrs,
+        })
+    }
+
+    pub fn port(&self) -> u16 {
+        self.rig.port()
+    }
+
+    fn configure(&mut self) -> Result<ArmFmu, String> {
+        let mut m: ArmFmu = fmi2_slave::instance::fresh_model()?;
+        for p in self
+            .ports
+            .iter()
+            .filter(|p| p.causality == Causality::Parameter)
+        {
+            let x = self.rig.value(p.dcp_vr).unwrap_or(0.0);
+            match p.ty {
+                VarType::Real => m.set_real(p.fmi_vr, x)?,
+                VarType::Integer => m.set_integer(p.fmi_vr, x as i32)?,
+                VarType::Boolean => m.set_boolean(p.fmi_vr, x != 0.0)?,
+                VarType::String => {}
+            }
+        }
+        Ok(m)
+    }
+
+    fn write_outputs(&mut self, m: &mut ArmFmu, sensors: &mut Sensors) -> Result<(), String> {
+        for p in self
+            .ports
+            .iter()
+            .filter(|p| p.causality == Causality::Output)
+        {
+            let x = match p.ty {
+                VarType::Real => m.get_real(p.fmi_vr)?,
+                VarType::Integer => f64::from(m.get_integer(p.fmi_vr)?),
+                VarType::Boolean => f64::from(u8::from(m.get_boolean(p.fmi_vr)?)),
+                VarType::String => continue,
+            };
+            let x = match p.sensor {
+                Some(SensorKind::Encoder) => sensors.encoder(x),
+                Some(SensorKind::Strain) => sensors.strain(x),
+                None => x,
+            };
+            self.rig.set_output(p.dcp_vr, x);
+        }
+        Ok(())
+    }
+
+    fn read_inputs(&mut self, m: &mut ArmFmu, torques: &mut [f64; 2]) -> Result<(), String> {
+        for p in self
+            .ports
+            .iter()
+            .filter(|p| p.causality == Causality::Input)
+        {
+            let x = self.rig.input(p.dcp_vr);
+            if let Some(k) = self.torque_vrs.iter().position(|&t| t == p.dcp_vr) {
+                torques[k] = x;
+            }
+            m.set_real(p.fmi_vr, x)?;
+        }
+        Ok(())
+    }
+
+    /// Serves masters until `max_runs` runs are over or `max_time` has passed.
+    pub fn run(mut self) -> Summary {
+        let mut summary = Summary::default();
+        let messages = Arc::new(Mutex::new(Vec::<String>::new()));
+        let sink_messages = messages.clone();
+        let sink: Sink = Arc::new(move |level: Level, category: &str, text: &str| {
+            if let Ok(mut m) = sink_messages.lock()
+                && m.len() < 1000
+            {
+                m.push(format!("{level:?} {category}: {text}"));
+            }
+        });
+        let log = Logger::to_sink(DESCRIPTION.log_categories, false, sink);
+        let mut sensors = Sensors::new(self.config.sensors);
+        let end = Instant::now() + self.config.max_time;
+        let mut model: Option<ArmFmu> = None;
+        let mut t = 0.0;
+        let mut run_steps = 0u64;
+        let mut registered = false;
+        while Instant::now() < end {
+            if self.config.max_runs.is_some_and(|n| summary.runs >= n) {
+                break;
+            }
+            let wait = end
+                .saturating_duration_since(Instant::now())
+                .min(Duration::from_millis(50));
+            let ev = match self.rig.wait(wait) {
+                Ok(Some(ev)) => ev,
+                Ok(None) => continue,
+                Err(e) => {
+                    summary.faults.push(format!("socket: {e}"));
+                    break;
+                }
+            };
+            match ev {
+                RigEvent::Configure => {
+                    registered = true;
+                    run_steps = 0;
+                    t = 0.0;
+                    sensors = Sensors::new(self.config.sensors);
+                    match self.configure() {
+                        Ok(m) => model = Some(m),
+                        Err(e) => {
+                            summary.faults.push(format!("configuration: {e}"));
+                            self.rig.fail(ErrorCode::InvalidPayload);
+                        }
+                    }
+                }
+                RigEvent::Initialize => {
+                    let r = match model.as_mut() {
+                        None => Err("no model (configuration failed)".to_string()),
+                        Some(m) => {
+                            let mut torques = [0.0; 2];
+                            self.read_inputs(m, &mut torques)
+                                .and_then(|_| m.enter_initialization(0.0, &log))
+                                .and_then(|_| m.exit_initialization(&log))
+                                .map(|_| ())
+                        }
+                    };
+                    let r = r.and_then(|_| {
+                        let mut m = model.take().expect("checked above");
+                        let r = self.write_outputs(&mut m, &mut sensors);
+                        model = Some(m);
+                        r
+                    });
+                    match r {
+                        Ok(()) => self.rig.initialized(),
+                        Err(e) => {
+                            summary.faults.push(format!("initialisation: {e}"));
+                            self.rig.fail(ErrorCode::ProtocolErrorGeneric);
+                        }
+                    }
+                }
+                RigEvent::Step { dt, .. } => {
+                    let Some(mut m) = model.take() else {
+                        self.rig.fail(ErrorCode::ProtocolErrorGeneric);
+                        continue;
+                    };
+                    let mut torques = [0.0; 2];
+                    let r = self
+                        .read_inputs(&mut m, &mut torques)
+                        .and_then(|_| m.do_step(t, dt, &log).map(|_| ()))
+                        .and_then(|_| self.write_outputs(&mut m, &mut sensors));
+                    summary.last_torques = torques;
+                    match r {
+                        Ok(()) => {
+                            t += dt;
+                            summary.steps += 1;
+                            run_steps += 1;
+                            model = Some(m);
+                            self.rig.step_done();
+                        }
+                        Err(e) => {
+                            summary.faults.push(format!("t = {t} s: model: {e}"));
+                            self.rig.fail(ErrorCode::ProtocolErrorGeneric);
+                        }
+                    }
+                    if self
+                        .config
+                        .restart_after_steps
+                        .is_some_and(|n| run_steps == n)
+                    {
+                        summary.restarts += 1;
+                        self.absorb_counters(&mut summary);
+                        model = None;
+                        registered = false;
+                        // the rig reboots: its socket closes, a new slave opens on the port
+                        let again = open(&self.config);
+                        match again {
+                            Ok(r) => self.rig = r,
+                            Err(e) => {
+                                summary.faults.push(format!("restart: {e}"));
+                                break;
+                            }
+                        }
+                        self.config.restart_after_steps = None;
+                    }
+                }
+                RigEvent::Running => {}
+                RigEvent::Stopped => {
+                    model = None;
+                    summary.last_torques = [0.0; 2];
+                }
+                RigEvent::Fault { cause, .. } => {
+                    if let Some(s) = self.rig.last_silence() {
+                        summary.watchdog_reactions.push(s);
+                    }
+                    summary.faults.push(cause);
+                    model = None;
+                    summary.last_torques = [
+                        self.rig.input(self.torque_vrs[0]),
+                        self.rig.input(self.torque_vrs[1]),
+                    ];
+                }
+                RigEvent::Reset => {
+                    model = None;
+                    if registered && self.rig.state() == State::Alive {
+                        summary.runs += 1;
+                        registered = false;
+                    }
+                }
+            }
+        }
+        self.absorb_counters(&mut summary);
+        if let Ok(m) = messages.lock() {
+            summary.messages = m.clone();
+        }
+        summary
+    }
+
+    fn absorb_counters(&self, s: &mut Summary) {
+        let c = self.rig.counters();
+        s.dropped_foreign += c.foreign;
+        s.refused += c.refused;
+        s.clamped_inputs += self.rig.clamped_inputs();
+    }
+}
