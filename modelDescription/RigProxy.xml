@@ -230,6 +230,9 @@
   <ScalarVariable name="rig_description" valueReference="1" description="path of the slave's .dcpx; empty: the project's rig description (resources/RigidFlexibleArmRig.dcpx, also built in)" causality="parameter" variability="fixed" initial="exact">
     <String start=""/>
   </ScalarVariable>
+  <ScalarVariable name="rig_key" valueReference="2" description="pre-shared key of the authenticated mode (an extension outside DCP 1.0: an HMAC-SHA256 tag and a replay counter on every datagram), 32 or more hexadecimal digits; empty: plain DCP 1.0" causality="parameter" variability="fixed" initial="exact">
+    <String start=""/>
+  </ScalarVariable>
   <ScalarVariable name="rig_reply_timeout" valueReference="200" description="wait for one answer before the same request is sent again" causality="parameter" variability="fixed" initial="exact">
     <Real unit="s" min="0.0001" max="10.0" start="0.05"/>
   </ScalarVariable>

@@ -28,7 +28,8 @@ pub const LIMITED_SYSTEMS: &[&str] = &[
     "fntsmc2-limited",
     "ifntsmc2-limited",
 ];
-const RECORDED: &[&str] = &[
+/// The variables the figures need (record them with `simulate --variables`).
+pub const RECORDED: &[&str] = &[
     "plant.theta1",
     "plant.theta2",
     "plant.w_tip",
@@ -39,6 +40,33 @@ const RECORDED: &[&str] = &[
     "plant.L2",
     "plant.validity_warning",
 ];
+
+#[derive(clap::Args)]
+pub struct TableArgs {
+    /// Result CSVs of step runs (simulate --variables with the columns of `RECORDED`:
+    /// plant.theta1, plant.theta2, plant.w_tip, controller.u1, controller.u2, controller.yd1,
+    /// controller.yd2, plant.L2, plant.validity_warning); each row is named by its file stem.
+    #[arg(required = true)]
+    pub csv: Vec<PathBuf>,
+}
+
+/// `flexarm-cosim table`: the figures table of the comparison for any recorded runs (the rig
+/// variant beside the simulation variant, for instance).
+pub fn table_cli(a: &TableArgs) -> Result<()> {
+    let mut rows = Vec::new();
+    for path in &a.csv {
+        let name = path
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("?")
+            .to_string();
+        let s = read_series(&name, path)?;
+        let f = figures(&s);
+        rows.push((s, f, f64::NAN));
+    }
+    print!("{}", figures_table(&rows));
+    Ok(())
+}
 
 #[derive(clap::Args)]
 pub struct CompareArgs {
@@ -143,7 +171,7 @@ fn figures_table(rows: &[(Series, Figures, f64)]) -> String {
     for (s, f, wall) in rows {
         writeln!(
             t,
-            "| {} | {:.3} / {:.3} | {:.2} / {:.2} | {:.3e} | {:.4} | {:.3} | {:.1} / {:.1} | {:.2} / {:.2} | {} | {:.3} |",
+            "| {} | {:.3} / {:.3} | {:.2} / {:.2} | {:.3e} | {:.4} | {:.3} | {:.1} / {:.1} | {:.2} / {:.2} | {} | {} |",
             s.name,
             f.settle[0],
             f.settle[1],
@@ -157,7 +185,7 @@ fn figures_table(rows: &[(Series, Figures, f64)]) -> String {
             f.peak_u[0],
             f.peak_u[1],
             if s.left_validity { "LEFT the domain" } else { "inside" },
-            wall
+            if wall.is_nan() { "-".to_string() } else { format!("{wall:.3}") }
         )
         .unwrap();
     }

@@ -29,6 +29,8 @@ enum Command {
     Loop(in_process::LoopArgs),
     /// Run the tuning procedure (src/control/tuning.rs) and print the gains and costs.
     Tune(tune::TuneArgs),
+    /// Print the comparison's figures table for recorded step runs (CSV files).
+    Table(compare::TableArgs),
 }
 
 fn main() -> ExitCode {
@@ -40,6 +42,7 @@ fn main() -> ExitCode {
         Command::Pulse(args) => pulse::run(&args),
         Command::Loop(args) => in_process::run(&args),
         Command::Tune(args) => tune::run(&args),
+        Command::Table(args) => compare::table_cli(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

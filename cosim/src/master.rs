@@ -332,6 +332,23 @@ fn run_collecting(system: &System, opts: &RunOptions, out: &Path) -> Result<RunR
                 Value::Real(x) => Sample::Real(*x),
                 Value::Integer(x) => Sample::Integer(*x),
                 Value::Boolean(x) => Sample::Boolean(*x),
+                Value::String(text) => {
+                    let c_text = std::ffi::CString::new(text.as_str()).map_err(|_| {
+                        anyhow!(
+                            "{}: parameter {} from {at}: the text holds a NUL byte",
+                            c.name,
+                            v.name
+                        )
+                    })?;
+                    inst.set_string(&[v.vr], &[c_text]).map_err(|e| {
+                        anyhow!(
+                            "{}: parameter {} from {at}: fmi2SetString: {e}",
+                            c.name,
+                            v.name
+                        )
+                    })?;
+                    continue;
+                }
             };
             write(inst, v.vr, s)
                 .with_context(|| format!("{}: parameter {} from {at}", c.name, v.name))?;

@@ -46,7 +46,7 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub allow_outside_references: bool,
     /// Set a parameter after the system's parameter files: component.variable=value (Real,
-    /// Integer or Boolean; repeatable), e.g. --set plant.rig_port=8401.
+    /// Integer, Boolean or String; repeatable), e.g. --set plant.rig_port=8401.
     #[arg(long = "set", value_name = "COMPONENT.VARIABLE=VALUE")]
     pub set: Vec<String>,
 }
@@ -87,7 +87,7 @@ fn apply_set(system: &mut System, item: &str) -> Result<()> {
             "false" | "0" => false,
             _ => return Err(bad()),
         }),
-        VarType::String => anyhow::bail!("--set {item}: String parameters are not supported"),
+        VarType::String => Value::String(value.to_string()),
     };
     c.parameters.push((v, value, "--set".into()));
     Ok(())

@@ -66,6 +66,7 @@ pub enum Value {
     Real(f64),
     Integer(i32),
     Boolean(bool),
+    String(String),
 }
 
 #[derive(Clone, Debug)]
@@ -478,8 +479,9 @@ pub fn read_ssv(path: &Path, shown_as: &str) -> Result<Vec<ParameterValue>> {
                 "false" | "0" => false,
                 _ => bail!(bad("Boolean")),
             }),
+            "String" => Value::String(raw.to_string()),
             other => bail!(
-                "{shown_as}:{line}: parameter {name}: type {other} is not supported (Real, Integer, Boolean)"
+                "{shown_as}:{line}: parameter {name}: type {other} is not supported (Real, Integer, Boolean, String)"
             ),
         };
         out.push(ParameterValue {

@@ -231,6 +231,7 @@ impl System {
                     (Value::Real(_), VarType::Real)
                         | (Value::Integer(_), VarType::Integer)
                         | (Value::Boolean(_), VarType::Boolean)
+                        | (Value::String(_), VarType::String)
                 );
                 if !ok {
                     bail!(

@@ -388,7 +388,10 @@ impl SlaveDescription {
         self.heartbeat.map(|(n, d)| n as f64 / d as f64)
     }
 
-    /// Writes the description as a .dcpx (the element order of the schema's sequence).
+    /// Writes the description as a .dcpx (the element order of the schema's sequence). Both
+    /// log flags are written although they default to false: the schema's assertion on them
+    /// takes the canProvideLogOnNotification attribute node as a boolean, so it fails when
+    /// the attribute is absent (docs/dcp.md).
     pub fn to_xml(&self) -> String {
         let esc = |s: &str| {
             s.replace('&', "&amp;")
@@ -413,7 +416,11 @@ impl SlaveDescription {
         ] {
             if self.op_modes.contains(&mode) {
                 if mode == OpMode::Nrt {
-                    let _ = writeln!(x, r#"    <{tag} defaultSteps="{}"/>"#, self.default_steps);
+                    let _ = writeln!(
+                        x,
+                        r#"    <{tag} defaultSteps="{}" fixedSteps="true"/>"#,
+                        self.default_steps
+                    );
                 } else {
                     let _ = writeln!(x, "    <{tag}/>");
                 }
@@ -459,7 +466,7 @@ impl SlaveDescription {
         x.push_str("  </TransportProtocols>\n");
         let _ = writeln!(
             x,
-            r#"  <CapabilityFlags canAcceptConfigPdus="true" canHandleReset="{}" canHandleVariableSteps="false" canMonitorHeartbeat="{}"/>"#,
+            r#"  <CapabilityFlags canAcceptConfigPdus="true" canHandleReset="{}" canHandleVariableSteps="false" canMonitorHeartbeat="{}" canProvideLogOnRequest="false" canProvideLogOnNotification="false"/>"#,
             self.can_handle_reset, self.can_monitor_heartbeat
         );
         x.push_str("  <Variables>\n");
@@ -469,9 +476,14 @@ impl SlaveDescription {
             } else {
                 format!(r#" description="{}""#, esc(&v.description))
             };
+            let variability = match (v.causality, v.data_type) {
+                (Causality::Parameter, _) => "fixed",
+                (_, DataType::Uint8) => "discrete",
+                _ => "continuous",
+            };
             let _ = writeln!(
                 x,
-                r#"    <Variable name="{}" valueReference="{}"{desc}>"#,
+                r#"    <Variable name="{}" valueReference="{}" variability="{variability}"{desc}>"#,
                 esc(&v.name),
                 v.vr
             );
@@ -481,9 +493,17 @@ impl SlaveDescription {
                     let _ = write!(start, r#" {name}="{}""#, fmt_start(x, v.data_type));
                 }
             }
+            // the schema's assertions test these attributes as written, defaults or not
+            let extra = match v.causality {
+                Causality::Output => format!(
+                    r#" defaultSteps="{}" fixedSteps="true" initialization="true""#,
+                    self.default_steps.max(1)
+                ),
+                _ => String::new(),
+            };
             let _ = writeln!(
                 x,
-                "      <{c}><{t}{start}/></{c}>",
+                "      <{c}{extra}><{t}{start}/></{c}>",
                 c = v.causality.element(),
                 t = type_element(v.data_type)
             );
@@ -612,7 +632,7 @@ mod tests {
             ),
             (
                 text.replace(
-                    "    <SoftRealTime/>\n    <NonRealTime defaultSteps=\"2\"/>\n",
+                    "    <SoftRealTime/>\n    <NonRealTime defaultSteps=\"2\" fixedSteps=\"true\"/>\n",
                     "",
                 ),
                 "no operating mode",

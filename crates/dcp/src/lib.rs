@@ -9,12 +9,15 @@
 //! - `slave_state`: the slave state machine of section 3.2.5 as a table;
 //! - `slave`: a slave without I/O (datagrams in, datagrams and application events out);
 //! - `udp`: UDP/IPv4 transport with bounded waits, and the slave on a socket;
+//! - `auth`: the authenticated mode, an extension outside the standard (HMAC tags, replay
+//!   window);
 //! - `master`: the master toward one slave (register, configure, NRT steps, SRT exchange,
 //!   heartbeat, stop), every wait bounded.
 //!
 //! docs/dcp.md has the project's notes on the standard, its extensions and the
 //! interoperability observations against DCPLib.
 
+pub mod auth;
 pub mod dcpx;
 pub mod ids;
 pub mod master;

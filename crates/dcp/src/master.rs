@@ -13,6 +13,7 @@
 //!
 //! Datagrams from anyone but the slave's address are dropped and counted.
 
+use crate::auth::{AuthCounters, Authenticator, Direction};
 use crate::dcpx::{Causality, SlaveDescription};
 use crate::ids::{DataType, ErrorCode, OpMode, Scope, State, TransportProtocol};
 use crate::payload;
@@ -38,6 +39,8 @@ pub struct MasterSettings {
     pub steps: u32,
     pub reply_timeout: Duration,
     pub retries: u32,
+    /// The authenticated mode's pre-shared key (crate::auth), or None for plain DCP 1.0.
+    pub key: Option<Vec<u8>>,
 }
 
 /// Which slave variables the master exchanges: value references with their types, in the
@@ -146,6 +149,7 @@ pub struct Master {
     buf: Vec<u8>,
     counters: MasterCounters,
     last_error_code: ErrorCode,
+    auth: Option<Authenticator>,
 }
 
 enum Reply {
@@ -204,7 +208,14 @@ impl Master {
                 }
             }
         }
+        let auth = match &s.key {
+            None => None,
+            Some(k) => {
+                Some(Authenticator::new(k, Direction::MasterToSlave).map_err(LinkError::Config)?)
+            }
+        };
         let mut m = Master {
+            auth,
             sock,
             input_types: binding.inputs.iter().map(|x| x.1).collect(),
             output_types: binding.outputs.iter().map(|x| x.1).collect(),
@@ -430,6 +441,18 @@ impl Master {
         Ok(self.fresh_outputs.then(|| self.outputs.clone()))
     }
 
+    /// SRT: waits until outputs newer than the last ones arrive, or until `until`; returns
+    /// them (None at `until`).
+    pub fn wait_outputs(&mut self, until: Instant) -> Result<Option<Vec<f64>>, LinkError> {
+        while !self.fresh_outputs {
+            let Some(wait) = until.checked_duration_since(Instant::now()) else {
+                break;
+            };
+            self.receive_one(wait)?;
+        }
+        Ok(self.fresh_outputs.then(|| self.outputs.clone()))
+    }
+
     /// The heartbeat: INF_state, answered with the slave's state.
     pub fn heartbeat(&mut self) -> Result<State, LinkError> {
         self.poll_state()?;
@@ -512,7 +535,7 @@ impl Master {
         };
         self.in_seq = self.in_seq.wrapping_add(1);
         let to = SocketAddrV4::new(*self.s.slave.ip(), self.s.slave_data_port);
-        self.sock.send_to(&pdu.encode(), to).map_err(io)?;
+        self.send(&pdu.encode(), to)?;
         Ok(())
     }
 
@@ -527,7 +550,9 @@ impl Master {
             state_id: self.state as u8,
         }
         .encode();
-        self.exchange_request("STC_send_outputs", &bytes)?;
+        if let Err(e) = self.exchange_request("STC_send_outputs", &bytes) {
+            return Err(self.explain(e));
+        }
         let mut attempts = 0;
         loop {
             let end = Instant::now() + self.s.reply_timeout;
@@ -557,7 +582,7 @@ impl Master {
             }
             attempts += 1;
             self.counters.resends += 1;
-            self.sock.send_to(&bytes, self.s.slave).map_err(io)?;
+            self.send(&bytes, self.s.slave)?;
         }
     }
 
@@ -576,33 +601,39 @@ impl Master {
                     code: ErrorCode::InvalidStateId,
                     ..
                 }) if attempt == 0 => self.poll_state()?,
-                Err(LinkError::Refused {
-                    code: ErrorCode::ProtocolErrorPduNotAllowedInThisState,
-                    request,
-                }) => {
-                    // say why: a slave that restarted (ALIVE) or fell into its error state
-                    let before = self.state;
-                    self.poll_state()?;
-                    if self.state != before
-                        || matches!(
-                            self.state,
-                            State::Alive | State::ErrorHandling | State::ErrorResolved
-                        )
-                    {
-                        return Err(LinkError::SlaveState {
-                            expected: before,
-                            actual: self.state,
-                        });
-                    }
-                    return Err(LinkError::Refused {
-                        request,
-                        code: ErrorCode::ProtocolErrorPduNotAllowedInThisState,
-                    });
-                }
+                Err(e) => return Err(self.explain(e)),
                 other => return other.map(|_| ()),
             }
         }
         unreachable!("the loop returns on its second pass")
+    }
+
+    /// A refusal with 0x1003 asks the slave's state, to say why: a slave that restarted
+    /// (ALIVE) or fell into its error state is reported as such.
+    fn explain(&mut self, e: LinkError) -> LinkError {
+        let LinkError::Refused {
+            code: ErrorCode::ProtocolErrorPduNotAllowedInThisState,
+            ..
+        } = &e
+        else {
+            return e;
+        };
+        let before = self.state;
+        if let Err(poll) = self.poll_state() {
+            return poll;
+        }
+        if self.state != before
+            || matches!(
+                self.state,
+                State::Alive | State::ErrorHandling | State::ErrorResolved
+            )
+        {
+            return LinkError::SlaveState {
+                expected: before,
+                actual: self.state,
+            };
+        }
+        e
     }
 
     fn poll_state(&mut self) -> Result<(), LinkError> {
@@ -663,7 +694,7 @@ impl Master {
             if attempt > 0 {
                 self.counters.resends += 1;
             }
-            self.sock.send_to(bytes, self.s.slave).map_err(io)?;
+            self.send(bytes, self.s.slave)?;
             let end = Instant::now() + self.s.reply_timeout;
             while let Some(wait) = end.checked_duration_since(Instant::now()) {
                 let Some(reply) = self.receive_one(wait)? else {
@@ -722,6 +753,20 @@ impl Master {
         })
     }
 
+    /// Datagrams the authenticated mode dropped.
+    pub fn auth_counters(&self) -> AuthCounters {
+        self.auth.as_ref().map(|a| a.counters).unwrap_or_default()
+    }
+
+    /// Sends one PDU's bytes (sealed in the authenticated mode).
+    fn send(&mut self, pdu: &[u8], to: SocketAddrV4) -> Result<(), LinkError> {
+        let r = match self.auth.as_mut() {
+            Some(a) => self.sock.send_to(&a.seal(pdu), to),
+            None => self.sock.send_to(pdu, to),
+        };
+        r.map(|_| ()).map_err(io)
+    }
+
     /// Receives at most one datagram within `wait`; notifications and data are taken in
     /// here, responses are returned to the caller.
     fn receive_one(&mut self, wait: Duration) -> Result<Option<Pdu>, LinkError> {
@@ -734,7 +779,14 @@ impl Master {
             self.counters.foreign += 1;
             return Ok(None);
         }
-        let pdu = match Pdu::decode(&self.buf[..n]) {
+        let bytes = match self.auth.as_mut() {
+            None => &self.buf[..n],
+            Some(a) => match a.open(&self.buf[..n]) {
+                Ok(p) => p,
+                Err(_) => return Ok(None),
+            },
+        };
+        let pdu = match Pdu::decode(bytes) {
             Ok(p) => p,
             Err(_) => {
                 self.counters.malformed += 1;

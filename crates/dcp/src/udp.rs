@@ -2,36 +2,45 @@
 //! a timeout; datagrams from anyone but the expected peer are dropped and counted by the
 //! caller; a datagram longer than `MAX_PDU_SIZE` cannot be received whole and is dropped.
 
+use crate::auth::{AuthCounters, Authenticator, Direction};
 use crate::pdu::MAX_PDU_SIZE;
 use crate::slave::{Event, Outbox, Slave};
 use std::io;
 use std::net::{SocketAddr, SocketAddrV4, UdpSocket};
 use std::time::{Duration, Instant};
 
-/// The shortest receive timeout used (a zero timeout means "block forever" to std).
-const MIN_WAIT: Duration = Duration::from_micros(100);
-
-/// Receives one datagram from an IPv4 sender, waiting at most `wait`. Ok(None) on timeout.
+/// Receives one datagram from an IPv4 sender, waiting at most `wait` (ppoll(2) sleeps on a
+/// high-resolution timer, unlike SO_RCVTIMEO, which rounds up to the kernel tick of 4 ms).
+/// Ok(None) on timeout. The socket is switched to non-blocking mode.
 pub fn recv_within(
     sock: &UdpSocket,
     buf: &mut [u8],
     wait: Duration,
 ) -> io::Result<Option<(usize, SocketAddrV4)>> {
-    sock.set_read_timeout(Some(wait.max(MIN_WAIT)))?;
-    match sock.recv_from(buf) {
-        Ok((n, SocketAddr::V4(a))) => Ok(Some((n, a))),
-        Ok((_, SocketAddr::V6(_))) => Ok(None),
-        Err(e)
-            if matches!(
-                e.kind(),
-                io::ErrorKind::WouldBlock | io::ErrorKind::TimedOut
-            ) =>
-        {
-            Ok(None)
+    use nix::poll::{PollFd, PollFlags, ppoll};
+    use nix::sys::time::TimeSpec;
+    use std::os::fd::AsFd;
+    sock.set_nonblocking(true)?;
+    let end = Instant::now() + wait;
+    loop {
+        match sock.recv_from(buf) {
+            Ok((n, SocketAddr::V4(a))) => return Ok(Some((n, a))),
+            Ok((_, SocketAddr::V6(_))) => continue,
+            Err(e) if e.kind() == io::ErrorKind::WouldBlock => {}
+            // an ICMP port-unreachable from an earlier send surfaces here on Linux
+            Err(e) if e.kind() == io::ErrorKind::ConnectionRefused => continue,
+            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e),
         }
-        // an ICMP port-unreachable from an earlier send surfaces here on Linux
-        Err(e) if e.kind() == io::ErrorKind::ConnectionRefused => Ok(None),
-        Err(e) => Err(e),
+        let left = end.saturating_duration_since(Instant::now());
+        if left.is_zero() {
+            return Ok(None);
+        }
+        let mut fds = [PollFd::new(sock.as_fd(), PollFlags::POLLIN)];
+        match ppoll(&mut fds, Some(TimeSpec::from(left)), None) {
+            Ok(_) | Err(nix::errno::Errno::EINTR) => {}
+            Err(e) => return Err(io::Error::from(e)),
+        }
     }
 }
 
@@ -83,6 +92,7 @@ pub struct SlaveSocket {
     rng: fastrand::Rng,
     held: Option<(SocketAddrV4, Vec<u8>)>,
     received: u64,
+    auth: Option<Authenticator>,
 }
 
 impl SlaveSocket {
@@ -95,7 +105,23 @@ impl SlaveSocket {
             rng: fastrand::Rng::with_seed(1),
             held: None,
             received: 0,
+            auth: None,
         })
+    }
+
+    /// The authenticated mode (crate::auth): with a key, every datagram sent is sealed and
+    /// every datagram received must verify, or it is dropped and counted.
+    pub fn set_key(&mut self, key: Option<&[u8]>) -> Result<(), String> {
+        self.auth = match key {
+            None => None,
+            Some(k) => Some(Authenticator::new(k, Direction::SlaveToMaster)?),
+        };
+        Ok(())
+    }
+
+    /// Datagrams the authenticated mode dropped.
+    pub fn auth_counters(&self) -> AuthCounters {
+        self.auth.as_ref().map(|a| a.counters).unwrap_or_default()
     }
 
     pub fn set_faults(&mut self, faults: Faults) {
@@ -116,7 +142,11 @@ impl SlaveSocket {
     pub fn flush(&mut self) {
         let f = self.faults;
         let muted = self.muted();
-        for (to, bytes) in std::mem::take(&mut self.outbox.datagrams) {
+        for (to, pdu) in std::mem::take(&mut self.outbox.datagrams) {
+            let bytes = match self.auth.as_mut() {
+                Some(a) => a.seal(&pdu),
+                None => pdu,
+            };
             if muted || (f.loss > 0.0 && self.rng.f64() < f.loss) {
                 continue;
             }
@@ -174,7 +204,14 @@ impl SlaveSocket {
                 };
                 let mut event = None;
                 for _ in 0..copies {
-                    let ev = slave.handle(&self.buf[..n], from, Instant::now(), &mut self.outbox);
+                    let pdu = match self.auth.as_mut() {
+                        None => &self.buf[..n],
+                        Some(a) => match a.open(&self.buf[..n]) {
+                            Ok(p) => p,
+                            Err(_) => continue,
+                        },
+                    };
+                    let ev = slave.handle(pdu, from, Instant::now(), &mut self.outbox);
                     event = event.or(ev);
                 }
                 self.flush();

@@ -108,6 +108,7 @@ fn settings(port: u16) -> MasterSettings {
         steps: 2,
         reply_timeout: Duration::from_millis(30),
         retries: 8,
+        key: None,
     }
 }
 
@@ -320,4 +321,107 @@ fn a_spoofed_sender_is_dropped_and_counted() {
     drop(m);
     let (_, counters, _) = slave.join().unwrap();
     assert_eq!(counters.foreign, 40);
+}
+
+fn keyed_slave(
+    key: &[u8],
+    faults: Faults,
+    life: Duration,
+) -> (u16, thread::JoinHandle<(u64, u64, u64)>) {
+    let mut sock = SlaveSocket::bind(SocketAddrV4::new(Ipv4Addr::LOCALHOST, 0)).unwrap();
+    sock.set_key(Some(key)).unwrap();
+    sock.set_faults(faults);
+    let port = sock.local_port().unwrap();
+    let h = thread::spawn(move || {
+        let mut slave = Slave::new(SlaveSettings::new(description(port), port), Instant::now());
+        let end = Instant::now() + life;
+        let mut steps = 0;
+        while Instant::now() < end {
+            match sock
+                .next_event(&mut slave, Duration::from_millis(20))
+                .unwrap()
+            {
+                Some(Event::Initialize) => slave.initialized(sock.outbox()),
+                Some(Event::Step { .. }) => {
+                    steps += 1;
+                    let y = slave.value(U).unwrap();
+                    slave.set_output(Y, y);
+                    slave.step_done(sock.outbox());
+                }
+                Some(Event::Reset) if slave.state() == State::Alive => break,
+                _ => {}
+            }
+            sock.flush();
+        }
+        let a = sock.auth_counters();
+        (steps, a.bad_tag, a.replayed)
+    });
+    (port, h)
+}
+
+#[test]
+fn the_authenticated_mode_runs_and_drops_forged_and_replayed_datagrams() {
+    let key = b"a pre-shared key of 32 bytes ...";
+    // every third datagram arrives twice: the copies are replays of sealed datagrams
+    let dup = Faults {
+        duplicate: 0.3,
+        seed: 5,
+        ..Faults::none()
+    };
+    let (port, slave) = keyed_slave(key, dup, Duration::from_secs(5));
+    let mut s = settings(port);
+    s.key = Some(key.to_vec());
+    let mut m = Master::connect(s, &description(port), &binding(1.0)).unwrap();
+    m.initialize(&[0.0]).unwrap();
+    m.run(0).unwrap();
+    // an attacker without the key can only send plain (or badly sealed) PDUs
+    let attacker = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    let to = SocketAddrV4::new(Ipv4Addr::LOCALHOST, port);
+    let plain = dcp::Pdu::StcStop {
+        pdu_seq_id: 0,
+        receiver: 0,
+        state_id: State::Running as u8,
+    };
+    attacker.send_to(&plain.encode(), to).unwrap();
+    for k in 1..=5 {
+        assert_eq!(m.step(&[k as f64], 2).unwrap(), vec![k as f64]);
+    }
+    assert_eq!(m.slave_state(), State::Running);
+    m.stop().unwrap();
+    m.deregister().unwrap();
+    drop(m);
+    let (steps, bad_tag, replayed) = slave.join().unwrap();
+    assert_eq!(steps, 5, "no replayed request was executed twice");
+    assert_eq!(bad_tag, 1, "the attacker's plain STC_stop");
+    assert!(replayed > 3, "{replayed} replays dropped");
+}
+
+#[test]
+fn a_master_without_the_key_is_not_heard() {
+    let (port, slave) = keyed_slave(
+        b"the slave's key, 16+ bytes long",
+        Faults::none(),
+        Duration::from_secs(2),
+    );
+    let mut s = settings(port);
+    s.retries = 2;
+    s.reply_timeout = Duration::from_millis(20);
+    let e = Master::connect(s.clone(), &description(port), &binding(1.0))
+        .err()
+        .unwrap();
+    assert!(
+        matches!(e, LinkError::Timeout { ref request, .. } if request == "STC_register"),
+        "{e}"
+    );
+    s.key = Some(b"another key, also 16+ bytes".to_vec());
+    let e = Master::connect(s, &description(port), &binding(1.0))
+        .err()
+        .unwrap();
+    assert!(matches!(e, LinkError::Timeout { .. }), "{e}");
+    let (steps, bad_tag, _) = slave.join().unwrap();
+    assert_eq!(steps, 0);
+    assert_eq!(
+        bad_tag, 6,
+        "3 plain + 3 wrongly keyed registrations, all dropped"
+    );
 }

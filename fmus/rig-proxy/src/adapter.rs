@@ -121,7 +121,14 @@ impl RigProxy {
             x if x > 0.0 => x,
             _ => desc.heartbeat_seconds().map_or(0.25, |t| t / 2.0),
         };
+        let key_text = self.strings.get(&s::RIG_KEY).cloned().unwrap_or_default();
+        let key = if key_text.is_empty() {
+            None
+        } else {
+            Some(dcp::auth::key_from_hex(&key_text).map_err(|e| format!("rig_key: {e}"))?)
+        };
         Ok(LinkSettings {
+            key,
             host,
             port,
             mode,
@@ -359,23 +366,34 @@ impl Fmi2Model for RigProxy {
         let c = link.counters();
         let st = &link.stats;
         let ms = |d: Duration| d.as_secs_f64() * 1e3;
-        log.info(
-            CATEGORY_RIG,
-            &format!(
-                "rig link: {} steps, step time mean {:.3} ms, p99 {:.3} ms, max {:.3} ms; resends {}, input resends {}, state polls {}, heartbeats {}, foreign datagrams dropped {}, SRT late steps {}, SRT steps without new outputs {}",
-                st.step_times.count,
-                ms(st.step_times.mean()),
-                ms(st.step_times.quantile(0.99)),
-                ms(st.step_times.max),
-                c.resends,
-                c.input_resends,
-                c.state_polls,
-                st.heartbeats,
-                c.foreign,
+        let times = |t: &crate::link::StepTimes| {
+            format!(
+                "median {:.3} ms, p99 {:.3} ms, max {:.3} ms",
+                ms(t.quantile(0.5)),
+                ms(t.quantile(0.99)),
+                ms(t.max)
+            )
+        };
+        let mut text = format!(
+            "rig link: {} steps, step time mean {:.3} ms, {}; resends {}, input resends {}, state polls {}, heartbeats {}, foreign datagrams dropped {}",
+            st.step_times.count,
+            ms(st.step_times.mean()),
+            times(&st.step_times),
+            c.resends,
+            c.input_resends,
+            c.state_polls,
+            st.heartbeats,
+            c.foreign,
+        );
+        if st.deadline_offsets.count > 0 {
+            text.push_str(&format!(
+                "; SRT: return after the deadline {}, late steps {}, steps without new outputs {}",
+                times(&st.deadline_offsets),
                 st.late_steps,
                 st.stale_steps
-            ),
-        );
+            ));
+        }
+        log.info(CATEGORY_RIG, &text);
         for p in problems {
             log.warning(CATEGORY_RIG, &format!("closing the rig link: {p}"));
         }

@@ -4,8 +4,9 @@
 //!
 //! NRT: each doStep is one lock-step exchange (inputs, STC_do_step, outputs). SRT: the slave
 //! runs on its own clock from STC_run on; doStep sends the inputs and returns at the wall
-//! time of the step's end with the newest outputs that arrived (the previous ones if none
-//! did, counted).
+//! time of the step's end with the newest outputs that arrived, waiting up to half a step
+//! longer for the outputs of the slave's tick at that time (the previous outputs if none
+//! came, counted).
 
 use dcp::master::{Master, MasterCounters, MasterSettings};
 use dcp::{Binding, OpMode, SlaveDescription, State};
@@ -23,6 +24,8 @@ pub struct LinkSettings {
     pub reply_timeout: Duration,
     pub retries: u32,
     pub heartbeat: Duration,
+    /// The authenticated mode's key (dcp::auth), None for plain DCP.
+    pub key: Option<Vec<u8>>,
 }
 
 struct Shared {
@@ -86,7 +89,10 @@ impl StepTimes {
 
 #[derive(Clone, Debug, Default)]
 pub struct LinkStats {
+    /// Wall time of each doStep's exchange (NRT: the round trip of one lock-step).
     pub step_times: StepTimes,
+    /// SRT: how far after its wall-clock deadline each doStep returned (the jitter).
+    pub deadline_offsets: StepTimes,
     /// SRT: steps whose end the importer reached after its wall-clock time.
     pub late_steps: u64,
     /// SRT: steps in which no new outputs arrived (the previous ones were kept).
@@ -151,8 +157,16 @@ impl Link {
             steps: desc.default_steps.max(1),
             reply_timeout: s.reply_timeout,
             retries: s.retries,
+            key: s.key.clone(),
         };
-        let mut master = Master::connect(settings, desc, binding).map_err(|e| e.to_string())?;
+        let keyed = s.key.is_some();
+        let hint = move |e: dcp::LinkError| match e {
+            dcp::LinkError::Timeout { .. } if keyed => format!(
+                "{e} (authenticated mode: a slave without the same key drops every datagram; check rig_key)"
+            ),
+            e => e.to_string(),
+        };
+        let mut master = Master::connect(settings, desc, binding).map_err(hint)?;
         let outputs = master.initialize(inputs).map_err(|e| e.to_string())?;
         let shared = Arc::new(Shared {
             master: Mutex::new(master),
@@ -203,6 +217,7 @@ impl Link {
     /// One communication step of `steps` ticks ending at `t_end` seconds after the start.
     pub fn step(&mut self, inputs: &[f64], steps: u32, t_end: f64) -> Result<Vec<f64>, String> {
         self.check_failure()?;
+        let step_seconds = f64::from(steps) * self.resolution;
         let began = Instant::now();
         let mut m = lock(&self.shared.master);
         let r = match self.mode {
@@ -213,13 +228,27 @@ impl Link {
                 if until < began {
                     self.stats.late_steps += 1;
                 }
-                match m.exchange(inputs, until) {
+                // the slave's tick for this step falls at about `until`: its outputs may
+                // arrive just after; wait for them up to half a step longer (the schedule
+                // of the following steps stays absolute)
+                let grace = until + Duration::from_secs_f64(0.5 * step_seconds.max(0.0));
+                let got = m
+                    .exchange(inputs, until)
+                    .and_then(|o| match o {
+                        Some(o) => Ok(Some(o)),
+                        None => m.wait_outputs(grace),
+                    })
+                    .map_err(|e| e.to_string());
+                self.stats
+                    .deadline_offsets
+                    .add(Instant::now().saturating_duration_since(until));
+                match got {
                     Ok(Some(out)) => Ok(out),
                     Ok(None) => {
                         self.stats.stale_steps += 1;
                         Ok(self.outputs.clone())
                     }
-                    Err(e) => Err(e.to_string()),
+                    Err(e) => Err(e),
                 }
             }
         };

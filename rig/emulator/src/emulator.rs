@@ -30,6 +30,8 @@ pub struct EmulatorConfig {
     pub max_runs: Option<u32>,
     /// Return after this long, whatever happens.
     pub max_time: Duration,
+    /// The authenticated mode's pre-shared key, None for plain DCP 1.0.
+    pub key: Option<Vec<u8>>,
 }
 
 /// What happened, for the report and the tests.
@@ -47,6 +49,10 @@ pub struct Summary {
     pub dropped_foreign: u64,
     pub refused: u64,
     pub clamped_inputs: u64,
+    /// Datagrams the authenticated mode dropped (wrong tag, replayed).
+    pub auth_rejected: u64,
+    /// SRT: slave clock ticks whose deadline had passed before they were served.
+    pub missed_ticks: u64,
     /// Torque inputs the drive was given in the last step (zero after a fault).
     pub last_torques: [f64; 2],
 }
@@ -80,13 +86,14 @@ fn open(config: &EmulatorConfig) -> std::io::Result<RigSlave> {
         bind: config.bind,
         silence_timeout: config.silence_timeout,
         faults: config.faults,
+        key: config.key.clone(),
     })
 }
 
 impl Emulator {
     /// Binds the slave's socket. Every variable of the description must be a plant variable
     /// of the same name (a description may offer fewer).
-    pub fn new(mut config: EmulatorConfig) -> anyhow::Result<Emulator> {
+    pub fn new(config: EmulatorConfig) -> anyhow::Result<Emulator> {
         let mut ports = Vec::new();
         for v in &config.description.variables {
             let p = DESCRIPTION.by_name(&v.name).ok_or_else(|| {
@@ -114,8 +121,6 @@ impl Emulator {
             vr_of("u2").unwrap_or(u64::MAX),
         ];
         let rig = open(&config)?;
-        // a port-0 bind is pinned to the port it got, so that a restart reopens the same one
-        config.bind.set_port(rig.port());
         Ok(Emulator {
             config,
             rig,
@@ -290,13 +295,9 @@ impl Emulator {
                         model = None;
                         registered = false;
                         // the rig reboots: its socket closes, a new slave opens on the port
-                        let again = open(&self.config);
-                        match again {
-                            Ok(r) => self.rig = r,
-                            Err(e) => {
-                                summary.faults.push(format!("restart: {e}"));
-                                break;
-                            }
+                        if let Err(e) = self.rig.reboot() {
+                            summary.faults.push(format!("restart: {e}"));
+                            break;
                         }
                         self.config.restart_after_steps = None;
                     }
@@ -338,5 +339,8 @@ impl Emulator {
         s.dropped_foreign += c.foreign;
         s.refused += c.refused;
         s.clamped_inputs += self.rig.clamped_inputs();
+        s.missed_ticks += c.missed_ticks;
+        let a = self.rig.auth_counters();
+        s.auth_rejected += a.bad_tag + a.replayed;
     }
 }

@@ -71,6 +71,10 @@ struct Args {
     /// Seed of the sensor noise.
     #[arg(long, default_value_t = 1)]
     sensor_seed: u64,
+    /// The authenticated mode (an extension outside DCP 1.0): the pre-shared key as 32 or more
+    /// hexadecimal digits; the proxy's rig_key must be the same.
+    #[arg(long)]
+    key: Option<String>,
     /// Try mlockall and SCHED_FIFO (priority 50), and report the outcome.
     #[arg(long)]
     realtime: bool,
@@ -123,29 +127,38 @@ fn main() -> anyhow::Result<()> {
         restart_after_steps: a.restart_after_steps,
         max_runs: a.max_runs,
         max_time: Duration::from_secs_f64(a.max_seconds),
+        key: match &a.key {
+            None => None,
+            Some(k) => Some(dcp::auth::key_from_hex(k).map_err(|e| anyhow::anyhow!("--key: {e}"))?),
+        },
     };
     let emulator = Emulator::new(config)?;
     println!("listening on {}:{}", a.host, emulator.port());
     std::io::stdout().flush()?;
     let s = emulator.run();
-    println!(
-        "runs {} steps {} restarts {} faults {} dropped-foreign {} refused {} clamped {}",
+    // the report goes to whoever still listens: a closed stdout is not an error here
+    let mut out = std::io::stdout().lock();
+    let _ = writeln!(
+        out,
+        "runs {} steps {} restarts {} faults {} dropped-foreign {} refused {} clamped {} missed-ticks {} auth-rejected {}",
         s.runs,
         s.steps,
         s.restarts,
         s.faults.len(),
         s.dropped_foreign,
         s.refused,
-        s.clamped_inputs
+        s.clamped_inputs,
+        s.missed_ticks,
+        s.auth_rejected
     );
     for f in &s.faults {
-        println!("fault: {f}");
+        let _ = writeln!(out, "fault: {f}");
     }
     for r in &s.watchdog_reactions {
-        println!("watchdog reaction: {:.3} ms", r.as_secs_f64() * 1e3);
+        let _ = writeln!(out, "watchdog reaction: {:.3} ms", r.as_secs_f64() * 1e3);
     }
     for m in s.messages.iter().take(20) {
-        println!("model: {m}");
+        let _ = writeln!(out, "model: {m}");
     }
     Ok(())
 }

@@ -95,6 +95,15 @@ RigSlave *rig_slave_open(const char *dcpx_path,
                          size_t error_len);
 
 /**
+ * Switches the authenticated mode on with a pre-shared key of `key_len` bytes (16 or more;
+ * the master must use the same key), or off with NULL. 0 on success, -1 otherwise.
+ *
+ * # Safety
+ * `s` is NULL or a live slave; `key` is NULL or has `key_len` readable bytes.
+ */
+int32_t rig_slave_set_key(RigSlave *s, const uint8_t *key, size_t key_len);
+
+/**
  * Serves the protocol for at most `max_wait_s` seconds (clamped to [0, 60]) and reports the
  * first event: RIG_WAIT_EVENT with `*info` filled, RIG_WAIT_TIMEOUT, or RIG_WAIT_ERROR.
  *

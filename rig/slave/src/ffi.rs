@@ -121,6 +121,7 @@ fn open(
         bind: SocketAddrV4::new(ip, port),
         silence_timeout,
         faults: Faults::none(),
+        key: None,
     };
     RigSlave::open(config)
         .map(Box::new)
@@ -159,6 +160,33 @@ pub unsafe extern "C" fn rig_slave_open(
             write_error(error, error_len, "internal error (panic) in rig_slave_open");
             std::ptr::null_mut()
         }
+    }
+}
+
+/// Switches the authenticated mode on with a pre-shared key of `key_len` bytes (16 or more;
+/// the master must use the same key), or off with NULL. 0 on success, -1 otherwise.
+///
+/// # Safety
+/// `s` is NULL or a live slave; `key` is NULL or has `key_len` readable bytes.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn rig_slave_set_key(
+    s: *mut RigSlave,
+    key: *const u8,
+    key_len: usize,
+) -> i32 {
+    // SAFETY: per the contract.
+    let Some(s) = (unsafe { slave(s) }) else {
+        return -1;
+    };
+    let key = if key.is_null() {
+        None
+    } else {
+        // SAFETY: non-null with key_len readable bytes per the contract.
+        Some(unsafe { std::slice::from_raw_parts(key, key_len) })
+    };
+    match catch_unwind(AssertUnwindSafe(|| s.set_key(key))) {
+        Ok(Ok(())) => 0,
+        _ => -1,
     }
 }
 

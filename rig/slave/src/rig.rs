@@ -17,6 +17,8 @@ pub struct RigConfig {
     pub silence_timeout: Option<Duration>,
     /// Faults to inject (the emulator's test modes); `Faults::none()` on a real rig.
     pub faults: Faults,
+    /// The authenticated mode's pre-shared key (dcp::auth), None for plain DCP 1.0.
+    pub key: Option<Vec<u8>>,
 }
 
 /// What the rig program must do now (the `dcp::Event`s, plus the step length in seconds).
@@ -47,6 +49,10 @@ pub enum RigEvent {
 pub struct RigSlave {
     slave: Slave,
     socket: SlaveSocket,
+    settings: SlaveSettings,
+    bind: SocketAddrV4,
+    faults: Faults,
+    key: Option<Vec<u8>>,
     /// vr -> (min, max) for the inputs
     limits: Vec<(u64, f64, f64)>,
     clamped: u64,
@@ -57,6 +63,9 @@ impl RigSlave {
     pub fn open(config: RigConfig) -> std::io::Result<RigSlave> {
         let mut socket = SlaveSocket::bind(config.bind)?;
         socket.set_faults(config.faults);
+        socket
+            .set_key(config.key.as_deref())
+            .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidInput, e))?;
         let port = socket.local_port()?;
         let limits = config
             .description
@@ -76,12 +85,31 @@ impl RigSlave {
             settings.silence_timeout = t;
         }
         Ok(RigSlave {
-            slave: Slave::new(settings, Instant::now()),
+            slave: Slave::new(settings.clone(), Instant::now()),
             socket,
+            settings,
+            bind: SocketAddrV4::new(*config.bind.ip(), port),
+            faults: config.faults,
+            key: config.key,
             limits,
             clamped: 0,
             last_fault: None,
         })
+    }
+
+    /// A reboot of the rig: the socket is closed and a fresh slave (no master, no run) opens
+    /// on the same address and port.
+    pub fn reboot(&mut self) -> std::io::Result<()> {
+        let placeholder = SlaveSocket::bind(SocketAddrV4::new(*self.bind.ip(), 0))?;
+        drop(std::mem::replace(&mut self.socket, placeholder));
+        let mut socket = SlaveSocket::bind(self.bind)?;
+        socket.set_faults(self.faults);
+        socket
+            .set_key(self.key.as_deref())
+            .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidInput, e))?;
+        self.socket = socket;
+        self.slave = Slave::new(self.settings.clone(), Instant::now());
+        Ok(())
     }
 
     /// The UDP port the slave listens on.
@@ -99,6 +127,18 @@ impl RigSlave {
 
     pub fn counters(&self) -> Counters {
         self.slave.counters()
+    }
+
+    /// Switches the authenticated mode on (a key) or off (None) from now on.
+    pub fn set_key(&mut self, key: Option<&[u8]>) -> Result<(), String> {
+        self.socket.set_key(key)?;
+        self.key = key.map(<[u8]>::to_vec);
+        Ok(())
+    }
+
+    /// Datagrams the authenticated mode dropped (bad tag, replayed).
+    pub fn auth_counters(&self) -> dcp::auth::AuthCounters {
+        self.socket.auth_counters()
     }
 
     /// Inputs that arrived outside their range and were clamped.

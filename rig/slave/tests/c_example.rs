@@ -120,6 +120,7 @@ fn the_c_example_serves_a_run() {
         steps: 2,
         reply_timeout: Duration::from_millis(50),
         retries: 10,
+        key: None,
     };
     let binding = Binding {
         inputs: vec![(1, DataType::Float64)],

@@ -1,0 +1,159 @@
+//! The rig's safety rules, on the emulator in-process with a DCP master on loopback: zero
+//! torque within 20 ms of master silence, torques clamped on the slave whatever the master
+//! sends, spoofed commands dropped and counted. Plus: the description shipped with
+//! RigProxy.fmu is the emulator's.
+
+use dcp::dcpx::Causality;
+use dcp::master::{Binding, Master, MasterSettings};
+use dcp::udp::Faults;
+use dcp::{OpMode, Pdu, SlaveDescription, State};
+use rig_emulator::description::{arm_rig, shipped};
+use rig_emulator::sensors::SensorModel;
+use rig_emulator::{Emulator, EmulatorConfig, Summary};
+use std::net::{Ipv4Addr, SocketAddrV4};
+use std::thread::JoinHandle;
+use std::time::Duration;
+
+#[test]
+fn the_description_shipped_with_the_proxy_is_the_emulators() {
+    let file = include_str!("../../../fmus/rig-proxy/resources/RigidFlexibleArmRig.dcpx");
+    assert!(
+        file == shipped().to_xml(),
+        "stale: run `cargo run -p rig-emulator -- --write-dcpx fmus/rig-proxy/resources/RigidFlexibleArmRig.dcpx`"
+    );
+    assert_eq!(SlaveDescription::parse(file).unwrap(), shipped());
+}
+
+fn start(desc: SlaveDescription) -> (u16, JoinHandle<Summary>) {
+    let emu = Emulator::new(EmulatorConfig {
+        bind: SocketAddrV4::new(Ipv4Addr::LOCALHOST, 0),
+        description: desc,
+        silence_timeout: None,
+        faults: Faults::none(),
+        sensors: SensorModel::default(),
+        restart_after_steps: None,
+        max_runs: Some(1),
+        max_time: Duration::from_secs(20),
+        key: None,
+    })
+    .unwrap();
+    let port = emu.port();
+    (port, std::thread::spawn(move || emu.run()))
+}
+
+fn connect(desc: &SlaveDescription, port: u16) -> Master {
+    let settings = MasterSettings {
+        slave: SocketAddrV4::new(Ipv4Addr::LOCALHOST, port),
+        slave_data_port: port,
+        bind: SocketAddrV4::new(Ipv4Addr::LOCALHOST, 0),
+        op_mode: OpMode::Nrt,
+        time_res: (1, 1000),
+        steps: 2,
+        reply_timeout: Duration::from_millis(50),
+        retries: 10,
+        key: None,
+    };
+    let of = |c: Causality| -> Vec<_> {
+        desc.variables
+            .iter()
+            .filter(|v| v.causality == c)
+            .map(|v| (v.vr, v.data_type))
+            .collect()
+    };
+    let binding = Binding {
+        inputs: of(Causality::Input),
+        outputs: vec![(desc.variable("theta1").unwrap().vr, dcp::DataType::Float64)],
+        parameters: vec![],
+    };
+    let mut m = Master::connect(settings, desc, &binding).unwrap();
+    m.initialize(&[0.0; 4]).unwrap();
+    m.run(0).unwrap();
+    m
+}
+
+#[test]
+fn master_silence_zeroes_the_torque_within_20_ms() {
+    // a 10 ms heartbeat: the watchdog fires at the first poll after 10 ms of silence
+    let desc = arm_rig("127.0.0.1", 0, 1000.0, 10);
+    let (port, emu) = start(desc.clone());
+    let mut m = connect(&desc, port);
+    for _ in 0..20 {
+        m.step(&[5.0, -3.0, 0.0, 0.0], 2).unwrap();
+    }
+    drop(m); // the master falls silent
+    let s = emu.join().unwrap();
+    assert_eq!(s.steps, 20);
+    assert!(
+        s.faults.iter().any(|f| f.contains("master silent")),
+        "{:?}",
+        s.faults
+    );
+    let reaction = s.watchdog_reactions[0];
+    println!("watchdog reaction: {:.3} ms", reaction.as_secs_f64() * 1e3);
+    assert!(reaction >= Duration::from_millis(10), "{reaction:?}");
+    assert!(
+        reaction <= Duration::from_millis(20),
+        "zero torque after {reaction:?}"
+    );
+    assert_eq!(s.last_torques, [0.0, 0.0], "the drive is told zero");
+    assert_eq!(s.runs, 1, "then the silent master is forgotten");
+}
+
+#[test]
+fn torques_are_clamped_by_the_slave_whatever_the_master_sends() {
+    let desc = arm_rig("127.0.0.1", 0, 2.0, 500);
+    let (port, emu) = start(desc.clone());
+    let mut m = connect(&desc, port);
+    for _ in 0..5 {
+        m.step(&[1e6, -1e6, 0.0, 0.0], 2).unwrap();
+    }
+    let s_before_stop = m.step(&[f64::NAN, 1.5, 0.0, 0.0], 2);
+    assert!(s_before_stop.is_ok());
+    m.stop().unwrap();
+    m.deregister().unwrap();
+    let s = emu.join().unwrap();
+    assert_eq!(s.steps, 6);
+    // the last step: NaN -> 0, 1.5 within the limit
+    assert!(s.clamped_inputs >= 10, "{}", s.clamped_inputs);
+    assert!(s.faults.is_empty(), "{:?}", s.faults);
+    let d = desc.variable("u1").unwrap();
+    assert_eq!((d.min, d.max), (Some(-2.0), Some(2.0)));
+}
+
+#[test]
+fn spoofed_commands_are_dropped_and_counted() {
+    let desc = arm_rig("127.0.0.1", 0, 1000.0, 500);
+    let (port, emu) = start(desc.clone());
+    let mut m = connect(&desc, port);
+    let spoof = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    let to = SocketAddrV4::new(Ipv4Addr::LOCALHOST, port);
+    for k in 0..50u16 {
+        let mut payload = Vec::new();
+        for x in [500.0f64, 500.0, 0.0, 0.0] {
+            payload.extend_from_slice(&x.to_le_bytes());
+        }
+        let dat = Pdu::DatInputOutput {
+            pdu_seq_id: 30_000 + k,
+            data_id: 0,
+            payload,
+        };
+        spoof.send_to(&dat.encode(), to).unwrap();
+        let stop = Pdu::StcStop {
+            pdu_seq_id: k,
+            receiver: 0,
+            state_id: State::Running as u8,
+        };
+        spoof.send_to(&stop.encode(), to).unwrap();
+        m.step(&[1.0, 0.5, 0.0, 0.0], 2).unwrap();
+    }
+    assert_eq!(
+        m.slave_state(),
+        State::Running,
+        "the spoofed stops did nothing"
+    );
+    m.stop().unwrap();
+    m.deregister().unwrap();
+    let s = emu.join().unwrap();
+    assert_eq!(s.steps, 50);
+    assert_eq!(s.dropped_foreign, 100);
+}

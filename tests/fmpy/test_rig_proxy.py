@@ -1,0 +1,149 @@
+"""RigProxy.fmu in fmpy: it validates, its ports are the plant's, and against the rig emulator
+(NRT, on loopback) it gives the plant's results exactly. The project's slave descriptions
+validate against the DCP 1.0 schemas (XSD 1.1, with their assertions)."""
+import pathlib
+import re
+import subprocess
+import zipfile
+
+import numpy as np
+import pytest
+import xmlschema
+from fmpy import read_model_description, simulate_fmu
+from fmpy.validation import validate_fmu
+
+from conftest import FMU_DIR, ROOT
+
+SCHEMA_DIR = ROOT / "crates" / "dcp" / "schema"
+
+# Two adjustments to the published schemas, for the validator, both documented in docs/dcp.md:
+# 1. The assertion on the log flags reads, in its second branch,
+#    "(@canProvideLogOnRequest eq false() and ./CapabilityFlags/@canProvideLogOnNotification)",
+#    the attribute node itself as a boolean, which is true whenever it is present: no
+#    description without log support can pass. Its evident intent, "eq false()", is used.
+# 2. xmlschema (3.4 to 4.3 at least) gives xs:boolean attributes the typed value
+#    bool(lexical form) inside assertions, so "false" compares equal to true(). Comparisons
+#    "@a eq true()/false()" become comparisons of the lexical form, which is exact for the
+#    canonical forms "true" and "false" that dcp::dcpx writes.
+LOG_ASSERT_AS_PUBLISHED = ("./CapabilityFlags/@canProvideLogOnRequest eq false() and "
+                           "./CapabilityFlags/@canProvideLogOnNotification)")
+LOG_ASSERT_CORRECTED = ("./CapabilityFlags/@canProvideLogOnRequest eq false() and "
+                        "./CapabilityFlags/@canProvideLogOnNotification eq false())")
+BOOLEAN_COMPARISON = re.compile(r"((?:\./[A-Za-z]+/)?@[A-Za-z]+) eq (true|false)\(\)")
+
+
+@pytest.fixture(scope="session")
+def dcp_schema(tmp_path_factory):
+    d = tmp_path_factory.mktemp("dcp-schema")
+    for f in SCHEMA_DIR.glob("*.xsd"):
+        text = f.read_text()
+        if f.name == "dcpSlaveDescription.xsd":
+            assert LOG_ASSERT_AS_PUBLISHED in text
+            text = text.replace(LOG_ASSERT_AS_PUBLISHED, LOG_ASSERT_CORRECTED)
+        text = BOOLEAN_COMPARISON.sub(r"string(\1) = '\2'", text)
+        (d / f.name).write_text(text)
+    return xmlschema.XMLSchema11(str(d / "dcpSlaveDescription.xsd"))
+
+
+@pytest.fixture(scope="session")
+def proxy_fmu() -> str:
+    path = FMU_DIR / "RigProxy.fmu"
+    assert path.exists(), f"{path} is missing: run `cargo run --release -p fmu-pack` first"
+    return str(path)
+
+
+@pytest.fixture(scope="session")
+def emulator_binary() -> str:
+    path = ROOT / "target" / "release" / "rig-emulator"
+    assert path.exists(), f"{path} is missing: run `cargo build --release -p rig-emulator` first"
+    return str(path)
+
+
+def test_validate_fmu_reports_nothing(proxy_fmu):
+    assert validate_fmu(proxy_fmu) == []
+
+
+def test_the_ports_are_the_plants(proxy_fmu, arm_fmu):
+    def ports(path):
+        md = read_model_description(path)
+        return {(v.name, v.causality, v.variability, v.type, v.unit, v.start)
+                for v in md.modelVariables if not v.name.startswith("rig_")}
+    assert ports(proxy_fmu) == ports(arm_fmu)
+    proxy = read_model_description(proxy_fmu)
+    assert not proxy.coSimulation.canGetAndSetFMUstate
+    extra = sorted(v.name for v in proxy.modelVariables if v.name.startswith("rig_"))
+    assert extra == ["rig_description", "rig_heartbeat_period", "rig_host", "rig_key", "rig_mode",
+                     "rig_port", "rig_reply_timeout", "rig_retries"]
+
+
+def test_the_shipped_slave_description_validates_against_the_dcp_schemas(proxy_fmu, tmp_path,
+                                                                          emulator_binary,
+                                                                          dcp_schema):
+    schema = dcp_schema
+    with zipfile.ZipFile(proxy_fmu) as z:
+        shipped = z.read("resources/RigidFlexibleArmRig.dcpx").decode()
+    schema.validate(shipped)
+    # the emulator's description for other settings validates too
+    out = tmp_path / "emu.dcpx"
+    subprocess.run([emulator_binary, "--write-dcpx", str(out), "--port", "9000",
+                    "--torque-limit", "5", "--heartbeat-ms", "20"], check=True, timeout=30)
+    schema.validate(str(out))
+    # and a broken one does not: the XSD 1.1 assertion that some operating mode is offered
+    broken = re.sub(r"<OpMode>.*?</OpMode>", "<OpMode/>", shipped, flags=re.S)
+    with pytest.raises(xmlschema.XMLSchemaValidationError):
+        schema.validate(broken)
+    # and one through a rewritten boolean comparison: a heartbeat monitor without a heartbeat
+    no_heartbeat = re.sub(r"<Heartbeat>.*?</Heartbeat>", "", shipped, flags=re.S)
+    with pytest.raises(xmlschema.XMLSchemaValidationError):
+        schema.validate(no_heartbeat)
+
+
+def start_emulator(emulator_binary):
+    emu = subprocess.Popen([emulator_binary, "--port", "0", "--max-runs", "1", "--max-seconds", "60"],
+                           stdout=subprocess.PIPE, text=True)
+    first = emu.stdout.readline()
+    port = int(first.strip().rsplit(":", 1)[1])
+    return emu, port
+
+
+def test_against_the_emulator_the_proxy_gives_the_plants_results_exactly(proxy_fmu, arm_fmu,
+                                                                         emulator_binary):
+    start = {"theta1_0": 0.3, "q1_0": 0.002, "n_modes": 2}
+    signals = np.array([(0.0, 0.2, -0.1), (1.0, 0.2, -0.1)],
+                       dtype=[("time", np.float64), ("u1", np.float64), ("u2", np.float64)])
+    outputs = ["theta1", "theta2", "q1", "q2", "w_tip", "strain1", "validity_warning"]
+    plant = simulate_fmu(arm_fmu, stop_time=1.0, output_interval=0.002, step_size=0.002,
+                         start_values=start, input=signals, output=outputs)
+    emu, port = start_emulator(emulator_binary)
+    try:
+        proxy = simulate_fmu(proxy_fmu, stop_time=1.0, output_interval=0.002, step_size=0.002,
+                             start_values={**start, "rig_port": port}, input=signals,
+                             output=outputs)
+    finally:
+        report = emu.communicate(timeout=30)[0]
+    assert "runs 1 steps 500 " in report, report
+    # fmpy's step is next_point - time, which varies by an ulp from step to step; the proxy
+    # carries a step as a whole number of the slave's ticks (DCP has no other way), i.e.
+    # exactly 0.002 s. Hence agreement to rounding here, and bit for bit under the project's
+    # master, whose step is constant (rig/emulator/tests/rig_system.rs).
+    for name in outputs:
+        assert np.allclose(plant[name], proxy[name], rtol=0, atol=1e-12), name
+    assert np.array_equal(plant["theta1"][:20], proxy["theta1"][:20])
+
+
+def test_no_rig_is_an_error_that_names_the_address(proxy_fmu):
+    import socket
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    s.bind(("127.0.0.1", 0))  # a port nobody answers on
+    port = s.getsockname()[1]
+    messages = []
+
+    def logger(*args):
+        messages.append(args[-1].decode() if isinstance(args[-1], bytes) else str(args[-1]))
+    with pytest.raises(Exception):
+        simulate_fmu(proxy_fmu, stop_time=0.1, step_size=0.002,
+                     start_values={"rig_port": port, "rig_retries": 1, "rig_reply_timeout": 0.02},
+                     logger=logger, debug_logging=False)
+    s.close()
+    text = "\n".join(messages)
+    assert f"127.0.0.1:{port}" in text and "STC_register: no answer" in text, text
