@@ -26,6 +26,8 @@ DEFAULT_PLANT = _starts("RigidFlexibleArm.fmu", "plant")
 
 SYSTEMS = ["smc2", "ntsmc2", "fntsmc2", "ifntsmc2", "ifntsmc1", "smc2-limited", "ntsmc2-limited",
            "fntsmc2-limited", "ifntsmc2-limited", "rig-ifntsmc2"]
+# rig variants: RigProxy.fmu in place of the plant, run against the rig emulator
+RIG_SYSTEMS = {"rig-ifntsmc2-proxy": "rig-ifntsmc2"}
 
 
 class _Parameter:
@@ -47,7 +49,7 @@ def test_every_system_source_is_shipped(ssp_dir):
     import pathlib
     sources = {p.name for p in (pathlib.Path(__file__).parents[2] / "systems").iterdir()
                if (p / "SystemStructure.ssd").exists()}
-    assert sources == set(SYSTEMS)
+    assert sources == set(SYSTEMS) | set(RIG_SYSTEMS)
     assert {p.stem for p in ssp_dir.glob("*.ssp")} == sources
 
 
@@ -85,3 +87,29 @@ def test_master_equals_the_fmu2slave_loop(arm_fmu, controller_fmu, cosim_binary,
     reference = fmu_loop(arm_fmu, controller_fmu, 4)
     assert master.shape == reference.shape
     assert (master == reference).all(), np.abs(master - reference).max()
+
+
+@pytest.mark.parametrize("name", sorted(RIG_SYSTEMS))
+def test_rig_variant_validates_and_runs_against_the_emulator_like_its_simulation(ssp_dir, name):
+    import subprocess
+    from conftest import ROOT
+    path = str(ssp_dir / f"{name}.ssp")
+    ssd = read_ssd(path)
+    plant = [c for c in ssd.system.elements if c.name == "plant"][0]
+    assert plant.source.endswith("RigProxy.fmu")
+    sim_path = str(ssp_dir / f"{RIG_SYSTEMS[name]}.ssp")
+    sim = simulate_ssp(sim_path, stop_time=1.0, step_size=0.002, parameter_set=_ParameterSet(read_ssd(sim_path)))
+    emulator = ROOT / "target" / "release" / "rig-emulator"
+    emu = subprocess.Popen([str(emulator), "--port", "0", "--max-runs", "1", "--max-seconds", "60"],
+                           stdout=subprocess.PIPE, text=True)
+    try:
+        port = int(emu.stdout.readline().strip().rsplit(":", 1)[1])
+        params = _ParameterSet(ssd)
+        params.parameters.append(_Parameter("plant.rig_port", port))
+        rig = simulate_ssp(path, stop_time=1.0, step_size=0.002, parameter_set=params)
+    finally:
+        report = emu.communicate(timeout=30)[0]
+    assert "runs 1 steps 500 " in report, report
+    # equal to rounding: fmpy's step sizes vary by an ulp, the proxy's are whole ticks
+    for k in ["plant.theta1", "plant.theta2", "plant.w_tip"]:
+        assert np.allclose(rig[k], sim[k], rtol=0, atol=1e-12), k

@@ -32,7 +32,7 @@ fn each_fmu_library_exports_exactly_the_fmi2_entry_points() {
         .collect();
     expected.sort();
     assert_eq!(expected.len(), 34);
-    for lib in ["rigid_flexible_arm", "ifntsmc"] {
+    for lib in ["rigid_flexible_arm", "ifntsmc", "rig_proxy"] {
         assert_eq!(exported(lib), expected, "lib{lib}.so");
     }
 }
