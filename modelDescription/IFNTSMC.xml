@@ -16,6 +16,7 @@
   <Unit name="m"><BaseUnit m="1"/></Unit>
   <Unit name="m/s"><BaseUnit m="1" s="-1"/></Unit>
   <Unit name="1/s"><BaseUnit s="-1"/></Unit>
+  <Unit name="Hz"><BaseUnit s="-1"/></Unit>
   <Unit name="N/m"><BaseUnit kg="1" s="-2"/></Unit>
   <Unit name="N.s/m"><BaseUnit kg="1" s="-1"/></Unit>
   <Unit name="kg"><BaseUnit kg="1"/></Unit>
@@ -275,46 +276,67 @@
   <ScalarVariable name="law_invalid" valueReference="0" description="the unsaturated torque was not finite at this sample (set to 0)" causality="output" variability="discrete">
     <Boolean/>
   </ScalarVariable>
+  <ScalarVariable name="strain1" valueReference="140" description="measured bending strain at gauge 1 (used when state_source = 1)" causality="input" variability="continuous">
+    <Real min="-1.0" max="1.0" start="0.0"/>
+  </ScalarVariable>
+  <ScalarVariable name="strain2" valueReference="141" description="measured bending strain at gauge 2 (used when state_source = 1)" causality="input" variability="continuous">
+    <Real min="-1.0" max="1.0" start="0.0"/>
+  </ScalarVariable>
+  <ScalarVariable name="state_source" valueReference="7" description="where the state comes from: 0 the state inputs (theta, dtheta, q, dq), 1 the sensors: theta1, theta2 and strain1, strain2 through the state estimator (q by least squares on the nominal mode shapes' curvature at the gauges, rates by a filtered differentiator; the other state inputs are ignored)" causality="parameter" variability="fixed" initial="exact">
+    <Integer min="0" max="1" start="0"/>
+  </ScalarVariable>
+  <ScalarVariable name="thickness" valueReference="142" description="thickness of link 2: strain = thickness / 2 * curvature (the estimator's gauges)" causality="parameter" variability="fixed" initial="exact">
+    <Real unit="m" min="0.000001" max="1.0" start="0.0015"/>
+  </ScalarVariable>
+  <ScalarVariable name="gauge1_x" valueReference="143" description="position of strain gauge 1 along link 2 (the estimator's)" causality="parameter" variability="fixed" initial="exact">
+    <Real unit="m" min="0.0" max="100.0" start="0.02"/>
+  </ScalarVariable>
+  <ScalarVariable name="gauge2_x" valueReference="144" description="position of strain gauge 2 along link 2 (the estimator's)" causality="parameter" variability="fixed" initial="exact">
+    <Real unit="m" min="0.0" max="100.0" start="0.25"/>
+  </ScalarVariable>
+  <ScalarVariable name="cutoff_hz" valueReference="145" description="cut-off of the estimator's differentiator low-pass (keep it below half the sampling rate)" causality="parameter" variability="fixed" initial="exact">
+    <Real unit="Hz" min="0.01" max="100000.0" start="50.0"/>
+  </ScalarVariable>
 </ModelVariables>
 <ModelStructure>
   <Outputs>
-    <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="19" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="20" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="21" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="22" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="23" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="24" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
-    <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14"/>
+    <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 82 83"/>
+    <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 82 83"/>
+    <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 82 83"/>
+    <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 82 83"/>
+    <Unknown index="19" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 82 83"/>
+    <Unknown index="20" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 82 83"/>
+    <Unknown index="21" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 82 83"/>
+    <Unknown index="22" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 82 83"/>
+    <Unknown index="23" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 82 83"/>
+    <Unknown index="24" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 82 83"/>
+    <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 82 83"/>
+    <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 82 83"/>
+    <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 82 83"/>
+    <Unknown index="28" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 82 83"/>
+    <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 82 83"/>
   </Outputs>
   <InitialUnknowns>
-    <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 62 63 64 65 66 67 68 69 70 71 72 74 75 76 77 78 79 80"/>
-    <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 62 63 64 65 66 67 68 69 70 71 72 74 75 76 77 78 79 80"/>
-    <Unknown index="17" dependencies="1 3 9 11 35 40 75 77 79"/>
-    <Unknown index="18" dependencies="2 4 5 6 7 8 10 12 34 36 41 61 65 67 68 74 76 78 79"/>
-    <Unknown index="19" dependencies="1 3 9 11 35 40 50 51 52 53 54 75 77 79"/>
-    <Unknown index="20" dependencies="2 4 5 6 7 8 10 12 34 36 41 50 51 52 53 54 61 65 67 68 74 76 78 79"/>
-    <Unknown index="21" dependencies="1"/>
-    <Unknown index="22" dependencies="2 5 6 34 61 65 67 68 74"/>
+    <Unknown index="15" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 62 63 64 65 66 67 68 69 70 71 72 74 75 76 77 78 79 80 82 83 84 85 86 87 88"/>
+    <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 62 63 64 65 66 67 68 69 70 71 72 74 75 76 77 78 79 80 82 83 84 85 86 87 88"/>
+    <Unknown index="17" dependencies="1 3 9 11 35 40 75 77 79 82 83 84 85 86 87 88"/>
+    <Unknown index="18" dependencies="2 4 5 6 7 8 10 12 34 36 41 61 65 67 68 74 76 78 79 82 83 84 85 86 87 88"/>
+    <Unknown index="19" dependencies="1 3 9 11 35 40 50 51 52 53 54 75 77 79 82 83 84 85 86 87 88"/>
+    <Unknown index="20" dependencies="2 4 5 6 7 8 10 12 34 36 41 50 51 52 53 54 61 65 67 68 74 76 78 79 82 83 84 85 86 87 88"/>
+    <Unknown index="21" dependencies="1 82 83 84 85 86 87 88"/>
+    <Unknown index="22" dependencies="2 5 6 34 61 65 67 68 74 82 83 84 85 86 87 88"/>
     <Unknown index="23" dependencies=""/>
     <Unknown index="24" dependencies=""/>
-    <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 62 63 64 65 66 67 68 69 70 71 72 74 75 76 77 78 79 80"/>
-    <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 62 63 64 65 66 67 68 69 70 71 72 74 75 76 77 78 79 80"/>
-    <Unknown index="27" dependencies="5 6 7 8 42 43 46 47"/>
-    <Unknown index="28" dependencies="5 6 7 8 44 45 48 49"/>
+    <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 62 63 64 65 66 67 68 69 70 71 72 74 75 76 77 78 79 80 82 83 84 85 86 87 88"/>
+    <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 62 63 64 65 66 67 68 69 70 71 72 74 75 76 77 78 79 80 82 83 84 85 86 87 88"/>
+    <Unknown index="27" dependencies="5 6 7 8 42 43 46 47 82 83 84 85 86 87 88"/>
+    <Unknown index="28" dependencies="5 6 7 8 44 45 48 49 82 83 84 85 86 87 88"/>
     <Unknown index="29" dependencies="61 65 67 68 74"/>
     <Unknown index="30" dependencies="10 42 43 44 45 46 47 48 49 60 61 62 63 64 65 66 67 68 69 70 74"/>
     <Unknown index="31" dependencies="9 10 34 35 36 37 38 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
     <Unknown index="32" dependencies="9 10 34 35 36 37 38 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
     <Unknown index="33" dependencies="10 34 50 51 52 53 54 60 61 62 63 64 65 66 67 68 74 79"/>
-    <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 62 63 64 65 66 67 68 69 70 71 72 74 75 76 77 78 79 80"/>
+    <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 62 63 64 65 66 67 68 69 70 71 72 74 75 76 77 78 79 80 82 83 84 85 86 87 88"/>
   </InitialUnknowns>
 </ModelStructure>
 </fmiModelDescription>

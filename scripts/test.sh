@@ -9,6 +9,6 @@ bash scripts/setup.sh
 cargo fmt --all -- --check
 cargo clippy --locked --workspace --all-targets -- -D warnings
 cargo run --locked --release -p fmu-pack
-cargo build --locked --release -p flexarm-cosim -p rig-emulator
+cargo build --locked --release -p flexarm-cosim -p rig-emulator -p rig-slave
 cargo test --locked --workspace
 .venv/bin/python -m pytest -q tests/fmpy

@@ -6,6 +6,7 @@
 
 use crate::arm::{ArmModel, ArmRun, ArmState};
 use crate::control::{ControlInputs, Controller, Memory};
+use crate::estimator::{EstimatorMemory, StateEstimator};
 
 pub struct LoopConfig<'a> {
     /// Communication step (s).
@@ -34,8 +35,26 @@ pub struct Sample {
 /// before anything is allocated.
 pub const MAX_SAMPLES: usize = 2_000_000;
 
+/// The sensor path: the controller sees the state the estimator rebuilds from the encoder
+/// angles and the strains at the gauges (computed from the plant's state as its strain
+/// outputs are), instead of the plant's state.
+pub struct Measured<'a> {
+    pub estimator: &'a StateEstimator,
+    pub thickness: f64,
+    pub gauge_x: [f64; 2],
+}
+
 /// Runs the loop; samples are taken at every t_k (the torque is the one applied from t_k).
 pub fn simulate(c: &Controller, cfg: &LoopConfig) -> Result<Vec<Sample>, String> {
+    simulate_with(c, cfg, None)
+}
+
+/// The loop with the controller on the sensor path (`Measured`) when one is given.
+pub fn simulate_with(
+    c: &Controller,
+    cfg: &LoopConfig,
+    measured: Option<&Measured>,
+) -> Result<Vec<Sample>, String> {
     let n = (cfg.duration / cfg.h).round();
     if !(cfg.h > 0.0 && cfg.h.is_finite() && cfg.duration > 0.0 && n < MAX_SAMPLES as f64) {
         return Err(format!(
@@ -45,12 +64,26 @@ pub fn simulate(c: &Controller, cfg: &LoopConfig) -> Result<Vec<Sample>, String>
     }
     let mut run = ArmRun::new(cfg.plant, cfg.initial, 0.1);
     let mut mem = Memory::default();
+    let mut est_mem = EstimatorMemory::default();
     let steps = n as usize;
     let mut trace = Vec::with_capacity(steps + 1);
     for k in 0..=steps {
         let t = k as f64 * cfg.h;
+        let state = match measured {
+            None => run.state,
+            Some(m) => {
+                let q = run.state.q();
+                let strain = m
+                    .gauge_x
+                    .map(|x| 0.5 * m.thickness * cfg.plant.curvature(x, &q));
+                let theta = [run.state.pos[0], run.state.pos[1]];
+                let (est, next) = m.estimator.estimate(theta, strain, cfg.h, &est_mem);
+                est_mem = next;
+                est
+            }
+        };
         let inp = ControlInputs {
-            state: run.state,
+            state,
             yd: cfg.yd,
             dyd: [0.0; 2],
             ddyd: [0.0; 2],

@@ -25,9 +25,9 @@ DEFAULT_CONTROLLER = _starts("IFNTSMC.fmu", "controller")
 DEFAULT_PLANT = _starts("RigidFlexibleArm.fmu", "plant")
 
 SYSTEMS = ["smc2", "ntsmc2", "fntsmc2", "ifntsmc2", "ifntsmc1", "smc2-limited", "ntsmc2-limited",
-           "fntsmc2-limited", "ifntsmc2-limited", "rig-ifntsmc2"]
+           "fntsmc2-limited", "ifntsmc2-limited", "rig-ifntsmc2", "rig-ifntsmc2-sensors"]
 # rig variants: RigProxy.fmu in place of the plant, run against the rig emulator
-RIG_SYSTEMS = {"rig-ifntsmc2-proxy": "rig-ifntsmc2"}
+RIG_SYSTEMS = {"rig-ifntsmc2-proxy": "rig-ifntsmc2", "rig-ifntsmc2-sensors-proxy": "rig-ifntsmc2-sensors"}
 
 
 class _Parameter:

@@ -18,6 +18,7 @@ use flexarm::control::fuzzy;
 use flexarm::control::law::{ControlInputs, ControlOutput, Controller, Memory};
 use flexarm::control::params::{ControllerParams, Method, Switching};
 use flexarm::control::stability::{check_z, eigenvalues, linearised_closed_loop, pi_b};
+use flexarm::estimator::{EstimatorMemory, EstimatorParams, StateEstimator};
 use fmi2_slave::{Fmi2Model, Logger, ModelResult, StepOutcome};
 use md::vr::{boolean as b, integer as i, real as r};
 use serde::{Deserialize, Serialize};
@@ -46,6 +47,15 @@ pub struct ControllerFmu {
     ddyd: [f64; 2],
     memory: Memory,
     diagnostics: Option<Diagnostics>,
+    /// 0: the state inputs; 1: the sensors through the state estimator.
+    state_source: i32,
+    strain: [f64; 2],
+    sensing: EstimatorParams,
+    estimator_memory: EstimatorMemory,
+    /// The last communication step (the estimator's differentiator needs it).
+    last_h: f64,
+    #[serde(skip)]
+    estimator: Option<StateEstimator>,
     #[serde(skip)]
     controller: Option<Controller>,
     #[serde(skip)]
@@ -104,24 +114,46 @@ impl ControllerFmu {
 
     fn invalidate(&mut self) {
         self.controller = None;
+        self.estimator = None;
         self.cache = None;
         self.diagnostics = None;
     }
 
-    fn inputs(&self) -> ControlInputs {
-        ControlInputs {
-            state: self.state,
+    fn ensure_estimator(&mut self) -> ModelResult<&StateEstimator> {
+        if self.estimator.is_none() {
+            let nominal = ArmModel::new(&self.params.nominal)
+                .map_err(|e| format!("nominal model parameter {e}"))?;
+            let e = StateEstimator::new(&nominal, &self.sensing)
+                .map_err(|e| format!("state estimator (state_source = 1): {e}"))?;
+            self.estimator = Some(e);
+        }
+        Ok(self.estimator.as_ref().expect("built above"))
+    }
+
+    /// The state the law sees, and the estimator's memory after this sample.
+    fn sensed_state(&mut self) -> ModelResult<(ArmState, EstimatorMemory)> {
+        if self.state_source == 0 {
+            return Ok((self.state, self.estimator_memory));
+        }
+        let theta = [self.state.pos[0], self.state.pos[1]];
+        let (strain, h, memory) = (self.strain, self.last_h, self.estimator_memory);
+        Ok(self.ensure_estimator()?.estimate(theta, strain, h, &memory))
+    }
+
+    fn inputs(&mut self) -> ModelResult<ControlInputs> {
+        Ok(ControlInputs {
+            state: self.sensed_state()?.0,
             yd: self.yd,
             dyd: self.dyd,
             ddyd: self.ddyd,
-        }
+        })
     }
 
     fn output(&mut self) -> ModelResult<ControlOutput> {
         if let Some(out) = self.cache {
             return Ok(out);
         }
-        let inputs = self.inputs();
+        let inputs = self.inputs()?;
         let memory = self.memory;
         let out = self.ensure_controller()?.evaluate(&inputs, &memory);
         self.cache = Some(out);
@@ -194,6 +226,16 @@ impl Fmi2Model for ControllerFmu {
             ddyd: [0.0; 2],
             memory: Memory::default(),
             diagnostics: None,
+            state_source: 0,
+            strain: [0.0; 2],
+            sensing: EstimatorParams {
+                thickness: 0.0015,
+                gauge_x: [0.02, 0.25],
+                cutoff_hz: 50.0,
+            },
+            estimator_memory: EstimatorMemory::default(),
+            last_h: 0.0,
+            estimator: None,
             controller: None,
             cache: None,
         }
@@ -207,6 +249,24 @@ impl Fmi2Model for ControllerFmu {
             return Ok(());
         }
         match vr {
+            r::STRAIN1 => self.strain[0] = x,
+            r::STRAIN2 => self.strain[1] = x,
+            r::THICKNESS => {
+                self.sensing.thickness = x;
+                self.invalidate();
+            }
+            r::GAUGE1_X => {
+                self.sensing.gauge_x[0] = x;
+                self.invalidate();
+            }
+            r::GAUGE2_X => {
+                self.sensing.gauge_x[1] = x;
+                self.invalidate();
+            }
+            r::CUTOFF_HZ => {
+                self.sensing.cutoff_hz = x;
+                self.invalidate();
+            }
             r::DTHETA1 => self.state.vel[0] = x,
             r::DTHETA2 => self.state.vel[1] = x,
             r::DQ1 => self.state.vel[2] = x,
@@ -280,6 +340,12 @@ impl Fmi2Model for ControllerFmu {
         let p = &self.params;
         let n = &p.nominal;
         let direct = match vr {
+            r::STRAIN1 => Some(self.strain[0]),
+            r::STRAIN2 => Some(self.strain[1]),
+            r::THICKNESS => Some(self.sensing.thickness),
+            r::GAUGE1_X => Some(self.sensing.gauge_x[0]),
+            r::GAUGE2_X => Some(self.sensing.gauge_x[1]),
+            r::CUTOFF_HZ => Some(self.sensing.cutoff_hz),
             r::THETA1 => Some(self.state.pos[0]),
             r::THETA2 => Some(self.state.pos[1]),
             r::Q1 => Some(self.state.pos[2]),
@@ -384,6 +450,7 @@ impl Fmi2Model for ControllerFmu {
                 p.method = Method::from_index(x).ok_or_else(|| format!("method {x} is not 1..4"))?
             }
             i::SWITCHING => self.switching_index = x,
+            i::STATE_SOURCE => self.state_source = x,
             _ => return Err(format!("value reference {vr} is not settable")),
         }
         self.invalidate();
@@ -400,6 +467,7 @@ impl Fmi2Model for ControllerFmu {
             i::V2 => p.v[1],
             i::METHOD => p.method as i32,
             i::SWITCHING => self.switching_index,
+            i::STATE_SOURCE => self.state_source,
             _ => return Err(format!("value reference {vr} has no getter")),
         })
     }
@@ -412,7 +480,11 @@ impl Fmi2Model for ControllerFmu {
     }
 
     fn enter_initialization(&mut self, _start_time: f64, _log: &Logger) -> ModelResult<()> {
-        self.ensure_controller().map(|_| ())
+        self.ensure_controller()?;
+        if self.state_source == 1 {
+            self.ensure_estimator()?;
+        }
+        Ok(())
     }
 
     fn exit_initialization(&mut self, log: &Logger) -> ModelResult<()> {
@@ -435,6 +507,8 @@ impl Fmi2Model for ControllerFmu {
 
     fn do_step(&mut self, _t: f64, h: f64, log: &Logger) -> ModelResult<StepOutcome> {
         let out = self.output()?;
+        self.estimator_memory = self.sensed_state()?.1;
+        self.last_h = h;
         self.memory = Controller::commit(&out, h);
         self.cache = None;
         if out.invalid {
@@ -451,6 +525,7 @@ impl Fmi2Model for ControllerFmu {
         // Rebuilt on demand (ensure_controller), so a state taken with a pending parameter
         // that initialisation would refuse restores as it does through fmi2SetFMUstate.
         self.controller = None;
+        self.estimator = None;
         self.cache = None;
         Ok(())
     }

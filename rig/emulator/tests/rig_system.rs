@@ -300,3 +300,40 @@ fn the_authenticated_mode_is_bit_for_bit_and_a_wrong_key_is_named() {
     let _ = child.kill();
     let _ = child.wait();
 }
+
+#[test]
+fn the_rig_system_on_sensors_equals_its_simulation_bit_for_bit() {
+    // rig-ifntsmc2-sensors-proxy: the controller sees only encoder angles and strains
+    let ssd = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../systems/rig-ifntsmc2-sensors-proxy/SystemStructure.ssd"),
+    )
+    .unwrap();
+    for fed in ["theta1", "theta2", "strain1", "strain2"] {
+        assert!(ssd.contains(&format!(
+            "startConnector=\"{fed}\" endElement=\"controller\""
+        )));
+    }
+    for unmeasured in ["dtheta1", "q1", "dq1"] {
+        assert!(
+            !ssd.contains(&format!("startConnector=\"{unmeasured}\"")),
+            "{unmeasured}"
+        );
+    }
+    let dir = out_dir("rig-sensors");
+    let sim = simulate("rig-ifntsmc2-sensors", &dir, "sim", &[]);
+    assert!(sim.ok, "{}", sim.stderr);
+    let (child, port, out) = emulator(&[]);
+    let rig = simulate(
+        "rig-ifntsmc2-sensors-proxy",
+        &dir,
+        "rig",
+        &[format!("--set=plant.rig_port={port}")],
+    );
+    assert!(rig.ok, "{}\n{}", rig.stderr, rig.log);
+    assert!(
+        rig.csv == sim.csv,
+        "the rig system on sensors differs from its simulation"
+    );
+    emulator_report(child, out);
+}

@@ -64,11 +64,10 @@ fn description() -> SlaveDescription {
     }
 }
 
-/// The static library next to the test binary's directory (target/<profile>/).
+/// The release static library, as a rig program links it (scripts/test.sh builds it with
+/// `cargo build --release -p rig-slave` before the tests).
 fn static_lib() -> PathBuf {
-    let exe = std::env::current_exe().unwrap();
-    let profile_dir = exe.parent().unwrap().parent().unwrap();
-    profile_dir.join("librig_slave.a")
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/release/librig_slave.a")
 }
 
 #[test]
@@ -77,7 +76,11 @@ fn the_c_example_serves_a_run() {
     std::fs::create_dir_all(&dir).unwrap();
     let exe = dir.join("motor_rig");
     let lib = static_lib();
-    assert!(lib.exists(), "{} not built", lib.display());
+    assert!(
+        lib.exists(),
+        "{} is missing: run `cargo build --release -p rig-slave` first",
+        lib.display()
+    );
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/c/motor_rig.c");
     let status = Command::new("cc")
         .args([
