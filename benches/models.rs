@@ -1,5 +1,5 @@
-//! The models without FMI: one RK4 communication step of the arm (2 ms, every n_modes) and one
-//! evaluation of the control law per method. `bash scripts/bench.sh` runs every benchmark and
+//! The models without FMI: one RK4 communication step of the arm (2 ms, every n_modes), one
+//! evaluation of the control law per method, and one update of the state estimator. `bash scripts/bench.sh` runs every benchmark and
 //! prints the figures side by side.
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -53,5 +53,35 @@ fn controller_evaluation(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, plant_step, controller_evaluation);
+fn estimator_update(c: &mut Criterion) {
+    use flexarm::estimator::{EstimatorMemory, EstimatorParams, StateEstimator};
+    let model = ArmModel::new(&ArmParams::set_a()).unwrap();
+    let est = StateEstimator::new(
+        &model,
+        &EstimatorParams {
+            thickness: 0.0015,
+            gauge_x: [0.02, 0.25],
+            cutoff_hz: 50.0,
+        },
+    )
+    .unwrap();
+    let (_, mem) = est.estimate(
+        [0.1, 0.2],
+        [1e-4, -2e-5],
+        0.002,
+        &EstimatorMemory::default(),
+    );
+    c.bench_function("core/state estimator update", |b| {
+        b.iter(|| {
+            est.estimate(
+                black_box([0.1002, 0.2001]),
+                black_box([1.01e-4, -2.1e-5]),
+                0.002,
+                black_box(&mem),
+            )
+        })
+    });
+}
+
+criterion_group!(benches, plant_step, controller_evaluation, estimator_update);
 criterion_main!(benches);

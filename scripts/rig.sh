@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The rig variant of the paper's step, end to end on loopback: builds and packs everything,
-# starts the rig emulator, runs systems/rig-ifntsmc2-proxy (RigProxy.fmu in place of the
-# plant, over DCP/UDP) and systems/rig-ifntsmc2 (the simulation variant), stops the
-# emulator, and prints the same figures table for both, whether the two agree bit for bit,
-# and the link's report (round trip, jitter, resends).
+# starts the rig emulator, runs systems/rig-ifntsmc2-sensors-proxy (RigProxy.fmu in place of
+# the plant, over DCP/UDP; the controller on encoder angles and strains only) and
+# systems/rig-ifntsmc2-sensors (its simulation variant), stops the emulator, and prints the
+# same figures table for both, whether the two agree bit for bit, and the link's report
+# (round trip, jitter, resends). SYSTEM=rig-ifntsmc2 runs the full-state pair instead.
 #
 #   bash scripts/rig.sh            NRT: lock-step, deterministic (equal to the simulation)
 #   bash scripts/rig.sh srt        SRT: the emulator on its own 2 ms clock, the proxy paced
@@ -20,6 +21,7 @@ case "$mode" in
   *) echo "rig.sh: mode must be nrt or srt, not $mode" >&2; exit 2 ;;
 esac
 duration="${DURATION:-5}"
+system="${SYSTEM:-rig-ifntsmc2-sensors}"
 bash scripts/setup.sh
 echo "rig: building the FMUs, the master and the emulator (release)"
 cargo run --locked --release -q -p fmu-pack -- --quiet
@@ -39,10 +41,10 @@ for _ in $(seq 1 100); do
 done
 [ -n "$port" ] || { echo "rig.sh: the emulator did not start:" >&2; cat "$emu_log" >&2; exit 1; }
 echo "rig: emulator on 127.0.0.1:$port"
-target/release/flexarm-cosim simulate target/ssp/rig-ifntsmc2.ssp --stop "$duration" \
+target/release/flexarm-cosim simulate "target/ssp/$system.ssp" --stop "$duration" \
   --variables "$vars" --out "$out/simulation.csv" >/dev/null
 status=0
-target/release/flexarm-cosim simulate target/ssp/rig-ifntsmc2-proxy.ssp --stop "$duration" \
+target/release/flexarm-cosim simulate "target/ssp/$system-proxy.ssp" --stop "$duration" \
   --variables "$vars" --set "plant.rig_port=$port" --set "plant.rig_mode=$mode_id" \
   --out "$out/rig-$mode.csv" || status=$?
 wait $emu || true

@@ -132,18 +132,22 @@ def test_against_the_emulator_the_proxy_gives_the_plants_results_exactly(proxy_f
 
 
 def test_no_rig_is_an_error_that_names_the_address(proxy_fmu):
+    # In a child process: fmpy keeps a process-wide pointer to the last custom logger and does
+    # not free an instance whose initialisation failed, so a failing simulate_fmu with a
+    # logger would leave the next FMU of this process logging through a freed callback.
     import socket
+    import sys
     s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     s.bind(("127.0.0.1", 0))  # a port nobody answers on
     port = s.getsockname()[1]
-    messages = []
-
-    def logger(*args):
-        messages.append(args[-1].decode() if isinstance(args[-1], bytes) else str(args[-1]))
-    with pytest.raises(Exception):
-        simulate_fmu(proxy_fmu, stop_time=0.1, step_size=0.002,
-                     start_values={"rig_port": port, "rig_retries": 1, "rig_reply_timeout": 0.02},
-                     logger=logger, debug_logging=False)
+    code = (
+        "from fmpy import simulate_fmu\n"
+        f"simulate_fmu({proxy_fmu!r}, stop_time=0.1, step_size=0.002, "
+        f"start_values={{'rig_port': {port}, 'rig_retries': 1, 'rig_reply_timeout': 0.02}})\n"
+    )
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     s.close()
-    text = "\n".join(messages)
+    assert run.returncode != 0, "the run must fail"
+    text = run.stdout + run.stderr
     assert f"127.0.0.1:{port}" in text and "STC_register: no answer" in text, text
+    assert "fmi2ExitInitializationMode" in text, text

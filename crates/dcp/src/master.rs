@@ -11,13 +11,16 @@
 //!   PDU was lost) sends the inputs again and then the step; outputs that did not arrive are
 //!   asked again by resending the same STC_send_outputs.
 //!
-//! Datagrams from anyone but the slave's address are dropped and counted.
+//! Datagrams from anyone but the slave's address are dropped and counted. The master keeps
+//! its view of the slave's state and consults the slave's state table (`slave_state`) before
+//! every STC request: one the slave would refuse is not sent (`LinkError::NotAllowed`).
 
 use crate::auth::{AuthCounters, Authenticator, Direction};
 use crate::dcpx::{Causality, SlaveDescription};
 use crate::ids::{DataType, ErrorCode, OpMode, Scope, State, TransportProtocol};
 use crate::payload;
 use crate::pdu::{Ipv4Endpoint, Pdu};
+use crate::slave_state;
 use crate::udp::{pdu_buffer, recv_within};
 use std::net::{SocketAddrV4, UdpSocket};
 use std::time::{Duration, Instant};
@@ -71,6 +74,13 @@ pub enum LinkError {
         expected: State,
         actual: State,
     },
+    /// The slave's state table does not allow this request in the slave's current state (not
+    /// sent).
+    NotAllowed {
+        request: String,
+        state: State,
+        op_mode: OpMode,
+    },
     Io(String),
     /// A configuration the master cannot carry out (names the variable or setting).
     Config(String),
@@ -105,6 +115,14 @@ impl std::fmt::Display for LinkError {
             LinkError::SlaveState { expected, actual } => {
                 write!(f, "the slave is in state {actual:?}, expected {expected:?}")
             }
+            LinkError::NotAllowed {
+                request,
+                state,
+                op_mode,
+            } => write!(
+                f,
+                "{request} is not allowed in state {state:?} ({op_mode:?}) by the slave state machine (DCP 1.0 section 3.2.5); not sent"
+            ),
             LinkError::Io(e) => write!(f, "socket: {e}"),
             LinkError::Config(e) => write!(f, "configuration: {e}"),
         }
@@ -594,6 +612,19 @@ impl Master {
     /// An STC request built for the current sequence id and slave state; a stale state id is
     /// corrected once after asking the slave.
     fn stc(&mut self, name: &str, build: impl Fn(u16, u8) -> Pdu) -> Result<(), LinkError> {
+        // the slave's state table decides what may be sent: a request it would refuse is not
+        // sent (after asking the state once, in case our view is stale)
+        let type_id = build(0, 0).type_id();
+        if slave_state::on_request(self.state, type_id, self.s.op_mode).is_err() {
+            self.poll_state()?;
+            if slave_state::on_request(self.state, type_id, self.s.op_mode).is_err() {
+                return Err(LinkError::NotAllowed {
+                    request: name.to_string(),
+                    state: self.state,
+                    op_mode: self.s.op_mode,
+                });
+            }
+        }
         for attempt in 0..2 {
             let bytes = build(self.seq, self.state as u8).encode();
             match self.exchange_request(name, &bytes) {

@@ -425,3 +425,28 @@ fn a_master_without_the_key_is_not_heard() {
         "3 plain + 3 wrongly keyed registrations, all dropped"
     );
 }
+
+#[test]
+fn the_master_does_not_send_what_the_state_table_forbids() {
+    let (port, slave) = spawn_slave(Faults::none(), Duration::from_secs(2));
+    let desc = description(port);
+    let mut m = Master::connect(settings(port), &desc, &binding(1.0)).unwrap();
+    // CONFIGURED: STC_do_step is not allowed before the run
+    let e = m.step(&[1.0], 2).unwrap_err();
+    assert!(
+        matches!(&e, LinkError::NotAllowed { request, state: State::Configured, .. } if request == "STC_do_step"),
+        "{e}"
+    );
+    assert!(e.to_string().contains("section 3.2.5"), "{e}");
+    m.initialize(&[0.0]).unwrap();
+    m.run(0).unwrap();
+    assert_eq!(run_steps(&mut m, 3).unwrap(), expected(3, 1.0));
+    m.stop().unwrap();
+    m.deregister().unwrap();
+    drop(m);
+    let (_, counters, _) = slave.join().unwrap();
+    assert_eq!(
+        counters.refused, 0,
+        "nothing was refused: the master did not send it"
+    );
+}
