@@ -33,3 +33,17 @@ def ssp_dir() -> pathlib.Path:
     path = ROOT / "target" / "ssp"
     assert (path / "ifntsmc2.ssp").exists(), f"{path} has no systems: run `cargo run --release -p fmu-pack` first"
     return path
+
+
+@pytest.fixture(scope="session")
+def proxy_fmu() -> str:
+    path = FMU_DIR / "RigProxy.fmu"
+    assert path.exists(), f"{path} is missing: run `cargo run --release -p fmu-pack` first"
+    return str(path)
+
+
+@pytest.fixture(scope="session")
+def emulator_binary() -> str:
+    path = ROOT / "target" / "release" / "rig-emulator"
+    assert path.exists(), f"{path} is missing: run `cargo build --release -p rig-emulator` first"
+    return str(path)

@@ -12,7 +12,7 @@ import xmlschema
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
-from conftest import FMU_DIR, ROOT
+from conftest import ROOT
 
 SCHEMA_DIR = ROOT / "crates" / "dcp" / "schema"
 
@@ -43,20 +43,6 @@ def dcp_schema(tmp_path_factory):
         text = BOOLEAN_COMPARISON.sub(r"string(\1) = '\2'", text)
         (d / f.name).write_text(text)
     return xmlschema.XMLSchema11(str(d / "dcpSlaveDescription.xsd"))
-
-
-@pytest.fixture(scope="session")
-def proxy_fmu() -> str:
-    path = FMU_DIR / "RigProxy.fmu"
-    assert path.exists(), f"{path} is missing: run `cargo run --release -p fmu-pack` first"
-    return str(path)
-
-
-@pytest.fixture(scope="session")
-def emulator_binary() -> str:
-    path = ROOT / "target" / "release" / "rig-emulator"
-    assert path.exists(), f"{path} is missing: run `cargo build --release -p rig-emulator` first"
-    return str(path)
 
 
 def test_validate_fmu_reports_nothing(proxy_fmu):

@@ -90,17 +90,16 @@ def test_master_equals_the_fmu2slave_loop(arm_fmu, controller_fmu, cosim_binary,
 
 
 @pytest.mark.parametrize("name", sorted(RIG_SYSTEMS))
-def test_rig_variant_validates_and_runs_against_the_emulator_like_its_simulation(ssp_dir, name):
+def test_rig_variant_validates_and_runs_against_the_emulator_like_its_simulation(ssp_dir, name,
+                                                                               emulator_binary):
     import subprocess
-    from conftest import ROOT
     path = str(ssp_dir / f"{name}.ssp")
     ssd = read_ssd(path)
     plant = [c for c in ssd.system.elements if c.name == "plant"][0]
     assert plant.source.endswith("RigProxy.fmu")
     sim_path = str(ssp_dir / f"{RIG_SYSTEMS[name]}.ssp")
     sim = simulate_ssp(sim_path, stop_time=1.0, step_size=0.002, parameter_set=_ParameterSet(read_ssd(sim_path)))
-    emulator = ROOT / "target" / "release" / "rig-emulator"
-    emu = subprocess.Popen([str(emulator), "--port", "0", "--max-runs", "1", "--max-seconds", "60"],
+    emu = subprocess.Popen([emulator_binary, "--port", "0", "--max-runs", "1", "--max-seconds", "60"],
                            stdout=subprocess.PIPE, text=True)
     try:
         port = int(emu.stdout.readline().strip().rsplit(":", 1)[1])

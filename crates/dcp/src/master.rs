@@ -46,6 +46,30 @@ pub struct MasterSettings {
     pub key: Option<Vec<u8>>,
 }
 
+impl MasterSettings {
+    /// Settings for the slave at `slave` (control and data on one port), NRT, with the
+    /// project's defaults: 1/1000 s ticks, 2 per step (the 2 ms step), 50 ms per reply, 10
+    /// resends, plain DCP; bound to 127.0.0.1 for a loopback slave, else to every address.
+    pub fn new(slave: SocketAddrV4) -> Self {
+        let bind_ip = if slave.ip().is_loopback() {
+            std::net::Ipv4Addr::LOCALHOST
+        } else {
+            std::net::Ipv4Addr::UNSPECIFIED
+        };
+        MasterSettings {
+            slave,
+            slave_data_port: slave.port(),
+            bind: SocketAddrV4::new(bind_ip, 0),
+            op_mode: OpMode::Nrt,
+            time_res: (1, 1000),
+            steps: 2,
+            reply_timeout: Duration::from_millis(50),
+            retries: 10,
+            key: None,
+        }
+    }
+}
+
 /// Which slave variables the master exchanges: value references with their types, in the
 /// order of the values passed to and returned from `step`.
 #[derive(Clone, Debug, Default)]

@@ -100,15 +100,9 @@ fn spawn_slave(
 
 fn settings(port: u16) -> MasterSettings {
     MasterSettings {
-        slave: SocketAddrV4::new(Ipv4Addr::LOCALHOST, port),
-        slave_data_port: port,
-        bind: SocketAddrV4::new(Ipv4Addr::LOCALHOST, 0),
-        op_mode: OpMode::Nrt,
-        time_res: (1, 1000),
-        steps: 2,
         reply_timeout: Duration::from_millis(30),
         retries: 8,
-        key: None,
+        ..MasterSettings::new(SocketAddrV4::new(Ipv4Addr::LOCALHOST, port))
     }
 }
 

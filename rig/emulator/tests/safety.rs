@@ -6,7 +6,7 @@
 use dcp::dcpx::Causality;
 use dcp::master::{Binding, Master, MasterSettings};
 use dcp::udp::Faults;
-use dcp::{OpMode, Pdu, SlaveDescription, State};
+use dcp::{Pdu, SlaveDescription, State};
 use rig_emulator::description::{arm_rig, shipped};
 use rig_emulator::sensors::SensorModel;
 use rig_emulator::{Emulator, EmulatorConfig, Summary};
@@ -42,17 +42,7 @@ fn start(desc: SlaveDescription) -> (u16, JoinHandle<Summary>) {
 }
 
 fn connect(desc: &SlaveDescription, port: u16) -> Master {
-    let settings = MasterSettings {
-        slave: SocketAddrV4::new(Ipv4Addr::LOCALHOST, port),
-        slave_data_port: port,
-        bind: SocketAddrV4::new(Ipv4Addr::LOCALHOST, 0),
-        op_mode: OpMode::Nrt,
-        time_res: (1, 1000),
-        steps: 2,
-        reply_timeout: Duration::from_millis(50),
-        retries: 10,
-        key: None,
-    };
+    let settings = MasterSettings::new(SocketAddrV4::new(Ipv4Addr::LOCALHOST, port));
     let of = |c: Causality| -> Vec<_> {
         desc.variables
             .iter()

@@ -10,7 +10,6 @@ use std::io::{BufRead, BufReader};
 use std::net::{Ipv4Addr, SocketAddrV4};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
-use std::time::Duration;
 
 fn generated_header() -> PathBuf {
     Path::new(env!("OUT_DIR")).join("rig_slave.h")
@@ -114,17 +113,7 @@ fn the_c_example_serves_a_run() {
     let first = lines.next().unwrap().unwrap();
     let port: u16 = first.strip_prefix("port ").unwrap().parse().unwrap();
 
-    let settings = MasterSettings {
-        slave: SocketAddrV4::new(Ipv4Addr::LOCALHOST, port),
-        slave_data_port: port,
-        bind: SocketAddrV4::new(Ipv4Addr::LOCALHOST, 0),
-        op_mode: OpMode::Nrt,
-        time_res: (1, 1000),
-        steps: 2,
-        reply_timeout: Duration::from_millis(50),
-        retries: 10,
-        key: None,
-    };
+    let settings = MasterSettings::new(SocketAddrV4::new(Ipv4Addr::LOCALHOST, port));
     let binding = Binding {
         inputs: vec![(1, DataType::Float64)],
         outputs: vec![
