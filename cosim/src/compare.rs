@@ -84,7 +84,7 @@ pub struct CompareArgs {
     pub duration: f64,
 }
 
-fn read_series(name: &str, path: &std::path::Path) -> Result<Series> {
+pub fn read_series(name: &str, path: &std::path::Path) -> Result<Series> {
     let mut r =
         csv::Reader::from_path(path).with_context(|| format!("cannot read {}", path.display()))?;
     let header: Vec<String> = r.headers()?.iter().map(str::to_string).collect();

@@ -16,5 +16,6 @@ pub mod plots;
 pub mod pulse;
 pub mod simulate;
 pub mod ssp;
+pub mod sweep;
 pub mod system;
 pub mod tune;

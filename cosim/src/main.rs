@@ -3,7 +3,7 @@
 //! procedure) and `pulse` (the plant FMU under a torque pulse) are the helpers.
 
 use clap::{Parser, Subcommand};
-use flexarm_cosim::{compare, in_process, pulse, simulate, tune};
+use flexarm_cosim::{compare, in_process, pulse, simulate, sweep, tune};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -31,6 +31,11 @@ enum Command {
     Tune(tune::TuneArgs),
     /// Print the comparison's figures table for recorded step runs (CSV files).
     Table(compare::TableArgs),
+    /// Run a system over a grid and a seeded random sample of parameters (a TOML spec), one
+    /// row of metrics per case; --jobs N in parallel processes, --shard i/N for clusters.
+    Sweep(sweep::SweepArgs),
+    /// Join the shard tables of a sweep into the table an unsharded run writes.
+    Merge(sweep::MergeArgs),
 }
 
 fn main() -> ExitCode {
@@ -43,6 +48,8 @@ fn main() -> ExitCode {
         Command::Loop(args) => in_process::run(&args),
         Command::Tune(args) => tune::run(&args),
         Command::Table(args) => compare::table_cli(&args),
+        Command::Sweep(args) => sweep::run_cli(&args),
+        Command::Merge(args) => sweep::merge_cli(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -53,7 +53,7 @@ pub struct SimulateArgs {
 
 /// Applies one --set: the component and variable must exist, the variable must be a
 /// parameter, the value must parse as its type.
-fn apply_set(system: &mut System, item: &str) -> Result<()> {
+pub fn apply_set(system: &mut System, item: &str) -> Result<()> {
     use crate::model_info::VarType;
     use crate::ssp::Value;
     let (lhs, value) = item

@@ -1,0 +1,143 @@
+//! `flexarm-cosim sweep` and `merge` end to end on a shipped system: one process, two jobs,
+//! and four shards run as separate processes then merged give the same table byte for byte;
+//! each case gets its own parameters; a case that fails is a row naming the error.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn ssp(name: &str) -> PathBuf {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../target/ssp/{name}.ssp"));
+    assert!(
+        p.exists(),
+        "{} is missing: run `cargo run --release -p fmu-pack` first",
+        p.display()
+    );
+    p.canonicalize().unwrap()
+}
+
+fn cosim(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_flexarm-cosim"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+fn write_spec(dir: &Path, extra: &str) -> PathBuf {
+    std::fs::create_dir_all(dir).unwrap();
+    let spec = dir.join("spec.toml");
+    std::fs::write(
+        &spec,
+        format!(
+            "system = {:?}\nstop = 0.4\nsamples = 2\nseed = 3\n[[grid]]\nname = \"controller.ks1\"\nvalues = [60.0, 80.0, 100.0]\n[[random]]\nname = \"controller.eps\"\nmin = 0.005\nmax = 0.02\n{extra}",
+            ssp("smc2").display().to_string()
+        ),
+    )
+    .unwrap();
+    spec
+}
+
+fn dir(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_TARGET_TMPDIR")).join(name)
+}
+
+#[test]
+fn jobs_and_shards_give_the_table_of_one_process() {
+    let d = dir("sweep");
+    let spec = write_spec(&d, "");
+    let s = spec.to_str().unwrap();
+    let one = d.join("one");
+    let (ok, out, err) = cosim(&["sweep", s, "--out", one.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    assert!(out.contains("6 cases (0 failed)"), "{out}");
+    let table = std::fs::read_to_string(one.join("sweep.csv")).unwrap();
+    let lines: Vec<&str> = table.lines().collect();
+    assert_eq!(lines.len(), 7);
+    assert!(
+        lines[0].starts_with("case,controller.ks1,controller.eps,settle1,"),
+        "{}",
+        lines[0]
+    );
+    // each case ran with its own parameters: the grid value is in its row, and the figures
+    // differ between cases
+    let col = |l: &str, k: usize| l.split(',').nth(k).unwrap().to_string();
+    assert_eq!(col(lines[1], 1), "60.0");
+    assert_eq!(col(lines[6], 1), "100.0");
+    let rms: std::collections::HashSet<String> = lines[1..].iter().map(|l| col(l, 7)).collect();
+    assert_eq!(rms.len(), 6, "every case is its own run: {table}");
+
+    let two = d.join("two");
+    let (ok, _, err) = cosim(&["sweep", s, "--out", two.to_str().unwrap(), "--jobs", "2"]);
+    assert!(ok, "{err}");
+    assert_eq!(
+        std::fs::read_to_string(two.join("sweep.csv")).unwrap(),
+        table
+    );
+
+    let shards = d.join("shards");
+    let mut parts = Vec::new();
+    for i in 1..=4 {
+        let (ok, _, err) = cosim(&[
+            "sweep",
+            s,
+            "--out",
+            shards.to_str().unwrap(),
+            "--shard",
+            &format!("{i}/4"),
+        ]);
+        assert!(ok, "{err}");
+        parts.push(shards.join(format!("shard-{i}-of-4.csv")));
+    }
+    let merged = shards.join("merged.csv");
+    let mut args = vec!["merge".to_string()];
+    args.extend(parts.iter().map(|p| p.display().to_string()));
+    args.extend(["--out".to_string(), merged.display().to_string()]);
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let (ok, _, err) = cosim(&args);
+    assert!(ok, "{err}");
+    assert_eq!(std::fs::read_to_string(merged).unwrap(), table);
+}
+
+#[test]
+fn a_failing_case_is_a_row_with_its_error_and_a_bad_spec_is_named() {
+    let d = dir("sweep-errors");
+    std::fs::create_dir_all(&d).unwrap();
+    let spec = d.join("bad-name.toml");
+    std::fs::write(
+        &spec,
+        format!(
+            "system = {:?}\nstop = 0.1\n[[grid]]\nname = \"controller.no_such\"\nvalues = [1.0]\n",
+            ssp("smc2").display().to_string()
+        ),
+    )
+    .unwrap();
+    let out_dir = d.join("out");
+    let (ok, out, err) = cosim(&[
+        "sweep",
+        spec.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(out.contains("1 cases (1 failed)"), "{out}");
+    let table = std::fs::read_to_string(out_dir.join("sweep.csv")).unwrap();
+    assert!(
+        table.contains("controller has no variable no_such"),
+        "{table}"
+    );
+    let bad = d.join("bad.toml");
+    std::fs::write(&bad, "system = \"x.ssp\"\nsamples = 0\n").unwrap();
+    let (ok, _, err) = cosim(&[
+        "sweep",
+        bad.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(!ok && err.contains("samples must be at least 1"), "{err}");
+    let (ok, _, err) = cosim(&["sweep", spec.to_str().unwrap(), "--shard", "3/2"]);
+    assert!(!ok && err.contains("1 <= i <= N"), "{err}");
+}
