@@ -141,3 +141,78 @@ fn a_failing_case_is_a_row_with_its_error_and_a_bad_spec_is_named() {
     let (ok, _, err) = cosim(&["sweep", spec.to_str().unwrap(), "--shard", "3/2"]);
     assert!(!ok && err.contains("1 <= i <= N"), "{err}");
 }
+
+/// The cluster scripts run as plain processes, with the variables the schedulers set.
+#[test]
+fn the_slurm_and_kubernetes_entry_points_run_shards_that_merge_to_one_table() {
+    let d = dir("sweep-cluster");
+    let spec = write_spec(&d, "");
+    let s = spec.to_str().unwrap();
+    let one = d.join("one");
+    let (ok, _, err) = cosim(&["sweep", s, "--out", one.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    let table = std::fs::read_to_string(one.join("sweep.csv")).unwrap();
+    let deploy = Path::new(env!("CARGO_MANIFEST_DIR")).join("../deploy");
+    type Vars = fn(usize) -> Vec<(&'static str, String)>;
+    let slurm: Vars = |i| {
+        vec![
+            ("SLURM_ARRAY_TASK_ID", (i + 1).to_string()),
+            ("SLURM_ARRAY_TASK_COUNT", "3".to_string()),
+        ]
+    };
+    let k8s: Vars = |i| {
+        vec![
+            ("JOB_COMPLETION_INDEX", i.to_string()),
+            ("SWEEP_SHARDS", "3".to_string()),
+        ]
+    };
+    for (script, out, vars) in [
+        ("sweep-slurm.sh", d.join("slurm"), slurm),
+        ("sweep-k8s-entry.sh", d.join("k8s"), k8s),
+    ] {
+        for i in 0..3 {
+            let mut c = Command::new("bash");
+            c.arg(deploy.join(script))
+                .env("FLEXARM_COSIM", env!("CARGO_BIN_EXE_flexarm-cosim"))
+                .env("SWEEP_SPEC", s)
+                .env("SWEEP_OUT", &out);
+            if script == "sweep-slurm.sh" {
+                c.arg(s).arg(&out);
+            }
+            for (k, v) in vars(i) {
+                c.env(k, v);
+            }
+            let o = c.output().unwrap();
+            assert!(
+                o.status.success(),
+                "{script} {i}: {}",
+                String::from_utf8_lossy(&o.stderr)
+            );
+        }
+        let merged = out.join("sweep.csv");
+        let parts: Vec<String> = (1..=3)
+            .map(|i| {
+                out.join(format!("shard-{i}-of-3.csv"))
+                    .display()
+                    .to_string()
+            })
+            .collect();
+        let mut args = vec!["merge".to_string()];
+        args.extend(parts);
+        args.extend(["--out".to_string(), merged.display().to_string()]);
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let (ok, _, err) = cosim(&args);
+        assert!(ok, "{err}");
+        assert_eq!(std::fs::read_to_string(merged).unwrap(), table, "{script}");
+    }
+    // outside a scheduler the scripts say what is missing
+    let o = Command::new("bash")
+        .arg(deploy.join("sweep-slurm.sh"))
+        .args([s, "x"])
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .output()
+        .unwrap();
+    assert!(
+        !o.status.success() && String::from_utf8_lossy(&o.stderr).contains("SLURM_ARRAY_TASK_ID")
+    );
+}
