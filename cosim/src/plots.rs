@@ -105,3 +105,69 @@ pub fn overlay(path: &Path, title: &str, runs: &[&Series]) -> Result<()> {
         .map_err(|e| anyhow!("{}: {e}", path.display()))?;
     Ok(())
 }
+
+/// One scatter panel.
+pub struct ScatterPanel {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub points: Vec<(f64, f64)>,
+}
+
+/// Scatter panels in a grid of `columns` (points that are not finite are left out).
+pub fn scatter(path: &Path, title: &str, columns: usize, panels: &[ScatterPanel]) -> Result<()> {
+    let rows = panels.len().div_ceil(columns.max(1)).max(1);
+    let root =
+        SVGBackend::new(path, (600 * columns.max(1) as u32, 320 * rows as u32)).into_drawing_area();
+    root.fill(&WHITE)
+        .map_err(|e| anyhow!("{}: {e}", path.display()))?;
+    let root = root
+        .titled(title, ("sans-serif", 20))
+        .map_err(|e| anyhow!("{}: {e}", path.display()))?;
+    let areas = root.split_evenly((rows, columns.max(1)));
+    for (area, p) in areas.iter().zip(panels) {
+        let (name, xl, yl, pts) = (&p.title, &p.x_label, &p.y_label, &p.points);
+        let finite: Vec<(f64, f64)> = pts
+            .iter()
+            .copied()
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+            .collect();
+        let range = |v: &mut dyn Iterator<Item = f64>| {
+            let (lo, hi) = v.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                (a.min(x), b.max(x))
+            });
+            if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
+                let c = if lo.is_finite() { lo } else { 0.0 };
+                (c - 1.0, c + 1.0)
+            } else {
+                let pad = 0.05 * (hi - lo);
+                (lo - pad, hi + pad)
+            }
+        };
+        let (x0, x1) = range(&mut finite.iter().map(|p| p.0));
+        let (y0, y1) = range(&mut finite.iter().map(|p| p.1));
+        let mut chart = ChartBuilder::on(area)
+            .caption(name, ("sans-serif", 15))
+            .margin(8)
+            .x_label_area_size(28)
+            .y_label_area_size(60)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(|e| anyhow!("plot {name}: {e}"))?;
+        chart
+            .configure_mesh()
+            .x_desc(xl.as_str())
+            .y_desc(yl.as_str())
+            .draw()
+            .map_err(|e| anyhow!("plot {name}: {e}"))?;
+        chart
+            .draw_series(
+                finite
+                    .iter()
+                    .map(|&(x, y)| Circle::new((x, y), 3, COLOURS[0].filled())),
+            )
+            .map_err(|e| anyhow!("plot {name}: {e}"))?;
+    }
+    root.present()
+        .map_err(|e| anyhow!("{}: {e}", path.display()))?;
+    Ok(())
+}

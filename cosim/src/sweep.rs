@@ -378,6 +378,48 @@ pub fn merge_tables(tables: &[String]) -> Result<String> {
     Ok(out)
 }
 
+/// The summary plot: joint-2 settling time and RMS tip deflection against each swept
+/// parameter, one point per case that ran.
+fn summary_plot(spec: &Spec, table: &str, path: &Path) -> Result<()> {
+    let mut lines = table.lines();
+    let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n);
+    let (Some(settle2), Some(rms)) = (col("settle2"), col("rms_w")) else {
+        return Ok(());
+    };
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| {
+            l.split(',')
+                .map(|c| c.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    let mut panels = Vec::new();
+    for (j, name) in spec.names().iter().enumerate() {
+        for (m, label, unit) in [
+            (settle2, "settling time, joint 2", "s"),
+            (rms, "RMS tip deflection", "m"),
+        ] {
+            let pts = rows
+                .iter()
+                .filter(|r| r.len() > m)
+                .map(|r| (r[1 + j], r[m]))
+                .collect();
+            panels.push(crate::plots::ScatterPanel {
+                title: format!("{label} against {name}"),
+                x_label: name.to_string(),
+                y_label: unit.to_string(),
+                points: pts,
+            });
+        }
+    }
+    if panels.is_empty() {
+        return Ok(());
+    }
+    let title = format!("sweep of {} ({} cases)", spec.system.display(), rows.len());
+    crate::plots::scatter(path, &title, 2, &panels)
+}
+
 pub fn merge_cli(a: &MergeArgs) -> Result<()> {
     let tables = a
         .shards
@@ -452,6 +494,8 @@ pub fn run_cli(a: &SweepArgs) -> Result<()> {
     };
     let path = a.out.join("sweep.csv");
     std::fs::write(&path, &table).with_context(|| format!("{}", path.display()))?;
+    let plot = a.out.join("sweep.svg");
+    summary_plot(&spec, &table, &plot)?;
     let failed = table.lines().skip(1).filter(|l| l.ends_with('"')).count();
     let wall = started.elapsed().as_secs_f64();
     println!(

@@ -55,6 +55,16 @@ fn jobs_and_shards_give_the_table_of_one_process() {
     assert!(ok, "{err}");
     assert!(out.contains("6 cases (0 failed)"), "{out}");
     let table = std::fs::read_to_string(one.join("sweep.csv")).unwrap();
+    let svg = std::fs::read_to_string(one.join("sweep.svg")).unwrap();
+    assert!(
+        svg.contains("RMS tip deflection against controller.eps"),
+        "the summary plot"
+    );
+    assert_eq!(
+        svg.matches("<circle").count(),
+        4 * 6,
+        "one point per case in each of 4 panels"
+    );
     let lines: Vec<&str> = table.lines().collect();
     assert_eq!(lines.len(), 7);
     assert!(
