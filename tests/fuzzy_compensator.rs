@@ -245,3 +245,40 @@ fn the_loop_gain_slope_is_the_maximum_over_its_documented_grid() {
         );
     }
 }
+
+/// The closed-form centroid against a brute-force one: mu(z) = max over the 49 rules of
+/// min(w_rule, tri_out(z)) sampled at 20 001 points of [-1, 1], integrated by the trapezoid
+/// rule, at 100 seeded random inputs (the brute force's own error is below 1e-7 there).
+#[test]
+fn the_closed_form_centroid_agrees_with_brute_force_integration() {
+    let mut rng = 0x2545_f491_4f6c_dd1du64;
+    let mut next = || {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        (rng >> 11) as f64 / (1u64 << 53) as f64 * 2.2 - 1.1
+    };
+    let n = 20_000;
+    let mut worst: f64 = 0.0;
+    for _ in 0..100 {
+        let (s, sd) = (next(), next());
+        let (cs, csd) = (s.clamp(-1.0, 1.0), sd.clamp(-1.0, 1.0));
+        let (mut area, mut moment) = (0.0, 0.0);
+        for k in 0..=n {
+            let z = -1.0 + 2.0 * k as f64 / n as f64;
+            let mut mu: f64 = 0.0;
+            for i in -3..=3i8 {
+                for j in -3..=3i8 {
+                    let w = membership(i, cs).min(membership(j, csd));
+                    mu = mu.max(w.min(membership(flexarm::control::fuzzy::rule(i, j), z)));
+                }
+            }
+            let weight = if k == 0 || k == n { 0.5 } else { 1.0 };
+            area += weight * mu;
+            moment += weight * mu * z;
+        }
+        let brute = if area > 0.0 { moment / area } else { 0.0 };
+        worst = worst.max((infer_normalised(s, sd) - brute).abs());
+    }
+    assert!(worst < 1e-6, "closed form against brute force: {worst:e}");
+}

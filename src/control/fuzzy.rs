@@ -46,6 +46,12 @@ pub fn infer_normalised(ns: f64, nsd: f64) -> f64 {
 }
 
 /// The centroid of the aggregated output for inputs already in [-1, 1].
+///
+/// The output labels are triangles of half-width W = 1/3 centred on a grid of spacing W, so
+/// on each interval [c_k, c_k + W] between neighbouring centres only labels k and k + 1 are
+/// non-zero and, with t = (z - c_k) / W, mu = max(min(w_k, 1 - t), min(w_k+1, t)). Its kinks
+/// in t are the clip points 1 - w_k and w_k+1 and the crossings 1/2, w_k and 1 - w_k+1;
+/// between them mu is linear and the trapezoid sums are exact.
 fn centroid(ns: f64, nsd: f64) -> f64 {
     // At most two adjacent labels of each input are active.
     let active = |x: f64| -> [(i8, f64); 2] {
@@ -61,56 +67,36 @@ fn centroid(ns: f64, nsd: f64) -> f64 {
             strength[o] = strength[o].max(w);
         }
     }
-    // The fired output labels (centre, level): at most four.
-    let mut fired = [(0.0f64, 0.0f64); 7];
-    let mut m = 0;
-    for (o, &w) in strength.iter().enumerate() {
-        if w > 0.0 {
-            fired[m] = ((o as i8 - 3) as f64 * WIDTH, w);
-            m += 1;
-        }
-    }
-    let fired = &fired[..m];
-    let mu = |z: f64| -> f64 {
-        fired
-            .iter()
-            .map(|&(c, w)| w.min((1.0 - (z - c).abs() / WIDTH).max(0.0)))
-            .fold(0.0, f64::max)
-    };
-    // Every kink of mu (a superset is harmless: mu is linear between any two): the feet,
-    // clip points and centre of each fired triangle, where an edge of one reaches the level of
-    // another, and the midpoints between neighbouring centres.
-    let mut kinks = [0.0f64; 7 * 5 + 7 * 7 * 2 + 7];
-    let mut n = 0;
-    let mut push = |z: f64| {
-        if (-1.0..=1.0).contains(&z) {
-            kinks[n] = z;
-            n += 1;
-        }
-    };
-    for &(c, w) in fired {
-        for z in [c - WIDTH, c, c + WIDTH, c + 0.5 * WIDTH, c - 0.5 * WIDTH] {
-            push(z);
-        }
-        for &(c2, _) in fired {
-            push(c2 - (1.0 - w) * WIDTH);
-            push(c2 + (1.0 - w) * WIDTH);
-        }
-    }
-    let kinks = &mut kinks[..n];
-    kinks.sort_by(f64::total_cmp);
     let (mut area, mut moment) = (0.0, 0.0);
-    let mut prev = (kinks[0], mu(kinks[0]));
-    for &b in &kinks[1..] {
-        let (a, ma) = prev;
-        if b == a {
+    for k in 0..6 {
+        let (wl, wr) = (strength[k], strength[k + 1]);
+        if wl == 0.0 && wr == 0.0 {
             continue;
         }
-        let mb = mu(b);
-        let h = b - a;
-        area += 0.5 * h * (ma + mb);
-        moment += h / 6.0 * (a * (2.0 * ma + mb) + b * (ma + 2.0 * mb));
-        prev = (b, mb);
+        let mu = |t: f64| wl.min(1.0 - t).max(wr.min(t));
+        let mut ts = [0.0, 1.0, 1.0 - wl, wr, 0.5, wl, 1.0 - wr];
+        // insertion sort of seven values
+        for i in 1..ts.len() {
+            let mut j = i;
+            while j > 0 && ts[j - 1] > ts[j] {
+                ts.swap(j - 1, j);
+                j -= 1;
+            }
+        }
+        let c = (k as f64 - 3.0) * WIDTH;
+        let mut prev = (c, mu(0.0));
+        for &t in &ts[1..] {
+            let z = c + t * WIDTH;
+            let (a, ma) = prev;
+            if z <= a {
+                continue;
+            }
+            let mb = mu(t);
+            let h = z - a;
+            area += 0.5 * h * (ma + mb);
+            moment += h / 6.0 * (a * (2.0 * ma + mb) + z * (ma + 2.0 * mb));
+            prev = (z, mb);
+        }
     }
     if area > 0.0 { moment / area } else { 0.0 }
 }

@@ -119,7 +119,7 @@ impl ControllerParams {
             kqd: GainMat::from_row_slice(&[0.0, 0.0, 1.0, 0.0]),
             fuzzy: FuzzyParams {
                 d_s: 0.5,
-                d_sd: 3.1569064099071196,
+                d_sd: 3.1569064099080757,
                 y: 0.01,
                 tau: 0.3,
                 xi: 0.2,
