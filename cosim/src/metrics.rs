@@ -27,6 +27,38 @@ pub struct Figures {
 }
 
 impl Figures {
+    /// Column names of `values`, for tables.
+    pub const COLUMNS: [&'static str; 11] = [
+        "settle1",
+        "settle2",
+        "overshoot1",
+        "overshoot2",
+        "rms_w",
+        "peak_w",
+        "peak_w_rel",
+        "tv1",
+        "tv2",
+        "peak_u1",
+        "peak_u2",
+    ];
+
+    /// Every figure, in the order of `COLUMNS`.
+    pub fn values(&self) -> [f64; 11] {
+        [
+            self.settle[0],
+            self.settle[1],
+            self.overshoot[0],
+            self.overshoot[1],
+            self.rms_w,
+            self.peak_w,
+            self.peak_w_rel,
+            self.tv[0],
+            self.tv[1],
+            self.peak_u[0],
+            self.peak_u[1],
+        ]
+    }
+
     /// The figures of a step run, with the peak deflection also relative to `l2`.
     pub fn from_step_metrics(m: &StepMetrics, l2: f64) -> Self {
         Figures {

@@ -227,16 +227,17 @@ fn parse_shard(s: &str) -> Result<(usize, usize)> {
     Ok((i, n))
 }
 
-const METRICS: &str = "settle1,settle2,overshoot1,overshoot2,rms_w,peak_w,peak_w_rel,tv1,tv2,peak_u1,peak_u2,left_validity,error";
-
 fn header(spec: &Spec) -> String {
     let mut h = String::from("case");
-    for n in spec.names() {
+    for n in spec
+        .names()
+        .into_iter()
+        .chain(crate::metrics::Figures::COLUMNS)
+        .chain(["left_validity", "error"])
+    {
         h.push(',');
         h.push_str(n);
     }
-    h.push(',');
-    h.push_str(METRICS);
     h
 }
 
@@ -286,23 +287,8 @@ fn run_case(
         let s = series?;
         let f = figures(&s);
         let mut m = String::new();
-        let mut put = |x: f64| {
+        for x in f.values() {
             let _ = write!(m, ",{}", ryu::Buffer::new().format(x));
-        };
-        for x in [
-            f.settle[0],
-            f.settle[1],
-            f.overshoot[0],
-            f.overshoot[1],
-            f.rms_w,
-            f.peak_w,
-            f.peak_w_rel,
-            f.tv[0],
-            f.tv[1],
-            f.peak_u[0],
-            f.peak_u[1],
-        ] {
-            put(x);
         }
         let _ = write!(m, ",{},", u8::from(s.left_validity));
         Ok(m)
@@ -311,7 +297,9 @@ fn run_case(
         Ok(m) => row + &m,
         Err(e) => {
             let text = format!("{e:#}").replace(['"', '\n', '\r'], " ");
-            row + &",".repeat(12) + &format!("\"{text}\"")
+            // empty figures and validity, then the error
+            let empty = ",".repeat(crate::metrics::Figures::COLUMNS.len() + 1);
+            row + &empty + &format!(",\"{text}\"")
         }
     }
 }
