@@ -575,7 +575,7 @@ impl Slave {
             out.push(master, &answer);
             return None;
         }
-        match self.execute(&pdu, master, now) {
+        match self.execute(&pdu) {
             Err(code) => {
                 self.counters.refused += 1;
                 if !is_register {
@@ -655,7 +655,7 @@ impl Slave {
     }
 
     /// Checks and carries out a request; returns the response to send, or the error code.
-    fn execute(&mut self, pdu: &Pdu, master: SocketAddrV4, now: Instant) -> Result<Pdu, ErrorCode> {
+    fn execute(&mut self, pdu: &Pdu) -> Result<Pdu, ErrorCode> {
         let seq = request_header(pdu).map_or(0, |h| h.0);
         let ack = Pdu::RspAck {
             resp_seq_id: seq,
@@ -814,7 +814,6 @@ impl Slave {
                     .filter(|m| desc.op_modes.contains(m) && *m != OpMode::Hrt)
                     .ok_or(ErrorCode::InvalidOpMode)?;
                 self.op_mode = mode;
-                let _ = master;
             }
             Pdu::StcPrepare { .. } => {
                 slave_state::on_request(self.state, type_id::STC_PREPARE, self.op_mode)?;
@@ -838,11 +837,9 @@ impl Slave {
                 if *time < 0 {
                     return Err(ErrorCode::InvalidStartTime);
                 }
-                let _ = now;
             }
             other => {
-                let next = slave_state::on_request(self.state, other.type_id(), self.op_mode)?;
-                let _ = next;
+                slave_state::on_request(self.state, other.type_id(), self.op_mode)?;
             }
         }
         Ok(ack)

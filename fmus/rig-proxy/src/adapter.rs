@@ -159,7 +159,7 @@ impl RigProxy {
                 desc.name, settings.host, settings.port
             )
         })?;
-        for (p, x) in ports.outputs.clone().iter().zip(outputs) {
+        for (p, x) in ports.outputs.iter().zip(outputs) {
             self.store(p, x);
         }
         self.pending_log.push(format!(
