@@ -50,4 +50,21 @@ with tempfile.TemporaryDirectory() as d:
                     "--out", f"{d}/run.csv"], check=True, capture_output=True)
     peak_kb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
 print(f"master peak resident memory, 5 s case: {peak_kb / 1024:8.1f} MiB")
+# Per extra FMU instance: the same system with 8 more (unconnected) plant components, each an
+# instance of its own unpacked copy as the master loads every component; runs in increasing
+# size, so the children's peak is the last run's.
+import re, shutil, zipfile
+with tempfile.TemporaryDirectory() as d:
+    zipfile.ZipFile("target/ssp/ifntsmc2.ssp").extractall(d)
+    ssd = pathlib.Path(d) / "SystemStructure.ssd"
+    text = ssd.read_text()
+    extra = "".join(
+        f'<ssd:Component name="extra{i}" type="application/x-fmu-sharedlibrary" source="resources/RigidFlexibleArm.fmu"/>'
+        for i in range(8))
+    ssd.write_text(text.replace("</ssd:Elements>", extra + "</ssd:Elements>", 1))
+    subprocess.run(["target/release/flexarm-cosim", "simulate", d, "--out", f"{d}/run8.csv"],
+                   check=True, capture_output=True)
+    peak8_kb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+print(f"master peak resident memory, 5 s case + 8 plant instances: {peak8_kb / 1024:8.1f} MiB"
+      f" ({(peak8_kb - peak_kb) / 8 / 1024:.2f} MiB per extra instance)")
 PY
