@@ -30,6 +30,9 @@ for f in "${files[@]}"; do
     cosim/*) pkgs=(-p flexarm-cosim) ;;
     fmus/rigid-flexible-arm/*) pkgs=(-p rigid-flexible-arm-fmu) ;;
     fmus/ifntsmc/*) pkgs=(-p ifntsmc-fmu) ;;
+    fmus/rig-proxy/*) pkgs=(-p rig-proxy-fmu) ;;
+    crates/dcp/*) pkgs=(-p dcp) ;;
+    rig/slave/*) pkgs=(-p rig-slave) ;;
     *) echo "mutants: no test set for $f" >&2; exit 2 ;;
   esac
   out="mutants.out/${f//\//_}"
