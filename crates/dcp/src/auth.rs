@@ -245,7 +245,19 @@ mod tests {
     }
 
     #[test]
+    fn the_key_never_shows_in_debug_output() {
+        let a = Authenticator::new(b"sixteen secret!!", Direction::MasterToSlave).unwrap();
+        let text = format!("{a:?}");
+        assert!(text.starts_with("Authenticator"), "{text}");
+        assert!(text.contains("MasterToSlave"), "{text}");
+        assert!(!text.contains("secret") && !text.contains("115"), "{text}");
+    }
+
+    #[test]
     fn keys_are_read_from_hex_and_short_ones_refused() {
+        let not_hex = "the key must be an even number of hexadecimal digits";
+        assert_eq!(key_from_hex(&"zz".repeat(16)).unwrap_err(), not_hex);
+        assert_eq!(key_from_hex(&"a".repeat(33)).unwrap_err(), not_hex);
         assert_eq!(
             key_from_hex("00ff").unwrap_err(),
             "the key has 2 bytes, at least 16 are needed (32 hex digits)"

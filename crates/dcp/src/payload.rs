@@ -114,6 +114,17 @@ mod tests {
     }
 
     #[test]
+    fn the_supported_types_are_those_an_f64_holds_exactly() {
+        use DataType::*;
+        for t in [Uint8, Uint16, Uint32, Int8, Int16, Int32, Float32, Float64] {
+            assert!(supported(t), "{t:?}");
+        }
+        for t in [Uint64, Int64, String, Binary] {
+            assert!(!supported(t), "{t:?}");
+        }
+    }
+
+    #[test]
     fn wrong_lengths_and_unsupported_types_are_refused() {
         assert_eq!(
             read(&[DataType::Float64], &[0; 7]),

@@ -195,6 +195,20 @@ mod tests {
         );
         // a slave that wants to stop may do so only while running
         assert_eq!(on_signal(Running, Signal::Stop, Running), Some(Stopping));
+        // SENDING_D goes back only to the run state the step started from
+        for resume in [Synchronizing, Synchronized, Running] {
+            assert_eq!(
+                on_signal(SendingD, Signal::SendComplete, resume),
+                Some(resume)
+            );
+        }
+        for resume in [Configured, Computing, Alive, ErrorHandling] {
+            assert_eq!(
+                on_signal(SendingD, Signal::SendComplete, resume),
+                None,
+                "{resume:?}"
+            );
+        }
         assert_eq!(on_signal(Configured, Signal::Stop, Configured), None);
     }
 }
