@@ -589,6 +589,81 @@ mod tests {
     }
 
     #[test]
+    fn the_writer_spells_out_what_the_schema_assertions_test() {
+        let mut d = sample();
+        d.variables.push(Variable {
+            name: "flag".into(),
+            vr: 4,
+            causality: Causality::Output,
+            data_type: DataType::Uint8,
+            start: None,
+            min: None,
+            max: None,
+            description: String::new(),
+        });
+        let x = d.to_xml();
+        let line = |name: &str| {
+            x.lines()
+                .find(|l| l.contains(&format!("name=\"{name}\"")))
+                .unwrap()
+                .to_string()
+        };
+        assert!(line("n").contains(r#"variability="fixed""#), "a parameter");
+        assert!(
+            line("u").contains(r#"variability="continuous""#),
+            "a float input"
+        );
+        assert!(
+            line("flag").contains(r#"variability="discrete""#),
+            "a uint8 output"
+        );
+        assert!(
+            x.contains(r#"<Output defaultSteps="2" fixedSteps="true" initialization="true"><Float64/></Output>"#),
+            "{x}"
+        );
+        assert!(x.contains(r#"<Input><Float64 start="0.1" min="-2.0" max="2.5"/></Input>"#));
+    }
+
+    #[test]
+    fn lookups_flags_and_boundaries() {
+        let d = sample();
+        assert_eq!(d.variable("u").map(|v| v.vr), Some(1));
+        assert_eq!(d.variable("nope"), None);
+        assert_eq!(d.by_vr(2).map(|v| v.name.as_str()), Some("y"));
+        let text = d.to_xml();
+        // flags: "1" is true, "false" false
+        let t = text
+            .replace(r#"canHandleReset="true""#, r#"canHandleReset="1""#)
+            .replace(
+                r#"canMonitorHeartbeat="true""#,
+                r#"canMonitorHeartbeat="false""#,
+            );
+        let back = SlaveDescription::parse(&t).unwrap();
+        assert!(back.can_handle_reset && !back.can_monitor_heartbeat);
+        // min = max is a range of one value, not an error
+        let one = text.replace(r#"min="-2.0" max="2.5""#, r#"min="1.0" max="1.0""#);
+        assert_eq!(
+            SlaveDescription::parse(&one).unwrap().variables[0].max,
+            Some(1.0)
+        );
+        // a heartbeat with a zero numerator is refused
+        let zero = text.replace(
+            r#"<MaximumPeriodicInterval numerator="1" denominator="100"/>"#,
+            r#"<MaximumPeriodicInterval numerator="0" denominator="100"/>"#,
+        );
+        assert!(
+            SlaveDescription::parse(&zero)
+                .unwrap_err()
+                .0
+                .contains("zero part")
+        );
+        // exactly the size limit is not refused for its size (only for not being XML)
+        let at_limit = " ".repeat(MAX_DCPX_BYTES);
+        let e = SlaveDescription::parse(&at_limit).unwrap_err().0;
+        assert!(!e.contains("more than"), "{e}");
+    }
+
+    #[test]
     fn the_rules_xsd_1_0_cannot_say_are_checked() {
         let text = sample().to_xml();
         let cases = [
