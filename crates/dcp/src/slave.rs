@@ -954,3 +954,317 @@ impl Slave {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dcpx::{UdpEndpoints, Variable};
+
+    fn desc() -> SlaveDescription {
+        SlaveDescription {
+            name: "unit".into(),
+            uuid: *b"unit-test-slave!",
+            description: String::new(),
+            op_modes: vec![OpMode::Nrt, OpMode::Srt],
+            resolutions: vec![(1, 1000)],
+            default_steps: 2,
+            heartbeat: Some((1, 10)),
+            udp: Some(UdpEndpoints {
+                control_host: None,
+                control_port: Some(9),
+                data_ports: vec![],
+                max_pdu_size: 65_507,
+            }),
+            can_monitor_heartbeat: true,
+            can_handle_reset: true,
+            variables: vec![Variable {
+                name: "y".into(),
+                vr: 2,
+                causality: Causality::Output,
+                data_type: DataType::Float64,
+                start: None,
+                min: None,
+                max: None,
+                description: String::new(),
+            }],
+        }
+    }
+
+    const MASTER: SocketAddrV4 = SocketAddrV4::new(std::net::Ipv4Addr::LOCALHOST, 5000);
+
+    fn registered(now: Instant, mode: OpMode) -> (Slave, Outbox) {
+        let mut s = Slave::new(SlaveSettings::new(desc(), 9), now);
+        let mut out = Outbox::default();
+        let reg = Pdu::StcRegister {
+            pdu_seq_id: 0,
+            receiver: 0,
+            state_id: 0,
+            slave_uuid: *b"unit-test-slave!",
+            op_mode: mode as u8,
+            major_version: 1,
+            minor_version: 0,
+        };
+        s.handle(&reg.encode(), MASTER, now, &mut out);
+        assert_eq!(s.state(), State::Configuration);
+        (s, out)
+    }
+
+    #[test]
+    fn data_sequence_ids_compare_with_wrap_around() {
+        assert!(newer(1, 0) && newer(0, 65_535) && newer(0x7FFF, 0));
+        assert!(!newer(0, 0) && !newer(65_535, 0) && !newer(0x8000, 0));
+    }
+
+    #[test]
+    fn registration_names_the_master_and_arms_the_watchdog() {
+        let t0 = Instant::now();
+        let (s, out) = registered(t0, OpMode::Nrt);
+        assert_eq!(s.master(), Some(MASTER));
+        // RSP_ack, then NTF(CONFIGURATION), both to the master
+        assert_eq!(out.datagrams.len(), 2);
+        assert!(out.datagrams.iter().all(|d| d.0 == MASTER));
+        assert_eq!(s.next_deadline(), t0 + Duration::from_millis(100));
+        assert_eq!(s.last_silence(), None);
+    }
+
+    #[test]
+    fn the_watchdog_measures_the_silence_and_fail_enters_the_error_state() {
+        let t0 = Instant::now();
+        let (mut s, mut out) = registered(t0, OpMode::Nrt);
+        assert_eq!(
+            s.poll(t0 + Duration::from_millis(100), &mut out),
+            None,
+            "not yet"
+        );
+        let ev = s.poll(t0 + Duration::from_millis(130), &mut out);
+        assert!(matches!(
+            ev,
+            Some(Event::Fault {
+                code: ErrorCode::ProtocolErrorHeartbeatMissed,
+                ..
+            })
+        ));
+        assert_eq!(s.last_silence(), Some(Duration::from_millis(130)));
+        assert_eq!(s.state(), State::ErrorResolved);
+
+        let (mut s, mut out) = registered(t0, OpMode::Nrt);
+        s.fail(ErrorCode::InvalidPayload, &mut out);
+        assert_eq!(s.state(), State::ErrorResolved);
+        let inf = Pdu::InfError {
+            pdu_seq_id: 1,
+            receiver: 0,
+        };
+        out.datagrams.clear();
+        s.handle(&inf.encode(), MASTER, t0, &mut out);
+        let reply = Pdu::decode(&out.datagrams[0].1).unwrap();
+        assert_eq!(
+            reply,
+            Pdu::RspErrorAck {
+                resp_seq_id: 1,
+                sender: 0,
+                error_code: ErrorCode::InvalidPayload as u16
+            }
+        );
+    }
+
+    #[test]
+    fn cfg_clear_forgets_the_configuration() {
+        let t0 = Instant::now();
+        let (mut s, mut out) = registered(t0, OpMode::Nrt);
+        let send = |s: &mut Slave, out: &mut Outbox, p: Pdu| {
+            out.datagrams.clear();
+            s.handle(&p.encode(), MASTER, t0, out);
+            Pdu::decode(&out.datagrams[0].1).unwrap()
+        };
+        let ack = |seq| Pdu::RspAck {
+            resp_seq_id: seq,
+            sender: 0,
+        };
+        let res = Pdu::CfgTimeRes {
+            pdu_seq_id: 1,
+            receiver: 0,
+            numerator: 1,
+            denominator: 1000,
+        };
+        assert_eq!(send(&mut s, &mut out, res), ack(1));
+        assert_eq!(
+            send(
+                &mut s,
+                &mut out,
+                Pdu::CfgClear {
+                    pdu_seq_id: 2,
+                    receiver: 0
+                }
+            ),
+            ack(2)
+        );
+        // after CFG_clear the slave expects the STC_register's id + 1 again, and has no
+        // time resolution any more
+        let prepare = Pdu::StcPrepare {
+            pdu_seq_id: 1,
+            receiver: 0,
+            state_id: State::Configuration as u8,
+        };
+        assert_eq!(
+            send(&mut s, &mut out, prepare),
+            Pdu::RspNack {
+                resp_seq_id: 1,
+                sender: 0,
+                exp_seq_id: 2,
+                error_code: ErrorCode::IncompleteConfigTimeResolution as u16
+            }
+        );
+    }
+
+    #[test]
+    fn srt_ticks_on_the_slaves_clock_and_counts_missed_deadlines() {
+        use crate::pdu::Ipv4Endpoint;
+        let t0 = Instant::now();
+        let (mut s, mut out) = registered(t0, OpMode::Srt);
+        let mut seq = 1u16;
+        let mut send =
+            |s: &mut Slave, out: &mut Outbox, p: &dyn Fn(u16, u8) -> Pdu, at: Instant| {
+                out.datagrams.clear();
+                let ev = s.handle(&p(seq, s.state() as u8).encode(), MASTER, at, out);
+                let reply = Pdu::decode(&out.datagrams[0].1).unwrap();
+                assert_eq!(
+                    reply,
+                    Pdu::RspAck {
+                        resp_seq_id: seq,
+                        sender: 0
+                    },
+                    "request {seq}"
+                );
+                seq += 1;
+                ev
+            };
+        let target = Ipv4Endpoint::new(0, MASTER);
+        send(
+            &mut s,
+            &mut out,
+            &|q, _| Pdu::CfgTimeRes {
+                pdu_seq_id: q,
+                receiver: 0,
+                numerator: 1,
+                denominator: 1000,
+            },
+            t0,
+        );
+        send(
+            &mut s,
+            &mut out,
+            &|q, _| Pdu::CfgOutput {
+                pdu_seq_id: q,
+                receiver: 0,
+                data_id: 1,
+                pos: 0,
+                source_vr: 2,
+            },
+            t0,
+        );
+        send(
+            &mut s,
+            &mut out,
+            &|q, _| Pdu::CfgSteps {
+                pdu_seq_id: q,
+                receiver: 0,
+                steps: 2,
+                data_id: 1,
+            },
+            t0,
+        );
+        send(
+            &mut s,
+            &mut out,
+            &|q, _| Pdu::CfgScope {
+                pdu_seq_id: q,
+                receiver: 0,
+                data_id: 1,
+                scope: 0,
+            },
+            t0,
+        );
+        send(
+            &mut s,
+            &mut out,
+            &|q, _| Pdu::CfgTargetNetworkInformation {
+                pdu_seq_id: q,
+                receiver: 0,
+                data_id: 1,
+                endpoint: target,
+            },
+            t0,
+        );
+        send(
+            &mut s,
+            &mut out,
+            &|q, st| Pdu::StcPrepare {
+                pdu_seq_id: q,
+                receiver: 0,
+                state_id: st,
+            },
+            t0,
+        );
+        assert_eq!(s.state(), State::Prepared);
+        let ev = send(
+            &mut s,
+            &mut out,
+            &|q, st| Pdu::StcConfigure {
+                pdu_seq_id: q,
+                receiver: 0,
+                state_id: st,
+            },
+            t0,
+        );
+        assert_eq!(ev, Some(Event::Configure));
+        send(
+            &mut s,
+            &mut out,
+            &|q, st| Pdu::StcRun {
+                pdu_seq_id: q,
+                receiver: 0,
+                state_id: st,
+                time: 0,
+            },
+            t0,
+        );
+        assert_eq!(s.state(), State::Synchronized);
+        let ev = send(
+            &mut s,
+            &mut out,
+            &|q, st| Pdu::StcRun {
+                pdu_seq_id: q,
+                receiver: 0,
+                state_id: st,
+                time: 0,
+            },
+            t0,
+        );
+        assert_eq!((ev, s.state()), (Some(Event::Running), State::Running));
+        // ticks of 1 ms, 2 per step: the first step is due 2 ms after STC_run
+        let ms = |x: u64| t0 + Duration::from_micros(x);
+        assert_eq!(
+            s.next_deadline(),
+            ms(2_000),
+            "the next tick, before the watchdog"
+        );
+        assert_eq!(s.poll(ms(1_900), &mut out), None);
+        assert_eq!(s.poll(ms(2_000), &mut out), Some(Event::Step { steps: 2 }));
+        // the application answers: in SRT the outputs leave at once, to the configured target
+        out.datagrams.clear();
+        s.set_output(2, 0.25);
+        s.step_done(&mut out);
+        assert_eq!(out.datagrams.len(), 1);
+        assert_eq!(out.datagrams[0].0, MASTER);
+        assert!(matches!(
+            Pdu::decode(&out.datagrams[0].1).unwrap(),
+            Pdu::DatInputOutput { data_id: 1, .. }
+        ));
+        // served late, at 9 ms: the steps due at 4, 6 and 8 ms are one step of 6 ticks, and
+        // two deadlines count as missed; the next is at 10 ms
+        let ev = s.poll(ms(9_000), &mut out);
+        assert_eq!(ev, Some(Event::Step { steps: 6 }));
+        assert_eq!(s.counters().missed_ticks, 2);
+        assert_eq!(s.next_deadline(), ms(10_000));
+    }
+}

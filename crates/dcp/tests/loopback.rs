@@ -444,3 +444,43 @@ fn the_master_does_not_send_what_the_state_table_forbids() {
         "nothing was refused: the master did not send it"
     );
 }
+
+#[test]
+fn srt_the_slave_steps_on_its_own_clock_and_the_outputs_follow() {
+    let (port, slave) = spawn_slave(Faults::none(), Duration::from_secs(5));
+    let desc = description(port);
+    let mut s = settings(port);
+    s.op_mode = OpMode::Srt;
+    let mut m = Master::connect(s, &desc, &binding(1.0)).unwrap();
+    m.initialize(&[0.0]).unwrap();
+    m.run(0).unwrap();
+    let t0 = Instant::now();
+    let (mut fresh, mut last) = (0, 0.0);
+    for k in 1..=100u32 {
+        // the SRT exchange: inputs now, the newest outputs until the step's wall-clock end
+        if let Some(out) = m
+            .exchange(&[1.0], t0 + Duration::from_millis(2 * u64::from(k)))
+            .unwrap()
+        {
+            fresh += 1;
+            assert!(out[0] >= last, "y = integral of u dt only grows");
+            last = out[0];
+        }
+    }
+    // the slave's clock ran about 0.2 s with u = 1, k = 1 (loose: wall-clock timing)
+    assert!(fresh >= 40, "{fresh} of 100 steps brought new outputs");
+    assert!((0.1..0.3).contains(&last), "y = {last}");
+    m.stop().unwrap();
+    m.deregister().unwrap();
+    drop(m);
+    let (_, _, events) = slave.join().unwrap();
+    let ticks: u32 = events
+        .iter()
+        .filter_map(|e| match e {
+            Event::Step { steps } => Some(*steps),
+            _ => None,
+        })
+        .sum();
+    // ticks of 1 ms, served in steps of 2 (more after a late poll): about 200 in 0.2 s
+    assert!((150..=260).contains(&ticks), "{ticks} ticks");
+}
