@@ -1267,4 +1267,48 @@ mod tests {
         assert_eq!(s.counters().missed_ticks, 2);
         assert_eq!(s.next_deadline(), ms(10_000));
     }
+
+    #[test]
+    fn malformed_and_stray_datagrams_are_counted_and_a_readable_request_is_answered() {
+        let t0 = Instant::now();
+        // before registration: data from anyone is foreign
+        let mut s = Slave::new(SlaveSettings::new(desc(), 9), t0);
+        let mut out = Outbox::default();
+        let dat = Pdu::DatInputOutput {
+            pdu_seq_id: 0,
+            data_id: 0,
+            payload: vec![],
+        };
+        s.handle(&dat.encode(), MASTER, t0, &mut out);
+        assert_eq!(s.counters().foreign, 1);
+        let (mut s, mut out) = registered(t0, OpMode::Nrt);
+        // a truncated STC_prepare (type, sequence id 1, no state): INVALID_LENGTH to the master
+        out.datagrams.clear();
+        s.handle(&[0x03, 0x01, 0x00], MASTER, t0, &mut out);
+        assert_eq!(
+            Pdu::decode(&out.datagrams[0].1).unwrap(),
+            Pdu::RspNack {
+                resp_seq_id: 1,
+                sender: 0,
+                exp_seq_id: 1,
+                error_code: ErrorCode::InvalidLength as u16
+            }
+        );
+        // two bytes: no readable sequence id, nothing answered
+        out.datagrams.clear();
+        s.handle(&[0x03, 0x01], MASTER, t0, &mut out);
+        assert!(out.datagrams.is_empty());
+        // a broken response sent to a slave: not a request, nothing answered
+        s.handle(&[0xB0, 0x01, 0x00], MASTER, t0, &mut out);
+        assert!(out.datagrams.is_empty());
+        // a well-formed notification is no request either
+        let ntf = Pdu::NtfStateChanged {
+            sender: 0,
+            state_id: 0,
+        };
+        s.handle(&ntf.encode(), MASTER, t0, &mut out);
+        assert!(out.datagrams.is_empty());
+        let c = s.counters();
+        assert_eq!((c.malformed, c.refused, c.foreign), (4, 1, 0), "{c:?}");
+    }
 }
