@@ -120,6 +120,21 @@ pub fn read_series(name: &str, path: &std::path::Path) -> Result<Series> {
     })
 }
 
+/// A Gauss-Seidel run of `system` from `start` to `stop` at its step that records what the
+/// figures need (`RECORDED`): the comparison's and the sweep's runs.
+pub fn recorded_run(system: &System, start: f64, stop: f64) -> RunOptions {
+    RunOptions {
+        start,
+        stop,
+        step: system.spec.step_size.unwrap_or(0.002),
+        ordering: Ordering::GaussSeidel,
+        realtime: None,
+        progress: false,
+        variables: Some(RECORDED.iter().map(|s| s.to_string()).collect()),
+        max_steps: crate::limits::DEFAULT_MAX_STEPS,
+    }
+}
+
 /// One line per system whose FMUs logged something, for the report's last section.
 static MESSAGES: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
 
@@ -131,16 +146,7 @@ fn run_system(
 ) -> Result<(Series, f64)> {
     let path = ssp_dir.join(format!("{name}.ssp"));
     let system = System::resolve(ssp::open(&path)?)?;
-    let opts = RunOptions {
-        start: 0.0,
-        stop: duration,
-        step: system.spec.step_size.unwrap_or(0.002),
-        ordering: Ordering::GaussSeidel,
-        realtime: None,
-        progress: false,
-        variables: Some(RECORDED.iter().map(|s| s.to_string()).collect()),
-        max_steps: crate::limits::DEFAULT_MAX_STEPS,
-    };
+    let opts = recorded_run(&system, 0.0, duration);
     let csv = out_dir.join(format!("{name}.csv"));
     let started = Instant::now();
     let report = run(&system, &opts, &csv).with_context(|| format!("system {name}"))?;

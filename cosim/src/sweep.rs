@@ -26,8 +26,8 @@
 //! master's FMU message log is per process, so parallel cases live in separate processes).
 //! A case that fails is a row with its error, not the end of the sweep.
 
-use crate::compare::{RECORDED, read_series};
-use crate::master::{Ordering, RunOptions, run};
+use crate::compare::{read_series, recorded_run};
+use crate::master::run;
 use crate::metrics::figures;
 use crate::simulate::apply_set;
 use crate::ssp;
@@ -267,16 +267,7 @@ fn run_case(
         for (name, v) in spec.names().iter().zip(&values) {
             apply_set(system, &format!("{name}={}", ryu::Buffer::new().format(*v)))?;
         }
-        let opts = RunOptions {
-            start: system.spec.start_time,
-            stop,
-            step: system.spec.step_size.unwrap_or(0.002),
-            ordering: Ordering::GaussSeidel,
-            realtime: None,
-            progress: false,
-            variables: Some(RECORDED.iter().map(|s| s.to_string()).collect()),
-            max_steps: crate::limits::DEFAULT_MAX_STEPS,
-        };
+        let opts = recorded_run(system, system.spec.start_time, stop);
         let csv = dir.join(format!("case-{k}.csv"));
         let r = run(system, &opts, &csv);
         let series = r.and_then(|_| read_series(&format!("case {k}"), &csv));
