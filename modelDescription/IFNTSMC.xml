@@ -184,7 +184,7 @@
     <Real min="0.000000000001" max="1000000.0" start="0.5"/>
   </ScalarVariable>
   <ScalarVariable name="fz_Dsd" valueReference="117" description="initial fuzzy input universe half-width D for sdot (loop-gain bound)" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="1/s" min="0.000000000001" max="1000000.0" start="3.1569064099080757"/>
+    <Real unit="1/s" min="0.000000000001" max="1000000.0" start="3.1569064099080673"/>
   </ScalarVariable>
   <ScalarVariable name="fz_Y" valueReference="118" description="initial fuzzy output universe half-width Y (tuned)" causality="parameter" variability="fixed" initial="exact">
     <Real unit="N.m" min="0.000000000001" max="1000000.0" start="0.01"/>

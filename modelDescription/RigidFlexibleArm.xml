@@ -4,7 +4,7 @@
      copies it into the archive. Physics: docs/model.md. Default parameters: set A, the De Luca and
      Siciliano (IEEE SMC 1991) two-link example with link 1 made rigid. -->
 <fmiModelDescription fmiVersion="2.0" modelName="RigidFlexibleArm" guid="{8c5a1f3e-2b7d-4e61-9a0c-5d3f7b2e9a41}"
-  description="Planar two-link rigid-flexible manipulator, assumed-modes model (1 or 2 clamped-mass modes). Default parameters: set A (De Luca and Siciliano 1991, link 1 rigid)."
+  description="Planar two-link rigid-flexible manipulator, assumed-modes model (1 to 6 clamped-mass modes, optional geometric stiffening). Default parameters: set A (De Luca and Siciliano 1991, link 1 rigid)."
   author="rigid-flexible arm co-simulation project" version="0.1.0" generationTool="hand-written, checked by fmi2-codegen" variableNamingConvention="flat" numberOfEventIndicators="0">
 <CoSimulation modelIdentifier="RigidFlexibleArm" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
 <UnitDefinitions>
@@ -57,7 +57,7 @@
   <ScalarVariable name="q1" valueReference="14" description="modal coordinate 1 (modes normalised to modal mass rho*L2)" causality="output" variability="continuous">
     <Real unit="m"/>
   </ScalarVariable>
-  <ScalarVariable name="q2" valueReference="15" description="modal coordinate 2 (0 when n_modes = 1)" causality="output" variability="continuous">
+  <ScalarVariable name="q2" valueReference="15" description="modal coordinate 2 (0 when n_modes &lt; 2)" causality="output" variability="continuous">
     <Real unit="m"/>
   </ScalarVariable>
   <ScalarVariable name="dq1" valueReference="16" description="rate of q1" causality="output" variability="continuous">
@@ -108,10 +108,10 @@
   <ScalarVariable name="f2" valueReference="51" description="natural frequency of clamped-mass mode 2" causality="calculatedParameter" variability="fixed" initial="calculated">
     <Real unit="Hz"/>
   </ScalarVariable>
-  <ScalarVariable name="omega_soft" valueReference="52" description="link-2 rate at which K - Omega^2 Mb stops being positive definite (centrifugal softening)" causality="calculatedParameter" variability="fixed" initial="calculated">
+  <ScalarVariable name="omega_soft" valueReference="52" description="link-2 rate at which K - Omega^2 Mb (with stiffening K - Omega^2 (Mb - Kg)) stops being positive definite (centrifugal softening; infinite with stiffening)" causality="calculatedParameter" variability="fixed" initial="calculated">
     <Real unit="rad/s"/>
   </ScalarVariable>
-  <ScalarVariable name="alpha_star" valueReference="53" description="stability bound of the output-redefinition parameter for this model (spec plant-model.md)" causality="calculatedParameter" variability="fixed" initial="calculated">
+  <ScalarVariable name="alpha_star" valueReference="53" description="stability bound of the output-redefinition parameter for this model (docs/model.md)" causality="calculatedParameter" variability="fixed" initial="calculated">
     <Real/>
   </ScalarVariable>
   <ScalarVariable name="L1" valueReference="100" description="length of rigid link 1" causality="parameter" variability="fixed" initial="exact">
@@ -180,13 +180,13 @@
   <ScalarVariable name="q1_0" valueReference="121" description="initial q1" causality="parameter" variability="fixed" initial="exact">
     <Real unit="m" min="-100.0" max="100.0" start="0.0"/>
   </ScalarVariable>
-  <ScalarVariable name="q2_0" valueReference="122" description="initial q2 (must be 0 when n_modes = 1)" causality="parameter" variability="fixed" initial="exact">
+  <ScalarVariable name="q2_0" valueReference="122" description="initial q2 (must be 0 when n_modes &lt; 2)" causality="parameter" variability="fixed" initial="exact">
     <Real unit="m" min="-100.0" max="100.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="dq1_0" valueReference="123" description="initial dq1" causality="parameter" variability="fixed" initial="exact">
     <Real unit="m/s" min="-1000000.0" max="1000000.0" start="0.0"/>
   </ScalarVariable>
-  <ScalarVariable name="dq2_0" valueReference="124" description="initial dq2 (must be 0 when n_modes = 1)" causality="parameter" variability="fixed" initial="exact">
+  <ScalarVariable name="dq2_0" valueReference="124" description="initial dq2 (must be 0 when n_modes &lt; 2)" causality="parameter" variability="fixed" initial="exact">
     <Real unit="m/s" min="-1000000.0" max="1000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="max_internal_step" valueReference="125" description="largest RK4 sub-step inside doStep (each communication step is split evenly)" causality="parameter" variability="fixed" initial="exact">
@@ -201,8 +201,8 @@
   <ScalarVariable name="min_internal_step" valueReference="128" description="smallest RK4 sub-step doStep accepts: a beam so stiff that the stability bound 0.2 / omega_max falls below it is an error, not an endless step" causality="parameter" variability="fixed" initial="exact">
     <Real unit="s" min="0.000000000001" max="1.0" start="0.0000001"/>
   </ScalarVariable>
-  <ScalarVariable name="n_modes" valueReference="0" description="number of assumed modes of link 2 (1 or 2)" causality="parameter" variability="fixed" initial="exact">
-    <Integer min="1" max="2" start="2"/>
+  <ScalarVariable name="n_modes" valueReference="0" description="number of assumed modes of link 2 (1 to 6; 2 is the paper's model)" causality="parameter" variability="fixed" initial="exact">
+    <Integer min="1" max="6" start="2"/>
   </ScalarVariable>
   <ScalarVariable name="max_substeps" valueReference="1" description="most RK4 sub-steps one doStep may take (a longer communication step is an error naming the count it would need)" causality="parameter" variability="fixed" initial="exact">
     <Integer min="1" max="10000000" start="100000"/>
@@ -215,6 +215,81 @@
   </ScalarVariable>
   <ScalarVariable name="deflection_exceeded" valueReference="2" description="latched: |w_tip| reached deflection_limit * L2" causality="output" variability="discrete">
     <Boolean/>
+  </ScalarVariable>
+  <ScalarVariable name="q3" valueReference="30" description="modal coordinate 3 (0 when n_modes &lt; 3)" causality="output" variability="continuous">
+    <Real unit="m"/>
+  </ScalarVariable>
+  <ScalarVariable name="q4" valueReference="31" description="modal coordinate 4 (0 when n_modes &lt; 4)" causality="output" variability="continuous">
+    <Real unit="m"/>
+  </ScalarVariable>
+  <ScalarVariable name="q5" valueReference="32" description="modal coordinate 5 (0 when n_modes &lt; 5)" causality="output" variability="continuous">
+    <Real unit="m"/>
+  </ScalarVariable>
+  <ScalarVariable name="q6" valueReference="33" description="modal coordinate 6 (0 when n_modes &lt; 6)" causality="output" variability="continuous">
+    <Real unit="m"/>
+  </ScalarVariable>
+  <ScalarVariable name="dq3" valueReference="34" description="rate of q3" causality="output" variability="continuous">
+    <Real unit="m/s"/>
+  </ScalarVariable>
+  <ScalarVariable name="dq4" valueReference="35" description="rate of q4" causality="output" variability="continuous">
+    <Real unit="m/s"/>
+  </ScalarVariable>
+  <ScalarVariable name="dq5" valueReference="36" description="rate of q5" causality="output" variability="continuous">
+    <Real unit="m/s"/>
+  </ScalarVariable>
+  <ScalarVariable name="dq6" valueReference="37" description="rate of q6" causality="output" variability="continuous">
+    <Real unit="m/s"/>
+  </ScalarVariable>
+  <ScalarVariable name="f3" valueReference="54" description="natural frequency of clamped-mass mode 3" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <Real unit="Hz"/>
+  </ScalarVariable>
+  <ScalarVariable name="f4" valueReference="55" description="natural frequency of clamped-mass mode 4" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <Real unit="Hz"/>
+  </ScalarVariable>
+  <ScalarVariable name="f5" valueReference="56" description="natural frequency of clamped-mass mode 5" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <Real unit="Hz"/>
+  </ScalarVariable>
+  <ScalarVariable name="f6" valueReference="57" description="natural frequency of clamped-mass mode 6" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <Real unit="Hz"/>
+  </ScalarVariable>
+  <ScalarVariable name="zeta3" valueReference="129" description="structural damping ratio of mode 3" causality="parameter" variability="fixed" initial="exact">
+    <Real min="0.0" max="10.0" start="0.02"/>
+  </ScalarVariable>
+  <ScalarVariable name="zeta4" valueReference="130" description="structural damping ratio of mode 4" causality="parameter" variability="fixed" initial="exact">
+    <Real min="0.0" max="10.0" start="0.02"/>
+  </ScalarVariable>
+  <ScalarVariable name="zeta5" valueReference="131" description="structural damping ratio of mode 5" causality="parameter" variability="fixed" initial="exact">
+    <Real min="0.0" max="10.0" start="0.02"/>
+  </ScalarVariable>
+  <ScalarVariable name="zeta6" valueReference="132" description="structural damping ratio of mode 6" causality="parameter" variability="fixed" initial="exact">
+    <Real min="0.0" max="10.0" start="0.02"/>
+  </ScalarVariable>
+  <ScalarVariable name="q3_0" valueReference="133" description="initial q3 (must be 0 when n_modes &lt; 3)" causality="parameter" variability="fixed" initial="exact">
+    <Real unit="m" min="-100.0" max="100.0" start="0.0"/>
+  </ScalarVariable>
+  <ScalarVariable name="q4_0" valueReference="134" description="initial q4 (must be 0 when n_modes &lt; 4)" causality="parameter" variability="fixed" initial="exact">
+    <Real unit="m" min="-100.0" max="100.0" start="0.0"/>
+  </ScalarVariable>
+  <ScalarVariable name="q5_0" valueReference="135" description="initial q5 (must be 0 when n_modes &lt; 5)" causality="parameter" variability="fixed" initial="exact">
+    <Real unit="m" min="-100.0" max="100.0" start="0.0"/>
+  </ScalarVariable>
+  <ScalarVariable name="q6_0" valueReference="136" description="initial q6 (must be 0 when n_modes &lt; 6)" causality="parameter" variability="fixed" initial="exact">
+    <Real unit="m" min="-100.0" max="100.0" start="0.0"/>
+  </ScalarVariable>
+  <ScalarVariable name="dq3_0" valueReference="137" description="initial dq3 (must be 0 when n_modes &lt; 3)" causality="parameter" variability="fixed" initial="exact">
+    <Real unit="m/s" min="-1000000.0" max="1000000.0" start="0.0"/>
+  </ScalarVariable>
+  <ScalarVariable name="dq4_0" valueReference="138" description="initial dq4 (must be 0 when n_modes &lt; 4)" causality="parameter" variability="fixed" initial="exact">
+    <Real unit="m/s" min="-1000000.0" max="1000000.0" start="0.0"/>
+  </ScalarVariable>
+  <ScalarVariable name="dq5_0" valueReference="139" description="initial dq5 (must be 0 when n_modes &lt; 5)" causality="parameter" variability="fixed" initial="exact">
+    <Real unit="m/s" min="-1000000.0" max="1000000.0" start="0.0"/>
+  </ScalarVariable>
+  <ScalarVariable name="dq6_0" valueReference="140" description="initial dq6 (must be 0 when n_modes &lt; 6)" causality="parameter" variability="fixed" initial="exact">
+    <Real unit="m/s" min="-1000000.0" max="1000000.0" start="0.0"/>
+  </ScalarVariable>
+  <ScalarVariable name="geometric_stiffening" valueReference="3" description="keep the foreshortening of link 2 to second order in q: centrifugal stiffening (off: the paper's model, which softens above omega_soft)" causality="parameter" variability="fixed" initial="exact">
+    <Boolean start="false"/>
   </ScalarVariable>
 </ModelVariables>
 <ModelStructure>
@@ -242,6 +317,14 @@
     <Unknown index="60" dependencies=""/>
     <Unknown index="61" dependencies=""/>
     <Unknown index="62" dependencies=""/>
+    <Unknown index="63" dependencies=""/>
+    <Unknown index="64" dependencies=""/>
+    <Unknown index="65" dependencies=""/>
+    <Unknown index="66" dependencies=""/>
+    <Unknown index="67" dependencies=""/>
+    <Unknown index="68" dependencies=""/>
+    <Unknown index="69" dependencies=""/>
+    <Unknown index="70" dependencies=""/>
   </Outputs>
   <InitialUnknowns>
     <Unknown index="5" dependencies="46"/>
@@ -252,25 +335,37 @@
     <Unknown index="10" dependencies="51"/>
     <Unknown index="11" dependencies="52"/>
     <Unknown index="12" dependencies="53"/>
-    <Unknown index="13" dependencies="30 34 36 37 50 51 58"/>
-    <Unknown index="14" dependencies="29 30 34 36 37 46 47 50 51 58"/>
-    <Unknown index="15" dependencies="29 30 34 36 37 46 47 50 51 58"/>
+    <Unknown index="13" dependencies="30 34 36 37 50 51 58 79 80 81 82"/>
+    <Unknown index="14" dependencies="29 30 34 36 37 46 47 50 51 58 79 80 81 82"/>
+    <Unknown index="15" dependencies="29 30 34 36 37 46 47 50 51 58 79 80 81 82"/>
     <Unknown index="16" dependencies="46"/>
-    <Unknown index="17" dependencies="30 34 36 37 42 47 50 51 58"/>
-    <Unknown index="18" dependencies="29 30 31 32 33 34 35 36 37 47 48 49 50 51 52 53 58"/>
-    <Unknown index="19" dependencies="30 34 36 37 43 44 50 51 58"/>
-    <Unknown index="20" dependencies="30 34 36 37 43 45 50 51 58"/>
+    <Unknown index="17" dependencies="30 34 36 37 42 47 50 51 58 79 80 81 82"/>
+    <Unknown index="18" dependencies="29 30 31 32 33 34 35 36 37 47 48 49 50 51 52 53 58 79 80 81 82 83 84 85 86 87"/>
+    <Unknown index="19" dependencies="30 34 36 37 43 44 50 51 58 79 80 81 82"/>
+    <Unknown index="20" dependencies="30 34 36 37 43 45 50 51 58 79 80 81 82"/>
     <Unknown index="21" dependencies=""/>
     <Unknown index="22" dependencies=""/>
-    <Unknown index="23" dependencies="30 34 35 36 37 48 49 58"/>
-    <Unknown index="24" dependencies="30 34 36 37 50 51 55 58"/>
+    <Unknown index="23" dependencies="30 34 35 36 37 48 49 58 87"/>
+    <Unknown index="24" dependencies="30 34 36 37 50 51 55 58 79 80 81 82"/>
     <Unknown index="25" dependencies="30 34 35 36 37 58"/>
     <Unknown index="26" dependencies="30 34 35 36 37 58"/>
-    <Unknown index="27" dependencies="30 34 35 36 37 58"/>
+    <Unknown index="27" dependencies="30 34 35 36 37 58 87"/>
     <Unknown index="28" dependencies="30 34 36 37 58"/>
-    <Unknown index="60" dependencies="30 34 35 36 37 48 49 50 51 55 58"/>
-    <Unknown index="61" dependencies="30 34 35 36 37 48 49 58"/>
-    <Unknown index="62" dependencies="30 34 36 37 50 51 55 58"/>
+    <Unknown index="60" dependencies="30 34 35 36 37 48 49 50 51 55 58 79 80 81 82 87"/>
+    <Unknown index="61" dependencies="30 34 35 36 37 48 49 58 87"/>
+    <Unknown index="62" dependencies="30 34 36 37 50 51 55 58 79 80 81 82"/>
+    <Unknown index="63" dependencies="79"/>
+    <Unknown index="64" dependencies="80"/>
+    <Unknown index="65" dependencies="81"/>
+    <Unknown index="66" dependencies="82"/>
+    <Unknown index="67" dependencies="83"/>
+    <Unknown index="68" dependencies="84"/>
+    <Unknown index="69" dependencies="85"/>
+    <Unknown index="70" dependencies="86"/>
+    <Unknown index="71" dependencies="30 34 35 36 37 58"/>
+    <Unknown index="72" dependencies="30 34 35 36 37 58"/>
+    <Unknown index="73" dependencies="30 34 35 36 37 58"/>
+    <Unknown index="74" dependencies="30 34 35 36 37 58"/>
   </InitialUnknowns>
 </ModelStructure>
 </fmiModelDescription>

@@ -185,7 +185,7 @@ mod tests {
     fn exact_strains_give_the_modal_coordinates_back() {
         let model = ArmModel::new(&ArmParams::set_a()).unwrap();
         let e = StateEstimator::new(&model, &params()).unwrap();
-        let q = SVector::<f64, MAX_MODES>::from([3e-3, -4e-4]);
+        let q = SVector::<f64, MAX_MODES>::from([3e-3, -4e-4, 0.0, 0.0, 0.0, 0.0]);
         let strain = params()
             .gauge_x
             .map(|x| 0.5 * params().thickness * model.curvature(x, &q));
@@ -200,7 +200,7 @@ mod tests {
         p.n_modes = 1;
         let model = ArmModel::new(&p).unwrap();
         let e = StateEstimator::new(&model, &params()).unwrap();
-        let q = SVector::<f64, MAX_MODES>::from([2e-3, 0.0]);
+        let q = SVector::<f64, MAX_MODES>::from([2e-3, 0.0, 0.0, 0.0, 0.0, 0.0]);
         let mut strain = params()
             .gauge_x
             .map(|x| 0.5 * params().thickness * model.curvature(x, &q));

@@ -122,9 +122,14 @@ fn invalid_parameters_name_the_parameter() {
     let mut p = ArmParams::set_a();
     p.m_tip = -0.1;
     assert_eq!(ArmModel::new(&p).unwrap_err().parameter, "m_tip");
+    for n in [0, 7] {
+        let mut p = ArmParams::set_a();
+        p.n_modes = n;
+        assert_eq!(ArmModel::new(&p).unwrap_err().parameter, "n_modes");
+    }
     let mut p = ArmParams::set_a();
-    p.n_modes = 3;
-    assert_eq!(ArmModel::new(&p).unwrap_err().parameter, "n_modes");
+    p.zeta[5] = -0.01;
+    assert_eq!(ArmModel::new(&p).unwrap_err().parameter, "zeta6");
 }
 
 #[test]

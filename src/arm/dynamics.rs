@@ -6,10 +6,10 @@
 //! Generalised coordinates Q = (th1, th2, q_1..q_MAX). Matrices are fixed-size; modes beyond
 //! `n_modes` are padded as decoupled unit-mass coordinates with no force, so they stay exactly 0.
 
-use super::integrals::{ModalIntegrals, ModeVec};
+use super::integrals::{ModalIntegrals, ModeMat, ModeVec};
 use super::modes::ModeSet;
 use super::params::{ArmParams, MAX_MODES, ParamError};
-use nalgebra::{DMatrix, SMatrix, SVector};
+use nalgebra::{DMatrix, Matrix2, SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
 /// Degrees of freedom: two joints plus MAX_MODES modal coordinates.
@@ -91,6 +91,9 @@ impl ArmModel {
             .chain(ints.mb.iter().copied())
             .chain(ints.mqq.iter().copied())
             .chain(ints.k.iter().copied())
+            .chain(ints.kg.iter().copied())
+            .chain(ints.kc.iter().copied())
+            .chain(ints.mqq_inv.iter().copied())
             .chain(self.delta.iter().copied());
         for x in all {
             if !x.is_finite() {
@@ -108,41 +111,74 @@ impl ArmModel {
         self.params.n_modes
     }
 
-    fn is_active(&self, i: usize) -> bool {
-        i < self.params.n_modes
+    /// The stiffening switch as a factor (1 or 0), so the paper's model is the same code.
+    fn stiffening(&self) -> f64 {
+        if self.params.geometric_stiffening {
+            1.0
+        } else {
+            0.0
+        }
     }
 
-    /// M(th2, q), symmetric positive definite, order 2 + MAX_MODES.
-    pub fn mass_matrix(&self, pos: &GVec) -> GMat {
+    /// The state-dependent blocks of M: the joint block M_thth and the coupling M_thq
+    /// (2 x MAX_MODES, zero beyond n_modes). M_qq = ints.mqq is constant.
+    ///
+    /// With stiffening (docs/model.md, "Geometric stiffening"), the kinetic energy gains
+    /// -1/2 Omega^2 q'Kg q - 1/2 L1 cos th2 th1_dot Omega q'Kc q - L1 sin th2 th1_dot q'Kc q_dot,
+    /// which enters b, h and M_thq as below.
+    pub fn joint_blocks(&self, pos: &GVec) -> (Matrix2<f64>, SMatrix<f64, 2, MAX_MODES>) {
         let k = &self.ints;
-        let th2 = pos[1];
-        let q: ModeVec = pos.fixed_rows::<MAX_MODES>(2).into_owned();
-        let (s2, c2) = th2.sin_cos();
+        let (s2, c2) = pos[1].sin_cos();
         let l1 = self.params.l1;
-        let b = k.i2 + q.dot(&(k.mb * q));
-        let h = l1 * (k.s2 * c2 - k.c.dot(&q) * s2);
+        let q: ModeVec = pos.fixed_rows::<MAX_MODES>(2).into_owned();
+        let mut b = k.i2 + q.dot(&(k.mb * q));
+        let mut h = l1 * (k.s2 * c2 - k.c.dot(&q) * s2);
+        let mut coupling = SMatrix::<f64, 2, MAX_MODES>::zeros();
+        for i in 0..self.n_modes() {
+            coupling[(0, i)] = k.v[i] + l1 * k.c[i] * c2;
+            coupling[(1, i)] = k.v[i];
+        }
+        if self.params.geometric_stiffening {
+            let r = k.kc * q;
+            b -= q.dot(&(k.kg * q));
+            h -= 0.5 * l1 * c2 * q.dot(&r);
+            for i in 0..self.n_modes() {
+                coupling[(0, i)] -= l1 * s2 * r[i];
+            }
+        }
+        let joints = Matrix2::new(k.a + b + 2.0 * h, b + h, b + h, b);
+        (joints, coupling)
+    }
+
+    /// M(th2, q), symmetric positive definite, order 2 + MAX_MODES (inactive modes: unit
+    /// diagonal, no coupling).
+    pub fn mass_matrix(&self, pos: &GVec) -> GMat {
+        let (joints, coupling) = self.joint_blocks(pos);
         let mut m = GMat::zeros();
-        m[(0, 0)] = k.a + b + 2.0 * h;
-        m[(0, 1)] = b + h;
-        m[(1, 0)] = b + h;
-        m[(1, 1)] = b;
-        for i in 0..MAX_MODES {
-            let m1q = k.v[i] + l1 * k.c[i] * c2;
-            m[(0, 2 + i)] = m1q;
-            m[(2 + i, 0)] = m1q;
-            m[(1, 2 + i)] = k.v[i];
-            m[(2 + i, 1)] = k.v[i];
-            for j in 0..MAX_MODES {
-                m[(2 + i, 2 + j)] = k.mqq[(i, j)];
-            }
-            if !self.is_active(i) {
-                m[(2 + i, 2 + i)] = 1.0;
-            }
+        m.fixed_view_mut::<2, 2>(0, 0).copy_from(&joints);
+        m.fixed_view_mut::<2, MAX_MODES>(0, 2).copy_from(&coupling);
+        m.fixed_view_mut::<MAX_MODES, 2>(2, 0)
+            .copy_from(&coupling.transpose());
+        m.fixed_view_mut::<MAX_MODES, MAX_MODES>(2, 2)
+            .copy_from(&self.ints.mqq);
+        for i in self.n_modes()..MAX_MODES {
+            m[(2 + i, 2 + i)] = 1.0;
         }
         m
     }
 
-    /// Velocity terms F = [F_th1, F_th2, F_q] (Coriolis and centrifugal).
+    /// M factored through its constant block M_qq: W = M_thq M_qq^-1 and the inverse of the
+    /// Schur complement S = M_thth - W M_qth. Exact (no approximation), O(n^2) per call.
+    pub fn factor(&self, pos: &GVec) -> Option<MassFactor> {
+        let (joints, coupling) = self.joint_blocks(pos);
+        let w = coupling * self.ints.mqq_inv;
+        let schur = joints - w * coupling.transpose();
+        let s_inv = schur.cholesky()?.inverse();
+        Some(MassFactor { w, s_inv })
+    }
+
+    /// Velocity terms F = [F_th1, F_th2, F_q] (Coriolis and centrifugal; with stiffening, also
+    /// the terms of the foreshortening energy).
     pub fn velocity_terms(&self, pos: &GVec, vel: &GVec) -> GVec {
         let k = &self.ints;
         let l1 = self.params.l1;
@@ -162,6 +198,20 @@ impl ArmModel {
         for i in 0..MAX_MODES {
             f[2 + i] = l1 * k.c[i] * s2 * t1d * t1d - mbq[i] * omega * omega;
         }
+        if self.params.geometric_stiffening {
+            let kgq = k.kg * q;
+            let r = k.kc * q;
+            let gdot = 2.0 * kgq.dot(&qd); // d/dt q'Kg q
+            let qkcq = q.dot(&r);
+            let r_qd = r.dot(&qd);
+            f[0] += -omega * gdot + 0.5 * l1 * s2 * t2d * (omega + t1d) * qkcq
+                - 2.0 * l1 * c2 * omega * r_qd
+                - l1 * s2 * qd.dot(&(k.kc * qd));
+            f[1] += -omega * gdot - 0.5 * l1 * s2 * t1d * t1d * qkcq;
+            for i in 0..MAX_MODES {
+                f[2 + i] += omega * omega * kgq[i] + l1 * c2 * t1d * t1d * r[i];
+            }
+        }
         f
     }
 
@@ -180,10 +230,9 @@ impl ArmModel {
     /// Accelerations Qddot for joint torques tau = u + d. Non-finite if M is singular, which
     /// cannot happen for validated parameters; the caller checks finiteness.
     pub fn acceleration(&self, state: &ArmState, tau: [f64; 2]) -> GVec {
-        let m = self.mass_matrix(&state.pos);
         let rhs = self.applied_forces(state, tau) - self.velocity_terms(&state.pos, &state.vel);
-        match m.cholesky() {
-            Some(ch) => ch.solve(&rhs),
+        match self.factor(&state.pos) {
+            Some(f) => f.solve(&self.ints.mqq_inv, &rhs),
             None => GVec::repeat(f64::NAN),
         }
     }
@@ -248,7 +297,7 @@ impl ArmModel {
     }
 
     /// alpha* = L2 / (phi(L2)^T Mqq^-1 v) over the active modes: the zero dynamics of the
-    /// redefined output are stable for alpha < alpha* (spec "Output redefinition").
+    /// redefined output are stable for alpha < alpha* (docs/model.md, "Output redefinition").
     pub fn alpha_star(&self) -> f64 {
         let n = self.n_modes();
         let mqq = DMatrix::from_fn(n, n, |i, j| self.ints.mqq[(i, j)]);
@@ -260,11 +309,14 @@ impl ArmModel {
         }
     }
 
-    /// The link-2 rate Omega at which K - Omega^2 Mb stops being positive definite: the
-    /// onset of the spurious centrifugal-softening instability (spec "Validity domain").
+    /// The link-2 rate Omega at which K - Omega^2 Mb (with stiffening: K - Omega^2 (Mb - Kg))
+    /// stops being positive definite: the onset of the spurious centrifugal-softening
+    /// instability (docs/model.md, "Validity domain"). With stiffening Kg - Mb is positive
+    /// definite (docs/model.md proves it), so the rate is infinite up to rounding.
     pub fn softening_rate(&self) -> f64 {
         let n = self.n_modes();
-        let mb = DMatrix::from_fn(n, n, |i, j| self.ints.mb[(i, j)]);
+        let s = self.stiffening();
+        let mb = DMatrix::from_fn(n, n, |i, j| self.ints.mb[(i, j)] - s * self.ints.kg[(i, j)]);
         let k = DMatrix::from_fn(n, n, |i, j| self.ints.k[(i, j)]);
         // Smallest s with det(K - s Mb) = 0: s = 1 / lambda_max(Lk^-1 Mb Lk^-T), K = Lk Lk^T.
         let Some(ch) = k.cholesky() else { return 0.0 };
@@ -290,8 +342,42 @@ impl ArmModel {
             .fold(0.0, f64::max)
     }
 
-    /// Natural frequencies of all computed modes (rad/s), also the inactive ones.
+    /// Clamped-mass natural frequencies of all computed modes (rad/s), also the inactive ones.
     pub fn mode_frequencies(&self) -> [f64; MAX_MODES] {
         std::array::from_fn(|i| self.modes.modes[i].omega)
+    }
+}
+
+/// M factored through its constant block (ArmModel::factor).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MassFactor {
+    /// W = M_thq M_qq^-1 (2 x MAX_MODES).
+    pub w: SMatrix<f64, 2, MAX_MODES>,
+    /// S^-1, S = M_thth - M_thq M_qq^-1 M_qth.
+    pub s_inv: Matrix2<f64>,
+}
+
+impl MassFactor {
+    /// M^-1 rhs: a_th = S^-1 (r_th - W r_q), a_q = M_qq^-1 r_q - W' a_th. Inactive modes get
+    /// 0 (their rows of M_qq^-1 and W are 0).
+    pub fn solve(&self, mqq_inv: &ModeMat, rhs: &GVec) -> GVec {
+        let r_th = nalgebra::Vector2::new(rhs[0], rhs[1]);
+        let r_q: ModeVec = rhs.fixed_rows::<MAX_MODES>(2).into_owned();
+        let a_th = self.s_inv * (r_th - self.w * r_q);
+        let a_q = mqq_inv * r_q - self.w.transpose() * a_th;
+        let mut a = GVec::zeros();
+        a[0] = a_th[0];
+        a[1] = a_th[1];
+        a.fixed_rows_mut::<MAX_MODES>(2).copy_from(&a_q);
+        a
+    }
+
+    /// The joint columns of M^-1: [S^-1; -W' S^-1].
+    pub fn joint_columns(&self) -> SMatrix<f64, DOF, 2> {
+        let mut h = SMatrix::<f64, DOF, 2>::zeros();
+        h.fixed_view_mut::<2, 2>(0, 0).copy_from(&self.s_inv);
+        h.fixed_view_mut::<MAX_MODES, 2>(2, 0)
+            .copy_from(&(-(self.w.transpose() * self.s_inv)));
+        h
     }
 }

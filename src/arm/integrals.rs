@@ -5,7 +5,7 @@
 use super::modes::ModeSet;
 use super::params::{ArmParams, MAX_MODES};
 use super::quadrature::quadrature;
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{DMatrix, SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
 pub type ModeVec = SVector<f64, MAX_MODES>;
@@ -36,6 +36,15 @@ pub struct ModalIntegrals {
     /// phi_i(L2), phi_i'(L2)
     pub phi_tip: ModeVec,
     pub dphi_tip: ModeVec,
+    /// Geometric stiffening from the spin of link 2:
+    /// Kg_ij = int [rho (L2^2 - x^2)/2 + m_tip L2] phi_i' phi_j' dx.
+    pub kg: ModeMat,
+    /// Geometric stiffening from the motion of joint 2 (distance L1 from joint 1):
+    /// Kc_ij = int [rho (L2 - x) + m_tip] phi_i' phi_j' dx.
+    pub kc: ModeMat,
+    /// Mqq^-1 over the active modes (zero elsewhere): Mqq is constant, so the equations of
+    /// motion are solved through a 2 x 2 Schur complement (dynamics.rs).
+    pub mqq_inv: ModeMat,
 }
 
 impl ModalIntegrals {
@@ -57,6 +66,9 @@ impl ModalIntegrals {
             k: ModeMat::zeros(),
             phi_tip: ModeVec::zeros(),
             dphi_tip: ModeVec::zeros(),
+            kg: ModeMat::zeros(),
+            kc: ModeMat::zeros(),
+            mqq_inv: ModeMat::zeros(),
         };
         let m = &modes.modes;
         for i in 0..n {
@@ -68,15 +80,43 @@ impl ModalIntegrals {
             out.v[i] =
                 out.int_rho_x_phi[i] + p.m_tip * l * out.phi_tip[i] + p.j_tip * out.dphi_tip[i];
         }
+        // Upper triangle, mirrored: the matrices are symmetric to the last bit.
         for i in 0..n {
-            for j in 0..n {
+            for j in i..n {
                 out.mb[(i, j)] = quad.integrate(0.0, l, |x| p.rho * m[i].phi(x) * m[j].phi(x))
                     + p.m_tip * out.phi_tip[i] * out.phi_tip[j];
                 out.mqq[(i, j)] = out.mb[(i, j)] + p.j_tip * out.dphi_tip[i] * out.dphi_tip[j];
                 out.k[(i, j)] = quad.integrate(0.0, l, |x| {
                     p.ei * m[i].derivative(2, x) * m[j].derivative(2, x)
                 });
+                out.kg[(i, j)] = quad.integrate(0.0, l, |x| {
+                    (p.rho * (l * l - x * x) / 2.0 + p.m_tip * l)
+                        * m[i].derivative(1, x)
+                        * m[j].derivative(1, x)
+                });
+                out.kc[(i, j)] = quad.integrate(0.0, l, |x| {
+                    (p.rho * (l - x) + p.m_tip) * m[i].derivative(1, x) * m[j].derivative(1, x)
+                });
             }
+        }
+        for m in [&mut out.mb, &mut out.mqq, &mut out.k, &mut out.kg, &mut out.kc] {
+            for i in 0..n {
+                for j in 0..i {
+                    m[(i, j)] = m[(j, i)];
+                }
+            }
+        }
+        let active = DMatrix::from_fn(n, n, |i, j| out.mqq[(i, j)]);
+        if let Some(inv) = active.cholesky().map(|c| c.inverse()) {
+            for i in 0..n {
+                for j in 0..n {
+                    out.mqq_inv[(i, j)] = inv[(i, j)];
+                }
+            }
+        } else {
+            // Not positive definite (only for parameters at the edge of the representable
+            // range): the model's finiteness check refuses it.
+            out.mqq_inv[(0, 0)] = f64::NAN;
         }
         out
     }

@@ -3,6 +3,11 @@
 //! phi(x) = A [cosh(bx) - cos(bx) - sigma (sinh(bx) - sin(bx))], b^4 = rho omega^2 / EI, with
 //! phi(0) = phi'(0) = 0, EI phi''(L) = omega^2 J_tip phi'(L), EI phi'''(L) = -omega^2 m_tip phi(L).
 //! A is chosen so that the modal mass int rho phi^2 + m_tip phi(L)^2 + J_tip phi'(L)^2 = rho L.
+//!
+//! Evaluated in the cancellation-free form cosh z - sigma sinh z = (1 - sigma)/2 e^z +
+//! (1 + sigma)/2 e^-z with 1 - sigma computed from its own closed form: for the higher modes
+//! sigma is 1 - O(e^-lambda), and the textbook form would lose about lambda / ln 10 digits
+//! (7 at mode 6 of set A) at the tip.
 
 use super::params::{ArmParams, MAX_MODES, ParamError};
 use serde::{Deserialize, Serialize};
@@ -90,6 +95,8 @@ pub struct Mode {
     /// Natural frequency omega_i (rad/s).
     pub omega: f64,
     pub sigma: f64,
+    /// 1 - sigma, computed without cancellation.
+    pub one_minus_sigma: f64,
     /// Normalisation factor A.
     pub scale: f64,
 }
@@ -99,13 +106,16 @@ impl Mode {
     pub fn derivative(&self, k: u32, x: f64) -> f64 {
         let bx = self.beta * x;
         let (s, c) = bx.sin_cos();
-        let (sh, ch) = (bx.sinh(), bx.cosh());
         let sg = self.sigma;
+        let grow = 0.5 * self.one_minus_sigma * bx.exp();
+        let decay = 0.5 * (1.0 + sg) * (-bx).exp();
+        // cosh - sigma sinh and sinh - sigma cosh, without cancellation
+        let (even, odd) = (grow + decay, grow - decay);
         let shape = match k {
-            0 => (ch - c) - sg * (sh - s),
-            1 => (sh + s) - sg * (ch - c),
-            2 => (ch + c) - sg * (sh + s),
-            3 => (sh - s) - sg * (ch + c),
+            0 => even - c + sg * s,
+            1 => odd + s + sg * c,
+            2 => even + c - sg * s,
+            3 => odd - s - sg * c,
             _ => panic!("mode derivative of order {k} is not implemented"),
         };
         self.scale * self.beta.powi(k as i32) * shape
@@ -138,6 +148,7 @@ impl ModeSet {
             beta: 0.0,
             omega: 0.0,
             sigma: 0.0,
+            one_minus_sigma: 1.0,
             scale: 1.0,
         }; MAX_MODES];
         for (mode, &lambda) in modes.iter_mut().zip(&roots) {
@@ -145,7 +156,11 @@ impl ModeSet {
             let (sh, ch) = (lambda.sinh(), lambda.cosh());
             let jl3 = j * lambda.powi(3);
             // sigma from the moment condition at the tip (spec: "sigma follows from the phi''(L) condition").
-            let sigma = ((ch + c) - jl3 * (sh + s)) / ((sh + s) - jl3 * (ch - c));
+            let den = (sh + s) - jl3 * (ch - c);
+            let sigma = ((ch + c) - jl3 * (sh + s)) / den;
+            // den - num with sinh - cosh = -e^-lambda written out: no cancellation
+            let em = (-lambda).exp();
+            let one_minus_sigma = (-em * (1.0 + jl3) + (s - c) + jl3 * (c + s)) / den;
             let beta = lambda / p.l2;
             let omega = beta * beta * (p.ei / p.rho).sqrt();
             let raw = Mode {
@@ -153,6 +168,7 @@ impl ModeSet {
                 beta,
                 omega,
                 sigma,
+                one_minus_sigma,
                 scale: 1.0,
             };
             let m_raw = quad.integrate(0.0, p.l2, |x| p.rho * raw.phi(x).powi(2))

@@ -2,9 +2,13 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Largest number of assumed modes the model supports. The matrices are fixed-size
-/// (2 + MAX_MODES); a model with fewer active modes pads the unused ones (see dynamics.rs).
-pub const MAX_MODES: usize = 2;
+/// Largest number of assumed modes the model supports. The storage is fixed-size
+/// (2 + MAX_MODES); a model with fewer active modes pads the unused ones (see dynamics.rs), and
+/// every per-step computation runs over the active modes only.
+pub const MAX_MODES: usize = 6;
+
+/// Parameter names of the per-mode damping ratios, as the FMU spells them.
+pub const ZETA_NAMES: [&str; MAX_MODES] = ["zeta1", "zeta2", "zeta3", "zeta4", "zeta5", "zeta6"];
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ArmParams {
@@ -32,6 +36,10 @@ pub struct ArmParams {
     pub mu: [f64; 2],
     /// Number of active assumed modes, 1..=MAX_MODES.
     pub n_modes: usize,
+    /// Geometric (centrifugal) stiffening: the foreshortening of link 2 kept to second order
+    /// in q (docs/model.md, "Geometric stiffening"). Off by default: the paper's model.
+    #[serde(default)]
+    pub geometric_stiffening: bool,
 }
 
 /// A parameter value the model cannot work with, naming the parameter.
@@ -66,6 +74,7 @@ impl ArmParams {
             zeta: [0.02; MAX_MODES],
             mu: [0.01; 2],
             n_modes: 2,
+            geometric_stiffening: false,
         }
     }
 
@@ -96,11 +105,11 @@ impl ArmParams {
             ("J_hub", self.j_hub),
             ("m_tip", self.m_tip),
             ("J_tip", self.j_tip),
-            ("zeta1", self.zeta[0]),
-            ("zeta2", self.zeta[1]),
             ("mu1", self.mu[0]),
             ("mu2", self.mu[1]),
-        ];
+        ]
+        .into_iter()
+        .chain(ZETA_NAMES.into_iter().zip(self.zeta));
         for (name, x) in nonneg {
             if !(x.is_finite() && x >= 0.0) {
                 return err(

@@ -5,7 +5,7 @@
 //! (the paper prints F1 in the second bracket; it is F2). Both come from the controller's own
 //! nominal model, through the same physics code as the plant.
 
-use crate::arm::{ArmModel, ArmState, DOF, MAX_MODES};
+use crate::arm::{ArmModel, ArmState, MAX_MODES};
 use nalgebra::{Matrix2, SMatrix, Vector2};
 
 /// D = (alpha/L2) [0; phi(L2)^T]: only y2 sees the deflection.
@@ -30,16 +30,12 @@ pub fn gamma_and_z(
     d: &SMatrix<f64, 2, MAX_MODES>,
     s: &ArmState,
 ) -> (Vector2<f64>, Matrix2<f64>) {
-    let m = model.mass_matrix(&s.pos);
     let rhs = model.applied_forces(s, [0.0, 0.0]) - model.velocity_terms(&s.pos, &s.vel);
-    let Some(ch) = m.cholesky() else {
+    let Some(factor) = model.factor(&s.pos) else {
         return (Vector2::repeat(f64::NAN), Matrix2::repeat(f64::NAN));
     };
-    let acc = ch.solve(&rhs);
-    let mut cols = SMatrix::<f64, DOF, 2>::zeros();
-    cols[(0, 0)] = 1.0;
-    cols[(1, 1)] = 1.0;
-    let h = ch.solve(&cols); // H[:, 0..2]
+    let acc = factor.solve(&model.ints.mqq_inv, &rhs);
+    let h = factor.joint_columns(); // H[:, 0..2]
     let acc_q = acc.fixed_rows::<MAX_MODES>(2).into_owned();
     let gamma = Vector2::new(acc[0], acc[1]) + d * acc_q;
     let h_th: Matrix2<f64> = h.fixed_rows::<2>(0).into_owned();

@@ -14,7 +14,7 @@
 
 use super::fuzzy;
 use super::io_form::{gamma_and_z, output, redefinition_matrix};
-use super::params::{ControllerParams, Method, Switching};
+use super::params::{CONTROL_MODES, ControllerParams, Method, Switching};
 use super::surface::{linear, sgn, sig, terminal};
 use crate::arm::{ArmModel, ArmState, MAX_MODES};
 use nalgebra::{SMatrix, Vector2};
@@ -99,7 +99,8 @@ impl Controller {
             .lu()
             .solve(&(v - gamma))
             .unwrap_or(Vector2::repeat(f64::NAN));
-        let u_in = p.kq * inp.state.q() + p.kqd * inp.state.q_dot();
+        let u_in = p.kq * inp.state.q().fixed_rows::<CONTROL_MODES>(0)
+            + p.kqd * inp.state.q_dot().fixed_rows::<CONTROL_MODES>(0);
         let s_dot = match mem.s_prev {
             Some(prev) if mem.h_prev > 0.0 => {
                 [(s[0] - prev[0]) / mem.h_prev, (s[1] - prev[1]) / mem.h_prev]

@@ -2,7 +2,7 @@
 //! law, PD stabiliser of the flexible dynamics, fuzzy compensator and variable universe,
 //! switching function, torque limits, and the controller's own nominal arm model.
 
-use crate::arm::{ArmParams, MAX_MODES};
+use crate::arm::ArmParams;
 use nalgebra::SMatrix;
 use serde::{Deserialize, Serialize};
 
@@ -73,7 +73,13 @@ pub struct FuzzyParams {
     pub xi: f64,
 }
 
-pub type GainMat = SMatrix<f64, 2, MAX_MODES>;
+/// Modes the controller knows: its nominal model has at most this many, and its modal gains,
+/// state inputs and estimator cover them (a plant may have more: the controller then sees
+/// only the first CONTROL_MODES modal coordinates, or strains that contain them all).
+pub const CONTROL_MODES: usize = 2;
+
+/// Modal gains: 2 joints x CONTROL_MODES modes.
+pub type GainMat = SMatrix<f64, 2, CONTROL_MODES>;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ControllerParams {
@@ -119,7 +125,7 @@ impl ControllerParams {
             kqd: GainMat::from_row_slice(&[0.0, 0.0, 1.0, 0.0]),
             fuzzy: FuzzyParams {
                 d_s: 0.5,
-                d_sd: 3.1569064099080757,
+                d_sd: 3.1569064099080673,
                 y: 0.01,
                 tau: 0.3,
                 xi: 0.2,
@@ -147,7 +153,7 @@ impl ControllerParams {
         p.c = [1.0; 2];
         p.fuzzy = FuzzyParams {
             d_s: 0.5,
-            d_sd: 11683.028088992249,
+            d_sd: 11683.028088992094,
             y: 10.0,
             tau: 0.7,
             xi: 0.05,

@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 /// First field of every boxed state, checked before the pointer is trusted any further.
 pub const STATE_MAGIC: u64 = 0x464c_5841_524d_5354; // "FLXARMST"
 /// Bumped whenever the serialized layout of the header or of a model changes incompatibly.
-pub const FORMAT_VERSION: u32 = 4;
+pub const FORMAT_VERSION: u32 = 5;
 const SERIAL_MAGIC: [u8; 8] = *b"FLXFMU2S";
 
 #[repr(C)]

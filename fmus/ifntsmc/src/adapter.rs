@@ -16,7 +16,7 @@ use crate::description as md;
 use flexarm::arm::{ArmModel, ArmState};
 use flexarm::control::fuzzy;
 use flexarm::control::law::{ControlInputs, ControlOutput, Controller, Memory};
-use flexarm::control::params::{ControllerParams, Method, Switching};
+use flexarm::control::params::{CONTROL_MODES, ControllerParams, Method, Switching};
 use flexarm::control::stability::{check_z, eigenvalues, linearised_closed_loop, pi_b};
 use flexarm::estimator::{EstimatorMemory, EstimatorParams, StateEstimator};
 use fmi2_slave::{Fmi2Model, Logger, ModelResult, StepOutcome};
@@ -87,6 +87,12 @@ impl ControllerFmu {
                     p.v[j]
                 ));
             }
+        }
+        if nominal.n_modes() > CONTROL_MODES {
+            return Err(format!(
+                "n_modes = {} is more than the controller's {CONTROL_MODES} modes",
+                nominal.n_modes()
+            ));
         }
         let alpha_star = nominal.alpha_star();
         if !(p.alpha < alpha_star) {

@@ -73,9 +73,10 @@ fn the_built_in_description_matches_every_proxy_port_and_offers_no_unfed_input()
     let ports = rig_proxy::ports::match_ports(&DESCRIPTION, &desc).unwrap();
     assert!(ports.missing.is_empty(), "{:?}", ports.missing);
     assert_eq!(ports.inputs.len(), 4);
-    // 23 outputs + 4 calculated parameters
-    assert_eq!(ports.outputs.len(), 27);
-    assert_eq!(ports.parameters.len(), 31);
+    // 31 outputs + 8 calculated parameters (f1..f6, omega_soft, alpha_star)
+    assert_eq!(ports.outputs.len(), 39);
+    // 41 Real, 2 Integer, 1 Boolean parameter (geometric_stiffening)
+    assert_eq!(ports.parameters.len(), 44);
 }
 
 #[test]

@@ -5,7 +5,7 @@
 
 use crate::description as md;
 use flexarm::arm::dynamics::{ArmModel, ArmState};
-use flexarm::arm::params::ArmParams;
+use flexarm::arm::params::{ArmParams, MAX_MODES};
 use flexarm::arm::simulator::{ArmRun, StepLimits};
 use flexarm::arm::validity::{ValidityEvent, ValidityLimit};
 use fmi2_slave::{Fmi2Model, Logger, ModelResult, StepOutcome};
@@ -13,6 +13,19 @@ use md::vr::{boolean as b, integer as i, real as r};
 use serde::{Deserialize, Serialize};
 
 const CATEGORY_VALIDITY: &str = "logValidity";
+
+/// Per-mode variables, mode k at index k - 1.
+const ZETA: [u32; MAX_MODES] = [r::ZETA1, r::ZETA2, r::ZETA3, r::ZETA4, r::ZETA5, r::ZETA6];
+const Q_0: [u32; MAX_MODES] = [r::Q1_0, r::Q2_0, r::Q3_0, r::Q4_0, r::Q5_0, r::Q6_0];
+const DQ_0: [u32; MAX_MODES] = [r::DQ1_0, r::DQ2_0, r::DQ3_0, r::DQ4_0, r::DQ5_0, r::DQ6_0];
+const Q: [u32; MAX_MODES] = [r::Q1, r::Q2, r::Q3, r::Q4, r::Q5, r::Q6];
+const DQ: [u32; MAX_MODES] = [r::DQ1, r::DQ2, r::DQ3, r::DQ4, r::DQ5, r::DQ6];
+const F: [u32; MAX_MODES] = [r::F1, r::F2, r::F3, r::F4, r::F5, r::F6];
+
+/// The mode a per-mode value reference belongs to (0-based).
+fn mode_of(table: &[u32; MAX_MODES], vr: u32) -> Option<usize> {
+    table.iter().position(|&v| v == vr)
+}
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ArmFmu {
@@ -64,11 +77,15 @@ impl ArmFmu {
                 ));
             }
         }
-        if self.params.n_modes < 2 && (self.initial.pos[3] != 0.0 || self.initial.vel[3] != 0.0) {
-            return Err(format!(
-                "parameters q2_0 = {} and dq2_0 = {} must be 0 when n_modes = 1",
-                self.initial.pos[3], self.initial.vel[3]
-            ));
+        let n = self.params.n_modes;
+        for k in n..MAX_MODES {
+            let (q0, dq0) = (self.initial.pos[2 + k], self.initial.vel[2 + k]);
+            if q0 != 0.0 || dq0 != 0.0 {
+                return Err(format!(
+                    "parameters q{m}_0 = {q0} and dq{m}_0 = {dq0} must be 0 when n_modes = {n} (mode {m} is not in the model)",
+                    m = k + 1
+                ));
+            }
         }
         Ok(model)
     }
@@ -147,8 +164,6 @@ impl Fmi2Model for ArmFmu {
                     r::EI => p.ei = positive("EI", x)?,
                     r::M_TIP => p.m_tip = x,
                     r::J_TIP => p.j_tip = x,
-                    r::ZETA1 => p.zeta[0] = x,
-                    r::ZETA2 => p.zeta[1] = x,
                     r::MU1 => p.mu[0] = x,
                     r::MU2 => p.mu[1] = x,
                     r::THICKNESS => self.thickness = x,
@@ -156,19 +171,25 @@ impl Fmi2Model for ArmFmu {
                     r::GAUGE2_X => self.gauge_x[1] = x,
                     r::THETA1_0 => self.initial.pos[0] = x,
                     r::THETA2_0 => self.initial.pos[1] = x,
-                    r::Q1_0 => self.initial.pos[2] = x,
-                    r::Q2_0 => self.initial.pos[3] = x,
                     r::DTHETA1_0 => self.initial.vel[0] = x,
                     r::DTHETA2_0 => self.initial.vel[1] = x,
-                    r::DQ1_0 => self.initial.vel[2] = x,
-                    r::DQ2_0 => self.initial.vel[3] = x,
                     r::MAX_INTERNAL_STEP => {
                         self.max_internal_step = positive("max_internal_step", x)?
                     }
                     r::DEFLECTION_LIMIT => self.deflection_limit = positive("deflection_limit", x)?,
                     r::VALIDITY_HOLD_TIME => self.validity_hold_time = x,
                     r::MIN_INTERNAL_STEP => self.min_internal_step = x,
-                    _ => return Err(format!("value reference {vr} is not settable")),
+                    _ => {
+                        if let Some(k) = mode_of(&ZETA, vr) {
+                            p.zeta[k] = x;
+                        } else if let Some(k) = mode_of(&Q_0, vr) {
+                            self.initial.pos[2 + k] = x;
+                        } else if let Some(k) = mode_of(&DQ_0, vr) {
+                            self.initial.vel[2 + k] = x;
+                        } else {
+                            return Err(format!("value reference {vr} is not settable"));
+                        }
+                    }
                 }
                 self.invalidate();
             }
@@ -193,8 +214,6 @@ impl Fmi2Model for ArmFmu {
             r::EI => Some(p.ei),
             r::M_TIP => Some(p.m_tip),
             r::J_TIP => Some(p.j_tip),
-            r::ZETA1 => Some(p.zeta[0]),
-            r::ZETA2 => Some(p.zeta[1]),
             r::MU1 => Some(p.mu[0]),
             r::MU2 => Some(p.mu[1]),
             r::ALPHA => Some(self.alpha),
@@ -203,17 +222,16 @@ impl Fmi2Model for ArmFmu {
             r::GAUGE2_X => Some(self.gauge_x[1]),
             r::THETA1_0 => Some(self.initial.pos[0]),
             r::THETA2_0 => Some(self.initial.pos[1]),
-            r::Q1_0 => Some(self.initial.pos[2]),
-            r::Q2_0 => Some(self.initial.pos[3]),
             r::DTHETA1_0 => Some(self.initial.vel[0]),
             r::DTHETA2_0 => Some(self.initial.vel[1]),
-            r::DQ1_0 => Some(self.initial.vel[2]),
-            r::DQ2_0 => Some(self.initial.vel[3]),
             r::MAX_INTERNAL_STEP => Some(self.max_internal_step),
             r::DEFLECTION_LIMIT => Some(self.deflection_limit),
             r::VALIDITY_HOLD_TIME => Some(self.validity_hold_time),
             r::MIN_INTERNAL_STEP => Some(self.min_internal_step),
-            _ => None,
+            _ => mode_of(&ZETA, vr)
+                .map(|k| p.zeta[k])
+                .or_else(|| mode_of(&Q_0, vr).map(|k| self.initial.pos[2 + k]))
+                .or_else(|| mode_of(&DQ_0, vr).map(|k| self.initial.vel[2 + k])),
         };
         if let Some(v) = value {
             return Ok(v);
@@ -227,10 +245,6 @@ impl Fmi2Model for ArmFmu {
             r::THETA2 => s.pos[1],
             r::DTHETA1 => s.vel[0],
             r::DTHETA2 => s.vel[1],
-            r::Q1 => s.pos[2],
-            r::Q2 => s.pos[3],
-            r::DQ1 => s.vel[2],
-            r::DQ2 => s.vel[3],
             r::W_TIP => model.tip_deflection(&s.q()),
             r::X_TIP => model.tip_position(&s.pos)[0],
             r::Y_TIP => model.tip_position(&s.pos)[1],
@@ -244,19 +258,38 @@ impl Fmi2Model for ArmFmu {
             r::ENERGY_DISSIPATED => run.ledger.dissipated,
             r::OMEGA_RATIO => run.validity.omega_ratio,
             r::DEFLECTION_RATIO => run.validity.deflection_ratio,
-            r::F1 => model.mode_frequencies()[0] / two_pi,
-            r::F2 => model.mode_frequencies()[1] / two_pi,
             r::OMEGA_SOFT => run.validity.omega_soft,
             r::ALPHA_STAR => model.alpha_star(),
-            _ => return Err(format!("value reference {vr} has no getter")),
+            _ => {
+                if let Some(k) = mode_of(&Q, vr) {
+                    s.pos[2 + k]
+                } else if let Some(k) = mode_of(&DQ, vr) {
+                    s.vel[2 + k]
+                } else if let Some(k) = mode_of(&F, vr) {
+                    model.mode_frequencies()[k] / two_pi
+                } else {
+                    return Err(format!("value reference {vr} has no getter"));
+                }
+            }
         })
+    }
+
+    fn set_boolean(&mut self, vr: u32, x: bool) -> ModelResult<()> {
+        match vr {
+            b::GEOMETRIC_STIFFENING => {
+                self.params.geometric_stiffening = x;
+                self.invalidate();
+                Ok(())
+            }
+            _ => Err(format!("value reference {vr} is not settable")),
+        }
     }
 
     fn set_integer(&mut self, vr: u32, x: i32) -> ModelResult<()> {
         match vr {
             i::N_MODES => {
                 self.params.n_modes =
-                    usize::try_from(x).map_err(|_| format!("n_modes must be 1 or 2, got {x}"))?;
+                    usize::try_from(x).map_err(|_| format!("n_modes must be 1 to 6, got {x}"))?;
                 self.invalidate();
                 Ok(())
             }
@@ -278,6 +311,9 @@ impl Fmi2Model for ArmFmu {
     }
 
     fn get_boolean(&mut self, vr: u32) -> ModelResult<bool> {
+        if vr == b::GEOMETRIC_STIFFENING {
+            return Ok(self.params.geometric_stiffening);
+        }
         let (_, run) = self.ensure_ready()?;
         let v = &run.validity;
         match vr {
