@@ -198,7 +198,7 @@
   <ScalarVariable name="validity_hold_time" valueReference="127" description="a validity limit crossed again within this time of the last crossing belongs to the same episode (reported once)" causality="parameter" variability="fixed" initial="exact">
     <Real unit="s" min="0.0" max="1000000.0" start="0.5"/>
   </ScalarVariable>
-  <ScalarVariable name="min_internal_step" valueReference="128" description="smallest RK4 sub-step doStep accepts: a beam so stiff that the stability bound 0.2 / omega_max falls below it is an error, not an endless step" causality="parameter" variability="fixed" initial="exact">
+  <ScalarVariable name="min_internal_step" valueReference="128" description="smallest RK4 sub-step doStep accepts: a beam so stiff that the accuracy bound 0.05 / omega_max falls below it is an error, not an endless step" causality="parameter" variability="fixed" initial="exact">
     <Real unit="s" min="0.000000000001" max="1.0" start="0.0000001"/>
   </ScalarVariable>
   <ScalarVariable name="n_modes" valueReference="0" description="number of assumed modes of link 2 (1 to 6; 2 is the paper's model)" causality="parameter" variability="fixed" initial="exact">

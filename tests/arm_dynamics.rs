@@ -4,7 +4,7 @@
 mod common;
 use common::*;
 
-use flexarm::arm::{ArmModel, DOF, GMat, GVec};
+use flexarm::arm::{ArmModel, ArmParams, ArmState, DOF, GMat, GVec, MAX_MODES};
 
 /// dM/dQ_i by central differences.
 fn dm_dq(m: &ArmModel, pos: &GVec, i: usize) -> GMat {
@@ -17,35 +17,98 @@ fn dm_dq(m: &ArmModel, pos: &GVec, i: usize) -> GMat {
     (plus - minus) / (2.0 * h)
 }
 
+/// The excited state with the higher modes moving too (inactive ones zeroed).
+fn excited(n: usize) -> ArmState {
+    let mut s = excited_state();
+    for k in 2..MAX_MODES {
+        s.pos[2 + k] = 1e-3 / (k * k) as f64 * if k % 2 == 0 { 1.0 } else { -1.0 };
+        s.vel[2 + k] = 0.02 / k as f64;
+    }
+    for k in n..MAX_MODES {
+        s.pos[2 + k] = 0.0;
+        s.vel[2 + k] = 0.0;
+    }
+    s
+}
+
+fn model(n: usize, stiffening: bool) -> ArmModel {
+    let mut p = ArmParams::set_a();
+    p.n_modes = n;
+    p.geometric_stiffening = stiffening;
+    ArmModel::new(&p).unwrap()
+}
+
 #[test]
 fn closed_form_f_equals_the_christoffel_form() {
-    let m = set_a();
-    let s = excited_state();
-    let f = m.velocity_terms(&s.pos, &s.vel);
-    let dm: Vec<GMat> = (0..DOF).map(|i| dm_dq(&m, &s.pos, i)).collect();
-    for k in 0..DOF {
-        let mut c = 0.0;
-        for i in 0..DOF {
-            for j in 0..DOF {
-                c += (dm[i][(k, j)] - 0.5 * dm[k][(i, j)]) * s.vel[i] * s.vel[j];
+    for n in [1, 2, 3, 6] {
+        for stiffening in [false, true] {
+            let m = model(n, stiffening);
+            let s = excited(n);
+            let f = m.velocity_terms(&s.pos, &s.vel);
+            let dm: Vec<GMat> = (0..DOF).map(|i| dm_dq(&m, &s.pos, i)).collect();
+            for k in 0..DOF {
+                let mut c = 0.0;
+                for i in 0..DOF {
+                    for j in 0..DOF {
+                        c += (dm[i][(k, j)] - 0.5 * dm[k][(i, j)]) * s.vel[i] * s.vel[j];
+                    }
+                }
+                assert!(
+                    (f[k] - c).abs() < 1e-8 * (1.0 + c.abs()),
+                    "n = {n}, stiffening {stiffening}: F[{k}] = {} vs Christoffel {c}",
+                    f[k]
+                );
             }
+            // Qdot^T F = 1/2 Qdot^T Mdot Qdot
+            let mdot: GMat = (0..DOF)
+                .map(|i| dm[i] * s.vel[i])
+                .fold(GMat::zeros(), |a, b| a + b);
+            let lhs = s.vel.dot(&f);
+            let rhs = 0.5 * s.vel.dot(&(mdot * s.vel));
+            assert!(
+                (lhs - rhs).abs() < 1e-8 * (1.0 + rhs.abs()),
+                "Qdot^T F = {lhs}, 1/2 Qdot^T Mdot Qdot = {rhs}"
+            );
         }
-        assert!(
-            (f[k] - c).abs() < 1e-8 * (1.0 + c.abs()),
-            "F[{k}] = {} vs Christoffel {c}",
-            f[k]
-        );
     }
-    // Qdot^T F = 1/2 Qdot^T Mdot Qdot
-    let mdot: GMat = (0..DOF)
-        .map(|i| dm[i] * s.vel[i])
-        .fold(GMat::zeros(), |a, b| a + b);
-    let lhs = s.vel.dot(&f);
-    let rhs = 0.5 * s.vel.dot(&(mdot * s.vel));
-    assert!(
-        (lhs - rhs).abs() < 1e-8 * (1.0 + rhs.abs()),
-        "Qdot^T F = {lhs}, 1/2 Qdot^T Mdot Qdot = {rhs}"
-    );
+}
+
+#[test]
+fn the_stiffening_terms_are_those_of_the_foreshortening_energy() {
+    // M with stiffening minus M without equals the Hessian in Qdot of the extra kinetic energy
+    // -1/2 Omega^2 q'Kg q - 1/2 L1 cos th2 th1_dot Omega q'Kc q - L1 sin th2 th1_dot q'Kc q_dot,
+    // written here from its definition (docs/model.md) and differentiated numerically.
+    let (plain, stiff) = (model(6, false), model(6, true));
+    let s = excited(6);
+    let k = &stiff.ints;
+    let l1 = stiff.params.l1;
+    let extra = |v: &GVec| {
+        let q = s.q();
+        let qd: flexarm::arm::integrals::ModeVec = v.fixed_rows::<MAX_MODES>(2).into_owned();
+        let (s2, c2) = s.pos[1].sin_cos();
+        let omega = v[0] + v[1];
+        -0.5 * omega * omega * q.dot(&(k.kg * q))
+            - 0.5 * l1 * c2 * v[0] * omega * q.dot(&(k.kc * q))
+            - l1 * s2 * v[0] * q.dot(&(k.kc * qd))
+    };
+    let diff = stiff.mass_matrix(&s.pos) - plain.mass_matrix(&s.pos);
+    let h = 1e-3; // exact for a quadratic form, up to rounding
+    for i in 0..DOF {
+        for j in 0..DOF {
+            let e = |di: f64, dj: f64| {
+                let mut v = GVec::zeros();
+                v[i] += di;
+                v[j] += dj;
+                extra(&v)
+            };
+            let hess = (e(h, h) - e(h, -h) - e(-h, h) + e(-h, -h)) / (4.0 * h * h);
+            assert!(
+                (diff[(i, j)] - hess).abs() < 1e-9,
+                "M[{i}][{j}]: {} vs {hess}",
+                diff[(i, j)]
+            );
+        }
+    }
 }
 
 #[test]

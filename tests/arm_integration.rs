@@ -5,8 +5,8 @@
 mod common;
 use common::*;
 
-use flexarm::arm::simulator::{ArmRun, StepError};
-use flexarm::arm::{ArmModel, ArmParams, ArmState};
+use flexarm::arm::simulator::{ArmRun, STABILITY_FACTOR, StepError};
+use flexarm::arm::{ArmModel, ArmParams, ArmState, MAX_MODES};
 
 /// Max |H(t) - H(0)| / H(0) over a free run of `seconds` with RK4 sub-step `h`.
 fn free_run_drift(h: f64, seconds: f64) -> f64 {
@@ -31,63 +31,117 @@ fn free_undamped_energy_drift_is_small_and_falls_at_fourth_order() {
         default < 1e-6,
         "energy drift with default settings over 10 s: {default:e}"
     );
-    let coarse = free_run_drift(1e-3, 10.0);
-    let half = free_run_drift(5e-4, 10.0);
+    // Sub-steps at or below the accuracy bound STABILITY_FACTOR / omega_2 = 0.5 ms (a larger
+    // max_internal_step would be capped to it).
+    let coarse = free_run_drift(5e-4, 10.0);
+    let half = default;
+    let fine = free_run_drift(1.25e-4, 10.0);
     let order1 = (coarse / half).log2();
-    let order2 = (half / default).log2();
+    let order2 = (half / fine).log2();
     println!(
-        "drift: h=1ms {coarse:e}, 0.5ms {half:e}, 0.25ms {default:e}; observed orders {order1:.2}, {order2:.2}"
+        "drift: h=0.5ms {coarse:e}, 0.25ms {half:e}, 0.125ms {fine:e}; observed orders {order1:.2}, {order2:.2}"
     );
     // RK4's global error is O(h^4) in phase; its error in the energy (amplitude) of an
     // oscillation is O(h^5). The drift must fall at least at the method's order 4.
     for order in [order1, order2] {
         assert!(
             (3.8..5.5).contains(&order),
-            "observed order {order} (drifts {coarse:e}, {half:e}, {default:e})"
+            "observed order {order} (drifts {coarse:e}, {half:e}, {fine:e})"
         );
     }
 }
 
 #[test]
-fn energy_balance_holds_with_damping_and_input() {
-    let m = set_a();
-    let s0 = excited_state();
-    let mut run = ArmRun::new(&m, s0, 0.1);
-    let h0 = m.energy(&s0);
-    let dt = 0.002;
-    let mut scale: f64 = h0;
-    for k in 0..2500 {
-        let t = k as f64 * dt;
-        let tau = [0.3 * (3.0 * t).sin(), -0.2 * (5.0 * t).cos() + 0.05];
-        run.step(&m, tau, dt, 2.5e-4, t).unwrap();
-        let h = m.energy(&run.state);
-        scale = scale.max(h);
-        let balance = h - h0 - (run.ledger.work_input - run.ledger.dissipated);
-        assert!(
-            balance.abs() < 1e-8 * scale,
-            "t = {t}: H - H0 - (W - D) = {balance:e}"
-        );
+fn energy_balance_holds_with_damping_and_input_for_every_mode_count_with_and_without_stiffening() {
+    for n in 1..=MAX_MODES {
+        for stiffening in [false, true] {
+            let mut p = ArmParams::set_a();
+            p.n_modes = n;
+            p.geometric_stiffening = stiffening;
+            let m = ArmModel::new(&p).unwrap();
+            let mut s0 = excited_state();
+            for k in 2..MAX_MODES {
+                s0.pos[2 + k] = if k < n { 2e-4 / k as f64 } else { 0.0 };
+                s0.vel[2 + k] = if k < n { 0.01 } else { 0.0 };
+            }
+            if n < 2 {
+                s0.pos[3] = 0.0;
+                s0.vel[3] = 0.0;
+            }
+            let mut run = ArmRun::new(&m, s0, 0.1);
+            let h0 = m.energy(&s0);
+            let dt = 0.002;
+            let mut scale: f64 = h0;
+            let mut worst: f64 = 0.0;
+            for k in 0..1500 {
+                let t = k as f64 * dt;
+                let tau = [0.3 * (3.0 * t).sin(), -0.2 * (5.0 * t).cos() + 0.05];
+                run.step(&m, tau, dt, 2.5e-4, t).unwrap();
+                let h = m.energy(&run.state);
+                scale = scale.max(h);
+                let balance = h - h0 - (run.ledger.work_input - run.ledger.dissipated);
+                worst = worst.max(balance.abs() / scale);
+                assert!(
+                    balance.abs() < 1e-8 * scale,
+                    "n = {n}, stiffening {stiffening}, t = {t}: H - H0 - (W - D) = {balance:e}"
+                );
+            }
+            println!(
+                "n = {n}, stiffening {stiffening}: worst |H - H0 - (W - D)| / H = {worst:.1e}"
+            );
+            assert!(run.ledger.dissipated > 0.0 && run.ledger.work_input.abs() > 1e-3);
+        }
     }
-    assert!(run.ledger.dissipated > 0.0 && run.ledger.work_input.abs() > 1e-3);
 }
 
 #[test]
-fn one_communication_step_is_accurate_to_the_stated_tolerance() {
-    // README: with the default sub-step (0.25 ms) one 2 ms step of set A from an excited
-    // state is within 5e-10 (rad, m, rad/s, m/s) of a 64x finer integration.
-    let m = set_a();
-    let s0 = excited_state();
-    let mut coarse = ArmRun::new(&m, s0, 0.1);
-    let mut fine = ArmRun::new(&m, s0, 0.1);
-    coarse.step(&m, [0.2, -0.1], 0.002, 2.5e-4, 0.0).unwrap();
-    fine.step(&m, [0.2, -0.1], 0.002, 2.5e-4 / 64.0, 0.0)
-        .unwrap();
-    let err = (coarse.state.pos - fine.state.pos)
-        .abs()
-        .max()
-        .max((coarse.state.vel - fine.state.vel).abs().max());
-    println!("one 2 ms step, default sub-step: max state error {err:e}");
-    assert!(err < 5e-10, "state error of one step {err:e}");
+fn one_communication_step_is_accurate_to_the_stated_tolerance_for_every_mode_count() {
+    // README: with the default sub-step (0.25 ms) one 2 ms step of set A from an excited state
+    // is within 5e-10 (rad, m, rad/s, m/s) of a 64x finer integration for the paper's 1 and 2
+    // modes. With more, the sub-step is STABILITY_FACTOR / omega_max and the error is that of
+    // the highest mode at omega h = 0.05, so it grows with how hard that mode is excited: here
+    // mode k starts at (1e-3 / k^2 m, 0.05 / k m/s), and the bound is 2e-8 (measured: 1.3e-9,
+    // 2.0e-9, 3.6e-9, 1.1e-8 for 3 to 6 modes).
+    for n in 1..=MAX_MODES {
+        for stiffening in [false, true] {
+            let mut p = ArmParams::set_a();
+            p.n_modes = n;
+            p.geometric_stiffening = stiffening;
+            let m = ArmModel::new(&p).unwrap();
+            let mut s0 = excited_state();
+            for k in 2..MAX_MODES {
+                s0.pos[2 + k] = if k < n {
+                    s0.pos[2 + k].max(1e-3 / (k * k) as f64)
+                } else {
+                    0.0
+                };
+                s0.vel[2 + k] = if k < n {
+                    s0.vel[2 + k].max(0.05 / k as f64)
+                } else {
+                    0.0
+                };
+            }
+            if n < 2 {
+                s0.pos[3] = 0.0;
+                s0.vel[3] = 0.0;
+            }
+            let substeps = ArmRun::substeps(&m, 0.002, 2.5e-4);
+            let mut coarse = ArmRun::new(&m, s0, 0.1);
+            let mut fine = ArmRun::new(&m, s0, 0.1);
+            coarse.step(&m, [0.2, -0.1], 0.002, 2.5e-4, 0.0).unwrap();
+            fine.step(&m, [0.2, -0.1], 0.002, 0.002 / (64 * substeps) as f64, 0.0)
+                .unwrap();
+            let err = (coarse.state.pos - fine.state.pos)
+                .abs()
+                .max()
+                .max((coarse.state.vel - fine.state.vel).abs().max());
+            println!(
+                "n = {n}, stiffening {stiffening}: one 2 ms step in {substeps} sub-steps, max state error {err:e}"
+            );
+            let bound = if n <= 2 { 5e-10 } else { 2e-8 };
+            assert!(err < bound, "n = {n}: state error of one step {err:e}");
+        }
+    }
 }
 
 #[test]
@@ -119,7 +173,7 @@ fn global_state_error_falls_at_fourth_order() {
         }
         run.state
     };
-    let reference = run_with(1e-3 / 32.0);
+    let reference = run_with(5e-4 / 32.0);
     let err = |h: f64| {
         let s = run_with(h);
         (s.pos - reference.pos)
@@ -127,9 +181,10 @@ fn global_state_error_falls_at_fourth_order() {
             .max()
             .max((s.vel - reference.vel).abs().max())
     };
-    let (e1, e2) = (err(1e-3), err(5e-4));
+    // at or below the accuracy bound 0.5 ms (see the drift test)
+    let (e1, e2) = (err(5e-4), err(2.5e-4));
     let order = (e1 / e2).log2();
-    println!("state error after 0.5 s: h=1ms {e1:e}, 0.5ms {e2:e}, order {order:.2}");
+    println!("state error after 0.5 s: h=0.5ms {e1:e}, 0.25ms {e2:e}, order {order:.2}");
     assert!((3.7..4.4).contains(&order), "observed order {order}");
 }
 
@@ -195,14 +250,14 @@ fn validity_monitor_flags_fast_spin_and_large_deflection_but_not_a_gentle_run() 
 
 #[test]
 fn a_stiff_beam_gets_the_stability_bound_on_the_sub_step() {
-    // h_int = min(max_internal_step, 0.2 / omega_max): for set A the first bound rules (8
+    // h_int = min(max_internal_step, STABILITY_FACTOR / omega_max): for set A the first bound rules (8
     // sub-steps of 0.25 ms); a beam 10^4 times stiffer has omega_max 100 times higher, and the
     // second bound must take over so that RK4 stays accurate.
     let mut p = ArmParams::set_a();
     p.ei *= 1e4;
     let stiff = ArmModel::new(&p).unwrap();
     let omega = stiff.highest_mode_frequency();
-    let expected = (0.002 / (0.2 / omega) - 1e-9).ceil() as usize;
+    let expected = (0.002 / (STABILITY_FACTOR / omega) - 1e-9).ceil() as usize;
     assert!(expected > 8);
     assert_eq!(ArmRun::substeps(&stiff, 0.002, 2.5e-4), expected);
     assert_eq!(ArmRun::substeps(&set_a(), 0.002, 2.5e-4), 8);

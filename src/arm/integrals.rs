@@ -99,7 +99,13 @@ impl ModalIntegrals {
                 });
             }
         }
-        for m in [&mut out.mb, &mut out.mqq, &mut out.k, &mut out.kg, &mut out.kc] {
+        for m in [
+            &mut out.mb,
+            &mut out.mqq,
+            &mut out.k,
+            &mut out.kg,
+            &mut out.kc,
+        ] {
             for i in 0..n {
                 for j in 0..i {
                     m[(i, j)] = m[(j, i)];

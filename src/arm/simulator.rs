@@ -14,8 +14,11 @@ use super::validity::{ValidityEvent, ValidityMonitor};
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
-/// omega_max * h never exceeds this (RK4 is stable to 2.8; 0.2 keeps it accurate).
-pub const STABILITY_FACTOR: f64 = 0.2;
+/// omega_max * h never exceeds this. RK4 is stable to 2.8; 0.05 keeps the highest active mode
+/// about as accurate as mode 2 of the paper's model at the default sub-step (omega_2 h =
+/// 0.025): with 6 modes (omega_6 = 1809 rad/s on set A) the energy balance then holds to 1e-10
+/// (tests/arm_integration.rs). For n_modes <= 2 on set A the default sub-step rules anyway.
+pub const STABILITY_FACTOR: f64 = 0.05;
 
 /// Relative slack in the sub-step count: `dt / h` within this of an integer needs no extra
 /// sub-step.
@@ -60,7 +63,7 @@ pub struct ArmRun {
 pub struct StepLimits {
     /// Largest RK4 sub-step (s).
     pub max_internal_step: f64,
-    /// Smallest sub-step accepted: a stability bound 0.2 / omega_max below it is an error.
+    /// Smallest sub-step accepted: a bound STABILITY_FACTOR / omega_max below it is an error.
     pub min_internal_step: f64,
     /// Most sub-steps in one communication step.
     pub max_substeps: usize,
@@ -141,7 +144,7 @@ impl ArmRun {
         let h = limits.max_internal_step.min(stability);
         if !(h >= limits.min_internal_step) {
             return Err(StepError::TooMuchWork(format!(
-                "the sub-step the model needs ({h:e} s, 0.2 / omega_max with omega_max = {:e} rad/s) is below min_internal_step = {:e} s",
+                "the sub-step the model needs ({h:e} s, {STABILITY_FACTOR} / omega_max with omega_max = {:e} rad/s) is below min_internal_step = {:e} s",
                 model.highest_mode_frequency(),
                 limits.min_internal_step
             )));
