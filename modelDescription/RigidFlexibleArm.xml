@@ -108,7 +108,7 @@
   <ScalarVariable name="f2" valueReference="51" description="natural frequency of clamped-mass mode 2" causality="calculatedParameter" variability="fixed" initial="calculated">
     <Real unit="Hz"/>
   </ScalarVariable>
-  <ScalarVariable name="omega_soft" valueReference="52" description="link-2 rate at which K - Omega^2 Mb (with stiffening K - Omega^2 (Mb - Kg)) stops being positive definite (centrifugal softening; infinite with stiffening)" causality="calculatedParameter" variability="fixed" initial="calculated">
+  <ScalarVariable name="omega_soft" valueReference="52" description="link-2 rate at which K - Omega^2 Mb (with stiffening K - Omega^2 (Mb - Kg)) stops being positive definite (centrifugal softening); with stiffening there is none and it reads 1.7976931348623157e308, the largest finite double" causality="calculatedParameter" variability="fixed" initial="calculated">
     <Real unit="rad/s"/>
   </ScalarVariable>
   <ScalarVariable name="alpha_star" valueReference="53" description="stability bound of the output-redefinition parameter for this model (docs/model.md)" causality="calculatedParameter" variability="fixed" initial="calculated">

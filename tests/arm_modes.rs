@@ -198,4 +198,8 @@ fn alpha_star_and_the_mode_frequencies_match_docs_model_md() {
     let w = m.mode_frequencies();
     sig4(w[0] / two_pi, "2.178", "f1");
     sig4(w[1] / two_pi, "15.915", "f2");
+    // the higher clamped-mass modes as docs/model.md ("More modes") prints them
+    for (k, printed) in [(2, "40.10"), (3, "92.61"), (4, "175.88"), (5, "287.86")] {
+        sig4(w[k] / two_pi, printed, &format!("f{}", k + 1));
+    }
 }

@@ -18,4 +18,5 @@ pub mod simulate;
 pub mod ssp;
 pub mod sweep;
 pub mod system;
+pub mod truth;
 pub mod tune;

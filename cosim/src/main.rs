@@ -3,7 +3,7 @@
 //! procedure) and `pulse` (the plant FMU under a torque pulse) are the helpers.
 
 use clap::{Parser, Subcommand};
-use flexarm_cosim::{compare, in_process, pulse, simulate, sweep, tune};
+use flexarm_cosim::{compare, in_process, pulse, simulate, sweep, truth, tune};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -36,6 +36,9 @@ enum Command {
     Sweep(sweep::SweepArgs),
     /// Join the shard tables of a sweep into the table an unsharded run writes.
     Merge(sweep::MergeArgs),
+    /// The truth-model study: each controller on its design plant and on the 6-mode stiffened
+    /// plant, with the spillover into modes 3-6 and the adequacy verdict (docs/truth-model.md).
+    Truth(truth::TruthArgs),
 }
 
 fn main() -> ExitCode {
@@ -50,6 +53,7 @@ fn main() -> ExitCode {
         Command::Table(args) => compare::table_cli(&args),
         Command::Sweep(args) => sweep::run_cli(&args),
         Command::Merge(args) => sweep::merge_cli(&args),
+        Command::Truth(args) => truth::run_cli(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -25,9 +25,18 @@ DEFAULT_CONTROLLER = _starts("IFNTSMC.fmu", "controller")
 DEFAULT_PLANT = _starts("RigidFlexibleArm.fmu", "plant")
 
 SYSTEMS = ["smc2", "ntsmc2", "fntsmc2", "ifntsmc2", "ifntsmc1", "smc2-limited", "ntsmc2-limited",
-           "fntsmc2-limited", "ifntsmc2-limited", "rig-ifntsmc2", "rig-ifntsmc2-sensors"]
+           "fntsmc2-limited", "ifntsmc2-limited", "rig-ifntsmc2", "rig-ifntsmc2-sensors",
+           "smc2-truth", "ntsmc2-truth", "fntsmc2-truth", "ifntsmc2-truth", "ifntsmc1-truth",
+           "rig-ifntsmc2-sensors-truth"]
 # rig variants: RigProxy.fmu in place of the plant, run against the rig emulator
 RIG_SYSTEMS = {"rig-ifntsmc2-proxy": "rig-ifntsmc2", "rig-ifntsmc2-sensors-proxy": "rig-ifntsmc2-sensors"}
+
+
+def _number(x):
+    """A parameter or start value as a float; SSV and XML spell Booleans true / false."""
+    if str(x).lower() in ("true", "false"):
+        return float(str(x).lower() == "true")
+    return float(x)
 
 
 class _Parameter:
@@ -68,10 +77,10 @@ def test_system_validates_and_runs_in_fmpy_simulate_ssp_with_its_parameters(ssp_
     # every system's controller is the default IFNTSMC-2 except where its .ssv says otherwise:
     # the bindings must change the run exactly when they change a controller parameter
     changes = {k: v for k, v in controller.items() if k not in DEFAULT_CONTROLLER or
-               float(DEFAULT_CONTROLLER[k]) != float(v)}
+               _number(DEFAULT_CONTROLLER[k]) != _number(v)}
     # (the plant's alpha only changes its output y2, which no system connects or records)
     plant_changes = [p.name for p in params.parameters if p.name.startswith("plant.") and
-                     p.name != "plant.alpha" and float(p.value) != float(DEFAULT_PLANT.get(p.name, p.value))]
+                     p.name != "plant.alpha" and _number(p.value) != _number(DEFAULT_PLANT.get(p.name, p.value))]
     same = np.array_equal(bound["plant.theta2"], defaults["plant.theta2"])
     assert same == (not changes and not plant_changes), (name, changes, plant_changes)
 

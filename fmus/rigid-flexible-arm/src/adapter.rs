@@ -258,7 +258,9 @@ impl Fmi2Model for ArmFmu {
             r::ENERGY_DISSIPATED => run.ledger.dissipated,
             r::OMEGA_RATIO => run.validity.omega_ratio,
             r::DEFLECTION_RATIO => run.validity.deflection_ratio,
-            r::OMEGA_SOFT => run.validity.omega_soft,
+            // no softening at any rate (stiffening on): the largest finite double, since an
+            // FMI output must be finite
+            r::OMEGA_SOFT => run.validity.omega_soft.min(f64::MAX),
             r::ALPHA_STAR => model.alpha_star(),
             _ => {
                 if let Some(k) = mode_of(&Q, vr) {

@@ -140,7 +140,7 @@ fn one_mode_keeps_q2_at_zero_and_n_modes_out_of_range_is_an_error() {
     assert_eq!(s.get_real(vr::real::Q2).unwrap(), 0.0);
     assert_eq!(s.get_real(vr::real::DQ2).unwrap(), 0.0);
     assert!(s.get_real(vr::real::Q1).unwrap() != 0.0);
-    for bad in [0, 3, -1] {
+    for bad in [0, 7, -1] {
         let s = slave(&format!("n-modes-{bad}"));
         let st = s.set_integer(vr::integer::N_MODES, bad);
         assert_error_logged(&s, st, &["fmi2SetInteger", "n_modes", &bad.to_string()]);
@@ -158,4 +158,88 @@ fn reset_returns_to_start_values() {
     assert_eq!(s.get_real(vr::real::THETA1).unwrap(), 0.0);
     assert_eq!(s.get_real(vr::real::THETA1_0).unwrap(), 0.0);
     run_steps(&s, 0, 10);
+}
+
+#[test]
+fn six_modes_with_stiffening_equal_the_physics_core_bit_for_bit() {
+    let s = slave("truth");
+    assert_eq!(s.set_integer(vr::integer::N_MODES, 6), OK);
+    assert_eq!(s.set_boolean(vr::boolean::GEOMETRIC_STIFFENING, true), OK);
+    assert_eq!(s.set_real(vr::real::Q5_0, 1e-4), OK);
+    assert_eq!(s.set_real(vr::real::DQ6_0, -2e-3), OK);
+    assert_eq!(s.set_real(vr::real::ZETA4, 0.05), OK);
+    s.initialize();
+    assert!(
+        s.get_boolean(vr::boolean::GEOMETRIC_STIFFENING)
+            .unwrap_or_else(|e| panic!("{e}: {}", s.log.dump()))
+    );
+    let mut p = ArmParams::set_a();
+    p.n_modes = 6;
+    p.geometric_stiffening = true;
+    p.zeta[3] = 0.05;
+    let model = ArmModel::new(&p).unwrap();
+    let mut init = ArmState::at_rest();
+    init.pos[6] = 1e-4;
+    init.vel[7] = -2e-3;
+    let mut run = ArmRun::new(&model, init, 0.1);
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let f = [
+        vr::real::F1,
+        vr::real::F2,
+        vr::real::F3,
+        vr::real::F4,
+        vr::real::F5,
+        vr::real::F6,
+    ];
+    assert_eq!(
+        s.get_reals(&f),
+        model.mode_frequencies().map(|w| w / two_pi).to_vec()
+    );
+    // stiffening: Kg - Mb is positive definite, so no softening rate
+    let soft = s.get_real(vr::real::OMEGA_SOFT);
+    assert!(soft.is_ok_and(|w| w > 1e6), "{soft:?}: {}", s.log.dump());
+    for k in 0..250 {
+        let t = k as f64 * 0.002;
+        assert_eq!(s.set_real(vr::real::U2, 0.3), OK);
+        assert_eq!(s.do_step(t, 0.002), OK, "{}", s.log.dump());
+        run.step(&model, [0.0, 0.3], 0.002, 2.5e-4, t).unwrap();
+    }
+    let q = [
+        vr::real::Q1,
+        vr::real::Q2,
+        vr::real::Q3,
+        vr::real::Q4,
+        vr::real::Q5,
+        vr::real::Q6,
+    ];
+    let dq = [
+        vr::real::DQ1,
+        vr::real::DQ2,
+        vr::real::DQ3,
+        vr::real::DQ4,
+        vr::real::DQ5,
+        vr::real::DQ6,
+    ];
+    assert_eq!(
+        s.get_reals(&q),
+        run.state.q().iter().copied().collect::<Vec<_>>()
+    );
+    assert_eq!(
+        s.get_reals(&dq),
+        run.state.q_dot().iter().copied().collect::<Vec<_>>()
+    );
+    assert!(run.state.pos[7] != 0.0, "mode 6 moves");
+    assert_eq!(
+        s.get_real(vr::real::ENERGY).unwrap(),
+        model.energy(&run.state)
+    );
+}
+
+#[test]
+fn an_initial_value_of_a_mode_outside_the_model_is_an_error_naming_it() {
+    let s = slave("q3-with-2-modes");
+    assert_eq!(s.set_real(vr::real::Q3_0, 1e-3), OK);
+    assert_eq!(s.setup(0.0), OK);
+    let st = s.enter_init();
+    assert_error_logged(&s, st, &["q3_0 = 0.001", "n_modes = 2"]);
 }

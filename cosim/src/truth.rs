@@ -1,0 +1,440 @@
+//! `flexarm-cosim truth`: the truth-model study (docs/truth-model.md). Each controller, designed
+//! on its nominal model (2 modes, or 1 for IFNTSMC-1, no stiffening), runs once against the
+//! plant it was designed on and once against the truth model (the same arm with 6 modes and
+//! geometric stiffening, `systems/params/truth.ssv`), through the master and the FMUs. The
+//! report puts the figures side by side, measures the spillover into modes 3-6 (their share of
+//! the tip deflection and of the modal energy) and states, by a named criterion, whether the
+//! paper's claim "the 2-mode model is adequate, the 1-mode is not" holds against the truth.
+//!
+//! Criterion (`ADEQUACY_TOLERANCE`): a nominal model is adequate for a controller when moving
+//! from the design plant to the truth changes none of joint 2's settling time, the RMS tip
+//! deflection and the total torque variation by more than the tolerance (relative), and the
+//! truth run settles.
+
+use crate::compare::{RECORDED, read_series, recorded_run};
+use crate::master::run;
+use crate::metrics::{Figures, Series, figures};
+use crate::plots;
+use crate::ssp;
+use crate::system::System;
+use anyhow::{Context, Result, bail};
+use flexarm::arm::{ArmModel, ArmParams, MAX_MODES};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// (design-plant system, truth system, label).
+pub const PAIRS: &[(&str, &str, &str)] = &[
+    ("smc2", "smc2-truth", "SMC-2"),
+    ("ntsmc2", "ntsmc2-truth", "NTSMC-2"),
+    ("fntsmc2", "fntsmc2-truth", "FNTSMC-2"),
+    ("ifntsmc2", "ifntsmc2-truth", "IFNTSMC-2"),
+    ("ifntsmc1", "ifntsmc1-truth", "IFNTSMC-1"),
+    (
+        "rig-ifntsmc2-sensors",
+        "rig-ifntsmc2-sensors-truth",
+        "IFNTSMC-2 rig geometry, sensors",
+    ),
+];
+
+/// Largest relative change of a figure between the design plant and the truth that still
+/// counts as "the nominal model is adequate" (a named choice: the paper gives no number).
+pub const ADEQUACY_TOLERANCE: f64 = 0.10;
+
+/// The plant parameters the modal bookkeeping needs, recorded beside the figures.
+const SHAPE_PARAMETERS: [&str; 4] = ["plant.rho", "plant.EI", "plant.m_tip", "plant.J_tip"];
+
+#[derive(clap::Args)]
+pub struct TruthArgs {
+    /// Where the assembled systems are (fmu-pack writes target/ssp).
+    #[arg(long, default_value = "target/ssp")]
+    pub ssp_dir: PathBuf,
+    /// Output directory for CSVs, the report and the plot.
+    #[arg(long, default_value = "out/truth")]
+    pub out_dir: PathBuf,
+    /// Simulated time per run (s); the paper's case is 5 s.
+    #[arg(long, default_value_t = 5.0)]
+    pub duration: f64,
+}
+
+/// The recorded modal coordinates and rates of all six modes.
+fn modal_variables() -> Vec<String> {
+    (1..=MAX_MODES)
+        .map(|k| format!("plant.q{k}"))
+        .chain((1..=MAX_MODES).map(|k| format!("plant.dq{k}")))
+        .collect()
+}
+
+/// Modes 3-6 in a truth run.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Spillover {
+    /// RMS and peak of sum_{k>=3} phi_k(L2) q_k (m).
+    pub rms_w_high: f64,
+    pub peak_w_high: f64,
+    /// rms_w_high / RMS of the whole tip deflection.
+    pub w_share: f64,
+    /// int E_high dt / int E_modal dt, E_k = 1/2 m_k dq_k^2 + 1/2 K_kk q_k^2.
+    pub energy_share: f64,
+    /// Peak of E_high (J).
+    pub peak_energy_high: f64,
+}
+
+/// The spillover of a recorded run: `q` and `dq` per sample (6 modes each), with the modal data
+/// of `model` (6 active modes; Mqq and K are diagonal for the clamped-mass modes).
+pub fn spillover(model: &ArmModel, q: &[[f64; MAX_MODES]], dq: &[[f64; MAX_MODES]]) -> Spillover {
+    let ints = &model.ints;
+    let energy = |k: usize, i: usize| {
+        0.5 * ints.mqq[(k, k)] * dq[i][k].powi(2) + 0.5 * ints.k[(k, k)] * q[i][k].powi(2)
+    };
+    let (mut sum_w2, mut sum_high2, mut peak_high, mut e_high, mut e_all, mut peak_e) =
+        (0.0, 0.0, 0.0f64, 0.0, 0.0, 0.0f64);
+    for i in 0..q.len() {
+        let w_high: f64 = (2..MAX_MODES).map(|k| ints.phi_tip[k] * q[i][k]).sum();
+        let w: f64 = (0..MAX_MODES).map(|k| ints.phi_tip[k] * q[i][k]).sum();
+        sum_w2 += w * w;
+        sum_high2 += w_high * w_high;
+        peak_high = peak_high.max(w_high.abs());
+        let high: f64 = (2..MAX_MODES).map(|k| energy(k, i)).sum();
+        e_high += high;
+        e_all += (0..MAX_MODES).map(|k| energy(k, i)).sum::<f64>();
+        peak_e = peak_e.max(high);
+    }
+    let n = q.len().max(1) as f64;
+    let rms_w = (sum_w2 / n).sqrt();
+    let rms_w_high = (sum_high2 / n).sqrt();
+    Spillover {
+        rms_w_high,
+        peak_w_high: peak_high,
+        w_share: if rms_w > 0.0 { rms_w_high / rms_w } else { 0.0 },
+        energy_share: if e_all > 0.0 { e_high / e_all } else { 0.0 },
+        peak_energy_high: peak_e,
+    }
+}
+
+/// Reads the named columns of a recorded CSV.
+fn columns(path: &Path, names: &[String]) -> Result<Vec<Vec<f64>>> {
+    let mut r =
+        csv::Reader::from_path(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let header: Vec<String> = r.headers()?.iter().map(str::to_string).collect();
+    let idx: Vec<usize> = names
+        .iter()
+        .map(|n| {
+            header
+                .iter()
+                .position(|h| h == n)
+                .with_context(|| format!("{}: no column {n}", path.display()))
+        })
+        .collect::<Result<_>>()?;
+    let mut cols = vec![Vec::new(); names.len()];
+    for rec in r.records() {
+        let rec = rec?;
+        for (c, &i) in cols.iter_mut().zip(&idx) {
+            c.push(
+                rec[i]
+                    .parse::<f64>()
+                    .with_context(|| format!("{}: bad number {}", path.display(), &rec[i]))?,
+            );
+        }
+    }
+    Ok(cols)
+}
+
+/// One recorded run: its series, figures and (for a plant with 6 modes) spillover.
+pub struct TruthRun {
+    pub series: Series,
+    pub figures: Figures,
+    pub spillover: Option<Spillover>,
+}
+
+fn run_one(ssp_dir: &Path, name: &str, out_dir: &Path, duration: f64) -> Result<TruthRun> {
+    let path = ssp_dir.join(format!("{name}.ssp"));
+    let system = System::resolve(ssp::open(&path)?)?;
+    let mut opts = recorded_run(&system, 0.0, duration);
+    let modal = modal_variables();
+    let shape: Vec<String> = SHAPE_PARAMETERS.iter().map(|s| s.to_string()).collect();
+    let mut variables: Vec<String> = RECORDED.iter().map(|s| s.to_string()).collect();
+    variables.extend(modal.iter().cloned());
+    variables.extend(shape.iter().cloned());
+    opts.variables = Some(variables);
+    let csv = out_dir.join(format!("{name}.csv"));
+    run(&system, &opts, &csv).with_context(|| format!("system {name}"))?;
+    let series = read_series(name, &csv)?;
+    let figures = figures(&series);
+    let cols = columns(&csv, &modal)?;
+    let n_samples = series.t.len();
+    let q: Vec<[f64; MAX_MODES]> = (0..n_samples)
+        .map(|i| std::array::from_fn(|k| cols[k][i]))
+        .collect();
+    let dq: Vec<[f64; MAX_MODES]> = (0..n_samples)
+        .map(|i| std::array::from_fn(|k| cols[MAX_MODES + k][i]))
+        .collect();
+    let has_high_modes = q.iter().any(|r| r[2..].iter().any(|&x| x != 0.0));
+    let spillover = if has_high_modes {
+        let p = columns(&csv, &shape)?;
+        let mut params = ArmParams::set_a();
+        params.l2 = series.l2;
+        params.rho = p[0][0];
+        params.ei = p[1][0];
+        params.m_tip = p[2][0];
+        params.j_tip = p[3][0];
+        params.n_modes = MAX_MODES;
+        let model = ArmModel::new(&params).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+        Some(spillover(&model, &q, &dq))
+    } else {
+        None
+    };
+    Ok(TruthRun {
+        series,
+        figures,
+        spillover,
+    })
+}
+
+fn rel(design: f64, truth: f64) -> f64 {
+    (truth - design) / design
+}
+
+/// The relative changes design -> truth of the criterion's figures: joint-2 settling time,
+/// RMS tip deflection, total torque variation.
+pub fn criterion_changes(design: &Figures, truth: &Figures) -> [f64; 3] {
+    [
+        rel(design.settle[1], truth.settle[1]),
+        rel(design.rms_w, truth.rms_w),
+        rel(design.tv[0] + design.tv[1], truth.tv[0] + truth.tv[1]),
+    ]
+}
+
+/// The largest |relative change| of the criterion's figures: the smallest tolerance at which
+/// the nominal model would count as adequate (infinite when the truth run does not settle).
+pub fn largest_change(design: &Figures, truth: &Figures) -> f64 {
+    if !truth.settle[1].is_finite() {
+        return f64::INFINITY;
+    }
+    criterion_changes(design, truth)
+        .iter()
+        .fold(0.0, |m: f64, c| m.max(c.abs()))
+}
+
+/// Adequate: the truth run settles and no criterion figure moves by more than the tolerance.
+pub fn adequate(design: &Figures, truth: &Figures) -> bool {
+    truth.settle[1].is_finite()
+        && criterion_changes(design, truth)
+            .iter()
+            .all(|c| c.abs() <= ADEQUACY_TOLERANCE)
+}
+
+pub fn run_cli(a: &TruthArgs) -> Result<()> {
+    crate::fmu_log::install(false);
+    if !a.ssp_dir.join("ifntsmc2-truth.ssp").exists() {
+        bail!(
+            "{} has no truth systems: run `cargo run --release -p fmu-pack` first",
+            a.ssp_dir.display()
+        );
+    }
+    std::fs::create_dir_all(&a.out_dir)
+        .with_context(|| format!("cannot create {}", a.out_dir.display()))?;
+    let mut rows = Vec::new();
+    for &(design, truth, label) in PAIRS {
+        let d = run_one(&a.ssp_dir, design, &a.out_dir, a.duration)?;
+        let t = run_one(&a.ssp_dir, truth, &a.out_dir, a.duration)?;
+        rows.push((label, d, t));
+    }
+    let report = report(&rows, a.duration);
+    let plot = a.out_dir.join("truth.svg");
+    let picked: Vec<&Series> = rows
+        .iter()
+        .filter(|r| r.0.starts_with("IFNTSMC"))
+        .flat_map(|r| [&r.1.series, &r.2.series])
+        .collect();
+    plots::overlay(
+        &plot,
+        "IFNTSMC-2 and IFNTSMC-1 on their design plants and on the truth model",
+        &picked,
+    )?;
+    let path = a.out_dir.join("truth.md");
+    std::fs::write(&path, format!("{report}\nPlot: {}\n", plot.display()))
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    println!(
+        "{report}\nReport: {}\nPlot: {}",
+        path.display(),
+        plot.display()
+    );
+    Ok(())
+}
+
+fn report(rows: &[(&str, TruthRun, TruthRun)], duration: f64) -> String {
+    let mut r = format!(
+        "# Truth-model study (set A, the paper's 0.5 rad step, {duration} s)\n\n\
+         Design plant: the controller's own nominal model (2 modes; 1 for IFNTSMC-1), no stiffening.\n\
+         Truth: 6 modes with geometric stiffening. Changes are truth relative to design.\n\n\
+         | method | plant | settle 2 (s) | RMS w (m) | peak w / L2 | TV u1 + u2 (N m/s) | peak u1 / u2 (N m) | validity |\n\
+         |---|---|---|---|---|---|---|---|\n"
+    );
+    for (label, d, t) in rows {
+        for (which, x) in [("design", d), ("truth", t)] {
+            let f = &x.figures;
+            writeln!(
+                r,
+                "| {label} | {which} | {:.3} | {:.4e} | {:.3} | {:.1} | {:.2} / {:.2} | {} |",
+                f.settle[1],
+                f.rms_w,
+                f.peak_w_rel,
+                f.tv[0] + f.tv[1],
+                f.peak_u[0],
+                f.peak_u[1],
+                if x.series.left_validity {
+                    "left"
+                } else {
+                    "inside"
+                }
+            )
+            .unwrap();
+        }
+    }
+    r.push_str(
+        "\n## Spillover into modes 3-6 (truth runs)\n\n\
+         | method | RMS w from modes 3-6 (m) | its share of RMS w | peak (m) | share of the modal energy (time integral) | peak energy in modes 3-6 (J) |\n\
+         |---|---|---|---|---|---|\n",
+    );
+    for (label, _, t) in rows {
+        if let Some(s) = &t.spillover {
+            writeln!(
+                r,
+                "| {label} | {:.3e} | {:.2} % | {:.3e} | {:.3e} | {:.3e} |",
+                s.rms_w_high,
+                100.0 * s.w_share,
+                s.peak_w_high,
+                s.energy_share,
+                s.peak_energy_high
+            )
+            .unwrap();
+        }
+    }
+    writeln!(
+        r,
+        "\n## Is the nominal model adequate? (tolerance {:.0} % on joint-2 settling, RMS w and torque variation)\n\n\
+         | method | settle 2 change | RMS w change | TV change | largest (the tolerance it needs) | adequate |\n|---|---|---|---|---|---|",
+        100.0 * ADEQUACY_TOLERANCE
+    )
+    .unwrap();
+    for (label, d, t) in rows {
+        let c = criterion_changes(&d.figures, &t.figures);
+        writeln!(
+            r,
+            "| {label} | {:+.1} % | {:+.1} % | {:+.1} % | {:.1} % | {} |",
+            100.0 * c[0],
+            100.0 * c[1],
+            100.0 * c[2],
+            100.0 * largest_change(&d.figures, &t.figures),
+            if adequate(&d.figures, &t.figures) {
+                "yes"
+            } else {
+                "no"
+            }
+        )
+        .unwrap();
+    }
+    let find = |l: &str| rows.iter().find(|r| r.0 == l);
+    if let (Some(two), Some(one)) = (find("IFNTSMC-2"), find("IFNTSMC-1")) {
+        let two_ok = adequate(&two.1.figures, &two.2.figures);
+        let one_ok = adequate(&one.1.figures, &one.2.figures);
+        let (f2, f1) = (&two.2.figures, &one.2.figures);
+        let jitter = f2.tv[0] + f2.tv[1] < f1.tv[0] + f1.tv[1];
+        let amplitude = f2.peak_w < f1.peak_w;
+        writeln!(
+            r,
+            "\nThe paper's claim, against the truth model:\n\n\
+             - \"the 2-mode model is adequate\" (IFNTSMC-2): {} (largest change {:.1} %).\n\
+             - \"the 1-mode model is not\" (IFNTSMC-1): {} (largest change {:.1} %, tolerance {:.0} %).\n\
+             - its evidence (section 6: IFNTSMC-1 has more torque jitter and a larger end amplitude than IFNTSMC-2), on the truth plant: torque variation {:.1} vs {:.1} N m/s ({}), peak |w| {:.4} vs {:.4} m ({}).",
+            if two_ok { "holds" } else { "does NOT hold" },
+            100.0 * largest_change(&two.1.figures, &two.2.figures),
+            if one_ok {
+                "does NOT hold: the 1-mode design is adequate by the same criterion"
+            } else {
+                "holds"
+            },
+            100.0 * largest_change(&one.1.figures, &one.2.figures),
+            100.0 * ADEQUACY_TOLERANCE,
+            f2.tv[0] + f2.tv[1],
+            f1.tv[0] + f1.tv[1],
+            if jitter { "holds" } else { "does not hold" },
+            f2.peak_w,
+            f1.peak_w,
+            if amplitude { "holds" } else { "does not hold" },
+        )
+        .unwrap();
+    }
+    r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spillover_of_a_pure_mode_3_signal_is_all_of_it_and_of_modes_1_2_none() {
+        let mut p = ArmParams::set_a();
+        p.n_modes = MAX_MODES;
+        let m = ArmModel::new(&p).unwrap();
+        let wave = |k: usize| -> (Vec<[f64; MAX_MODES]>, Vec<[f64; MAX_MODES]>) {
+            let w = m.modes.modes[k].omega;
+            let t: Vec<f64> = (0..2000).map(|i| i as f64 * 1e-4).collect();
+            let q = t
+                .iter()
+                .map(|&t| std::array::from_fn(|j| if j == k { 1e-4 * (w * t).sin() } else { 0.0 }))
+                .collect();
+            let dq = t
+                .iter()
+                .map(|&t| {
+                    std::array::from_fn(|j| {
+                        if j == k {
+                            1e-4 * w * (w * t).cos()
+                        } else {
+                            0.0
+                        }
+                    })
+                })
+                .collect();
+            (q, dq)
+        };
+        let (q, dq) = wave(2);
+        let s = spillover(&m, &q, &dq);
+        assert!((s.w_share - 1.0).abs() < 1e-12 && (s.energy_share - 1.0).abs() < 1e-12);
+        // a free mode-3 oscillation: E = 1/2 K33 (1e-4)^2, constant
+        let e = 0.5 * m.ints.k[(2, 2)] * 1e-8;
+        assert!(
+            (s.peak_energy_high - e).abs() < 1e-9 * e,
+            "{} vs {e}",
+            s.peak_energy_high
+        );
+        assert!((s.peak_w_high - 1e-4 * m.ints.phi_tip[2].abs()).abs() < 1e-6 * 1e-4);
+        let (q, dq) = wave(1);
+        let s = spillover(&m, &q, &dq);
+        assert_eq!((s.w_share, s.energy_share, s.peak_w_high), (0.0, 0.0, 0.0));
+    }
+
+    #[test]
+    fn the_adequacy_criterion_uses_the_tolerance_on_each_figure() {
+        let base = Figures {
+            settle: [1.0, 2.0],
+            rms_w: 1e-2,
+            tv: [10.0, 10.0],
+            ..Default::default()
+        };
+        assert!(adequate(&base, &base));
+        let mut slower = base;
+        slower.settle[1] = 2.0 * (1.0 + ADEQUACY_TOLERANCE) + 1e-9;
+        assert!(!adequate(&base, &slower));
+        let mut shakier = base;
+        shakier.rms_w = 1e-2 * (1.0 + 0.9 * ADEQUACY_TOLERANCE);
+        assert!(adequate(&base, &shakier));
+        shakier.tv[0] = 10.0 + 20.0 * 1.01 * ADEQUACY_TOLERANCE;
+        assert!(!adequate(&base, &shakier));
+        let mut unsettled = base;
+        unsettled.settle[1] = f64::INFINITY;
+        assert!(!adequate(&base, &unsettled));
+        assert_eq!(criterion_changes(&base, &slower)[1], 0.0);
+        assert!((largest_change(&base, &slower) - (ADEQUACY_TOLERANCE + 5e-10)).abs() < 1e-12);
+        assert_eq!(largest_change(&base, &unsettled), f64::INFINITY);
+    }
+}
