@@ -82,20 +82,20 @@ pub struct Spillover {
 /// of `model` (6 active modes; Mqq and K are diagonal for the clamped-mass modes).
 pub fn spillover(model: &ArmModel, q: &[[f64; MAX_MODES]], dq: &[[f64; MAX_MODES]]) -> Spillover {
     let ints = &model.ints;
-    let energy = |k: usize, i: usize| {
-        0.5 * ints.mqq[(k, k)] * dq[i][k].powi(2) + 0.5 * ints.k[(k, k)] * q[i][k].powi(2)
+    let energy = |k: usize, q: &[f64; MAX_MODES], dq: &[f64; MAX_MODES]| {
+        0.5 * ints.mqq[(k, k)] * dq[k].powi(2) + 0.5 * ints.k[(k, k)] * q[k].powi(2)
     };
     let (mut sum_w2, mut sum_high2, mut peak_high, mut e_high, mut e_all, mut peak_e) =
         (0.0, 0.0, 0.0f64, 0.0, 0.0, 0.0f64);
-    for i in 0..q.len() {
-        let w_high: f64 = (2..MAX_MODES).map(|k| ints.phi_tip[k] * q[i][k]).sum();
-        let w: f64 = (0..MAX_MODES).map(|k| ints.phi_tip[k] * q[i][k]).sum();
+    for (qi, dqi) in q.iter().zip(dq) {
+        let w_high: f64 = (2..MAX_MODES).map(|k| ints.phi_tip[k] * qi[k]).sum();
+        let w: f64 = (0..MAX_MODES).map(|k| ints.phi_tip[k] * qi[k]).sum();
         sum_w2 += w * w;
         sum_high2 += w_high * w_high;
         peak_high = peak_high.max(w_high.abs());
-        let high: f64 = (2..MAX_MODES).map(|k| energy(k, i)).sum();
+        let high: f64 = (2..MAX_MODES).map(|k| energy(k, qi, dqi)).sum();
         e_high += high;
-        e_all += (0..MAX_MODES).map(|k| energy(k, i)).sum::<f64>();
+        e_all += (0..MAX_MODES).map(|k| energy(k, qi, dqi)).sum::<f64>();
         peak_e = peak_e.max(high);
     }
     let n = q.len().max(1) as f64;
