@@ -8,13 +8,22 @@ use flexarm::control::{ControlInputs, Controller, ControllerParams, Memory, Meth
 use std::hint::black_box;
 
 fn plant_step(c: &mut Criterion) {
-    for n in [1, 2] {
+    let cases = (1..=flexarm::arm::MAX_MODES)
+        .map(|n| (n, false))
+        .chain([(2, true), (6, true)]);
+    for (n, stiffening) in cases {
         let mut p = ArmParams::set_a();
         p.n_modes = n;
+        p.geometric_stiffening = stiffening;
         let model = ArmModel::new(&p).unwrap();
         let mut run = ArmRun::new(&model, ArmState::at_rest(), 0.1);
         let mut t = 0.0;
-        c.bench_function(&format!("core/plant step 2 ms n_modes={n}"), |b| {
+        let name = if stiffening {
+            format!("core/plant step 2 ms n_modes={n} stiffened")
+        } else {
+            format!("core/plant step 2 ms n_modes={n}")
+        };
+        c.bench_function(&name, |b| {
             b.iter(|| {
                 run.step(&model, black_box([0.01, 0.005]), 0.002, 2.5e-4, t)
                     .unwrap();

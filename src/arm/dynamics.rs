@@ -12,6 +12,47 @@ use super::params::{ArmParams, MAX_MODES, ParamError};
 use nalgebra::{DMatrix, Matrix2, SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 
+/// `m v` over the first `n` rows and columns (0 beyond): the per-step products run over the
+/// active modes only, not the fixed storage.
+#[inline(always)]
+fn mat_vec(m: &ModeMat, v: &ModeVec, n: usize) -> ModeVec {
+    let mut out = ModeVec::zeros();
+    for i in 0..n {
+        let mut s = 0.0;
+        for j in 0..n {
+            s += m[(i, j)] * v[j];
+        }
+        out[i] = s;
+    }
+    out
+}
+
+/// `a . b` over the first `n` entries.
+#[inline(always)]
+fn dot(a: &ModeVec, b: &ModeVec, n: usize) -> f64 {
+    let mut s = 0.0;
+    for i in 0..n {
+        s += a[i] * b[i];
+    }
+    s
+}
+
+/// Calls the const-generic kernel `$m::<N>` of `$self` for N = `$n` (1..=MAX_MODES), so that
+/// the loops over the active modes have constant bounds and unroll.
+macro_rules! by_modes {
+    ($self:ident . $m:ident ( $($a:expr),* ), $n:expr) => {
+        match $n {
+            1 => $self.$m::<1>($($a),*),
+            2 => $self.$m::<2>($($a),*),
+            3 => $self.$m::<3>($($a),*),
+            4 => $self.$m::<4>($($a),*),
+            5 => $self.$m::<5>($($a),*),
+            _ => $self.$m::<6>($($a),*),
+        }
+    };
+}
+const _: () = assert!(MAX_MODES == 6, "by_modes! dispatches 1..=6");
+
 /// Degrees of freedom: two joints plus MAX_MODES modal coordinates.
 pub const DOF: usize = 2 + MAX_MODES;
 pub type GVec = SVector<f64, DOF>;
@@ -127,22 +168,31 @@ impl ArmModel {
     /// -1/2 Omega^2 q'Kg q - 1/2 L1 cos th2 th1_dot Omega q'Kc q - L1 sin th2 th1_dot q'Kc q_dot,
     /// which enters b, h and M_thq as below.
     pub fn joint_blocks(&self, pos: &GVec) -> (Matrix2<f64>, SMatrix<f64, 2, MAX_MODES>) {
+        by_modes!(self.joint_blocks_n(pos), self.n_modes())
+    }
+
+    #[inline(always)]
+    fn joint_blocks_n<const N: usize>(
+        &self,
+        pos: &GVec,
+    ) -> (Matrix2<f64>, SMatrix<f64, 2, MAX_MODES>) {
         let k = &self.ints;
         let (s2, c2) = pos[1].sin_cos();
         let l1 = self.params.l1;
         let q: ModeVec = pos.fixed_rows::<MAX_MODES>(2).into_owned();
-        let mut b = k.i2 + q.dot(&(k.mb * q));
-        let mut h = l1 * (k.s2 * c2 - k.c.dot(&q) * s2);
+        let n = N;
+        let mut b = k.i2 + dot(&q, &mat_vec(&k.mb, &q, n), n);
+        let mut h = l1 * (k.s2 * c2 - dot(&k.c, &q, n) * s2);
         let mut coupling = SMatrix::<f64, 2, MAX_MODES>::zeros();
-        for i in 0..self.n_modes() {
+        for i in 0..n {
             coupling[(0, i)] = k.v[i] + l1 * k.c[i] * c2;
             coupling[(1, i)] = k.v[i];
         }
         if self.params.geometric_stiffening {
-            let r = k.kc * q;
-            b -= q.dot(&(k.kg * q));
-            h -= 0.5 * l1 * c2 * q.dot(&r);
-            for i in 0..self.n_modes() {
+            let r = mat_vec(&k.kc, &q, n);
+            b -= dot(&q, &mat_vec(&k.kg, &q, n), n);
+            h -= 0.5 * l1 * c2 * dot(&q, &r, n);
+            for i in 0..n {
                 coupling[(0, i)] -= l1 * s2 * r[i];
             }
         }
@@ -170,16 +220,44 @@ impl ArmModel {
     /// M factored through its constant block M_qq: W = M_thq M_qq^-1 and the inverse of the
     /// Schur complement S = M_thth - W M_qth. Exact (no approximation), O(n^2) per call.
     pub fn factor(&self, pos: &GVec) -> Option<MassFactor> {
-        let (joints, coupling) = self.joint_blocks(pos);
-        let w = coupling * self.ints.mqq_inv;
-        let schur = joints - w * coupling.transpose();
+        by_modes!(self.factor_n(pos), self.n_modes())
+    }
+
+    #[inline(always)]
+    fn factor_n<const N: usize>(&self, pos: &GVec) -> Option<MassFactor> {
+        let (joints, coupling) = self.joint_blocks_n::<N>(pos);
+        let n = N;
+        let inv = &self.ints.mqq_inv;
+        let mut w = SMatrix::<f64, 2, MAX_MODES>::zeros();
+        let mut schur = joints;
+        for r in 0..2 {
+            for j in 0..n {
+                let mut s = 0.0;
+                for i in 0..n {
+                    s += coupling[(r, i)] * inv[(i, j)];
+                }
+                w[(r, j)] = s;
+            }
+            for c in 0..2 {
+                let mut s = 0.0;
+                for j in 0..n {
+                    s += w[(r, j)] * coupling[(c, j)];
+                }
+                schur[(r, c)] -= s;
+            }
+        }
         let s_inv = schur.cholesky()?.inverse();
-        Some(MassFactor { w, s_inv })
+        Some(MassFactor { w, s_inv, n })
     }
 
     /// Velocity terms F = [F_th1, F_th2, F_q] (Coriolis and centrifugal; with stiffening, also
     /// the terms of the foreshortening energy).
     pub fn velocity_terms(&self, pos: &GVec, vel: &GVec) -> GVec {
+        by_modes!(self.velocity_terms_n(pos, vel), self.n_modes())
+    }
+
+    #[inline(always)]
+    fn velocity_terms_n<const N: usize>(&self, pos: &GVec, vel: &GVec) -> GVec {
         let k = &self.ints;
         let l1 = self.params.l1;
         let (s2, c2) = pos[1].sin_cos();
@@ -187,28 +265,29 @@ impl ArmModel {
         let qd: ModeVec = vel.fixed_rows::<MAX_MODES>(2).into_owned();
         let (t1d, t2d) = (vel[0], vel[1]);
         let omega = t1d + t2d;
-        let g = l1 * (k.s2 * s2 + k.c.dot(&q) * c2);
-        let mbq = k.mb * q;
-        let qmbqd = mbq.dot(&qd);
+        let n = N;
+        let g = l1 * (k.s2 * s2 + dot(&k.c, &q, n) * c2);
+        let mbq = mat_vec(&k.mb, &q, n);
+        let qmbqd = dot(&mbq, &qd, n);
         let mut f = GVec::zeros();
         f[0] = 2.0 * qmbqd * omega
             - g * (2.0 * t1d * t2d + t2d * t2d)
-            - 2.0 * l1 * s2 * k.c.dot(&qd) * omega;
+            - 2.0 * l1 * s2 * dot(&k.c, &qd, n) * omega;
         f[1] = 2.0 * qmbqd * omega + g * t1d * t1d;
-        for i in 0..MAX_MODES {
+        for i in 0..n {
             f[2 + i] = l1 * k.c[i] * s2 * t1d * t1d - mbq[i] * omega * omega;
         }
         if self.params.geometric_stiffening {
-            let kgq = k.kg * q;
-            let r = k.kc * q;
-            let gdot = 2.0 * kgq.dot(&qd); // d/dt q'Kg q
-            let qkcq = q.dot(&r);
-            let r_qd = r.dot(&qd);
+            let kgq = mat_vec(&k.kg, &q, n);
+            let r = mat_vec(&k.kc, &q, n);
+            let gdot = 2.0 * dot(&kgq, &qd, n); // d/dt q'Kg q
+            let qkcq = dot(&q, &r, n);
+            let r_qd = dot(&r, &qd, n);
             f[0] += -omega * gdot + 0.5 * l1 * s2 * t2d * (omega + t1d) * qkcq
                 - 2.0 * l1 * c2 * omega * r_qd
-                - l1 * s2 * qd.dot(&(k.kc * qd));
+                - l1 * s2 * dot(&qd, &mat_vec(&k.kc, &qd, n), n);
             f[1] += -omega * gdot - 0.5 * l1 * s2 * t1d * t1d * qkcq;
-            for i in 0..MAX_MODES {
+            for i in 0..n {
                 f[2 + i] += omega * omega * kgq[i] + l1 * c2 * t1d * t1d * r[i];
             }
         }
@@ -217,11 +296,17 @@ impl ArmModel {
 
     /// Right-hand side without M and F: [tau - E1 th_dot; -E2 q_dot - K q].
     pub fn applied_forces(&self, state: &ArmState, tau: [f64; 2]) -> GVec {
+        by_modes!(self.applied_forces_n(state, tau), self.n_modes())
+    }
+
+    #[inline(always)]
+    fn applied_forces_n<const N: usize>(&self, state: &ArmState, tau: [f64; 2]) -> GVec {
         let mut r = GVec::zeros();
         r[0] = tau[0] - self.params.mu[0] * state.vel[0];
         r[1] = tau[1] - self.params.mu[1] * state.vel[1];
-        let kq = self.ints.k * state.q();
-        for i in 0..MAX_MODES {
+        let n = N;
+        let kq = mat_vec(&self.ints.k, &state.q(), n);
+        for i in 0..n {
             r[2 + i] = -self.delta[i] * state.vel[2 + i] - kq[i];
         }
         r
@@ -230,9 +315,14 @@ impl ArmModel {
     /// Accelerations Qddot for joint torques tau = u + d. Non-finite if M is singular, which
     /// cannot happen for validated parameters; the caller checks finiteness.
     pub fn acceleration(&self, state: &ArmState, tau: [f64; 2]) -> GVec {
-        let rhs = self.applied_forces(state, tau) - self.velocity_terms(&state.pos, &state.vel);
-        match self.factor(&state.pos) {
-            Some(f) => f.solve(&self.ints.mqq_inv, &rhs),
+        by_modes!(self.acceleration_n(state, tau), self.n_modes())
+    }
+
+    fn acceleration_n<const N: usize>(&self, state: &ArmState, tau: [f64; 2]) -> GVec {
+        let rhs = self.applied_forces_n::<N>(state, tau)
+            - self.velocity_terms_n::<N>(&state.pos, &state.vel);
+        match self.factor_n::<N>(&state.pos) {
+            Some(f) => f.solve_n::<N>(&self.ints.mqq_inv, &rhs),
             None => GVec::repeat(f64::NAN),
         }
     }
@@ -260,7 +350,7 @@ impl ArmModel {
     pub fn dissipation_power(&self, state: &ArmState) -> f64 {
         let mut p =
             self.params.mu[0] * state.vel[0].powi(2) + self.params.mu[1] * state.vel[1].powi(2);
-        for i in 0..MAX_MODES {
+        for i in 0..self.n_modes() {
             p += self.delta[i] * state.vel[2 + i].powi(2);
         }
         p
@@ -355,20 +445,33 @@ pub struct MassFactor {
     pub w: SMatrix<f64, 2, MAX_MODES>,
     /// S^-1, S = M_thth - M_thq M_qq^-1 M_qth.
     pub s_inv: Matrix2<f64>,
+    /// Active modes.
+    pub n: usize,
 }
 
 impl MassFactor {
     /// M^-1 rhs: a_th = S^-1 (r_th - W r_q), a_q = M_qq^-1 r_q - W' a_th. Inactive modes get
     /// 0 (their rows of M_qq^-1 and W are 0).
     pub fn solve(&self, mqq_inv: &ModeMat, rhs: &GVec) -> GVec {
-        let r_th = nalgebra::Vector2::new(rhs[0], rhs[1]);
+        by_modes!(self.solve_n(mqq_inv, rhs), self.n)
+    }
+
+    #[inline(always)]
+    fn solve_n<const N: usize>(&self, mqq_inv: &ModeMat, rhs: &GVec) -> GVec {
+        let n = N;
         let r_q: ModeVec = rhs.fixed_rows::<MAX_MODES>(2).into_owned();
-        let a_th = self.s_inv * (r_th - self.w * r_q);
-        let a_q = mqq_inv * r_q - self.w.transpose() * a_th;
+        let mut r_th = nalgebra::Vector2::new(rhs[0], rhs[1]);
+        for r in 0..2 {
+            r_th[r] -= dot(&self.w.row(r).transpose(), &r_q, n);
+        }
+        let a_th = self.s_inv * r_th;
+        let a_q = mat_vec(mqq_inv, &r_q, n);
         let mut a = GVec::zeros();
         a[0] = a_th[0];
         a[1] = a_th[1];
-        a.fixed_rows_mut::<MAX_MODES>(2).copy_from(&a_q);
+        for i in 0..n {
+            a[2 + i] = a_q[i] - self.w[(0, i)] * a_th[0] - self.w[(1, i)] * a_th[1];
+        }
         a
     }
 

@@ -6,7 +6,7 @@ use fmi2_slave::conformance::{OK, Slave};
 use rigid_flexible_arm::description::{self as md, vr};
 
 fn do_step(c: &mut Criterion) {
-    for n in [1, 2] {
+    for n in 1..=6 {
         let s = Slave::new(fmi2_slave::fmi2_api!(rigid_flexible_arm), "bench", md::GUID);
         assert_eq!(s.set_integer(vr::integer::N_MODES, n), OK);
         s.initialize();
