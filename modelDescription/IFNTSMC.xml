@@ -123,13 +123,13 @@
   <ScalarVariable name="pib_max_real" valueReference="41" description="largest real part of the eigenvalues of Pi_B (paper eq. 17, corrected) at the target" causality="calculatedParameter" variability="fixed" initial="calculated">
     <Real unit="1/s"/>
   </ScalarVariable>
-  <ScalarVariable name="cl_spectral_radius" valueReference="42" description="spectral radius of the linearised sampled closed loop at the target (stable below 1)" causality="calculatedParameter" variability="fixed" initial="calculated">
+  <ScalarVariable name="cl_spectral_radius" valueReference="42" description="spectral radius of the linearised sampled closed loop at the target (stable below 1), by central secants of amplitude lin_amplitude: for the NTSM methods it depends on that amplitude (docs/controller.md)" causality="calculatedParameter" variability="fixed" initial="calculated">
     <Real/>
   </ScalarVariable>
-  <ScalarVariable name="cl_slowest_rate" valueReference="43" description="continuous-time equivalent of its slowest mode, max Re(ln lambda)/check_step" causality="calculatedParameter" variability="fixed" initial="calculated">
+  <ScalarVariable name="cl_slowest_rate" valueReference="43" description="continuous-time equivalent of its slowest mode, max Re(ln lambda)/check_step, at the secant amplitude lin_amplitude (NTSM methods: amplitude-dependent, docs/controller.md)" causality="calculatedParameter" variability="fixed" initial="calculated">
     <Real unit="1/s"/>
   </ScalarVariable>
-  <ScalarVariable name="fuzzy_loop_gain" valueReference="44" description="bound of the gain of the one-sample loop through the fuzzy compensator (below 1: no period-2 cycle)" causality="calculatedParameter" variability="fixed" initial="calculated">
+  <ScalarVariable name="fuzzy_slope_gain" valueReference="44" description="2 max over theta2 of ||Z||_inf times max |du_m/ds_dot|: the gain of the one-sample loop through the fuzzy compensator per unit ds/de_dot; times the largest ds/de_dot of a run it bounds that loop's gain (the tuning makes it 0.5 along the step; below 1: no period-2 cycle)" causality="calculatedParameter" variability="fixed" initial="calculated">
     <Real/>
   </ScalarVariable>
   <ScalarVariable name="alpha" valueReference="100" description="output-redefinition parameter (paper: 0.65 for 2 modes, 0.7 for 1 mode)" causality="parameter" variability="fixed" initial="exact">
@@ -151,10 +151,10 @@
     <Real min="0.0" max="1000000.0" start="0.01"/>
   </ScalarVariable>
   <ScalarVariable name="c1" valueReference="106" description="SMC slope of joint 1 (tuned)" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="1/s" min="0.0" max="1000000.0" start="1.0"/>
+    <Real unit="1/s" min="0.0" max="1000000.0" start="2.0"/>
   </ScalarVariable>
   <ScalarVariable name="c2" valueReference="107" description="SMC slope of joint 2 (tuned)" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="1/s" min="0.0" max="1000000.0" start="1.0"/>
+    <Real unit="1/s" min="0.0" max="1000000.0" start="2.0"/>
   </ScalarVariable>
   <ScalarVariable name="kq11" valueReference="108" description="Kq entry joint 1, mode 1" causality="parameter" variability="fixed" initial="exact">
     <Real unit="N/m" min="-1000000.0" max="1000000.0" start="0.0"/>
@@ -163,7 +163,7 @@
     <Real unit="N/m" min="-1000000.0" max="1000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="kq21" valueReference="110" description="Kq entry joint 2, mode 1 (tuned)" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="N/m" min="-1000000.0" max="1000000.0" start="0.0"/>
+    <Real unit="N/m" min="-1000000.0" max="1000000.0" start="320.0"/>
   </ScalarVariable>
   <ScalarVariable name="kq22" valueReference="111" description="Kq entry joint 2, mode 2" causality="parameter" variability="fixed" initial="exact">
     <Real unit="N/m" min="-1000000.0" max="1000000.0" start="0.0"/>
@@ -175,7 +175,7 @@
     <Real unit="N.s/m" min="-1000000.0" max="1000000.0" start="0.0"/>
   </ScalarVariable>
   <ScalarVariable name="kqd21" valueReference="114" description="Kqd entry joint 2, mode 1 (tuned)" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="N.s/m" min="-1000000.0" max="1000000.0" start="1.0"/>
+    <Real unit="N.s/m" min="-1000000.0" max="1000000.0" start="4.0"/>
   </ScalarVariable>
   <ScalarVariable name="kqd22" valueReference="115" description="Kqd entry joint 2, mode 2" causality="parameter" variability="fixed" initial="exact">
     <Real unit="N.s/m" min="-1000000.0" max="1000000.0" start="0.0"/>
@@ -184,16 +184,16 @@
     <Real min="0.000000000001" max="1000000.0" start="0.5"/>
   </ScalarVariable>
   <ScalarVariable name="fz_Dsd" valueReference="117" description="initial fuzzy input universe half-width D for sdot (loop-gain bound)" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="1/s" min="0.000000000001" max="1000000.0" start="3.1569064099080673"/>
+    <Real unit="1/s" min="0.000000000001" max="1000000.0" start="424.64607416675733"/>
   </ScalarVariable>
   <ScalarVariable name="fz_Y" valueReference="118" description="initial fuzzy output universe half-width Y (tuned)" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="N.m" min="0.000000000001" max="1000000.0" start="0.01"/>
+    <Real unit="N.m" min="0.000000000001" max="1000000.0" start="3.0"/>
   </ScalarVariable>
   <ScalarVariable name="vu_tau" valueReference="119" description="variable-universe exponent tau, 0 &lt; tau &lt; 1 (tuned)" causality="parameter" variability="fixed" initial="exact">
-    <Real min="0.0" max="1.0" start="0.3"/>
+    <Real min="0.0" max="1.0" start="0.9"/>
   </ScalarVariable>
   <ScalarVariable name="vu_xi" valueReference="120" description="variable-universe floor xi &gt; 0 (tuned)" causality="parameter" variability="fixed" initial="exact">
-    <Real min="0.0" max="10.0" start="0.2"/>
+    <Real min="0.0" max="10.0" start="3.2"/>
   </ScalarVariable>
   <ScalarVariable name="phi" valueReference="121" description="boundary-layer half-width of sat(s/phi) when switching = boundaryLayer" causality="parameter" variability="fixed" initial="exact">
     <Real min="0.000000000001" max="1000000.0" start="0.05"/>
@@ -335,7 +335,7 @@
     <Unknown index="30" dependencies="10 42 43 44 45 46 47 48 49 60 61 62 63 64 65 66 67 68 69 70 74"/>
     <Unknown index="31" dependencies="9 10 34 35 36 37 38 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
     <Unknown index="32" dependencies="9 10 34 35 36 37 38 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79"/>
-    <Unknown index="33" dependencies="10 34 50 51 52 53 54 60 61 62 63 64 65 66 67 68 74 79"/>
+    <Unknown index="33" dependencies="34 50 51 52 53 54 60 61 62 63 64 65 66 67 68 74 79"/>
     <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 60 61 62 63 64 65 66 67 68 69 70 71 72 74 75 76 77 78 79 80 82 83 84 85 86 87 88"/>
   </InitialUnknowns>
 </ModelStructure>

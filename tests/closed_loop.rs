@@ -70,13 +70,18 @@ fn every_method_converges_to_the_step_and_the_tip_vibration_decays() {
                 method.name(),
                 m.final_error[j]
             );
-            // Regression bounds, 10 % above the figures measured on this code (README: SMC
-            // 3.91 / 4.09 s, the NTSM laws 2.07 / 2.72 s); an 8 s run would let anything pass.
+            // Regression bounds, about 10 % above the figures measured on this code with the
+            // tuned defaults (joint 1 / joint 2: SMC 2.22 / 1.20 s, NTSMC 2.49 / 2.73 s, FNTSMC
+            // 2.26 / 1.79 s, IFNTSMC 2.26 / 1.76 s); an 8 s run would let anything pass.
             let bound = match (method, j) {
-                (Method::Smc, 0) => 4.3,
-                (Method::Smc, _) => 4.5,
-                (_, 0) => 2.3,
-                _ => 3.0,
+                (Method::Smc, 0) => 2.45,
+                (Method::Smc, _) => 1.35,
+                (Method::Ntsmc, 0) => 2.75,
+                (Method::Ntsmc, _) => 3.0,
+                (Method::Fntsmc, 0) => 2.5,
+                (Method::Fntsmc, _) => 2.0,
+                (_, 0) => 2.5,
+                _ => 1.95,
             };
             assert!(
                 m.settling_time[j] < bound,
@@ -178,4 +183,41 @@ fn linearised_closed_loop_separates_stable_from_unstable_pd_gains() {
         poor > 10.0 * good,
         "kqd21 = -4 should keep the tip vibrating: {poor} vs {good}"
     );
+}
+
+#[test]
+fn the_linearised_figures_hold_for_their_secant_amplitude_and_only_the_smooth_law_ignores_it() {
+    // SMC is smooth at the target: its central secants converge, so the slowest rate does not
+    // depend on the amplitude. The NTSM laws contain sig(e_dot)^(2 - r), which has no slope at
+    // 0: their figure depends on the amplitude, which is why the FMU reports it together with
+    // `lin_amplitude` and the tuning ranks by the cost J of the nonlinear run instead.
+    let rates = |method: Method| -> Vec<f64> {
+        [1e-3, 1e-4, 1e-6, 1e-8]
+            .iter()
+            .map(|&a| {
+                linearised_closed_loop(&controller(method), [0.5, 0.5], 0.002, 2.5e-4, a)
+                    .unwrap()
+                    .slowest_rate
+            })
+            .collect()
+    };
+    let (smc, ntsmc, ifntsmc) = (
+        rates(Method::Smc),
+        rates(Method::Ntsmc),
+        rates(Method::Ifntsmc),
+    );
+    println!(
+        "slowest rate (1/s) at secant amplitudes 1e-3 / 1e-4 / 1e-6 / 1e-8: SMC {smc:.4?}, NTSMC {ntsmc:.4?}, IFNTSMC {ifntsmc:.4?}"
+    );
+    let spread = |r: &[f64]| {
+        let (lo, hi) = r
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                (a.min(x), b.max(x))
+            });
+        (hi - lo) / hi.abs().max(lo.abs())
+    };
+    assert!(spread(&smc) < 1e-3, "SMC {smc:?}");
+    assert!(spread(&ntsmc) > 0.1, "NTSMC {ntsmc:?}");
+    assert!(spread(&ifntsmc) > 0.1, "IFNTSMC {ifntsmc:?}");
 }

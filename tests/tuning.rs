@@ -50,3 +50,23 @@ fn the_tuning_procedure_reproduces_the_defaults() {
         }
     );
 }
+
+#[test]
+fn the_fuzzy_path_is_designed_for_the_stated_loop_gain_and_the_grids_end_inside() {
+    use flexarm::control::grid::Edge;
+    use flexarm::control::tuning::{LOOP_GAIN_TARGET, tune};
+    let p = ControllerParams::paper_two_mode();
+    let t = tune(&p).unwrap();
+    // 2 G_max max|du_m/ds_dot| at the tuned universes is the design target exactly; the FMU's
+    // fuzzy_slope_gain is this without the ds/de_dot factor inside G_max
+    let slope = flexarm::control::fuzzy::max_slope_in_s_dot(&p.fuzzy, true);
+    let gain = 2.0 * t.g_max * slope;
+    assert!(
+        (gain - LOOP_GAIN_TARGET).abs() < 1e-12,
+        "designed loop gain {gain}"
+    );
+    // every grid search of the 2-mode set ended with its optimum inside the grid (README)
+    for (name, edge) in &t.edges {
+        assert_eq!(*edge, Edge::Interior, "{name}");
+    }
+}

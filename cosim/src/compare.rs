@@ -296,8 +296,8 @@ fn sensitivity(duration: f64) -> Result<String> {
     let mut smc = two.clone();
     smc.method = Method::Smc;
     let smc = in_process_figures(smc, duration)?;
-    t.push_str("\nFuzzy output universe Y of IFNTSMC-2 (D_sd scaled with Y, so the one-sample loop gain bound stays 0.5), against SMC-2 with the tuned c:\n\n| Y (N m) | settle 2 (s) | RMS w (m) | response improvement | vibration reduction |\n|---|---|---|---|---|\n");
-    for y in [0.01, 0.1, 1.0, 10.0] {
+    t.push_str("\nFuzzy output universe Y of IFNTSMC-2 (tuned: 3; D_sd scaled with Y, so the one-sample loop gain bound stays 0.5), against SMC-2 with the tuned c:\n\n| Y (N m) | settle 2 (s) | RMS w (m) | response improvement | vibration reduction |\n|---|---|---|---|---|\n");
+    for y in [0.01, 0.1, 1.0, 3.0, 10.0] {
         let mut p = two.clone();
         p.fuzzy.d_sd *= y / p.fuzzy.y;
         p.fuzzy.y = y;

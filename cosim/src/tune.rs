@@ -21,8 +21,8 @@ pub fn run(_: &TuneArgs) -> Result<()> {
             started.elapsed().as_secs_f64()
         );
         println!(
-            "  kq21 = {:?}  kqd21 = {:?}  (slowest linearised closed-loop rate {:.4} 1/s)",
-            t.kq21, t.kqd21, t.slowest_rate
+            "  kq21 = {:?}  kqd21 = {:?}  (NTSMC cost J {:.4})",
+            t.kq21, t.kqd21, t.kq_cost
         );
         println!("  SMC slope c = {:?}", t.c);
         println!(
@@ -34,6 +34,12 @@ pub fn run(_: &TuneArgs) -> Result<()> {
             print!("  {} {:.4}", m.name(), j);
         }
         println!();
+        let edges: Vec<String> = t
+            .edges
+            .iter()
+            .map(|(name, e)| format!("{name} {e:?}"))
+            .collect();
+        println!("  grid searches ended: {}", edges.join(", "));
     }
     Ok(())
 }

@@ -5,6 +5,7 @@
 //! fmus/ifntsmc adapts it to the slave layer.
 
 pub mod fuzzy;
+pub mod grid;
 pub mod io_form;
 pub mod law;
 pub mod params;

@@ -120,15 +120,15 @@ impl ControllerParams {
             v: [7; 2],
             ks: [80.0; 2],
             eps: 0.01,
-            c: [1.0; 2],
-            kq: GainMat::zeros(),
-            kqd: GainMat::from_row_slice(&[0.0, 0.0, 1.0, 0.0]),
+            c: [2.0; 2],
+            kq: GainMat::from_row_slice(&[0.0, 0.0, 320.0, 0.0]),
+            kqd: GainMat::from_row_slice(&[0.0, 0.0, 4.0, 0.0]),
             fuzzy: FuzzyParams {
                 d_s: 0.5,
-                d_sd: 3.1569064099080673,
-                y: 0.01,
-                tau: 0.3,
-                xi: 0.2,
+                d_sd: 424.64607416675733,
+                y: 3.0,
+                tau: 0.9,
+                xi: 3.2,
             },
             switching: Switching::Sign,
             torque_limit: [100.0; 2],
@@ -148,15 +148,15 @@ impl ControllerParams {
         p.eps = 0.015;
         p.nominal.n_modes = 1;
         // The tuning procedure's result for this set (`flexarm-cosim tune`).
-        p.kq = GainMat::zeros();
-        p.kqd = GainMat::zeros();
-        p.c = [1.0; 2];
+        p.kq = GainMat::from_row_slice(&[0.0, 0.0, 160.0, 0.0]);
+        p.kqd = GainMat::from_row_slice(&[0.0, 0.0, 2.0, 0.0]);
+        p.c = [2.0; 2];
         p.fuzzy = FuzzyParams {
             d_s: 0.5,
-            d_sd: 11683.028088992094,
-            y: 10.0,
+            d_sd: 17607.0966056405,
+            y: 3.0,
             tau: 0.7,
-            xi: 0.05,
+            xi: 0.0125,
         };
         p
     }

@@ -3,21 +3,29 @@
 //! it and prints the values that are the start values of modelDescription/IFNTSMC.xml.
 //!
 //! 1. Kq, Kqd (shared by all methods): the entries acting through joint 2 on mode 1
-//!    (kq21, kqd21) on a grid; among the pairs whose linearised sampled closed loop of the NTSMC
-//!    law at the target is stable (stability.rs), the fastest slowest-mode decay rate; pairs
-//!    within TIE_TOLERANCE of it count as equal and the smallest gains win.
+//!    (kq21, kqd21) on a grid; among the pairs that pass the FMU's initialisation check (the
+//!    linearised sampled closed loop of the NTSMC law stable at the target, at the FMU's secant
+//!    amplitude `CHECK_AMPLITUDE`), the smallest step cost J of the NTSMC law. J is measured on
+//!    the nonlinear run, so the ranking depends on no linearisation amplitude (the check is the
+//!    FMU's own admission test, not a ranking).
 //! 2. The step cost J of one 5 s step run on the nominal model:
 //!    J = sum_j int |e_j| dt / |step_j| + int |w(L2)| dt / (0.1 L2) + 1e-3 sum_j TV(u_j) / (1 N m),
 //!    a run that fails or leaves |w| < L2 is J = infinity.
 //! 3. SMC slope c (both joints): grid search on J.
 //! 4. Fuzzy universes: D_s = |s(0)| of the step; D_sd from the one-sample loop-gain bound
-//!    2 G_max max|du_m/ds_dot| <= LOOP_GAIN_TARGET, with G_max = max_th2 ||Z||_inf *
+//!    2 G_max max|du_m/ds_dot| = LOOP_GAIN_TARGET, with G_max = max_th2 ||Z||_inf *
 //!    max ds/de_dot over the NTSMC step run; Y (FNTSMC) and Y, tau, xi (IFNTSMC) by grid search on J.
+//!
+//! Every grid widens while its optimum sits on an edge (`Axis`): one more value beyond that
+//! edge, until the optimum is interior, the next value would leave the parameter's domain, or
+//! `MAX_WIDENINGS` values were added on that side. `Tuned::edges` says, per parameter, which
+//! of the three ended the search.
 
 // `!(x < bound)` is deliberate throughout: a NaN must fail the check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use super::fuzzy;
+use super::grid::{Axis, Edge, Growth, search};
 use super::io_form::gamma_and_z;
 use super::law::Controller;
 use super::params::{ControllerParams, Method};
@@ -33,11 +41,17 @@ pub const MAX_INTERNAL_STEP: f64 = 2.5e-4;
 /// Upper bound of the fuzzy path's one-sample loop gain (< 1 rules out the period-2 cycle).
 pub const LOOP_GAIN_TARGET: f64 = 0.5;
 pub const KQ21_GRID: [f64; 9] = [-80.0, -40.0, -20.0, -10.0, 0.0, 10.0, 20.0, 40.0, 80.0];
-/// Candidates within this fraction of the fastest decay rate count as equally fast.
-pub const TIE_TOLERANCE: f64 = 0.01;
+/// Secant amplitude of the FMU's closed-loop check (its `lin_amplitude` default).
+pub const CHECK_AMPLITUDE: f64 = 1e-4;
+/// Most values a grid may add beyond one of its edges.
+pub const MAX_WIDENINGS: usize = 8;
 pub const KQD21_GRID: [f64; 9] = [-4.0, -2.0, -1.0, -0.5, 0.0, 0.5, 1.0, 2.0, 4.0];
 pub const C_GRID: [f64; 9] = [0.5, 1.0, 2.0, 3.0, 5.0, 8.0, 10.0, 15.0, 20.0];
 pub const Y_GRID: [f64; 7] = [0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0];
+/// Y grows by half decades beyond its grid.
+pub const Y_FACTOR: f64 = 3.1622776601683795;
+/// tau grows by this step beyond its grid, inside (0, 1).
+pub const TAU_STEP: f64 = 0.2;
 pub const TAU_GRID: [f64; 3] = [0.3, 0.5, 0.7];
 pub const XI_GRID: [f64; 3] = [0.05, 0.1, 0.2];
 
@@ -105,7 +119,8 @@ pub fn z_norm_max(c: &Controller) -> f64 {
 pub struct Tuned {
     pub kq21: f64,
     pub kqd21: f64,
-    pub slowest_rate: f64,
+    /// The NTSMC cost J at the chosen kq21, kqd21 (the figure that ranked them).
+    pub kq_cost: f64,
     pub c: f64,
     pub d_s: f64,
     /// D_sd of IFNTSMC (variable universes) and of FNTSMC (fixed universes).
@@ -117,37 +132,48 @@ pub struct Tuned {
     pub tau: f64,
     pub xi: f64,
     pub costs: Vec<(Method, f64)>,
+    /// Per tuned parameter, what ended its grid search (`grid::Edge`).
+    pub edges: Vec<(&'static str, Edge)>,
 }
 
 /// Runs the whole procedure for a base parameter set (the paper's 2- or 1-mode set).
 pub fn tune(base: &ControllerParams) -> Result<Tuned, String> {
     let nominal = ArmModel::new(&base.nominal).map_err(|e| e.to_string())?;
-    // 1. Kq, Kqd on the NTSMC law.
-    let mut stable = Vec::new();
-    for &kq in &KQ21_GRID {
-        for &kqd in &KQD21_GRID {
+    let mut edges = Vec::new();
+    // 1. Kq, Kqd on the NTSMC law: admitted by the FMU's check, ranked by J.
+    let kq_search = search(
+        vec![
+            Axis::new(
+                "kq21",
+                &KQ21_GRID,
+                (f64::NEG_INFINITY, f64::INFINITY),
+                Growth::Double,
+            ),
+            Axis::new(
+                "kqd21",
+                &KQD21_GRID,
+                (f64::NEG_INFINITY, f64::INFINITY),
+                Growth::Double,
+            ),
+        ],
+        MAX_WIDENINGS,
+        |x| {
             let c = with(base, &nominal, |p| {
                 p.method = Method::Ntsmc;
-                p.kq[(1, 0)] = kq;
-                p.kqd[(1, 0)] = kqd;
+                p.kq[(1, 0)] = x[0];
+                p.kqd[(1, 0)] = x[1];
             });
-            let lin = linearised_closed_loop(&c, STEP_TARGET, H, MAX_INTERNAL_STEP, 1e-4)?;
-            if lin.spectral_radius < 1.0 {
-                stable.push((lin.slowest_rate, kq, kqd));
+            match linearised_closed_loop(&c, STEP_TARGET, H, MAX_INTERNAL_STEP, CHECK_AMPLITUDE) {
+                Ok(lin) if lin.spectral_radius < 1.0 => cost(&c),
+                _ => f64::INFINITY,
             }
-        }
-    }
-    let fastest = stable.iter().map(|c| c.0).fold(f64::INFINITY, f64::min);
-    if !fastest.is_finite() {
-        return Err("no Kq, Kqd on the grid gives a stable linearised closed loop".into());
-    }
-    // Within 1 % of the fastest decay, the smallest gains (normalised by the grid's extent).
-    let size = |c: &(f64, f64, f64)| c.1.abs() / KQ21_GRID[8] + c.2.abs() / KQD21_GRID[8];
-    let (slowest_rate, kq21, kqd21) = stable
-        .into_iter()
-        .filter(|c| c.0 <= fastest * (1.0 - TIE_TOLERANCE))
-        .min_by(|a, b| size(a).total_cmp(&size(b)))
-        .expect("the fastest candidate itself qualifies");
+        },
+    )
+    .map_err(|e| {
+        format!("Kq, Kqd: {e} (no pair passes the closed-loop check with a finite cost)")
+    })?;
+    edges.extend(kq_search.edges.iter().copied());
+    let (kq21, kqd21, kq_cost) = (kq_search.best[0], kq_search.best[1], kq_search.cost);
     let base = {
         let mut p = base.clone();
         p.kq[(1, 0)] = kq21;
@@ -155,29 +181,24 @@ pub fn tune(base: &ControllerParams) -> Result<Tuned, String> {
         p
     };
     // 3. SMC slope.
-    let grid_min = |cands: Vec<(f64, Controller)>| -> Result<(f64, f64), String> {
-        cands
-            .into_iter()
-            .map(|(x, c)| (cost(&c), x))
-            .filter(|(j, _)| j.is_finite())
-            .min_by(|a, b| a.0.total_cmp(&b.0))
-            .map(|(j, x)| (x, j))
-            .ok_or_else(|| "every candidate on the grid failed".to_string())
-    };
-    let (c_best, j_smc) = grid_min(
-        C_GRID
-            .iter()
-            .map(|&c| {
-                (
-                    c,
-                    with(&base, &nominal, |p| {
-                        p.method = Method::Smc;
-                        p.c = [c; 2];
-                    }),
-                )
-            })
-            .collect(),
-    )?;
+    let c_search = search(
+        vec![Axis::new(
+            "c",
+            &C_GRID,
+            (0.0, f64::INFINITY),
+            Growth::Double,
+        )],
+        MAX_WIDENINGS,
+        |x| {
+            cost(&with(&base, &nominal, |p| {
+                p.method = Method::Smc;
+                p.c = [x[0]; 2];
+            }))
+        },
+    )
+    .map_err(|e| format!("SMC slope: {e}"))?;
+    edges.extend(c_search.edges.iter().copied());
+    let (c_best, j_smc) = (c_search.best[0], c_search.cost);
     // 4. Fuzzy: D_s, D_sd from the NTSMC run.
     let ntsmc = with(&base, &nominal, |p| p.method = Method::Ntsmc);
     let j_ntsmc = cost(&ntsmc);
@@ -214,33 +235,46 @@ pub fn tune(base: &ControllerParams) -> Result<Tuned, String> {
             p.fuzzy.xi = xi;
         })
     };
-    let (y_f, j_f) = grid_min(
-        Y_GRID
-            .iter()
-            .map(|&y| {
-                (
-                    y,
-                    fuzzy_ctl(Method::Fntsmc, y, base.fuzzy.tau, base.fuzzy.xi),
-                )
-            })
-            .collect(),
-    )?;
-    let mut best_if = (f64::INFINITY, 0.0, 0.0, 0.0);
-    for &y in &Y_GRID {
-        for &tau in &TAU_GRID {
-            for &xi in &XI_GRID {
-                let j = cost(&fuzzy_ctl(Method::Ifntsmc, y, tau, xi));
-                if j < best_if.0 {
-                    best_if = (j, y, tau, xi);
-                }
-            }
-        }
-    }
-    let (j_if, y_if, tau, xi) = best_if;
+    let y_axis = |name| {
+        Axis::new(
+            name,
+            &Y_GRID,
+            (0.0, f64::INFINITY),
+            Growth::Factor(Y_FACTOR),
+        )
+    };
+    let f_search = search(vec![y_axis("Y (FNTSMC)")], MAX_WIDENINGS, |x| {
+        cost(&fuzzy_ctl(
+            Method::Fntsmc,
+            x[0],
+            base.fuzzy.tau,
+            base.fuzzy.xi,
+        ))
+    })
+    .map_err(|e| format!("FNTSMC: {e}"))?;
+    edges.extend(f_search.edges.iter().copied());
+    let (y_f, j_f) = (f_search.best[0], f_search.cost);
+    let i_search = search(
+        vec![
+            y_axis("Y (IFNTSMC)"),
+            Axis::new("tau", &TAU_GRID, (0.0, 1.0), Growth::Step(TAU_STEP)),
+            Axis::new("xi", &XI_GRID, (0.0, f64::INFINITY), Growth::Double),
+        ],
+        MAX_WIDENINGS,
+        |x| cost(&fuzzy_ctl(Method::Ifntsmc, x[0], x[1], x[2])),
+    )
+    .map_err(|e| format!("IFNTSMC: {e}"))?;
+    edges.extend(i_search.edges.iter().copied());
+    let (j_if, y_if, tau, xi) = (
+        i_search.cost,
+        i_search.best[0],
+        i_search.best[1],
+        i_search.best[2],
+    );
     Ok(Tuned {
         kq21,
         kqd21,
-        slowest_rate,
+        kq_cost,
         c: c_best,
         d_s,
         d_sd: d_sd_for(y_if, tau, xi, true),
@@ -256,5 +290,6 @@ pub fn tune(base: &ControllerParams) -> Result<Tuned, String> {
             (Method::Fntsmc, j_f),
             (Method::Ifntsmc, j_if),
         ],
+        edges,
     })
 }

@@ -18,6 +18,7 @@ use flexarm::control::fuzzy;
 use flexarm::control::law::{ControlInputs, ControlOutput, Controller, Memory};
 use flexarm::control::params::{CONTROL_MODES, ControllerParams, Method, Switching};
 use flexarm::control::stability::{check_z, eigenvalues, linearised_closed_loop, pi_b};
+use flexarm::control::tuning::z_norm_max;
 use flexarm::estimator::{EstimatorMemory, EstimatorParams, StateEstimator};
 use fmi2_slave::{Fmi2Model, Logger, ModelResult, StepOutcome};
 use md::vr::{boolean as b, integer as i, real as r};
@@ -30,7 +31,7 @@ pub struct Diagnostics {
     pub pib_max_real: f64,
     pub cl_spectral_radius: f64,
     pub cl_slowest_rate: f64,
-    pub fuzzy_loop_gain: f64,
+    pub fuzzy_slope_gain: f64,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -178,7 +179,7 @@ impl ControllerFmu {
             self.max_internal_step,
         );
         let c = self.ensure_controller()?.clone();
-        let z = check_z(&c, target)?;
+        check_z(&c, target)?;
         let pib_max_real = eigenvalues(&pi_b(&c, target[1]))
             .iter()
             .map(|l| l.re)
@@ -194,11 +195,8 @@ impl ControllerFmu {
                 lin.slowest_rate
             ));
         }
-        let fuzzy_loop_gain = if c.params.method.uses_fuzzy() {
-            let z_inf = (0..2)
-                .map(|k| z[(k, 0)].abs() + z[(k, 1)].abs())
-                .fold(0.0, f64::max);
-            2.0 * z_inf
+        let fuzzy_slope_gain = if c.params.method.uses_fuzzy() {
+            2.0 * z_norm_max(&c)
                 * fuzzy::max_slope_in_s_dot(&c.params.fuzzy, c.params.method == Method::Ifntsmc)
         } else {
             0.0
@@ -208,7 +206,7 @@ impl ControllerFmu {
             pib_max_real,
             cl_spectral_radius: lin.spectral_radius,
             cl_slowest_rate: lin.slowest_rate,
-            fuzzy_loop_gain,
+            fuzzy_slope_gain,
         };
         self.diagnostics = Some(d);
         Ok(d)
@@ -417,7 +415,7 @@ impl Fmi2Model for ControllerFmu {
             r::PIB_MAX_REAL => diag(self)?.pib_max_real,
             r::CL_SPECTRAL_RADIUS => diag(self)?.cl_spectral_radius,
             r::CL_SLOWEST_RATE => diag(self)?.cl_slowest_rate,
-            r::FUZZY_LOOP_GAIN => diag(self)?.fuzzy_loop_gain,
+            r::FUZZY_SLOPE_GAIN => diag(self)?.fuzzy_slope_gain,
             _ => {
                 let o = self.output()?;
                 match vr {
@@ -505,7 +503,7 @@ impl Fmi2Model for ControllerFmu {
                 d.pib_max_real,
                 d.cl_spectral_radius,
                 d.cl_slowest_rate,
-                d.fuzzy_loop_gain
+                d.fuzzy_slope_gain
             ),
         );
         Ok(())

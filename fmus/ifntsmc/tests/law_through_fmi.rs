@@ -76,9 +76,18 @@ fn defaults_are_the_paper_two_mode_set_with_tuned_gains_and_pass_the_checks() {
     assert!(s.get_real(vr::real::PIB_MAX_REAL).unwrap().is_finite());
     let a = s.get_real(vr::real::ALPHA_STAR).unwrap();
     assert!((a - 0.9905).abs() < 1e-3, "alpha* {a}");
-    let g = s.get_real(vr::real::FUZZY_LOOP_GAIN).unwrap();
-    // the tuning designs D_sd for a one-sample loop gain of at most 0.5 (README "Tuning")
-    assert!(g > 0.0 && g <= 0.5, "fuzzy loop gain {g}");
+    // the loop gain per unit ds/de_dot, from an independent computation: 2 max ||Z||_inf
+    // max |du_m/ds_dot| written out here with the tuning's Z scan and the fuzzy slope
+    let g = s.get_real(vr::real::FUZZY_SLOPE_GAIN).unwrap();
+    let c = {
+        let p = ControllerParams::paper_two_mode();
+        let nominal = ArmModel::new(&p.nominal).unwrap();
+        Controller::new(p, nominal)
+    };
+    let expected = 2.0
+        * flexarm::control::tuning::z_norm_max(&c)
+        * flexarm::control::fuzzy::max_slope_in_s_dot(&c.params.fuzzy, true);
+    assert_eq!(g, expected, "fuzzy slope gain");
 }
 
 #[test]
