@@ -2,7 +2,8 @@
 # The main job, end to end on a fresh machine: build and pack the FMUs and the SSP systems, then
 # run the paper's comparison through the co-simulation master (Table 4 form, every run's
 # figures, sensitivity, torque-limited case, rig geometry) and print the tables and where the
-# files are (out/compare/), then the truth-model study (docs/truth-model.md; out/truth/). Extra
+# files are (out/compare/), then the truth-model study (docs/truth-model.md; out/truth/) and the
+# robustness study (docs/robustness.md; out/robust/, about 2 minutes on 2 cores). Extra
 # arguments go to `flexarm-cosim compare` (see --help).
 # Builds run quietly (compiler errors still show); `bash scripts/test.sh` is the verbose path.
 set -euo pipefail
@@ -12,3 +13,4 @@ echo "run: building the FMUs and the master (release; a few minutes on a fresh m
 cargo run --locked --release -q -p fmu-pack -- --quiet
 cargo run --locked --release -q -p flexarm-cosim -- compare "$@"
 cargo run --locked --release -q -p flexarm-cosim -- truth
+cargo run --locked --release -q -p flexarm-cosim -- robust

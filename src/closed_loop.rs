@@ -7,6 +7,7 @@
 use crate::arm::{ArmModel, ArmRun, ArmState};
 use crate::control::{ControlInputs, Controller, Memory};
 use crate::estimator::{EstimatorMemory, StateEstimator};
+use crate::sensors::{SensorModel, Sensors};
 
 pub struct LoopConfig<'a> {
     /// Communication step (s).
@@ -37,11 +38,13 @@ pub const MAX_SAMPLES: usize = 2_000_000;
 
 /// The sensor path: the controller sees the state the estimator rebuilds from the encoder
 /// angles and the strains at the gauges (computed from the plant's state as its strain
-/// outputs are), instead of the plant's state.
+/// outputs are), instead of the plant's state; `sensors` quantises the angles and adds strain
+/// noise (`SensorModel::default()`: exact measurements).
 pub struct Measured<'a> {
     pub estimator: &'a StateEstimator,
     pub thickness: f64,
     pub gauge_x: [f64; 2],
+    pub sensors: SensorModel,
 }
 
 /// Runs the loop; samples are taken at every t_k (the torque is the one applied from t_k).
@@ -65,6 +68,7 @@ pub fn simulate_with(
     let mut run = ArmRun::new(cfg.plant, cfg.initial, 0.1);
     let mut mem = Memory::default();
     let mut est_mem = EstimatorMemory::default();
+    let mut sensors = measured.map(|m| Sensors::new(m.sensors));
     let steps = n as usize;
     let mut trace = Vec::with_capacity(steps + 1);
     for k in 0..=steps {
@@ -73,10 +77,14 @@ pub fn simulate_with(
             None => run.state,
             Some(m) => {
                 let q = run.state.q();
+                let sensed = sensors.as_mut().expect("built with `measured`");
                 let strain = m
                     .gauge_x
-                    .map(|x| 0.5 * m.thickness * cfg.plant.curvature(x, &q));
-                let theta = [run.state.pos[0], run.state.pos[1]];
+                    .map(|x| sensed.strain(0.5 * m.thickness * cfg.plant.curvature(x, &q)));
+                let theta = [
+                    sensed.encoder(run.state.pos[0]),
+                    sensed.encoder(run.state.pos[1]),
+                ];
                 let (est, next) = m.estimator.estimate(theta, strain, cfg.h, &est_mem);
                 est_mem = next;
                 est

@@ -86,6 +86,7 @@ fn the_closed_loop_on_the_estimator_converges_and_its_cost_is_bounded() {
             estimator: &est,
             thickness: GAUGES.thickness,
             gauge_x: GAUGES.gauge_x,
+            sensors: Default::default(),
         };
         let trace = simulate_with(&c, &cfg(&plant, &no_d), Some(&m)).unwrap();
         let sensed = step_metrics(&trace, [0.5, 0.5]);

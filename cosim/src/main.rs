@@ -3,7 +3,7 @@
 //! procedure) and `pulse` (the plant FMU under a torque pulse) are the helpers.
 
 use clap::{Parser, Subcommand};
-use flexarm_cosim::{compare, in_process, pulse, simulate, sweep, truth, tune};
+use flexarm_cosim::{compare, in_process, pulse, robust, simulate, sweep, truth, tune};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -39,6 +39,9 @@ enum Command {
     /// The truth-model study: each controller on its design plant and on the 6-mode stiffened
     /// plant, with the spillover into modes 3-6 and the adequacy verdict (docs/truth-model.md).
     Truth(truth::TruthArgs),
+    /// The robustness study: per torque-limit regime, every method tuned on seeded training
+    /// scenarios, evaluated on held-out ones on the truth model (docs/robustness.md).
+    Robust(robust::RobustArgs),
 }
 
 fn main() -> ExitCode {
@@ -54,6 +57,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => sweep::run_cli(&args),
         Command::Merge(args) => sweep::merge_cli(&args),
         Command::Truth(args) => truth::run_cli(&args),
+        Command::Robust(args) => robust::run_cli(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

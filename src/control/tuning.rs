@@ -69,12 +69,16 @@ pub fn step_run(c: &Controller) -> Result<Vec<Sample>, String> {
     simulate(c, &cfg)
 }
 
-/// The cost J of step 2.
+/// The cost J of step 2, on the controller's own nominal model.
 pub fn cost(c: &Controller) -> f64 {
-    let Ok(trace) = step_run(c) else {
-        return f64::INFINITY;
-    };
-    let l2 = c.nominal.params.l2;
+    match step_run(c) {
+        Ok(trace) => trace_cost(&trace, c.nominal.params.l2),
+        Err(_) => f64::INFINITY,
+    }
+}
+
+/// J of a recorded step run towards `STEP_TARGET` on an arm whose link 2 is `l2` long.
+pub fn trace_cost(trace: &[Sample], l2: f64) -> f64 {
     let mut j = 0.0;
     for w in trace.windows(2) {
         let s = &w[0];
@@ -136,8 +140,31 @@ pub struct Tuned {
     pub edges: Vec<(&'static str, Edge)>,
 }
 
-/// Runs the whole procedure for a base parameter set (the paper's 2- or 1-mode set).
+/// The largest |dy_j/dt| along a run (difference quotients of the redefined outputs).
+pub fn e_dot_max(trace: &[Sample]) -> f64 {
+    trace
+        .windows(2)
+        .map(|w| {
+            ((w[1].y[0] - w[0].y[0]) / H)
+                .abs()
+                .max(((w[1].y[1] - w[0].y[1]) / H).abs())
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Runs the whole procedure for a base parameter set (the paper's 2- or 1-mode set) on the
+/// paper's case: one step run on the nominal model.
 pub fn tune(base: &ControllerParams) -> Result<Tuned, String> {
+    tune_with(base, &cost, &|c| step_run(c).map(|t| e_dot_max(&t)))
+}
+
+/// The procedure with another cost (the mean J over a training set of scenarios, for
+/// instance) and another source of the largest e_dot of the NTSMC law (for G_max).
+pub fn tune_with(
+    base: &ControllerParams,
+    cost: &dyn Fn(&Controller) -> f64,
+    e_dot_max_of: &dyn Fn(&Controller) -> Result<f64, String>,
+) -> Result<Tuned, String> {
     let nominal = ArmModel::new(&base.nominal).map_err(|e| e.to_string())?;
     let mut edges = Vec::new();
     // 1. Kq, Kqd on the NTSMC law: admitted by the FMU's check, ranked by J.
@@ -202,17 +229,9 @@ pub fn tune(base: &ControllerParams) -> Result<Tuned, String> {
     // 4. Fuzzy: D_s, D_sd from the NTSMC run.
     let ntsmc = with(&base, &nominal, |p| p.method = Method::Ntsmc);
     let j_ntsmc = cost(&ntsmc);
-    let trace = step_run(&ntsmc)?;
+    let e_dot_max = e_dot_max_of(&ntsmc)?;
     let d_s = STEP_TARGET.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
     let r = base.p[0] as f64 / base.v[0] as f64;
-    let e_dot_max = trace
-        .windows(2)
-        .map(|w| {
-            ((w[1].y[0] - w[0].y[0]) / H)
-                .abs()
-                .max(((w[1].y[1] - w[0].y[1]) / H).abs())
-        })
-        .fold(0.0, f64::max);
     let g_max =
         z_norm_max(&ntsmc) * ds_de_dot(e_dot_max, Some((base.beta[0].max(base.beta[1]), r)));
     let d_sd_for = |y: f64, tau: f64, xi: f64, variable: bool| {

@@ -14,6 +14,7 @@
 
 pub mod description;
 pub mod emulator;
-pub mod sensors;
+/// The rig-like measurements live in the physics crate (the robustness study uses them too).
+pub use flexarm::sensors;
 
 pub use emulator::{Emulator, EmulatorConfig, Summary};

@@ -1,0 +1,569 @@
+//! `flexarm-cosim robust`: the robustness study (docs/robustness.md). Per torque-limit regime,
+//! every method is tuned by the one tuning procedure (src/control/tuning.rs) on a training set of
+//! seeded scenarios on the 2-mode design model, then evaluated on a held-out set on the truth
+//! model (6 modes, geometric stiffening), all on the sensor path (quantised encoders, noisy
+//! strains, the controller's estimator). The report gives per method and regime the median,
+//! interquartile range and worst case of settling time, RMS tip deflection and torque variation,
+//! paired bootstrap confidence intervals of the differences, and the verdict on the paper's
+//! ordering IFNTSMC > FNTSMC > SMC with how sure it is; box plots per regime.
+//!
+//! The runs are the in-process loop (bit-identical to the FMU pair, tests/fmpy), in parallel on
+//! `--jobs` threads.
+
+use crate::plots::COLOURS;
+use anyhow::{Context, Result, anyhow};
+use flexarm::arm::{ArmModel, ArmParams};
+use flexarm::control::tuning::{Tuned, e_dot_max, tune_with};
+use flexarm::control::{Controller, ControllerParams, Method};
+use flexarm::scenario::{Outcome, REGIMES, Regime, Scenario, outcome, run, truth_params};
+use plotters::prelude::*;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+pub const METHODS: [Method; 4] = [Method::Smc, Method::Ntsmc, Method::Fntsmc, Method::Ifntsmc];
+/// Bootstrap resamples per confidence interval, and the interval's level.
+pub const BOOTSTRAP: usize = 2000;
+pub const CONFIDENCE: f64 = 0.95;
+/// The held-out set's seed is the training seed plus this (the two sets never share a scenario).
+pub const HELD_OUT_SEED_OFFSET: u64 = 1_000_003;
+
+#[derive(clap::Args, Clone)]
+pub struct RobustArgs {
+    /// Training scenarios per regime (the tuning's cost is their mean J).
+    #[arg(long, default_value_t = 12)]
+    pub train: usize,
+    /// Held-out scenarios per regime, run on the truth model.
+    #[arg(long, default_value_t = 200)]
+    pub test: usize,
+    /// Seed of the training set (the held-out set uses seed + 1000003).
+    #[arg(long, default_value_t = 2022)]
+    pub seed: u64,
+    /// Threads (default: all cores).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Output directory for the report, the per-scenario table and the box plots.
+    #[arg(long, default_value = "out/robust")]
+    pub out_dir: PathBuf,
+}
+
+/// `f` over `items` on `jobs` threads, results in the order of `items`.
+pub fn par_map<T: Sync, R: Send>(items: &[T], jobs: usize, f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    let next = AtomicUsize::new(0);
+    let mut out: Vec<Option<R>> = (0..items.len()).map(|_| None).collect();
+    let slots: Vec<std::sync::Mutex<&mut Option<R>>> =
+        out.iter_mut().map(std::sync::Mutex::new).collect();
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.clamp(1, items.len().max(1)) {
+            scope.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    if i >= items.len() {
+                        break;
+                    }
+                    let r = f(&items[i]);
+                    **slots[i].lock().unwrap_or_else(|p| p.into_inner()) = Some(r);
+                }
+            });
+        }
+    });
+    drop(slots);
+    out.into_iter()
+        .map(|r| r.expect("every index was taken by a worker"))
+        .collect()
+}
+
+/// The controller of `method` with the tuned gains.
+pub fn tuned_params(base: &ControllerParams, t: &Tuned, method: Method) -> ControllerParams {
+    let mut p = base.clone();
+    p.method = method;
+    p.kq[(1, 0)] = t.kq21;
+    p.kqd[(1, 0)] = t.kqd21;
+    p.c = [t.c; 2];
+    p.fuzzy.d_s = t.d_s;
+    match method {
+        Method::Fntsmc => {
+            p.fuzzy.y = t.y_fntsmc;
+            p.fuzzy.d_sd = t.d_sd_fntsmc;
+        }
+        _ => {
+            p.fuzzy.y = t.y_ifntsmc;
+            p.fuzzy.d_sd = t.d_sd;
+            p.fuzzy.tau = t.tau;
+            p.fuzzy.xi = t.xi;
+        }
+    }
+    p
+}
+
+/// A failed run counts as the worst outcome on every figure.
+fn failed() -> Outcome {
+    Outcome {
+        settling: f64::INFINITY,
+        rms_w: f64::INFINITY,
+        tv: f64::INFINITY,
+        cost: f64::INFINITY,
+        settled: false,
+    }
+}
+
+fn evaluate(c: &Controller, plant_base: &ArmParams, s: &Scenario) -> Outcome {
+    let Ok(plant) = s.plant(plant_base) else {
+        return failed();
+    };
+    match run(c, &plant, s) {
+        Ok(trace) => outcome(&trace, plant.params.l2),
+        Err(_) => failed(),
+    }
+}
+
+/// Tunes every method for `regime` on the training scenarios (2-mode design model with each
+/// scenario's tip mass; mean J).
+pub fn tune_regime(regime: &Regime, train: &[Scenario], jobs: usize) -> Result<Tuned> {
+    let mut base = ControllerParams::paper_two_mode();
+    base.torque_limit = [regime.torque_limit; 2];
+    let design = base.nominal.clone();
+    let cost = |c: &Controller| {
+        let js = par_map(train, jobs, |s| evaluate(c, &design, s).cost);
+        js.iter().sum::<f64>() / js.len() as f64
+    };
+    let e_dot = |c: &Controller| -> Result<f64, String> {
+        let runs = par_map(train, jobs, |s| {
+            let plant = s.plant(&design)?;
+            run(c, &plant, s).map(|t| e_dot_max(&t))
+        });
+        runs.into_iter()
+            .try_fold(0.0f64, |m, r| r.map(|x| m.max(x)))
+    };
+    tune_with(&base, &cost, &e_dot).map_err(|e| anyhow!("{}: {e}", regime.name))
+}
+
+/// Sorted copy; quantile by linear interpolation (type 7).
+fn quantile(sorted: &[f64], q: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let pos = q * (sorted.len() - 1) as f64;
+    let (i, frac) = (pos.floor() as usize, pos - pos.floor());
+    if i + 1 < sorted.len() {
+        let (a, b) = (sorted[i], sorted[i + 1]);
+        if frac == 0.0 { a } else { a + frac * (b - a) }
+    } else {
+        sorted[i]
+    }
+}
+
+fn sorted(v: &[f64]) -> Vec<f64> {
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    s
+}
+
+/// Median, quartiles and worst case of a sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Summary {
+    pub median: f64,
+    pub q1: f64,
+    pub q3: f64,
+    pub worst: f64,
+}
+
+pub fn summary(v: &[f64]) -> Summary {
+    let s = sorted(v);
+    Summary {
+        median: quantile(&s, 0.5),
+        q1: quantile(&s, 0.25),
+        q3: quantile(&s, 0.75),
+        worst: s.last().copied().unwrap_or(f64::NAN),
+    }
+}
+
+/// Percentile bootstrap interval (level `CONFIDENCE`) of the median of the paired differences
+/// a_i - b_i, seeded: (median, lower, upper).
+pub fn paired_median_difference(a: &[f64], b: &[f64], seed: u64) -> (f64, f64, f64) {
+    let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+    let point = quantile(&sorted(&d), 0.5);
+    let mut rng = fastrand::Rng::with_seed(seed);
+    let mut medians: Vec<f64> = (0..BOOTSTRAP)
+        .map(|_| {
+            let sample: Vec<f64> = (0..d.len()).map(|_| d[rng.usize(..d.len())]).collect();
+            quantile(&sorted(&sample), 0.5)
+        })
+        .collect();
+    medians.sort_by(f64::total_cmp);
+    let tail = (1.0 - CONFIDENCE) / 2.0;
+    (
+        point,
+        quantile(&medians, tail),
+        quantile(&medians, 1.0 - tail),
+    )
+}
+
+/// The verdict on "x beats y" (lower is better) from the interval of x - y.
+pub fn verdict(ci: (f64, f64, f64)) -> &'static str {
+    if ci.2 < 0.0 {
+        "better"
+    } else if ci.1 > 0.0 {
+        "worse"
+    } else {
+        "undecided"
+    }
+}
+
+const FIGURES: [(&str, &str); 3] = [
+    ("settling time (later joint, s)", "s"),
+    ("RMS tip deflection (m)", "m"),
+    ("torque variation (N m/s)", "N m/s"),
+];
+
+/// A figure's value as the report prints it (settling in ms resolution, deflection in 4
+/// significant digits, torque variation to 0.1 N m/s).
+fn fmt(k: usize, x: f64, signed: bool) -> String {
+    match (k, signed) {
+        (0, false) => format!("{x:.3}"),
+        (0, true) => format!("{x:+.3}"),
+        (1, false) => format!("{x:.3e}"),
+        (1, true) => format!("{x:+.3e}"),
+        (_, false) => format!("{x:.1}"),
+        (_, true) => format!("{x:+.1}"),
+    }
+}
+
+fn pick(o: &Outcome, k: usize) -> f64 {
+    [o.settling, o.rms_w, o.tv][k]
+}
+
+fn box_plot(path: &Path, title: &str, results: &[Vec<Outcome>]) -> Result<()> {
+    let root = SVGBackend::new(path, (1500, 460)).into_drawing_area();
+    root.fill(&WHITE)
+        .map_err(|e| anyhow!("{}: {e}", path.display()))?;
+    let root = root
+        .titled(title, ("sans-serif", 18))
+        .map_err(|e| anyhow!("{}: {e}", path.display()))?;
+    for (k, area) in root.split_evenly((1, 3)).iter().enumerate() {
+        let data: Vec<Vec<f64>> = results
+            .iter()
+            .map(|r| {
+                sorted(
+                    &r.iter()
+                        .map(|o| pick(o, k))
+                        .filter(|x| x.is_finite())
+                        .collect::<Vec<_>>(),
+                )
+            })
+            .collect();
+        let (lo, hi) = data
+            .iter()
+            .flatten()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                (a.min(x), b.max(x))
+            });
+        let (lo, hi) = if lo < hi {
+            (lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo))
+        } else {
+            (lo - 1.0, lo + 1.0)
+        };
+        let mut chart = ChartBuilder::on(area)
+            .caption(FIGURES[k].0, ("sans-serif", 15))
+            .margin(10)
+            .x_label_area_size(28)
+            .y_label_area_size(70)
+            .build_cartesian_2d(-0.5f64..3.5f64, lo..hi)
+            .map_err(|e| anyhow!("box plot: {e}"))?;
+        chart
+            .configure_mesh()
+            .x_labels(4)
+            .x_label_formatter(&|x| {
+                let i = x.round() as usize;
+                METHODS
+                    .get(i)
+                    .map_or(String::new(), |m| m.name().to_string())
+            })
+            .y_desc(FIGURES[k].1)
+            .draw()
+            .map_err(|e| anyhow!("box plot: {e}"))?;
+        for (i, v) in data.iter().enumerate() {
+            if v.is_empty() {
+                continue;
+            }
+            let x = i as f64;
+            let c = COLOURS[i % COLOURS.len()];
+            let (q1, med, q3) = (quantile(v, 0.25), quantile(v, 0.5), quantile(v, 0.75));
+            let (w_lo, w_hi) = (v[0], v[v.len() - 1]);
+            chart
+                .draw_series([Rectangle::new(
+                    [(x - 0.3, q1), (x + 0.3, q3)],
+                    c.stroke_width(2),
+                )])
+                .map_err(|e| anyhow!("box plot: {e}"))?;
+            for seg in [
+                vec![(x - 0.3, med), (x + 0.3, med)],
+                vec![(x, q3), (x, w_hi)],
+                vec![(x, q1), (x, w_lo)],
+                vec![(x - 0.15, w_hi), (x + 0.15, w_hi)],
+                vec![(x - 0.15, w_lo), (x + 0.15, w_lo)],
+            ] {
+                chart
+                    .draw_series([PathElement::new(seg, c.stroke_width(2))])
+                    .map_err(|e| anyhow!("box plot: {e}"))?;
+            }
+        }
+    }
+    root.present()
+        .map_err(|e| anyhow!("{}: {e}", path.display()))?;
+    Ok(())
+}
+
+pub fn run_cli(a: &RobustArgs) -> Result<()> {
+    let jobs = a
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if a.train == 0 || a.test < 2 {
+        return Err(anyhow!(
+            "--train must be at least 1 and --test at least 2 (got {} and {})",
+            a.train,
+            a.test
+        ));
+    }
+    std::fs::create_dir_all(&a.out_dir)
+        .with_context(|| format!("cannot create {}", a.out_dir.display()))?;
+    let started = std::time::Instant::now();
+    let truth = truth_params();
+    let mut report = format!(
+        "# Robustness study (set A, the paper's 0.5 rad step, 5 s)\n\n\
+         Per regime: tuned on {} training scenarios (seed {}) on the 2-mode design model, evaluated on {} held-out scenarios (seed {}) on the truth model (6 modes, geometric stiffening); every run on the sensor path. Lower is better for every figure; intervals are {:.0} % paired percentile bootstraps ({} resamples) of the median difference.\n\n",
+        a.train,
+        a.seed,
+        a.test,
+        a.seed + HELD_OUT_SEED_OFFSET,
+        100.0 * CONFIDENCE,
+        BOOTSTRAP
+    );
+    let mut rows_csv = String::from("regime,method,scenario,settling,rms_w,tv,cost,settled\n");
+    for (ri, regime) in REGIMES.iter().enumerate() {
+        let train: Vec<Scenario> = (0..a.train as u64)
+            .map(|i| Scenario::draw(a.seed, i, regime.torque_limit))
+            .collect();
+        let test: Vec<Scenario> = (0..a.test as u64)
+            .map(|i| Scenario::draw(a.seed + HELD_OUT_SEED_OFFSET, i, regime.torque_limit))
+            .collect();
+        let t0 = std::time::Instant::now();
+        let tuned = tune_regime(regime, &train, jobs)?;
+        let tune_s = t0.elapsed().as_secs_f64();
+        let mut base = ControllerParams::paper_two_mode();
+        base.torque_limit = [regime.torque_limit; 2];
+        let nominal = ArmModel::new(&base.nominal).map_err(|e| anyhow!("{e}"))?;
+        let t1 = std::time::Instant::now();
+        let results: Vec<Vec<Outcome>> = METHODS
+            .iter()
+            .map(|&m| {
+                let c = Controller::new(tuned_params(&base, &tuned, m), nominal.clone());
+                par_map(&test, jobs, |s| evaluate(&c, &truth, s))
+            })
+            .collect();
+        let eval_s = t1.elapsed().as_secs_f64();
+        for (m, res) in METHODS.iter().zip(&results) {
+            for (s, o) in test.iter().zip(res) {
+                writeln!(
+                    rows_csv,
+                    "{},{},{},{},{},{},{},{}",
+                    regime.torque_limit,
+                    m.name(),
+                    s.index,
+                    o.settling,
+                    o.rms_w,
+                    o.tv,
+                    o.cost,
+                    u8::from(o.settled)
+                )
+                .unwrap();
+            }
+        }
+        writeln!(
+            report,
+            "## Torque limit {}\n\nTuned (tuning {tune_s:.1} s, evaluation {eval_s:.1} s): kq21 = {}, kqd21 = {}, c = {}, FNTSMC Y = {} (D_sd {:.4}), IFNTSMC Y = {}, tau = {}, xi = {} (D_sd {:.4}); training J: {}. Grid searches ended: {}.\n",
+            regime.name,
+            tuned.kq21,
+            tuned.kqd21,
+            tuned.c,
+            tuned.y_fntsmc,
+            tuned.d_sd_fntsmc,
+            tuned.y_ifntsmc,
+            tuned.tau,
+            tuned.xi,
+            tuned.d_sd,
+            tuned
+                .costs
+                .iter()
+                .map(|(m, j)| format!("{} {j:.4}", m.name()))
+                .collect::<Vec<_>>()
+                .join(", "),
+            tuned
+                .edges
+                .iter()
+                .map(|(n, e)| format!("{n} {e:?}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+        .unwrap();
+        report.push_str("| method | settled | settling median [IQR] worst (s) | RMS w median [IQR] worst (m) | TV median [IQR] worst (N m/s) |\n|---|---|---|---|---|\n");
+        for (m, res) in METHODS.iter().zip(&results) {
+            let cells: Vec<String> = (0..3)
+                .map(|k| {
+                    let s = summary(&res.iter().map(|o| pick(o, k)).collect::<Vec<_>>());
+                    format!(
+                        "{} [{}, {}] {}",
+                        fmt(k, s.median, false),
+                        fmt(k, s.q1, false),
+                        fmt(k, s.q3, false),
+                        fmt(k, s.worst, false)
+                    )
+                })
+                .collect();
+            writeln!(
+                report,
+                "| {} | {} / {} | {} | {} | {} |",
+                m.name(),
+                res.iter().filter(|o| o.settled).count(),
+                res.len(),
+                cells[0],
+                cells[1],
+                cells[2]
+            )
+            .unwrap();
+        }
+        report.push_str("\n| comparison (x - y) | settling | RMS w | TV |\n|---|---|---|---|\n");
+        let idx = |m: Method| METHODS.iter().position(|&x| x == m).expect("a method");
+        let pairs = [
+            (Method::Ifntsmc, Method::Fntsmc),
+            (Method::Fntsmc, Method::Smc),
+            (Method::Ifntsmc, Method::Smc),
+            (Method::Fntsmc, Method::Ntsmc),
+        ];
+        let mut verdicts = Vec::new();
+        for (pi, (x, y)) in pairs.iter().enumerate() {
+            let mut cells = Vec::new();
+            let mut v = Vec::new();
+            for k in 0..3 {
+                let ax: Vec<f64> = results[idx(*x)].iter().map(|o| pick(o, k)).collect();
+                let ay: Vec<f64> = results[idx(*y)].iter().map(|o| pick(o, k)).collect();
+                let ci =
+                    paired_median_difference(&ax, &ay, a.seed ^ ((ri * 16 + pi * 4 + k) as u64));
+                cells.push(format!(
+                    "{} [{}, {}] {}",
+                    fmt(k, ci.0, true),
+                    fmt(k, ci.1, true),
+                    fmt(k, ci.2, true),
+                    verdict(ci)
+                ));
+                v.push(verdict(ci));
+            }
+            verdicts.push(v);
+            writeln!(
+                report,
+                "| {} - {} | {} | {} | {} |",
+                x.name(),
+                y.name(),
+                cells[0],
+                cells[1],
+                cells[2]
+            )
+            .unwrap();
+        }
+        report.push_str("\nThe paper's ordering IFNTSMC > FNTSMC > SMC, per figure (both steps must be \"better\" with the interval clear of 0):\n\n");
+        for k in 0..3 {
+            let (a1, a2) = (verdicts[0][k], verdicts[1][k]);
+            let v = if a1 == "better" && a2 == "better" {
+                "holds"
+            } else if a1 == "worse" || a2 == "worse" {
+                "does NOT hold"
+            } else {
+                "undecided (an interval contains 0)"
+            };
+            writeln!(
+                report,
+                "- {}: {v} (IFNTSMC vs FNTSMC {a1}, FNTSMC vs SMC {a2})",
+                FIGURES[k].0
+            )
+            .unwrap();
+        }
+        let plot = a.out_dir.join(format!("robust-{}.svg", ri + 1));
+        box_plot(
+            &plot,
+            &format!(
+                "Held-out scenarios on the truth model, torque limit {}",
+                regime.name
+            ),
+            &results,
+        )?;
+        writeln!(
+            report,
+            "\nBox plots (box: quartiles, line: median, whiskers: extremes): {}\n",
+            plot.display()
+        )
+        .unwrap();
+    }
+    writeln!(
+        report,
+        "Total time: {:.1} s on {jobs} threads.",
+        started.elapsed().as_secs_f64()
+    )
+    .unwrap();
+    let path = a.out_dir.join("robust.md");
+    std::fs::write(&path, &report).with_context(|| format!("cannot write {}", path.display()))?;
+    let table = a.out_dir.join("robust.csv");
+    std::fs::write(&table, &rows_csv)
+        .with_context(|| format!("cannot write {}", table.display()))?;
+    println!(
+        "{report}\nReport: {}\nPer-scenario table: {}",
+        path.display(),
+        table.display()
+    );
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantiles_summary_and_the_bootstrap_interval_follow_their_definitions() {
+        let v: Vec<f64> = (1..=9).map(f64::from).collect();
+        let s = summary(&v);
+        assert_eq!((s.median, s.q1, s.q3, s.worst), (5.0, 3.0, 7.0, 9.0));
+        assert_eq!(quantile(&[1.0, 2.0], 0.5), 1.5);
+        // a shift of every pair by -1 is "better" with an interval at exactly -1
+        let a: Vec<f64> = (0..50).map(|i| f64::from(i) * 0.1).collect();
+        let b: Vec<f64> = a.iter().map(|x| x + 1.0).collect();
+        let ci = paired_median_difference(&a, &b, 1);
+        assert!(
+            (ci.0 + 1.0).abs() < 1e-12 && (ci.1 + 1.0).abs() < 1e-12 && (ci.2 + 1.0).abs() < 1e-12
+        );
+        assert_eq!(verdict(ci), "better");
+        assert_eq!(verdict((1.0, 0.5, 2.0)), "worse");
+        // differences centred on 0 leave it undecided
+        let c: Vec<f64> = (0..60)
+            .map(|i| if i % 2 == 0 { 1.0 } else { -1.0 })
+            .collect();
+        let zeros = vec![0.0; 60];
+        assert_eq!(
+            verdict(paired_median_difference(&c, &zeros, 3)),
+            "undecided"
+        );
+        // the same seed gives the same interval
+        assert_eq!(
+            paired_median_difference(&c, &zeros, 3),
+            paired_median_difference(&c, &zeros, 3)
+        );
+    }
+
+    #[test]
+    fn par_map_keeps_the_order_and_covers_every_item() {
+        let items: Vec<u64> = (0..1000).collect();
+        assert_eq!(
+            par_map(&items, 4, |x| x * 2),
+            items.iter().map(|x| x * 2).collect::<Vec<_>>()
+        );
+        assert!(par_map(&[] as &[u64], 4, |x| *x).is_empty());
+    }
+}

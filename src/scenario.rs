@@ -1,0 +1,199 @@
+//! Seeded scenarios for the robustness study (docs/robustness.md): what varies from one run of
+//! the paper's step to the next on a real rig. Each scenario draws a tip-mass mismatch, a joint
+//! disturbance torque, and the sensors' imperfections (encoder quantisation, strain noise) from
+//! documented ranges; a regime fixes the torque limit. Everything is a named constant here.
+
+use crate::arm::{ArmModel, ArmParams, ArmState, MAX_MODES};
+use crate::closed_loop::{LoopConfig, Measured, Sample, simulate_with};
+use crate::control::Controller;
+use crate::estimator::{EstimatorParams, StateEstimator};
+use crate::sensors::SensorModel;
+
+/// The plant's tip mass is the nominal one times a factor drawn from 1 +- this.
+pub const TIP_MASS_MISMATCH: f64 = 0.2;
+/// Disturbance torque on joint j: bias_j + amp_j sin(2 pi f_j t + phi_j), with |bias_j| and
+/// amp_j up to these fractions of the regime's torque limit and f_j in `DISTURBANCE_HZ`.
+pub const DISTURBANCE_BIAS: f64 = 0.02;
+pub const DISTURBANCE_AMPLITUDE: f64 = 0.05;
+pub const DISTURBANCE_HZ: (f64, f64) = (0.2, 2.0);
+/// Encoder counts per joint revolution (a 4096-line quadrature encoder before any gearing).
+pub const ENCODER_COUNTS: u32 = 16_384;
+/// Strain noise: sigma drawn from [0, STRAIN_NOISE_MAX] (the step's strains reach about 4e-4).
+pub const STRAIN_NOISE_MAX: f64 = 2e-6;
+/// The gauges and the estimator: the plant FMU's defaults (1.5 mm strip, gauges at 0.02 and
+/// 0.25 m) and the controller's 50 Hz differentiator.
+pub const GAUGES: EstimatorParams = EstimatorParams {
+    thickness: 1.5e-3,
+    gauge_x: [0.02, 0.25],
+    cutoff_hz: 50.0,
+};
+/// The paper's step and run length.
+pub const TARGET: [f64; 2] = [0.5, 0.5];
+pub const DURATION: f64 = 5.0;
+pub const H: f64 = 0.002;
+
+/// A torque limit: the rig motors' maximum before their (unknown) reducers, or a geared one.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Regime {
+    pub name: &'static str,
+    pub torque_limit: f64,
+}
+
+pub const REGIMES: [Regime; 2] = [
+    Regime {
+        name: "0.48 N m (the rig motors, ungeared)",
+        torque_limit: 0.48,
+    },
+    Regime {
+        name: "5 N m (geared about 10:1)",
+        torque_limit: 5.0,
+    },
+];
+
+/// One drawn scenario.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Scenario {
+    pub index: u64,
+    pub tip_mass_factor: f64,
+    pub bias: [f64; 2],
+    pub amplitude: [f64; 2],
+    pub frequency: [f64; 2],
+    pub phase: [f64; 2],
+    pub sensors: SensorModel,
+}
+
+impl Scenario {
+    /// Scenario `index` of the set seeded by `seed`, for a regime with `torque_limit`: the same
+    /// (seed, index) always gives the same scenario, whatever else is drawn.
+    pub fn draw(seed: u64, index: u64, torque_limit: f64) -> Self {
+        let mut rng = fastrand::Rng::with_seed(seed ^ index.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+        let mut u = |lo: f64, hi: f64| lo + (hi - lo) * rng.f64();
+        let tip_mass_factor = u(1.0 - TIP_MASS_MISMATCH, 1.0 + TIP_MASS_MISMATCH);
+        let b = DISTURBANCE_BIAS * torque_limit;
+        let a = DISTURBANCE_AMPLITUDE * torque_limit;
+        let bias = [u(-b, b), u(-b, b)];
+        let amplitude = [u(0.0, a), u(0.0, a)];
+        let frequency = [
+            u(DISTURBANCE_HZ.0, DISTURBANCE_HZ.1),
+            u(DISTURBANCE_HZ.0, DISTURBANCE_HZ.1),
+        ];
+        let phase = [u(0.0, std::f64::consts::TAU), u(0.0, std::f64::consts::TAU)];
+        let strain_noise = u(0.0, STRAIN_NOISE_MAX);
+        Scenario {
+            index,
+            tip_mass_factor,
+            bias,
+            amplitude,
+            frequency,
+            phase,
+            sensors: SensorModel {
+                encoder_counts: ENCODER_COUNTS,
+                strain_noise,
+                seed: seed ^ index,
+            },
+        }
+    }
+
+    /// The disturbance torque at `t`.
+    pub fn disturbance(&self, t: f64) -> [f64; 2] {
+        std::array::from_fn(|j| {
+            self.bias[j]
+                + self.amplitude[j]
+                    * (std::f64::consts::TAU * self.frequency[j] * t + self.phase[j]).sin()
+        })
+    }
+
+    /// The plant of this scenario: `base` (the nominal set, or the truth model's) with its tip
+    /// mass scaled.
+    pub fn plant(&self, base: &ArmParams) -> Result<ArmModel, String> {
+        let mut p = base.clone();
+        p.m_tip *= self.tip_mass_factor;
+        ArmModel::new(&p).map_err(|e| e.to_string())
+    }
+}
+
+/// The figures of one run that the study compares.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Outcome {
+    /// The later of the two joints' settling times to the 2 % band (s); the run's length when
+    /// a joint never settles.
+    pub settling: f64,
+    /// RMS tip deflection over the run (m).
+    pub rms_w: f64,
+    /// Torque total variation per second, both joints (N m/s).
+    pub tv: f64,
+    /// The tuning cost J of the run.
+    pub cost: f64,
+    /// The run ended with both joints in their band.
+    pub settled: bool,
+}
+
+/// The outcome of a trace (`None` if the run failed).
+pub fn outcome(trace: &[Sample], l2: f64) -> Outcome {
+    let m = crate::closed_loop::step_metrics(trace, TARGET);
+    let settled = (0..2).all(|j| m.final_error[j].abs() <= 0.02 * TARGET[j].abs());
+    Outcome {
+        settling: m.settling_time[0].max(m.settling_time[1]),
+        rms_w: m.rms_tip,
+        tv: m.torque_tv_per_s[0] + m.torque_tv_per_s[1],
+        cost: crate::control::tuning::trace_cost(trace, l2),
+        settled,
+    }
+}
+
+/// Runs `c` (its torque limit set by the caller) on the sensor path against `plant` in scenario
+/// `s`: the controller's estimator is built on its own nominal model and sees the plant's
+/// strains with the scenario's noise and its quantised encoder angles.
+pub fn run(c: &Controller, plant: &ArmModel, s: &Scenario) -> Result<Vec<Sample>, String> {
+    let gauges = GAUGES;
+    let estimator = StateEstimator::new(&c.nominal, &gauges)?;
+    let measured = Measured {
+        estimator: &estimator,
+        thickness: gauges.thickness,
+        gauge_x: gauges.gauge_x,
+        sensors: s.sensors,
+    };
+    let cfg = LoopConfig {
+        h: H,
+        duration: DURATION,
+        plant,
+        initial: ArmState::at_rest(),
+        max_internal_step: 2.5e-4,
+        yd: TARGET,
+        disturbance: &|t| s.disturbance(t),
+    };
+    simulate_with(c, &cfg, Some(&measured))
+}
+
+/// The truth model's parameters: set A with 6 modes and geometric stiffening.
+pub fn truth_params() -> ArmParams {
+    let mut p = ArmParams::set_a();
+    p.n_modes = MAX_MODES;
+    p.geometric_stiffening = true;
+    p
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_scenario_is_a_function_of_its_seed_and_index_and_stays_in_its_ranges() {
+        let a = Scenario::draw(7, 3, 5.0);
+        assert_eq!(a, Scenario::draw(7, 3, 5.0));
+        assert_ne!(a, Scenario::draw(7, 4, 5.0));
+        assert_ne!(a, Scenario::draw(8, 3, 5.0));
+        for i in 0..500 {
+            let s = Scenario::draw(1, i, 0.48);
+            assert!((s.tip_mass_factor - 1.0).abs() <= TIP_MASS_MISMATCH);
+            for j in 0..2 {
+                assert!(s.bias[j].abs() <= DISTURBANCE_BIAS * 0.48);
+                assert!((0.0..=DISTURBANCE_AMPLITUDE * 0.48).contains(&s.amplitude[j]));
+                assert!((DISTURBANCE_HZ.0..=DISTURBANCE_HZ.1).contains(&s.frequency[j]));
+            }
+            assert!((0.0..=STRAIN_NOISE_MAX).contains(&s.sensors.strain_noise));
+            let d = s.disturbance(0.37);
+            assert!(d[0].abs() <= (DISTURBANCE_BIAS + DISTURBANCE_AMPLITUDE) * 0.48);
+        }
+    }
+}
