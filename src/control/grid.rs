@@ -186,6 +186,71 @@ mod tests {
     use super::*;
 
     #[test]
+    fn beyond_follows_each_growth_rule_at_each_edge() {
+        let any = (f64::NEG_INFINITY, f64::INFINITY);
+        let b = |v: &[f64], domain, g, upper| Axis::new("a", v, domain, g).beyond(upper);
+        // doubling: away from 0 on the side of the edge's sign, halving towards 0 otherwise
+        assert_eq!(b(&[1.0, 2.0, 4.0], any, Growth::Double, true), Some(8.0));
+        assert_eq!(
+            b(&[-8.0, -4.0, -3.0], any, Growth::Double, true),
+            Some(-2.0)
+        );
+        assert_eq!(
+            b(&[-8.0, -4.0, -2.5], any, Growth::Double, true),
+            Some(-1.0)
+        );
+        assert_eq!(b(&[-2.0, 0.0], any, Growth::Double, true), Some(2.0));
+        assert_eq!(b(&[-3.0, 0.0, 2.0], any, Growth::Double, false), Some(-6.0));
+        assert_eq!(b(&[0.5, 1.0], any, Growth::Double, false), Some(0.25));
+        assert_eq!(
+            b(&[0.0, 1.0], any, Growth::Double, false),
+            None,
+            "0 / 2 is already there"
+        );
+        // steps, and half the way to a boundary the next step would cross
+        assert_eq!(
+            b(&[0.3, 0.5], (0.0, 1.0), Growth::Step(0.2), true),
+            Some(0.7)
+        );
+        assert_eq!(
+            b(&[0.3, 0.9], (0.0, 1.0), Growth::Step(0.2), true),
+            Some(0.95)
+        );
+        assert_eq!(
+            b(&[0.5, 0.7], (0.0, 1.0), Growth::Step(0.2), false),
+            Some(0.3)
+        );
+        assert_eq!(
+            b(&[0.1, 0.3], (0.0, 1.0), Growth::Step(0.2), false),
+            Some(0.05)
+        );
+        assert_eq!(
+            b(&[0.3, 0.5], (0.0, 1.0), Growth::Step(0.25), false),
+            Some(0.05)
+        );
+        assert_eq!(
+            b(&[1.1, 1.3], (1.0, 2.0), Growth::Step(0.2), false),
+            Some(1.05)
+        );
+        // factors
+        assert_eq!(
+            b(&[1.0, 10.0], any, Growth::Factor(10.0), true),
+            Some(100.0)
+        );
+        assert_eq!(b(&[1.0, 10.0], any, Growth::Factor(10.0), false), Some(0.1));
+        // the domain is open: its boundary itself is outside, and so is anything non-finite
+        assert_eq!(
+            b(&[1.0, 10.0], (0.0, 100.0), Growth::Factor(10.0), true),
+            None
+        );
+        assert_eq!(
+            b(&[10.0, 100.0], (1.0, 1e9), Growth::Factor(10.0), false),
+            None
+        );
+        assert_eq!(b(&[1.0, 1e308], any, Growth::Factor(10.0), true), None);
+    }
+
+    #[test]
     fn a_minimum_beyond_the_grid_is_found_by_widening() {
         let axis = Axis::new("x", &[1.0, 2.0, 4.0], (0.0, f64::INFINITY), Growth::Double);
         let s = search(vec![axis], 8, |p| (p[0] - 30.0).powi(2)).unwrap();
