@@ -176,6 +176,115 @@ pub fn truth_params() -> ArmParams {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::control::ControllerParams;
+
+    #[test]
+    fn draws_cover_their_ranges_on_both_sides_and_every_scenario_is_its_own() {
+        let draws: Vec<Scenario> = (0..400).map(|i| Scenario::draw(2022, i, 1.0)).collect();
+        let f: Vec<f64> = draws.iter().map(|s| s.tip_mass_factor).collect();
+        let (lo, hi) = f
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                (a.min(x), b.max(x))
+            });
+        assert!(lo < 0.83 && hi > 1.17, "tip-mass factors span [{lo}, {hi}]");
+        let mean = f.iter().sum::<f64>() / f.len() as f64;
+        assert!((mean - 1.0).abs() < 0.02, "mean factor {mean}");
+        for j in 0..2 {
+            assert!(draws.iter().any(|s| s.bias[j] < -0.015));
+            assert!(draws.iter().any(|s| s.bias[j] > 0.015));
+            assert!(draws.iter().any(|s| s.amplitude[j] > 0.045));
+            assert!(draws.iter().any(|s| s.phase[j] > 6.0));
+        }
+        // distinct scenarios and distinct noise seeds within a set, none shared between sets
+        for (i, a) in draws.iter().enumerate() {
+            for b in &draws[i + 1..] {
+                assert_ne!(a.tip_mass_factor, b.tip_mass_factor);
+                assert_ne!(a.sensors.seed, b.sensors.seed);
+            }
+        }
+        let other: Vec<f64> = (0..400)
+            .map(|i| Scenario::draw(2022 + 1_000_003, i, 1.0).tip_mass_factor)
+            .collect();
+        assert!(f.iter().all(|x| !other.contains(x)));
+    }
+
+    #[test]
+    fn the_disturbance_and_the_plant_follow_their_definitions() {
+        let mut s = Scenario::draw(1, 0, 1.0);
+        s.bias = [0.1, -0.2];
+        s.amplitude = [0.3, 0.4];
+        s.frequency = [1.0, 0.5];
+        s.phase = [0.0, std::f64::consts::FRAC_PI_2];
+        let d = s.disturbance(0.25);
+        // 0.1 + 0.3 sin(pi / 2); -0.2 + 0.4 sin(pi / 4 + pi / 2)
+        assert!((d[0] - 0.4).abs() < 1e-15, "{d:?}");
+        assert!(
+            (d[1] - (-0.2 + 0.4 * std::f64::consts::FRAC_1_SQRT_2)).abs() < 1e-15,
+            "{d:?}"
+        );
+        s.tip_mass_factor = 1.15;
+        let base = ArmParams::set_a();
+        let plant = s.plant(&base).unwrap();
+        assert_eq!(plant.params.m_tip, base.m_tip * 1.15);
+        assert_eq!(plant.params.rho, base.rho);
+    }
+
+    fn trace(final_error: f64) -> Vec<Sample> {
+        (0..=100)
+            .map(|k| {
+                let t = k as f64 * 0.01;
+                let joint = |settles: f64| if t < settles { 0.0 } else { 0.5 };
+                Sample {
+                    t,
+                    theta: [
+                        joint(0.3),
+                        joint(0.6) - if k == 100 { final_error } else { 0.0 },
+                    ],
+                    u: [
+                        if t < 0.5 { 1.0 } else { 0.0 },
+                        if t < 0.7 { 2.0 } else { 1.5 },
+                    ],
+                    w_tip: 0.01,
+                    ..Default::default()
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn an_outcome_is_the_later_settling_the_rms_deflection_and_both_joints_torque_variation() {
+        let tr = trace(0.0);
+        let o = outcome(&tr, 0.5);
+        // joint 2 leaves the band last at t = 0.59 (reported one sample later, as step_metrics does)
+        assert!((o.settling - 0.6).abs() < 1e-12, "{o:?}");
+        assert!((o.rms_w - 0.01).abs() < 1e-15);
+        assert!((o.tv - 1.5).abs() < 1e-12, "{o:?}"); // 1 N m/s + 0.5 N m/s
+        assert_eq!(o.cost, crate::control::tuning::trace_cost(&tr, 0.5));
+        assert!(o.settled);
+        // the 2 % band of the 0.5 rad step is 0.01 rad: just outside at the end is not settled
+        assert!(outcome(&trace(0.0099), 0.5).settled);
+        assert!(!outcome(&trace(0.0101), 0.5).settled);
+    }
+
+    #[test]
+    fn a_scenario_run_is_the_whole_step_on_the_sensor_path() {
+        let mut p = ControllerParams::paper_two_mode();
+        p.torque_limit = [5.0; 2];
+        let nominal = ArmModel::new(&p.nominal).unwrap();
+        let c = Controller::new(p, nominal.clone());
+        let s = Scenario::draw(3, 0, 5.0);
+        let tr = run(&c, &s.plant(&nominal.params).unwrap(), &s).unwrap();
+        assert_eq!(tr.len(), (DURATION / H).round() as usize + 1);
+        let last = tr.last().unwrap();
+        assert!(
+            (last.theta[0] - TARGET[0]).abs() < 0.02 && (last.theta[1] - TARGET[1]).abs() < 0.02
+        );
+        assert!(
+            tr.iter()
+                .all(|x| x.u[0].abs() <= 5.0 && x.u[1].abs() <= 5.0)
+        );
+    }
 
     #[test]
     fn a_scenario_is_a_function_of_its_seed_and_index_and_stays_in_its_ranges() {
