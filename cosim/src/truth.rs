@@ -414,6 +414,28 @@ mod tests {
     }
 
     #[test]
+    fn modal_energies_add_kinetic_and_elastic_parts_and_a_still_arm_has_no_shares() {
+        let mut p = ArmParams::set_a();
+        p.n_modes = MAX_MODES;
+        let m = ArmModel::new(&p).unwrap();
+        // mode 1 bent and still (elastic only), mode 3 moving through rest (kinetic only)
+        let mut q = [0.0; MAX_MODES];
+        let mut dq = [0.0; MAX_MODES];
+        q[0] = 2e-3;
+        dq[2] = 0.05;
+        let s = spillover(&m, &[q], &[dq]);
+        let e1 = 0.5 * m.ints.k[(0, 0)] * 4e-6;
+        let e3 = 0.5 * m.ints.mqq[(2, 2)] * 2.5e-3;
+        assert!((s.energy_share - e3 / (e1 + e3)).abs() < 1e-15, "{s:?}");
+        assert!((s.peak_energy_high - e3).abs() < 1e-18);
+        assert_eq!(s.w_share, 0.0);
+        // an arm at rest: every share 0, not 0 / 0
+        let z = [0.0; MAX_MODES];
+        let s = spillover(&m, &[z, z], &[z, z]);
+        assert_eq!((s.w_share, s.energy_share, s.rms_w_high), (0.0, 0.0, 0.0));
+    }
+
+    #[test]
     fn the_adequacy_criterion_uses_the_tolerance_on_each_figure() {
         let base = Figures {
             settle: [1.0, 2.0],
