@@ -27,6 +27,12 @@ pub const BOOTSTRAP: usize = 2000;
 pub const CONFIDENCE: f64 = 0.95;
 /// The held-out set's seed is the training seed plus this (the two sets never share a scenario).
 pub const HELD_OUT_SEED_OFFSET: u64 = 1_000_003;
+/// Most scenarios per set and most threads one study accepts (each held-out scenario is four
+/// 5 s runs on the 6-mode truth model, about 0.35 s of work; the bounds keep a typo from asking
+/// for days of work or gigabytes of tables).
+pub const MAX_TRAIN: usize = 1_000;
+pub const MAX_TEST: usize = 100_000;
+pub const MAX_JOBS: usize = 256;
 
 #[derive(clap::Args, Clone)]
 pub struct RobustArgs {
@@ -318,12 +324,15 @@ pub fn run_cli(a: &RobustArgs) -> Result<()> {
     let jobs = a
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if a.train == 0 || a.test < 2 {
+    if !(1..=MAX_TRAIN).contains(&a.train) || !(2..=MAX_TEST).contains(&a.test) {
         return Err(anyhow!(
-            "--train must be at least 1 and --test at least 2 (got {} and {})",
+            "--train must be in 1..={MAX_TRAIN} and --test in 2..={MAX_TEST} (got {} and {})",
             a.train,
             a.test
         ));
+    }
+    if !(1..=MAX_JOBS).contains(&jobs) {
+        return Err(anyhow!("--jobs {jobs}: between 1 and {MAX_JOBS}"));
     }
     std::fs::create_dir_all(&a.out_dir)
         .with_context(|| format!("cannot create {}", a.out_dir.display()))?;

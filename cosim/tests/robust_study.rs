@@ -60,8 +60,32 @@ fn robust_writes_the_report_the_table_and_the_box_plots() {
 #[test]
 fn sizes_that_cannot_give_a_statistic_are_refused() {
     let out = std::env::temp_dir().join(format!("flexarm-robust-bad-{}", std::process::id()));
-    let o = robust(&out, &["--train", "0"]);
+    for (args, needle) in [
+        (&["--train", "0"][..], "--train must be in 1..=1000"),
+        (&["--test", "1"][..], "--test in 2..=100000"),
+        (&["--test", "1000000000"][..], "(got 12 and 1000000000)"),
+    ] {
+        let o = robust(&out, args);
+        assert!(!o.status.success());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+    // --jobs is checked too
+    let o = Command::new(env!("CARGO_BIN_EXE_flexarm-cosim"))
+        .args([
+            "robust",
+            "--jobs",
+            "0",
+            "--train",
+            "1",
+            "--test",
+            "2",
+            "--out-dir",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("--train must be at least 1"), "{err}");
+    assert!(err.contains("--jobs 0: between 1 and 256"), "{err}");
 }
