@@ -251,7 +251,7 @@ impl Fmi2Model for ArmFmu {
             r::Y1 => model.redefined_output(&s.pos, alpha)[0],
             r::Y2 => model.redefined_output(&s.pos, alpha)[1],
             r::ENERGY => model.energy(s),
-            // strain = (thickness/2) w''(x_g) (spec "What the plant must expose")
+            // strain = (thickness/2) w''(x_g) (docs/model.md, "Sensors and the state estimator")
             r::STRAIN1 => 0.5 * thickness * model.curvature(gauge_x[0], &s.q()),
             r::STRAIN2 => 0.5 * thickness * model.curvature(gauge_x[1], &s.q()),
             r::WORK_INPUT => run.ledger.work_input,
