@@ -177,7 +177,10 @@ fn lossy_run(seed: u64) {
     let (port, slave) = spawn_slave(faults, Duration::from_secs(20));
     let desc = description(port);
     let mut s = settings(port);
-    s.reply_timeout = Duration::from_millis(8);
+    // 20 ms per attempt: the faults are losses, not delays, but a slave thread starved by a
+    // loaded machine must not look like 21 lost answers in a row (seen once at 8 ms, 171 ms
+    // in all, while a second build ran beside the tests)
+    s.reply_timeout = Duration::from_millis(20);
     s.retries = 20;
     let mut m = Master::connect(s, &desc, &binding(2.0)).unwrap();
     m.initialize(&[0.0]).unwrap();
