@@ -84,18 +84,19 @@ pub struct CompareArgs {
     pub duration: f64,
 }
 
-pub fn read_series(name: &str, path: &std::path::Path) -> Result<Series> {
+/// The named columns of a recorded CSV (the master's output), as numbers.
+pub fn read_columns(path: &std::path::Path, names: &[&str]) -> Result<Vec<Vec<f64>>> {
     let mut r =
         csv::Reader::from_path(path).with_context(|| format!("cannot read {}", path.display()))?;
     let header: Vec<String> = r.headers()?.iter().map(str::to_string).collect();
-    let col = |n: &str| {
-        header
-            .iter()
-            .position(|h| h == n)
-            .with_context(|| format!("{}: no column {n}", path.display()))
-    };
-    let idx: Vec<usize> = std::iter::once(Ok(0))
-        .chain(RECORDED.iter().map(|n| col(n)))
+    let idx: Vec<usize> = names
+        .iter()
+        .map(|n| {
+            header
+                .iter()
+                .position(|h| h == n)
+                .with_context(|| format!("{}: no column {n}", path.display()))
+        })
         .collect::<Result<_>>()?;
     let mut cols: Vec<Vec<f64>> = vec![Vec::new(); idx.len()];
     for rec in r.records() {
@@ -108,6 +109,14 @@ pub fn read_series(name: &str, path: &std::path::Path) -> Result<Series> {
             );
         }
     }
+    Ok(cols)
+}
+
+pub fn read_series(name: &str, path: &std::path::Path) -> Result<Series> {
+    let names: Vec<&str> = std::iter::once("time")
+        .chain(RECORDED.iter().copied())
+        .collect();
+    let cols = read_columns(path, &names)?;
     Ok(Series {
         name: name.to_string(),
         t: cols[0].clone(),

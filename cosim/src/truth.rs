@@ -11,7 +11,7 @@
 //! deflection and the total torque variation by more than the tolerance (relative), and the
 //! truth run settles.
 
-use crate::compare::{RECORDED, read_series, recorded_run};
+use crate::compare::{RECORDED, read_columns, read_series, recorded_run};
 use crate::master::run;
 use crate::metrics::{Figures, Series, figures};
 use crate::plots;
@@ -110,34 +110,6 @@ pub fn spillover(model: &ArmModel, q: &[[f64; MAX_MODES]], dq: &[[f64; MAX_MODES
     }
 }
 
-/// Reads the named columns of a recorded CSV.
-fn columns(path: &Path, names: &[String]) -> Result<Vec<Vec<f64>>> {
-    let mut r =
-        csv::Reader::from_path(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let header: Vec<String> = r.headers()?.iter().map(str::to_string).collect();
-    let idx: Vec<usize> = names
-        .iter()
-        .map(|n| {
-            header
-                .iter()
-                .position(|h| h == n)
-                .with_context(|| format!("{}: no column {n}", path.display()))
-        })
-        .collect::<Result<_>>()?;
-    let mut cols = vec![Vec::new(); names.len()];
-    for rec in r.records() {
-        let rec = rec?;
-        for (c, &i) in cols.iter_mut().zip(&idx) {
-            c.push(
-                rec[i]
-                    .parse::<f64>()
-                    .with_context(|| format!("{}: bad number {}", path.display(), &rec[i]))?,
-            );
-        }
-    }
-    Ok(cols)
-}
-
 /// One recorded run: its series, figures and (for a plant with 6 modes) spillover.
 pub struct TruthRun {
     pub series: Series,
@@ -150,16 +122,15 @@ fn run_one(ssp_dir: &Path, name: &str, out_dir: &Path, duration: f64) -> Result<
     let system = System::resolve(ssp::open(&path)?)?;
     let mut opts = recorded_run(&system, 0.0, duration);
     let modal = modal_variables();
-    let shape: Vec<String> = SHAPE_PARAMETERS.iter().map(|s| s.to_string()).collect();
     let mut variables: Vec<String> = RECORDED.iter().map(|s| s.to_string()).collect();
     variables.extend(modal.iter().cloned());
-    variables.extend(shape.iter().cloned());
+    variables.extend(SHAPE_PARAMETERS.iter().map(|s| s.to_string()));
     opts.variables = Some(variables);
     let csv = out_dir.join(format!("{name}.csv"));
     run(&system, &opts, &csv).with_context(|| format!("system {name}"))?;
     let series = read_series(name, &csv)?;
     let figures = figures(&series);
-    let cols = columns(&csv, &modal)?;
+    let cols = read_columns(&csv, &modal.iter().map(String::as_str).collect::<Vec<_>>())?;
     let n_samples = series.t.len();
     let q: Vec<[f64; MAX_MODES]> = (0..n_samples)
         .map(|i| std::array::from_fn(|k| cols[k][i]))
@@ -169,7 +140,7 @@ fn run_one(ssp_dir: &Path, name: &str, out_dir: &Path, duration: f64) -> Result<
         .collect();
     let has_high_modes = q.iter().any(|r| r[2..].iter().any(|&x| x != 0.0));
     let spillover = if has_high_modes {
-        let p = columns(&csv, &shape)?;
+        let p = read_columns(&csv, &SHAPE_PARAMETERS)?;
         let mut params = ArmParams::set_a();
         params.l2 = series.l2;
         params.rho = p[0][0];
