@@ -25,8 +25,14 @@ fn plant_step(c: &mut Criterion) {
         };
         c.bench_function(&name, |b| {
             b.iter(|| {
-                run.step(&model, black_box([0.01, 0.005]), 0.002, 2.5e-4, t)
-                    .unwrap();
+                run.step(
+                    &model,
+                    black_box([0.01, 0.005]),
+                    0.002,
+                    flexarm::arm::simulator::DEFAULT_MAX_INTERNAL_STEP,
+                    t,
+                )
+                .unwrap();
                 t += 0.002;
             })
         });

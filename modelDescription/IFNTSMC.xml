@@ -184,7 +184,7 @@
     <Real min="0.000000000001" max="1000000.0" start="0.5"/>
   </ScalarVariable>
   <ScalarVariable name="fz_Dsd" valueReference="117" description="initial fuzzy input universe half-width D for sdot (loop-gain bound)" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="1/s" min="0.000000000001" max="1000000.0" start="424.64607416675733"/>
+    <Real unit="1/s" min="0.000000000001" max="1000000.0" start="424.64607414840134"/>
   </ScalarVariable>
   <ScalarVariable name="fz_Y" valueReference="118" description="initial fuzzy output universe half-width Y (tuned)" causality="parameter" variability="fixed" initial="exact">
     <Real unit="N.m" min="0.000000000001" max="1000000.0" start="3.0"/>
@@ -249,8 +249,8 @@
   <ScalarVariable name="mu2" valueReference="138" description="nominal model: joint 2 damping" causality="parameter" variability="fixed" initial="exact">
     <Real unit="N.m.s/rad" min="0.0" max="1000000.0" start="0.01"/>
   </ScalarVariable>
-  <ScalarVariable name="max_internal_step" valueReference="139" description="RK4 sub-step of the nominal model in the linearisation check" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="s" min="0.0000001" max="1.0" start="0.00025"/>
+  <ScalarVariable name="max_internal_step" valueReference="139" description="RK6 sub-step of the nominal model in the linearisation check" causality="parameter" variability="fixed" initial="exact">
+    <Real unit="s" min="0.0000001" max="1.0" start="0.001"/>
   </ScalarVariable>
   <ScalarVariable name="n_modes" valueReference="0" description="modes of the nominal model (1 or 2)" causality="parameter" variability="fixed" initial="exact">
     <Integer min="1" max="2" start="2"/>

@@ -191,8 +191,8 @@
   <ScalarVariable name="dq2_0" valueReference="124" description="initial dq2 (must be 0 when n_modes &lt; 2)" causality="parameter" variability="fixed" initial="exact">
     <Real unit="m/s" min="-1000000.0" max="1000000.0" start="0.0"/>
   </ScalarVariable>
-  <ScalarVariable name="max_internal_step" valueReference="125" description="largest RK4 sub-step inside doStep (each communication step is split evenly)" causality="parameter" variability="fixed" initial="exact">
-    <Real unit="s" min="0.0000001" max="1.0" start="0.00025"/>
+  <ScalarVariable name="max_internal_step" valueReference="125" description="largest RK6 sub-step inside doStep (each communication step is split evenly)" causality="parameter" variability="fixed" initial="exact">
+    <Real unit="s" min="0.0000001" max="1.0" start="0.001"/>
   </ScalarVariable>
   <ScalarVariable name="deflection_limit" valueReference="126" description="validity bound of |w_tip| as a fraction of L2" causality="parameter" variability="fixed" initial="exact">
     <Real min="0.000001" max="10.0" start="0.1"/>
@@ -200,13 +200,13 @@
   <ScalarVariable name="validity_hold_time" valueReference="127" description="a validity limit crossed again within this time of the last crossing belongs to the same episode (reported once)" causality="parameter" variability="fixed" initial="exact">
     <Real unit="s" min="0.0" max="1000000.0" start="0.5"/>
   </ScalarVariable>
-  <ScalarVariable name="min_internal_step" valueReference="128" description="smallest RK4 sub-step doStep accepts: a beam so stiff that the accuracy bound 0.05 / omega_max falls below it is an error, not an endless step" causality="parameter" variability="fixed" initial="exact">
+  <ScalarVariable name="min_internal_step" valueReference="128" description="smallest RK6 sub-step doStep accepts: a beam so stiff that the accuracy bound 0.2 / omega_max falls below it is an error, not an endless step" causality="parameter" variability="fixed" initial="exact">
     <Real unit="s" min="0.000000000001" max="1.0" start="0.0000001"/>
   </ScalarVariable>
   <ScalarVariable name="n_modes" valueReference="0" description="number of assumed modes of link 2 (1 to 6; 2 is the paper's model)" causality="parameter" variability="fixed" initial="exact">
     <Integer min="1" max="6" start="2"/>
   </ScalarVariable>
-  <ScalarVariable name="max_substeps" valueReference="1" description="most RK4 sub-steps one doStep may take (a longer communication step is an error naming the count it would need)" causality="parameter" variability="fixed" initial="exact">
+  <ScalarVariable name="max_substeps" valueReference="1" description="most RK6 sub-steps one doStep may take (a longer communication step is an error naming the count it would need)" causality="parameter" variability="fixed" initial="exact">
     <Integer min="1" max="10000000" start="100000"/>
   </ScalarVariable>
   <ScalarVariable name="validity_warning" valueReference="0" description="latched: the run has left the model's validity domain (either reason below)" causality="output" variability="discrete">

@@ -158,7 +158,7 @@ pub fn run(c: &Controller, plant: &ArmModel, s: &Scenario) -> Result<Vec<Sample>
         duration: DURATION,
         plant,
         initial: ArmState::at_rest(),
-        max_internal_step: 2.5e-4,
+        max_internal_step: crate::arm::simulator::DEFAULT_MAX_INTERNAL_STEP,
         yd: TARGET,
         disturbance: &|t| s.disturbance(t),
     };

@@ -5,10 +5,10 @@
 mod common;
 use common::*;
 
-use flexarm::arm::simulator::{ArmRun, STABILITY_FACTOR, StepError};
+use flexarm::arm::simulator::{ArmRun, DEFAULT_MAX_INTERNAL_STEP, STABILITY_FACTOR, StepError};
 use flexarm::arm::{ArmModel, ArmParams, ArmState, MAX_MODES};
 
-/// Max |H(t) - H(0)| / H(0) over a free run of `seconds` with RK4 sub-step `h`.
+/// Max |H(t) - H(0)| / H(0) over a free run of `seconds` with sub-step `h`.
 fn free_run_drift(h: f64, seconds: f64) -> f64 {
     let m = ArmModel::new(&ArmParams::set_a().undamped()).unwrap();
     let s0 = excited_state();
@@ -25,27 +25,29 @@ fn free_run_drift(h: f64, seconds: f64) -> f64 {
 }
 
 #[test]
-fn free_undamped_energy_drift_is_small_and_falls_at_fourth_order() {
-    let default = free_run_drift(2.5e-4, 10.0);
+fn free_undamped_energy_drift_is_small_and_falls_at_sixth_order() {
+    let default = free_run_drift(DEFAULT_MAX_INTERNAL_STEP, 10.0);
     assert!(
-        default < 1e-6,
+        default < 1e-8,
         "energy drift with default settings over 10 s: {default:e}"
     );
-    // Sub-steps at or below the accuracy bound STABILITY_FACTOR / omega_2 = 0.5 ms (a larger
-    // max_internal_step would be capped to it).
-    let coarse = free_run_drift(5e-4, 10.0);
+    // Sub-steps below the accuracy bound STABILITY_FACTOR / omega_2 = 2 ms (a larger
+    // max_internal_step would be capped to it), large enough that the drift stays far above
+    // rounding.
+    let coarse = free_run_drift(2.0 * DEFAULT_MAX_INTERNAL_STEP, 10.0);
     let half = default;
-    let fine = free_run_drift(1.25e-4, 10.0);
+    let fine = free_run_drift(0.5 * DEFAULT_MAX_INTERNAL_STEP, 10.0);
     let order1 = (coarse / half).log2();
     let order2 = (half / fine).log2();
     println!(
-        "drift: h=0.5ms {coarse:e}, 0.25ms {half:e}, 0.125ms {fine:e}; observed orders {order1:.2}, {order2:.2}"
+        "drift: h=2ms {coarse:e}, 1ms {half:e}, 0.5ms {fine:e}; observed orders {order1:.2}, {order2:.2}"
     );
-    // RK4's global error is O(h^4) in phase; its error in the energy (amplitude) of an
-    // oscillation is O(h^5). The drift must fall at least at the method's order 4.
+    // The RK6's global error is O(h^6) in phase; its error in the energy (amplitude) of an
+    // oscillation is O(h^7). The drift must fall at least at the method's order 6 (RK4's
+    // tableau in its place measures 4 to 5 and fails).
     for order in [order1, order2] {
         assert!(
-            (3.8..5.5).contains(&order),
+            (5.8..7.6).contains(&order),
             "observed order {order} (drifts {coarse:e}, {half:e}, {fine:e})"
         );
     }
@@ -76,7 +78,7 @@ fn energy_balance_holds_with_damping_and_input_for_every_mode_count_with_and_wit
             for k in 0..1500 {
                 let t = k as f64 * dt;
                 let tau = [0.3 * (3.0 * t).sin(), -0.2 * (5.0 * t).cos() + 0.05];
-                run.step(&m, tau, dt, 2.5e-4, t).unwrap();
+                run.step(&m, tau, dt, DEFAULT_MAX_INTERNAL_STEP, t).unwrap();
                 let h = m.energy(&run.state);
                 scale = scale.max(h);
                 let balance = h - h0 - (run.ledger.work_input - run.ledger.dissipated);
@@ -96,12 +98,12 @@ fn energy_balance_holds_with_damping_and_input_for_every_mode_count_with_and_wit
 
 #[test]
 fn one_communication_step_is_accurate_to_the_stated_tolerance_for_every_mode_count() {
-    // README: with the default sub-step (0.25 ms) one 2 ms step of set A from an excited state
+    // README: with the default sub-step (1 ms) one 2 ms step of set A from an excited state
     // is within 5e-10 (rad, m, rad/s, m/s) of a 64x finer integration for the paper's 1 and 2
-    // modes. With more, the sub-step is STABILITY_FACTOR / omega_max and the error is that of
-    // the highest mode at omega h = 0.05, so it grows with how hard that mode is excited: here
-    // mode k starts at (1e-3 / k^2 m, 0.05 / k m/s), and the bound is 2e-8 (measured: 1.3e-9,
-    // 2.0e-9, 3.6e-9, 1.1e-8 for 3 to 6 modes).
+    // modes (measured 5.6e-15 and 2.4e-11). With more, the sub-step is STABILITY_FACTOR /
+    // omega_max and the error is that of the highest mode at omega h = 0.2, so it grows with
+    // how hard that mode is excited: here mode k starts at (1e-3 / k^2 m, 0.05 / k m/s), and
+    // the bound is 2e-8 (measured: 5.1e-10, 1.8e-9, 1.6e-9, 7.5e-9 for 3 to 6 modes).
     for n in 1..=MAX_MODES {
         for stiffening in [false, true] {
             let mut p = ArmParams::set_a();
@@ -125,10 +127,12 @@ fn one_communication_step_is_accurate_to_the_stated_tolerance_for_every_mode_cou
                 s0.pos[3] = 0.0;
                 s0.vel[3] = 0.0;
             }
-            let substeps = ArmRun::substeps(&m, 0.002, 2.5e-4);
+            let substeps = ArmRun::substeps(&m, 0.002, DEFAULT_MAX_INTERNAL_STEP);
             let mut coarse = ArmRun::new(&m, s0, 0.1);
             let mut fine = ArmRun::new(&m, s0, 0.1);
-            coarse.step(&m, [0.2, -0.1], 0.002, 2.5e-4, 0.0).unwrap();
+            coarse
+                .step(&m, [0.2, -0.1], 0.002, DEFAULT_MAX_INTERNAL_STEP, 0.0)
+                .unwrap();
             fine.step(&m, [0.2, -0.1], 0.002, 0.002 / (64 * substeps) as f64, 0.0)
                 .unwrap();
             let err = (coarse.state.pos - fine.state.pos)
@@ -154,8 +158,14 @@ fn with_one_mode_the_second_modal_coordinate_stays_exactly_zero() {
     s.vel[3] = 0.0;
     let mut run = ArmRun::new(&m, s, 0.1);
     for k in 0..500 {
-        run.step(&m, [0.1, 0.1], 0.002, 2.5e-4, k as f64 * 0.002)
-            .unwrap();
+        run.step(
+            &m,
+            [0.1, 0.1],
+            0.002,
+            DEFAULT_MAX_INTERNAL_STEP,
+            k as f64 * 0.002,
+        )
+        .unwrap();
         assert_eq!(run.state.pos[3], 0.0);
         assert_eq!(run.state.vel[3], 0.0);
     }
@@ -163,7 +173,7 @@ fn with_one_mode_the_second_modal_coordinate_stays_exactly_zero() {
 }
 
 #[test]
-fn global_state_error_falls_at_fourth_order() {
+fn global_state_error_falls_at_sixth_order() {
     let m = set_a();
     let run_with = |h: f64| {
         let mut run = ArmRun::new(&m, excited_state(), 0.1);
@@ -173,7 +183,7 @@ fn global_state_error_falls_at_fourth_order() {
         }
         run.state
     };
-    let reference = run_with(5e-4 / 32.0);
+    let reference = run_with(1e-3 / 32.0);
     let err = |h: f64| {
         let s = run_with(h);
         (s.pos - reference.pos)
@@ -181,11 +191,11 @@ fn global_state_error_falls_at_fourth_order() {
             .max()
             .max((s.vel - reference.vel).abs().max())
     };
-    // at or below the accuracy bound 0.5 ms (see the drift test)
-    let (e1, e2) = (err(5e-4), err(2.5e-4));
+    // below the accuracy bound 2 ms (see the drift test)
+    let (e1, e2) = (err(2e-3), err(1e-3));
     let order = (e1 / e2).log2();
-    println!("state error after 0.5 s: h=0.5ms {e1:e}, 0.25ms {e2:e}, order {order:.2}");
-    assert!((3.7..4.4).contains(&order), "observed order {order}");
+    println!("state error after 0.5 s: h=2ms {e1:e}, 1ms {e2:e}, order {order:.2}");
+    assert!((5.7..6.5).contains(&order), "observed order {order}");
 }
 
 #[test]
@@ -198,6 +208,11 @@ fn substep_count_tolerates_floating_point_noise_in_the_step() {
     assert_eq!(ArmRun::substeps(&model, 0.0020000000000000018, 2.5e-4), 8);
     // a step really longer than 8 sub-steps still gets 9
     assert_eq!(ArmRun::substeps(&model, 0.002 * (1.0 + 1e-6), 2.5e-4), 9);
+    // the same at the default sub-step: 2, not 3
+    let d = DEFAULT_MAX_INTERNAL_STEP;
+    assert_eq!(ArmRun::substeps(&model, 0.002, d), 2);
+    assert_eq!(ArmRun::substeps(&model, 0.0020000000000000018, d), 2);
+    assert_eq!(ArmRun::substeps(&model, 0.002 * (1.0 + 1e-6), d), 3);
 }
 
 #[test]
@@ -213,7 +228,10 @@ fn validity_monitor_flags_fast_spin_and_large_deflection_but_not_a_gentle_run() 
     let mut events = vec![];
     for k in 0..1000 {
         let tau = if k < 50 { [0.1, 0.05] } else { [0.0, 0.0] };
-        events.extend(run.step(&m, tau, 0.002, 2.5e-4, k as f64 * 0.002).unwrap());
+        events.extend(
+            run.step(&m, tau, 0.002, DEFAULT_MAX_INTERNAL_STEP, k as f64 * 0.002)
+                .unwrap(),
+        );
     }
     assert!(
         events.is_empty() && !run.validity.any_exceeded(),
@@ -224,8 +242,14 @@ fn validity_monitor_flags_fast_spin_and_large_deflection_but_not_a_gentle_run() 
     let mut events = vec![];
     for k in 0..1000 {
         events.extend(
-            run.step(&m, [0.0, 2.0], 0.002, 2.5e-4, k as f64 * 0.002)
-                .unwrap(),
+            run.step(
+                &m,
+                [0.0, 2.0],
+                0.002,
+                DEFAULT_MAX_INTERNAL_STEP,
+                k as f64 * 0.002,
+            )
+            .unwrap(),
         );
         if run.validity.softening_exceeded {
             break;
@@ -250,17 +274,23 @@ fn validity_monitor_flags_fast_spin_and_large_deflection_but_not_a_gentle_run() 
 
 #[test]
 fn a_stiff_beam_gets_the_stability_bound_on_the_sub_step() {
-    // h_int = min(max_internal_step, STABILITY_FACTOR / omega_max): for set A the first bound rules (8
-    // sub-steps of 0.25 ms); a beam 10^4 times stiffer has omega_max 100 times higher, and the
-    // second bound must take over so that RK4 stays accurate.
+    // h_int = min(max_internal_step, STABILITY_FACTOR / omega_max): for set A the first bound
+    // rules (2 sub-steps of 1 ms); a beam 10^4 times stiffer has omega_max 100 times higher,
+    // and the second bound must take over so that the RK6 stays accurate.
     let mut p = ArmParams::set_a();
     p.ei *= 1e4;
     let stiff = ArmModel::new(&p).unwrap();
     let omega = stiff.highest_mode_frequency();
     let expected = (0.002 / (STABILITY_FACTOR / omega) - 1e-9).ceil() as usize;
-    assert!(expected > 8);
-    assert_eq!(ArmRun::substeps(&stiff, 0.002, 2.5e-4), expected);
-    assert_eq!(ArmRun::substeps(&set_a(), 0.002, 2.5e-4), 8);
+    assert!(expected > 2);
+    assert_eq!(
+        ArmRun::substeps(&stiff, 0.002, DEFAULT_MAX_INTERNAL_STEP),
+        expected
+    );
+    assert_eq!(
+        ArmRun::substeps(&set_a(), 0.002, DEFAULT_MAX_INTERNAL_STEP),
+        2
+    );
 }
 
 #[test]
@@ -268,7 +298,9 @@ fn a_step_of_no_length_or_of_an_unusable_length_is_an_error_naming_it() {
     let m = set_a();
     for dt in [0.0, -0.002, f64::NAN, f64::INFINITY] {
         let mut run = ArmRun::new(&m, ArmState::at_rest(), 0.1);
-        let e = run.step(&m, [0.1, 0.0], dt, 2.5e-4, 0.0).unwrap_err();
+        let e = run
+            .step(&m, [0.1, 0.0], dt, DEFAULT_MAX_INTERNAL_STEP, 0.0)
+            .unwrap_err();
         assert!(matches!(e, StepError::BadStep(_)), "dt = {dt}: {e:?}");
         assert!(
             e.to_string().contains("step size must be finite and > 0"),
@@ -277,7 +309,9 @@ fn a_step_of_no_length_or_of_an_unusable_length_is_an_error_naming_it() {
         assert_eq!(run.state, ArmState::at_rest(), "nothing moved");
     }
     let mut run = ArmRun::new(&m, ArmState::at_rest(), 0.1);
-    let e = run.step(&m, [0.1, 0.0], 1e6, 2.5e-4, 0.0).unwrap_err();
+    let e = run
+        .step(&m, [0.1, 0.0], 1e6, DEFAULT_MAX_INTERNAL_STEP, 0.0)
+        .unwrap_err();
     assert!(
         e.to_string().contains("more than max_substeps = 100000"),
         "{e}"
@@ -286,7 +320,7 @@ fn a_step_of_no_length_or_of_an_unusable_length_is_an_error_naming_it() {
 
 #[test]
 fn a_state_that_blows_up_is_reported_at_the_sub_step_where_it_did() {
-    // 1e300 N m makes the accelerations overflow in the first RK4 sub-step (0.25 ms) of the
+    // 1e300 N m makes the accelerations overflow in the first sub-step (0.25 ms here) of the
     // step that starts at t0 = 1 s.
     let m = set_a();
     let mut run = ArmRun::new(&m, ArmState::at_rest(), 0.1);

@@ -223,7 +223,13 @@ fn spin(stiffening: bool, rate_factor: f64) -> (f64, f64, bool, f64) {
     let mut peak: f64 = 0.0;
     for k in 0..1000 {
         if run
-            .step(&m, [0.0; 2], 0.002, 2.5e-4, k as f64 * 0.002)
+            .step(
+                &m,
+                [0.0; 2],
+                0.002,
+                flexarm::arm::simulator::DEFAULT_MAX_INTERNAL_STEP,
+                k as f64 * 0.002,
+            )
             .is_err()
         {
             return (

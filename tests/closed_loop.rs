@@ -22,7 +22,7 @@ fn step(
         duration,
         plant,
         initial: ArmState::at_rest(),
-        max_internal_step: 2.5e-4,
+        max_internal_step: flexarm::arm::simulator::DEFAULT_MAX_INTERNAL_STEP,
         yd: [0.5, 0.5],
         disturbance,
     };
@@ -156,11 +156,25 @@ fn ifntsmc_is_robust_to_a_20_percent_tip_mass_error_and_a_bounded_disturbance() 
 #[test]
 fn linearised_closed_loop_separates_stable_from_unstable_pd_gains() {
     let c = controller(Method::Ntsmc);
-    let stable = linearised_closed_loop(&c, [0.5, 0.5], 0.002, 2.5e-4, 1e-4).unwrap();
+    let stable = linearised_closed_loop(
+        &c,
+        [0.5, 0.5],
+        0.002,
+        flexarm::arm::simulator::DEFAULT_MAX_INTERNAL_STEP,
+        1e-4,
+    )
+    .unwrap();
     assert!(stable.spectral_radius < 1.0, "{}", stable.spectral_radius);
     let mut bad = c.clone();
     bad.params.kqd[(1, 0)] = -4.0;
-    let unstable = linearised_closed_loop(&bad, [0.5, 0.5], 0.002, 2.5e-4, 1e-4).unwrap();
+    let unstable = linearised_closed_loop(
+        &bad,
+        [0.5, 0.5],
+        0.002,
+        flexarm::arm::simulator::DEFAULT_MAX_INTERNAL_STEP,
+        1e-4,
+    )
+    .unwrap();
     assert!(
         unstable.spectral_radius > 1.0,
         "{}",
@@ -195,9 +209,15 @@ fn the_linearised_figures_hold_for_their_secant_amplitude_and_only_the_smooth_la
         [1e-3, 1e-4, 1e-6, 1e-8]
             .iter()
             .map(|&a| {
-                linearised_closed_loop(&controller(method), [0.5, 0.5], 0.002, 2.5e-4, a)
-                    .unwrap()
-                    .slowest_rate
+                linearised_closed_loop(
+                    &controller(method),
+                    [0.5, 0.5],
+                    0.002,
+                    flexarm::arm::simulator::DEFAULT_MAX_INTERNAL_STEP,
+                    a,
+                )
+                .unwrap()
+                .slowest_rate
             })
             .collect()
     };

@@ -23,7 +23,7 @@ fn cfg<'a>(plant: &'a ArmModel, d: &'a dyn Fn(f64) -> [f64; 2]) -> LoopConfig<'a
         duration: 5.0,
         plant,
         initial: ArmState::at_rest(),
-        max_internal_step: 2.5e-4,
+        max_internal_step: flexarm::arm::simulator::DEFAULT_MAX_INTERNAL_STEP,
         yd: [0.5, 0.5],
         disturbance: d,
     }
@@ -57,7 +57,14 @@ fn fed_the_plants_strains_the_estimator_tracks_q_and_its_rates() {
             edth += (e.vel[0] - run.state.vel[0]).powi(2) + (e.vel[1] - run.state.vel[1]).powi(2);
             ndth += run.state.vel[0].powi(2) + run.state.vel[1].powi(2);
         }
-        run.step(&plant, s.u, 0.002, 2.5e-4, s.t).unwrap();
+        run.step(
+            &plant,
+            s.u,
+            0.002,
+            flexarm::arm::simulator::DEFAULT_MAX_INTERNAL_STEP,
+            s.t,
+        )
+        .unwrap();
     }
     let rel_dq = (edq / ndq).sqrt();
     let rel_dth = (edth / ndth).sqrt();

@@ -282,3 +282,54 @@ fn the_closed_form_centroid_agrees_with_brute_force_integration() {
     }
     assert!(worst < 1e-6, "closed form against brute force: {worst:e}");
 }
+
+/// The closed-form centroid against an exact integration of another kind: the aggregate is
+/// linear between its kinks (on each interval between neighbouring output centres: the clip
+/// points, the crossings and the ends), so trapezoids between the sorted kinks integrate it
+/// exactly. The two agree to rounding (1e-14) at 10 000 seeded inputs, including the corners
+/// where one input is at +-1 or a label's edge.
+#[test]
+fn the_closed_form_centroid_equals_the_exact_piecewise_linear_integration() {
+    let g = |ns: f64, nsd: f64| -> f64 {
+        let mut w = [0.0f64; 7];
+        for i in -3..=3i8 {
+            for j in -3..=3i8 {
+                let o = (rule(i, j) + 3) as usize;
+                w[o] = w[o].max(membership(i, ns).min(membership(j, nsd)));
+            }
+        }
+        let (mut area, mut moment) = (0.0, 0.0);
+        for k in 0..6 {
+            let (wl, wr) = (w[k], w[k + 1]);
+            let mu = |t: f64| wl.min(1.0 - t).max(wr.min(t));
+            let mut ts = [0.0, 1.0, 1.0 - wl, wr, 0.5, wl, 1.0 - wr];
+            ts.sort_by(f64::total_cmp);
+            let c = (k as f64 - 3.0) / 3.0;
+            for p in ts.windows(2) {
+                let (a, b) = (c + p[0] / 3.0, c + p[1] / 3.0);
+                let (ma, mb) = (mu(p[0]), mu(p[1]));
+                area += 0.5 * (b - a) * (ma + mb);
+                moment += (b - a) / 6.0 * (a * (2.0 * ma + mb) + b * (ma + 2.0 * mb));
+            }
+        }
+        if area > 0.0 { moment / area } else { 0.0 }
+    };
+    let mut rng = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = || {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        (rng >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    let mut inputs: Vec<(f64, f64)> = (0..10_000).map(|_| (next(), next())).collect();
+    for a in [-1.0, -2.0 / 3.0, -0.5, 0.0, 1.0 / 3.0, 1.0] {
+        inputs.extend([(a, 0.3), (0.3, a), (a, a), (a, -a)]);
+    }
+    let mut worst: f64 = 0.0;
+    for (s, sd) in inputs {
+        let exact = 0.5 * (g(s, sd) - g(-s, -sd));
+        worst = worst.max((infer_normalised(s, sd) - exact).abs());
+    }
+    println!("closed form against the piecewise-linear integration: {worst:e}");
+    assert!(worst < 1e-14, "worst difference {worst:e}");
+}

@@ -268,7 +268,7 @@ fn in_process_figures(params: ControllerParams, duration: f64) -> Result<Figures
         duration,
         plant: &plant,
         initial: ArmState::at_rest(),
-        max_internal_step: 2.5e-4,
+        max_internal_step: flexarm::arm::simulator::DEFAULT_MAX_INTERNAL_STEP,
         yd: [0.5, 0.5],
         disturbance: &|_| [0.0, 0.0],
     };

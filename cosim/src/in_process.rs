@@ -72,7 +72,7 @@ pub fn run(a: &LoopArgs) -> Result<()> {
         duration: a.duration,
         plant: &plant,
         initial: ArmState::at_rest(),
-        max_internal_step: 2.5e-4,
+        max_internal_step: flexarm::arm::simulator::DEFAULT_MAX_INTERNAL_STEP,
         yd,
         disturbance: &|_| [0.0, 0.0],
     };

@@ -45,7 +45,14 @@ fn packed_fmu_loads_and_steps_through_the_fmi_crate() {
         let tau = [0.05 * (2.0 * t).sin(), 0.03];
         inst.set_real(&[u1, u2], &tau).unwrap();
         inst.do_step(t, 0.002, true).unwrap();
-        run.step(&model, tau, 0.002, 2.5e-4, t).unwrap();
+        run.step(
+            &model,
+            tau,
+            0.002,
+            flexarm::arm::simulator::DEFAULT_MAX_INTERNAL_STEP,
+            t,
+        )
+        .unwrap();
     }
     let mut out = [0.0; 3];
     inst.get_real(&[th1, q1, energy], &mut out).unwrap();

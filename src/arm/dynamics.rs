@@ -168,16 +168,19 @@ impl ArmModel {
     /// -1/2 Omega^2 q'Kg q - 1/2 L1 cos th2 th1_dot Omega q'Kc q - L1 sin th2 th1_dot q'Kc q_dot,
     /// which enters b, h and M_thq as below.
     pub fn joint_blocks(&self, pos: &GVec) -> (Matrix2<f64>, SMatrix<f64, 2, MAX_MODES>) {
-        by_modes!(self.joint_blocks_n(pos), self.n_modes())
+        let trig = pos[1].sin_cos();
+        by_modes!(self.joint_blocks_n(pos, trig), self.n_modes())
     }
 
+    /// `joint_blocks` with (sin th2, cos th2) given: one sin_cos serves M and F in a
+    /// right-hand side.
     #[inline(always)]
     fn joint_blocks_n<const N: usize>(
         &self,
         pos: &GVec,
+        (s2, c2): (f64, f64),
     ) -> (Matrix2<f64>, SMatrix<f64, 2, MAX_MODES>) {
         let k = &self.ints;
-        let (s2, c2) = pos[1].sin_cos();
         let l1 = self.params.l1;
         let q: ModeVec = pos.fixed_rows::<MAX_MODES>(2).into_owned();
         let n = N;
@@ -220,12 +223,13 @@ impl ArmModel {
     /// M factored through its constant block M_qq: W = M_thq M_qq^-1 and the inverse of the
     /// Schur complement S = M_thth - W M_qth. Exact (no approximation), O(n^2) per call.
     pub fn factor(&self, pos: &GVec) -> Option<MassFactor> {
-        by_modes!(self.factor_n(pos), self.n_modes())
+        let trig = pos[1].sin_cos();
+        by_modes!(self.factor_n(pos, trig), self.n_modes())
     }
 
     #[inline(always)]
-    fn factor_n<const N: usize>(&self, pos: &GVec) -> Option<MassFactor> {
-        let (joints, coupling) = self.joint_blocks_n::<N>(pos);
+    fn factor_n<const N: usize>(&self, pos: &GVec, trig: (f64, f64)) -> Option<MassFactor> {
+        let (joints, coupling) = self.joint_blocks_n::<N>(pos, trig);
         let n = N;
         let inv = &self.ints.mqq_inv;
         let mut w = SMatrix::<f64, 2, MAX_MODES>::zeros();
@@ -246,21 +250,26 @@ impl ArmModel {
                 schur[(r, c)] -= s;
             }
         }
-        let s_inv = schur.cholesky()?.inverse();
+        let s_inv = spd_inverse_2x2(&schur)?;
         Some(MassFactor { w, s_inv, n })
     }
 
     /// Velocity terms F = [F_th1, F_th2, F_q] (Coriolis and centrifugal; with stiffening, also
     /// the terms of the foreshortening energy).
     pub fn velocity_terms(&self, pos: &GVec, vel: &GVec) -> GVec {
-        by_modes!(self.velocity_terms_n(pos, vel), self.n_modes())
+        let trig = pos[1].sin_cos();
+        by_modes!(self.velocity_terms_n(pos, vel, trig), self.n_modes())
     }
 
     #[inline(always)]
-    fn velocity_terms_n<const N: usize>(&self, pos: &GVec, vel: &GVec) -> GVec {
+    fn velocity_terms_n<const N: usize>(
+        &self,
+        pos: &GVec,
+        vel: &GVec,
+        (s2, c2): (f64, f64),
+    ) -> GVec {
         let k = &self.ints;
         let l1 = self.params.l1;
-        let (s2, c2) = pos[1].sin_cos();
         let q: ModeVec = pos.fixed_rows::<MAX_MODES>(2).into_owned();
         let qd: ModeVec = vel.fixed_rows::<MAX_MODES>(2).into_owned();
         let (t1d, t2d) = (vel[0], vel[1]);
@@ -319,9 +328,10 @@ impl ArmModel {
     }
 
     fn acceleration_n<const N: usize>(&self, state: &ArmState, tau: [f64; 2]) -> GVec {
+        let trig = state.pos[1].sin_cos();
         let rhs = self.applied_forces_n::<N>(state, tau)
-            - self.velocity_terms_n::<N>(&state.pos, &state.vel);
-        match self.factor_n::<N>(&state.pos) {
+            - self.velocity_terms_n::<N>(&state.pos, &state.vel, trig);
+        match self.factor_n::<N>(&state.pos, trig) {
             Some(f) => f.solve_n::<N>(&self.ints.mqq_inv, &rhs),
             None => GVec::repeat(f64::NAN),
         }
@@ -436,6 +446,20 @@ impl ArmModel {
     pub fn mode_frequencies(&self) -> [f64; MAX_MODES] {
         std::array::from_fn(|i| self.modes.modes[i].omega)
     }
+}
+
+/// The inverse of a symmetric positive definite 2x2 matrix in closed form, or None if it is not
+/// positive definite (or not finite): the test Cholesky would make (a > 0, det > 0), at a
+/// fraction of its cost.
+#[inline(always)]
+fn spd_inverse_2x2(s: &Matrix2<f64>) -> Option<Matrix2<f64>> {
+    let (a, b, d) = (s[(0, 0)], s[(0, 1)], s[(1, 1)]);
+    let det = a * d - b * b;
+    if !(a > 0.0 && det > 0.0 && det.is_finite()) {
+        return None;
+    }
+    let r = 1.0 / det;
+    Some(Matrix2::new(d * r, -b * r, -b * r, a * r))
 }
 
 /// M factored through its constant block (ArmModel::factor).

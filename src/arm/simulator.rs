@@ -18,7 +18,12 @@ use serde::{Deserialize, Serialize};
 /// about as accurate as mode 2 of the paper's model at the default sub-step (omega_2 h =
 /// 0.025): with 6 modes (omega_6 = 1809 rad/s on set A) the energy balance then holds to 1e-10
 /// (tests/arm_integration.rs). For n_modes <= 2 on set A the default sub-step rules anyway.
-pub const STABILITY_FACTOR: f64 = 0.05;
+pub const STABILITY_FACTOR: f64 = 0.2;
+
+/// The default largest sub-step: two RK6 sub-steps per 2 ms communication step (one would
+/// leave the paper's 2-mode model 1.6e-9 from the converged step, above the 5e-10 contract;
+/// two leave it 2.4e-11).
+pub const DEFAULT_MAX_INTERNAL_STEP: f64 = 1e-3;
 
 /// Relative slack in the sub-step count: `dt / h` within this of an integer needs no extra
 /// sub-step.
@@ -28,7 +33,8 @@ pub const SUBSTEP_TOLERANCE: f64 = 1e-9;
 const NX: usize = 2 * super::dynamics::DOF + 2;
 type X = SVector<f64, NX>;
 
-/// One RK4 step of x' = f(x).
+/// One RK4 step of x' = f(x) (kept for comparison: the benchmarks and the order tests measure
+/// the RK6 below against it).
 pub fn rk4_step<const N: usize>(
     x: &SVector<f64, N>,
     h: f64,
@@ -39,6 +45,36 @@ pub fn rk4_step<const N: usize>(
     let k3 = f(&(x + k2 * (0.5 * h)));
     let k4 = f(&(x + k3 * h));
     x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
+}
+
+/// One step of Butcher's explicit Runge-Kutta method of order 6 with 7 stages (J. C. Butcher,
+/// 1964; the tableau as printed in Hairer, Norsett and Wanner, Solving Ordinary Differential
+/// Equations I, 2nd ed., section II.5), the fewest stages any explicit order-6 method has.
+/// Nodes c = 0, 1/3, 2/3, 1/3, 5/6, 1/6, 1; weights b = 13/200, 0, 11/40, 11/40, 4/25, 4/25,
+/// 13/200. tests/arm_integration.rs measures its order (6) on the arm.
+pub fn rk6_step<const N: usize>(
+    x: &SVector<f64, N>,
+    h: f64,
+    f: impl Fn(&SVector<f64, N>) -> SVector<f64, N>,
+) -> SVector<f64, N> {
+    let k1 = f(x);
+    let k2 = f(&(x + k1 * (h / 3.0)));
+    let k3 = f(&(x + k2 * (h * 2.0 / 3.0)));
+    let k4 = f(&(x + (k1 * (1.0 / 12.0) + k2 * (1.0 / 3.0) - k3 * (1.0 / 12.0)) * h));
+    let k5 = f(&(x
+        + (k1 * (25.0 / 48.0) - k2 * (55.0 / 24.0) + k3 * (35.0 / 48.0) + k4 * (15.0 / 8.0)) * h));
+    let k6 = f(&(x
+        + (k1 * (3.0 / 20.0) - k2 * (11.0 / 24.0) - k3 * (1.0 / 8.0)
+            + k4 * (1.0 / 2.0)
+            + k5 * (1.0 / 10.0))
+            * h));
+    let k7 = f(&(x
+        + (k1 * (-261.0 / 260.0) + k2 * (33.0 / 13.0) + k3 * (43.0 / 156.0)
+            - k4 * (118.0 / 39.0)
+            + k5 * (32.0 / 195.0)
+            + k6 * (80.0 / 39.0))
+            * h));
+    x + ((k1 + k7) * (13.0 / 200.0) + (k3 + k4) * (11.0 / 40.0) + (k5 + k6) * (4.0 / 25.0)) * h
 }
 
 /// The integrated quantities besides the mechanical state.
@@ -70,9 +106,9 @@ pub struct StepLimits {
 }
 
 impl StepLimits {
-    /// The FMU's defaults: 0.25 ms, 1e-7 s, 100 000 sub-steps.
+    /// The FMU's defaults: 1 ms, 1e-7 s, 100 000 sub-steps.
     pub const DEFAULT: StepLimits = StepLimits {
-        max_internal_step: 2.5e-4,
+        max_internal_step: DEFAULT_MAX_INTERNAL_STEP,
         min_internal_step: 1e-7,
         max_substeps: 100_000,
     };
@@ -194,7 +230,7 @@ impl ArmRun {
         let mut x = pack(&self.state, &self.ledger);
         let mut events = Vec::new();
         for k in 0..n {
-            x = rk4_step(&x, h, |x| derivative(model, x, tau));
+            x = rk6_step(&x, h, |x| derivative(model, x, tau));
             let (state, _) = unpack(&x);
             if !x.iter().all(|v| v.is_finite()) {
                 return Err(StepError::NonFiniteState {

@@ -49,9 +49,16 @@ pub fn infer_normalised(ns: f64, nsd: f64) -> f64 {
 ///
 /// The output labels are triangles of half-width W = 1/3 centred on a grid of spacing W, so
 /// on each interval [c_k, c_k + W] between neighbouring centres only labels k and k + 1 are
-/// non-zero and, with t = (z - c_k) / W, mu = max(min(w_k, 1 - t), min(w_k+1, t)). Its kinks
-/// in t are the clip points 1 - w_k and w_k+1 and the crossings 1/2, w_k and 1 - w_k+1;
-/// between them mu is linear and the trapezoid sums are exact.
+/// non-zero and, with t = (z - c_k) / W, mu = max(f, g), f = min(w_k, 1 - t), g = min(w_k+1,
+/// t). Since max(f, g) = f + g - min(f, g) and min(f, g) = min(m, t, 1 - t) with m = min(w_k,
+/// w_k+1, 1/2), the integrals over t in [0, 1] are closed forms (docs/controller.md):
+///
+///   int f = w_k - w_k^2 / 2,          int t f = (1 - (1 - w_k)^3) / 6,
+///   int g = w_k+1 - w_k+1^2 / 2,      int t g = w_k+1 / 2 - w_k+1^3 / 6,
+///   int min(f, g) = m - m^2,          int t min(f, g) = (m - m^2) / 2 (symmetric about 1/2).
+///
+/// (An earlier version integrated between the sorted kinks with trapezoids; both are exact,
+/// and they agree to rounding, tests/fuzzy_compensator.rs.)
 fn centroid(ns: f64, nsd: f64) -> f64 {
     // At most two adjacent labels of each input are active.
     let active = |x: f64| -> [(i8, f64); 2] {
@@ -73,30 +80,19 @@ fn centroid(ns: f64, nsd: f64) -> f64 {
         if wl == 0.0 && wr == 0.0 {
             continue;
         }
-        let mu = |t: f64| wl.min(1.0 - t).max(wr.min(t));
-        let mut ts = [0.0, 1.0, 1.0 - wl, wr, 0.5, wl, 1.0 - wr];
-        // insertion sort of seven values
-        for i in 1..ts.len() {
-            let mut j = i;
-            while j > 0 && ts[j - 1] > ts[j] {
-                ts.swap(j - 1, j);
-                j -= 1;
-            }
-        }
+        let m = wl.min(wr).min(0.5);
+        let overlap = m - m * m;
+        let u = 1.0 - wl;
+        // int mu dt and int t mu dt over the interval
+        let a = (wl - 0.5 * wl * wl) + (wr - 0.5 * wr * wr) - overlap;
+        let mt = (1.0 - u * u * u) / 6.0 + (0.5 * wr - wr * wr * wr / 6.0) - 0.5 * overlap;
+        // (the overlap's moment is even under the mirror x -> -x, so an error in it would
+        // cancel in F below; G itself is the true centroid, which the tests check through F
+        // and the analytic values.)
+        // z = c + W t, dz = W dt
         let c = (k as f64 - 3.0) * WIDTH;
-        let mut prev = (c, mu(0.0));
-        for &t in &ts[1..] {
-            let z = c + t * WIDTH;
-            let (a, ma) = prev;
-            if z <= a {
-                continue;
-            }
-            let mb = mu(t);
-            let h = z - a;
-            area += 0.5 * h * (ma + mb);
-            moment += h / 6.0 * (a * (2.0 * ma + mb) + z * (ma + 2.0 * mb));
-            prev = (z, mb);
-        }
+        area += WIDTH * a;
+        moment += WIDTH * (c * a + WIDTH * mt);
     }
     if area > 0.0 { moment / area } else { 0.0 }
 }

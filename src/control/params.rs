@@ -125,7 +125,7 @@ impl ControllerParams {
             kqd: GainMat::from_row_slice(&[0.0, 0.0, 4.0, 0.0]),
             fuzzy: FuzzyParams {
                 d_s: 0.5,
-                d_sd: 424.64607416675733,
+                d_sd: 424.64607414840134,
                 y: 3.0,
                 tau: 0.9,
                 xi: 3.2,
@@ -153,7 +153,7 @@ impl ControllerParams {
         p.c = [2.0; 2];
         p.fuzzy = FuzzyParams {
             d_s: 0.5,
-            d_sd: 17607.0966056405,
+            d_sd: 17607.09660563857,
             y: 3.0,
             tau: 0.7,
             xi: 0.0125,

@@ -37,7 +37,7 @@ use crate::closed_loop::{LoopConfig, Sample, simulate};
 pub const STEP_TARGET: [f64; 2] = [0.5, 0.5];
 pub const H: f64 = 0.002;
 pub const DURATION: f64 = 5.0;
-pub const MAX_INTERNAL_STEP: f64 = 2.5e-4;
+pub const MAX_INTERNAL_STEP: f64 = crate::arm::simulator::DEFAULT_MAX_INTERNAL_STEP;
 /// Upper bound of the fuzzy path's one-sample loop gain (< 1 rules out the period-2 cycle).
 pub const LOOP_GAIN_TARGET: f64 = 0.5;
 pub const KQ21_GRID: [f64; 9] = [-80.0, -40.0, -20.0, -10.0, 0.0, 10.0, 20.0, 40.0, 80.0];

@@ -223,7 +223,7 @@ impl Fmi2Model for ControllerFmu {
             switching_index: 1,
             lin_amplitude: 1e-4,
             check_step: 0.002,
-            max_internal_step: 2.5e-4,
+            max_internal_step: flexarm::arm::simulator::DEFAULT_MAX_INTERNAL_STEP,
             state: ArmState::at_rest(),
             yd: [0.0; 2],
             dyd: [0.0; 2],

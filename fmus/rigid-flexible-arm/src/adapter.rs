@@ -133,7 +133,7 @@ impl Fmi2Model for ArmFmu {
             thickness: 0.0,
             gauge_x: [0.0; 2],
             initial: ArmState::at_rest(),
-            max_internal_step: 2.5e-4,
+            max_internal_step: flexarm::arm::simulator::DEFAULT_MAX_INTERNAL_STEP,
             min_internal_step: 1e-7,
             max_substeps: 100_000,
             deflection_limit: 0.1,

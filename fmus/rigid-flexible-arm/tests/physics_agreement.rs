@@ -70,7 +70,14 @@ fn a_torque_run_equals_the_physics_core_bit_for_bit() {
         assert_eq!(s.set_real(vr::real::U1, u[0]), OK);
         assert_eq!(s.set_real(vr::real::U2, u[1]), OK);
         assert_eq!(s.do_step(t, h), OK, "{}", s.log.dump());
-        run.step(&model, u, h, 2.5e-4, t).unwrap();
+        run.step(
+            &model,
+            u,
+            h,
+            flexarm::arm::simulator::DEFAULT_MAX_INTERNAL_STEP,
+            t,
+        )
+        .unwrap();
     }
     let out = s.get_reals(OUTPUTS);
     let expected = [
@@ -202,7 +209,14 @@ fn six_modes_with_stiffening_equal_the_physics_core_bit_for_bit() {
         let t = k as f64 * 0.002;
         assert_eq!(s.set_real(vr::real::U2, 0.3), OK);
         assert_eq!(s.do_step(t, 0.002), OK, "{}", s.log.dump());
-        run.step(&model, [0.0, 0.3], 0.002, 2.5e-4, t).unwrap();
+        run.step(
+            &model,
+            [0.0, 0.3],
+            0.002,
+            flexarm::arm::simulator::DEFAULT_MAX_INTERNAL_STEP,
+            t,
+        )
+        .unwrap();
     }
     let q = [
         vr::real::Q1,
