@@ -296,7 +296,8 @@ fn a_parameter_that_matches_nothing_and_a_bad_value_are_named() {
 
 #[test]
 fn an_fmu_error_mid_run_stops_cleanly_with_the_results_so_far() {
-    // The plant alone, pushed by a huge disturbance torque until its state overflows.
+    // The plant alone, pushed by a huge disturbance torque (1e5 N m: the spin grows until
+    // its state overflows after about 0.27 s; 1e6 N m overflows in the first step).
     let d = scratch("midrun");
     std::fs::copy(
         root().join("target/fmu/RigidFlexibleArm.fmu"),
@@ -307,7 +308,7 @@ fn an_fmu_error_mid_run_stops_cleanly_with_the_results_so_far() {
         d.join("resources/push.ssv"),
         r#"<?xml version="1.0" encoding="UTF-8"?>
 <ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="push">
-  <ssv:Parameters><ssv:Parameter name="d2"><ssv:Real value="1000000.0"/></ssv:Parameter></ssv:Parameters>
+  <ssv:Parameters><ssv:Parameter name="d2"><ssv:Real value="100000.0"/></ssv:Parameter></ssv:Parameters>
 </ssv:ParameterSet>
 "#,
     )
