@@ -117,6 +117,28 @@ pub fn read_series(name: &str, path: &std::path::Path) -> Result<Series> {
         .chain(RECORDED.iter().copied())
         .collect();
     let cols = read_columns(path, &names)?;
+    series_from_columns(name, cols)
+}
+
+/// The figures' series from an in-memory recording of `recorded_run` (the sweep's cases).
+pub fn series_from_table(name: &str, table: &crate::recording::Table) -> Result<Series> {
+    let cols = std::iter::once("time")
+        .chain(RECORDED.iter().copied())
+        .map(|n| {
+            table
+                .column(n)
+                .map(<[f64]>::to_vec)
+                .with_context(|| format!("{name}: no column {n} recorded"))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    series_from_columns(name, cols)
+}
+
+/// `time` and the `RECORDED` columns, in that order, as a Series.
+fn series_from_columns(name: &str, cols: Vec<Vec<f64>>) -> Result<Series> {
+    if cols[0].is_empty() {
+        bail!("{name}: no rows recorded");
+    }
     Ok(Series {
         name: name.to_string(),
         t: cols[0].clone(),

@@ -14,6 +14,7 @@ pub mod metrics;
 pub mod model_info;
 pub mod plots;
 pub mod pulse;
+pub mod recording;
 pub mod robust;
 pub mod simulate;
 pub mod ssp;

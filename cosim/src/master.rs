@@ -4,6 +4,7 @@
 //! or Discard stops the run; everything recorded until then is written.
 
 use crate::model_info::VarType;
+use crate::recording::{Output, Recorder, Table};
 use crate::ssp::Value;
 use crate::system::{Link, System};
 use anyhow::{Context, Result, anyhow, bail};
@@ -111,14 +112,14 @@ impl StepTimes {
 }
 
 /// A value travelling along a link.
-#[derive(Clone, Copy)]
-enum Sample {
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Sample {
     Real(f64),
     Integer(i32),
     Boolean(bool),
 }
 
-fn read(inst: &mut InstanceCS, ty: VarType, vr: u32) -> Result<Sample> {
+pub(crate) fn read(inst: &mut InstanceCS, ty: VarType, vr: u32) -> Result<Sample> {
     Ok(match ty {
         VarType::Real => {
             let mut v = [0.0];
@@ -157,173 +158,223 @@ fn write(inst: &mut InstanceCS, vr: u32, s: Sample) -> Result<()> {
     .map(|_| ())
 }
 
-fn propagate(instances: &mut [InstanceCS], links: &[Link], ordering: Ordering) -> Result<()> {
-    match ordering {
-        Ordering::GaussSeidel => {
-            for l in links {
-                let v = read(&mut instances[l.from.0], l.ty, l.from.1)
-                    .with_context(|| l.label.clone())?;
-                write(&mut instances[l.to.0], l.to.1, v).with_context(|| l.label.clone())?;
+/// Consecutive links (in propagation order) from one component to another of one type: one
+/// get and one set call for all of them. Resolved once per run.
+struct Batch {
+    from: usize,
+    to: usize,
+    ty: VarType,
+    from_vrs: Vec<u32>,
+    to_vrs: Vec<u32>,
+    label: String,
+}
+
+fn batches(links: &[Link]) -> Vec<Batch> {
+    let mut out: Vec<Batch> = Vec::new();
+    for l in links {
+        match out.last_mut() {
+            Some(b) if b.from == l.from.0 && b.to == l.to.0 && b.ty == l.ty => {
+                b.from_vrs.push(l.from.1);
+                b.to_vrs.push(l.to.1);
+                b.label.push_str(", ");
+                b.label.push_str(&l.label);
             }
+            _ => out.push(Batch {
+                from: l.from.0,
+                to: l.to.0,
+                ty: l.ty,
+                from_vrs: vec![l.from.1],
+                to_vrs: vec![l.to.1],
+                label: l.label.clone(),
+            }),
         }
-        Ordering::Jacobi => {
-            let values = links
-                .iter()
-                .map(|l| {
-                    read(&mut instances[l.from.0], l.ty, l.from.1).with_context(|| l.label.clone())
-                })
-                .collect::<Result<Vec<_>>>()?;
-            for (l, v) in links.iter().zip(values) {
-                write(&mut instances[l.to.0], l.to.1, v).with_context(|| l.label.clone())?;
-            }
+    }
+    out
+}
+
+/// The values of one batch in transit.
+#[derive(Default)]
+struct Transit {
+    reals: Vec<f64>,
+    ints: Vec<i32>,
+}
+
+fn get_batch(instances: &mut [InstanceCS], b: &Batch, v: &mut Transit) -> Result<()> {
+    let inst = &mut instances[b.from];
+    match b.ty {
+        VarType::Real => {
+            v.reals.resize(b.from_vrs.len(), 0.0);
+            inst.get_real(&b.from_vrs, &mut v.reals)
+                .map_err(|e| anyhow!("fmi2GetReal: {e}"))?;
         }
+        VarType::Integer => {
+            v.ints.resize(b.from_vrs.len(), 0);
+            inst.get_integer(&b.from_vrs, &mut v.ints)
+                .map_err(|e| anyhow!("fmi2GetInteger: {e}"))?;
+        }
+        VarType::Boolean => {
+            v.ints.resize(b.from_vrs.len(), 0);
+            inst.get_boolean(&b.from_vrs, &mut v.ints)
+                .map_err(|e| anyhow!("fmi2GetBoolean: {e}"))?;
+            // an FMI Boolean is any non-zero int; pass on fmi2True / fmi2False
+            v.ints.iter_mut().for_each(|x| *x = i32::from(*x != 0));
+        }
+        VarType::String => bail!("String connections are not supported"),
     }
     Ok(())
 }
 
-/// The recorded variables: the chosen ones, or every output of every component, as
-/// "component.variable".
-struct Recorder {
-    columns: Vec<(usize, u32, VarType)>,
-    /// Consecutive Real columns of one component, read with one fmi2GetReal: (component,
-    /// first column, value references).
-    real_runs: Vec<(usize, usize, Vec<u32>)>,
-    writer: csv::Writer<std::fs::File>,
-    rows: usize,
-    buffer: Vec<f64>,
-    values: Vec<Sample>,
+fn set_batch(instances: &mut [InstanceCS], b: &Batch, v: &Transit) -> Result<()> {
+    let inst = &mut instances[b.to];
+    match b.ty {
+        VarType::Real => inst
+            .set_real(&b.to_vrs, &v.reals)
+            .map_err(|e| anyhow!("fmi2SetReal: {e}")),
+        VarType::Integer => inst
+            .set_integer(&b.to_vrs, &v.ints)
+            .map_err(|e| anyhow!("fmi2SetInteger: {e}")),
+        VarType::Boolean => inst
+            .set_boolean(&b.to_vrs, &v.ints)
+            .map_err(|e| anyhow!("fmi2SetBoolean: {e}")),
+        VarType::String => bail!("String connections are not supported"),
+    }
+    .map(|_| ())
 }
 
-impl Recorder {
-    fn new(system: &System, out: &Path, chosen: Option<&[String]>) -> Result<Self> {
-        let mut header = vec!["time".to_string()];
-        let mut columns = Vec::new();
-        match chosen {
-            None => {
-                for (ci, c) in system.components.iter().enumerate() {
-                    for v in c.fmu.info.outputs().filter(|v| v.ty != VarType::String) {
-                        header.push(format!("{}.{}", c.name, v.name));
-                        columns.push((ci, v.vr, v.ty));
-                    }
-                }
-            }
-            Some(names) => {
-                for n in names {
-                    let (comp, var) = n
-                        .split_once('.')
-                        .with_context(|| format!("variable {n:?}: write component.variable"))?;
-                    let ci = system
-                        .components
-                        .iter()
-                        .position(|c| c.name == comp)
-                        .with_context(|| format!("variable {n}: no component {comp}"))?;
-                    let v = system.components[ci]
-                        .fmu
-                        .info
-                        .variable(var)
-                        .with_context(|| format!("variable {n}: {comp} has no variable {var}"))?;
-                    if v.ty == VarType::String {
-                        bail!("variable {n}: String variables are not recorded");
-                    }
-                    header.push(n.clone());
-                    columns.push((ci, v.vr, v.ty));
-                }
-            }
-        }
-        if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir)
-                .with_context(|| format!("cannot create {}", dir.display()))?;
-        }
-        let mut writer = csv::Writer::from_path(out)
-            .with_context(|| format!("cannot write {}", out.display()))?;
-        writer.write_record(&header)?;
-        let mut real_runs: Vec<(usize, usize, Vec<u32>)> = Vec::new();
-        for (k, &(ci, vr, ty)) in columns.iter().enumerate() {
-            if ty != VarType::Real {
-                continue;
-            }
-            match real_runs.last_mut() {
-                Some((c, first, vrs)) if *c == ci && *first + vrs.len() == k => vrs.push(vr),
-                _ => real_runs.push((ci, k, vec![vr])),
-            }
-        }
-        Ok(Recorder {
-            columns,
-            real_runs,
-            writer,
-            rows: 0,
-            buffer: Vec::new(),
-            values: Vec::new(),
-        })
+/// The links of a system resolved into batches, with the buffers they travel in: no
+/// allocation per step.
+struct Propagation {
+    batches: Vec<Batch>,
+    transit: Vec<Transit>,
+}
+
+impl Propagation {
+    fn new(links: &[Link]) -> Self {
+        let batches = batches(links);
+        let transit = batches.iter().map(|_| Transit::default()).collect();
+        Propagation { batches, transit }
     }
 
-    /// One row: the numbers go through ryu (shortest round-trip decimal, no allocation) field
-    /// by field into the csv writer's own buffer; the values read back are bit-identical.
-    fn record(&mut self, t: f64, instances: &mut [InstanceCS]) -> Result<()> {
-        self.values.resize(self.columns.len(), Sample::Real(0.0));
-        for (ci, first, vrs) in &self.real_runs {
-            self.buffer.resize(vrs.len(), 0.0);
-            instances[*ci]
-                .get_real(vrs, &mut self.buffer)
-                .map_err(|e| anyhow!("fmi2GetReal: {e}"))?;
-            for (k, x) in self.buffer.iter().enumerate() {
-                self.values[first + k] = Sample::Real(*x);
+    fn run(&mut self, instances: &mut [InstanceCS], ordering: Ordering) -> Result<()> {
+        match ordering {
+            Ordering::GaussSeidel => {
+                for (b, v) in self.batches.iter().zip(&mut self.transit) {
+                    get_batch(instances, b, v).with_context(|| b.label.clone())?;
+                    set_batch(instances, b, v).with_context(|| b.label.clone())?;
+                }
+            }
+            Ordering::Jacobi => {
+                for (b, v) in self.batches.iter().zip(&mut self.transit) {
+                    get_batch(instances, b, v).with_context(|| b.label.clone())?;
+                }
+                for (b, v) in self.batches.iter().zip(&self.transit) {
+                    set_batch(instances, b, v).with_context(|| b.label.clone())?;
+                }
             }
         }
-        for (k, &(ci, vr, ty)) in self.columns.iter().enumerate() {
-            if ty != VarType::Real {
-                self.values[k] = read(&mut instances[ci], ty, vr)?;
-            }
-        }
-        let mut number = ryu::Buffer::new();
-        let mut int = itoa::Buffer::new();
-        self.writer.write_field(number.format(t))?;
-        for v in &self.values {
-            match *v {
-                Sample::Real(x) => self.writer.write_field(number.format(x))?,
-                Sample::Integer(x) => self.writer.write_field(int.format(x))?,
-                Sample::Boolean(x) => self.writer.write_field(if x { "1" } else { "0" })?,
-            }
-        }
-        self.writer.write_record(None::<&[u8]>)?;
-        self.rows += 1;
         Ok(())
     }
 }
 
-/// Runs `system` and writes the results to `out` and the FMUs' messages to `out` with the
-/// extension `.log` (fmu_log), also when the run fails: the error then ends with the first
-/// messages and the file's name.
-pub fn run(system: &System, opts: &RunOptions, out: &Path) -> Result<RunReport> {
-    crate::fmu_log::Messages::take(); // anything logged before this run is not its business
-    let result = run_collecting(system, opts, out);
-    let mut messages = crate::fmu_log::Messages::take();
-    let log_path = crate::fmu_log::log_path(out);
-    if let Some(dir) = log_path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        let _ = std::fs::create_dir_all(dir);
+/// FMU instances kept between runs of one system (a sweep's cases): the first run
+/// instantiates them, later runs call fmi2Reset instead; a failed run drops them.
+#[derive(Default)]
+pub struct InstancePool {
+    instances: Vec<InstanceCS>,
+}
+
+impl InstancePool {
+    /// Instances held (0 before the first run or after a failed one).
+    pub fn len(&self) -> usize {
+        self.instances.len()
     }
-    let written = messages.write(&log_path);
+
+    pub fn is_empty(&self) -> bool {
+        self.instances.is_empty()
+    }
+}
+
+/// Runs `system` and writes the results to `out` (CSV, or Parquet for a `.parquet` name;
+/// recording.rs) and the FMUs' messages to `out` with the extension `.log` (fmu_log), also
+/// when the run fails: the error then ends with the first messages and the file's name.
+pub fn run(system: &System, opts: &RunOptions, out: &Path) -> Result<RunReport> {
+    run_to(
+        system,
+        opts,
+        &Output::File(out.to_path_buf()),
+        &mut InstancePool::default(),
+    )
+    .map(|(report, _)| report)
+}
+
+/// `run` into any `Output`, with instances from `pool` (reset) or new ones (kept in the
+/// pool afterwards). An in-memory run returns its table and writes no log; its messages are
+/// in the report (and in the error, if it fails).
+pub fn run_to(
+    system: &System,
+    opts: &RunOptions,
+    out: &Output,
+    pool: &mut InstancePool,
+) -> Result<(RunReport, Option<Table>)> {
+    crate::fmu_log::Messages::take(); // anything logged before this run is not its business
+    let result = run_collecting(system, opts, out, pool);
+    if result.is_err() {
+        // an instance that failed may be in the error state; the next run starts afresh
+        pool.instances.clear();
+    }
+    let mut messages = crate::fmu_log::Messages::take();
+    let written = match out.log_path() {
+        Some(log_path) => {
+            if let Some(dir) = log_path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                let _ = std::fs::create_dir_all(dir);
+            }
+            messages
+                .write(&log_path)
+                .with_context(|| format!("cannot write {}", log_path.display()))
+        }
+        None => Ok(()),
+    };
     match result {
-        Ok(mut report) => {
-            written.with_context(|| format!("cannot write {}", log_path.display()))?;
+        Ok((mut report, table)) => {
+            written?;
             report.messages = messages;
-            Ok(report)
+            Ok((report, table))
         }
         Err(e) if messages.messages.is_empty() => Err(e),
         Err(e) => Err(e.context(messages.summary())),
     }
 }
 
-fn run_collecting(system: &System, opts: &RunOptions, out: &Path) -> Result<RunReport> {
+/// The pool's instances reset, or new ones for every component.
+fn instances_for<'p>(
+    system: &System,
+    pool: &'p mut InstancePool,
+) -> Result<&'p mut Vec<InstanceCS>> {
+    if pool.instances.len() == system.components.len() {
+        for (c, inst) in system.components.iter().zip(pool.instances.iter_mut()) {
+            Common::reset(inst).map_err(|e| anyhow!("{}: fmi2Reset: {e}", c.name))?;
+        }
+    } else {
+        pool.instances.clear();
+        for c in &system.components {
+            pool.instances.push(c.fmu.instantiate(&c.name)?);
+        }
+    }
+    Ok(&mut pool.instances)
+}
+
+fn run_collecting(
+    system: &System,
+    opts: &RunOptions,
+    out: &Output,
+    pool: &mut InstancePool,
+) -> Result<(RunReport, Option<Table>)> {
     let steps =
         crate::limits::step_count(opts.start, opts.stop, opts.step, opts.max_steps)? as usize;
     if let Some(f) = opts.realtime {
         crate::limits::check_realtime(f)?;
     }
-    let mut instances = Vec::with_capacity(system.components.len());
-    for c in &system.components {
-        instances.push(c.fmu.instantiate(&c.name)?);
-    }
+    let instances = instances_for(system, pool)?;
     for (c, inst) in system.components.iter().zip(instances.iter_mut()) {
         Common::setup_experiment(inst, None, opts.start, None)
             .map_err(|e| anyhow!("{}: fmi2SetupExperiment: {e}", c.name))?;
@@ -363,7 +414,10 @@ fn run_collecting(system: &System, opts: &RunOptions, out: &Path) -> Result<RunR
         })?;
     }
     // Initial values of the inputs, in dependency order, before the FMUs leave initialisation.
-    propagate(&mut instances, &system.links, Ordering::GaussSeidel).context("initialisation")?;
+    let mut propagation = Propagation::new(&system.links);
+    propagation
+        .run(instances, Ordering::GaussSeidel)
+        .context("initialisation")?;
     for (c, inst) in system.components.iter().zip(instances.iter_mut()) {
         Common::exit_initialization_mode(inst).map_err(|e| {
             anyhow!(
@@ -390,11 +444,14 @@ fn run_collecting(system: &System, opts: &RunOptions, out: &Path) -> Result<RunR
     for k in 0..=steps {
         let t = opts.start + k as f64 * opts.step;
         let t0 = Instant::now();
-        if let Err(e) = propagate(&mut instances, &system.links, opts.ordering) {
+        if let Err(e) = propagation.run(instances, opts.ordering) {
             failure = Some(e.context(format!("t = {t}")));
             break;
         }
-        rec.record(t, &mut instances)?;
+        if let Err(e) = rec.record(t, instances) {
+            failure = Some(e.context(format!("recording at t = {t}")));
+            break;
+        }
         if k == steps {
             break;
         }
@@ -429,7 +486,8 @@ fn run_collecting(system: &System, opts: &RunOptions, out: &Path) -> Result<RunR
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    rec.writer.flush().context("writing the results")?;
+    let rows = rec.rows();
+    let table = rec.finish()?;
     for (c, inst) in system.components.iter().zip(instances.iter_mut()) {
         if failure.is_none() {
             Common::terminate(inst).map_err(|e| anyhow!("{}: fmi2Terminate: {e}", c.name))?;
@@ -438,14 +496,17 @@ fn run_collecting(system: &System, opts: &RunOptions, out: &Path) -> Result<RunR
     if let Some(e) = failure {
         return Err(e);
     }
-    Ok(RunReport {
-        steps,
-        rows: rec.rows,
-        wall: started.elapsed(),
-        step_time_max: step_times.max,
-        step_time_mean: step_times.mean(),
-        step_time_p99: step_times.quantile(0.99),
-        overruns,
-        messages: Default::default(),
-    })
+    Ok((
+        RunReport {
+            steps,
+            rows,
+            wall: started.elapsed(),
+            step_time_max: step_times.max,
+            step_time_mean: step_times.mean(),
+            step_time_p99: step_times.quantile(0.99),
+            overruns,
+            messages: Default::default(),
+        },
+        table,
+    ))
 }

@@ -26,9 +26,10 @@
 //! master's FMU message log is per process, so parallel cases live in separate processes).
 //! A case that fails is a row with its error, not the end of the sweep.
 
-use crate::compare::{read_series, recorded_run};
-use crate::master::run;
+use crate::compare::{recorded_run, series_from_table};
+use crate::master::{InstancePool, run_to};
 use crate::metrics::figures;
+use crate::recording::Output;
 use crate::simulate::apply_set;
 use crate::ssp;
 use crate::system::System;
@@ -194,9 +195,13 @@ pub struct SweepArgs {
     /// Run N shards as child processes and merge them (default 1: in this process).
     #[arg(long, default_value_t = 1)]
     pub jobs: usize,
-    /// Keep every case's CSV under <out>/cases/.
+    /// Keep every case's CSV (and its FMU log) under <out>/cases/.
     #[arg(long)]
     pub keep_cases: bool,
+    /// With --shard: print one line per finished case on stdout (how --jobs children report
+    /// to their parent's progress bar).
+    #[arg(long, hide = true)]
+    pub progress_lines: bool,
 }
 
 #[derive(clap::Args)]
@@ -244,17 +249,32 @@ fn header(spec: &Spec) -> String {
 /// The parameters every case starts from (the system's files), per component.
 type BaseParameters = Vec<Vec<(crate::model_info::VarInfo, crate::ssp::Value, String)>>;
 
+/// What every case of a shard shares.
+struct CaseContext<'a> {
+    spec: &'a Spec,
+    /// The parameters every case starts from.
+    base: &'a BaseParameters,
+    stop: f64,
+    /// Where --keep-cases writes each case's CSV.
+    dir: &'a Path,
+    keep: bool,
+}
+
 /// One case: the system (loaded once per process) with the case's parameters on top of its
-/// own, recorded, its figures.
+/// own, run in memory on the pool's instances, its figures.
 fn run_case(
     system: &mut System,
-    base: &BaseParameters,
-    spec: &Spec,
+    pool: &mut InstancePool,
+    cx: &CaseContext<'_>,
     k: usize,
-    stop: f64,
-    dir: &Path,
-    keep: bool,
 ) -> String {
+    let CaseContext {
+        spec,
+        base,
+        stop,
+        dir,
+        keep,
+    } = *cx;
     let values = spec.case(k);
     let mut row = k.to_string();
     for v in &values {
@@ -268,14 +288,21 @@ fn run_case(
             apply_set(system, &format!("{name}={}", ryu::Buffer::new().format(*v)))?;
         }
         let opts = recorded_run(system, system.spec.start_time, stop);
-        let csv = dir.join(format!("case-{k}.csv"));
-        let r = run(system, &opts, &csv);
-        let series = r.and_then(|_| read_series(&format!("case {k}"), &csv));
-        if !keep {
-            let _ = std::fs::remove_file(&csv);
-            let _ = std::fs::remove_file(csv.with_extension("log"));
+        let name = format!("case {k}");
+        // in memory, with the instances of the previous case reset; --keep-cases also
+        // writes the case's CSV (and its log)
+        let (mut report, table) = run_to(system, &opts, &Output::Memory, pool)?;
+        let table = table.context("an in-memory run returns its table")?;
+        if keep {
+            let csv = dir.join(format!("case-{k}.csv"));
+            write_case_csv(&table, &csv)?;
+            let log = crate::fmu_log::log_path(&csv);
+            report
+                .messages
+                .write(&log)
+                .with_context(|| format!("cannot write {}", log.display()))?;
         }
-        let s = series?;
+        let s = series_from_table(&name, &table)?;
         let f = figures(&s);
         let mut m = String::new();
         for x in f.values() {
@@ -295,8 +322,50 @@ fn run_case(
     }
 }
 
+/// A case's recorded columns as CSV (--keep-cases), numbers as the master writes them.
+fn write_case_csv(table: &crate::recording::Table, path: &Path) -> Result<()> {
+    let mut w =
+        csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
+    w.write_record(&table.header)?;
+    let rows = table.columns.first().map_or(0, Vec::len);
+    let mut number = ryu::Buffer::new();
+    for r in 0..rows {
+        for c in &table.columns {
+            w.write_field(number.format(c[r]))?;
+        }
+        w.write_record(None::<&[u8]>)?;
+    }
+    w.flush()
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
+}
+
+/// How a shard reports finished cases: not at all, a progress bar, or one line per case on
+/// stdout (a child of `--jobs`, read by its parent's bar).
+#[derive(Clone)]
+enum Progress {
+    Quiet,
+    Bar(indicatif::ProgressBar),
+    Lines,
+}
+
+fn progress_bar(len: usize) -> indicatif::ProgressBar {
+    let b = indicatif::ProgressBar::new(len as u64);
+    b.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cases {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    b
+}
+
 /// Runs the cases of `shard` (i, N) in this process; returns the table's text.
-fn run_shard(spec: &Spec, shard: (usize, usize), dir: &Path, keep: bool) -> Result<String> {
+fn run_shard(
+    spec: &Spec,
+    shard: (usize, usize),
+    dir: &Path,
+    keep: bool,
+    progress: &Progress,
+) -> Result<String> {
     // the FMUs are unpacked and loaded once per process, not per case
     let mut system = System::resolve(ssp::open(&spec.system)?)?;
     let base: BaseParameters = system
@@ -309,14 +378,35 @@ fn run_shard(spec: &Spec, shard: (usize, usize), dir: &Path, keep: bool) -> Resu
         .or(system.spec.stop_time)
         .context("no stop time (stop in the spec, or DefaultExperiment stopTime)")?;
     let cases = dir.join("cases");
-    std::fs::create_dir_all(&cases)
-        .with_context(|| format!("cannot create {}", cases.display()))?;
+    if keep {
+        std::fs::create_dir_all(&cases)
+            .with_context(|| format!("cannot create {}", cases.display()))?;
+    }
     let mut table = header(spec);
     table.push('\n');
     let n = spec.case_count();
+    let mut pool = InstancePool::default();
+    let cx = CaseContext {
+        spec,
+        base: &base,
+        stop,
+        dir: &cases,
+        keep,
+    };
     for k in (0..n).filter(|k| k % shard.1 == shard.0 - 1) {
-        table.push_str(&run_case(&mut system, &base, spec, k, stop, &cases, keep));
+        let row = run_case(&mut system, &mut pool, &cx, k);
+        table.push_str(&row);
         table.push('\n');
+        match progress {
+            Progress::Quiet => {}
+            Progress::Bar(b) => b.inc(1),
+            Progress::Lines => {
+                use std::io::Write as _;
+                let mut out = std::io::stdout().lock();
+                let _ = writeln!(out, "case {k}");
+                let _ = out.flush();
+            }
+        }
     }
     Ok(table)
 }
@@ -423,66 +513,238 @@ pub fn run_cli(a: &SweepArgs) -> Result<()> {
     let n = spec.case_count();
     if let Some(s) = &a.shard {
         let (i, total) = parse_shard(s)?;
-        let table = run_shard(&spec, (i, total), &a.out, a.keep_cases)?;
+        let progress = if a.progress_lines {
+            Progress::Lines
+        } else {
+            Progress::Quiet
+        };
+        let table = run_shard(&spec, (i, total), &a.out, a.keep_cases, &progress)?;
         let path = a.out.join(format!("shard-{i}-of-{total}.csv"));
         std::fs::write(&path, &table).with_context(|| format!("{}", path.display()))?;
-        println!(
-            "{}: {} of {n} cases, {:.2} s",
-            path.display(),
-            table.lines().count() - 1,
-            started.elapsed().as_secs_f64()
-        );
+        if !a.progress_lines {
+            println!(
+                "{}: {} of {n} cases, {:.2} s",
+                path.display(),
+                table.lines().count() - 1,
+                started.elapsed().as_secs_f64()
+            );
+        }
         return Ok(());
     }
     if a.jobs == 0 || a.jobs > 256 {
         bail!("--jobs {}: between 1 and 256", a.jobs);
     }
+    let bar = progress_bar(n);
     let table = if a.jobs == 1 {
-        run_shard(&spec, (1, 1), &a.out, a.keep_cases)?
+        run_shard(
+            &spec,
+            (1, 1),
+            &a.out,
+            a.keep_cases,
+            &Progress::Bar(bar.clone()),
+        )?
     } else {
-        let exe = std::env::current_exe().context("cannot find this program to start the jobs")?;
-        let children: Vec<_> = (1..=a.jobs)
-            .map(|i| {
-                let mut c = std::process::Command::new(&exe);
-                c.arg("sweep")
-                    .arg(&a.spec)
-                    .arg("--out")
-                    .arg(&a.out)
-                    .arg("--shard")
-                    .arg(format!("{i}/{}", a.jobs))
-                    .stdout(std::process::Stdio::null());
-                if a.keep_cases {
-                    c.arg("--keep-cases");
-                }
-                c.spawn().with_context(|| format!("cannot start job {i}"))
-            })
-            .collect::<Result<_>>()?;
-        for (i, mut c) in children.into_iter().enumerate() {
-            let status = c.wait()?;
-            if !status.success() {
-                bail!("job {} of {} failed ({status})", i + 1, a.jobs);
-            }
-        }
-        let tables = (1..=a.jobs)
-            .map(|i| {
-                let p = a.out.join(format!("shard-{i}-of-{}.csv", a.jobs));
-                std::fs::read_to_string(&p).with_context(|| format!("{}", p.display()))
-            })
-            .collect::<Result<Vec<_>>>()?;
-        merge_tables(&tables)?
+        run_children(a, &bar)?
     };
+    bar.finish_and_clear();
     let path = a.out.join("sweep.csv");
     std::fs::write(&path, &table).with_context(|| format!("{}", path.display()))?;
+    let parquet = a.out.join("sweep.parquet");
+    write_table_parquet(&spec, &table, &parquet)?;
     let plot = a.out.join("sweep.svg");
     summary_plot(&spec, &table, &plot)?;
     let failed = table.lines().skip(1).filter(|l| l.ends_with('"')).count();
     let wall = started.elapsed().as_secs_f64();
     println!(
-        "{}: {n} cases ({failed} failed) in {wall:.2} s with {} job(s): {:.1} ms per case",
+        "{} (and sweep.parquet): {n} cases ({failed} failed) in {wall:.2} s with {} job(s): {:.1} ms per case",
         path.display(),
         a.jobs,
         1e3 * wall / n.max(1) as f64
     );
+    Ok(())
+}
+
+/// `--jobs N`: N shards as child processes of this binary, their per-case lines read into
+/// the progress bar (a fixed-size read buffer: the count of newlines is all that is kept),
+/// then merged.
+fn run_children(a: &SweepArgs, bar: &indicatif::ProgressBar) -> Result<String> {
+    use std::io::Read as _;
+    let exe = std::env::current_exe().context("cannot find this program to start the jobs")?;
+    let mut children = Vec::with_capacity(a.jobs);
+    for i in 1..=a.jobs {
+        let mut c = std::process::Command::new(&exe);
+        c.arg("sweep")
+            .arg(&a.spec)
+            .arg("--out")
+            .arg(&a.out)
+            .arg("--shard")
+            .arg(format!("{i}/{}", a.jobs))
+            .arg("--progress-lines")
+            .stdout(std::process::Stdio::piped());
+        if a.keep_cases {
+            c.arg("--keep-cases");
+        }
+        children.push(c.spawn().with_context(|| format!("cannot start job {i}"))?);
+    }
+    std::thread::scope(|scope| -> Result<()> {
+        for c in children.iter_mut() {
+            let mut pipe = c.stdout.take().context("a job's stdout")?;
+            let bar = bar.clone();
+            scope.spawn(move || {
+                let mut buf = [0u8; 4096];
+                while let Ok(got) = pipe.read(&mut buf) {
+                    if got == 0 {
+                        break;
+                    }
+                    bar.inc(buf[..got].iter().filter(|&&b| b == b'\n').count() as u64);
+                }
+            });
+        }
+        Ok(())
+    })?;
+    for (i, mut c) in children.into_iter().enumerate() {
+        let status = c.wait()?;
+        if !status.success() {
+            bail!("job {} of {} failed ({status})", i + 1, a.jobs);
+        }
+    }
+    let tables = (1..=a.jobs)
+        .map(|i| {
+            let p = a.out.join(format!("shard-{i}-of-{}.csv", a.jobs));
+            std::fs::read_to_string(&p).with_context(|| format!("{}", p.display()))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    merge_tables(&tables)
+}
+
+/// The sweep's table as Parquet: `case` INT64, the swept parameters DOUBLE, the figures
+/// DOUBLE and `left_validity` BOOLEAN (both null for a case that failed), `error` UTF-8 (null
+/// for a case that ran); the same rows as sweep.csv, in the same order.
+pub fn write_table_parquet(spec: &Spec, table: &str, path: &Path) -> Result<()> {
+    use parquet::basic::{Compression, LogicalType, Repetition, Type as Physical};
+    use parquet::data_type::{BoolType, ByteArray, ByteArrayType, DoubleType, Int64Type};
+    use parquet::file::properties::WriterProperties;
+    use parquet::file::writer::SerializedFileWriter;
+    use parquet::schema::types::Type;
+    use std::sync::Arc;
+    let shown = path.display().to_string();
+    let params = spec.names().len();
+    let figures = crate::metrics::Figures::COLUMNS.len();
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(false)
+        .from_reader(table.as_bytes());
+    let header: Vec<String> = reader.headers()?.iter().map(str::to_string).collect();
+    if header.len() != 1 + params + figures + 2 {
+        bail!(
+            "{shown}: the table has {} columns, expected {}",
+            header.len(),
+            1 + params + figures + 2
+        );
+    }
+    let mut case = Vec::new();
+    let mut values: Vec<Vec<f64>> = vec![Vec::new(); params];
+    // figures: values and definition levels (1 = present, 0 = null)
+    let mut figs: Vec<(Vec<f64>, Vec<i16>)> = vec![(Vec::new(), Vec::new()); figures];
+    let mut valid: (Vec<bool>, Vec<i16>) = (Vec::new(), Vec::new());
+    let mut error: (Vec<ByteArray>, Vec<i16>) = (Vec::new(), Vec::new());
+    for (r, rec) in reader.records().enumerate() {
+        let rec = rec.with_context(|| format!("{shown}: row {}", r + 1))?;
+        let num = |i: usize| -> Result<f64> {
+            rec[i]
+                .parse()
+                .with_context(|| format!("{shown}: row {}, {}: {:?}", r + 1, header[i], &rec[i]))
+        };
+        case.push(
+            rec[0]
+                .parse::<i64>()
+                .with_context(|| format!("{shown}: row {}: case {:?}", r + 1, &rec[0]))?,
+        );
+        for (p, col) in values.iter_mut().enumerate() {
+            col.push(num(1 + p)?);
+        }
+        for (f, (vals, defs)) in figs.iter_mut().enumerate() {
+            let i = 1 + params + f;
+            if rec[i].is_empty() {
+                defs.push(0);
+            } else {
+                vals.push(num(i)?);
+                defs.push(1);
+            }
+        }
+        let v = &rec[1 + params + figures];
+        if v.is_empty() {
+            valid.1.push(0);
+        } else {
+            valid.0.push(v != "0");
+            valid.1.push(1);
+        }
+        let e = &rec[2 + params + figures];
+        if e.is_empty() {
+            error.1.push(0);
+        } else {
+            error.0.push(ByteArray::from(e));
+            error.1.push(1);
+        }
+    }
+    let field = |name: &str, ty: Physical, rep: Repetition| -> Result<Arc<Type>> {
+        let mut b = Type::primitive_type_builder(name, ty).with_repetition(rep);
+        if ty == Physical::BYTE_ARRAY {
+            b = b.with_logical_type(Some(LogicalType::String));
+        }
+        Ok(Arc::new(b.build()?))
+    };
+    let mut fields = vec![field("case", Physical::INT64, Repetition::REQUIRED)?];
+    for h in &header[1..1 + params] {
+        fields.push(field(h, Physical::DOUBLE, Repetition::REQUIRED)?);
+    }
+    for h in &header[1 + params..1 + params + figures] {
+        fields.push(field(h, Physical::DOUBLE, Repetition::OPTIONAL)?);
+    }
+    fields.push(field(
+        "left_validity",
+        Physical::BOOLEAN,
+        Repetition::OPTIONAL,
+    )?);
+    fields.push(field("error", Physical::BYTE_ARRAY, Repetition::OPTIONAL)?);
+    let schema = Arc::new(
+        Type::group_type_builder("sweep")
+            .with_fields(fields)
+            .build()?,
+    );
+    let props = Arc::new(
+        WriterProperties::builder()
+            .set_compression(Compression::SNAPPY)
+            .set_created_by(format!("flexarm-cosim {}", env!("CARGO_PKG_VERSION")))
+            .build(),
+    );
+    let file = std::fs::File::create(path).with_context(|| format!("cannot write {shown}"))?;
+    let mut writer = SerializedFileWriter::new(std::io::BufWriter::new(file), schema, props)?;
+    let mut group = writer.next_row_group()?;
+    let mut column = 0usize;
+    while let Some(mut col) = group.next_column()? {
+        if column == 0 {
+            col.typed::<Int64Type>().write_batch(&case, None, None)?;
+        } else if column <= params {
+            col.typed::<DoubleType>()
+                .write_batch(&values[column - 1], None, None)?;
+        } else if column <= params + figures {
+            let (v, d) = &figs[column - 1 - params];
+            col.typed::<DoubleType>().write_batch(v, Some(d), None)?;
+        } else if column == params + figures + 1 {
+            col.typed::<BoolType>()
+                .write_batch(&valid.0, Some(&valid.1), None)?;
+        } else {
+            col.typed::<ByteArrayType>()
+                .write_batch(&error.0, Some(&error.1), None)?;
+        }
+        col.close()?;
+        column += 1;
+    }
+    group.close()?;
+    writer
+        .close()
+        .with_context(|| format!("{shown}: writing the Parquet footer"))?;
     Ok(())
 }
 

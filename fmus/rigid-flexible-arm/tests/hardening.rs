@@ -23,13 +23,13 @@ fn a_huge_communication_step_is_refused_by_the_sub_step_limit() {
     );
     // and a limit the user sets is the one that applies
     let s = slave("limit");
-    assert_eq!(s.set_integer(vr::integer::MAX_SUBSTEPS, 4), OK);
+    assert_eq!(s.set_integer(vr::integer::MAX_SUBSTEPS, 1), OK);
     s.initialize();
     let st = s.do_step(0.0, 0.002);
     assert_error_logged(
         &s,
         st,
-        &["fmi2DoStep", "needs 8e0 sub-steps", "max_substeps = 4"],
+        &["fmi2DoStep", "needs 2e0 sub-steps", "max_substeps = 1"],
     );
 }
 

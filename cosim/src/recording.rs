@@ -1,0 +1,416 @@
+//! What a run records and where it goes: the chosen variables (or every output of every
+//! component) at each communication point, as one row, into a CSV file, a Parquet file or
+//! memory.
+//!
+//! - CSV (any other extension): a header `time,component.variable,...`, each number the
+//!   shortest text that reads back to the same double (ryu), written straight into the csv
+//!   writer's buffer; Integer as decimal, Boolean as 0/1.
+//! - Parquet (`.parquet`): one column per variable, `time` and Reals as DOUBLE, Integers as
+//!   INT32, Booleans as BOOLEAN, all REQUIRED, Snappy-compressed; a row group every
+//!   `ROW_GROUP_ROWS` rows, so the memory held is bounded whatever the run's length. The values
+//!   are the doubles themselves (no text), which is what makes recording every output cheap.
+//! - memory (the sweep's cases): every column as f64, bounded by `MAX_MEMORY_VALUES`.
+//!
+//! Whatever the sink, `finish` writes what was recorded, also after a failed step (the master
+//! calls it before it reports the failure).
+
+use crate::master::{Sample, read};
+use crate::model_info::VarType;
+use crate::system::System;
+use anyhow::{Context, Result, anyhow, bail};
+use fmi::fmi2::instance::{Common, InstanceCS};
+use parquet::basic::{Compression, Repetition, Type as PhysicalType};
+use parquet::data_type::{BoolType, DoubleType, Int32Type};
+use parquet::file::properties::WriterProperties;
+use parquet::file::writer::SerializedFileWriter;
+use parquet::schema::types::Type;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// Rows per Parquet row group (the buffered part of a Parquet recording).
+pub const ROW_GROUP_ROWS: usize = 16_384;
+/// The most values an in-memory recording holds (1 GiB of doubles).
+pub const MAX_MEMORY_VALUES: usize = 1 << 27;
+
+/// Where a run's rows go.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Output {
+    /// A CSV file, or a Parquet file if the name ends in `.parquet`.
+    File(PathBuf),
+    /// Memory: the run returns the columns (`Table`).
+    Memory,
+}
+
+impl Output {
+    /// The file a run's FMU messages go to (`<out>.log`), if any.
+    pub fn log_path(&self) -> Option<PathBuf> {
+        match self {
+            Output::File(p) => Some(crate::fmu_log::log_path(p)),
+            Output::Memory => None,
+        }
+    }
+}
+
+/// True if `path` names a Parquet file (by its extension, case-insensitive).
+pub fn is_parquet(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("parquet"))
+}
+
+/// An in-memory recording: the header (`time` first) and one column per name.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Table {
+    pub header: Vec<String>,
+    pub columns: Vec<Vec<f64>>,
+}
+
+impl Table {
+    /// The column named `name`.
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        self.header
+            .iter()
+            .position(|h| h == name)
+            .map(|i| self.columns[i].as_slice())
+    }
+}
+
+/// The recorded variables, resolved to (component, value reference, type) once.
+struct Columns {
+    header: Vec<String>,
+    columns: Vec<(usize, u32, VarType)>,
+    /// Consecutive Real columns of one component, read with one fmi2GetReal: (component,
+    /// first column, value references).
+    real_runs: Vec<(usize, usize, Vec<u32>)>,
+}
+
+impl Columns {
+    fn resolve(system: &System, chosen: Option<&[String]>) -> Result<Self> {
+        let mut header = vec!["time".to_string()];
+        let mut columns = Vec::new();
+        match chosen {
+            None => {
+                for (ci, c) in system.components.iter().enumerate() {
+                    for v in c.fmu.info.outputs().filter(|v| v.ty != VarType::String) {
+                        header.push(format!("{}.{}", c.name, v.name));
+                        columns.push((ci, v.vr, v.ty));
+                    }
+                }
+            }
+            Some(names) => {
+                for n in names {
+                    let (comp, var) = n
+                        .split_once('.')
+                        .with_context(|| format!("variable {n:?}: write component.variable"))?;
+                    let ci = system
+                        .components
+                        .iter()
+                        .position(|c| c.name == comp)
+                        .with_context(|| format!("variable {n}: no component {comp}"))?;
+                    let v = system.components[ci]
+                        .fmu
+                        .info
+                        .variable(var)
+                        .with_context(|| format!("variable {n}: {comp} has no variable {var}"))?;
+                    if v.ty == VarType::String {
+                        bail!("variable {n}: String variables are not recorded");
+                    }
+                    if header.contains(n) {
+                        bail!("variable {n}: recorded twice");
+                    }
+                    header.push(n.clone());
+                    columns.push((ci, v.vr, v.ty));
+                }
+            }
+        }
+        let mut real_runs: Vec<(usize, usize, Vec<u32>)> = Vec::new();
+        for (k, &(ci, vr, ty)) in columns.iter().enumerate() {
+            if ty != VarType::Real {
+                continue;
+            }
+            match real_runs.last_mut() {
+                Some((c, first, vrs)) if *c == ci && *first + vrs.len() == k => vrs.push(vr),
+                _ => real_runs.push((ci, k, vec![vr])),
+            }
+        }
+        Ok(Columns {
+            header,
+            columns,
+            real_runs,
+        })
+    }
+}
+
+/// A Parquet file being written: the current row group's columns.
+struct ParquetSink {
+    writer: SerializedFileWriter<BufWriter<File>>,
+    types: Vec<VarType>,
+    time: Vec<f64>,
+    reals: Vec<Vec<f64>>,
+    ints: Vec<Vec<i32>>,
+    bools: Vec<Vec<bool>>,
+    path: PathBuf,
+}
+
+impl ParquetSink {
+    fn create(path: &Path, header: &[String], types: &[VarType]) -> Result<Self> {
+        let shown = path.display();
+        let mut fields = vec![Arc::new(
+            Type::primitive_type_builder("time", PhysicalType::DOUBLE)
+                .with_repetition(Repetition::REQUIRED)
+                .build()?,
+        )];
+        for (name, ty) in header[1..].iter().zip(types) {
+            let physical = match ty {
+                VarType::Real => PhysicalType::DOUBLE,
+                VarType::Integer => PhysicalType::INT32,
+                VarType::Boolean => PhysicalType::BOOLEAN,
+                VarType::String => bail!("{name}: String variables are not recorded"),
+            };
+            fields.push(Arc::new(
+                Type::primitive_type_builder(name, physical)
+                    .with_repetition(Repetition::REQUIRED)
+                    .build()?,
+            ));
+        }
+        let schema = Arc::new(
+            Type::group_type_builder("run")
+                .with_fields(fields)
+                .build()?,
+        );
+        let props = Arc::new(
+            WriterProperties::builder()
+                .set_compression(Compression::SNAPPY)
+                // plain encoding: a dictionary costs time per value and most recorded signals
+                // never repeat a value; Snappy still shrinks the constant columns
+                .set_dictionary_enabled(false)
+                .set_created_by(format!("flexarm-cosim {}", env!("CARGO_PKG_VERSION")))
+                .build(),
+        );
+        let file = File::create(path).with_context(|| format!("cannot write {shown}"))?;
+        let writer = SerializedFileWriter::new(BufWriter::new(file), schema, props)
+            .with_context(|| format!("{shown}: cannot start the Parquet file"))?;
+        let count = |t: VarType| types.iter().filter(|&&x| x == t).count();
+        Ok(ParquetSink {
+            writer,
+            types: types.to_vec(),
+            time: Vec::with_capacity(ROW_GROUP_ROWS),
+            reals: vec![Vec::with_capacity(ROW_GROUP_ROWS); count(VarType::Real)],
+            ints: vec![Vec::new(); count(VarType::Integer)],
+            bools: vec![Vec::new(); count(VarType::Boolean)],
+            path: path.to_path_buf(),
+        })
+    }
+
+    fn push(&mut self, t: f64, values: &[Sample]) -> Result<()> {
+        self.time.push(t);
+        let (mut r, mut i, mut b) = (0, 0, 0);
+        for v in values {
+            match *v {
+                Sample::Real(x) => {
+                    self.reals[r].push(x);
+                    r += 1;
+                }
+                Sample::Integer(x) => {
+                    self.ints[i].push(x);
+                    i += 1;
+                }
+                Sample::Boolean(x) => {
+                    self.bools[b].push(x);
+                    b += 1;
+                }
+            }
+        }
+        if self.time.len() >= ROW_GROUP_ROWS {
+            self.flush_row_group()?;
+        }
+        Ok(())
+    }
+
+    /// Writes the buffered rows as one row group (nothing if there are none).
+    fn flush_row_group(&mut self) -> Result<()> {
+        if self.time.is_empty() {
+            return Ok(());
+        }
+        let shown = self.path.display().to_string();
+        let mut group = self.writer.next_row_group()?;
+        let (mut r, mut i, mut b) = (0, 0, 0);
+        let mut column = 0usize;
+        while let Some(mut col) = group.next_column()? {
+            if column == 0 {
+                col.typed::<DoubleType>()
+                    .write_batch(&self.time, None, None)?;
+            } else {
+                match self.types[column - 1] {
+                    VarType::Real => {
+                        col.typed::<DoubleType>()
+                            .write_batch(&self.reals[r], None, None)?;
+                        r += 1;
+                    }
+                    VarType::Integer => {
+                        col.typed::<Int32Type>()
+                            .write_batch(&self.ints[i], None, None)?;
+                        i += 1;
+                    }
+                    VarType::Boolean => {
+                        col.typed::<BoolType>()
+                            .write_batch(&self.bools[b], None, None)?;
+                        b += 1;
+                    }
+                    VarType::String => unreachable!("refused when the sink was created"),
+                }
+            }
+            col.close()?;
+            column += 1;
+        }
+        group
+            .close()
+            .with_context(|| format!("{shown}: writing a row group"))?;
+        self.time.clear();
+        self.reals.iter_mut().for_each(Vec::clear);
+        self.ints.iter_mut().for_each(Vec::clear);
+        self.bools.iter_mut().for_each(Vec::clear);
+        Ok(())
+    }
+
+    fn finish(mut self) -> Result<()> {
+        self.flush_row_group()?;
+        let shown = self.path.display().to_string();
+        self.writer
+            .close()
+            .with_context(|| format!("{shown}: writing the Parquet footer"))?;
+        Ok(())
+    }
+}
+
+enum Sink {
+    Csv(Box<csv::Writer<File>>),
+    Parquet(Box<ParquetSink>),
+    Memory(Vec<Vec<f64>>),
+}
+
+/// Records rows of a run into its `Output`.
+pub struct Recorder {
+    cols: Columns,
+    sink: Sink,
+    rows: usize,
+    buffer: Vec<f64>,
+    values: Vec<Sample>,
+}
+
+impl Recorder {
+    /// The recorder for `system`'s chosen variables (None: every output), creating the
+    /// output file (and its folder) now, so that a path that cannot be written fails before
+    /// the run.
+    pub fn new(system: &System, out: &Output, chosen: Option<&[String]>) -> Result<Self> {
+        let cols = Columns::resolve(system, chosen)?;
+        let sink = match out {
+            Output::Memory => Sink::Memory(vec![Vec::new(); cols.header.len()]),
+            Output::File(path) => {
+                if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                    std::fs::create_dir_all(dir)
+                        .with_context(|| format!("cannot create {}", dir.display()))?;
+                }
+                if is_parquet(path) {
+                    let types: Vec<VarType> = cols.columns.iter().map(|c| c.2).collect();
+                    Sink::Parquet(Box::new(ParquetSink::create(path, &cols.header, &types)?))
+                } else {
+                    let mut w = csv::Writer::from_path(path)
+                        .with_context(|| format!("cannot write {}", path.display()))?;
+                    w.write_record(&cols.header)?;
+                    Sink::Csv(Box::new(w))
+                }
+            }
+        };
+        Ok(Recorder {
+            values: Vec::with_capacity(cols.columns.len()),
+            cols,
+            sink,
+            rows: 0,
+            buffer: Vec::new(),
+        })
+    }
+
+    /// Rows recorded so far.
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// One row at time `t`: the Real columns with one fmi2GetReal per run of consecutive
+    /// columns of a component, the others one by one.
+    pub fn record(&mut self, t: f64, instances: &mut [InstanceCS]) -> Result<()> {
+        self.values.clear();
+        self.values
+            .resize(self.cols.columns.len(), Sample::Real(0.0));
+        for (ci, first, vrs) in &self.cols.real_runs {
+            self.buffer.resize(vrs.len(), 0.0);
+            instances[*ci]
+                .get_real(vrs, &mut self.buffer)
+                .map_err(|e| anyhow!("fmi2GetReal: {e}"))?;
+            for (k, x) in self.buffer.iter().enumerate() {
+                self.values[first + k] = Sample::Real(*x);
+            }
+        }
+        for (k, &(ci, vr, ty)) in self.cols.columns.iter().enumerate() {
+            if ty != VarType::Real {
+                self.values[k] = read(&mut instances[ci], ty, vr)?;
+            }
+        }
+        match &mut self.sink {
+            Sink::Csv(w) => {
+                let mut number = ryu::Buffer::new();
+                let mut int = itoa::Buffer::new();
+                w.write_field(number.format(t))?;
+                for v in &self.values {
+                    match *v {
+                        Sample::Real(x) => w.write_field(number.format(x))?,
+                        Sample::Integer(x) => w.write_field(int.format(x))?,
+                        Sample::Boolean(x) => w.write_field(if x { "1" } else { "0" })?,
+                    }
+                }
+                w.write_record(None::<&[u8]>)?;
+            }
+            Sink::Parquet(p) => p.push(t, &self.values)?,
+            Sink::Memory(cols) => {
+                if (self.rows + 1) * cols.len() > MAX_MEMORY_VALUES {
+                    bail!(
+                        "an in-memory recording holds at most {MAX_MEMORY_VALUES} values; this run records {} columns, so at most {} rows",
+                        cols.len(),
+                        MAX_MEMORY_VALUES / cols.len()
+                    );
+                }
+                cols[0].push(t);
+                for (c, v) in cols[1..].iter_mut().zip(&self.values) {
+                    c.push(match *v {
+                        Sample::Real(x) => x,
+                        Sample::Integer(x) => x as f64,
+                        Sample::Boolean(x) => f64::from(u8::from(x)),
+                    });
+                }
+            }
+        }
+        self.rows += 1;
+        Ok(())
+    }
+
+    /// Writes out what was recorded (flush, or the last row group and the footer); the
+    /// in-memory table for `Output::Memory`.
+    pub fn finish(self) -> Result<Option<Table>> {
+        match self.sink {
+            Sink::Csv(mut w) => {
+                w.flush().context("writing the results")?;
+                Ok(None)
+            }
+            Sink::Parquet(p) => {
+                p.finish()?;
+                Ok(None)
+            }
+            Sink::Memory(columns) => Ok(Some(Table {
+                header: self.cols.header,
+                columns,
+            })),
+        }
+    }
+}

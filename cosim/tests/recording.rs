@@ -1,0 +1,233 @@
+//! Where a run's rows go (cosim/src/recording.rs): a Parquet recording holds the same values
+//! as the CSV one, bit for bit, with the declared column types, in bounded row groups, and a
+//! run that fails still leaves a complete file; an in-memory run equals the file runs; the
+//! instance pool resets instances between runs instead of making new ones and gives the same
+//! results as fresh instances.
+
+use flexarm_cosim::master::{InstancePool, Ordering, RunOptions, run, run_to};
+use flexarm_cosim::recording::{Output, ROW_GROUP_ROWS, Table};
+use flexarm_cosim::system::System;
+use flexarm_cosim::{limits, ssp};
+use parquet::file::reader::{FileReader, SerializedFileReader};
+use parquet::record::Field;
+use std::path::{Path, PathBuf};
+
+fn ssp_path(name: &str) -> PathBuf {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../target/ssp/{name}.ssp"));
+    assert!(
+        p.exists(),
+        "{} is missing: run `cargo run --release -p fmu-pack` first",
+        p.display()
+    );
+    p
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("flexarm-recording-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn options(stop: f64) -> RunOptions {
+    RunOptions {
+        start: 0.0,
+        stop,
+        step: 0.002,
+        ordering: Ordering::GaussSeidel,
+        realtime: None,
+        progress: false,
+        variables: None,
+        max_steps: limits::DEFAULT_MAX_STEPS,
+    }
+}
+
+/// A CSV recording as columns (header, values).
+fn read_csv(path: &Path) -> Table {
+    let mut r = csv::Reader::from_path(path).unwrap();
+    let header: Vec<String> = r.headers().unwrap().iter().map(str::to_string).collect();
+    let mut columns = vec![Vec::new(); header.len()];
+    for rec in r.records() {
+        for (c, x) in columns.iter_mut().zip(rec.unwrap().iter()) {
+            c.push(x.parse::<f64>().unwrap());
+        }
+    }
+    Table { header, columns }
+}
+
+/// A Parquet recording as columns, with each column's value kind and the row groups' sizes,
+/// read by the parquet crate's own reader.
+fn read_parquet(path: &Path) -> (Table, Vec<&'static str>, Vec<i64>) {
+    let reader = SerializedFileReader::new(std::fs::File::open(path).unwrap()).unwrap();
+    let groups = (0..reader.num_row_groups())
+        .map(|i| reader.metadata().row_group(i).num_rows())
+        .collect();
+    let mut header = Vec::new();
+    let mut kinds = Vec::new();
+    let mut columns: Vec<Vec<f64>> = Vec::new();
+    for (r, row) in reader.get_row_iter(None).unwrap().enumerate() {
+        let row = row.unwrap();
+        for (c, (name, field)) in row.get_column_iter().enumerate() {
+            let (kind, x) = match field {
+                Field::Double(x) => ("double", *x),
+                Field::Int(x) => ("int32", *x as f64),
+                Field::Bool(x) => ("bool", f64::from(u8::from(*x))),
+                other => panic!("{name}: unexpected field {other:?}"),
+            };
+            if r == 0 {
+                header.push(name.clone());
+                kinds.push(kind);
+                columns.push(Vec::new());
+            }
+            columns[c].push(x);
+        }
+    }
+    (Table { header, columns }, kinds, groups)
+}
+
+fn assert_same_bits(a: &Table, b: &Table, what: &str) {
+    assert_eq!(a.header, b.header, "{what}: headers");
+    for (name, (x, y)) in a.header.iter().zip(a.columns.iter().zip(&b.columns)) {
+        assert_eq!(x.len(), y.len(), "{what}: {name} rows");
+        for (k, (p, q)) in x.iter().zip(y).enumerate() {
+            assert_eq!(
+                p.to_bits(),
+                q.to_bits(),
+                "{what}: {name} row {k}: {p} vs {q}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_parquet_recording_holds_the_csv_values_bit_for_bit_with_the_declared_types() {
+    let d = scratch("types");
+    let system = System::resolve(ssp::open(&ssp_path("ifntsmc2")).unwrap()).unwrap();
+    run(&system, &options(0.5), &d.join("run.csv")).unwrap();
+    run(&system, &options(0.5), &d.join("run.parquet")).unwrap();
+    let csv = read_csv(&d.join("run.csv"));
+    let (pq, kinds, groups) = read_parquet(&d.join("run.parquet"));
+    assert_same_bits(&csv, &pq, "CSV against Parquet");
+    assert_eq!(csv.columns[0].len(), 251);
+    assert_eq!(groups, vec![251]);
+    // the column types follow the variables' types in the model descriptions
+    let kind = |name: &str| kinds[pq.header.iter().position(|h| h == name).unwrap()];
+    assert_eq!(kind("time"), "double");
+    assert_eq!(kind("plant.theta2"), "double");
+    assert_eq!(kind("plant.validity_warning"), "bool");
+    for (name, k) in pq.header.iter().zip(&kinds) {
+        let declared = system
+            .components
+            .iter()
+            .find_map(|c| {
+                let var = name.strip_prefix(&format!("{}.", c.name))?;
+                c.fmu.info.variable(var)
+            })
+            .map(|v| format!("{:?}", v.ty));
+        if let Some(ty) = declared {
+            let expected = match ty.as_str() {
+                "Real" => "double",
+                "Integer" => "int32",
+                "Boolean" => "bool",
+                other => panic!("{name}: {other}"),
+            };
+            assert_eq!(*k, expected, "{name}");
+        }
+    }
+    // the log is written beside the Parquet file as beside a CSV
+    assert!(d.join("run.log").exists());
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_long_parquet_recording_is_written_in_bounded_row_groups() {
+    let d = scratch("groups");
+    let system = System::resolve(ssp::open(&ssp_path("smc2")).unwrap()).unwrap();
+    let mut opts = options(40.0);
+    opts.variables = Some(vec!["plant.theta2".into(), "controller.u2".into()]);
+    run(&system, &opts, &d.join("long.parquet")).unwrap();
+    run(&system, &opts, &d.join("long.csv")).unwrap();
+    let (pq, _, groups) = read_parquet(&d.join("long.parquet"));
+    assert_eq!(
+        groups,
+        vec![ROW_GROUP_ROWS as i64, 20_001 - ROW_GROUP_ROWS as i64]
+    );
+    assert_same_bits(&read_csv(&d.join("long.csv")), &pq, "40 s run");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn an_in_memory_run_equals_the_file_run_and_the_pool_resets_its_instances() {
+    let d = scratch("pool");
+    let mut system = System::resolve(ssp::open(&ssp_path("ifntsmc2")).unwrap()).unwrap();
+    run(&system, &options(1.0), &d.join("fresh.csv")).unwrap();
+    let fresh = read_csv(&d.join("fresh.csv"));
+    let mut pool = InstancePool::default();
+    assert!(pool.is_empty());
+    let (_, first) = run_to(&system, &options(1.0), &Output::Memory, &mut pool).unwrap();
+    assert_eq!(pool.len(), 2, "the run keeps its two instances");
+    // a second run on the reset instances, after a run with another parameter value in
+    // between: each equals a run on new instances
+    flexarm_cosim::simulate::apply_set(&mut system, "controller.c1=2.5").unwrap();
+    let (_, other) = run_to(&system, &options(1.0), &Output::Memory, &mut pool).unwrap();
+    run(&system, &options(1.0), &d.join("other.csv")).unwrap();
+    assert_same_bits(&read_csv(&d.join("other.csv")), &other.unwrap(), "c1 = 2.5");
+    flexarm_cosim::simulate::apply_set(&mut system, "controller.c1=2.0").unwrap();
+    let (_, again) = run_to(&system, &options(1.0), &Output::Memory, &mut pool).unwrap();
+    assert_eq!(pool.len(), 2);
+    assert_same_bits(&fresh, &first.unwrap(), "first in-memory run");
+    assert_same_bits(&fresh, &again.unwrap(), "after a reset");
+    // a run that fails leaves no instances behind (the next one starts afresh) and names
+    // the parameter
+    flexarm_cosim::simulate::apply_set(&mut system, "plant.EI=-1").unwrap();
+    let e = run_to(&system, &options(1.0), &Output::Memory, &mut pool).unwrap_err();
+    assert!(format!("{e:#}").contains("EI"), "{e:#}");
+    assert!(pool.is_empty());
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_parquet_run_that_fails_mid_way_keeps_the_rows_so_far_in_a_complete_file() {
+    // The plant alone, pushed by 1e5 N m until its state overflows (as in master_errors.rs).
+    let d = scratch("midrun");
+    std::fs::create_dir_all(d.join("resources")).unwrap();
+    std::fs::copy(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../target/fmu/RigidFlexibleArm.fmu"),
+        d.join("resources/RigidFlexibleArm.fmu"),
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("resources/push.ssv"),
+        r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="push">
+  <ssv:Parameters><ssv:Parameter name="d2"><ssv:Real value="100000.0"/></ssv:Parameter></ssv:Parameters>
+</ssv:ParameterSet>
+"#,
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("SystemStructure.ssd"),
+        r#"<?xml version="1.0" encoding="UTF-8"?>
+<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="midrun">
+  <ssd:System name="midrun">
+    <ssd:Elements>
+      <ssd:Component name="plant" source="resources/RigidFlexibleArm.fmu">
+        <ssd:ParameterBindings><ssd:ParameterBinding source="resources/push.ssv"/></ssd:ParameterBindings>
+      </ssd:Component>
+    </ssd:Elements>
+  </ssd:System>
+  <ssd:DefaultExperiment startTime="0.0" stopTime="5.0"/>
+</ssd:SystemStructureDescription>
+"#,
+    )
+    .unwrap();
+    let system = System::resolve(ssp::open(&d).unwrap()).unwrap();
+    let e = run(&system, &options(5.0), &d.join("out.parquet")).unwrap_err();
+    assert!(format!("{e:#}").contains("results up to"), "{e:#}");
+    let (pq, _, groups) = read_parquet(&d.join("out.parquet"));
+    let rows = pq.columns[0].len();
+    assert!(rows > 10 && rows < 2501, "{rows} rows");
+    assert_eq!(groups.iter().sum::<i64>(), rows as i64);
+    assert!(pq.columns.iter().flatten().all(|x| x.is_finite()));
+    let _ = std::fs::remove_dir_all(&d);
+}
