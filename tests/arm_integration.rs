@@ -43,8 +43,8 @@ fn free_undamped_energy_drift_is_small_and_falls_at_sixth_order() {
         "drift: h=2ms {coarse:e}, 1ms {half:e}, 0.5ms {fine:e}; observed orders {order1:.2}, {order2:.2}"
     );
     // The RK6's global error is O(h^6) in phase; its error in the energy (amplitude) of an
-    // oscillation is O(h^7). The drift must fall at least at the method's order 6 (RK4's
-    // tableau in its place measures 4 to 5 and fails).
+    // oscillation is O(h^7). The drift must fall at least at the method's order 6 (with RK4
+    // in its place the default drift alone already fails).
     for order in [order1, order2] {
         assert!(
             (5.8..7.6).contains(&order),

@@ -12,6 +12,7 @@ pub mod limits;
 pub mod master;
 pub mod metrics;
 pub mod model_info;
+pub mod parallel;
 pub mod plots;
 pub mod pulse;
 pub mod recording;

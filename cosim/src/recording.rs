@@ -25,7 +25,7 @@ use parquet::file::properties::WriterProperties;
 use parquet::file::writer::SerializedFileWriter;
 use parquet::schema::types::Type;
 use std::fs::File;
-use std::io::BufWriter;
+use std::io::{BufWriter, Write as _};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -286,7 +286,9 @@ impl ParquetSink {
 }
 
 enum Sink {
-    Csv(Box<csv::Writer<File>>),
+    /// The header through the csv crate (names are quoted as needed); the rows written
+    /// directly (numbers never need quoting), each value through ryu or itoa.
+    Csv(BufWriter<File>),
     Parquet(Box<ParquetSink>),
     Memory(Vec<Vec<f64>>),
 }
@@ -317,10 +319,15 @@ impl Recorder {
                     let types: Vec<VarType> = cols.columns.iter().map(|c| c.2).collect();
                     Sink::Parquet(Box::new(ParquetSink::create(path, &cols.header, &types)?))
                 } else {
-                    let mut w = csv::Writer::from_path(path)
+                    let file = File::create(path)
                         .with_context(|| format!("cannot write {}", path.display()))?;
-                    w.write_record(&cols.header)?;
-                    Sink::Csv(Box::new(w))
+                    let mut w = BufWriter::with_capacity(1 << 16, file);
+                    let mut header = csv::Writer::from_writer(Vec::new());
+                    header.write_record(&cols.header)?;
+                    let header = header.into_inner().map_err(|e| anyhow!("{e}"))?;
+                    w.write_all(&header)
+                        .with_context(|| format!("cannot write {}", path.display()))?;
+                    Sink::Csv(w)
                 }
             }
         };
@@ -362,15 +369,23 @@ impl Recorder {
             Sink::Csv(w) => {
                 let mut number = ryu::Buffer::new();
                 let mut int = itoa::Buffer::new();
-                w.write_field(number.format(t))?;
+                w.write_all(number.format(t).as_bytes())?;
                 for v in &self.values {
-                    match *v {
-                        Sample::Real(x) => w.write_field(number.format(x))?,
-                        Sample::Integer(x) => w.write_field(int.format(x))?,
-                        Sample::Boolean(x) => w.write_field(if x { "1" } else { "0" })?,
-                    }
+                    w.write_all(b",")?;
+                    let text = match *v {
+                        Sample::Real(x) => number.format(x),
+                        Sample::Integer(x) => int.format(x),
+                        Sample::Boolean(x) => {
+                            if x {
+                                "1"
+                            } else {
+                                "0"
+                            }
+                        }
+                    };
+                    w.write_all(text.as_bytes())?;
                 }
-                w.write_record(None::<&[u8]>)?;
+                w.write_all(b"\n")?;
             }
             Sink::Parquet(p) => p.push(t, &self.values)?,
             Sink::Memory(cols) => {

@@ -19,7 +19,6 @@ use flexarm::scenario::{Outcome, REGIMES, Regime, Scenario, outcome, run, truth_
 use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 pub const METHODS: [Method; 4] = [Method::Smc, Method::Ntsmc, Method::Fntsmc, Method::Ifntsmc];
 /// Bootstrap resamples per confidence interval, and the interval's level.
@@ -51,32 +50,6 @@ pub struct RobustArgs {
     /// Output directory for the report, the per-scenario table and the box plots.
     #[arg(long, default_value = "out/robust")]
     pub out_dir: PathBuf,
-}
-
-/// `f` over `items` on `jobs` threads, results in the order of `items`.
-pub fn par_map<T: Sync, R: Send>(items: &[T], jobs: usize, f: impl Fn(&T) -> R + Sync) -> Vec<R> {
-    let next = AtomicUsize::new(0);
-    let mut out: Vec<Option<R>> = (0..items.len()).map(|_| None).collect();
-    let slots: Vec<std::sync::Mutex<&mut Option<R>>> =
-        out.iter_mut().map(std::sync::Mutex::new).collect();
-    std::thread::scope(|scope| {
-        for _ in 0..jobs.clamp(1, items.len().max(1)) {
-            scope.spawn(|| {
-                loop {
-                    let i = next.fetch_add(1, Ordering::Relaxed);
-                    if i >= items.len() {
-                        break;
-                    }
-                    let r = f(&items[i]);
-                    **slots[i].lock().unwrap_or_else(|p| p.into_inner()) = Some(r);
-                }
-            });
-        }
-    });
-    drop(slots);
-    out.into_iter()
-        .map(|r| r.expect("every index was taken by a worker"))
-        .collect()
 }
 
 /// The controller of `method` with the tuned gains.
@@ -130,11 +103,11 @@ pub fn tune_regime(regime: &Regime, train: &[Scenario], jobs: usize) -> Result<T
     base.torque_limit = [regime.torque_limit; 2];
     let design = base.nominal.clone();
     let cost = |c: &Controller| {
-        let js = par_map(train, jobs, |s| evaluate(c, &design, s).cost);
+        let js = crate::parallel::par_map(train, jobs, |s| evaluate(c, &design, s).cost);
         js.iter().sum::<f64>() / js.len() as f64
     };
     let e_dot = |c: &Controller| -> Result<f64, String> {
-        let runs = par_map(train, jobs, |s| {
+        let runs = crate::parallel::par_map(train, jobs, |s| {
             let plant = s.plant(&design)?;
             run(c, &plant, s).map(|t| e_dot_max(&t))
         });
@@ -367,7 +340,7 @@ pub fn run_cli(a: &RobustArgs) -> Result<()> {
             .iter()
             .map(|&m| {
                 let c = Controller::new(tuned_params(&base, &tuned, m), nominal.clone());
-                par_map(&test, jobs, |s| evaluate(&c, &truth, s))
+                crate::parallel::par_map(&test, jobs, |s| evaluate(&c, &truth, s))
             })
             .collect();
         let eval_s = t1.elapsed().as_secs_f64();
@@ -564,15 +537,5 @@ mod tests {
             paired_median_difference(&c, &zeros, 3),
             paired_median_difference(&c, &zeros, 3)
         );
-    }
-
-    #[test]
-    fn par_map_keeps_the_order_and_covers_every_item() {
-        let items: Vec<u64> = (0..1000).collect();
-        assert_eq!(
-            par_map(&items, 4, |x| x * 2),
-            items.iter().map(|x| x * 2).collect::<Vec<_>>()
-        );
-        assert!(par_map(&[] as &[u64], 4, |x| *x).is_empty());
     }
 }

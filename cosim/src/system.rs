@@ -53,10 +53,13 @@ fn kind_matches(kind: ConnectorKind, causality: &str) -> bool {
     )
 }
 
+/// Most threads that load a system's FMUs at once.
+pub const LOAD_THREADS: usize = 8;
+
 impl System {
     pub fn resolve(spec: SystemSpec) -> Result<Self> {
         let f = spec.ssd_path.display().to_string();
-        let mut components = Vec::new();
+        let mut paths = Vec::with_capacity(spec.components.len());
         for c in &spec.components {
             let rel = c.source.trim_start_matches("./");
             let path = spec.root.join(rel);
@@ -69,8 +72,17 @@ impl System {
                     path.display()
                 );
             }
-            let fmu = LoadedFmu::load(&path)
-                .map_err(|e| e.context(format!("{f}:{}: component {}", c.line, c.name)))?;
+            paths.push(path);
+        }
+        // Unpacking (inflating the binaries) and loading dominate opening a system: one
+        // component per core at a time; the first error in component order is reported.
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let loaded =
+            crate::parallel::par_map(&paths, cores.min(LOAD_THREADS), |p| LoadedFmu::load(p));
+        let mut components = Vec::new();
+        for (c, fmu) in spec.components.iter().zip(loaded) {
+            let fmu =
+                fmu.map_err(|e| e.context(format!("{f}:{}: component {}", c.line, c.name)))?;
             for k in &c.connectors {
                 let Some(v) = fmu.info.variable(&k.name) else {
                     bail!(

@@ -1,23 +1,28 @@
 //! Time integration of the arm over one communication step, with the energy bookkeeping and
 //! the validity monitor. Used by the FMU (fmus/rigid-flexible-arm) and by in-process loops alike.
 //!
-//! Integrator: classical fixed-step RK4 with the inputs held over the step (zero-order hold).
-//! A communication step `dt` is split into `ceil(dt / h - 1e-9)` equal sub-steps with
-//! h = min(max_internal_step, STABILITY_FACTOR / omega_max), so the master never has to take
-//! small steps and a mode added by the user cannot push RK4 out of its accurate range. With
-//! the default h = 0.25 ms on set A the global error is of order (omega_2 h)^4 ~ 4e-7 relative
-//! per mode period; tests/arm_physics.rs measures the state error of one 2 ms step against a
-//! 64x finer run and the fourth-order fall of the energy drift.
+//! Integrator: Butcher's explicit 7-stage Runge-Kutta method of order 6 (`rk6_step`), fixed
+//! step, with the inputs held over the step (zero-order hold). A communication step `dt` is
+//! split into `ceil(dt / h - 1e-9)` equal sub-steps with h = min(max_internal_step,
+//! STABILITY_FACTOR / omega_max), so the master never has to take small steps and a mode added
+//! by the user cannot push the method out of its accurate range. With the default h = 1 ms on
+//! set A (two sub-steps per 2 ms step, omega_2 h = 0.1) one step is within 2.4e-11 of the
+//! converged one; tests/arm_integration.rs measures that against a 64x finer run, and the
+//! sixth-order fall of the state error and of the energy drift. (Until this integrator, the
+//! plant took 8 RK4 sub-steps of 0.25 ms: 32 right-hand sides per step against 14 now, for
+//! 1.1e-10 against 2.4e-11.)
 
 use super::dynamics::{ArmModel, ArmState, GVec};
 use super::validity::{ValidityEvent, ValidityMonitor};
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
-/// omega_max * h never exceeds this. RK4 is stable to 2.8; 0.05 keeps the highest active mode
-/// about as accurate as mode 2 of the paper's model at the default sub-step (omega_2 h =
-/// 0.025): with 6 modes (omega_6 = 1809 rad/s on set A) the energy balance then holds to 1e-10
-/// (tests/arm_integration.rs). For n_modes <= 2 on set A the default sub-step rules anyway.
+/// omega_max * h never exceeds this. The RK6's stability interval on the imaginary axis is far
+/// wider; 0.2 bounds its phase error per sub-step near (omega h)^7 / 7! ~ 2.5e-9 relative,
+/// what RK4 had at its former bound 0.05: with 6 modes (omega_6 = 1809 rad/s on set A, 19
+/// sub-steps) one 2 ms step is within 7.5e-9 of the converged one and the energy balance holds
+/// to 5e-10 of H (tests/arm_integration.rs). For n_modes <= 2 on set A the default sub-step
+/// rules.
 pub const STABILITY_FACTOR: f64 = 0.2;
 
 /// The default largest sub-step: two RK6 sub-steps per 2 ms communication step (one would
@@ -32,20 +37,6 @@ pub const SUBSTEP_TOLERANCE: f64 = 1e-9;
 /// Integrated state: Q (DOF), Qdot (DOF), work input, dissipated energy.
 const NX: usize = 2 * super::dynamics::DOF + 2;
 type X = SVector<f64, NX>;
-
-/// One RK4 step of x' = f(x) (kept for comparison: the benchmarks and the order tests measure
-/// the RK6 below against it).
-pub fn rk4_step<const N: usize>(
-    x: &SVector<f64, N>,
-    h: f64,
-    f: impl Fn(&SVector<f64, N>) -> SVector<f64, N>,
-) -> SVector<f64, N> {
-    let k1 = f(x);
-    let k2 = f(&(x + k1 * (0.5 * h)));
-    let k3 = f(&(x + k2 * (0.5 * h)));
-    let k4 = f(&(x + k3 * h));
-    x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
-}
 
 /// One step of Butcher's explicit Runge-Kutta method of order 6 with 7 stages (J. C. Butcher,
 /// 1964; the tableau as printed in Hairer, Norsett and Wanner, Solving Ordinary Differential
