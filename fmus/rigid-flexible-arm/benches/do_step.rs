@@ -1,5 +1,6 @@
 //! RigidFlexibleArm.fmu's fmi2DoStep of 2 ms through its C entry points (in-process), for
-//! every n_modes, with the inputs set each step as a master does.
+//! every n_modes, with the inputs set each step as a master does; and one fmi2GetReal of every
+//! Real output after a step (what a master recording every output reads).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use fmi2_slave::conformance::{OK, Slave};
@@ -22,5 +23,36 @@ fn do_step(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, do_step);
+fn get_outputs(c: &mut Criterion) {
+    use fmi2_slave::description::{Causality, VarType};
+    let s = Slave::new(fmi2_slave::fmi2_api!(rigid_flexible_arm), "bench", md::GUID);
+    s.initialize();
+    let vrs: Vec<u32> = md::VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
+        .map(|v| v.vr)
+        .collect();
+    let mut out = vec![0.0; vrs.len()];
+    let mut k = 0u64;
+    c.bench_function(
+        &format!(
+            "fmu/plant doStep 2 ms + fmi2GetReal of all {} Real outputs",
+            vrs.len()
+        ),
+        |b| {
+            b.iter(|| {
+                let t = k as f64 * 0.002;
+                assert_eq!(s.set_real(vr::real::U1, 0.01 * (t * 3.0).sin()), OK);
+                assert_eq!(s.do_step(t, 0.002), OK);
+                // SAFETY: a live instance; `out` has one slot per value reference.
+                let st =
+                    unsafe { (s.api.get_real)(s.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+                assert_eq!(st, OK);
+                k += 1;
+            })
+        },
+    );
+}
+
+criterion_group!(benches, do_step, get_outputs);
 criterion_main!(benches);
