@@ -3,7 +3,7 @@
 # run the paper's comparison through the co-simulation master (Table 4 form, every run's
 # figures, sensitivity, torque-limited case, rig geometry) and print the tables and where the
 # files are (out/compare/), then the truth-model study (docs/truth-model.md; out/truth/) and the
-# robustness study (docs/robustness.md; out/robust/, about 2 minutes on 2 cores). Extra
+# robustness study (docs/robustness.md; out/robust/, about 1 minute on 2 cores). Extra
 # arguments go to `flexarm-cosim compare` (see --help).
 # Builds run quietly (compiler errors still show); `bash scripts/test.sh` is the verbose path.
 set -euo pipefail
