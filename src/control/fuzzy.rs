@@ -86,9 +86,9 @@ fn centroid(ns: f64, nsd: f64) -> f64 {
         // int mu dt and int t mu dt over the interval
         let a = (wl - 0.5 * wl * wl) + (wr - 0.5 * wr * wr) - overlap;
         let mt = (1.0 - u * u * u) / 6.0 + (0.5 * wr - wr * wr * wr / 6.0) - 0.5 * overlap;
-        // (the overlap's moment is even under the mirror x -> -x, so an error in it would
-        // cancel in F below; G itself is the true centroid, which the tests check through F
-        // and the analytic values.)
+        // (An error that is the same for x and -x, in the overlap's moment or a shift of
+        // every centre, cancels in F = (G(x) - G(-x)) / 2, so no test of F can see it:
+        // docs/mutants.md lists those mutants as equivalent.)
         // z = c + W t, dz = W dt
         let c = (k as f64 - 3.0) * WIDTH;
         area += WIDTH * a;

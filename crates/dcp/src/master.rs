@@ -136,6 +136,18 @@ impl std::fmt::Display for LinkError {
                 f,
                 "the slave is ALIVE, expected {expected:?}: it restarted, or dropped this master"
             ),
+            LinkError::SlaveState { expected, actual }
+                if matches!(actual, State::ErrorHandling | State::ErrorResolved) =>
+            {
+                write!(
+                    f,
+                    "the slave is in its error state {actual:?}: it stopped the run on a fault it detected (its watchdog after master silence, for one; the slave's log names it)"
+                )?;
+                if expected != actual {
+                    write!(f, "; expected {expected:?}")?;
+                }
+                Ok(())
+            }
             LinkError::SlaveState { expected, actual } => {
                 write!(f, "the slave is in state {actual:?}, expected {expected:?}")
             }

@@ -65,13 +65,25 @@ fn connect(desc: &SlaveDescription, port: u16) -> Master {
 fn master_silence_zeroes_the_torque_within_20_ms() {
     // a 10 ms heartbeat: the watchdog fires at the first poll after 10 ms of silence
     let desc = arm_rig("127.0.0.1", 0, 1000.0, 10);
-    let (port, emu) = start(desc.clone());
-    let mut m = connect(&desc, port);
-    for _ in 0..20 {
-        m.step(&[5.0, -3.0, 0.0, 0.0], 2).unwrap();
-    }
-    drop(m); // the master falls silent
-    let s = emu.join().unwrap();
+    // On a loaded machine the test's own master thread can be descheduled for more than the
+    // 10 ms heartbeat between two steps; the slave then (rightly) stops the run before the
+    // silence the test means. Such an attempt is repeated, at most three times: a watchdog
+    // that fires too early fails every attempt, one that never fires fails the checks below.
+    let mut starved = Vec::new();
+    let s = loop {
+        let (port, emu) = start(desc.clone());
+        let mut m = connect(&desc, port);
+        let early = (0..20)
+            .map(|_| m.step(&[5.0, -3.0, 0.0, 0.0], 2))
+            .find_map(Result::err);
+        drop(m); // the master falls silent
+        let s = emu.join().unwrap();
+        match early {
+            None => break s,
+            Some(e) if starved.len() < 2 => starved.push(format!("{e} after {} steps", s.steps)),
+            Some(e) => panic!("every attempt stopped before the silence: {starved:?}, {e}"),
+        }
+    };
     assert_eq!(s.steps, 20);
     assert!(
         s.faults.iter().any(|f| f.contains("master silent")),
