@@ -143,6 +143,17 @@ impl Columns {
     }
 }
 
+/// The project's Parquet writer settings: Snappy, the writer named, a dictionary if asked.
+pub fn parquet_properties(dictionary: bool) -> Arc<WriterProperties> {
+    Arc::new(
+        WriterProperties::builder()
+            .set_compression(Compression::SNAPPY)
+            .set_dictionary_enabled(dictionary)
+            .set_created_by(format!("flexarm-cosim {}", env!("CARGO_PKG_VERSION")))
+            .build(),
+    )
+}
+
 /// A Parquet file being written: the current row group's columns.
 struct ParquetSink {
     writer: SerializedFileWriter<BufWriter<File>>,
@@ -180,15 +191,9 @@ impl ParquetSink {
                 .with_fields(fields)
                 .build()?,
         );
-        let props = Arc::new(
-            WriterProperties::builder()
-                .set_compression(Compression::SNAPPY)
-                // plain encoding: a dictionary costs time per value and most recorded signals
-                // never repeat a value; Snappy still shrinks the constant columns
-                .set_dictionary_enabled(false)
-                .set_created_by(format!("flexarm-cosim {}", env!("CARGO_PKG_VERSION")))
-                .build(),
-        );
+        // plain encoding: a dictionary costs time per value and most recorded signals never
+        // repeat a value; Snappy still shrinks the constant columns
+        let props = parquet_properties(false);
         let file = File::create(path).with_context(|| format!("cannot write {shown}"))?;
         let writer = SerializedFileWriter::new(BufWriter::new(file), schema, props)
             .with_context(|| format!("{shown}: cannot start the Parquet file"))?;

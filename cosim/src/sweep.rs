@@ -621,9 +621,8 @@ fn run_children(a: &SweepArgs, bar: &indicatif::ProgressBar) -> Result<String> {
 /// DOUBLE and `left_validity` BOOLEAN (both null for a case that failed), `error` UTF-8 (null
 /// for a case that ran); the same rows as sweep.csv, in the same order.
 pub fn write_table_parquet(spec: &Spec, table: &str, path: &Path) -> Result<()> {
-    use parquet::basic::{Compression, LogicalType, Repetition, Type as Physical};
+    use parquet::basic::{LogicalType, Repetition, Type as Physical};
     use parquet::data_type::{BoolType, ByteArray, ByteArrayType, DoubleType, Int64Type};
-    use parquet::file::properties::WriterProperties;
     use parquet::file::writer::SerializedFileWriter;
     use parquet::schema::types::Type;
     use std::sync::Arc;
@@ -712,12 +711,8 @@ pub fn write_table_parquet(spec: &Spec, table: &str, path: &Path) -> Result<()> 
             .with_fields(fields)
             .build()?,
     );
-    let props = Arc::new(
-        WriterProperties::builder()
-            .set_compression(Compression::SNAPPY)
-            .set_created_by(format!("flexarm-cosim {}", env!("CARGO_PKG_VERSION")))
-            .build(),
-    );
+    // a sweep's table repeats parameter values and error texts: a dictionary pays here
+    let props = crate::recording::parquet_properties(true);
     let file = std::fs::File::create(path).with_context(|| format!("cannot write {shown}"))?;
     let mut writer = SerializedFileWriter::new(std::io::BufWriter::new(file), schema, props)?;
     let mut group = writer.next_row_group()?;

@@ -3,6 +3,7 @@
 //! written. Fixtures are made from the packed FMUs and systems/ifntsmc2 (run
 //! `cargo run --release -p fmu-pack` first; the README's test command does).
 
+mod common;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -296,39 +297,8 @@ fn a_parameter_that_matches_nothing_and_a_bad_value_are_named() {
 
 #[test]
 fn an_fmu_error_mid_run_stops_cleanly_with_the_results_so_far() {
-    // The plant alone, pushed by a huge disturbance torque (1e5 N m: the spin grows until
-    // its state overflows after about 0.27 s; 1e6 N m overflows in the first step).
     let d = scratch("midrun");
-    std::fs::copy(
-        root().join("target/fmu/RigidFlexibleArm.fmu"),
-        d.join("resources/RigidFlexibleArm.fmu"),
-    )
-    .unwrap();
-    std::fs::write(
-        d.join("resources/push.ssv"),
-        r#"<?xml version="1.0" encoding="UTF-8"?>
-<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="push">
-  <ssv:Parameters><ssv:Parameter name="d2"><ssv:Real value="100000.0"/></ssv:Parameter></ssv:Parameters>
-</ssv:ParameterSet>
-"#,
-    )
-    .unwrap();
-    std::fs::write(
-        d.join("SystemStructure.ssd"),
-        r#"<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="midrun">
-  <ssd:System name="midrun">
-    <ssd:Elements>
-      <ssd:Component name="plant" source="resources/RigidFlexibleArm.fmu">
-        <ssd:ParameterBindings><ssd:ParameterBinding source="resources/push.ssv"/></ssd:ParameterBindings>
-      </ssd:Component>
-    </ssd:Elements>
-  </ssd:System>
-  <ssd:DefaultExperiment startTime="0.0" stopTime="5.0"/>
-</ssd:SystemStructureDescription>
-"#,
-    )
-    .unwrap();
+    common::write_midrun_system(&d);
     let out = Command::new(env!("CARGO_BIN_EXE_flexarm-cosim"))
         .args(["simulate", d.to_str().unwrap(), "--out"])
         .arg(d.join("out.csv"))

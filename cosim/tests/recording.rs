@@ -4,6 +4,7 @@
 //! instance pool resets instances between runs instead of making new ones and gives the same
 //! results as fresh instances.
 
+mod common;
 use flexarm_cosim::master::{InstancePool, Ordering, RunOptions, run, run_to};
 use flexarm_cosim::recording::{Output, ROW_GROUP_ROWS, Table};
 use flexarm_cosim::system::System;
@@ -188,39 +189,9 @@ fn an_in_memory_run_equals_the_file_run_and_the_pool_resets_its_instances() {
 
 #[test]
 fn a_parquet_run_that_fails_mid_way_keeps_the_rows_so_far_in_a_complete_file() {
-    // The plant alone, pushed by 1e5 N m until its state overflows (as in master_errors.rs).
     let d = scratch("midrun");
     std::fs::create_dir_all(d.join("resources")).unwrap();
-    std::fs::copy(
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../target/fmu/RigidFlexibleArm.fmu"),
-        d.join("resources/RigidFlexibleArm.fmu"),
-    )
-    .unwrap();
-    std::fs::write(
-        d.join("resources/push.ssv"),
-        r#"<?xml version="1.0" encoding="UTF-8"?>
-<ssv:ParameterSet xmlns:ssv="http://ssp-standard.org/SSP1/SystemStructureParameterValues" version="1.0" name="push">
-  <ssv:Parameters><ssv:Parameter name="d2"><ssv:Real value="100000.0"/></ssv:Parameter></ssv:Parameters>
-</ssv:ParameterSet>
-"#,
-    )
-    .unwrap();
-    std::fs::write(
-        d.join("SystemStructure.ssd"),
-        r#"<?xml version="1.0" encoding="UTF-8"?>
-<ssd:SystemStructureDescription xmlns:ssd="http://ssp-standard.org/SSP1/SystemStructureDescription" version="1.0" name="midrun">
-  <ssd:System name="midrun">
-    <ssd:Elements>
-      <ssd:Component name="plant" source="resources/RigidFlexibleArm.fmu">
-        <ssd:ParameterBindings><ssd:ParameterBinding source="resources/push.ssv"/></ssd:ParameterBindings>
-      </ssd:Component>
-    </ssd:Elements>
-  </ssd:System>
-  <ssd:DefaultExperiment startTime="0.0" stopTime="5.0"/>
-</ssd:SystemStructureDescription>
-"#,
-    )
-    .unwrap();
+    common::write_midrun_system(&d);
     let system = System::resolve(ssp::open(&d).unwrap()).unwrap();
     let e = run(&system, &options(5.0), &d.join("out.parquet")).unwrap_err();
     assert!(format!("{e:#}").contains("results up to"), "{e:#}");
