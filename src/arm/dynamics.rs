@@ -508,3 +508,35 @@ impl MassFactor {
         h
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::spd_inverse_2x2;
+    use nalgebra::Matrix2;
+
+    #[test]
+    fn the_closed_form_inverse_inverts_and_refuses_what_cholesky_refuses() {
+        let s = Matrix2::new(2.0, 0.5, 0.5, 1.0);
+        let inv = spd_inverse_2x2(&s).unwrap();
+        assert!((s * inv - Matrix2::identity()).abs().max() < 1e-15);
+        let by_cholesky = s.cholesky().unwrap().inverse();
+        assert!((inv - by_cholesky).abs().max() < 1e-15);
+        for (what, m) in [
+            ("negative definite", Matrix2::new(-1.0, 0.0, 0.0, -1.0)),
+            ("indefinite", Matrix2::new(1.0, 2.0, 2.0, 1.0)),
+            ("singular", Matrix2::new(1.0, 1.0, 1.0, 1.0)),
+            ("zero", Matrix2::zeros()),
+            ("determinant overflows", Matrix2::new(1e200, 0.0, 0.0, 1e200)),
+            ("not a number", Matrix2::new(f64::NAN, 0.0, 0.0, 1.0)),
+        ] {
+            assert!(spd_inverse_2x2(&m).is_none(), "{what}: {m:?}");
+            // nalgebra's Cholesky refuses the same, except the overflowing determinant: it
+            // factors that one, refused here on purpose (det = inf is no inverse)
+            match what {
+                "determinant overflows" => assert!(m.cholesky().is_some()),
+                "not a number" => {}
+                _ => assert!(m.cholesky().is_none(), "{what}"),
+            }
+        }
+    }
+}
