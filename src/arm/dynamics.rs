@@ -526,7 +526,10 @@ mod tests {
             ("indefinite", Matrix2::new(1.0, 2.0, 2.0, 1.0)),
             ("singular", Matrix2::new(1.0, 1.0, 1.0, 1.0)),
             ("zero", Matrix2::zeros()),
-            ("determinant overflows", Matrix2::new(1e200, 0.0, 0.0, 1e200)),
+            (
+                "determinant overflows",
+                Matrix2::new(1e200, 0.0, 0.0, 1e200),
+            ),
             ("not a number", Matrix2::new(f64::NAN, 0.0, 0.0, 1.0)),
         ] {
             assert!(spd_inverse_2x2(&m).is_none(), "{what}: {m:?}");
