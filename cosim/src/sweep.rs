@@ -25,6 +25,11 @@
 //! writes; `--jobs N` runs N shards as child processes of this binary and merges them (the
 //! master's FMU message log is per process, so parallel cases live in separate processes).
 //! A case that fails is a row with its error, not the end of the sweep.
+//!
+//! Each process loads the system once and keeps one instance per component
+//! (`master::InstancePool`): a case resets them with fmi2Reset, sets its parameters, runs and
+//! records in memory (`recording::Output::Memory`), and only its row of figures is kept. The
+//! table goes to `sweep.csv` and, typed, to `sweep.parquet`; `sweep.svg` plots it.
 
 use crate::compare::{recorded_run, series_from_table};
 use crate::master::{InstancePool, run_to};
@@ -186,7 +191,7 @@ impl Spec {
 pub struct SweepArgs {
     /// The sweep spec (TOML; see `flexarm-cosim sweep --help` and the README).
     pub spec: PathBuf,
-    /// Output folder: sweep.csv (or shard-i-of-N.csv with --shard).
+    /// Output folder: sweep.csv, sweep.parquet and sweep.svg (or shard-i-of-N.csv with --shard).
     #[arg(long, default_value = "out/sweep")]
     pub out: PathBuf,
     /// Run only the cases of shard i of N (1-based), e.g. --shard 2/4.
