@@ -95,6 +95,83 @@ impl Call {
 mod tests {
     use super::*;
 
+    /// The table of FMI 2.0.4 section 4.3.1 (Co-Simulation), written out row by row from the
+    /// standard, one column per state in the order instantiated, initializationMode,
+    /// stepComplete, stepInProgress, stepFailed, stepCanceled, terminated, error, fatal ("x" =
+    /// may be called). It covers the states this layer never enters too (stepInProgress,
+    /// stepFailed, stepCanceled), which the conformance suite cannot reach through the C ABI.
+    #[test]
+    fn every_mask_is_the_row_of_the_standards_table() {
+        const STATES: [MachineState; 9] = [
+            S::Instantiated,
+            S::InitializationMode,
+            S::StepComplete,
+            S::StepInProgress,
+            S::StepFailed,
+            S::StepCanceled,
+            S::Terminated,
+            S::Error,
+            S::Fatal,
+        ];
+        #[rustfmt::skip]
+        let rows: [(Call, &str); 16] = [
+            //                                  I  IM SC SIP SF SCA T  E  F
+            (Call::SetDebugLogging,           "x  x  x  x   x  x   x  x  ."),
+            (Call::FreeInstance,              "x  x  x  .   x  x   x  x  ."),
+            (Call::Reset,                     "x  x  x  .   x  x   x  x  ."),
+            (Call::FmuState,                  "x  x  x  .   x  x   x  x  ."),
+            (Call::SetupExperiment,           "x  .  .  .   .  .   .  .  ."),
+            (Call::EnterInitializationMode,   "x  .  .  .   .  .   .  .  ."),
+            (Call::ExitInitializationMode,    ".  x  .  .   .  .   .  .  ."),
+            (Call::Terminate,                 ".  .  x  .   x  .   .  .  ."),
+            (Call::Get,                       ".  x  x  .   x  x   x  x  ."),
+            (Call::Set,                       "x  x  x  .   .  .   .  .  ."),
+            (Call::GetDirectionalDerivative,  ".  x  x  .   x  x   x  x  ."),
+            (Call::SetRealInputDerivatives,   "x  x  x  .   .  .   .  .  ."),
+            (Call::GetRealOutputDerivatives,  ".  .  x  .   x  x   x  x  ."),
+            (Call::DoStep,                    ".  .  x  .   .  .   .  .  ."),
+            (Call::CancelStep,                ".  .  .  x   .  .   .  .  ."),
+            (Call::GetStatus,                 ".  .  x  x   x  .   x  .  ."),
+        ];
+        for (call, row) in rows {
+            let marks: Vec<&str> = row.split_whitespace().collect();
+            assert_eq!(marks.len(), STATES.len(), "{call:?}: row {row:?}");
+            for (state, mark) in STATES.iter().zip(marks) {
+                assert_eq!(
+                    call.is_allowed_in(*state),
+                    mark == "x",
+                    "{call:?} in {}: the standard's table says {mark:?}",
+                    state.name()
+                );
+            }
+        }
+    }
+
+    /// Every state has its own bit and the name the standard gives it (the name appears in the
+    /// "illegal call sequence (called in state ...)" message).
+    #[test]
+    fn states_have_distinct_bits_and_the_standards_names() {
+        let names = [
+            (S::Instantiated, "instantiated"),
+            (S::InitializationMode, "initializationMode"),
+            (S::StepComplete, "stepComplete"),
+            (S::StepInProgress, "stepInProgress"),
+            (S::StepFailed, "stepFailed"),
+            (S::StepCanceled, "stepCanceled"),
+            (S::Terminated, "terminated"),
+            (S::Error, "error"),
+            (S::Fatal, "fatal"),
+        ];
+        let mut seen = 0u16;
+        for (state, name) in names {
+            assert_eq!(state.name(), name);
+            let bit = state.bit();
+            assert_eq!(bit.count_ones(), 1, "{name}: bit {bit:#b}");
+            assert_eq!(seen & bit, 0, "{name} shares its bit");
+            seen |= bit;
+        }
+    }
+
     #[test]
     fn error_and_fatal_states_allow_only_what_the_spec_lists() {
         assert!(Call::Reset.is_allowed_in(S::Error));
