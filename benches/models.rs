@@ -1,4 +1,4 @@
-//! The models without FMI: one RK4 communication step of the arm (2 ms, every n_modes), one
+//! The models without FMI: one communication step (RK6 sub-steps) of the arm (2 ms, every n_modes), one
 //! evaluation of the control law per method, and one update of the state estimator. `bash scripts/bench.sh` runs every benchmark and
 //! prints the figures side by side.
 

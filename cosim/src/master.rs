@@ -510,3 +510,88 @@ fn run_collecting(
         table,
     ))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn us(x: f64) -> Duration {
+        Duration::from_secs_f64(x * 1e-6)
+    }
+
+    fn link(from: (usize, u32), to: (usize, u32), ty: VarType, label: &str) -> Link {
+        Link {
+            from,
+            to,
+            ty,
+            label: label.into(),
+        }
+    }
+
+    /// Links merge into one batch exactly when they are consecutive and share the source
+    /// component, the target component and the type; order and labels are kept.
+    #[test]
+    fn consecutive_links_of_one_pair_and_type_share_a_batch() {
+        let links = [
+            link((0, 1), (1, 10), VarType::Real, "a"),
+            link((0, 2), (1, 11), VarType::Real, "b"),
+            link((0, 3), (1, 12), VarType::Integer, "c"),
+            link((1, 5), (0, 1), VarType::Real, "d"),
+            link((0, 6), (2, 7), VarType::Real, "e"),
+            link((0, 4), (1, 13), VarType::Real, "f"),
+            link((2, 8), (1, 14), VarType::Real, "g"),
+        ];
+        let got: Vec<_> = batches(&links)
+            .into_iter()
+            .map(|b| (b.from, b.to, b.ty, b.from_vrs, b.to_vrs, b.label))
+            .collect();
+        let want = vec![
+            (
+                0,
+                1,
+                VarType::Real,
+                vec![1, 2],
+                vec![10, 11],
+                "a, b".to_string(),
+            ),
+            (0, 1, VarType::Integer, vec![3], vec![12], "c".into()),
+            (1, 0, VarType::Real, vec![5], vec![1], "d".into()),
+            (0, 2, VarType::Real, vec![6], vec![7], "e".into()),
+            (0, 1, VarType::Real, vec![4], vec![13], "f".into()),
+            (2, 1, VarType::Real, vec![8], vec![14], "g".into()),
+        ];
+        assert_eq!(got, want);
+    }
+
+    /// The statistics the real-time report prints, from durations whose count, mean, maximum
+    /// and quantiles are known: 0.3, 1.3, ..., 99.3 us.
+    #[test]
+    fn step_time_statistics_are_the_count_mean_max_and_bucketed_quantiles() {
+        let empty = StepTimes::default();
+        assert_eq!(empty.mean(), Duration::ZERO);
+        assert_eq!(empty.quantile(0.99), Duration::ZERO);
+
+        let mut t = StepTimes::default();
+        for k in 0..100 {
+            t.add(us(k as f64 + 0.3));
+        }
+        assert_eq!(t.count, 100);
+        assert_eq!(t.max, us(99.3));
+        let mean = t.mean().as_secs_f64() * 1e6;
+        assert!((mean - 49.8).abs() < 1e-6, "mean {mean} us, expected 49.8");
+        // the 99th of 100 is 98.3 us, in the bucket [98, 99) us: its upper edge
+        assert_eq!(t.quantile(0.99), Duration::from_micros(99));
+        assert_eq!(t.quantile(0.5), Duration::from_micros(50));
+        // the top quantile is capped by the maximum itself
+        assert_eq!(t.quantile(1.0), us(99.3));
+
+        // a step longer than the histogram lands in its last bucket; the maximum stays exact
+        t.add(Duration::from_millis(500));
+        assert_eq!(t.max, Duration::from_millis(500));
+        assert_eq!(
+            t.quantile(1.0),
+            Duration::from_micros(STEP_TIME_BUCKETS as u64)
+        );
+        assert_eq!(t.quantile(0.5), Duration::from_micros(51));
+    }
+}

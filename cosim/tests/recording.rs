@@ -140,6 +140,81 @@ fn a_parquet_recording_holds_the_csv_values_bit_for_bit_with_the_declared_types(
     let _ = std::fs::remove_dir_all(&d);
 }
 
+/// The plant's latched validity flags are recorded as the FMU reports them (Booleans are
+/// read one by one, not in the batched Real reads): false at rest at t = 0; the deflection
+/// flag raised by the first communication point where the recorded |w_tip| reaches
+/// deflection_limit * L2 (it may rise earlier, at a sub-step in between) and held from then
+/// on; validity_warning = softening_exceeded or deflection_exceeded in every row. The paper's
+/// case leaves the small-deflection domain at 38 ms (docs/model.md), so both values occur.
+/// CSV, Parquet and memory hold the same 0/1.
+#[test]
+fn boolean_outputs_are_recorded_as_the_fmu_reports_them() {
+    let d = scratch("booleans");
+    let system = System::resolve(ssp::open(&ssp_path("ifntsmc2")).unwrap()).unwrap();
+    let mut opts = options(0.5);
+    opts.variables = Some(
+        [
+            "plant.validity_warning",
+            "plant.softening_exceeded",
+            "plant.deflection_exceeded",
+            "plant.w_tip",
+            "plant.L2",
+            "plant.deflection_limit",
+        ]
+        .map(String::from)
+        .to_vec(),
+    );
+    run(&system, &opts, &d.join("flags.csv")).unwrap();
+    run(&system, &opts, &d.join("flags.parquet")).unwrap();
+    let (_, table) = run_to(
+        &system,
+        &opts,
+        &Output::Memory,
+        &mut InstancePool::default(),
+    )
+    .unwrap();
+    let table = table.unwrap();
+    let csv = read_csv(&d.join("flags.csv"));
+    assert_same_bits(&csv, &table, "CSV against memory");
+    assert_same_bits(
+        &csv,
+        &read_parquet(&d.join("flags.parquet")).0,
+        "CSV against Parquet",
+    );
+    let col = |n: &str| csv.column(n).unwrap().to_vec();
+    let (warning, soft, defl) = (
+        col("plant.validity_warning"),
+        col("plant.softening_exceeded"),
+        col("plant.deflection_exceeded"),
+    );
+    let bound = col("plant.deflection_limit")[0] * col("plant.L2")[0];
+    let w = col("plant.w_tip");
+    assert_eq!(
+        (warning[0], soft[0], defl[0]),
+        (0.0, 0.0, 0.0),
+        "at rest at t = 0"
+    );
+    let first_out = w
+        .iter()
+        .position(|x| x.abs() >= bound)
+        .expect("the paper's case leaves the small-deflection domain");
+    assert_eq!(
+        defl[first_out], 1.0,
+        "row {first_out}: |w_tip| {} >= {bound}",
+        w[first_out]
+    );
+    for k in 0..w.len() {
+        for x in [warning[k], soft[k], defl[k]] {
+            assert!(x == 0.0 || x == 1.0, "row {k}: {x}");
+        }
+        assert_eq!(warning[k], soft[k].max(defl[k]), "row {k}");
+        if k > 0 {
+            assert!(defl[k] >= defl[k - 1], "row {k}: the flag is latched");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
 #[test]
 fn a_long_parquet_recording_is_written_in_bounded_row_groups() {
     let d = scratch("groups");
@@ -167,6 +242,7 @@ fn an_in_memory_run_equals_the_file_run_and_the_pool_resets_its_instances() {
     assert!(pool.is_empty());
     let (_, first) = run_to(&system, &options(1.0), &Output::Memory, &mut pool).unwrap();
     assert_eq!(pool.len(), 2, "the run keeps its two instances");
+    assert!(!pool.is_empty());
     // a second run on the reset instances, after a run with another parameter value in
     // between: each equals a run on new instances
     flexarm_cosim::simulate::apply_set(&mut system, "controller.c1=2.5").unwrap();

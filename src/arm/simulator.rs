@@ -88,7 +88,7 @@ pub struct ArmRun {
 /// What bounds the work of one communication step (docs/limits.md).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StepLimits {
-    /// Largest RK4 sub-step (s).
+    /// Largest RK6 sub-step (s).
     pub max_internal_step: f64,
     /// Smallest sub-step accepted: a bound STABILITY_FACTOR / omega_max below it is an error.
     pub min_internal_step: f64,

@@ -1,7 +1,7 @@
 //! Stability checks at a target configuration (docs/controller.md, "Checks at initialisation"):
 //! - Pi_B of paper eq. 17 with the printed typo corrected (lower-right block
 //!   -H_qq0 E2 + H_qth0 Kqd), reported as the paper defines it;
-//! - the eigenvalues of the linearised *sampled* closed loop: nominal plant (RK4 over one
+//! - the eigenvalues of the linearised *sampled* closed loop: nominal plant (the plant's RK6 over one
 //!   sample with the torque held) + the full law, including u_ex's dependence on q and the
 //!   fuzzy compensator with its backward-difference s_dot, which is what decides stability.
 //!   The state is (Q, Qdot, s_prev) of the active modes. Non-smooth terms are linearised by

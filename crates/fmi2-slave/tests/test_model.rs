@@ -278,3 +278,37 @@ fn a_non_finite_output_is_an_error_naming_the_variable_not_ok_with_nan() {
     let st = s.get_real(4).unwrap_err(); // y = gain * x = inf
     fmi2_slave::conformance::assert_error_logged(&s, st, &["fmi2GetReal", "(y)", "non-finite"]);
 }
+
+/// The end of a step, t + h, must be finite, and only that is checked: on a clock at 1e200 a
+/// step of 1e200 ends at 2e200 and is taken (this model integrates any step length exactly),
+/// while on a clock at 1e308 a step of 1e308 would end past the largest double and is refused
+/// with a message naming both numbers, before the model or the clock sees it.
+#[test]
+fn a_step_is_refused_exactly_when_its_end_overflows() {
+    let s = target().slave("huge-finite");
+    assert_eq!(s.setup(1e200), 0);
+    assert_eq!(s.enter_init(), 0);
+    assert_eq!(s.exit_init(), 0);
+    assert_eq!(s.do_step(1e200, 1e200), 0, "{}", s.log.dump());
+    assert_eq!(
+        s.do_step(2e200, 0.01),
+        0,
+        "the clock is at 2e200: {}",
+        s.log.dump()
+    );
+
+    let s = target().slave("overflowing");
+    assert_eq!(s.setup(1e308), 0);
+    assert_eq!(s.enter_init(), 0);
+    assert_eq!(s.exit_init(), 0);
+    let st = s.do_step(1e308, 1e308);
+    fmi2_slave::conformance::assert_error_logged(
+        &s,
+        st,
+        &[
+            "fmi2DoStep",
+            "currentCommunicationPoint 100000000",
+            "is not finite",
+        ],
+    );
+}

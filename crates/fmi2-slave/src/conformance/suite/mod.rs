@@ -117,7 +117,8 @@ macro_rules! conformance_tests {
             version_and_platform instantiate_rejects_bad_arguments null_pointers_are_errors
             unknown_value_references_are_named non_finite_values_are_rejected
             causality_and_variability_decide_what_is_settable values_outside_min_max_are_rejected
-            communication_point_and_step_size_are_checked state_table
+            communication_point_and_step_size_are_checked
+            setup_experiment_arguments_are_checked state_table
             unsupported_capabilities_answer_error set_debug_logging
             fmu_state_round_trips_bit_for_bit corrupt_foreign_and_future_states_are_refused
             reset_returns_to_start_values threads_equal_serial_runs

@@ -30,6 +30,120 @@ pub fn communication_point_and_step_size_are_checked(t: &Target) {
     assert_eq!(s.do_step(0.0, h), OK);
     let st = s.do_step(h, h);
     assert_error_logged(&s, st, &["fmi2DoStep", "stopTime"]);
+    communication_point_tolerance_is_relative_and_inclusive(t);
+}
+
+/// The communication point may differ from the end of the last step by TIME_TOLERANCE times
+/// max(|time|, 1), boundary included, and a step may end that far past stopTime: at the
+/// boundary the call succeeds, twice as far it is refused. The relative part is checked on a
+/// clock at 1e6 s, where the tolerance is 1e-3 s.
+fn communication_point_tolerance_is_relative_and_inclusive(t: &Target) {
+    use crate::instance::TIME_TOLERANCE as TOL;
+    let h = t.step;
+    let s = t.slave("cp-boundary");
+    s.initialize();
+    assert_eq!(s.do_step(TOL, h), OK, "{}", s.log.dump());
+    let s = t.slave("cp-beyond");
+    s.initialize();
+    let st = s.do_step(2.0 * TOL, h);
+    assert_error_logged(
+        &s,
+        st,
+        &["fmi2DoStep", "does not match the end of the last step"],
+    );
+    for (name, offset, accepted) in [
+        ("late-clock-near", 0.5e-3, true),
+        ("late-clock-far", 2e-3, false),
+    ] {
+        let s = t.slave(name);
+        assert_eq!(s.setup(1e6), OK);
+        assert_eq!(s.enter_init(), OK);
+        assert_eq!(s.exit_init(), OK, "{}", s.log.dump());
+        let st = s.do_step(1e6 + offset, h);
+        if accepted {
+            assert_eq!(
+                st,
+                OK,
+                "offset {offset} at t = 1e6 is inside 1e-9 x 1e6; {}",
+                s.log.dump()
+            );
+        } else {
+            assert_error_logged(
+                &s,
+                st,
+                &["fmi2DoStep", "does not match the end of the last step"],
+            );
+        }
+    }
+    // stopTime's tolerance: exactly at the boundary near 0, and relative on a late clock
+    // (stopTime 1e6 + h, tolerance about 1e-3 s)
+    let late = 1e6;
+    let stops = [
+        ("stop-boundary", 0.0, TOL, true),
+        ("stop-beyond", 0.0, 2.0 * TOL, false),
+        ("late-stop-near", late, 0.5e-3, true),
+        ("late-stop-far", late, 2e-3, false),
+    ];
+    for (name, start, past, accepted) in stops {
+        let s = t.slave(name);
+        // SAFETY: s.c is live.
+        let st = unsafe { (s.api.setup_experiment)(s.c, 0, 0.0, start, 1, start + h) };
+        assert_eq!(st, OK);
+        assert_eq!(s.enter_init(), OK);
+        assert_eq!(s.exit_init(), OK, "{}", s.log.dump());
+        let st = s.do_step(start, h + past);
+        if accepted {
+            assert_eq!(
+                st,
+                OK,
+                "a step ending {past} past stopTime {}; {}",
+                start + h,
+                s.log.dump()
+            );
+        } else {
+            assert_error_logged(&s, st, &["fmi2DoStep", "stopTime"]);
+        }
+    }
+}
+
+/// fmi2SetupExperiment refuses a start time, stop time or tolerance it cannot honour, naming
+/// the argument; it accepts a stop time equal to the start time and any finite positive
+/// tolerance. An argument flagged as not defined is not checked.
+pub fn setup_experiment_arguments_are_checked(t: &Target) {
+    let nan = f64::NAN;
+    let inf = f64::INFINITY;
+    // (tolerance defined, tolerance, start, stop defined, stop, refused argument or None)
+    type Case = (i32, f64, f64, i32, f64, Option<&'static str>);
+    let cases: [Case; 14] = [
+        (0, 0.0, nan, 0, 0.0, Some("startTime")),
+        (0, 0.0, inf, 0, 0.0, Some("startTime")),
+        (0, 0.0, 0.0, 1, inf, Some("stopTime")),
+        (0, 0.0, 0.0, 1, nan, Some("stopTime")),
+        (0, 0.0, 1.0, 1, 0.5, Some("stopTime")),
+        (0, 0.0, 1.0, 1, 1.0, None),
+        (1, 0.0, 0.0, 0, 0.0, Some("tolerance")),
+        (1, -1e-6, 0.0, 0, 0.0, Some("tolerance")),
+        (1, nan, 0.0, 0, 0.0, Some("tolerance")),
+        (1, inf, 0.0, 0, 0.0, Some("tolerance")),
+        (1, 1e-6, 0.0, 0, 0.0, None),
+        (1, 1e300, 0.0, 0, 0.0, None),
+        (0, nan, 0.0, 0, 0.0, None),
+        (0, 0.0, 0.0, 0, nan, None),
+    ];
+    for (k, (td, tol, start, sd, stop, refused)) in cases.into_iter().enumerate() {
+        let s = t.slave(&format!("setup-{k}"));
+        // SAFETY: s.c is live; the arguments are plain values.
+        let st = unsafe { (s.api.setup_experiment)(s.c, td, tol, start, sd, stop) };
+        match refused {
+            Some(what) => assert_error_logged(&s, st, &["fmi2SetupExperiment", what]),
+            None => assert_eq!(
+                st,
+                OK,
+                "case {k}: tolerance {tol} ({td}), start {start}, stop {stop} ({sd}); {}",
+                s.log.dump()
+            ),
+        }
+    }
 }
 
 pub fn reset_returns_to_start_values(t: &Target) {
