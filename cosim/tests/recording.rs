@@ -278,3 +278,29 @@ fn a_parquet_run_that_fails_mid_way_keeps_the_rows_so_far_in_a_complete_file() {
     assert!(pq.columns.iter().flatten().all(|x| x.is_finite()));
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A run that fails before its first row (a recorded variable that does not exist) still
+/// writes its FMU log, creating the output's folder for it; the error is the master's own
+/// message alone when the FMUs said nothing, with no empty "FMU messages" context added.
+#[test]
+fn a_run_that_fails_before_recording_still_writes_its_log_and_a_bare_error() {
+    let d = scratch("early");
+    let system = System::resolve(ssp::open(&ssp_path("ifntsmc2")).unwrap()).unwrap();
+    let mut opts = options(0.1);
+    opts.variables = Some(vec!["nosuch.theta2".into()]);
+    let out = d.join("not/yet/made/run.csv");
+    let e = run(&system, &opts, &out).unwrap_err();
+    assert_eq!(
+        format!("{e:#}"),
+        "variable nosuch.theta2: no component nosuch"
+    );
+    assert!(
+        d.join("not/yet/made/run.log").exists(),
+        "the log is written beside the output, its folder created"
+    );
+    assert!(
+        !out.exists(),
+        "no results file for a run that never recorded"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
