@@ -119,6 +119,13 @@ pub(crate) enum Sample {
     Boolean(bool),
 }
 
+/// An FMI Boolean read as an int: fmi2True is 1 and fmi2False 0 (FMI 2.0.4 section 2.1.2);
+/// any other non-zero value an FMU returns is read as true, as C would. The one decoding of
+/// both the recorded Booleans and the Boolean links.
+fn fmi_true(x: i32) -> bool {
+    x != 0
+}
+
 pub(crate) fn read(inst: &mut InstanceCS, ty: VarType, vr: u32) -> Result<Sample> {
     Ok(match ty {
         VarType::Real => {
@@ -137,7 +144,7 @@ pub(crate) fn read(inst: &mut InstanceCS, ty: VarType, vr: u32) -> Result<Sample
             let mut v = [0];
             inst.get_boolean(&[vr], &mut v)
                 .map_err(|e| anyhow!("fmi2GetBoolean: {e}"))?;
-            Sample::Boolean(v[0] != 0)
+            Sample::Boolean(fmi_true(v[0]))
         }
         VarType::String => bail!("String connections are not supported"),
     })
@@ -216,8 +223,8 @@ fn get_batch(instances: &mut [InstanceCS], b: &Batch, v: &mut Transit) -> Result
             v.ints.resize(b.from_vrs.len(), 0);
             inst.get_boolean(&b.from_vrs, &mut v.ints)
                 .map_err(|e| anyhow!("fmi2GetBoolean: {e}"))?;
-            // an FMI Boolean is any non-zero int; pass on fmi2True / fmi2False
-            v.ints.iter_mut().for_each(|x| *x = i32::from(*x != 0));
+            // pass on fmi2True / fmi2False, whatever non-zero int the source used
+            v.ints.iter_mut().for_each(|x| *x = i32::from(fmi_true(*x)));
         }
         VarType::String => bail!("String connections are not supported"),
     }
