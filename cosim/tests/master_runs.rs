@@ -141,3 +141,37 @@ fn every_subcommand_has_help() {
         assert!(ok && out.contains("Usage"), "{sub} --help: {out}");
     }
 }
+
+/// Pacing, through the library: each step waits until its due time (k + 1) h / f after the
+/// start, so 0.2 s simulated at half real time (f = 0.5) takes at least 0.4 s of wall time,
+/// with at most a few of the 100 steps late on a busy machine (a step has 4 ms, it takes
+/// about 10 us); at a factor no machine keeps up with (1e9: 2 ps per step) every step is
+/// counted as an overrun. Only lower bounds on time are asserted, which cannot flake.
+#[test]
+fn pacing_waits_for_each_steps_due_time_and_counts_overruns() {
+    use flexarm_cosim::master::{InstancePool, Ordering, RunOptions, run_to};
+    use flexarm_cosim::recording::Output;
+    use flexarm_cosim::{limits, ssp, system::System};
+    let system = System::resolve(ssp::open(&ssp("ifntsmc2")).unwrap()).unwrap();
+    let options = |f: f64| RunOptions {
+        start: 0.0,
+        stop: 0.2,
+        step: 0.002,
+        ordering: Ordering::GaussSeidel,
+        realtime: Some(f),
+        progress: false,
+        variables: Some(vec!["plant.theta2".into()]),
+        max_steps: limits::DEFAULT_MAX_STEPS,
+    };
+    let mut pool = InstancePool::default();
+    let (paced, _) = run_to(&system, &options(0.5), &Output::Memory, &mut pool).unwrap();
+    assert_eq!(paced.steps, 100);
+    assert!(
+        paced.wall >= std::time::Duration::from_millis(400),
+        "0.2 s at f = 0.5 took {:?}",
+        paced.wall
+    );
+    assert!(paced.overruns <= 10, "{} of 100 steps late", paced.overruns);
+    let (hopeless, _) = run_to(&system, &options(1e9), &Output::Memory, &mut pool).unwrap();
+    assert_eq!(hopeless.overruns, 100, "every step is late at f = 1e9");
+}
