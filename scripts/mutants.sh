@@ -8,8 +8,9 @@
 #   bash scripts/mutants.sh src/control/law.rs   # one or more files
 #
 # Each file is mutated against the tests of the crate that owns it (the FMI layer's files also
-# against both FMUs' conformance suites). Results: mutants.out/<file>/ (outcomes.json,
-# missed.txt, caught.txt, unviable.txt).
+# against both FMUs' conformance suites; the master's files in place in a scratch worktree of
+# HEAD with the packed FMUs, see below). Results: mutants.out/<file>/mutants.out/
+# (outcomes.json, missed.txt, caught.txt, unviable.txt, timeout.txt).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 VERSION=27.1.0
@@ -21,7 +22,7 @@ files=("$@")
 if [ ${#files[@]} -eq 0 ]; then
   files=(src/control/surface.rs src/control/law.rs src/control/fuzzy.rs src/arm/dynamics.rs
          src/arm/simulator.rs src/arm/validity.rs crates/fmi2-slave/src/state_machine.rs
-         crates/fmi2-slave/src/instance.rs cosim/src/master.rs)
+         crates/fmi2-slave/src/instance.rs cosim/src/master.rs cosim/src/recording.rs)
 fi
 for f in "${files[@]}"; do
   case "$f" in
@@ -42,7 +43,26 @@ for f in "${files[@]}"; do
   # mutates only the root package and finds nothing in the others' files); all of them test.
   args=(--package "${pkgs[1]}")
   for p in "${pkgs[@]}"; do [ "$p" = -p ] || args+=(--test-package "$p"); done
-  cargo mutants --file "$f" "${args[@]}" --output "$out" --timeout-multiplier 3 --jobs 1 || true
+  case "$f" in
+    cosim/*)
+      # The master's tests run the packed FMUs and systems (target/fmu, target/ssp), which a
+      # copy of the tree would lack: mutate in place in a scratch worktree of HEAD that gets
+      # them (commit first; the working tree's uncommitted changes are not in it). The slow
+      # studies (truth_study, robust_study) are left out: they test the studies, not the
+      # stepping.
+      cargo run --locked --release -q -p fmu-pack
+      tree="$PWD/mutants.out/tree"
+      git worktree remove --force "$tree" 2>/dev/null || rm -rf "$tree"
+      git worktree add -q --detach "$tree" HEAD
+      mkdir -p "$tree/target"
+      cp -r target/fmu target/ssp "$tree/target/"
+      (cd "$tree" && cargo mutants --in-place --file "$f" "${args[@]}" --output "$OLDPWD/$out" \
+        --timeout-multiplier 3 -- --lib --test master_runs --test master_errors \
+        --test recording --test sweep --test compare_runs --test fmi_crate_import) || true
+      git worktree remove --force "$tree"
+      ;;
+    *) cargo mutants --file "$f" "${args[@]}" --output "$out" --timeout-multiplier 3 --jobs 1 || true ;;
+  esac
   for k in caught missed unviable timeout; do
     [ -f "$out/mutants.out/$k.txt" ] && printf '  %s: %s\n' "$k" "$(wc -l < "$out/mutants.out/$k.txt")"
   done
