@@ -154,3 +154,21 @@ fn tip_kinematics_curvature_and_redefined_output_follow_their_definitions() {
         );
     }
 }
+
+/// The modal parts of the state are the generalised coordinates after the two joints, in
+/// order, for positions and velocities alike; an arm at rest has every coordinate zero.
+#[test]
+fn the_modal_coordinates_are_the_entries_after_the_joints() {
+    let mut s = ArmState::at_rest();
+    assert_eq!(s.pos, GVec::zeros());
+    assert_eq!(s.vel, GVec::zeros());
+    for k in 0..DOF {
+        s.pos[k] = 1.0 + k as f64;
+        s.vel[k] = -10.0 - k as f64;
+    }
+    let (q, q_dot) = (s.q(), s.q_dot());
+    for i in 0..MAX_MODES {
+        assert_eq!(q[i], 3.0 + i as f64, "q{}", i + 1);
+        assert_eq!(q_dot[i], -12.0 - i as f64, "dq{}", i + 1);
+    }
+}
