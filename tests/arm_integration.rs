@@ -361,4 +361,42 @@ fn validity_events_carry_the_time_of_the_sub_step_they_happened_in() {
         }
     }
     assert!(seen >= 2, "the run crosses the bound ({seen} events)");
+    // The exact sub-step: the same motion taken one sub-step per call (the same arithmetic)
+    // must report each event at the end of the call whose final state is outside (its ratio
+    // is the monitor's ratio after that call), and the 2 ms steps the same events at the
+    // same times.
+    let mut coarse = ArmRun::new(&m, s, 0.1);
+    coarse.validity.hold_time = 0.0;
+    let mut fine = coarse.clone();
+    let (mut from_coarse, mut from_fine) = (Vec::new(), Vec::new());
+    for k in 0..500 {
+        let t0 = k as f64 * 0.002;
+        from_coarse.extend(coarse.step(&m, [0.0, 0.0], 0.002, 2.5e-4, t0).unwrap());
+        for j in 0..8 {
+            let t = t0 + j as f64 * 2.5e-4;
+            for e in fine.step(&m, [0.0, 0.0], 2.5e-4, 2.5e-4, t).unwrap() {
+                assert!(
+                    (e.time - (t + 2.5e-4)).abs() < 1e-12,
+                    "event at {} from the sub-step [{t}, {}]",
+                    e.time,
+                    t + 2.5e-4
+                );
+                assert_eq!(e.ratio, fine.validity.deflection_ratio, "{e:?}");
+                from_fine.push(e);
+            }
+        }
+    }
+    assert_eq!(
+        coarse.state, fine.state,
+        "one sub-step per call is the same arithmetic"
+    );
+    assert_eq!(from_coarse.len(), from_fine.len());
+    for (c, f) in from_coarse.iter().zip(&from_fine) {
+        assert!(
+            (c.time - f.time).abs() < 1e-12,
+            "event at {} in the 2 ms steps, at {} one sub-step at a time",
+            c.time,
+            f.time
+        );
+    }
 }
