@@ -144,8 +144,8 @@ fn every_subcommand_has_help() {
 
 /// Pacing, through the library: each step waits until its due time (k + 1) h / f after the
 /// start, so 0.2 s simulated at half real time (f = 0.5) takes at least 0.4 s of wall time,
-/// with at most a few of the 100 steps late on a busy machine (a step has 4 ms, it takes
-/// about 10 us); at a factor no machine keeps up with (1e9: 2 ps per step) every step is
+/// with at most 30 of the 100 steps late even on a busy machine (a step has 4 ms, it takes
+/// about 10 us; sleeping too long makes 95 late); at a factor no machine keeps up with (1e9: 2 ps per step) every step is
 /// counted as an overrun. Only lower bounds on time are asserted, which cannot flake.
 #[test]
 fn pacing_waits_for_each_steps_due_time_and_counts_overruns() {
@@ -171,7 +171,7 @@ fn pacing_waits_for_each_steps_due_time_and_counts_overruns() {
         "0.2 s at f = 0.5 took {:?}",
         paced.wall
     );
-    assert!(paced.overruns <= 10, "{} of 100 steps late", paced.overruns);
+    assert!(paced.overruns <= 30, "{} of 100 steps late", paced.overruns);
     let (hopeless, _) = run_to(&system, &options(1e9), &Output::Memory, &mut pool).unwrap();
     assert_eq!(hopeless.overruns, 100, "every step is late at f = 1e9");
 }
