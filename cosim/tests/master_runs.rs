@@ -144,9 +144,10 @@ fn every_subcommand_has_help() {
 
 /// Pacing, through the library: each step waits until its due time (k + 1) h / f after the
 /// start, so 0.2 s simulated at half real time (f = 0.5) takes at least 0.4 s of wall time,
-/// with at most 30 of the 100 steps late even on a busy machine (a step has 4 ms, it takes
-/// about 10 us; sleeping too long makes 95 late); at a factor no machine keeps up with (1e9: 2 ps per step) every step is
-/// counted as an overrun. Only lower bounds on time are asserted, which cannot flake.
+/// with at most 30 of the 100 steps late even on a busy machine (a step has 4 ms and takes
+/// about 10 us; sleeping too long makes 95 late); at a factor no machine keeps up with (1e9:
+/// 2 ps per step) every step is counted as an overrun. Wall time is bounded from below only,
+/// and the bound on late steps is loose, so the test does not depend on the machine's speed.
 #[test]
 fn pacing_waits_for_each_steps_due_time_and_counts_overruns() {
     use flexarm_cosim::master::{InstancePool, Ordering, RunOptions, run_to};
