@@ -125,22 +125,28 @@ impl Columns {
                 }
             }
         }
-        let mut real_runs: Vec<(usize, usize, Vec<u32>)> = Vec::new();
-        for (k, &(ci, vr, ty)) in columns.iter().enumerate() {
-            if ty != VarType::Real {
-                continue;
-            }
-            match real_runs.last_mut() {
-                Some((c, first, vrs)) if *c == ci && *first + vrs.len() == k => vrs.push(vr),
-                _ => real_runs.push((ci, k, vec![vr])),
-            }
-        }
         Ok(Columns {
             header,
+            real_runs: real_runs(&columns),
             columns,
-            real_runs,
         })
     }
+}
+
+/// The runs of consecutive Real columns of one component: (component, first column, value
+/// references), each read with one fmi2GetReal.
+fn real_runs(columns: &[(usize, u32, VarType)]) -> Vec<(usize, usize, Vec<u32>)> {
+    let mut runs: Vec<(usize, usize, Vec<u32>)> = Vec::new();
+    for (k, &(ci, vr, ty)) in columns.iter().enumerate() {
+        if ty != VarType::Real {
+            continue;
+        }
+        match runs.last_mut() {
+            Some((c, first, vrs)) if *c == ci && *first + vrs.len() == k => vrs.push(vr),
+            _ => runs.push((ci, k, vec![vr])),
+        }
+    }
+    runs
 }
 
 /// The project's Parquet writer settings: Snappy, the writer named, a dictionary if asked.
@@ -432,5 +438,38 @@ impl Recorder {
                 columns,
             })),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A run holds consecutive Real columns of one component and nothing else: another
+    /// component, a column of another type in between, or a gap ends it.
+    #[test]
+    fn real_columns_are_read_in_runs_of_one_component() {
+        use VarType::{Boolean, Integer, Real};
+        let columns = [
+            (0, 10, Real),
+            (0, 11, Real),
+            (0, 12, Boolean),
+            (0, 13, Real),
+            (1, 20, Real),
+            (1, 21, Real),
+            (1, 22, Integer),
+            (0, 14, Real),
+            (0, 15, Real),
+        ];
+        assert_eq!(
+            real_runs(&columns),
+            vec![
+                (0, 0, vec![10, 11]),
+                (0, 3, vec![13]),
+                (1, 4, vec![20, 21]),
+                (0, 7, vec![14, 15]),
+            ]
+        );
+        assert!(real_runs(&[]).is_empty());
     }
 }
