@@ -215,6 +215,57 @@ fn boolean_outputs_are_recorded_as_the_fmu_reports_them() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
+/// Integer variables (here the plant's and the controller's Integer parameters, which hold
+/// their values for the whole run) are INT32 columns, each with its own value, between Real
+/// columns; the file is Snappy-compressed and names its writer.
+#[test]
+fn integer_columns_hold_their_own_values_and_the_file_names_its_writer() {
+    use parquet::basic::Compression;
+    let d = scratch("integers");
+    let system = System::resolve(ssp::open(&ssp_path("ifntsmc2")).unwrap()).unwrap();
+    let mut opts = options(0.1);
+    opts.variables = Some(
+        [
+            "plant.n_modes",
+            "plant.theta2",
+            "plant.max_substeps",
+            "controller.method",
+            "controller.switching",
+        ]
+        .map(String::from)
+        .to_vec(),
+    );
+    let path = d.join("ints.parquet");
+    run(&system, &opts, &path).unwrap();
+    run(&system, &opts, &d.join("ints.csv")).unwrap();
+    let (pq, kinds, _) = read_parquet(&path);
+    assert_same_bits(&read_csv(&d.join("ints.csv")), &pq, "CSV against Parquet");
+    assert_eq!(
+        kinds,
+        ["double", "int32", "double", "int32", "int32", "int32"]
+    );
+    for (name, value) in [
+        ("plant.n_modes", 2.0),
+        ("plant.max_substeps", 100_000.0),
+        ("controller.method", 4.0),
+        ("controller.switching", 1.0),
+    ] {
+        let col = pq.column(name).unwrap();
+        assert_eq!(col.len(), 51);
+        assert!(col.iter().all(|&x| x == value), "{name}: {:?}", &col[..3]);
+    }
+    let reader = SerializedFileReader::new(std::fs::File::open(&path).unwrap()).unwrap();
+    let meta = reader.metadata();
+    assert_eq!(
+        meta.file_metadata().created_by(),
+        Some(format!("flexarm-cosim {}", env!("CARGO_PKG_VERSION")).as_str())
+    );
+    for c in meta.row_group(0).columns() {
+        assert_eq!(c.compression(), Compression::SNAPPY, "{}", c.column_path());
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
 #[test]
 fn a_long_parquet_recording_is_written_in_bounded_row_groups() {
     let d = scratch("groups");
