@@ -217,7 +217,7 @@ fn boolean_outputs_are_recorded_as_the_fmu_reports_them() {
 
 /// Integer variables (here the plant's and the controller's Integer parameters, which hold
 /// their values for the whole run) are INT32 columns, each with its own value, between Real
-/// columns; the file is Snappy-compressed and names its writer.
+/// columns; the file is Snappy-compressed and names its writer; the report counts the rows.
 #[test]
 fn integer_columns_hold_their_own_values_and_the_file_names_its_writer() {
     use parquet::basic::Compression;
@@ -236,7 +236,12 @@ fn integer_columns_hold_their_own_values_and_the_file_names_its_writer() {
         .to_vec(),
     );
     let path = d.join("ints.parquet");
-    run(&system, &opts, &path).unwrap();
+    let report = run(&system, &opts, &path).unwrap();
+    assert_eq!(
+        (report.steps, report.rows),
+        (50, 51),
+        "0.1 s: 50 steps, 51 rows"
+    );
     run(&system, &opts, &d.join("ints.csv")).unwrap();
     let (pq, kinds, _) = read_parquet(&path);
     assert_same_bits(&read_csv(&d.join("ints.csv")), &pq, "CSV against Parquet");
