@@ -133,6 +133,18 @@ impl Columns {
     }
 }
 
+/// Whether an in-memory recording of `rows` rows of `columns` values may take one more row
+/// within `MAX_MEMORY_VALUES`.
+fn room_for_a_row(rows: usize, columns: usize) -> Result<()> {
+    if rows.saturating_add(1).saturating_mul(columns) > MAX_MEMORY_VALUES {
+        bail!(
+            "an in-memory recording holds at most {MAX_MEMORY_VALUES} values; this run records {columns} columns, so at most {} rows",
+            MAX_MEMORY_VALUES / columns
+        );
+    }
+    Ok(())
+}
+
 /// The runs of consecutive Real columns of one component: (component, first column, value
 /// references), each read with one fmi2GetReal.
 fn real_runs(columns: &[(usize, u32, VarType)]) -> Vec<(usize, usize, Vec<u32>)> {
@@ -400,13 +412,7 @@ impl Recorder {
             }
             Sink::Parquet(p) => p.push(t, &self.values)?,
             Sink::Memory(cols) => {
-                if (self.rows + 1) * cols.len() > MAX_MEMORY_VALUES {
-                    bail!(
-                        "an in-memory recording holds at most {MAX_MEMORY_VALUES} values; this run records {} columns, so at most {} rows",
-                        cols.len(),
-                        MAX_MEMORY_VALUES / cols.len()
-                    );
-                }
+                room_for_a_row(self.rows, cols.len())?;
                 cols[0].push(t);
                 for (c, v) in cols[1..].iter_mut().zip(&self.values) {
                     c.push(match *v {
@@ -471,5 +477,22 @@ mod tests {
             ]
         );
         assert!(real_runs(&[]).is_empty());
+    }
+
+    /// The memory cap at its boundary: 66 columns (every output of the paper's system) leave
+    /// room for 2^27 / 66 = 2 033 601 rows, and the message says so.
+    #[test]
+    fn an_in_memory_recording_stops_at_its_cap_and_says_how_many_rows_fit() {
+        let rows = MAX_MEMORY_VALUES / 66;
+        assert_eq!(rows, 2_033_601);
+        assert!(
+            room_for_a_row(rows - 1, 66).is_ok(),
+            "the last row that fits"
+        );
+        let e = room_for_a_row(rows, 66).unwrap_err().to_string();
+        assert!(e.contains("66 columns, so at most 2033601 rows"), "{e}");
+        assert!(room_for_a_row(MAX_MEMORY_VALUES - 1, 1).is_ok());
+        assert!(room_for_a_row(MAX_MEMORY_VALUES, 1).is_err());
+        assert!(room_for_a_row(usize::MAX, 2).is_err(), "no overflow");
     }
 }
