@@ -43,6 +43,11 @@ fn options(stop: f64) -> RunOptions {
     }
 }
 
+/// The recorded variables of `RunOptions` from their names.
+fn names(list: &[&str]) -> Option<Vec<String>> {
+    Some(list.iter().map(|n| n.to_string()).collect())
+}
+
 /// A CSV recording as columns (header, values).
 fn read_csv(path: &Path) -> Table {
     let mut r = csv::Reader::from_path(path).unwrap();
@@ -145,25 +150,22 @@ fn a_parquet_recording_holds_the_csv_values_bit_for_bit_with_the_declared_types(
 /// flag raised by the first communication point where the recorded |w_tip| reaches
 /// deflection_limit * L2 (it may rise earlier, at a sub-step in between) and held from then
 /// on; validity_warning = softening_exceeded or deflection_exceeded in every row. The paper's
-/// case leaves the small-deflection domain at 38 ms (docs/model.md), so both values occur.
+/// case leaves the small-deflection domain (docs/truth-model.md; at 38 ms), so both values
+/// occur.
 /// CSV, Parquet and memory hold the same 0/1.
 #[test]
 fn boolean_outputs_are_recorded_as_the_fmu_reports_them() {
     let d = scratch("booleans");
     let system = System::resolve(ssp::open(&ssp_path("ifntsmc2")).unwrap()).unwrap();
     let mut opts = options(0.5);
-    opts.variables = Some(
-        [
-            "plant.validity_warning",
-            "plant.softening_exceeded",
-            "plant.deflection_exceeded",
-            "plant.w_tip",
-            "plant.L2",
-            "plant.deflection_limit",
-        ]
-        .map(String::from)
-        .to_vec(),
-    );
+    opts.variables = names(&[
+        "plant.validity_warning",
+        "plant.softening_exceeded",
+        "plant.deflection_exceeded",
+        "plant.w_tip",
+        "plant.L2",
+        "plant.deflection_limit",
+    ]);
     run(&system, &opts, &d.join("flags.csv")).unwrap();
     run(&system, &opts, &d.join("flags.parquet")).unwrap();
     let (_, table) = run_to(
@@ -224,17 +226,13 @@ fn integer_columns_hold_their_own_values_and_the_file_names_its_writer() {
     let d = scratch("integers");
     let system = System::resolve(ssp::open(&ssp_path("ifntsmc2")).unwrap()).unwrap();
     let mut opts = options(0.1);
-    opts.variables = Some(
-        [
-            "plant.n_modes",
-            "plant.theta2",
-            "plant.max_substeps",
-            "controller.method",
-            "controller.switching",
-        ]
-        .map(String::from)
-        .to_vec(),
-    );
+    opts.variables = names(&[
+        "plant.n_modes",
+        "plant.theta2",
+        "plant.max_substeps",
+        "controller.method",
+        "controller.switching",
+    ]);
     let path = d.join("ints.parquet");
     let report = run(&system, &opts, &path).unwrap();
     assert_eq!(
