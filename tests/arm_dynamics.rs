@@ -172,3 +172,33 @@ fn the_modal_coordinates_are_the_entries_after_the_joints() {
         assert_eq!(q_dot[i], -12.0 - i as f64, "dq{}", i + 1);
     }
 }
+
+/// The equation of motion the plant integrates, M(Q) Qddot + F(Q, Qdot) = the applied forces
+/// [tau - E1 th_dot; -E2 q_dot - K q], holds for the accelerations it computes (1, 2, 3 and 6
+/// modes, with and without stiffening), and the applied forces are the torque minus the joint
+/// damping on the joints: with the arm at rest exactly the torque, and nothing on the modes.
+#[test]
+fn accelerations_satisfy_the_equation_of_motion_with_the_applied_forces() {
+    let tau = [1.5, -0.7];
+    for n in [1, 2, 3, 6] {
+        for stiffening in [false, true] {
+            let m = model(n, stiffening);
+            let s = excited(n);
+            let acc = m.acceleration(&s, tau);
+            let lhs = m.mass_matrix(&s.pos) * acc + m.velocity_terms(&s.pos, &s.vel);
+            let rhs = m.applied_forces(&s, tau);
+            let scale = rhs.amax().max(1.0);
+            for i in 0..2 + n {
+                assert!(
+                    (lhs[i] - rhs[i]).abs() < 1e-10 * scale,
+                    "{n} modes, stiffening {stiffening}: row {i}: M a + F = {}, applied {}",
+                    lhs[i],
+                    rhs[i]
+                );
+            }
+            let rest = m.applied_forces(&ArmState::at_rest(), tau);
+            assert_eq!((rest[0], rest[1]), (tau[0], tau[1]));
+            assert!(rest.iter().skip(2).all(|&x| x == 0.0), "{rest:?}");
+        }
+    }
+}
