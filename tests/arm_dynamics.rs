@@ -202,3 +202,39 @@ fn accelerations_satisfy_the_equation_of_motion_with_the_applied_forces() {
         }
     }
 }
+
+/// The factored mass matrix solves M x = r on the active coordinates (what the controller's
+/// input-output form uses), and its joint columns are those of M^-1: M times them gives the
+/// first two unit columns.
+#[test]
+fn the_mass_factor_solves_with_m_and_its_joint_columns_invert_it() {
+    for n in [1, 2, 3, 6] {
+        let m = model(n, false);
+        let s = excited(n);
+        let f = m.factor(&s.pos).expect("M is positive definite");
+        let mut r = GVec::zeros();
+        for i in 0..2 + n {
+            r[i] = 1.0 + 0.5 * i as f64 * if i % 2 == 0 { 1.0 } else { -1.0 };
+        }
+        let x = f.solve(&m.ints.mqq_inv, &r);
+        let mm = m.mass_matrix(&s.pos);
+        let back = mm * x;
+        let h = mm * f.joint_columns();
+        for i in 0..2 + n {
+            assert!(
+                (back[i] - r[i]).abs() < 1e-10,
+                "{n} modes: row {i}: {} vs {}",
+                back[i],
+                r[i]
+            );
+            for j in 0..2 {
+                let unit = if i == j { 1.0 } else { 0.0 };
+                assert!(
+                    (h[(i, j)] - unit).abs() < 1e-10,
+                    "{n} modes: (M H)[{i}, {j}] = {}",
+                    h[(i, j)]
+                );
+            }
+        }
+    }
+}
