@@ -7,6 +7,8 @@
 //!   NTF_state_changed was lost) asks the state (INF_state) and sends the request again;
 //! - a state the master waits for is taken from NTF_state_changed, or asked for with
 //!   INF_state when no notification came within `reply_timeout`;
+//! - STC_deregister refused with 0x1003 and the slave then ALIVE means an earlier copy was
+//!   executed and its answer lost: the slave forgot this master, so it is deregistered;
 //! - NRT: STC_do_step refused with PROTOCOL_ERROR_GENERIC (this project's slaves: an input
 //!   PDU was lost) sends the inputs again and then the step; outputs that did not arrive are
 //!   asked again by resending the same STC_send_outputs.
@@ -544,11 +546,21 @@ impl Master {
             self.seq = self.register_seq.wrapping_add(1);
             self.wait_state(State::Configuration)?;
         }
-        self.stc("STC_deregister", |seq, st| Pdu::StcDeregister {
+        let r = self.stc("STC_deregister", |seq, st| Pdu::StcDeregister {
             pdu_seq_id: seq,
             receiver: 0,
             state_id: st,
-        })?;
+        });
+        match r {
+            // The slave executed an earlier copy and forgot this master, but its answer was
+            // lost: the resent copy is refused as from a stranger (0x1003) and INF_state,
+            // asked by `explain`, says ALIVE. Deregistered, which is what was asked.
+            Err(LinkError::SlaveState {
+                actual: State::Alive,
+                ..
+            }) => return Ok(()),
+            r => r?,
+        }
         self.wait_state(State::Alive)
     }
 

@@ -406,8 +406,9 @@ impl Slave {
     pub fn poll(&mut self, now: Instant, out: &mut Outbox) -> Option<Event> {
         let silent = now.saturating_duration_since(self.last_contact);
         if self.master.is_some() && silent > self.settings.silence_timeout {
+            // (a registered master never leaves the slave in ALIVE: STC_register leaves it,
+            // and STC_deregister and the reset below forget the master as they return to it)
             match self.state {
-                State::Alive => {}
                 State::ErrorHandling | State::ErrorResolved => {
                     // forgotten: a restarted master may register again
                     self.master = None;
@@ -1310,5 +1311,406 @@ mod tests {
         assert!(out.datagrams.is_empty());
         let c = s.counters();
         assert_eq!((c.malformed, c.refused, c.foreign), (4, 1, 0), "{c:?}");
+    }
+
+    /// `desc()` with an input `u` (vr 1) and a second output `z` (vr 3).
+    fn desc_io() -> SlaveDescription {
+        let mut d = desc();
+        let var = |name: &str, vr, causality| Variable {
+            name: name.into(),
+            vr,
+            causality,
+            data_type: DataType::Float64,
+            start: None,
+            min: None,
+            max: None,
+            description: String::new(),
+        };
+        d.variables.push(var("u", 1, Causality::Input));
+        d.variables.push(var("z", 3, Causality::Output));
+        d
+    }
+
+    /// A registered slave of `desc_io()` and the master's next sequence id.
+    struct Session {
+        s: Slave,
+        out: Outbox,
+        seq: u16,
+        t: Instant,
+    }
+
+    impl Session {
+        fn new(mode: OpMode) -> Self {
+            let t = Instant::now();
+            let mut s = Slave::new(SlaveSettings::new(desc_io(), 9), t);
+            let mut out = Outbox::default();
+            let reg = Pdu::StcRegister {
+                pdu_seq_id: 0,
+                receiver: 0,
+                state_id: 0,
+                slave_uuid: *b"unit-test-slave!",
+                op_mode: mode as u8,
+                major_version: 1,
+                minor_version: 0,
+            };
+            s.handle(&reg.encode(), MASTER, t, &mut out);
+            assert_eq!(s.state(), State::Configuration);
+            Session { s, out, seq: 1, t }
+        }
+
+        /// Sends the request `p(seq, state)`; returns the first datagram answered, decoded.
+        fn req(&mut self, p: impl Fn(u16, u8) -> Pdu) -> Pdu {
+            self.out.datagrams.clear();
+            let pdu = p(self.seq, self.s.state() as u8);
+            self.s.handle(&pdu.encode(), MASTER, self.t, &mut self.out);
+            self.seq += 1;
+            Pdu::decode(&self.out.datagrams[0].1).unwrap()
+        }
+
+        fn ack(&mut self, p: impl Fn(u16, u8) -> Pdu) {
+            let seq = self.seq;
+            assert_eq!(
+                self.req(p),
+                Pdu::RspAck {
+                    resp_seq_id: seq,
+                    sender: 0
+                },
+                "request {seq}"
+            );
+        }
+
+        /// The data ids of the output PDUs in the outbox, in order.
+        fn sent_data_ids(&self) -> Vec<u16> {
+            self.out
+                .datagrams
+                .iter()
+                .filter_map(|d| match Pdu::decode(&d.1) {
+                    Ok(Pdu::DatInputOutput { data_id, .. }) => Some(data_id),
+                    _ => None,
+                })
+                .collect()
+        }
+
+        fn data(&mut self, pdu_seq_id: u16, data_id: u16, payload: Vec<u8>) {
+            let p = Pdu::DatInputOutput {
+                pdu_seq_id,
+                data_id,
+                payload,
+            };
+            self.s.handle(&p.encode(), MASTER, self.t, &mut self.out);
+        }
+
+        /// Input u on data id 3 (both scopes); output y on data id 1 (Initialization only),
+        /// output z on data id 2 (Run only); then STC_prepare and STC_configure: CONFIGURED.
+        fn configure(&mut self) {
+            use crate::pdu::Ipv4Endpoint;
+            let target = Ipv4Endpoint::new(0, MASTER);
+            let source = Ipv4Endpoint::new(0, SocketAddrV4::new(std::net::Ipv4Addr::LOCALHOST, 9));
+            self.ack(|q, _| Pdu::CfgTimeRes {
+                pdu_seq_id: q,
+                receiver: 0,
+                numerator: 1,
+                denominator: 1000,
+            });
+            self.ack(|q, _| Pdu::CfgInput {
+                pdu_seq_id: q,
+                receiver: 0,
+                data_id: 3,
+                pos: 0,
+                target_vr: 1,
+                source_data_type: DataType::Float64 as u8,
+            });
+            self.ack(|q, _| Pdu::CfgSourceNetworkInformation {
+                pdu_seq_id: q,
+                receiver: 0,
+                data_id: 3,
+                endpoint: source,
+            });
+            for (id, vr, scope) in [
+                (1, 2, Scope::Initialization),
+                (2, 3, Scope::RunNonRealTime),
+                (3, 0, Scope::InitializationRunNonRealTime),
+            ] {
+                if vr != 0 {
+                    self.ack(|q, _| Pdu::CfgOutput {
+                        pdu_seq_id: q,
+                        receiver: 0,
+                        data_id: id,
+                        pos: 0,
+                        source_vr: vr,
+                    });
+                    self.ack(|q, _| Pdu::CfgSteps {
+                        pdu_seq_id: q,
+                        receiver: 0,
+                        steps: 1,
+                        data_id: id,
+                    });
+                    self.ack(|q, _| Pdu::CfgTargetNetworkInformation {
+                        pdu_seq_id: q,
+                        receiver: 0,
+                        data_id: id,
+                        endpoint: target,
+                    });
+                }
+                self.ack(|q, _| Pdu::CfgScope {
+                    pdu_seq_id: q,
+                    receiver: 0,
+                    data_id: id,
+                    scope: scope as u8,
+                });
+            }
+            self.ack(|q, st| Pdu::StcPrepare {
+                pdu_seq_id: q,
+                receiver: 0,
+                state_id: st,
+            });
+            self.ack(|q, st| Pdu::StcConfigure {
+                pdu_seq_id: q,
+                receiver: 0,
+                state_id: st,
+            });
+            assert_eq!(self.s.state(), State::Configured);
+        }
+    }
+
+    #[test]
+    fn every_dropped_datagram_and_refused_request_is_counted_by_its_reason() {
+        let t0 = Instant::now();
+        let mut s = Slave::new(SlaveSettings::new(desc_io(), 9), t0);
+        let mut out = Outbox::default();
+        let count = |s: &Slave| {
+            let c = s.counters();
+            (c.foreign, c.malformed, c.stale_data, c.refused)
+        };
+        // Before registration INF_state is answered with the state, and refused
+        let inf = Pdu::InfState {
+            pdu_seq_id: 7,
+            receiver: 0,
+        };
+        s.handle(&inf.encode(), MASTER, t0, &mut out);
+        assert_eq!(
+            Pdu::decode(&out.datagrams[0].1).unwrap(),
+            Pdu::RspStateAck {
+                resp_seq_id: 7,
+                sender: 0,
+                state_id: State::Alive as u8
+            }
+        );
+        // any other request gets 0x1003, to whoever sent it
+        let other = SocketAddrV4::new(std::net::Ipv4Addr::LOCALHOST, 6000);
+        out.datagrams.clear();
+        let res = Pdu::CfgTimeRes {
+            pdu_seq_id: 8,
+            receiver: 0,
+            numerator: 1,
+            denominator: 1000,
+        };
+        s.handle(&res.encode(), other, t0, &mut out);
+        assert_eq!(out.datagrams[0].0, other);
+        assert_eq!(
+            Pdu::decode(&out.datagrams[0].1).unwrap(),
+            nack(8, 0, ErrorCode::ProtocolErrorPduNotAllowedInThisState)
+        );
+        assert_eq!(count(&s), (0, 0, 0, 2));
+        // a refused STC_register (another slave's uuid) is answered to its sender, counted,
+        // and leaves the slave unregistered, expecting any sequence id
+        let reg = |seq, uuid: &[u8; 16]| Pdu::StcRegister {
+            pdu_seq_id: seq,
+            receiver: 0,
+            state_id: 0,
+            slave_uuid: *uuid,
+            op_mode: OpMode::Nrt as u8,
+            major_version: 1,
+            minor_version: 0,
+        };
+        out.datagrams.clear();
+        s.handle(&reg(40, b"another-slave!!!").encode(), other, t0, &mut out);
+        assert_eq!(
+            (
+                out.datagrams[0].0,
+                Pdu::decode(&out.datagrams[0].1).unwrap()
+            ),
+            (other, nack(40, 0, ErrorCode::InvalidUuid))
+        );
+        assert_eq!((s.master(), s.state()), (None, State::Alive));
+        assert_eq!(count(&s), (0, 0, 0, 3));
+        out.datagrams.clear();
+        s.handle(&reg(41, b"unit-test-slave!").encode(), MASTER, t0, &mut out);
+        assert_eq!(
+            Pdu::decode(&out.datagrams[0].1).unwrap(),
+            Pdu::RspAck {
+                resp_seq_id: 41,
+                sender: 0
+            }
+        );
+        assert_eq!(s.master(), Some(MASTER));
+        // registered: a datagram from elsewhere is foreign, whatever it holds
+        s.handle(&inf.encode(), other, t0, &mut out);
+        assert_eq!(count(&s), (1, 0, 0, 3));
+        // a request out of sequence: INVALID_SEQUENCE_ID with the expected id
+        out.datagrams.clear();
+        let inf_at = |seq| Pdu::InfState {
+            pdu_seq_id: seq,
+            receiver: 0,
+        };
+        s.handle(&inf_at(50).encode(), MASTER, t0, &mut out);
+        assert_eq!(
+            Pdu::decode(&out.datagrams[0].1).unwrap(),
+            nack(50, 42, ErrorCode::InvalidSequenceId)
+        );
+        assert_eq!(count(&s), (1, 0, 0, 4));
+        // a state id that is not the slave's: INVALID_STATE_ID, and the sequence moves on
+        out.datagrams.clear();
+        let prepare = |seq, st: State| Pdu::StcPrepare {
+            pdu_seq_id: seq,
+            receiver: 0,
+            state_id: st as u8,
+        };
+        s.handle(&prepare(42, State::Running).encode(), MASTER, t0, &mut out);
+        assert_eq!(
+            Pdu::decode(&out.datagrams[0].1).unwrap(),
+            nack(42, 43, ErrorCode::InvalidStateId)
+        );
+        assert_eq!(count(&s), (1, 0, 0, 5));
+        // a request the slave cannot carry out: its error code, and the sequence moves on
+        out.datagrams.clear();
+        s.handle(
+            &prepare(43, State::Configuration).encode(),
+            MASTER,
+            t0,
+            &mut out,
+        );
+        assert_eq!(
+            Pdu::decode(&out.datagrams[0].1).unwrap(),
+            nack(43, 44, ErrorCode::IncompleteConfigTimeResolution)
+        );
+        assert_eq!(count(&s), (1, 0, 0, 6));
+        out.datagrams.clear();
+        s.handle(&inf_at(44).encode(), MASTER, t0, &mut out);
+        assert!(matches!(
+            Pdu::decode(&out.datagrams[0].1).unwrap(),
+            Pdu::RspStateAck {
+                resp_seq_id: 44,
+                ..
+            }
+        ));
+        assert_eq!(count(&s), (1, 0, 0, 6), "an answered request is no refusal");
+    }
+
+    #[test]
+    fn input_data_is_taken_when_new_configured_and_well_formed_and_counted_otherwise() {
+        let mut r = Session::new(OpMode::Nrt);
+        let count = |r: &Session| {
+            let c = r.s.counters();
+            (c.foreign, c.malformed, c.stale_data, c.refused)
+        };
+        let x = |v: f64| v.to_le_bytes().to_vec();
+        // a data id nobody configured
+        r.data(0, 3, x(1.0));
+        assert_eq!(count(&r), (0, 1, 0, 0));
+        r.configure();
+        r.data(0, 5, x(1.0));
+        assert_eq!(count(&r), (0, 2, 0, 0), "data id 5 is not an input");
+        r.data(10, 3, x(0.75));
+        assert_eq!(r.s.value(1), Some(0.75));
+        assert_eq!(count(&r), (0, 2, 0, 0));
+        // the same sequence id again, and an older one: stale, the value stays
+        r.data(10, 3, x(2.0));
+        r.data(9, 3, x(3.0));
+        assert_eq!(count(&r), (0, 2, 2, 0));
+        assert_eq!(r.s.value(1), Some(0.75));
+        // a payload of the wrong length: malformed, the value stays, and the id is not
+        // taken as seen (the next well-formed PDU of that id is new)
+        r.data(11, 3, vec![0; 4]);
+        assert_eq!(count(&r), (0, 3, 2, 0));
+        assert_eq!(r.s.value(1), Some(0.75));
+        r.data(11, 3, x(-0.5));
+        assert_eq!(r.s.value(1), Some(-0.5));
+        // after STC_stop the slave takes no input
+        r.ack(|q, st| Pdu::StcStop {
+            pdu_seq_id: q,
+            receiver: 0,
+            state_id: st,
+        });
+        assert_eq!(r.s.state(), State::Stopped);
+        r.data(12, 3, x(5.0));
+        assert_eq!(count(&r), (0, 4, 2, 0));
+        assert_eq!(r.s.value(1), Some(-0.5));
+    }
+
+    #[test]
+    fn each_output_leaves_in_the_scope_it_was_configured_for() {
+        let mut r = Session::new(OpMode::Nrt);
+        r.configure();
+        // initialisation: STC_initialize, the application's initial outputs, STC_send_outputs
+        r.ack(|q, st| Pdu::StcInitialize {
+            pdu_seq_id: q,
+            receiver: 0,
+            state_id: st,
+        });
+        r.s.initialized(&mut r.out);
+        assert_eq!(r.s.state(), State::Initialized);
+        r.ack(|q, st| Pdu::StcSendOutputs {
+            pdu_seq_id: q,
+            receiver: 0,
+            state_id: st,
+        });
+        assert_eq!(r.sent_data_ids(), vec![1], "the Initialization-only output");
+        assert_eq!(r.s.state(), State::Configured);
+        // run: STC_run twice, a step with fresh input, then STC_send_outputs
+        for _ in 0..2 {
+            r.ack(|q, st| Pdu::StcRun {
+                pdu_seq_id: q,
+                receiver: 0,
+                state_id: st,
+                time: 0,
+            });
+        }
+        assert_eq!(r.s.state(), State::Running);
+        r.data(0, 3, 1.0f64.to_le_bytes().to_vec());
+        r.ack(|q, st| Pdu::StcDoStep {
+            pdu_seq_id: q,
+            receiver: 0,
+            state_id: st,
+            steps: 1,
+        });
+        r.s.step_done(&mut r.out);
+        assert_eq!(r.s.state(), State::Computed);
+        r.ack(|q, st| Pdu::StcSendOutputs {
+            pdu_seq_id: q,
+            receiver: 0,
+            state_id: st,
+        });
+        assert_eq!(r.sent_data_ids(), vec![2], "the Run-only output");
+        assert_eq!(r.s.state(), State::Running);
+    }
+
+    #[test]
+    fn once_stopped_an_srt_slave_is_due_only_at_its_watchdog() {
+        let mut r = Session::new(OpMode::Srt);
+        r.configure();
+        for _ in 0..2 {
+            r.ack(|q, st| Pdu::StcRun {
+                pdu_seq_id: q,
+                receiver: 0,
+                state_id: st,
+                time: 0,
+            });
+        }
+        assert_eq!(r.s.state(), State::Running);
+        assert_eq!(
+            r.s.next_deadline(),
+            r.t + Duration::from_millis(1),
+            "a tick"
+        );
+        r.ack(|q, st| Pdu::StcStop {
+            pdu_seq_id: q,
+            receiver: 0,
+            state_id: st,
+        });
+        assert_eq!(r.s.state(), State::Stopped);
+        // the tick is no deadline any more (it would be in the past, and a poll loop waiting
+        // for it would spin)
+        assert_eq!(r.s.next_deadline(), r.t + Duration::from_millis(100));
     }
 }

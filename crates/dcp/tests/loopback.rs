@@ -98,9 +98,12 @@ fn spawn_slave(
     (port, h)
 }
 
+/// Without injected faults nothing is lost on loopback, so a reply timeout only fires when the
+/// slave thread did not get the CPU in time: 250 ms keeps a loaded machine (a build beside the
+/// tests) from looking like a lost datagram, and costs nothing when the answers come.
 fn settings(port: u16) -> MasterSettings {
     MasterSettings {
-        reply_timeout: Duration::from_millis(30),
+        reply_timeout: Duration::from_millis(250),
         retries: 8,
         ..MasterSettings::new(SocketAddrV4::new(Ipv4Addr::LOCALHOST, port))
     }
@@ -133,7 +136,7 @@ fn run_steps(m: &mut Master, n: usize) -> Result<Vec<f64>, LinkError> {
 
 #[test]
 fn an_nrt_run_from_register_to_deregister_is_exact() {
-    let (port, slave) = spawn_slave(Faults::none(), Duration::from_secs(3));
+    let (port, slave) = spawn_slave(Faults::none(), Duration::from_secs(30));
     let desc = description(port);
     let mut m = Master::connect(settings(port), &desc, &binding(0.5)).unwrap();
     assert_eq!(m.slave_state(), State::Configured);
@@ -177,11 +180,12 @@ fn lossy_run(seed: u64) {
     let (port, slave) = spawn_slave(faults, Duration::from_secs(20));
     let desc = description(port);
     let mut s = settings(port);
-    // 20 ms per attempt: the faults are losses, not delays, but a slave thread starved by a
-    // loaded machine must not look like 21 lost answers in a row (seen once at 8 ms, 171 ms
-    // in all, while a second build ran beside the tests)
+    // 20 ms per attempt keeps the many losses cheap; up to 200 resends (4 s) per request
+    // keep a slave thread starved by a loaded machine from looking like a dead link (seen
+    // with 20 resends: 21 attempts in 428 ms while two builds ran beside the tests). Resends
+    // are harmless: deduplicating them is what this test tests.
     s.reply_timeout = Duration::from_millis(20);
-    s.retries = 20;
+    s.retries = 200;
     let mut m = Master::connect(s, &desc, &binding(2.0)).unwrap();
     m.initialize(&[0.0]).unwrap();
     m.run(0).unwrap();
@@ -265,7 +269,7 @@ fn a_silent_slave_is_a_timeout_that_names_the_request() {
 
 #[test]
 fn a_silent_master_trips_the_watchdog_and_is_forgotten() {
-    let (port, slave) = spawn_slave(Faults::none(), Duration::from_millis(2500));
+    let (port, slave) = spawn_slave(Faults::none(), Duration::from_secs(20));
     let desc = description(port);
     let mut m = Master::connect(settings(port), &desc, &binding(1.0)).unwrap();
     m.initialize(&[0.0]).unwrap();
@@ -289,7 +293,7 @@ fn a_silent_master_trips_the_watchdog_and_is_forgotten() {
 
 #[test]
 fn a_spoofed_sender_is_dropped_and_counted() {
-    let (port, slave) = spawn_slave(Faults::none(), Duration::from_secs(2));
+    let (port, slave) = spawn_slave(Faults::none(), Duration::from_secs(20));
     let desc = description(port);
     let mut m = Master::connect(settings(port), &desc, &binding(1.0)).unwrap();
     m.initialize(&[0.0]).unwrap();
@@ -365,7 +369,7 @@ fn the_authenticated_mode_runs_and_drops_forged_and_replayed_datagrams() {
         seed: 5,
         ..Faults::none()
     };
-    let (port, slave) = keyed_slave(key, dup, Duration::from_secs(5));
+    let (port, slave) = keyed_slave(key, dup, Duration::from_secs(30));
     let mut s = settings(port);
     s.key = Some(key.to_vec());
     let mut m = Master::connect(s, &description(port), &binding(1.0)).unwrap();
@@ -425,7 +429,7 @@ fn a_master_without_the_key_is_not_heard() {
 
 #[test]
 fn the_master_does_not_send_what_the_state_table_forbids() {
-    let (port, slave) = spawn_slave(Faults::none(), Duration::from_secs(2));
+    let (port, slave) = spawn_slave(Faults::none(), Duration::from_secs(20));
     let desc = description(port);
     let mut m = Master::connect(settings(port), &desc, &binding(1.0)).unwrap();
     // CONFIGURED: STC_do_step is not allowed before the run
@@ -450,7 +454,7 @@ fn the_master_does_not_send_what_the_state_table_forbids() {
 
 #[test]
 fn srt_the_slave_steps_on_its_own_clock_and_the_outputs_follow() {
-    let (port, slave) = spawn_slave(Faults::none(), Duration::from_secs(5));
+    let (port, slave) = spawn_slave(Faults::none(), Duration::from_secs(30));
     let desc = description(port);
     let mut s = settings(port);
     s.op_mode = OpMode::Srt;
@@ -486,4 +490,77 @@ fn srt_the_slave_steps_on_its_own_clock_and_the_outputs_follow() {
         .sum();
     // ticks of 1 ms, served in steps of 2 (more after a late poll): about 200 in 0.2 s
     assert!((150..=260).contains(&ticks), "{ticks} ticks");
+}
+
+/// A toy slave on a plain socket that drops everything it sends in answer to the first copy
+/// of each request whose PDU type is in `drop_first`; it serves until `stop` is set (or for
+/// 20 s), so that it can answer the master's resends after it returned to ALIVE.
+fn slave_losing_first_answers(
+    drop_first: &'static [u8],
+    stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
+) -> (u16, thread::JoinHandle<Vec<u8>>) {
+    let sock = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    let port = sock.local_addr().unwrap().port();
+    let h = thread::spawn(move || {
+        let mut slave = Slave::new(SlaveSettings::new(description(port), port), Instant::now());
+        let mut out = dcp::slave::Outbox::default();
+        let mut buf = dcp::udp::pdu_buffer();
+        let mut dropped = Vec::new();
+        let mut y = 0.0;
+        let end = Instant::now() + Duration::from_secs(20);
+        while Instant::now() < end && !stop.load(std::sync::atomic::Ordering::Relaxed) {
+            let Some((n, from)) =
+                dcp::udp::recv_within(&sock, &mut buf, Duration::from_millis(10)).unwrap()
+            else {
+                slave.poll(Instant::now(), &mut out);
+                continue;
+            };
+            let ty = buf[0];
+            if let Some(Event::Step { steps }) =
+                slave.handle(&buf[..n], from, Instant::now(), &mut out)
+            {
+                let dt = slave.time_resolution().unwrap() * f64::from(steps);
+                y += slave.value(K).unwrap() * slave.value(U).unwrap() * dt;
+                slave.set_output(Y, y);
+                slave.step_done(&mut out);
+            }
+            if slave.state() == State::Initializing {
+                slave.initialized(&mut out);
+            }
+            if drop_first.contains(&ty) && !dropped.contains(&ty) {
+                dropped.push(ty);
+                out.datagrams.clear();
+            }
+            for (to, d) in out.datagrams.drain(..) {
+                sock.send_to(&d, to).unwrap();
+            }
+        }
+        dropped
+    });
+    (port, h)
+}
+
+#[test]
+fn a_lost_answer_to_stop_reset_or_deregister_does_not_fail_the_session() {
+    use dcp::pdu::type_id::{STC_DEREGISTER, STC_RESET, STC_STOP};
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let (port, slave) =
+        slave_losing_first_answers(&[STC_STOP, STC_RESET, STC_DEREGISTER], stop.clone());
+    let mut s = settings(port);
+    s.reply_timeout = Duration::from_millis(50);
+    let mut m = Master::connect(s, &description(port), &binding(1.0)).unwrap();
+    m.initialize(&[0.0]).unwrap();
+    m.run(0).unwrap();
+    assert_eq!(run_steps(&mut m, 3).unwrap(), expected(3, 1.0));
+    m.stop().unwrap();
+    assert_eq!(m.slave_state(), State::Stopped);
+    // the slave executed STC_deregister and forgot this master; the resent copy is refused
+    // as from a stranger (0x1003), and INF_state says ALIVE: deregistered
+    let r = m.deregister();
+    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+    let dropped = slave.join().unwrap();
+    assert_eq!(dropped, vec![STC_STOP, STC_RESET, STC_DEREGISTER]);
+    r.unwrap();
+    assert_eq!(m.slave_state(), State::Alive);
+    assert!(m.counters().resends >= 3, "{:?}", m.counters());
 }
