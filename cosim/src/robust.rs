@@ -212,6 +212,66 @@ fn pick(o: &Outcome, k: usize) -> f64 {
     [o.settling, o.rms_w, o.tv][k]
 }
 
+/// The value axis of a box plot: the finite values' range padded by 5 % on each side; a
+/// single value gets +-1 around it, no finite value at all (every run failed) the range 0..1.
+fn value_range(data: &[Vec<f64>]) -> (f64, f64) {
+    let (lo, hi) = data
+        .iter()
+        .flatten()
+        .filter(|x| x.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    if lo < hi {
+        (lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo))
+    } else if lo == hi {
+        (lo - 1.0, lo + 1.0)
+    } else {
+        (0.0, 1.0)
+    }
+}
+
+/// One box of a box plot at abscissa `x`, from a sorted sample: the quartile box (0.6 wide),
+/// and the lines: the median across it, the whiskers from the quartiles to the extremes, and
+/// the whiskers' caps (0.3 wide). None for an empty sample.
+#[derive(Debug, PartialEq)]
+struct BoxShape {
+    quartiles: [(f64, f64); 2],
+    lines: [[(f64, f64); 2]; 5],
+}
+
+fn box_shape(x: f64, sorted: &[f64]) -> Option<BoxShape> {
+    let (&w_lo, &w_hi) = (sorted.first()?, sorted.last()?);
+    let (q1, med, q3) = (
+        quantile(sorted, 0.25),
+        quantile(sorted, 0.5),
+        quantile(sorted, 0.75),
+    );
+    Some(BoxShape {
+        quartiles: [(x - 0.3, q1), (x + 0.3, q3)],
+        lines: [
+            [(x - 0.3, med), (x + 0.3, med)],
+            [(x, q3), (x, w_hi)],
+            [(x, q1), (x, w_lo)],
+            [(x - 0.15, w_hi), (x + 0.15, w_hi)],
+            [(x - 0.15, w_lo), (x + 0.15, w_lo)],
+        ],
+    })
+}
+
+/// The verdict on the paper's ordering IFNTSMC > FNTSMC > SMC for one figure, from the
+/// verdicts of its two steps: it holds only if both are "better".
+fn ordering(ifntsmc_vs_fntsmc: &str, fntsmc_vs_smc: &str) -> &'static str {
+    let steps = [ifntsmc_vs_fntsmc, fntsmc_vs_smc];
+    if steps.iter().all(|&v| v == "better") {
+        "holds"
+    } else if steps.contains(&"worse") {
+        "does NOT hold"
+    } else {
+        "undecided (an interval contains 0)"
+    }
+}
+
 fn box_plot(path: &Path, title: &str, results: &[Vec<Outcome>]) -> Result<()> {
     let root = SVGBackend::new(path, (1500, 460)).into_drawing_area();
     root.fill(&WHITE)
@@ -231,17 +291,7 @@ fn box_plot(path: &Path, title: &str, results: &[Vec<Outcome>]) -> Result<()> {
                 )
             })
             .collect();
-        let (lo, hi) = data
-            .iter()
-            .flatten()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
-                (a.min(x), b.max(x))
-            });
-        let (lo, hi) = if lo < hi {
-            (lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo))
-        } else {
-            (lo - 1.0, lo + 1.0)
-        };
+        let (lo, hi) = value_range(&data);
         let mut chart = ChartBuilder::on(area)
             .caption(FIGURES[k].0, ("sans-serif", 15))
             .margin(10)
@@ -262,28 +312,16 @@ fn box_plot(path: &Path, title: &str, results: &[Vec<Outcome>]) -> Result<()> {
             .draw()
             .map_err(|e| anyhow!("box plot: {e}"))?;
         for (i, v) in data.iter().enumerate() {
-            if v.is_empty() {
+            let Some(b) = box_shape(i as f64, v) else {
                 continue;
-            }
-            let x = i as f64;
+            };
             let c = COLOURS[i % COLOURS.len()];
-            let (q1, med, q3) = (quantile(v, 0.25), quantile(v, 0.5), quantile(v, 0.75));
-            let (w_lo, w_hi) = (v[0], v[v.len() - 1]);
             chart
-                .draw_series([Rectangle::new(
-                    [(x - 0.3, q1), (x + 0.3, q3)],
-                    c.stroke_width(2),
-                )])
+                .draw_series([Rectangle::new(b.quartiles, c.stroke_width(2))])
                 .map_err(|e| anyhow!("box plot: {e}"))?;
-            for seg in [
-                vec![(x - 0.3, med), (x + 0.3, med)],
-                vec![(x, q3), (x, w_hi)],
-                vec![(x, q1), (x, w_lo)],
-                vec![(x - 0.15, w_hi), (x + 0.15, w_hi)],
-                vec![(x - 0.15, w_lo), (x + 0.15, w_lo)],
-            ] {
+            for seg in b.lines {
                 chart
-                    .draw_series([PathElement::new(seg, c.stroke_width(2))])
+                    .draw_series([PathElement::new(seg.to_vec(), c.stroke_width(2))])
                     .map_err(|e| anyhow!("box plot: {e}"))?;
             }
         }
@@ -455,13 +493,7 @@ pub fn run_cli(a: &RobustArgs) -> Result<()> {
         report.push_str("\nThe paper's ordering IFNTSMC > FNTSMC > SMC, per figure (both steps must be \"better\" with the interval clear of 0):\n\n");
         for k in 0..3 {
             let (a1, a2) = (verdicts[0][k], verdicts[1][k]);
-            let v = if a1 == "better" && a2 == "better" {
-                "holds"
-            } else if a1 == "worse" || a2 == "worse" {
-                "does NOT hold"
-            } else {
-                "undecided (an interval contains 0)"
-            };
+            let v = ordering(a1, a2);
             writeln!(
                 report,
                 "- {}: {v} (IFNTSMC vs FNTSMC {a1}, FNTSMC vs SMC {a2})",
@@ -537,5 +569,62 @@ mod tests {
             paired_median_difference(&c, &zeros, 3),
             paired_median_difference(&c, &zeros, 3)
         );
+    }
+
+    #[test]
+    fn the_ordering_holds_only_when_both_steps_are_better() {
+        assert_eq!(ordering("better", "better"), "holds");
+        for (a, b) in [
+            ("better", "worse"),
+            ("worse", "better"),
+            ("worse", "undecided"),
+        ] {
+            assert_eq!(ordering(a, b), "does NOT hold", "{a}, {b}");
+        }
+        for (a, b) in [("better", "undecided"), ("undecided", "better")] {
+            assert_eq!(
+                ordering(a, b),
+                "undecided (an interval contains 0)",
+                "{a}, {b}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_box_spans_the_quartiles_and_its_whiskers_the_extremes() {
+        let v: Vec<f64> = (1..=9).map(f64::from).collect();
+        let b = box_shape(2.0, &v).unwrap();
+        let close = |p: (f64, f64), q: (f64, f64)| (p.0 - q.0).abs() < 1e-12 && p.1 == q.1;
+        let expect_box = [(1.7, 3.0), (2.3, 7.0)];
+        assert!(close(b.quartiles[0], expect_box[0]) && close(b.quartiles[1], expect_box[1]));
+        let expect_lines = [
+            [(1.7, 5.0), (2.3, 5.0)],
+            [(2.0, 7.0), (2.0, 9.0)],
+            [(2.0, 3.0), (2.0, 1.0)],
+            [(1.85, 9.0), (2.15, 9.0)],
+            [(1.85, 1.0), (2.15, 1.0)],
+        ];
+        for (got, want) in b.lines.iter().zip(&expect_lines) {
+            assert!(close(got[0], want[0]) && close(got[1], want[1]), "{got:?}");
+        }
+        assert_eq!(box_shape(0.0, &[]), None);
+        // the value axis: 5 % beyond the finite extremes; one value +-1; nothing finite 0..1
+        let (lo, hi) = value_range(&[vec![1.0, 2.0], vec![3.0, 5.0, f64::INFINITY]]);
+        assert!(
+            (lo - 0.8).abs() < 1e-12 && (hi - 5.2).abs() < 1e-12,
+            "{lo} {hi}"
+        );
+        assert_eq!(value_range(&[vec![2.0, 2.0]]), (1.0, 3.0));
+        assert_eq!(value_range(&[vec![f64::INFINITY], vec![]]), (0.0, 1.0));
+    }
+
+    #[test]
+    fn figures_print_at_their_resolution() {
+        assert_eq!(fmt(0, 1.23456, false), "1.235");
+        assert_eq!(fmt(0, 1.23456, true), "+1.235");
+        assert_eq!(fmt(1, 0.000123456, false), "1.235e-4");
+        assert_eq!(fmt(1, -0.000123456, true), "-1.235e-4");
+        assert_eq!(fmt(2, 12.34, false), "12.3");
+        assert_eq!(fmt(2, 12.34, true), "+12.3");
     }
 }

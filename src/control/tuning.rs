@@ -104,12 +104,17 @@ fn with(
     Controller::new(p, nominal.clone())
 }
 
-/// max over th2 in [-pi, pi] of ||Z||_inf at rest (q = 0).
+/// The elbow angles `z_norm_max` samples: [-pi, pi] in steps of 5 degrees (73 angles).
+pub fn th2_samples() -> impl Iterator<Item = f64> {
+    (0..=72).map(|k| -std::f64::consts::PI + k as f64 * std::f64::consts::PI / 36.0)
+}
+
+/// max over th2 in [-pi, pi] (`th2_samples`) of ||Z||_inf at rest (q = 0).
 pub fn z_norm_max(c: &Controller) -> f64 {
-    (0..=72)
-        .map(|k| {
+    th2_samples()
+        .map(|th2| {
             let mut s = ArmState::at_rest();
-            s.pos[1] = -std::f64::consts::PI + k as f64 * std::f64::consts::PI / 36.0;
+            s.pos[1] = th2;
             let (_, z) = gamma_and_z(&c.nominal, &c.d, &s);
             (0..2)
                 .map(|r| z[(r, 0)].abs() + z[(r, 1)].abs())
@@ -311,4 +316,116 @@ pub fn tune_with(
         ],
         edges,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The start grids ascend, finite and inside the domains the procedure gives their axes;
+    /// the grids of the coupling gains kq21, kqd21 are symmetric about 0 (the procedure
+    /// presumes no sign of the coupling); Y grows by half decades.
+    #[test]
+    fn the_start_grids_ascend_inside_their_domains_and_the_coupling_grids_are_symmetric() {
+        let any = (f64::NEG_INFINITY, f64::INFINITY);
+        let positive = (0.0, f64::INFINITY);
+        for (name, grid, (lo, hi)) in [
+            ("kq21", &KQ21_GRID[..], any),
+            ("kqd21", &KQD21_GRID[..], any),
+            ("c", &C_GRID[..], positive),
+            ("Y", &Y_GRID[..], positive),
+            ("tau", &TAU_GRID[..], (0.0, 1.0)),
+            ("xi", &XI_GRID[..], positive),
+        ] {
+            assert!(grid.windows(2).all(|w| w[0] < w[1]), "{name} ascends");
+            assert!(
+                grid.iter().all(|x| x.is_finite() && *x > lo && *x < hi),
+                "{name} inside its domain"
+            );
+        }
+        for grid in [&KQ21_GRID, &KQD21_GRID] {
+            assert!(grid.iter().all(|x| grid.contains(&-x)), "{grid:?}");
+            assert!(grid.contains(&0.0), "no coupling is a candidate");
+        }
+        assert_eq!(Y_FACTOR, 10f64.sqrt());
+    }
+
+    fn sample(theta: [f64; 2], y: [f64; 2], u: [f64; 2], w_tip: f64) -> Sample {
+        Sample {
+            t: 0.0,
+            theta,
+            y,
+            u,
+            u_m: [0.0; 2],
+            s: [0.0; 2],
+            w_tip,
+        }
+    }
+
+    /// J of a three-sample trace against the formula of step 2, worked by hand: the errors
+    /// and |w| of the first two samples (each over one step H), the torque's total variation.
+    #[test]
+    fn the_step_cost_is_its_formula_and_a_tip_beyond_the_link_is_infinite() {
+        let tr = [
+            sample([0.0, 0.0], [0.0; 2], [0.0, 0.0], 0.01),
+            sample([0.25, 0.1], [0.0; 2], [1.0, -2.0], -0.02),
+            sample([0.5, 0.5], [0.0; 2], [0.0, 0.0], 0.0),
+        ];
+        // errors / 0.5: (1 + 1) + (0.5 + 0.8); |w| / (0.1 * 0.5): 0.2 + 0.4; TV: 3 + 3
+        let j = (2.0 + 1.3 + 0.6) * H + 1e-3 * 6.0;
+        assert!(
+            (trace_cost(&tr, 0.5) - j).abs() < 1e-15,
+            "{}",
+            trace_cost(&tr, 0.5)
+        );
+        // |w| = L2 already fails (a tip at the link's length is no small deflection)
+        let mut bent = tr;
+        bent[1].w_tip = -0.5;
+        assert_eq!(trace_cost(&bent, 0.5), f64::INFINITY);
+        bent[1].w_tip = f64::NAN;
+        assert_eq!(trace_cost(&bent, 0.5), f64::INFINITY);
+    }
+
+    #[test]
+    fn e_dot_max_is_the_largest_output_rate_of_either_joint() {
+        let tr = [
+            sample([0.0; 2], [0.0, 0.0], [0.0; 2], 0.0),
+            sample([0.0; 2], [0.001, -0.004], [0.0; 2], 0.0),
+            sample([0.0; 2], [0.002, -0.005], [0.0; 2], 0.0),
+        ];
+        // joint 1: 0.5, 0.5 rad/s; joint 2: 2, 0.5 rad/s (in absolute value)
+        assert!((e_dot_max(&tr) - 2.0).abs() < 1e-12, "{}", e_dot_max(&tr));
+        let swapped: Vec<Sample> = tr
+            .iter()
+            .map(|s| sample(s.theta, [s.y[1], s.y[0]], s.u, s.w_tip))
+            .collect();
+        assert!((e_dot_max(&swapped) - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_elbow_is_sampled_over_a_full_turn_in_steps_of_5_degrees() {
+        let th: Vec<f64> = th2_samples().collect();
+        assert_eq!(th.len(), 73);
+        assert_eq!(th[0], -std::f64::consts::PI);
+        assert!((th[72] - std::f64::consts::PI).abs() < 1e-15);
+        assert_eq!(th[36], 0.0, "the straight arm is a sample");
+        for w in th.windows(2) {
+            assert!((w[1] - w[0] - 5f64.to_radians()).abs() < 1e-15);
+        }
+    }
+
+    /// ||Z||_inf is the largest absolute row sum: at th2 = 0, where this arm's maximum is (the
+    /// entries of Z at rest are even in th2 and largest straight), it is |Z_21| + |Z_22|.
+    #[test]
+    fn the_z_norm_is_the_largest_absolute_row_sum() {
+        let p = ControllerParams::paper_two_mode();
+        let c = Controller::new(p.clone(), ArmModel::new(&p.nominal).unwrap());
+        let (_, z) = gamma_and_z(&c.nominal, &c.d, &ArmState::at_rest());
+        let rows = [
+            z[(0, 0)].abs() + z[(0, 1)].abs(),
+            z[(1, 0)].abs() + z[(1, 1)].abs(),
+        ];
+        assert_eq!(z_norm_max(&c), rows[0].max(rows[1]));
+        assert!(rows[1] > rows[0] && z[(1, 0)] < 0.0 && z[(1, 1)] > 0.0);
+    }
 }

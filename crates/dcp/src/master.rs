@@ -497,8 +497,8 @@ impl Master {
         Ok(self.fresh_outputs.then(|| self.outputs.clone()))
     }
 
-    /// SRT: waits until outputs newer than the last ones arrive, or until `until`; returns
-    /// them (None at `until`).
+    /// SRT: waits until outputs newer than the last ones `exchange` or this call returned
+    /// arrive, or until `until`; returns them (None at `until`).
     pub fn wait_outputs(&mut self, until: Instant) -> Result<Option<Vec<f64>>, LinkError> {
         while !self.fresh_outputs {
             let Some(wait) = until.checked_duration_since(Instant::now()) else {
@@ -506,7 +506,7 @@ impl Master {
             };
             self.receive_one(wait)?;
         }
-        Ok(self.fresh_outputs.then(|| self.outputs.clone()))
+        Ok(std::mem::take(&mut self.fresh_outputs).then(|| self.outputs.clone()))
     }
 
     /// The heartbeat: INF_state, answered with the slave's state.
@@ -902,5 +902,83 @@ impl Master {
             Pdu::DatInputOutput { .. } | Pdu::NtfLog { .. } => Ok(None),
             _ => Ok(Some(pdu)),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn errors_say_what_failed_and_what_the_slave_state_means() {
+        let text = |e: LinkError| e.to_string();
+        assert_eq!(
+            text(LinkError::Timeout {
+                request: "STC_prepare".into(),
+                attempts: 3,
+                waited: Duration::from_millis(150),
+            }),
+            "STC_prepare: no answer from the slave after 3 attempts (150 ms)"
+        );
+        assert_eq!(
+            text(LinkError::Refused {
+                request: "STC_register".into(),
+                code: ErrorCode::InvalidUuid,
+            }),
+            format!(
+                "STC_register refused by the slave: InvalidUuid (0x{:04X})",
+                ErrorCode::InvalidUuid as u16
+            )
+        );
+        assert_eq!(
+            text(LinkError::SlaveState {
+                expected: State::Running,
+                actual: State::Alive,
+            }),
+            "the slave is ALIVE, expected Running: it restarted, or dropped this master"
+        );
+        // the error states say why; the expected state only when it was another one
+        let fault = "the slave is in its error state ErrorResolved: it stopped the run on a fault it detected (its watchdog after master silence, for one; the slave's log names it)";
+        assert_eq!(
+            text(LinkError::SlaveState {
+                expected: State::Running,
+                actual: State::ErrorResolved,
+            }),
+            format!("{fault}; expected Running")
+        );
+        assert_eq!(
+            text(LinkError::SlaveState {
+                expected: State::ErrorResolved,
+                actual: State::ErrorResolved,
+            }),
+            fault
+        );
+        assert!(
+            text(LinkError::SlaveState {
+                expected: State::Running,
+                actual: State::ErrorHandling,
+            })
+            .starts_with("the slave is in its error state ErrorHandling: it stopped the run")
+        );
+        assert_eq!(
+            text(LinkError::SlaveState {
+                expected: State::Running,
+                actual: State::Stopped,
+            }),
+            "the slave is in state Stopped, expected Running"
+        );
+        assert_eq!(
+            text(LinkError::NotAllowed {
+                request: "STC_do_step".into(),
+                state: State::Configured,
+                op_mode: OpMode::Nrt,
+            }),
+            "STC_do_step is not allowed in state Configured (Nrt) by the slave state machine (DCP 1.0 section 3.2.5); not sent"
+        );
+        assert_eq!(text(LinkError::Io("refused".into())), "socket: refused");
+        assert_eq!(
+            text(LinkError::Config("no such output".into())),
+            "configuration: no such output"
+        );
     }
 }

@@ -218,6 +218,18 @@ fn configuration_errors_name_the_cause() {
         e.to_string().contains("no output with value reference 99"),
         "{e}"
     );
+    // one of its outputs with the wrong type, and one of its inputs bound as an output
+    for (vr, t) in [(Y, DataType::Float32), (U, DataType::Float64)] {
+        let mut b = binding(1.0);
+        b.outputs = vec![(vr, t)];
+        let e = Master::connect(settings(port), &desc, &b).err().unwrap();
+        assert_eq!(
+            e.to_string(),
+            format!(
+                "configuration: the slave toy has no output with value reference {vr} of type {t:?}"
+            )
+        );
+    }
     // a resolution the slave does not offer
     let mut s = settings(port);
     s.time_res = (1, 500);
@@ -477,6 +489,17 @@ fn srt_the_slave_steps_on_its_own_clock_and_the_outputs_follow() {
     // the slave's clock ran about 0.2 s with u = 1, k = 1 (loose: wall-clock timing)
     assert!(fresh >= 40, "{fresh} of 100 steps brought new outputs");
     assert!((0.1..0.3).contains(&last), "y = {last}");
+    // waiting for outputs returns each newer one once: the slave keeps integrating u = 1
+    let soon = || Instant::now() + Duration::from_millis(500);
+    let a = m
+        .wait_outputs(soon())
+        .unwrap()
+        .expect("outputs within 0.5 s");
+    let b = m
+        .wait_outputs(soon())
+        .unwrap()
+        .expect("outputs within 0.5 s");
+    assert!(a[0] >= last && b[0] > a[0], "{last} {a:?} {b:?}");
     m.stop().unwrap();
     m.deregister().unwrap();
     drop(m);
@@ -499,6 +522,15 @@ fn slave_losing_first_answers(
     drop_first: &'static [u8],
     stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
 ) -> (u16, thread::JoinHandle<Vec<u8>>) {
+    scripted_slave(drop_first, |_| false, stop)
+}
+
+/// `slave_losing_first_answers`, which also never receives the datagrams `lose_in` picks.
+fn scripted_slave(
+    drop_first: &'static [u8],
+    lose_in: fn(&[u8]) -> bool,
+    stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
+) -> (u16, thread::JoinHandle<Vec<u8>>) {
     let sock = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
     let port = sock.local_addr().unwrap().port();
     let h = thread::spawn(move || {
@@ -515,6 +547,9 @@ fn slave_losing_first_answers(
                 slave.poll(Instant::now(), &mut out);
                 continue;
             };
+            if lose_in(&buf[..n]) {
+                continue;
+            }
             let ty = buf[0];
             if let Some(Event::Step { steps }) =
                 slave.handle(&buf[..n], from, Instant::now(), &mut out)
@@ -525,6 +560,9 @@ fn slave_losing_first_answers(
                 slave.step_done(&mut out);
             }
             if slave.state() == State::Initializing {
+                // the initial output is the initial input (the toy of spawn_slave starts at 0)
+                y = slave.value(U).unwrap();
+                slave.set_output(Y, y);
                 slave.initialized(&mut out);
             }
             if drop_first.contains(&ty) && !dropped.contains(&ty) {
@@ -563,4 +601,55 @@ fn a_lost_answer_to_stop_reset_or_deregister_does_not_fail_the_session() {
     r.unwrap();
     assert_eq!(m.slave_state(), State::Alive);
     assert!(m.counters().resends >= 3, "{:?}", m.counters());
+}
+
+#[test]
+fn the_initial_outputs_are_those_of_the_initialisation_exchange() {
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let (port, slave) = slave_losing_first_answers(&[], stop.clone());
+    let mut m = Master::connect(settings(port), &description(port), &binding(1.0)).unwrap();
+    assert_eq!(m.initialize(&[0.25]).unwrap(), vec![0.25]);
+    m.run(0).unwrap();
+    assert_eq!(m.step(&[1.0], 2).unwrap(), vec![0.25 + 0.002]);
+    m.stop().unwrap();
+    m.deregister().unwrap();
+    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+    slave.join().unwrap();
+}
+
+#[test]
+fn a_step_whose_inputs_never_arrive_is_refused_after_the_set_number_of_resends() {
+    use dcp::pdu::type_id::DAT_INPUT_OUTPUT;
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    // the slave hears the initial inputs (sent before STC_initialize), no input after STC_run
+    static RUNNING: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+    let (port, slave) = scripted_slave(
+        &[],
+        |d| {
+            let run = d[0] == dcp::pdu::type_id::STC_RUN;
+            if run {
+                RUNNING.store(true, std::sync::atomic::Ordering::Relaxed);
+            }
+            d[0] == DAT_INPUT_OUTPUT && RUNNING.load(std::sync::atomic::Ordering::Relaxed)
+        },
+        stop.clone(),
+    );
+    let mut s = settings(port);
+    s.retries = 3;
+    let mut m = Master::connect(s, &description(port), &binding(1.0)).unwrap();
+    m.initialize(&[0.0]).unwrap();
+    m.run(0).unwrap();
+    let e = m.step(&[1.0], 2).unwrap_err();
+    assert_eq!(
+        e,
+        LinkError::Refused {
+            request: "STC_do_step".into(),
+            code: ErrorCode::ProtocolErrorGeneric
+        }
+    );
+    // the inputs and the step sent again `retries` times, then the refusal is the answer
+    assert_eq!(m.counters().input_resends, 3, "{:?}", m.counters());
+    assert_eq!(m.slave_state(), State::Running, "nothing was computed");
+    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+    slave.join().unwrap();
 }
