@@ -572,6 +572,74 @@ mod tests {
     }
 
     #[test]
+    fn a_scenario_whose_plant_cannot_be_built_is_the_worst_outcome() {
+        let base = ControllerParams::paper_two_mode();
+        let c = Controller::new(base.clone(), ArmModel::new(&base.nominal).unwrap());
+        let mut s = Scenario::draw(1, 0, 5.0);
+        let ok = evaluate(&c, &base.nominal, &s);
+        let plant = s.plant(&base.nominal).unwrap();
+        let direct = outcome(&run(&c, &plant, &s).unwrap(), plant.params.l2);
+        assert_eq!(ok, direct);
+        assert!(ok.settling.is_finite() && ok.cost.is_finite());
+        // a negative tip mass: no plant, and every figure is the worst
+        s.tip_mass_factor = -1.0;
+        let bad = evaluate(&c, &base.nominal, &s);
+        assert_eq!(
+            (bad.settling, bad.rms_w, bad.tv, bad.cost, bad.settled),
+            (
+                f64::INFINITY,
+                f64::INFINITY,
+                f64::INFINITY,
+                f64::INFINITY,
+                false
+            )
+        );
+    }
+
+    #[test]
+    fn each_method_gets_its_own_tuned_gains() {
+        use flexarm::control::grid::Edge;
+        let base = ControllerParams::paper_two_mode();
+        let t = Tuned {
+            kq21: 11.0,
+            kqd21: 12.0,
+            kq_cost: 1.0,
+            c: 13.0,
+            d_s: 14.0,
+            d_sd: 15.0,
+            d_sd_fntsmc: 16.0,
+            g_max: 1.0,
+            y_fntsmc: 17.0,
+            y_ifntsmc: 18.0,
+            tau: 0.19,
+            xi: 0.2,
+            costs: vec![],
+            edges: vec![("c", Edge::Interior)],
+        };
+        for m in METHODS {
+            let p = tuned_params(&base, &t, m);
+            assert_eq!(p.method, m);
+            assert_eq!((p.kq[(1, 0)], p.kqd[(1, 0)], p.c), (11.0, 12.0, [13.0; 2]));
+            // the other entries of Kq, Kqd stay the base's
+            let (mut kq, mut kqd) = (p.kq, p.kqd);
+            kq[(1, 0)] = base.kq[(1, 0)];
+            kqd[(1, 0)] = base.kqd[(1, 0)];
+            assert_eq!((kq, kqd), (base.kq, base.kqd), "{m:?}");
+            assert_eq!(p.fuzzy.d_s, 14.0);
+            let f = p.fuzzy;
+            if m == Method::Fntsmc {
+                // fixed universes: its own Y and D_sd, the base's tau and xi (unused)
+                assert_eq!(
+                    (f.y, f.d_sd, f.tau, f.xi),
+                    (17.0, 16.0, base.fuzzy.tau, base.fuzzy.xi)
+                );
+            } else {
+                assert_eq!((f.y, f.d_sd, f.tau, f.xi), (18.0, 15.0, 0.19, 0.2), "{m:?}");
+            }
+        }
+    }
+
+    #[test]
     fn the_ordering_holds_only_when_both_steps_are_better() {
         assert_eq!(ordering("better", "better"), "holds");
         for (a, b) in [

@@ -619,25 +619,22 @@ impl Master {
         if let Err(e) = self.exchange_request("STC_send_outputs", &bytes) {
             return Err(self.explain(e));
         }
+        if self.output_types.is_empty() {
+            // no output PDU to wait for (none is configured)
+            return self.wait_state(then);
+        }
         let mut attempts = 0;
         loop {
             let end = Instant::now() + self.s.reply_timeout;
-            while !(self.fresh_outputs && self.state == then) {
+            while !self.fresh_outputs {
                 let Some(wait) = end.checked_duration_since(Instant::now()) else {
                     break;
                 };
                 self.receive_one(wait)?;
             }
-            if self.fresh_outputs && self.state == then {
-                return Ok(());
-            }
-            if !self.fresh_outputs && self.output_types.is_empty() {
-                self.fresh_outputs = true;
-            }
             if self.fresh_outputs {
-                // the outputs are in; only the notification is missing
-                self.wait_state(then)?;
-                return Ok(());
+                // the outputs are in; the state follows (asked for if its notification is lost)
+                return self.wait_state(then);
             }
             if attempts >= self.s.retries {
                 return Err(LinkError::Timeout {
@@ -673,18 +670,24 @@ impl Master {
                 });
             }
         }
-        for attempt in 0..2 {
-            let bytes = build(self.seq, self.state as u8).encode();
-            match self.exchange_request(name, &bytes) {
-                Err(LinkError::Refused {
-                    code: ErrorCode::InvalidStateId,
-                    ..
-                }) if attempt == 0 => self.poll_state()?,
-                Err(e) => return Err(self.explain(e)),
-                other => return other.map(|_| ()),
+        let bytes = build(self.seq, self.state as u8).encode();
+        let r = match self.exchange_request(name, &bytes) {
+            Err(LinkError::Refused {
+                code: ErrorCode::InvalidStateId,
+                ..
+            }) => {
+                // our view was stale (a notification lost, or the slave changed state on
+                // its own): ask, and send it once more with the state the slave has
+                self.poll_state()?;
+                let bytes = build(self.seq, self.state as u8).encode();
+                self.exchange_request(name, &bytes)
             }
+            r => r,
+        };
+        match r {
+            Ok(_) => Ok(()),
+            Err(e) => Err(self.explain(e)),
         }
-        unreachable!("the loop returns on its second pass")
     }
 
     /// A refusal with 0x1003 asks the slave's state, to say why: a slave that restarted

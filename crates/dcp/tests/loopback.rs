@@ -515,22 +515,31 @@ fn srt_the_slave_steps_on_its_own_clock_and_the_outputs_follow() {
     assert!((150..=260).contains(&ticks), "{ticks} ticks");
 }
 
-/// A toy slave on a plain socket that drops everything it sends in answer to the first copy
-/// of each request whose PDU type is in `drop_first`; it serves until `stop` is set (or for
-/// 20 s), so that it can answer the master's resends after it returned to ALIVE.
-fn slave_losing_first_answers(
-    drop_first: &'static [u8],
-    stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
-) -> (u16, thread::JoinHandle<Vec<u8>>) {
-    scripted_slave(drop_first, |_| false, stop)
+/// Picks datagrams (given their bytes) for a scripted slave to lose.
+type Filter = Box<dyn FnMut(&[u8]) -> bool + Send>;
+
+/// What a scripted slave does wrong on purpose.
+#[derive(Default)]
+struct Script {
+    /// Request types whose first copy gets no answer (everything sent for it is dropped).
+    drop_first_answer_to: &'static [u8],
+    /// Received datagrams never heard (given the bytes).
+    lose_in: Option<Filter>,
+    /// Sent datagrams never sent (given the bytes).
+    lose_out: Option<Filter>,
+    /// The application fails (Slave::fail) when this input PDU of the run arrives (1 = first).
+    fail_at_input: Option<u32>,
 }
 
-/// `slave_losing_first_answers`, which also never receives the datagrams `lose_in` picks.
+/// The toy slave of `spawn_slave` (y += k u dt; initial y = the initial u) on a plain socket,
+/// following `script`; it serves until `stop` is set (or for 20 s), so that it can answer
+/// the master's resends after it returned to ALIVE. Returns the request types it dropped
+/// answers to.
 fn scripted_slave(
-    drop_first: &'static [u8],
-    lose_in: fn(&[u8]) -> bool,
+    mut script: Script,
     stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
 ) -> (u16, thread::JoinHandle<Vec<u8>>) {
+    use dcp::pdu::type_id::DAT_INPUT_OUTPUT;
     let sock = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
     let port = sock.local_addr().unwrap().port();
     let h = thread::spawn(move || {
@@ -539,6 +548,7 @@ fn scripted_slave(
         let mut buf = dcp::udp::pdu_buffer();
         let mut dropped = Vec::new();
         let mut y = 0.0;
+        let mut run_inputs = 0;
         let end = Instant::now() + Duration::from_secs(20);
         while Instant::now() < end && !stop.load(std::sync::atomic::Ordering::Relaxed) {
             let Some((n, from)) =
@@ -547,7 +557,7 @@ fn scripted_slave(
                 slave.poll(Instant::now(), &mut out);
                 continue;
             };
-            if lose_in(&buf[..n]) {
+            if script.lose_in.as_mut().is_some_and(|f| f(&buf[..n])) {
                 continue;
             }
             let ty = buf[0];
@@ -560,17 +570,24 @@ fn scripted_slave(
                 slave.step_done(&mut out);
             }
             if slave.state() == State::Initializing {
-                // the initial output is the initial input (the toy of spawn_slave starts at 0)
                 y = slave.value(U).unwrap();
                 slave.set_output(Y, y);
                 slave.initialized(&mut out);
             }
-            if drop_first.contains(&ty) && !dropped.contains(&ty) {
+            if ty == DAT_INPUT_OUTPUT && slave.state() == State::Running {
+                run_inputs += 1;
+                if script.fail_at_input == Some(run_inputs) {
+                    slave.fail(ErrorCode::InvalidPayload, &mut out);
+                }
+            }
+            if script.drop_first_answer_to.contains(&ty) && !dropped.contains(&ty) {
                 dropped.push(ty);
                 out.datagrams.clear();
             }
             for (to, d) in out.datagrams.drain(..) {
-                sock.send_to(&d, to).unwrap();
+                if !script.lose_out.as_mut().is_some_and(|f| f(&d)) {
+                    sock.send_to(&d, to).unwrap();
+                }
             }
         }
         dropped
@@ -578,78 +595,221 @@ fn scripted_slave(
     (port, h)
 }
 
+/// Runs `scripted_slave(script)` under `f(master)` (connected with `s`), then stops it.
+fn with_scripted_slave<T>(
+    script: Script,
+    s: impl FnOnce(u16) -> MasterSettings,
+    f: impl FnOnce(&mut Master) -> T,
+) -> (T, Vec<u8>) {
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let (port, slave) = scripted_slave(script, stop.clone());
+    let mut m = Master::connect(s(port), &description(port), &binding(1.0)).unwrap();
+    let r = f(&mut m);
+    drop(m);
+    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+    (r, slave.join().unwrap())
+}
+
+fn quick(port: u16) -> MasterSettings {
+    MasterSettings {
+        reply_timeout: Duration::from_millis(50),
+        retries: 3,
+        ..settings(port)
+    }
+}
+
+/// A counter that picks the `k`-th datagram (1 = first) of PDU type `ty`, or every one after
+/// the `k - 1`-th with `every`.
+fn pick(ty: u8, k: u32, every: bool) -> Filter {
+    let mut seen = 0;
+    Box::new(move |d: &[u8]| {
+        if d[0] != ty {
+            return false;
+        }
+        seen += 1;
+        if every { seen >= k } else { seen == k }
+    })
+}
+
 #[test]
 fn a_lost_answer_to_stop_reset_or_deregister_does_not_fail_the_session() {
     use dcp::pdu::type_id::{STC_DEREGISTER, STC_RESET, STC_STOP};
-    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let (port, slave) =
-        slave_losing_first_answers(&[STC_STOP, STC_RESET, STC_DEREGISTER], stop.clone());
-    let mut s = settings(port);
-    s.reply_timeout = Duration::from_millis(50);
-    let mut m = Master::connect(s, &description(port), &binding(1.0)).unwrap();
-    m.initialize(&[0.0]).unwrap();
-    m.run(0).unwrap();
-    assert_eq!(run_steps(&mut m, 3).unwrap(), expected(3, 1.0));
-    m.stop().unwrap();
-    assert_eq!(m.slave_state(), State::Stopped);
-    // the slave executed STC_deregister and forgot this master; the resent copy is refused
-    // as from a stranger (0x1003), and INF_state says ALIVE: deregistered
-    let r = m.deregister();
-    stop.store(true, std::sync::atomic::Ordering::Relaxed);
-    let dropped = slave.join().unwrap();
+    let script = Script {
+        drop_first_answer_to: &[STC_STOP, STC_RESET, STC_DEREGISTER],
+        ..Script::default()
+    };
+    let ((), dropped) = with_scripted_slave(script, quick, |m| {
+        m.initialize(&[0.0]).unwrap();
+        m.run(0).unwrap();
+        assert_eq!(run_steps(m, 3).unwrap(), expected(3, 1.0));
+        m.stop().unwrap();
+        assert_eq!(m.slave_state(), State::Stopped);
+        // the slave executed STC_deregister and forgot this master; the resent copy is
+        // refused as from a stranger (0x1003), and INF_state says ALIVE: deregistered
+        m.deregister().unwrap();
+        assert_eq!(m.slave_state(), State::Alive);
+        assert!(m.counters().resends >= 3, "{:?}", m.counters());
+    });
     assert_eq!(dropped, vec![STC_STOP, STC_RESET, STC_DEREGISTER]);
-    r.unwrap();
-    assert_eq!(m.slave_state(), State::Alive);
-    assert!(m.counters().resends >= 3, "{:?}", m.counters());
 }
 
 #[test]
 fn the_initial_outputs_are_those_of_the_initialisation_exchange() {
-    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let (port, slave) = slave_losing_first_answers(&[], stop.clone());
-    let mut m = Master::connect(settings(port), &description(port), &binding(1.0)).unwrap();
-    assert_eq!(m.initialize(&[0.25]).unwrap(), vec![0.25]);
-    m.run(0).unwrap();
-    assert_eq!(m.step(&[1.0], 2).unwrap(), vec![0.25 + 0.002]);
-    m.stop().unwrap();
-    m.deregister().unwrap();
-    stop.store(true, std::sync::atomic::Ordering::Relaxed);
-    slave.join().unwrap();
+    with_scripted_slave(Script::default(), settings, |m| {
+        assert_eq!(m.initialize(&[0.25]).unwrap(), vec![0.25]);
+        m.run(0).unwrap();
+        assert_eq!(m.step(&[1.0], 2).unwrap(), vec![0.25 + 0.002]);
+        m.stop().unwrap();
+        m.deregister().unwrap();
+        let c = m.counters();
+        assert_eq!((c.resends, c.state_polls), (0, 0), "{c:?}");
+    });
 }
 
 #[test]
 fn a_step_whose_inputs_never_arrive_is_refused_after_the_set_number_of_resends() {
     use dcp::pdu::type_id::DAT_INPUT_OUTPUT;
-    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-    // the slave hears the initial inputs (sent before STC_initialize), no input after STC_run
-    static RUNNING: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
-    let (port, slave) = scripted_slave(
-        &[],
-        |d| {
-            let run = d[0] == dcp::pdu::type_id::STC_RUN;
-            if run {
-                RUNNING.store(true, std::sync::atomic::Ordering::Relaxed);
+    // the slave hears the initial inputs (sent before STC_initialize), no input of the run
+    let script = Script {
+        lose_in: Some(pick(DAT_INPUT_OUTPUT, 2, true)),
+        ..Script::default()
+    };
+    with_scripted_slave(script, quick, |m| {
+        m.initialize(&[0.0]).unwrap();
+        m.run(0).unwrap();
+        let e = m.step(&[1.0], 2).unwrap_err();
+        assert_eq!(
+            e,
+            LinkError::Refused {
+                request: "STC_do_step".into(),
+                code: ErrorCode::ProtocolErrorGeneric
             }
-            d[0] == DAT_INPUT_OUTPUT && RUNNING.load(std::sync::atomic::Ordering::Relaxed)
-        },
-        stop.clone(),
-    );
-    let mut s = settings(port);
-    s.retries = 3;
-    let mut m = Master::connect(s, &description(port), &binding(1.0)).unwrap();
-    m.initialize(&[0.0]).unwrap();
+        );
+        // the inputs and the step sent again `retries` times, then the refusal is the answer
+        assert_eq!(m.counters().input_resends, 3, "{:?}", m.counters());
+        assert_eq!(m.slave_state(), State::Running, "nothing was computed");
+    });
+}
+
+#[test]
+fn a_lost_output_pdu_is_asked_for_again_and_comes_back_the_same() {
+    use dcp::pdu::type_id::DAT_INPUT_OUTPUT;
+    // the slave's second output PDU (the first step's; the first is the initial output) is lost
+    let script = Script {
+        lose_out: Some(pick(DAT_INPUT_OUTPUT, 2, false)),
+        ..Script::default()
+    };
+    with_scripted_slave(script, quick, |m| {
+        m.initialize(&[0.0]).unwrap();
+        m.run(0).unwrap();
+        assert_eq!(run_steps(m, 3).unwrap(), expected(3, 1.0));
+        let c = m.counters();
+        assert_eq!((c.resends, c.state_polls), (1, 0), "{c:?}");
+        assert_eq!(m.slave_state(), State::Running);
+    });
+}
+
+#[test]
+fn outputs_that_never_come_fail_the_step_naming_them() {
+    use dcp::pdu::type_id::DAT_INPUT_OUTPUT;
+    let script = Script {
+        lose_out: Some(pick(DAT_INPUT_OUTPUT, 2, true)),
+        ..Script::default()
+    };
+    with_scripted_slave(script, quick, |m| {
+        m.initialize(&[0.0]).unwrap();
+        m.run(0).unwrap();
+        let t0 = Instant::now();
+        let e = m.step(&[1.0], 2).unwrap_err();
+        assert_eq!(
+            e,
+            LinkError::Timeout {
+                request: "STC_send_outputs (the outputs)".into(),
+                attempts: 4,
+                waited: Duration::from_millis(200),
+            }
+        );
+        assert!(t0.elapsed() >= Duration::from_millis(200));
+        assert_eq!(m.counters().resends, 3);
+    });
+}
+
+#[test]
+fn a_lost_notification_after_the_outputs_is_asked_for() {
+    use dcp::pdu::type_id::NTF_STATE_CHANGED;
+    // notifications: CONFIGURATION, PREPARING, PREPARED, CONFIGURING, CONFIGURED, INITIALIZING,
+    // INITIALIZED, SENDING_I, CONFIGURED, SYNCHRONIZING, SYNCHRONIZED, RUNNING, COMPUTING,
+    // COMPUTED, SENDING_D, RUNNING: the 16th (RUNNING after the first step's outputs) is lost
+    let script = Script {
+        lose_out: Some(pick(NTF_STATE_CHANGED, 16, false)),
+        ..Script::default()
+    };
+    with_scripted_slave(script, quick, |m| {
+        m.initialize(&[0.0]).unwrap();
+        m.run(0).unwrap();
+        assert_eq!(m.counters().state_polls, 0);
+        assert_eq!(run_steps(m, 2).unwrap(), expected(2, 1.0));
+        let c = m.counters();
+        assert_eq!((c.resends, c.state_polls), (0, 1), "{c:?}");
+    });
+}
+
+#[test]
+fn a_step_without_outputs_needs_only_the_state() {
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let (port, slave) = scripted_slave(Script::default(), stop.clone());
+    let mut b = binding(1.0);
+    b.outputs.clear();
+    let mut s = quick(port);
+    s.reply_timeout = Duration::from_secs(2);
+    let mut m = Master::connect(s, &description(port), &b).unwrap();
+    let t0 = Instant::now();
+    assert_eq!(m.initialize(&[0.0]).unwrap(), Vec::<f64>::new());
     m.run(0).unwrap();
-    let e = m.step(&[1.0], 2).unwrap_err();
-    assert_eq!(
-        e,
-        LinkError::Refused {
-            request: "STC_do_step".into(),
-            code: ErrorCode::ProtocolErrorGeneric
-        }
-    );
-    // the inputs and the step sent again `retries` times, then the refusal is the answer
-    assert_eq!(m.counters().input_resends, 3, "{:?}", m.counters());
-    assert_eq!(m.slave_state(), State::Running, "nothing was computed");
+    for k in 1..=3 {
+        assert_eq!(m.step(&[f64::from(k)], 2).unwrap(), Vec::<f64>::new());
+    }
+    // no step waits for outputs that cannot come (each such wait would be a reply timeout)
+    assert!(t0.elapsed() < Duration::from_secs(2), "{:?}", t0.elapsed());
+    let c = m.counters();
+    assert_eq!((c.resends, c.state_polls), (0, 0), "{c:?}");
+    drop(m);
     stop.store(true, std::sync::atomic::Ordering::Relaxed);
     slave.join().unwrap();
+}
+
+#[test]
+fn a_slave_that_failed_between_steps_is_reported_in_its_error_state() {
+    // the application fails when the second step's inputs arrive; the notifications of
+    // ERROR_HANDLING and ERROR_RESOLVED are lost, so the STC_do_step that follows carries the
+    // stale RUNNING; refused with INVALID_STATE_ID, the master asks the state and sends it
+    // again with ERROR_RESOLVED, which the state table refuses (0x1003): the error state
+    let script = Script {
+        fail_at_input: Some(2),
+        lose_out: Some(Box::new(|d: &[u8]| {
+            matches!(
+                dcp::Pdu::decode(d),
+                Ok(dcp::Pdu::NtfStateChanged { state_id, .. })
+                    if state_id == State::ErrorHandling as u8 || state_id == State::ErrorResolved as u8
+            )
+        })),
+        ..Script::default()
+    };
+    with_scripted_slave(script, quick, |m| {
+        m.initialize(&[0.0]).unwrap();
+        m.run(0).unwrap();
+        assert_eq!(m.step(&[1.0], 2).unwrap(), vec![0.002]);
+        let e = m.step(&[2.0], 2).unwrap_err();
+        assert_eq!(
+            e,
+            LinkError::SlaveState {
+                expected: State::ErrorResolved,
+                actual: State::ErrorResolved
+            }
+        );
+        assert!(e.to_string().contains("error state ErrorResolved"), "{e}");
+        // one state query for the refused state id, one to explain the refusal
+        assert_eq!(m.counters().state_polls, 2, "{:?}", m.counters());
+        assert_eq!(m.query_error().unwrap(), ErrorCode::InvalidPayload);
+    });
 }
