@@ -402,6 +402,33 @@ mod tests {
         assert!((e_dot_max(&swapped) - 2.0).abs() < 1e-12);
     }
 
+    /// The closed-loop check admits the pairs and the cost only ranks them: a cost that
+    /// favours the corner kq21 = -80, kqd21 = -4 (spectral radius of the linearised loop
+    /// 1.018: unstable) gets the nearest admitted pair instead, (-40, 2) (0.9996).
+    #[test]
+    fn the_closed_loop_check_refuses_a_pair_the_cost_would_choose() {
+        let base = ControllerParams::paper_two_mode();
+        let cost = |c: &Controller| match c.params.method {
+            Method::Ntsmc => {
+                (c.params.kq[(1, 0)] + 80.0).abs() + (c.params.kqd[(1, 0)] + 4.0).abs()
+            }
+            _ => 1.0,
+        };
+        let t = tune_with(&base, &cost, &|_| Ok(1.0)).unwrap();
+        assert_eq!((t.kq21, t.kqd21, t.kq_cost), (-40.0, 2.0, 46.0));
+        let admitted = |kq21: f64, kqd21: f64| {
+            let c = with(&base, &ArmModel::new(&base.nominal).unwrap(), |p| {
+                p.method = Method::Ntsmc;
+                p.kq[(1, 0)] = kq21;
+                p.kqd[(1, 0)] = kqd21;
+            });
+            linearised_closed_loop(&c, STEP_TARGET, H, MAX_INTERNAL_STEP, CHECK_AMPLITUDE)
+                .unwrap()
+                .spectral_radius
+        };
+        assert!(admitted(-80.0, -4.0) > 1.01 && admitted(-40.0, 2.0) < 1.0);
+    }
+
     #[test]
     fn the_elbow_is_sampled_over_a_full_turn_in_steps_of_5_degrees() {
         let th: Vec<f64> = th2_samples().collect();
