@@ -782,34 +782,29 @@ impl Master {
                 let Some(reply) = self.receive_one(wait)? else {
                     continue;
                 };
+                // only an answer to this request (not a late copy of an earlier one's)
+                if reply.response_seq_id() != Some(seq) {
+                    continue;
+                }
                 match reply {
-                    Pdu::RspAck { resp_seq_id, .. } if resp_seq_id == seq => {
+                    Pdu::RspAck { .. } => {
                         self.seq = seq.wrapping_add(1);
                         return Ok(Reply::Ack);
                     }
-                    Pdu::RspStateAck {
-                        resp_seq_id,
-                        state_id,
-                        ..
-                    } if resp_seq_id == seq => {
+                    Pdu::RspStateAck { state_id, .. } => {
                         self.seq = seq.wrapping_add(1);
                         self.set_state(state_id);
                         return Ok(Reply::StateAck(state_id));
                     }
-                    Pdu::RspErrorAck {
-                        resp_seq_id,
-                        error_code,
-                        ..
-                    } if resp_seq_id == seq => {
+                    Pdu::RspErrorAck { error_code, .. } => {
                         self.seq = seq.wrapping_add(1);
                         return Ok(Reply::ErrorAck(error_code));
                     }
                     Pdu::RspNack {
-                        resp_seq_id,
                         exp_seq_id,
                         error_code,
                         ..
-                    } if resp_seq_id == seq => {
+                    } => {
                         let code = ErrorCode::from_repr(error_code)
                             .unwrap_or(ErrorCode::ProtocolErrorGeneric);
                         if code == ErrorCode::InvalidSequenceId && exp_seq_id == seq.wrapping_add(1)
@@ -824,6 +819,7 @@ impl Master {
                             code,
                         });
                     }
+                    // RSP_log_ack: this master never asks for logs
                     _ => {}
                 }
             }

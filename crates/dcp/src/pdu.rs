@@ -339,6 +339,19 @@ fn invalid_length(name: &str, len: usize, expected: &str) -> DecodeError {
 }
 
 impl Pdu {
+    /// The control sequence id a response (RSP_*) answers; None for any other PDU.
+    pub fn response_seq_id(&self) -> Option<u16> {
+        use Pdu::*;
+        match self {
+            RspAck { resp_seq_id, .. }
+            | RspNack { resp_seq_id, .. }
+            | RspStateAck { resp_seq_id, .. }
+            | RspErrorAck { resp_seq_id, .. }
+            | RspLogAck { resp_seq_id, .. } => Some(*resp_seq_id),
+            _ => None,
+        }
+    }
+
     /// The type_id of this PDU.
     pub fn type_id(&self) -> u8 {
         use Pdu::*;

@@ -529,6 +529,11 @@ struct Script {
     lose_out: Option<Filter>,
     /// The application fails (Slave::fail) when this input PDU of the run arrives (1 = first).
     fail_at_input: Option<u32>,
+    /// The first request of this type is not handled but refused with this code (and the
+    /// sequence id it had as the expected one: nothing was executed).
+    forge_refusal: Option<(u8, ErrorCode)>,
+    /// The application never finishes its initialisation (the slave stays INITIALIZING).
+    never_initialized: bool,
 }
 
 /// The toy slave of `spawn_slave` (y += k u dt; initial y = the initial u) on a plain socket,
@@ -561,6 +566,21 @@ fn scripted_slave(
                 continue;
             }
             let ty = buf[0];
+            if let Some((t, code)) = script.forge_refusal
+                && t == ty
+                && n >= 3
+            {
+                script.forge_refusal = None;
+                let seq = u16::from_le_bytes([buf[1], buf[2]]);
+                let nack = dcp::Pdu::RspNack {
+                    resp_seq_id: seq,
+                    sender: 0,
+                    exp_seq_id: seq,
+                    error_code: code as u16,
+                };
+                sock.send_to(&nack.encode(), from).unwrap();
+                continue;
+            }
             if let Some(Event::Step { steps }) =
                 slave.handle(&buf[..n], from, Instant::now(), &mut out)
             {
@@ -569,7 +589,7 @@ fn scripted_slave(
                 slave.set_output(Y, y);
                 slave.step_done(&mut out);
             }
-            if slave.state() == State::Initializing {
+            if slave.state() == State::Initializing && !script.never_initialized {
                 y = slave.value(U).unwrap();
                 slave.set_output(Y, y);
                 slave.initialized(&mut out);
@@ -811,5 +831,53 @@ fn a_slave_that_failed_between_steps_is_reported_in_its_error_state() {
         // one state query for the refused state id, one to explain the refusal
         assert_eq!(m.counters().state_polls, 2, "{:?}", m.counters());
         assert_eq!(m.query_error().unwrap(), ErrorCode::InvalidPayload);
+    });
+}
+
+#[test]
+fn a_refusal_the_slaves_state_does_not_explain_is_reported_as_the_refusal() {
+    use dcp::pdu::type_id::STC_INITIALIZE;
+    // STC_initialize refused once with 0x1003 although the slave is CONFIGURED (as a slave
+    // with another reading of the state table might): INF_state finds the state unchanged
+    // and not an error state, so the refusal itself is the error; the next try works
+    let script = Script {
+        forge_refusal: Some((
+            STC_INITIALIZE,
+            ErrorCode::ProtocolErrorPduNotAllowedInThisState,
+        )),
+        ..Script::default()
+    };
+    with_scripted_slave(script, quick, |m| {
+        let e = m.initialize(&[0.0]).unwrap_err();
+        assert_eq!(
+            e,
+            LinkError::Refused {
+                request: "STC_initialize".into(),
+                code: ErrorCode::ProtocolErrorPduNotAllowedInThisState
+            }
+        );
+        assert_eq!(m.counters().state_polls, 1);
+        assert_eq!(m.slave_state(), State::Configured);
+        assert_eq!(m.initialize(&[0.5]).unwrap(), vec![0.5]);
+    });
+}
+
+#[test]
+fn a_slave_that_never_reaches_the_awaited_state_is_reported_in_the_state_it_stays_in() {
+    let script = Script {
+        never_initialized: true,
+        ..Script::default()
+    };
+    with_scripted_slave(script, quick, |m| {
+        let e = m.initialize(&[0.0]).unwrap_err();
+        assert_eq!(
+            e,
+            LinkError::SlaveState {
+                expected: State::Initialized,
+                actual: State::Initializing
+            }
+        );
+        // one state query after each of the 1 + retries waits for a notification
+        assert_eq!(m.counters().state_polls, 4, "{:?}", m.counters());
     });
 }

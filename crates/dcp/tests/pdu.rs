@@ -374,6 +374,16 @@ proptest! {
         prop_assert_eq!(Pdu::decode(&bytes), Ok(pdu));
     }
 
+    /// Responses (type ids 0xB0 to 0xB4) carry the sequence id they answer right after the
+    /// type id (section 3.3.7); no other PDU has one.
+    #[test]
+    fn a_response_and_only_a_response_names_the_request_it_answers(pdu in any_pdu()) {
+        let bytes = pdu.encode();
+        let response = (dcp::pdu::type_id::RSP_ACK..=dcp::pdu::type_id::RSP_LOG_ACK).contains(&bytes[0]);
+        let expected = response.then(|| u16::from_le_bytes([bytes[1], bytes[2]]));
+        prop_assert_eq!(pdu.response_seq_id(), expected);
+    }
+
     #[test]
     fn decoding_any_bytes_never_panics(input in bytes(300)) {
         match Pdu::decode(&input) {
