@@ -10,8 +10,9 @@
 //! - STC_deregister refused with 0x1003 and the slave then ALIVE means an earlier copy was
 //!   executed and its answer lost: the slave forgot this master, so it is deregistered;
 //! - NRT: STC_do_step refused with PROTOCOL_ERROR_GENERIC (this project's slaves: an input
-//!   PDU was lost) sends the inputs again and then the step; outputs that did not arrive are
-//!   asked again by resending the same STC_send_outputs.
+//!   PDU was lost or overtaken by the step) sends the same input PDU again (same data sequence
+//!   id) and then the step; outputs that did not arrive are asked again by resending the same
+//!   STC_send_outputs.
 //!
 //! Datagrams from anyone but the slave's address are dropped and counted. The master keeps
 //! its view of the slave's state and consults the slave's state table (`slave_state`) before
@@ -400,6 +401,16 @@ impl Master {
         self.counters
     }
 
+    /// The address the master receives on (the slave's answers, notifications and outputs).
+    pub fn local_addr(&self) -> Result<SocketAddrV4, LinkError> {
+        match self.sock.local_addr().map_err(io)? {
+            std::net::SocketAddr::V4(a) => Ok(a),
+            std::net::SocketAddr::V6(a) => {
+                Err(LinkError::Config(format!("bound to an IPv6 address {a}")))
+            }
+        }
+    }
+
     /// The slave's state as last seen.
     pub fn slave_state(&self) -> State {
         self.state
@@ -445,9 +456,14 @@ impl Master {
     /// NRT: one lock-step communication step of `steps` ticks with these inputs; returns the
     /// outputs at its end.
     pub fn step(&mut self, inputs: &[f64], steps: u32) -> Result<Vec<f64>, LinkError> {
+        // A refused step gets the same input PDU again, with the same data sequence id: if
+        // the first copy was only late, whichever copy comes second is stale to the slave, so
+        // it cannot pass for the next step's inputs (a new id would: the next STC_do_step,
+        // arriving before its own inputs, would run on this step's).
+        let input = self.input_pdu(inputs)?;
         let mut attempts = 0;
         loop {
-            self.send_inputs(inputs)?;
+            self.send_input_pdu(&input)?;
             let r = self.stc("STC_do_step", |seq, st| Pdu::StcDoStep {
                 pdu_seq_id: seq,
                 receiver: 0,
@@ -579,9 +595,10 @@ impl Master {
         Ok(self.last_error_code)
     }
 
-    fn send_inputs(&mut self, inputs: &[f64]) -> Result<(), LinkError> {
+    /// The input PDU for these values with the next data sequence id (None without inputs).
+    fn input_pdu(&mut self, inputs: &[f64]) -> Result<Option<Vec<u8>>, LinkError> {
         if self.input_types.is_empty() {
-            return Ok(());
+            return Ok(None);
         }
         if inputs.len() != self.input_types.len() {
             return Err(LinkError::Config(format!(
@@ -600,9 +617,22 @@ impl Master {
             payload: bytes,
         };
         self.in_seq = self.in_seq.wrapping_add(1);
-        let to = SocketAddrV4::new(*self.s.slave.ip(), self.s.slave_data_port);
-        self.send(&pdu.encode(), to)?;
-        Ok(())
+        Ok(Some(pdu.encode()))
+    }
+
+    fn send_input_pdu(&mut self, pdu: &Option<Vec<u8>>) -> Result<(), LinkError> {
+        match pdu {
+            Some(bytes) => {
+                let to = SocketAddrV4::new(*self.s.slave.ip(), self.s.slave_data_port);
+                self.send(bytes, to)
+            }
+            None => Ok(()),
+        }
+    }
+
+    fn send_inputs(&mut self, inputs: &[f64]) -> Result<(), LinkError> {
+        let pdu = self.input_pdu(inputs)?;
+        self.send_input_pdu(&pdu)
     }
 
     /// STC_send_outputs from `COMPUTED`/`INITIALIZED`, waiting for the outputs and for the

@@ -534,6 +534,16 @@ struct Script {
     forge_refusal: Option<(u8, ErrorCode)>,
     /// The application never finishes its initialisation (the slave stays INITIALIZING).
     never_initialized: bool,
+    /// A resent copy of the last request is answered as DCPLib does, with INVALID_SEQUENCE_ID
+    /// and the next expected id, instead of the first answer again.
+    dcplib_resend_answers: bool,
+    /// These bytes are sent to the master before every answer.
+    garbage_before_answers: Option<Vec<u8>>,
+    /// Data (DAT_input_output) on a socket of its own, apart from the control socket.
+    data_socket: bool,
+    /// Every input PDU of the run is handled only after the request that follows it: the
+    /// worst order the network may deliver data and control in.
+    data_behind_control: bool,
 }
 
 /// The toy slave of `spawn_slave` (y += k u dt; initial y = the initial u) on a plain socket,
@@ -543,22 +553,41 @@ struct Script {
 fn scripted_slave(
     mut script: Script,
     stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
-) -> (u16, thread::JoinHandle<Vec<u8>>) {
+) -> (ScriptedPorts, thread::JoinHandle<Vec<u8>>) {
     use dcp::pdu::type_id::DAT_INPUT_OUTPUT;
-    let sock = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
-    let port = sock.local_addr().unwrap().port();
+    let control = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    let data = script
+        .data_socket
+        .then(|| std::net::UdpSocket::bind("127.0.0.1:0").unwrap());
+    let port = control.local_addr().unwrap().port();
+    let data_port = data
+        .as_ref()
+        .map_or(port, |d| d.local_addr().unwrap().port());
     let h = thread::spawn(move || {
-        let mut slave = Slave::new(SlaveSettings::new(description(port), port), Instant::now());
+        let mut desc = description(port);
+        desc.udp.as_mut().unwrap().data_ports = vec![(data_port, data_port)];
+        // the slave's inputs arrive on the data port: that is the port it checks
+        let mut slave = Slave::new(SlaveSettings::new(desc, data_port), Instant::now());
         let mut out = dcp::slave::Outbox::default();
         let mut buf = dcp::udp::pdu_buffer();
         let mut dropped = Vec::new();
+        let mut last_request: Option<Vec<u8>> = None;
+        let mut held: Vec<(Vec<u8>, SocketAddrV4)> = Vec::new();
         let mut y = 0.0;
         let mut run_inputs = 0;
         let end = Instant::now() + Duration::from_secs(20);
         while Instant::now() < end && !stop.load(std::sync::atomic::Ordering::Relaxed) {
-            let Some((n, from)) =
-                dcp::udp::recv_within(&sock, &mut buf, Duration::from_millis(10)).unwrap()
-            else {
+            // data first: the master sends the inputs before the step that needs them, but on
+            // two sockets nothing keeps that order; taking the data first keeps it here
+            let wait = Duration::from_millis(5);
+            let mut got = match &data {
+                Some(d) => dcp::udp::recv_within(d, &mut buf, Duration::ZERO).unwrap(),
+                None => None,
+            };
+            if got.is_none() {
+                got = dcp::udp::recv_within(&control, &mut buf, wait).unwrap();
+            }
+            let Some((n, from)) = got else {
                 slave.poll(Instant::now(), &mut out);
                 continue;
             };
@@ -566,9 +595,17 @@ fn scripted_slave(
                 continue;
             }
             let ty = buf[0];
+            let request = ty < 0xB0 && n >= 3;
+            if script.data_behind_control
+                && ty == DAT_INPUT_OUTPUT
+                && slave.state() == State::Running
+            {
+                held.push((buf[..n].to_vec(), from));
+                continue;
+            }
             if let Some((t, code)) = script.forge_refusal
                 && t == ty
-                && n >= 3
+                && request
             {
                 script.forge_refusal = None;
                 let seq = u16::from_le_bytes([buf[1], buf[2]]);
@@ -578,8 +615,26 @@ fn scripted_slave(
                     exp_seq_id: seq,
                     error_code: code as u16,
                 };
-                sock.send_to(&nack.encode(), from).unwrap();
+                control.send_to(&nack.encode(), from).unwrap();
                 continue;
+            }
+            if script.dcplib_resend_answers && request && last_request.as_deref() == Some(&buf[..n])
+            {
+                let seq = u16::from_le_bytes([buf[1], buf[2]]);
+                let nack = dcp::Pdu::RspNack {
+                    resp_seq_id: seq,
+                    sender: 0,
+                    exp_seq_id: seq.wrapping_add(1),
+                    error_code: ErrorCode::InvalidSequenceId as u16,
+                };
+                control.send_to(&nack.encode(), from).unwrap();
+                continue;
+            }
+            if request {
+                last_request = Some(buf[..n].to_vec());
+                if let Some(g) = &script.garbage_before_answers {
+                    control.send_to(g, from).unwrap();
+                }
             }
             if let Some(Event::Step { steps }) =
                 slave.handle(&buf[..n], from, Instant::now(), &mut out)
@@ -588,6 +643,11 @@ fn scripted_slave(
                 y += slave.value(K).unwrap() * slave.value(U).unwrap() * dt;
                 slave.set_output(Y, y);
                 slave.step_done(&mut out);
+            }
+            if request {
+                for (d, f) in held.drain(..) {
+                    slave.handle(&d, f, Instant::now(), &mut out);
+                }
             }
             if slave.state() == State::Initializing && !script.never_initialized {
                 y = slave.value(U).unwrap();
@@ -606,13 +666,38 @@ fn scripted_slave(
             }
             for (to, d) in out.datagrams.drain(..) {
                 if !script.lose_out.as_mut().is_some_and(|f| f(&d)) {
+                    let sock = match &data {
+                        Some(ds) if d[0] == DAT_INPUT_OUTPUT => ds,
+                        _ => &control,
+                    };
                     sock.send_to(&d, to).unwrap();
                 }
             }
         }
         dropped
     });
-    (port, h)
+    (
+        ScriptedPorts {
+            control: port,
+            data: data_port,
+        },
+        h,
+    )
+}
+
+/// The ports of a scripted slave (equal unless `Script::data_socket`).
+#[derive(Clone, Copy)]
+struct ScriptedPorts {
+    control: u16,
+    data: u16,
+}
+
+/// Master settings for a scripted slave: `s` for its control port, with its data port.
+fn for_ports(s: impl FnOnce(u16) -> MasterSettings, p: ScriptedPorts) -> MasterSettings {
+    MasterSettings {
+        slave_data_port: p.data,
+        ..s(p.control)
+    }
 }
 
 /// Runs `scripted_slave(script)` under `f(master)` (connected with `s`), then stops it.
@@ -622,8 +707,13 @@ fn with_scripted_slave<T>(
     f: impl FnOnce(&mut Master) -> T,
 ) -> (T, Vec<u8>) {
     let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let (port, slave) = scripted_slave(script, stop.clone());
-    let mut m = Master::connect(s(port), &description(port), &binding(1.0)).unwrap();
+    let (ports, slave) = scripted_slave(script, stop.clone());
+    let mut m = Master::connect(
+        for_ports(s, ports),
+        &description(ports.control),
+        &binding(1.0),
+    )
+    .unwrap();
     let r = f(&mut m);
     drop(m);
     stop.store(true, std::sync::atomic::Ordering::Relaxed);
@@ -777,12 +867,12 @@ fn a_lost_notification_after_the_outputs_is_asked_for() {
 #[test]
 fn a_step_without_outputs_needs_only_the_state() {
     let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let (port, slave) = scripted_slave(Script::default(), stop.clone());
+    let (ports, slave) = scripted_slave(Script::default(), stop.clone());
     let mut b = binding(1.0);
     b.outputs.clear();
-    let mut s = quick(port);
+    let mut s = quick(ports.control);
     s.reply_timeout = Duration::from_secs(2);
-    let mut m = Master::connect(s, &description(port), &b).unwrap();
+    let mut m = Master::connect(s, &description(ports.control), &b).unwrap();
     let t0 = Instant::now();
     assert_eq!(m.initialize(&[0.0]).unwrap(), Vec::<f64>::new());
     m.run(0).unwrap();
@@ -879,5 +969,105 @@ fn a_slave_that_never_reaches_the_awaited_state_is_reported_in_the_state_it_stay
         );
         // one state query after each of the 1 + retries waits for a notification
         assert_eq!(m.counters().state_polls, 4, "{:?}", m.counters());
+    });
+}
+
+#[test]
+fn a_resent_request_answered_as_dcplib_does_counts_as_done() {
+    use dcp::pdu::type_id::STC_PREPARE;
+    // the answer to STC_prepare (and its notifications) lost; the resent copy gets
+    // INVALID_SEQUENCE_ID with our id + 1 as the expected one: executed, so done
+    let script = Script {
+        drop_first_answer_to: &[STC_PREPARE],
+        dcplib_resend_answers: true,
+        ..Script::default()
+    };
+    let ((), dropped) = with_scripted_slave(script, quick, |m| {
+        assert_eq!(m.slave_state(), State::Configured);
+        let c = m.counters();
+        assert_eq!(c.resends, 1, "{c:?}");
+        assert!(c.state_polls >= 1, "PREPARED asked for: {c:?}");
+        m.initialize(&[0.0]).unwrap();
+        m.run(0).unwrap();
+        assert_eq!(run_steps(m, 2).unwrap(), expected(2, 1.0));
+    });
+    assert_eq!(dropped, vec![STC_PREPARE]);
+}
+
+#[test]
+fn data_on_a_port_of_its_own_is_the_slaves_and_garbage_from_it_is_counted() {
+    // control and data on two ports of the slave; before each answer an undecodable datagram
+    let script = Script {
+        data_socket: true,
+        garbage_before_answers: Some(vec![0xEE, 0x01, 0x02]),
+        ..Script::default()
+    };
+    with_scripted_slave(script, quick, |m| {
+        let before = m.counters().malformed;
+        assert!(before > 5, "one per answer of the configuration: {before}");
+        m.initialize(&[0.0]).unwrap();
+        m.run(0).unwrap();
+        assert_eq!(run_steps(m, 3).unwrap(), expected(3, 1.0));
+        let c = m.counters();
+        // initialize: 2 requests; run: 2; each step: 2, and 1 more per refused STC_do_step
+        // (on two sockets a step may overtake its inputs: refused, then sent again)
+        assert_eq!(c.malformed, before + 4 + 3 * 2 + c.input_resends, "{c:?}");
+        assert_eq!((c.foreign, c.resends), (0, 0), "{c:?}");
+    });
+}
+
+#[test]
+fn inputs_overtaken_by_their_step_are_never_taken_for_the_next_steps() {
+    // every input PDU arrives after the STC_do_step behind it: each step is refused once, and
+    // the inputs and the step are sent again. The copy of the inputs (late too, after the step
+    // ran on the first) has the first's data sequence id, so the slave drops it as stale; with
+    // a new id it would pass for the next step's inputs, which would then run on these.
+    let script = Script {
+        data_behind_control: true,
+        ..Script::default()
+    };
+    with_scripted_slave(script, quick, |m| {
+        m.initialize(&[0.0]).unwrap();
+        m.run(0).unwrap();
+        assert_eq!(run_steps(m, 5).unwrap(), expected(5, 1.0));
+        assert_eq!(m.counters().input_resends, 5, "{:?}", m.counters());
+    });
+}
+
+#[test]
+fn the_master_drops_and_counts_what_others_send_it() {
+    use dcp::Pdu;
+    with_scripted_slave(Script::default(), quick, |m| {
+        m.initialize(&[0.0]).unwrap();
+        m.run(0).unwrap();
+        // another socket on the same host sends the master a stop notification, an answer to
+        // its next request and outputs
+        let spoof = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+        let to = m.local_addr().unwrap();
+        for seq in 0..10u16 {
+            let forged: [Pdu; 3] = [
+                Pdu::NtfStateChanged {
+                    sender: 0,
+                    state_id: State::ErrorResolved as u8,
+                },
+                Pdu::RspNack {
+                    resp_seq_id: seq,
+                    sender: 0,
+                    exp_seq_id: seq,
+                    error_code: ErrorCode::InvalidPayload as u16,
+                },
+                Pdu::DatInputOutput {
+                    pdu_seq_id: 100 + seq,
+                    data_id: 1,
+                    payload: 1e6f64.to_le_bytes().to_vec(),
+                },
+            ];
+            for p in forged {
+                spoof.send_to(&p.encode(), to).unwrap();
+            }
+        }
+        assert_eq!(run_steps(m, 3).unwrap(), expected(3, 1.0));
+        assert_eq!(m.slave_state(), State::Running);
+        assert_eq!(m.counters().foreign, 30, "{:?}", m.counters());
     });
 }
