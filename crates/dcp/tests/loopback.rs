@@ -396,10 +396,22 @@ fn the_authenticated_mode_runs_and_drops_forged_and_replayed_datagrams() {
         state_id: State::Running as u8,
     };
     attacker.send_to(&plain.encode(), to).unwrap();
+    // and a plain NTF to the master: from a socket of its own, so foreign before any seal
+    // is checked
+    let plain_ntf = dcp::Pdu::NtfStateChanged {
+        sender: 0,
+        state_id: State::ErrorResolved as u8,
+    };
+    attacker
+        .send_to(&plain_ntf.encode(), m.local_addr().unwrap())
+        .unwrap();
     for k in 1..=5 {
         assert_eq!(m.step(&[k as f64], 2).unwrap(), vec![k as f64]);
     }
     assert_eq!(m.slave_state(), State::Running);
+    assert_eq!(m.counters().foreign, 1);
+    // the slave's duplicated datagrams are replays to the master's authenticator too
+    assert!(m.auth_counters().replayed > 0, "{:?}", m.auth_counters());
     m.stop().unwrap();
     m.deregister().unwrap();
     drop(m);
@@ -544,6 +556,8 @@ struct Script {
     /// Every input PDU of the run is handled only after the request that follows it: the
     /// worst order the network may deliver data and control in.
     data_behind_control: bool,
+    /// Sent datagrams sent twice (given the bytes).
+    duplicate_out: Option<Filter>,
 }
 
 /// The toy slave of `spawn_slave` (y += k u dt; initial y = the initial u) on a plain socket,
@@ -671,6 +685,9 @@ fn scripted_slave(
                         _ => &control,
                     };
                     sock.send_to(&d, to).unwrap();
+                    if script.duplicate_out.as_mut().is_some_and(|f| f(&d)) {
+                        sock.send_to(&d, to).unwrap();
+                    }
                 }
             }
         }
@@ -1069,5 +1086,23 @@ fn the_master_drops_and_counts_what_others_send_it() {
         assert_eq!(run_steps(m, 3).unwrap(), expected(3, 1.0));
         assert_eq!(m.slave_state(), State::Running);
         assert_eq!(m.counters().foreign, 30, "{:?}", m.counters());
+    });
+}
+
+#[test]
+fn duplicated_outputs_are_dropped_and_counted() {
+    use dcp::pdu::type_id::DAT_INPUT_OUTPUT;
+    let script = Script {
+        duplicate_out: Some(pick(DAT_INPUT_OUTPUT, 1, true)),
+        ..Script::default()
+    };
+    with_scripted_slave(script, quick, |m| {
+        m.initialize(&[0.0]).unwrap();
+        m.run(0).unwrap();
+        assert_eq!(run_steps(m, 4).unwrap(), expected(4, 1.0));
+        // the initial outputs and those of the first three steps were read before their
+        // copies; the last copy may still be in flight
+        let stale = m.counters().stale_outputs;
+        assert!((4..=5).contains(&stale), "{:?}", m.counters());
     });
 }
