@@ -48,6 +48,7 @@ fn robust_writes_the_report_the_table_and_the_box_plots() {
     }
     let table = std::fs::read_to_string(out.join("robust.csv")).unwrap();
     assert_eq!(table.lines().count(), 1 + 2 * 4 * 4);
+    report_agrees_with_the_table(&report, &table, 4);
     for svg in ["robust-1.svg", "robust-2.svg"] {
         let text = std::fs::read_to_string(out.join(svg)).unwrap();
         assert!(
@@ -88,4 +89,161 @@ fn sizes_that_cannot_give_a_statistic_are_refused() {
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("--jobs 0: between 1 and 256"), "{err}");
+}
+
+/// One held-out scenario of one method: settling, RMS w, TV, and whether it settled.
+type Row = ([f64; 3], bool);
+
+/// Type-7 quantile of a sorted sample (written out here, apart from the study's own).
+fn quantile7(sorted: &[f64], q: f64) -> f64 {
+    let pos = q * (sorted.len() - 1) as f64;
+    let i = pos.floor() as usize;
+    let frac = pos - i as f64;
+    match sorted.get(i + 1) {
+        Some(&b) if frac > 0.0 => sorted[i] + frac * (b - sorted[i]),
+        _ => sorted[i],
+    }
+}
+
+fn sorted(mut v: Vec<f64>) -> Vec<f64> {
+    v.sort_by(f64::total_cmp);
+    v
+}
+
+/// Each figure as the report prints it: settling to the ms, deflection to 4 digits, torque
+/// variation to 0.1 N m/s; `signed` for differences.
+fn printed(k: usize, x: f64, signed: bool) -> String {
+    match (k, signed) {
+        (0, false) => format!("{x:.3}"),
+        (0, true) => format!("{x:+.3}"),
+        (1, false) => format!("{x:.3e}"),
+        (1, true) => format!("{x:+.3e}"),
+        (_, false) => format!("{x:.1}"),
+        (_, true) => format!("{x:+.1}"),
+    }
+}
+
+/// The report's summary rows, comparison points and verdicts, recomputed from the
+/// per-scenario table: settled counts, median [IQR] worst of every figure, the median of the
+/// paired differences, each verdict's agreement with its printed interval, and each ordering
+/// line's agreement with its two verdicts.
+fn report_agrees_with_the_table(report: &str, table: &str, n: usize) {
+    let methods = ["SMC", "NTSMC", "FNTSMC", "IFNTSMC"];
+    // (regime, method) -> rows by scenario: [settling, rms_w, tv], settled
+    let mut rows: std::collections::BTreeMap<(String, String), Vec<Row>> = Default::default();
+    for line in table.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        assert_eq!(f.len(), 8, "{line}");
+        let x = |i: usize| f[i].parse::<f64>().unwrap();
+        let r = rows
+            .entry((f[0].to_string(), f[1].to_string()))
+            .or_default();
+        assert_eq!(
+            f[2].parse::<usize>().unwrap(),
+            r.len(),
+            "scenarios in order: {line}"
+        );
+        assert!(f[7] == "0" || f[7] == "1", "{line}");
+        r.push(([x(3), x(4), x(5)], f[7] == "1"));
+    }
+    let sections: Vec<&str> = report.split("## Torque limit ").skip(1).collect();
+    let regimes: Vec<String> = rows
+        .keys()
+        .map(|k| k.0.clone())
+        .collect::<std::collections::BTreeSet<_>>()
+        .into_iter()
+        .collect();
+    assert_eq!(sections.len(), regimes.len());
+    for section in sections {
+        // the section's regime: its torque limit, as the table writes it
+        let limit = section.split(' ').next().unwrap();
+        let regime = regimes
+            .iter()
+            .find(|r| *r == limit)
+            .unwrap_or_else(|| panic!("regime {limit}"));
+        let get = |m: &str| &rows[&(regime.clone(), m.to_string())];
+        for m in methods {
+            let r = get(m);
+            assert_eq!(r.len(), n);
+            let settled = r.iter().filter(|x| x.1).count();
+            let cells: Vec<String> = (0..3)
+                .map(|k| {
+                    let v = sorted(r.iter().map(|x| x.0[k]).collect());
+                    format!(
+                        "{} [{}, {}] {}",
+                        printed(k, quantile7(&v, 0.5), false),
+                        printed(k, quantile7(&v, 0.25), false),
+                        printed(k, quantile7(&v, 0.75), false),
+                        printed(k, v[v.len() - 1], false)
+                    )
+                })
+                .collect();
+            let row = format!(
+                "| {m} | {settled} / {n} | {} | {} | {} |",
+                cells[0], cells[1], cells[2]
+            );
+            assert!(section.contains(&row), "no {row:?} in\n{section}");
+        }
+        let mut verdicts = std::collections::HashMap::new();
+        for (x, y) in [
+            ("IFNTSMC", "FNTSMC"),
+            ("FNTSMC", "SMC"),
+            ("IFNTSMC", "SMC"),
+            ("FNTSMC", "NTSMC"),
+        ] {
+            let head = format!("| {x} - {y} | ");
+            let line = section
+                .lines()
+                .find(|l| l.starts_with(&head))
+                .unwrap_or_else(|| panic!("{head}"));
+            let cells: Vec<&str> = line.trim_end_matches(" |").split(" | ").skip(1).collect();
+            assert_eq!(cells.len(), 3, "{line}");
+            for (k, cell) in cells.iter().enumerate() {
+                let d = sorted(
+                    get(x)
+                        .iter()
+                        .zip(get(y))
+                        .map(|(a, b)| a.0[k] - b.0[k])
+                        .collect(),
+                );
+                let point = printed(k, quantile7(&d, 0.5), true);
+                assert!(
+                    cell.starts_with(&format!("{point} [")),
+                    "{cell} (median {point})"
+                );
+                let inner = &cell[cell.find('[').unwrap() + 1..cell.find(']').unwrap()];
+                let (lo, hi) = inner.split_once(", ").unwrap();
+                let (lo, hi): (f64, f64) = (lo.parse().unwrap(), hi.parse().unwrap());
+                assert!(lo <= hi, "{cell}");
+                let verdict = cell.rsplit(' ').next().unwrap();
+                match verdict {
+                    "better" => assert!(hi <= 0.0, "{cell}"),
+                    "worse" => assert!(lo >= 0.0, "{cell}"),
+                    "undecided" => assert!(lo <= 0.0 && hi >= 0.0, "{cell}"),
+                    v => panic!("verdict {v} in {cell}"),
+                }
+                verdicts.insert((x, y, k), verdict.to_string());
+            }
+        }
+        let ordering: Vec<&str> = section.lines().filter(|l| l.starts_with("- ")).collect();
+        assert_eq!(ordering.len(), 3);
+        for (k, line) in ordering.iter().enumerate() {
+            let (a, b) = (
+                &verdicts[&("IFNTSMC", "FNTSMC", k)],
+                &verdicts[&("FNTSMC", "SMC", k)],
+            );
+            let expect = if a == "better" && b == "better" {
+                "holds"
+            } else if a == "worse" || b == "worse" {
+                "does NOT hold"
+            } else {
+                "undecided"
+            };
+            assert!(
+                line.contains(&format!(": {expect}"))
+                    && line.contains(&format!("(IFNTSMC vs FNTSMC {a}, FNTSMC vs SMC {b})")),
+                "{line}: {a}, {b}"
+            );
+        }
+    }
 }
