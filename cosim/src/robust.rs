@@ -196,8 +196,8 @@ const FIGURES: [(&str, &str); 3] = [
 ];
 
 /// A figure's value as the report prints it (settling in ms resolution, deflection in 4
-/// significant digits, torque variation to 0.1 N m/s).
-fn fmt(k: usize, x: f64, signed: bool) -> String {
+/// significant digits, torque variation to 0.1 N m/s); `k` indexes settling, RMS w, TV.
+pub fn fmt(k: usize, x: f64, signed: bool) -> String {
     match (k, signed) {
         (0, false) => format!("{x:.3}"),
         (0, true) => format!("{x:+.3}"),

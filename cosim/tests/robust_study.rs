@@ -3,6 +3,7 @@
 //! the per-scenario table has a row per regime, method and held-out scenario; the box plots are
 //! drawn; and bad sizes are refused naming the option.
 
+use flexarm_cosim::robust::fmt;
 use std::path::PathBuf;
 use std::process::Command;
 
@@ -110,19 +111,6 @@ fn sorted(mut v: Vec<f64>) -> Vec<f64> {
     v
 }
 
-/// Each figure as the report prints it: settling to the ms, deflection to 4 digits, torque
-/// variation to 0.1 N m/s; `signed` for differences.
-fn printed(k: usize, x: f64, signed: bool) -> String {
-    match (k, signed) {
-        (0, false) => format!("{x:.3}"),
-        (0, true) => format!("{x:+.3}"),
-        (1, false) => format!("{x:.3e}"),
-        (1, true) => format!("{x:+.3e}"),
-        (_, false) => format!("{x:.1}"),
-        (_, true) => format!("{x:+.1}"),
-    }
-}
-
 /// The report's summary rows, comparison points and verdicts, recomputed from the
 /// per-scenario table: settled counts, median [IQR] worst of every figure, the median of the
 /// paired differences, each verdict's agreement with its printed interval, and each ordering
@@ -171,10 +159,10 @@ fn report_agrees_with_the_table(report: &str, table: &str, n: usize) {
                     let v = sorted(r.iter().map(|x| x.0[k]).collect());
                     format!(
                         "{} [{}, {}] {}",
-                        printed(k, quantile7(&v, 0.5), false),
-                        printed(k, quantile7(&v, 0.25), false),
-                        printed(k, quantile7(&v, 0.75), false),
-                        printed(k, v[v.len() - 1], false)
+                        fmt(k, quantile7(&v, 0.5), false),
+                        fmt(k, quantile7(&v, 0.25), false),
+                        fmt(k, quantile7(&v, 0.75), false),
+                        fmt(k, v[v.len() - 1], false)
                     )
                 })
                 .collect();
@@ -206,7 +194,7 @@ fn report_agrees_with_the_table(report: &str, table: &str, n: usize) {
                         .map(|(a, b)| a.0[k] - b.0[k])
                         .collect(),
                 );
-                let point = printed(k, quantile7(&d, 0.5), true);
+                let point = fmt(k, quantile7(&d, 0.5), true);
                 assert!(
                     cell.starts_with(&format!("{point} [")),
                     "{cell} (median {point})"

@@ -994,7 +994,11 @@ mod tests {
     const MASTER: SocketAddrV4 = SocketAddrV4::new(std::net::Ipv4Addr::LOCALHOST, 5000);
 
     fn registered(now: Instant, mode: OpMode) -> (Slave, Outbox) {
-        let mut s = Slave::new(SlaveSettings::new(desc(), 9), now);
+        registered_with(desc(), now, mode)
+    }
+
+    fn registered_with(d: SlaveDescription, now: Instant, mode: OpMode) -> (Slave, Outbox) {
+        let mut s = Slave::new(SlaveSettings::new(d, 9), now);
         let mut out = Outbox::default();
         let reg = Pdu::StcRegister {
             pdu_seq_id: 0,
@@ -1342,19 +1346,7 @@ mod tests {
     impl Session {
         fn new(mode: OpMode) -> Self {
             let t = Instant::now();
-            let mut s = Slave::new(SlaveSettings::new(desc_io(), 9), t);
-            let mut out = Outbox::default();
-            let reg = Pdu::StcRegister {
-                pdu_seq_id: 0,
-                receiver: 0,
-                state_id: 0,
-                slave_uuid: *b"unit-test-slave!",
-                op_mode: mode as u8,
-                major_version: 1,
-                minor_version: 0,
-            };
-            s.handle(&reg.encode(), MASTER, t, &mut out);
-            assert_eq!(s.state(), State::Configuration);
+            let (s, out) = registered_with(desc_io(), t, mode);
             Session { s, out, seq: 1, t }
         }
 
