@@ -463,7 +463,7 @@ impl Master {
         let input = self.input_pdu(inputs)?;
         let mut attempts = 0;
         loop {
-            self.send_input_pdu(&input)?;
+            self.send_input_pdu(input.as_deref())?;
             let r = self.stc("STC_do_step", |seq, st| Pdu::StcDoStep {
                 pdu_seq_id: seq,
                 receiver: 0,
@@ -620,7 +620,7 @@ impl Master {
         Ok(Some(pdu.encode()))
     }
 
-    fn send_input_pdu(&mut self, pdu: &Option<Vec<u8>>) -> Result<(), LinkError> {
+    fn send_input_pdu(&mut self, pdu: Option<&[u8]>) -> Result<(), LinkError> {
         match pdu {
             Some(bytes) => {
                 let to = SocketAddrV4::new(*self.s.slave.ip(), self.s.slave_data_port);
@@ -632,7 +632,7 @@ impl Master {
 
     fn send_inputs(&mut self, inputs: &[f64]) -> Result<(), LinkError> {
         let pdu = self.input_pdu(inputs)?;
-        self.send_input_pdu(&pdu)
+        self.send_input_pdu(pdu.as_deref())
     }
 
     /// STC_send_outputs from `COMPUTED`/`INITIALIZED`, waiting for the outputs and for the
