@@ -1678,6 +1678,39 @@ mod tests {
     }
 
     #[test]
+    fn a_poll_after_a_long_stall_serves_at_most_a_million_ticks_at_once() {
+        let mut r = Session::new(OpMode::Srt);
+        r.configure();
+        for _ in 0..2 {
+            r.ack(|q, st| Pdu::StcRun {
+                pdu_seq_id: q,
+                receiver: 0,
+                state_id: st,
+                time: 0,
+            });
+        }
+        // the application stalled for 2000 s (2 million ticks of 1 ms) while the master kept
+        // sending: the catch-up loop is bounded, the rest of the ticks wait for the next poll
+        let late = r.t + Duration::from_secs(2000);
+        let data = Pdu::DatInputOutput {
+            pdu_seq_id: 0,
+            data_id: 3,
+            payload: 1.0f64.to_le_bytes().to_vec(),
+        };
+        r.s.handle(&data.encode(), MASTER, late, &mut r.out);
+        assert_eq!(
+            r.s.poll(late, &mut r.out),
+            Some(Event::Step { steps: 1_000_000 })
+        );
+        assert_eq!(r.s.counters().missed_ticks, 999_999);
+        assert_eq!(
+            r.s.next_deadline(),
+            r.t + Duration::from_millis(1_000_001),
+            "the next tick is the first not served"
+        );
+    }
+
+    #[test]
     fn once_stopped_an_srt_slave_is_due_only_at_its_watchdog() {
         let mut r = Session::new(OpMode::Srt);
         r.configure();
