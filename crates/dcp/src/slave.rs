@@ -1587,6 +1587,20 @@ mod tests {
             }
         ));
         assert_eq!(count(&s), (1, 0, 0, 6), "an answered request is no refusal");
+        // the same sequence id again with other bytes is no copy of the last request: not
+        // its answer again, but INVALID_SEQUENCE_ID
+        out.datagrams.clear();
+        let other_request = Pdu::InfError {
+            pdu_seq_id: 44,
+            receiver: 0,
+        };
+        s.handle(&other_request.encode(), MASTER, t0, &mut out);
+        assert_eq!(out.datagrams.len(), 1);
+        assert_eq!(
+            Pdu::decode(&out.datagrams[0].1).unwrap(),
+            nack(44, 45, ErrorCode::InvalidSequenceId)
+        );
+        assert_eq!(count(&s), (1, 0, 0, 7));
     }
 
     #[test]
