@@ -20,9 +20,11 @@ if ! cargo mutants --version 2>/dev/null | grep -q "$VERSION"; then
 fi
 files=("$@")
 if [ ${#files[@]} -eq 0 ]; then
-  files=(src/control/surface.rs src/control/law.rs src/control/fuzzy.rs src/arm/dynamics.rs
-         src/arm/simulator.rs src/arm/validity.rs crates/fmi2-slave/src/state_machine.rs
-         crates/fmi2-slave/src/instance.rs cosim/src/master.rs cosim/src/recording.rs)
+  files=(src/control/surface.rs src/control/law.rs src/control/fuzzy.rs src/control/tuning.rs
+         src/arm/dynamics.rs src/arm/simulator.rs src/arm/validity.rs
+         crates/fmi2-slave/src/state_machine.rs crates/fmi2-slave/src/instance.rs
+         cosim/src/master.rs cosim/src/recording.rs crates/dcp/src/master.rs
+         crates/dcp/src/slave.rs)
 fi
 for f in "${files[@]}"; do
   case "$f" in
@@ -44,6 +46,11 @@ for f in "${files[@]}"; do
   args=(--package "${pkgs[1]}")
   for p in "${pkgs[@]}"; do [ "$p" = -p ] || args+=(--test-package "$p"); done
   case "$f" in
+    cosim/src/robust.rs)
+      # the robustness study runs in process (no packed FMUs): a copy of the tree will do
+      cargo mutants --file "$f" "${args[@]}" --output "$out" --timeout-multiplier 3 --jobs 1 \
+        -- --lib --test robust_study || true
+      ;;
     cosim/*)
       # The master's tests run the packed FMUs and systems (target/fmu, target/ssp), which a
       # copy of the tree would lack: mutate in place in a scratch worktree of HEAD that gets
