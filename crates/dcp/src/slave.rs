@@ -1604,6 +1604,66 @@ mod tests {
     }
 
     #[test]
+    fn requests_the_slave_cannot_carry_out_are_refused_with_their_codes() {
+        let mut r = Session::new(OpMode::Nrt);
+        let refused = |r: &mut Session, p: &dyn Fn(u16, u8) -> Pdu, code: ErrorCode| {
+            let seq = r.seq;
+            assert_eq!(r.req(p), nack(seq, seq + 1, code), "request {seq}");
+        };
+        // an input fed from another type than its own, although that type is supported
+        refused(
+            &mut r,
+            &|q, _| Pdu::CfgInput {
+                pdu_seq_id: q,
+                receiver: 0,
+                data_id: 3,
+                pos: 0,
+                target_vr: 1,
+                source_data_type: DataType::Int32 as u8,
+            },
+            ErrorCode::InvalidSourceDataType,
+        );
+        // an input configured as an output
+        refused(
+            &mut r,
+            &|q, _| Pdu::CfgOutput {
+                pdu_seq_id: q,
+                receiver: 0,
+                data_id: 1,
+                pos: 0,
+                source_vr: 1,
+            },
+            ErrorCode::InvalidValueReference,
+        );
+        // an operating mode the slave does not offer (NRT only), and HRT even where offered
+        for (modes, asked) in [
+            (vec![OpMode::Nrt], OpMode::Srt),
+            (vec![OpMode::Nrt, OpMode::Hrt], OpMode::Hrt),
+        ] {
+            let mut d = desc();
+            d.op_modes = modes;
+            let mut s = Slave::new(SlaveSettings::new(d, 9), Instant::now());
+            let mut out = Outbox::default();
+            let reg = Pdu::StcRegister {
+                pdu_seq_id: 0,
+                receiver: 0,
+                state_id: 0,
+                slave_uuid: *b"unit-test-slave!",
+                op_mode: asked as u8,
+                major_version: 1,
+                minor_version: 0,
+            };
+            s.handle(&reg.encode(), MASTER, Instant::now(), &mut out);
+            assert_eq!(
+                Pdu::decode(&out.datagrams[0].1).unwrap(),
+                nack(0, 0, ErrorCode::InvalidOpMode),
+                "{asked:?}"
+            );
+            assert_eq!(s.master(), None);
+        }
+    }
+
+    #[test]
     fn input_data_is_taken_when_new_configured_and_well_formed_and_counted_otherwise() {
         let mut r = Session::new(OpMode::Nrt);
         let count = |r: &Session| {
