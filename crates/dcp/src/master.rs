@@ -876,7 +876,7 @@ impl Master {
     }
 
     /// Receives at most one datagram within `wait`; notifications and data are taken in
-    /// here, responses are returned to the caller.
+    /// here, responses (RSP_*) are returned to the caller, anything else is dropped.
     fn receive_one(&mut self, wait: Duration) -> Result<Option<Pdu>, LinkError> {
         let Some((n, from)) = recv_within(&self.sock, &mut self.buf, wait).map_err(io)? else {
             return Ok(None);
@@ -928,8 +928,9 @@ impl Master {
                 }
                 Ok(None)
             }
-            Pdu::DatInputOutput { .. } | Pdu::NtfLog { .. } => Ok(None),
-            _ => Ok(Some(pdu)),
+            // anything else but a response (the slave's logs, data of another id) is not for
+            // the caller either
+            _ => Ok(pdu.response_seq_id().is_some().then_some(pdu)),
         }
     }
 }

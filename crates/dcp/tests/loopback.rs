@@ -549,8 +549,8 @@ struct Script {
     /// A resent copy of the last request is answered as DCPLib does, with INVALID_SEQUENCE_ID
     /// and the next expected id, instead of the first answer again.
     dcplib_resend_answers: bool,
-    /// These bytes are sent to the master before every answer.
-    garbage_before_answers: Option<Vec<u8>>,
+    /// These datagrams are sent to the master before every answer.
+    garbage_before_answers: Vec<Vec<u8>>,
     /// Data (DAT_input_output) on a socket of its own, apart from the control socket.
     data_socket: bool,
     /// Every input PDU of the run is handled only after the request that follows it: the
@@ -646,7 +646,7 @@ fn scripted_slave(
             }
             if request {
                 last_request = Some(buf[..n].to_vec());
-                if let Some(g) = &script.garbage_before_answers {
+                for g in &script.garbage_before_answers {
                     control.send_to(g, from).unwrap();
                 }
             }
@@ -1014,21 +1014,31 @@ fn a_resent_request_answered_as_dcplib_does_counts_as_done() {
 #[test]
 fn data_on_a_port_of_its_own_is_the_slaves_and_garbage_from_it_is_counted() {
     // control and data on two ports of the slave; before each answer an undecodable datagram
+    // and an output PDU whose payload is 4 bytes short (its sequence id newer than any real one)
+    let short_output = dcp::Pdu::DatInputOutput {
+        pdu_seq_id: 30_000,
+        data_id: dcp::master::OUTPUT_DATA_ID,
+        payload: vec![0; 4],
+    };
     let script = Script {
         data_socket: true,
-        garbage_before_answers: Some(vec![0xEE, 0x01, 0x02]),
+        garbage_before_answers: vec![vec![0xEE, 0x01, 0x02], short_output.encode()],
         ..Script::default()
     };
     with_scripted_slave(script, quick, |m| {
         let before = m.counters().malformed;
-        assert!(before > 5, "one per answer of the configuration: {before}");
+        assert!(before > 10, "two per answer of the configuration: {before}");
         m.initialize(&[0.0]).unwrap();
         m.run(0).unwrap();
         assert_eq!(run_steps(m, 3).unwrap(), expected(3, 1.0));
         let c = m.counters();
         // initialize: 2 requests; run: 2; each step: 2, and 1 more per refused STC_do_step
-        // (on two sockets a step may overtake its inputs: refused, then sent again)
-        assert_eq!(c.malformed, before + 4 + 3 * 2 + c.input_resends, "{c:?}");
+        // (on two sockets a step may overtake its inputs: refused, then sent again); 2 each
+        assert_eq!(
+            c.malformed,
+            before + 2 * (4 + 3 * 2 + c.input_resends),
+            "{c:?}"
+        );
         assert_eq!((c.foreign, c.resends), (0, 0), "{c:?}");
     });
 }
