@@ -96,24 +96,36 @@ fn evaluate(c: &Controller, plant_base: &ArmParams, s: &Scenario) -> Outcome {
     }
 }
 
+/// The tuning's cost on a training set: the mean J of `c` over the scenarios, each on the
+/// design model with its tip mass (a failed run is J = infinity).
+pub fn mean_cost(c: &Controller, design: &ArmParams, train: &[Scenario], jobs: usize) -> f64 {
+    let js = crate::parallel::par_map(train, jobs, |s| evaluate(c, design, s).cost);
+    js.iter().sum::<f64>() / js.len() as f64
+}
+
+/// The largest e_dot of `c` over the training runs (for G_max); the first failed run's error.
+pub fn max_e_dot(
+    c: &Controller,
+    design: &ArmParams,
+    train: &[Scenario],
+    jobs: usize,
+) -> Result<f64, String> {
+    let runs = crate::parallel::par_map(train, jobs, |s| {
+        let plant = s.plant(design)?;
+        run(c, &plant, s).map(|t| e_dot_max(&t))
+    });
+    runs.into_iter()
+        .try_fold(0.0f64, |m, r| r.map(|x| m.max(x)))
+}
+
 /// Tunes every method for `regime` on the training scenarios (2-mode design model with each
 /// scenario's tip mass; mean J).
 pub fn tune_regime(regime: &Regime, train: &[Scenario], jobs: usize) -> Result<Tuned> {
     let mut base = ControllerParams::paper_two_mode();
     base.torque_limit = [regime.torque_limit; 2];
     let design = base.nominal.clone();
-    let cost = |c: &Controller| {
-        let js = crate::parallel::par_map(train, jobs, |s| evaluate(c, &design, s).cost);
-        js.iter().sum::<f64>() / js.len() as f64
-    };
-    let e_dot = |c: &Controller| -> Result<f64, String> {
-        let runs = crate::parallel::par_map(train, jobs, |s| {
-            let plant = s.plant(&design)?;
-            run(c, &plant, s).map(|t| e_dot_max(&t))
-        });
-        runs.into_iter()
-            .try_fold(0.0f64, |m, r| r.map(|x| m.max(x)))
-    };
+    let cost = |c: &Controller| mean_cost(c, &design, train, jobs);
+    let e_dot = |c: &Controller| max_e_dot(c, &design, train, jobs);
     tune_with(&base, &cost, &e_dot).map_err(|e| anyhow!("{}: {e}", regime.name))
 }
 
@@ -594,6 +606,32 @@ mod tests {
                 false
             )
         );
+    }
+
+    #[test]
+    fn the_training_cost_is_the_mean_j_and_g_max_uses_the_largest_e_dot() {
+        let base = ControllerParams::paper_two_mode();
+        let c = Controller::new(base.clone(), ArmModel::new(&base.nominal).unwrap());
+        let train: Vec<Scenario> = (0..3).map(|i| Scenario::draw(7, i, 5.0)).collect();
+        let alone: Vec<f64> = train
+            .iter()
+            .map(|s| evaluate(&c, &base.nominal, s).cost)
+            .collect();
+        let mean = (alone[0] + alone[1] + alone[2]) / 3.0;
+        assert!((mean_cost(&c, &base.nominal, &train, 2) - mean).abs() < 1e-12 * mean);
+        let e: Vec<f64> = train
+            .iter()
+            .map(|s| e_dot_max(&run(&c, &s.plant(&base.nominal).unwrap(), s).unwrap()))
+            .collect();
+        assert_eq!(
+            max_e_dot(&c, &base.nominal, &train, 2).unwrap(),
+            e[0].max(e[1]).max(e[2])
+        );
+        // a scenario without a plant: the cost is infinite, and G_max has no e_dot
+        let mut bad = train.clone();
+        bad[1].tip_mass_factor = -1.0;
+        assert_eq!(mean_cost(&c, &base.nominal, &bad, 2), f64::INFINITY);
+        assert!(max_e_dot(&c, &base.nominal, &bad, 2).is_err());
     }
 
     #[test]
