@@ -558,6 +558,10 @@ mod tests {
         let s = summary(&v);
         assert_eq!((s.median, s.q1, s.q3, s.worst), (5.0, 3.0, 7.0, 9.0));
         assert_eq!(quantile(&[1.0, 2.0], 0.5), 1.5);
+        // the ends are the extremes, one value is every quantile, none is NaN
+        assert_eq!((quantile(&v, 0.0), quantile(&v, 1.0)), (1.0, 9.0));
+        assert_eq!(quantile(&[3.0], 0.5), 3.0);
+        assert!(quantile(&[], 0.5).is_nan());
         // a shift of every pair by -1 is "better" with an interval at exactly -1
         let a: Vec<f64> = (0..50).map(|i| f64::from(i) * 0.1).collect();
         let b: Vec<f64> = a.iter().map(|x| x + 1.0).collect();
