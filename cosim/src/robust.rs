@@ -174,6 +174,17 @@ pub fn summary(v: &[f64]) -> Summary {
 pub fn paired_median_difference(a: &[f64], b: &[f64], seed: u64) -> (f64, f64, f64) {
     let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
     let point = quantile(&sorted(&d), 0.5);
+    let medians = bootstrap_medians(&d, seed);
+    let tail = (1.0 - CONFIDENCE) / 2.0;
+    (
+        point,
+        quantile(&medians, tail),
+        quantile(&medians, 1.0 - tail),
+    )
+}
+
+/// The medians of `BOOTSTRAP` resamples (with replacement, seeded) of `d`, sorted.
+fn bootstrap_medians(d: &[f64], seed: u64) -> Vec<f64> {
     let mut rng = fastrand::Rng::with_seed(seed);
     let mut medians: Vec<f64> = (0..BOOTSTRAP)
         .map(|_| {
@@ -182,12 +193,7 @@ pub fn paired_median_difference(a: &[f64], b: &[f64], seed: u64) -> (f64, f64, f
         })
         .collect();
     medians.sort_by(f64::total_cmp);
-    let tail = (1.0 - CONFIDENCE) / 2.0;
-    (
-        point,
-        quantile(&medians, tail),
-        quantile(&medians, 1.0 - tail),
-    )
+    medians
 }
 
 /// The verdict on "x beats y" (lower is better) from the interval of x - y.
@@ -580,6 +586,26 @@ mod tests {
             verdict(paired_median_difference(&c, &zeros, 3)),
             "undecided"
         );
+        // the interval is the 2.5 % and 97.5 % quantiles of the resampled medians of the
+        // differences (100 differences 0, 0.1, ..., 9.9 against 0)
+        let spread: Vec<f64> = (0..100).map(|i| f64::from(i) * 0.1).collect();
+        let ci = paired_median_difference(&spread, &[0.0; 100], 9);
+        let m = bootstrap_medians(&spread, 9);
+        assert_eq!(m.len(), BOOTSTRAP);
+        assert!(m.windows(2).all(|w| w[0] <= w[1]));
+        assert!((ci.1 - quantile(&m, 0.025)).abs() < 1e-9, "{ci:?}");
+        assert!((ci.2 - quantile(&m, 0.975)).abs() < 1e-9, "{ci:?}");
+        assert!(
+            (ci.0 - 4.95).abs() < 1e-12 && ci.1 < ci.0 && ci.0 < ci.2,
+            "{ci:?}"
+        );
+        assert!(
+            ci.2 - ci.1 < 3.0,
+            "a 95 % interval of the median, not the range: {ci:?}"
+        );
+        // an interval that touches 0 does not clear it
+        assert_eq!(verdict((-1.0, -2.0, 0.0)), "undecided");
+        assert_eq!(verdict((1.0, 0.0, 2.0)), "undecided");
         // the same seed gives the same interval
         assert_eq!(
             paired_median_difference(&c, &zeros, 3),
