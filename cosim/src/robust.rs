@@ -277,6 +277,31 @@ fn box_shape(x: f64, sorted: &[f64]) -> Option<BoxShape> {
     })
 }
 
+/// The training set (seed `seed`) and the held-out set (seed `seed + HELD_OUT_SEED_OFFSET`).
+pub fn scenario_sets(
+    seed: u64,
+    train: usize,
+    test: usize,
+    torque_limit: f64,
+) -> (Vec<Scenario>, Vec<Scenario>) {
+    let set = |seed: u64, n: usize| -> Vec<Scenario> {
+        (0..n as u64)
+            .map(|i| Scenario::draw(seed, i, torque_limit))
+            .collect()
+    };
+    (set(seed, train), set(seed + HELD_OUT_SEED_OFFSET, test))
+}
+
+/// The abscissa of a box plot: one unit per method, box i centred on i.
+fn x_axis() -> std::ops::Range<f64> {
+    -0.5..METHODS.len() as f64 - 0.5
+}
+
+/// The colour of method i's box (the plots' palette, in order).
+fn method_colour(i: usize) -> RGBColor {
+    COLOURS[i % COLOURS.len()]
+}
+
 /// The verdict on the paper's ordering IFNTSMC > FNTSMC > SMC for one figure, from the
 /// verdicts of its two steps: it holds only if both are "better".
 fn ordering(ifntsmc_vs_fntsmc: &str, fntsmc_vs_smc: &str) -> &'static str {
@@ -315,7 +340,7 @@ fn box_plot(path: &Path, title: &str, results: &[Vec<Outcome>]) -> Result<()> {
             .margin(10)
             .x_label_area_size(28)
             .y_label_area_size(70)
-            .build_cartesian_2d(-0.5f64..3.5f64, lo..hi)
+            .build_cartesian_2d(x_axis(), lo..hi)
             .map_err(|e| anyhow!("box plot: {e}"))?;
         chart
             .configure_mesh()
@@ -333,7 +358,7 @@ fn box_plot(path: &Path, title: &str, results: &[Vec<Outcome>]) -> Result<()> {
             let Some(b) = box_shape(i as f64, v) else {
                 continue;
             };
-            let c = COLOURS[i % COLOURS.len()];
+            let c = method_colour(i);
             chart
                 .draw_series([Rectangle::new(b.quartiles, c.stroke_width(2))])
                 .map_err(|e| anyhow!("box plot: {e}"))?;
@@ -379,12 +404,7 @@ pub fn run_cli(a: &RobustArgs) -> Result<()> {
     );
     let mut rows_csv = String::from("regime,method,scenario,settling,rms_w,tv,cost,settled\n");
     for (ri, regime) in REGIMES.iter().enumerate() {
-        let train: Vec<Scenario> = (0..a.train as u64)
-            .map(|i| Scenario::draw(a.seed, i, regime.torque_limit))
-            .collect();
-        let test: Vec<Scenario> = (0..a.test as u64)
-            .map(|i| Scenario::draw(a.seed + HELD_OUT_SEED_OFFSET, i, regime.torque_limit))
-            .collect();
+        let (train, test) = scenario_sets(a.seed, a.train, a.test, regime.torque_limit);
         let t0 = std::time::Instant::now();
         let tuned = tune_regime(regime, &train, jobs)?;
         let tune_s = t0.elapsed().as_secs_f64();
@@ -665,6 +685,19 @@ mod tests {
     }
 
     #[test]
+    fn the_held_out_set_is_drawn_from_its_own_seed_and_shares_no_scenario() {
+        let (train, test) = scenario_sets(2022, 5, 7, 5.0);
+        assert_eq!((train.len(), test.len()), (5, 7));
+        for (i, s) in train.iter().enumerate() {
+            assert_eq!(*s, Scenario::draw(2022, i as u64, 5.0));
+        }
+        for (i, s) in test.iter().enumerate() {
+            assert_eq!(*s, Scenario::draw(2022 + 1_000_003, i as u64, 5.0));
+            assert!(train.iter().all(|t| t.tip_mass_factor != s.tip_mass_factor));
+        }
+    }
+
+    #[test]
     fn each_method_gets_its_own_tuned_gains() {
         use flexarm::control::grid::Edge;
         let base = ControllerParams::paper_two_mode();
@@ -744,6 +777,20 @@ mod tests {
             assert!(close(got[0], want[0]) && close(got[1], want[1]), "{got:?}");
         }
         assert_eq!(box_shape(0.0, &[]), None);
+        // every method's box fits the abscissa, each in a colour of its own
+        let axis = x_axis();
+        for i in 0..METHODS.len() {
+            let b = box_shape(i as f64, &v).unwrap();
+            let xs = b
+                .quartiles
+                .iter()
+                .chain(b.lines.iter().flatten())
+                .map(|p| p.0);
+            assert!(xs.clone().all(|x| axis.contains(&x)), "box {i}");
+            for j in 0..i {
+                assert_ne!(method_colour(i), method_colour(j), "boxes {i} and {j}");
+            }
+        }
         // the value axis: 5 % beyond the finite extremes; one value +-1; nothing finite 0..1
         let (lo, hi) = value_range(&[vec![1.0, 2.0], vec![3.0, 5.0, f64::INFINITY]]);
         assert!(
