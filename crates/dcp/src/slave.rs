@@ -1371,6 +1371,19 @@ mod tests {
             );
         }
 
+        /// STC_run twice (CONFIGURED -> SYNCHRONIZED -> RUNNING).
+        fn run(&mut self) {
+            for _ in 0..2 {
+                self.ack(|q, st| Pdu::StcRun {
+                    pdu_seq_id: q,
+                    receiver: 0,
+                    state_id: st,
+                    time: 0,
+                });
+            }
+            assert_eq!(self.s.state(), State::Running);
+        }
+
         /// The data ids of the output PDUs in the outbox, in order.
         fn sent_data_ids(&self) -> Vec<u16> {
             self.out
@@ -1724,14 +1737,7 @@ mod tests {
         assert_eq!(r.sent_data_ids(), vec![1], "the Initialization-only output");
         assert_eq!(r.s.state(), State::Configured);
         // run: STC_run twice, a step with fresh input, then STC_send_outputs
-        for _ in 0..2 {
-            r.ack(|q, st| Pdu::StcRun {
-                pdu_seq_id: q,
-                receiver: 0,
-                state_id: st,
-                time: 0,
-            });
-        }
+        r.run();
         assert_eq!(r.s.state(), State::Running);
         r.data(0, 3, 1.0f64.to_le_bytes().to_vec());
         r.ack(|q, st| Pdu::StcDoStep {
@@ -1755,14 +1761,7 @@ mod tests {
     fn a_poll_after_a_long_stall_serves_at_most_a_million_ticks_at_once() {
         let mut r = Session::new(OpMode::Srt);
         r.configure();
-        for _ in 0..2 {
-            r.ack(|q, st| Pdu::StcRun {
-                pdu_seq_id: q,
-                receiver: 0,
-                state_id: st,
-                time: 0,
-            });
-        }
+        r.run();
         // the application stalled for 2000 s (2 million ticks of 1 ms) while the master kept
         // sending: the catch-up loop is bounded, the rest of the ticks wait for the next poll
         let late = r.t + Duration::from_secs(2000);
@@ -1788,14 +1787,7 @@ mod tests {
     fn once_stopped_an_srt_slave_is_due_only_at_its_watchdog() {
         let mut r = Session::new(OpMode::Srt);
         r.configure();
-        for _ in 0..2 {
-            r.ack(|q, st| Pdu::StcRun {
-                pdu_seq_id: q,
-                receiver: 0,
-                state_id: st,
-                time: 0,
-            });
-        }
+        r.run();
         assert_eq!(r.s.state(), State::Running);
         assert_eq!(
             r.s.next_deadline(),
