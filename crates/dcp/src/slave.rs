@@ -1371,6 +1371,15 @@ mod tests {
             );
         }
 
+        /// STC_send_outputs in the slave's current state.
+        fn send_outputs(&mut self) {
+            self.ack(|q, st| Pdu::StcSendOutputs {
+                pdu_seq_id: q,
+                receiver: 0,
+                state_id: st,
+            });
+        }
+
         /// STC_run twice (CONFIGURED -> SYNCHRONIZED -> RUNNING).
         fn run(&mut self) {
             for _ in 0..2 {
@@ -1729,11 +1738,7 @@ mod tests {
         });
         r.s.initialized(&mut r.out);
         assert_eq!(r.s.state(), State::Initialized);
-        r.ack(|q, st| Pdu::StcSendOutputs {
-            pdu_seq_id: q,
-            receiver: 0,
-            state_id: st,
-        });
+        r.send_outputs();
         assert_eq!(r.sent_data_ids(), vec![1], "the Initialization-only output");
         assert_eq!(r.s.state(), State::Configured);
         // run: STC_run twice, a step with fresh input, then STC_send_outputs
@@ -1748,11 +1753,7 @@ mod tests {
         });
         r.s.step_done(&mut r.out);
         assert_eq!(r.s.state(), State::Computed);
-        r.ack(|q, st| Pdu::StcSendOutputs {
-            pdu_seq_id: q,
-            receiver: 0,
-            state_id: st,
-        });
+        r.send_outputs();
         assert_eq!(r.sent_data_ids(), vec![2], "the Run-only output");
         assert_eq!(r.s.state(), State::Running);
     }
