@@ -52,8 +52,14 @@ proxy_vars = """  <ScalarVariable name="rig_host" valueReference="0" description
   <ScalarVariable name="rig_retries" valueReference="12" description="resends of one request before the rig counts as gone (doStep returns fmi2Error)" causality="parameter" variability="fixed" initial="exact">
     <Integer min="0" max="1000" start="10"/>
   </ScalarVariable>
-  <ScalarVariable name="rig_heartbeat_period" valueReference="201" description="interval of INF_state heartbeats while the importer is between calls; 0: half the slave's MaximumPeriodicInterval" causality="parameter" variability="fixed" initial="exact">
+  <ScalarVariable name="rig_heartbeat_period" valueReference="201" description="interval of the INF_state heartbeats, sent from STC_register to STC_deregister whatever else is sent (while the importer steps and while it pauses); 0: half the slave's MaximumPeriodicInterval" causality="parameter" variability="fixed" initial="exact">
     <Real unit="s" min="0.0" max="10.0" start="0.0"/>
+  </ScalarVariable>
+  <ScalarVariable name="rig_slave_id" valueReference="13" description="the DCP id given to the slave in STC_register: sent as receiver in every request, and only answers with this sender are taken" causality="parameter" variability="fixed" initial="exact">
+    <Integer min="0" max="255" start="1"/>
+  </ScalarVariable>
+  <ScalarVariable name="rig_allow_separate_data_port" valueReference="10" description="NRT with a slave whose description offers inputs only on ports other than its Control port: DCP 1.0 gives no order between datagrams to two sockets, so a step may run on the previous step's inputs; false (default): refused at connection, true: accepted" causality="parameter" variability="fixed" initial="exact">
+    <Boolean start="false"/>
   </ScalarVariable>
 </ModelVariables>"""
 x = x.replace("</ModelVariables>", proxy_vars, 1)

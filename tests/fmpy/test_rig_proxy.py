@@ -58,8 +58,9 @@ def test_the_ports_are_the_plants(proxy_fmu, arm_fmu):
     proxy = read_model_description(proxy_fmu)
     assert not proxy.coSimulation.canGetAndSetFMUstate
     extra = sorted(v.name for v in proxy.modelVariables if v.name.startswith("rig_"))
-    assert extra == ["rig_description", "rig_heartbeat_period", "rig_host", "rig_key", "rig_mode",
-                     "rig_port", "rig_reply_timeout", "rig_retries"]
+    assert extra == ["rig_allow_separate_data_port", "rig_description", "rig_heartbeat_period",
+                     "rig_host", "rig_key", "rig_mode", "rig_port", "rig_reply_timeout",
+                     "rig_retries", "rig_slave_id"]
 
 
 def test_the_shipped_slave_description_validates_against_the_dcp_schemas(proxy_fmu, tmp_path,

@@ -60,6 +60,10 @@ pub struct Variable {
     /// The range the slave accepts (numeric types): a slave clamps inputs to it.
     pub min: Option<f64>,
     pub max: Option<f64>,
+    /// Inputs and parameters: the most consecutive data PDUs that may go missing (a gap in
+    /// the data sequence ids) before the slave enters its error state (`maxConsecMissedPdus`
+    /// of the Variable element); None: no limit.
+    pub max_consec_missed_pdus: Option<u32>,
     pub description: String,
 }
 
@@ -71,6 +75,16 @@ pub struct UdpEndpoints {
     /// Ports the slave can receive DAT_input_output on (ranges expanded lazily: from, to).
     pub data_ports: Vec<(u16, u16)>,
     pub max_pdu_size: u32,
+}
+
+impl UdpEndpoints {
+    /// Whether the description offers `port` for DAT_input_output (an AvailablePort, or a
+    /// port of an AvailablePortRange).
+    pub fn offers_data_port(&self, port: u16) -> bool {
+        self.data_ports
+            .iter()
+            .any(|&(a, b)| (a..=b).contains(&port))
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -339,6 +353,15 @@ impl SlaveDescription {
             {
                 return err(format!("{what}: min {lo} > max {hi}"));
             }
+            let max_consec_missed_pdus: Option<u32> = attr(v, "maxConsecMissedPdus", &what)?;
+            if max_consec_missed_pdus.is_some() && causality == Causality::Output {
+                return err(format!(
+                    "{what}: maxConsecMissedPdus is for inputs and parameters, not outputs"
+                ));
+            }
+            if causality == Causality::Output {
+                check_output_initialization(kind, &what)?;
+            }
             if variables.iter().any(|x| x.name == vname) {
                 return err(format!("{what} is declared twice"));
             }
@@ -356,6 +379,7 @@ impl SlaveDescription {
                 start,
                 min,
                 max,
+                max_consec_missed_pdus,
                 description: v.attribute("description").unwrap_or("").to_string(),
             });
         }
@@ -481,9 +505,13 @@ impl SlaveDescription {
                 (_, DataType::Uint8) => "discrete",
                 _ => "continuous",
             };
+            let missed = v
+                .max_consec_missed_pdus
+                .map(|n| format!(r#" maxConsecMissedPdus="{n}""#))
+                .unwrap_or_default();
             let _ = writeln!(
                 x,
-                r#"    <Variable name="{}" valueReference="{}" variability="{variability}"{desc}>"#,
+                r#"    <Variable name="{}" valueReference="{}" variability="{variability}"{desc}{missed}>"#,
                 esc(&v.name),
                 v.vr
             );
@@ -493,10 +521,14 @@ impl SlaveDescription {
                     let _ = write!(start, r#" {name}="{}""#, fmt_start(x, v.data_type));
                 }
             }
-            // the schema's assertions test these attributes as written, defaults or not
+            // The schema's assertions test these attributes as written, defaults or not.
+            // `initialization="false"` is the one form of that attribute that the published
+            // assertion (under XPath 2.0, with or without the schema default applied) and
+            // DCPLib's reader both accept without a Dependencies element; the slaves still
+            // send outputs at STC_send_outputs in INITIALIZED (docs/dcp.md).
             let extra = match v.causality {
                 Causality::Output => format!(
-                    r#" defaultSteps="{}" fixedSteps="true" initialization="true""#,
+                    r#" defaultSteps="{}" fixedSteps="true" initialization="false""#,
                     self.default_steps.max(1)
                 ),
                 _ => String::new(),
@@ -512,6 +544,29 @@ impl SlaveDescription {
         x.push_str("  </Variables>\n</dcpSlaveDescription>\n");
         x
     }
+}
+
+/// The assertion of dcpVariable.xsd on an Output element, read with XPath 2.0's rules:
+/// `(@initialization eq true() and count(./Dependencies/Run) eq 0) or @initialization eq
+/// false()`. An absent attribute takes the schema default (false); a present one must be an
+/// xs:boolean, and `true` may not come with run dependencies.
+fn check_output_initialization(output: roxmltree::Node, what: &str) -> Result<(), DcpxError> {
+    let init = match output.attribute("initialization") {
+        None | Some("false") | Some("0") => false,
+        Some("true") | Some("1") => true,
+        Some(other) => {
+            return err(format!(
+                "{what}: initialization=\"{other}\" is not an xs:boolean"
+            ));
+        }
+    };
+    let run_dependencies = child(output, "Dependencies").is_some_and(|d| child(d, "Run").is_some());
+    if init && run_dependencies {
+        return err(format!(
+            "{what}: an output with initialization=\"true\" may not list Dependencies/Run (dcpVariable.xsd: (@initialization eq true() and count(./Dependencies/Run) eq 0) or @initialization eq false())"
+        ));
+    }
+    Ok(())
 }
 
 /// A start value as the schema's lexical form: shortest round-trip for floats, integer digits
@@ -553,6 +608,7 @@ mod tests {
                     start: Some(0.1),
                     min: Some(-2.0),
                     max: Some(2.5),
+                    max_consec_missed_pdus: None,
                     description: String::new(),
                 },
                 Variable {
@@ -563,6 +619,7 @@ mod tests {
                     start: None,
                     min: None,
                     max: None,
+                    max_consec_missed_pdus: None,
                     description: "out".into(),
                 },
                 Variable {
@@ -573,6 +630,7 @@ mod tests {
                     start: Some(2.0),
                     min: None,
                     max: None,
+                    max_consec_missed_pdus: None,
                     description: String::new(),
                 },
             ],
@@ -599,6 +657,7 @@ mod tests {
             start: None,
             min: None,
             max: None,
+            max_consec_missed_pdus: None,
             description: String::new(),
         });
         let x = d.to_xml();
@@ -618,10 +677,76 @@ mod tests {
             "a uint8 output"
         );
         assert!(
-            x.contains(r#"<Output defaultSteps="2" fixedSteps="true" initialization="true"><Float64/></Output>"#),
+            x.contains(r#"<Output defaultSteps="2" fixedSteps="true" initialization="false"><Float64/></Output>"#),
             "{x}"
         );
+        // the form DCPLib's reader refuses (initialization="true" without a Dependencies
+        // element) is written nowhere
+        assert!(!x.contains(r#"initialization="true""#), "{x}");
         assert!(x.contains(r#"<Input><Float64 start="0.1" min="-2.0" max="2.5"/></Input>"#));
+    }
+
+    #[test]
+    fn the_output_initialization_assertion_is_read_as_xpath_2_reads_it() {
+        let x = sample().to_xml();
+        let with = |output: &str| {
+            x.replace(
+                r#"<Output defaultSteps="2" fixedSteps="true" initialization="false"><Float64/></Output>"#,
+                output,
+            )
+        };
+        // absent: the schema default (false); true without run dependencies: both accepted
+        for ok in [
+            r#"<Output defaultSteps="2" fixedSteps="true"><Float64/></Output>"#,
+            r#"<Output initialization="true"><Float64/></Output>"#,
+            r#"<Output initialization="true"><Float64/><Dependencies><Initialization/></Dependencies></Output>"#,
+            r#"<Output initialization="false"><Float64/><Dependencies><Run/></Dependencies></Output>"#,
+        ] {
+            SlaveDescription::parse(&with(ok)).unwrap_or_else(|e| panic!("{ok}: {e}"));
+        }
+        let e = SlaveDescription::parse(&with(
+            r#"<Output initialization="true"><Float64/><Dependencies><Run/></Dependencies></Output>"#,
+        ))
+        .unwrap_err()
+        .0;
+        assert!(
+            e.contains("variable y") && e.contains("Dependencies/Run"),
+            "{e}"
+        );
+        let e =
+            SlaveDescription::parse(&with(r#"<Output initialization="yes"><Float64/></Output>"#))
+                .unwrap_err()
+                .0;
+        assert!(e.contains("not an xs:boolean"), "{e}");
+    }
+
+    #[test]
+    fn max_consec_missed_pdus_round_trips_on_inputs_and_is_refused_on_outputs() {
+        let mut d = sample();
+        d.variables[0].max_consec_missed_pdus = Some(3);
+        let x = d.to_xml();
+        assert!(x.contains(r#"maxConsecMissedPdus="3""#), "{x}");
+        assert_eq!(SlaveDescription::parse(&x).unwrap(), d);
+        let y = d.variables.iter().position(|v| v.name == "y").unwrap();
+        d.variables[0].max_consec_missed_pdus = None;
+        d.variables[y].max_consec_missed_pdus = Some(1);
+        let e = SlaveDescription::parse(&d.to_xml()).unwrap_err().0;
+        assert!(e.contains("variable y") && e.contains("not outputs"), "{e}");
+    }
+
+    #[test]
+    fn offered_data_ports_are_single_ports_and_ranges() {
+        let u = sample().udp.unwrap();
+        assert_eq!(u.data_ports, vec![(8100, 8100), (8101, 8110)]);
+        for (port, offered) in [
+            (8099, false),
+            (8100, true),
+            (8105, true),
+            (8110, true),
+            (8111, false),
+        ] {
+            assert_eq!(u.offers_data_port(port), offered, "port {port}");
+        }
     }
 
     #[test]

@@ -47,6 +47,14 @@ pub struct MasterSettings {
     pub retries: u32,
     /// The authenticated mode's pre-shared key (crate::auth), or None for plain DCP 1.0.
     pub key: Option<Vec<u8>>,
+    /// The DCP id given to the slave in STC_register and sent as `receiver` in every
+    /// request; only responses and notifications with this `sender` are taken.
+    pub slave_id: u8,
+    /// The heartbeat: an INF_state at least this often from STC_register to STC_deregister,
+    /// sent before any other request once it is due (a slave that monitors the heartbeat
+    /// counts only INF_state, DCP 1.0 section 3.4.9.2). None: half the description's
+    /// MaximumPeriodicInterval, and no heartbeat if it has none.
+    pub heartbeat_period: Option<Duration>,
 }
 
 impl MasterSettings {
@@ -69,7 +77,39 @@ impl MasterSettings {
             reply_timeout: Duration::from_millis(50),
             retries: 10,
             key: None,
+            slave_id: 1,
+            heartbeat_period: None,
         }
+    }
+}
+
+/// Where a master sends its inputs (DAT_input_output).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InputPort {
+    /// The slave's control port: one socket, so the slave reads the inputs before the
+    /// STC_do_step sent after them.
+    Control,
+    /// The description offers only ports other than the control port for inputs: DCP 1.0
+    /// gives no order between datagrams to two sockets, and a slave may run a step on the
+    /// previous step's inputs (DCPLib does, silently).
+    Separate(u16),
+}
+
+/// The input port for a slave whose control PDUs go to port `control`: the control port
+/// whenever the description allows it (no DAT_input_output ports listed, or the control port
+/// among them: the description's own Control port, which follows the port actually used, or
+/// `control` itself), else the first port it offers.
+pub fn input_port(desc: &SlaveDescription, control: u16) -> InputPort {
+    let Some(u) = desc.udp.as_ref() else {
+        return InputPort::Control;
+    };
+    let described = u.control_port.unwrap_or(control);
+    match u.data_ports.first() {
+        None => InputPort::Control,
+        Some(_) if u.offers_data_port(described) || u.offers_data_port(control) => {
+            InputPort::Control
+        }
+        Some(&(first, _)) => InputPort::Separate(first),
     }
 }
 
@@ -189,6 +229,11 @@ pub struct MasterCounters {
     pub stale_outputs: u64,
     /// State queries (INF_state) because a notification did not come.
     pub state_polls: u64,
+    /// Heartbeats (INF_state sent because the heartbeat period had passed).
+    pub heartbeats: u64,
+    /// Responses and notifications from the slave's address with another sender id
+    /// (ignored).
+    pub misaddressed: u64,
 }
 
 pub struct Master {
@@ -207,6 +252,12 @@ pub struct Master {
     counters: MasterCounters,
     last_error_code: ErrorCode,
     auth: Option<Authenticator>,
+    /// The heartbeat period in force (None: none).
+    heartbeat: Option<Duration>,
+    /// When the last INF_state was sent.
+    last_beat: Instant,
+    /// States the slave reported (notifications and INF_state answers), counted.
+    state_reports: u64,
 }
 
 enum Reply {
@@ -287,24 +338,33 @@ impl Master {
             buf: pdu_buffer(),
             counters: MasterCounters::default(),
             last_error_code: ErrorCode::None,
+            heartbeat: None,
+            last_beat: Instant::now(),
+            state_reports: 0,
         };
+        let rx = m.s.slave_id;
         let uuid = desc.uuid;
         let op_mode = m.s.op_mode as u8;
         m.register_seq = m.seq;
         m.stc("STC_register", |seq, st| Pdu::StcRegister {
             pdu_seq_id: seq,
-            receiver: 0,
+            receiver: rx,
             state_id: st,
             slave_uuid: uuid,
             op_mode,
             major_version: 1,
             minor_version: 0,
         })?;
+        m.heartbeat = m.s.heartbeat_period.or_else(|| {
+            desc.heartbeat_seconds()
+                .map(|t| Duration::from_secs_f64(t / 2.0))
+        });
+        m.last_beat = Instant::now();
         m.wait_state(State::Configuration)?;
         let (n, d) = m.s.time_res;
         m.cfg("CFG_time_res", |seq| Pdu::CfgTimeRes {
             pdu_seq_id: seq,
-            receiver: 0,
+            receiver: rx,
             numerator: n,
             denominator: d,
         })?;
@@ -317,7 +377,7 @@ impl Master {
             for (pos, &(vr, t)) in binding.inputs.iter().enumerate() {
                 m.cfg("CFG_input", |seq| Pdu::CfgInput {
                     pdu_seq_id: seq,
-                    receiver: 0,
+                    receiver: rx,
                     data_id: INPUT_DATA_ID,
                     pos: pos as u16,
                     target_vr: vr,
@@ -326,14 +386,14 @@ impl Master {
             }
             m.cfg("CFG_scope", |seq| Pdu::CfgScope {
                 pdu_seq_id: seq,
-                receiver: 0,
+                receiver: rx,
                 data_id: INPUT_DATA_ID,
                 scope: Scope::InitializationRunNonRealTime as u8,
             })?;
             m.cfg("CFG_source_network_information", |seq| {
                 Pdu::CfgSourceNetworkInformation {
                     pdu_seq_id: seq,
-                    receiver: 0,
+                    receiver: rx,
                     data_id: INPUT_DATA_ID,
                     endpoint: endpoint_slave,
                 }
@@ -343,7 +403,7 @@ impl Master {
             for (pos, &(vr, _)) in binding.outputs.iter().enumerate() {
                 m.cfg("CFG_output", |seq| Pdu::CfgOutput {
                     pdu_seq_id: seq,
-                    receiver: 0,
+                    receiver: rx,
                     data_id: OUTPUT_DATA_ID,
                     pos: pos as u16,
                     source_vr: vr,
@@ -352,20 +412,20 @@ impl Master {
             let steps = m.s.steps;
             m.cfg("CFG_steps", |seq| Pdu::CfgSteps {
                 pdu_seq_id: seq,
-                receiver: 0,
+                receiver: rx,
                 steps,
                 data_id: OUTPUT_DATA_ID,
             })?;
             m.cfg("CFG_scope", |seq| Pdu::CfgScope {
                 pdu_seq_id: seq,
-                receiver: 0,
+                receiver: rx,
                 data_id: OUTPUT_DATA_ID,
                 scope: Scope::InitializationRunNonRealTime as u8,
             })?;
             m.cfg("CFG_target_network_information", |seq| {
                 Pdu::CfgTargetNetworkInformation {
                     pdu_seq_id: seq,
-                    receiver: 0,
+                    receiver: rx,
                     data_id: OUTPUT_DATA_ID,
                     endpoint: endpoint_master,
                 }
@@ -376,7 +436,7 @@ impl Master {
             payload::put(&mut bytes, t, x);
             m.cfg("CFG_parameter", |seq| Pdu::CfgParameter {
                 pdu_seq_id: seq,
-                receiver: 0,
+                receiver: rx,
                 parameter_vr: vr,
                 source_data_type: t as u8,
                 payload: bytes.clone(),
@@ -384,13 +444,13 @@ impl Master {
         }
         m.stc("STC_prepare", |seq, st| Pdu::StcPrepare {
             pdu_seq_id: seq,
-            receiver: 0,
+            receiver: rx,
             state_id: st,
         })?;
         m.wait_state(State::Prepared)?;
         m.stc("STC_configure", |seq, st| Pdu::StcConfigure {
             pdu_seq_id: seq,
-            receiver: 0,
+            receiver: rx,
             state_id: st,
         })?;
         m.wait_state(State::Configured)?;
@@ -424,10 +484,11 @@ impl Master {
     /// Initial outputs: STC_initialize, then STC_send_outputs from INITIALIZED. `inputs` are
     /// sent first (scope initialization).
     pub fn initialize(&mut self, inputs: &[f64]) -> Result<Vec<f64>, LinkError> {
+        let rx = self.s.slave_id;
         self.send_inputs(inputs)?;
         self.stc("STC_initialize", |seq, st| Pdu::StcInitialize {
             pdu_seq_id: seq,
-            receiver: 0,
+            receiver: rx,
             state_id: st,
         })?;
         self.wait_state(State::Initialized)?;
@@ -438,13 +499,14 @@ impl Master {
     /// STC_run (twice, as DCPLib: CONFIGURED -> SYNCHRONIZING -> SYNCHRONIZED -> RUNNING).
     /// `start` is the start time sent (0: now).
     pub fn run(&mut self, start: i64) -> Result<(), LinkError> {
+        let rx = self.s.slave_id;
         for target in [State::Synchronized, State::Running] {
             if self.state == State::Running {
                 break;
             }
             self.stc("STC_run", |seq, st| Pdu::StcRun {
                 pdu_seq_id: seq,
-                receiver: 0,
+                receiver: rx,
                 state_id: st,
                 time: start,
             })?;
@@ -456,17 +518,19 @@ impl Master {
     /// NRT: one lock-step communication step of `steps` ticks with these inputs; returns the
     /// outputs at its end.
     pub fn step(&mut self, inputs: &[f64], steps: u32) -> Result<Vec<f64>, LinkError> {
+        let rx = self.s.slave_id;
         // A refused step gets the same input PDU again, with the same data sequence id: if
         // the first copy was only late, whichever copy comes second is stale to the slave, so
         // it cannot pass for the next step's inputs (a new id would: the next STC_do_step,
         // arriving before its own inputs, would run on this step's).
+        self.heartbeat_if_due()?;
         let input = self.input_pdu(inputs)?;
         let mut attempts = 0;
         loop {
             self.send_input_pdu(input.as_deref())?;
             let r = self.stc("STC_do_step", |seq, st| Pdu::StcDoStep {
                 pdu_seq_id: seq,
-                receiver: 0,
+                receiver: rx,
                 state_id: st,
                 steps,
             });
@@ -496,6 +560,7 @@ impl Master {
         inputs: &[f64],
         until: Instant,
     ) -> Result<Option<Vec<f64>>, LinkError> {
+        self.heartbeat_if_due()?;
         self.send_inputs(inputs)?;
         self.fresh_outputs = false;
         while let Some(wait) = until.checked_duration_since(Instant::now()) {
@@ -525,14 +590,34 @@ impl Master {
         Ok(std::mem::take(&mut self.fresh_outputs).then(|| self.outputs.clone()))
     }
 
-    /// The heartbeat: INF_state, answered with the slave's state.
+    /// The heartbeat now: INF_state, answered with the slave's state.
     pub fn heartbeat(&mut self) -> Result<State, LinkError> {
-        self.poll_state()?;
+        self.counters.heartbeats += 1;
+        self.inf_state()?;
         Ok(self.state)
+    }
+
+    /// The heartbeat if its period has passed since the last INF_state (registered slaves
+    /// only); true if one was sent. Every request path calls it first, so a master that
+    /// steps keeps the heartbeat; an importer that pauses calls it from a thread.
+    pub fn heartbeat_if_due(&mut self) -> Result<bool, LinkError> {
+        match self.heartbeat {
+            Some(p) if self.state != State::Alive && self.last_beat.elapsed() >= p => {
+                self.heartbeat()?;
+                Ok(true)
+            }
+            _ => Ok(false),
+        }
+    }
+
+    /// The heartbeat period in force (None: no heartbeat).
+    pub fn heartbeat_period(&self) -> Option<Duration> {
+        self.heartbeat
     }
 
     /// STC_stop (from any running state), waiting for STOPPED.
     pub fn stop(&mut self) -> Result<(), LinkError> {
+        let rx = self.s.slave_id;
         if matches!(
             self.state,
             State::Stopped | State::Alive | State::ErrorResolved
@@ -541,7 +626,7 @@ impl Master {
         }
         self.stc("STC_stop", |seq, st| Pdu::StcStop {
             pdu_seq_id: seq,
-            receiver: 0,
+            receiver: rx,
             state_id: st,
         })?;
         self.wait_state(State::Stopped)
@@ -549,13 +634,14 @@ impl Master {
 
     /// STC_reset (from STOPPED or ERROR_RESOLVED) then STC_deregister: the slave is ALIVE.
     pub fn deregister(&mut self) -> Result<(), LinkError> {
+        let rx = self.s.slave_id;
         if self.state == State::Alive {
             return Ok(());
         }
         if matches!(self.state, State::Stopped | State::ErrorResolved) {
             self.stc("STC_reset", |seq, st| Pdu::StcReset {
                 pdu_seq_id: seq,
-                receiver: 0,
+                receiver: rx,
                 state_id: st,
             })?;
             // after STC_reset the slave expects the STC_register's id + 1 again (DCPLib)
@@ -564,7 +650,7 @@ impl Master {
         }
         let r = self.stc("STC_deregister", |seq, st| Pdu::StcDeregister {
             pdu_seq_id: seq,
-            receiver: 0,
+            receiver: rx,
             state_id: st,
         });
         match r {
@@ -582,10 +668,12 @@ impl Master {
 
     /// Asks the slave why it is in its error state (INF_error).
     pub fn query_error(&mut self) -> Result<ErrorCode, LinkError> {
+        let rx = self.s.slave_id;
+        self.heartbeat_if_due()?;
         let seq = self.seq;
         let bytes = Pdu::InfError {
             pdu_seq_id: seq,
-            receiver: 0,
+            receiver: rx,
         }
         .encode();
         if let Reply::ErrorAck(code) = self.exchange_request("INF_error", &bytes)? {
@@ -638,11 +726,13 @@ impl Master {
     /// STC_send_outputs from `COMPUTED`/`INITIALIZED`, waiting for the outputs and for the
     /// state `then`; a lost output PDU is asked again by resending the same request.
     fn fetch_outputs(&mut self, then: State) -> Result<(), LinkError> {
+        let rx = self.s.slave_id;
+        self.heartbeat_if_due()?;
         self.fresh_outputs = false;
         let seq = self.seq;
         let bytes = Pdu::StcSendOutputs {
             pdu_seq_id: seq,
-            receiver: 0,
+            receiver: rx,
             state_id: self.state as u8,
         }
         .encode();
@@ -680,6 +770,7 @@ impl Master {
     }
 
     fn cfg(&mut self, name: &str, build: impl Fn(u16) -> Pdu) -> Result<(), LinkError> {
+        self.heartbeat_if_due()?;
         let bytes = build(self.seq).encode();
         self.exchange_request(name, &bytes).map(|_| ())
     }
@@ -687,6 +778,7 @@ impl Master {
     /// An STC request built for the current sequence id and slave state; a stale state id is
     /// corrected once after asking the slave.
     fn stc(&mut self, name: &str, build: impl Fn(u16, u8) -> Pdu) -> Result<(), LinkError> {
+        self.heartbeat_if_due()?;
         // the slave's state table decides what may be sent: a request it would refuse is not
         // sent (after asking the state once, in case our view is stale)
         let type_id = build(0, 0).type_id();
@@ -750,9 +842,16 @@ impl Master {
 
     fn poll_state(&mut self) -> Result<(), LinkError> {
         self.counters.state_polls += 1;
+        self.inf_state()
+    }
+
+    /// INF_state, answered with the slave's state (each one is a heartbeat too).
+    fn inf_state(&mut self) -> Result<(), LinkError> {
+        let rx = self.s.slave_id;
+        self.last_beat = Instant::now();
         let bytes = Pdu::InfState {
             pdu_seq_id: self.seq,
-            receiver: 0,
+            receiver: rx,
         }
         .encode();
         if let Reply::StateAck(s) = self.exchange_request("INF_state", &bytes)? {
@@ -764,16 +863,23 @@ impl Master {
     fn set_state(&mut self, s: u8) {
         if let Some(st) = State::from_repr(s) {
             self.state = st;
+            self.state_reports += 1;
         }
     }
 
     /// Waits for the slave to reach `target`, asking with INF_state when no notification
     /// comes; fails when the slave is in its error state or nothing answers.
     fn wait_state(&mut self, target: State) -> Result<(), LinkError> {
+        // An error state seen before this wait began is stale for it: the request just
+        // acknowledged (STC_reset, STC_deregister) leads out of it, and the notification of
+        // the new state is still on its way.
+        let stale_error = matches!(self.state, State::ErrorHandling | State::ErrorResolved);
+        let seen = self.state_reports;
         for _ in 0..=self.s.retries {
             let end = Instant::now() + self.s.reply_timeout;
             while self.state != target {
-                if matches!(self.state, State::ErrorHandling | State::ErrorResolved) {
+                let fresh = !stale_error || self.state_reports != seen;
+                if fresh && matches!(self.state, State::ErrorHandling | State::ErrorResolved) {
                     return Err(LinkError::SlaveState {
                         expected: target,
                         actual: self.state,
@@ -901,6 +1007,11 @@ impl Master {
                 return Ok(None);
             }
         };
+        if pdu.sender().is_some_and(|id| id != self.s.slave_id) {
+            // another slave's answer or notification from the same address
+            self.counters.misaddressed += 1;
+            return Ok(None);
+        }
         match &pdu {
             Pdu::NtfStateChanged { state_id, .. } => {
                 self.set_state(*state_id);

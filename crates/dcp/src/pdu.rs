@@ -352,6 +352,21 @@ impl Pdu {
         }
     }
 
+    /// The `sender` (the slave's DCP id) of a response or notification, if it is one.
+    pub fn sender(&self) -> Option<u8> {
+        use Pdu::*;
+        match self {
+            RspAck { sender, .. }
+            | RspNack { sender, .. }
+            | RspStateAck { sender, .. }
+            | RspErrorAck { sender, .. }
+            | RspLogAck { sender, .. }
+            | NtfStateChanged { sender, .. }
+            | NtfLog { sender, .. } => Some(*sender),
+            _ => None,
+        }
+    }
+
     /// The type_id of this PDU.
     pub fn type_id(&self) -> u8 {
         use Pdu::*;

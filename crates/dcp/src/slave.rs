@@ -19,12 +19,26 @@
 //!   new DAT_input_output arrived for every input data id since the previous step, so a lost
 //!   input PDU can never make the slave compute with stale inputs (an extension: the standard
 //!   says nothing about it; a master that does not resend sees the refusal, not a wrong step);
-//! - data PDUs older than the newest one received (reordered or duplicated) are dropped;
-//! - the watchdog: once registered, a master that sends nothing (no request, no data, no
-//!   heartbeat) for `silence_timeout` puts the slave into its error state, and the
-//!   application gets `Event::Fault` at once (command safe values: zero torque). A master
-//!   that stays silent for another `silence_timeout` is forgotten (the slave goes back to
-//!   ALIVE, a project rule outside the state table), so a restarted master can register.
+//! - data PDUs as old as or older than the newest one received (duplicated, reordered) are
+//!   dropped and counted, never a fault; a gap in the data sequence ids counts its missing
+//!   PDUs, and more consecutive ones than the inputs' `maxConsecMissedPdus` put the slave
+//!   into its error state (uint16 arithmetic: 65535 -> 0 is no gap);
+//! - the slave's DCP id is the `receiver` of the accepted STC_register: every response and
+//!   notification carries it as `sender`, and a request to another receiver is dropped and
+//!   counted (`Counters::misaddressed`); before registration a request is answered with its
+//!   own receiver as sender, as DCPLib does;
+//! - data ports: inputs are received on the control port or on any port the description
+//!   offers for DAT_input_output (AvailablePort, AvailablePortRange), bound by the I/O layer
+//!   when CFG_source_network_information names it (`Slave::handle_binding`);
+//! - the heartbeat monitor of DCP 1.0 section 3.4.9.2: from STC_register on, more than the
+//!   description's MaximumPeriodicInterval between two INF_state (other traffic does not
+//!   count, as in DCPLib) puts the slave into its error state, and the application gets
+//!   `Event::Fault` at once (command safe values: zero torque); `silence_timeout`, an
+//!   extension, does the same for a master that sends nothing at all for that long;
+//! - after a fault the master stays registered in ERROR_RESOLVED and may recover the slave
+//!   the standard's way (INF_error, STC_reset, STC_deregister); only a master that sends
+//!   nothing at all for `forget_after` is forgotten (the slave goes back to ALIVE, a project
+//!   rule outside the state table), so that a restarted master can register.
 
 use crate::dcpx::{Causality, SlaveDescription};
 use crate::ids::{DataType, ErrorCode, OpMode, Scope, State};
@@ -81,7 +95,16 @@ pub struct Counters {
     pub refused: u64,
     /// SRT: ticks whose deadline had passed before they were served.
     pub missed_ticks: u64,
+    /// Requests from the registered master's address addressed to another receiver id.
+    pub misaddressed: u64,
+    /// Input PDUs missing from the data sequence (the sum of the gaps seen).
+    pub missed_data: u64,
 }
+
+/// In the error state, a master that sends nothing at all for this long is forgotten, by
+/// default (a named limit, much longer than any heartbeat: a master that recovers the slave
+/// answers within seconds).
+pub const FORGET_AFTER: Duration = Duration::from_secs(60);
 
 #[derive(Clone, Debug)]
 pub struct SlaveSettings {
@@ -89,19 +112,31 @@ pub struct SlaveSettings {
     /// The UDP port the slave receives on (the only port CFG_source_network_information may
     /// name for its inputs).
     pub local_port: u16,
-    /// Master silence after which the slave enters its error state. Defaults to the
-    /// description's heartbeat interval.
-    pub silence_timeout: Duration,
+    /// DCP 1.0 section 3.4.9.2: the longest time between two INF_state from the registered
+    /// master before the slave enters its error state; only INF_state counts. Defaults to
+    /// the description's MaximumPeriodicInterval; None: not monitored.
+    pub heartbeat_timeout: Option<Duration>,
+    /// An extension: the longest time without any PDU from the registered master before the
+    /// slave enters its error state. Defaults to None when the heartbeat is monitored, else
+    /// 1 s; a rig may set it shorter than the heartbeat for a faster stop.
+    pub silence_timeout: Option<Duration>,
+    /// In the error state, a master that sends nothing at all for this long is forgotten
+    /// (default `FORGET_AFTER`).
+    pub forget_after: Duration,
 }
 
 impl SlaveSettings {
     pub fn new(description: SlaveDescription, local_port: u16) -> Self {
-        let silence_timeout =
-            Duration::from_secs_f64(description.heartbeat_seconds().unwrap_or(1.0));
+        let heartbeat_timeout = description.heartbeat_seconds().map(Duration::from_secs_f64);
         SlaveSettings {
             description,
             local_port,
-            silence_timeout,
+            heartbeat_timeout,
+            silence_timeout: match heartbeat_timeout {
+                Some(_) => None,
+                None => Some(Duration::from_secs(1)),
+            },
+            forget_after: FORGET_AFTER,
         }
     }
 }
@@ -123,6 +158,8 @@ pub struct Slave {
     state: State,
     op_mode: OpMode,
     master: Option<SocketAddrV4>,
+    /// The DCP id the master gave this slave (the receiver of its STC_register).
+    id: u8,
     register_seq: u16,
     next_seq: u16,
     config: Config,
@@ -132,6 +169,8 @@ pub struct Slave {
     fresh: BTreeMap<u16, bool>,
     resume: State,
     last_contact: Instant,
+    /// The last INF_state from the master (the heartbeat), or the registration.
+    last_beat: Instant,
     next_tick: Option<Instant>,
     last_error: ErrorCode,
     counters: Counters,
@@ -142,85 +181,166 @@ pub struct Slave {
     last_silence: Option<Duration>,
 }
 
-fn nack(resp_seq_id: u16, exp_seq_id: u16, code: ErrorCode) -> Pdu {
+fn nack(sender: u8, resp_seq_id: u16, exp_seq_id: u16, code: ErrorCode) -> Pdu {
     Pdu::RspNack {
         resp_seq_id,
-        sender: 0,
+        sender,
         exp_seq_id,
         error_code: code as u16,
     }
 }
 
-/// The control sequence id and the state id of a request PDU, if it is one.
-fn request_header(p: &Pdu) -> Option<(u16, Option<u8>)> {
+/// The control sequence id, the receiver and the state id of a request PDU, if it is one.
+struct RequestHeader {
+    seq: u16,
+    receiver: u8,
+    state_id: Option<u8>,
+}
+
+fn request_header(p: &Pdu) -> Option<RequestHeader> {
     use Pdu::*;
-    Some(match p {
+    let (seq, receiver, state_id) = match p {
         StcRegister {
             pdu_seq_id,
+            receiver,
             state_id,
             ..
         }
         | StcDeregister {
             pdu_seq_id,
+            receiver,
             state_id,
             ..
         }
         | StcPrepare {
             pdu_seq_id,
+            receiver,
             state_id,
             ..
         }
         | StcConfigure {
             pdu_seq_id,
+            receiver,
             state_id,
             ..
         }
         | StcInitialize {
             pdu_seq_id,
+            receiver,
             state_id,
             ..
         }
         | StcRun {
             pdu_seq_id,
+            receiver,
             state_id,
             ..
         }
         | StcDoStep {
             pdu_seq_id,
+            receiver,
             state_id,
             ..
         }
         | StcSendOutputs {
             pdu_seq_id,
+            receiver,
             state_id,
             ..
         }
         | StcStop {
             pdu_seq_id,
+            receiver,
             state_id,
             ..
         }
         | StcReset {
             pdu_seq_id,
+            receiver,
             state_id,
             ..
-        } => (*pdu_seq_id, Some(*state_id)),
-        InfState { pdu_seq_id, .. }
-        | InfError { pdu_seq_id, .. }
-        | InfLog { pdu_seq_id, .. }
-        | CfgTimeRes { pdu_seq_id, .. }
-        | CfgSteps { pdu_seq_id, .. }
-        | CfgInput { pdu_seq_id, .. }
-        | CfgOutput { pdu_seq_id, .. }
-        | CfgClear { pdu_seq_id, .. }
-        | CfgTargetNetworkInformation { pdu_seq_id, .. }
-        | CfgSourceNetworkInformation { pdu_seq_id, .. }
-        | CfgParameter { pdu_seq_id, .. }
-        | CfgTunableParameter { pdu_seq_id, .. }
-        | CfgParamNetworkInformation { pdu_seq_id, .. }
-        | CfgLogging { pdu_seq_id, .. }
-        | CfgScope { pdu_seq_id, .. } => (*pdu_seq_id, None),
+        } => (*pdu_seq_id, *receiver, Some(*state_id)),
+        InfState {
+            pdu_seq_id,
+            receiver,
+            ..
+        }
+        | InfError {
+            pdu_seq_id,
+            receiver,
+            ..
+        }
+        | InfLog {
+            pdu_seq_id,
+            receiver,
+            ..
+        }
+        | CfgTimeRes {
+            pdu_seq_id,
+            receiver,
+            ..
+        }
+        | CfgSteps {
+            pdu_seq_id,
+            receiver,
+            ..
+        }
+        | CfgInput {
+            pdu_seq_id,
+            receiver,
+            ..
+        }
+        | CfgOutput {
+            pdu_seq_id,
+            receiver,
+            ..
+        }
+        | CfgClear {
+            pdu_seq_id,
+            receiver,
+            ..
+        }
+        | CfgTargetNetworkInformation {
+            pdu_seq_id,
+            receiver,
+            ..
+        }
+        | CfgSourceNetworkInformation {
+            pdu_seq_id,
+            receiver,
+            ..
+        }
+        | CfgParameter {
+            pdu_seq_id,
+            receiver,
+            ..
+        }
+        | CfgTunableParameter {
+            pdu_seq_id,
+            receiver,
+            ..
+        }
+        | CfgParamNetworkInformation {
+            pdu_seq_id,
+            receiver,
+            ..
+        }
+        | CfgLogging {
+            pdu_seq_id,
+            receiver,
+            ..
+        }
+        | CfgScope {
+            pdu_seq_id,
+            receiver,
+            ..
+        } => (*pdu_seq_id, *receiver, None),
         _ => return None,
+    };
+    Some(RequestHeader {
+        seq,
+        receiver,
+        state_id,
     })
 }
 
@@ -237,6 +357,7 @@ impl Slave {
             state: State::Alive,
             op_mode: OpMode::Nrt,
             master: None,
+            id: 0,
             register_seq: 0,
             next_seq: 0,
             config: Config::default(),
@@ -246,6 +367,7 @@ impl Slave {
             fresh: BTreeMap::new(),
             resume: State::Running,
             last_contact: now,
+            last_beat: now,
             next_tick: None,
             last_error: ErrorCode::None,
             counters: Counters::default(),
@@ -300,17 +422,55 @@ impl Slave {
     }
 
     /// The master silence measured when the watchdog last fired (the time from the master's
-    /// last PDU to the error state, where the inputs read zero).
+    /// last PDU, or for the heartbeat monitor its last INF_state, to the error state, where
+    /// the inputs read zero).
     pub fn last_silence(&self) -> Option<Duration> {
         self.last_silence
     }
 
+    /// The DCP id the master gave this slave (0 before registration).
+    pub fn id(&self) -> u8 {
+        self.id
+    }
+
+    /// The ports other than the control port that CFG_source_network_information configured
+    /// for inputs: the I/O layer receives on these too.
+    pub fn data_ports(&self) -> Vec<u16> {
+        let mut ports: Vec<u16> = self
+            .config
+            .sources
+            .values()
+            .copied()
+            .filter(|&p| p != self.settings.local_port)
+            .collect();
+        ports.sort_unstable();
+        ports.dedup();
+        ports
+    }
+
+    fn in_error(&self) -> bool {
+        matches!(self.state, State::ErrorHandling | State::ErrorResolved)
+    }
+
     /// When the slave must next be polled even if nothing arrives.
     pub fn next_deadline(&self) -> Instant {
-        let watchdog = self.last_contact + self.settings.silence_timeout;
+        let idle = self.last_contact + Duration::from_secs(1);
+        let watch = if self.master.is_none() {
+            idle
+        } else if self.in_error() {
+            self.last_contact + self.settings.forget_after
+        } else {
+            let beat = self.settings.heartbeat_timeout.map(|t| self.last_beat + t);
+            let silence = self.settings.silence_timeout.map(|t| self.last_contact + t);
+            match (beat, silence) {
+                (Some(a), Some(b)) => a.min(b),
+                (Some(a), None) | (None, Some(a)) => a,
+                (None, None) => idle,
+            }
+        };
         match self.next_tick {
-            Some(t) if self.state == State::Running => t.min(watchdog),
-            _ => watchdog,
+            Some(t) if self.state == State::Running => t.min(watch),
+            _ => watch,
         }
     }
 
@@ -319,7 +479,7 @@ impl Slave {
             out.push(
                 m,
                 &Pdu::NtfStateChanged {
-                    sender: 0,
+                    sender: self.id,
                     state_id: self.state as u8,
                 },
             );
@@ -356,6 +516,15 @@ impl Slave {
         self.last_error = code;
         self.signal(Signal::Error, out);
         self.signal(Signal::Resolved, out);
+    }
+
+    /// Enters the error state on a fault the slave detected, for the application's event.
+    fn trip(&mut self, code: ErrorCode, cause: String, out: &mut Outbox) -> Option<Event> {
+        if self.in_error() {
+            return None;
+        }
+        self.fail(code, out);
+        Some(Event::Fault { code, cause })
     }
 
     fn send_outputs(&mut self, initialization: bool, out: &mut Outbox) {
@@ -402,35 +571,55 @@ impl Slave {
         self.load_start_values();
     }
 
-    /// The passing of time: the watchdog and, in SRT, the slave's clock.
+    /// The passing of time: the heartbeat monitor, the silence watchdog, forgetting a master
+    /// that left, and, in SRT, the slave's clock.
     pub fn poll(&mut self, now: Instant, out: &mut Outbox) -> Option<Event> {
-        let silent = now.saturating_duration_since(self.last_contact);
-        if self.master.is_some() && silent > self.settings.silence_timeout {
-            // (a registered master never leaves the slave in ALIVE: STC_register leaves it,
-            // and STC_deregister and the reset below forget the master as they return to it)
-            match self.state {
-                State::ErrorHandling | State::ErrorResolved => {
+        if self.master.is_some() {
+            let silent = now.saturating_duration_since(self.last_contact);
+            if self.in_error() {
+                if silent > self.settings.forget_after {
                     // forgotten: a restarted master may register again
                     self.master = None;
+                    self.id = 0;
                     self.state = State::Alive;
                     self.reset_run();
                     self.last_contact = now;
                     return Some(Event::Reset);
                 }
-                _ => {
-                    self.last_error = ErrorCode::ProtocolErrorHeartbeatMissed;
-                    self.last_silence = Some(silent);
-                    self.signal(Signal::Error, out);
-                    self.signal(Signal::Resolved, out);
-                    self.last_contact = now;
-                    return Some(Event::Fault {
-                        code: ErrorCode::ProtocolErrorHeartbeatMissed,
-                        cause: format!(
-                            "master silent for {:.1} ms (limit {:.1} ms): safe state",
-                            silent.as_secs_f64() * 1e3,
-                            self.settings.silence_timeout.as_secs_f64() * 1e3
+            } else {
+                let unbeaten = now.saturating_duration_since(self.last_beat);
+                let fault = if let Some(limit) = self
+                    .settings
+                    .heartbeat_timeout
+                    .filter(|&limit| unbeaten > limit)
+                {
+                    Some((
+                        unbeaten,
+                        format!(
+                            "no heartbeat (INF_state) from the master for {:.1} ms (limit {:.1} ms): safe state",
+                            unbeaten.as_secs_f64() * 1e3,
+                            limit.as_secs_f64() * 1e3
                         ),
-                    });
+                    ))
+                } else {
+                    self.settings
+                        .silence_timeout
+                        .filter(|&limit| silent > limit)
+                        .map(|limit| {
+                            (
+                                silent,
+                                format!(
+                                    "master silent for {:.1} ms (limit {:.1} ms): safe state",
+                                    silent.as_secs_f64() * 1e3,
+                                    limit.as_secs_f64() * 1e3
+                                ),
+                            )
+                        })
+                };
+                if let Some((measured, cause)) = fault {
+                    self.last_silence = Some(measured);
+                    self.last_contact = now;
+                    return self.trip(ErrorCode::ProtocolErrorHeartbeatMissed, cause, out);
                 }
             }
         }
@@ -474,13 +663,28 @@ impl Slave {
         ))
     }
 
-    /// One received datagram.
+    /// One received datagram, for a slave that receives on its control port only (a data
+    /// port other than that is refused).
     pub fn handle(
         &mut self,
         bytes: &[u8],
         from: SocketAddrV4,
         now: Instant,
         out: &mut Outbox,
+    ) -> Option<Event> {
+        self.handle_binding(bytes, from, now, out, &mut |_| false)
+    }
+
+    /// One received datagram. `bind` is asked to open a data port the description offers
+    /// when CFG_source_network_information names it (true: receiving there from now on);
+    /// the port is refused with INVALID_NETWORK_INFORMATION when it cannot.
+    pub fn handle_binding(
+        &mut self,
+        bytes: &[u8],
+        from: SocketAddrV4,
+        now: Instant,
+        out: &mut Outbox,
+        bind: &mut dyn FnMut(u16) -> bool,
     ) -> Option<Event> {
         if let Some(m) = self.master
             && from != m
@@ -492,11 +696,14 @@ impl Slave {
             Ok(p) => p,
             Err(e) => {
                 self.counters.malformed += 1;
-                // a request whose header is readable gets the error code
-                if let (Some(m), true) = (self.master, bytes.len() >= 3 && bytes[0] < 0xB0) {
+                // a request whose sequence id is readable gets the error code, unless its
+                // receiver byte is there and names another slave
+                let to_us = bytes.get(3).is_none_or(|&r| r == self.id);
+                if let (Some(m), true) = (self.master, bytes.len() >= 3 && bytes[0] < 0xB0 && to_us)
+                {
                     let seq = u16::from_le_bytes([bytes[1], bytes[2]]);
                     self.counters.refused += 1;
-                    out.push(m, &nack(seq, self.next_seq, e.code));
+                    out.push(m, &nack(self.id, seq, self.next_seq, e.code));
                 }
                 return None;
             }
@@ -512,10 +719,14 @@ impl Slave {
                 return None;
             }
             self.last_contact = now;
-            self.on_data(*pdu_seq_id, *data_id, payload);
-            return None;
+            return self.on_data(*pdu_seq_id, *data_id, payload, out);
         }
-        let Some((seq, state_id)) = request_header(&pdu) else {
+        let Some(RequestHeader {
+            seq,
+            receiver,
+            state_id,
+        }) = request_header(&pdu)
+        else {
             self.counters.malformed += 1;
             return None;
         };
@@ -525,23 +736,41 @@ impl Slave {
         }) else {
             // Not registered: only STC_register is executed. INF_state is answered and any
             // other request refused with 0x1003, so that a master whose slave restarted
-            // learns it at once instead of timing out.
+            // learns it at once instead of timing out; the answer carries the request's
+            // receiver as its sender (the slave has no id yet), as DCPLib's does.
             self.counters.refused += 1;
             let answer = match pdu {
                 Pdu::InfState { .. } => Pdu::RspStateAck {
                     resp_seq_id: seq,
-                    sender: 0,
+                    sender: receiver,
                     state_id: self.state as u8,
                 },
-                _ => nack(seq, 0, ErrorCode::ProtocolErrorPduNotAllowedInThisState),
+                _ => nack(
+                    receiver,
+                    seq,
+                    0,
+                    ErrorCode::ProtocolErrorPduNotAllowedInThisState,
+                ),
             };
             out.push(from, &answer);
             return None;
         };
         let is_register = matches!(pdu, Pdu::StcRegister { .. }) && self.master.is_none();
+        if !is_register && receiver != self.id {
+            // for another slave behind the same master address: not ours to answer
+            self.counters.misaddressed += 1;
+            return None;
+        }
+        if !is_register {
+            self.last_contact = now;
+            if matches!(pdu, Pdu::InfState { .. }) {
+                // the heartbeat: any INF_state of the registered master proves it alive
+                self.last_beat = now;
+            }
+        }
+        let me = if is_register { receiver } else { self.id };
         if !is_register && seq != self.next_seq {
             self.counters.refused += 1;
-            self.last_contact = now;
             // A resent copy of the last request (its answer was lost) gets the same answer
             // again, and a resent STC_send_outputs the same output PDUs (same data sequence
             // ids); nothing is executed twice. DCPLib answers INVALID_SEQUENCE_ID instead,
@@ -558,7 +787,7 @@ impl Slave {
             }
             out.push(
                 master,
-                &nack(seq, self.next_seq, ErrorCode::InvalidSequenceId),
+                &nack(me, seq, self.next_seq, ErrorCode::InvalidSequenceId),
             );
             return None;
         }
@@ -566,9 +795,8 @@ impl Slave {
             && sid != self.state as u8
         {
             self.counters.refused += 1;
-            let answer = nack(seq, seq.wrapping_add(1), ErrorCode::InvalidStateId);
+            let answer = nack(me, seq, seq.wrapping_add(1), ErrorCode::InvalidStateId);
             if !is_register {
-                self.last_contact = now;
                 self.next_seq = seq.wrapping_add(1);
                 self.last_request = Some((seq, bytes.to_vec()));
                 self.last_replies = vec![(master, answer.encode())];
@@ -576,14 +804,19 @@ impl Slave {
             out.push(master, &answer);
             return None;
         }
-        match self.execute(&pdu) {
+        if is_register {
+            // the id the answers carry from here on (a refused registration keeps none)
+            self.id = receiver;
+        }
+        match self.execute(&pdu, bind) {
             Err(code) => {
                 self.counters.refused += 1;
-                if !is_register {
+                if is_register {
+                    self.id = 0;
+                } else {
                     self.next_seq = seq.wrapping_add(1);
-                    self.last_contact = now;
                 }
-                let answer = nack(seq, self.next_seq, code);
+                let answer = nack(me, seq, self.next_seq, code);
                 out.push(master, &answer);
                 if !is_register {
                     self.last_request = Some((seq, bytes.to_vec()));
@@ -595,13 +828,14 @@ impl Slave {
                 if is_register {
                     self.master = Some(from);
                     self.register_seq = seq;
+                    self.last_contact = now;
+                    self.last_beat = now;
                 }
                 self.next_seq = seq.wrapping_add(1);
                 if matches!(pdu, Pdu::CfgClear { .. }) {
                     // after CFG_clear the slave expects the STC_register's id + 1 again
                     self.next_seq = self.register_seq.wrapping_add(1);
                 }
-                self.last_contact = now;
                 let first = out.datagrams.len();
                 out.push(master, &reply);
                 let event = self.after(&pdu, out);
@@ -617,10 +851,28 @@ impl Slave {
         }
     }
 
-    fn on_data(&mut self, seq: u16, data_id: u16, payload_bytes: &[u8]) {
+    /// The most consecutive input PDUs of `data_id` that may go missing: the smallest
+    /// `maxConsecMissedPdus` of the inputs configured on it.
+    fn missed_limit(&self, data_id: u16) -> Option<u32> {
+        let desc = &self.settings.description;
+        self.config
+            .inputs
+            .get(&data_id)?
+            .values()
+            .filter_map(|&(vr, _)| desc.by_vr(vr).and_then(|v| v.max_consec_missed_pdus))
+            .min()
+    }
+
+    fn on_data(
+        &mut self,
+        seq: u16,
+        data_id: u16,
+        payload_bytes: &[u8],
+        out: &mut Outbox,
+    ) -> Option<Event> {
         let Some(positions) = self.config.inputs.get(&data_id) else {
             self.counters.malformed += 1;
-            return;
+            return None;
         };
         let receiving = matches!(
             self.state,
@@ -635,32 +887,51 @@ impl Slave {
         );
         if !receiving {
             self.counters.malformed += 1;
-            return;
+            return None;
         }
-        if let Some(&last) = self.last_in_seq.get(&data_id)
-            && !newer(seq, last)
-        {
-            self.counters.stale_data += 1;
-            return;
-        }
+        let missed = match self.last_in_seq.get(&data_id) {
+            // a duplicate or an older PDU (reordered): dropped and counted, never a fault
+            Some(&last) if !newer(seq, last) => {
+                self.counters.stale_data += 1;
+                return None;
+            }
+            Some(&last) => u32::from(seq.wrapping_sub(last)) - 1,
+            None => 0,
+        };
         let types: Vec<DataType> = positions.values().map(|&(_, t)| t).collect();
         let Ok(values) = payload::read(&types, payload_bytes) else {
             self.counters.malformed += 1;
-            return;
+            return None;
         };
+        self.counters.missed_data += u64::from(missed);
+        if let Some(limit) = self.missed_limit(data_id)
+            && missed > limit
+        {
+            self.last_in_seq.insert(data_id, seq);
+            return self.trip(
+                ErrorCode::ProtocolErrorGeneric,
+                format!(
+                    "{missed} consecutive input PDUs of data id {data_id} missing (maxConsecMissedPdus {limit}): safe state"
+                ),
+                out,
+            );
+        }
+        // (looked up again: `trip` above needs the slave whole)
+        let positions = self.config.inputs.get(&data_id)?;
         self.last_in_seq.insert(data_id, seq);
         for (&(vr, _), x) in positions.values().zip(values) {
             self.values.insert(vr, x);
         }
         self.fresh.insert(data_id, true);
+        None
     }
 
     /// Checks and carries out a request; returns the response to send, or the error code.
-    fn execute(&mut self, pdu: &Pdu) -> Result<Pdu, ErrorCode> {
-        let seq = request_header(pdu).map_or(0, |h| h.0);
+    fn execute(&mut self, pdu: &Pdu, bind: &mut dyn FnMut(u16) -> bool) -> Result<Pdu, ErrorCode> {
+        let seq = request_header(pdu).map_or(0, |h| h.seq);
         let ack = Pdu::RspAck {
             resp_seq_id: seq,
-            sender: 0,
+            sender: self.id,
         };
         let desc = &self.settings.description;
         let configuring = self.state == State::Configuration;
@@ -675,14 +946,14 @@ impl Slave {
             Pdu::InfState { .. } => {
                 return Ok(Pdu::RspStateAck {
                     resp_seq_id: seq,
-                    sender: 0,
+                    sender: self.id,
                     state_id: self.state as u8,
                 });
             }
             Pdu::InfError { .. } => {
                 return Ok(Pdu::RspErrorAck {
                     resp_seq_id: seq,
-                    sender: 0,
+                    sender: self.id,
                     error_code: self.last_error as u16,
                 });
             }
@@ -766,10 +1037,18 @@ impl Slave {
                 if endpoint.transport_protocol != 0 {
                     return Err(ErrorCode::InvalidTransportProtocol);
                 }
-                if endpoint.port != self.settings.local_port {
+                // the control port (one socket: inputs keep their order with the requests),
+                // or a port the description offers, if the I/O layer can open it
+                let port = endpoint.port;
+                let offered = desc.udp.as_ref().is_some_and(|u| u.offers_data_port(port));
+                let usable = port == self.settings.local_port
+                    || (port != 0
+                        && offered
+                        && (self.config.sources.values().any(|&p| p == port) || bind(port)));
+                if !usable {
                     return Err(ErrorCode::InvalidNetworkInformation);
                 }
-                self.config.sources.insert(*data_id, endpoint.port);
+                self.config.sources.insert(*data_id, port);
             }
             Pdu::CfgParameter {
                 parameter_vr,
@@ -939,6 +1218,8 @@ impl Slave {
                 Some(Event::Stopped)
             }
             Pdu::StcReset { .. } => {
+                // back in CONFIGURATION: the heartbeat is watched afresh, as from STC_register
+                self.last_beat = self.last_contact;
                 self.reset_run();
                 self.enter(next, out);
                 self.next_seq = self.register_seq.wrapping_add(1);
@@ -948,6 +1229,7 @@ impl Slave {
             Pdu::StcDeregister { .. } => {
                 self.enter(next, out);
                 self.master = None;
+                self.id = 0;
                 self.reset_run();
                 Some(Event::Reset)
             }
@@ -986,6 +1268,7 @@ mod tests {
                 start: None,
                 min: None,
                 max: None,
+                max_consec_missed_pdus: None,
                 description: String::new(),
             }],
         }
@@ -1328,6 +1611,7 @@ mod tests {
             start: None,
             min: None,
             max: None,
+            max_consec_missed_pdus: None,
             description: String::new(),
         };
         d.variables.push(var("u", 1, Causality::Input));
@@ -1523,7 +1807,7 @@ mod tests {
         assert_eq!(out.datagrams[0].0, other);
         assert_eq!(
             Pdu::decode(&out.datagrams[0].1).unwrap(),
-            nack(8, 0, ErrorCode::ProtocolErrorPduNotAllowedInThisState)
+            nack(0, 8, 0, ErrorCode::ProtocolErrorPduNotAllowedInThisState)
         );
         assert_eq!(count(&s), (0, 0, 0, 2));
         // a refused STC_register (another slave's uuid) is answered to its sender, counted,
@@ -1544,7 +1828,7 @@ mod tests {
                 out.datagrams[0].0,
                 Pdu::decode(&out.datagrams[0].1).unwrap()
             ),
-            (other, nack(40, 0, ErrorCode::InvalidUuid))
+            (other, nack(0, 40, 0, ErrorCode::InvalidUuid))
         );
         assert_eq!((s.master(), s.state()), (None, State::Alive));
         assert_eq!(count(&s), (0, 0, 0, 3));
@@ -1570,7 +1854,7 @@ mod tests {
         s.handle(&inf_at(50).encode(), MASTER, t0, &mut out);
         assert_eq!(
             Pdu::decode(&out.datagrams[0].1).unwrap(),
-            nack(50, 42, ErrorCode::InvalidSequenceId)
+            nack(0, 50, 42, ErrorCode::InvalidSequenceId)
         );
         assert_eq!(count(&s), (1, 0, 0, 4));
         // a state id that is not the slave's: INVALID_STATE_ID, and the sequence moves on
@@ -1583,7 +1867,7 @@ mod tests {
         s.handle(&prepare(42, State::Running).encode(), MASTER, t0, &mut out);
         assert_eq!(
             Pdu::decode(&out.datagrams[0].1).unwrap(),
-            nack(42, 43, ErrorCode::InvalidStateId)
+            nack(0, 42, 43, ErrorCode::InvalidStateId)
         );
         assert_eq!(count(&s), (1, 0, 0, 5));
         // a request the slave cannot carry out: its error code, and the sequence moves on
@@ -1596,7 +1880,7 @@ mod tests {
         );
         assert_eq!(
             Pdu::decode(&out.datagrams[0].1).unwrap(),
-            nack(43, 44, ErrorCode::IncompleteConfigTimeResolution)
+            nack(0, 43, 44, ErrorCode::IncompleteConfigTimeResolution)
         );
         assert_eq!(count(&s), (1, 0, 0, 6));
         out.datagrams.clear();
@@ -1620,7 +1904,7 @@ mod tests {
         assert_eq!(out.datagrams.len(), 1);
         assert_eq!(
             Pdu::decode(&out.datagrams[0].1).unwrap(),
-            nack(44, 45, ErrorCode::InvalidSequenceId)
+            nack(0, 44, 45, ErrorCode::InvalidSequenceId)
         );
         assert_eq!(count(&s), (1, 0, 0, 7));
     }
@@ -1630,7 +1914,7 @@ mod tests {
         let mut r = Session::new(OpMode::Nrt);
         let refused = |r: &mut Session, p: &dyn Fn(u16, u8) -> Pdu, code: ErrorCode| {
             let seq = r.seq;
-            assert_eq!(r.req(p), nack(seq, seq + 1, code), "request {seq}");
+            assert_eq!(r.req(p), nack(0, seq, seq + 1, code), "request {seq}");
         };
         // an input fed from another type than its own, although that type is supported
         refused(
@@ -1678,7 +1962,7 @@ mod tests {
             s.handle(&reg.encode(), MASTER, Instant::now(), &mut out);
             assert_eq!(
                 Pdu::decode(&out.datagrams[0].1).unwrap(),
-                nack(0, 0, ErrorCode::InvalidOpMode),
+                nack(0, 0, 0, ErrorCode::InvalidOpMode),
                 "{asked:?}"
             );
             assert_eq!(s.master(), None);
@@ -1727,6 +2011,217 @@ mod tests {
     }
 
     #[test]
+    fn data_sequence_gaps_count_toward_max_consec_missed_pdus_and_duplicates_never_do() {
+        let x = |v: f64| v.to_le_bytes().to_vec();
+        let mut r = Session::new(OpMode::Nrt);
+        let u =
+            r.s.settings
+                .description
+                .variables
+                .iter()
+                .position(|v| v.name == "u");
+        r.s.settings.description.variables[u.unwrap()].max_consec_missed_pdus = Some(2);
+        r.configure();
+        // the wrap 65535 -> 0 is no gap; duplicates and older ids are dropped, no fault
+        for seq in [65534u16, 65535, 0, 0, 65535, 1, 1] {
+            r.data(seq, 3, x(f64::from(seq)));
+        }
+        assert_eq!(r.s.value(1), Some(1.0));
+        let c = r.s.counters();
+        assert_eq!((c.stale_data, c.missed_data), (3, 0));
+        assert_eq!(r.s.state(), State::Configured);
+        // two missing (1 -> 4): within the limit of 2, taken
+        r.data(4, 3, x(4.0));
+        assert_eq!(r.s.value(1), Some(4.0));
+        assert_eq!(r.s.counters().missed_data, 2);
+        assert_eq!(r.s.state(), State::Configured);
+        // three missing (4 -> 8): the error state, the PDU not taken, a fault event
+        r.out.datagrams.clear();
+        let p = Pdu::DatInputOutput {
+            pdu_seq_id: 8,
+            data_id: 3,
+            payload: x(8.0),
+        };
+        let ev = r.s.handle(&p.encode(), MASTER, r.t, &mut r.out);
+        let Some(Event::Fault { code, cause }) = ev else {
+            panic!("{ev:?}");
+        };
+        assert_eq!(code, ErrorCode::ProtocolErrorGeneric);
+        assert!(
+            cause.contains("3 consecutive input PDUs of data id 3 missing (maxConsecMissedPdus 2)"),
+            "{cause}"
+        );
+        assert_eq!(r.s.value(1), Some(4.0));
+        assert_eq!(r.s.state(), State::ErrorResolved);
+        assert_eq!(r.s.counters().missed_data, 5);
+        // without a limit a gap is only counted
+        let mut r = Session::new(OpMode::Nrt);
+        r.configure();
+        r.data(0, 3, x(1.0));
+        r.data(1000, 3, x(2.0));
+        assert_eq!(r.s.value(1), Some(2.0));
+        assert_eq!(r.s.counters().missed_data, 999);
+        assert_eq!(r.s.state(), State::Configured);
+    }
+
+    #[test]
+    fn the_slave_answers_as_the_id_its_master_gave_it_and_ignores_other_receivers() {
+        let t = Instant::now();
+        let mut s = Slave::new(SlaveSettings::new(desc(), 9), t);
+        let mut out = Outbox::default();
+        let reg = Pdu::StcRegister {
+            pdu_seq_id: 7,
+            receiver: 4,
+            state_id: State::Alive as u8,
+            slave_uuid: desc().uuid,
+            op_mode: OpMode::Nrt as u8,
+            major_version: 1,
+            minor_version: 0,
+        };
+        s.handle(&reg.encode(), MASTER, t, &mut out);
+        assert_eq!(s.id(), 4);
+        let sent: Vec<Pdu> = out
+            .datagrams
+            .iter()
+            .map(|d| Pdu::decode(&d.1).unwrap())
+            .collect();
+        assert_eq!(
+            sent,
+            [
+                Pdu::RspAck {
+                    resp_seq_id: 7,
+                    sender: 4
+                },
+                Pdu::NtfStateChanged {
+                    sender: 4,
+                    state_id: State::Configuration as u8
+                }
+            ]
+        );
+        // to receiver 3: dropped, counted, no answer, the sequence id not used up
+        out.datagrams.clear();
+        let inf = |receiver| Pdu::InfState {
+            pdu_seq_id: 8,
+            receiver,
+        };
+        s.handle(&inf(3).encode(), MASTER, t, &mut out);
+        assert!(out.datagrams.is_empty());
+        assert_eq!(s.counters().misaddressed, 1);
+        s.handle(&inf(4).encode(), MASTER, t, &mut out);
+        assert_eq!(
+            Pdu::decode(&out.datagrams[0].1).unwrap(),
+            Pdu::RspStateAck {
+                resp_seq_id: 8,
+                sender: 4,
+                state_id: State::Configuration as u8
+            }
+        );
+        // a refusal carries the id too
+        out.datagrams.clear();
+        let bad = Pdu::CfgTimeRes {
+            pdu_seq_id: 9,
+            receiver: 4,
+            numerator: 1,
+            denominator: 7,
+        };
+        s.handle(&bad.encode(), MASTER, t, &mut out);
+        assert_eq!(
+            Pdu::decode(&out.datagrams[0].1).unwrap(),
+            nack(4, 9, 10, ErrorCode::InvalidTimeResolution)
+        );
+        // deregistered, the slave has no id: an answer carries the request's receiver
+        out.datagrams.clear();
+        let dereg = Pdu::StcDeregister {
+            pdu_seq_id: 10,
+            receiver: 4,
+            state_id: State::Configuration as u8,
+        };
+        s.handle(&dereg.encode(), MASTER, t, &mut out);
+        assert_eq!((s.state(), s.id()), (State::Alive, 0));
+        out.datagrams.clear();
+        s.handle(&inf(9).encode(), MASTER, t, &mut out);
+        assert_eq!(
+            Pdu::decode(&out.datagrams[0].1).unwrap(),
+            Pdu::RspStateAck {
+                resp_seq_id: 8,
+                sender: 9,
+                state_id: State::Alive as u8
+            }
+        );
+    }
+
+    #[test]
+    fn only_inf_state_holds_the_heartbeat_and_a_fault_keeps_the_master_registered() {
+        let (mut s, mut out) = registered(Instant::now(), OpMode::Nrt);
+        let t0 = s.last_beat;
+        // desc(): heartbeat 1/10 s. Requests other than INF_state keep coming: the monitor
+        // trips all the same at 100 ms
+        let mut seq = 1u16;
+        for k in 1..=9u64 {
+            let t = t0 + Duration::from_millis(10 * k);
+            let bad = Pdu::CfgSteps {
+                pdu_seq_id: seq,
+                receiver: 0,
+                steps: 2,
+                data_id: 1,
+            };
+            s.handle(&bad.encode(), MASTER, t, &mut out);
+            seq += 1;
+            assert_eq!(s.poll(t, &mut out), None);
+        }
+        let ev = s.poll(t0 + Duration::from_millis(101), &mut out);
+        assert!(
+            matches!(
+                ev,
+                Some(Event::Fault {
+                    code: ErrorCode::ProtocolErrorHeartbeatMissed,
+                    ..
+                })
+            ),
+            "{ev:?}"
+        );
+        assert_eq!(s.last_silence(), Some(Duration::from_millis(101)));
+        assert_eq!(s.state(), State::ErrorResolved);
+        // registered still: INF_error says why, long after the heartbeat limit
+        let later = t0 + Duration::from_secs(30);
+        assert_eq!(s.poll(later, &mut out), None);
+        out.datagrams.clear();
+        let q = Pdu::InfError {
+            pdu_seq_id: seq,
+            receiver: 0,
+        };
+        s.handle(&q.encode(), MASTER, later, &mut out);
+        assert_eq!(
+            Pdu::decode(&out.datagrams[0].1).unwrap(),
+            Pdu::RspErrorAck {
+                resp_seq_id: seq,
+                sender: 0,
+                error_code: ErrorCode::ProtocolErrorHeartbeatMissed as u16
+            }
+        );
+        // silent for forget_after from then on: forgotten
+        assert_eq!(s.poll(later + FORGET_AFTER, &mut out), None);
+        assert_eq!(
+            s.poll(later + FORGET_AFTER + Duration::from_millis(1), &mut out),
+            Some(Event::Reset)
+        );
+        assert_eq!((s.state(), s.master()), (State::Alive, None));
+        // with INF_state every 60 ms the monitor holds
+        let (mut s, mut out) = registered(Instant::now(), OpMode::Nrt);
+        let t0 = s.last_beat;
+        for k in 1..=20u16 {
+            let t = t0 + Duration::from_millis(60 * u64::from(k));
+            let beat = Pdu::InfState {
+                pdu_seq_id: k,
+                receiver: 0,
+            };
+            assert_eq!(s.poll(t, &mut out), None);
+            s.handle(&beat.encode(), MASTER, t, &mut out);
+        }
+        assert_eq!(s.state(), State::Configuration);
+    }
+
+    #[test]
     fn each_output_leaves_in_the_scope_it_was_configured_for() {
         let mut r = Session::new(OpMode::Nrt);
         r.configure();
@@ -1761,6 +2256,8 @@ mod tests {
     #[test]
     fn a_poll_after_a_long_stall_serves_at_most_a_million_ticks_at_once() {
         let mut r = Session::new(OpMode::Srt);
+        // (no heartbeat monitor: this master sends data only)
+        r.s.settings.heartbeat_timeout = None;
         r.configure();
         r.run();
         // the application stalled for 2000 s (2 million ticks of 1 ms) while the master kept

@@ -9,34 +9,54 @@ use std::io;
 use std::net::{SocketAddr, SocketAddrV4, UdpSocket};
 use std::time::{Duration, Instant};
 
-/// Receives one datagram from an IPv4 sender, waiting at most `wait` (ppoll(2) sleeps on a
-/// high-resolution timer, unlike SO_RCVTIMEO, which rounds up to the kernel tick of 4 ms).
-/// Ok(None) on timeout. The socket is switched to non-blocking mode.
+/// Receives one datagram within `wait` (ppoll to the microsecond; a socket read timeout would
+/// round up to the kernel tick). IPv6 senders are skipped. `None` when nothing came.
 pub fn recv_within(
     sock: &UdpSocket,
     buf: &mut [u8],
     wait: Duration,
 ) -> io::Result<Option<(usize, SocketAddrV4)>> {
+    Ok(recv_within_any(&[sock], buf, wait)?.map(|(n, from, _)| (n, from)))
+}
+
+/// Receives one datagram from any of `socks` within `wait`, with the index of the socket it
+/// came from. Pending datagrams are taken from the sockets in the order given (put the data
+/// sockets before the control socket, so that inputs already queued are read before a step
+/// request already queued); across sockets no arrival order exists.
+pub fn recv_within_any(
+    socks: &[&UdpSocket],
+    buf: &mut [u8],
+    wait: Duration,
+) -> io::Result<Option<(usize, SocketAddrV4, usize)>> {
     use nix::poll::{PollFd, PollFlags, ppoll};
     use nix::sys::time::TimeSpec;
     use std::os::fd::AsFd;
-    sock.set_nonblocking(true)?;
+    for s in socks {
+        s.set_nonblocking(true)?;
+    }
     let end = Instant::now() + wait;
     loop {
-        match sock.recv_from(buf) {
-            Ok((n, SocketAddr::V4(a))) => return Ok(Some((n, a))),
-            Ok((_, SocketAddr::V6(_))) => continue,
-            Err(e) if e.kind() == io::ErrorKind::WouldBlock => {}
-            // an ICMP port-unreachable from an earlier send surfaces here on Linux
-            Err(e) if e.kind() == io::ErrorKind::ConnectionRefused => continue,
-            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
-            Err(e) => return Err(e),
+        for (k, sock) in socks.iter().enumerate() {
+            // each socket until it has nothing (a bounded number of IPv6 or refused reads)
+            for _ in 0..64 {
+                match sock.recv_from(buf) {
+                    Ok((n, SocketAddr::V4(a))) => return Ok(Some((n, a, k))),
+                    Ok((_, SocketAddr::V6(_))) => continue,
+                    Err(e) if e.kind() == io::ErrorKind::WouldBlock => break,
+                    Err(e) if e.kind() == io::ErrorKind::ConnectionRefused => continue,
+                    Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
+                    Err(e) => return Err(e),
+                }
+            }
         }
         let left = end.saturating_duration_since(Instant::now());
         if left.is_zero() {
             return Ok(None);
         }
-        let mut fds = [PollFd::new(sock.as_fd(), PollFlags::POLLIN)];
+        let mut fds: Vec<PollFd> = socks
+            .iter()
+            .map(|s| PollFd::new(s.as_fd(), PollFlags::POLLIN))
+            .collect();
         match ppoll(&mut fds, Some(TimeSpec::from(left)), None) {
             Ok(_) | Err(nix::errno::Errno::EINTR) => {}
             Err(e) => return Err(io::Error::from(e)),
@@ -44,8 +64,6 @@ pub fn recv_within(
     }
 }
 
-/// A receive buffer one byte larger than the largest PDU, so that an oversized datagram is
-/// seen as oversized (and refused by the decoder) instead of silently truncated.
 pub fn pdu_buffer() -> Vec<u8> {
     vec![0u8; MAX_PDU_SIZE + 1]
 }
@@ -86,6 +104,9 @@ impl Faults {
 /// A `Slave` on a UDP socket.
 pub struct SlaveSocket {
     pub socket: UdpSocket,
+    /// Data ports the master configured for inputs besides the control port (bound when
+    /// CFG_source_network_information names them, closed when the configuration goes).
+    data: Vec<(u16, UdpSocket)>,
     buf: Vec<u8>,
     outbox: Outbox,
     faults: Faults,
@@ -99,6 +120,7 @@ impl SlaveSocket {
     pub fn bind(addr: SocketAddrV4) -> io::Result<Self> {
         Ok(SlaveSocket {
             socket: UdpSocket::bind(addr)?,
+            data: Vec::new(),
             buf: pdu_buffer(),
             outbox: Outbox::default(),
             faults: Faults::none(),
@@ -135,6 +157,11 @@ impl SlaveSocket {
 
     pub fn local_port(&self) -> io::Result<u16> {
         Ok(self.socket.local_addr()?.port())
+    }
+
+    /// The data ports open besides the control port.
+    pub fn data_ports(&self) -> Vec<u16> {
+        self.data.iter().map(|d| d.0).collect()
     }
 
     /// Sends what the slave queued. A send that fails is dropped (UDP gives no guarantee
@@ -188,7 +215,12 @@ impl SlaveSocket {
                 .next_deadline()
                 .min(end)
                 .saturating_duration_since(now);
-            if let Some((n, from)) = recv_within(&self.socket, &mut self.buf, wait)? {
+            let received = {
+                let mut socks: Vec<&UdpSocket> = self.data.iter().map(|d| &d.1).collect();
+                socks.push(&self.socket);
+                recv_within_any(&socks, &mut self.buf, wait)?
+            };
+            if let Some((n, from, _)) = received {
                 self.received += 1;
                 let f = self.faults;
                 if self.muted() || (f.loss > 0.0 && self.rng.f64() < f.loss) {
@@ -211,9 +243,32 @@ impl SlaveSocket {
                             Err(_) => continue,
                         },
                     };
-                    let ev = slave.handle(pdu, from, Instant::now(), &mut self.outbox);
+                    let ip = self.socket.local_addr().map_or(
+                        std::net::Ipv4Addr::UNSPECIFIED,
+                        |a| match a {
+                            SocketAddr::V4(a) => *a.ip(),
+                            SocketAddr::V6(_) => std::net::Ipv4Addr::UNSPECIFIED,
+                        },
+                    );
+                    let data = &mut self.data;
+                    let mut bind = |port: u16| {
+                        data.iter().any(|d| d.0 == port)
+                            || UdpSocket::bind(SocketAddrV4::new(ip, port))
+                                .map(|s| data.push((port, s)))
+                                .is_ok()
+                    };
+                    let ev = slave.handle_binding(
+                        pdu,
+                        from,
+                        Instant::now(),
+                        &mut self.outbox,
+                        &mut bind,
+                    );
                     event = event.or(ev);
                 }
+                // close the data ports the configuration no longer names
+                let wanted = slave.data_ports();
+                self.data.retain(|d| wanted.contains(&d.0));
                 self.flush();
                 if event.is_some() {
                     return Ok(event);

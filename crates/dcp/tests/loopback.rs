@@ -23,6 +23,7 @@ fn description(port: u16) -> SlaveDescription {
         start,
         min: None,
         max: None,
+        max_consec_missed_pdus: None,
         description: String::new(),
     };
     SlaveDescription {
@@ -49,19 +50,26 @@ fn description(port: u16) -> SlaveDescription {
     }
 }
 
+type SlaveRun = (State, dcp::slave::Counters, Vec<Event>);
+
 /// Runs the toy slave for at most `life`; returns its final state and counters.
-fn spawn_slave(
+fn spawn_slave(faults: Faults, life: Duration) -> (u16, thread::JoinHandle<SlaveRun>) {
+    spawn_slave_with(faults, life, |_| {})
+}
+
+/// `spawn_slave` with its settings (description included) changed by `tweak`.
+fn spawn_slave_with(
     faults: Faults,
     life: Duration,
-) -> (
-    u16,
-    thread::JoinHandle<(State, dcp::slave::Counters, Vec<Event>)>,
-) {
+    tweak: impl FnOnce(&mut SlaveSettings) + Send + 'static,
+) -> (u16, thread::JoinHandle<SlaveRun>) {
     let mut sock = SlaveSocket::bind(SocketAddrV4::new(Ipv4Addr::LOCALHOST, 0)).unwrap();
     sock.set_faults(faults);
     let port = sock.local_port().unwrap();
     let h = thread::spawn(move || {
-        let mut slave = Slave::new(SlaveSettings::new(description(port), port), Instant::now());
+        let mut settings = SlaveSettings::new(description(port), port);
+        tweak(&mut settings);
+        let mut slave = Slave::new(settings, Instant::now());
         let end = Instant::now() + life;
         let mut events = Vec::new();
         let mut y = 0.0;
@@ -280,27 +288,307 @@ fn a_silent_slave_is_a_timeout_that_names_the_request() {
 }
 
 #[test]
-fn a_silent_master_trips_the_watchdog_and_is_forgotten() {
-    let (port, slave) = spawn_slave(Faults::none(), Duration::from_secs(20));
+fn a_silent_master_trips_the_heartbeat_monitor_and_is_forgotten_only_after_the_limit() {
+    let (port, slave) = spawn_slave_with(Faults::none(), Duration::from_secs(20), |s| {
+        s.forget_after = Duration::from_millis(1500);
+    });
     let desc = description(port);
     let mut m = Master::connect(settings(port), &desc, &binding(1.0)).unwrap();
     m.initialize(&[0.0]).unwrap();
     m.run(0).unwrap();
     run_steps(&mut m, 5).unwrap();
+    let silent_from = Instant::now();
     drop(m); // silence: heartbeat 0.5 s in the description
     let (state, _, events) = slave.join().unwrap();
+    let forgotten_after = silent_from.elapsed();
     let fault = events
         .iter()
         .find_map(|e| match e {
             Event::Fault { code, cause } => Some((*code, cause.clone())),
             _ => None,
         })
-        .expect("the watchdog fired");
+        .expect("the heartbeat monitor fired");
     assert_eq!(fault.0, ErrorCode::ProtocolErrorHeartbeatMissed);
-    assert!(fault.1.contains("master silent"), "{}", fault.1);
+    assert!(fault.1.contains("no heartbeat (INF_state)"), "{}", fault.1);
     assert_eq!(events.last(), Some(&Event::Reset), "then forgotten");
     assert_eq!(state, State::Alive);
-    // a new master can register
+    // the forget limit of silence counts from the fault on
+    assert!(
+        forgotten_after >= Duration::from_millis(1500),
+        "forgotten after {forgotten_after:?}"
+    );
+}
+
+/// The toy's description with a heartbeat of `ms` milliseconds.
+fn heartbeat_ms(ms: u32) -> impl FnOnce(&mut SlaveSettings) + Send + 'static {
+    move |s: &mut SlaveSettings| {
+        s.description.heartbeat = Some((ms, 1000));
+        s.heartbeat_timeout = Some(Duration::from_millis(u64::from(ms)));
+    }
+}
+
+#[test]
+fn the_master_keeps_the_heartbeat_while_it_steps_and_without_it_the_slave_trips() {
+    // a heartbeat of 60 ms and steps for 0.4 s: only INF_state counts, so the steps alone
+    // do not hold the slave
+    for (period, holds) in [(None, true), (Some(Duration::from_secs(10)), false)] {
+        let (port, slave) =
+            spawn_slave_with(Faults::none(), Duration::from_secs(20), heartbeat_ms(60));
+        let mut desc = description(port);
+        desc.heartbeat = Some((60, 1000));
+        let s = MasterSettings {
+            heartbeat_period: period,
+            ..settings(port)
+        };
+        let mut m = Master::connect(s, &desc, &binding(1.0)).unwrap();
+        assert_eq!(
+            m.heartbeat_period(),
+            Some(period.unwrap_or(Duration::from_millis(30)))
+        );
+        m.initialize(&[0.0]).unwrap();
+        m.run(0).unwrap();
+        let t0 = Instant::now();
+        let mut k = 0;
+        let mut failed = None;
+        while t0.elapsed() < Duration::from_millis(400) {
+            k += 1;
+            if let Err(e) = m.step(&[k as f64], 2) {
+                failed = Some(e);
+                break;
+            }
+            thread::sleep(Duration::from_millis(1));
+        }
+        if holds {
+            assert!(failed.is_none(), "{failed:?}");
+            assert!(m.counters().heartbeats >= 8, "{:?}", m.counters());
+            m.stop().unwrap();
+            m.deregister().unwrap();
+        } else {
+            let e = failed.expect("the slave trips without heartbeats");
+            assert!(e.to_string().contains("error state"), "{e}");
+            assert_eq!(
+                m.query_error().unwrap(),
+                ErrorCode::ProtocolErrorHeartbeatMissed
+            );
+            m.deregister().unwrap();
+        }
+        drop(m);
+        let (state, _, events) = slave.join().unwrap();
+        assert_eq!(state, State::Alive);
+        let faults = events
+            .iter()
+            .filter(|e| matches!(e, Event::Fault { .. }))
+            .count();
+        assert_eq!(faults, usize::from(!holds), "{events:?}");
+    }
+}
+
+#[test]
+fn after_a_fault_the_master_recovers_the_slave_the_standard_way() {
+    let (port, slave) = spawn_slave_with(Faults::none(), Duration::from_secs(20), heartbeat_ms(50));
+    let mut desc = description(port);
+    desc.heartbeat = Some((50, 1000));
+    let s = MasterSettings {
+        heartbeat_period: Some(Duration::from_secs(10)),
+        ..settings(port)
+    };
+    let mut m = Master::connect(s, &desc, &binding(1.0)).unwrap();
+    m.initialize(&[0.0]).unwrap();
+    m.run(0).unwrap();
+    run_steps(&mut m, 3).unwrap();
+    // the master pauses past the heartbeat limit: the slave trips, keeps the master, and
+    // answers INF_state, INF_error, then STC_reset and STC_deregister
+    thread::sleep(Duration::from_millis(150));
+    assert_eq!(m.heartbeat().unwrap(), State::ErrorResolved);
+    assert_eq!(
+        m.query_error().unwrap(),
+        ErrorCode::ProtocolErrorHeartbeatMissed
+    );
+    m.deregister().unwrap();
+    assert_eq!(m.slave_state(), State::Alive);
+    drop(m);
+    let (state, counters, events) = slave.join().unwrap();
+    assert_eq!(state, State::Alive);
+    assert_eq!(counters.refused, 0, "nothing of the recovery was refused");
+    let kinds: Vec<&str> = events
+        .iter()
+        .filter_map(|e| match e {
+            Event::Fault { .. } => Some("fault"),
+            Event::Reset => Some("reset"),
+            _ => None,
+        })
+        .collect();
+    // STC_reset, then STC_deregister: each a Reset for the application
+    assert_eq!(kinds, ["fault", "reset", "reset"]);
+}
+
+#[test]
+fn inputs_on_an_offered_port_of_their_own_are_received_there() {
+    // a free port for the data, offered by the description and not the control port
+    let free = std::net::UdpSocket::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let (port, slave) = spawn_slave_with(Faults::none(), Duration::from_secs(20), move |s| {
+        s.description.udp.as_mut().unwrap().data_ports = vec![(free, free)];
+    });
+    let mut desc = description(port);
+    desc.udp.as_mut().unwrap().data_ports = vec![(free, free)];
+    assert_eq!(
+        dcp::master::input_port(&desc, port),
+        dcp::master::InputPort::Separate(free)
+    );
+    let s = MasterSettings {
+        slave_data_port: free,
+        ..settings(port)
+    };
+    let mut m = Master::connect(s, &desc, &binding(1.0)).unwrap();
+    m.initialize(&[0.0]).unwrap();
+    m.run(0).unwrap();
+    assert_eq!(run_steps(&mut m, 20).unwrap(), expected(20, 1.0));
+    m.stop().unwrap();
+    m.deregister().unwrap();
+    drop(m);
+    let (state, counters, _) = slave.join().unwrap();
+    assert_eq!(state, State::Alive);
+    assert_eq!(counters.foreign, 0);
+    // a port the description does not offer is refused
+    let (port, slave) = spawn_slave(Faults::none(), Duration::from_secs(20));
+    let s = MasterSettings {
+        slave_data_port: free,
+        ..settings(port)
+    };
+    let e = Master::connect(s, &description(port), &binding(1.0))
+        .err()
+        .unwrap();
+    assert_eq!(
+        e.to_string(),
+        "CFG_source_network_information refused by the slave: InvalidNetworkInformation (0x2007)"
+    );
+    drop(slave);
+}
+
+#[test]
+fn two_slaves_behind_one_master_socket_answer_as_the_ids_they_were_given() {
+    use dcp::Pdu;
+    // (this raw master sends no heartbeat: the slaves do not watch it)
+    let unwatched = |s: &mut SlaveSettings| s.heartbeat_timeout = None;
+    let (a, slave_a) = spawn_slave_with(Faults::none(), Duration::from_secs(5), unwatched);
+    let (b, slave_b) = spawn_slave_with(Faults::none(), Duration::from_secs(5), unwatched);
+    let master = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    let mut buf = dcp::udp::pdu_buffer();
+    let mut ask = |to: u16, pdu: Pdu| -> Vec<Pdu> {
+        master
+            .send_to(&pdu.encode(), SocketAddrV4::new(Ipv4Addr::LOCALHOST, to))
+            .unwrap();
+        let mut got = Vec::new();
+        while let Some((n, _)) =
+            dcp::udp::recv_within(&master, &mut buf, Duration::from_millis(200)).unwrap()
+        {
+            got.push(Pdu::decode(&buf[..n]).unwrap());
+        }
+        got
+    };
+    let uuid = description(a).uuid;
+    let register = |receiver| Pdu::StcRegister {
+        pdu_seq_id: 0,
+        receiver,
+        state_id: State::Alive as u8,
+        slave_uuid: uuid,
+        op_mode: OpMode::Nrt as u8,
+        major_version: 1,
+        minor_version: 0,
+    };
+    // before registration an answer carries the request's receiver
+    assert_eq!(
+        ask(
+            a,
+            Pdu::InfState {
+                pdu_seq_id: 9,
+                receiver: 5
+            }
+        ),
+        [Pdu::RspStateAck {
+            resp_seq_id: 9,
+            sender: 5,
+            state_id: State::Alive as u8
+        }]
+    );
+    for (port, id) in [(a, 1u8), (b, 2u8)] {
+        assert_eq!(
+            ask(port, register(id)),
+            [
+                Pdu::RspAck {
+                    resp_seq_id: 0,
+                    sender: id
+                },
+                Pdu::NtfStateChanged {
+                    sender: id,
+                    state_id: State::Configuration as u8
+                }
+            ]
+        );
+    }
+    // a request to the wrong receiver is dropped; to the right one, answered as that id
+    assert_eq!(
+        ask(
+            a,
+            Pdu::InfState {
+                pdu_seq_id: 1,
+                receiver: 2
+            }
+        ),
+        []
+    );
+    assert_eq!(
+        ask(
+            a,
+            Pdu::InfState {
+                pdu_seq_id: 1,
+                receiver: 1
+            }
+        ),
+        [Pdu::RspStateAck {
+            resp_seq_id: 1,
+            sender: 1,
+            state_id: State::Configuration as u8
+        }]
+    );
+    assert_eq!(
+        ask(
+            b,
+            Pdu::InfState {
+                pdu_seq_id: 1,
+                receiver: 2
+            }
+        ),
+        [Pdu::RspStateAck {
+            resp_seq_id: 1,
+            sender: 2,
+            state_id: State::Configuration as u8
+        }]
+    );
+    for (port, id) in [(a, 1u8), (b, 2u8)] {
+        let r = ask(
+            port,
+            Pdu::StcDeregister {
+                pdu_seq_id: 2,
+                receiver: id,
+                state_id: State::Configuration as u8,
+            },
+        );
+        assert_eq!(
+            r[0],
+            Pdu::RspAck {
+                resp_seq_id: 2,
+                sender: id
+            }
+        );
+    }
+    let (_, ca, _) = slave_a.join().unwrap();
+    let (_, cb, _) = slave_b.join().unwrap();
+    assert_eq!((ca.misaddressed, cb.misaddressed), (1, 0));
 }
 
 #[test]
@@ -316,7 +604,7 @@ fn a_spoofed_sender_is_dropped_and_counted() {
     for seq in 0..20u16 {
         let stop = dcp::Pdu::StcStop {
             pdu_seq_id: seq,
-            receiver: 0,
+            receiver: 1,
             state_id: State::Running as u8,
         };
         spoof.send_to(&stop.encode(), to).unwrap();
@@ -392,14 +680,14 @@ fn the_authenticated_mode_runs_and_drops_forged_and_replayed_datagrams() {
     let to = SocketAddrV4::new(Ipv4Addr::LOCALHOST, port);
     let plain = dcp::Pdu::StcStop {
         pdu_seq_id: 0,
-        receiver: 0,
+        receiver: 1,
         state_id: State::Running as u8,
     };
     attacker.send_to(&plain.encode(), to).unwrap();
     // and a plain NTF to the master: from a socket of its own, so foreign before any seal
     // is checked
     let plain_ntf = dcp::Pdu::NtfStateChanged {
-        sender: 0,
+        sender: 1,
         state_id: State::ErrorResolved as u8,
     };
     attacker
@@ -625,7 +913,7 @@ fn scripted_slave(
                 let seq = u16::from_le_bytes([buf[1], buf[2]]);
                 let nack = dcp::Pdu::RspNack {
                     resp_seq_id: seq,
-                    sender: 0,
+                    sender: 1,
                     exp_seq_id: seq,
                     error_code: code as u16,
                 };
@@ -637,7 +925,7 @@ fn scripted_slave(
                 let seq = u16::from_le_bytes([buf[1], buf[2]]);
                 let nack = dcp::Pdu::RspNack {
                     resp_seq_id: seq,
-                    sender: 0,
+                    sender: 1,
                     exp_seq_id: seq.wrapping_add(1),
                     error_code: ErrorCode::InvalidSequenceId as u16,
                 };
@@ -1074,12 +1362,12 @@ fn the_master_drops_and_counts_what_others_send_it() {
         for seq in 0..10u16 {
             let forged: [Pdu; 3] = [
                 Pdu::NtfStateChanged {
-                    sender: 0,
+                    sender: 1,
                     state_id: State::ErrorResolved as u8,
                 },
                 Pdu::RspNack {
                     resp_seq_id: seq,
-                    sender: 0,
+                    sender: 1,
                     exp_seq_id: seq,
                     error_code: ErrorCode::InvalidPayload as u16,
                 },

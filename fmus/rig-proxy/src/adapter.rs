@@ -10,7 +10,7 @@ use crate::ports::{Port, Ports, match_ports};
 use dcp::{OpMode, SlaveDescription};
 use fmi2_slave::description::{Causality, VarType};
 use fmi2_slave::{Fmi2Model, Logger, ModelResult, StepOutcome};
-use md::vr::{integer as i, real as r, string as s};
+use md::vr::{boolean as b, integer as i, real as r, string as s};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::time::Duration;
@@ -140,6 +140,15 @@ impl RigProxy {
                 .unwrap_or(10)
                 .max(0) as u32,
             heartbeat: Duration::from_secs_f64(hb),
+            slave_id: {
+                let id = self.integers.get(&i::RIG_SLAVE_ID).copied().unwrap_or(1);
+                u8::try_from(id).map_err(|_| format!("rig_slave_id {id}: 0 to 255"))?
+            },
+            allow_separate_data_port: self
+                .booleans
+                .get(&b::RIG_ALLOW_SEPARATE_DATA_PORT)
+                .copied()
+                .unwrap_or(false),
         })
     }
 
@@ -375,15 +384,17 @@ impl Fmi2Model for RigProxy {
             )
         };
         let mut text = format!(
-            "rig link: {} steps, step time mean {:.3} ms, {}; resends {}, input resends {}, state polls {}, heartbeats {}, foreign datagrams dropped {}",
+            "rig link: {} steps, step time mean {:.3} ms, {}; resends {}, input resends {}, state polls {}, heartbeats {} ({} while paused), foreign datagrams dropped {}, misaddressed {}",
             st.step_times.count,
             ms(st.step_times.mean()),
             times(&st.step_times),
             c.resends,
             c.input_resends,
             c.state_polls,
+            c.heartbeats,
             st.heartbeats,
             c.foreign,
+            c.misaddressed,
         );
         if st.deadline_offsets.count > 0 {
             text.push_str(&format!(

@@ -1,6 +1,14 @@
-//! The proxy's DCP link: the master toward the slave, shared with a heartbeat thread that
-//! sends INF_state whenever the importer has been away for a heartbeat period (so that a
-//! slow importer does not trip the rig's watchdog), and step-time statistics.
+//! The proxy's DCP link: the master toward the slave, shared with a heartbeat thread, and
+//! step-time statistics. The heartbeat (INF_state) goes out at its period from STC_register
+//! to STC_deregister whatever else is sent: the master sends it before any request once it
+//! is due (while the importer steps), the thread whenever the importer is away (pauses of
+//! any length), so a slave that counts only INF_state (DCP 1.0 section 3.4.9.2; DCPLib)
+//! never trips.
+//!
+//! Inputs go to the slave's control port whenever its description allows it (one socket:
+//! the slave reads them before the STC_do_step sent after them). A description that offers
+//! inputs only on other ports cannot keep NRT lock-step with every slave (DCP 1.0 orders no
+//! datagrams across two sockets): NRT is then refused unless `allow_separate_data_port`.
 //!
 //! NRT: each doStep is one lock-step exchange (inputs, STC_do_step, outputs). SRT: the slave
 //! runs on its own clock from STC_run on; doStep sends the inputs and returns at the wall
@@ -8,7 +16,7 @@
 //! longer for the outputs of the slave's tick at that time (the previous outputs if none
 //! came, counted).
 
-use dcp::master::{Master, MasterCounters, MasterSettings};
+use dcp::master::{InputPort, Master, MasterCounters, MasterSettings, input_port};
 use dcp::{Binding, OpMode, SlaveDescription, State};
 use std::net::{Ipv4Addr, SocketAddrV4};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -26,11 +34,15 @@ pub struct LinkSettings {
     pub heartbeat: Duration,
     /// The authenticated mode's key (dcp::auth), None for plain DCP.
     pub key: Option<Vec<u8>>,
+    /// The DCP id given to the slave (STC_register's receiver).
+    pub slave_id: u8,
+    /// NRT with inputs on a port other than the control port, accepted although a step may
+    /// then run on the previous step's inputs.
+    pub allow_separate_data_port: bool,
 }
 
 struct Shared {
     master: Mutex<Master>,
-    last_use: Mutex<Instant>,
     stop: AtomicBool,
     failure: Mutex<Option<String>>,
 }
@@ -97,6 +109,8 @@ pub struct LinkStats {
     pub late_steps: u64,
     /// SRT: steps in which no new outputs arrived (the previous ones were kept).
     pub stale_steps: u64,
+    /// Heartbeats the thread sent while the importer was away (the master's counters have
+    /// them all).
     pub heartbeats: u64,
 }
 
@@ -130,20 +144,18 @@ impl Link {
             .resolutions
             .first()
             .ok_or("the slave description offers no time resolution")?;
-        // the data port: the description's first AvailablePort, unless that is its Control
-        // port (one socket for both), in which case it follows the port actually used
-        let udp = desc.udp.as_ref();
-        let data_port = match (
-            udp.and_then(|u| u.data_ports.first()),
-            udp.and_then(|u| u.control_port),
-        ) {
-            (Some(&(p, _)), Some(c)) if p != c => p,
-            (Some(&(p, _)), None) => p,
-            _ => s.port,
+        let data_port = match input_port(desc, s.port) {
+            InputPort::Control => s.port,
+            InputPort::Separate(p) if s.mode != OpMode::Nrt || s.allow_separate_data_port => p,
+            InputPort::Separate(p) => {
+                return Err(format!(
+                    "the slave description offers inputs (DAT_input_output) only on ports other than its Control port (first: {p}); DCP 1.0 orders no datagrams across two sockets, so in NRT a step could run on the previous step's inputs without an error (DCPLib does so). Offer the Control port for inputs, use SRT, or set rig_allow_separate_data_port = true to accept that risk"
+                ));
+            }
         };
         let settings = MasterSettings {
             slave: SocketAddrV4::new(s.host, s.port),
-            slave_data_port: if data_port == 0 { s.port } else { data_port },
+            slave_data_port: data_port,
             bind: SocketAddrV4::new(
                 if s.host.is_loopback() {
                     Ipv4Addr::LOCALHOST
@@ -158,6 +170,8 @@ impl Link {
             reply_timeout: s.reply_timeout,
             retries: s.retries,
             key: s.key.clone(),
+            slave_id: s.slave_id,
+            heartbeat_period: Some(s.heartbeat),
         };
         let keyed = s.key.is_some();
         let hint = move |e: dcp::LinkError| match e {
@@ -170,7 +184,6 @@ impl Link {
         let outputs = master.initialize(inputs).map_err(|e| e.to_string())?;
         let shared = Arc::new(Shared {
             master: Mutex::new(master),
-            last_use: Mutex::new(Instant::now()),
             stop: AtomicBool::new(false),
             failure: Mutex::new(None),
         });
@@ -209,7 +222,6 @@ impl Link {
         self.check_failure()?;
         let mut m = lock(&self.shared.master);
         m.run(0).map_err(|e| e.to_string())?;
-        *lock(&self.shared.last_use) = Instant::now();
         self.t0 = Some(Instant::now());
         Ok(())
     }
@@ -253,7 +265,6 @@ impl Link {
             }
         };
         drop(m);
-        *lock(&self.shared.last_use) = Instant::now();
         self.stats.step_times.add(began.elapsed());
         let out = r?;
         self.outputs.clone_from(&out);
@@ -295,31 +306,31 @@ impl Drop for Link {
     }
 }
 
+/// Sends the heartbeat whenever it is due and the importer is not using the link; returns
+/// the heartbeats this thread sent. A failed heartbeat, or a slave in its error state, is
+/// kept for the next doStep to report, and ends the thread.
 fn heartbeat_loop(shared: &Shared, period: Duration) -> u64 {
-    let nap = (period / 4).clamp(Duration::from_millis(1), Duration::from_millis(50));
+    let nap = (period / 8).clamp(Duration::from_millis(1), Duration::from_millis(25));
     let mut beats = 0;
     while !shared.stop.load(Ordering::SeqCst) {
         std::thread::sleep(nap);
-        if lock(&shared.last_use).elapsed() < period {
-            continue;
-        }
-        // the importer's thread has the master: it is talking to the slave, no beat needed
+        // the importer's thread has the master: its call sends the heartbeat when due
         let Ok(mut m) = shared.master.try_lock() else {
             continue;
         };
-        match m.heartbeat() {
-            Ok(State::ErrorHandling | State::ErrorResolved) => {
-                *lock(&shared.failure) = Some("the slave is in its error state".into());
-                return beats;
+        match m.heartbeat_if_due() {
+            Ok(sent) => {
+                if matches!(m.slave_state(), State::ErrorHandling | State::ErrorResolved) {
+                    *lock(&shared.failure) = Some("the slave is in its error state".into());
+                    return beats;
+                }
+                beats += u64::from(sent);
             }
-            Ok(_) => beats += 1,
             Err(e) => {
                 *lock(&shared.failure) = Some(e.to_string());
                 return beats;
             }
         }
-        drop(m);
-        *lock(&shared.last_use) = Instant::now();
     }
     beats
 }

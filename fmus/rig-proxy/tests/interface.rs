@@ -39,7 +39,7 @@ fn the_proxy_has_the_plants_variables_verbatim_and_only_rig_parameters_besides()
         assert!(extra.starts_with("<ScalarVariable name=\"rig_"), "{extra}");
         assert!(extra.contains("causality=\"parameter\""), "{extra}");
     }
-    assert_eq!(proxy.len() - plant.len(), 8);
+    assert_eq!(proxy.len() - plant.len(), 10);
     assert_eq!(
         section(PLANT, "ModelStructure"),
         section(PROXY, "ModelStructure")

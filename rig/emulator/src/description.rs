@@ -63,6 +63,7 @@ pub fn arm_rig(host: &str, port: u16, torque_limit: f64, heartbeat_ms: u32) -> S
             start,
             min: if torque { Some(-torque_limit) } else { None },
             max: if torque { Some(torque_limit) } else { None },
+            max_consec_missed_pdus: None,
             description: v.description.to_string(),
         });
     }

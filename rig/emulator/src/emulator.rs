@@ -19,8 +19,11 @@ use std::time::{Duration, Instant};
 pub struct EmulatorConfig {
     pub bind: SocketAddrV4,
     pub description: SlaveDescription,
-    /// Master silence that trips the watchdog (None: the description's heartbeat).
+    /// Master silence (no PDU at all) that trips the watchdog besides the heartbeat monitor
+    /// (None: the heartbeat monitor only).
     pub silence_timeout: Option<Duration>,
+    /// In the error state, a master silent this long is forgotten (None: 60 s).
+    pub forget_after: Option<Duration>,
     pub faults: Faults,
     pub sensors: SensorModel,
     /// A rig restart: after this many steps of a run the slave is closed and opened again on
@@ -85,6 +88,7 @@ fn open(config: &EmulatorConfig) -> std::io::Result<RigSlave> {
         description: config.description.clone(),
         bind: config.bind,
         silence_timeout: config.silence_timeout,
+        forget_after: config.forget_after,
         faults: config.faults,
         key: config.key.clone(),
     })

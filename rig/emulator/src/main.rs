@@ -29,9 +29,23 @@ struct Args {
     /// Heartbeat interval the description asks of the master (ms).
     #[arg(long, default_value_t = 500)]
     heartbeat_ms: u32,
-    /// Master silence that trips the watchdog (ms); default: the heartbeat interval.
+    /// Master silence (no PDU at all) that trips the watchdog (ms), besides the heartbeat
+    /// monitor (no INF_state for the heartbeat interval); default: none.
     #[arg(long)]
     silence_ms: Option<u64>,
+    /// In the error state, forget a master that sent nothing for this long (ms); default
+    /// 60 000. A master that recovers the rig (INF_error, STC_reset, STC_deregister) does so
+    /// well within it.
+    #[arg(long)]
+    forget_after_ms: Option<u64>,
+    /// Ports the description offers for inputs, FROM-TO (an AvailablePortRange) or one port;
+    /// default: the control port only.
+    #[arg(long, value_parser = parse_port_range)]
+    data_ports: Option<(u16, u16)>,
+    /// maxConsecMissedPdus of the inputs: more consecutive input PDUs missing than this trip
+    /// the error state; default: no limit.
+    #[arg(long)]
+    max_missed_pdus: Option<u32>,
     /// Return after this many runs (a run ends when its master deregisters or is forgotten).
     #[arg(long)]
     max_runs: Option<u32>,
@@ -98,7 +112,15 @@ fn main() -> anyhow::Result<()> {
         a.max_seconds > 0.0 && a.max_seconds.is_finite(),
         "--max-seconds must be > 0"
     );
-    let description = arm_rig(&a.host.to_string(), a.port, a.torque_limit, a.heartbeat_ms);
+    let mut description = arm_rig(&a.host.to_string(), a.port, a.torque_limit, a.heartbeat_ms);
+    if let (Some(range), Some(u)) = (a.data_ports, description.udp.as_mut()) {
+        u.data_ports = vec![range];
+    }
+    for v in &mut description.variables {
+        if v.causality == dcp::dcpx::Causality::Input {
+            v.max_consec_missed_pdus = a.max_missed_pdus;
+        }
+    }
     if let Some(path) = &a.write_dcpx {
         std::fs::write(path, description.to_xml())?;
         return Ok(());
@@ -110,6 +132,7 @@ fn main() -> anyhow::Result<()> {
         bind: SocketAddrV4::new(a.host, a.port),
         description,
         silence_timeout: a.silence_ms.map(Duration::from_millis),
+        forget_after: a.forget_after_ms.map(Duration::from_millis),
         faults: Faults {
             loss: a.loss,
             duplicate: a.duplicate,
@@ -161,4 +184,21 @@ fn main() -> anyhow::Result<()> {
         let _ = writeln!(out, "model: {m}");
     }
     Ok(())
+}
+
+/// "FROM-TO" or "PORT".
+fn parse_port_range(s: &str) -> Result<(u16, u16), String> {
+    let (a, b) = s.split_once('-').unwrap_or((s, s));
+    let a: u16 = a
+        .trim()
+        .parse()
+        .map_err(|_| format!("{s}: not a port or FROM-TO"))?;
+    let b: u16 = b
+        .trim()
+        .parse()
+        .map_err(|_| format!("{s}: not a port or FROM-TO"))?;
+    if a == 0 || a > b {
+        return Err(format!("{s}: FROM must be 1..=TO"));
+    }
+    Ok((a, b))
 }

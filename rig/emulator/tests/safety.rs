@@ -29,6 +29,7 @@ fn start(desc: SlaveDescription) -> (u16, JoinHandle<Summary>) {
         bind: SocketAddrV4::new(Ipv4Addr::LOCALHOST, 0),
         description: desc,
         silence_timeout: None,
+        forget_after: Some(Duration::from_millis(300)),
         faults: Faults::none(),
         sensors: SensorModel::default(),
         restart_after_steps: None,
@@ -63,7 +64,7 @@ fn connect(desc: &SlaveDescription, port: u16) -> Master {
 
 #[test]
 fn master_silence_zeroes_the_torque_within_20_ms() {
-    // a 10 ms heartbeat: the watchdog fires at the first poll after 10 ms of silence
+    // a 10 ms heartbeat: the monitor fires at the first poll after 10 ms without INF_state
     let desc = arm_rig("127.0.0.1", 0, 1000.0, 10);
     // On a loaded machine the test's own master thread can be descheduled for more than the
     // 10 ms heartbeat between two steps; the slave then (rightly) stops the run before the
@@ -86,7 +87,9 @@ fn master_silence_zeroes_the_torque_within_20_ms() {
     };
     assert_eq!(s.steps, 20);
     assert!(
-        s.faults.iter().any(|f| f.contains("master silent")),
+        s.faults
+            .iter()
+            .any(|f| f.contains("no heartbeat (INF_state)")),
         "{:?}",
         s.faults
     );

@@ -120,6 +120,7 @@ fn open(
         description,
         bind: SocketAddrV4::new(ip, port),
         silence_timeout,
+        forget_after: None,
         faults: Faults::none(),
         key: None,
     };

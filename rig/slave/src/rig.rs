@@ -12,9 +12,14 @@ pub struct RigConfig {
     pub description: SlaveDescription,
     /// Where to listen (port 0: any free port, see `RigSlave::port`).
     pub bind: SocketAddrV4,
-    /// Master silence after which the inputs drop to zero and the slave enters its error
-    /// state; None: the description's heartbeat interval (1 s if it has none).
+    /// Master silence (no PDU at all) after which the inputs drop to zero and the slave
+    /// enters its error state, besides the heartbeat monitor (no INF_state for the
+    /// description's heartbeat interval); None: only the heartbeat monitor (1 s of silence
+    /// if the description has no heartbeat).
     pub silence_timeout: Option<Duration>,
+    /// In the error state, a master silent this long is forgotten (None: dcp's
+    /// `FORGET_AFTER`, 60 s).
+    pub forget_after: Option<Duration>,
     /// Faults to inject (the emulator's test modes); `Faults::none()` on a real rig.
     pub faults: Faults,
     /// The authenticated mode's pre-shared key (dcp::auth), None for plain DCP 1.0.
@@ -82,7 +87,10 @@ impl RigSlave {
             .collect();
         let mut settings = SlaveSettings::new(config.description, port);
         if let Some(t) = config.silence_timeout {
-            settings.silence_timeout = t;
+            settings.silence_timeout = Some(t);
+        }
+        if let Some(t) = config.forget_after {
+            settings.forget_after = t;
         }
         Ok(RigSlave {
             slave: Slave::new(settings.clone(), Instant::now()),

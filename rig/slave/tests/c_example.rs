@@ -35,6 +35,7 @@ fn description() -> SlaveDescription {
         start,
         min: range.map(|r| r.0),
         max: range.map(|r| r.1),
+        max_consec_missed_pdus: None,
         description: String::new(),
     };
     SlaveDescription {
