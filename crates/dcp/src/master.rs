@@ -785,6 +785,21 @@ impl Master {
         if slave_state::on_request(self.state, type_id, self.s.op_mode).is_err() {
             self.poll_state()?;
             if slave_state::on_request(self.state, type_id, self.s.op_mode).is_err() {
+                if matches!(
+                    self.state,
+                    State::Alive | State::ErrorHandling | State::ErrorResolved
+                ) {
+                    // the slave left the session (restarted, or stopped on a fault): say so,
+                    // with the first state the request is for
+                    let expected = (0..=18u8)
+                        .filter_map(State::from_repr)
+                        .find(|&st| slave_state::on_request(st, type_id, self.s.op_mode).is_ok())
+                        .unwrap_or(self.state);
+                    return Err(LinkError::SlaveState {
+                        expected,
+                        actual: self.state,
+                    });
+                }
                 return Err(LinkError::NotAllowed {
                     request: name.to_string(),
                     state: self.state,

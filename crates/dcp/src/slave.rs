@@ -99,7 +99,12 @@ pub struct Counters {
     pub misaddressed: u64,
     /// Input PDUs missing from the data sequence (the sum of the gaps seen).
     pub missed_data: u64,
+    /// Requests that came one sequence id early and were held for the one before them.
+    pub held: u64,
 }
+
+/// How long a request that came one sequence id early waits for the one before it.
+pub const REORDER_HOLD: Duration = Duration::from_millis(5);
 
 /// In the error state, a master that sends nothing at all for this long is forgotten, by
 /// default (a named limit, much longer than any heartbeat: a master that recovers the slave
@@ -162,6 +167,13 @@ pub struct Slave {
     id: u8,
     register_seq: u16,
     next_seq: u16,
+    /// A request that came one sequence id early (id, bytes, sender, arrival), held for
+    /// `REORDER_HOLD` until the request before it comes.
+    early: Option<(u16, Vec<u8>, SocketAddrV4, Instant)>,
+    /// After STC_reset or CFG_clear: the other sequence id accepted for the next request.
+    /// DCPLib's slave expects the STC_register's id + 1 again, DCPLib's master sends the
+    /// reset's id + 1; the slave takes either once (docs/dcp.md).
+    alt_seq: Option<u16>,
     config: Config,
     values: HashMap<u64, f64>,
     out_seq: BTreeMap<u16, u16>,
@@ -360,6 +372,8 @@ impl Slave {
             id: 0,
             register_seq: 0,
             next_seq: 0,
+            alt_seq: None,
+            early: None,
             config: Config::default(),
             values: HashMap::new(),
             out_seq: BTreeMap::new(),
@@ -468,6 +482,10 @@ impl Slave {
                 (None, None) => idle,
             }
         };
+        let watch = match &self.early {
+            Some(e) => watch.min(e.3 + REORDER_HOLD),
+            None => watch,
+        };
         match self.next_tick {
             Some(t) if self.state == State::Running => t.min(watch),
             _ => watch,
@@ -563,6 +581,7 @@ impl Slave {
     }
 
     fn reset_run(&mut self) {
+        self.early = None;
         self.config = Config::default();
         self.out_seq.clear();
         self.last_in_seq.clear();
@@ -574,6 +593,18 @@ impl Slave {
     /// The passing of time: the heartbeat monitor, the silence watchdog, forgetting a master
     /// that left, and, in SRT, the slave's clock.
     pub fn poll(&mut self, now: Instant, out: &mut Outbox) -> Option<Event> {
+        if let Some(e) = self.serve_early(now, out, &mut |_| false) {
+            return Some(e);
+        }
+        if let Some((seq, _, from, since)) = &self.early
+            && now.saturating_duration_since(*since) >= REORDER_HOLD
+        {
+            // the request before it never came: the gap is refused as it would have been
+            let answer = nack(self.id, *seq, self.next_seq, ErrorCode::InvalidSequenceId);
+            self.counters.refused += 1;
+            out.push(*from, &answer);
+            self.early = None;
+        }
         if self.master.is_some() {
             let silent = now.saturating_duration_since(self.last_contact);
             if self.in_error() {
@@ -686,6 +717,36 @@ impl Slave {
         out: &mut Outbox,
         bind: &mut dyn FnMut(u16) -> bool,
     ) -> Option<Event> {
+        let event = self.handle_one(bytes, from, now, out, bind);
+        if event.is_some() {
+            // a held request waits for the next poll
+            return event;
+        }
+        self.serve_early(now, out, bind)
+    }
+
+    /// The request held because it came one sequence id early, once its turn has come.
+    fn serve_early(
+        &mut self,
+        now: Instant,
+        out: &mut Outbox,
+        bind: &mut dyn FnMut(u16) -> bool,
+    ) -> Option<Event> {
+        if self.early.as_ref().is_some_and(|e| e.0 == self.next_seq) {
+            let (_, bytes, from, _) = self.early.take()?;
+            return self.handle_one(&bytes, from, now, out, bind);
+        }
+        None
+    }
+
+    fn handle_one(
+        &mut self,
+        bytes: &[u8],
+        from: SocketAddrV4,
+        now: Instant,
+        out: &mut Outbox,
+        bind: &mut dyn FnMut(u16) -> bool,
+    ) -> Option<Event> {
         if let Some(m) = self.master
             && from != m
         {
@@ -769,8 +830,11 @@ impl Slave {
             }
         }
         let me = if is_register { receiver } else { self.id };
+        if !is_register && self.alt_seq == Some(seq) {
+            // the master counted on from the reset (or clear): so be it from here on
+            self.next_seq = seq;
+        }
         if !is_register && seq != self.next_seq {
-            self.counters.refused += 1;
             // A resent copy of the last request (its answer was lost) gets the same answer
             // again, and a resent STC_send_outputs the same output PDUs (same data sequence
             // ids); nothing is executed twice. DCPLib answers INVALID_SEQUENCE_ID instead,
@@ -780,11 +844,22 @@ impl Slave {
                 .as_ref()
                 .is_some_and(|(s, b)| *s == seq && b == bytes)
             {
+                self.counters.refused += 1;
                 for d in &self.last_replies {
                     out.datagrams.push(d.clone());
                 }
                 return None;
             }
+            if seq == self.next_seq.wrapping_add(1) && self.early.is_none() {
+                // One ahead: a master that sends from two threads (DCPLib's heartbeat thread
+                // beside its requests) can put two requests on the wire in the other order.
+                // Held for REORDER_HOLD: served in order if the missing one comes, refused
+                // as a gap if not.
+                self.counters.held += 1;
+                self.early = Some((seq, bytes.to_vec(), from, now));
+                return None;
+            }
+            self.counters.refused += 1;
             out.push(
                 master,
                 &nack(me, seq, self.next_seq, ErrorCode::InvalidSequenceId),
@@ -832,8 +907,11 @@ impl Slave {
                     self.last_beat = now;
                 }
                 self.next_seq = seq.wrapping_add(1);
-                if matches!(pdu, Pdu::CfgClear { .. }) {
-                    // after CFG_clear the slave expects the STC_register's id + 1 again
+                self.alt_seq = None;
+                if matches!(pdu, Pdu::CfgClear { .. } | Pdu::StcReset { .. }) {
+                    // after CFG_clear and STC_reset the slave expects the STC_register's
+                    // id + 1 again (DCPLib's slave), or this request's id + 1 (DCPLib's master)
+                    self.alt_seq = Some(self.next_seq);
                     self.next_seq = self.register_seq.wrapping_add(1);
                 }
                 let first = out.datagrams.len();
@@ -991,6 +1069,15 @@ impl Slave {
                 let t = DataType::from_repr(*source_data_type)
                     .filter(|&t| t == v.data_type && payload::supported(t))
                     .ok_or(ErrorCode::InvalidSourceDataType)?;
+                // each input once, at one place: the configuration stays as small as the
+                // description whatever a master sends
+                let elsewhere = self.config.inputs.iter().any(|(&id, m)| {
+                    m.iter()
+                        .any(|(&q, x)| x.0 == *target_vr && (id, q) != (*data_id, *pos))
+                });
+                if elsewhere {
+                    return Err(ErrorCode::InvalidValueReference);
+                }
                 self.config
                     .inputs
                     .entry(*data_id)
@@ -1007,6 +1094,13 @@ impl Slave {
                 desc.by_vr(*source_vr)
                     .filter(|v| v.causality == Causality::Output && payload::supported(v.data_type))
                     .ok_or(ErrorCode::InvalidValueReference)?;
+                let elsewhere = self.config.outputs.iter().any(|(&id, m)| {
+                    m.iter()
+                        .any(|(&q, &vr)| vr == *source_vr && (id, q) != (*data_id, *pos))
+                });
+                if elsewhere {
+                    return Err(ErrorCode::InvalidValueReference);
+                }
                 self.config
                     .outputs
                     .entry(*data_id)
@@ -1222,7 +1316,6 @@ impl Slave {
                 self.last_beat = self.last_contact;
                 self.reset_run();
                 self.enter(next, out);
-                self.next_seq = self.register_seq.wrapping_add(1);
                 self.last_error = ErrorCode::None;
                 Some(Event::Reset)
             }
@@ -2219,6 +2312,84 @@ mod tests {
             s.handle(&beat.encode(), MASTER, t, &mut out);
         }
         assert_eq!(s.state(), State::Configuration);
+    }
+
+    #[test]
+    fn a_request_one_id_early_waits_for_its_predecessor_and_a_real_gap_is_refused() {
+        let (mut s, mut out) = registered(Instant::now(), OpMode::Nrt);
+        let t = s.last_beat;
+        let inf = |q: u16| Pdu::InfState {
+            pdu_seq_id: q,
+            receiver: 0,
+        };
+        let answers = |out: &mut Outbox| -> Vec<Pdu> {
+            out.datagrams
+                .drain(..)
+                .map(|d| Pdu::decode(&d.1).unwrap())
+                .collect()
+        };
+        out.datagrams.clear();
+        // 2 before 1 (two threads of one master): 2 is held, then both served in order
+        s.handle(&inf(2).encode(), MASTER, t, &mut out);
+        assert!(out.datagrams.is_empty());
+        s.handle(&inf(1).encode(), MASTER, t, &mut out);
+        let ack = |q| Pdu::RspStateAck {
+            resp_seq_id: q,
+            sender: 0,
+            state_id: State::Configuration as u8,
+        };
+        assert_eq!(answers(&mut out), [ack(1), ack(2)]);
+        assert_eq!((s.counters().held, s.counters().refused), (1, 0));
+        // 4 without 3: held for REORDER_HOLD, then refused with the id expected
+        s.handle(&inf(4).encode(), MASTER, t, &mut out);
+        assert_eq!(s.next_deadline(), t + REORDER_HOLD);
+        assert_eq!(
+            s.poll(t + REORDER_HOLD - Duration::from_micros(1), &mut out),
+            None
+        );
+        assert!(out.datagrams.is_empty());
+        s.poll(t + REORDER_HOLD, &mut out);
+        assert_eq!(
+            answers(&mut out),
+            [nack(0, 4, 3, ErrorCode::InvalidSequenceId)]
+        );
+        assert_eq!(s.counters().refused, 1);
+        // two ahead is refused at once
+        s.handle(&inf(5).encode(), MASTER, t, &mut out);
+        assert_eq!(
+            answers(&mut out),
+            [nack(0, 5, 3, ErrorCode::InvalidSequenceId)]
+        );
+    }
+
+    #[test]
+    fn after_stc_reset_either_masters_count_is_taken() {
+        // DCPLib's slave expects STC_register's id + 1 after STC_reset, DCPLib's master sends
+        // the reset's id + 1: the slave takes either, once
+        for after_register in [true, false] {
+            let mut r = Session::new(OpMode::Nrt);
+            r.configure();
+            r.ack(|q, st| Pdu::StcStop {
+                pdu_seq_id: q,
+                receiver: 0,
+                state_id: st,
+            });
+            assert_eq!(r.s.state(), State::Stopped);
+            let reset_seq = r.seq;
+            r.ack(|q, st| Pdu::StcReset {
+                pdu_seq_id: q,
+                receiver: 0,
+                state_id: st,
+            });
+            assert_eq!(r.s.state(), State::Configuration);
+            r.seq = if after_register { 1 } else { reset_seq + 1 };
+            r.ack(|q, st| Pdu::StcDeregister {
+                pdu_seq_id: q,
+                receiver: 0,
+                state_id: st,
+            });
+            assert_eq!(r.s.state(), State::Alive, "after_register {after_register}");
+        }
     }
 
     #[test]
