@@ -1,0 +1,508 @@
+"""The rig link against DCPLib, the public C++ implementation of DCP 1.0, in both directions.
+
+Run by interop/dcplib/run.sh, which builds the peers (peers/*.cpp against a DCPLib source tree
+named by DCPLIB_SRC) and the project's release binaries first. Each case prints one row of a
+table: the case, what DCPLib did, what the project did, and the result (pass / FAIL / seen).
+"seen" rows measure a behaviour that is not a requirement (a risk the project documents).
+The table also goes to out/dcplib/interop.md. Exit status 1 if any case failed.
+
+Every peer runs on loopback with a bounded lifetime; every wait here has a timeout.
+"""
+import contextlib
+import math
+import os
+import pathlib
+import re
+import socket
+import subprocess
+import sys
+import time
+
+import numpy as np
+from fmpy import extract, read_model_description
+from ctypes import byref
+from fmpy import calloc, free
+from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+from fmpy.logging import addLoggerProxy
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+PEERS = pathlib.Path(os.environ.get("DCPLIB_PEERS", ROOT / "target" / "dcplib"))
+OUT = ROOT / "out" / "dcplib"
+PROXY = ROOT / "target" / "fmu" / "RigProxy.fmu"
+PLANT = ROOT / "target" / "fmu" / "RigidFlexibleArm.fmu"
+EMULATOR = ROOT / "target" / "release" / "rig-emulator"
+COSIM = ROOT / "target" / "release" / "flexarm-cosim"
+C_EXAMPLE = ROOT / "target" / "tmp" / "c_example"
+H = 0.002
+UUID = "1f7c9a52-3b8e-4d21-9c6a-5e0f2b7d8a43"
+
+rows = []
+LOGS = []  # what each proxy run logged
+
+
+def row(case, dcplib, project, result):
+    rows.append((case, dcplib, project, result))
+    print(f"| {case} | {dcplib} | {project} | {result} |", flush=True)
+
+
+def free_port():
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def rig_dcpx(path, port, data_ports, heartbeat_ms=20):
+    """The DCPLib rig's description: torques and disturbances in, joint angles and rates out,
+    written in the form the project's writer uses (initialization="false"). One tick is the
+    2 ms step: DCPLib's reader ignores Output/@defaultSteps (every output reads 1), so a
+    slave that reads its description refuses CFG_steps other than 1 (INVALID_STEPS)."""
+    data = "\n".join(f'        <AvailablePort port="{a}"/>' if a == b else
+                     f'        <AvailablePortRange from="{a}" to="{b}"/>' for a, b in data_ports)
+    var = []
+    for vr, name in enumerate(["u1", "u2", "d1", "d2"]):
+        var.append(f'''    <Variable name="{name}" valueReference="{vr}" variability="continuous">
+      <Input><Float64 start="0.0"/></Input>
+    </Variable>''')
+    for vr, name in zip(range(10, 14), ["theta1", "theta2", "dtheta1", "dtheta2"]):
+        var.append(f'''    <Variable name="{name}" valueReference="{vr}" variability="continuous">
+      <Output defaultSteps="1" fixedSteps="true" initialization="false"><Float64/></Output>
+    </Variable>''')
+    vars_xml = "\n".join(var)
+    path.write_text(f'''<?xml version="1.0" encoding="UTF-8"?>
+<dcpSlaveDescription dcpMajorVersion="1" dcpMinorVersion="0" dcpSlaveName="DcplibRig" uuid="{UUID}" variableNamingConvention="flat">
+  <OpMode>
+    <SoftRealTime/>
+    <NonRealTime defaultSteps="1" fixedSteps="true"/>
+  </OpMode>
+  <TimeRes>
+    <Resolution numerator="1" denominator="500" fixed="true"/>
+  </TimeRes>
+  <Heartbeat>
+    <MaximumPeriodicInterval numerator="{heartbeat_ms}" denominator="1000"/>
+  </Heartbeat>
+  <TransportProtocols>
+    <UDP_IPv4 maxPduSize="65507">
+      <Control host="127.0.0.1" port="{port}"/>
+      <DAT_input_output host="127.0.0.1">
+{data}
+      </DAT_input_output>
+    </UDP_IPv4>
+  </TransportProtocols>
+  <CapabilityFlags canAcceptConfigPdus="true" canHandleReset="true" canHandleVariableSteps="false" canMonitorHeartbeat="true" canProvideLogOnRequest="false" canProvideLogOnNotification="false"/>
+  <Variables>
+{vars_xml}
+  </Variables>
+</dcpSlaveDescription>
+''')
+    return path
+
+
+@contextlib.contextmanager
+def process(args, first_line_prefix, seconds=120):
+    p = subprocess.Popen([str(a) for a in args], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                         text=True)
+    try:
+        first = p.stdout.readline()
+        if not first.startswith(first_line_prefix):
+            raise RuntimeError(f"{args[0]} did not start: {first}{p.stdout.read()}")
+        yield p
+    finally:
+        p.kill()
+        p.wait(timeout=10)
+
+
+def dcplib_slave(dcpx, port, trace=None, seconds=120):
+    args = [PEERS / "dcplib_rig_slave", "--dcpx", dcpx, "--port", port, "--max-seconds", seconds]
+    if trace:
+        args += ["--trace", trace]
+    return process(args, "listening on")
+
+
+def recompute(u1, u2):
+    """The DCPLib rig's dynamics, the same float operations as peers/rig_slave.cpp."""
+    th, dth = [0.0, 0.0], [0.0, 0.0]
+    out = []
+    for a in zip(u1, u2):
+        for i in range(2):
+            dth[i] = dth[i] + H * a[i]
+            th[i] = th[i] + H * dth[i]
+        out.append((th[0], th[1], dth[0], dth[1]))
+    return np.array(out)
+
+
+def torque(k):
+    return 0.3 * math.sin(0.013 * k), -0.2 * math.cos(0.007 * k)
+
+
+def proxy_run(dcpx, port, n, mode=2, pauses=(), extra=None, hooks=None):
+    """RigProxy.fmu under fmpy, stepped n times at 2 ms with `torque`; returns the inputs set,
+    the outputs after each step and the proxy's log."""
+    md = read_model_description(PROXY)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    log = []
+
+    def logger(_component, _name, _status, _category, message):
+        log.append(message.decode(errors="replace"))
+
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    addLoggerProxy(byref(callbacks))
+    s = FMU2Slave(guid=md.guid, unzipDirectory=extract(PROXY),
+                  modelIdentifier=md.coSimulation.modelIdentifier, instanceName="proxy")
+    s.instantiate(callbacks=callbacks, loggingOn=False)
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.setString([vr["rig_description"]], [str(dcpx)])
+    s.setInteger([vr["rig_port"], vr["rig_mode"]], [port, mode])
+    for name, value in (extra or {}).items():
+        if isinstance(value, bool):
+            s.setBoolean([vr[name]], [value])
+        else:
+            s.setReal([vr[name]], [value])
+    us, ys = [], []
+    error = None
+    try:
+        s.exitInitializationMode()
+        t = 0.0
+        for k in range(n):
+            u = torque(k)
+            s.setReal([vr["u1"], vr["u2"]], list(u))
+            if k in pauses:
+                time.sleep(pauses[k])
+            if hooks and k in hooks:
+                hooks[k]()
+            s.doStep(t, H)
+            t = (k + 1) * H
+            us.append(u)
+            ys.append(s.getReal([vr[x] for x in ("theta1", "theta2", "dtheta1", "dtheta2")]))
+        s.terminate()
+    except Exception as e:  # the FMU's error, with what it logged
+        error = " ".join([str(e)] + [m for m in log if "rig" in m][-2:])
+    with contextlib.suppress(Exception):
+        s.freeInstance()
+    LOGS.append(log)
+    return np.array(us), np.array(ys), error
+
+
+def compare(us, ys):
+    if len(ys) == 0:
+        return None
+    want = recompute(us[:, 0], us[:, 1])
+    wrong = np.nonzero(np.any(want != ys, axis=1))[0]
+    return wrong
+
+
+def case_nrt(label, slug, data_ports_of, n=2500, runs=3):
+    results = []
+    for r in range(runs):
+        port = free_port()
+        dcpx = rig_dcpx(OUT / f"rig-{slug}.dcpx", port, data_ports_of(port))
+        with dcplib_slave(dcpx, port):
+            us, ys, error = proxy_run(dcpx, port, n)
+        if error:
+            results.append(f"error: {error}")
+            continue
+        wrong = compare(us, ys)
+        results.append(len(wrong) if len(wrong) == 0 else f"{len(wrong)} wrong from step {wrong[0] + 1}")
+    ok = all(x == 0 for x in results)
+    row(f"NRT, proxy (fmpy) -> DCPLib slave, inputs offered as {label}, {runs} runs of {n} steps",
+        "steps on the inputs it has when STC_do_step arrives",
+        "inputs on the control port, then STC_do_step",
+        f"{'pass' if ok else 'FAIL'}: wrong steps per run {results}")
+
+
+def case_separate_port(n=2500, runs=3):
+    port = free_port()
+    dcpx = rig_dcpx(OUT / "rig-separate.dcpx", port, [(port + 1, port + 50)])
+    with dcplib_slave(dcpx, port):
+        _, ys, error = proxy_run(dcpx, port, 5)
+    refused = error is not None and len(ys) == 0
+    row("NRT, description offers inputs only on other ports than Control",
+        "would take inputs on a second socket (no order with the control socket)",
+        "refused at connection" if refused else "connected",
+        "pass" if refused else "FAIL: not refused")
+    counts = []
+    for _ in range(runs):
+        port = free_port()
+        dcpx = rig_dcpx(OUT / "rig-separate.dcpx", port, [(port + 1, port + 50)])
+        with dcplib_slave(dcpx, port):
+            us, ys, error = proxy_run(dcpx, port, n, extra={"rig_allow_separate_data_port": True})
+        counts.append(f"error: {error}" if error else len(compare(us, ys)))
+    row("the same with rig_allow_separate_data_port = true (the risk accepted)",
+        "some steps run on the previous step's inputs, no error",
+        "no way to know: DCP 1.0 acknowledges no input",
+        f"seen: wrong steps per run of {n}: {counts}")
+
+
+def case_heartbeat_pauses():
+    port = free_port()
+    dcpx = rig_dcpx(OUT / "rig-heartbeat.dcpx", port, [(1024, 65535)], heartbeat_ms=20)
+    pauses = {100: 1.5, 200: 3.0, 300: 0.5}
+    with dcplib_slave(dcpx, port):
+        us, ys, error = proxy_run(dcpx, port, 400, pauses=pauses)
+    wrong = None if error else compare(us, ys)
+    ok = error is None and len(wrong) == 0
+    row("heartbeat 20 ms, the importer pausing 1.5 s, 3 s and 0.5 s between doSteps",
+        "monitors INF_state only",
+        "INF_state at its period (10 ms) while stepping and while paused",
+        "pass" if ok else f"FAIL: {error or f'{len(wrong)} wrong steps'}")
+
+
+def case_srt(n=2500):
+    port = free_port()
+    dcpx = rig_dcpx(OUT / "rig-srt.dcpx", port, [(1024, 65535)], heartbeat_ms=50)
+    with dcplib_slave(dcpx, port):
+        t0 = time.monotonic()
+        us, ys, error = proxy_run(dcpx, port, n, mode=1)
+        wall = time.monotonic() - t0
+    report = next((m for m in LOGS[-1] if m.startswith("rig link")), "")
+    srt = re.search(r"SRT: (.*)", report)
+    fresh = 0 if len(ys) == 0 else int(np.count_nonzero(np.any(np.diff(ys, axis=0) != 0, axis=1)) + 1)
+    # wall-clock rates: a loaded machine delays either side; half the steps fresh is the bound
+    ok = error is None and fresh >= 0.5 * n and wall >= n * H
+    row(f"SRT, {n} steps of 2 ms paced to wall time",
+        "steps on its own clock, sends outputs every 2 ms",
+        f"{wall:.2f} s wall; steps with new outputs {fresh} of {n}; {srt.group(1) if srt else report}",
+        "pass" if ok else f"FAIL: {error}")
+
+
+def case_slave_restart():
+    port = free_port()
+    dcpx = rig_dcpx(OUT / "rig-restart.dcpx", port, [(port, port)], heartbeat_ms=200)
+    slaves = [subprocess.Popen([str(PEERS / "dcplib_rig_slave"), "--dcpx", str(dcpx), "--port", str(port),
+                                "--max-seconds", "60"], stdout=subprocess.DEVNULL)]
+    time.sleep(0.3)
+
+    def restart():
+        slaves[0].kill()
+        slaves[0].wait(timeout=10)
+        slaves.append(subprocess.Popen([str(PEERS / "dcplib_rig_slave"), "--dcpx", str(dcpx), "--port",
+                                        str(port), "--max-seconds", "60"], stdout=subprocess.DEVNULL))
+        time.sleep(0.3)
+
+    try:
+        us, ys, error = proxy_run(dcpx, port, 600, hooks={300: restart})
+    finally:
+        for p in slaves:
+            p.kill()
+            p.wait(timeout=10)
+    kept = len(ys)
+    exact = kept > 0 and len(compare(us[:kept], ys)) == 0
+    ok = error is not None and kept == 300 and exact
+    row("the DCPLib slave restarted (killed and started again on its port) after 300 of 600 steps",
+        "a new slave in ALIVE refuses the run's requests",
+        f"doStep 301 fails ({'error' if error else 'no error'}); the 300 steps before it kept and exact: {exact}",
+        "pass" if ok else "FAIL")
+
+
+def case_master_system():
+    """RigProxy.fmu in the project's master: the rig system with the controller."""
+    port = free_port()
+    dcpx = rig_dcpx(OUT / "rig-master.dcpx", port, [(port, port)])
+    trace = OUT / "master-trace.csv"
+    csv = OUT / "master-run.csv"
+    with dcplib_slave(dcpx, port, trace=trace):
+        run = subprocess.run([str(COSIM), "simulate", str(ROOT / "target" / "ssp" / "rig-ifntsmc2-proxy.ssp"),
+                              "--stop", "2", "--set", f"plant.rig_port={port}",
+                              "--set", f"plant.rig_description={dcpx}",
+                              "--variables", "plant.u1,plant.u2,plant.theta1,plant.theta2",
+                              "--out", str(csv)], capture_output=True, text=True, timeout=300)
+    if run.returncode != 0:
+        row("NRT, RigProxy.fmu in flexarm-cosim (rig-ifntsmc2-proxy, 2 s)", "", run.stderr.strip()[-300:], "FAIL")
+        return
+    data = np.genfromtxt(csv, delimiter=",", names=True)
+    tr = np.loadtxt(trace, delimiter=",", ndmin=2)
+    # the slave's k-th step used the inputs of the master's row k-1 (recorded before the step)
+    u_sent = np.column_stack([data["plantu1"], data["plantu2"]])[: len(tr)]
+    used = tr[:, 1:3]
+    stale = int(np.count_nonzero(np.any(used != u_sent, axis=1)))
+    want = recompute(u_sent[:, 0], u_sent[:, 1])[:, :2]
+    got = np.column_stack([data["planttheta1"], data["planttheta2"]])[1: len(tr) + 1]
+    wrong = int(np.count_nonzero(np.any(want[: len(got)] != got, axis=1)))
+    ok = stale == 0 and wrong == 0 and len(tr) >= 999
+    row("NRT, RigProxy.fmu in flexarm-cosim (rig-ifntsmc2-proxy with the controller, 2 s)",
+        f"{len(tr)} steps, inputs used as sent: {len(tr) - stale}",
+        f"recorded angles equal the recomputation: {len(got) - wrong} of {len(got)}",
+        "pass" if ok else "FAIL")
+
+
+def load_descriptions():
+    files = [ROOT / "fmus" / "rig-proxy" / "resources" / "RigidFlexibleArmRig.dcpx"]
+    emu = OUT / "emulator-range.dcpx"
+    subprocess.run([str(EMULATOR), "--write-dcpx", str(emu), "--port", "9000", "--data-ports", "9000-9100",
+                    "--max-missed-pdus", "3", "--heartbeat-ms", "20"], check=True, timeout=30)
+    files.append(emu)
+    motor = C_EXAMPLE / "motor.dcpx"
+    if motor.exists():
+        files.append(motor)
+    r = subprocess.run([str(PEERS / "dcplib_load_dcpx")] + [str(f) for f in files],
+                       capture_output=True, text=True, timeout=60)
+    ok = r.returncode == 0
+    names = ", ".join(f.name for f in files)
+    row(f"the project's descriptions in DCPLib's reader ({names})",
+        r.stdout.strip().replace("\n", "; ").replace(str(ROOT) + "/", ""),
+        "initialization=\"false\" on every output",
+        "pass" if ok else "FAIL")
+
+
+def dcplib_master(dcpx, port, *extra):
+    mport = free_port()
+    args = [str(PEERS / "dcplib_master"), "--dcpx", str(dcpx), "--port", str(port),
+            "--master-port", str(mport)] + [str(a) for a in extra]
+    return subprocess.run(args, capture_output=True, text=True, timeout=300)
+
+
+@contextlib.contextmanager
+def emulator(*extra, heartbeat_ms=100):
+    port = free_port()
+    dcpx = OUT / f"emulator-{port}.dcpx"
+    subprocess.run([str(EMULATOR), "--write-dcpx", str(dcpx), "--port", str(port),
+                    "--heartbeat-ms", str(heartbeat_ms)] + [str(a) for a in extra], check=True, timeout=30)
+    with process([EMULATOR, "--port", port, "--heartbeat-ms", heartbeat_ms, "--max-runs", 1,
+                  "--max-seconds", 120] + list(extra), "listening on") as p:
+        yield port, dcpx, p
+
+
+def plant_reference(n):
+    """The plant FMU stepped as the emulator steps it (2 ms, inputs of dcplib_master)."""
+    md = read_model_description(PLANT)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    s = FMU2Slave(guid=md.guid, unzipDirectory=extract(PLANT),
+                  modelIdentifier=md.coSimulation.modelIdentifier, instanceName="plant")
+    s.instantiate()
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    ys, t = [], 0.0
+    for k in range(1, n + 1):
+        s.setReal([vr["u1"], vr["u2"]], [0.1 * math.sin(0.01 * k), 0.2 * math.sin(0.01 * k)])
+        s.doStep(t, H)
+        t = k * H
+        ys.append(s.getReal([vr["theta1"], vr["theta2"], vr["w_tip"]]))
+    s.terminate()
+    s.freeInstance()
+    return np.array(ys)
+
+
+def case_dcplib_master_nrt(n=1000):
+    with emulator() as (port, dcpx, emu):
+        out = OUT / "dcplib-master-nrt.csv"
+        r = dcplib_master(dcpx, port, "--id", 7, "--inputs", "u1,u2", "--outputs", "theta1,theta2,w_tip",
+                          "--n", n, "--heartbeat-ms", 40, "--out", out)
+    if r.returncode != 0:
+        row(f"NRT, DCPLib master (slave id 7) -> rig-emulator, {n} steps", r.stdout.strip()[-200:], "", "FAIL")
+        return
+    got = np.loadtxt(out, delimiter=",")[:, 1:]
+    want = plant_reference(n)
+    equal = int(np.count_nonzero(np.all(got == want, axis=1)))
+    row(f"NRT, DCPLib master (slave id 7, heartbeat 40 ms) -> rig-emulator, {n} steps",
+        "registers with receiver 7, checks every answer's sender",
+        f"answers as 7; outputs equal the plant FMU stepped directly: {equal} of {n}",
+        "pass" if equal == n else "FAIL")
+
+
+def case_dcplib_master_pauses():
+    with emulator() as (port, dcpx, emu):
+        r = dcplib_master(dcpx, port, "--inputs", "u1,u2", "--outputs", "theta1", "--n", 300,
+                          "--heartbeat-ms", 40, "--pause-every", 100, "--pause-ms", 1000)
+    ok = r.returncode == 0 and "OK" in r.stdout
+    row("DCPLib master with its heartbeat thread (40 ms), pausing 1 s twice",
+        "INF_state from its own thread, on the same sequence ids as its requests",
+        "heartbeat 100 ms: held",
+        "pass" if ok else f"FAIL: {r.stdout.strip()[-200:]}")
+
+
+def case_dcplib_master_silence():
+    with emulator() as (port, dcpx, emu):
+        r = dcplib_master(dcpx, port, "--inputs", "u1,u2", "--outputs", "theta1", "--n", 100,
+                          "--heartbeat-ms", 40, "--case", "silence", "--silence-ms", 500)
+        emu.kill()
+        log = emu.stdout.read()
+    reaction = re.search(r"watchdog reaction: ([0-9.]+) ms", log)
+    lines = [l for l in r.stdout.splitlines() if l.startswith(("after", "INF_error", "STC_"))]
+    ok = r.returncode == 0 and "INF_error: 0x1002" in r.stdout
+    row("master silence (heartbeat 100 ms), then INF_state, INF_error, STC_reset, STC_deregister",
+        "; ".join(lines) or r.stdout.strip()[-200:],
+        f"error state {reaction.group(1) if reaction else '?'} ms after the last INF_state, torque zero, master kept",
+        "pass" if ok else "FAIL")
+
+
+def case_dcplib_master_srt():
+    with emulator() as (port, dcpx, emu):
+        r = dcplib_master(dcpx, port, "--mode", "srt", "--inputs", "u1,u2", "--outputs", "theta1",
+                          "--heartbeat-ms", 40, "--srt-seconds", 3)
+    m = re.search(r"srt steps (\d+) outputs (\d+)", r.stdout)
+    ok = r.returncode == 0 and m and int(m.group(2)) >= 0.9 * 1500
+    row("SRT, DCPLib master -> rig-emulator, 3 s",
+        f"sent {m.group(1) if m else '?'} input PDUs" if m else r.stdout.strip()[-200:],
+        f"output PDUs received: {m.group(2) if m else '?'} (1500 expected)",
+        "pass" if ok else "FAIL")
+
+
+def case_dcplib_master_motor_rig(n=500):
+    exe, dcpx = C_EXAMPLE / "motor_rig", C_EXAMPLE / "motor.dcpx"
+    if not exe.exists() or not dcpx.exists():
+        row("DCPLib master -> the C example on the slave library", "",
+            f"{exe} missing (cargo test -p rig-slave --test c_example builds it)", "FAIL")
+        return
+    p = subprocess.Popen([str(exe), str(dcpx), "60"], stdout=subprocess.PIPE, text=True)
+    try:
+        port = int(p.stdout.readline().split()[1])
+        out = OUT / "dcplib-master-motor.csv"
+        r = dcplib_master(dcpx, port, "--inputs", "tau", "--outputs", "angle,omega", "--n", n,
+                          "--out", out)
+    finally:
+        p.kill()
+        p.wait(timeout=10)
+    if r.returncode != 0:
+        row(f"NRT, DCPLib master -> the C example (motor_rig.c on librig_slave), {n} steps",
+            r.stdout.strip()[-200:], "", "FAIL")
+        return
+    got = np.loadtxt(out, delimiter=",")[:, 1:]
+    angle = omega = 0.0
+    want = []
+    for k in range(1, n + 1):
+        tau = 0.1 * math.sin(0.01 * k)
+        omega += tau / 1.0 * H
+        angle += omega * H
+        want.append((angle, omega))
+    equal = int(np.count_nonzero(np.all(got == np.array(want), axis=1)))
+    row(f"NRT, DCPLib master -> the C example (motor_rig.c on librig_slave), {n} steps",
+        "register, configure, steps, stop, deregister",
+        f"angle and rate equal the recomputation: {equal} of {n}",
+        "pass" if equal == n else "FAIL")
+
+
+def main():
+    OUT.mkdir(parents=True, exist_ok=True)
+    for need in [PEERS / "dcplib_rig_slave", PEERS / "dcplib_master", PEERS / "dcplib_load_dcpx",
+                 PROXY, PLANT, EMULATOR, COSIM]:
+        if not need.exists():
+            sys.exit(f"harness: {need} is missing: run interop/dcplib/run.sh")
+    print("| case | DCPLib | the project | result |\n|---|---|---|---|", flush=True)
+    load_descriptions()
+    case_nrt("one port (the Control port)", "one-port", lambda p: [(p, p)])
+    case_nrt("a port range (1024-65535)", "port-range", lambda p: [(1024, 65535)])
+    case_separate_port()
+    case_heartbeat_pauses()
+    case_srt()
+    case_slave_restart()
+    case_master_system()
+    case_dcplib_master_nrt()
+    case_dcplib_master_pauses()
+    case_dcplib_master_silence()
+    case_dcplib_master_srt()
+    case_dcplib_master_motor_rig()
+    table = ["| case | DCPLib | the project | result |", "|---|---|---|---|"]
+    table += [f"| {c} | {d} | {p} | {r} |" for c, d, p, r in rows]
+    (OUT / "interop.md").write_text("\n".join(table) + "\n")
+    failed = [c for c, _, _, r in rows if r.startswith("FAIL")]
+    print(f"\n{len(rows) - len(failed)} passed, {len(failed)} failed")
+    sys.exit(1 if failed else 0)
+
+
+if __name__ == "__main__":
+    main()
