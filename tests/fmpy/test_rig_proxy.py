@@ -138,3 +138,108 @@ def test_no_rig_is_an_error_that_names_the_address(proxy_fmu):
     text = run.stdout + run.stderr
     assert f"127.0.0.1:{port}" in text and "STC_register: no answer" in text, text
     assert "fmi2ExitInitializationMode" in text, text
+
+
+# A child process steps RigProxy.fmu by hand (FMU2Slave) with pauses, printing what the FMU
+# logs and "step k ok" / "step k error" lines (a child, for fmpy's process-wide logger pointer;
+# see test_no_rig_is_an_error_that_names_the_address).
+PAUSING_IMPORTER = r'''
+import sys, time
+from ctypes import byref
+from fmpy import calloc, free, extract, read_model_description
+from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+from fmpy.logging import addLoggerProxy
+fmu, dcpx, port, plan = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4]
+def logger(_c, _n, _s, _cat, message):
+    print("log:", message.decode(errors="replace"), flush=True)
+cb = fmi2CallbackFunctions()
+cb.logger = fmi2CallbackLoggerTYPE(logger)
+cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+addLoggerProxy(byref(cb))
+md = read_model_description(fmu)
+vr = {v.name: v.valueReference for v in md.modelVariables}
+s = FMU2Slave(guid=md.guid, unzipDirectory=extract(fmu),
+              modelIdentifier=md.coSimulation.modelIdentifier, instanceName="proxy")
+s.instantiate(callbacks=cb)
+s.setupExperiment(startTime=0.0)
+s.enterInitializationMode()
+s.setString([vr["rig_description"]], [dcpx])
+s.setInteger([vr["rig_port"], vr["rig_retries"]], [port, 2])
+s.setReal([vr["rig_reply_timeout"]], [0.02])
+s.exitInitializationMode()
+k, t = 0, 0.0
+for item in plan.split(","):
+    if item.startswith("pause"):
+        time.sleep(float(item[5:]))
+        continue
+    if item == "kill":
+        print("kill", flush=True)
+        sys.stdin.readline()
+        continue
+    for _ in range(int(item)):
+        s.setReal([vr["u1"]], [0.1])
+        try:
+            s.doStep(t, 0.002)
+        except Exception as e:
+            print(f"step {k} error", flush=True)
+            sys.exit(0)
+        k += 1
+        t = k * 0.002
+    print(f"step {k} ok", flush=True)
+s.terminate()
+s.freeInstance()
+print("done", flush=True)
+'''
+
+
+def pausing_importer(proxy_fmu, emulator_binary, tmp_path, plan, heartbeat_ms=60):
+    """Starts the emulator with a short heartbeat, and the child importer with `plan` (step
+    counts, "pauseS", "kill": the emulator is killed there); returns (child output, emulator
+    report)."""
+    dcpx = tmp_path / "rig.dcpx"
+    subprocess.run([emulator_binary, "--write-dcpx", str(dcpx), "--heartbeat-ms", str(heartbeat_ms)],
+                   check=True, timeout=30)
+    emu = subprocess.Popen([emulator_binary, "--port", "0", "--max-runs", "1", "--max-seconds", "60",
+                            "--heartbeat-ms", str(heartbeat_ms)], stdout=subprocess.PIPE, text=True)
+    port = int(emu.stdout.readline().strip().rsplit(":", 1)[1])
+    import sys
+    child = subprocess.Popen([sys.executable, "-c", PAUSING_IMPORTER, str(proxy_fmu), str(dcpx),
+                              str(port), plan], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                             stderr=subprocess.STDOUT, text=True)
+    lines = []
+    try:
+        for line in child.stdout:
+            lines.append(line)
+            if line.strip() == "kill":
+                emu.kill()
+                child.stdin.write("\n")
+                child.stdin.flush()
+        child.wait(timeout=60)
+    finally:
+        child.kill()
+        emu.kill()
+    return "".join(lines), emu.communicate(timeout=30)[0]
+
+
+def test_the_heartbeat_holds_a_monitoring_slave_while_the_importer_pauses(proxy_fmu, emulator_binary,
+                                                                           tmp_path):
+    # a 60 ms heartbeat: the slave trips at 60 ms without INF_state, whatever else comes;
+    # the importer pauses 1 s and 0.5 s between doSteps
+    out, report = pausing_importer(proxy_fmu, emulator_binary, tmp_path, "50,pause1.0,50,pause0.5,50")
+    assert "step 150 ok" in out and "done" in out, out
+    assert "error" not in out.replace("ERROR", ""), out
+    assert "steps 150 " in report and "faults 0 " in report, report
+    # the proxy's report: heartbeats sent, most of them while the importer paused
+    beats = re.search(r"heartbeats (\d+) \((\d+) while paused\)", out)
+    assert beats and int(beats.group(2)) >= 1.5 / 0.03 * 0.8 and int(beats.group(1)) >= int(beats.group(2)), out
+
+
+def test_a_heartbeat_that_fails_in_a_pause_is_reported_at_the_next_do_step(proxy_fmu, emulator_binary,
+                                                                           tmp_path):
+    # the rig goes away while the importer pauses: the heartbeat thread finds out, and the
+    # next doStep fails at once with its cause
+    out, _ = pausing_importer(proxy_fmu, emulator_binary, tmp_path, "20,kill,pause0.5,20")
+    assert "step 20 ok" in out and "step 20 error" in out, out
+    assert "heartbeat: INF_state: no answer from the slave" in out, out
