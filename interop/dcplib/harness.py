@@ -404,15 +404,22 @@ def case_dcplib_master_nrt(n=1000):
         "pass" if equal == n else "FAIL")
 
 
-def case_dcplib_master_pauses():
+def emulator_report(emu):
+    emu.wait(timeout=30)
+    return emu.stdout.read()
+
+
+def case_dcplib_master_pauses(n=3000):
     with emulator() as (port, dcpx, emu):
-        r = dcplib_master(dcpx, port, "--inputs", "u1,u2", "--outputs", "theta1", "--n", 300,
-                          "--heartbeat-ms", 40, "--pause-every", 100, "--pause-ms", 1000)
-    ok = r.returncode == 0 and "OK" in r.stdout
-    row("DCPLib master with its heartbeat thread (40 ms), pausing 1 s twice",
+        r = dcplib_master(dcpx, port, "--inputs", "u1,u2", "--outputs", "theta1", "--n", n,
+                          "--heartbeat-ms", 40, "--pause-every", 1000, "--pause-ms", 1000)
+        report = emulator_report(emu)
+    ok = r.returncode == 0 and "OK" in r.stdout and " faults 0 " in report
+    held = re.search(r"held-early (\d+)", report)
+    row(f"DCPLib master with its heartbeat thread (40 ms), {n} steps, pausing 1 s twice",
         "INF_state from its own thread, on the same sequence ids as its requests",
-        "heartbeat 100 ms: held",
-        "pass" if ok else f"FAIL: {r.stdout.strip()[-200:]}")
+        f"heartbeat 100 ms held; requests that came one id early, held and served in order: {held.group(1) if held else '?'}",
+        "pass" if ok else f"FAIL: {r.stdout.strip()[-200:]} {report[-200:]}")
 
 
 def case_dcplib_master_silence():
@@ -426,7 +433,7 @@ def case_dcplib_master_silence():
     ok = r.returncode == 0 and "INF_error: 0x1002" in r.stdout
     row("master silence (heartbeat 100 ms), then INF_state, INF_error, STC_reset, STC_deregister",
         "; ".join(lines) or r.stdout.strip()[-200:],
-        f"error state {reaction.group(1) if reaction else '?'} ms after the last INF_state, torque zero, master kept",
+        f"error state {reaction.group(1) if reaction else '?'} ms after the last INF_state (the slave library reads the inputs as zero there), master kept registered",
         "pass" if ok else "FAIL")
 
 

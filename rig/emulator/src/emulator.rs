@@ -51,6 +51,12 @@ pub struct Summary {
     pub messages: Vec<String>,
     pub dropped_foreign: u64,
     pub refused: u64,
+    /// Requests that came one sequence id early and were held for their predecessor.
+    pub held_early: u64,
+    /// Requests addressed to another receiver id (dropped).
+    pub misaddressed: u64,
+    /// Input PDUs dropped as duplicates or older than the newest.
+    pub stale_data: u64,
     pub clamped_inputs: u64,
     /// Datagrams the authenticated mode dropped (wrong tag, replayed).
     pub auth_rejected: u64,
@@ -342,6 +348,9 @@ impl Emulator {
         let c = self.rig.counters();
         s.dropped_foreign += c.foreign;
         s.refused += c.refused;
+        s.held_early += c.held;
+        s.misaddressed += c.misaddressed;
+        s.stale_data += c.stale_data;
         s.clamped_inputs += self.rig.clamped_inputs();
         s.missed_ticks += c.missed_ticks;
         let a = self.rig.auth_counters();

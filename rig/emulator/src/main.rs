@@ -163,7 +163,7 @@ fn main() -> anyhow::Result<()> {
     let mut out = std::io::stdout().lock();
     let _ = writeln!(
         out,
-        "runs {} steps {} restarts {} faults {} dropped-foreign {} refused {} clamped {} missed-ticks {} auth-rejected {}",
+        "runs {} steps {} restarts {} faults {} dropped-foreign {} refused {} clamped {} missed-ticks {} auth-rejected {} held-early {} misaddressed {} stale-data {}",
         s.runs,
         s.steps,
         s.restarts,
@@ -172,7 +172,10 @@ fn main() -> anyhow::Result<()> {
         s.refused,
         s.clamped_inputs,
         s.missed_ticks,
-        s.auth_rejected
+        s.auth_rejected,
+        s.held_early,
+        s.misaddressed,
+        s.stale_data
     );
     for f in &s.faults {
         let _ = writeln!(out, "fault: {f}");
