@@ -1,11 +1,23 @@
 //! valgrind over instantiate/step/state/free cycles of the release FMU libraries (1000 for the
-//! plant, 100 for the controller, whose initialisation runs the closed-loop linearisation): no
-//! definitely or indirectly lost bytes, no invalid access. Needs valgrind and the release
-//! libraries (`cargo run --release -p fmu-pack`); the README's test command has both.
+//! plant, 100 for the controller, whose initialisation runs the closed-loop linearisation, 20
+//! for RigProxy against the release rig emulator: connection, heartbeat thread, DCP steps,
+//! stop and deregister): no definitely or indirectly lost bytes, no invalid access. Needs
+//! valgrind and the release libraries (`cargo run --release -p fmu-pack`, `cargo build
+//! --release -p rig-emulator`); the README's test command has both. (A Vec forgotten in the
+//! proxy's Link::open, put in by hand, fails it: 20 000 bytes in 20 blocks definitely lost.)
 
 use std::process::Command;
 
 fn cycles_lose_nothing_under_valgrind(lib_name: &str, guid: &str, cycles: usize) {
+    cycles_lose_nothing_under_valgrind_with(lib_name, guid, cycles, &[]);
+}
+
+fn cycles_lose_nothing_under_valgrind_with(
+    lib_name: &str,
+    guid: &str,
+    cycles: usize,
+    extra: &[String],
+) {
     let lib = fmu_leak_check::release_library(lib_name);
     let out = Command::new("valgrind")
         .args([
@@ -19,6 +31,7 @@ fn cycles_lose_nothing_under_valgrind(lib_name: &str, guid: &str, cycles: usize)
         .arg(&lib)
         .arg(guid)
         .arg(cycles.to_string())
+        .args(extra)
         .output()
         .expect("valgrind must be installed (apt-get install valgrind)");
     let stderr = String::from_utf8_lossy(&out.stderr);
@@ -46,4 +59,50 @@ fn plant_cycles_lose_nothing_under_valgrind() {
 #[test]
 fn controller_cycles_lose_nothing_under_valgrind() {
     cycles_lose_nothing_under_valgrind("ifntsmc", ifntsmc::description::GUID, 100);
+}
+
+#[test]
+fn rig_proxy_cycles_against_the_emulator_lose_nothing_under_valgrind() {
+    use rig_proxy::description::vr;
+    // the release emulator (scripts/test.sh builds it), serving the cycles one after another
+    let emulator = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../target/release/rig-emulator");
+    assert!(
+        emulator.exists(),
+        "{} is missing: run `cargo build --release -p rig-emulator` first",
+        emulator.display()
+    );
+    let cycles = 20;
+    let mut emu = Command::new(&emulator)
+        .args(["--port", "0", "--max-seconds", "600"])
+        .args(["--max-runs", &cycles.to_string()])
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    std::io::BufRead::read_line(
+        &mut std::io::BufReader::new(emu.stdout.as_mut().unwrap()),
+        &mut first,
+    )
+    .unwrap();
+    let port = first.trim().rsplit(':').next().unwrap().to_string();
+    let extra = [
+        "--rig".to_string(),
+        port,
+        vr::integer::RIG_PORT.to_string(),
+        vr::real::RIG_REPLY_TIMEOUT.to_string(),
+    ];
+    let run = std::panic::catch_unwind(|| {
+        cycles_lose_nothing_under_valgrind_with(
+            "rig_proxy",
+            rig_proxy::description::GUID,
+            cycles,
+            &extra,
+        )
+    });
+    let _ = emu.kill();
+    let _ = emu.wait();
+    if let Err(e) = run {
+        std::panic::resume_unwind(e);
+    }
 }

@@ -2,16 +2,26 @@
 //! instantiate / set up / initialise / 10 steps / get, serialize, deserialize and free an FMU
 //! state / free instance, then unloads the library. Run under valgrind or LeakSanitizer by the
 //! leak test (tests/leak-check/tests/leak_check.rs).
+//!
+//! `fmu-cycles LIB.so GUID N --rig PORT VR_PORT VR_TIMEOUT`: the same for RigProxy.fmu against a
+//! DCP slave on 127.0.0.1:PORT (the rig emulator): rig_port (Integer VR_PORT) and
+//! rig_reply_timeout (Real VR_TIMEOUT, 2 s: valgrind is slow) set before initialisation, which
+//! connects (registration, configuration, the heartbeat thread); 10 steps over DCP; the FMU
+//! terminate (stop, deregister, the thread joined); the FMU state refused (a rig cannot rewind).
 
 use fmi2_slave::conformance::{ERROR, LoadedFmu, OK, Slave};
 use fmi2_slave::sys::*;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    if args.len() != 4 {
-        eprintln!("usage: fmu-cycles LIB.so GUID N");
+    if args.len() != 4 && !(args.len() == 8 && args[4] == "--rig") {
+        eprintln!("usage: fmu-cycles LIB.so GUID N [--rig PORT VR_PORT VR_TIMEOUT]");
         std::process::exit(2);
     }
+    let rig: Option<(i32, u32, u32)> = (args.len() == 8).then(|| {
+        let num = |i: usize| args[i].parse::<u32>().expect("a number");
+        (num(5) as i32, num(6), num(7))
+    });
     let n: usize = args[3].parse().expect("N must be a count");
     // SAFETY: a library of this project.
     let fmu = unsafe { LoadedFmu::load(std::path::Path::new(&args[1])) }.unwrap_or_else(|e| {
@@ -20,6 +30,21 @@ fn main() {
     });
     for k in 0..n {
         let s = Slave::new(fmu.api, &format!("cycle-{k}"), &args[2]);
+        if let Some((port, vr_port, vr_timeout)) = rig {
+            assert_eq!(s.setup(0.0), OK);
+            assert_eq!(s.enter_init(), OK);
+            assert_eq!(s.set_integer(vr_port, port), OK);
+            assert_eq!(s.set_real(vr_timeout, 2.0), OK);
+            assert_eq!(s.exit_init(), OK, "{}", s.log.dump());
+            for i in 0..10 {
+                assert_eq!(s.do_step(i as f64 * 0.002, 0.002), OK, "{}", s.log.dump());
+            }
+            assert_eq!(s.terminate(), OK, "{}", s.log.dump());
+            // an error path too (fmi2Error: then only freeing is allowed)
+            assert!(s.get_state().is_err(), "a rig cannot rewind");
+            drop(s);
+            continue;
+        }
         s.initialize();
         for i in 0..10 {
             assert_eq!(s.do_step(i as f64 * 0.002, 0.002), OK);
