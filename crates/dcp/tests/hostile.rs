@@ -1,11 +1,18 @@
-//! A hostile master at the slave (proptest): random and mutated PDU sequences, mixed with
-//! well-formed requests that follow the slave's own state (so that runs reach RUNNING and
-//! the error states), data PDUs with any sequence id, datagrams from strangers, and time
-//! passing. Whatever comes: no panic, a bounded answer to every datagram, a fault only ever
-//! into ERROR_RESOLVED, and the configuration no larger than the description allows.
+//! Hostile peers (proptest).
 //!
-//! 64 cases by default (part of the test command); more with
-//! `PROPTEST_CASES=5000 cargo test --release -p dcp --test hostile`.
+//! A hostile master at the slave: random and mutated PDU sequences, mixed with well-formed
+//! requests that follow the slave's own state (so that runs reach RUNNING and the error
+//! states), data PDUs with any sequence id, datagrams from strangers, and time passing.
+//! Whatever comes: no panic, a bounded answer to every datagram, a fault only ever into
+//! ERROR_RESOLVED, no answer to a stranger, only offered data ports bound.
+//!
+//! A hostile slave at the master, on loopback: a real slave whose every datagram out may be
+//! dropped, cut, flipped, duplicated, misaddressed or followed by a random notification or
+//! junk. Whatever comes: no panic, every call returns, the whole session within its bound.
+//!
+//! 64 and 12 cases by default (part of the test command); more with
+//! `PROPTEST_CASES=5000 cargo test --release -p dcp --test hostile` (the second takes about
+//! 0.13 s a case).
 
 use dcp::dcpx::{Causality, UdpEndpoints, Variable};
 use dcp::pdu::Ipv4Endpoint;
@@ -366,5 +373,108 @@ proptest! {
             prop_assert!(bound.iter().all(|p| (9100..=9110).contains(p)), "{:?}", bound);
             prop_assert!(slave.data_ports().iter().all(|&p| p == 9100), "{:?}", slave.data_ports());
         }
+    }
+}
+
+/// A hostile slave at the master: a real slave (sans-I/O) behind a socket whose every
+/// outgoing datagram may be dropped, cut, bit-flipped, duplicated, sent with another sender
+/// id, or followed by a random notification or random bytes (seeded).
+fn hostile_slave(
+    seed: u64,
+    stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
+) -> (u16, std::thread::JoinHandle<()>) {
+    let sock = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    let port = sock.local_addr().unwrap().port();
+    let h = std::thread::spawn(move || {
+        let mut rng = fastrand::Rng::with_seed(seed);
+        let mut desc = description();
+        desc.udp.as_mut().unwrap().control_port = Some(port);
+        desc.udp.as_mut().unwrap().data_ports = vec![(port, port)];
+        let mut slave = Slave::new(SlaveSettings::new(desc, port), Instant::now());
+        let mut buf = dcp::udp::pdu_buffer();
+        let end = Instant::now() + Duration::from_secs(20);
+        while Instant::now() < end && !stop.load(std::sync::atomic::Ordering::Relaxed) {
+            let mut out = Outbox::default();
+            let got = dcp::udp::recv_within(&sock, &mut buf, Duration::from_millis(2)).unwrap();
+            let ev = match got {
+                Some((n, from)) => slave.handle(&buf[..n], from, Instant::now(), &mut out),
+                None => slave.poll(Instant::now(), &mut out),
+            };
+            match ev {
+                Some(Event::Initialize) => slave.initialized(&mut out),
+                Some(Event::Step { .. }) => slave.step_done(&mut out),
+                _ => {}
+            }
+            for (to, mut d) in out.datagrams {
+                match rng.u8(0..20) {
+                    0 => continue,
+                    1 => d.truncate(rng.usize(0..d.len().max(1))),
+                    2 => {
+                        let i = rng.usize(0..d.len());
+                        d[i] ^= 1 << rng.u8(0..8);
+                    }
+                    3 => {
+                        let _ = sock.send_to(&d, to);
+                    }
+                    4 if d.len() > 3 && d[0] >= 0xB0 => d[3] = d[3].wrapping_add(1),
+                    5 => {
+                        let ntf = Pdu::NtfStateChanged {
+                            sender: 1,
+                            state_id: rng.u8(0..25),
+                        };
+                        let _ = sock.send_to(&ntf.encode(), to);
+                    }
+                    6 => {
+                        let junk: Vec<u8> = (0..rng.usize(0..30)).map(|_| rng.u8(..)).collect();
+                        let _ = sock.send_to(&junk, to);
+                    }
+                    _ => {}
+                }
+                let _ = sock.send_to(&d, to);
+            }
+        }
+    });
+    (port, h)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+
+    #[test]
+    fn a_hostile_slave_never_hangs_or_breaks_the_master(seed in any::<u64>()) {
+        use dcp::master::{Binding, Master, MasterSettings};
+        let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let (port, slave) = hostile_slave(seed, stop.clone());
+        let mut desc = description();
+        desc.udp.as_mut().unwrap().control_port = Some(port);
+        desc.udp.as_mut().unwrap().data_ports = vec![(port, port)];
+        let settings = MasterSettings {
+            reply_timeout: Duration::from_millis(5),
+            retries: 3,
+            ..MasterSettings::new(SocketAddrV4::new(Ipv4Addr::LOCALHOST, port))
+        };
+        let binding = Binding {
+            inputs: vec![(1, DataType::Float64), (2, DataType::Float64)],
+            outputs: vec![(10, DataType::Float64)],
+            parameters: vec![(20, DataType::Float64, 2.0)],
+        };
+        let t0 = Instant::now();
+        let mut steps = 0;
+        if let Ok(mut m) = Master::connect(settings, &desc, &binding) {
+            if m.initialize(&[0.0, 0.0]).is_ok() && m.run(0).is_ok() {
+                for k in 0..20 {
+                    match m.step(&[k as f64, 0.0], 2) {
+                        Ok(y) => { prop_assert_eq!(y.len(), 1); steps += 1; }
+                        Err(_) => break,
+                    }
+                }
+            }
+            let _ = m.stop();
+            let _ = m.deregister();
+        }
+        stop.store(true, std::sync::atomic::Ordering::Relaxed);
+        slave.join().unwrap();
+        // every wait is bounded: (retries + 1) x reply_timeout per request, a few per step
+        prop_assert!(t0.elapsed() < Duration::from_secs(10), "{:?} for {} steps", t0.elapsed(), steps);
     }
 }
