@@ -79,9 +79,10 @@ extern "C" {
 
 /**
  * Opens a slave described by the .dcpx at `dcpx_path`, listening on `host:port` (port 0:
- * any free port, see rig_slave_port). `silence_timeout_s` 0 takes the description's
- * heartbeat interval. On failure returns NULL and writes the reason to `error` (at most
- * `error_len` bytes, NUL-terminated).
+ * any free port, see rig_slave_port). The slave enters its error state (inputs read zero)
+ * when no INF_state comes for the description's heartbeat interval; `silence_timeout_s` > 0
+ * adds a watchdog on any master PDU (0: none). On failure returns NULL and writes the reason
+ * to `error` (at most `error_len` bytes, NUL-terminated).
  *
  * # Safety
  * `dcpx_path` and `host` are NULL or NUL-terminated; `error` is NULL or has `error_len`
