@@ -10,6 +10,9 @@ Every peer runs on loopback with a bounded lifetime; every wait here has a timeo
 """
 import contextlib
 import math
+import random
+import select
+import threading
 import os
 import pathlib
 import re
@@ -298,6 +301,102 @@ def case_slave_restart():
         "pass" if ok else "FAIL")
 
 
+class Relay:
+    """A faulty network between the proxy and a DCPLib slave: the proxy talks to `port`, the
+    relay to the slave's control port. CFG_target_network_information is rewritten to point
+    at the relay, so the slave's outputs come through it as well (the proxy takes datagrams
+    from the slave's address only), and CFG_source_network_information to the slave's own
+    port (the one the relay sends to). Each datagram, either way, may be lost, duplicated or
+    held back behind the next one (seeded); the relay stops with the case (bounded)."""
+
+    def __init__(self, slave_port, loss=0.0, duplicate=0.0, reorder=0.0, seed=1):
+        self.front = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.front.bind(("127.0.0.1", 0))
+        self.back = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.back.bind(("127.0.0.1", 0))
+        self.outs = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.outs.bind(("127.0.0.1", 0))
+        self.port = self.front.getsockname()[1]
+        self.slave = ("127.0.0.1", slave_port)
+        self.rng = random.Random(seed)
+        self.loss, self.duplicate, self.reorder = loss, duplicate, reorder
+        self.held = {}
+        self.proxy = None
+        self.counts = {"lost": 0, "duplicated": 0, "reordered": 0}
+        self.stop = False
+        self.thread = threading.Thread(target=self.run, daemon=True)
+        self.thread.start()
+
+    def send(self, sock, data, to, direction):
+        r = self.rng.random
+        if r() < self.loss:
+            self.counts["lost"] += 1
+            return
+        if direction not in self.held and r() < self.reorder:
+            self.held[direction] = (sock, data, to)
+            self.counts["reordered"] += 1
+            return
+        sock.sendto(data, to)
+        if r() < self.duplicate:
+            self.counts["duplicated"] += 1
+            sock.sendto(data, to)
+        if direction in self.held:
+            hs, hd, ht = self.held.pop(direction)
+            hs.sendto(hd, ht)
+
+    def run(self):
+        end = time.monotonic() + 120
+        while not self.stop and time.monotonic() < end:
+            ready, _, _ = select.select([self.front, self.back, self.outs], [], [], 0.05)
+            for sock in ready:
+                data, addr = sock.recvfrom(70000)
+                if sock is self.front:
+                    self.proxy = addr
+                    # CFG_target_network_information: the outputs to the relay; CFG_source_
+                    # network_information: the inputs to the slave's own port, through the relay
+                    if data[:1] in (b"\x25", b"\x26") and len(data) == 13:
+                        to = self.outs.getsockname()[1] if data[0] == 0x25 else self.slave[1]
+                        data = data[:7] + to.to_bytes(2, "little") + (0x7F000001).to_bytes(4, "little")
+                    self.send(self.back, data, self.slave, "down")
+                elif self.proxy is not None:
+                    self.send(self.front, data, self.proxy, "up")
+
+    def close(self):
+        self.stop = True
+        self.thread.join(timeout=5)
+        for s_ in (self.front, self.back, self.outs):
+            s_.close()
+
+
+def case_faults(n=1500):
+    results = []
+    for label, faults in [("10 % duplicated", dict(duplicate=0.1)),
+                          ("2 % lost", dict(loss=0.02)),
+                          ("5 % held back behind the next datagram", dict(reorder=0.05))]:
+        port = free_port()
+        dcpx = rig_dcpx(OUT / "rig-faults.dcpx", port, [(port, port)], heartbeat_ms=500)
+        with dcplib_slave(dcpx, port):
+            relay = Relay(port, seed=7, **faults)
+            try:
+                dcpx_relay = rig_dcpx(OUT / "rig-faults-relay.dcpx", relay.port, [(relay.port, relay.port)],
+                                      heartbeat_ms=500)
+                us, ys, error = proxy_run(dcpx_relay, relay.port, n)
+            finally:
+                relay.close()
+        wrong = compare(us[: len(ys)], ys) if len(ys) else []
+        # a stale step puts the rig's state off for good: the first wrong step is what counts
+        first = f"first wrong step {wrong[0] + 1}" if len(wrong) else "none wrong"
+        what = f"{len(ys)} of {n} steps done, {first}" + (f"; then {error[:150]}" if error else "")
+        results.append((label, what, relay.counts))
+        ok = label.startswith("10 % dup") and not error and len(wrong) == 0
+        row(f"NRT through a faulty network to a DCPLib slave: {label} (each direction)",
+            {"10 % duplicated": "takes a duplicated input again, answers a duplicated request with 0x2013",
+             "2 % lost": "does not resend outputs; a lost input leaves it on the previous inputs",
+             "5 % held back behind the next datagram": "steps on the inputs it has"}[label],
+            f"{what} ({relay.counts})",
+            ("pass" if ok else "FAIL") if label.startswith("10 % dup") else "seen")
+
+
 def case_master_system():
     """RigProxy.fmu in the project's master: the rig system with the controller."""
     port = free_port()
@@ -497,6 +596,7 @@ def main():
     case_heartbeat_pauses()
     case_srt()
     case_slave_restart()
+    case_faults()
     case_master_system()
     case_dcplib_master_nrt()
     case_dcplib_master_pauses()
@@ -507,7 +607,8 @@ def main():
     table += [f"| {c} | {d} | {p} | {r} |" for c, d, p, r in rows]
     (OUT / "interop.md").write_text("\n".join(table) + "\n")
     failed = [c for c, _, _, r in rows if r.startswith("FAIL")]
-    print(f"\n{len(rows) - len(failed)} passed, {len(failed)} failed")
+    seen = [c for c, _, _, r in rows if r.startswith("seen")]
+    print(f"\n{len(rows) - len(failed) - len(seen)} passed, {len(failed)} failed, {len(seen)} seen")
     sys.exit(1 if failed else 0)
 
 

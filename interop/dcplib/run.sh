@@ -3,7 +3,8 @@
 # loopback: builds the peer programs of interop/dcplib/peers against the DCPLib source tree
 # named by DCPLIB_SRC (DCPLib is header-only; it needs asio and xerces-c, installed here if
 # missing), builds and packs the project, and runs interop/dcplib/harness.py, which prints a
-# table of every case and its result (also out/dcplib/interop.md). About 1 minute.
+# table of every case and its result (also out/dcplib/interop.md). About 2 minutes on 2 cores,
+# most of it compiling the peers.
 #
 #   git clone https://github.com/modelica/DCPLib /tmp/DCPLib     # tested at commit 39e16f0
 #   DCPLIB_SRC=/tmp/DCPLib bash interop/dcplib/run.sh
