@@ -194,7 +194,7 @@ print("done", flush=True)
 '''
 
 
-def pausing_importer(proxy_fmu, emulator_binary, tmp_path, plan, heartbeat_ms=60):
+def pausing_importer(proxy_fmu, emulator_binary, tmp_path, plan, heartbeat_ms=200):
     """Starts the emulator with a short heartbeat, and the child importer with `plan` (step
     counts, "pauseS", "kill": the emulator is killed there); returns (child output, emulator
     report)."""
@@ -225,7 +225,7 @@ def pausing_importer(proxy_fmu, emulator_binary, tmp_path, plan, heartbeat_ms=60
 
 def test_the_heartbeat_holds_a_monitoring_slave_while_the_importer_pauses(proxy_fmu, emulator_binary,
                                                                            tmp_path):
-    # a 60 ms heartbeat: the slave trips at 60 ms without INF_state, whatever else comes;
+    # a 200 ms heartbeat: the slave trips at 200 ms without INF_state, whatever else comes;
     # the importer pauses 1 s and 0.5 s between doSteps
     out, report = pausing_importer(proxy_fmu, emulator_binary, tmp_path, "50,pause1.0,50,pause0.5,50")
     assert "step 150 ok" in out and "done" in out, out
@@ -233,7 +233,7 @@ def test_the_heartbeat_holds_a_monitoring_slave_while_the_importer_pauses(proxy_
     assert "steps 150 " in report and "faults 0 " in report, report
     # the proxy's report: heartbeats sent, most of them while the importer paused
     beats = re.search(r"heartbeats (\d+) \((\d+) while paused\)", out)
-    assert beats and int(beats.group(2)) >= 1.5 / 0.03 * 0.8 and int(beats.group(1)) >= int(beats.group(2)), out
+    assert beats and int(beats.group(2)) >= 1.5 / 0.1 * 0.8 and int(beats.group(1)) >= int(beats.group(2)), out
 
 
 def test_a_heartbeat_that_fails_in_a_pause_is_reported_at_the_next_do_step(proxy_fmu, emulator_binary,

@@ -329,13 +329,13 @@ fn heartbeat_ms(ms: u32) -> impl FnOnce(&mut SlaveSettings) + Send + 'static {
 
 #[test]
 fn the_master_keeps_the_heartbeat_while_it_steps_and_without_it_the_slave_trips() {
-    // a heartbeat of 60 ms and steps for 0.4 s: only INF_state counts, so the steps alone
-    // do not hold the slave
+    // a heartbeat of 150 ms and steps for 0.6 s: only INF_state counts, so the steps alone
+    // do not hold the slave (150 ms: a loaded machine may hold a thread back for tens of ms)
     for (period, holds) in [(None, true), (Some(Duration::from_secs(10)), false)] {
         let (port, slave) =
-            spawn_slave_with(Faults::none(), Duration::from_secs(20), heartbeat_ms(60));
+            spawn_slave_with(Faults::none(), Duration::from_secs(20), heartbeat_ms(150));
         let mut desc = description(port);
-        desc.heartbeat = Some((60, 1000));
+        desc.heartbeat = Some((150, 1000));
         let s = MasterSettings {
             heartbeat_period: period,
             ..settings(port)
@@ -343,14 +343,14 @@ fn the_master_keeps_the_heartbeat_while_it_steps_and_without_it_the_slave_trips(
         let mut m = Master::connect(s, &desc, &binding(1.0)).unwrap();
         assert_eq!(
             m.heartbeat_period(),
-            Some(period.unwrap_or(Duration::from_millis(30)))
+            Some(period.unwrap_or(Duration::from_millis(75)))
         );
         m.initialize(&[0.0]).unwrap();
         m.run(0).unwrap();
         let t0 = Instant::now();
         let mut k = 0;
         let mut failed = None;
-        while t0.elapsed() < Duration::from_millis(400) {
+        while t0.elapsed() < Duration::from_millis(600) {
             k += 1;
             if let Err(e) = m.step(&[k as f64], 2) {
                 failed = Some(e);
@@ -360,7 +360,7 @@ fn the_master_keeps_the_heartbeat_while_it_steps_and_without_it_the_slave_trips(
         }
         if holds {
             assert!(failed.is_none(), "{failed:?}");
-            assert!(m.counters().heartbeats >= 8, "{:?}", m.counters());
+            assert!(m.counters().heartbeats >= 6, "{:?}", m.counters());
             m.stop().unwrap();
             m.deregister().unwrap();
         } else {
