@@ -56,6 +56,10 @@ fn description(heartbeat_ms: u32) -> SlaveDescription {
 /// What the rig program saw at each step: the inputs as it must apply them.
 type Seen = Vec<(f64, f64)>;
 
+/// A rig program's run: what it saw, its clamp count, its last fault, its final state and
+/// the inputs as they read after the run.
+type RigRun = (Seen, u64, Option<String>, State, (f64, f64));
+
 /// A rig program: applies u1 + u2 as the output, calls `fail` at step `fail_at` (if any),
 /// and returns what it saw, its clamp count, its last fault and its final state.
 fn rig_program(
@@ -63,7 +67,7 @@ fn rig_program(
     key: Option<Vec<u8>>,
     fail_at: Option<usize>,
     ready: mpsc::Sender<u16>,
-) -> thread::JoinHandle<(Seen, u64, Option<String>, State, (f64, f64))> {
+) -> thread::JoinHandle<RigRun> {
     thread::spawn(move || {
         let mut rig = RigSlave::open(RigConfig {
             description: desc,
