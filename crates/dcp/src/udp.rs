@@ -159,6 +159,16 @@ impl SlaveSocket {
         Ok(self.socket.local_addr()?.port())
     }
 
+    /// Closes the data ports the slave's configuration no longer names (nothing to do, and
+    /// nothing allocated, while none is open: the common case of inputs on the control port).
+    fn close_unused_data_ports(&mut self, slave: &Slave) {
+        if self.data.is_empty() {
+            return;
+        }
+        let wanted = slave.data_ports();
+        self.data.retain(|d| wanted.contains(&d.0));
+    }
+
     /// The data ports open besides the control port.
     pub fn data_ports(&self) -> Vec<u16> {
         self.data.iter().map(|d| d.0).collect()
@@ -205,6 +215,8 @@ impl SlaveSocket {
         loop {
             let now = Instant::now();
             if let Some(e) = slave.poll(now, &mut self.outbox) {
+                // a master forgotten by the poll takes its data ports with it
+                self.close_unused_data_ports(slave);
                 self.flush();
                 return Ok(Some(e));
             }
@@ -266,9 +278,7 @@ impl SlaveSocket {
                     );
                     event = event.or(ev);
                 }
-                // close the data ports the configuration no longer names
-                let wanted = slave.data_ports();
-                self.data.retain(|d| wanted.contains(&d.0));
+                self.close_unused_data_ports(slave);
                 self.flush();
                 if event.is_some() {
                     return Ok(event);
