@@ -67,6 +67,11 @@ pub fn emit(md: &ModelDescription) -> Result<String, String> {
         "pub const MODEL_IDENTIFIER: &str = {:?};",
         md.model_identifier
     );
+    let _ = writeln!(
+        w,
+        "/// CoSimulation/@canGetAndSetFMUstate (and canSerializeFMUstate, which says the same).\npub const CAN_GET_AND_SET_FMU_STATE: bool = {};",
+        md.can_get_and_set_fmu_state
+    );
     let step = match &md.default_step_size {
         Some(s) => format!("Some({})", float_lit(s)?),
         None => "None".into(),
@@ -146,7 +151,7 @@ pub fn emit(md: &ModelDescription) -> Result<String, String> {
     );
     let _ = writeln!(
         w,
-        "pub const DESCRIPTION: ModelDescription = ModelDescription {{ guid: GUID, model_name: MODEL_NAME, model_identifier: MODEL_IDENTIFIER, log_categories: LOG_CATEGORIES, variables: VARIABLES, outputs: OUTPUTS, initial_unknowns: INITIAL_UNKNOWNS, lookup }};"
+        "pub const DESCRIPTION: ModelDescription = ModelDescription {{ guid: GUID, model_name: MODEL_NAME, model_identifier: MODEL_IDENTIFIER, can_get_and_set_fmu_state: CAN_GET_AND_SET_FMU_STATE, log_categories: LOG_CATEGORIES, variables: VARIABLES, outputs: OUTPUTS, initial_unknowns: INITIAL_UNKNOWNS, lookup }};"
     );
     let _ = writeln!(
         w,
@@ -208,6 +213,32 @@ mod tests {
         );
         assert!(float_lit("inf").is_err());
         assert!(float_lit("x").is_err());
+    }
+
+    fn with_cs(attributes: &str) -> Result<crate::ModelDescription, String> {
+        crate::parse(&format!(
+            r#"<fmiModelDescription fmiVersion="2.0" modelName="T" guid="{{t}}">
+  <CoSimulation modelIdentifier="T" {attributes}/>
+  <ModelVariables/><ModelStructure/>
+</fmiModelDescription>"#
+        ))
+    }
+
+    #[test]
+    fn the_fmu_state_capability_is_read_from_the_xml_and_must_be_one_flag() {
+        let code = |a: &str| emit(&with_cs(a).unwrap()).unwrap();
+        assert!(code("").contains("CAN_GET_AND_SET_FMU_STATE: bool = false;"));
+        assert!(
+            code(r#"canGetAndSetFMUstate="true" canSerializeFMUstate="true""#)
+                .contains("CAN_GET_AND_SET_FMU_STATE: bool = true;")
+        );
+        let e = with_cs(r#"canGetAndSetFMUstate="true""#).unwrap_err();
+        assert!(e.contains("canSerializeFMUstate"), "{e}");
+        let e = with_cs(r#"canGetAndSetFMUstate="yes" canSerializeFMUstate="true""#).unwrap_err();
+        assert!(
+            e.contains("canGetAndSetFMUstate") && e.contains("yes"),
+            "{e}"
+        );
     }
 
     #[test]

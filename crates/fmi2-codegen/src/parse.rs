@@ -41,6 +41,9 @@ pub struct ModelDescription {
     pub guid: String,
     pub model_name: String,
     pub model_identifier: String,
+    /// CoSimulation/@canGetAndSetFMUstate (FMI's default: false). The layer implements the
+    /// FMU state functions as one capability, so canSerializeFMUstate must say the same.
+    pub can_get_and_set_fmu_state: bool,
     pub log_categories: Vec<String>,
     pub default_step_size: Option<String>,
     pub variables: Vec<Variable>,
@@ -74,11 +77,25 @@ pub fn parse(text: &str) -> Result<ModelDescription, String> {
         .attribute("modelName")
         .ok_or("missing modelName")?
         .to_string();
-    let model_identifier = child("CoSimulation")
-        .ok_or("missing CoSimulation element")?
+    let cs = child("CoSimulation").ok_or("missing CoSimulation element")?;
+    let model_identifier = cs
         .attribute("modelIdentifier")
         .ok_or("missing modelIdentifier")?
         .to_string();
+    let flag = |name: &str| -> Result<bool, String> {
+        match cs.attribute(name) {
+            None | Some("false") => Ok(false),
+            Some("true") => Ok(true),
+            Some(x) => Err(format!("CoSimulation/@{name} is {x:?}, not true or false")),
+        }
+    };
+    let can_get_and_set_fmu_state = flag("canGetAndSetFMUstate")?;
+    if flag("canSerializeFMUstate")? != can_get_and_set_fmu_state {
+        return Err(
+            "canGetAndSetFMUstate and canSerializeFMUstate differ: the layer offers both or neither"
+                .into(),
+        );
+    }
     let log_categories = child("LogCategories")
         .into_iter()
         .flat_map(|n| n.children().filter(|c| c.has_tag_name("Category")))
@@ -131,6 +148,7 @@ pub fn parse(text: &str) -> Result<ModelDescription, String> {
         guid,
         model_name,
         model_identifier,
+        can_get_and_set_fmu_state,
         log_categories,
         default_step_size,
         variables,

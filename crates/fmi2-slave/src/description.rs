@@ -85,6 +85,9 @@ pub struct ModelDescription {
     pub guid: &'static str,
     pub model_name: &'static str,
     pub model_identifier: &'static str,
+    /// CoSimulation/@canGetAndSetFMUstate (canSerializeFMUstate says the same): whether the
+    /// six FMU state functions work.
+    pub can_get_and_set_fmu_state: bool,
     pub log_categories: &'static [&'static str],
     pub variables: &'static [Variable],
     pub outputs: &'static [Unknown],

@@ -22,10 +22,11 @@ pub trait Fmi2Model: Clone + Serialize + DeserializeOwned + Send + 'static {
     /// The variable table generated from the model's XML by build.rs.
     const DESCRIPTION: ModelDescription;
 
-    /// Whether the FMU state functions work (the XML's canGetAndSetFMUstate and
-    /// canSerializeFMUstate must say the same). A model that talks to hardware cannot rewind
-    /// and says false: the layer then refuses the six FMU state functions with fmi2Error.
-    const CAN_GET_AND_SET_FMU_STATE: bool = true;
+    /// Whether the FMU state functions work: what the XML's canGetAndSetFMUstate (and
+    /// canSerializeFMUstate) declare, read by the code generator. A model that talks to
+    /// hardware cannot rewind and declares false: the layer then refuses the six FMU state
+    /// functions with fmi2Error.
+    const CAN_GET_AND_SET_FMU_STATE: bool = Self::DESCRIPTION.can_get_and_set_fmu_state;
 
     /// A fresh model. The layer applies every declared start value through the setters right
     /// after (at fmi2Instantiate and fmi2Reset), so start values live only in the XML.

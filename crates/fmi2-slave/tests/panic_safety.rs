@@ -73,6 +73,7 @@ impl Fmi2Model for Faulty {
         guid: "{faulty-test-model}",
         model_name: "Faulty",
         model_identifier: "Faulty",
+        can_get_and_set_fmu_state: true,
         log_categories: &["logStatusError", "logStatusWarning", "logCalls"],
         variables: VARS,
         outputs: &[],

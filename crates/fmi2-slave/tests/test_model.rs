@@ -159,6 +159,7 @@ impl Fmi2Model for Tiny {
         guid: "{tiny-test-model}",
         model_name: "Tiny",
         model_identifier: "Tiny",
+        can_get_and_set_fmu_state: true,
         log_categories: &["logStatusError", "logStatusWarning", "logCalls"],
         variables: VARS,
         outputs: &[
@@ -241,11 +242,11 @@ impl Fmi2Model for Tiny {
 fmi2_slave::export_fmi2!(Tiny);
 
 fn target() -> fmi2_slave::conformance::suite::Target {
-    fmi2_slave::conformance::suite::Target {
-        api: fmi2_slave::fmi2_api!(self),
-        description: Tiny::DESCRIPTION,
-        step: 0.01,
-    }
+    fmi2_slave::conformance::suite::Target::new(
+        fmi2_slave::fmi2_api!(self),
+        Tiny::DESCRIPTION,
+        0.01,
+    )
 }
 
 fmi2_slave::conformance_tests!(target());

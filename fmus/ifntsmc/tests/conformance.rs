@@ -4,11 +4,11 @@
 use fmi2_slave::conformance::suite::Target;
 
 fn target() -> Target {
-    Target {
-        api: fmi2_slave::fmi2_api!(ifntsmc),
-        description: ifntsmc::description::DESCRIPTION,
-        step: 0.002,
-    }
+    Target::new(
+        fmi2_slave::fmi2_api!(ifntsmc),
+        ifntsmc::description::DESCRIPTION,
+        0.002,
+    )
 }
 
 fmi2_slave::conformance_tests!(target());

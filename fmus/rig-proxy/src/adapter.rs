@@ -9,6 +9,7 @@ use crate::link::{Link, LinkSettings};
 use crate::ports::{Port, Ports, match_ports};
 use dcp::{OpMode, SlaveDescription};
 use fmi2_slave::description::{Causality, VarType};
+use fmi2_slave::instance::TIME_TOLERANCE;
 use fmi2_slave::{Fmi2Model, Logger, ModelResult, StepOutcome};
 use md::vr::{boolean as b, integer as i, real as r, string as s};
 use serde::{Deserialize, Serialize};
@@ -38,6 +39,11 @@ pub struct RigProxy {
     /// Messages from a connection made where no logger is at hand (a getter), logged at
     /// fmi2ExitInitializationMode.
     pending_log: Vec<String>,
+    /// Why the connection failed, if it did: every later call that needs the rig returns
+    /// this at once instead of waiting the reply timeouts again (an importer reading 40
+    /// outputs of a dead rig would wait 40 times); fmi2Reset clears it.
+    #[serde(skip)]
+    connect_error: Option<String>,
     #[serde(skip)]
     link: LinkSlot,
 }
@@ -157,6 +163,19 @@ impl RigProxy {
         if self.link.0.is_some() {
             return Ok(());
         }
+        if let Some(e) = &self.connect_error {
+            return Err(format!(
+                "{e} (the connection failed before: set a parameter or fmi2Reset to try again)"
+            ));
+        }
+        let r = self.try_connect();
+        if let Err(e) = &r {
+            self.connect_error = Some(e.clone());
+        }
+        r
+    }
+
+    fn try_connect(&mut self) -> ModelResult<()> {
         let desc = self.slave_description()?;
         let settings = self.settings(&desc)?;
         let ports = match_ports(&DESCRIPTION, &desc)?;
@@ -198,8 +217,9 @@ impl RigProxy {
         }
     }
 
-    /// A parameter may not change once the slave has it.
-    fn settable(&self, ty: VarType, vr: u32) -> ModelResult<()> {
+    /// A parameter may not change once the slave has it. A parameter set before then may
+    /// fix what made a connection fail: the next attempt is made afresh.
+    fn settable(&mut self, ty: VarType, vr: u32) -> ModelResult<()> {
         let is_param = DESCRIPTION
             .variable(ty, vr)
             .is_some_and(|v| v.causality == Causality::Parameter);
@@ -208,6 +228,9 @@ impl RigProxy {
             return Err(format!(
                 "parameter {name} cannot change: the rig is already configured with its value"
             ));
+        }
+        if is_param {
+            self.connect_error = None;
         }
         Ok(())
     }
@@ -228,7 +251,6 @@ impl RigProxy {
 
 impl Fmi2Model for RigProxy {
     const DESCRIPTION: fmi2_slave::ModelDescription = md::DESCRIPTION;
-    const CAN_GET_AND_SET_FMU_STATE: bool = false;
 
     fn new() -> Self {
         let mut m = RigProxy {
@@ -239,6 +261,7 @@ impl Fmi2Model for RigProxy {
             start_time: 0.0,
             initializing: false,
             pending_log: Vec::new(),
+            connect_error: None,
             link: LinkSlot::default(),
         };
         for v in DESCRIPTION.variables {
@@ -340,7 +363,10 @@ impl Fmi2Model for RigProxy {
         let (mut link, ports) = *slot;
         let res = link.resolution;
         let steps = (h / res).round();
-        let result = if !(steps >= 1.0 && (steps * res - h).abs() <= 1e-9 * h.max(res)) {
+        // the master's rounding is tolerated as the layer tolerates it in communication points
+        // (TIME_TOLERANCE relative to the time, at least 1 s): the rig advances whole ticks
+        let tolerance = TIME_TOLERANCE * (t + h).abs().max(1.0);
+        let result = if !(steps >= 1.0 && (steps * res - h).abs() <= tolerance) {
             Err(format!(
                 "communication step {h} s is not a whole number of the slave's ticks ({res} s)"
             ))

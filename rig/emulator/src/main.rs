@@ -29,6 +29,10 @@ struct Args {
     /// Heartbeat interval the description asks of the master (ms).
     #[arg(long, default_value_t = 500)]
     heartbeat_ms: u32,
+    /// The slave's clock: ticks per second (its one fixed resolution is 1/this s; a master's
+    /// step must be whole ticks). The default steps of a 2 ms communication step follow.
+    #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    ticks_per_second: u32,
     /// Master silence (no PDU at all) that trips the watchdog (ms), besides the heartbeat
     /// monitor (no INF_state for the heartbeat interval); default: none.
     #[arg(long)]
@@ -113,6 +117,8 @@ fn main() -> anyhow::Result<()> {
         "--max-seconds must be > 0"
     );
     let mut description = arm_rig(&a.host.to_string(), a.port, a.torque_limit, a.heartbeat_ms);
+    description.resolutions = vec![(1, a.ticks_per_second)];
+    description.default_steps = (a.ticks_per_second / 500).max(1);
     if let (Some(range), Some(u)) = (a.data_ports, description.udp.as_mut()) {
         u.data_ports = vec![range];
     }

@@ -314,6 +314,16 @@ pub const OK: fmi2Status = fmi2Status_fmi2OK;
 pub const WARNING: fmi2Status = fmi2Status_fmi2Warning;
 pub const ERROR: fmi2Status = fmi2Status_fmi2Error;
 
+/// What a `Prepare` hook keeps alive for one instance (a peer the FMU talks to, such as a
+/// DCP slave process); dropped after the instance is freed.
+pub type Peer = Box<dyn std::any::Any + Send>;
+
+/// Called right after fmi2Instantiate and after every fmi2Reset that returned OK (which puts
+/// the parameters back at their start values), for an FMU that needs more than its entry
+/// points: RigProxy needs a DCP slave to talk to, and its rig_* parameters pointing at it.
+/// The slot is empty at the first call and keeps what the hook put there.
+pub type Prepare = fn(&Slave, &mut Option<Peer>);
+
 /// One instance with its own log sink. Frees itself on drop.
 pub struct Slave {
     pub api: Fmi2Api,
@@ -321,6 +331,9 @@ pub struct Slave {
     pub log: Box<LogSink>,
     _callbacks: Box<fmi2CallbackFunctions>,
     pub name: String,
+    prepare: Option<Prepare>,
+    // declared after `c`'s owner fields; Drop frees the instance before this is dropped
+    peer: Mutex<Option<Peer>>,
 }
 
 // SAFETY: the instance is used from one thread at a time (moved, never shared), which FMI 2.0
@@ -362,6 +375,8 @@ impl Slave {
                 log,
                 _callbacks: callbacks,
                 name: name.into(),
+                prepare: None,
+                peer: Mutex::new(None),
             }),
             LogSink::new(),
         )
@@ -438,9 +453,28 @@ impl Slave {
         // SAFETY: `self.c` is a live instance of `self.api` (freed only in Drop); every pointer passed points to a value or buffer of the length given.
         unsafe { (self.api.terminate)(self.c) }
     }
+    /// Runs `prepare` now and after every successful `reset` (see [`Prepare`]).
+    pub fn prepared_with(mut self, prepare: Prepare) -> Self {
+        self.prepare = Some(prepare);
+        self.run_prepare();
+        self
+    }
+
+    fn run_prepare(&self) {
+        if let Some(p) = self.prepare {
+            let mut peer = self.peer.lock().unwrap_or_else(|e| e.into_inner());
+            p(self, &mut peer);
+        }
+    }
+
+    /// fmi2Reset; the `prepare` hook runs again when it returns OK.
     pub fn reset(&self) -> fmi2Status {
         // SAFETY: `self.c` is a live instance of `self.api` (freed only in Drop); every pointer passed points to a value or buffer of the length given.
-        unsafe { (self.api.reset)(self.c) }
+        let st = unsafe { (self.api.reset)(self.c) };
+        if st == OK {
+            self.run_prepare();
+        }
+        st
     }
     /// fmi2GetFMUstate into a new state (NULL slot).
     pub fn get_state(&self) -> Result<fmi2FMUstate, fmi2Status> {

@@ -41,7 +41,8 @@ fn get_number(s: &Slave, v: &Variable) -> Option<f64> {
 }
 
 /// The values of every InitialUnknown in initialisation mode, after `base` and `change` were
-/// applied to a fresh instance; None if the FMU refused the point.
+/// applied to a fresh instance; None if the FMU refused the point (a value, entering
+/// initialisation, or reading any InitialUnknown).
 fn initial_values(
     t: &Target,
     base: &[(&Variable, f64)],
@@ -56,13 +57,15 @@ fn initial_values(
     if s.setup(0.0) != OK || s.enter_init() != OK {
         return None;
     }
-    Some(
-        t.description
-            .initial_unknowns
-            .iter()
-            .map(|u| get_number(&s, &t.description.variables[u.index - 1]))
-            .collect(),
-    )
+    let values: Vec<Option<f64>> = t
+        .description
+        .initial_unknowns
+        .iter()
+        .map(|u| get_number(&s, &t.description.variables[u.index - 1]))
+        .collect();
+    // an FMU may accept the values and refuse them only when it computes the first output
+    // (RigProxy configures its rig there): a point is refused if any InitialUnknown is
+    values.iter().all(Option::is_some).then_some(values)
 }
 
 /// Every InitialUnknown that moves when a known (a parameter with initial exact, or an input)

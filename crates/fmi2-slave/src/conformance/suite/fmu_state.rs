@@ -3,7 +3,64 @@
 use super::state_table::{E, I, IM, SC, T, instance_in};
 use super::*;
 
+/// For an FMU that declares canGetAndSetFMUstate="false": each of the six FMU state functions,
+/// called where the state table allows it with arguments that would otherwise be valid,
+/// returns fmi2Error and says that the FMU declares no FMU state; nothing is written to the
+/// caller's state slot.
+#[allow(clippy::undocumented_unsafe_blocks)] // one SAFETY note covers every call below
+pub fn fmu_state_functions_are_refused(t: &Target) {
+    assert!(!t.has_fmu_state());
+    let needle = "canGetAndSetFMUstate=\"false\"";
+    let mut fake = [0u64; 8];
+    let st = fake.as_mut_ptr() as fmi2FMUstate;
+    let bytes = [0u8; 16];
+    // SAFETY (all calls): s.c is a live instance; every pointer is a local of the length given.
+    type Call = fn(&Slave, fmi2FMUstate, &[u8]) -> fmi2Status;
+    let calls: [(&str, Call); 6] = [
+        ("fmi2GetFMUstate", |s, _, _| {
+            let mut out: fmi2FMUstate = std::ptr::null_mut();
+            let r = unsafe { (s.api.get_fmu_state)(s.c, &mut out) };
+            assert!(out.is_null(), "fmi2GetFMUstate wrote a state");
+            r
+        }),
+        ("fmi2SetFMUstate", |s, st, _| s.set_state(st)),
+        ("fmi2FreeFMUstate", |s, _, _| {
+            let mut none: fmi2FMUstate = std::ptr::null_mut();
+            unsafe { (s.api.free_fmu_state)(s.c, &mut none) }
+        }),
+        ("fmi2SerializedFMUstateSize", |s, st, _| {
+            let mut n = 0;
+            unsafe { (s.api.serialized_fmu_state_size)(s.c, st, &mut n) }
+        }),
+        ("fmi2SerializeFMUstate", |s, st, _| {
+            let mut buf = [0u8; 16];
+            unsafe {
+                (s.api.serialize_fmu_state)(s.c, st, buf.as_mut_ptr() as *mut fmi2Byte, buf.len())
+            }
+        }),
+        ("fmi2DeSerializeFMUstate", |s, _, b| {
+            let mut out: fmi2FMUstate = std::ptr::null_mut();
+            let r = s.deserialize(b, &mut out);
+            assert!(out.is_null(), "fmi2DeSerializeFMUstate wrote a state");
+            r
+        }),
+    ];
+    for (function, call) in calls {
+        for initialized in [false, true] {
+            let s = t.slave(&format!("no-state-{function}"));
+            if initialized {
+                s.initialize();
+            }
+            let status = call(&s, st, &bytes);
+            assert_error_logged(&s, status, &[function, needle]);
+        }
+    }
+}
+
 pub fn fmu_state_round_trips_bit_for_bit(t: &Target) {
+    if !t.has_fmu_state() {
+        return fmu_state_functions_are_refused(t);
+    }
     let outputs = t.real_outputs();
     let a = t.slave("state-a");
     a.initialize();
@@ -59,6 +116,9 @@ pub fn fmu_state_round_trips_bit_for_bit(t: &Target) {
 const FUTURE: &str = "is not supported (this FMU reads version";
 
 pub fn corrupt_foreign_and_future_states_are_refused(t: &Target) {
+    if !t.has_fmu_state() {
+        return fmu_state_functions_are_refused(t);
+    }
     let d = t.slave("state-donor");
     d.initialize();
     let mut st = d.get_state().unwrap();
@@ -110,6 +170,9 @@ pub fn corrupt_foreign_and_future_states_are_refused(t: &Target) {
 /// values), restores the same way through fmi2SetFMUstate and through its own serialisation:
 /// fmi2DeSerializeFMUstate accepts whatever fmi2GetFMUstate captured.
 pub fn states_from_every_state_restore_by_set_and_by_deserialize(t: &Target) {
+    if !t.has_fmu_state() {
+        return fmu_state_functions_are_refused(t);
+    }
     let knowns: Vec<u32> = t
         .vars()
         .filter(|v| {

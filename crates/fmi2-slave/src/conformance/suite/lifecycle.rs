@@ -99,5 +99,11 @@ pub fn null_pointers_are_errors(t: &Target) {
     s.initialize();
     // SAFETY: s.c is live; the NULL state slot is what is probed.
     let st = unsafe { (a.get_fmu_state)(s.c, std::ptr::null_mut()) };
-    assert_error_logged(&s, st, &["fmi2GetFMUstate", "NULL"]);
+    // an FMU without FMU state refuses the call before it looks at the arguments
+    let needle = if t.has_fmu_state() {
+        "NULL"
+    } else {
+        "canGetAndSetFMUstate"
+    };
+    assert_error_logged(&s, st, &["fmi2GetFMUstate", needle]);
 }

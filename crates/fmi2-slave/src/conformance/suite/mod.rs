@@ -38,11 +38,33 @@ pub struct Target {
     pub description: ModelDescription,
     /// Communication step used by the checks (s).
     pub step: f64,
+    /// For an FMU that needs a peer to run (RigProxy: a DCP slave): run on every instance the
+    /// suite makes, after fmi2Instantiate and after every fmi2Reset.
+    pub prepare: Option<Prepare>,
 }
 
 impl Target {
+    /// The target of an FMU that needs nothing but its entry points.
+    pub fn new(api: Fmi2Api, description: ModelDescription, step: f64) -> Target {
+        Target {
+            api,
+            description,
+            step,
+            prepare: None,
+        }
+    }
+
     pub fn slave(&self, name: &str) -> Slave {
-        Slave::new(self.api, name, self.description.guid)
+        let s = Slave::new(self.api, name, self.description.guid);
+        match self.prepare {
+            Some(p) => s.prepared_with(p),
+            None => s,
+        }
+    }
+
+    /// Whether the FMU declares the FMU state functions (canGetAndSetFMUstate).
+    fn has_fmu_state(&self) -> bool {
+        self.description.can_get_and_set_fmu_state
     }
 
     fn vars(&self) -> impl Iterator<Item = &'static Variable> + '_ {

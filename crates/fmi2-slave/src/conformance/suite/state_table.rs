@@ -41,10 +41,21 @@ type Probe<'a> = Box<dyn Fn(&Slave) -> fmi2Status + 'a>;
 /// call is legal it must not be refused as illegal; where it is supported it must succeed.
 #[allow(clippy::undocumented_unsafe_blocks)] // one SAFETY note covers every probe below
 pub fn state_table(t: &Target) {
+    // FMU state calls use a real state where the FMU has them; without, they must be refused
+    // with fmi2Error where the table allows them (and as illegal where it does not)
+    let fmu_state = t.has_fmu_state();
     let donor = t.slave("state-donor");
     donor.initialize();
-    let mut donor_state = donor.get_state().unwrap();
-    let bytes = donor.serialize(donor_state);
+    let mut donor_state = if fmu_state {
+        donor.get_state().unwrap()
+    } else {
+        std::ptr::null_mut()
+    };
+    let bytes = if fmu_state {
+        donor.serialize(donor_state)
+    } else {
+        vec![0; 16]
+    };
     let st = donor_state as usize;
     let size = bytes.len();
     let first = |ty: VarType, c: Option<Causality>| {
@@ -162,7 +173,7 @@ pub fn state_table(t: &Target) {
         (
             "fmi2GetFMUstate",
             &[I, IM, SC, T, E],
-            true,
+            fmu_state,
             Box::new(|s| match s.get_state() {
                 Ok(mut st) => {
                     s.free_state(&mut st);
@@ -174,13 +185,13 @@ pub fn state_table(t: &Target) {
         (
             "fmi2SetFMUstate",
             &[I, IM, SC, T, E],
-            true,
+            fmu_state,
             Box::new(move |s| s.set_state(st as fmi2FMUstate)),
         ),
         (
             "fmi2FreeFMUstate",
             &[I, IM, SC, T, E],
-            true,
+            fmu_state,
             Box::new(|s| {
                 let mut none: fmi2FMUstate = std::ptr::null_mut();
                 s.free_state(&mut none)
@@ -189,7 +200,7 @@ pub fn state_table(t: &Target) {
         (
             "fmi2SerializedFMUstateSize",
             &[I, IM, SC, T, E],
-            true,
+            fmu_state,
             Box::new(move |s| {
                 let mut n = 0;
                 unsafe { (s.api.serialized_fmu_state_size)(s.c, st as fmi2FMUstate, &mut n) }
@@ -198,7 +209,7 @@ pub fn state_table(t: &Target) {
         (
             "fmi2SerializeFMUstate",
             &[I, IM, SC, T, E],
-            true,
+            fmu_state,
             Box::new(move |s| {
                 let mut buf = vec![0u8; size];
                 unsafe {
@@ -214,7 +225,7 @@ pub fn state_table(t: &Target) {
         (
             "fmi2DeSerializeFMUstate",
             &[I, IM, SC, T, E],
-            true,
+            fmu_state,
             Box::new(|s| {
                 let mut out: fmi2FMUstate = std::ptr::null_mut();
                 let r = s.deserialize(&bytes, &mut out);
@@ -365,5 +376,7 @@ pub fn state_table(t: &Target) {
             }
         }
     }
-    donor.free_state(&mut donor_state);
+    if fmu_state {
+        donor.free_state(&mut donor_state);
+    }
 }
