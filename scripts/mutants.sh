@@ -24,18 +24,30 @@ if [ ${#files[@]} -eq 0 ]; then
          src/arm/dynamics.rs src/arm/simulator.rs src/arm/validity.rs
          crates/fmi2-slave/src/state_machine.rs crates/fmi2-slave/src/instance.rs
          cosim/src/master.rs cosim/src/recording.rs crates/dcp/src/master.rs
-         crates/dcp/src/slave.rs)
+         crates/dcp/src/slave.rs
+         fmus/rig-proxy/src/link.rs fmus/rig-proxy/src/ports.rs fmus/rig-proxy/src/adapter.rs
+         rig/slave/src/rig.rs rig/slave/src/ffi.rs rig/slave/src/rt.rs
+         rig/emulator/src/emulator.rs rig/emulator/src/description.rs)
 fi
 for f in "${files[@]}"; do
+  tests=()
   case "$f" in
     src/*) pkgs=(-p flexarm) ;;
     crates/fmi2-slave/*) pkgs=(-p fmi2-slave -p rigid-flexible-arm-fmu -p ifntsmc-fmu) ;;
     cosim/*) pkgs=(-p flexarm-cosim) ;;
     fmus/rigid-flexible-arm/*) pkgs=(-p rigid-flexible-arm-fmu) ;;
     fmus/ifntsmc/*) pkgs=(-p ifntsmc-fmu) ;;
-    fmus/rig-proxy/*) pkgs=(-p rig-proxy-fmu) ;;
+    # The rig leg: the proxy runs in-process in rig-emulator's tests (its conformance suite and
+    # its link against emulator processes), and the emulator binary those tests start is built
+    # from the mutated tree, so a mutant of the slave library or the emulator reaches them too.
+    # rig_system.rs (the packed FMUs and release master) and dcplib.rs (DCPLib) are left out.
+    fmus/rig-proxy/*) pkgs=(-p rig-proxy-fmu -p rig-emulator)
+      tests=(--test interface --test proxy_conformance --test proxy_link) ;;
+    rig/slave/*) pkgs=(-p rig-slave -p rig-emulator)
+      tests=(--lib --test rig_rules --test c_example --test safety --test proxy_conformance --test proxy_link) ;;
+    rig/emulator/*) pkgs=(-p rig-emulator)
+      tests=(--lib --test safety --test proxy_conformance --test proxy_link) ;;
     crates/dcp/*) pkgs=(-p dcp) ;;
-    rig/slave/*) pkgs=(-p rig-slave) ;;
     *) echo "mutants: no test set for $f" >&2; exit 2 ;;
   esac
   out="mutants.out/${f//\//_}"
@@ -67,6 +79,11 @@ for f in "${files[@]}"; do
         --timeout-multiplier 3 -- --lib --test master_runs --test master_errors \
         --test recording --test sweep --test compare_runs --test fmi_crate_import) || true
       git worktree remove --force "$tree"
+      ;;
+    fmus/rig-proxy/*|rig/*)
+      # one job: the link tests measure heartbeats against a 200 ms monitor
+      cargo mutants --file "$f" "${args[@]}" --output "$out" --timeout-multiplier 3 --jobs 1 \
+        -- "${tests[@]}" || true
       ;;
     *) cargo mutants --file "$f" "${args[@]}" --output "$out" --timeout-multiplier 3 --jobs 1 || true ;;
   esac
