@@ -123,7 +123,7 @@ pub fn simulate_with(
     Ok(trace)
 }
 
-/// Figures of a step response (README, "Metrics"): per joint settling time to the 2 % band of
+/// Figures of a step response (docs/results.md): per joint settling time to the 2 % band of
 /// the step and overshoot in % of the step; peak and RMS of w(L2) over the run; torque total
 /// variation per second sum |u_k - u_k-1| / T; final joint error.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

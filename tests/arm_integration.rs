@@ -98,7 +98,7 @@ fn energy_balance_holds_with_damping_and_input_for_every_mode_count_with_and_wit
 
 #[test]
 fn one_communication_step_is_accurate_to_the_stated_tolerance_for_every_mode_count() {
-    // README: with the default sub-step (1 ms) one 2 ms step of set A from an excited state
+    // docs/plant.md: with the default sub-step (1 ms) one 2 ms step of set A from an excited state
     // is within 5e-10 (rad, m, rad/s, m/s) of a 64x finer integration for the paper's 1 and 2
     // modes (measured 5.6e-15 and 2.4e-11). With more, the sub-step is STABILITY_FACTOR /
     // omega_max and the error is that of the highest mode at omega h = 0.2, so it grows with

@@ -212,7 +212,7 @@ fn the_loop_gain_slope_is_the_maximum_over_its_documented_grid() {
     // here independently. A sampled maximum under-estimates the supremum: finer scans find
     // about 2.1 (fixed universes) and 5.0 (variable) where this grid finds 1.54 and 2.86 for
     // the parameters below, so the designed loop-gain bound of 0.5 is not a guaranteed bound
-    // (the closed-loop check at initialisation is what decides; see the README).
+    // (the closed-loop check at initialisation is what decides; see docs/controller-fmu.md).
     for variable in [false, true] {
         let f = FuzzyParams {
             d_s: 0.5,

@@ -1,4 +1,4 @@
-//! The tuning procedure (README, "Tuning") reproduces the controller's defaults and the start
+//! The tuning procedure (docs/controller-fmu.md, "Tuning") reproduces the controller's defaults and the start
 //! values of modelDescription/IFNTSMC.xml.
 
 use flexarm::control::{ControllerParams, FuzzyParams};
@@ -65,7 +65,7 @@ fn the_fuzzy_path_is_designed_for_the_stated_loop_gain_and_the_grids_end_inside(
         (gain - LOOP_GAIN_TARGET).abs() < 1e-12,
         "designed loop gain {gain}"
     );
-    // every grid search of the 2-mode set ended with its optimum inside the grid (README)
+    // every grid search of the 2-mode set ended with its optimum inside the grid (docs/controller-fmu.md)
     for (name, edge) in &t.edges {
         assert_eq!(*edge, Edge::Interior, "{name}");
     }

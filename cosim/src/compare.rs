@@ -3,7 +3,7 @@
 //! SMC-2), a table of every run's figures with its validity flag, a sensitivity table for the
 //! choices the paper leaves open (SMC slope, fuzzy output universe), and overlaid plots.
 //!
-//! Metrics (README "Comparison"): settling time to the 2 % band of the step; overshoot in % of
+//! Metrics (docs/results.md): settling time to the 2 % band of the step; overshoot in % of
 //! the step; RMS and peak of w(L2) over the run, the peak also relative to L2; torque total
 //! variation per second; peak torque. Response improvement of X = (ts2(SMC-2) - ts2(X)) /
 //! ts2(SMC-2); vibration reduction = (RMS_w(SMC-2) - RMS_w(X)) / RMS_w(SMC-2).

@@ -189,7 +189,7 @@ impl Spec {
 
 #[derive(clap::Args)]
 pub struct SweepArgs {
-    /// The sweep spec (TOML; see `flexarm-cosim sweep --help` and the README).
+    /// The sweep spec (TOML; see `flexarm-cosim sweep --help` and docs/master.md).
     pub spec: PathBuf,
     /// Output folder: sweep.csv, sweep.parquet and sweep.svg (or shard-i-of-N.csv with --shard).
     #[arg(long, default_value = "out/sweep")]

@@ -6,7 +6,7 @@
 //!   SMC:  Z u_ex = y_d_ddot - Gamma + c e_dot + eps sw(s) + Ks s           (paper eq. 15)
 //! with e = y_d - y (more torque raises y), sw = sgn or sat(s/phi). u_in = Kq q + Kqd q_dot
 //! (eq. 14) and the fuzzy u_m (eq. 22) are added outside Z^-1, as the paper's structure has it:
-//! they leak into the output loop (documented in README, not "fixed").
+//! they leak into the output loop (documented in docs/controller-fmu.md, not "fixed").
 //!
 //! Sampling semantics: `evaluate` is a pure function of the current inputs and the memory of
 //! the previous sample; s_dot is the backward difference (s_k - s_{k-1}) / h_{k-1}, and 0 at the

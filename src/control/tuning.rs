@@ -1,4 +1,4 @@
-//! The tuning procedure (README "Tuning"): one documented, deterministic procedure gives every
+//! The tuning procedure (docs/controller-fmu.md, "Tuning"): one documented, deterministic procedure gives every
 //! gain the paper leaves open, for every method, with the same cost. `flexarm-cosim tune` runs
 //! it and prints the values that are the start values of modelDescription/IFNTSMC.xml.
 //!
