@@ -81,9 +81,22 @@ for f in "${files[@]}"; do
       git worktree remove --force "$tree"
       ;;
     fmus/rig-proxy/*|rig/*)
-      # one job: the link tests measure heartbeats against a 200 ms monitor
-      cargo mutants --file "$f" "${args[@]}" --output "$out" --timeout-multiplier 3 --jobs 1 \
-        -- "${tests[@]}" || true
+      # cargo-mutants runs its baseline on the mutated package alone, where the named test
+      # files of the other package do not exist: the script runs those tests unmutated itself
+      # (the baseline; a failure stops the sweep) and skips cargo-mutants' own. Like the
+      # master's files, the sweep mutates a scratch worktree of HEAD in place, with a target
+      # directory of its own that stays warm between sweeps (target/mutants). One job: the link
+      # tests measure heartbeats against a 200 ms monitor.
+      tree="$PWD/mutants.out/tree"
+      git worktree remove --force "$tree" 2>/dev/null || rm -rf "$tree"
+      git worktree add -q --detach "$tree" HEAD
+      export CARGO_TARGET_DIR="$PWD/target/mutants"
+      (cd "$tree" && cargo test -q "${pkgs[@]}" "${tests[@]}" >/dev/null) ||
+        { echo "mutants: the unmutated tests of $f fail; fix them first" >&2; exit 1; }
+      (cd "$tree" && cargo mutants --in-place --baseline skip --timeout 240 --file "$f" \
+        "${args[@]}" --output "$OLDPWD/$out" --jobs 1 -- "${tests[@]}") || true
+      unset CARGO_TARGET_DIR
+      git worktree remove --force "$tree"
       ;;
     *) cargo mutants --file "$f" "${args[@]}" --output "$out" --timeout-multiplier 3 --jobs 1 || true ;;
   esac
