@@ -40,11 +40,12 @@ for f in "${files[@]}"; do
     # The rig leg: the proxy runs in-process in rig-emulator's tests (its conformance suite and
     # its link against emulator processes), and the emulator binary those tests start is built
     # from the mutated tree, so a mutant of the slave library or the emulator reaches them too.
-    # rig_system.rs (the packed FMUs and release master) and dcplib.rs (DCPLib) are left out.
+    # rig_system.rs (the packed FMUs and release master), c_example.rs (the release static
+    # library) and dcplib.rs (DCPLib) are left out.
     fmus/rig-proxy/*) pkgs=(-p rig-proxy-fmu -p rig-emulator)
       tests=(--test interface --test proxy_conformance --test proxy_link) ;;
     rig/slave/*) pkgs=(-p rig-slave -p rig-emulator)
-      tests=(--lib --test rig_rules --test c_example --test safety --test proxy_conformance --test proxy_link) ;;
+      tests=(--lib --test rig_rules --test safety --test proxy_conformance --test proxy_link) ;;
     rig/emulator/*) pkgs=(-p rig-emulator)
       tests=(--lib --test safety --test proxy_conformance --test proxy_link) ;;
     crates/dcp/*) pkgs=(-p dcp) ;;
@@ -85,8 +86,8 @@ for f in "${files[@]}"; do
       # files of the other package do not exist: the script runs those tests unmutated itself
       # (the baseline; a failure stops the sweep) and skips cargo-mutants' own. Like the
       # master's files, the sweep mutates a scratch worktree of HEAD in place, with a target
-      # directory of its own that stays warm between sweeps (target/mutants). One job: the link
-      # tests measure heartbeats against a 200 ms monitor.
+      # directory of its own that stays warm between sweeps (target/mutants); in place means one
+      # mutant at a time, which the link tests (heartbeats against a 200 ms monitor) want anyway.
       tree="$PWD/mutants.out/tree"
       git worktree remove --force "$tree" 2>/dev/null || rm -rf "$tree"
       git worktree add -q --detach "$tree" HEAD
@@ -94,7 +95,7 @@ for f in "${files[@]}"; do
       (cd "$tree" && cargo test -q "${pkgs[@]}" "${tests[@]}" >/dev/null) ||
         { echo "mutants: the unmutated tests of $f fail; fix them first" >&2; exit 1; }
       (cd "$tree" && cargo mutants --in-place --baseline skip --timeout 240 --file "$f" \
-        "${args[@]}" --output "$OLDPWD/$out" --jobs 1 -- "${tests[@]}") || true
+        "${args[@]}" --output "$OLDPWD/$out" -- "${tests[@]}") || true
       unset CARGO_TARGET_DIR
       git worktree remove --force "$tree"
       ;;
