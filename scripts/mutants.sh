@@ -43,7 +43,7 @@ for f in "${files[@]}"; do
     # rig_system.rs (the packed FMUs and release master), c_example.rs (the release static
     # library) and dcplib.rs (DCPLib) are left out.
     fmus/rig-proxy/*) pkgs=(-p rig-proxy-fmu -p rig-emulator)
-      tests=(--test interface --test proxy_conformance --test proxy_link) ;;
+      tests=(--lib --test interface --test proxy_conformance --test proxy_link) ;;
     rig/slave/*) pkgs=(-p rig-slave -p rig-emulator)
       tests=(--lib --test rig_rules --test safety --test proxy_conformance --test proxy_link) ;;
     rig/emulator/*) pkgs=(-p rig-emulator)

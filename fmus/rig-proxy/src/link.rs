@@ -334,3 +334,48 @@ fn heartbeat_loop(shared: &Shared, period: Duration) -> u64 {
     }
     beats
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn us(n: u64) -> Duration {
+        Duration::from_micros(n)
+    }
+
+    #[test]
+    fn step_times_are_the_count_sum_mean_max_and_bucketed_quantiles() {
+        let mut t = StepTimes::default();
+        assert_eq!(
+            (t.count, t.mean(), t.quantile(0.5)),
+            (0, Duration::ZERO, t.max)
+        );
+        // 1 .. 100 us, and one step of 1.5 us that lands in the 1 us bucket
+        for k in 1..=100 {
+            t.add(us(k));
+        }
+        t.add(Duration::from_nanos(1_500));
+        assert_eq!(t.count, 101);
+        assert_eq!(t.sum, us(5050) + Duration::from_nanos(1_500));
+        assert_eq!(t.mean(), (us(5050) + Duration::from_nanos(1_500)) / 101);
+        assert_eq!(t.max, us(100));
+        // ceil(101 q)-th smallest, to the microsecond: 1, 1, 2, ...
+        assert_eq!(t.quantile(0.0), us(1));
+        assert_eq!(t.quantile(2.0 / 101.0), us(1));
+        assert_eq!(t.quantile(0.5), us(50));
+        assert_eq!(t.quantile(0.99), us(99));
+        assert_eq!(t.quantile(1.0), us(100));
+    }
+
+    #[test]
+    fn step_times_beyond_the_last_bucket_count_there_and_keep_their_maximum() {
+        let mut t = StepTimes::default();
+        t.add(us(10));
+        t.add(Duration::from_secs(3));
+        assert_eq!(t.max, Duration::from_secs(3));
+        assert_eq!(t.quantile(0.5), us(10));
+        // the last bucket is 100 ms: what is known of a longer step
+        assert_eq!(t.quantile(1.0), Duration::from_millis(100));
+        assert_eq!(t.mean(), (Duration::from_secs(3) + us(10)) / 2);
+    }
+}

@@ -16,9 +16,9 @@ use std::time::{Duration, Instant};
 
 const H: f64 = 0.002;
 
-/// A proxy instance (logging on, so its logRig messages are kept) pointed at `emulator`
-/// through the description in `dcpx`, with short reply timeouts, initialised.
-fn proxy(emulator: &Emulator, dcpx: &std::path::Path) -> Slave {
+/// A proxy instance (logging on, so its logRig messages are kept) pointed at `port` through
+/// the description in `dcpx`, with short reply timeouts; not initialised yet.
+fn instance(port: u16, dcpx: &std::path::Path) -> Slave {
     let (s, log) = Slave::try_new(
         fmi2_slave::fmi2_api!(rig_proxy),
         "proxy",
@@ -26,25 +26,52 @@ fn proxy(emulator: &Emulator, dcpx: &std::path::Path) -> Slave {
         true,
     );
     let s = s.unwrap_or_else(|| panic!("{}", log.dump()));
-    assert_eq!(
-        s.set_integer(vr::integer::RIG_PORT, i32::from(emulator.port)),
-        OK
-    );
+    assert_eq!(s.set_integer(vr::integer::RIG_PORT, i32::from(port)), OK);
     assert_eq!(s.set_integer(vr::integer::RIG_RETRIES, 2), OK);
     assert_eq!(s.set_real(vr::real::RIG_REPLY_TIMEOUT, 0.02), OK);
-    let path = CString::new(dcpx.to_str().unwrap()).unwrap();
-    let (refs, values) = ([vr::string::RIG_DESCRIPTION], [path.as_ptr()]);
+    set_string(&s, vr::string::RIG_DESCRIPTION, dcpx.to_str().unwrap());
+    s
+}
+
+fn set_string(s: &Slave, vr: u32, text: &str) {
+    let text = CString::new(text).unwrap();
+    let (refs, values) = ([vr], [text.as_ptr()]);
     // SAFETY: s.c is a live instance; one value reference and one NUL-terminated string.
     let st = unsafe { (s.api.set_string)(s.c, refs.as_ptr(), 1, values.as_ptr()) };
     assert_eq!(st, OK, "{}", s.log.dump());
+}
+
+/// `instance`, initialised.
+fn proxy(emulator: &Emulator, dcpx: &std::path::Path) -> Slave {
+    let s = instance(emulator.port, dcpx);
     s.initialize();
     s
 }
 
-fn description(name: &str, heartbeat_ms: &str) -> PathBuf {
+/// fmi2ExitInitializationMode's status and the log of an instance set up by `setup`.
+fn connect(s: &Slave) -> u32 {
+    assert_eq!(s.setup(0.0), OK);
+    assert_eq!(s.enter_init(), OK);
+    s.exit_init()
+}
+
+/// A UDP port nobody uses right now (bound and released).
+fn free_port() -> u16 {
+    std::net::UdpSocket::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
+}
+
+fn description_with(name: &str, args: &[&str]) -> PathBuf {
     let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
-    write_description(&path, &["--heartbeat-ms", heartbeat_ms]);
+    write_description(&path, args);
     path
+}
+
+fn description(name: &str, heartbeat_ms: &str) -> PathBuf {
+    description_with(name, &["--heartbeat-ms", heartbeat_ms])
 }
 
 /// Steps `n` times from step `k`, each with its own torque, sleeping `gap` after each; the
@@ -148,5 +175,157 @@ fn a_heartbeat_that_fails_in_a_pause_is_reported_at_the_next_do_step() {
     assert!(
         took < Duration::from_millis(20),
         "the failed step took {took:?}"
+    );
+}
+
+#[test]
+fn nrt_refuses_inputs_offered_only_on_other_ports_unless_the_importer_accepts_the_risk() {
+    let data = free_port().to_string();
+    let range = format!("{data}-{data}");
+    let args = ["--data-ports", range.as_str()];
+    let dcpx = description_with("link-separate-port.dcpx", &args);
+    let emulator = Emulator::start(&args);
+    // refused at connection, with the reason and the way out
+    let s = instance(emulator.port, &dcpx);
+    assert_eq!(connect(&s), ERROR);
+    let e = s
+        .log
+        .find(&["only on ports other than its Control port"])
+        .unwrap_or_else(|| panic!("{}", s.log.dump()));
+    assert!(
+        e.text.contains("rig_allow_separate_data_port"),
+        "{}",
+        e.text
+    );
+    drop(s);
+    // accepted: the inputs go to the offered port, and the run steps
+    let s = instance(emulator.port, &dcpx);
+    assert_eq!(
+        s.set_boolean(vr::boolean::RIG_ALLOW_SEPARATE_DATA_PORT, true),
+        OK
+    );
+    assert_eq!(connect(&s), OK, "{}", s.log.dump());
+    let mut k = 0;
+    assert_eq!(
+        steps(&s, &mut k, 20, Duration::ZERO),
+        Ok(()),
+        "{}",
+        s.log.dump()
+    );
+    // SRT has no lock-step to lose: accepted without the flag
+    drop(s);
+    let s = instance(emulator.port, &dcpx);
+    assert_eq!(s.set_integer(vr::integer::RIG_MODE, 1), OK);
+    assert_eq!(connect(&s), OK, "{}", s.log.dump());
+}
+
+#[test]
+fn a_rig_that_does_not_answer_is_named_and_a_wrong_key_is_suspected_only_with_a_key() {
+    let key = "00112233445566778899aabbccddeeff";
+    let other = "ffeeddccbbaa99887766554433221100";
+    let dcpx = description("link-key.dcpx", "500");
+    let emulator = Emulator::start(&["--key", key]);
+    let s = instance(emulator.port, &dcpx);
+    set_string(&s, vr::string::RIG_KEY, other);
+    assert_eq!(connect(&s), ERROR);
+    assert!(
+        s.log.find(&["STC_register", "check rig_key"]).is_some(),
+        "{}",
+        s.log.dump()
+    );
+    // no key, nobody there: the address and the request, and no word of a key
+    let s = instance(free_port(), &dcpx);
+    assert_eq!(connect(&s), ERROR);
+    let e = s
+        .log
+        .find(&["STC_register", "no answer"])
+        .unwrap_or_else(|| panic!("{}", s.log.dump()));
+    assert!(e.text.contains("127.0.0.1:"), "{}", e.text);
+    assert!(!e.text.contains("rig_key"), "{}", e.text);
+}
+
+#[test]
+fn in_srt_a_step_returns_at_its_deadline_and_waits_for_missing_outputs_half_a_step_at_most() {
+    // a 2 s heartbeat, so that the run is over before a heartbeat finds the slave gone; the
+    // slave falls silent after 150 datagrams: its outputs stop in the middle of the run
+    let dcpx = description("link-srt.dcpx", "2000");
+    let emulator = Emulator::start(&["--heartbeat-ms", "2000", "--mute-after", "150"]);
+    let s = instance(emulator.port, &dcpx);
+    assert_eq!(s.set_integer(vr::integer::RIG_MODE, 1), OK);
+    assert_eq!(connect(&s), OK, "{}", s.log.dump());
+    let started = Instant::now();
+    let (mut worst, mut stale, mut previous) = (Duration::ZERO, 0, f64::NAN);
+    for k in 0..200 {
+        assert_eq!(s.set_real(vr::real::U1, 0.01), OK);
+        if k == 100 {
+            // the importer comes 10 ms late for this step: counted as a late step
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        let st = s.do_step(k as f64 * H, H);
+        let back = started.elapsed();
+        assert_eq!(st, OK, "step {k}: {}", s.log.dump());
+        // never before the step's wall-clock end, and at most half a step after it (with
+        // room for a loaded machine), whether the outputs came or not
+        let deadline = Duration::from_secs_f64((k + 1) as f64 * H);
+        assert!(
+            back + Duration::from_micros(200) >= deadline,
+            "step {k} back at {back:?}"
+        );
+        worst = worst.max(back.saturating_sub(deadline));
+        let theta1 = s.get_real(vr::real::THETA1).unwrap();
+        stale += usize::from(theta1 == previous);
+        previous = theta1;
+    }
+    assert!(
+        stale >= 50,
+        "the muted slave's steps keep the last outputs: {stale}"
+    );
+    assert!(
+        worst < Duration::from_millis(1) + Duration::from_millis(25),
+        "a step returned {worst:?} after its deadline"
+    );
+    // the link's report agrees: the late step and the 4 or 5 after it that catch up on the
+    // schedule (and the few a loaded machine adds), the steps without new outputs
+    assert_eq!(s.terminate(), OK, "{}", s.log.dump());
+    let log = s.log.dump();
+    let figure = |name: &str| -> usize {
+        log.split(name)
+            .nth(1)
+            .and_then(|t| t.split(|c: char| !c.is_ascii_digit()).next())
+            .and_then(|n| n.parse().ok())
+            .unwrap_or_else(|| panic!("no {name:?} in {log}"))
+    };
+    let late = figure("late steps ");
+    assert!((4..=40).contains(&late), "{late} late steps of 200: {log}");
+    assert!(figure("steps without new outputs ") >= stale, "{log}");
+}
+
+#[test]
+fn in_srt_most_steps_get_the_outputs_of_their_own_tick() {
+    // the slave's tick falls at about the step's deadline and its outputs arrive just after:
+    // the step waits for them (up to half a step) instead of returning the previous ones
+    let dcpx = description("link-srt-fresh.dcpx", "2000");
+    let emulator = Emulator::start(&["--heartbeat-ms", "2000"]);
+    let s = instance(emulator.port, &dcpx);
+    assert_eq!(s.set_integer(vr::integer::RIG_MODE, 1), OK);
+    assert_eq!(connect(&s), OK, "{}", s.log.dump());
+    let mut k = 0;
+    assert_eq!(
+        steps(&s, &mut k, 200, Duration::ZERO),
+        Ok(()),
+        "{}",
+        s.log.dump()
+    );
+    assert_eq!(s.terminate(), OK, "{}", s.log.dump());
+    let log = s.log.dump();
+    let stale: usize = log
+        .split("steps without new outputs ")
+        .nth(1)
+        .and_then(|t| t.split(|c: char| !c.is_ascii_digit()).next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("{log}"));
+    assert!(
+        stale <= 40,
+        "{stale} of 200 steps without new outputs: {log}"
     );
 }
