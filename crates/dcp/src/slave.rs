@@ -104,6 +104,10 @@ pub struct Counters {
 }
 
 /// How long a request that came one sequence id early waits for the one before it.
+/// How long a slave with nothing to watch waits before it polls again (a bound on each wait,
+/// not a limit of anything).
+pub const IDLE_WAKE: Duration = Duration::from_secs(1);
+
 pub const REORDER_HOLD: Duration = Duration::from_millis(5);
 
 /// In the error state, a master that sends nothing at all for this long is forgotten, by
@@ -466,9 +470,12 @@ impl Slave {
         matches!(self.state, State::ErrorHandling | State::ErrorResolved)
     }
 
-    /// When the slave must next be polled even if nothing arrives.
-    pub fn next_deadline(&self) -> Instant {
-        let idle = self.last_contact + Duration::from_secs(1);
+    /// When the slave must next be polled even if nothing arrives, at `now`. With nothing to
+    /// watch (no master, or a master without heartbeat or silence limit) that is `IDLE_WAKE`
+    /// from now: never a time in the past that would make a poll loop spin (an idle slave
+    /// used to burn a core once its last contact was a second old).
+    pub fn next_deadline(&self, now: Instant) -> Instant {
+        let idle = now + IDLE_WAKE;
         let watch = if self.master.is_none() {
             idle
         } else if self.in_error() {
@@ -1397,6 +1404,33 @@ mod tests {
     }
 
     #[test]
+    fn a_slave_with_nothing_to_watch_is_never_due_in_the_past() {
+        // no master, a minute after the last contact: due IDLE_WAKE from now, not a minute ago
+        // (a deadline in the past made the socket loop spin at 100 % of a core)
+        let t0 = Instant::now();
+        let s = Slave::new(SlaveSettings::new(desc(), 9), t0);
+        let later = t0 + Duration::from_secs(60);
+        assert_eq!(s.next_deadline(later), later + IDLE_WAKE);
+        // a registered master with neither heartbeat nor silence limit: the same
+        let mut settings = SlaveSettings::new(desc(), 9);
+        settings.heartbeat_timeout = None;
+        settings.silence_timeout = None;
+        let mut s = Slave::new(settings, t0);
+        let reg = Pdu::StcRegister {
+            pdu_seq_id: 0,
+            receiver: 0,
+            state_id: 0,
+            slave_uuid: *b"unit-test-slave!",
+            op_mode: OpMode::Nrt as u8,
+            major_version: 1,
+            minor_version: 0,
+        };
+        s.handle(&reg.encode(), MASTER, t0, &mut Outbox::default());
+        assert_eq!(s.master(), Some(MASTER));
+        assert_eq!(s.next_deadline(later), later + IDLE_WAKE);
+    }
+
+    #[test]
     fn registration_names_the_master_and_arms_the_watchdog() {
         let t0 = Instant::now();
         let (s, out) = registered(t0, OpMode::Nrt);
@@ -1404,7 +1438,7 @@ mod tests {
         // RSP_ack, then NTF(CONFIGURATION), both to the master
         assert_eq!(out.datagrams.len(), 2);
         assert!(out.datagrams.iter().all(|d| d.0 == MASTER));
-        assert_eq!(s.next_deadline(), t0 + Duration::from_millis(100));
+        assert_eq!(s.next_deadline(t0), t0 + Duration::from_millis(100));
         assert_eq!(s.last_silence(), None);
     }
 
@@ -1625,7 +1659,7 @@ mod tests {
         // ticks of 1 ms, 2 per step: the first step is due 2 ms after STC_run
         let ms = |x: u64| t0 + Duration::from_micros(x);
         assert_eq!(
-            s.next_deadline(),
+            s.next_deadline(t0),
             ms(2_000),
             "the next tick, before the watchdog"
         );
@@ -1646,7 +1680,7 @@ mod tests {
         let ev = s.poll(ms(9_000), &mut out);
         assert_eq!(ev, Some(Event::Step { steps: 6 }));
         assert_eq!(s.counters().missed_ticks, 2);
-        assert_eq!(s.next_deadline(), ms(10_000));
+        assert_eq!(s.next_deadline(ms(9_000)), ms(10_000));
     }
 
     #[test]
@@ -2342,7 +2376,7 @@ mod tests {
         assert_eq!((s.counters().held, s.counters().refused), (1, 0));
         // 4 without 3: held for REORDER_HOLD, then refused with the id expected
         s.handle(&inf(4).encode(), MASTER, t, &mut out);
-        assert_eq!(s.next_deadline(), t + REORDER_HOLD);
+        assert_eq!(s.next_deadline(t), t + REORDER_HOLD);
         assert_eq!(
             s.poll(t + REORDER_HOLD - Duration::from_micros(1), &mut out),
             None
@@ -2446,7 +2480,7 @@ mod tests {
         );
         assert_eq!(r.s.counters().missed_ticks, 999_999);
         assert_eq!(
-            r.s.next_deadline(),
+            r.s.next_deadline(late),
             r.t + Duration::from_millis(1_000_001),
             "the next tick is the first not served"
         );
@@ -2459,7 +2493,7 @@ mod tests {
         r.run();
         assert_eq!(r.s.state(), State::Running);
         assert_eq!(
-            r.s.next_deadline(),
+            r.s.next_deadline(r.t),
             r.t + Duration::from_millis(1),
             "a tick"
         );
@@ -2471,6 +2505,6 @@ mod tests {
         assert_eq!(r.s.state(), State::Stopped);
         // the tick is no deadline any more (it would be in the past, and a poll loop waiting
         // for it would spin)
-        assert_eq!(r.s.next_deadline(), r.t + Duration::from_millis(100));
+        assert_eq!(r.s.next_deadline(r.t), r.t + Duration::from_millis(100));
     }
 }

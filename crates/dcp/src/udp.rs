@@ -224,7 +224,7 @@ impl SlaveSocket {
                 return Ok(None);
             }
             let wait = slave
-                .next_deadline()
+                .next_deadline(now)
                 .min(end)
                 .saturating_duration_since(now);
             let received = {
