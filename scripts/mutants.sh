@@ -6,6 +6,10 @@
 #
 #   bash scripts/mutants.sh                      # the default set of files below
 #   bash scripts/mutants.sh src/control/law.rs   # one or more files
+#   MUTANTS_ARGS=--iterate bash scripts/mutants.sh fmus/rig-proxy/src/link.rs
+#                                                # the rig leg's files: only what the last
+#                                                # sweep did not catch (extra cargo-mutants
+#                                                # options)
 #
 # Each file is mutated against the tests of the crate that owns it (the FMI layer's files also
 # against both FMUs' conformance suites; the master's files in place in a scratch worktree of
@@ -94,8 +98,9 @@ for f in "${files[@]}"; do
       export CARGO_TARGET_DIR="$PWD/target/mutants"
       (cd "$tree" && cargo test -q "${pkgs[@]}" "${tests[@]}" >/dev/null) ||
         { echo "mutants: the unmutated tests of $f fail; fix them first" >&2; exit 1; }
+      # shellcheck disable=SC2086 # MUTANTS_ARGS is a list of options (e.g. --iterate)
       (cd "$tree" && cargo mutants --in-place --baseline skip --timeout 240 --file "$f" \
-        "${args[@]}" --output "$OLDPWD/$out" -- "${tests[@]}") || true
+        "${args[@]}" ${MUTANTS_ARGS:-} --output "$OLDPWD/$out" -- "${tests[@]}") || true
       unset CARGO_TARGET_DIR
       git worktree remove --force "$tree"
       ;;

@@ -329,3 +329,19 @@ fn in_srt_most_steps_get_the_outputs_of_their_own_tick() {
         "{stale} of 200 steps without new outputs: {log}"
     );
 }
+
+#[test]
+fn a_rig_that_restarts_ends_the_run_with_an_error_that_says_so() {
+    let dcpx = description("link-restart.dcpx", "500");
+    let emulator = Emulator::start(&["--restart-after-steps", "50"]);
+    let s = proxy(&emulator, &dcpx);
+    let mut k = 0;
+    let r = steps(&s, &mut k, 100, Duration::ZERO);
+    // 49 steps served; the rig reboots as it finishes the 50th, whose outputs go down with it
+    assert_eq!(r, Err((49, ERROR)), "{}", s.log.dump());
+    assert!(
+        s.log.find(&["fmi2DoStep", "restarted"]).is_some(),
+        "{}",
+        s.log.dump()
+    );
+}
