@@ -56,9 +56,9 @@ fn description(heartbeat_ms: u32) -> SlaveDescription {
 /// What the rig program saw at each step: the inputs as it must apply them.
 type Seen = Vec<(f64, f64)>;
 
-/// A rig program's run: what it saw, its clamp count, its last fault, its final state and
-/// the inputs as they read after the run.
-type RigRun = (Seen, u64, Option<String>, State, (f64, f64));
+/// A rig program's run: what it saw, its clamp count, its last fault, its final state, the
+/// inputs as they read after the run and the datagrams the authenticated mode dropped.
+type RigRun = (Seen, u64, Option<String>, State, (f64, f64), u64);
 
 /// A rig program: applies u1 + u2 as the output, calls `fail` at step `fail_at` (if any),
 /// and returns what it saw, its clamp count, its last fault and its final state.
@@ -109,7 +109,16 @@ fn rig_program(
         }
         let after = (rig.input(U1), rig.input(U2));
         let fault = rig.last_fault().map(|f| f.1.clone());
-        (seen, rig.clamped_inputs(), fault, rig.state(), after)
+        let auth = rig.auth_counters();
+        let dropped = auth.bad_tag + auth.replayed;
+        (
+            seen,
+            rig.clamped_inputs(),
+            fault,
+            rig.state(),
+            after,
+            dropped,
+        )
     })
 }
 
@@ -147,7 +156,7 @@ fn each_input_is_clamped_to_its_own_range_and_counted() {
     assert_eq!(m.step(&[0.5, -4.0], 2).unwrap(), vec![0.5 - 4.0]);
     m.stop().unwrap();
     m.deregister().unwrap();
-    let (seen, clamped, fault, _, after) = rig.join().unwrap();
+    let (seen, clamped, fault, _, after, _) = rig.join().unwrap();
     assert_eq!(seen, [(1.0, 3.0), (-1.0, 5.0), (0.5, -4.0)]);
     assert_eq!(clamped, 3, "each clamped value counted once");
     assert_eq!(fault, None);
@@ -169,7 +178,7 @@ fn the_rig_programs_fault_zeroes_the_inputs_and_ends_the_run() {
     assert!(e.to_string().contains("error state"), "{e}");
     assert_eq!(m.query_error().unwrap(), ErrorCode::ProtocolErrorGeneric);
     m.deregister().unwrap();
-    let (seen, _, _, state, after) = rig.join().unwrap();
+    let (seen, _, _, state, after, _) = rig.join().unwrap();
     assert_eq!(seen.len(), 3);
     assert_eq!(state, State::Alive);
     assert_eq!(after, (0.0, 0.0));
@@ -186,7 +195,7 @@ fn a_missed_heartbeat_zeroes_the_inputs_and_is_kept_as_the_last_fault() {
     m.run(0).unwrap();
     m.step(&[0.5, 2.0], 2).unwrap();
     drop(m); // silent: no INF_state for 50 ms, then forgotten after 300 ms more
-    let (seen, _, fault, state, after) = rig.join().unwrap();
+    let (seen, _, fault, state, after, _) = rig.join().unwrap();
     assert_eq!(seen, [(0.5, 2.0)]);
     let fault = fault.expect("the fault is kept for the program");
     assert!(fault.contains("no heartbeat (INF_state)"), "{fault}");
@@ -213,6 +222,8 @@ fn set_key_switches_the_authenticated_mode_on() {
     assert_eq!(m.step(&[0.25, 0.5], 2).unwrap(), vec![0.75]);
     m.stop().unwrap();
     m.deregister().unwrap();
-    let (seen, ..) = rig.join().unwrap();
+    let (seen, .., dropped) = rig.join().unwrap();
     assert_eq!(seen, [(0.25, 0.5)]);
+    // the keyless master's STC_register and its 3 resends, counted as bad tags
+    assert_eq!(dropped, 4);
 }
