@@ -93,7 +93,9 @@ fn rig_program(
                     rig.set_output(Y, 0.0);
                     rig.initialized();
                 }
-                RigEvent::Step { .. } => {
+                RigEvent::Step { steps, dt } => {
+                    // the step's length in seconds: its ticks at the 1 ms resolution
+                    assert_eq!(dt, f64::from(steps) * 1e-3, "{steps} ticks");
                     let (a, b) = (rig.input(U1), rig.input(U2));
                     seen.push((a, b));
                     if fail_at == Some(seen.len()) {
