@@ -132,4 +132,28 @@ fn a_third_party_slave_with_fewer_variables_is_matched_and_the_rest_listed() {
         .causality = dcp::dcpx::Causality::Input;
     let e = rig_proxy::ports::match_ports(&DESCRIPTION, &wrong).unwrap_err();
     assert!(e.contains("theta1"), "{e}");
+    // a type that cannot carry the FMI type is an error naming both; one that can is taken
+    for (t, ok) in [
+        (dcp::DataType::Float32, true),
+        (dcp::DataType::Int32, false),
+        (dcp::DataType::Uint8, false),
+    ] {
+        let mut typed = desc.clone();
+        let v = typed
+            .variables
+            .iter_mut()
+            .find(|v| v.name == "theta1")
+            .unwrap();
+        v.data_type = t;
+        match rig_proxy::ports::match_ports(&DESCRIPTION, &typed) {
+            Ok(_) => assert!(ok, "{t:?} taken for a Real"),
+            Err(e) => {
+                assert!(!ok, "{t:?} refused for a Real: {e}");
+                assert!(
+                    e.contains("theta1") && e.contains(&format!("{t:?}")) && e.contains("Real"),
+                    "{e}"
+                );
+            }
+        }
+    }
 }
