@@ -242,6 +242,22 @@ fn a_rig_that_does_not_answer_is_named_and_a_wrong_key_is_suspected_only_with_a_
         .unwrap_or_else(|| panic!("{}", s.log.dump()));
     assert!(e.text.contains("127.0.0.1:"), "{}", e.text);
     assert!(!e.text.contains("rig_key"), "{}", e.text);
+    // every later read of an output gets the same error at once, not another round of
+    // resends (40 outputs would wait 40 times)
+    let asked = Instant::now();
+    assert_eq!(s.get_real(vr::real::THETA1), Err(ERROR));
+    assert!(
+        asked.elapsed() < Duration::from_millis(30),
+        "{:?}",
+        asked.elapsed()
+    );
+    assert!(
+        s.log
+            .find(&["STC_register", "the connection failed before"])
+            .is_some(),
+        "{}",
+        s.log.dump()
+    );
 }
 
 #[test]
