@@ -34,12 +34,16 @@ fn description_file() -> &'static str {
     })
 }
 
-/// Points the instance at its emulator (started at the first call): rig_port and
-/// rig_description, again after every fmi2Reset.
+/// Points the instance at a fresh emulator: rig_port and rig_description, again after every
+/// fmi2Reset with a new emulator, so that what one call sequence left in a rig (a fault, a
+/// master it still holds) cannot reach the next; the rig's own recovery is tested in
+/// proxy_link.rs and in the DCPLib harness.
 fn prepare(s: &Slave, peer: &mut Option<Peer>) {
-    let emulator = peer.get_or_insert_with(|| {
-        Box::new(Emulator::start(&["--ticks-per-second", TICKS_PER_SECOND]))
-    });
+    *peer = None; // the previous emulator is stopped before the next starts
+    let emulator = peer.insert(Box::new(Emulator::start(&[
+        "--ticks-per-second",
+        TICKS_PER_SECOND,
+    ])));
     let port = emulator.downcast_ref::<Emulator>().unwrap().port;
     assert_eq!(s.set_integer(vr::integer::RIG_PORT, i32::from(port)), 0);
     let path = CString::new(description_file()).unwrap();
