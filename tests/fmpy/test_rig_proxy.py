@@ -50,11 +50,18 @@ def test_validate_fmu_reports_nothing(proxy_fmu):
 
 
 def test_the_ports_are_the_plants(proxy_fmu, arm_fmu):
-    def ports(path):
+    # the plant's tunable parameters are fixed on the proxy (the rig takes its parameters at
+    # configuration); everything else is the plant's
+    def ports(path, tunable_as_fixed=False):
         md = read_model_description(path)
-        return {(v.name, v.causality, v.variability, v.type, v.unit, v.start)
+        return {(v.name, v.causality,
+                 "fixed" if tunable_as_fixed and v.variability == "tunable" else v.variability,
+                 v.type, v.unit, v.start)
                 for v in md.modelVariables if not v.name.startswith("rig_")}
-    assert ports(proxy_fmu) == ports(arm_fmu)
+    assert ports(proxy_fmu) == ports(arm_fmu, tunable_as_fixed=True)
+    plant_tunable = {v.name for v in read_model_description(arm_fmu).modelVariables
+                     if v.variability == "tunable"}
+    assert plant_tunable == {"alpha"}
     proxy = read_model_description(proxy_fmu)
     assert not proxy.coSimulation.canGetAndSetFMUstate
     extra = sorted(v.name for v in proxy.modelVariables if v.name.startswith("rig_"))
