@@ -114,20 +114,11 @@ fn the_heartbeat_holds_a_monitoring_slave_while_the_importer_steps_and_pauses() 
     assert_eq!(r, Ok(()), "{}", s.log.dump());
     assert!(started.elapsed() > Duration::from_millis(300));
     // the importer away for 1 s and 0.5 s between doSteps
-    std::thread::sleep(Duration::from_secs(1));
-    assert_eq!(
-        steps(&s, &mut k, 50, Duration::ZERO),
-        Ok(()),
-        "{}",
-        s.log.dump()
-    );
-    std::thread::sleep(Duration::from_millis(500));
-    assert_eq!(
-        steps(&s, &mut k, 50, Duration::ZERO),
-        Ok(()),
-        "{}",
-        s.log.dump()
-    );
+    for pause in [1000, 500] {
+        std::thread::sleep(Duration::from_millis(pause));
+        let r = steps(&s, &mut k, 50, Duration::ZERO);
+        assert_eq!(r, Ok(()), "{}", s.log.dump());
+    }
     assert_eq!(s.terminate(), OK, "{}", s.log.dump());
     let log = s.log.dump();
     assert!(log.contains("rig link: 250 steps"), "{log}");

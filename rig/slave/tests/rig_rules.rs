@@ -143,15 +143,25 @@ fn connect(
     Master::connect(settings, desc, &binding)
 }
 
+/// A rig program for `desc` (see `rig_program`) and a master that has initialised and
+/// started a run on it.
+fn running(
+    desc: &SlaveDescription,
+    fail_at: Option<usize>,
+) -> (thread::JoinHandle<RigRun>, Master) {
+    let (tx, rx) = mpsc::channel();
+    let rig = rig_program(desc.clone(), None, fail_at, tx);
+    let port = rx.recv().unwrap();
+    let mut m = connect(port, desc, None).unwrap();
+    m.initialize(&[0.0, 0.0]).unwrap();
+    m.run(0).unwrap();
+    (rig, m)
+}
+
 #[test]
 fn each_input_is_clamped_to_its_own_range_and_counted() {
     let desc = description(1000);
-    let (tx, rx) = mpsc::channel();
-    let rig = rig_program(desc.clone(), None, None, tx);
-    let port = rx.recv().unwrap();
-    let mut m = connect(port, &desc, None).unwrap();
-    m.initialize(&[0.0, 0.0]).unwrap();
-    m.run(0).unwrap();
+    let (rig, mut m) = running(&desc, None);
     // u1 past its range of 1, u2 within its range of 5; then both past theirs
     assert_eq!(m.step(&[3.0, 3.0], 2).unwrap(), vec![1.0 + 3.0]);
     assert_eq!(m.step(&[-9.0, 9.0], 2).unwrap(), vec![-1.0 + 5.0]);
@@ -168,12 +178,7 @@ fn each_input_is_clamped_to_its_own_range_and_counted() {
 #[test]
 fn the_rig_programs_fault_zeroes_the_inputs_and_ends_the_run() {
     let desc = description(1000);
-    let (tx, rx) = mpsc::channel();
-    let rig = rig_program(desc.clone(), None, Some(3), tx);
-    let port = rx.recv().unwrap();
-    let mut m = connect(port, &desc, None).unwrap();
-    m.initialize(&[0.0, 0.0]).unwrap();
-    m.run(0).unwrap();
+    let (rig, mut m) = running(&desc, Some(3));
     m.step(&[0.5, 2.0], 2).unwrap();
     m.step(&[0.5, 2.0], 2).unwrap();
     let e = m.step(&[0.5, 2.0], 2).unwrap_err();
@@ -189,12 +194,7 @@ fn the_rig_programs_fault_zeroes_the_inputs_and_ends_the_run() {
 #[test]
 fn a_missed_heartbeat_zeroes_the_inputs_and_is_kept_as_the_last_fault() {
     let desc = description(50);
-    let (tx, rx) = mpsc::channel();
-    let rig = rig_program(desc.clone(), None, None, tx);
-    let port = rx.recv().unwrap();
-    let mut m = connect(port, &desc, None).unwrap();
-    m.initialize(&[0.0, 0.0]).unwrap();
-    m.run(0).unwrap();
+    let (rig, mut m) = running(&desc, None);
     m.step(&[0.5, 2.0], 2).unwrap();
     drop(m); // silent: no INF_state for 50 ms, then forgotten after 300 ms more
     let (seen, _, fault, state, after, _) = rig.join().unwrap();
