@@ -4,9 +4,7 @@
 //! CSV and to a Parquet file. Needs `cargo run --release -p fmu-pack` (scripts/bench.sh does it).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use flexarm_cosim::master::{Ordering, RunOptions, run};
-use flexarm_cosim::system::System;
-use flexarm_cosim::{limits, ssp};
+use cosim_engine::{RunOptions, System, run, ssp};
 use std::path::PathBuf;
 
 fn system_path() -> PathBuf {
@@ -15,14 +13,9 @@ fn system_path() -> PathBuf {
 
 fn options(stop: f64, variables: Option<Vec<String>>) -> RunOptions {
     RunOptions {
-        start: 0.0,
         stop,
-        step: 0.002,
-        ordering: Ordering::GaussSeidel,
-        realtime: None,
-        progress: false,
         variables,
-        max_steps: limits::DEFAULT_MAX_STEPS,
+        ..RunOptions::default()
     }
 }
 

@@ -8,11 +8,9 @@
 //! variation per second; peak torque. Response improvement of X = (ts2(SMC-2) - ts2(X)) /
 //! ts2(SMC-2); vibration reduction = (RMS_w(SMC-2) - RMS_w(X)) / RMS_w(SMC-2).
 
-use crate::master::{Ordering, RunOptions, run};
 use crate::metrics::{Figures, Series, figures};
 use crate::plots;
-use crate::ssp;
-use crate::system::System;
+use cosim_engine::{AlgorithmKind, RunOptions, System, run, ssp};
 use anyhow::{Context, Result, bail};
 use flexarm::arm::{ArmModel, ArmParams, ArmState};
 use flexarm::closed_loop::{LoopConfig, simulate, step_metrics};
@@ -121,7 +119,7 @@ pub fn read_series(name: &str, path: &std::path::Path) -> Result<Series> {
 }
 
 /// The figures' series from an in-memory recording of `recorded_run` (the sweep's cases).
-pub fn series_from_table(name: &str, table: &crate::recording::Table) -> Result<Series> {
+pub fn series_from_table(name: &str, table: &cosim_engine::Table) -> Result<Series> {
     let cols = std::iter::once("time")
         .chain(RECORDED.iter().copied())
         .map(|n| {
@@ -151,18 +149,16 @@ fn series_from_columns(name: &str, cols: Vec<Vec<f64>>) -> Result<Series> {
     })
 }
 
-/// A Gauss-Seidel run of `system` from `start` to `stop` at its step that records what the
+/// A propagating run of `system` from `start` to `stop` at its step that records what the
 /// figures need (`RECORDED`): the comparison's and the sweep's runs.
 pub fn recorded_run(system: &System, start: f64, stop: f64) -> RunOptions {
     RunOptions {
         start,
         stop,
         step: system.spec.step_size.unwrap_or(0.002),
-        ordering: Ordering::GaussSeidel,
-        realtime: None,
-        progress: false,
+        algorithm: AlgorithmKind::Propagating,
         variables: Some(RECORDED.iter().map(|s| s.to_string()).collect()),
-        max_steps: crate::limits::DEFAULT_MAX_STEPS,
+        ..RunOptions::default()
     }
 }
 
@@ -345,7 +341,7 @@ fn sensitivity(duration: f64) -> Result<String> {
 }
 
 pub fn run_cli(a: &CompareArgs) -> Result<()> {
-    crate::fmu_log::install(a.verbose);
+    cosim_engine::install_logger(a.verbose);
     if !a.ssp_dir.join("smc2.ssp").exists() {
         bail!(
             "{} has no systems: run `cargo run --release -p fmu-pack` first",

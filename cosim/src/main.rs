@@ -46,7 +46,7 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    flexarm_cosim::fmu_log::install(false);
+    cosim_engine::install_logger(false);
     let result = match cli.command {
         Command::Simulate(args) => simulate::run_cli(&args),
         Command::Compare(args) => compare::run_cli(&args),

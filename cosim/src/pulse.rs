@@ -1,9 +1,8 @@
-//! The torque-pulse run of the arm FMU.
+//! The torque-pulse run of the arm FMU: a system of that one FMU, stepped by hand with its
+//! torque inputs set before each step.
 
-use crate::fmu_loader::LoadedFmu;
-use crate::model_info::VarType;
 use anyhow::{Context, Result, bail};
-use fmi::fmi2::instance::{CoSimulation, Common};
+use cosim_engine::{Execution, System, Value, VarType};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -37,25 +36,27 @@ pub fn run(a: &PulseArgs) -> Result<()> {
         bail!("--step and --duration must be > 0 and --width >= 0");
     }
     // The same loading path and checks as the master's components.
-    let fmu = LoadedFmu::load(&a.fmu)?;
-    let find = |name: &str| {
-        fmu.info
+    let system = System::from_fmu(&a.fmu, "pulse")?;
+    let description = &system.components[0].fmu.description;
+    for name in ["u1", "u2"] {
+        description
             .variable(name)
-            .map(|v| v.vr)
-            .with_context(|| format!("{}: the FMU has no variable {name}", a.fmu.display()))
-    };
-    let (u1, u2) = (find("u1")?, find("u2")?);
-    let outputs: Vec<(String, u32)> = fmu
-        .info
+            .with_context(|| format!("{}: the FMU has no variable {name}", a.fmu.display()))?;
+    }
+    let outputs: Vec<(String, u32)> = description
         .outputs()
         .filter(|v| v.ty == VarType::Real)
         .map(|v| (v.name.clone(), v.vr))
         .collect();
     let vrs: Vec<u32> = outputs.iter().map(|o| o.1).collect();
-    let mut inst = fmu.instantiate("pulse")?;
-    Common::setup_experiment(&mut inst, None, 0.0, None).context("fmi2SetupExperiment")?;
-    Common::enter_initialization_mode(&mut inst).context("fmi2EnterInitializationMode")?;
-    Common::exit_initialization_mode(&mut inst).context("fmi2ExitInitializationMode")?;
+    let steps = cosim_engine::limits::step_count(
+        0.0,
+        a.duration,
+        a.step,
+        cosim_engine::limits::DEFAULT_MAX_STEPS,
+    )?;
+    let mut exec = Execution::new(&system, a.step)?;
+    exec.initialize()?;
 
     if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
@@ -66,24 +67,20 @@ pub fn run(a: &PulseArgs) -> Result<()> {
     header.extend(outputs.iter().map(|o| o.0.clone()));
     csv.write_record(&header)?;
     let mut values = vec![0.0; vrs.len()];
-    let steps =
-        crate::limits::step_count(0.0, a.duration, a.step, crate::limits::DEFAULT_MAX_STEPS)?
-            as usize;
     let w_tip = outputs.iter().position(|o| o.0 == "w_tip");
     let mut peak_w: f64 = 0.0;
     let started = Instant::now();
-    let mut record =
-        |inst: &mut fmi::fmi2::instance::InstanceCS, t: f64, peak: &mut f64| -> Result<()> {
-            inst.get_real(&vrs, &mut values).context("fmi2GetReal")?;
-            if let Some(i) = w_tip {
-                *peak = peak.max(values[i].abs());
-            }
-            let mut row = vec![format!("{t:.6}")];
-            row.extend(values.iter().map(|v| format!("{v:.12e}")));
-            csv.write_record(&row)?;
-            Ok(())
-        };
-    record(&mut inst, 0.0, &mut peak_w)?;
+    let mut record = |exec: &mut Execution<'_>, t: f64, peak: &mut f64| -> Result<()> {
+        exec.with_fmus(|f| f.get_real(0, &vrs, &mut values))?;
+        if let Some(i) = w_tip {
+            *peak = peak.max(values[i].abs());
+        }
+        let mut row = vec![format!("{t:.6}")];
+        row.extend(values.iter().map(|v| format!("{v:.12e}")));
+        csv.write_record(&row)?;
+        Ok(())
+    };
+    record(&mut exec, 0.0, &mut peak_w)?;
     for k in 0..steps {
         let t = k as f64 * a.step;
         let on = t < a.width - 1e-12;
@@ -92,13 +89,13 @@ pub fn run(a: &PulseArgs) -> Result<()> {
         } else {
             [0.0, 0.0]
         };
-        inst.set_real(&[u1, u2], &tau).context("fmi2SetReal")?;
-        inst.do_step(t, a.step, true)
-            .with_context(|| format!("fmi2DoStep at t = {t}"))?;
-        record(&mut inst, t + a.step, &mut peak_w)?;
+        exec.set_value("pulse.u1", Value::Real(tau[0]))?;
+        exec.set_value("pulse.u2", Value::Real(tau[1]))?;
+        exec.step()?;
+        record(&mut exec, t + a.step, &mut peak_w)?;
     }
     let elapsed = started.elapsed();
-    Common::terminate(&mut inst).context("fmi2Terminate")?;
+    exec.terminate()?;
     drop(csv);
     println!(
         "{}: {steps} steps of {} s ({} s simulated) in {:.3} s wall; peak |w_tip| = {:.4e} m",

@@ -1,10 +1,8 @@
 //! `flexarm-cosim simulate SYSTEM`: runs an SSP system (directory, .ssd or .ssp) and writes the
 //! results as CSV.
 
-use crate::master::{Ordering, RunOptions, run};
-use crate::ssp;
-use crate::system::System;
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
+use cosim_engine::{AlgorithmKind, RunOptions, System, run, ssp};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
@@ -18,8 +16,15 @@ pub struct SimulateArgs {
     /// Stop time (s); default: the SSD's DefaultExperiment stopTime.
     #[arg(long)]
     pub stop: Option<f64>,
-    /// gauss-seidel (default: along the feedthrough order) or jacobi.
+    /// propagating (default: every FMU steps from the same point, the links taken along the
+    /// feedthrough order before), jacobi (all outputs read, then all inputs set) or
+    /// gauss-seidel (sequential: the FMUs step one after the other, in the SSD's order, each
+    /// on the freshest outputs); default: the SSD's stepping annotation, else propagating.
     #[arg(long)]
+    pub algorithm: Option<String>,
+    /// The older name of --algorithm, by its old meaning: gauss-seidel (or gs) is what is now
+    /// called propagating, jacobi is jacobi.
+    #[arg(long, hide = true)]
     pub ordering: Option<String>,
     /// Pace the run: simulated seconds per wall second (1 = real time, within [1e-6, 1e9]);
     /// reports overruns.
@@ -38,7 +43,7 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub verbose: bool,
     /// Most communication steps the run may take; a longer run is refused before it starts.
-    #[arg(long, default_value_t = crate::limits::DEFAULT_MAX_STEPS)]
+    #[arg(long, default_value_t = cosim_engine::limits::DEFAULT_MAX_STEPS)]
     pub max_steps: u64,
     /// Accept component sources and parameter files outside the system's folder or archive
     /// (absolute paths, ..). Without it they are an error: a system file cannot make the master
@@ -51,46 +56,28 @@ pub struct SimulateArgs {
     pub set: Vec<String>,
 }
 
-/// Applies one --set: the component and variable must exist, the variable must be a
-/// parameter, the value must parse as its type.
-pub fn apply_set(system: &mut System, item: &str) -> Result<()> {
-    use crate::model_info::VarType;
-    use crate::ssp::Value;
-    let (lhs, value) = item
-        .split_once('=')
-        .with_context(|| format!("--set {item}: expected component.variable=value"))?;
-    let (comp, var) = lhs
-        .split_once('.')
-        .with_context(|| format!("--set {item}: expected component.variable=value"))?;
-    let c = system
-        .components
-        .iter_mut()
-        .find(|c| c.name == comp)
-        .with_context(|| format!("--set {item}: no component {comp}"))?;
-    let v = c
-        .fmu
-        .info
-        .variable(var)
-        .with_context(|| format!("--set {item}: {comp} has no variable {var}"))?
-        .clone();
-    anyhow::ensure!(
-        v.causality == "parameter",
-        "--set {item}: {comp}.{var} is a {}, not a parameter",
-        v.causality
-    );
-    let bad = || anyhow::anyhow!("--set {item}: {value:?} is not a {:?} value", v.ty);
-    let value = match v.ty {
-        VarType::Real => Value::Real(value.trim().parse().map_err(|_| bad())?),
-        VarType::Integer => Value::Integer(value.trim().parse().map_err(|_| bad())?),
-        VarType::Boolean => Value::Boolean(match value.trim() {
-            "true" | "1" => true,
-            "false" | "0" => false,
-            _ => return Err(bad()),
+/// The algorithm a run uses: --algorithm, else the older --ordering by its old meaning, else
+/// the SSD's stepping annotation, else propagating.
+pub fn algorithm(a: &SimulateArgs, system: &System) -> Result<AlgorithmKind> {
+    if let Some(name) = &a.algorithm {
+        return Ok(AlgorithmKind::parse(name)?);
+    }
+    if let Some(old) = &a.ordering {
+        return Ok(match old.as_str() {
+            "gauss-seidel" | "gs" => AlgorithmKind::Propagating,
+            "jacobi" => AlgorithmKind::Jacobi,
+            other => bail!("unknown ordering {other:?} (gauss-seidel or jacobi; see --algorithm)"),
+        });
+    }
+    match &system.spec.algorithm {
+        Some(name) => AlgorithmKind::parse(name).with_context(|| {
+            format!(
+                "{}: the stepping annotation's algorithm",
+                system.spec.ssd_path.display()
+            )
         }),
-        VarType::String => Value::String(value.to_string()),
-    };
-    c.parameters.push((v, value, "--set".into()));
-    Ok(())
+        None => Ok(AlgorithmKind::default()),
+    }
 }
 
 pub fn run_cli(a: &SimulateArgs) -> Result<()> {
@@ -98,7 +85,7 @@ pub fn run_cli(a: &SimulateArgs) -> Result<()> {
     let name = spec.name.clone();
     let mut system = System::resolve(spec)?;
     for item in &a.set {
-        apply_set(&mut system, item)?;
+        system.set_parameter_text(item, "--set")?;
     }
     let step = a
         .step
@@ -107,7 +94,7 @@ pub fn run_cli(a: &SimulateArgs) -> Result<()> {
             system
                 .components
                 .iter()
-                .filter_map(|c| c.fmu.info.default_step)
+                .filter_map(|c| c.fmu.description.default_step)
                 .reduce(f64::min)
         })
         .unwrap_or(0.002);
@@ -117,12 +104,7 @@ pub fn run_cli(a: &SimulateArgs) -> Result<()> {
             system.spec.ssd_path.display()
         )
     })?;
-    let ordering = Ordering::parse(
-        a.ordering
-            .as_deref()
-            .or(system.spec.ordering.as_deref())
-            .unwrap_or("gauss-seidel"),
-    )?;
+    let algorithm = algorithm(a, &system)?;
     let out = a
         .out
         .clone()
@@ -131,23 +113,23 @@ pub fn run_cli(a: &SimulateArgs) -> Result<()> {
         start: system.spec.start_time,
         stop,
         step,
-        ordering,
+        algorithm,
         realtime: a.realtime,
         progress: a.progress,
         variables: a.variables.clone(),
         max_steps: a.max_steps,
     };
-    crate::fmu_log::install(a.verbose);
+    cosim_engine::install_logger(a.verbose);
     let report = run(&system, &opts, &out)?;
     let summary = report.messages.summary();
     if !summary.is_empty() && !a.verbose {
         eprintln!("{summary}");
     }
     println!(
-        "{}: {} steps of {step} s ({:?}), {} rows, {:.3} s wall; step time mean {:.1} us, p99 {:.1} us, max {:.1} us{}",
+        "{}: {} steps of {step} s ({}), {} rows, {:.3} s wall; step time mean {:.1} us, p99 {:.1} us, max {:.1} us{}",
         out.display(),
         report.steps,
-        ordering,
+        report.algorithm,
         report.rows,
         report.wall.as_secs_f64(),
         report.step_time_mean.as_secs_f64() * 1e6,

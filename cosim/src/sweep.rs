@@ -22,23 +22,19 @@
 //! k's draws come from a generator seeded with (seed, k), so a case is the same whichever
 //! process runs it. `--shard i/N` runs the cases k with k mod N = i - 1 and writes
 //! `shard-i-of-N.csv`; `flexarm-cosim merge` joins shards into the table an unsharded run
-//! writes; `--jobs N` runs N shards as child processes of this binary and merges them (the
-//! master's FMU message log is per process, so parallel cases live in separate processes).
-//! A case that fails is a row with its error, not the end of the sweep.
+//! writes; `--jobs N` runs N shards on N threads of this process and merges them (the
+//! engine keeps each execution's FMU messages apart). A case that fails is a row with its
+//! error, not the end of the sweep.
 //!
-//! Each process loads the system once and keeps one instance per component
-//! (`master::InstancePool`): a case resets them with fmi2Reset, sets its parameters, runs and
-//! records in memory (`recording::Output::Memory`), and only its row of figures is kept. The
-//! table goes to `sweep.csv` and, typed, to `sweep.parquet`; `sweep.svg` plots it.
+//! The system is loaded once; each shard keeps one execution (one instance per component):
+//! a case resets it with fmi2Reset, sets its parameters, runs and records in memory
+//! (`Output::Memory`), and only its row of figures is kept. The table goes to `sweep.csv`
+//! and, typed, to `sweep.parquet`; `sweep.svg` plots it.
 
 use crate::compare::{recorded_run, series_from_table};
-use crate::master::{InstancePool, run_to};
 use crate::metrics::figures;
-use crate::recording::Output;
-use crate::simulate::apply_set;
-use crate::ssp;
-use crate::system::System;
 use anyhow::{Context, Result, bail};
+use cosim_engine::{Execution, Output, System, run_on, ssp};
 use serde::Deserialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -251,31 +247,20 @@ fn header(spec: &Spec) -> String {
     h
 }
 
-/// The parameters every case starts from (the system's files), per component.
-type BaseParameters = Vec<Vec<(crate::model_info::VarInfo, crate::ssp::Value, String)>>;
-
 /// What every case of a shard shares.
 struct CaseContext<'a> {
     spec: &'a Spec,
-    /// The parameters every case starts from.
-    base: &'a BaseParameters,
     stop: f64,
     /// Where --keep-cases writes each case's CSV.
     dir: &'a Path,
     keep: bool,
 }
 
-/// One case: the system (loaded once per process) with the case's parameters on top of its
-/// own, run in memory on the pool's instances, its figures.
-fn run_case(
-    system: &mut System,
-    pool: &mut InstancePool,
-    cx: &CaseContext<'_>,
-    k: usize,
-) -> String {
+/// One case: the system (loaded once) with the case's parameters on top of its own, run in
+/// memory on the shard's execution (reset), its figures.
+fn run_case(exec: &mut Execution<'_>, cx: &CaseContext<'_>, k: usize) -> String {
     let CaseContext {
         spec,
-        base,
         stop,
         dir,
         keep,
@@ -286,22 +271,23 @@ fn run_case(
         let _ = write!(row, ",{}", ryu::Buffer::new().format(*v));
     }
     let result = (|| -> Result<String> {
-        for (c, p) in system.components.iter_mut().zip(base) {
-            c.parameters.clone_from(p);
+        // the instances of the previous case reset, the parameters back to the system's
+        if !exec.is_instantiated() {
+            exec.reset()?;
         }
         for (name, v) in spec.names().iter().zip(&values) {
-            apply_set(system, &format!("{name}={}", ryu::Buffer::new().format(*v)))?;
+            exec.set_parameter_text(&format!("{name}={}", ryu::Buffer::new().format(*v)), "--set")?;
         }
+        let system = exec.system();
         let opts = recorded_run(system, system.spec.start_time, stop);
         let name = format!("case {k}");
-        // in memory, with the instances of the previous case reset; --keep-cases also
-        // writes the case's CSV (and its log)
-        let (mut report, table) = run_to(system, &opts, &Output::Memory, pool)?;
+        // in memory; --keep-cases also writes the case's CSV (and its log)
+        let (mut report, table) = run_on(exec, &opts, &Output::Memory)?;
         let table = table.context("an in-memory run returns its table")?;
         if keep {
             let csv = dir.join(format!("case-{k}.csv"));
             write_case_csv(&table, &csv)?;
-            let log = crate::fmu_log::log_path(&csv);
+            let log = cosim_engine::log_path(&csv);
             report
                 .messages
                 .write(&log)
@@ -328,7 +314,7 @@ fn run_case(
 }
 
 /// A case's recorded columns as CSV (--keep-cases), numbers as the master writes them.
-fn write_case_csv(table: &crate::recording::Table, path: &Path) -> Result<()> {
+fn write_case_csv(table: &cosim_engine::Table, path: &Path) -> Result<()> {
     let mut w =
         csv::Writer::from_path(path).with_context(|| format!("cannot write {}", path.display()))?;
     w.write_record(&table.header)?;
@@ -363,21 +349,15 @@ fn progress_bar(len: usize) -> indicatif::ProgressBar {
     b
 }
 
-/// Runs the cases of `shard` (i, N) in this process; returns the table's text.
+/// Runs the cases of `shard` (i, N) of `system` on one execution; returns the table's text.
 fn run_shard(
     spec: &Spec,
+    system: &System,
     shard: (usize, usize),
     dir: &Path,
     keep: bool,
     progress: &Progress,
 ) -> Result<String> {
-    // the FMUs are unpacked and loaded once per process, not per case
-    let mut system = System::resolve(ssp::open(&spec.system)?)?;
-    let base: BaseParameters = system
-        .components
-        .iter()
-        .map(|c| c.parameters.clone())
-        .collect();
     let stop = spec
         .stop
         .or(system.spec.stop_time)
@@ -390,16 +370,16 @@ fn run_shard(
     let mut table = header(spec);
     table.push('\n');
     let n = spec.case_count();
-    let mut pool = InstancePool::default();
+    let step = system.spec.step_size.unwrap_or(0.002);
+    let mut exec = Execution::new(system, step)?;
     let cx = CaseContext {
         spec,
-        base: &base,
         stop,
         dir: &cases,
         keep,
     };
     for k in (0..n).filter(|k| k % shard.1 == shard.0 - 1) {
-        let row = run_case(&mut system, &mut pool, &cx, k);
+        let row = run_case(&mut exec, &cx, k);
         table.push_str(&row);
         table.push('\n');
         match progress {
@@ -523,7 +503,8 @@ pub fn run_cli(a: &SweepArgs) -> Result<()> {
         } else {
             Progress::Quiet
         };
-        let table = run_shard(&spec, (i, total), &a.out, a.keep_cases, &progress)?;
+        let system = System::resolve(ssp::open(&spec.system)?)?;
+        let table = run_shard(&spec, &system, (i, total), &a.out, a.keep_cases, &progress)?;
         let path = a.out.join(format!("shard-{i}-of-{total}.csv"));
         std::fs::write(&path, &table).with_context(|| format!("{}", path.display()))?;
         if !a.progress_lines {
@@ -540,16 +521,19 @@ pub fn run_cli(a: &SweepArgs) -> Result<()> {
         bail!("--jobs {}: between 1 and 256", a.jobs);
     }
     let bar = progress_bar(n);
+    // the FMUs are unpacked and loaded once, not per case or per job
+    let system = System::resolve(ssp::open(&spec.system)?)?;
     let table = if a.jobs == 1 {
         run_shard(
             &spec,
+            &system,
             (1, 1),
             &a.out,
             a.keep_cases,
             &Progress::Bar(bar.clone()),
         )?
     } else {
-        run_children(a, &bar)?
+        run_threads(a, &spec, &system, &bar)?
     };
     bar.finish_and_clear();
     let path = a.out.join("sweep.csv");
@@ -569,56 +553,32 @@ pub fn run_cli(a: &SweepArgs) -> Result<()> {
     Ok(())
 }
 
-/// `--jobs N`: N shards as child processes of this binary, their per-case lines read into
-/// the progress bar (a fixed-size read buffer: the count of newlines is all that is kept),
-/// then merged.
-fn run_children(a: &SweepArgs, bar: &indicatif::ProgressBar) -> Result<String> {
-    use std::io::Read as _;
-    let exe = std::env::current_exe().context("cannot find this program to start the jobs")?;
-    let mut children = Vec::with_capacity(a.jobs);
-    for i in 1..=a.jobs {
-        let mut c = std::process::Command::new(&exe);
-        c.arg("sweep")
-            .arg(&a.spec)
-            .arg("--out")
-            .arg(&a.out)
-            .arg("--shard")
-            .arg(format!("{i}/{}", a.jobs))
-            .arg("--progress-lines")
-            .stdout(std::process::Stdio::piped());
-        if a.keep_cases {
-            c.arg("--keep-cases");
-        }
-        children.push(c.spawn().with_context(|| format!("cannot start job {i}"))?);
-    }
-    std::thread::scope(|scope| -> Result<()> {
-        for c in children.iter_mut() {
-            let mut pipe = c.stdout.take().context("a job's stdout")?;
-            let bar = bar.clone();
-            scope.spawn(move || {
-                let mut buf = [0u8; 4096];
-                while let Ok(got) = pipe.read(&mut buf) {
-                    if got == 0 {
-                        break;
-                    }
-                    bar.inc(buf[..got].iter().filter(|&&b| b == b'\n').count() as u64);
-                }
-            });
-        }
-        Ok(())
+/// `--jobs N`: N shards on N threads, each with its own execution of the one loaded system,
+/// merged into the table one job writes.
+fn run_threads(
+    a: &SweepArgs,
+    spec: &Spec,
+    system: &System,
+    bar: &indicatif::ProgressBar,
+) -> Result<String> {
+    let tables = std::thread::scope(|scope| {
+        let handles: Vec<_> = (1..=a.jobs)
+            .map(|i| {
+                let progress = Progress::Bar(bar.clone());
+                scope.spawn(move || {
+                    run_shard(spec, system, (i, a.jobs), &a.out, a.keep_cases, &progress)
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .enumerate()
+            .map(|(i, h)| {
+                h.join()
+                    .map_err(|_| anyhow::anyhow!("job {} of {} panicked", i + 1, a.jobs))?
+            })
+            .collect::<Result<Vec<_>>>()
     })?;
-    for (i, mut c) in children.into_iter().enumerate() {
-        let status = c.wait()?;
-        if !status.success() {
-            bail!("job {} of {} failed ({status})", i + 1, a.jobs);
-        }
-    }
-    let tables = (1..=a.jobs)
-        .map(|i| {
-            let p = a.out.join(format!("shard-{i}-of-{}.csv", a.jobs));
-            std::fs::read_to_string(&p).with_context(|| format!("{}", p.display()))
-        })
-        .collect::<Result<Vec<_>>>()?;
     merge_tables(&tables)
 }
 
@@ -717,7 +677,7 @@ pub fn write_table_parquet(spec: &Spec, table: &str, path: &Path) -> Result<()> 
             .build()?,
     );
     // a sweep's table repeats parameter values and error texts: a dictionary pays here
-    let props = crate::recording::parquet_properties(true);
+    let props = cosim_engine::parquet_properties(true);
     let file = std::fs::File::create(path).with_context(|| format!("cannot write {shown}"))?;
     let mut writer = SerializedFileWriter::new(std::io::BufWriter::new(file), schema, props)?;
     let mut group = writer.next_row_group()?;

@@ -12,11 +12,9 @@
 //! truth run settles.
 
 use crate::compare::{RECORDED, read_columns, read_series, recorded_run};
-use crate::master::run;
 use crate::metrics::{Figures, Series, figures};
 use crate::plots;
-use crate::ssp;
-use crate::system::System;
+use cosim_engine::{System, run, ssp};
 use anyhow::{Context, Result, bail};
 use flexarm::arm::{ArmModel, ArmParams, MAX_MODES};
 use std::fmt::Write as _;
@@ -194,7 +192,7 @@ pub fn adequate(design: &Figures, truth: &Figures) -> bool {
 }
 
 pub fn run_cli(a: &TruthArgs) -> Result<()> {
-    crate::fmu_log::install(false);
+    cosim_engine::install_logger(false);
     if !a.ssp_dir.join("ifntsmc2-truth.ssp").exists() {
         bail!(
             "{} has no truth systems: run `cargo run --release -p fmu-pack` first",

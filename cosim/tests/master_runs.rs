@@ -55,8 +55,22 @@ fn jacobi_runs_and_feeds_the_plant_the_previous_samples_torque() {
         "--out",
         gs.to_str().unwrap(),
     ]);
-    assert!(ok && out.contains("GaussSeidel"), "{err}");
+    assert!(ok && out.contains("(propagating)"), "{err}");
     let (ok, out, err) = run(&[
+        "simulate",
+        s,
+        "--stop",
+        "1.0",
+        vars,
+        "--algorithm",
+        "jacobi",
+        "--out",
+        js.to_str().unwrap(),
+    ]);
+    assert!(ok && out.contains("(jacobi)"), "{err}");
+    // the older option name, by its old meaning
+    let old = dir.join("old-jacobi.csv");
+    let (ok, _, err) = run(&[
         "simulate",
         s,
         "--stop",
@@ -65,9 +79,13 @@ fn jacobi_runs_and_feeds_the_plant_the_previous_samples_torque() {
         "--ordering",
         "jacobi",
         "--out",
-        js.to_str().unwrap(),
+        old.to_str().unwrap(),
     ]);
-    assert!(ok && out.contains("Jacobi"), "{err}");
+    assert!(ok, "{err}");
+    assert_eq!(
+        std::fs::read_to_string(&old).unwrap(),
+        std::fs::read_to_string(&js).unwrap()
+    );
     let (a, b) = (
         std::fs::read_to_string(gs).unwrap(),
         std::fs::read_to_string(js).unwrap(),
@@ -91,6 +109,8 @@ fn jacobi_runs_and_feeds_the_plant_the_previous_samples_torque() {
     assert!(ta.last() != tb.last() && (ta.last().unwrap() - tb.last().unwrap()).abs() < 0.05);
     let (ok, _, err) = run(&["simulate", s, "--ordering", "sideways"]);
     assert!(!ok && err.contains("unknown ordering"));
+    let (ok, _, err) = run(&["simulate", s, "--algorithm", "sideways"]);
+    assert!(!ok && err.contains("unknown algorithm \"sideways\""), "{err}");
     let bad_out = dir.join("bad.csv");
     let (ok, _, err) = run(&[
         "simulate",
@@ -150,22 +170,16 @@ fn every_subcommand_has_help() {
 /// and the bound on late steps is loose, so the test does not depend on the machine's speed.
 #[test]
 fn pacing_waits_for_each_steps_due_time_and_counts_overruns() {
-    use flexarm_cosim::master::{InstancePool, Ordering, RunOptions, run_to};
-    use flexarm_cosim::recording::Output;
-    use flexarm_cosim::{limits, ssp, system::System};
-    let system = System::resolve(ssp::open(&ssp("ifntsmc2")).unwrap()).unwrap();
+    use cosim_engine::{Execution, Output, RunOptions, System, run_on};
+    let system = System::open(&ssp("ifntsmc2")).unwrap();
     let options = |f: f64| RunOptions {
-        start: 0.0,
         stop: 0.2,
-        step: 0.002,
-        ordering: Ordering::GaussSeidel,
         realtime: Some(f),
-        progress: false,
         variables: Some(vec!["plant.theta2".into()]),
-        max_steps: limits::DEFAULT_MAX_STEPS,
+        ..RunOptions::default()
     };
-    let mut pool = InstancePool::default();
-    let (paced, _) = run_to(&system, &options(0.5), &Output::Memory, &mut pool).unwrap();
+    let mut exec = Execution::new(&system, 0.002).unwrap();
+    let (paced, _) = run_on(&mut exec, &options(0.5), &Output::Memory).unwrap();
     assert_eq!(paced.steps, 100);
     assert!(
         paced.wall >= std::time::Duration::from_millis(400),
@@ -173,6 +187,6 @@ fn pacing_waits_for_each_steps_due_time_and_counts_overruns() {
         paced.wall
     );
     assert!(paced.overruns <= 30, "{} of 100 steps late", paced.overruns);
-    let (hopeless, _) = run_to(&system, &options(1e9), &Output::Memory, &mut pool).unwrap();
+    let (hopeless, _) = run_on(&mut exec, &options(1e9), &Output::Memory).unwrap();
     assert_eq!(hopeless.overruns, 100, "every step is late at f = 1e9");
 }

@@ -1,14 +1,11 @@
 //! Where a run's rows go (cosim/src/recording.rs): a Parquet recording holds the same values
 //! as the CSV one, bit for bit, with the declared column types, in bounded row groups, and a
-//! run that fails still leaves a complete file; an in-memory run equals the file runs; the
-//! instance pool resets instances between runs instead of making new ones and gives the same
+//! run that fails still leaves a complete file; an in-memory run equals the file runs; an
+//! execution run again resets its instances instead of making new ones and gives the same
 //! results as fresh instances.
 
 mod common;
-use flexarm_cosim::master::{InstancePool, Ordering, RunOptions, run, run_to};
-use flexarm_cosim::recording::{Output, ROW_GROUP_ROWS, Table};
-use flexarm_cosim::system::System;
-use flexarm_cosim::{limits, ssp};
+use cosim_engine::{Execution, Output, ROW_GROUP_ROWS, RunOptions, System, Table, run, run_on, ssp};
 use parquet::file::reader::{FileReader, SerializedFileReader};
 use parquet::record::Field;
 use std::path::{Path, PathBuf};
@@ -32,14 +29,8 @@ fn scratch(name: &str) -> PathBuf {
 
 fn options(stop: f64) -> RunOptions {
     RunOptions {
-        start: 0.0,
         stop,
-        step: 0.002,
-        ordering: Ordering::GaussSeidel,
-        realtime: None,
-        progress: false,
-        variables: None,
-        max_steps: limits::DEFAULT_MAX_STEPS,
+        ..RunOptions::default()
     }
 }
 
@@ -127,7 +118,7 @@ fn a_parquet_recording_holds_the_csv_values_bit_for_bit_with_the_declared_types(
             .iter()
             .find_map(|c| {
                 let var = name.strip_prefix(&format!("{}.", c.name))?;
-                c.fmu.info.variable(var)
+                c.fmu.description.variable(var)
             })
             .map(|v| format!("{:?}", v.ty));
         if let Some(ty) = declared {
@@ -168,13 +159,8 @@ fn boolean_outputs_are_recorded_as_the_fmu_reports_them() {
     ]);
     run(&system, &opts, &d.join("flags.csv")).unwrap();
     run(&system, &opts, &d.join("flags.parquet")).unwrap();
-    let (_, table) = run_to(
-        &system,
-        &opts,
-        &Output::Memory,
-        &mut InstancePool::default(),
-    )
-    .unwrap();
+    let mut exec = Execution::new(&system, opts.step).unwrap();
+    let (_, table) = run_on(&mut exec, &opts, &Output::Memory).unwrap();
     let table = table.unwrap();
     let csv = read_csv(&d.join("flags.csv"));
     assert_same_bits(&csv, &table, "CSV against memory");
@@ -287,33 +273,41 @@ fn a_long_parquet_recording_is_written_in_bounded_row_groups() {
 }
 
 #[test]
-fn an_in_memory_run_equals_the_file_run_and_the_pool_resets_its_instances() {
+fn an_in_memory_run_equals_the_file_run_and_a_reset_execution_runs_like_a_new_one() {
     let d = scratch("pool");
     let mut system = System::resolve(ssp::open(&ssp_path("ifntsmc2")).unwrap()).unwrap();
     run(&system, &options(1.0), &d.join("fresh.csv")).unwrap();
     let fresh = read_csv(&d.join("fresh.csv"));
-    let mut pool = InstancePool::default();
-    assert!(pool.is_empty());
-    let (_, first) = run_to(&system, &options(1.0), &Output::Memory, &mut pool).unwrap();
-    assert_eq!(pool.len(), 2, "the run keeps its two instances");
-    assert!(!pool.is_empty());
-    // a second run on the reset instances, after a run with another parameter value in
-    // between: each equals a run on new instances
-    flexarm_cosim::simulate::apply_set(&mut system, "controller.c1=2.5").unwrap();
-    let (_, other) = run_to(&system, &options(1.0), &Output::Memory, &mut pool).unwrap();
+    system.set_parameter_text("controller.c1=2.5", "--set").unwrap();
     run(&system, &options(1.0), &d.join("other.csv")).unwrap();
-    assert_same_bits(&read_csv(&d.join("other.csv")), &other.unwrap(), "c1 = 2.5");
-    flexarm_cosim::simulate::apply_set(&mut system, "controller.c1=2.0").unwrap();
-    let (_, again) = run_to(&system, &options(1.0), &Output::Memory, &mut pool).unwrap();
-    assert_eq!(pool.len(), 2);
+    let other_file = read_csv(&d.join("other.csv"));
+    system.set_parameter_text("controller.c1=2.0", "--set").unwrap();
+
+    let mut exec = Execution::new(&system, 0.002).unwrap();
+    let (_, first) = run_on(&mut exec, &options(1.0), &Output::Memory).unwrap();
+    // a second run on the reset instances with another parameter value, then a third with
+    // the system's own: each equals a run on new instances
+    exec.reset().unwrap();
+    exec.set_parameter_text("controller.c1=2.5", "--set").unwrap();
+    let (_, other) = run_on(&mut exec, &options(1.0), &Output::Memory).unwrap();
+    assert_same_bits(&other_file, &other.unwrap(), "c1 = 2.5");
+    // run_on resets an execution that ran, and the reset restores the system's parameters
+    let (_, again) = run_on(&mut exec, &options(1.0), &Output::Memory).unwrap();
     assert_same_bits(&fresh, &first.unwrap(), "first in-memory run");
     assert_same_bits(&fresh, &again.unwrap(), "after a reset");
-    // a run that fails leaves no instances behind (the next one starts afresh) and names
-    // the parameter
-    flexarm_cosim::simulate::apply_set(&mut system, "plant.EI=-1").unwrap();
-    let e = run_to(&system, &options(1.0), &Output::Memory, &mut pool).unwrap_err();
+    // a run that fails names the parameter; the execution then starts afresh on new
+    // instances and runs like a new one
+    exec.reset().unwrap();
+    exec.set_parameter_text("plant.EI=-1", "--set").unwrap();
+    let e = run_on(&mut exec, &options(1.0), &Output::Memory).unwrap_err();
     assert!(format!("{e:#}").contains("EI"), "{e:#}");
-    assert!(pool.is_empty());
+    let e = exec.step().unwrap_err();
+    assert!(
+        matches!(e, cosim_engine::Error::State(_)),
+        "a failed execution does not step: {e}"
+    );
+    let (_, after) = run_on(&mut exec, &options(1.0), &Output::Memory).unwrap();
+    assert_same_bits(&fresh, &after.unwrap(), "after a failure");
     let _ = std::fs::remove_dir_all(&d);
 }
 

@@ -11,14 +11,15 @@
 //!   are the doubles themselves (no text), which is what makes recording every output cheap.
 //! - memory (the sweep's cases): every column as f64, bounded by `MAX_MEMORY_VALUES`.
 //!
-//! Whatever the sink, `finish` writes what was recorded, also after a failed step (the master
-//! calls it before it reports the failure).
+//! The recorder is an observer: it records a row at every communication point; whatever the
+//! sink, it writes what was recorded when the run ends, also after a failed step.
 
-use crate::master::{Sample, read};
-use crate::model_info::VarType;
+use crate::description::VarType;
+use crate::instances::Instances;
+use crate::observer::{Observer, ObserverResult, Point, RunStart};
 use crate::system::System;
 use anyhow::{Context, Result, anyhow, bail};
-use fmi::fmi2::instance::{Common, InstanceCS};
+use parquet::file::metadata::KeyValue;
 use parquet::basic::{Compression, Repetition, Type as PhysicalType};
 use parquet::data_type::{BoolType, DoubleType, Int32Type};
 use parquet::file::properties::WriterProperties;
@@ -47,7 +48,7 @@ impl Output {
     /// The file a run's FMU messages go to (`<out>.log`), if any.
     pub fn log_path(&self) -> Option<PathBuf> {
         match self {
-            Output::File(p) => Some(crate::fmu_log::log_path(p)),
+            Output::File(p) => Some(crate::messages::log_path(p)),
             Output::Memory => None,
         }
     }
@@ -63,7 +64,9 @@ pub fn is_parquet(path: &Path) -> bool {
 /// An in-memory recording: the header (`time` first) and one column per name.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Table {
+    /// `time`, then `component.variable` per column.
     pub header: Vec<String>,
+    /// One column per header name, one value per row.
     pub columns: Vec<Vec<f64>>,
 }
 
@@ -93,7 +96,7 @@ impl Columns {
         match chosen {
             None => {
                 for (ci, c) in system.components.iter().enumerate() {
-                    for v in c.fmu.info.outputs().filter(|v| v.ty != VarType::String) {
+                    for v in c.fmu.description.outputs().filter(|v| v.ty != VarType::String) {
                         header.push(format!("{}.{}", c.name, v.name));
                         columns.push((ci, v.vr, v.ty));
                     }
@@ -101,24 +104,18 @@ impl Columns {
             }
             Some(names) => {
                 for n in names {
-                    let (comp, var) = n
-                        .split_once('.')
-                        .with_context(|| format!("variable {n:?}: write component.variable"))?;
-                    let ci = system
-                        .components
-                        .iter()
-                        .position(|c| c.name == comp)
-                        .with_context(|| format!("variable {n}: no component {comp}"))?;
-                    let v = system.components[ci]
-                        .fmu
-                        .info
-                        .variable(var)
-                        .with_context(|| format!("variable {n}: {comp} has no variable {var}"))?;
+                    let (ci, v) = system.variable(n)?;
                     if v.ty == VarType::String {
-                        bail!("variable {n}: String variables are not recorded");
+                        return Err(crate::Error::Variable(format!(
+                            "variable {n}: String variables are not recorded"
+                        ))
+                        .into());
                     }
                     if header.contains(n) {
-                        bail!("variable {n}: recorded twice");
+                        return Err(crate::Error::Variable(format!(
+                            "variable {n}: recorded twice"
+                        ))
+                        .into());
                     }
                     header.push(n.clone());
                     columns.push((ci, v.vr, v.ty));
@@ -314,10 +311,21 @@ enum Sink {
     Csv(BufWriter<File>),
     Parquet(Box<ParquetSink>),
     Memory(Vec<Vec<f64>>),
+    /// A file sink written out.
+    Done,
+}
+
+/// A sample read for one column.
+#[derive(Clone, Copy, Debug)]
+enum Sample {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
 }
 
 /// Records rows of a run into its `Output`.
 pub struct Recorder {
+    path: Option<PathBuf>,
     cols: Columns,
     sink: Sink,
     rows: usize,
@@ -329,7 +337,17 @@ impl Recorder {
     /// The recorder for `system`'s chosen variables (None: every output), creating the
     /// output file (and its folder) now, so that a path that cannot be written fails before
     /// the run.
-    pub fn new(system: &System, out: &Output, chosen: Option<&[String]>) -> Result<Self> {
+    pub fn new(system: &System, out: &Output, chosen: Option<&[String]>) -> crate::Result<Self> {
+        Self::create(system, out, chosen).map_err(|e| {
+            let kind = match e.root_cause().downcast_ref::<crate::Error>() {
+                Some(crate::Error::Variable(_)) => crate::Error::Variable,
+                _ => crate::Error::Observer,
+            };
+            crate::Error::from_chain(kind, e)
+        })
+    }
+
+    fn create(system: &System, out: &Output, chosen: Option<&[String]>) -> Result<Self> {
         let cols = Columns::resolve(system, chosen)?;
         let sink = match out {
             Output::Memory => Sink::Memory(vec![Vec::new(); cols.header.len()]),
@@ -355,6 +373,10 @@ impl Recorder {
             }
         };
         Ok(Recorder {
+            path: match out {
+                Output::File(p) => Some(p.clone()),
+                Output::Memory => None,
+            },
             values: Vec::with_capacity(cols.columns.len()),
             cols,
             sink,
@@ -370,22 +392,30 @@ impl Recorder {
 
     /// One row at time `t`: the Real columns with one fmi2GetReal per run of consecutive
     /// columns of a component, the others one by one.
-    pub fn record(&mut self, t: f64, instances: &mut [InstanceCS]) -> Result<()> {
+    fn record(&mut self, t: f64, fmus: &mut Instances<'_>) -> Result<()> {
         self.values.clear();
         self.values
             .resize(self.cols.columns.len(), Sample::Real(0.0));
         for (ci, first, vrs) in &self.cols.real_runs {
             self.buffer.resize(vrs.len(), 0.0);
-            instances[*ci]
-                .get_real(vrs, &mut self.buffer)
-                .map_err(|e| anyhow!("fmi2GetReal: {e}"))?;
+            fmus.get_real(*ci, vrs, &mut self.buffer)?;
             for (k, x) in self.buffer.iter().enumerate() {
                 self.values[first + k] = Sample::Real(*x);
             }
         }
         for (k, &(ci, vr, ty)) in self.cols.columns.iter().enumerate() {
-            if ty != VarType::Real {
-                self.values[k] = read(&mut instances[ci], ty, vr)?;
+            let mut x = [0];
+            match ty {
+                VarType::Real => {}
+                VarType::Integer => {
+                    fmus.get_integer(ci, &[vr], &mut x)?;
+                    self.values[k] = Sample::Integer(x[0]);
+                }
+                VarType::Boolean => {
+                    fmus.get_boolean(ci, &[vr], &mut x)?;
+                    self.values[k] = Sample::Boolean(x[0] != 0);
+                }
+                VarType::String => bail!("String variables are not recorded"),
             }
         }
         match &mut self.sink {
@@ -411,6 +441,7 @@ impl Recorder {
                 w.write_all(b"\n")?;
             }
             Sink::Parquet(p) => p.push(t, &self.values)?,
+            Sink::Done => bail!("the recording was already written out"),
             Sink::Memory(cols) => {
                 room_for_a_row(self.rows, cols.len())?;
                 cols[0].push(t);
@@ -427,23 +458,51 @@ impl Recorder {
         Ok(())
     }
 
-    /// Writes out what was recorded (flush, or the last row group and the footer); the
-    /// in-memory table for `Output::Memory`.
-    pub fn finish(self) -> Result<Option<Table>> {
-        match self.sink {
+    /// Writes out what was recorded (flush, or the last row group and the footer); nothing
+    /// for memory. Called when the run ends; a second call does nothing.
+    fn write_out(&mut self) -> Result<()> {
+        match std::mem::replace(&mut self.sink, Sink::Done) {
             Sink::Csv(mut w) => {
-                w.flush().context("writing the results")?;
-                Ok(None)
+                let shown = self.path.as_deref().unwrap_or(Path::new("?")).display();
+                w.flush()
+                    .with_context(|| format!("writing the results to {shown}"))?;
             }
-            Sink::Parquet(p) => {
-                p.finish()?;
-                Ok(None)
-            }
-            Sink::Memory(columns) => Ok(Some(Table {
+            Sink::Parquet(p) => p.finish()?,
+            memory @ Sink::Memory(_) => self.sink = memory,
+            Sink::Done => {}
+        }
+        Ok(())
+    }
+
+    /// The in-memory table (`Output::Memory`; None for a file).
+    pub fn into_table(self) -> Option<Table> {
+        match self.sink {
+            Sink::Memory(columns) => Some(Table {
                 header: self.cols.header,
                 columns,
-            })),
+            }),
+            _ => None,
         }
+    }
+}
+
+impl Observer for Recorder {
+    fn started(&mut self, run: &RunStart<'_>) -> ObserverResult {
+        if let Sink::Parquet(p) = &mut self.sink {
+            p.writer.append_key_value_metadata(KeyValue::new(
+                "cosim.algorithm".to_string(),
+                run.algorithm.to_string(),
+            ));
+        }
+        Ok(())
+    }
+
+    fn observe(&mut self, point: &mut Point<'_, '_>) -> ObserverResult {
+        Ok(self.record(point.time, point.fmus)?)
+    }
+
+    fn finished(&mut self) -> ObserverResult {
+        Ok(self.write_out()?)
     }
 }
 

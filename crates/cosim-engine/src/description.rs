@@ -1,4 +1,4 @@
-//! What the master needs from an FMU's modelDescription.xml: identity, kind, variables with
+//! What the engine needs from an FMU's modelDescription.xml: identity, kind, variables with
 //! their types and units, and the output dependencies of ModelStructure (the feedthrough graph).
 //! Read with roxmltree: the fmi crate's schema types do not carry units.
 
@@ -8,28 +8,44 @@ use std::collections::HashMap;
 /// The FMI 2.0 variable types, shared with the FMUs' own layer.
 pub use fmi2_slave::description::VarType;
 
+/// One ScalarVariable.
 #[derive(Clone, Debug)]
-pub struct VarInfo {
+pub struct Variable {
+    /// Its name.
     pub name: String,
+    /// Its value reference.
     pub vr: u32,
+    /// Its type (Enumeration is read as Integer).
     pub ty: VarType,
+    /// Its causality as written (`local` when absent).
     pub causality: String,
+    /// The unit of its type element, if any.
     pub unit: Option<String>,
 }
 
+/// The parts of an FMI 2.0 Co-Simulation model description the engine uses.
 #[derive(Clone, Debug)]
-pub struct ModelInfo {
+pub struct ModelDescription {
+    /// The guid the binary must accept.
     pub guid: String,
+    /// The Co-Simulation modelIdentifier (the binary's name).
     pub model_identifier: String,
-    pub variables: Vec<VarInfo>,
+    /// Every ScalarVariable, in the order of the file (index k is variable k + 1).
+    pub variables: Vec<Variable>,
     by_name: HashMap<String, usize>,
     /// Output name -> the inputs it depends on directly (None: on every input).
     pub output_dependencies: HashMap<String, Option<Vec<String>>>,
+    /// DefaultExperiment stepSize, if given.
     pub default_step: Option<f64>,
 }
 
-impl ModelInfo {
-    pub fn parse(xml: &str, origin: &str) -> Result<Self> {
+impl ModelDescription {
+    /// Reads `xml`; `origin` names it in errors (the .fmu's path).
+    pub fn parse(xml: &str, origin: &str) -> crate::Result<Self> {
+        Self::parse_chain(xml, origin).map_err(|e| crate::Error::from_chain(crate::Error::Load, e))
+    }
+
+    fn parse_chain(xml: &str, origin: &str) -> Result<Self> {
         let doc = roxmltree::Document::parse(xml)
             .with_context(|| format!("{origin}: modelDescription.xml is not well-formed XML"))?;
         let root = doc.root_element();
@@ -39,7 +55,7 @@ impl ModelInfo {
         let version = root.attribute("fmiVersion").unwrap_or("?");
         if version != "2.0" {
             bail!(
-                "{origin}: an FMU of the wrong kind: fmiVersion {version}, the master runs FMI 2.0 Co-Simulation FMUs"
+                "{origin}: an FMU of the wrong kind: fmiVersion {version}, the engine runs FMI 2.0 Co-Simulation FMUs"
             );
         }
         let Some(cs) = root.children().find(|n| n.has_tag_name("CoSimulation")) else {
@@ -79,7 +95,7 @@ impl ModelInfo {
                 "String" => VarType::String,
                 other => bail!("{origin}: variable {name} has unknown type {other}"),
             };
-            variables.push(VarInfo {
+            variables.push(Variable {
                 name,
                 vr,
                 ty,
@@ -124,7 +140,7 @@ impl ModelInfo {
             .find(|n| n.has_tag_name("DefaultExperiment"))
             .and_then(|d| d.attribute("stepSize"))
             .and_then(|s| s.parse().ok());
-        Ok(ModelInfo {
+        Ok(ModelDescription {
             guid,
             model_identifier,
             variables,
@@ -134,11 +150,13 @@ impl ModelInfo {
         })
     }
 
-    pub fn variable(&self, name: &str) -> Option<&VarInfo> {
+    /// The variable named `name`.
+    pub fn variable(&self, name: &str) -> Option<&Variable> {
         self.by_name.get(name).map(|&i| &self.variables[i])
     }
 
-    pub fn outputs(&self) -> impl Iterator<Item = &VarInfo> {
+    /// The variables of causality output, in file order.
+    pub fn outputs(&self) -> impl Iterator<Item = &Variable> {
         self.variables.iter().filter(|v| v.causality == "output")
     }
 

@@ -2,32 +2,57 @@
 //! loaded, every connector, connection and parameter checked) and the propagation order of the
 //! feedthrough graph.
 
-use crate::fmu_loader::LoadedFmu;
-use crate::model_info::{VarInfo, VarType};
+use crate::description::{VarType, Variable};
+use crate::fmu::Fmu;
 use crate::ssp::{ConnectorKind, SystemSpec, Value, read_ssv};
-use anyhow::{Result, bail};
+use anyhow::{Context, Result, bail};
 use std::collections::HashMap;
+use std::path::Path;
 
+/// A value set on a variable before initialisation.
+#[derive(Clone, Debug)]
+pub struct Parameter {
+    /// The variable (a parameter or an input).
+    pub variable: Variable,
+    /// The value, of the variable's type.
+    pub value: Value,
+    /// Where it comes from: `file:line` of an .ssv, or what the caller named.
+    pub origin: String,
+}
+
+/// One FMU of a system.
+#[derive(Debug)]
 pub struct Component {
+    /// The component's name in the SSD (also the FMU instance's name).
     pub name: String,
-    pub fmu: LoadedFmu,
-    /// Parameter values to set before initialisation: (variable, value, "file:line").
-    pub parameters: Vec<(VarInfo, Value, String)>,
+    /// The loaded FMU.
+    pub fmu: Fmu,
+    /// Values to set before initialisation, in order (later ones win).
+    pub parameters: Vec<Parameter>,
 }
 
 /// One connection: a source output feeding a target input.
 #[derive(Clone, Debug)]
 pub struct Link {
+    /// The source: (component index, output value reference).
     pub from: (usize, u32),
+    /// The target: (component index, input value reference).
     pub to: (usize, u32),
+    /// The type both ends share.
     pub ty: VarType,
+    /// `a.x -> b.y`, for errors.
     pub label: String,
 }
 
+/// A system ready to run.
+#[derive(Debug)]
 pub struct System {
+    /// The system description as read.
     pub spec: SystemSpec,
+    /// Its components, in the SSD's order.
     pub components: Vec<Component>,
-    /// Links in the order that respects direct feedthrough (Gauss-Seidel propagation).
+    /// Links in the order that respects direct feedthrough: every input is set only after
+    /// every input its source output depends on.
     pub links: Vec<Link>,
 }
 
@@ -53,11 +78,133 @@ fn kind_matches(kind: ConnectorKind, causality: &str) -> bool {
     )
 }
 
+/// `component.variable=value` read against `system`: the component's index and the parameter.
+pub(crate) fn parse_setting(
+    system: &System,
+    item: &str,
+    origin: &str,
+) -> crate::Result<(usize, Parameter)> {
+    let bad = |m: String| crate::Error::Variable(format!("{origin} {item}: {m}"));
+    let (lhs, value) = item
+        .split_once('=')
+        .ok_or_else(|| bad("expected component.variable=value".into()))?;
+    let (comp, var) = lhs
+        .split_once('.')
+        .ok_or_else(|| bad("expected component.variable=value".into()))?;
+    let ci = system
+        .component(comp)
+        .ok_or_else(|| bad(format!("no component {comp}")))?;
+    let v = system.components[ci]
+        .fmu
+        .description
+        .variable(var)
+        .ok_or_else(|| bad(format!("{comp} has no variable {var}")))?
+        .clone();
+    if v.causality != "parameter" {
+        return Err(bad(format!(
+            "{comp}.{var} is a {}, not a parameter",
+            v.causality
+        )));
+    }
+    let value = Value::parse(v.ty, value)
+        .ok_or_else(|| bad(format!("{value:?} is not a {:?} value", v.ty)))?;
+    Ok((
+        ci,
+        Parameter {
+            variable: v,
+            value,
+            origin: origin.to_string(),
+        },
+    ))
+}
+
 /// Most threads that load a system's FMUs at once.
 pub const LOAD_THREADS: usize = 8;
 
 impl System {
-    pub fn resolve(spec: SystemSpec) -> Result<Self> {
+    /// Opens and resolves the system at `path` (an .ssp, an .ssd or a folder holding
+    /// SystemStructure.ssd); components and parameter files must lie inside it.
+    pub fn open(path: &Path) -> crate::Result<Self> {
+        System::resolve(crate::ssp::open(path)?)
+    }
+
+    /// Loads every component of `spec` and checks its connectors, connections and parameter
+    /// files against the FMUs; orders the links along the feedthrough graph.
+    pub fn resolve(spec: SystemSpec) -> crate::Result<Self> {
+        Self::resolve_chain(spec).map_err(|e| {
+            // an FMU that cannot be loaded keeps its kind, with the component named in front
+            let kind = match e.root_cause().downcast_ref::<crate::Error>() {
+                Some(crate::Error::Load(_)) => crate::Error::Load,
+                _ => crate::Error::System,
+            };
+            crate::Error::from_chain(kind, e)
+        })
+    }
+
+    /// A system of one FMU and nothing else: the component `name` from the .fmu at `path`,
+    /// no connections, no parameter files, starting at 0.
+    pub fn from_fmu(path: &Path, name: &str) -> crate::Result<Self> {
+        let root = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+        let source = path
+            .file_name()
+            .map(|f| f.to_string_lossy().into_owned())
+            .ok_or_else(|| crate::Error::Load(format!("{}: not a file name", path.display())))?;
+        let spec = SystemSpec {
+            name: name.to_string(),
+            ssd_path: path.to_path_buf(),
+            root,
+            components: vec![crate::ssp::ComponentSpec {
+                name: name.to_string(),
+                source,
+                connectors: Vec::new(),
+                parameter_sources: Vec::new(),
+                line: 0,
+            }],
+            connections: Vec::new(),
+            system_parameter_sources: Vec::new(),
+            start_time: 0.0,
+            stop_time: None,
+            step_size: None,
+            algorithm: None,
+            _unpacked: None,
+        };
+        System::resolve(spec)
+    }
+
+    /// The component named `name`: its index.
+    pub fn component(&self, name: &str) -> Option<usize> {
+        self.components.iter().position(|c| c.name == name)
+    }
+
+    /// `component.variable`: the component's index and the variable.
+    pub fn variable(&self, name: &str) -> crate::Result<(usize, &Variable)> {
+        let (comp, var) = name.split_once('.').ok_or_else(|| {
+            crate::Error::Variable(format!("variable {name:?}: write component.variable"))
+        })?;
+        let ci = self.component(comp).ok_or_else(|| {
+            crate::Error::Variable(format!("variable {name}: no component {comp}"))
+        })?;
+        let v = self.components[ci]
+            .fmu
+            .description
+            .variable(var)
+            .ok_or_else(|| {
+                crate::Error::Variable(format!("variable {name}: {comp} has no variable {var}"))
+            })?;
+        Ok((ci, v))
+    }
+
+    /// Sets a parameter from text, after the system's parameter files:
+    /// `component.variable=value`. The variable must be a parameter and the value must parse
+    /// as its type (Real, Integer, Boolean as true/false/1/0, String as is). `origin` names
+    /// the setting in later errors (e.g. `--set`).
+    pub fn set_parameter_text(&mut self, item: &str, origin: &str) -> crate::Result<()> {
+        let (ci, p) = parse_setting(self, item, origin)?;
+        self.components[ci].parameters.push(p);
+        Ok(())
+    }
+
+    fn resolve_chain(spec: SystemSpec) -> Result<Self> {
         let f = spec.ssd_path.display().to_string();
         let mut paths = Vec::with_capacity(spec.components.len());
         for c in &spec.components {
@@ -78,13 +225,12 @@ impl System {
         // component per core at a time; the first error in component order is reported.
         let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
         let loaded =
-            crate::parallel::par_map(&paths, cores.min(LOAD_THREADS), |p| LoadedFmu::load(p));
+            crate::parallel::par_map(&paths, cores.min(LOAD_THREADS), |p| Fmu::load(p));
         let mut components = Vec::new();
         for (c, fmu) in spec.components.iter().zip(loaded) {
-            let fmu =
-                fmu.map_err(|e| e.context(format!("{f}:{}: component {}", c.line, c.name)))?;
+            let fmu = fmu.with_context(|| format!("{f}:{}: component {}", c.line, c.name))?;
             for k in &c.connectors {
-                let Some(v) = fmu.info.variable(&k.name) else {
+                let Some(v) = fmu.description.variable(&k.name) else {
                     bail!(
                         "{f}: component {}: connector {} is not a variable of {}",
                         c.name,
@@ -139,7 +285,7 @@ impl System {
         let mut fed: HashMap<(usize, String), u32> = HashMap::new();
         for conn in &spec.connections {
             let at = format!("{f}:{}", conn.line);
-            let end = |element: &str, connector: &str, role: &str| -> Result<(usize, VarInfo)> {
+            let end = |element: &str, connector: &str, role: &str| -> Result<(usize, Variable)> {
                 let Some(&ci) = index.get(element) else {
                     bail!(
                         "{at}: connection {role} {element}.{connector}: unknown component {element}"
@@ -151,7 +297,7 @@ impl System {
                         "{at}: connection {role}: unknown connector {element}.{connector} (not among the component's Connectors)"
                     );
                 }
-                let Some(v) = components[ci].fmu.info.variable(connector) else {
+                let Some(v) = components[ci].fmu.description.variable(connector) else {
                     bail!(
                         "{at}: connection {role}: unknown connector {element}.{connector} (no such variable in the FMU)"
                     );
@@ -225,7 +371,7 @@ impl System {
                     .entry((src.clone(), p.name.clone()))
                     .or_insert((false, Vec::new()));
                 entry.1.push(components[*ci].name.clone());
-                let Some(v) = components[*ci].fmu.info.variable(&p.name) else {
+                let Some(v) = components[*ci].fmu.description.variable(&p.name) else {
                     continue;
                 };
                 let at = format!("{}:{}", p.file, p.line);
@@ -266,7 +412,11 @@ impl System {
                 }
                 entry.0 = true;
                 let var = v.clone();
-                components[*ci].parameters.push((var, p.value.clone(), at));
+                components[*ci].parameters.push(Parameter {
+                    variable: var,
+                    value: p.value.clone(),
+                    origin: at,
+                });
             }
         }
         let mut unused: Vec<String> = used
@@ -303,7 +453,7 @@ fn feedthrough_order(components: &[Component], links: Vec<Link>) -> Result<Vec<L
     let name_of = |c: usize, vr: u32, want: &str| {
         components[c]
             .fmu
-            .info
+            .description
             .variables
             .iter()
             .find(|v| v.vr == vr && v.causality == want)
@@ -317,7 +467,7 @@ fn feedthrough_order(components: &[Component], links: Vec<Link>) -> Result<Vec<L
         for (i, li) in links.iter().enumerate() {
             if li.to.0 == c {
                 let input = name_of(c, li.to.1, "input");
-                if components[c].fmu.info.depends_on(&out, &input) {
+                if components[c].fmu.description.depends_on(&out, &input) {
                     after[j].push(i);
                 }
             }

@@ -7,88 +7,152 @@
 //! Boolean; parameter bindings on the system or on a component, each naming an .ssv file whose
 //! parameters are matched by variable name (a binding on the system applies to every
 //! component; a parameter no bound component has is an error). The communication step and the
-//! ordering come from the annotation `org.flexarm.stepping` of DefaultExperiment
-//! (`<flexarm:Stepping stepSize="0.002" ordering="gauss-seidel"/>`), the command line, or the
-//! FMUs' DefaultExperiment stepSize, in that order of precedence (command line first).
+//! algorithm come from the annotation `org.flexarm.stepping` of DefaultExperiment
+//! (`<flexarm:Stepping stepSize="0.002" algorithm="propagating"/>`), the command line, or the
+//! FMUs' DefaultExperiment stepSize, in that order of precedence (command line first). The
+//! annotation's older attribute `ordering` is still read with its old meaning:
+//! `gauss-seidel` was the propagating fixed step, `jacobi` the Jacobi one (algorithm.rs).
 
 use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
 
+/// The annotation type of DefaultExperiment that carries the communication step and the
+/// algorithm.
 pub const STEPPING_ANNOTATION: &str = "org.flexarm.stepping";
 
+/// A connector's kind (SSP 1.0 section 5.3.5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ConnectorKind {
+    /// `input`
     Input,
+    /// `output`
     Output,
+    /// `parameter`
     Parameter,
+    /// `calculatedParameter`
     CalculatedParameter,
+    /// any other kind (matched against any causality)
     Other,
 }
 
+/// A component's Connector.
 #[derive(Clone, Debug)]
 pub struct ConnectorSpec {
+    /// The FMU variable it names.
     pub name: String,
+    /// Its kind.
     pub kind: ConnectorKind,
     /// "Real", "Integer", "Boolean", "String" or "Enumeration" when the SSD declares it.
     pub ty: Option<String>,
+    /// The unit, when declared.
     pub unit: Option<String>,
 }
 
+/// A Component element.
 #[derive(Clone, Debug)]
 pub struct ComponentSpec {
+    /// Its name.
     pub name: String,
+    /// Its source (the .fmu), relative to the system's root.
     pub source: String,
+    /// Its connectors (may be empty: every variable is then a connector).
     pub connectors: Vec<ConnectorSpec>,
+    /// The .ssv files bound to it.
     pub parameter_sources: Vec<String>,
+    /// Its line in the SSD.
     pub line: u32,
 }
 
+/// A Connection element.
 #[derive(Clone, Debug)]
 pub struct ConnectionSpec {
+    /// startElement
     pub start_element: String,
+    /// startConnector
     pub start_connector: String,
+    /// endElement
     pub end_element: String,
+    /// endConnector
     pub end_connector: String,
+    /// Its line in the SSD.
     pub line: u32,
 }
 
+/// One Parameter of an .ssv file.
 #[derive(Clone, Debug)]
 pub struct ParameterValue {
+    /// The variable it sets.
     pub name: String,
+    /// Its value.
     pub value: Value,
+    /// Its unit, if given.
     pub unit: Option<String>,
+    /// The file, as the SSD names it.
     pub file: String,
+    /// Its line there.
     pub line: u32,
 }
 
+/// A value of one of the FMI 2.0 types.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Value {
+    /// fmi2Real
     Real(f64),
+    /// fmi2Integer (and Enumeration)
     Integer(i32),
+    /// fmi2Boolean
     Boolean(bool),
+    /// fmi2String
     String(String),
 }
 
+impl Value {
+    /// `text` read as a value of `ty` (Boolean: true, false, 1 or 0), or None.
+    pub fn parse(ty: crate::VarType, text: &str) -> Option<Value> {
+        use crate::VarType;
+        Some(match ty {
+            VarType::Real => Value::Real(text.trim().parse().ok()?),
+            VarType::Integer => Value::Integer(text.trim().parse().ok()?),
+            VarType::Boolean => Value::Boolean(match text.trim() {
+                "true" | "1" => true,
+                "false" | "0" => false,
+                _ => return None,
+            }),
+            VarType::String => Value::String(text.to_string()),
+        })
+    }
+}
+
+/// An SSD as read: the system before its FMUs are loaded.
 #[derive(Clone, Debug)]
 pub struct SystemSpec {
+    /// The system's name.
     pub name: String,
     /// Directory the relative sources resolve against (the unpacked .ssp).
     pub root: PathBuf,
+    /// The SSD's path (inside the archive for an .ssp).
     pub ssd_path: PathBuf,
+    /// Its components.
     pub components: Vec<ComponentSpec>,
+    /// Its connections.
     pub connections: Vec<ConnectionSpec>,
+    /// The .ssv files bound to the system (they apply to every component).
     pub system_parameter_sources: Vec<String>,
+    /// DefaultExperiment startTime (0 when absent).
     pub start_time: f64,
+    /// DefaultExperiment stopTime.
     pub stop_time: Option<f64>,
+    /// The stepping annotation's stepSize.
     pub step_size: Option<f64>,
-    pub ordering: Option<String>,
+    /// The stepping annotation's algorithm (or its older `ordering`, translated).
+    pub algorithm: Option<String>,
     /// Keeps an unpacked archive alive.
-    _unpacked: Option<std::sync::Arc<TempDir>>,
+    pub(crate) _unpacked: Option<std::sync::Arc<TempDir>>,
 }
 
 /// A temporary directory removed on drop.
 #[derive(Debug)]
-pub struct TempDir(PathBuf);
+pub(crate) struct TempDir(PathBuf);
 
 impl Drop for TempDir {
     fn drop(&mut self) {
@@ -99,10 +163,10 @@ impl Drop for TempDir {
 /// Line numbers of a text, found by binary search over the line starts computed once, so
 /// that naming the line of every element costs O(log n), not a scan from the start each time
 /// (which made a 40 000-connection SSD take 13 s).
-pub struct Lines(Vec<usize>);
+pub(crate) struct Lines(Vec<usize>);
 
 impl Lines {
-    pub fn new(text: &str) -> Self {
+    pub(crate) fn new(text: &str) -> Self {
         let starts = std::iter::once(0)
             .chain(text.match_indices('\n').map(|(i, _)| i + 1))
             .collect();
@@ -110,7 +174,7 @@ impl Lines {
     }
 
     /// The 1-based line of `node`'s start.
-    pub fn of(&self, node: roxmltree::Node) -> u32 {
+    pub(crate) fn of(&self, node: roxmltree::Node) -> u32 {
         let pos = node.range().start;
         self.0.partition_point(|&start| start <= pos) as u32
     }
@@ -118,7 +182,7 @@ impl Lines {
 
 /// Opens `path`: a directory containing SystemStructure.ssd, an .ssd file, or an .ssp archive.
 /// Components and parameter files must lie inside the system (see `open_with`).
-pub fn open(path: &Path) -> Result<SystemSpec> {
+pub fn open(path: &Path) -> crate::Result<SystemSpec> {
     open_with(path, false)
 }
 
@@ -127,7 +191,11 @@ pub fn open(path: &Path) -> Result<SystemSpec> {
 /// file cannot make the master load code the user did not hand it. An archive is never
 /// extracted whole: only the members the SSD references, each and all together within
 /// `limits::MAX_SSP_MEMBER_BYTES` and `MAX_SSP_TOTAL_BYTES`.
-pub fn open_with(path: &Path, allow_outside: bool) -> Result<SystemSpec> {
+pub fn open_with(path: &Path, allow_outside: bool) -> crate::Result<SystemSpec> {
+    open_chain(path, allow_outside).map_err(|e| crate::Error::from_chain(crate::Error::System, e))
+}
+
+fn open_chain(path: &Path, allow_outside: bool) -> Result<SystemSpec> {
     if !path.exists() {
         bail!("system not found: {}", path.display());
     }
@@ -322,7 +390,7 @@ fn read_ssd(
     }
     let system_parameter_sources =
         read_bindings(&lines, system, &f.to_string(), "the system", allow_outside)?;
-    let (mut start_time, mut stop_time, mut step_size, mut ordering) = (0.0, None, None, None);
+    let (mut start_time, mut stop_time, mut step_size, mut algorithm) = (0.0, None, None, None);
     if let Some(de) = top.children().find(|n| n.has_tag_name("DefaultExperiment")) {
         let line = lines.of(de);
         let num = |a: &str| -> Result<Option<f64>> {
@@ -346,7 +414,17 @@ fn read_ssd(
                     format!("{f}:{line}: Stepping stepSize=\"{v}\" is not a number")
                 })?);
             }
-            ordering = s.attribute("ordering").map(str::to_string);
+            // the older attribute, by its old meaning: "gauss-seidel" was the fixed step
+            // propagating along the feedthrough order
+            if let Some(o) = s.attribute("ordering") {
+                algorithm = Some(match o {
+                    "gauss-seidel" | "gs" => "propagating".to_string(),
+                    other => other.to_string(),
+                });
+            }
+            if let Some(a) = s.attribute("algorithm") {
+                algorithm = Some(a.to_string());
+            }
         }
     }
     Ok(SystemSpec {
@@ -359,7 +437,7 @@ fn read_ssd(
         start_time,
         stop_time,
         step_size,
-        ordering,
+        algorithm,
         _unpacked: unpacked,
     })
 }
@@ -432,8 +510,12 @@ fn read_bindings(
     Ok(out)
 }
 
-/// Reads an .ssv parameter set.
-pub fn read_ssv(path: &Path, shown_as: &str) -> Result<Vec<ParameterValue>> {
+/// Reads an .ssv parameter set; `shown_as` names it in errors.
+pub fn read_ssv(path: &Path, shown_as: &str) -> crate::Result<Vec<ParameterValue>> {
+    read_ssv_chain(path, shown_as).map_err(|e| crate::Error::from_chain(crate::Error::System, e))
+}
+
+fn read_ssv_chain(path: &Path, shown_as: &str) -> Result<Vec<ParameterValue>> {
     if !path.is_file() {
         bail!(
             "parameter file {shown_as} not found or unreadable ({})",

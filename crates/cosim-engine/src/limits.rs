@@ -5,7 +5,7 @@
 // `!(x <= bound)` on purpose throughout: a NaN must fail every check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use anyhow::{Context, Result, bail};
+use crate::{Error, Result};
 use std::io::Read;
 use std::path::{Component, Path};
 
@@ -28,7 +28,7 @@ pub const REALTIME_RANGE: (f64, f64) = (1e-6, 1e9);
 /// error naming it, not an exhausted memory.
 pub fn read_capped(path: &Path, cap: u64, what: &str) -> Result<String> {
     let file = std::fs::File::open(path)
-        .with_context(|| format!("cannot read {what} ({})", path.display()))?;
+        .map_err(|e| Error::System(format!("cannot read {what} ({}): {e}", path.display())))?;
     read_capped_from(file, cap, what)
 }
 
@@ -38,11 +38,13 @@ pub fn read_capped_from(reader: impl Read, cap: u64, what: &str) -> Result<Strin
     reader
         .take(cap + 1)
         .read_to_end(&mut bytes)
-        .with_context(|| format!("cannot read {what}"))?;
+        .map_err(|e| Error::System(format!("cannot read {what}: {e}")))?;
     if bytes.len() as u64 > cap {
-        bail!("{what} is larger than the limit of {cap} bytes");
+        return Err(Error::Limit(format!(
+            "{what} is larger than the limit of {cap} bytes"
+        )));
     }
-    String::from_utf8(bytes).with_context(|| format!("{what} is not UTF-8"))
+    String::from_utf8(bytes).map_err(|e| Error::System(format!("{what} is not UTF-8: {e}")))
 }
 
 /// Whether a reference from a system file stays inside the system's folder or archive: a
@@ -58,18 +60,25 @@ pub fn stays_inside(reference: &str) -> bool {
 /// The number of communication steps from `start` to `stop` at `step`, checked in f64 against
 /// `max_steps` before any integer conversion or allocation.
 pub fn step_count(start: f64, stop: f64, step: f64, max_steps: u64) -> Result<u64> {
+    let limit = |m: String| Err(Error::Limit(m));
     if !(step.is_finite() && step > 0.0) {
-        bail!("the communication step must be finite and > 0, got {step}");
+        return limit(format!(
+            "the communication step must be finite and > 0, got {step}"
+        ));
     }
     if !(start.is_finite() && stop.is_finite()) {
-        bail!("start time {start} and stop time {stop} must be finite");
+        return limit(format!(
+            "start time {start} and stop time {stop} must be finite"
+        ));
     }
     if stop <= start {
-        bail!("stop time {stop} must be after start time {start}");
+        return limit(format!("stop time {stop} must be after start time {start}"));
     }
     let n = ((stop - start) / step).round();
     if !(n <= max_steps as f64) {
-        bail!("{stop} s at a step of {step} s is {n:e} steps, more than --max-steps = {max_steps}");
+        return limit(format!(
+            "{stop} s at a step of {step} s is {n:e} steps, more than --max-steps = {max_steps}"
+        ));
     }
     Ok((n as u64).max(1))
 }
@@ -78,7 +87,9 @@ pub fn step_count(start: f64, stop: f64, step: f64, max_steps: u64) -> Result<u6
 pub fn check_realtime(f: f64) -> Result<f64> {
     let (lo, hi) = REALTIME_RANGE;
     if !(f >= lo && f <= hi) {
-        bail!("--realtime {f} is outside [{lo:e}, {hi:e}] simulated seconds per wall second");
+        return Err(Error::Limit(format!(
+            "--realtime {f} is outside [{lo:e}, {hi:e}] simulated seconds per wall second"
+        )));
     }
     Ok(f)
 }

@@ -3,21 +3,38 @@
 //! missing binary, missing entry point, guid rejected by the binary. Unzip, schema parse,
 //! dlopen and the calls go through the `fmi` crate.
 
-use crate::model_info::ModelInfo;
+use crate::description::ModelDescription;
 use anyhow::{Context, Result, anyhow, bail};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::InstanceCS;
 use fmi::traits::FmiImport;
 use std::path::{Path, PathBuf};
 
-pub struct LoadedFmu {
+/// An FMU unpacked, checked and ready to instantiate.
+pub struct Fmu {
+    /// The .fmu file it came from.
     pub path: PathBuf,
-    pub info: ModelInfo,
+    /// Its model description.
+    pub description: ModelDescription,
     import: Fmi2Import,
 }
 
-impl LoadedFmu {
-    pub fn load(path: &Path) -> Result<Self> {
+impl std::fmt::Debug for Fmu {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Fmu")
+            .field("path", &self.path)
+            .field("model_identifier", &self.description.model_identifier)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Fmu {
+    /// Loads the .fmu at `path`; an error names the file and what is wrong with it.
+    pub fn load(path: &Path) -> crate::Result<Self> {
+        Self::load_chain(path).map_err(|e| crate::Error::from_chain(crate::Error::Load, e))
+    }
+
+    fn load_chain(path: &Path) -> Result<Self> {
         let shown = path.display();
         if !path.is_file() {
             bail!("FMU file not found: {shown}");
@@ -44,7 +61,7 @@ impl LoadedFmu {
             crate::limits::MAX_MODEL_DESCRIPTION_BYTES,
             &format!("{shown}: modelDescription.xml"),
         )?;
-        let info = ModelInfo::parse(&xml, &shown.to_string())?;
+        let info = ModelDescription::parse(&xml, &shown.to_string())?;
         let binary = format!("binaries/linux64/{}.so", info.model_identifier);
         if zip.by_name(&binary).is_err() {
             bail!("{shown}: no binary {binary} for this platform");
@@ -67,21 +84,27 @@ impl LoadedFmu {
                 missing.join(", ")
             );
         }
-        Ok(LoadedFmu {
+        Ok(Fmu {
             path: path.to_path_buf(),
-            info,
+            description: info,
             import,
         })
     }
 
-    /// fmi2Instantiate (Co-Simulation). The FMU's log goes to the `log` facade (see main.rs).
-    pub fn instantiate(&self, name: &str) -> Result<InstanceCS> {
-        self.import.instantiate_cs(name, false, false).map_err(|e| {
-            anyhow!(
-                "{}: fmi2Instantiate of {name} failed ({e}); a guid the binary does not accept (modelDescription guid {}) is the usual cause, see the FMU's log above",
-                self.path.display(),
-                self.info.guid
-            )
-        })
+    /// fmi2Instantiate (Co-Simulation). The FMU's messages go to the `log` facade, and from
+    /// there to the execution whose scope is active on this thread (messages.rs).
+    pub(crate) fn instantiate(&self, name: &str) -> crate::Result<InstanceCS> {
+        self.import
+            .instantiate_cs(name, false, false)
+            .map_err(|e| crate::Error::Fmu {
+                component: name.to_string(),
+                function: "fmi2Instantiate",
+                at: String::new(),
+                message: format!(
+                    "{}: fmi2Instantiate of {name} failed ({e}); a guid the binary does not accept (modelDescription guid {}) is the usual cause, see the FMU's messages",
+                    self.path.display(),
+                    self.description.guid
+                ),
+            })
     }
 }

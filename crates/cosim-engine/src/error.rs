@@ -1,0 +1,104 @@
+//! The engine's errors, by kind: a caller matches on the kind and prints the message, which
+//! names the file, line, component, variable or function at fault.
+
+/// What went wrong, and where.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A system description (SSP archive, SystemStructure.ssd, an .ssv parameter file) or the
+    /// system it describes is refused: a missing file, a dangling reference, a connector or
+    /// connection that does not match the FMUs, an algebraic loop.
+    #[error("{0}")]
+    System(String),
+    /// An FMU cannot be loaded: missing file, broken archive, wrong kind, no binary for this
+    /// platform, a missing entry point, a model description the engine cannot read.
+    #[error("{0}")]
+    Load(String),
+    /// A variable named by a caller (`component.variable`) does not exist, has the wrong
+    /// type or causality, or a value does not parse as its type.
+    #[error("{0}")]
+    Variable(String),
+    /// An FMU function returned Error, Discard or Fatal (or instantiation failed). The FMU's
+    /// messages of the execution, if any, end the text.
+    #[error("{component}: {function}{at}: {message}")]
+    Fmu {
+        /// The component (FMU instance) whose call failed.
+        component: String,
+        /// The FMI function, e.g. `fmi2DoStep`.
+        function: &'static str,
+        /// ` at t = ...` when the call belongs to a communication point, else empty.
+        at: String,
+        /// What the FMU returned, and what the engine did about it.
+        message: String,
+    },
+    /// A bound the engine puts on its input was exceeded: file sizes, the number of steps,
+    /// the real-time factor, an in-memory recording's size (docs/limits.md).
+    #[error("{0}")]
+    Limit(String),
+    /// The execution was asked something its state does not allow (a parameter after
+    /// initialisation, a step after a failure or after terminate).
+    #[error("{0}")]
+    State(String),
+    /// An observer failed (a recorder that cannot write its file).
+    #[error("{0}")]
+    Observer(String),
+}
+
+/// The engine's result type.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+impl Error {
+    /// An error of kind `kind` from an `anyhow` chain, keeping every cause in the text.
+    pub(crate) fn from_chain(kind: fn(String) -> Error, e: anyhow::Error) -> Error {
+        kind(format!("{e:#}"))
+    }
+
+    /// This error with `context` in front of its text (the kind kept).
+    pub fn context(self, context: impl std::fmt::Display) -> Error {
+        match self {
+            Error::System(m) => Error::System(format!("{context}: {m}")),
+            Error::Load(m) => Error::Load(format!("{context}: {m}")),
+            Error::Variable(m) => Error::Variable(format!("{context}: {m}")),
+            Error::Limit(m) => Error::Limit(format!("{context}: {m}")),
+            Error::State(m) => Error::State(format!("{context}: {m}")),
+            Error::Observer(m) => Error::Observer(format!("{context}: {m}")),
+            Error::Fmu {
+                component,
+                function,
+                at,
+                message,
+            } => Error::Fmu {
+                component,
+                function,
+                at,
+                message: format!("{message} ({context})"),
+            },
+        }
+    }
+
+    /// The same error with `text` appended (the FMU messages of a failed execution).
+    pub(crate) fn with_appendix(self, text: &str) -> Error {
+        if text.is_empty() {
+            return self;
+        }
+        match self {
+            Error::Fmu {
+                component,
+                function,
+                at,
+                message,
+            } => Error::Fmu {
+                component,
+                function,
+                at,
+                message: format!("{message}\n{text}"),
+            },
+            Error::System(m) => Error::System(format!("{m}\n{text}")),
+            Error::Load(m) => Error::Load(format!("{m}\n{text}")),
+            Error::Variable(m) => Error::Variable(format!("{m}\n{text}")),
+            Error::Limit(m) => Error::Limit(format!("{m}\n{text}")),
+            Error::State(m) => Error::State(format!("{m}\n{text}")),
+            Error::Observer(m) => Error::Observer(format!("{m}\n{text}")),
+        }
+    }
+}

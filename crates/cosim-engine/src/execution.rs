@@ -1,0 +1,534 @@
+//! An execution: a system's FMUs instantiated, given their parameters, initialised in
+//! dependency order, then stepped by hand (`step`) or to a time (`simulate_until`) by an
+//! algorithm, watched by observers; terminated, or reset and run again on the same instances.
+
+use crate::algorithm::{Algorithm, AlgorithmKind};
+use crate::description::{VarType, Variable};
+use crate::instances::{Instances, calls, each};
+use crate::messages::{self, Capture, Messages};
+use crate::observer::{Observer, Point, StepDone};
+use crate::ssp::Value;
+use crate::system::{Parameter, System};
+use crate::{Error, Result};
+use fmi::fmi2::instance::InstanceCS;
+use std::sync::Arc;
+use std::time::Instant;
+
+/// Identifies an observer added to an execution.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct ObserverId(u64);
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum State {
+    /// Instantiated (or reset): parameters, start, step and algorithm may change.
+    Instantiated,
+    /// Initialised: stepping.
+    Running,
+    /// Terminated: only `reset` is left.
+    Terminated,
+    /// A call failed: the instances may be in the error state; only `reset` is left.
+    Failed,
+}
+
+/// A system being run.
+pub struct Execution<'s> {
+    system: &'s System,
+    instances: Vec<InstanceCS>,
+    parameters: Vec<Vec<Parameter>>,
+    algorithm: Box<dyn Algorithm>,
+    observers: Vec<(ObserverId, Box<dyn Observer>)>,
+    next_observer: u64,
+    capture: Arc<Capture>,
+    start: f64,
+    step_size: f64,
+    steps: u64,
+    state: State,
+}
+
+fn observer_error(e: Box<dyn std::error::Error + Send + Sync>) -> Error {
+    Error::Observer(e.to_string())
+}
+
+impl<'s> Execution<'s> {
+    /// Instantiates every component of `system`, with the system's parameters, its start
+    /// time, the communication step `step_size` and the default algorithm (propagating);
+    /// the FMUs' messages from now on are this execution's (`take_messages`).
+    pub fn new(system: &'s System, step_size: f64) -> Result<Self> {
+        check_step(step_size)?;
+        messages::install_quietly();
+        let mut e = Execution {
+            system,
+            instances: Vec::new(),
+            parameters: system.components.iter().map(|c| c.parameters.clone()).collect(),
+            algorithm: AlgorithmKind::default().build(),
+            observers: Vec::new(),
+            next_observer: 0,
+            capture: Arc::new(Capture::default()),
+            start: system.spec.start_time,
+            step_size,
+            steps: 0,
+            state: State::Instantiated,
+        };
+        e.instantiate()?;
+        Ok(e)
+    }
+
+    fn instantiate(&mut self) -> Result<()> {
+        let _scope = messages::scope(&self.capture);
+        self.instances.clear();
+        for c in &self.system.components {
+            match c.fmu.instantiate(&c.name) {
+                Ok(i) => self.instances.push(i),
+                Err(e) => {
+                    self.state = State::Failed;
+                    return Err(e);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn fmus(&mut self) -> Instances<'_> {
+        Instances {
+            inner: &mut self.instances,
+            components: &self.system.components,
+        }
+    }
+
+    fn before_initialisation(&self, what: &str) -> Result<()> {
+        if self.state != State::Instantiated {
+            return Err(Error::State(format!(
+                "{what}: only before initialisation (the execution is {:?}; reset it first)",
+                self.state
+            )));
+        }
+        Ok(())
+    }
+
+    /// The system.
+    pub fn system(&self) -> &'s System {
+        self.system
+    }
+
+    /// The current communication point: start + steps x step size.
+    pub fn time(&self) -> f64 {
+        self.start + self.steps as f64 * self.step_size
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// The communication step.
+    pub fn step_size(&self) -> f64 {
+        self.step_size
+    }
+
+    /// The algorithm's name.
+    pub fn algorithm(&self) -> &str {
+        self.algorithm.name()
+    }
+
+    /// Whether the execution is instantiated (or reset) and not yet initialised.
+    pub fn is_instantiated(&self) -> bool {
+        self.state == State::Instantiated
+    }
+
+    /// Whether the execution is initialised and may step.
+    pub fn is_running(&self) -> bool {
+        self.state == State::Running
+    }
+
+    /// Replaces the algorithm (before initialisation).
+    pub fn set_algorithm(&mut self, algorithm: Box<dyn Algorithm>) -> Result<()> {
+        self.before_initialisation("set_algorithm")?;
+        self.algorithm = algorithm;
+        Ok(())
+    }
+
+    /// The start time (before initialisation; default: the system's DefaultExperiment).
+    pub fn set_start(&mut self, t: f64) -> Result<()> {
+        self.before_initialisation("set_start")?;
+        if !t.is_finite() {
+            return Err(Error::Limit(format!("the start time must be finite, got {t}")));
+        }
+        self.start = t;
+        Ok(())
+    }
+
+    /// The communication step (before initialisation).
+    pub fn set_step_size(&mut self, h: f64) -> Result<()> {
+        self.before_initialisation("set_step_size")?;
+        check_step(h)?;
+        self.step_size = h;
+        Ok(())
+    }
+
+    /// Sets `component.variable` (a parameter or an input) to `value` at initialisation, after
+    /// the system's parameter files (before initialisation).
+    pub fn set_parameter(&mut self, name: &str, value: Value) -> Result<()> {
+        self.before_initialisation("set_parameter")?;
+        let (ci, v) = self.system.variable(name)?;
+        if !(v.causality == "parameter" || v.causality == "input") {
+            return Err(Error::Variable(format!(
+                "{name} is a {}, not a parameter or an input",
+                v.causality
+            )));
+        }
+        let fits = matches!(
+            (&value, v.ty),
+            (Value::Real(_), VarType::Real)
+                | (Value::Integer(_), VarType::Integer)
+                | (Value::Boolean(_), VarType::Boolean)
+                | (Value::String(_), VarType::String)
+        );
+        if !fits {
+            return Err(Error::Variable(format!(
+                "{name} is a {} variable, the value {value:?} is not",
+                v.ty.name()
+            )));
+        }
+        self.parameters[ci].push(Parameter {
+            variable: v.clone(),
+            value,
+            origin: "set_parameter".into(),
+        });
+        Ok(())
+    }
+
+    /// Sets a parameter from text, `component.variable=value` (`System::set_parameter_text`).
+    pub fn set_parameter_text(&mut self, item: &str, origin: &str) -> Result<()> {
+        self.before_initialisation("set_parameter_text")?;
+        let (ci, p) = crate::system::parse_setting(self.system, item, origin)?;
+        self.parameters[ci].push(p);
+        Ok(())
+    }
+
+    /// Adds an observer; it sees the run from its next stage on.
+    pub fn add_observer<O: Observer>(&mut self, observer: O) -> ObserverId {
+        let id = ObserverId(self.next_observer);
+        self.next_observer += 1;
+        self.observers.push((id, Box::new(observer)));
+        id
+    }
+
+    /// Removes the observer `id` and returns it, if it is one of type `O`.
+    pub fn remove_observer<O: Observer>(&mut self, id: ObserverId) -> Option<O> {
+        let k = self.observers.iter().position(|(i, _)| *i == id)?;
+        let any: &dyn std::any::Any = &*self.observers[k].1;
+        if !any.is::<O>() {
+            return None;
+        }
+        let (_, o) = self.observers.remove(k);
+        let any: Box<dyn std::any::Any> = o;
+        any.downcast::<O>().ok().map(|b| *b)
+    }
+
+    /// The observer `id`, if it is one of type `O`.
+    pub fn observer<O: Observer>(&self, id: ObserverId) -> Option<&O> {
+        let (_, o) = self.observers.iter().find(|(i, _)| *i == id)?;
+        let any: &dyn std::any::Any = &**o;
+        any.downcast_ref::<O>()
+    }
+
+    /// Marks the execution failed and lets every observer write out what it has: the error
+    /// returned is `e` (with a note if an observer could not finish).
+    fn fail(&mut self, e: Error) -> Error {
+        self.state = State::Failed;
+        match self.finish_observers() {
+            Ok(()) => e,
+            Err(f) => e.with_appendix(&format!("(and then: {f})")),
+        }
+    }
+
+    fn finish_observers(&mut self) -> Result<()> {
+        let mut first = None;
+        for (_, o) in &mut self.observers {
+            if let Err(e) = o.finished()
+                && first.is_none()
+            {
+                first = Some(observer_error(e));
+            }
+        }
+        first.map_or(Ok(()), Err)
+    }
+
+    /// fmi2SetupExperiment, the parameters, initialisation mode with the initial inputs set by
+    /// the algorithm in feedthrough order, then the first exchange at the start time, which
+    /// the observers see.
+    pub fn initialize(&mut self) -> Result<()> {
+        self.before_initialisation("initialize")?;
+        let result = self.initialize_inner();
+        result.map_err(|e| self.fail(e))
+    }
+
+    fn initialize_inner(&mut self) -> Result<()> {
+        let _scope = messages::scope(&self.capture);
+        self.algorithm.setup(self.system)?;
+        let start = self.start;
+        let parameters = std::mem::take(&mut self.parameters);
+        let set = (|| {
+            let mut fmus = self.fmus();
+            each(&mut fmus, "fmi2SetupExperiment", "", calls::setup_experiment(start))?;
+            for (ci, list) in parameters.iter().enumerate() {
+                for p in list {
+                    set_value(&mut fmus, ci, &p.variable, &p.value).map_err(|e| {
+                        e.context(format!(
+                            "{}: parameter {} from {}",
+                            fmus.name(ci),
+                            p.variable.name,
+                            p.origin
+                        ))
+                    })?;
+                }
+            }
+            Ok::<(), Error>(())
+        })();
+        self.parameters = parameters;
+        set?;
+        let hint = " (see the FMU's messages)";
+        let mut fmus = Instances {
+            inner: &mut self.instances,
+            components: &self.system.components,
+        };
+        each(
+            &mut fmus,
+            "fmi2EnterInitializationMode",
+            hint,
+            calls::enter_initialization_mode,
+        )?;
+        self.algorithm
+            .initialize(&mut fmus, start)
+            .map_err(|e| e.context("initialisation"))?;
+        each(
+            &mut fmus,
+            "fmi2ExitInitializationMode",
+            hint,
+            calls::exit_initialization_mode,
+        )?;
+        self.state = State::Running;
+        self.steps = 0;
+        self.algorithm
+            .exchange(&mut fmus, start)
+            .map_err(|e| e.context(format!("t = {start}")))?;
+        let run = crate::observer::RunStart {
+            time: start,
+            step_size: self.step_size,
+            algorithm: self.algorithm.name(),
+        };
+        for (_, o) in &mut self.observers {
+            o.started(&run).map_err(observer_error)?;
+        }
+        let mut point = Point {
+            time: start,
+            steps: 0,
+            fmus: &mut fmus,
+        };
+        for (_, o) in &mut self.observers {
+            o.observe(&mut point)
+                .map_err(|e| observer_error(e).context(format!("recording at t = {start}")))?;
+        }
+        Ok(())
+    }
+
+    /// One communication step: initialises first if that was not done; the algorithm steps
+    /// the FMUs and exchanges at the new point; the observers see it.
+    pub fn step(&mut self) -> Result<()> {
+        match self.state {
+            State::Instantiated => self.initialize()?,
+            State::Running => {}
+            s => {
+                return Err(Error::State(format!(
+                    "step: the execution is {s:?}; reset it to run again"
+                )));
+            }
+        }
+        let result = self.step_inner();
+        result.map_err(|e| self.fail(e))
+    }
+
+    fn step_inner(&mut self) -> Result<()> {
+        let _scope = messages::scope(&self.capture);
+        let t = self.time();
+        let h = self.step_size;
+        let started = Instant::now();
+        let mut fmus = Instances {
+            inner: &mut self.instances,
+            components: &self.system.components,
+        };
+        self.algorithm.do_step(&mut fmus, t, h)?;
+        self.steps += 1;
+        let now = self.start + self.steps as f64 * h;
+        self.algorithm
+            .exchange(&mut fmus, now)
+            .map_err(|e| e.context(format!("t = {now}")))?;
+        let done = StepDone {
+            steps: self.steps,
+            time: now,
+            step_size: h,
+            wall: started.elapsed(),
+        };
+        let mut point = Point {
+            time: now,
+            steps: self.steps,
+            fmus: &mut fmus,
+        };
+        for (_, o) in &mut self.observers {
+            o.observe(&mut point)
+                .map_err(|e| observer_error(e).context(format!("recording at t = {now}")))?;
+        }
+        for (_, o) in &mut self.observers {
+            o.step_complete(&done).map_err(observer_error)?;
+        }
+        Ok(())
+    }
+
+    /// Steps until the communication point nearest `t` from below or at it: the number of
+    /// steps from the start is `limits::step_count(start, t, h, max_steps)`, rounded as the
+    /// command line counts them. Initialises first if that was not done.
+    pub fn simulate_until(&mut self, t: f64, max_steps: u64) -> Result<()> {
+        let target = crate::limits::step_count(self.start, t, self.step_size, max_steps)?;
+        if self.state == State::Instantiated {
+            self.initialize()?;
+        }
+        while self.steps < target {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    /// Reads a Real, Integer (as f64) or Boolean (as 0 or 1) variable, `component.variable`.
+    pub fn value(&mut self, name: &str) -> Result<f64> {
+        let (ci, v) = self.system.variable(name)?;
+        let (vr, ty) = (v.vr, v.ty);
+        let _scope = messages::scope(&self.capture);
+        let mut fmus = self.fmus();
+        match ty {
+            VarType::Real => {
+                let mut x = [0.0];
+                fmus.get_real(ci, &[vr], &mut x)?;
+                Ok(x[0])
+            }
+            VarType::Integer => {
+                let mut x = [0];
+                fmus.get_integer(ci, &[vr], &mut x)?;
+                Ok(f64::from(x[0]))
+            }
+            VarType::Boolean => {
+                let mut x = [0];
+                fmus.get_boolean(ci, &[vr], &mut x)?;
+                Ok(f64::from(x[0]))
+            }
+            VarType::String => Err(Error::Variable(format!(
+                "{name} is a String; value reads numbers"
+            ))),
+        }
+    }
+
+    /// Sets an input (or a tunable parameter) between steps, `component.variable`. An input
+    /// that a connection feeds is overwritten at the next exchange.
+    pub fn set_value(&mut self, name: &str, value: Value) -> Result<()> {
+        if self.state != State::Running {
+            return Err(Error::State(format!(
+                "set_value {name}: only while running (use set_parameter before initialisation)"
+            )));
+        }
+        let (ci, v) = self.system.variable(name)?;
+        let v = v.clone();
+        let _scope = messages::scope(&self.capture);
+        let mut fmus = self.fmus();
+        set_value(&mut fmus, ci, &v, &value).map_err(|e| e.context(name))
+    }
+
+    /// Calls `f` with the FMUs, for what the other methods do not offer (reading many
+    /// variables at once, an FMU's own order of calls); their messages stay this execution's.
+    pub fn with_fmus<R>(&mut self, f: impl FnOnce(&mut Instances<'_>) -> R) -> R {
+        let _scope = messages::scope(&self.capture);
+        f(&mut self.fmus())
+    }
+
+    /// Lets the observers write out what they recorded, then fmi2Terminate on every FMU.
+    pub fn terminate(&mut self) -> Result<()> {
+        if self.state != State::Running {
+            return Err(Error::State(format!(
+                "terminate: the execution is {:?}",
+                self.state
+            )));
+        }
+        let finished = self.finish_observers();
+        let _scope = messages::scope(&self.capture);
+        let mut fmus = self.fmus();
+        let terminated = each(&mut fmus, "fmi2Terminate", "", calls::terminate);
+        self.state = if terminated.is_ok() {
+            State::Terminated
+        } else {
+            State::Failed
+        };
+        finished?;
+        terminated
+    }
+
+    /// Back to the instantiated state, for another run on the same instances: fmi2Reset on
+    /// every FMU (after a failure: fresh instances, since a failed instance may refuse it),
+    /// the parameters back to the system's, the observers removed (they belonged to the run).
+    pub fn reset(&mut self) -> Result<()> {
+        self.observers.clear();
+        self.parameters = self
+            .system
+            .components
+            .iter()
+            .map(|c| c.parameters.clone())
+            .collect();
+        self.steps = 0;
+        if self.state == State::Failed {
+            self.instantiate()?;
+            self.state = State::Instantiated;
+            return Ok(());
+        }
+        let _scope = messages::scope(&self.capture);
+        let mut fmus = self.fmus();
+        match each(&mut fmus, "fmi2Reset", "", calls::reset) {
+            Ok(()) => {
+                self.state = State::Instantiated;
+                Ok(())
+            }
+            Err(e) => {
+                self.state = State::Failed;
+                Err(e)
+            }
+        }
+    }
+
+    /// The FMUs' messages since the last call (instantiation included).
+    pub fn take_messages(&mut self) -> Messages {
+        self.capture.take()
+    }
+}
+
+impl Drop for Execution<'_> {
+    fn drop(&mut self) {
+        // fmi2FreeInstance may log: the messages are this execution's, not the next one's
+        let _scope = messages::scope(&self.capture);
+        self.instances.clear();
+    }
+}
+
+fn check_step(h: f64) -> Result<()> {
+    if !(h.is_finite() && h > 0.0) {
+        return Err(Error::Limit(format!(
+            "the communication step must be finite and > 0, got {h}"
+        )));
+    }
+    Ok(())
+}
+
+/// Sets one variable of component `ci` to `value` (of its type).
+fn set_value(fmus: &mut Instances<'_>, ci: usize, v: &Variable, value: &Value) -> Result<()> {
+    match value {
+        Value::Real(x) => fmus.set_real(ci, &[v.vr], &[*x]),
+        Value::Integer(x) => fmus.set_integer(ci, &[v.vr], &[*x]),
+        Value::Boolean(x) => fmus.set_boolean(ci, &[v.vr], &[i32::from(*x)]),
+        Value::String(text) => fmus.set_string(ci, v.vr, text),
+    }
+}

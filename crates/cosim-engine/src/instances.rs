@@ -1,0 +1,188 @@
+//! The FMU instances of an execution as algorithms and observers see them: get, set and step
+//! by component index, each failure an `Error::Fmu` naming the component and the function.
+
+use crate::system::Component;
+use crate::{Error, Result};
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+
+/// The instances of an execution's components, indexed as `System::components`.
+pub struct Instances<'a> {
+    pub(crate) inner: &'a mut [InstanceCS],
+    pub(crate) components: &'a [Component],
+}
+
+/// An FMI Boolean read as an int: fmi2True is 1 and fmi2False 0 (FMI 2.0.4 section 2.1.2);
+/// any other non-zero value an FMU returns is read as true, as C would. The one decoding of
+/// every Boolean the engine reads.
+pub(crate) fn fmi_true(x: i32) -> bool {
+    x != 0
+}
+
+impl Instances<'_> {
+    /// How many components.
+    pub fn len(&self) -> usize {
+        self.inner.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.inner.is_empty()
+    }
+
+    /// The name of component `c`.
+    pub fn name(&self, c: usize) -> &str {
+        &self.components[c].name
+    }
+
+    fn failed(&self, c: usize, function: &'static str, e: impl std::fmt::Display) -> Error {
+        Error::Fmu {
+            component: self.components[c].name.clone(),
+            function,
+            at: String::new(),
+            message: format!("returned {e}"),
+        }
+    }
+
+    /// fmi2GetReal of `vrs` into `out` (same length).
+    pub fn get_real(&mut self, c: usize, vrs: &[u32], out: &mut [f64]) -> Result<()> {
+        match self.inner[c].get_real(vrs, out) {
+            Ok(_) => Ok(()),
+            Err(e) => Err(self.failed(c, "fmi2GetReal", e)),
+        }
+    }
+
+    /// fmi2GetInteger of `vrs` into `out`.
+    pub fn get_integer(&mut self, c: usize, vrs: &[u32], out: &mut [i32]) -> Result<()> {
+        match self.inner[c].get_integer(vrs, out) {
+            Ok(_) => Ok(()),
+            Err(e) => Err(self.failed(c, "fmi2GetInteger", e)),
+        }
+    }
+
+    /// fmi2GetBoolean of `vrs` into `out`, each value 1 (true) or 0 (false) whatever non-zero
+    /// int the FMU used for true.
+    pub fn get_boolean(&mut self, c: usize, vrs: &[u32], out: &mut [i32]) -> Result<()> {
+        match self.inner[c].get_boolean(vrs, out) {
+            Ok(_) => {
+                out.iter_mut().for_each(|x| *x = i32::from(fmi_true(*x)));
+                Ok(())
+            }
+            Err(e) => Err(self.failed(c, "fmi2GetBoolean", e)),
+        }
+    }
+
+    /// fmi2SetReal.
+    pub fn set_real(&mut self, c: usize, vrs: &[u32], values: &[f64]) -> Result<()> {
+        match self.inner[c].set_real(vrs, values) {
+            Ok(_) => Ok(()),
+            Err(e) => Err(self.failed(c, "fmi2SetReal", e)),
+        }
+    }
+
+    /// fmi2SetInteger.
+    pub fn set_integer(&mut self, c: usize, vrs: &[u32], values: &[i32]) -> Result<()> {
+        match self.inner[c].set_integer(vrs, values) {
+            Ok(_) => Ok(()),
+            Err(e) => Err(self.failed(c, "fmi2SetInteger", e)),
+        }
+    }
+
+    /// fmi2SetBoolean (0 is false, anything else true).
+    pub fn set_boolean(&mut self, c: usize, vrs: &[u32], values: &[i32]) -> Result<()> {
+        match self.inner[c].set_boolean(vrs, values) {
+            Ok(_) => Ok(()),
+            Err(e) => Err(self.failed(c, "fmi2SetBoolean", e)),
+        }
+    }
+
+    /// fmi2SetString of one variable; a text holding a NUL byte is refused.
+    pub fn set_string(&mut self, c: usize, vr: u32, text: &str) -> Result<()> {
+        let c_text = std::ffi::CString::new(text).map_err(|_| Error::Variable(format!(
+            "{}: a String value for value reference {vr} holds a NUL byte",
+            self.components[c].name
+        )))?;
+        match self.inner[c].set_string(&[vr], &[c_text]) {
+            Ok(_) => Ok(()),
+            Err(e) => Err(self.failed(c, "fmi2SetString", e)),
+        }
+    }
+
+    /// fmi2DoStep of component `c` from `t` by `h` (noSetFMUStatePriorToCurrentPoint true).
+    /// An FMU that returns Error, Discard or Fatal stops the run.
+    pub fn do_step(&mut self, c: usize, t: f64, h: f64) -> Result<()> {
+        match self.inner[c].do_step(t, h, true) {
+            Ok(_) => Ok(()),
+            Err(e) => Err(Error::Fmu {
+                component: self.components[c].name.clone(),
+                function: "fmi2DoStep",
+                at: format!(" at t = {t}"),
+                message: format!(
+                    "returned {e}; the run stopped, the results up to t = {t} are written"
+                ),
+            }),
+        }
+    }
+
+    pub(crate) fn common(&mut self, c: usize) -> &mut InstanceCS {
+        &mut self.inner[c]
+    }
+}
+
+/// Calls one of the Common functions on every instance, naming the first that fails.
+pub(crate) fn each(
+    fmus: &mut Instances<'_>,
+    function: &'static str,
+    hint: &str,
+    mut call: impl FnMut(&mut InstanceCS) -> std::result::Result<(), String>,
+) -> Result<()> {
+    for c in 0..fmus.len() {
+        if let Err(e) = call(fmus.common(c)) {
+            return Err(Error::Fmu {
+                component: fmus.name(c).to_string(),
+                function,
+                at: String::new(),
+                message: format!("{e}{hint}"),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// `Common` calls as closures for `each` (the fmi crate's results mapped to text).
+pub(crate) mod calls {
+    use super::*;
+
+    pub(crate) fn setup_experiment(
+        start: f64,
+    ) -> impl FnMut(&mut InstanceCS) -> std::result::Result<(), String> {
+        move |i| {
+            Common::setup_experiment(i, None, start, None)
+                .map(|_| ())
+                .map_err(|e| e.to_string())
+        }
+    }
+
+    pub(crate) fn enter_initialization_mode(
+        i: &mut InstanceCS,
+    ) -> std::result::Result<(), String> {
+        Common::enter_initialization_mode(i)
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+    }
+
+    pub(crate) fn exit_initialization_mode(
+        i: &mut InstanceCS,
+    ) -> std::result::Result<(), String> {
+        Common::exit_initialization_mode(i)
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+    }
+
+    pub(crate) fn terminate(i: &mut InstanceCS) -> std::result::Result<(), String> {
+        Common::terminate(i).map(|_| ()).map_err(|e| e.to_string())
+    }
+
+    pub(crate) fn reset(i: &mut InstanceCS) -> std::result::Result<(), String> {
+        Common::reset(i).map(|_| ()).map_err(|e| e.to_string())
+    }
+}
