@@ -3,8 +3,8 @@
 //! and loading the .ssp alone; and the paper's 5 s case end to end from the .ssp archive to a
 //! CSV and to a Parquet file. Needs `cargo run --release -p fmu-pack` (scripts/bench.sh does it).
 
-use criterion::{Criterion, criterion_group, criterion_main};
 use cosim_engine::{RunOptions, System, run, ssp};
+use criterion::{Criterion, criterion_group, criterion_main};
 use std::path::PathBuf;
 
 fn system_path() -> PathBuf {

@@ -10,8 +10,8 @@
 
 use crate::metrics::{Figures, Series, figures};
 use crate::plots;
-use cosim_engine::{AlgorithmKind, RunOptions, System, run, ssp};
 use anyhow::{Context, Result, bail};
+use cosim_engine::{AlgorithmKind, RunOptions, System, run, ssp};
 use flexarm::arm::{ArmModel, ArmParams, ArmState};
 use flexarm::closed_loop::{LoopConfig, simulate, step_metrics};
 use flexarm::control::{Controller, ControllerParams, Method};

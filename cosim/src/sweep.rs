@@ -276,7 +276,10 @@ fn run_case(exec: &mut Execution<'_>, cx: &CaseContext<'_>, k: usize) -> String 
             exec.reset()?;
         }
         for (name, v) in spec.names().iter().zip(&values) {
-            exec.set_parameter_text(&format!("{name}={}", ryu::Buffer::new().format(*v)), "--set")?;
+            exec.set_parameter_text(
+                &format!("{name}={}", ryu::Buffer::new().format(*v)),
+                "--set",
+            )?;
         }
         let system = exec.system();
         let opts = recorded_run(system, system.spec.start_time, stop);

@@ -14,8 +14,8 @@
 use crate::compare::{RECORDED, read_columns, read_series, recorded_run};
 use crate::metrics::{Figures, Series, figures};
 use crate::plots;
-use cosim_engine::{System, run, ssp};
 use anyhow::{Context, Result, bail};
+use cosim_engine::{System, run, ssp};
 use flexarm::arm::{ArmModel, ArmParams, MAX_MODES};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

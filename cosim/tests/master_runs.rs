@@ -110,7 +110,10 @@ fn jacobi_runs_and_feeds_the_plant_the_previous_samples_torque() {
     let (ok, _, err) = run(&["simulate", s, "--ordering", "sideways"]);
     assert!(!ok && err.contains("unknown ordering"));
     let (ok, _, err) = run(&["simulate", s, "--algorithm", "sideways"]);
-    assert!(!ok && err.contains("unknown algorithm \"sideways\""), "{err}");
+    assert!(
+        !ok && err.contains("unknown algorithm \"sideways\""),
+        "{err}"
+    );
     let bad_out = dir.join("bad.csv");
     let (ok, _, err) = run(&[
         "simulate",

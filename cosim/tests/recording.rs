@@ -5,7 +5,9 @@
 //! results as fresh instances.
 
 mod common;
-use cosim_engine::{Execution, Output, ROW_GROUP_ROWS, RunOptions, System, Table, run, run_on, ssp};
+use cosim_engine::{
+    Execution, Output, ROW_GROUP_ROWS, RunOptions, System, Table, run, run_on, ssp,
+};
 use parquet::file::reader::{FileReader, SerializedFileReader};
 use parquet::record::Field;
 use std::path::{Path, PathBuf};
@@ -278,17 +280,22 @@ fn an_in_memory_run_equals_the_file_run_and_a_reset_execution_runs_like_a_new_on
     let mut system = System::resolve(ssp::open(&ssp_path("ifntsmc2")).unwrap()).unwrap();
     run(&system, &options(1.0), &d.join("fresh.csv")).unwrap();
     let fresh = read_csv(&d.join("fresh.csv"));
-    system.set_parameter_text("controller.c1=2.5", "--set").unwrap();
+    system
+        .set_parameter_text("controller.c1=2.5", "--set")
+        .unwrap();
     run(&system, &options(1.0), &d.join("other.csv")).unwrap();
     let other_file = read_csv(&d.join("other.csv"));
-    system.set_parameter_text("controller.c1=2.0", "--set").unwrap();
+    system
+        .set_parameter_text("controller.c1=2.0", "--set")
+        .unwrap();
 
     let mut exec = Execution::new(&system, 0.002).unwrap();
     let (_, first) = run_on(&mut exec, &options(1.0), &Output::Memory).unwrap();
     // a second run on the reset instances with another parameter value, then a third with
     // the system's own: each equals a run on new instances
     exec.reset().unwrap();
-    exec.set_parameter_text("controller.c1=2.5", "--set").unwrap();
+    exec.set_parameter_text("controller.c1=2.5", "--set")
+        .unwrap();
     let (_, other) = run_on(&mut exec, &options(1.0), &Output::Memory).unwrap();
     assert_same_bits(&other_file, &other.unwrap(), "c1 = 2.5");
     // run_on resets an execution that ran, and the reset restores the system's parameters

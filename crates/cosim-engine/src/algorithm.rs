@@ -236,10 +236,7 @@ struct Transit {
 }
 
 fn string_link(b: &Batch) -> Error {
-    Error::System(format!(
-        "{}: String connections are not supported",
-        b.label
-    ))
+    Error::System(format!("{}: String connections are not supported", b.label))
 }
 
 fn get_batch(fmus: &mut Instances<'_>, b: &Batch, v: &mut Transit) -> Result<()> {

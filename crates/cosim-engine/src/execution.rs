@@ -50,16 +50,21 @@ fn observer_error(e: Box<dyn std::error::Error + Send + Sync>) -> Error {
 }
 
 impl<'s> Execution<'s> {
-    /// Instantiates every component of `system`, with the system's parameters, its start
-    /// time, the communication step `step_size` and the default algorithm (propagating);
-    /// the FMUs' messages from now on are this execution's (`take_messages`).
+    /// An execution of `system`, with the system's parameters, its start time, the
+    /// communication step `step_size` and the default algorithm (propagating). The FMUs are
+    /// instantiated when first needed (`initialize`, or a read before it); their messages are
+    /// this execution's (`take_messages`).
     pub fn new(system: &'s System, step_size: f64) -> Result<Self> {
         check_step(step_size)?;
         messages::install_quietly();
-        let mut e = Execution {
+        Ok(Execution {
             system,
             instances: Vec::new(),
-            parameters: system.components.iter().map(|c| c.parameters.clone()).collect(),
+            parameters: system
+                .components
+                .iter()
+                .map(|c| c.parameters.clone())
+                .collect(),
             algorithm: AlgorithmKind::default().build(),
             observers: Vec::new(),
             next_observer: 0,
@@ -68,12 +73,14 @@ impl<'s> Execution<'s> {
             step_size,
             steps: 0,
             state: State::Instantiated,
-        };
-        e.instantiate()?;
-        Ok(e)
+        })
     }
 
+    /// Instantiates every component if that was not done yet.
     fn instantiate(&mut self) -> Result<()> {
+        if self.instances.len() == self.system.components.len() {
+            return Ok(());
+        }
         let _scope = messages::scope(&self.capture);
         self.instances.clear();
         for c in &self.system.components {
@@ -151,7 +158,9 @@ impl<'s> Execution<'s> {
     pub fn set_start(&mut self, t: f64) -> Result<()> {
         self.before_initialisation("set_start")?;
         if !t.is_finite() {
-            return Err(Error::Limit(format!("the start time must be finite, got {t}")));
+            return Err(Error::Limit(format!(
+                "the start time must be finite, got {t}"
+            )));
         }
         self.start = t;
         Ok(())
@@ -264,13 +273,19 @@ impl<'s> Execution<'s> {
     }
 
     fn initialize_inner(&mut self) -> Result<()> {
+        self.instantiate()?;
         let _scope = messages::scope(&self.capture);
         self.algorithm.setup(self.system)?;
         let start = self.start;
         let parameters = std::mem::take(&mut self.parameters);
         let set = (|| {
             let mut fmus = self.fmus();
-            each(&mut fmus, "fmi2SetupExperiment", "", calls::setup_experiment(start))?;
+            each(
+                &mut fmus,
+                "fmi2SetupExperiment",
+                "",
+                calls::setup_experiment(start),
+            )?;
             for (ci, list) in parameters.iter().enumerate() {
                 for p in list {
                     set_value(&mut fmus, ci, &p.variable, &p.value).map_err(|e| {
@@ -402,6 +417,7 @@ impl<'s> Execution<'s> {
     pub fn value(&mut self, name: &str) -> Result<f64> {
         let (ci, v) = self.system.variable(name)?;
         let (vr, ty) = (v.vr, v.ty);
+        self.instantiate()?;
         let _scope = messages::scope(&self.capture);
         let mut fmus = self.fmus();
         match ty {
@@ -443,7 +459,8 @@ impl<'s> Execution<'s> {
 
     /// Calls `f` with the FMUs, for what the other methods do not offer (reading many
     /// variables at once, an FMU's own order of calls); their messages stay this execution's.
-    pub fn with_fmus<R>(&mut self, f: impl FnOnce(&mut Instances<'_>) -> R) -> R {
+    pub fn with_fmus<R>(&mut self, f: impl FnOnce(&mut Instances<'_>) -> Result<R>) -> Result<R> {
+        self.instantiate()?;
         let _scope = messages::scope(&self.capture);
         f(&mut self.fmus())
     }
@@ -481,12 +498,13 @@ impl<'s> Execution<'s> {
             .map(|c| c.parameters.clone())
             .collect();
         self.steps = 0;
-        if self.state == State::Failed {
-            self.instantiate()?;
+        let _scope = messages::scope(&self.capture);
+        if self.state == State::Failed || self.instances.len() != self.system.components.len() {
+            // new instances at the next initialisation
+            self.instances.clear();
             self.state = State::Instantiated;
             return Ok(());
         }
-        let _scope = messages::scope(&self.capture);
         let mut fmus = self.fmus();
         match each(&mut fmus, "fmi2Reset", "", calls::reset) {
             Ok(()) => {

@@ -97,10 +97,12 @@ impl Instances<'_> {
 
     /// fmi2SetString of one variable; a text holding a NUL byte is refused.
     pub fn set_string(&mut self, c: usize, vr: u32, text: &str) -> Result<()> {
-        let c_text = std::ffi::CString::new(text).map_err(|_| Error::Variable(format!(
-            "{}: a String value for value reference {vr} holds a NUL byte",
-            self.components[c].name
-        )))?;
+        let c_text = std::ffi::CString::new(text).map_err(|_| {
+            Error::Variable(format!(
+                "{}: a String value for value reference {vr} holds a NUL byte",
+                self.components[c].name
+            ))
+        })?;
         match self.inner[c].set_string(&[vr], &[c_text]) {
             Ok(_) => Ok(()),
             Err(e) => Err(self.failed(c, "fmi2SetString", e)),
@@ -162,17 +164,13 @@ pub(crate) mod calls {
         }
     }
 
-    pub(crate) fn enter_initialization_mode(
-        i: &mut InstanceCS,
-    ) -> std::result::Result<(), String> {
+    pub(crate) fn enter_initialization_mode(i: &mut InstanceCS) -> std::result::Result<(), String> {
         Common::enter_initialization_mode(i)
             .map(|_| ())
             .map_err(|e| e.to_string())
     }
 
-    pub(crate) fn exit_initialization_mode(
-        i: &mut InstanceCS,
-    ) -> std::result::Result<(), String> {
+    pub(crate) fn exit_initialization_mode(i: &mut InstanceCS) -> std::result::Result<(), String> {
         Common::exit_initialization_mode(i)
             .map(|_| ())
             .map_err(|e| e.to_string())

@@ -58,13 +58,17 @@ pub use error::{Error, Result};
 pub use execution::{Execution, ObserverId};
 pub use fmu::Fmu;
 pub use instances::Instances;
-pub use messages::{FIRST_FEW, MAX_MESSAGES, Message, Messages, install as install_logger, log_path, unattributed};
+pub use messages::{
+    FIRST_FEW, MAX_MESSAGES, Message, Messages, install as install_logger, log_path, unattributed,
+};
 pub use observer::{
     Observer, ObserverResult, Pacing, Point, Progress, RunStart, STEP_TIME_BUCKETS, StepDone,
     StepTimes,
 };
 pub use parallel::par_map;
-pub use recorder::{MAX_MEMORY_VALUES, Output, ROW_GROUP_ROWS, Recorder, Table, is_parquet, parquet_properties};
+pub use recorder::{
+    MAX_MEMORY_VALUES, Output, ROW_GROUP_ROWS, Recorder, Table, is_parquet, parquet_properties,
+};
 pub use run::{RunOptions, RunReport, run, run_on};
 pub use ssp::Value;
 pub use system::{Component, LOAD_THREADS, Link, Parameter, System};

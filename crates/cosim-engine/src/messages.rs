@@ -120,10 +120,7 @@ impl log::Log for Collector {
             level: r.level(),
             text,
         };
-        let current = CURRENT
-            .try_with(|c| c.borrow().clone())
-            .ok()
-            .flatten();
+        let current = CURRENT.try_with(|c| c.borrow().clone()).ok().flatten();
         match current {
             Some(capture) => capture.push(m),
             None => self.unattributed.push(m),

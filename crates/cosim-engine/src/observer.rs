@@ -176,8 +176,8 @@ impl Pacing {
     /// for an overrun.
     fn wait(&self, steps: u64, h: f64, now: Duration) -> Option<Duration> {
         // the factor is inside REALTIME_RANGE, so this is finite and >= 0
-        let due = Duration::try_from_secs_f64(steps as f64 * h / self.factor)
-            .unwrap_or(Duration::MAX);
+        let due =
+            Duration::try_from_secs_f64(steps as f64 * h / self.factor).unwrap_or(Duration::MAX);
         if now > due { None } else { Some(due - now) }
     }
 }

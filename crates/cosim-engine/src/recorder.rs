@@ -19,9 +19,9 @@ use crate::instances::Instances;
 use crate::observer::{Observer, ObserverResult, Point, RunStart};
 use crate::system::System;
 use anyhow::{Context, Result, anyhow, bail};
-use parquet::file::metadata::KeyValue;
 use parquet::basic::{Compression, Repetition, Type as PhysicalType};
 use parquet::data_type::{BoolType, DoubleType, Int32Type};
+use parquet::file::metadata::KeyValue;
 use parquet::file::properties::WriterProperties;
 use parquet::file::writer::SerializedFileWriter;
 use parquet::schema::types::Type;
@@ -96,7 +96,12 @@ impl Columns {
         match chosen {
             None => {
                 for (ci, c) in system.components.iter().enumerate() {
-                    for v in c.fmu.description.outputs().filter(|v| v.ty != VarType::String) {
+                    for v in c
+                        .fmu
+                        .description
+                        .outputs()
+                        .filter(|v| v.ty != VarType::String)
+                    {
                         header.push(format!("{}.{}", c.name, v.name));
                         columns.push((ci, v.vr, v.ty));
                     }

@@ -96,9 +96,9 @@ pub fn run_on(
             if let Some(dir) = log_path.parent().filter(|d| !d.as_os_str().is_empty()) {
                 let _ = std::fs::create_dir_all(dir);
             }
-            messages.write(&log_path).map_err(|e| {
-                Error::Observer(format!("cannot write {}: {e}", log_path.display()))
-            })
+            messages
+                .write(&log_path)
+                .map_err(|e| Error::Observer(format!("cannot write {}: {e}", log_path.display())))
         }
         None => Ok(()),
     };
@@ -156,9 +156,7 @@ fn run_collecting(
     let overruns = pacing
         .and_then(|id| exec.observer::<Pacing>(id))
         .map_or(0, |p| p.overruns() as usize);
-    let t = exec
-        .remove_observer::<StepTimes>(times)
-        .unwrap_or_default();
+    let t = exec.remove_observer::<StepTimes>(times).unwrap_or_default();
     let table = exec
         .remove_observer::<Recorder>(recorder)
         .and_then(Recorder::into_table);

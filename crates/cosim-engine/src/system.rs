@@ -224,8 +224,7 @@ impl System {
         // Unpacking (inflating the binaries) and loading dominate opening a system: one
         // component per core at a time; the first error in component order is reported.
         let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-        let loaded =
-            crate::parallel::par_map(&paths, cores.min(LOAD_THREADS), |p| Fmu::load(p));
+        let loaded = crate::parallel::par_map(&paths, cores.min(LOAD_THREADS), |p| Fmu::load(p));
         let mut components = Vec::new();
         for (c, fmu) in spec.components.iter().zip(loaded) {
             let fmu = fmu.with_context(|| format!("{f}:{}: component {}", c.line, c.name))?;
