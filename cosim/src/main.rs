@@ -27,7 +27,7 @@ enum Command {
     Pulse(pulse::PulseArgs),
     /// Run plant and controller code in-process (no FMI) for the 0.5 rad step; write CSV.
     Loop(in_process::LoopArgs),
-    /// Run the tuning procedure (src/control/tuning.rs) and print the gains and costs.
+    /// Run the tuning procedure (cosim/src/tuning/mod.rs) and print the gains and costs.
     Tune(tune::TuneArgs),
     /// Print the comparison's figures table for recorded step runs (CSV files).
     Table(compare::TableArgs),

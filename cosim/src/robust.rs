@@ -1,5 +1,5 @@
 //! `flexarm-cosim robust`: the robustness study (docs/robustness.md). Per torque-limit regime,
-//! every method is tuned by the one tuning procedure (src/control/tuning.rs) on a training set of
+//! every method is tuned by the one tuning procedure (cosim/src/tuning/mod.rs) on a training set of
 //! seeded scenarios on the 2-mode design model, then evaluated on a held-out set on the truth
 //! model (6 modes, geometric stiffening), all on the sensor path (quantised encoders, noisy
 //! strains, the controller's estimator). The report gives per method and regime the median,
@@ -11,11 +11,11 @@
 //! `--jobs` threads.
 
 use crate::plots::COLOURS;
+use crate::scenario::{Outcome, REGIMES, Regime, Scenario, outcome, run, truth_params};
+use crate::tuning::{Tuned, e_dot_max, tune_with};
 use anyhow::{Context, Result, anyhow};
 use flexarm::arm::{ArmModel, ArmParams};
-use flexarm::control::tuning::{Tuned, e_dot_max, tune_with};
 use flexarm::control::{Controller, ControllerParams, Method};
-use flexarm::scenario::{Outcome, REGIMES, Regime, Scenario, outcome, run, truth_params};
 use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -699,7 +699,7 @@ mod tests {
 
     #[test]
     fn each_method_gets_its_own_tuned_gains() {
-        use flexarm::control::grid::Edge;
+        use crate::tuning::grid::Edge;
         let base = ControllerParams::paper_two_mode();
         let t = Tuned {
             kq21: 11.0,

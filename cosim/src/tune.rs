@@ -1,10 +1,10 @@
-//! `flexarm-cosim tune`: runs the tuning procedure of src/control/tuning.rs for the paper's
+//! `flexarm-cosim tune`: runs the tuning procedure of cosim/src/tuning/mod.rs for the paper's
 //! 2-mode and 1-mode parameter sets and prints the gains, the costs of every method, and the
 //! start-value lines for modelDescription/IFNTSMC.xml (2-mode set).
 
+use crate::tuning::tune;
 use anyhow::{Result, anyhow};
 use flexarm::control::ControllerParams;
-use flexarm::control::tuning::tune;
 
 #[derive(clap::Args)]
 pub struct TuneArgs {}

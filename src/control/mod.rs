@@ -5,13 +5,11 @@
 //! fmus/ifntsmc adapts it to the slave layer.
 
 pub mod fuzzy;
-pub mod grid;
 pub mod io_form;
 pub mod law;
 pub mod params;
 pub mod stability;
 pub mod surface;
-pub mod tuning;
 
 pub use law::{ControlInputs, ControlOutput, Controller, Memory};
 pub use params::{ControllerParams, FuzzyParams, Method, Switching};

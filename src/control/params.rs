@@ -109,7 +109,7 @@ pub struct ControllerParams {
 impl ControllerParams {
     /// The paper's 2-mode IFNTSMC set (section 6): alpha 0.65, beta 0.9, p/v = 9/7, Ks 80,
     /// eps 0.01. Gains the paper does not give (Kq, Kqd, c, fuzzy universes) are the values the
-    /// project's tuning procedure produced (src/control/tuning.rs, `flexarm-cosim tune`); they are the start values of
+    /// project's tuning procedure produced (cosim/src/tuning/mod.rs, `flexarm-cosim tune`); they are the start values of
     /// modelDescription/IFNTSMC.xml, and a test keeps the two equal.
     pub fn paper_two_mode() -> Self {
         ControllerParams {

@@ -159,3 +159,57 @@ pub fn check_z(c: &Controller, target: [f64; 2]) -> Result<Matrix2<f64>, String>
         ))
     }
 }
+
+/// The elbow angles `z_norm_max` samples: [-pi, pi] in steps of 5 degrees (73 angles).
+pub fn th2_samples() -> impl Iterator<Item = f64> {
+    (0..=72).map(|k| -std::f64::consts::PI + k as f64 * std::f64::consts::PI / 36.0)
+}
+
+/// max over th2 in [-pi, pi] (`th2_samples`) of ||Z||_inf at rest (q = 0).
+pub fn z_norm_max(c: &Controller) -> f64 {
+    th2_samples()
+        .map(|th2| {
+            let mut s = crate::arm::ArmState::at_rest();
+            s.pos[1] = th2;
+            let (_, z) = super::io_form::gamma_and_z(&c.nominal, &c.d, &s);
+            (0..2)
+                .map(|r| z[(r, 0)].abs() + z[(r, 1)].abs())
+                .fold(0.0, f64::max)
+        })
+        .fold(0.0, f64::max)
+}
+
+#[cfg(test)]
+mod z_norm_tests {
+    use super::*;
+    use crate::arm::{ArmModel, ArmState};
+    use crate::control::io_form::gamma_and_z;
+    use crate::control::{Controller, ControllerParams};
+
+    #[test]
+    fn the_elbow_is_sampled_over_a_full_turn_in_steps_of_5_degrees() {
+        let th: Vec<f64> = th2_samples().collect();
+        assert_eq!(th.len(), 73);
+        assert_eq!(th[0], -std::f64::consts::PI);
+        assert!((th[72] - std::f64::consts::PI).abs() < 1e-15);
+        assert_eq!(th[36], 0.0, "the straight arm is a sample");
+        for w in th.windows(2) {
+            assert!((w[1] - w[0] - 5f64.to_radians()).abs() < 1e-15);
+        }
+    }
+
+    /// ||Z||_inf is the largest absolute row sum: at th2 = 0, where this arm's maximum is (the
+    /// entries of Z at rest are even in th2 and largest straight), it is |Z_21| + |Z_22|.
+    #[test]
+    fn the_z_norm_is_the_largest_absolute_row_sum() {
+        let p = ControllerParams::paper_two_mode();
+        let c = Controller::new(p.clone(), ArmModel::new(&p.nominal).unwrap());
+        let (_, z) = gamma_and_z(&c.nominal, &c.d, &ArmState::at_rest());
+        let rows = [
+            z[(0, 0)].abs() + z[(0, 1)].abs(),
+            z[(1, 0)].abs() + z[(1, 1)].abs(),
+        ];
+        assert_eq!(z_norm_max(&c), rows[0].max(rows[1]));
+        assert!(rows[1] > rows[0] && z[(1, 0)] < 0.0 && z[(1, 1)] > 0.0);
+    }
+}

@@ -85,7 +85,7 @@ fn defaults_are_the_paper_two_mode_set_with_tuned_gains_and_pass_the_checks() {
         Controller::new(p, nominal)
     };
     let expected = 2.0
-        * flexarm::control::tuning::z_norm_max(&c)
+        * flexarm::control::stability::z_norm_max(&c)
         * flexarm::control::fuzzy::max_slope_in_s_dot(&c.params.fuzzy, true);
     assert_eq!(g, expected, "fuzzy slope gain");
 }

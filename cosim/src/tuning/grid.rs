@@ -3,6 +3,8 @@
 //! one more value beyond the edge, and the search repeats on the grown grid (evaluating only
 //! the new points). It ends when the best point is interior on every axis, or the next value
 //! would leave the parameter's domain, or `max_widenings` values were added on that side.
+// Numeric code here indexes several parallel per-joint arrays with one index.
+#![allow(clippy::needless_range_loop)]
 
 use std::collections::HashMap;
 

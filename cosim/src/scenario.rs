@@ -2,12 +2,14 @@
 //! the paper's step to the next on a real rig. Each scenario draws a tip-mass mismatch, a joint
 //! disturbance torque, and the sensors' imperfections (encoder quantisation, strain noise) from
 //! documented ranges; a regime fixes the torque limit. Everything is a named constant here.
+// Numeric code here indexes several parallel per-joint arrays with one index.
+#![allow(clippy::needless_range_loop)]
 
-use crate::arm::{ArmModel, ArmParams, ArmState, MAX_MODES};
-use crate::closed_loop::{LoopConfig, Measured, Sample, simulate_with};
-use crate::control::Controller;
-use crate::estimator::{EstimatorParams, StateEstimator};
-use crate::sensors::SensorModel;
+use flexarm::arm::{ArmModel, ArmParams, ArmState, MAX_MODES};
+use flexarm::closed_loop::{LoopConfig, Measured, Sample, simulate_with};
+use flexarm::control::Controller;
+use flexarm::estimator::{EstimatorParams, StateEstimator};
+use flexarm::sensors::SensorModel;
 
 /// The plant's tip mass is the nominal one times a factor drawn from 1 +- this.
 pub const TIP_MASS_MISMATCH: f64 = 0.2;
@@ -130,13 +132,13 @@ pub struct Outcome {
 
 /// The outcome of a trace (`None` if the run failed).
 pub fn outcome(trace: &[Sample], l2: f64) -> Outcome {
-    let m = crate::closed_loop::step_metrics(trace, TARGET);
+    let m = flexarm::closed_loop::step_metrics(trace, TARGET);
     let settled = (0..2).all(|j| m.final_error[j].abs() <= 0.02 * TARGET[j].abs());
     Outcome {
         settling: m.settling_time[0].max(m.settling_time[1]),
         rms_w: m.rms_tip,
         tv: m.torque_tv_per_s[0] + m.torque_tv_per_s[1],
-        cost: crate::control::tuning::trace_cost(trace, l2),
+        cost: crate::tuning::trace_cost(trace, l2),
         settled,
     }
 }
@@ -158,7 +160,7 @@ pub fn run(c: &Controller, plant: &ArmModel, s: &Scenario) -> Result<Vec<Sample>
         duration: DURATION,
         plant,
         initial: ArmState::at_rest(),
-        max_internal_step: crate::arm::simulator::DEFAULT_MAX_INTERNAL_STEP,
+        max_internal_step: flexarm::arm::simulator::DEFAULT_MAX_INTERNAL_STEP,
         yd: TARGET,
         disturbance: &|t| s.disturbance(t),
     };
@@ -176,7 +178,7 @@ pub fn truth_params() -> ArmParams {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::control::ControllerParams;
+    use flexarm::control::ControllerParams;
 
     #[test]
     fn draws_cover_their_ranges_on_both_sides_and_every_scenario_is_its_own() {
@@ -260,7 +262,7 @@ mod tests {
         assert!((o.settling - 0.6).abs() < 1e-12, "{o:?}");
         assert!((o.rms_w - 0.01).abs() < 1e-15);
         assert!((o.tv - 1.5).abs() < 1e-12, "{o:?}"); // 1 N m/s + 0.5 N m/s
-        assert_eq!(o.cost, crate::control::tuning::trace_cost(&tr, 0.5));
+        assert_eq!(o.cost, crate::tuning::trace_cost(&tr, 0.5));
         assert!(o.settled);
         // the 2 % band of the 0.5 rad step is 0.01 rad: just outside at the end is not settled
         assert!(outcome(&trace(0.0099), 0.5).settled);

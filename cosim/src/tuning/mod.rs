@@ -20,24 +20,26 @@
 //! edge, until the optimum is interior, the next value would leave the parameter's domain, or
 //! `MAX_WIDENINGS` values were added on that side. `Tuned::edges` says, per parameter, which
 //! of the three ended the search.
-
+// Numeric code here indexes several parallel per-joint arrays with one index.
+#![allow(clippy::needless_range_loop)]
 // `!(x < bound)` is deliberate throughout: a NaN must fail the check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use super::fuzzy;
-use super::grid::{Axis, Edge, Growth, search};
-use super::io_form::gamma_and_z;
-use super::law::Controller;
-use super::params::{ControllerParams, Method};
-use super::stability::linearised_closed_loop;
-use super::surface::ds_de_dot;
-use crate::arm::{ArmModel, ArmState};
-use crate::closed_loop::{LoopConfig, Sample, simulate};
+pub mod grid;
+
+use flexarm::arm::{ArmModel, ArmState};
+use flexarm::closed_loop::{LoopConfig, Sample, simulate};
+use flexarm::control::fuzzy;
+use flexarm::control::law::Controller;
+use flexarm::control::params::{ControllerParams, Method};
+use flexarm::control::stability::{linearised_closed_loop, z_norm_max};
+use flexarm::control::surface::ds_de_dot;
+use grid::{Axis, Edge, Growth, search};
 
 pub const STEP_TARGET: [f64; 2] = [0.5, 0.5];
 pub const H: f64 = 0.002;
 pub const DURATION: f64 = 5.0;
-pub const MAX_INTERNAL_STEP: f64 = crate::arm::simulator::DEFAULT_MAX_INTERNAL_STEP;
+pub const MAX_INTERNAL_STEP: f64 = flexarm::arm::simulator::DEFAULT_MAX_INTERNAL_STEP;
 /// Upper bound of the fuzzy path's one-sample loop gain (< 1 rules out the period-2 cycle).
 pub const LOOP_GAIN_TARGET: f64 = 0.5;
 pub const KQ21_GRID: [f64; 9] = [-80.0, -40.0, -20.0, -10.0, 0.0, 10.0, 20.0, 40.0, 80.0];
@@ -102,25 +104,6 @@ fn with(
     let mut p = base.clone();
     f(&mut p);
     Controller::new(p, nominal.clone())
-}
-
-/// The elbow angles `z_norm_max` samples: [-pi, pi] in steps of 5 degrees (73 angles).
-pub fn th2_samples() -> impl Iterator<Item = f64> {
-    (0..=72).map(|k| -std::f64::consts::PI + k as f64 * std::f64::consts::PI / 36.0)
-}
-
-/// max over th2 in [-pi, pi] (`th2_samples`) of ||Z||_inf at rest (q = 0).
-pub fn z_norm_max(c: &Controller) -> f64 {
-    th2_samples()
-        .map(|th2| {
-            let mut s = ArmState::at_rest();
-            s.pos[1] = th2;
-            let (_, z) = gamma_and_z(&c.nominal, &c.d, &s);
-            (0..2)
-                .map(|r| z[(r, 0)].abs() + z[(r, 1)].abs())
-                .fold(0.0, f64::max)
-        })
-        .fold(0.0, f64::max)
 }
 
 /// The result of the procedure.
@@ -427,32 +410,5 @@ mod tests {
                 .spectral_radius
         };
         assert!(admitted(-80.0, -4.0) > 1.01 && admitted(-40.0, 2.0) < 1.0);
-    }
-
-    #[test]
-    fn the_elbow_is_sampled_over_a_full_turn_in_steps_of_5_degrees() {
-        let th: Vec<f64> = th2_samples().collect();
-        assert_eq!(th.len(), 73);
-        assert_eq!(th[0], -std::f64::consts::PI);
-        assert!((th[72] - std::f64::consts::PI).abs() < 1e-15);
-        assert_eq!(th[36], 0.0, "the straight arm is a sample");
-        for w in th.windows(2) {
-            assert!((w[1] - w[0] - 5f64.to_radians()).abs() < 1e-15);
-        }
-    }
-
-    /// ||Z||_inf is the largest absolute row sum: at th2 = 0, where this arm's maximum is (the
-    /// entries of Z at rest are even in th2 and largest straight), it is |Z_21| + |Z_22|.
-    #[test]
-    fn the_z_norm_is_the_largest_absolute_row_sum() {
-        let p = ControllerParams::paper_two_mode();
-        let c = Controller::new(p.clone(), ArmModel::new(&p.nominal).unwrap());
-        let (_, z) = gamma_and_z(&c.nominal, &c.d, &ArmState::at_rest());
-        let rows = [
-            z[(0, 0)].abs() + z[(0, 1)].abs(),
-            z[(1, 0)].abs() + z[(1, 1)].abs(),
-        ];
-        assert_eq!(z_norm_max(&c), rows[0].max(rows[1]));
-        assert!(rows[1] > rows[0] && z[(1, 0)] < 0.0 && z[(1, 1)] > 0.0);
     }
 }

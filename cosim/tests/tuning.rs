@@ -5,7 +5,7 @@ use flexarm::control::{ControllerParams, FuzzyParams};
 
 #[test]
 fn the_tuning_procedure_reproduces_the_defaults() {
-    let t = flexarm::control::tuning::tune(&ControllerParams::paper_two_mode()).unwrap();
+    let t = flexarm_cosim::tuning::tune(&ControllerParams::paper_two_mode()).unwrap();
     println!("{t:#?}");
     let p = ControllerParams::paper_two_mode();
     assert_eq!(p.kq[(1, 0)], t.kq21);
@@ -33,7 +33,7 @@ fn the_tuning_procedure_reproduces_the_defaults() {
     assert_eq!(start("vu_tau"), t.tau);
     assert_eq!(start("vu_xi"), t.xi);
     // the 1-mode set
-    let t1 = flexarm::control::tuning::tune(&ControllerParams::paper_one_mode()).unwrap();
+    let t1 = flexarm_cosim::tuning::tune(&ControllerParams::paper_one_mode()).unwrap();
     let p1 = ControllerParams::paper_one_mode();
     assert_eq!(
         (p1.kq[(1, 0)], p1.kqd[(1, 0)], p1.c),
@@ -53,8 +53,8 @@ fn the_tuning_procedure_reproduces_the_defaults() {
 
 #[test]
 fn the_fuzzy_path_is_designed_for_the_stated_loop_gain_and_the_grids_end_inside() {
-    use flexarm::control::grid::Edge;
-    use flexarm::control::tuning::{LOOP_GAIN_TARGET, tune};
+    use flexarm_cosim::tuning::grid::Edge;
+    use flexarm_cosim::tuning::{LOOP_GAIN_TARGET, tune};
     let p = ControllerParams::paper_two_mode();
     let t = tune(&p).unwrap();
     // 2 G_max max|du_m/ds_dot| at the tuned universes is the design target exactly; the FMU's
