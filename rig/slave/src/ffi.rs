@@ -89,6 +89,20 @@ unsafe fn text<'a>(p: *const c_char) -> Option<&'a str> {
     unsafe { CStr::from_ptr(p) }.to_str().ok()
 }
 
+/// The watchdog of `rig_slave_open`'s `silence_timeout_s`: none at 0, the given seconds above
+/// it (at most an hour), an error for a negative, infinite or NaN value.
+fn silence_timeout(silence: f64) -> Result<Option<Duration>, String> {
+    if silence > 0.0 && silence.is_finite() {
+        Ok(Some(Duration::from_secs_f64(silence.min(3600.0))))
+    } else if silence == 0.0 {
+        Ok(None)
+    } else {
+        Err(format!(
+            "silence_timeout_s {silence} must be >= 0 and finite"
+        ))
+    }
+}
+
 fn open(
     dcpx: Option<&str>,
     host: Option<&str>,
@@ -109,13 +123,7 @@ fn open(
         .unwrap_or("0.0.0.0")
         .parse()
         .map_err(|_| format!("host {host:?} is not an IPv4 address"))?;
-    let silence_timeout = if silence > 0.0 && silence.is_finite() {
-        Some(Duration::from_secs_f64(silence.min(3600.0)))
-    } else if silence == 0.0 {
-        None
-    } else {
-        return Err(format!("silence_timeout_s {silence} must be >= 0"));
-    };
+    let silence_timeout = silence_timeout(silence)?;
     let config = RigConfig {
         description,
         bind: SocketAddrV4::new(ip, port),
@@ -359,5 +367,127 @@ pub unsafe extern "C" fn rig_slave_close(s: *mut RigSlave) {
     if !s.is_null() {
         // SAFETY: from Box::into_raw in rig_slave_open, freed once per the contract.
         drop(unsafe { Box::from_raw(s) });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::ffi::CString;
+
+    fn shipped_dcpx() -> CString {
+        let p = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../fmus/rig-proxy/resources/RigidFlexibleArmRig.dcpx"
+        );
+        assert!(std::path::Path::new(p).exists(), "{p}");
+        CString::new(p).unwrap()
+    }
+
+    /// rig_slave_open through its C signature: the slave (NULL on failure) and the message.
+    fn open_c(path: &CStr, silence: f64) -> (*mut RigSlave, String) {
+        let mut err = [0 as c_char; 256];
+        let host = CString::new("127.0.0.1").unwrap();
+        // SAFETY: NUL-terminated strings and a buffer of the length passed.
+        let s = unsafe {
+            rig_slave_open(
+                path.as_ptr(),
+                host.as_ptr(),
+                0,
+                silence,
+                err.as_mut_ptr(),
+                err.len(),
+            )
+        };
+        // SAFETY: write_error always terminates within the buffer.
+        let msg = unsafe { CStr::from_ptr(err.as_ptr()) }
+            .to_string_lossy()
+            .into_owned();
+        (s, msg)
+    }
+
+    fn close(s: *mut RigSlave) {
+        // SAFETY: a slave rig_slave_open returned, closed once.
+        unsafe { rig_slave_close(s) };
+    }
+
+    /// The caller's error buffer: truncated to len - 1 bytes and terminated inside it, the
+    /// bytes after it untouched; nothing written for a zero length or a NULL buffer.
+    #[test]
+    fn errors_are_truncated_and_terminated_inside_the_callers_buffer() {
+        let mut buf = [0x55 as c_char; 16];
+        write_error(buf.as_mut_ptr(), 8, "0123456789");
+        let got: Vec<u8> = buf.iter().map(|&c| c as u8).collect();
+        assert_eq!(&got[..8], b"0123456\0");
+        assert!(got[8..].iter().all(|&b| b == 0x55), "{got:?}");
+        let mut buf = [0x55 as c_char; 16];
+        write_error(buf.as_mut_ptr(), 11, "0123456789");
+        let got: Vec<u8> = buf.iter().map(|&c| c as u8).collect();
+        assert_eq!(&got[..11], b"0123456789\0", "an exact fit is whole");
+        assert_eq!(got[11], 0x55);
+        let mut buf = [0x55 as c_char; 4];
+        write_error(buf.as_mut_ptr(), 0, "x");
+        assert!(
+            buf.iter().all(|&c| c as u8 == 0x55),
+            "a zero length writes nothing"
+        );
+        write_error(std::ptr::null_mut(), 16, "x"); // a NULL buffer is skipped, not written
+    }
+
+    #[test]
+    fn the_silence_timeout_is_none_at_zero_a_watchdog_above_and_refused_otherwise() {
+        assert_eq!(silence_timeout(0.0), Ok(None));
+        assert_eq!(silence_timeout(2.5), Ok(Some(Duration::from_millis(2500))));
+        assert_eq!(silence_timeout(1e9), Ok(Some(Duration::from_secs(3600))));
+        for bad in [-1.0, -1e-300, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let e = silence_timeout(bad).unwrap_err();
+            assert!(e.contains("silence_timeout_s"), "{bad}: {e}");
+        }
+        // through the C entry point: accepted at 0 and above, refused with its reason
+        for ok in [0.0, 0.5] {
+            let (s, msg) = open_c(&shipped_dcpx(), ok);
+            assert!(!s.is_null(), "{ok}: {msg}");
+            close(s);
+        }
+        let (s, msg) = open_c(&shipped_dcpx(), -2.0);
+        assert!(s.is_null() && msg.contains("silence_timeout_s -2"), "{msg}");
+    }
+
+    /// A description at the size limit is read (and refused for what it holds, not its
+    /// size); one byte more is refused for its size, before it is read.
+    #[test]
+    fn a_description_is_read_up_to_the_size_limit_and_refused_beyond_it() {
+        let dir = std::env::temp_dir().join(format!("rig-slave-ffi-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        for (size, too_large) in [
+            (dcp::dcpx::MAX_DCPX_BYTES, false),
+            (dcp::dcpx::MAX_DCPX_BYTES + 1, true),
+        ] {
+            let p = dir.join(format!("{size}.dcpx"));
+            std::fs::write(&p, vec![b' '; size]).unwrap();
+            let (s, msg) = open_c(&CString::new(p.to_str().unwrap()).unwrap(), 0.0);
+            assert!(s.is_null(), "{size} blanks are no description");
+            assert_eq!(msg.contains("too large"), too_large, "{size}: {msg}");
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn waiting_with_a_null_slave_or_event_is_the_documented_error() {
+        let mut info = RigEventInfo {
+            kind: RigEventKind::RigEventReset,
+            steps: 0,
+            dt: 0.0,
+            error_code: 0,
+        };
+        // SAFETY: NULL is allowed by the contract and answered with RIG_WAIT_ERROR.
+        let r = unsafe { rig_slave_wait(std::ptr::null_mut(), 0.0, &mut info) };
+        assert_eq!(r, -1, "the header documents -1");
+        assert_eq!(RIG_WAIT_ERROR, -1);
+        let (s, msg) = open_c(&shipped_dcpx(), 0.0);
+        assert!(!s.is_null(), "{msg}");
+        // SAFETY: a live slave and a NULL event, which the contract answers with an error.
+        assert_eq!(unsafe { rig_slave_wait(s, 0.0, std::ptr::null_mut()) }, -1);
+        close(s);
     }
 }
