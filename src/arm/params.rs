@@ -57,7 +57,61 @@ impl std::fmt::Display for ParamError {
 
 impl std::error::Error for ParamError {}
 
+/// The arm's Real parameters by the names both FMUs' model descriptions give them (the plant's
+/// own and the controller's nominal model): one setter and one getter for both adapters.
+pub const REAL_PARAMETERS: [&str; 17] = [
+    "L1", "L2", "J1", "m_hub", "J_hub", "rho", "EI", "m_tip", "J_tip", "mu1", "mu2", "zeta1",
+    "zeta2", "zeta3", "zeta4", "zeta5", "zeta6",
+];
+
 impl ArmParams {
+    /// The Real parameter `name` (`REAL_PARAMETERS`), or None if it is not one.
+    pub fn real(&self, name: &str) -> Option<f64> {
+        Some(match name {
+            "L1" => self.l1,
+            "L2" => self.l2,
+            "J1" => self.j1,
+            "m_hub" => self.m_hub,
+            "J_hub" => self.j_hub,
+            "rho" => self.rho,
+            "EI" => self.ei,
+            "m_tip" => self.m_tip,
+            "J_tip" => self.j_tip,
+            "mu1" => self.mu[0],
+            "mu2" => self.mu[1],
+            _ => self.zeta[zeta_index(name)?],
+        })
+    }
+
+    /// Sets the Real parameter `name` (`REAL_PARAMETERS`): None if it is not one, an error for
+    /// a length, density or stiffness that is not > 0.
+    pub fn set_real(&mut self, name: &str, x: f64) -> Option<Result<(), String>> {
+        let (slot, must_be_positive) = match name {
+            "L1" => (&mut self.l1, true),
+            "L2" => (&mut self.l2, true),
+            "J1" => (&mut self.j1, false),
+            "m_hub" => (&mut self.m_hub, false),
+            "J_hub" => (&mut self.j_hub, false),
+            "rho" => (&mut self.rho, true),
+            "EI" => (&mut self.ei, true),
+            "m_tip" => (&mut self.m_tip, false),
+            "J_tip" => (&mut self.j_tip, false),
+            "mu1" => (&mut self.mu[0], false),
+            "mu2" => (&mut self.mu[1], false),
+            _ => (&mut self.zeta[zeta_index(name)?], false),
+        };
+        // `!(x > 0)` on purpose: a NaN must fail the check
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        let refused = must_be_positive && !(x > 0.0);
+        if refused {
+            return Some(Err(format!(
+                "{name} must be > 0 (not physical otherwise), got {x}"
+            )));
+        }
+        *slot = x;
+        Some(Ok(()))
+    }
+
     /// Set A: De Luca and Siciliano (IEEE SMC 1991) with link 1 rigid. The damping values are
     /// this project's choice (the spec leaves them open): zeta_i = 0.02, mu_i = 0.01 N m s.
     pub fn set_a() -> Self {
@@ -125,5 +179,46 @@ impl ArmParams {
             );
         }
         Ok(())
+    }
+}
+
+/// `zeta1` .. `zeta6`: the mode's index.
+fn zeta_index(name: &str) -> Option<usize> {
+    ZETA_NAMES.iter().position(|z| *z == name)
+}
+
+#[cfg(test)]
+mod named_parameter_tests {
+    use super::*;
+
+    /// Every named parameter reads back what was set, in its own field (distinct values for
+    /// all 17 show that no two names share a slot); lengths, density and stiffness refuse
+    /// zero, negative and NaN values and keep their old value; other names are not parameters.
+    #[test]
+    fn every_named_parameter_is_set_and_read_in_its_own_field() {
+        let mut p = ArmParams::set_a();
+        for (k, name) in REAL_PARAMETERS.iter().enumerate() {
+            let x = 0.5 + k as f64;
+            p.set_real(name, x).unwrap().unwrap();
+        }
+        for (k, name) in REAL_PARAMETERS.iter().enumerate() {
+            assert_eq!(p.real(name), Some(0.5 + k as f64), "{name}");
+        }
+        assert_eq!((p.l1, p.ei, p.mu[1], p.zeta[5]), (0.5, 6.5, 10.5, 16.5));
+        for name in ["L1", "L2", "rho", "EI"] {
+            for bad in [0.0, -1.0, f64::NAN] {
+                let e = p.set_real(name, bad).unwrap().unwrap_err();
+                assert!(e.contains(name) && e.contains("must be > 0"), "{e}");
+            }
+            assert!(p.real(name).unwrap() > 0.0, "{name} kept its value");
+        }
+        p.set_real("J1", -1.0).unwrap().unwrap();
+        assert_eq!(p.j1, -1.0, "an inertia is not checked here");
+        for other in ["alpha", "zeta0", "zeta7", "l1", ""] {
+            assert!(
+                p.set_real(other, 1.0).is_none() && p.real(other).is_none(),
+                "{other}"
+            );
+        }
     }
 }

@@ -283,7 +283,11 @@ impl Fmi2Model for ControllerFmu {
             r::DDYD2 => self.ddyd[1] = x,
             _ => {
                 let p = &mut self.params;
-                let n = &mut p.nominal;
+                if let Some(set) = real_name(vr).and_then(|name| p.nominal.set_real(name, x)) {
+                    set?;
+                    self.invalidate();
+                    return Ok(());
+                }
                 match vr {
                     r::ALPHA => p.alpha = x,
                     r::BETA1 => p.beta[0] = x,
@@ -319,19 +323,6 @@ impl Fmi2Model for ControllerFmu {
                     r::MAX_INTERNAL_STEP => {
                         self.max_internal_step = positive("max_internal_step", x)?
                     }
-                    r::L1 => n.l1 = positive("L1", x)?,
-                    r::L2 => n.l2 = positive("L2", x)?,
-                    r::J1 => n.j1 = x,
-                    r::M_HUB => n.m_hub = x,
-                    r::J_HUB => n.j_hub = x,
-                    r::RHO => n.rho = positive("rho", x)?,
-                    r::EI => n.ei = positive("EI", x)?,
-                    r::M_TIP => n.m_tip = x,
-                    r::J_TIP => n.j_tip = x,
-                    r::ZETA1 => n.zeta[0] = x,
-                    r::ZETA2 => n.zeta[1] = x,
-                    r::MU1 => n.mu[0] = x,
-                    r::MU2 => n.mu[1] = x,
                     _ => return Err(format!("value reference {vr} is not settable")),
                 }
                 self.invalidate();
@@ -391,20 +382,7 @@ impl Fmi2Model for ControllerFmu {
             r::LIN_AMPLITUDE => Some(self.lin_amplitude),
             r::CHECK_STEP => Some(self.check_step),
             r::MAX_INTERNAL_STEP => Some(self.max_internal_step),
-            r::L1 => Some(n.l1),
-            r::L2 => Some(n.l2),
-            r::J1 => Some(n.j1),
-            r::M_HUB => Some(n.m_hub),
-            r::J_HUB => Some(n.j_hub),
-            r::RHO => Some(n.rho),
-            r::EI => Some(n.ei),
-            r::M_TIP => Some(n.m_tip),
-            r::J_TIP => Some(n.j_tip),
-            r::ZETA1 => Some(n.zeta[0]),
-            r::ZETA2 => Some(n.zeta[1]),
-            r::MU1 => Some(n.mu[0]),
-            r::MU2 => Some(n.mu[1]),
-            _ => None,
+            _ => real_name(vr).and_then(|name| n.real(name)),
         };
         if let Some(v) = direct {
             return Ok(v);
@@ -533,6 +511,14 @@ impl Fmi2Model for ControllerFmu {
         self.cache = None;
         Ok(())
     }
+}
+
+/// The name of Real variable `vr` (the arm's parameters are set and read by name, through
+/// `ArmParams`, the one setter both FMUs share).
+fn real_name(vr: u32) -> Option<&'static str> {
+    md::DESCRIPTION
+        .variable(fmi2_slave::description::VarType::Real, vr)
+        .map(|v| v.name)
 }
 
 fn positive(name: &str, x: f64) -> ModelResult<f64> {

@@ -15,7 +15,6 @@ use serde::{Deserialize, Serialize};
 const CATEGORY_VALIDITY: &str = "logValidity";
 
 /// Per-mode variables, mode k at index k - 1.
-const ZETA: [u32; MAX_MODES] = [r::ZETA1, r::ZETA2, r::ZETA3, r::ZETA4, r::ZETA5, r::ZETA6];
 const Q_0: [u32; MAX_MODES] = [r::Q1_0, r::Q2_0, r::Q3_0, r::Q4_0, r::Q5_0, r::Q6_0];
 const DQ_0: [u32; MAX_MODES] = [r::DQ1_0, r::DQ2_0, r::DQ3_0, r::DQ4_0, r::DQ5_0, r::DQ6_0];
 const Q: [u32; MAX_MODES] = [r::Q1, r::Q2, r::Q3, r::Q4, r::Q5, r::Q6];
@@ -23,6 +22,14 @@ const DQ: [u32; MAX_MODES] = [r::DQ1, r::DQ2, r::DQ3, r::DQ4, r::DQ5, r::DQ6];
 const F: [u32; MAX_MODES] = [r::F1, r::F2, r::F3, r::F4, r::F5, r::F6];
 
 /// The mode a per-mode value reference belongs to (0-based).
+/// The name of Real variable `vr` (the arm's parameters are set and read by name, through
+/// `ArmParams`, the one setter both FMUs share).
+fn real_name(vr: u32) -> Option<&'static str> {
+    md::DESCRIPTION
+        .variable(fmi2_slave::description::VarType::Real, vr)
+        .map(|v| v.name)
+}
+
 fn mode_of(table: &[u32; MAX_MODES], vr: u32) -> Option<usize> {
     table.iter().position(|&v| v == vr)
 }
@@ -154,18 +161,12 @@ impl Fmi2Model for ArmFmu {
             r::D2 => self.d[1] = x,
             r::ALPHA => self.alpha = x,
             _ => {
+                if let Some(set) = real_name(vr).and_then(|name| p.set_real(name, x)) {
+                    set?;
+                    self.invalidate();
+                    return Ok(());
+                }
                 match vr {
-                    r::L1 => p.l1 = positive("L1", x)?,
-                    r::L2 => p.l2 = positive("L2", x)?,
-                    r::J1 => p.j1 = x,
-                    r::M_HUB => p.m_hub = x,
-                    r::J_HUB => p.j_hub = x,
-                    r::RHO => p.rho = positive("rho", x)?,
-                    r::EI => p.ei = positive("EI", x)?,
-                    r::M_TIP => p.m_tip = x,
-                    r::J_TIP => p.j_tip = x,
-                    r::MU1 => p.mu[0] = x,
-                    r::MU2 => p.mu[1] = x,
                     r::THICKNESS => self.thickness = x,
                     r::GAUGE1_X => self.gauge_x[0] = x,
                     r::GAUGE2_X => self.gauge_x[1] = x,
@@ -180,9 +181,7 @@ impl Fmi2Model for ArmFmu {
                     r::VALIDITY_HOLD_TIME => self.validity_hold_time = x,
                     r::MIN_INTERNAL_STEP => self.min_internal_step = x,
                     _ => {
-                        if let Some(k) = mode_of(&ZETA, vr) {
-                            p.zeta[k] = x;
-                        } else if let Some(k) = mode_of(&Q_0, vr) {
+                        if let Some(k) = mode_of(&Q_0, vr) {
                             self.initial.pos[2 + k] = x;
                         } else if let Some(k) = mode_of(&DQ_0, vr) {
                             self.initial.vel[2 + k] = x;
@@ -205,17 +204,6 @@ impl Fmi2Model for ArmFmu {
             r::U2 => Some(self.u[1]),
             r::D1 => Some(self.d[0]),
             r::D2 => Some(self.d[1]),
-            r::L1 => Some(p.l1),
-            r::L2 => Some(p.l2),
-            r::J1 => Some(p.j1),
-            r::M_HUB => Some(p.m_hub),
-            r::J_HUB => Some(p.j_hub),
-            r::RHO => Some(p.rho),
-            r::EI => Some(p.ei),
-            r::M_TIP => Some(p.m_tip),
-            r::J_TIP => Some(p.j_tip),
-            r::MU1 => Some(p.mu[0]),
-            r::MU2 => Some(p.mu[1]),
             r::ALPHA => Some(self.alpha),
             r::THICKNESS => Some(self.thickness),
             r::GAUGE1_X => Some(self.gauge_x[0]),
@@ -228,8 +216,8 @@ impl Fmi2Model for ArmFmu {
             r::DEFLECTION_LIMIT => Some(self.deflection_limit),
             r::VALIDITY_HOLD_TIME => Some(self.validity_hold_time),
             r::MIN_INTERNAL_STEP => Some(self.min_internal_step),
-            _ => mode_of(&ZETA, vr)
-                .map(|k| p.zeta[k])
+            _ => real_name(vr)
+                .and_then(|name| p.real(name))
                 .or_else(|| mode_of(&Q_0, vr).map(|k| self.initial.pos[2 + k]))
                 .or_else(|| mode_of(&DQ_0, vr).map(|k| self.initial.vel[2 + k])),
         };
