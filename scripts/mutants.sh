@@ -7,9 +7,11 @@
 #   bash scripts/mutants.sh                      # the default set of files below
 #   bash scripts/mutants.sh src/control/law.rs   # one or more files
 #   MUTANTS_ARGS=--iterate bash scripts/mutants.sh fmus/rig-proxy/src/link.rs
-#                                                # the rig leg's files: only what the last
-#                                                # sweep did not catch (extra cargo-mutants
-#                                                # options)
+#                                                # the rig leg's and the engine's files: only
+#                                                # what the last sweep did not catch (extra
+#                                                # cargo-mutants options)
+#   MUTANTS_TIMEOUT=60 bash scripts/mutants.sh rig/slave/src/rt.rs
+#                                                # seconds per mutant there (default 240)
 #
 # Each file is mutated against the tests of the crate that owns it (the FMI layer's files also
 # against both FMUs' conformance suites; the master's files in place in a scratch worktree of
@@ -24,10 +26,12 @@ if ! cargo mutants --version 2>/dev/null | grep -q "$VERSION"; then
 fi
 files=("$@")
 if [ ${#files[@]} -eq 0 ]; then
-  files=(src/control/surface.rs src/control/law.rs src/control/fuzzy.rs src/control/tuning.rs
+  files=(src/control/surface.rs src/control/law.rs src/control/fuzzy.rs cosim/src/tuning/mod.rs
          src/arm/dynamics.rs src/arm/simulator.rs src/arm/validity.rs
          crates/fmi2-slave/src/state_machine.rs crates/fmi2-slave/src/instance.rs
-         cosim/src/master.rs cosim/src/recording.rs crates/dcp/src/master.rs
+         crates/cosim-engine/src/execution.rs crates/cosim-engine/src/algorithm.rs
+         crates/cosim-engine/src/recorder.rs crates/cosim-engine/src/observer.rs
+         crates/dcp/src/master.rs
          crates/dcp/src/slave.rs
          fmus/rig-proxy/src/link.rs fmus/rig-proxy/src/ports.rs fmus/rig-proxy/src/adapter.rs
          rig/slave/src/rig.rs rig/slave/src/ffi.rs rig/slave/src/rt.rs
@@ -38,7 +42,14 @@ for f in "${files[@]}"; do
   case "$f" in
     src/*) pkgs=(-p flexarm) ;;
     crates/fmi2-slave/*) pkgs=(-p fmi2-slave -p rigid-flexible-arm-fmu -p ifntsmc-fmu) ;;
+    cosim/src/tuning/*|cosim/src/scenario.rs) pkgs=(-p flexarm-cosim)
+      tests=(--lib --test tuning) ;;
     cosim/*) pkgs=(-p flexarm-cosim) ;;
+    # The engine: its own tests and the master's, which run the packed systems (copied into
+    # the scratch worktree, as for the master's files).
+    crates/cosim-engine/*) pkgs=(-p cosim-engine -p flexarm-cosim)
+      tests=(--lib --test execution --test master_runs --test master_errors --test recording
+             --test sweep --test compare_runs) ;;
     fmus/rigid-flexible-arm/*) pkgs=(-p rigid-flexible-arm-fmu) ;;
     fmus/ifntsmc/*) pkgs=(-p ifntsmc-fmu) ;;
     # The rig leg: the proxy runs in-process in rig-emulator's tests (its conformance suite and
@@ -63,6 +74,10 @@ for f in "${files[@]}"; do
   args=(--package "${pkgs[1]}")
   for p in "${pkgs[@]}"; do [ "$p" = -p ] || args+=(--test-package "$p"); done
   case "$f" in
+    cosim/src/tuning/*|cosim/src/scenario.rs)
+      cargo mutants --file "$f" "${args[@]}" --output "$out" --timeout-multiplier 3 --jobs 1 \
+        -- "${tests[@]}" || true
+      ;;
     cosim/src/robust.rs)
       # the robustness study runs in process (no packed FMUs): a copy of the tree will do
       cargo mutants --file "$f" "${args[@]}" --output "$out" --timeout-multiplier 3 --jobs 1 \
@@ -85,7 +100,7 @@ for f in "${files[@]}"; do
         --test recording --test sweep --test compare_runs --test fmi_crate_import) || true
       git worktree remove --force "$tree"
       ;;
-    fmus/rig-proxy/*|rig/*)
+    fmus/rig-proxy/*|rig/*|crates/cosim-engine/*)
       # cargo-mutants runs its baseline on the mutated package alone, where the named test
       # files of the other package do not exist: the script runs those tests unmutated itself
       # (the baseline; a failure stops the sweep) and skips cargo-mutants' own. Like the
@@ -95,11 +110,19 @@ for f in "${files[@]}"; do
       tree="$PWD/mutants.out/tree"
       git worktree remove --force "$tree" 2>/dev/null || rm -rf "$tree"
       git worktree add -q --detach "$tree" HEAD
+      case "$f" in
+        crates/cosim-engine/*)
+          cargo run --locked --release -q -p fmu-pack
+          mkdir -p "$tree/target"
+          cp -r target/fmu target/ssp "$tree/target/"
+          ;;
+      esac
       export CARGO_TARGET_DIR="$PWD/target/mutants"
       (cd "$tree" && cargo test -q "${pkgs[@]}" "${tests[@]}" >/dev/null) ||
         { echo "mutants: the unmutated tests of $f fail; fix them first" >&2; exit 1; }
       # shellcheck disable=SC2086 # MUTANTS_ARGS is a list of options (e.g. --iterate)
-      (cd "$tree" && cargo mutants --in-place --baseline skip --timeout 240 --file "$f" \
+      # MUTANTS_TIMEOUT: seconds per mutant (rt.rs's clock mutants make waits run long: 60)
+      (cd "$tree" && cargo mutants --in-place --baseline skip --timeout "${MUTANTS_TIMEOUT:-240}" --file "$f" \
         "${args[@]}" ${MUTANTS_ARGS:-} --output "$OLDPWD/$out" -- "${tests[@]}") || true
       unset CARGO_TARGET_DIR
       git worktree remove --force "$tree"
