@@ -2,6 +2,8 @@
 //! stepping and propagation cost), every output to CSV and every output to Parquet; opening
 //! and loading the .ssp alone; and the paper's 5 s case end to end from the .ssp archive to a
 //! CSV and to a Parquet file. Needs `cargo run --release -p fmu-pack` (scripts/bench.sh does it).
+// The bare loop calls the FMUs' C entry points directly: the floor any master is measured against.
+#![allow(unsafe_code)]
 
 use cosim_engine::{RunOptions, System, run, ssp};
 use criterion::{Criterion, criterion_group, criterion_main};

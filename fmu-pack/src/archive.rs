@@ -15,17 +15,9 @@ pub fn model_identifier(xml: &str) -> Result<String, String> {
         .ok_or_else(|| "no CoSimulation/@modelIdentifier".into())
 }
 
-/// Loads the library and checks that every symbol is exported.
-pub fn check_exports(lib: &Path, symbols: &[&str]) -> Result<(), String> {
-    // SAFETY: loading our own freshly built FMU library; its initialisers are Rust statics only.
-    let library = unsafe { libloading::Library::new(lib) }
-        .map_err(|e| format!("cannot load {}: {e}", lib.display()))?;
-    let missing: Vec<&str> = symbols
-        .iter()
-        .copied()
-        // SAFETY: only the address is looked up, nothing is called.
-        .filter(|s| unsafe { library.get::<*const ()>(s.as_bytes()) }.is_err())
-        .collect();
+/// Loads the library and checks that it exports every FMI 2.0 entry point.
+pub fn check_exports(lib: &Path) -> Result<(), String> {
+    let missing = fmi2_slave::exports::missing_entry_points(lib)?;
     if missing.is_empty() {
         Ok(())
     } else {

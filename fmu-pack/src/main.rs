@@ -148,7 +148,7 @@ fn run() -> Result<(), String> {
         let id =
             archive::model_identifier(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
         let lib = target.join("release").join(format!("lib{}.so", f.lib_name));
-        archive::check_exports(&lib, fmi2_slave::ENTRY_POINTS)?;
+        archive::check_exports(&lib)?;
         let docs = docs::index_html(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
         let fmu = out_dir.join(format!("{id}.fmu"));
         archive::write_fmu(&fmu, &id, &xml, &lib, &docs, &f.resources)?;

@@ -69,15 +69,8 @@ impl Fmu {
         let import: Fmi2Import =
             fmi::import::from_path(path).map_err(|e| anyhow!("{shown}: cannot import: {e}"))?;
         let lib = import.archive_path().join(&binary);
-        // SAFETY: loading the FMU's own library to look up symbols, as any importer does.
-        let library = unsafe { libloading::Library::new(&lib) }
-            .map_err(|e| anyhow!("{shown}: cannot load {binary}: {e}"))?;
-        let missing: Vec<&str> = fmi2_slave::ENTRY_POINTS
-            .iter()
-            .copied()
-            // SAFETY: only the address is looked up.
-            .filter(|s| unsafe { library.get::<*const ()>(s.as_bytes()) }.is_err())
-            .collect();
+        let missing = fmi2_slave::exports::missing_entry_points(&lib)
+            .map_err(|e| anyhow!("{shown}: {binary}: {e}"))?;
         if !missing.is_empty() {
             bail!(
                 "{shown}: {binary} lacks the required symbol(s) {}",

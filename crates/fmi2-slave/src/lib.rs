@@ -10,6 +10,8 @@
 pub mod api;
 pub mod description;
 pub mod export;
+#[cfg(feature = "exports")]
+pub mod exports;
 pub mod fmu_state;
 pub mod instance;
 pub mod logger;

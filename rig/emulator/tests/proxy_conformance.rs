@@ -11,6 +11,8 @@
 //!
 //! This test binary must not link the `rig_emulator` library: it carries the plant's FMI
 //! entry points, whose names are the proxy's.
+// The proxy's C entry points are linked into this test and called through raw pointers.
+#![allow(unsafe_code)]
 
 mod common;
 

@@ -4,6 +4,8 @@
 //! heartbeats at their period while the importer steps and while it pauses for seconds, a
 //! heartbeat that fails in a pause reported by the next doStep, the link's report at
 //! fmi2Terminate, and the rig's own account of the run.
+// The proxy's C entry points are linked into this test and called through raw pointers.
+#![allow(unsafe_code)]
 
 mod common;
 
