@@ -513,11 +513,13 @@ impl Fmi2Model for ControllerFmu {
     }
 }
 
-/// The name of Real variable `vr` (the arm's parameters are set and read by name, through
-/// `ArmParams`, the one setter both FMUs share).
+/// The name of Real parameter `vr` (the arm's parameters are set and read by name, through
+/// `ArmParams`, the one setter both FMUs share). None for any other variable, found by the
+/// generated table's match alone: the getter asks for every output it serves.
 fn real_name(vr: u32) -> Option<&'static str> {
     md::DESCRIPTION
         .variable(fmi2_slave::description::VarType::Real, vr)
+        .filter(|v| v.causality == fmi2_slave::description::Causality::Parameter)
         .map(|v| v.name)
 }
 

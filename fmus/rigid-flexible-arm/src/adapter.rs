@@ -22,11 +22,13 @@ const DQ: [u32; MAX_MODES] = [r::DQ1, r::DQ2, r::DQ3, r::DQ4, r::DQ5, r::DQ6];
 const F: [u32; MAX_MODES] = [r::F1, r::F2, r::F3, r::F4, r::F5, r::F6];
 
 /// The mode a per-mode value reference belongs to (0-based).
-/// The name of Real variable `vr` (the arm's parameters are set and read by name, through
-/// `ArmParams`, the one setter both FMUs share).
+/// The name of Real parameter `vr` (the arm's parameters are set and read by name, through
+/// `ArmParams`, the one setter both FMUs share). None for any other variable, found by the
+/// generated table's match alone: the getter asks for every output it serves.
 fn real_name(vr: u32) -> Option<&'static str> {
     md::DESCRIPTION
         .variable(fmi2_slave::description::VarType::Real, vr)
+        .filter(|v| v.causality == fmi2_slave::description::Causality::Parameter)
         .map(|v| v.name)
 }
 
