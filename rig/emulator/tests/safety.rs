@@ -43,6 +43,15 @@ fn start(desc: SlaveDescription) -> (u16, JoinHandle<Summary>) {
 }
 
 fn connect(desc: &SlaveDescription, port: u16) -> Master {
+    connect_with(desc, port, vec![])
+}
+
+/// `connect` with parameters sent at configuration: (DCP value reference, type, value).
+fn connect_with(
+    desc: &SlaveDescription,
+    port: u16,
+    parameters: Vec<(u64, dcp::DataType, f64)>,
+) -> Master {
     let settings = MasterSettings::new(SocketAddrV4::new(Ipv4Addr::LOCALHOST, port));
     let of = |c: Causality| -> Vec<_> {
         desc.variables
@@ -54,7 +63,7 @@ fn connect(desc: &SlaveDescription, port: u16) -> Master {
     let binding = Binding {
         inputs: of(Causality::Input),
         outputs: vec![(desc.variable("theta1").unwrap().vr, dcp::DataType::Float64)],
-        parameters: vec![],
+        parameters,
     };
     let mut m = Master::connect(settings, desc, &binding).unwrap();
     m.initialize(&[0.0; 4]).unwrap();
@@ -161,4 +170,92 @@ fn spoofed_commands_are_dropped_and_counted() {
     let s = emu.join().unwrap();
     assert_eq!(s.steps, 50);
     assert_eq!(s.dropped_foreign, 100);
+}
+
+/// What the rig program runs is the plant it was configured as: theta1 through DCP equals the
+/// plant model stepped in-process with the same parameter and torques, bit for bit, with the
+/// Boolean parameter geometric_stiffening false and true (DCP carries it as a uint8); and the
+/// summary of a run that ends mid-run names the torques of its last step, each joint in its
+/// own slot.
+#[test]
+fn the_rig_runs_the_configured_plant_and_reports_each_joints_last_torque() {
+    use fmi2_slave::Fmi2Model;
+    use rigid_flexible_arm::adapter::ArmFmu;
+    use rigid_flexible_arm::description::vr::{boolean as b, real as r};
+    let log = fmi2_slave::logger::Logger::to_sink(&[], false, std::sync::Arc::new(|_, _, _| {}));
+    let mut last = Vec::new();
+    for stiffening in [false, true] {
+        // a 2 s heartbeat: the run ends at max_time, mid-run, before the monitor would trip
+        let desc = arm_rig("127.0.0.1", 0, 1000.0, 2000);
+        let emu = Emulator::new(EmulatorConfig {
+            bind: SocketAddrV4::new(Ipv4Addr::LOCALHOST, 0),
+            description: desc.clone(),
+            silence_timeout: None,
+            forget_after: None,
+            faults: Faults::none(),
+            sensors: SensorModel::default(),
+            restart_after_steps: None,
+            max_runs: None,
+            max_time: Duration::from_millis(1500),
+            key: None,
+        })
+        .unwrap();
+        let port = emu.port();
+        let emu = std::thread::spawn(move || emu.run());
+        let flag = desc.variable("geometric_stiffening").unwrap().vr;
+        let mut m = connect_with(
+            &desc,
+            port,
+            vec![(flag, dcp::DataType::Uint8, f64::from(u8::from(stiffening)))],
+        );
+        let mut plant: ArmFmu = fmi2_slave::instance::fresh_model().unwrap();
+        plant
+            .set_boolean(b::GEOMETRIC_STIFFENING, stiffening)
+            .unwrap();
+        plant.enter_initialization(0.0, &log).unwrap();
+        plant.exit_initialization(&log).unwrap();
+        let inputs: Vec<u64> = desc
+            .variables
+            .iter()
+            .filter(|v| v.causality == Causality::Input)
+            .map(|v| v.vr)
+            .collect();
+        let (u1, u2) = (
+            desc.variable("u1").unwrap().vr,
+            desc.variable("u2").unwrap().vr,
+        );
+        let torque = [40.0, -25.0];
+        let values: Vec<f64> = inputs
+            .iter()
+            .map(|&vr| match vr {
+                _ if vr == u1 => torque[0],
+                _ if vr == u2 => torque[1],
+                _ => 0.0,
+            })
+            .collect();
+        let mut theta1 = 0.0;
+        for k in 0..50 {
+            let out = m.step(&values, 2).unwrap();
+            theta1 = out[0];
+            plant.set_real(r::U1, torque[0]).unwrap();
+            plant.set_real(r::U2, torque[1]).unwrap();
+            plant.do_step(k as f64 * 0.002, 0.002, &log).unwrap();
+            let want = plant.get_real(r::THETA1).unwrap();
+            assert_eq!(
+                out[0].to_bits(),
+                want.to_bits(),
+                "stiffening {stiffening}, step {k}: {} against {want}",
+                out[0]
+            );
+        }
+        let s = emu.join().unwrap();
+        drop(m);
+        assert_eq!(s.steps, 50);
+        assert_eq!(s.last_torques, torque, "stiffening {stiffening}");
+        last.push(theta1);
+    }
+    assert_ne!(
+        last[0], last[1],
+        "the flag changes the run, so the check above can tell"
+    );
 }
