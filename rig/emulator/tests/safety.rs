@@ -174,15 +174,28 @@ fn spoofed_commands_are_dropped_and_counted() {
 
 /// What the rig program runs is the plant it was configured as: theta1 through DCP equals the
 /// plant model stepped in-process with the same parameter and torques, bit for bit, with the
-/// Boolean parameter geometric_stiffening false and true (DCP carries it as a uint8); and the
-/// summary of a run that ends mid-run names the torques of its last step, each joint in its
-/// own slot.
+/// Boolean parameter geometric_stiffening false and true (DCP carries it as a uint8), and the
+/// model's messages in the summary are the plant's, at the plant's times; the summary of a run
+/// that ends mid-run names the torques of its last step, each joint in its own slot.
 #[test]
 fn the_rig_runs_the_configured_plant_and_reports_each_joints_last_torque() {
     use fmi2_slave::Fmi2Model;
     use rigid_flexible_arm::adapter::ArmFmu;
     use rigid_flexible_arm::description::vr::{boolean as b, real as r};
-    let log = fmi2_slave::logger::Logger::to_sink(&[], false, std::sync::Arc::new(|_, _, _| {}));
+    // the reference plant's messages, written as the emulator's summary writes them
+    let heard = std::sync::Arc::new(std::sync::Mutex::new(Vec::<String>::new()));
+    let sink = heard.clone();
+    let log = fmi2_slave::logger::Logger::to_sink(
+        rigid_flexible_arm::description::DESCRIPTION.log_categories,
+        false,
+        std::sync::Arc::new(
+            move |level: fmi2_slave::logger::Level, category: &str, text: &str| {
+                sink.lock()
+                    .unwrap()
+                    .push(format!("{level:?} {category}: {text}"));
+            },
+        ),
+    );
     let mut last = Vec::new();
     for stiffening in [false, true] {
         // a 2 s heartbeat: the run ends at max_time, mid-run, before the monitor would trip
@@ -252,6 +265,13 @@ fn the_rig_runs_the_configured_plant_and_reports_each_joints_last_torque() {
         drop(m);
         assert_eq!(s.steps, 50);
         assert_eq!(s.last_torques, torque, "stiffening {stiffening}");
+        // and its model's messages are the plant's, at the plant's times
+        let seen = std::mem::take(&mut *heard.lock().unwrap());
+        assert!(
+            !seen.is_empty(),
+            "40 N m for 0.1 s leaves the validity domain"
+        );
+        assert_eq!(s.messages, seen, "stiffening {stiffening}");
         last.push(theta1);
     }
     assert_ne!(
