@@ -32,7 +32,7 @@ enum Command {
     /// Print the comparison's figures table for recorded step runs (CSV files).
     Table(compare::TableArgs),
     /// Run a system over a grid and a seeded random sample of parameters (a TOML spec), one
-    /// row of metrics per case; --jobs N in parallel processes, --shard i/N for clusters.
+    /// row of metrics per case; --jobs N on N threads, --shard i/N for clusters.
     Sweep(sweep::SweepArgs),
     /// Join the shard tables of a sweep into the table an unsharded run writes.
     Merge(sweep::MergeArgs),

@@ -193,14 +193,14 @@ pub struct SweepArgs {
     /// Run only the cases of shard i of N (1-based), e.g. --shard 2/4.
     #[arg(long)]
     pub shard: Option<String>,
-    /// Run N shards as child processes and merge them (default 1: in this process).
+    /// Run N shards on N threads of this process and merge them (default 1).
     #[arg(long, default_value_t = 1)]
     pub jobs: usize,
     /// Keep every case's CSV (and its FMU log) under <out>/cases/.
     #[arg(long)]
     pub keep_cases: bool,
-    /// With --shard: print one line per finished case on stdout (how --jobs children report
-    /// to their parent's progress bar).
+    /// With --shard: print one line per finished case on stdout (for a wrapper that counts
+    /// them, as a progress bar over shard processes would).
     #[arg(long, hide = true)]
     pub progress_lines: bool,
 }
