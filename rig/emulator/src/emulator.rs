@@ -345,15 +345,64 @@ impl Emulator {
     }
 
     fn absorb_counters(&self, s: &mut Summary) {
-        let c = self.rig.counters();
-        s.dropped_foreign += c.foreign;
-        s.refused += c.refused;
-        s.held_early += c.held;
-        s.misaddressed += c.misaddressed;
-        s.stale_data += c.stale_data;
-        s.clamped_inputs += self.rig.clamped_inputs();
-        s.missed_ticks += c.missed_ticks;
-        let a = self.rig.auth_counters();
-        s.auth_rejected += a.bad_tag + a.replayed;
+        s.absorb(
+            self.rig.counters(),
+            self.rig.clamped_inputs(),
+            self.rig.auth_counters(),
+        );
+    }
+}
+
+impl Summary {
+    /// Adds one slave's counters (the slave of a run before a restart, or the last one).
+    fn absorb(&mut self, c: dcp::slave::Counters, clamped: u64, a: dcp::auth::AuthCounters) {
+        self.dropped_foreign += c.foreign;
+        self.refused += c.refused;
+        self.held_early += c.held;
+        self.misaddressed += c.misaddressed;
+        self.stale_data += c.stale_data;
+        self.clamped_inputs += clamped;
+        self.missed_ticks += c.missed_ticks;
+        self.auth_rejected += a.bad_tag + a.replayed;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each of the slave's counters lands in its own field of the summary, and the counters of
+    /// the slaves before a restart add up with the last one's (distinct values, so a counter
+    /// in the wrong field, a subtraction or a product shows).
+    #[test]
+    fn the_summary_adds_each_slave_counter_into_its_own_field() {
+        let c = dcp::slave::Counters {
+            foreign: 1,
+            malformed: 0,
+            stale_data: 2,
+            refused: 3,
+            missed_ticks: 4,
+            misaddressed: 5,
+            missed_data: 0,
+            held: 6,
+        };
+        let a = dcp::auth::AuthCounters {
+            bad_tag: 7,
+            replayed: 8,
+        };
+        let mut s = Summary::default();
+        s.absorb(c, 9, a);
+        s.absorb(c, 9, a);
+        let got = (
+            s.dropped_foreign,
+            s.stale_data,
+            s.refused,
+            s.missed_ticks,
+            s.misaddressed,
+            s.held_early,
+            s.clamped_inputs,
+            s.auth_rejected,
+        );
+        assert_eq!(got, (2, 4, 6, 8, 10, 12, 18, 30));
     }
 }
