@@ -53,27 +53,13 @@ impl Error {
         kind(format!("{e:#}"))
     }
 
-    /// This error with `context` in front of its text (the kind kept).
+    /// This error with `context` in front of its text (the kind kept; an FMU error keeps its
+    /// component and function first and takes the context after its message).
     pub fn context(self, context: impl std::fmt::Display) -> Error {
-        match self {
-            Error::System(m) => Error::System(format!("{context}: {m}")),
-            Error::Load(m) => Error::Load(format!("{context}: {m}")),
-            Error::Variable(m) => Error::Variable(format!("{context}: {m}")),
-            Error::Limit(m) => Error::Limit(format!("{context}: {m}")),
-            Error::State(m) => Error::State(format!("{context}: {m}")),
-            Error::Observer(m) => Error::Observer(format!("{context}: {m}")),
-            Error::Fmu {
-                component,
-                function,
-                at,
-                message,
-            } => Error::Fmu {
-                component,
-                function,
-                at,
-                message: format!("{message} ({context})"),
-            },
-        }
+        self.map(
+            |m| format!("{context}: {m}"),
+            |m| format!("{m} ({context})"),
+        )
     }
 
     /// The same error with `text` appended (the FMU messages of a failed execution).
@@ -81,7 +67,19 @@ impl Error {
         if text.is_empty() {
             return self;
         }
+        let append = |m: String| format!("{m}\n{text}");
+        self.map(append, append)
+    }
+
+    /// The error with its text rewritten by `text`, or for `Fmu` its message by `fmu`.
+    fn map(self, text: impl FnOnce(String) -> String, fmu: impl FnOnce(String) -> String) -> Error {
         match self {
+            Error::System(m) => Error::System(text(m)),
+            Error::Load(m) => Error::Load(text(m)),
+            Error::Variable(m) => Error::Variable(text(m)),
+            Error::Limit(m) => Error::Limit(text(m)),
+            Error::State(m) => Error::State(text(m)),
+            Error::Observer(m) => Error::Observer(text(m)),
             Error::Fmu {
                 component,
                 function,
@@ -91,14 +89,8 @@ impl Error {
                 component,
                 function,
                 at,
-                message: format!("{message}\n{text}"),
+                message: fmu(message),
             },
-            Error::System(m) => Error::System(format!("{m}\n{text}")),
-            Error::Load(m) => Error::Load(format!("{m}\n{text}")),
-            Error::Variable(m) => Error::Variable(format!("{m}\n{text}")),
-            Error::Limit(m) => Error::Limit(format!("{m}\n{text}")),
-            Error::State(m) => Error::State(format!("{m}\n{text}")),
-            Error::Observer(m) => Error::Observer(format!("{m}\n{text}")),
         }
     }
 }
