@@ -33,8 +33,8 @@ files=("$@")
 if [ ${#files[@]} -eq 0 ]; then
   files=(src/control/surface.rs src/control/law.rs src/control/fuzzy.rs cosim/src/tuning/mod.rs
          src/arm/dynamics.rs src/arm/simulator.rs src/arm/validity.rs
-         crates/fmi2-slave/src/state_machine.rs crates/fmi2-slave/src/instance.rs
-         crates/fmi2-slave/src/value_type.rs
+         crates/fmi-slave/src/state_machine.rs crates/fmi-slave/src/instance.rs
+         crates/fmi-slave/src/value_type.rs
          crates/cosim-engine/src/execution.rs crates/cosim-engine/src/algorithm.rs
          crates/cosim-engine/src/recorder.rs crates/cosim-engine/src/observer.rs
          crates/dcp/src/master.rs
@@ -47,7 +47,7 @@ for f in "${files[@]}"; do
   tests=()
   case "$f" in
     src/*) pkgs=(-p flexarm) ;;
-    crates/fmi2-slave/*) pkgs=(-p fmi2-slave -p rigid-flexible-arm-fmu -p ifntsmc-fmu) ;;
+    crates/fmi-slave/*) pkgs=(-p fmi-slave -p rigid-flexible-arm-fmu -p ifntsmc-fmu) ;;
     cosim/src/tuning/*|cosim/src/scenario.rs) pkgs=(-p flexarm-cosim)
       tests=(--lib --test tuning) ;;
     cosim/*) pkgs=(-p flexarm-cosim) ;;

@@ -70,7 +70,7 @@ fn master(c: &mut Criterion) {
 /// controller, 2 torques back, two doSteps per step), nothing recorded; runs of 0.2 s and
 /// 2.2 s from fmi2Reset.
 fn bare_loop(c: &mut Criterion) {
-    use fmi2_slave::conformance::{LoadedFmu, OK, Slave};
+    use fmi_slave::conformance::{LoadedFmu, OK, Slave};
     let lib = |name: &str| {
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../target/release/lib{name}.so"))
     };

@@ -13,7 +13,7 @@ pub fn model_identifier(xml: &str) -> Result<String, String> {
 
 /// Loads the library and checks that it exports every FMI 2.0 entry point.
 pub fn check_exports(lib: &Path) -> Result<(), String> {
-    let missing = fmi2_slave::exports::missing_entry_points(lib)?;
+    let missing = fmi_slave::exports::missing_entry_points(lib)?;
     if missing.is_empty() {
         Ok(())
     } else {

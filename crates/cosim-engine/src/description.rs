@@ -8,7 +8,7 @@ use anyhow::{Context, Result};
 use std::collections::HashMap;
 
 /// The FMI 2.0 variable types, shared with the FMUs' own layer.
-pub use fmi2_slave::description::VarType;
+pub use fmi_slave::description::VarType;
 
 /// One ScalarVariable.
 #[derive(Clone, Debug)]

@@ -69,7 +69,7 @@ impl Fmu {
         let import: Fmi2Import =
             fmi::import::from_path(path).map_err(|e| anyhow!("{shown}: cannot import: {e}"))?;
         let lib = import.archive_path().join(&binary);
-        let missing = fmi2_slave::exports::missing_entry_points(&lib)
+        let missing = fmi_slave::exports::missing_entry_points(&lib)
             .map_err(|e| anyhow!("{shown}: {binary}: {e}"))?;
         if !missing.is_empty() {
             bail!(

@@ -1,4 +1,4 @@
-//! Plain data -> Rust source. The module refers to `::fmi2_slave::description` for its
+//! Plain data -> Rust source. The module refers to `::fmi_slave::description` for its
 //! types; `vr::<type>::<NAME>` constants give the adapter one name per variable.
 
 use crate::{Dependency, ModelDescription, Unknown};
@@ -58,7 +58,7 @@ pub fn emit(md: &ModelDescription) -> Result<String, String> {
     );
     let _ = writeln!(
         w,
-        "#[allow(unused_imports)]\nuse ::fmi2_slave::description::*;"
+        "#[allow(unused_imports)]\nuse ::fmi_slave::description::*;"
     );
     let _ = writeln!(
         w,

@@ -6,7 +6,7 @@
 //! data, by the `model-description` crate), [`check`] finds what the XSD cannot express (value references unique per type,
 //! ModelStructure indices that point at the right variables, start values where FMI requires
 //! them, dependencies only on knowns), [`emit`] writes the Rust module that
-//! `fmi2_slave::description` types describe. Project policy (which log categories a
+//! `fmi_slave::description` types describe. Project policy (which log categories a
 //! project requires, a default step) is the caller's: pass it in [`Policy`].
 //!
 //! ```no_run

@@ -20,7 +20,7 @@ use flexarm::control::params::{CONTROL_MODES, ControllerParams, Method, Switchin
 use flexarm::control::stability::z_norm_max;
 use flexarm::control::stability::{check_z, eigenvalues, linearised_closed_loop, pi_b};
 use flexarm::estimator::{EstimatorMemory, EstimatorParams, StateEstimator};
-use fmi2_slave::{Fmi2Model, Logger, ModelResult, StepOutcome};
+use fmi_slave::{FmuModel, Logger, ModelResult, StepOutcome};
 use md::vr::{boolean as b, integer as i, real as r};
 use serde::{Deserialize, Serialize};
 
@@ -220,8 +220,8 @@ impl ControllerFmu {
     }
 }
 
-impl Fmi2Model for ControllerFmu {
-    const DESCRIPTION: fmi2_slave::ModelDescription = md::DESCRIPTION;
+impl FmuModel for ControllerFmu {
+    const DESCRIPTION: fmi_slave::ModelDescription = md::DESCRIPTION;
 
     fn new() -> Self {
         ControllerFmu {
@@ -479,8 +479,8 @@ impl Fmi2Model for ControllerFmu {
     fn exit_initialization(&mut self, log: &Logger) -> ModelResult<()> {
         let d = self.diagnose()?;
         log.log(
-            fmi2_slave::logger::Level::Ok,
-            fmi2_slave::logger::CATEGORY_CALLS,
+            fmi_slave::logger::Level::Ok,
+            fmi_slave::logger::CATEGORY_CALLS,
             &format!(
                 "initialised {}: alpha* = {:.4}, Pi_B max Re = {:.4} 1/s, closed-loop spectral radius {:.6} (slowest {:.4} 1/s), fuzzy loop gain bound {:.3}",
                 self.params.method.name(),
@@ -502,7 +502,7 @@ impl Fmi2Model for ControllerFmu {
         self.cache = None;
         if out.invalid {
             log.warning(
-                fmi2_slave::logger::CATEGORY_WARNING,
+                fmi_slave::logger::CATEGORY_WARNING,
                 "the unsaturated torque was not finite; u was set to 0",
             );
             return Ok(StepOutcome::Warning);
@@ -525,8 +525,8 @@ impl Fmi2Model for ControllerFmu {
 /// generated table's match alone: the getter asks for every output it serves.
 fn real_name(vr: u32) -> Option<&'static str> {
     md::DESCRIPTION
-        .variable(fmi2_slave::description::VarType::Real, vr)
-        .filter(|v| v.causality == fmi2_slave::description::Causality::Parameter)
+        .variable(fmi_slave::description::VarType::Real, vr)
+        .filter(|v| v.causality == fmi_slave::description::Causality::Parameter)
         .map(|v| v.name)
 }
 

@@ -12,4 +12,4 @@ pub mod description {
     include!(concat!(env!("OUT_DIR"), "/model_description.rs"));
 }
 
-fmi2_slave::export_fmi2!(adapter::ControllerFmu);
+fmi_slave::export_fmi2!(adapter::ControllerFmu);

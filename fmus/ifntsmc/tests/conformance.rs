@@ -1,14 +1,14 @@
 //! The layer's FMI 2.0 conformance suite (state table for every entry point, bad input,
 //! FMU state, threads, ...) run against IFNTSMC.fmu through its C entry points.
 
-use fmi2_slave::conformance::suite::Target;
+use fmi_slave::conformance::suite::Target;
 
 fn target() -> Target {
     Target::new(
-        fmi2_slave::fmi2_api!(ifntsmc),
+        fmi_slave::fmi2_api!(ifntsmc),
         ifntsmc::description::DESCRIPTION,
         0.002,
     )
 }
 
-fmi2_slave::conformance_tests!(target());
+fmi_slave::conformance_tests!(target());

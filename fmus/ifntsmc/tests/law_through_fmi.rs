@@ -8,8 +8,8 @@ use common::*;
 
 use flexarm::arm::{ArmModel, ArmState};
 use flexarm::control::{ControlInputs, Controller, ControllerParams, Memory};
-use fmi2_slave::conformance::{OK, Slave, assert_error_logged};
-use fmi2_slave::sys::*;
+use fmi_slave::conformance::{OK, Slave, assert_error_logged};
+use fmi_slave::sys::*;
 use ifntsmc::description::{self as md, vr};
 
 const STATE_INPUTS: [u32; 8] = [

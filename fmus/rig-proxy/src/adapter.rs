@@ -8,9 +8,9 @@ use crate::description::{self as md, DESCRIPTION};
 use crate::link::{Link, LinkSettings};
 use crate::ports::{Port, Ports, match_ports};
 use dcp::{OpMode, SlaveDescription};
-use fmi2_slave::description::{Causality, VarType};
-use fmi2_slave::instance::TIME_TOLERANCE;
-use fmi2_slave::{Fmi2Model, Logger, ModelResult, StepOutcome};
+use fmi_slave::description::{Causality, VarType};
+use fmi_slave::instance::TIME_TOLERANCE;
+use fmi_slave::{FmuModel, Logger, ModelResult, StepOutcome};
 use md::vr::{boolean as b, integer as i, real as r, string as s};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -250,8 +250,8 @@ impl RigProxy {
     }
 }
 
-impl Fmi2Model for RigProxy {
-    const DESCRIPTION: fmi2_slave::ModelDescription = md::DESCRIPTION;
+impl FmuModel for RigProxy {
+    const DESCRIPTION: fmi_slave::ModelDescription = md::DESCRIPTION;
 
     fn new() -> Self {
         let mut m = RigProxy {
@@ -445,7 +445,7 @@ mod tests {
 
     /// A proxy as an importer gets it: the XML's start values applied.
     fn proxy() -> RigProxy {
-        fmi2_slave::instance::fresh_model().unwrap()
+        fmi_slave::instance::fresh_model().unwrap()
     }
 
     #[test]

@@ -19,4 +19,4 @@ pub mod description {
 /// The project's rig description (the emulator's), used when rig_description is empty.
 pub const BUILT_IN_DCPX: &str = include_str!("../resources/RigidFlexibleArmRig.dcpx");
 
-fmi2_slave::export_fmi2!(adapter::RigProxy);
+fmi_slave::export_fmi2!(adapter::RigProxy);

@@ -12,7 +12,7 @@
 
 use dcp::dcpx::{Causality as DcpCausality, SlaveDescription};
 use dcp::{Binding, DataType};
-use fmi2_slave::description::{Causality, ModelDescription, VarType, Variable};
+use fmi_slave::description::{Causality, ModelDescription, VarType, Variable};
 
 /// A proxy variable and the slave variable it is matched with.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

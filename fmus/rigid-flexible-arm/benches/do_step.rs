@@ -5,12 +5,12 @@
 //! (scripts/bench.sh prints it).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use fmi2_slave::conformance::{OK, Slave};
+use fmi_slave::conformance::{OK, Slave};
 use rigid_flexible_arm::description::{self as md, vr};
 
 /// The value references of every Real output, in the order of the XML.
 fn real_outputs() -> Vec<u32> {
-    use fmi2_slave::description::{Causality, VarType};
+    use fmi_slave::description::{Causality, VarType};
     md::VARIABLES
         .iter()
         .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
@@ -20,7 +20,7 @@ fn real_outputs() -> Vec<u32> {
 
 fn do_step(c: &mut Criterion) {
     for n in 1..=6 {
-        let s = Slave::new(fmi2_slave::fmi2_api!(rigid_flexible_arm), "bench", md::GUID);
+        let s = Slave::new(fmi_slave::fmi2_api!(rigid_flexible_arm), "bench", md::GUID);
         assert_eq!(s.set_integer(vr::integer::N_MODES, n), OK);
         s.initialize();
         let mut k = 0u64;
@@ -36,7 +36,7 @@ fn do_step(c: &mut Criterion) {
 }
 
 fn get_outputs(c: &mut Criterion) {
-    let s = Slave::new(fmi2_slave::fmi2_api!(rigid_flexible_arm), "bench", md::GUID);
+    let s = Slave::new(fmi_slave::fmi2_api!(rigid_flexible_arm), "bench", md::GUID);
     s.initialize();
     let vrs = real_outputs();
     let mut out = vec![0.0; vrs.len()];
@@ -64,7 +64,7 @@ fn get_outputs(c: &mut Criterion) {
 /// fmi2GetReal of every Real output at one point (no step in between: the values are the same
 /// each time, the work of computing them is not cached by the plant).
 fn get_outputs_alone(c: &mut Criterion) {
-    let s = Slave::new(fmi2_slave::fmi2_api!(rigid_flexible_arm), "bench", md::GUID);
+    let s = Slave::new(fmi_slave::fmi2_api!(rigid_flexible_arm), "bench", md::GUID);
     s.initialize();
     assert_eq!(s.set_real(vr::real::U1, 0.01), OK);
     assert_eq!(s.do_step(0.0, 0.002), OK);

@@ -1,6 +1,6 @@
 //! The arm as an FMI model: maps the value references of modelDescription/RigidFlexibleArm.xml
 //! onto `ArmParams`, `ArmModel` and `ArmRun`. The FMI mechanics (state machine, checks,
-//! logging, FMU state) are in `fmi2_slave`; this file only says what each variable means.
+//! logging, FMU state) are in `fmi_slave`; this file only says what each variable means.
 #![forbid(unsafe_code)]
 
 use crate::description as md;
@@ -8,7 +8,7 @@ use flexarm::arm::dynamics::{ArmModel, ArmState};
 use flexarm::arm::params::{ArmParams, MAX_MODES};
 use flexarm::arm::simulator::{ArmRun, StepLimits};
 use flexarm::arm::validity::{ValidityEvent, ValidityLimit};
-use fmi2_slave::{Fmi2Model, Logger, ModelResult, StepOutcome, ValueError};
+use fmi_slave::{FmuModel, Logger, ModelResult, StepOutcome, ValueError};
 use md::vr::{boolean as b, integer as i, real as r};
 use serde::{Deserialize, Serialize};
 
@@ -27,8 +27,8 @@ const F: [u32; MAX_MODES] = [r::F1, r::F2, r::F3, r::F4, r::F5, r::F6];
 /// generated table's match alone: the getter asks for every output it serves.
 fn real_name(vr: u32) -> Option<&'static str> {
     md::DESCRIPTION
-        .variable(fmi2_slave::description::VarType::Real, vr)
-        .filter(|v| v.causality == fmi2_slave::description::Causality::Parameter)
+        .variable(fmi_slave::description::VarType::Real, vr)
+        .filter(|v| v.causality == fmi_slave::description::Causality::Parameter)
         .map(|v| v.name)
 }
 
@@ -245,8 +245,8 @@ fn positive(name: &str, x: f64) -> ModelResult<f64> {
     }
 }
 
-impl Fmi2Model for ArmFmu {
-    const DESCRIPTION: fmi2_slave::ModelDescription = md::DESCRIPTION;
+impl FmuModel for ArmFmu {
+    const DESCRIPTION: fmi_slave::ModelDescription = md::DESCRIPTION;
 
     fn new() -> Self {
         ArmFmu {

@@ -5,7 +5,7 @@
 mod common;
 use common::*;
 
-use fmi2_slave::conformance::{OK, Slave, assert_error_logged, within};
+use fmi_slave::conformance::{OK, Slave, assert_error_logged, within};
 use rigid_flexible_arm::description::vr;
 
 #[test]

@@ -6,8 +6,8 @@ mod common;
 use common::*;
 
 use flexarm::arm::{ArmModel, ArmParams, ArmRun, ArmState};
-use fmi2_slave::conformance::{OK, assert_error_logged};
-use fmi2_slave::sys::*;
+use fmi_slave::conformance::{OK, assert_error_logged};
+use fmi_slave::sys::*;
 use rigid_flexible_arm::description::vr;
 
 const OUTPUTS: &[u32] = &[
@@ -263,14 +263,14 @@ fn an_initial_value_of_a_mode_outside_the_model_is_an_error_naming_it() {
 /// every step of a torque run, for every n_modes, before and after initialisation.
 #[test]
 fn one_request_of_every_real_equals_one_request_per_variable_bit_for_bit() {
-    use fmi2_slave::description::VarType;
+    use fmi_slave::description::VarType;
     let all: Vec<u32> = rigid_flexible_arm::description::VARIABLES
         .iter()
         .filter(|v| v.ty == VarType::Real)
         .map(|v| v.vr)
         .collect();
     let bits = |xs: &[f64]| xs.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-    let one_by_one = |s: &fmi2_slave::conformance::Slave| {
+    let one_by_one = |s: &fmi_slave::conformance::Slave| {
         all.iter()
             .map(|&v| {
                 s.get_real(v)

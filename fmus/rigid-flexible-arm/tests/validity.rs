@@ -3,8 +3,8 @@
 mod common;
 use common::*;
 
-use fmi2_slave::conformance::{OK, WARNING};
-use fmi2_slave::sys::*;
+use fmi_slave::conformance::{OK, WARNING};
+use fmi_slave::sys::*;
 use rigid_flexible_arm::description::vr;
 
 #[test]

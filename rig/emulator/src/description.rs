@@ -7,7 +7,7 @@
 
 use dcp::dcpx::{Causality, UdpEndpoints, Variable};
 use dcp::{DataType, OpMode, SlaveDescription};
-use fmi2_slave::description::{Causality as FmiCausality, Start, VarType};
+use fmi_slave::description::{Causality as FmiCausality, Start, VarType};
 use rigid_flexible_arm::description::DESCRIPTION;
 
 /// The emulator's uuid (fixed: the proxy checks it at STC_register).

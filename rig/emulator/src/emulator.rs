@@ -5,9 +5,9 @@ use crate::sensors::{SensorModel, Sensors};
 use dcp::dcpx::{Causality, SlaveDescription};
 use dcp::udp::Faults;
 use dcp::{ErrorCode, State};
-use fmi2_slave::Fmi2Model;
-use fmi2_slave::description::VarType;
-use fmi2_slave::logger::{Level, Logger, Sink};
+use fmi_slave::FmuModel;
+use fmi_slave::description::VarType;
+use fmi_slave::logger::{Level, Logger, Sink};
 use rig_slave::{RigConfig, RigEvent, RigSlave};
 use rigid_flexible_arm::adapter::ArmFmu;
 use rigid_flexible_arm::description::DESCRIPTION;
@@ -157,7 +157,7 @@ impl Emulator {
     }
 
     fn configure(&mut self) -> Result<ArmFmu, String> {
-        let mut m: ArmFmu = fmi2_slave::instance::fresh_model()?;
+        let mut m: ArmFmu = fmi_slave::instance::fresh_model()?;
         for p in self
             .ports
             .iter()

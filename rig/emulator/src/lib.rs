@@ -1,6 +1,6 @@
 //! The rig emulator: the arm behind the rig slave library, so that the rig variant of a
 //! system runs without the rig. The model is the plant FMU's own adapter
-//! (`rigid_flexible_arm::adapter::ArmFmu`, driven through the `Fmi2Model` trait exactly as the
+//! (`rigid_flexible_arm::adapter::ArmFmu`, driven through the `FmuModel` trait exactly as the
 //! FMI layer drives it), so that in NRT the rig variant's results equal the simulation's bit
 //! for bit.
 //!

@@ -17,8 +17,8 @@
 mod common;
 
 use common::{Emulator, write_description};
-use fmi2_slave::conformance::suite::Target;
-use fmi2_slave::conformance::{Peer, Slave};
+use fmi_slave::conformance::suite::Target;
+use fmi_slave::conformance::{Peer, Slave};
 use rig_proxy::description::vr;
 use std::ffi::CString;
 use std::path::PathBuf;
@@ -60,11 +60,11 @@ fn target() -> Target {
     Target {
         prepare: Some(prepare),
         ..Target::new(
-            fmi2_slave::fmi2_api!(rig_proxy),
+            fmi_slave::fmi2_api!(rig_proxy),
             rig_proxy::description::DESCRIPTION,
             0.002,
         )
     }
 }
 
-fmi2_slave::conformance_tests!(target());
+fmi_slave::conformance_tests!(target());

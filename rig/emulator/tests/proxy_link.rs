@@ -10,7 +10,7 @@
 mod common;
 
 use common::{Emulator, write_description};
-use fmi2_slave::conformance::{ERROR, OK, Slave};
+use fmi_slave::conformance::{ERROR, OK, Slave};
 use rig_proxy::description::{DESCRIPTION, vr};
 use std::ffi::CString;
 use std::path::PathBuf;
@@ -22,7 +22,7 @@ const H: f64 = 0.002;
 /// the description in `dcpx`, with short reply timeouts; not initialised yet.
 fn instance(port: u16, dcpx: &std::path::Path) -> Slave {
     let (s, log) = Slave::try_new(
-        fmi2_slave::fmi2_api!(rig_proxy),
+        fmi_slave::fmi2_api!(rig_proxy),
         "proxy",
         DESCRIPTION.guid,
         true,

@@ -179,17 +179,17 @@ fn spoofed_commands_are_dropped_and_counted() {
 /// that ends mid-run names the torques of its last step, each joint in its own slot.
 #[test]
 fn the_rig_runs_the_configured_plant_and_reports_each_joints_last_torque() {
-    use fmi2_slave::Fmi2Model;
+    use fmi_slave::FmuModel;
     use rigid_flexible_arm::adapter::ArmFmu;
     use rigid_flexible_arm::description::vr::{boolean as b, real as r};
     // the reference plant's messages, written as the emulator's summary writes them
     let heard = std::sync::Arc::new(std::sync::Mutex::new(Vec::<String>::new()));
     let sink = heard.clone();
-    let log = fmi2_slave::logger::Logger::to_sink(
+    let log = fmi_slave::logger::Logger::to_sink(
         rigid_flexible_arm::description::DESCRIPTION.log_categories,
         false,
         std::sync::Arc::new(
-            move |level: fmi2_slave::logger::Level, category: &str, text: &str| {
+            move |level: fmi_slave::logger::Level, category: &str, text: &str| {
                 sink.lock()
                     .unwrap()
                     .push(format!("{level:?} {category}: {text}"));
@@ -221,7 +221,7 @@ fn the_rig_runs_the_configured_plant_and_reports_each_joints_last_torque() {
             port,
             vec![(flag, dcp::DataType::Uint8, f64::from(u8::from(stiffening)))],
         );
-        let mut plant: ArmFmu = fmi2_slave::instance::fresh_model().unwrap();
+        let mut plant: ArmFmu = fmi_slave::instance::fresh_model().unwrap();
         plant
             .set_boolean(b::GEOMETRIC_STIFFENING, stiffening)
             .unwrap();

@@ -26,7 +26,7 @@ fn exported(lib_name: &str) -> Vec<String> {
 
 #[test]
 fn each_fmu_library_exports_exactly_the_fmi2_entry_points() {
-    let mut expected: Vec<String> = fmi2_slave::ENTRY_POINTS
+    let mut expected: Vec<String> = fmi_slave::ENTRY_POINTS
         .iter()
         .map(|s| s.to_string())
         .collect();

@@ -2,11 +2,11 @@
 //! instance, and the stepping loop the plant tests share.
 #![allow(dead_code)]
 
-use fmi2_slave::conformance::{Fmi2Api, Slave};
+use fmi_slave::conformance::{Fmi2Api, Slave};
 use ifntsmc::description as md;
 
 pub fn api() -> Fmi2Api {
-    fmi2_slave::fmi2_api!(ifntsmc)
+    fmi_slave::fmi2_api!(ifntsmc)
 }
 
 pub fn slave(name: &str) -> Slave {

@@ -2,11 +2,11 @@
 //! instance, and the stepping loop the plant tests share.
 #![allow(dead_code)]
 
-use fmi2_slave::conformance::{Fmi2Api, OK, Slave};
+use fmi_slave::conformance::{Fmi2Api, OK, Slave};
 use rigid_flexible_arm::description::{self as md, vr};
 
 pub fn api() -> Fmi2Api {
-    fmi2_slave::fmi2_api!(rigid_flexible_arm)
+    fmi_slave::fmi2_api!(rigid_flexible_arm)
 }
 
 pub fn slave(name: &str) -> Slave {

@@ -9,8 +9,8 @@
 //! connects (registration, configuration, the heartbeat thread); 10 steps over DCP; the FMU
 //! terminate (stop, deregister, the thread joined); the FMU state refused (a rig cannot rewind).
 
-use fmi2_slave::conformance::{ERROR, LoadedFmu, OK, Slave};
-use fmi2_slave::sys::*;
+use fmi_slave::conformance::{ERROR, LoadedFmu, OK, Slave};
+use fmi_slave::sys::*;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();

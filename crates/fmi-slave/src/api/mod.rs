@@ -12,7 +12,7 @@
 use crate::description::ModelDescription;
 use crate::instance::{CallResult, Fault, Instance};
 use crate::logger::{CATEGORY_ERROR, Level, Logger};
-use crate::model::{Fmi2Model, StepOutcome};
+use crate::model::{FmuModel, StepOutcome};
 use crate::state_machine::{Call, MachineState};
 use crate::sys::*;
 use std::ffi::{CStr, CString, c_char};
@@ -33,7 +33,7 @@ const INSTANCE_MAGIC: u64 = 0x464c_5841_524d_494e; // "FLXARMIN"
 
 /// What fmi2Component points to.
 #[repr(C)]
-pub struct Component<M: Fmi2Model> {
+pub struct Component<M: FmuModel> {
     magic: u64,
     guid: &'static str,
     /// The instance the importer's calls act on.
@@ -59,7 +59,7 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
 ///
 /// # Safety
 /// `c` must be NULL or a pointer returned by `instantiate::<M>` and not yet freed.
-unsafe fn component<'a, M: Fmi2Model>(c: fmi2Component) -> Option<&'a mut Component<M>> {
+unsafe fn component<'a, M: FmuModel>(c: fmi2Component) -> Option<&'a mut Component<M>> {
     if c.is_null() {
         return None;
     }
@@ -86,7 +86,7 @@ unsafe fn component<'a, M: Fmi2Model>(c: fmi2Component) -> Option<&'a mut Compon
 ///
 /// # Safety
 /// As for `component`.
-unsafe fn call<M: Fmi2Model>(
+unsafe fn call<M: FmuModel>(
     c: fmi2Component,
     function: &str,
     allowed: Call,
@@ -185,7 +185,7 @@ pub fn version() -> *const c_char {
 
 /// # Safety
 /// FMI 2.0 fmi2Instantiate contract.
-pub unsafe fn instantiate<M: Fmi2Model>(
+pub unsafe fn instantiate<M: FmuModel>(
     instance_name: fmi2String,
     fmu_type: fmi2Type,
     guid: fmi2String,
@@ -261,7 +261,7 @@ pub unsafe fn instantiate<M: Fmi2Model>(
 
 /// # Safety
 /// `c` is NULL or from `instantiate::<M>`; it must not be used afterwards.
-pub unsafe fn free_instance<M: Fmi2Model>(c: fmi2Component) {
+pub unsafe fn free_instance<M: FmuModel>(c: fmi2Component) {
     // SAFETY: forwarded contract.
     if let Some(comp) = unsafe { component::<M>(c) } {
         comp.instance.trace("fmi2FreeInstance", String::new);
@@ -275,7 +275,7 @@ pub unsafe fn free_instance<M: Fmi2Model>(c: fmi2Component) {
 /// # Safety
 /// FMI 2.0 contract for fmi2SetDebugLogging: `c` NULL or ours, `categories` NULL or `n`
 /// NUL-terminated strings.
-pub unsafe fn set_debug_logging<M: Fmi2Model>(
+pub unsafe fn set_debug_logging<M: FmuModel>(
     c: fmi2Component,
     on: fmi2Boolean,
     n: usize,
@@ -302,7 +302,7 @@ pub unsafe fn set_debug_logging<M: Fmi2Model>(
 
 /// # Safety
 /// FMI 2.0 contract: `c` NULL or ours.
-pub unsafe fn setup_experiment<M: Fmi2Model>(
+pub unsafe fn setup_experiment<M: FmuModel>(
     c: fmi2Component,
     tolerance_defined: fmi2Boolean,
     tolerance: fmi2Real,
@@ -324,7 +324,7 @@ pub unsafe fn setup_experiment<M: Fmi2Model>(
 
 /// # Safety
 /// FMI 2.0 contract: `c` NULL or ours.
-pub unsafe fn enter_initialization_mode<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
+pub unsafe fn enter_initialization_mode<M: FmuModel>(c: fmi2Component) -> fmi2Status {
     let f = |inst: &mut Instance<M>| inst.enter_initialization_mode().map(|_| OK);
     // SAFETY: `c` is NULL or ours per the contract.
     unsafe {
@@ -339,7 +339,7 @@ pub unsafe fn enter_initialization_mode<M: Fmi2Model>(c: fmi2Component) -> fmi2S
 
 /// # Safety
 /// FMI 2.0 contract: `c` NULL or ours.
-pub unsafe fn exit_initialization_mode<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
+pub unsafe fn exit_initialization_mode<M: FmuModel>(c: fmi2Component) -> fmi2Status {
     let f = |inst: &mut Instance<M>| inst.exit_initialization_mode().map(|_| OK);
     // SAFETY: `c` is NULL or ours per the contract.
     unsafe {
@@ -354,7 +354,7 @@ pub unsafe fn exit_initialization_mode<M: Fmi2Model>(c: fmi2Component) -> fmi2St
 
 /// # Safety
 /// FMI 2.0 contract: `c` NULL or ours.
-pub unsafe fn terminate<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
+pub unsafe fn terminate<M: FmuModel>(c: fmi2Component) -> fmi2Status {
     let f = |inst: &mut Instance<M>| inst.terminate().map(|_| OK);
     // SAFETY: `c` is NULL or ours per the contract.
     unsafe { call::<M>(c, "fmi2Terminate", Call::Terminate, f) }
@@ -362,7 +362,7 @@ pub unsafe fn terminate<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
 
 /// # Safety
 /// FMI 2.0 contract: `c` NULL or ours.
-pub unsafe fn reset<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
+pub unsafe fn reset<M: FmuModel>(c: fmi2Component) -> fmi2Status {
     let f = |inst: &mut Instance<M>| inst.reset().map(|_| OK);
     // SAFETY: `c` is NULL or ours per the contract.
     unsafe { call::<M>(c, "fmi2Reset", Call::Reset, f) }
@@ -373,7 +373,7 @@ pub unsafe fn reset<M: Fmi2Model>(c: fmi2Component) -> fmi2Status {
 ///
 /// # Safety
 /// `c` NULL or ours.
-pub unsafe fn unsupported<M: Fmi2Model>(
+pub unsafe fn unsupported<M: FmuModel>(
     c: fmi2Component,
     function: &str,
     allowed: Call,
@@ -386,7 +386,7 @@ pub unsafe fn unsupported<M: Fmi2Model>(
 
 /// # Safety
 /// FMI 2.0 contract: `c` NULL or ours.
-pub unsafe fn do_step<M: Fmi2Model>(
+pub unsafe fn do_step<M: FmuModel>(
     c: fmi2Component,
     t: fmi2Real,
     h: fmi2Real,

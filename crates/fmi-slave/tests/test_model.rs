@@ -3,8 +3,8 @@
 //! calculated parameter, an Integer, a Boolean and a String), and the whole conformance suite
 //! run against it. Knowing nothing of the arm, it shows the layer alone is conformant.
 
-use fmi2_slave::description::*;
-use fmi2_slave::{Fmi2Model, Logger, ModelResult, StepOutcome};
+use fmi_slave::description::*;
+use fmi_slave::{FmuModel, Logger, ModelResult, StepOutcome};
 use serde::{Deserialize, Serialize};
 
 #[allow(clippy::too_many_arguments)]
@@ -154,7 +154,7 @@ pub struct Tiny {
     label: String,
 }
 
-impl Fmi2Model for Tiny {
+impl FmuModel for Tiny {
     const DESCRIPTION: ModelDescription = ModelDescription {
         guid: "{tiny-test-model}",
         model_name: "Tiny",
@@ -239,17 +239,13 @@ impl Fmi2Model for Tiny {
     }
 }
 
-fmi2_slave::export_fmi2!(Tiny);
+fmi_slave::export_fmi2!(Tiny);
 
-fn target() -> fmi2_slave::conformance::suite::Target {
-    fmi2_slave::conformance::suite::Target::new(
-        fmi2_slave::fmi2_api!(self),
-        Tiny::DESCRIPTION,
-        0.01,
-    )
+fn target() -> fmi_slave::conformance::suite::Target {
+    fmi_slave::conformance::suite::Target::new(fmi_slave::fmi2_api!(self), Tiny::DESCRIPTION, 0.01)
 }
 
-fmi2_slave::conformance_tests!(target());
+fmi_slave::conformance_tests!(target());
 
 #[test]
 fn strings_round_trip_through_the_c_abi() {
@@ -277,7 +273,7 @@ fn a_non_finite_output_is_an_error_naming_the_variable_not_ok_with_nan() {
     assert_eq!(s.set_real(2, 1e308), 0); // gain (tunable, unbounded)
     assert_eq!(s.do_step(0.0, 1.0), 0);
     let st = s.get_real(4).unwrap_err(); // y = gain * x = inf
-    fmi2_slave::conformance::assert_error_logged(&s, st, &["fmi2GetReal", "(y)", "non-finite"]);
+    fmi_slave::conformance::assert_error_logged(&s, st, &["fmi2GetReal", "(y)", "non-finite"]);
 }
 
 /// The end of a step, t + h, must be finite, and only that is checked: on a clock at 1e200 a
@@ -303,7 +299,7 @@ fn a_step_is_refused_exactly_when_its_end_overflows() {
     assert_eq!(s.enter_init(), 0);
     assert_eq!(s.exit_init(), 0);
     let st = s.do_step(1e308, 1e308);
-    fmi2_slave::conformance::assert_error_logged(
+    fmi_slave::conformance::assert_error_logged(
         &s,
         st,
         &[

@@ -3,12 +3,12 @@
 //! (from which fmi2Reset recovers), and never unwind into C. Each entry point that reaches
 //! model code is probed.
 
-use fmi2_slave::api;
-use fmi2_slave::conformance::{ERROR, LogSink, OK, callbacks};
-use fmi2_slave::description::*;
-use fmi2_slave::sys::*;
-use fmi2_slave::value_type::{Boolean, Real};
-use fmi2_slave::{Fmi2Model, Logger, ModelResult, StepOutcome};
+use fmi_slave::api;
+use fmi_slave::conformance::{ERROR, LogSink, OK, callbacks};
+use fmi_slave::description::*;
+use fmi_slave::sys::*;
+use fmi_slave::value_type::{Boolean, Real};
+use fmi_slave::{FmuModel, Logger, ModelResult, StepOutcome};
 use serde::{Deserialize, Serialize};
 
 const VARS: &[Variable] = &[
@@ -68,7 +68,7 @@ impl Faulty {
     }
 }
 
-impl Fmi2Model for Faulty {
+impl FmuModel for Faulty {
     const DESCRIPTION: ModelDescription = ModelDescription {
         guid: "{faulty-test-model}",
         model_name: "Faulty",

@@ -4,7 +4,7 @@
 
 use super::description::{Causality, VarType, Variability, Variable};
 use super::logger::{CATEGORY_CALLS, Level, Logger};
-use super::model::{Fmi2Model, StepOutcome};
+use super::model::{FmuModel, StepOutcome};
 use super::state_machine::{Call, MachineState};
 use super::value_type::FmiType;
 use serde::{Deserialize, Serialize};
@@ -60,7 +60,7 @@ pub struct Snapshot<M> {
 
 /// One FMU instance: the state machine, the clock, the logger and the model, with every check of
 /// FMI 2.0 applied before the model is called.
-pub struct Instance<M: Fmi2Model> {
+pub struct Instance<M: FmuModel> {
     /// The instance's logger (the importer's callback and the enabled categories).
     pub logger: Logger,
     /// The state machine's state.
@@ -79,7 +79,7 @@ pub struct Instance<M: Fmi2Model> {
     pub string_buffer: Vec<std::ffi::CString>,
 }
 
-impl<M: Fmi2Model> Instance<M> {
+impl<M: FmuModel> Instance<M> {
     /// fmi2Instantiate: a fresh model with its start values; on failure the logger back with the
     /// reason.
     pub fn new(logger: Logger) -> Result<Self, Box<(Logger, String)>> {
@@ -380,7 +380,7 @@ impl<M: Fmi2Model> Instance<M> {
 }
 
 /// A new model with every start value of the XML applied through the model's setters.
-pub fn fresh_model<M: Fmi2Model>() -> Result<M, String> {
+pub fn fresh_model<M: FmuModel>() -> Result<M, String> {
     use super::description::Start;
     let mut m = M::new();
     for v in M::DESCRIPTION.variables {

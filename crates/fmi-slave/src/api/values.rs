@@ -7,7 +7,7 @@ use crate::value_type::FmiType;
 ///
 /// # Safety
 /// FMI 2.0 contract: `c` NULL or ours; `vr` and `value` NULL or `n` elements long.
-pub unsafe fn get<M: Fmi2Model, T: FmiType>(
+pub unsafe fn get<M: FmuModel, T: FmiType>(
     c: fmi2Component,
     function: &str,
     vr: *const fmi2ValueReference,
@@ -29,7 +29,7 @@ pub unsafe fn get<M: Fmi2Model, T: FmiType>(
 /// # Safety
 /// FMI 2.0 contract: `c` NULL or ours; `vr` and `value` NULL or `n` elements long; `decode`
 /// is sound for every element of `value`.
-pub unsafe fn set<M: Fmi2Model, T: FmiType>(
+pub unsafe fn set<M: FmuModel, T: FmiType>(
     c: fmi2Component,
     function: &str,
     vr: *const fmi2ValueReference,

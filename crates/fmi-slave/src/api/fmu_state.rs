@@ -6,7 +6,7 @@ use crate::fmu_state::{self, BoxedState, STATE_MAGIC};
 
 /// # Safety
 /// `state` must be NULL or a pointer produced by this FMU's get/deserialize functions.
-unsafe fn boxed_state<'a, M: Fmi2Model>(state: fmi2FMUstate) -> CallResult<&'a mut BoxedState<M>> {
+unsafe fn boxed_state<'a, M: FmuModel>(state: fmi2FMUstate) -> CallResult<&'a mut BoxedState<M>> {
     if state.is_null() {
         return Err(Fault::error("FMUstate is NULL"));
     }
@@ -30,7 +30,7 @@ unsafe fn boxed_state<'a, M: Fmi2Model>(state: fmi2FMUstate) -> CallResult<&'a m
 ///
 /// # Safety
 /// `slot` is NULL or valid; `*slot` is NULL or a state of this FMU.
-unsafe fn put_state<M: Fmi2Model>(
+unsafe fn put_state<M: FmuModel>(
     slot: *mut fmi2FMUstate,
     snapshot: crate::instance::Snapshot<M>,
 ) -> CallResult {
@@ -56,10 +56,7 @@ unsafe fn put_state<M: Fmi2Model>(
 
 /// # Safety
 /// FMI 2.0 contract: `c` NULL or ours; `state` NULL or valid, `*state` NULL or ours.
-pub unsafe fn get_fmu_state<M: Fmi2Model>(
-    c: fmi2Component,
-    state: *mut fmi2FMUstate,
-) -> fmi2Status {
+pub unsafe fn get_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     let f = |inst: &mut Instance<M>| {
         // SAFETY: per the contract.
         unsafe { put_state::<M>(state, inst.snapshot())? };
@@ -71,7 +68,7 @@ pub unsafe fn get_fmu_state<M: Fmi2Model>(
 
 /// # Safety
 /// FMI 2.0 contract: `c` NULL or ours; `state` NULL or a state of ours.
-pub unsafe fn set_fmu_state<M: Fmi2Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+pub unsafe fn set_fmu_state<M: FmuModel>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     let f = |inst: &mut Instance<M>| {
         // SAFETY: per the contract.
         let s = unsafe { boxed_state::<M>(state)? };
@@ -84,7 +81,7 @@ pub unsafe fn set_fmu_state<M: Fmi2Model>(c: fmi2Component, state: fmi2FMUstate)
 
 /// # Safety
 /// FMI 2.0 contract: `c` NULL or ours; `state` NULL or valid, `*state` NULL or ours.
-pub unsafe fn free_fmu_state<M: Fmi2Model>(
+pub unsafe fn free_fmu_state<M: FmuModel>(
     c: fmi2Component,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
@@ -110,7 +107,7 @@ pub unsafe fn free_fmu_state<M: Fmi2Model>(
 
 /// # Safety
 /// FMI 2.0 contract: `c` NULL or ours; `state` NULL or ours; `size` NULL or writable.
-pub unsafe fn serialized_fmu_state_size<M: Fmi2Model>(
+pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
     c: fmi2Component,
     state: fmi2FMUstate,
     size: *mut usize,
@@ -129,7 +126,7 @@ pub unsafe fn serialized_fmu_state_size<M: Fmi2Model>(
 
 /// # Safety
 /// FMI 2.0 contract: `c` NULL or ours; `state` NULL or ours; `out` NULL or `size` bytes.
-pub unsafe fn serialize_fmu_state<M: Fmi2Model>(
+pub unsafe fn serialize_fmu_state<M: FmuModel>(
     c: fmi2Component,
     state: fmi2FMUstate,
     out: *mut fmi2Byte,
@@ -157,7 +154,7 @@ pub unsafe fn serialize_fmu_state<M: Fmi2Model>(
 /// # Safety
 /// FMI 2.0 contract: `c` NULL or ours; `data` NULL or `size` bytes; `state` NULL or valid,
 /// `*state` NULL or ours.
-pub unsafe fn deserialize_fmu_state<M: Fmi2Model>(
+pub unsafe fn deserialize_fmu_state<M: FmuModel>(
     c: fmi2Component,
     data: *const fmi2Byte,
     size: usize,

@@ -1,6 +1,6 @@
 //! A generic FMI 2.0 Co-Simulation slave layer, written once for every FMU of the project
 //! (FMI 2.0.4, chapters 2 and 4; the project's notes are in docs/fmi.md). A model implements
-//! [`Fmi2Model`] against the variable table that `fmi2-codegen` generates from its
+//! [`FmuModel`] against the variable table that `fmi2-codegen` generates from its
 //! modelDescription.xml; its cdylib calls [`export_fmi2!`]. Nothing here knows what the model
 //! simulates.
 //!
@@ -27,7 +27,7 @@ pub mod sys;
 
 pub use description::ModelDescription;
 pub use logger::Logger;
-pub use model::{Fmi2Model, ModelResult, StepOutcome, ValueError};
+pub use model::{FmuModel, ModelResult, StepOutcome, ValueError};
 
 /// Every FMI 2.0 common and Co-Simulation function: what an FMU of this project exports and what
 /// an importer (fmpy among them) binds.

@@ -4,7 +4,7 @@
 //! reads or writes it.
 
 use crate::description::VarType;
-use crate::model::{Fmi2Model, ModelResult, ValueError};
+use crate::model::{FmuModel, ModelResult, ValueError};
 use crate::sys::{fmi2Boolean, fmi2Integer, fmi2Real, fmi2String};
 use std::ffi::CString;
 
@@ -17,9 +17,9 @@ pub trait FmiType: 'static {
     /// The value the model reads or writes.
     type Value;
     /// Reads the value through the model's getter of this type.
-    fn model_get<M: Fmi2Model>(m: &mut M, vr: u32) -> ModelResult<Self::Value>;
+    fn model_get<M: FmuModel>(m: &mut M, vr: u32) -> ModelResult<Self::Value>;
     /// Writes the value through the model's setter of this type.
-    fn model_set<M: Fmi2Model>(m: &mut M, vr: u32, v: Self::Value) -> ModelResult<()>;
+    fn model_set<M: FmuModel>(m: &mut M, vr: u32, v: Self::Value) -> ModelResult<()>;
     /// The value as a number for the min/max and finiteness checks (None: not checked).
     fn as_number(v: &Self::Value) -> Option<f64>;
     /// A C element a getter wrote, as a number for the finiteness check (None: not checked).
@@ -28,8 +28,8 @@ pub trait FmiType: 'static {
     }
     /// A whole fmi2Get<Type> request through the model into `out` (as long as `vrs`, every
     /// reference checked by the caller). The default asks the model per value; Real hands the
-    /// request to the model in one call ([`Fmi2Model::get_reals`]).
-    fn model_get_all<M: Fmi2Model>(
+    /// request to the model in one call ([`FmuModel::get_reals`]).
+    fn model_get_all<M: FmuModel>(
         m: &mut M,
         vrs: &[u32],
         out: &mut [Self::C],
@@ -59,10 +59,10 @@ impl FmiType for Real {
     const TYPE: VarType = VarType::Real;
     type C = fmi2Real;
     type Value = f64;
-    fn model_get<M: Fmi2Model>(m: &mut M, vr: u32) -> ModelResult<f64> {
+    fn model_get<M: FmuModel>(m: &mut M, vr: u32) -> ModelResult<f64> {
         m.get_real(vr)
     }
-    fn model_set<M: Fmi2Model>(m: &mut M, vr: u32, v: f64) -> ModelResult<()> {
+    fn model_set<M: FmuModel>(m: &mut M, vr: u32, v: f64) -> ModelResult<()> {
         m.set_real(vr, v)
     }
     fn as_number(v: &f64) -> Option<f64> {
@@ -71,7 +71,7 @@ impl FmiType for Real {
     fn c_number(v: &f64) -> Option<f64> {
         Some(*v)
     }
-    fn model_get_all<M: Fmi2Model>(
+    fn model_get_all<M: FmuModel>(
         m: &mut M,
         vrs: &[u32],
         out: &mut [f64],
@@ -88,10 +88,10 @@ impl FmiType for Integer {
     const TYPE: VarType = VarType::Integer;
     type C = fmi2Integer;
     type Value = i32;
-    fn model_get<M: Fmi2Model>(m: &mut M, vr: u32) -> ModelResult<i32> {
+    fn model_get<M: FmuModel>(m: &mut M, vr: u32) -> ModelResult<i32> {
         m.get_integer(vr)
     }
-    fn model_set<M: Fmi2Model>(m: &mut M, vr: u32, v: i32) -> ModelResult<()> {
+    fn model_set<M: FmuModel>(m: &mut M, vr: u32, v: i32) -> ModelResult<()> {
         m.set_integer(vr, v)
     }
     fn as_number(v: &i32) -> Option<f64> {
@@ -106,10 +106,10 @@ impl FmiType for Boolean {
     const TYPE: VarType = VarType::Boolean;
     type C = fmi2Boolean;
     type Value = bool;
-    fn model_get<M: Fmi2Model>(m: &mut M, vr: u32) -> ModelResult<bool> {
+    fn model_get<M: FmuModel>(m: &mut M, vr: u32) -> ModelResult<bool> {
         m.get_boolean(vr)
     }
-    fn model_set<M: Fmi2Model>(m: &mut M, vr: u32, v: bool) -> ModelResult<()> {
+    fn model_set<M: FmuModel>(m: &mut M, vr: u32, v: bool) -> ModelResult<()> {
         m.set_boolean(vr, v)
     }
     fn as_number(_: &bool) -> Option<f64> {
@@ -124,10 +124,10 @@ impl FmiType for Str {
     const TYPE: VarType = VarType::String;
     type C = fmi2String;
     type Value = String;
-    fn model_get<M: Fmi2Model>(m: &mut M, vr: u32) -> ModelResult<String> {
+    fn model_get<M: FmuModel>(m: &mut M, vr: u32) -> ModelResult<String> {
         m.get_string(vr)
     }
-    fn model_set<M: Fmi2Model>(m: &mut M, vr: u32, v: String) -> ModelResult<()> {
+    fn model_set<M: FmuModel>(m: &mut M, vr: u32, v: String) -> ModelResult<()> {
         m.set_string(vr, &v)
     }
     fn as_number(_: &String) -> Option<f64> {

@@ -1,5 +1,5 @@
 //! `export_fmi2!(Model)` defines every FMI 2.0 common and Co-Simulation entry point of an FMU
-//! cdylib as a `#[no_mangle] extern "C"` function forwarding to `fmi2_slave::api`, and
+//! cdylib as a `#[no_mangle] extern "C"` function forwarding to `fmi_slave::api`, and
 //! asserts at compile time that each signature equals the bindgen typedef of the official
 //! headers (FMI 2.0.4 section 2.1; docs/fmi.md, "Exports").
 

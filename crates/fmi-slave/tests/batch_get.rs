@@ -1,11 +1,11 @@
-//! fmi2GetReal hands the whole request to the model in one call (`Fmi2Model::get_reals`):
+//! fmi2GetReal hands the whole request to the model in one call (`FmuModel::get_reals`):
 //! every value reference checked before the model is asked, the model's error naming the
 //! variable at the index it reports, and the finiteness check applied to every value after.
 //! The model here answers a request in one pass and counts how it is asked.
 
-use fmi2_slave::conformance::{OK, Slave, assert_error_logged};
-use fmi2_slave::description::*;
-use fmi2_slave::{Fmi2Model, Logger, ModelResult, StepOutcome, ValueError};
+use fmi_slave::conformance::{OK, Slave, assert_error_logged};
+use fmi_slave::description::*;
+use fmi_slave::{FmuModel, Logger, ModelResult, StepOutcome, ValueError};
 use serde::{Deserialize, Serialize};
 use std::sync::Mutex;
 
@@ -78,7 +78,7 @@ struct Batch {
     name: String,
 }
 
-impl Fmi2Model for Batch {
+impl FmuModel for Batch {
     const DESCRIPTION: ModelDescription = ModelDescription {
         guid: "{batch-get-test-model}",
         model_name: "Batch",
@@ -142,16 +142,16 @@ impl Fmi2Model for Batch {
     }
 }
 
-fmi2_slave::export_fmi2!(Batch);
+fmi_slave::export_fmi2!(Batch);
 
 /// An initialised instance whose model records its requests under `name`.
 fn slave(name: &str) -> Slave {
-    let s = Slave::new(fmi2_slave::fmi2_api!(self), name, Batch::DESCRIPTION.guid);
+    let s = Slave::new(fmi_slave::fmi2_api!(self), name, Batch::DESCRIPTION.guid);
     s.initialize();
     // The model cannot see its instance name through the C ABI; it is given here directly.
     // SAFETY: `s.c` is a live Component<Batch> made by this file's export (same guid), used by
     // this thread only, and no other reference to it is alive during this write.
-    let comp = unsafe { &mut *(s.c as *mut fmi2_slave::api::Component<Batch>) };
+    let comp = unsafe { &mut *(s.c as *mut fmi_slave::api::Component<Batch>) };
     comp.instance.model.name = name.to_string();
     s
 }

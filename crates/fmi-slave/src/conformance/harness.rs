@@ -249,7 +249,7 @@ pub struct Fmi2Api {
 }
 
 /// `fmi2_api!(crate)`: the entry points of an FMU crate linked into the test binary
-/// (`fmi2_slave::fmi2_api!(my_fmu)`).
+/// (`fmi_slave::fmi2_api!(my_fmu)`).
 #[macro_export]
 macro_rules! fmi2_api {
     ($c:ident) => {

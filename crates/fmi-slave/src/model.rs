@@ -42,7 +42,7 @@ impl ValueError {
 /// A model the layer serves as an FMI 2.0 Co-Simulation slave (module documentation). The getters
 /// and setters see only value references of the type and causality the XML declares; the defaults
 /// refuse a type the model has no variables of.
-pub trait Fmi2Model: Clone + Serialize + DeserializeOwned + Send + 'static {
+pub trait FmuModel: Clone + Serialize + DeserializeOwned + Send + 'static {
     /// The variable table generated from the model's XML by build.rs.
     const DESCRIPTION: ModelDescription;
 

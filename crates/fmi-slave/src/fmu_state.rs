@@ -4,7 +4,7 @@
 //! state restored in another process continues bit-for-bit).
 
 use super::instance::Snapshot;
-use super::model::Fmi2Model;
+use super::model::FmuModel;
 use serde::{Deserialize, Serialize};
 
 /// First field of every boxed state, checked before the pointer is trusted any further.
@@ -33,7 +33,7 @@ struct Header {
 
 /// fmi2SerializeFMUstate's bytes: a header (magic, `FORMAT_VERSION`, guid) and the snapshot
 /// (postcard).
-pub fn serialize<M: Fmi2Model>(snapshot: &Snapshot<M>) -> Result<Vec<u8>, String> {
+pub fn serialize<M: FmuModel>(snapshot: &Snapshot<M>) -> Result<Vec<u8>, String> {
     let header = Header {
         magic: SERIAL_MAGIC,
         format_version: FORMAT_VERSION,
@@ -49,7 +49,7 @@ pub fn serialize<M: Fmi2Model>(snapshot: &Snapshot<M>) -> Result<Vec<u8>, String
 
 /// The snapshot of `serialize`'s bytes; bytes of another FMU, format or a truncated copy are an
 /// error that says which.
-pub fn deserialize<M: Fmi2Model>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
+pub fn deserialize<M: FmuModel>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
     let (header, rest): (Header, &[u8]) = postcard::take_from_bytes(bytes)
         .map_err(|e| format!("not a serialized state of this FMU ({e})"))?;
     if header.magic != SERIAL_MAGIC {

@@ -20,7 +20,7 @@ fn status_kind_name(kind: fmi2StatusKind) -> &'static str {
 ///
 /// # Safety
 /// FMI 2.0 contract: `c` NULL or ours; `value` NULL or writable.
-pub unsafe fn get_status<M: Fmi2Model, V>(
+pub unsafe fn get_status<M: FmuModel, V>(
     c: fmi2Component,
     function: &str,
     kind: fmi2StatusKind,
@@ -47,15 +47,15 @@ pub unsafe fn get_status<M: Fmi2Model, V>(
 pub mod status {
     use super::*;
     /// A status kind of no type this FMU answers.
-    pub fn none<M: Fmi2Model, V>(_: &Instance<M>, _: fmi2StatusKind) -> Option<V> {
+    pub fn none<M: FmuModel, V>(_: &Instance<M>, _: fmi2StatusKind) -> Option<V> {
         None
     }
     /// fmi2LastSuccessfulTime: the time of the last completed step.
-    pub fn real<M: Fmi2Model>(inst: &Instance<M>, kind: fmi2StatusKind) -> Option<fmi2Real> {
+    pub fn real<M: FmuModel>(inst: &Instance<M>, kind: fmi2StatusKind) -> Option<fmi2Real> {
         (kind == fmi2StatusKind_fmi2LastSuccessfulTime).then_some(inst.time)
     }
     /// fmi2Terminated: whether the model asked to end the simulation.
-    pub fn boolean<M: Fmi2Model>(inst: &Instance<M>, kind: fmi2StatusKind) -> Option<fmi2Boolean> {
+    pub fn boolean<M: FmuModel>(inst: &Instance<M>, kind: fmi2StatusKind) -> Option<fmi2Boolean> {
         (kind == fmi2StatusKind_fmi2Terminated).then_some(inst.terminated as fmi2Boolean)
     }
 }
