@@ -46,6 +46,9 @@ get_all = [(k, v) for k, v in est.items() if k.startswith("fmu/plant fmi2GetReal
 for name, t in get_all:
     n = int(re.search(r"of all (\d+) Real", name).group(1))
     print(f"plant fmi2GetReal, per value:       {t / n * 1e9:10.1f} ns  ({n} outputs in one call, {us(t).strip()})")
+for name, t in [(k, v) for k, v in est.items() if k.startswith("fmu/plant fmi3GetFloat64 of all ")]:
+    n = int(re.search(r"of all (\d+) Real", name).group(1))
+    print(f"plant fmi3GetFloat64, per value:    {t / n * 1e9:10.1f} ns  ({n} outputs in one call, {us(t).strip()})")
 if bare and m0 and m1 and m2:
     print(f"master step, recording time only:   {us(m0)}  = {m0 / bare:.2f} x the bare loop ({us(bare).strip()});"
           f" stepping the 5 s case at a real-time factor of {0.002 / m0:,.0f}")

@@ -34,7 +34,8 @@ if [ ${#files[@]} -eq 0 ]; then
   files=(src/control/surface.rs src/control/law.rs src/control/fuzzy.rs cosim/src/tuning/mod.rs
          src/arm/dynamics.rs src/arm/simulator.rs src/arm/validity.rs
          crates/fmi-slave/src/state_machine.rs crates/fmi-slave/src/instance.rs
-         crates/fmi-slave/src/value_type.rs
+         crates/fmi-slave/src/value_type.rs crates/fmi-slave/src/fmi3/mod.rs
+         crates/fmi-slave/src/fmi3/api.rs crates/cosim-engine/src/slave.rs
          crates/cosim-engine/src/execution.rs crates/cosim-engine/src/algorithm.rs
          crates/cosim-engine/src/recorder.rs crates/cosim-engine/src/observer.rs
          crates/dcp/src/master.rs
@@ -54,8 +55,8 @@ for f in "${files[@]}"; do
     # The engine: its own tests and the master's, which run the packed systems (copied into
     # the scratch worktree, as for the master's files).
     crates/cosim-engine/*) pkgs=(-p cosim-engine -p flexarm-cosim)
-      tests=(--lib --test execution --test master_runs --test master_errors --test recording
-             --test sweep --test compare_runs) ;;
+      tests=(--lib --test execution --test fmi3_import --test master_runs --test master_errors
+             --test recording --test sweep --test compare_runs) ;;
     fmus/rigid-flexible-arm/*) pkgs=(-p rigid-flexible-arm-fmu) ;;
     fmus/ifntsmc/*) pkgs=(-p ifntsmc-fmu) ;;
     # The rig leg: the proxy runs in-process in rig-emulator's tests (its conformance suite and

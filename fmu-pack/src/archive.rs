@@ -11,9 +11,11 @@ pub fn model_identifier(xml: &str) -> Result<String, String> {
         .map_err(|e| e.message)
 }
 
-/// Loads the library and checks that it exports every FMI 2.0 entry point.
+/// Checks that the library exports every FMI 2.0 and every FMI 3.0 entry point (its symbol
+/// table, read without loading it).
 pub fn check_exports(lib: &Path) -> Result<(), String> {
-    let missing = fmi_slave::exports::missing_entry_points(lib)?;
+    let mut missing = fmi_slave::exports::missing_entry_points(lib)?;
+    missing.extend(fmi_slave::exports::missing_fmi3_entry_points(lib)?);
     if missing.is_empty() {
         Ok(())
     } else {
@@ -25,9 +27,29 @@ pub fn check_exports(lib: &Path) -> Result<(), String> {
     }
 }
 
+/// The FMI version an archive is written for: where its binary goes.
+#[derive(Clone, Copy)]
+pub enum Version {
+    /// FMI 2.0: binaries/linux64/.
+    Fmi2,
+    /// FMI 3.0: binaries/x86_64-linux/ (FMI 3.0 section 2.5.1, the platform tuple).
+    Fmi3,
+}
+
+impl Version {
+    fn binaries(self) -> &'static str {
+        match self {
+            Version::Fmi2 => "linux64",
+            Version::Fmi3 => "x86_64-linux",
+        }
+    }
+}
+
 /// Writes the archive with forward-slash relative paths only.
+#[allow(clippy::too_many_arguments)]
 pub fn write_fmu(
     path: &Path,
+    version: Version,
     id: &str,
     xml: &str,
     lib: &Path,
@@ -42,7 +64,11 @@ pub fn write_fmu(
     let so_opts = opts.unix_permissions(0o755);
     let mut entries: Vec<(String, Vec<u8>, SimpleFileOptions)> = vec![
         ("modelDescription.xml".into(), xml.as_bytes().to_vec(), opts),
-        (format!("binaries/linux64/{id}.so"), binary, so_opts),
+        (
+            format!("binaries/{}/{id}.so", version.binaries()),
+            binary,
+            so_opts,
+        ),
         (
             "documentation/index.html".into(),
             docs.as_bytes().to_vec(),

@@ -3,10 +3,13 @@
 //! "Exports"): modelDescription.xml at the root, the library renamed to
 //! binaries/linux64/<modelIdentifier>.so, documentation/index.html made from the XML.
 //! Before packing it checks that the XML's modelIdentifier matches and that the library
-//! exports every FMI 2.0 common and Co-Simulation function. It writes each model's FMI 3.0
-//! description, converted from the same XML, to `target/fmi3-descriptions/<modelIdentifier>.xml`
-//! (docs/fmi.md, "FMI 3.0"). Then it assembles every system of systems/ into
-//! target/ssp/<name>.ssp (`cosim_engine::ssp::write`).
+//! exports every FMI 2.0 common and Co-Simulation function and every FMI 3.0 function. It writes
+//! each model's FMI 3.0 description, converted from the same XML, to
+//! `target/fmi3-descriptions/<modelIdentifier>.xml`, and the FMI 3.0 archive with it and the same
+//! library (in binaries/x86_64-linux/) to `target/fmu3/<modelIdentifier>.fmu` (docs/fmi.md,
+//! "FMI 3.0 Co-Simulation"). Then it assembles every system of systems/ into
+//! target/ssp/<name>.ssp and, over the FMI 3.0 archives, target/ssp3/<name>.ssp
+//! (`cosim_engine::ssp::write`).
 
 mod archive;
 mod docs;
@@ -115,7 +118,7 @@ fn target_dir(root: &Path) -> PathBuf {
 fn run() -> Result<(), String> {
     if std::env::args().any(|a| a == "--help" || a == "-h") {
         println!(
-            "usage: cargo run --release -p fmu-pack [-- --quiet]\n\nBuilds the FMU cdylibs (release), writes target/fmu/<modelIdentifier>.fmu, target/fmi3-descriptions/<modelIdentifier>.xml and target/ssp/<system>.ssp.\n--quiet: no cargo progress output."
+            "usage: cargo run --release -p fmu-pack [-- --quiet]\n\nBuilds the FMU cdylibs (release), writes target/fmu/<modelIdentifier>.fmu (FMI 2.0), target/fmu3/<modelIdentifier>.fmu (FMI 3.0), target/fmi3-descriptions/<modelIdentifier>.xml, target/ssp/<system>.ssp and target/ssp3/<system>.ssp (the systems over the FMI 3.0 archives).\n--quiet: no cargo progress output."
         );
         return Ok(());
     }
@@ -141,11 +144,14 @@ fn run() -> Result<(), String> {
     let out_dir = target.join("fmu");
     std::fs::create_dir_all(&out_dir)
         .map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
-    // The FMI 3.0 descriptions, written from the same XML (model_description::fmi3), for the
-    // FMI 3.0 archives to come; the test command validates them against the FMI 3.0 schema.
+    // The FMI 3.0 descriptions, written from the same XML (model_description::fmi3), and the
+    // FMI 3.0 archives with them and the same binary (it exports both sets of entry points).
     let fmi3_dir = target.join("fmi3-descriptions");
-    std::fs::create_dir_all(&fmi3_dir)
-        .map_err(|e| format!("cannot create {}: {e}", fmi3_dir.display()))?;
+    let fmu3_dir = target.join("fmu3");
+    for dir in [&fmi3_dir, &fmu3_dir] {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    }
     let mut packed = Vec::new();
     for f in &fmus {
         let xml_path = &f.xml;
@@ -156,20 +162,42 @@ fn run() -> Result<(), String> {
         let fmi3 = model_description::fmi3::from_fmi2(&xml)
             .map_err(|e| format!("{}: its FMI 3.0 description: {e}", xml_path.display()))?;
         let fmi3_path = fmi3_dir.join(format!("{id}.xml"));
-        std::fs::write(&fmi3_path, fmi3)
+        std::fs::write(&fmi3_path, &fmi3)
             .map_err(|e| format!("cannot write {}: {e}", fmi3_path.display()))?;
         let lib = target.join("release").join(format!("lib{}.so", f.lib_name));
         archive::check_exports(&lib)?;
         let docs = docs::index_html(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
         let fmu = out_dir.join(format!("{id}.fmu"));
-        archive::write_fmu(&fmu, &id, &xml, &lib, &docs, &f.resources)?;
+        archive::write_fmu(
+            &fmu,
+            archive::Version::Fmi2,
+            &id,
+            &xml,
+            &lib,
+            &docs,
+            &f.resources,
+        )?;
+        let fmu3 = fmu3_dir.join(format!("{id}.fmu"));
+        archive::write_fmu(
+            &fmu3,
+            archive::Version::Fmi3,
+            &id,
+            &fmi3,
+            &lib,
+            &docs,
+            &f.resources,
+        )?;
         let size = std::fs::metadata(&fmu).map(|m| m.len()).unwrap_or(0);
         packed.push(format!("{id}.fmu ({:.0} kB)", size as f64 / 1e3));
     }
-    // Systems: every systems/<name>/SystemStructure.ssd becomes target/ssp/<name>.ssp.
+    // Systems: every systems/<name>/SystemStructure.ssd becomes target/ssp/<name>.ssp over the
+    // FMI 2.0 archives and target/ssp3/<name>.ssp over the FMI 3.0 ones (the same names).
     let ssp_dir = target.join("ssp");
-    std::fs::create_dir_all(&ssp_dir)
-        .map_err(|e| format!("cannot create {}: {e}", ssp_dir.display()))?;
+    let ssp3_dir = target.join("ssp3");
+    for dir in [&ssp_dir, &ssp3_dir] {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    }
     let systems = root.join("systems");
     let mut names: Vec<_> = std::fs::read_dir(&systems)
         .map_err(|e| format!("{}: {e}", systems.display()))?
@@ -180,22 +208,32 @@ fn run() -> Result<(), String> {
     names.sort();
     let mut assembled = Vec::new();
     for name in names {
-        let out = ssp_dir.join(format!("{name}.ssp"));
-        cosim_engine::ssp::write::assemble(
-            &systems.join(&name),
-            &systems.join("params"),
-            &out_dir,
-            &out,
-        )
-        .map_err(|e| e.to_string())?;
+        for (fmus, ssps) in [(&out_dir, &ssp_dir), (&fmu3_dir, &ssp3_dir)] {
+            cosim_engine::ssp::write::assemble(
+                &systems.join(&name),
+                &systems.join("params"),
+                fmus,
+                &ssps.join(format!("{name}.ssp")),
+            )
+            .map_err(|e| e.to_string())?;
+        }
         assembled.push(name);
     }
     println!("{}: {}", out_dir.display(), packed.join(", "));
+    println!(
+        "{}: the same {} FMUs as FMI 3.0 Co-Simulation",
+        fmu3_dir.display(),
+        packed.len()
+    );
     println!(
         "{}: {} systems ({})",
         ssp_dir.display(),
         assembled.len(),
         assembled.join(", ")
+    );
+    println!(
+        "{}: the same systems over the FMI 3.0 archives",
+        ssp3_dir.display()
     );
     Ok(())
 }

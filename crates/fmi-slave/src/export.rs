@@ -21,11 +21,11 @@ macro_rules! export_fmi2 {
         $crate::export_fmi2!(@fn fmi2GetVersion [fmi2GetVersionTYPE] () -> *const ::std::ffi::c_char
             => __api::version());
         $crate::export_fmi2!(@unsafe_fn fmi2SetDebugLogging [fmi2SetDebugLoggingTYPE] (c: fmi2Component, on: fmi2Boolean, n: usize, cats: *const fmi2String) -> fmi2Status
-            => __api::set_debug_logging::<$model>(c, on, n, cats));
+            => __api::set_debug_logging::<$model, __api::Fmi2>(c, "fmi2SetDebugLogging", __Call::SetDebugLogging, on != 0, n, cats));
         $crate::export_fmi2!(@unsafe_fn fmi2Instantiate [fmi2InstantiateTYPE] (name: fmi2String, ty: fmi2Type, guid: fmi2String, res: fmi2String, f: *const fmi2CallbackFunctions, vis: fmi2Boolean, log: fmi2Boolean) -> fmi2Component
             => __api::instantiate::<$model>(name, ty, guid, res, f, vis, log));
         $crate::export_fmi2!(@unsafe_fn fmi2FreeInstance [fmi2FreeInstanceTYPE] (c: fmi2Component) -> ()
-            => __api::free_instance::<$model>(c));
+            => __api::free_instance::<$model, __api::Fmi2>(c, "fmi2FreeInstance"));
         $crate::export_fmi2!(@unsafe_fn fmi2SetupExperiment [fmi2SetupExperimentTYPE] (c: fmi2Component, td: fmi2Boolean, tol: fmi2Real, t0: fmi2Real, sd: fmi2Boolean, t1: fmi2Real) -> fmi2Status
             => __api::setup_experiment::<$model>(c, td, tol, t0, sd, t1));
         $crate::export_fmi2!(@unsafe_fn fmi2EnterInitializationMode [fmi2EnterInitializationModeTYPE] (c: fmi2Component) -> fmi2Status
@@ -33,9 +33,9 @@ macro_rules! export_fmi2 {
         $crate::export_fmi2!(@unsafe_fn fmi2ExitInitializationMode [fmi2ExitInitializationModeTYPE] (c: fmi2Component) -> fmi2Status
             => __api::exit_initialization_mode::<$model>(c));
         $crate::export_fmi2!(@unsafe_fn fmi2Terminate [fmi2TerminateTYPE] (c: fmi2Component) -> fmi2Status
-            => __api::terminate::<$model>(c));
+            => __api::terminate::<$model, __api::Fmi2>(c, "fmi2Terminate", __Call::Terminate));
         $crate::export_fmi2!(@unsafe_fn fmi2Reset [fmi2ResetTYPE] (c: fmi2Component) -> fmi2Status
-            => __api::reset::<$model>(c));
+            => __api::reset::<$model, __api::Fmi2>(c, "fmi2Reset", __Call::Reset));
         $crate::export_fmi2!(@unsafe_fn fmi2GetReal [fmi2GetRealTYPE] (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Real) -> fmi2Status
             => __api::get::<$model, __vt::Real>(c, "fmi2GetReal", vr, n, v));
         $crate::export_fmi2!(@unsafe_fn fmi2GetInteger [fmi2GetIntegerTYPE] (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *mut fmi2Integer) -> fmi2Status
@@ -53,17 +53,17 @@ macro_rules! export_fmi2 {
         $crate::export_fmi2!(@unsafe_fn fmi2SetString [fmi2SetStringTYPE] (c: fmi2Component, vr: *const fmi2ValueReference, n: usize, v: *const fmi2String) -> fmi2Status
             => __api::set::<$model, __vt::Str>(c, "fmi2SetString", vr, n, v, __api::decode::string));
         $crate::export_fmi2!(@unsafe_fn fmi2GetFMUstate [fmi2GetFMUstateTYPE] (c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status
-            => __api::get_fmu_state::<$model>(c, s));
+            => __api::get_fmu_state::<$model, __api::Fmi2>(c, "fmi2GetFMUstate", s));
         $crate::export_fmi2!(@unsafe_fn fmi2SetFMUstate [fmi2SetFMUstateTYPE] (c: fmi2Component, s: fmi2FMUstate) -> fmi2Status
-            => __api::set_fmu_state::<$model>(c, s));
+            => __api::set_fmu_state::<$model, __api::Fmi2>(c, "fmi2SetFMUstate", s));
         $crate::export_fmi2!(@unsafe_fn fmi2FreeFMUstate [fmi2FreeFMUstateTYPE] (c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status
-            => __api::free_fmu_state::<$model>(c, s));
+            => __api::free_fmu_state::<$model, __api::Fmi2>(c, "fmi2FreeFMUstate", s));
         $crate::export_fmi2!(@unsafe_fn fmi2SerializedFMUstateSize [fmi2SerializedFMUstateSizeTYPE] (c: fmi2Component, s: fmi2FMUstate, size: *mut usize) -> fmi2Status
-            => __api::serialized_fmu_state_size::<$model>(c, s, size));
+            => __api::serialized_fmu_state_size::<$model, __api::Fmi2>(c, "fmi2SerializedFMUstateSize", s, size));
         $crate::export_fmi2!(@unsafe_fn fmi2SerializeFMUstate [fmi2SerializeFMUstateTYPE] (c: fmi2Component, s: fmi2FMUstate, b: *mut fmi2Byte, size: usize) -> fmi2Status
-            => __api::serialize_fmu_state::<$model>(c, s, b, size));
+            => __api::serialize_fmu_state::<$model, __api::Fmi2>(c, "fmi2SerializeFMUstate", s, b as *mut u8, size));
         $crate::export_fmi2!(@unsafe_fn fmi2DeSerializeFMUstate [fmi2DeSerializeFMUstateTYPE] (c: fmi2Component, b: *const fmi2Byte, size: usize, s: *mut fmi2FMUstate) -> fmi2Status
-            => __api::deserialize_fmu_state::<$model>(c, b, size, s));
+            => __api::deserialize_fmu_state::<$model, __api::Fmi2>(c, "fmi2DeSerializeFMUstate", b as *const u8, size, s));
         $crate::export_fmi2!(@unsafe_fn fmi2DoStep [fmi2DoStepTYPE] (c: fmi2Component, t: fmi2Real, h: fmi2Real, np: fmi2Boolean) -> fmi2Status
             => __api::do_step::<$model>(c, t, h, np));
         $crate::export_fmi2!(@unsafe_fn fmi2GetStatus [fmi2GetStatusTYPE] (c: fmi2Component, k: fmi2StatusKind, v: *mut fmi2Status) -> fmi2Status
@@ -80,13 +80,13 @@ macro_rules! export_fmi2 {
         // Capabilities this FMU does not provide: the entry points exist (fmpy binds them all)
         // and answer fmi2Error with a log message.
         $crate::export_fmi2!(@unsafe_fn fmi2GetDirectionalDerivative [fmi2GetDirectionalDerivativeTYPE] (c: fmi2Component, _u: *const fmi2ValueReference, _nu: usize, _k: *const fmi2ValueReference, _nk: usize, _dk: *const fmi2Real, _du: *mut fmi2Real) -> fmi2Status
-            => __api::unsupported::<$model>(c, "fmi2GetDirectionalDerivative", __Call::GetDirectionalDerivative, "providesDirectionalDerivative is false"));
+            => __api::unsupported::<$model, __api::Fmi2>(c, "fmi2GetDirectionalDerivative", __Call::GetDirectionalDerivative, "providesDirectionalDerivative is false"));
         $crate::export_fmi2!(@unsafe_fn fmi2SetRealInputDerivatives [fmi2SetRealInputDerivativesTYPE] (c: fmi2Component, _vr: *const fmi2ValueReference, _n: usize, _o: *const fmi2Integer, _v: *const fmi2Real) -> fmi2Status
-            => __api::unsupported::<$model>(c, "fmi2SetRealInputDerivatives", __Call::SetRealInputDerivatives, "canInterpolateInputs is false"));
+            => __api::unsupported::<$model, __api::Fmi2>(c, "fmi2SetRealInputDerivatives", __Call::SetRealInputDerivatives, "canInterpolateInputs is false"));
         $crate::export_fmi2!(@unsafe_fn fmi2GetRealOutputDerivatives [fmi2GetRealOutputDerivativesTYPE] (c: fmi2Component, _vr: *const fmi2ValueReference, _n: usize, _o: *const fmi2Integer, _v: *mut fmi2Real) -> fmi2Status
-            => __api::unsupported::<$model>(c, "fmi2GetRealOutputDerivatives", __Call::GetRealOutputDerivatives, "maxOutputDerivativeOrder is 0"));
+            => __api::unsupported::<$model, __api::Fmi2>(c, "fmi2GetRealOutputDerivatives", __Call::GetRealOutputDerivatives, "maxOutputDerivativeOrder is 0"));
         $crate::export_fmi2!(@unsafe_fn fmi2CancelStep [fmi2CancelStepTYPE] (c: fmi2Component) -> fmi2Status
-            => __api::unsupported::<$model>(c, "fmi2CancelStep", __Call::CancelStep, "no asynchronous step is in progress (canRunAsynchronuously is false)"));
+            => __api::unsupported::<$model, __api::Fmi2>(c, "fmi2CancelStep", __Call::CancelStep, "no asynchronous step is in progress (canRunAsynchronuously is false)"));
     };
 
     (@fn $name:ident [$tyname:ident] () -> $ret:ty => $body:expr) => {

@@ -1,5 +1,5 @@
 //! What an importer checks before it binds an FMU's binary: that the shared library exports
-//! every FMI 2.0 entry point (`ENTRY_POINTS`). Used by the packer on the libraries it builds
+//! every FMI 2.0 entry point (`ENTRY_POINTS`), or every FMI 3.0 one (`fmi3::ENTRY_POINTS`). Used by the packer on the libraries it builds
 //! and by the co-simulation engine on every FMU it loads, so that a missing function is a
 //! named error and not a failure at its first call.
 //!
@@ -14,9 +14,19 @@ use std::path::Path;
 /// member from being read whole).
 pub const MAX_BINARY_BYTES: u64 = 512 << 20;
 
-/// The entry points of `ENTRY_POINTS` that the shared library at `lib` does not export (empty
-/// when it exports them all), or why its symbol table cannot be read.
+/// The FMI 2.0 entry points (`ENTRY_POINTS`) that the shared library at `lib` does not export
+/// (empty when it exports them all), or why its symbol table cannot be read.
 pub fn missing_entry_points(lib: &Path) -> Result<Vec<&'static str>, String> {
+    missing_of(lib, crate::ENTRY_POINTS)
+}
+
+/// The FMI 3.0 entry points (`fmi3::ENTRY_POINTS`) that the library at `lib` does not export.
+pub fn missing_fmi3_entry_points(lib: &Path) -> Result<Vec<&'static str>, String> {
+    missing_of(lib, crate::fmi3::ENTRY_POINTS)
+}
+
+/// The names of `wanted` that the library at `lib` does not export.
+fn missing_of(lib: &Path, wanted: &[&'static str]) -> Result<Vec<&'static str>, String> {
     let shown = lib.display();
     let len = std::fs::metadata(lib)
         .map_err(|e| format!("cannot read {shown}: {e}"))?
@@ -49,11 +59,7 @@ pub fn missing_entry_points(lib: &Path) -> Result<Vec<&'static str>, String> {
                 || (e.first() == Some(&b'_') && &e[1..] == name.as_bytes())
         })
     };
-    Ok(crate::ENTRY_POINTS
-        .iter()
-        .copied()
-        .filter(|s| !is_exported(s))
-        .collect())
+    Ok(wanted.iter().copied().filter(|s| !is_exported(s)).collect())
 }
 
 #[cfg(test)]

@@ -5,7 +5,7 @@
 use super::description::{Causality, VarType, Variability, Variable};
 use super::logger::{CATEGORY_CALLS, Level, Logger};
 use super::model::{FmuModel, StepOutcome};
-use super::state_machine::{Call, MachineState};
+use super::state_machine::MachineState;
 use super::value_type::FmiType;
 use serde::{Deserialize, Serialize};
 
@@ -77,6 +77,9 @@ pub struct Instance<M: FmuModel> {
     pub model: M,
     /// Keeps the strings returned by fmi2GetString alive until the next call.
     pub string_buffer: Vec<std::ffi::CString>,
+    /// The instance serves the FMI 3.0 interface: messages name a variable by its FMI 3.0
+    /// value reference (`fmi3::value_reference`).
+    pub fmi3: bool,
 }
 
 impl<M: FmuModel> Instance<M> {
@@ -96,19 +99,8 @@ impl<M: FmuModel> Instance<M> {
             terminated: false,
             model,
             string_buffer: Vec::new(),
+            fmi3: false,
         })
-    }
-
-    /// Checks the state machine for `call`.
-    pub fn check_state(&self, call: Call) -> CallResult {
-        if call.is_allowed_in(self.machine) {
-            Ok(())
-        } else {
-            Err(Fault::error(format!(
-                "illegal call sequence (called in state {})",
-                self.machine.name()
-            )))
-        }
     }
 
     /// Logs a call when `logCalls` is on.
@@ -122,8 +114,9 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
-    /// Logs a fault and applies its state transition (fmi2Error -> error, fmi2Fatal -> fatal).
-    pub fn fail(&mut self, function: &str, fault: &Fault) {
+    /// Logs a fault and applies its state transition: fmi2Fatal / fmi3Fatal -> fatal, an error
+    /// -> `error_state` (FMI 2.0: error; FMI 3.0 section 2.3.1: terminated).
+    pub fn fail(&mut self, function: &str, fault: &Fault, error_state: MachineState) {
         let level = if fault.fatal {
             Level::Fatal
         } else {
@@ -134,7 +127,7 @@ impl<M: FmuModel> Instance<M> {
         self.machine = if fault.fatal {
             MachineState::Fatal
         } else {
-            MachineState::Error
+            error_state
         };
     }
 
@@ -205,11 +198,29 @@ impl<M: FmuModel> Instance<M> {
 
     fn variable(&self, ty: VarType, vr: u32) -> CallResult<&'static Variable> {
         M::DESCRIPTION.variable(ty, vr).ok_or_else(|| {
-            Fault::error(format!(
-                "unknown value reference {vr} for type {}",
-                ty.name()
-            ))
+            if self.fmi3 {
+                Fault::error(format!(
+                    "unknown value reference {} for type {}",
+                    crate::fmi3::value_reference(ty, vr),
+                    crate::fmi3::type_name(ty)
+                ))
+            } else {
+                Fault::error(format!(
+                    "unknown value reference {vr} for type {}",
+                    ty.name()
+                ))
+            }
         })
+    }
+
+    /// The value reference a message names `var` by: its own in FMI 2.0, the FMI 3.0 one when
+    /// the instance serves FMI 3.0.
+    pub fn shown_vr(&self, var: &Variable) -> u32 {
+        if self.fmi3 {
+            crate::fmi3::value_reference(var.ty, var.vr)
+        } else {
+            var.vr
+        }
     }
 
     /// Whether `var` may be set in the current state (FMI 2.0 section 4.2.4 and the table in
@@ -218,7 +229,8 @@ impl<M: FmuModel> Instance<M> {
         let what = |reason: &str| {
             Fault::error(format!(
                 "value reference {} ({}): {reason}",
-                var.vr, var.name
+                self.shown_vr(var),
+                var.name
             ))
         };
         if var.variability == Variability::Constant {
@@ -243,17 +255,18 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    fn check_range(var: &Variable, x: f64) -> CallResult {
+    fn check_range(&self, var: &Variable, x: f64) -> CallResult {
         if !x.is_finite() {
             return Err(Fault::error(format!(
                 "value reference {} ({}): value {x} is not finite",
-                var.vr, var.name
+                self.shown_vr(var),
+                var.name
             )));
         }
         if var.min.is_some_and(|min| x < min) || var.max.is_some_and(|max| x > max) {
             return Err(Fault::error(format!(
                 "value reference {} ({}): value {x} is outside [{}, {}]",
-                var.vr,
+                self.shown_vr(var),
                 var.name,
                 var.min.map_or("-inf".into(), |m| m.to_string()),
                 var.max.map_or("inf".into(), |m| m.to_string())
@@ -262,8 +275,12 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    fn named(var: &Variable, e: String) -> Fault {
-        Fault::error(format!("value reference {} ({}): {e}", var.vr, var.name))
+    fn named(&self, var: &Variable, e: String) -> Fault {
+        Fault::error(format!(
+            "value reference {} ({}): {e}",
+            self.shown_vr(var),
+            var.name
+        ))
     }
 
     /// fmi2Set<Type>: each value is checked (known reference, settable now, finite and inside
@@ -279,9 +296,9 @@ impl<M: FmuModel> Instance<M> {
             self.check_settable(var)?;
             let x = x?;
             if let Some(number) = T::as_number(&x) {
-                Self::check_range(var, number)?;
+                self.check_range(var, number)?;
             }
-            T::model_set(&mut self.model, vr, x).map_err(|e| Self::named(var, e))?;
+            T::model_set(&mut self.model, vr, x).map_err(|e| self.named(var, e))?;
         }
         Ok(())
     }
@@ -302,7 +319,7 @@ impl<M: FmuModel> Instance<M> {
                 .get(e.index)
                 .and_then(|&vr| M::DESCRIPTION.variable(T::TYPE, vr));
             return Err(match var {
-                Some(var) => Self::named(var, e.message),
+                Some(var) => self.named(var, e.message),
                 None => Fault::error(e.message),
             });
         }
@@ -310,7 +327,7 @@ impl<M: FmuModel> Instance<M> {
             if let Some(x) = T::c_number(slot)
                 && !x.is_finite()
             {
-                return Err(Self::named(
+                return Err(self.named(
                     self.variable(T::TYPE, vr)?,
                     format!(
                         "the model computed a non-finite value ({x}) from the current inputs and parameters"

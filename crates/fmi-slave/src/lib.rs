@@ -13,6 +13,7 @@ pub mod description;
 pub mod export;
 #[cfg(feature = "exports")]
 pub mod exports;
+pub mod fmi3;
 pub mod fmu_state;
 pub mod instance;
 pub mod logger;

@@ -45,9 +45,14 @@ impl Level {
 /// FMI importer (the rig emulator).
 pub type Sink = std::sync::Arc<dyn Fn(Level, &str, &str) + Send + Sync>;
 
-/// An instance's logger: the importer's callback (or a Rust sink) and which categories are on.
+/// An FMI 3.0 importer's fmi3LogMessageCallback (not variadic: the message is passed as is).
+pub type Fmi3Callback = crate::fmi3::sys::fmi3LogMessageCallback;
+
+/// An instance's logger: the importer's callback (FMI 2.0 or 3.0, or a Rust sink) and which
+/// categories are on.
 pub struct Logger {
     callback: sys::fmi2CallbackLogger,
+    callback3: Fmi3Callback,
     sink: Option<Sink>,
     environment: sys::fmi2ComponentEnvironment,
     instance_name: CString,
@@ -79,6 +84,7 @@ impl Logger {
             .collect();
         Logger {
             callback,
+            callback3: None,
             sink: None,
             environment,
             instance_name,
@@ -98,6 +104,32 @@ impl Logger {
             logging_on,
         );
         l.sink = Some(sink);
+        l
+    }
+
+    /// An FMI 3.0 logger calling `callback` (NULL: the importer takes no messages) with
+    /// `environment`. FMI 3.0 section 2.3.1: `loggingOn = false` disables logging, so only
+    /// `logStatusError` stays on (errors always go out, as in the Modelica Association's
+    /// Reference FMUs: an fmi3Error without its reason helps nobody); `loggingOn = true` switches
+    /// every category on, the call trace included.
+    pub fn new_fmi3(
+        callback: Fmi3Callback,
+        environment: *mut std::ffi::c_void,
+        categories: &'static [&'static str],
+        logging_on: bool,
+    ) -> Self {
+        let mut l = Logger::new(
+            None,
+            environment,
+            CString::default(),
+            categories,
+            logging_on,
+        );
+        l.callback3 = callback;
+        l.enabled = categories
+            .iter()
+            .map(|c| logging_on || *c == CATEGORY_ERROR)
+            .collect();
         l
     }
 
@@ -157,11 +189,25 @@ impl Logger {
             sink(level, category, message);
             return;
         }
+        let escaped = message.replace('#', "##").replace('\0', "\\0");
+        let text = CString::new(escaped).unwrap_or_default();
+        if let Some(callback) = self.callback3 {
+            // SAFETY: the callback and its environment come from the importer's
+            // fmi3InstantiateCoSimulation; category and message are valid NUL-terminated
+            // strings that outlive the call (FMI 3.0 passes the message as is, no format).
+            unsafe {
+                callback(
+                    self.environment,
+                    level.status(),
+                    self.category_names[i].as_ptr(),
+                    text.as_ptr(),
+                );
+            }
+            return;
+        }
         let Some(callback) = self.callback else {
             return;
         };
-        let escaped = message.replace('#', "##").replace('\0', "\\0");
-        let text = CString::new(escaped).unwrap_or_default();
         // SAFETY: the callback comes from the importer's fmi2CallbackFunctions; every pointer
         // passed is a valid NUL-terminated string that outlives the call, and the message is
         // passed as the argument of a "%s" format.

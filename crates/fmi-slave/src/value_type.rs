@@ -41,6 +41,11 @@ pub trait FmiType: 'static {
         }
         Ok(())
     }
+    /// The C element of the independent variable's value `t`, for a type that can hold it
+    /// (Real: FMI 3.0 answers `time` through fmi3GetFloat64); None for the others.
+    fn time_value(_t: f64) -> Option<Self::C> {
+        None
+    }
     /// The C element a getter writes. Strings are kept alive in `strings` (the instance's
     /// buffer, cleared at the start of each get) so the pointer stays valid until the next call.
     fn encode(v: Self::Value, strings: &mut Vec<CString>) -> Self::C;
@@ -70,6 +75,9 @@ impl FmiType for Real {
     }
     fn c_number(v: &f64) -> Option<f64> {
         Some(*v)
+    }
+    fn time_value(t: f64) -> Option<f64> {
+        Some(t)
     }
     fn model_get_all<M: FmuModel>(
         m: &mut M,
@@ -142,5 +150,27 @@ impl FmiType for Str {
         let p = c.as_ptr();
         strings.push(c);
         p
+    }
+}
+
+/// fmi3Boolean: a C `bool` where fmi2Boolean is an int; the same model methods. (FMI 3.0's
+/// Float64, Int32 and String elements are FMI 2.0's Real, Integer and String ones.)
+pub struct Boolean3;
+
+impl FmiType for Boolean3 {
+    const TYPE: VarType = VarType::Boolean;
+    type C = bool;
+    type Value = bool;
+    fn model_get<M: FmuModel>(m: &mut M, vr: u32) -> ModelResult<bool> {
+        m.get_boolean(vr)
+    }
+    fn model_set<M: FmuModel>(m: &mut M, vr: u32, v: bool) -> ModelResult<()> {
+        m.set_boolean(vr, v)
+    }
+    fn as_number(_: &bool) -> Option<f64> {
+        None
+    }
+    fn encode(v: bool, _: &mut Vec<CString>) -> bool {
+        v
     }
 }

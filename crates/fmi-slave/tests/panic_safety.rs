@@ -6,6 +6,7 @@
 use fmi_slave::api;
 use fmi_slave::conformance::{ERROR, LogSink, OK, callbacks};
 use fmi_slave::description::*;
+use fmi_slave::state_machine::Call;
 use fmi_slave::sys::*;
 use fmi_slave::value_type::{Boolean, Real};
 use fmi_slave::{FmuModel, Logger, ModelResult, StepOutcome};
@@ -163,12 +164,15 @@ fn panics_become_errors(at: f64, function: &str, probe: impl Fn(fmi2Component) -
             "{}",
             sink.dump()
         );
-        assert_eq!(api::reset::<Faulty>(c), OK);
+        assert_eq!(
+            api::reset::<Faulty, api::Fmi2>(c, "fmi2Reset", Call::Reset),
+            OK
+        );
         assert_eq!(api::setup_experiment::<Faulty>(c, 0, 0.0, 0.0, 0, 0.0), OK);
         assert_eq!(api::enter_initialization_mode::<Faulty>(c), OK);
         assert_eq!(api::exit_initialization_mode::<Faulty>(c), OK);
         assert_eq!(api::do_step::<Faulty>(c, 0.0, 0.1, 1), OK);
-        api::free_instance::<Faulty>(c);
+        api::free_instance::<Faulty, api::Fmi2>(c, "fmi2FreeInstance");
     }
 }
 
@@ -202,7 +206,7 @@ fn a_panic_in_any_model_method_becomes_fmi2error_and_reset_recovers() {
     });
     panics_become_errors(7.0, "fmi2Terminate", |c| {
         // SAFETY: as above.
-        unsafe { api::terminate::<Faulty>(c) }
+        unsafe { api::terminate::<Faulty, api::Fmi2>(c, "fmi2Terminate", Call::Terminate) }
     });
     panics_become_errors(5.0, "fmi2ExitInitializationMode", |c| {
         // SAFETY: as above.

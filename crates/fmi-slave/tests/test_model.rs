@@ -240,12 +240,29 @@ impl FmuModel for Tiny {
 }
 
 fmi_slave::export_fmi2!(Tiny);
+fmi_slave::export_fmi3!(Tiny);
 
 fn target() -> fmi_slave::conformance::suite::Target {
     fmi_slave::conformance::suite::Target::new(fmi_slave::fmi2_api!(self), Tiny::DESCRIPTION, 0.01)
 }
 
 fmi_slave::conformance_tests!(target());
+
+/// The FMI 3.0 suite against the same model (module documentation).
+mod fmi3 {
+    use super::*;
+
+    fn target() -> fmi_slave::conformance::fmi3::Target3 {
+        fmi_slave::conformance::fmi3::Target3 {
+            api: fmi_slave::fmi3_api!(crate),
+            fmi2: fmi_slave::fmi2_api!(crate),
+            description: Tiny::DESCRIPTION,
+            step: 0.01,
+        }
+    }
+
+    fmi_slave::conformance3_tests!(target());
+}
 
 #[test]
 fn strings_round_trip_through_the_c_abi() {

@@ -1,4 +1,4 @@
-//! The layer's FMI 2.0 conformance suite (state table for every entry point, bad input,
+//! The layer's FMI 2.0 and FMI 3.0 conformance suites (state table for every entry point, bad input,
 //! FMU state, threads, ...) run against IFNTSMC.fmu through its C entry points.
 
 use fmi_slave::conformance::suite::Target;
@@ -12,3 +12,18 @@ fn target() -> Target {
 }
 
 fmi_slave::conformance_tests!(target());
+
+/// The FMI 3.0 Co-Simulation suite against the same binary's FMI 3.0 entry points, beside its
+/// FMI 2.0 ones (the suite compares both).
+mod fmi3 {
+    fn target() -> fmi_slave::conformance::fmi3::Target3 {
+        fmi_slave::conformance::fmi3::Target3 {
+            api: fmi_slave::fmi3_api!(ifntsmc),
+            fmi2: fmi_slave::fmi2_api!(ifntsmc),
+            description: ifntsmc::description::DESCRIPTION,
+            step: 0.002,
+        }
+    }
+
+    fmi_slave::conformance3_tests!(target());
+}

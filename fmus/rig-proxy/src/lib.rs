@@ -20,3 +20,4 @@ pub mod description {
 pub const BUILT_IN_DCPX: &str = include_str!("../resources/RigidFlexibleArmRig.dcpx");
 
 fmi_slave::export_fmi2!(adapter::RigProxy);
+fmi_slave::export_fmi3!(adapter::RigProxy);

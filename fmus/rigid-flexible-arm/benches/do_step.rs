@@ -84,5 +84,36 @@ fn get_outputs_alone(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, do_step, get_outputs, get_outputs_alone);
+/// The same request through the FMI 3.0 entry point of the same library: fmi3GetFloat64 of
+/// every Real output (their FMI 3.0 value references are the FMI 2.0 ones, so no mapping is
+/// copied), to show what the FMI 3.0 layer adds per value.
+fn get_outputs_alone_fmi3(c: &mut Criterion) {
+    use fmi_slave::conformance::fmi3::{OK3, Slave3};
+    let s = Slave3::new(fmi_slave::fmi3_api!(rigid_flexible_arm), "bench", md::GUID);
+    s.initialize(0.0);
+    assert_eq!(s.set_f64(&[vr::real::U1], &[0.01]), OK3);
+    assert_eq!(s.do_step(0.0, 0.002).status, OK3);
+    let vrs = real_outputs();
+    let mut out = vec![0.0; vrs.len()];
+    let get = s.api.get_float64.unwrap();
+    c.bench_function(
+        &format!("fmu/plant fmi3GetFloat64 of all {} Real outputs", vrs.len()),
+        |b| {
+            b.iter(|| {
+                // SAFETY: a live instance; `out` has one slot per value reference.
+                let st = unsafe { get(s.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) };
+                assert_eq!(st, OK3);
+                std::hint::black_box(&out);
+            })
+        },
+    );
+}
+
+criterion_group!(
+    benches,
+    do_step,
+    get_outputs,
+    get_outputs_alone,
+    get_outputs_alone_fmi3
+);
 criterion_main!(benches);

@@ -13,3 +13,4 @@ pub mod description {
 }
 
 fmi_slave::export_fmi2!(adapter::ArmFmu);
+fmi_slave::export_fmi3!(adapter::ArmFmu);

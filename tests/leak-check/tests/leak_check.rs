@@ -56,6 +56,27 @@ fn plant_cycles_lose_nothing_under_valgrind() {
     );
 }
 
+/// The same through the FMI 3.0 entry points of the same library.
+#[test]
+fn plant_fmi3_cycles_lose_nothing_under_valgrind() {
+    cycles_lose_nothing_under_valgrind_with(
+        "rigid_flexible_arm",
+        rigid_flexible_arm::description::GUID,
+        300,
+        &["--fmi3".to_string()],
+    );
+}
+
+#[test]
+fn controller_fmi3_cycles_lose_nothing_under_valgrind() {
+    cycles_lose_nothing_under_valgrind_with(
+        "ifntsmc",
+        ifntsmc::description::GUID,
+        50,
+        &["--fmi3".to_string()],
+    );
+}
+
 #[test]
 fn controller_cycles_lose_nothing_under_valgrind() {
     cycles_lose_nothing_under_valgrind("ifntsmc", ifntsmc::description::GUID, 100);

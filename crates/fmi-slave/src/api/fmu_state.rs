@@ -55,20 +55,28 @@ unsafe fn put_state<M: FmuModel>(
 }
 
 /// # Safety
-/// FMI 2.0 contract: `c` NULL or ours; `state` NULL or valid, `*state` NULL or ours.
-pub unsafe fn get_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+/// The standard's contract (FMI 2.0 or 3.0, the same here): `c` NULL or ours; `state` NULL or valid, `*state` NULL or ours.
+pub unsafe fn get_fmu_state<M: FmuModel, I: Interface>(
+    c: *mut std::ffi::c_void,
+    function: &str,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
     let f = |inst: &mut Instance<M>| {
         // SAFETY: per the contract.
         unsafe { put_state::<M>(state, inst.snapshot())? };
         Ok(OK)
     };
     // SAFETY: `c` is NULL or ours per the contract.
-    unsafe { call::<M>(c, "fmi2GetFMUstate", Call::FmuState, f) }
+    unsafe { call::<M, I>(c, function, I::FMU_STATE, f) }
 }
 
 /// # Safety
-/// FMI 2.0 contract: `c` NULL or ours; `state` NULL or a state of ours.
-pub unsafe fn set_fmu_state<M: FmuModel>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+/// The standard's contract (FMI 2.0 or 3.0, the same here): `c` NULL or ours; `state` NULL or a state of ours.
+pub unsafe fn set_fmu_state<M: FmuModel, I: Interface>(
+    c: *mut std::ffi::c_void,
+    function: &str,
+    state: fmi2FMUstate,
+) -> fmi2Status {
     let f = |inst: &mut Instance<M>| {
         // SAFETY: per the contract.
         let s = unsafe { boxed_state::<M>(state)? };
@@ -76,13 +84,14 @@ pub unsafe fn set_fmu_state<M: FmuModel>(c: fmi2Component, state: fmi2FMUstate) 
         Ok(OK)
     };
     // SAFETY: `c` is NULL or ours per the contract.
-    unsafe { call::<M>(c, "fmi2SetFMUstate", Call::FmuState, f) }
+    unsafe { call::<M, I>(c, function, I::FMU_STATE, f) }
 }
 
 /// # Safety
-/// FMI 2.0 contract: `c` NULL or ours; `state` NULL or valid, `*state` NULL or ours.
-pub unsafe fn free_fmu_state<M: FmuModel>(
-    c: fmi2Component,
+/// The standard's contract (FMI 2.0 or 3.0, the same here): `c` NULL or ours; `state` NULL or valid, `*state` NULL or ours.
+pub unsafe fn free_fmu_state<M: FmuModel, I: Interface>(
+    c: *mut std::ffi::c_void,
+    function: &str,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     let f = |_: &mut Instance<M>| {
@@ -102,13 +111,14 @@ pub unsafe fn free_fmu_state<M: FmuModel>(
         Ok(OK)
     };
     // SAFETY: `c` is NULL or ours per the contract.
-    unsafe { call::<M>(c, "fmi2FreeFMUstate", Call::FmuState, f) }
+    unsafe { call::<M, I>(c, function, I::FMU_STATE, f) }
 }
 
 /// # Safety
-/// FMI 2.0 contract: `c` NULL or ours; `state` NULL or ours; `size` NULL or writable.
-pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
-    c: fmi2Component,
+/// The standard's contract (FMI 2.0 or 3.0, the same here): `c` NULL or ours; `state` NULL or ours; `size` NULL or writable.
+pub unsafe fn serialized_fmu_state_size<M: FmuModel, I: Interface>(
+    c: *mut std::ffi::c_void,
+    function: &str,
     state: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
@@ -121,15 +131,16 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
         Ok(OK)
     };
     // SAFETY: `c` is NULL or ours per the contract.
-    unsafe { call::<M>(c, "fmi2SerializedFMUstateSize", Call::FmuState, f) }
+    unsafe { call::<M, I>(c, function, I::FMU_STATE, f) }
 }
 
 /// # Safety
-/// FMI 2.0 contract: `c` NULL or ours; `state` NULL or ours; `out` NULL or `size` bytes.
-pub unsafe fn serialize_fmu_state<M: FmuModel>(
-    c: fmi2Component,
+/// The standard's contract (FMI 2.0 or 3.0, the same here): `c` NULL or ours; `state` NULL or ours; `out` NULL or `size` bytes.
+pub unsafe fn serialize_fmu_state<M: FmuModel, I: Interface>(
+    c: *mut std::ffi::c_void,
+    function: &str,
     state: fmi2FMUstate,
-    out: *mut fmi2Byte,
+    out: *mut u8,
     size: usize,
 ) -> fmi2Status {
     let f = |_: &mut Instance<M>| {
@@ -143,26 +154,27 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
             )));
         }
         // SAFETY: `out` holds `size` >= bytes.len() bytes per the contract (NULL checked).
-        let out = unsafe { slice_mut(out as *mut u8, bytes.len(), "serializedState")? };
+        let out = unsafe { slice_mut(out, bytes.len(), "serializedState")? };
         out.copy_from_slice(&bytes);
         Ok(OK)
     };
     // SAFETY: `c` is NULL or ours per the contract.
-    unsafe { call::<M>(c, "fmi2SerializeFMUstate", Call::FmuState, f) }
+    unsafe { call::<M, I>(c, function, I::FMU_STATE, f) }
 }
 
 /// # Safety
-/// FMI 2.0 contract: `c` NULL or ours; `data` NULL or `size` bytes; `state` NULL or valid,
+/// The standard's contract (FMI 2.0 or 3.0, the same here): `c` NULL or ours; `data` NULL or `size` bytes; `state` NULL or valid,
 /// `*state` NULL or ours.
-pub unsafe fn deserialize_fmu_state<M: FmuModel>(
-    c: fmi2Component,
-    data: *const fmi2Byte,
+pub unsafe fn deserialize_fmu_state<M: FmuModel, I: Interface>(
+    c: *mut std::ffi::c_void,
+    function: &str,
+    data: *const u8,
     size: usize,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     let f = |_: &mut Instance<M>| {
         // SAFETY: `data` holds `size` bytes per the contract (NULL checked).
-        let bytes = unsafe { slice(data as *const u8, size, "serializedState")? };
+        let bytes = unsafe { slice(data, size, "serializedState")? };
         let mut snapshot = fmu_state::deserialize::<M>(bytes)?;
         snapshot.model.restored()?;
         // SAFETY: per the contract.
@@ -170,5 +182,5 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(
         Ok(OK)
     };
     // SAFETY: `c` is NULL or ours per the contract.
-    unsafe { call::<M>(c, "fmi2DeSerializeFMUstate", Call::FmuState, f) }
+    unsafe { call::<M, I>(c, function, I::FMU_STATE, f) }
 }

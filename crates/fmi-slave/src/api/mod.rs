@@ -29,9 +29,43 @@ pub use fmu_state::{
 pub use status_kind::{get_status, status};
 pub use values::{decode, get, set};
 
-const INSTANCE_MAGIC: u64 = 0x464c_5841_524d_494e; // "FLXARMIN"
+/// What differs between the interfaces the layer serves in the one dispatch path (`call`): the
+/// handle's magic, the state table, the state names and where an error leads. The entry points
+/// of both versions share everything else (the checks, the panic guard, the logging, the FMU
+/// state functions).
+pub trait Interface: 'static {
+    /// The state-dependent functions of this interface.
+    type Call: Copy + PartialEq;
+    /// The first word of a handle of this interface (an FMI 2.0 handle passed to an FMI 3.0
+    /// function, or the reverse, is refused like any foreign pointer).
+    const MAGIC: u64;
+    /// The call of the six FMU state functions (refused when the model cannot rewind).
+    const FMU_STATE: Self::Call;
+    /// Where an error (not fatal) leaves the instance.
+    const ERROR_STATE: MachineState;
+    /// Whether `call` may be made in `machine`.
+    fn allowed(call: Self::Call, machine: MachineState) -> bool;
+    /// The standard's name of `machine` in this interface.
+    fn state_name(machine: MachineState) -> &'static str;
+}
 
-/// What fmi2Component points to.
+/// FMI 2.0 Co-Simulation: the table of `state_machine`.
+pub struct Fmi2;
+
+impl Interface for Fmi2 {
+    type Call = Call;
+    const MAGIC: u64 = 0x464c_5841_524d_494e; // "FLXARMIN"
+    const FMU_STATE: Call = Call::FmuState;
+    const ERROR_STATE: MachineState = MachineState::Error;
+    fn allowed(call: Call, machine: MachineState) -> bool {
+        call.is_allowed_in(machine)
+    }
+    fn state_name(machine: MachineState) -> &'static str {
+        machine.name()
+    }
+}
+
+/// What fmi2Component and fmi3Instance point to.
 #[repr(C)]
 pub struct Component<M: FmuModel> {
     magic: u64,
@@ -40,12 +74,23 @@ pub struct Component<M: FmuModel> {
     pub instance: Instance<M>,
 }
 
+impl<M: FmuModel> Component<M> {
+    /// A handle of interface `I` for `instance`, boxed: what the importer gets.
+    pub(crate) fn into_handle<I: Interface>(instance: Instance<M>) -> *mut std::ffi::c_void {
+        Box::into_raw(Box::new(Component {
+            magic: I::MAGIC,
+            guid: M::DESCRIPTION.guid,
+            instance,
+        })) as *mut std::ffi::c_void
+    }
+}
+
 const OK: fmi2Status = fmi2Status_fmi2OK;
 const WARNING: fmi2Status = fmi2Status_fmi2Warning;
 const ERROR: fmi2Status = fmi2Status_fmi2Error;
 const FATAL: fmi2Status = fmi2Status_fmi2Fatal;
 
-fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
+pub(crate) fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
     if let Some(s) = p.downcast_ref::<&str>() {
         s.to_string()
     } else if let Some(s) = p.downcast_ref::<String>() {
@@ -55,17 +100,20 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
     }
 }
 
-/// Resolves the component pointer, or None for NULL or a pointer that is not one of ours.
+/// Resolves the handle, or None for NULL or a pointer that is not one of ours of interface `I`.
 ///
 /// # Safety
-/// `c` must be NULL or a pointer returned by `instantiate::<M>` and not yet freed.
-unsafe fn component<'a, M: FmuModel>(c: fmi2Component) -> Option<&'a mut Component<M>> {
+/// `c` must be NULL or a handle returned by an instantiate function of this layer for `M` and
+/// not yet freed.
+unsafe fn component<'a, M: FmuModel, I: Interface>(
+    c: *mut std::ffi::c_void,
+) -> Option<&'a mut Component<M>> {
     if c.is_null() {
         return None;
     }
     // SAFETY: per the contract `c` points to at least a Component (repr(C), the magic first);
     // only that first word is read before the magic says the rest is one of ours.
-    if unsafe { (c as *const u64).read_unaligned() } != INSTANCE_MAGIC {
+    if unsafe { (c as *const u64).read_unaligned() } != I::MAGIC {
         return None;
     }
     // SAFETY: the magic matched: `c` is a live Component of some FMU of this layer, and the
@@ -79,21 +127,22 @@ unsafe fn component<'a, M: FmuModel>(c: fmi2Component) -> Option<&'a mut Compone
     Some(unsafe { &mut *(c as *mut Component<M>) })
 }
 
-/// The one place that every state-dependent entry point goes through: resolves the component,
-/// traces the call (`logCalls`), checks the state machine for `allowed`, runs `f` with panic
-/// protection, and turns a fault or a panic into a logged fmi2Error (or fmi2Fatal) with the
-/// state transition the standard prescribes.
+/// The one place that every state-dependent entry point goes through: resolves the handle,
+/// traces the call (`logCalls`), checks the state table of interface `I` for `allowed`, runs
+/// `f` with panic protection, and turns a fault or a panic into a logged error (or fatal) with
+/// the state transition the standard prescribes. FMI 2.0 and 3.0 share the status codes (OK 0,
+/// Warning 1, Discard 2, Error 3, Fatal 4; a unit test checks them).
 ///
 /// # Safety
 /// As for `component`.
-unsafe fn call<M: FmuModel>(
-    c: fmi2Component,
+pub(crate) unsafe fn call<M: FmuModel, I: Interface>(
+    c: *mut std::ffi::c_void,
     function: &str,
-    allowed: Call,
+    allowed: I::Call,
     f: impl FnOnce(&mut Instance<M>) -> CallResult<fmi2Status>,
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
-    let Some(comp) = (unsafe { component::<M>(c) }) else {
+    let Some(comp) = (unsafe { component::<M, I>(c) }) else {
         return ERROR;
     };
     let inst = &mut comp.instance;
@@ -102,8 +151,13 @@ unsafe fn call<M: FmuModel>(
     }
     let result = catch_unwind(AssertUnwindSafe(|| {
         inst.trace(function, String::new);
-        inst.check_state(allowed)?;
-        if allowed == Call::FmuState && !M::CAN_GET_AND_SET_FMU_STATE {
+        if !I::allowed(allowed, inst.machine) {
+            return Err(Fault::error(format!(
+                "illegal call sequence (called in state {})",
+                I::state_name(inst.machine)
+            )));
+        }
+        if allowed == I::FMU_STATE && !M::CAN_GET_AND_SET_FMU_STATE {
             return Err(Fault::error(format!(
                 "{} declares canGetAndSetFMUstate=\"false\"",
                 M::DESCRIPTION.model_identifier
@@ -114,7 +168,7 @@ unsafe fn call<M: FmuModel>(
     match result {
         Ok(Ok(status)) => status,
         Ok(Err(fault)) => {
-            inst.fail(function, &fault);
+            inst.fail(function, &fault, I::ERROR_STATE);
             if fault.fatal { FATAL } else { ERROR }
         }
         Err(panic) => {
@@ -122,7 +176,7 @@ unsafe fn call<M: FmuModel>(
                 "internal error (panic): {}",
                 panic_message(&*panic)
             ));
-            inst.fail(function, &fault);
+            inst.fail(function, &fault, I::ERROR_STATE);
             ERROR
         }
     }
@@ -132,7 +186,7 @@ unsafe fn call<M: FmuModel>(
 ///
 /// # Safety
 /// `ptr` must be NULL or point to `n` valid elements.
-unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> CallResult<&'a [T]> {
+pub(crate) unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> CallResult<&'a [T]> {
     if n == 0 {
         return Ok(&[]);
     }
@@ -145,7 +199,11 @@ unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> CallResult<&'a [T
 
 /// # Safety
 /// As for `slice`, writable.
-unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> CallResult<&'a mut [T]> {
+pub(crate) unsafe fn slice_mut<'a, T>(
+    ptr: *mut T,
+    n: usize,
+    what: &str,
+) -> CallResult<&'a mut [T]> {
     if n == 0 {
         return Ok(&mut []);
     }
@@ -158,7 +216,7 @@ unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> CallResult<&'a 
 
 /// # Safety
 /// `p` must be NULL or a NUL-terminated string.
-unsafe fn c_str<'a>(p: *const c_char) -> Option<&'a str> {
+pub(crate) unsafe fn c_str<'a>(p: *const c_char) -> Option<&'a str> {
     if p.is_null() {
         return None;
     }
@@ -237,14 +295,7 @@ pub unsafe fn instantiate<M: FmuModel>(
             None => return reject("fmuGUID is NULL".into()),
         }
         match Instance::<M>::new(logger) {
-            Ok(instance) => {
-                let comp = Box::new(Component {
-                    magic: INSTANCE_MAGIC,
-                    guid: desc.guid,
-                    instance,
-                });
-                Box::into_raw(comp) as fmi2Component
-            }
+            Ok(instance) => Component::into_handle::<Fmi2>(instance),
             Err(failed) => {
                 let (logger, e) = *failed;
                 logger.log(
@@ -259,12 +310,14 @@ pub unsafe fn instantiate<M: FmuModel>(
     result.unwrap_or(std::ptr::null_mut())
 }
 
+/// fmi2FreeInstance / fmi3FreeInstance.
+///
 /// # Safety
-/// `c` is NULL or from `instantiate::<M>`; it must not be used afterwards.
-pub unsafe fn free_instance<M: FmuModel>(c: fmi2Component) {
+/// `c` is NULL or a handle of interface `I` for `M`; it must not be used afterwards.
+pub unsafe fn free_instance<M: FmuModel, I: Interface>(c: *mut std::ffi::c_void, function: &str) {
     // SAFETY: forwarded contract.
-    if let Some(comp) = unsafe { component::<M>(c) } {
-        comp.instance.trace("fmi2FreeInstance", String::new);
+    if let Some(comp) = unsafe { component::<M, I>(c) } {
+        comp.instance.trace(function, String::new);
         comp.magic = 0;
         // SAFETY: the pointer came from Box::into_raw in `instantiate`.
         let boxed = unsafe { Box::from_raw(c as *mut Component<M>) };
@@ -272,12 +325,15 @@ pub unsafe fn free_instance<M: FmuModel>(c: fmi2Component) {
     }
 }
 
+/// fmi2SetDebugLogging / fmi3SetDebugLogging (the same arguments; `on` as a bool).
+///
 /// # Safety
-/// FMI 2.0 contract for fmi2SetDebugLogging: `c` NULL or ours, `categories` NULL or `n`
-/// NUL-terminated strings.
-pub unsafe fn set_debug_logging<M: FmuModel>(
-    c: fmi2Component,
-    on: fmi2Boolean,
+/// The standard's contract: `c` NULL or ours, `categories` NULL or `n` NUL-terminated strings.
+pub unsafe fn set_debug_logging<M: FmuModel, I: Interface>(
+    c: *mut std::ffi::c_void,
+    function: &str,
+    allowed: I::Call,
+    on: bool,
     n: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
@@ -293,11 +349,11 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
                     .ok_or_else(|| Fault::error("a category name is NULL or not UTF-8"))
             })
             .collect::<CallResult<Vec<_>>>()?;
-        inst.logger.set_debug_logging(on != 0, &names)?;
+        inst.logger.set_debug_logging(on, &names)?;
         Ok(OK)
     };
     // SAFETY: `c` is NULL or ours per the contract.
-    unsafe { call::<M>(c, "fmi2SetDebugLogging", Call::SetDebugLogging, f) }
+    unsafe { call::<M, I>(c, function, allowed, f) }
 }
 
 /// # Safety
@@ -319,7 +375,7 @@ pub unsafe fn setup_experiment<M: FmuModel>(
         Ok(OK)
     };
     // SAFETY: `c` is NULL or ours per the contract.
-    unsafe { call::<M>(c, "fmi2SetupExperiment", Call::SetupExperiment, f) }
+    unsafe { call::<M, Fmi2>(c, "fmi2SetupExperiment", Call::SetupExperiment, f) }
 }
 
 /// # Safety
@@ -328,7 +384,7 @@ pub unsafe fn enter_initialization_mode<M: FmuModel>(c: fmi2Component) -> fmi2St
     let f = |inst: &mut Instance<M>| inst.enter_initialization_mode().map(|_| OK);
     // SAFETY: `c` is NULL or ours per the contract.
     unsafe {
-        call::<M>(
+        call::<M, Fmi2>(
             c,
             "fmi2EnterInitializationMode",
             Call::EnterInitializationMode,
@@ -343,7 +399,7 @@ pub unsafe fn exit_initialization_mode<M: FmuModel>(c: fmi2Component) -> fmi2Sta
     let f = |inst: &mut Instance<M>| inst.exit_initialization_mode().map(|_| OK);
     // SAFETY: `c` is NULL or ours per the contract.
     unsafe {
-        call::<M>(
+        call::<M, Fmi2>(
             c,
             "fmi2ExitInitializationMode",
             Call::ExitInitializationMode,
@@ -352,36 +408,48 @@ pub unsafe fn exit_initialization_mode<M: FmuModel>(c: fmi2Component) -> fmi2Sta
     }
 }
 
+/// fmi2Terminate / fmi3Terminate.
+///
 /// # Safety
-/// FMI 2.0 contract: `c` NULL or ours.
-pub unsafe fn terminate<M: FmuModel>(c: fmi2Component) -> fmi2Status {
+/// The standard's contract: `c` NULL or ours.
+pub unsafe fn terminate<M: FmuModel, I: Interface>(
+    c: *mut std::ffi::c_void,
+    function: &str,
+    allowed: I::Call,
+) -> fmi2Status {
     let f = |inst: &mut Instance<M>| inst.terminate().map(|_| OK);
     // SAFETY: `c` is NULL or ours per the contract.
-    unsafe { call::<M>(c, "fmi2Terminate", Call::Terminate, f) }
+    unsafe { call::<M, I>(c, function, allowed, f) }
 }
 
+/// fmi2Reset / fmi3Reset.
+///
 /// # Safety
-/// FMI 2.0 contract: `c` NULL or ours.
-pub unsafe fn reset<M: FmuModel>(c: fmi2Component) -> fmi2Status {
+/// The standard's contract: `c` NULL or ours.
+pub unsafe fn reset<M: FmuModel, I: Interface>(
+    c: *mut std::ffi::c_void,
+    function: &str,
+    allowed: I::Call,
+) -> fmi2Status {
     let f = |inst: &mut Instance<M>| inst.reset().map(|_| OK);
     // SAFETY: `c` is NULL or ours per the contract.
-    unsafe { call::<M>(c, "fmi2Reset", Call::Reset, f) }
+    unsafe { call::<M, I>(c, function, allowed, f) }
 }
 
-/// An entry point whose capability this layer does not provide: legal-state check, then
-/// fmi2Error with the reason.
+/// An entry point whose capability this layer does not provide: legal-state check, then an
+/// error with the reason.
 ///
 /// # Safety
 /// `c` NULL or ours.
-pub unsafe fn unsupported<M: FmuModel>(
-    c: fmi2Component,
+pub unsafe fn unsupported<M: FmuModel, I: Interface>(
+    c: *mut std::ffi::c_void,
     function: &str,
-    allowed: Call,
+    allowed: I::Call,
     reason: &'static str,
 ) -> fmi2Status {
     let f = |_: &mut Instance<M>| Err(Fault::error(format!("not supported: {reason}")));
     // SAFETY: `c` is NULL or ours per the contract.
-    unsafe { call::<M>(c, function, allowed, f) }
+    unsafe { call::<M, I>(c, function, allowed, f) }
 }
 
 /// # Safety
@@ -394,5 +462,5 @@ pub unsafe fn do_step<M: FmuModel>(
 ) -> fmi2Status {
     let f = |inst: &mut Instance<M>| inst.do_step(t, h).map(ok_or_warning);
     // SAFETY: `c` is NULL or ours per the contract.
-    unsafe { call::<M>(c, "fmi2DoStep", Call::DoStep, f) }
+    unsafe { call::<M, Fmi2>(c, "fmi2DoStep", Call::DoStep, f) }
 }

@@ -40,7 +40,7 @@ pub unsafe fn get_status<M: FmuModel, V>(
         Ok(OK)
     };
     // SAFETY: `c` is NULL or ours per the contract.
-    unsafe { call::<M>(c, function, Call::GetStatus, f) }
+    unsafe { call::<M, Fmi2>(c, function, Call::GetStatus, f) }
 }
 
 /// The status kinds this FMU answers, by type.

@@ -21,7 +21,7 @@ pub unsafe fn get<M: FmuModel, T: FmiType>(
         Ok(OK)
     };
     // SAFETY: `c` is NULL or ours per the contract.
-    unsafe { call::<M>(c, function, Call::Get, f) }
+    unsafe { call::<M, Fmi2>(c, function, Call::Get, f) }
 }
 
 /// fmi2Set<Type>, for every type; `decode` turns one C element into the model's value.
@@ -46,7 +46,7 @@ pub unsafe fn set<M: FmuModel, T: FmiType>(
         Ok(OK)
     };
     // SAFETY: `c` is NULL or ours per the contract.
-    unsafe { call::<M>(c, function, Call::Set, f) }
+    unsafe { call::<M, Fmi2>(c, function, Call::Set, f) }
 }
 
 /// Decoders for `set`: the numeric ones are plain conversions.

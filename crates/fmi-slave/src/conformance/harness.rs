@@ -41,6 +41,10 @@ impl LogSink {
     pub fn entries(&self) -> Vec<LogEntry> {
         self.entries.lock().unwrap().clone()
     }
+    /// Records a message (the FMI 3.0 harness's callback, which needs no C shim).
+    pub fn push(&self, entry: LogEntry) {
+        self.entries.lock().unwrap().push(entry);
+    }
     /// Forgets the messages.
     pub fn clear(&self) {
         self.entries.lock().unwrap().clear();

@@ -6,6 +6,7 @@
 //! tunable one, an input, an output, a calculated parameter, min/max bounds), so it needs no
 //! knowledge of the model. The layer's own tests run it against a tiny test model.
 
+pub mod fmi3;
 mod harness;
 pub mod suite;
 

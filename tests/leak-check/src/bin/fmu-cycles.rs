@@ -8,15 +8,28 @@
 //! rig_reply_timeout (Real VR_TIMEOUT, 2 s: valgrind is slow) set before initialisation, which
 //! connects (registration, configuration, the heartbeat thread); 10 steps over DCP; the FMU
 //! terminate (stop, deregister, the thread joined); the FMU state refused (a rig cannot rewind).
+//!
+//! `fmu-cycles LIB.so TOKEN N --fmi3`: the cycles through the library's FMI 3.0 entry points:
+//! instantiate, initialise, 10 steps, the FMU state got, serialised, deserialised, set and both
+//! freed, an error (to Terminated), fmi3Reset, one more step, free instance.
 
 use fmi_slave::conformance::{ERROR, LoadedFmu, OK, Slave};
 use fmi_slave::sys::*;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    if args.len() != 4 && !(args.len() == 8 && args[4] == "--rig") {
-        eprintln!("usage: fmu-cycles LIB.so GUID N [--rig PORT VR_PORT VR_TIMEOUT]");
+    if args.len() != 4
+        && !(args.len() == 8 && args[4] == "--rig")
+        && !(args.len() == 5 && args[4] == "--fmi3")
+    {
+        eprintln!("usage: fmu-cycles LIB.so GUID N [--rig PORT VR_PORT VR_TIMEOUT | --fmi3]");
         std::process::exit(2);
+    }
+    if args.len() == 5 {
+        let n: usize = args[3].parse().expect("N must be a count");
+        fmi3_cycles(std::path::Path::new(&args[1]), &args[2], n);
+        println!("fmu-cycles: {n} cycles done");
+        return;
     }
     let rig: Option<(i32, u32, u32)> = (args.len() == 8).then(|| {
         let num = |i: usize| args[i].parse::<u32>().expect("a number");
@@ -74,4 +87,33 @@ fn main() {
     }
     drop(fmu);
     println!("fmu-cycles: {n} cycles done");
+}
+
+fn fmi3_cycles(lib: &std::path::Path, token: &str, n: usize) {
+    use fmi_slave::conformance::fmi3::{ERROR3, LoadedFmu3, OK3, Slave3};
+    // SAFETY: a library of this project.
+    let fmu = unsafe { LoadedFmu3::load(lib) }.unwrap_or_else(|e| {
+        eprintln!("fmu-cycles: {e}");
+        std::process::exit(2)
+    });
+    for k in 0..n {
+        let s = Slave3::new(fmu.api, &format!("cycle-{k}"), token);
+        s.initialize(0.0);
+        for i in 0..10 {
+            assert_eq!(s.do_step(i as f64 * 0.002, 0.002).status, OK3);
+        }
+        let mut st = s.get_state().expect("fmi3GetFMUState");
+        let bytes = s.serialize(st).expect("fmi3SerializeFMUState");
+        let mut st2 = s.deserialize(&bytes).expect("fmi3DeserializeFMUState");
+        assert_eq!(s.set_state(st2), OK3);
+        assert_eq!(s.free_state(&mut st), OK3);
+        assert_eq!(s.free_state(&mut st2), OK3);
+        // an error path (to Terminated): its message allocation must not leak either
+        assert_eq!(s.set_f64(&[9_876], &[1.0]), ERROR3);
+        assert_eq!(s.reset(), OK3);
+        s.initialize(0.0);
+        assert_eq!(s.do_step(0.0, 0.002).status, OK3);
+        drop(s);
+    }
+    drop(fmu);
 }

@@ -1,0 +1,368 @@
+//! FMI 3.0 Co-Simulation, served from the same [`FmuModel`](crate::FmuModel) and the same
+//! [`Instance`](crate::instance::Instance) as FMI 2.0 (FMI 3.0.2, chapters 2 and 4; the
+//! project's notes are in docs/fmi.md, "FMI 3.0 Co-Simulation"). An FMU's cdylib calls
+//! [`export_fmi3!`](crate::export_fmi3) beside `export_fmi2!`: one binary, both sets of entry
+//! points, one model.
+//!
+//! What differs from FMI 2.0, and only that, lives here:
+//! - value references: unique per FMU in 3.0, per type in 2.0. A variable's FMI 3.0 reference
+//!   is its 2.0 one plus a fixed offset per type ([`value_reference`]); the independent
+//!   variable `time` that 3.0 declares is Float64 [`TIME_VALUE_REFERENCE`]. The description
+//!   writer (`model_description::fmi3`) applies the same rule; a test checks both agree.
+//! - the state table ([`Call3`]): fmi3Get* is legal in Instantiated (start values), an
+//!   fmi3Error leads to Terminated instead of an error state (section 2.3.1), and there is no
+//!   fmi3SetupExperiment (fmi3EnterInitializationMode takes its arguments).
+//! - the functions of capabilities these models do not declare (event mode, clocks,
+//!   intermediate update, configuration mode, directional and adjoint derivatives, output
+//!   derivatives, Model Exchange and Scheduled Execution through a Co-Simulation instance)
+//!   exist and answer fmi3Error with the reason.
+
+use crate::api::Interface;
+use crate::description::VarType;
+use crate::state_machine::MachineState;
+
+pub mod api;
+pub mod export;
+#[allow(missing_docs)] // bindgen's output: the types of the official headers, as named there
+pub mod sys;
+
+/// The independent variable `time`: a Float64 every FMI 3.0 description of the project declares
+/// (FMI 3.0 section 2.4.7.4 requires exactly one independent variable).
+pub const TIME_VALUE_REFERENCE: u32 = 40_000;
+
+/// The width of each type's range of FMI 3.0 value references: FMI 2.0 value references must
+/// stay below it.
+pub const TYPE_OFFSET_STRIDE: u32 = 10_000;
+
+/// The offset of a type's FMI 3.0 value references.
+pub const fn offset(ty: VarType) -> u32 {
+    match ty {
+        VarType::Real => 0,
+        VarType::Integer => TYPE_OFFSET_STRIDE,
+        VarType::Boolean => 2 * TYPE_OFFSET_STRIDE,
+        VarType::String => 3 * TYPE_OFFSET_STRIDE,
+    }
+}
+
+/// The FMI 3.0 value reference of the FMI 2.0 variable of type `ty` and reference `vr`.
+pub const fn value_reference(ty: VarType, vr: u32) -> u32 {
+    offset(ty) + vr
+}
+
+/// The FMI 2.0 value reference behind the FMI 3.0 reference `vr3` of type `ty`; None when
+/// `vr3` lies outside the type's range.
+pub const fn fmi2_value_reference(ty: VarType, vr3: u32) -> Option<u32> {
+    let o = offset(ty);
+    if vr3 >= o && vr3 - o < TYPE_OFFSET_STRIDE {
+        Some(vr3 - o)
+    } else {
+        None
+    }
+}
+
+/// The FMI 3.0 name of an FMI 2.0 type (an FMI 2.0 Real is an FMI 3.0 Float64, an Integer an
+/// Int32).
+pub const fn type_name(ty: VarType) -> &'static str {
+    match ty {
+        VarType::Real => "Float64",
+        VarType::Integer => "Int32",
+        VarType::Boolean => "Boolean",
+        VarType::String => "String",
+    }
+}
+
+/// The states of FMI 3.0 Co-Simulation without event mode, configuration mode or intermediate
+/// update (sections 2.3 and 4.2), as a view of the instance's [`MachineState`]: the layer keeps
+/// one state variable for both interfaces.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum State3 {
+    /// After fmi3InstantiateCoSimulation or fmi3Reset.
+    Instantiated,
+    /// Between fmi3EnterInitializationMode and fmi3ExitInitializationMode.
+    InitializationMode,
+    /// Ready for the next fmi3DoStep.
+    StepMode,
+    /// After fmi3Terminate, or after any function returned fmi3Error.
+    Terminated,
+    /// After fmi3Fatal: only fmi3FreeInstance.
+    Fatal,
+}
+
+impl State3 {
+    /// The FMI 3.0 state of an instance in `machine`.
+    pub const fn of(machine: MachineState) -> State3 {
+        match machine {
+            MachineState::Instantiated => State3::Instantiated,
+            MachineState::InitializationMode => State3::InitializationMode,
+            MachineState::StepComplete => State3::StepMode,
+            MachineState::Fatal => State3::Fatal,
+            // Error (a state restored from an FMI 2.0 snapshot) and the FMI 2.0 step states
+            // this layer never enters are, in FMI 3.0 terms, terminated.
+            MachineState::StepInProgress
+            | MachineState::StepFailed
+            | MachineState::StepCanceled
+            | MachineState::Terminated
+            | MachineState::Error => State3::Terminated,
+        }
+    }
+
+    /// The standard's name of the state.
+    pub const fn name(self) -> &'static str {
+        match self {
+            State3::Instantiated => "Instantiated",
+            State3::InitializationMode => "InitializationMode",
+            State3::StepMode => "StepMode",
+            State3::Terminated => "Terminated",
+            State3::Fatal => "Fatal",
+        }
+    }
+
+    const fn bit(self) -> u8 {
+        1 << self as u8
+    }
+}
+
+const I: u8 = State3::Instantiated.bit();
+const IM: u8 = State3::InitializationMode.bit();
+const SM: u8 = State3::StepMode.bit();
+const T: u8 = State3::Terminated.bit();
+
+/// The FMI 3.0 functions whose legality depends on the state (fmi3GetVersion and the
+/// instantiate functions are always legal, fmi3FreeInstance too).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Call3 {
+    /// fmi3SetDebugLogging.
+    SetDebugLogging,
+    /// fmi3Reset.
+    Reset,
+    /// The six FMU state functions.
+    FmuState,
+    /// fmi3EnterInitializationMode.
+    EnterInitializationMode,
+    /// fmi3ExitInitializationMode.
+    ExitInitializationMode,
+    /// fmi3Terminate.
+    Terminate,
+    /// The fmi3Get{VariableType} functions.
+    Get,
+    /// The fmi3Set{VariableType} functions.
+    Set,
+    /// fmi3DoStep.
+    DoStep,
+    /// fmi3GetDirectionalDerivative and fmi3GetAdjointDerivative.
+    GetDerivatives,
+    /// fmi3GetOutputDerivatives.
+    GetOutputDerivatives,
+    /// The functions of a capability the models do not declare (event mode, clocks,
+    /// configuration mode, dependencies, Model Exchange, Scheduled Execution): legal in every
+    /// state but fatal, they answer fmi3Error with the capability that is missing.
+    Unsupported,
+}
+
+impl Call3 {
+    /// The mask of the states the function may be called in.
+    pub const fn allowed(self) -> u8 {
+        match self {
+            Call3::SetDebugLogging | Call3::Reset | Call3::FmuState | Call3::Get => I | IM | SM | T,
+            Call3::Unsupported => I | IM | SM | T,
+            Call3::EnterInitializationMode => I,
+            Call3::ExitInitializationMode => IM,
+            Call3::Terminate | Call3::DoStep => SM,
+            Call3::Set => I | IM | SM,
+            Call3::GetDerivatives => IM | SM | T,
+            Call3::GetOutputDerivatives => SM | T,
+        }
+    }
+
+    /// Whether the function may be called in `state`.
+    pub const fn is_allowed_in(self, state: State3) -> bool {
+        self.allowed() & state.bit() != 0
+    }
+}
+
+/// FMI 3.0 Co-Simulation: the table of [`Call3`], errors to Terminated.
+pub struct Fmi3;
+
+impl Interface for Fmi3 {
+    type Call = Call3;
+    const MAGIC: u64 = 0x464c_5841_524d_3349; // "FLXARM3I"
+    const FMU_STATE: Call3 = Call3::FmuState;
+    const ERROR_STATE: MachineState = MachineState::Terminated;
+    fn allowed(call: Call3, machine: MachineState) -> bool {
+        call.is_allowed_in(State3::of(machine))
+    }
+    fn state_name(machine: MachineState) -> &'static str {
+        State3::of(machine).name()
+    }
+}
+
+/// Every FMI 3.0 function of the official header fmi3Functions.h: what an FMU of this project
+/// exports (importers bind them all; the ones of capabilities not declared answer fmi3Error).
+pub const ENTRY_POINTS: &[&str] = &[
+    "fmi3GetVersion",
+    "fmi3SetDebugLogging",
+    "fmi3InstantiateModelExchange",
+    "fmi3InstantiateCoSimulation",
+    "fmi3InstantiateScheduledExecution",
+    "fmi3FreeInstance",
+    "fmi3EnterInitializationMode",
+    "fmi3ExitInitializationMode",
+    "fmi3EnterEventMode",
+    "fmi3Terminate",
+    "fmi3Reset",
+    "fmi3GetFloat32",
+    "fmi3GetFloat64",
+    "fmi3GetInt8",
+    "fmi3GetUInt8",
+    "fmi3GetInt16",
+    "fmi3GetUInt16",
+    "fmi3GetInt32",
+    "fmi3GetUInt32",
+    "fmi3GetInt64",
+    "fmi3GetUInt64",
+    "fmi3GetBoolean",
+    "fmi3GetString",
+    "fmi3GetBinary",
+    "fmi3GetClock",
+    "fmi3SetFloat32",
+    "fmi3SetFloat64",
+    "fmi3SetInt8",
+    "fmi3SetUInt8",
+    "fmi3SetInt16",
+    "fmi3SetUInt16",
+    "fmi3SetInt32",
+    "fmi3SetUInt32",
+    "fmi3SetInt64",
+    "fmi3SetUInt64",
+    "fmi3SetBoolean",
+    "fmi3SetString",
+    "fmi3SetBinary",
+    "fmi3SetClock",
+    "fmi3GetNumberOfVariableDependencies",
+    "fmi3GetVariableDependencies",
+    "fmi3GetFMUState",
+    "fmi3SetFMUState",
+    "fmi3FreeFMUState",
+    "fmi3SerializedFMUStateSize",
+    "fmi3SerializeFMUState",
+    "fmi3DeserializeFMUState",
+    "fmi3GetDirectionalDerivative",
+    "fmi3GetAdjointDerivative",
+    "fmi3EnterConfigurationMode",
+    "fmi3ExitConfigurationMode",
+    "fmi3GetIntervalDecimal",
+    "fmi3GetIntervalFraction",
+    "fmi3GetShiftDecimal",
+    "fmi3GetShiftFraction",
+    "fmi3SetIntervalDecimal",
+    "fmi3SetIntervalFraction",
+    "fmi3SetShiftDecimal",
+    "fmi3SetShiftFraction",
+    "fmi3EvaluateDiscreteStates",
+    "fmi3UpdateDiscreteStates",
+    "fmi3EnterContinuousTimeMode",
+    "fmi3CompletedIntegratorStep",
+    "fmi3SetTime",
+    "fmi3SetContinuousStates",
+    "fmi3GetContinuousStateDerivatives",
+    "fmi3GetEventIndicators",
+    "fmi3GetContinuousStates",
+    "fmi3GetNominalsOfContinuousStates",
+    "fmi3GetNumberOfEventIndicators",
+    "fmi3GetNumberOfContinuousStates",
+    "fmi3EnterStepMode",
+    "fmi3GetOutputDerivatives",
+    "fmi3DoStep",
+    "fmi3ActivateModelPartition",
+];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The table of FMI 3.0.2 sections 2.3 and 4.2 for a Co-Simulation FMU without event mode
+    /// (the "allowed function calls" of each state), one column per state in the order
+    /// Instantiated, InitializationMode, StepMode, Terminated, Fatal.
+    #[test]
+    fn every_mask_is_the_row_of_the_standards_states() {
+        const STATES: [State3; 5] = [
+            State3::Instantiated,
+            State3::InitializationMode,
+            State3::StepMode,
+            State3::Terminated,
+            State3::Fatal,
+        ];
+        #[rustfmt::skip]
+        let rows: [(Call3, &str); 12] = [
+            //                                I  IM SM T  F
+            (Call3::SetDebugLogging,         "x  x  x  x  ."),
+            (Call3::Reset,                   "x  x  x  x  ."),
+            (Call3::FmuState,                "x  x  x  x  ."),
+            (Call3::EnterInitializationMode, "x  .  .  .  ."),
+            (Call3::ExitInitializationMode,  ".  x  .  .  ."),
+            (Call3::Terminate,               ".  .  x  .  ."),
+            (Call3::Get,                     "x  x  x  x  ."),
+            (Call3::Set,                     "x  x  x  .  ."),
+            (Call3::DoStep,                  ".  .  x  .  ."),
+            (Call3::GetDerivatives,          ".  x  x  x  ."),
+            (Call3::GetOutputDerivatives,    ".  .  x  x  ."),
+            (Call3::Unsupported,             "x  x  x  x  ."),
+        ];
+        for (call, row) in rows {
+            let marks: Vec<&str> = row.split_whitespace().collect();
+            assert_eq!(marks.len(), STATES.len());
+            for (state, mark) in STATES.iter().zip(marks) {
+                assert_eq!(
+                    call.is_allowed_in(*state),
+                    mark == "x",
+                    "{call:?} in {}",
+                    state.name()
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn an_error_leads_to_terminated_and_the_step_states_read_as_the_standard_names_them() {
+        assert_eq!(State3::of(Fmi3::ERROR_STATE), State3::Terminated);
+        assert_eq!(State3::of(MachineState::Error), State3::Terminated);
+        assert_eq!(State3::of(MachineState::StepComplete), State3::StepMode);
+        assert_eq!(Fmi3::state_name(MachineState::StepComplete), "StepMode");
+        assert_ne!(Fmi3::MAGIC, crate::api::Fmi2::MAGIC);
+    }
+
+    #[test]
+    fn value_references_map_both_ways_and_stay_in_their_types_range() {
+        for ty in [
+            VarType::Real,
+            VarType::Integer,
+            VarType::Boolean,
+            VarType::String,
+        ] {
+            for vr in [0, 1, 17, TYPE_OFFSET_STRIDE - 1] {
+                let vr3 = value_reference(ty, vr);
+                assert_eq!(fmi2_value_reference(ty, vr3), Some(vr), "{ty:?} {vr}");
+            }
+            assert_eq!(
+                fmi2_value_reference(ty, offset(ty) + TYPE_OFFSET_STRIDE),
+                None
+            );
+            if offset(ty) > 0 {
+                assert_eq!(fmi2_value_reference(ty, offset(ty) - 1), None);
+            }
+            assert_eq!(fmi2_value_reference(ty, TIME_VALUE_REFERENCE), None);
+        }
+    }
+
+    /// FMI 2.0 and 3.0 share the status codes the dispatch path returns for both.
+    #[test]
+    fn the_status_codes_of_both_versions_are_the_same_numbers() {
+        use crate::sys::*;
+        use sys::*;
+        assert_eq!(fmi3Status_fmi3OK, fmi2Status_fmi2OK);
+        assert_eq!(fmi3Status_fmi3Warning, fmi2Status_fmi2Warning);
+        assert_eq!(fmi3Status_fmi3Discard, fmi2Status_fmi2Discard);
+        assert_eq!(fmi3Status_fmi3Error, fmi2Status_fmi2Error);
+        assert_eq!(fmi3Status_fmi3Fatal, fmi2Status_fmi2Fatal);
+    }
+}
