@@ -214,13 +214,13 @@ fn a_guid_mismatch_a_missing_symbol_and_a_wrong_kind_are_named() {
     rewrite_fmu(&d.join("resources/RigidFlexibleArm.fmu"), |x| x, Some(&lib));
     fails_with(&d, &["lacks the required symbol(s)", "fmi2DoStep"]);
 
-    let d = fixture("fmi3", |s| s);
+    let d = fixture("fmi4", |s| s);
     rewrite_fmu(
         &d.join("resources/IFNTSMC.fmu"),
-        |x| x.replacen("fmiVersion=\"2.0\"", "fmiVersion=\"3.0\"", 1),
+        |x| x.replacen("fmiVersion=\"2.0\"", "fmiVersion=\"4.0\"", 1),
         None,
     );
-    fails_with(&d, &["wrong kind", "fmiVersion 3.0"]);
+    fails_with(&d, &["wrong kind", "fmiVersion 4.0"]);
     let d = fixture("me", |s| s);
     rewrite_fmu(
         &d.join("resources/IFNTSMC.fmu"),

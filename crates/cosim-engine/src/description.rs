@@ -1,8 +1,10 @@
-//! What the engine needs from an FMU's modelDescription.xml: identity, kind, variables with
-//! their types and units, and the output dependencies of ModelStructure (the feedthrough graph).
-//! Read by the project's one reader (`model_description`), kept here in the form the engine
-//! looks things up in (by name, dependencies by name); the fmi crate's schema types do not
-//! carry units.
+//! What the engine needs from an FMU's modelDescription.xml: identity, kind (FMI 2.0 or 3.0
+//! Co-Simulation), variables with their types and units, and the output dependencies of
+//! ModelStructure (the feedthrough graph). Read by the project's one reader
+//! (`model_description::parse_any`), kept here in the form the engine looks things up in (by
+//! name, dependencies by name); the fmi crate's schema types do not carry units. An FMI 3.0
+//! variable is seen with the FMI 2.0 type it exchanges as (Float64 as Real, Int32 as Integer)
+//! and its own value reference (unique per FMU in 3.0).
 
 use anyhow::{Context, Result};
 use std::collections::HashMap;
@@ -25,13 +27,26 @@ pub struct Variable {
     pub unit: Option<String>,
 }
 
-/// The parts of an FMI 2.0 Co-Simulation model description the engine uses.
+/// The FMI version of an FMU: which importer and which entry points the engine uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FmiVersion {
+    /// FMI 2.0 Co-Simulation.
+    Fmi2,
+    /// FMI 3.0 Co-Simulation.
+    Fmi3,
+}
+
+/// The parts of an FMI 2.0 or 3.0 Co-Simulation model description the engine uses.
 #[derive(Clone, Debug)]
 pub struct ModelDescription {
-    /// The guid the binary must accept.
+    /// The FMI version.
+    pub fmi_version: FmiVersion,
+    /// The guid (FMI 3.0: the instantiationToken) the binary must accept.
     pub guid: String,
     /// The Co-Simulation modelIdentifier (the binary's name).
     pub model_identifier: String,
+    /// The LogCategories' names.
+    pub log_categories: Vec<String>,
     /// Every ScalarVariable, in the order of the file (index k is variable k + 1).
     pub variables: Vec<Variable>,
     by_name: HashMap<String, usize>,
@@ -48,9 +63,9 @@ impl ModelDescription {
     }
 
     fn parse_chain(xml: &str, origin: &str) -> Result<Self> {
-        let md = model_description::parse(xml).map_err(|e| match e.kind {
+        let md = model_description::parse_any(xml).map_err(|e| match e.kind {
             model_description::ErrorKind::WrongKind => anyhow::anyhow!(
-                "{origin}: an FMU of the wrong kind: {e}; the engine runs FMI 2.0 Co-Simulation FMUs"
+                "{origin}: an FMU of the wrong kind: {e}; the engine runs FMI 2.0 and FMI 3.0 Co-Simulation FMUs"
             ),
             model_description::ErrorKind::Invalid => {
                 anyhow::anyhow!("{origin}: modelDescription.xml: {e}")
@@ -99,8 +114,14 @@ impl ModelDescription {
         }
         let default_step = md.default_step_size.as_deref().and_then(|s| s.parse().ok());
         Ok(ModelDescription {
+            fmi_version: if md.fmi_version.starts_with('3') {
+                FmiVersion::Fmi3
+            } else {
+                FmiVersion::Fmi2
+            },
             guid: md.guid,
             model_identifier: md.model_identifier,
+            log_categories: md.log_categories,
             variables,
             by_name,
             output_dependencies,

@@ -8,10 +8,10 @@ use crate::description::{VarType, Variable};
 use crate::instances::{Instances, calls, each};
 use crate::messages::{self, Capture, Messages};
 use crate::observer::{Observer, Point, StepDone};
+use crate::slave::{Function, Slave};
 use crate::ssp::Value;
 use crate::system::{Parameter, System};
 use crate::{Error, Result};
-use fmi::fmi2::instance::InstanceCS;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -34,7 +34,7 @@ enum State {
 /// A system being run.
 pub struct Execution<'s> {
     system: &'s System,
-    instances: Vec<InstanceCS>,
+    instances: Vec<Slave>,
     /// The Real values read at the current communication point.
     cache: ValueCache,
     parameters: Vec<Vec<Parameter>>,
@@ -288,7 +288,7 @@ impl<'s> Execution<'s> {
             let mut fmus = self.fmus();
             each(
                 &mut fmus,
-                "fmi2SetupExperiment",
+                Function::SetupExperiment,
                 "",
                 calls::setup_experiment(start),
             )?;
@@ -316,7 +316,7 @@ impl<'s> Execution<'s> {
         };
         each(
             &mut fmus,
-            "fmi2EnterInitializationMode",
+            Function::EnterInitializationMode,
             hint,
             calls::enter_initialization_mode,
         )?;
@@ -325,7 +325,7 @@ impl<'s> Execution<'s> {
             .map_err(|e| e.context("initialisation"))?;
         each(
             &mut fmus,
-            "fmi2ExitInitializationMode",
+            Function::ExitInitializationMode,
             hint,
             calls::exit_initialization_mode,
         )?;
@@ -484,7 +484,7 @@ impl<'s> Execution<'s> {
         let finished = self.finish_observers();
         let _scope = messages::scope(&self.capture);
         let mut fmus = self.fmus();
-        let terminated = each(&mut fmus, "fmi2Terminate", "", calls::terminate);
+        let terminated = each(&mut fmus, Function::Terminate, "", calls::terminate);
         self.state = if terminated.is_ok() {
             State::Terminated
         } else {
@@ -514,7 +514,7 @@ impl<'s> Execution<'s> {
             return Ok(());
         }
         let mut fmus = self.fmus();
-        match each(&mut fmus, "fmi2Reset", "", calls::reset) {
+        match each(&mut fmus, Function::Reset, "", calls::reset) {
             Ok(()) => {
                 self.state = State::Instantiated;
                 Ok(())

@@ -2,21 +2,21 @@
 //! by component index, each failure an `Error::Fmu` naming the component and the function.
 
 use crate::cache::ValueCache;
+use crate::slave::{Function, Slave};
 use crate::system::Component;
 use crate::{Error, Result};
-use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 
 /// The instances of an execution's components, indexed as `System::components`.
 pub struct Instances<'a> {
-    pub(crate) inner: &'a mut [InstanceCS],
+    pub(crate) inner: &'a mut [Slave],
     pub(crate) components: &'a [Component],
     /// The Real values read at the current communication point (cache.rs).
     pub(crate) cache: &'a mut ValueCache,
 }
 
 /// An FMI Boolean read as an int: fmi2True is 1 and fmi2False 0 (FMI 2.0.4 section 2.1.2);
-/// any other non-zero value an FMU returns is read as true, as C would. The one decoding of
-/// every Boolean the engine reads.
+/// any other non-zero value an FMU returns is read as true, as C would (an FMI 3.0 bool arrives
+/// as 0 or 1). The one decoding of every Boolean the engine reads.
 pub(crate) fn fmi_true(x: i32) -> bool {
     x != 0
 }
@@ -37,8 +37,13 @@ impl Instances<'_> {
         &self.components[c].name
     }
 
-    fn failed(&self, c: usize, function: &'static str, e: impl std::fmt::Display) -> Error {
-        failed(self.components, c, function, e)
+    fn failed(&self, c: usize, function: Function, e: impl std::fmt::Display) -> Error {
+        failed(
+            self.components,
+            c,
+            function.name(self.inner[c].version()),
+            e,
+        )
     }
 
     /// fmi2GetReal of `vrs` into `out` (same length). A value already read at this
@@ -51,7 +56,12 @@ impl Instances<'_> {
         } = self;
         cache.get(c, vrs, out, |v, o| match inner[c].get_real(v, o) {
             Ok(_) => Ok(()),
-            Err(e) => Err(failed(components, c, "fmi2GetReal", e)),
+            Err(e) => Err(failed(
+                components,
+                c,
+                Function::GetReal.name(inner[c].version()),
+                e,
+            )),
         })
     }
 
@@ -59,7 +69,7 @@ impl Instances<'_> {
     pub fn get_integer(&mut self, c: usize, vrs: &[u32], out: &mut [i32]) -> Result<()> {
         match self.inner[c].get_integer(vrs, out) {
             Ok(_) => Ok(()),
-            Err(e) => Err(self.failed(c, "fmi2GetInteger", e)),
+            Err(e) => Err(self.failed(c, Function::GetInteger, e)),
         }
     }
 
@@ -71,7 +81,7 @@ impl Instances<'_> {
                 out.iter_mut().for_each(|x| *x = i32::from(fmi_true(*x)));
                 Ok(())
             }
-            Err(e) => Err(self.failed(c, "fmi2GetBoolean", e)),
+            Err(e) => Err(self.failed(c, Function::GetBoolean, e)),
         }
     }
 
@@ -84,7 +94,7 @@ impl Instances<'_> {
             }
             Err(e) => {
                 self.cache.forget(c);
-                Err(self.failed(c, "fmi2SetReal", e))
+                Err(self.failed(c, Function::SetReal, e))
             }
         }
     }
@@ -94,7 +104,7 @@ impl Instances<'_> {
         self.cache.forget(c);
         match self.inner[c].set_integer(vrs, values) {
             Ok(_) => Ok(()),
-            Err(e) => Err(self.failed(c, "fmi2SetInteger", e)),
+            Err(e) => Err(self.failed(c, Function::SetInteger, e)),
         }
     }
 
@@ -103,7 +113,7 @@ impl Instances<'_> {
         self.cache.forget(c);
         match self.inner[c].set_boolean(vrs, values) {
             Ok(_) => Ok(()),
-            Err(e) => Err(self.failed(c, "fmi2SetBoolean", e)),
+            Err(e) => Err(self.failed(c, Function::SetBoolean, e)),
         }
     }
 
@@ -118,7 +128,7 @@ impl Instances<'_> {
         self.cache.forget(c);
         match self.inner[c].set_string(&[vr], &[c_text]) {
             Ok(_) => Ok(()),
-            Err(e) => Err(self.failed(c, "fmi2SetString", e)),
+            Err(e) => Err(self.failed(c, Function::SetString, e)),
         }
     }
 
@@ -126,11 +136,11 @@ impl Instances<'_> {
     /// An FMU that returns Error, Discard or Fatal stops the run.
     pub fn do_step(&mut self, c: usize, t: f64, h: f64) -> Result<()> {
         self.cache.forget(c);
-        match self.inner[c].do_step(t, h, true) {
+        match self.inner[c].do_step(t, h) {
             Ok(_) => Ok(()),
             Err(e) => Err(Error::Fmu {
                 component: self.components[c].name.clone(),
-                function: "fmi2DoStep",
+                function: Function::DoStep.name(self.inner[c].version()),
                 at: format!(" at t = {t}"),
                 message: format!(
                     "returned {e}; the run stopped, the results up to t = {t} are written"
@@ -141,7 +151,7 @@ impl Instances<'_> {
 
     /// Component `c`'s instance for a Common call (initialisation, terminate, reset), after
     /// which none of its values read before is trusted.
-    pub(crate) fn common(&mut self, c: usize) -> &mut InstanceCS {
+    pub(crate) fn common(&mut self, c: usize) -> &mut Slave {
         self.cache.forget(c);
         &mut self.inner[c]
     }
@@ -161,18 +171,21 @@ fn failed(
     }
 }
 
-/// Calls one of the Common functions on every instance, naming the first that fails.
+/// Calls one of the Common functions on every instance, naming the first that fails (by the
+/// function's name in that instance's FMI version).
 pub(crate) fn each(
     fmus: &mut Instances<'_>,
-    function: &'static str,
+    function: Function,
     hint: &str,
-    mut call: impl FnMut(&mut InstanceCS) -> std::result::Result<(), String>,
+    mut call: impl FnMut(&mut Slave) -> std::result::Result<(), String>,
 ) -> Result<()> {
     for c in 0..fmus.len() {
-        if let Err(e) = call(fmus.common(c)) {
+        let slave = fmus.common(c);
+        let name = function.name(slave.version());
+        if let Err(e) = call(slave) {
             return Err(Error::Fmu {
                 component: fmus.name(c).to_string(),
-                function,
+                function: name,
                 at: String::new(),
                 message: format!("{e}{hint}"),
             });
@@ -181,37 +194,29 @@ pub(crate) fn each(
     Ok(())
 }
 
-/// `Common` calls as closures for `each` (the fmi crate's results mapped to text).
+/// The Common calls as closures for `each`.
 pub(crate) mod calls {
     use super::*;
 
     pub(crate) fn setup_experiment(
         start: f64,
-    ) -> impl FnMut(&mut InstanceCS) -> std::result::Result<(), String> {
-        move |i| {
-            Common::setup_experiment(i, None, start, None)
-                .map(|_| ())
-                .map_err(|e| e.to_string())
-        }
+    ) -> impl FnMut(&mut Slave) -> std::result::Result<(), String> {
+        move |i| i.setup_experiment(start)
     }
 
-    pub(crate) fn enter_initialization_mode(i: &mut InstanceCS) -> std::result::Result<(), String> {
-        Common::enter_initialization_mode(i)
-            .map(|_| ())
-            .map_err(|e| e.to_string())
+    pub(crate) fn enter_initialization_mode(i: &mut Slave) -> std::result::Result<(), String> {
+        i.enter_initialization_mode()
     }
 
-    pub(crate) fn exit_initialization_mode(i: &mut InstanceCS) -> std::result::Result<(), String> {
-        Common::exit_initialization_mode(i)
-            .map(|_| ())
-            .map_err(|e| e.to_string())
+    pub(crate) fn exit_initialization_mode(i: &mut Slave) -> std::result::Result<(), String> {
+        i.exit_initialization_mode()
     }
 
-    pub(crate) fn terminate(i: &mut InstanceCS) -> std::result::Result<(), String> {
-        Common::terminate(i).map(|_| ()).map_err(|e| e.to_string())
+    pub(crate) fn terminate(i: &mut Slave) -> std::result::Result<(), String> {
+        i.terminate()
     }
 
-    pub(crate) fn reset(i: &mut InstanceCS) -> std::result::Result<(), String> {
-        Common::reset(i).map(|_| ()).map_err(|e| e.to_string())
+    pub(crate) fn reset(i: &mut Slave) -> std::result::Result<(), String> {
+        i.reset()
     }
 }

@@ -51,6 +51,7 @@ mod observer;
 mod parallel;
 mod recorder;
 mod run;
+mod slave;
 pub mod ssp;
 mod system;
 

@@ -67,6 +67,27 @@ impl Capture {
 thread_local! {
     /// The capture of the execution whose FMU call runs on this thread.
     static CURRENT: RefCell<Option<Arc<Capture>>> = const { RefCell::new(None) };
+    /// The component whose FMI 3.0 call runs on this thread (the fmi crate's FMI 3.0 callback
+    /// names the log category, not the instance).
+    static COMPONENT: RefCell<Option<Arc<str>>> = const { RefCell::new(None) };
+}
+
+/// While alive, messages logged on this thread are attributed to `component`.
+pub(crate) struct ComponentScope {
+    previous: Option<Arc<str>>,
+}
+
+/// Attributes this thread's messages to `component` until the returned scope is dropped.
+pub(crate) fn component(component: &Arc<str>) -> ComponentScope {
+    let previous = COMPONENT.with(|c| c.replace(Some(Arc::clone(component))));
+    ComponentScope { previous }
+}
+
+impl Drop for ComponentScope {
+    fn drop(&mut self) {
+        let previous = self.previous.take();
+        COMPONENT.with(|c| *c.borrow_mut() = previous);
+    }
 }
 
 /// While alive, messages logged on this thread go to one execution's capture.
@@ -112,11 +133,16 @@ impl log::Log for Collector {
             return;
         }
         let text = r.args().to_string();
+        let component = COMPONENT
+            .try_with(|c| c.borrow().as_deref().map(str::to_string))
+            .ok()
+            .flatten()
+            .unwrap_or_else(|| r.target().to_string());
         if self.verbose.load(Ordering::Relaxed) {
-            eprintln!("[{} {}] {text}", r.level(), r.target());
+            eprintln!("[{} {component}] {text}", r.level());
         }
         let m = Message {
-            component: r.target().to_string(),
+            component,
             level: r.level(),
             text,
         };

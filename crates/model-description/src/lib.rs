@@ -29,6 +29,23 @@
 #![deny(missing_docs)]
 
 pub mod fmi3;
+mod read3;
+
+pub use read3::parse as parse_fmi3;
+
+/// Reads an FMI 2.0 or an FMI 3.0 Co-Simulation description, by its fmiVersion ([`parse`],
+/// [`parse_fmi3`]); any other version is an error of kind [`ErrorKind::WrongKind`].
+pub fn parse_any(text: &str) -> Result<ModelDescription, Error> {
+    let doc = roxmltree::Document::parse(text).map_err(|e| format!("not well-formed XML: {e}"))?;
+    match doc.root_element().attribute("fmiVersion") {
+        Some(v) if v.starts_with("3.") => parse_fmi3(text),
+        Some("2.0") => parse(text),
+        other => Err(wrong_kind(format!(
+            "fmiVersion {}, neither 2.0 nor 3.0",
+            other.unwrap_or("(none)")
+        ))),
+    }
+}
 
 /// Why a model description cannot be read.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -1,6 +1,6 @@
 //! What the project's integration tests share, so that each test file does not write it again:
-//! the packed FMUs and systems (`target/fmu/*.fmu`, `target/ssp/*.ssp` under the workspace
-//! root, where `cargo run --release -p fmu-pack` writes them), a scratch directory per test
+//! the packed FMUs and systems (`target/fmu/*.fmu`, `target/ssp/*.ssp` and their FMI 3.0
+//! twins in `target/fmu3/`, `target/ssp3/`, under the workspace root, where `cargo run --release -p fmu-pack` writes them), a scratch directory per test
 //! and process, and a binary run with its output captured.
 //!
 //! The packed artifacts are looked up under `<workspace>/target` whatever `CARGO_TARGET_DIR`
@@ -36,6 +36,16 @@ pub fn packed_fmu(name: &str) -> PathBuf {
 /// it when it is missing.
 pub fn packed_ssp(name: &str) -> PathBuf {
     packed("ssp", &format!("{name}.ssp"))
+}
+
+/// `target/fmu3/<name>.fmu`, the FMI 3.0 archive of the same FMU.
+pub fn packed_fmu3(name: &str) -> PathBuf {
+    packed("fmu3", &format!("{name}.fmu"))
+}
+
+/// `target/ssp3/<name>.ssp`, the system over the FMI 3.0 archives.
+pub fn packed_ssp3(name: &str) -> PathBuf {
+    packed("ssp3", &format!("{name}.ssp"))
 }
 
 /// A fresh, empty directory `<tmp>/<prefix>-<pid>-<name>` with an empty `resources/` in it

@@ -1,0 +1,360 @@
+//! Reading an FMI 3.0 Co-Simulation description (FMI 3.0.2 section 2.4) into the same
+//! [`ModelDescription`] as FMI 2.0, for an importer that runs both: the scalar variables of the
+//! four types FMI 2.0 has (Float64 as "Real", Int32 and Enumeration as "Integer", Boolean,
+//! String), value references as written (unique per FMU in 3.0), and ModelStructure's
+//! `Output` / `InitialUnknown` elements, whose value references become the 1-based variable
+//! indices FMI 2.0 uses. A variable of another type (Float32, the other integer widths, Binary,
+//! Clock) or with a `Dimension` (an array) is an error naming it: the importer has no way to
+//! exchange it.
+
+use crate::{Dependency, Error, ModelDescription, Unknown, Variable, wrong_kind};
+use std::collections::HashMap;
+
+/// FMI 3.0 section 2.4.7.5, the default `initial` (the table of FMI 2.0, and none for the
+/// independent variable).
+fn default_initial(causality: &str, variability: &str) -> &'static str {
+    match (causality, variability) {
+        ("independent", _) => "none",
+        ("parameter", _) | ("input", _) | ("structuralParameter", _) => "exact",
+        ("calculatedParameter", _) => "calculated",
+        (_, "constant") => "exact",
+        ("output", _) | ("local", _) => "calculated",
+        _ => "none",
+    }
+}
+
+/// Reads an FMI 3.0 description; another version or no CoSimulation element is an error of
+/// kind [`ErrorKind::WrongKind`](crate::ErrorKind::WrongKind).
+pub fn parse(text: &str) -> Result<ModelDescription, Error> {
+    let doc = roxmltree::Document::parse(text).map_err(|e| format!("not well-formed XML: {e}"))?;
+    let root = doc.root_element();
+    if root.tag_name().name() != "fmiModelDescription" {
+        return Err("the root element is not fmiModelDescription".into());
+    }
+    let fmi_version = root.attribute("fmiVersion").unwrap_or("?");
+    if !fmi_version.starts_with("3.") {
+        return Err(wrong_kind(format!("fmiVersion {fmi_version}, not 3.0")));
+    }
+    let child = |name: &str| root.children().find(|n| n.has_tag_name(name));
+    let guid = root
+        .attribute("instantiationToken")
+        .ok_or("no instantiationToken")?
+        .to_string();
+    let model_name = root
+        .attribute("modelName")
+        .ok_or("no modelName")?
+        .to_string();
+    let cs = child("CoSimulation")
+        .ok_or_else(|| wrong_kind("no CoSimulation element (Model Exchange only?)".to_string()))?;
+    let model_identifier = cs
+        .attribute("modelIdentifier")
+        .ok_or("CoSimulation has no modelIdentifier")?
+        .to_string();
+    let flag = |name: &str| -> Result<bool, Error> {
+        match cs.attribute(name) {
+            None | Some("false") => Ok(false),
+            Some("true") => Ok(true),
+            Some(x) => Err(format!("CoSimulation/@{name} is {x:?}, not true or false").into()),
+        }
+    };
+    let log_categories = child("LogCategories")
+        .into_iter()
+        .flat_map(|n| n.children().filter(|c| c.has_tag_name("Category")))
+        .map(|c| c.attribute("name").unwrap_or_default().to_string())
+        .collect();
+    let default_step_size = child("DefaultExperiment")
+        .and_then(|n| n.attribute("stepSize"))
+        .map(str::to_string);
+    let model_vars = child("ModelVariables").ok_or("no ModelVariables")?;
+    let variables = model_vars
+        .children()
+        .filter(|n| n.is_element())
+        .map(|n| variable(root, n))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut index_of: HashMap<u32, usize> = HashMap::new();
+    for (k, v) in variables.iter().enumerate() {
+        if index_of.insert(v.vr, k + 1).is_some() {
+            return Err(format!(
+                "value reference {} is used twice (FMI 3.0 section 2.4.7: unique per FMU)",
+                v.vr
+            )
+            .into());
+        }
+    }
+    let structure = child("ModelStructure").ok_or("no ModelStructure")?;
+    let unknowns = |element: &str| -> Result<Vec<Unknown>, Error> {
+        structure
+            .children()
+            .filter(|n| n.has_tag_name(element))
+            .map(|u| {
+                let index_at = |vr: &str, what: &str| -> Result<usize, Error> {
+                    vr.parse::<u32>()
+                        .ok()
+                        .and_then(|vr| index_of.get(&vr).copied())
+                        .ok_or_else(|| {
+                            format!("{element}: {what} {vr:?} is no variable's value reference")
+                                .into()
+                        })
+                };
+                let vr = u
+                    .attribute("valueReference")
+                    .ok_or(format!("{element} without valueReference"))?;
+                let index = index_at(vr, "valueReference")?;
+                let dependencies = match u.attribute("dependencies") {
+                    None => Dependency::All,
+                    Some(list) => Dependency::On(
+                        list.split_whitespace()
+                            .map(|d| index_at(d, "dependency"))
+                            .collect::<Result<_, _>>()?,
+                    ),
+                };
+                Ok(Unknown {
+                    index,
+                    dependencies,
+                })
+            })
+            .collect()
+    };
+    Ok(ModelDescription {
+        guid,
+        model_name,
+        description: root.attribute("description").unwrap_or("").to_string(),
+        fmi_version: fmi_version.to_string(),
+        model_identifier,
+        can_get_and_set_fmu_state: flag("canGetAndSetFMUState")?,
+        can_serialize_fmu_state: flag("canSerializeFMUState")?,
+        log_categories,
+        default_step_size,
+        variables,
+        outputs: unknowns("Output")?,
+        initial_unknowns: unknowns("InitialUnknown")?,
+    })
+}
+
+fn variable(root: roxmltree::Node, node: roxmltree::Node) -> Result<Variable, Error> {
+    let element = node.tag_name().name().to_string();
+    let name = node
+        .attribute("name")
+        .ok_or(format!("a {element} variable without name"))?
+        .to_string();
+    let ty = match element.as_str() {
+        "Float64" => "Real",
+        "Int32" | "Enumeration" => "Integer",
+        "Boolean" => "Boolean",
+        "String" => "String",
+        other => {
+            return Err(format!(
+                "{name}: type {other} is not supported (Float64, Int32, Enumeration, Boolean and String are)"
+            )
+            .into());
+        }
+    };
+    if node.children().any(|n| n.has_tag_name("Dimension")) {
+        return Err(
+            format!("{name}: an array (Dimension); only scalar variables are supported").into(),
+        );
+    }
+    let vr: u32 = node
+        .attribute("valueReference")
+        .ok_or(format!("{name}: no valueReference"))?
+        .parse()
+        .map_err(|_| format!("{name}: valueReference is not an unsigned integer"))?;
+    let causality = node.attribute("causality").unwrap_or("local").to_string();
+    let variability = node
+        .attribute("variability")
+        .unwrap_or(if ty == "Real" {
+            "continuous"
+        } else {
+            "discrete"
+        })
+        .to_string();
+    let initial = node
+        .attribute("initial")
+        .unwrap_or(default_initial(&causality, &variability))
+        .to_string();
+    let start = match node.attribute("start") {
+        Some(s) => Some(s.to_string()),
+        None => node
+            .children()
+            .find(|n| n.has_tag_name("Start"))
+            .and_then(|n| n.attribute("value"))
+            .map(str::to_string),
+    };
+    let mut min = node.attribute("min").map(str::to_string);
+    let mut max = node.attribute("max").map(str::to_string);
+    let mut unit = node.attribute("unit").map(str::to_string);
+    let mut items = Vec::new();
+    if let Some(declared) = node.attribute("declaredType") {
+        let types = root
+            .children()
+            .filter(|n| n.has_tag_name("TypeDefinitions"))
+            .flat_map(|t| t.children().filter(|n| n.is_element()))
+            .find(|t| t.attribute("name") == Some(declared));
+        if element == "Enumeration" {
+            let t = types.ok_or(format!("{name}: no type definition {declared}"))?;
+            items = t
+                .children()
+                .filter(|n| n.has_tag_name("Item"))
+                .filter_map(|i| i.attribute("value").and_then(|v| v.parse::<i64>().ok()))
+                .collect();
+            let (Some(lo), Some(hi)) = (items.iter().min(), items.iter().max()) else {
+                return Err(format!("{name}: type {declared} has no items").into());
+            };
+            min = min.or(Some(lo.to_string()));
+            max = max.or(Some(hi.to_string()));
+        } else if let Some(t) = types {
+            unit = unit.or_else(|| t.attribute("unit").map(str::to_string));
+        }
+    }
+    Ok(Variable {
+        description: node.attribute("description").unwrap_or("").to_string(),
+        name,
+        vr,
+        ty,
+        element,
+        causality,
+        variability,
+        initial,
+        start,
+        min,
+        max,
+        unit,
+        items,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ErrorKind;
+
+    /// The FMI 3.0 description the project writes from an FMI 2.0 one reads back as the FMI 2.0
+    /// one does, but for the value references (moved by the type's offset), the variable `time`
+    /// (added first), the version and the element names.
+    #[test]
+    fn a_written_description_reads_back_as_its_fmi2_source() {
+        let fmi2 = r#"<fmiModelDescription fmiVersion="2.0" modelName="M" guid="{1}">
+          <CoSimulation modelIdentifier="M" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
+          <LogCategories><Category name="logStatusError"/></LogCategories>
+          <DefaultExperiment stepSize="0.002"/>
+          <ModelVariables>
+            <ScalarVariable name="k" valueReference="0" causality="parameter" variability="fixed"><Integer start="3" min="1" max="6"/></ScalarVariable>
+            <ScalarVariable name="u" valueReference="0" causality="input"><Real start="0" unit="N.m"/></ScalarVariable>
+            <ScalarVariable name="y" valueReference="1" causality="output"><Real unit="m"/></ScalarVariable>
+            <ScalarVariable name="w" valueReference="0" causality="output" variability="discrete"><Boolean/></ScalarVariable>
+            <ScalarVariable name="s" valueReference="0" causality="parameter" variability="fixed"><String start="a b"/></ScalarVariable>
+          </ModelVariables>
+          <ModelStructure>
+            <Outputs><Unknown index="3" dependencies="2"/><Unknown index="4" dependencies=""/></Outputs>
+            <InitialUnknowns><Unknown index="3"/></InitialUnknowns>
+          </ModelStructure>
+        </fmiModelDescription>"#;
+        let two = crate::parse(fmi2).unwrap();
+        let three = parse(&crate::fmi3::from_fmi2(fmi2).unwrap()).unwrap();
+        assert_eq!(three.fmi_version, "3.0");
+        assert_eq!(
+            (three.guid.as_str(), three.model_identifier.as_str()),
+            ("{1}", "M")
+        );
+        assert!(three.can_get_and_set_fmu_state && three.can_serialize_fmu_state);
+        assert_eq!(three.log_categories, two.log_categories);
+        assert_eq!(three.default_step_size.as_deref(), Some("0.002"));
+        let time = three.variable("time").unwrap();
+        assert_eq!(
+            (time.vr, time.ty, time.causality.as_str()),
+            (crate::fmi3::TIME_VALUE_REFERENCE, "Real", "independent")
+        );
+        for v in &two.variables {
+            let w = three.variable(&v.name).unwrap();
+            assert_eq!(
+                Some(w.vr),
+                crate::fmi3::value_reference(v.ty, v.vr),
+                "{}",
+                v.name
+            );
+            assert_eq!(
+                (
+                    w.ty,
+                    &w.causality,
+                    &w.variability,
+                    &w.initial,
+                    &w.start,
+                    &w.min,
+                    &w.max,
+                    &w.unit
+                ),
+                (
+                    v.ty,
+                    &v.causality,
+                    &v.variability,
+                    &v.initial,
+                    &v.start,
+                    &v.min,
+                    &v.max,
+                    &v.unit
+                ),
+                "{}",
+                v.name
+            );
+        }
+        let names = |md: &ModelDescription, us: &[Unknown]| -> Vec<(String, Option<Vec<String>>)> {
+            us.iter()
+                .map(|u| {
+                    let deps = match &u.dependencies {
+                        Dependency::All => None,
+                        Dependency::On(l) => Some(
+                            l.iter()
+                                .map(|&d| md.at_index(d).unwrap().name.clone())
+                                .collect(),
+                        ),
+                    };
+                    (md.at_index(u.index).unwrap().name.clone(), deps)
+                })
+                .collect()
+        };
+        assert_eq!(names(&three, &three.outputs), names(&two, &two.outputs));
+        assert_eq!(
+            names(&three, &three.initial_unknowns),
+            names(&two, &two.initial_unknowns)
+        );
+    }
+
+    #[test]
+    fn what_an_fmi2_importer_cannot_exchange_is_refused_by_name() {
+        let doc = |vars: &str| {
+            format!(
+                r#"<fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="t"><CoSimulation modelIdentifier="M"/><ModelVariables>{vars}</ModelVariables><ModelStructure/></fmiModelDescription>"#
+            )
+        };
+        let e = parse(&doc(r#"<Float32 name="f" valueReference="1"/>"#)).unwrap_err();
+        assert!(
+            e.message.contains("f: type Float32 is not supported"),
+            "{e}"
+        );
+        let e = parse(&doc(
+            r#"<Float64 name="a" valueReference="1"><Dimension start="3"/></Float64>"#,
+        ))
+        .unwrap_err();
+        assert!(e.message.contains("a: an array"), "{e}");
+        let e = parse(&doc(
+            r#"<Float64 name="a" valueReference="1"/><Int32 name="b" valueReference="1"/>"#,
+        ))
+        .unwrap_err();
+        assert!(e.message.contains("value reference 1 is used twice"), "{e}");
+        let e = parse(&doc("").replace(
+            "<ModelStructure/>",
+            r#"<ModelStructure><Output valueReference="7"/></ModelStructure>"#,
+        ))
+        .unwrap_err();
+        assert!(e.message.contains("Output: valueReference \"7\""), "{e}");
+        let e =
+            parse(r#"<fmiModelDescription fmiVersion="2.0" modelName="M" guid="g"/>"#).unwrap_err();
+        assert_eq!(e.kind, ErrorKind::WrongKind);
+        let e = parse(&doc("").replace(
+            r#"<CoSimulation modelIdentifier="M"/>"#,
+            r#"<ModelExchange modelIdentifier="M"/>"#,
+        ))
+        .unwrap_err();
+        assert_eq!(e.kind, ErrorKind::WrongKind);
+    }
+}
