@@ -253,12 +253,12 @@ mod fmi3 {
     use super::*;
 
     fn target() -> fmi_slave::conformance::fmi3::Target3 {
-        fmi_slave::conformance::fmi3::Target3 {
-            api: fmi_slave::fmi3_api!(crate),
-            fmi2: fmi_slave::fmi2_api!(crate),
-            description: Tiny::DESCRIPTION,
-            step: 0.01,
-        }
+        fmi_slave::conformance::fmi3::Target3::new(
+            fmi_slave::fmi3_api!(crate),
+            fmi_slave::fmi2_api!(crate),
+            Tiny::DESCRIPTION,
+            0.01,
+        )
     }
 
     fmi_slave::conformance3_tests!(target());

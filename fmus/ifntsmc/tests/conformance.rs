@@ -17,12 +17,12 @@ fmi_slave::conformance_tests!(target());
 /// FMI 2.0 ones (the suite compares both).
 mod fmi3 {
     fn target() -> fmi_slave::conformance::fmi3::Target3 {
-        fmi_slave::conformance::fmi3::Target3 {
-            api: fmi_slave::fmi3_api!(ifntsmc),
-            fmi2: fmi_slave::fmi2_api!(ifntsmc),
-            description: ifntsmc::description::DESCRIPTION,
-            step: 0.002,
-        }
+        fmi_slave::conformance::fmi3::Target3::new(
+            fmi_slave::fmi3_api!(ifntsmc),
+            fmi_slave::fmi2_api!(ifntsmc),
+            ifntsmc::description::DESCRIPTION,
+            0.002,
+        )
     }
 
     fmi_slave::conformance3_tests!(target());

@@ -1,4 +1,4 @@
-//! The layer's FMI 2.0 conformance suite run against RigProxy through its C entry points (the
+//! The layer's FMI 2.0 and FMI 3.0 conformance suites run against RigProxy through its C entry points (the
 //! proxy linked in-process, so that a change to its code is tested without re-packing), each
 //! instance served by its own rig-emulator process (this crate's binary, on a free loopback
 //! port), as the plant's and the controller's suites run against them.
@@ -68,3 +68,51 @@ fn target() -> Target {
 }
 
 fmi_slave::conformance_tests!(target());
+
+/// The FMI 3.0 suite against the proxy's FMI 3.0 entry points, each instance (FMI 3.0, and the
+/// FMI 2.0 ones it is compared with) served by its own emulator as above.
+mod fmi3 {
+    use super::*;
+    use fmi_slave::conformance::fmi3::{OK3, Slave3, Target3};
+    use fmi_slave::description::VarType;
+    use fmi_slave::fmi3::value_reference;
+
+    fn prepare3(s: &Slave3, peer: &mut Option<Peer>) {
+        *peer = None;
+        let emulator = peer.insert(Box::new(Emulator::start(&[
+            "--ticks-per-second",
+            TICKS_PER_SECOND,
+        ])));
+        let port = emulator.downcast_ref::<Emulator>().unwrap().port;
+        let port_vr = value_reference(VarType::Integer, vr::integer::RIG_PORT);
+        assert_eq!(
+            s.set_i32(&[port_vr], &[i32::from(port)]),
+            OK3,
+            "{}",
+            s.log.dump()
+        );
+        let description_vr = value_reference(VarType::String, vr::string::RIG_DESCRIPTION);
+        assert_eq!(
+            s.set_str(&[description_vr], &[description_file()]),
+            OK3,
+            "{}",
+            s.log.dump()
+        );
+    }
+
+    fn target() -> Target3 {
+        Target3 {
+            prepare: Some(prepare3),
+            prepare2: Some(prepare),
+            own_per_instance: &["rig_port"],
+            ..Target3::new(
+                fmi_slave::fmi3_api!(rig_proxy),
+                fmi_slave::fmi2_api!(rig_proxy),
+                rig_proxy::description::DESCRIPTION,
+                0.002,
+            )
+        }
+    }
+
+    fmi_slave::conformance3_tests!(target());
+}

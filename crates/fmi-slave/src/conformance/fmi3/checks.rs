@@ -2,7 +2,7 @@
 //! a [`Target3`] and panics with the FMU's log when the FMU does not do what FMI 3.0.2 says.
 
 use super::*;
-use crate::conformance::{OK, Slave, WARNING};
+use crate::conformance::{OK, WARNING};
 use crate::description::{Causality, Start, VarType, Variability, Variable};
 use crate::fmi3::{TIME_VALUE_REFERENCE, value_reference};
 use proptest::prelude::*;
@@ -144,7 +144,9 @@ pub fn fmi3_version_and_instantiation(t: &Target3) {
             ..good
         },
     ] {
-        let s = Slave3::with(t.api, how).unwrap_or_else(|l| panic!("{how:?}:\n{}", l.dump()));
+        let s = t
+            .slave_with(how)
+            .unwrap_or_else(|l| panic!("{how:?}:\n{}", l.dump()));
         s.initialize(0.0);
         let r = s.do_step(0.0, t.step);
         assert!(r.status == OK3 || r.status == WARNING3, "{how:?}: {r:?}");
@@ -352,11 +354,14 @@ pub fn fmi3_an_error_leads_to_terminated_and_reset_recovers(t: &Target3) {
 pub fn fmi3_value_references_follow_the_offset_rule(t: &Target3) {
     let s = t.slave("values");
     assert_eq!(s.enter_init(0.0, None), OK3, "{}", s.log.dump());
-    let two = Slave::new(t.fmi2, "values2", t.description.guid);
+    let two = t.slave2("values2");
     assert_eq!(two.setup(0.0), OK);
     assert_eq!(two.enter_init(), OK);
     for v in t.vars() {
         let r = vr3(v);
+        if t.own_per_instance.contains(&v.name) {
+            continue;
+        }
         match v.ty {
             VarType::Real => {
                 let x3 = s
@@ -543,7 +548,7 @@ pub fn fmi3_do_step_reports_a_completed_step(t: &Target3) {
 /// Real at every communication point, bit for bit.
 pub fn fmi3_runs_bit_for_bit_like_fmi2(t: &Target3) {
     let three = t.slave("three");
-    let two = Slave::new(t.fmi2, "two", t.description.guid);
+    let two = t.slave2("two");
     three.initialize(0.0);
     assert_eq!(two.setup(0.0), OK);
     assert_eq!(two.enter_init(), OK);
@@ -652,7 +657,7 @@ pub fn fmi3_logging_follows_logging_on_and_set_debug_logging(t: &Target3) {
         required: &[],
         with_logger: true,
     };
-    let loud = Slave3::with(t.api, how).unwrap_or_else(|l| panic!("{}", l.dump()));
+    let loud = t.slave_with(how).unwrap_or_else(|l| panic!("{}", l.dump()));
     loud.initialize(0.0);
     let _ = loud.do_step(0.0, t.step);
     let trace = loud

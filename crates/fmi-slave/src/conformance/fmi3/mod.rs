@@ -9,7 +9,7 @@
 //! runs the FMI 2.0 interface of the same binary beside the FMI 3.0 one to show both give the
 //! same numbers.
 
-use super::{Fmi2Api, LogEntry, LogSink};
+use super::{Fmi2Api, LogEntry, LogSink, Peer, Prepare, Slave};
 use crate::description::ModelDescription;
 use crate::fmi3::sys::*;
 use std::ffi::{CStr, CString, c_char, c_void};
@@ -271,7 +271,12 @@ pub fn instantiate(api: &Fmi3Api, how: Instantiation, sink: &LogSink) -> fmi3Ins
     }
 }
 
-/// One FMI 3.0 Co-Simulation instance, freed on drop; every method is one C call.
+/// What an FMU that needs a peer (RigProxy: a DCP slave) does to a fresh FMI 3.0 instance:
+/// point it at a new peer, kept in the slot until the instance is freed.
+pub type Prepare3 = fn(&Slave3, &mut Option<Peer>);
+
+/// One FMI 3.0 Co-Simulation instance, freed on drop (before its peer); every method is one C
+/// call.
 pub struct Slave3 {
     /// The FMU's entry points.
     pub api: Fmi3Api,
@@ -279,6 +284,8 @@ pub struct Slave3 {
     pub c: fmi3Instance,
     /// Its messages.
     pub log: Box<LogSink>,
+    prepare: Option<Prepare3>,
+    peer: std::sync::Mutex<Option<Peer>>,
 }
 
 impl Slave3 {
@@ -306,7 +313,27 @@ impl Slave3 {
         if c.is_null() {
             Err(log)
         } else {
-            Ok(Slave3 { api, c, log })
+            Ok(Slave3 {
+                api,
+                c,
+                log,
+                prepare: None,
+                peer: std::sync::Mutex::new(None),
+            })
+        }
+    }
+
+    /// The instance with `prepare` run on it now and after every fmi3Reset that succeeds.
+    pub fn prepared_with(mut self, prepare: Option<Prepare3>) -> Self {
+        self.prepare = prepare;
+        self.run_prepare();
+        self
+    }
+
+    fn run_prepare(&self) {
+        if let Some(p) = self.prepare {
+            let mut peer = self.peer.lock().unwrap_or_else(|e| e.into_inner());
+            p(self, &mut peer);
         }
     }
 
@@ -343,10 +370,14 @@ impl Slave3 {
         unsafe { (self.api.terminate.unwrap())(self.c) }
     }
 
-    /// fmi3Reset.
+    /// fmi3Reset; the `prepare` hook runs again when it returns OK.
     pub fn reset(&self) -> fmi3Status {
         // SAFETY: a live instance.
-        unsafe { (self.api.reset.unwrap())(self.c) }
+        let st = unsafe { (self.api.reset.unwrap())(self.c) };
+        if st == OK3 {
+            self.run_prepare();
+        }
+        st
     }
 
     /// fmi3DoStep(t, h).
@@ -613,12 +644,47 @@ pub struct Target3 {
     pub description: ModelDescription,
     /// The communication step of the checks (s).
     pub step: f64,
+    /// For an FMU that needs a peer: run on every FMI 3.0 instance the suite makes, after
+    /// instantiation and after every fmi3Reset.
+    pub prepare: Option<Prepare3>,
+    /// The same for the FMI 2.0 instances the suite compares with.
+    pub prepare2: Option<Prepare>,
+    /// The variables the hooks give each instance a value of its own (a peer's port): read
+    /// through both interfaces, but not compared.
+    pub own_per_instance: &'static [&'static str],
 }
 
 impl Target3 {
-    /// A fresh instance named `name`.
+    /// The target of an FMU that needs nothing but its entry points.
+    pub fn new(api: Fmi3Api, fmi2: Fmi2Api, description: ModelDescription, step: f64) -> Self {
+        Target3 {
+            api,
+            fmi2,
+            description,
+            step,
+            prepare: None,
+            prepare2: None,
+            own_per_instance: &[],
+        }
+    }
+
+    /// A fresh instance named `name`, prepared as the target says.
     pub fn slave(&self, name: &str) -> Slave3 {
-        Slave3::new(self.api, name, self.description.guid)
+        Slave3::new(self.api, name, self.description.guid).prepared_with(self.prepare)
+    }
+
+    /// A fresh instance made as `how` says, prepared as the target says.
+    pub fn slave_with(&self, how: Instantiation) -> Result<Slave3, Box<LogSink>> {
+        Slave3::with(self.api, how).map(|s| s.prepared_with(self.prepare))
+    }
+
+    /// A fresh FMI 2.0 instance of the same FMU, prepared as the target says.
+    pub fn slave2(&self, name: &str) -> Slave {
+        let s = Slave::new(self.fmi2, name, self.description.guid);
+        match self.prepare2 {
+            Some(p) => s.prepared_with(p),
+            None => s,
+        }
     }
 }
 
