@@ -1,11 +1,13 @@
-//! A generic FMI 2.0 Co-Simulation slave layer, written once for every FMU of the project
-//! (FMI 2.0.4, chapters 2 and 4; the project's notes are in docs/fmi.md). A model implements
+//! A generic slave layer, written once for every FMU of the project: FMI 2.0 Co-Simulation
+//! (FMI 2.0.4, chapters 2 and 4) and FMI 3.0 Co-Simulation ([`fmi3`], FMI 3.0.2 chapters 2 and
+//! 4) from one model trait; the project's notes are in docs/fmi.md. A model implements
 //! [`FmuModel`] against the variable table that `fmi2-codegen` generates from its
-//! modelDescription.xml; its cdylib calls [`export_fmi2!`]. Nothing here knows what the model
-//! simulates.
+//! modelDescription.xml; its cdylib calls [`export_fmi2!`] and [`export_fmi3!`]. Nothing here
+//! knows what the model simulates.
 //!
-//! All `unsafe` code of the project's slave side lives in this crate (`api`, `logger`), each
-//! block with the reason it is sound (`clippy::undocumented_unsafe_blocks` is denied).
+//! All `unsafe` code of the project's slave side lives in this crate (`api`, `fmi3::api`,
+//! `logger`), each block with the reason it is sound (`clippy::undocumented_unsafe_blocks` is
+//! denied).
 #![deny(missing_docs)]
 
 pub mod api;
