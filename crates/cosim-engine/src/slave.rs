@@ -104,6 +104,31 @@ pub(crate) enum Slave {
 
 type CallResult = std::result::Result<(), String>;
 
+/// The categories fmi3SetDebugLogging switches on after instantiation: every declared one but
+/// the call trace `logCalls`; an empty list (FMI 3.0: all of them) when none is declared; None
+/// (leave logging off) when the call trace is all there is.
+fn categories_to_switch_on(declared: &[String]) -> Option<Vec<&str>> {
+    let on: Vec<&str> = declared
+        .iter()
+        .map(String::as_str)
+        .filter(|&c| c != "logCalls")
+        .collect();
+    (declared.is_empty() || !on.is_empty()).then_some(on)
+}
+
+/// Whether fmi3DoStep's flags say the step completed: the engine uses neither event mode nor
+/// early return, so an event, a request to terminate or an early return means it did not.
+fn completed(event: bool, terminate: bool, early: bool, last: f64) -> CallResult {
+    if event || terminate || early {
+        return Err(format!(
+            "returned OK with eventHandlingNeeded = {event}, terminateSimulation = {terminate}, \
+             earlyReturn = {early} (lastSuccessfulTime {last}); the engine uses neither event \
+             mode nor early return, so the step did not complete"
+        ));
+    }
+    Ok(())
+}
+
 fn text(e: impl std::fmt::Display) -> String {
     e.to_string()
 }
@@ -118,13 +143,7 @@ impl Slave {
         log_categories: &[String],
     ) -> std::result::Result<Self, String> {
         let component: Arc<str> = Arc::from(component);
-        let on: Vec<&str> = log_categories
-            .iter()
-            .map(String::as_str)
-            .filter(|&c| c != "logCalls")
-            .collect();
-        // no category declared: all of them (an empty list); only the call trace: none
-        if log_categories.is_empty() || !on.is_empty() {
+        if let Some(on) = categories_to_switch_on(log_categories) {
             let _named = messages::component(&component);
             instance
                 .set_debug_logging(true, &on)
@@ -255,14 +274,7 @@ impl Slave {
                         &mut last,
                     )
                     .map_err(text)?;
-                if event || terminate || early {
-                    return Err(format!(
-                        "returned OK with eventHandlingNeeded = {event}, terminateSimulation = \
-                         {terminate}, earlyReturn = {early} (lastSuccessfulTime {last}); the engine \
-                         uses neither event mode nor early return, so the step did not complete"
-                    ));
-                }
-                Ok(())
+                completed(event, terminate, early, last)
             }
         }
     }
@@ -329,6 +341,39 @@ impl Slave {
                 s.start = 0.0;
                 s.instance.reset().map(|_| ()).map_err(text)
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_declared_category_but_the_call_trace_is_switched_on() {
+        let names = |l: &[&str]| l.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        assert_eq!(categories_to_switch_on(&[]), Some(vec![]));
+        assert_eq!(categories_to_switch_on(&names(&["logCalls"])), None);
+        let declared = names(&["logStatusError", "logCalls", "logValidity"]);
+        assert_eq!(
+            categories_to_switch_on(&declared),
+            Some(vec!["logStatusError", "logValidity"])
+        );
+    }
+
+    #[test]
+    fn a_step_with_any_flag_raised_did_not_complete() {
+        assert_eq!(completed(false, false, false, 0.002), Ok(()));
+        for (flags, name) in [
+            ((true, false, false), "eventHandlingNeeded = true"),
+            ((false, true, false), "terminateSimulation = true"),
+            ((false, false, true), "earlyReturn = true"),
+        ] {
+            let e = completed(flags.0, flags.1, flags.2, 0.001).unwrap_err();
+            assert!(
+                e.contains(name) && e.contains("lastSuccessfulTime 0.001"),
+                "{e}"
+            );
         }
     }
 }

@@ -109,6 +109,46 @@ fn an_fmi3_components_messages_are_its_own() {
     assert!(exec.take_messages().messages.is_empty());
 }
 
+/// What the FMUs log (warnings and information too, not only errors) is the same through
+/// either version: the paper's case leaves the small-deflection domain, and both plants say so.
+#[test]
+fn an_fmi3_system_logs_what_its_fmi2_twin_logs() {
+    let messages = |path: &Path| {
+        let system = System::open(path).unwrap();
+        let mut exec = Execution::new(&system, 0.002).unwrap();
+        exec.simulate_until(1.0, 1_000).unwrap();
+        exec.terminate().unwrap();
+        exec.take_messages()
+            .messages
+            .into_iter()
+            .map(|m| (m.component, m.level, m.text))
+            .collect::<Vec<_>>()
+    };
+    let two = messages(&packed_ssp("ifntsmc2"));
+    assert!(
+        two.iter()
+            .any(|(c, l, _)| c == "plant" && *l == log::Level::Warn),
+        "{two:?}"
+    );
+    assert_eq!(messages(&packed_ssp3("ifntsmc2")), two);
+}
+
+/// An FMI 3.0 call that fails is named with the function and the status the FMU returned.
+#[test]
+fn a_failing_fmi3_call_names_the_function_and_the_status() {
+    let system = System::open(&packed_ssp3("ifntsmc2")).unwrap();
+    let mut exec = Execution::new(&system, 0.002).unwrap();
+    exec.simulate_until(0.01, 100).unwrap();
+    let e = exec
+        .set_value("plant.theta1_0", Value::Real(0.1))
+        .unwrap_err();
+    let text = e.to_string();
+    assert!(
+        text.contains("fmi3SetFloat64") && text.contains("returned Error"),
+        "{text}"
+    );
+}
+
 /// A copy of the FMI 3.0 plant archive with its description edited and members renamed.
 fn edited_plant(
     name: &str,
