@@ -211,32 +211,11 @@ pub fn parse(text: &str) -> Result<ModelDescription, Error> {
         return Err(wrong_kind(format!("fmiVersion {fmi_version}, not 2.0")));
     }
     let child = |name: &str| root.children().find(|n| n.has_tag_name(name));
-    let guid = root.attribute("guid").ok_or("no guid")?.to_string();
-    let model_name = root
-        .attribute("modelName")
-        .ok_or("no modelName")?
-        .to_string();
-    let cs = child("CoSimulation")
-        .ok_or_else(|| wrong_kind("no CoSimulation element (Model Exchange only?)".to_string()))?;
-    let model_identifier = cs
-        .attribute("modelIdentifier")
-        .ok_or("CoSimulation has no modelIdentifier")?
-        .to_string();
-    let flag = |name: &str| -> Result<bool, Error> {
-        match cs.attribute(name) {
-            None | Some("false") => Ok(false),
-            Some("true") => Ok(true),
-            Some(x) => Err(format!("CoSimulation/@{name} is {x:?}, not true or false").into()),
-        }
-    };
-    let log_categories = child("LogCategories")
-        .into_iter()
-        .flat_map(|n| n.children().filter(|c| c.has_tag_name("Category")))
-        .map(|c| c.attribute("name").unwrap_or_default().to_string())
-        .collect();
-    let default_step_size = child("DefaultExperiment")
-        .and_then(|n| n.attribute("stepSize"))
-        .map(str::to_string);
+    let common = common(
+        root,
+        "guid",
+        ["canGetAndSetFMUstate", "canSerializeFMUstate"],
+    )?;
 
     let model_vars = child("ModelVariables").ok_or("no ModelVariables")?;
     let mut variables = Vec::new();
@@ -277,20 +256,98 @@ pub fn parse(text: &str) -> Result<ModelDescription, Error> {
             })
             .collect()
     };
-    Ok(ModelDescription {
+    Ok(common.with(
+        fmi_version,
+        variables,
+        unknowns("Outputs")?,
+        unknowns("InitialUnknowns")?,
+    ))
+}
+
+/// What both FMI versions write alike: the root's identity (the guid or instantiation token
+/// under `token`), the CoSimulation element's identifier and its two FMU state flags (`flags`,
+/// spelt per version), the log categories and the default step.
+pub(crate) struct Common {
+    guid: String,
+    model_name: String,
+    description: String,
+    model_identifier: String,
+    can_get_and_set_fmu_state: bool,
+    can_serialize_fmu_state: bool,
+    log_categories: Vec<String>,
+    default_step_size: Option<String>,
+}
+
+/// Reads the [`Common`] parts of a description whose root is `root`.
+pub(crate) fn common(
+    root: roxmltree::Node,
+    token: &str,
+    flags: [&str; 2],
+) -> Result<Common, Error> {
+    let child = |name: &str| root.children().find(|n| n.has_tag_name(name));
+    let guid = root
+        .attribute(token)
+        .ok_or(format!("no {token}"))?
+        .to_string();
+    let model_name = root
+        .attribute("modelName")
+        .ok_or("no modelName")?
+        .to_string();
+    let cs = child("CoSimulation")
+        .ok_or_else(|| wrong_kind("no CoSimulation element (Model Exchange only?)".to_string()))?;
+    let model_identifier = cs
+        .attribute("modelIdentifier")
+        .ok_or("CoSimulation has no modelIdentifier")?
+        .to_string();
+    let flag = |name: &str| -> Result<bool, Error> {
+        match cs.attribute(name) {
+            None | Some("false") => Ok(false),
+            Some("true") => Ok(true),
+            Some(x) => Err(format!("CoSimulation/@{name} is {x:?}, not true or false").into()),
+        }
+    };
+    Ok(Common {
         guid,
         model_name,
         description: root.attribute("description").unwrap_or("").to_string(),
-        fmi_version: fmi_version.to_string(),
         model_identifier,
-        can_get_and_set_fmu_state: flag("canGetAndSetFMUstate")?,
-        can_serialize_fmu_state: flag("canSerializeFMUstate")?,
-        log_categories,
-        default_step_size,
-        variables,
-        outputs: unknowns("Outputs")?,
-        initial_unknowns: unknowns("InitialUnknowns")?,
+        can_get_and_set_fmu_state: flag(flags[0])?,
+        can_serialize_fmu_state: flag(flags[1])?,
+        log_categories: child("LogCategories")
+            .into_iter()
+            .flat_map(|n| n.children().filter(|c| c.has_tag_name("Category")))
+            .map(|c| c.attribute("name").unwrap_or_default().to_string())
+            .collect(),
+        default_step_size: child("DefaultExperiment")
+            .and_then(|n| n.attribute("stepSize"))
+            .map(str::to_string),
     })
+}
+
+impl Common {
+    /// The whole description, with the parts each version reads its own way.
+    pub(crate) fn with(
+        self,
+        fmi_version: &str,
+        variables: Vec<Variable>,
+        outputs: Vec<Unknown>,
+        initial_unknowns: Vec<Unknown>,
+    ) -> ModelDescription {
+        ModelDescription {
+            guid: self.guid,
+            model_name: self.model_name,
+            description: self.description,
+            fmi_version: fmi_version.to_string(),
+            model_identifier: self.model_identifier,
+            can_get_and_set_fmu_state: self.can_get_and_set_fmu_state,
+            can_serialize_fmu_state: self.can_serialize_fmu_state,
+            log_categories: self.log_categories,
+            default_step_size: self.default_step_size,
+            variables,
+            outputs,
+            initial_unknowns,
+        }
+    }
 }
 
 fn variable(root: roxmltree::Node, sv: roxmltree::Node) -> Result<Variable, Error> {

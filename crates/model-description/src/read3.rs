@@ -36,35 +36,11 @@ pub fn parse(text: &str) -> Result<ModelDescription, Error> {
         return Err(wrong_kind(format!("fmiVersion {fmi_version}, not 3.0")));
     }
     let child = |name: &str| root.children().find(|n| n.has_tag_name(name));
-    let guid = root
-        .attribute("instantiationToken")
-        .ok_or("no instantiationToken")?
-        .to_string();
-    let model_name = root
-        .attribute("modelName")
-        .ok_or("no modelName")?
-        .to_string();
-    let cs = child("CoSimulation")
-        .ok_or_else(|| wrong_kind("no CoSimulation element (Model Exchange only?)".to_string()))?;
-    let model_identifier = cs
-        .attribute("modelIdentifier")
-        .ok_or("CoSimulation has no modelIdentifier")?
-        .to_string();
-    let flag = |name: &str| -> Result<bool, Error> {
-        match cs.attribute(name) {
-            None | Some("false") => Ok(false),
-            Some("true") => Ok(true),
-            Some(x) => Err(format!("CoSimulation/@{name} is {x:?}, not true or false").into()),
-        }
-    };
-    let log_categories = child("LogCategories")
-        .into_iter()
-        .flat_map(|n| n.children().filter(|c| c.has_tag_name("Category")))
-        .map(|c| c.attribute("name").unwrap_or_default().to_string())
-        .collect();
-    let default_step_size = child("DefaultExperiment")
-        .and_then(|n| n.attribute("stepSize"))
-        .map(str::to_string);
+    let common = crate::common(
+        root,
+        "instantiationToken",
+        ["canGetAndSetFMUState", "canSerializeFMUState"],
+    )?;
     let model_vars = child("ModelVariables").ok_or("no ModelVariables")?;
     let variables = model_vars
         .children()
@@ -115,20 +91,12 @@ pub fn parse(text: &str) -> Result<ModelDescription, Error> {
             })
             .collect()
     };
-    Ok(ModelDescription {
-        guid,
-        model_name,
-        description: root.attribute("description").unwrap_or("").to_string(),
-        fmi_version: fmi_version.to_string(),
-        model_identifier,
-        can_get_and_set_fmu_state: flag("canGetAndSetFMUState")?,
-        can_serialize_fmu_state: flag("canSerializeFMUState")?,
-        log_categories,
-        default_step_size,
+    Ok(common.with(
+        fmi_version,
         variables,
-        outputs: unknowns("Output")?,
-        initial_unknowns: unknowns("InitialUnknown")?,
-    })
+        unknowns("Output")?,
+        unknowns("InitialUnknown")?,
+    ))
 }
 
 fn variable(root: roxmltree::Node, node: roxmltree::Node) -> Result<Variable, Error> {
