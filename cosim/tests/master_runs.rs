@@ -164,12 +164,16 @@ fn pacing_waits_for_each_steps_due_time_and_counts_overruns() {
         ..RunOptions::default()
     };
     let mut exec = Execution::new(&system, 0.002).unwrap();
+    // The wall time around the whole run: the pacing's clock starts inside the initialisation
+    // (at the observers' `started`), before the report's `wall` does, so only a clock started
+    // before the run is sure to see the full 0.4 s (the report's fell 0.4 ms short once).
+    let before = std::time::Instant::now();
     let (paced, _) = run_on(&mut exec, &options(0.5), &Output::Memory).unwrap();
+    let wall = before.elapsed();
     assert_eq!(paced.steps, 100);
     assert!(
-        paced.wall >= std::time::Duration::from_millis(400),
-        "0.2 s at f = 0.5 took {:?}",
-        paced.wall
+        wall >= std::time::Duration::from_millis(400),
+        "0.2 s at f = 0.5 took {wall:?}"
     );
     assert!(paced.overruns <= 30, "{} of 100 steps late", paced.overruns);
     let (hopeless, _) = run_on(&mut exec, &options(1e9), &Output::Memory).unwrap();
