@@ -22,6 +22,9 @@
   <Unit name="N.m2"><BaseUnit kg="1" m="3" s="-2"/></Unit>
   <Unit name="N.m.s/rad"><BaseUnit kg="1" m="2" s="-1" rad="-1"/></Unit>
   <Unit name="s"><BaseUnit s="1"/></Unit>
+  <Unit name="rad/s2"><BaseUnit rad="1" s="-2"/></Unit>
+  <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
+  <Unit name="W"><BaseUnit kg="1" m="2" s="-3"/></Unit>
 </UnitDefinitions>
 <LogCategories>
   <Category name="logStatusError" description="errors: always reported"/>

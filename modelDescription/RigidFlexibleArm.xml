@@ -3,9 +3,10 @@
      into the Rust value-reference table of fmus/rigid-flexible-arm (its adapter uses it), fmu-pack
      copies it into the archive. Physics: docs/model.md. Default parameters: set A, the De Luca and
      Siciliano (IEEE SMC 1991) two-link example with link 1 made rigid. -->
-<fmiModelDescription fmiVersion="2.0" modelName="RigidFlexibleArm" guid="{8c5a1f3e-2b7d-4e61-9a0c-5d3f7b2e9a41}"
+<fmiModelDescription fmiVersion="2.0" modelName="RigidFlexibleArm" guid="{2481f927-a4d0-41a5-add9-dbfa57507397}"
   description="Planar two-link rigid-flexible manipulator, assumed-modes model (1 to 6 clamped-mass modes, optional geometric stiffening). Default parameters: set A (De Luca and Siciliano 1991, link 1 rigid)."
   author="rigid-flexible arm co-simulation project" version="0.1.0" generationTool="hand-written, checked by fmi2-codegen" variableNamingConvention="flat" numberOfEventIndicators="0">
+<ModelExchange modelIdentifier="RigidFlexibleArm" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
 <CoSimulation modelIdentifier="RigidFlexibleArm" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
 <UnitDefinitions>
   <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
@@ -21,6 +22,9 @@
   <Unit name="N.m2"><BaseUnit kg="1" m="3" s="-2"/></Unit>
   <Unit name="N.m.s/rad"><BaseUnit kg="1" m="2" s="-1" rad="-1"/></Unit>
   <Unit name="s"><BaseUnit s="1"/></Unit>
+  <Unit name="rad/s2"><BaseUnit rad="1" s="-2"/></Unit>
+  <Unit name="m/s2"><BaseUnit m="1" s="-2"/></Unit>
+  <Unit name="W"><BaseUnit kg="1" m="2" s="-3"/></Unit>
 </UnitDefinitions>
 <LogCategories>
   <Category name="logStatusError" description="errors: always reported"/>
@@ -291,6 +295,60 @@
   <ScalarVariable name="geometric_stiffening" valueReference="3" description="keep the foreshortening of link 2 to second order in q: centrifugal stiffening (off: the paper's model, which softens above omega_soft)" causality="parameter" variability="fixed" initial="exact">
     <Boolean start="false"/>
   </ScalarVariable>
+  <ScalarVariable name="der(theta1)" valueReference="300" description="time derivative of theta1 (a Model Exchange state derivative; equals dtheta1)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="rad/s" derivative="5"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(theta2)" valueReference="301" description="time derivative of theta2 (a Model Exchange state derivative; equals dtheta2)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="rad/s" derivative="6"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(q1)" valueReference="302" description="time derivative of q1 (a Model Exchange state derivative; equals dq1)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s" derivative="9"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(q2)" valueReference="303" description="time derivative of q2 (a Model Exchange state derivative; equals dq2)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s" derivative="10"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(q3)" valueReference="304" description="time derivative of q3 (a Model Exchange state derivative; equals dq3)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s" derivative="63"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(q4)" valueReference="305" description="time derivative of q4 (a Model Exchange state derivative; equals dq4)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s" derivative="64"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(q5)" valueReference="306" description="time derivative of q5 (a Model Exchange state derivative; equals dq5)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s" derivative="65"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(q6)" valueReference="307" description="time derivative of q6 (a Model Exchange state derivative; equals dq6)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s" derivative="66"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(dtheta1)" valueReference="308" description="time derivative of dtheta1: the acceleration the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="rad/s2" derivative="7"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(dtheta2)" valueReference="309" description="time derivative of dtheta2: the acceleration the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="rad/s2" derivative="8"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(dq1)" valueReference="310" description="time derivative of dq1: the acceleration the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s2" derivative="11"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(dq2)" valueReference="311" description="time derivative of dq2: the acceleration the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s2" derivative="12"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(dq3)" valueReference="312" description="time derivative of dq3: the acceleration the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s2" derivative="67"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(dq4)" valueReference="313" description="time derivative of dq4: the acceleration the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s2" derivative="68"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(dq5)" valueReference="314" description="time derivative of dq5: the acceleration the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s2" derivative="69"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(dq6)" valueReference="315" description="time derivative of dq6: the acceleration the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s2" derivative="70"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(work_input)" valueReference="316" description="power of the joint torques, dtheta^T (u + d) (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="W" derivative="21"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(energy_dissipated)" valueReference="317" description="joint and structural damping power (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="W" derivative="22"/>
+  </ScalarVariable>
 </ModelVariables>
 <ModelStructure>
   <Outputs>
@@ -326,6 +384,26 @@
     <Unknown index="69" dependencies=""/>
     <Unknown index="70" dependencies=""/>
   </Outputs>
+  <Derivatives>
+    <Unknown index="88" dependencies="7"/>
+    <Unknown index="89" dependencies="8"/>
+    <Unknown index="90" dependencies="11"/>
+    <Unknown index="91" dependencies="12"/>
+    <Unknown index="92" dependencies="67"/>
+    <Unknown index="93" dependencies="68"/>
+    <Unknown index="94" dependencies="69"/>
+    <Unknown index="95" dependencies="70"/>
+    <Unknown index="96" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 63 64 65 66 67 68 69 70"/>
+    <Unknown index="97" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 63 64 65 66 67 68 69 70"/>
+    <Unknown index="98" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 63 64 65 66 67 68 69 70"/>
+    <Unknown index="99" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 63 64 65 66 67 68 69 70"/>
+    <Unknown index="100" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 63 64 65 66 67 68 69 70"/>
+    <Unknown index="101" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 63 64 65 66 67 68 69 70"/>
+    <Unknown index="102" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 63 64 65 66 67 68 69 70"/>
+    <Unknown index="103" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 63 64 65 66 67 68 69 70"/>
+    <Unknown index="104" dependencies="1 2 3 4 7 8"/>
+    <Unknown index="105" dependencies="7 8 11 12 67 68 69 70"/>
+  </Derivatives>
   <InitialUnknowns>
     <Unknown index="5" dependencies="46"/>
     <Unknown index="6" dependencies="47"/>
@@ -366,6 +444,24 @@
     <Unknown index="72" dependencies="30 34 35 36 37 58"/>
     <Unknown index="73" dependencies="30 34 35 36 37 58"/>
     <Unknown index="74" dependencies="30 34 35 36 37 58"/>
+    <Unknown index="88"/>
+    <Unknown index="89"/>
+    <Unknown index="90"/>
+    <Unknown index="91"/>
+    <Unknown index="92"/>
+    <Unknown index="93"/>
+    <Unknown index="94"/>
+    <Unknown index="95"/>
+    <Unknown index="96"/>
+    <Unknown index="97"/>
+    <Unknown index="98"/>
+    <Unknown index="99"/>
+    <Unknown index="100"/>
+    <Unknown index="101"/>
+    <Unknown index="102"/>
+    <Unknown index="103"/>
+    <Unknown index="104"/>
+    <Unknown index="105"/>
   </InitialUnknowns>
 </ModelStructure>
 </fmiModelDescription>

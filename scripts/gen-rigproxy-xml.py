@@ -4,8 +4,12 @@ variables (names, value references, types, units, causalities, start values, str
 that a system swaps the plant for the proxy by changing one component's source, plus the
 proxy's own parameters (rig_*), appended after the plant's variables so that every index of
 the model structure stays valid. One change: parameters the plant declares tunable are fixed
-here (the rig takes its parameters at configuration). The test fmus/rig-proxy/tests/interface.rs fails when the two
-files drift apart; rerun this script after changing the plant's XML."""
+here (the rig takes its parameters at configuration). What the plant offers for FMI 2.0 Model
+Exchange is left out (the ModelExchange element, the der(...) variables of its continuous states,
+ModelStructure/Derivatives and the derivatives' InitialUnknowns): a rig cannot hand its states to
+an importer's solver, so the proxy is Co-Simulation only. The test
+fmus/rig-proxy/tests/interface.rs fails when the two files drift apart; rerun this script after
+changing the plant's XML."""
 import pathlib
 import re
 import sys
@@ -20,6 +24,16 @@ head_comment = """<!-- RigProxy.fmu: the plant's interface (generated from Rigid
      docs/dcp.md, "RigProxy.fmu". -->"""
 
 x = re.sub(r"<!--.*?-->", head_comment, plant, count=1, flags=re.S)
+# Co-Simulation only: the plant's Model Exchange part goes (the derivatives are the plant's last
+# variables, so every other index stays valid).
+names = re.findall(r'<ScalarVariable name="([^"]*)"', plant)
+derivative_indices = [i + 1 for i, n in enumerate(names) if n.startswith("der(")]
+assert derivative_indices == list(range(len(names) - len(derivative_indices) + 1, len(names) + 1))
+x = re.sub(r"<ModelExchange [^>]*/>\n", "", x, count=1)
+x = re.sub(r'  <ScalarVariable name="der\([^"]*\)".*?</ScalarVariable>\n', "", x, flags=re.S)
+x = re.sub(r"  <Derivatives>.*?</Derivatives>\n", "", x, count=1, flags=re.S)
+for i in derivative_indices:
+    x = x.replace(f'    <Unknown index="{i}"/>\n', "", 1)
 x = x.replace('modelName="RigidFlexibleArm"', 'modelName="RigProxy"')
 x = x.replace('modelIdentifier="RigidFlexibleArm"', 'modelIdentifier="RigProxy"')
 x = re.sub(r'guid="\{[^}]*\}"', 'guid="{4f0b6c2e-91d3-4a7e-b5c8-2d6e1f9a0b37}"', x, count=1)

@@ -193,7 +193,7 @@ fn a_guid_mismatch_a_missing_symbol_and_a_wrong_kind_are_named() {
     let d = fixture("guid", |s| s);
     rewrite_fmu(
         &d.join("resources/RigidFlexibleArm.fmu"),
-        |x| x.replace("{8c5a1f3e-", "{0c5a1f3e-"),
+        |x| x.replacen("guid=\"{", "guid=\"{0", 1),
         None,
     );
     fails_with(&d, &["fmi2Instantiate of plant failed", "wrong guid"]);

@@ -4,18 +4,25 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use zip::write::SimpleFileOptions;
 
-/// The CoSimulation modelIdentifier of a model description.
-pub fn model_identifier(xml: &str) -> Result<String, String> {
+/// The CoSimulation modelIdentifier of a model description, and whether it declares Model
+/// Exchange too.
+pub fn model_identifier(xml: &str) -> Result<(String, bool), String> {
     model_description::parse(xml)
-        .map(|md| md.model_identifier)
+        .map(|md| (md.model_identifier, md.model_exchange_identifier.is_some()))
         .map_err(|e| e.message)
 }
 
-/// Checks that the library exports every FMI 2.0 and every FMI 3.0 entry point (its symbol
-/// table, read without loading it).
-pub fn check_exports(lib: &Path) -> Result<(), String> {
+/// Checks that the library exports every FMI 2.0 and every FMI 3.0 entry point, and the Model
+/// Exchange ones when its description declares Model Exchange (its symbol table, read without
+/// loading it).
+pub fn check_exports(lib: &Path, model_exchange: bool) -> Result<(), String> {
     let mut missing = fmi_slave::exports::missing_entry_points(lib)?;
     missing.extend(fmi_slave::exports::missing_fmi3_entry_points(lib)?);
+    if model_exchange {
+        missing.extend(fmi_slave::exports::missing_model_exchange_entry_points(
+            lib,
+        )?);
+    }
     if missing.is_empty() {
         Ok(())
     } else {

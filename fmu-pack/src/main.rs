@@ -157,7 +157,7 @@ fn run() -> Result<(), String> {
         let xml_path = &f.xml;
         let xml = std::fs::read_to_string(xml_path)
             .map_err(|e| format!("{}: {e}", xml_path.display()))?;
-        let id =
+        let (id, model_exchange) =
             archive::model_identifier(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
         let fmi3 = model_description::fmi3::from_fmi2(&xml)
             .map_err(|e| format!("{}: its FMI 3.0 description: {e}", xml_path.display()))?;
@@ -165,7 +165,7 @@ fn run() -> Result<(), String> {
         std::fs::write(&fmi3_path, &fmi3)
             .map_err(|e| format!("cannot write {}: {e}", fmi3_path.display()))?;
         let lib = target.join("release").join(format!("lib{}.so", f.lib_name));
-        archive::check_exports(&lib)?;
+        archive::check_exports(&lib, model_exchange)?;
         let docs = docs::index_html(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
         let fmu = out_dir.join(format!("{id}.fmu"));
         archive::write_fmu(

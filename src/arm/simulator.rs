@@ -34,8 +34,8 @@ pub const DEFAULT_MAX_INTERNAL_STEP: f64 = 1e-3;
 /// sub-step.
 pub const SUBSTEP_TOLERANCE: f64 = 1e-9;
 
-/// Integrated state: Q (DOF), Qdot (DOF), work input, dissipated energy.
-const NX: usize = 2 * super::dynamics::DOF + 2;
+/// Length of the integrated state: Q (DOF), Qdot (DOF), work input, dissipated energy.
+pub const NX: usize = 2 * super::dynamics::DOF + 2;
 type X = SVector<f64, NX>;
 
 /// One step of Butcher's explicit Runge-Kutta method of order 6 with 7 stages (J. C. Butcher,
@@ -244,6 +244,48 @@ impl ArmRun {
         self.state = state;
         self.ledger = ledger;
         Ok(events)
+    }
+}
+
+/// The integrated quantities of a run as one vector, what an importer's solver integrates
+/// through FMI Model Exchange; the order of [`ArmRun::state_vector`].
+impl ArmRun {
+    /// The integrated state as one vector: Q = (theta1, theta2, q1..q6), Qdot in the same
+    /// order, the work input and the dissipated energy. The modes beyond n_modes are 0.
+    pub fn state_vector(&self) -> [f64; NX] {
+        pack(&self.state, &self.ledger).into()
+    }
+
+    /// Takes `x` (the order of [`state_vector`](Self::state_vector)) as the integrated state.
+    /// The modes beyond the model's n_modes are not in the model: their entries are held at 0,
+    /// whatever `x` says.
+    pub fn set_state_vector(&mut self, model: &ArmModel, x: &[f64; NX]) {
+        let (mut state, ledger) = unpack(&X::from(*x));
+        for k in model.n_modes()..super::params::MAX_MODES {
+            state.pos[2 + k] = 0.0;
+            state.vel[2 + k] = 0.0;
+        }
+        self.state = state;
+        self.ledger = ledger;
+    }
+
+    /// The time derivative of [`state_vector`](Self::state_vector) with joint torques `tau`
+    /// (= u + d): the right-hand side the RK6 sub-steps of [`step`](Self::step) integrate.
+    pub fn state_rate(&self, model: &ArmModel, tau: [f64; 2]) -> [f64; NX] {
+        derivative(model, &pack(&self.state, &self.ledger), tau).into()
+    }
+
+    /// The validity monitor at the current state, reached `dt` seconds after its last
+    /// observation, at time `t`: the events of [`step`](Self::step)'s per-sub-step watch, for an
+    /// integrator outside (Model Exchange's completed integrator steps).
+    pub fn observe(&mut self, model: &ArmModel, dt: f64, t: f64) -> Vec<ValidityEvent> {
+        self.validity
+            .observe(model, &self.state, dt)
+            .map(|mut e| {
+                e.time = t;
+                e
+            })
+            .collect()
     }
 }
 

@@ -122,6 +122,16 @@ pub struct Unknown {
     pub dependencies: Option<&'static [usize]>,
 }
 
+/// A continuous state of a Model Exchange model: the Real variable and the Real variable that is
+/// its time derivative (ModelStructure/Derivatives, FMI 2.0 section 2.2.8).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ContinuousState {
+    /// The state's value reference.
+    pub state: u32,
+    /// Its derivative's value reference.
+    pub derivative: u32,
+}
+
 /// Everything the FMI layer knows about a model: identity, variables and structure.
 #[derive(Clone, Copy)]
 pub struct ModelDescription {
@@ -142,6 +152,13 @@ pub struct ModelDescription {
     pub outputs: &'static [Unknown],
     /// ModelStructure/InitialUnknowns.
     pub initial_unknowns: &'static [Unknown],
+    /// The continuous-state vector, in the order of ModelStructure/Derivatives (empty for a
+    /// model without states).
+    pub continuous_states: &'static [ContinuousState],
+    /// Whether the description declares Model Exchange: fmi2Instantiate then accepts
+    /// fmi2ModelExchange (the model implements `ContinuousModel`, its cdylib calls
+    /// `export_fmi2_me!`).
+    pub model_exchange: bool,
     /// The variable of a type and value reference (generated: a match, no search).
     pub lookup: fn(VarType, u32) -> Option<&'static Variable>,
 }

@@ -1,7 +1,8 @@
 //! `export_fmi2!(Model)` defines every FMI 2.0 common and Co-Simulation entry point of an FMU
 //! cdylib as a `#[no_mangle] extern "C"` function forwarding to `fmi_slave::api`, and
 //! asserts at compile time that each signature equals the bindgen typedef of the official
-//! headers (FMI 2.0.4 section 2.1; docs/fmi.md, "Exports").
+//! headers (FMI 2.0.4 section 2.1; docs/fmi.md, "Exports"). `export_fmi2_me!(Model)` adds the
+//! Model Exchange functions the same way.
 
 /// Defines the FMU's C entry points for the model type `$model` (module documentation).
 #[macro_export]
@@ -112,5 +113,40 @@ macro_rules! export_fmi2 {
             unsafe { $body }
         }
         const _: $crate::sys::$tyname = Some($name);
+    };
+}
+
+/// Defines the ten FMI 2.0 Model Exchange entry points for `$model`, a
+/// [`ContinuousModel`](crate::ContinuousModel), beside those of [`export_fmi2!`] (call both),
+/// each signature asserted against the bindgen typedef of the official headers.
+#[macro_export]
+macro_rules! export_fmi2_me {
+    ($model:ty) => {
+        use $crate::api::model_exchange as __me;
+
+        $crate::export_fmi2!(@unsafe_fn fmi2EnterEventMode [fmi2EnterEventModeTYPE] (c: $crate::sys::fmi2Component) -> $crate::sys::fmi2Status
+            => __me::enter_event_mode::<$model>(c));
+        $crate::export_fmi2!(@unsafe_fn fmi2NewDiscreteStates [fmi2NewDiscreteStatesTYPE] (c: $crate::sys::fmi2Component, info: *mut $crate::sys::fmi2EventInfo) -> $crate::sys::fmi2Status
+            => __me::new_discrete_states::<$model>(c, info));
+        $crate::export_fmi2!(@unsafe_fn fmi2EnterContinuousTimeMode [fmi2EnterContinuousTimeModeTYPE] (c: $crate::sys::fmi2Component) -> $crate::sys::fmi2Status
+            => __me::enter_continuous_time_mode::<$model>(c));
+        $crate::export_fmi2!(@unsafe_fn fmi2CompletedIntegratorStep [fmi2CompletedIntegratorStepTYPE] (c: $crate::sys::fmi2Component, np: $crate::sys::fmi2Boolean, enter: *mut $crate::sys::fmi2Boolean, term: *mut $crate::sys::fmi2Boolean) -> $crate::sys::fmi2Status
+            => __me::completed_integrator_step::<$model>(c, np, enter, term));
+        $crate::export_fmi2!(@unsafe_fn fmi2SetTime [fmi2SetTimeTYPE] (c: $crate::sys::fmi2Component, t: $crate::sys::fmi2Real) -> $crate::sys::fmi2Status
+            => __me::set_time::<$model>(c, t));
+        $crate::export_fmi2!(@unsafe_fn fmi2SetContinuousStates [fmi2SetContinuousStatesTYPE] (c: $crate::sys::fmi2Component, x: *const $crate::sys::fmi2Real, nx: usize) -> $crate::sys::fmi2Status
+            => __me::set_continuous_states::<$model>(c, x, nx));
+        $crate::export_fmi2!(@unsafe_fn fmi2GetEventIndicators [fmi2GetEventIndicatorsTYPE] (c: $crate::sys::fmi2Component, z: *mut $crate::sys::fmi2Real, ni: usize) -> $crate::sys::fmi2Status
+            => __me::get_event_indicators::<$model>(c, z, ni));
+        $crate::export_fmi2!(@unsafe_fn fmi2GetContinuousStates [fmi2GetContinuousStatesTYPE] (c: $crate::sys::fmi2Component, x: *mut $crate::sys::fmi2Real, nx: usize) -> $crate::sys::fmi2Status
+            => __me::get_continuous_states::<$model>(c, x, nx));
+        $crate::export_fmi2!(@unsafe_fn fmi2GetDerivatives [fmi2GetDerivativesTYPE] (c: $crate::sys::fmi2Component, dx: *mut $crate::sys::fmi2Real, nx: usize) -> $crate::sys::fmi2Status
+            => __me::get_derivatives::<$model>(c, dx, nx));
+        $crate::export_fmi2!(@unsafe_fn fmi2GetNominalsOfContinuousStates [fmi2GetNominalsOfContinuousStatesTYPE] (c: $crate::sys::fmi2Component, x: *mut $crate::sys::fmi2Real, nx: usize) -> $crate::sys::fmi2Status
+            => __me::get_nominals::<$model>(c, x, nx));
+        const _: () = assert!(
+            <$model as $crate::FmuModel>::DESCRIPTION.model_exchange,
+            "export_fmi2_me!: the model's XML declares no ModelExchange element"
+        );
     };
 }

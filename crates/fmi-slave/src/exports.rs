@@ -25,6 +25,12 @@ pub fn missing_fmi3_entry_points(lib: &Path) -> Result<Vec<&'static str>, String
     missing_of(lib, crate::fmi3::ENTRY_POINTS)
 }
 
+/// The FMI 2.0 Model Exchange entry points (`MODEL_EXCHANGE_ENTRY_POINTS`) that the library at
+/// `lib` does not export.
+pub fn missing_model_exchange_entry_points(lib: &Path) -> Result<Vec<&'static str>, String> {
+    missing_of(lib, crate::MODEL_EXCHANGE_ENTRY_POINTS)
+}
+
 /// The names of `wanted` that the library at `lib` does not export.
 fn missing_of(lib: &Path, wanted: &[&'static str]) -> Result<Vec<&'static str>, String> {
     let shown = lib.display();

@@ -54,6 +54,9 @@ pub struct Snapshot<M> {
     pub stop_time: Option<f64>,
     /// Whether the model asked to end the simulation.
     pub terminated: bool,
+    /// Model Exchange: the time of the last event (initialisation or fmi2EnterEventMode), before
+    /// which fmi2SetTime may not go.
+    pub event_time: f64,
     /// The model.
     pub model: M,
 }
@@ -80,6 +83,12 @@ pub struct Instance<M: FmuModel> {
     /// The instance serves the FMI 3.0 interface: messages name a variable by its FMI 3.0
     /// value reference (`fmi3::value_reference`).
     pub fmi3: bool,
+    /// The instance was made for FMI 2.0 Model Exchange (fmi2Instantiate with
+    /// fmi2ModelExchange): after initialisation it is in eventMode or continuousTimeMode, the
+    /// importer integrates its continuous states (api::model_exchange).
+    pub model_exchange: bool,
+    /// Model Exchange: the time of the last event (initialisation or fmi2EnterEventMode).
+    pub event_time: f64,
 }
 
 impl<M: FmuModel> Instance<M> {
@@ -100,6 +109,8 @@ impl<M: FmuModel> Instance<M> {
             model,
             string_buffer: Vec::new(),
             fmi3: false,
+            model_exchange: false,
+            event_time: 0.0,
         })
     }
 
@@ -159,6 +170,7 @@ impl<M: FmuModel> Instance<M> {
         }
         self.start_time = start;
         self.time = start;
+        self.event_time = start;
         self.stop_time = stop;
         Ok(())
     }
@@ -174,7 +186,13 @@ impl<M: FmuModel> Instance<M> {
     /// fmi2ExitInitializationMode.
     pub fn exit_initialization_mode(&mut self) -> CallResult {
         self.model.exit_initialization(&self.logger)?;
-        self.machine = MachineState::StepComplete;
+        // FMI 2.0 section 3.2.3: Model Exchange enters Event Mode directly.
+        self.machine = if self.model_exchange {
+            MachineState::EventMode
+        } else {
+            MachineState::StepComplete
+        };
+        self.event_time = self.time;
         Ok(())
     }
 
@@ -193,6 +211,7 @@ impl<M: FmuModel> Instance<M> {
         self.start_time = 0.0;
         self.stop_time = None;
         self.terminated = false;
+        self.event_time = 0.0;
         Ok(())
     }
 
@@ -244,12 +263,25 @@ impl<M: FmuModel> Instance<M> {
             }
             Causality::Local | Causality::Independent => return Err(what("cannot be set")),
         }
-        if self.machine == MachineState::StepComplete
+        let initialized = matches!(
+            self.machine,
+            MachineState::StepComplete | MachineState::EventMode | MachineState::ContinuousTimeMode
+        );
+        if initialized
             && var.causality == Causality::Parameter
             && var.variability != Variability::Tunable
         {
             return Err(what(
                 "is a fixed parameter and cannot be set after initialization",
+            ));
+        }
+        // FMI 2.0 section 3.2.3, condition 5: the integrator runs, only continuous inputs change
+        // (a tunable parameter waits for Event Mode).
+        if self.machine == MachineState::ContinuousTimeMode
+            && !(var.causality == Causality::Input && var.variability == Variability::Continuous)
+        {
+            return Err(what(
+                "cannot be set in continuousTimeMode: only continuous inputs can (enter Event Mode first)",
             ));
         }
         Ok(())
@@ -381,18 +413,42 @@ impl<M: FmuModel> Instance<M> {
             start_time: self.start_time,
             stop_time: self.stop_time,
             terminated: self.terminated,
+            event_time: self.event_time,
             model: self.model.clone(),
         }
     }
 
-    /// Back to a snapshot (fmi2SetFMUstate).
-    pub fn restore(&mut self, s: Snapshot<M>) {
+    /// Back to a snapshot (fmi2SetFMUstate / fmi3SetFMUState). A snapshot taken in a state of
+    /// the other interface (a Co-Simulation step state into a Model Exchange instance, or the
+    /// reverse, FMI 3.0 being Co-Simulation) is refused: the instance could not go on from it.
+    pub fn restore(&mut self, s: Snapshot<M>) -> CallResult {
+        let model_exchange = self.model_exchange && !self.fmi3;
+        if (model_exchange && s.machine.is_co_simulation_only())
+            || (!model_exchange && s.machine.is_model_exchange_only())
+        {
+            return Err(Fault::error(format!(
+                "the FMU state was taken in state {} of {}, and this instance serves {}",
+                s.machine.name(),
+                if model_exchange {
+                    "Co-Simulation"
+                } else {
+                    "Model Exchange"
+                },
+                if model_exchange {
+                    "Model Exchange"
+                } else {
+                    "Co-Simulation"
+                }
+            )));
+        }
+        self.event_time = s.event_time;
         self.machine = s.machine;
         self.time = s.time;
         self.start_time = s.start_time;
         self.stop_time = s.stop_time;
         self.terminated = s.terminated;
         self.model = s.model;
+        Ok(())
     }
 }
 

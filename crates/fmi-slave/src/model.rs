@@ -121,3 +121,35 @@ pub trait FmuModel: Clone + Serialize + DeserializeOwned + Send + 'static {
         Ok(())
     }
 }
+
+/// A model whose continuous states an importer's own solver integrates: FMI 2.0 Model Exchange
+/// (FMI 2.0.4 chapter 3). The layer serves it beside Co-Simulation from the same instance type,
+/// for a model whose XML declares a `ModelExchange` element and its states
+/// (`ModelStructure/Derivatives`, read into `DESCRIPTION.continuous_states`). Every slice below
+/// is as long as that list and in its order (the layer checks the importer's `nx`); the layer
+/// checks the importer's states for finiteness before, and the model's values after, each call.
+/// No event indicators: `numberOfEventIndicators` must be 0 (fmi2-codegen refuses others).
+pub trait ContinuousModel: FmuModel {
+    /// The continuous-state vector now, into `x`.
+    fn continuous_states(&mut self, x: &mut [f64]) -> ModelResult<()>;
+    /// Takes `x` as the continuous-state vector (fmi2SetContinuousStates: the integrator's
+    /// trial or accepted states).
+    fn set_continuous_states(&mut self, x: &[f64]) -> ModelResult<()>;
+    /// The time derivative of the state vector at the current states, inputs and time.
+    fn derivatives(&mut self, dx: &mut [f64]) -> ModelResult<()>;
+    /// The nominal magnitude of each state (an importer scales its error control by them).
+    /// The default: 1.0, FMI's default `nominal`.
+    fn nominals(&mut self, nominals: &mut [f64]) -> ModelResult<()> {
+        nominals.fill(1.0);
+        Ok(())
+    }
+    /// fmi2SetTime: the independent variable (already checked: finite, not before the last
+    /// event). The default ignores it, for a model without explicit time dependence.
+    fn set_time(&mut self, _t: f64) -> ModelResult<()> {
+        Ok(())
+    }
+    /// fmi2CompletedIntegratorStep at time `t`: the importer accepted the current states. A
+    /// model watches its run here (what Co-Simulation's do_step watches per sub-step);
+    /// `StepOutcome::Warning` for something logged.
+    fn completed_integrator_step(&mut self, t: f64, log: &Logger) -> ModelResult<StepOutcome>;
+}

@@ -88,6 +88,8 @@ impl FmuModel for Batch {
         variables: VARS,
         outputs: &[],
         initial_unknowns: &[],
+        continuous_states: &[],
+        model_exchange: false,
         lookup,
     };
     fn new() -> Self {

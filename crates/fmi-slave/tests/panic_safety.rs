@@ -79,6 +79,8 @@ impl FmuModel for Faulty {
         variables: VARS,
         outputs: &[],
         initial_unknowns: &[],
+        continuous_states: &[],
+        model_exchange: false,
         lookup,
     };
     fn new() -> Self {

@@ -177,6 +177,8 @@ impl FmuModel for Tiny {
             },
         ],
         initial_unknowns: &[],
+        continuous_states: &[],
+        model_exchange: false,
         lookup,
     };
     fn new() -> Self {

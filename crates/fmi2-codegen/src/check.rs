@@ -57,12 +57,24 @@ pub fn check(md: &ModelDescription, policy: &Policy) -> Result<(), String> {
             "ModelStructure/Outputs lists indices {outputs:?}, the outputs are at {expected:?}"
         ));
     }
-    // InitialUnknowns: outputs with initial calculated/approx and calculated parameters.
+    let states = check_states(md)?;
+    // InitialUnknowns: outputs with initial calculated/approx, calculated parameters, and the
+    // continuous states and their derivatives with initial calculated/approx (FMI 2.0 section
+    // 2.2.8; the latter for Model Exchange, listed whenever Derivatives is declared).
     let iu: Vec<usize> = md.initial_unknowns.iter().map(|u| u.index).collect();
-    let expected_iu = indices(md, |v| {
-        (v.causality == "output" && matches!(v.initial.as_str(), "calculated" | "approx"))
-            || v.causality == "calculatedParameter"
-    });
+    let in_state_vector = |i: usize| states.iter().any(|&(s, d)| s == i || d == i);
+    let expected_iu: Vec<usize> = md
+        .variables
+        .iter()
+        .enumerate()
+        .filter(|(i, v)| {
+            let calculated = matches!(v.initial.as_str(), "calculated" | "approx");
+            (v.causality == "output" && calculated)
+                || v.causality == "calculatedParameter"
+                || (in_state_vector(i + 1) && calculated)
+        })
+        .map(|(i, _)| i + 1)
+        .collect();
     if iu != expected_iu {
         return Err(format!(
             "ModelStructure/InitialUnknowns lists indices {iu:?}, expected {expected_iu:?}"
@@ -77,6 +89,14 @@ pub fn check(md: &ModelDescription, policy: &Policy) -> Result<(), String> {
                 && matches!(v.initial.as_str(), "exact" | "approx"))
     };
     deps_in(md, &md.outputs, "Outputs", "an input", is_input)?;
+    let is_state_or_input = |i: usize| is_input(i) || states.iter().any(|&(s, _)| s == i);
+    deps_in(
+        md,
+        &md.derivatives,
+        "Derivatives",
+        "an input or a continuous state",
+        is_state_or_input,
+    )?;
     deps_in(
         md,
         &md.initial_unknowns,
@@ -85,6 +105,67 @@ pub fn check(md: &ModelDescription, policy: &Policy) -> Result<(), String> {
         is_known_at_init,
     )?;
     Ok(())
+}
+
+/// The continuous states as (state index, derivative index), in the order of Derivatives,
+/// after checking them: a derivative is a continuous Real with a `derivative` attribute naming a
+/// continuous Real, each state once, every `derivative` attribute listed; Model Exchange, when
+/// declared, from the Co-Simulation binary (one library serves both) and without event
+/// indicators (the layer has none to offer).
+fn check_states(md: &ModelDescription) -> Result<Vec<(usize, usize)>, String> {
+    if let Some(me) = &md.model_exchange_identifier {
+        if *me != md.model_identifier {
+            return Err(format!(
+                "ModelExchange/@modelIdentifier {me} differs from CoSimulation's {}: the layer serves both interfaces from one binary",
+                md.model_identifier
+            ));
+        }
+        if md.number_of_event_indicators != 0 {
+            return Err(format!(
+                "numberOfEventIndicators is {}: the layer's Model Exchange has no event indicators",
+                md.number_of_event_indicators
+            ));
+        }
+    }
+    let continuous_real = |v: &crate::Variable| v.ty == "Real" && v.variability == "continuous";
+    let mut states = Vec::new();
+    for u in &md.derivatives {
+        let der = md.at_index(u.index).ok_or(format!(
+            "ModelStructure/Derivatives: index {} names no variable",
+            u.index
+        ))?;
+        let Some(s) = der.derivative else {
+            return Err(format!(
+                "ModelStructure/Derivatives lists {} (index {}), which has no derivative attribute",
+                der.name, u.index
+            ));
+        };
+        let state = md
+            .at_index(s)
+            .ok_or(format!("{}: derivative {s} names no variable", der.name))?;
+        if !continuous_real(der) || !continuous_real(state) {
+            return Err(format!(
+                "{} and its state {} must both be continuous Reals",
+                der.name, state.name
+            ));
+        }
+        if states.iter().any(|&(t, _)| t == s) {
+            return Err(format!(
+                "ModelStructure/Derivatives lists two derivatives of {}",
+                state.name
+            ));
+        }
+        states.push((s, u.index));
+    }
+    for (i, v) in md.variables.iter().enumerate() {
+        if v.derivative.is_some() && !states.iter().any(|&(_, d)| d == i + 1) {
+            return Err(format!(
+                "{} has a derivative attribute but is not listed in ModelStructure/Derivatives",
+                v.name
+            ));
+        }
+    }
+    Ok(states)
 }
 
 fn indices(md: &ModelDescription, f: impl Fn(&crate::Variable) -> bool) -> Vec<usize> {
@@ -156,6 +237,77 @@ mod tests {
 
     fn run(vars: &str, structure: &str, policy: &Policy) -> Result<(), String> {
         check(&parse(&md(vars, structure))?, policy)
+    }
+
+    const ME_VARS: &str = r#"
+    <ScalarVariable name="u" valueReference="0" causality="input"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="x" valueReference="1" causality="output"><Real/></ScalarVariable>
+    <ScalarVariable name="der(x)" valueReference="2"><Real derivative="2"/></ScalarVariable>
+    <ScalarVariable name="x0" valueReference="3" causality="parameter" variability="fixed"><Real start="1"/></ScalarVariable>"#;
+
+    fn run_me(root: &str, me: &str, vars: &str, structure: &str) -> Result<(), String> {
+        let xml = md(vars, structure)
+            .replace("guid=\"{t}\"", &format!("guid=\"{{t}}\" {root}"))
+            .replace("<CoSimulation", &format!("{me}<CoSimulation"));
+        check(&parse(&xml)?, &Policy::default())
+    }
+
+    #[test]
+    fn continuous_states_and_model_exchange_are_checked() {
+        let me = r#"<ModelExchange modelIdentifier="T"/>"#;
+        let good = r#"<Outputs><Unknown index="2" dependencies=""/></Outputs>
+            <Derivatives><Unknown index="3" dependencies="1 2"/></Derivatives>
+            <InitialUnknowns><Unknown index="2" dependencies="4"/><Unknown index="3"/></InitialUnknowns>"#;
+        run_me("", me, ME_VARS, good).unwrap();
+        let fails = |root: &str, me: &str, vars: &str, structure: &str, needle: &str| {
+            let e = run_me(root, me, vars, structure).unwrap_err();
+            assert!(e.contains(needle), "expected {needle:?} in {e:?}");
+        };
+        fails(
+            "",
+            r#"<ModelExchange modelIdentifier="Other"/>"#,
+            ME_VARS,
+            good,
+            "one binary",
+        );
+        fails(
+            r#"numberOfEventIndicators="1""#,
+            me,
+            ME_VARS,
+            good,
+            "event indicators",
+        );
+        // the derivative not in InitialUnknowns
+        let s = good.replace(
+            r#"<Unknown index="3"/></InitialUnknowns>"#,
+            "</InitialUnknowns>",
+        );
+        fails("", me, ME_VARS, &s, "InitialUnknowns lists indices [2]");
+        // a derivative attribute without its Derivatives entry
+        let s = r#"<Outputs><Unknown index="2" dependencies=""/></Outputs>
+            <InitialUnknowns><Unknown index="2"/><Unknown index="3"/></InitialUnknowns>"#;
+        fails(
+            "",
+            me,
+            ME_VARS,
+            s,
+            "not listed in ModelStructure/Derivatives",
+        );
+        // a derivative depending on a parameter
+        let s = good.replace(r#"dependencies="1 2""#, r#"dependencies="4""#);
+        fails("", me, ME_VARS, &s, "not an input or a continuous state");
+        // Derivatives naming a variable that is no derivative
+        let s = good.replace(
+            r#"<Derivatives><Unknown index="3""#,
+            r#"<Derivatives><Unknown index="2""#,
+        );
+        fails("", me, ME_VARS, &s, "has no derivative attribute");
+        // a discrete state
+        let vars = ME_VARS.replace(
+            r#"causality="output"><Real/>"#,
+            r#"causality="output" variability="discrete"><Real/>"#,
+        );
+        fails("", me, &vars, good, "must both be continuous Reals");
     }
 
     #[test]

@@ -140,6 +140,32 @@ pub fn emit(md: &ModelDescription) -> Result<String, String> {
         unknowns(&md.initial_unknowns)
     );
 
+    let states: Vec<String> = md
+        .derivatives
+        .iter()
+        .map(|u| {
+            let der = &md.variables[u.index - 1];
+            let state = der
+                .derivative
+                .and_then(|s| md.at_index(s))
+                .ok_or(format!("{}: derivative names no variable", der.name))?;
+            Ok(format!(
+                "ContinuousState {{ state: {}, derivative: {} }}",
+                state.vr, der.vr
+            ))
+        })
+        .collect::<Result<_, String>>()?;
+    let _ = writeln!(
+        w,
+        "/// The continuous states (value references of each state and its derivative), in the order of ModelStructure/Derivatives.\npub const CONTINUOUS_STATES: &[ContinuousState] = &[{}];",
+        states.join(", ")
+    );
+    let _ = writeln!(
+        w,
+        "/// Whether the description declares Model Exchange.\npub const MODEL_EXCHANGE: bool = {};",
+        md.model_exchange_identifier.is_some()
+    );
+
     // O(1) look-up by (type, value reference): a match per type, index into VARIABLES.
     let mut by_type: BTreeMap<&str, Vec<(u32, usize)>> = BTreeMap::new();
     for (i, v) in md.variables.iter().enumerate() {
@@ -162,7 +188,7 @@ pub fn emit(md: &ModelDescription) -> Result<String, String> {
     );
     let _ = writeln!(
         w,
-        "/// The whole table, as the FMI layer takes it.\npub const DESCRIPTION: ModelDescription = ModelDescription {{ guid: GUID, model_name: MODEL_NAME, model_identifier: MODEL_IDENTIFIER, can_get_and_set_fmu_state: CAN_GET_AND_SET_FMU_STATE, log_categories: LOG_CATEGORIES, variables: VARIABLES, outputs: OUTPUTS, initial_unknowns: INITIAL_UNKNOWNS, lookup }};"
+        "/// The whole table, as the FMI layer takes it.\npub const DESCRIPTION: ModelDescription = ModelDescription {{ guid: GUID, model_name: MODEL_NAME, model_identifier: MODEL_IDENTIFIER, can_get_and_set_fmu_state: CAN_GET_AND_SET_FMU_STATE, log_categories: LOG_CATEGORIES, variables: VARIABLES, outputs: OUTPUTS, initial_unknowns: INITIAL_UNKNOWNS, continuous_states: CONTINUOUS_STATES, model_exchange: MODEL_EXCHANGE, lookup }};"
     );
     let _ = writeln!(
         w,

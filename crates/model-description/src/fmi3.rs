@@ -14,8 +14,13 @@
 //! - value references, unique per type in 2.0 and per FMU in 3.0, become
 //!   [`value_reference`]`(type, vr)`: the Reals keep theirs, the others move by a fixed offset
 //!   per type; the independent variable `time`, which 3.0 requires, is [`TIME_VALUE_REFERENCE`];
-//! - ModelStructure's `Unknown index=..` become `Output` and `InitialUnknown` elements naming
-//!   value references, their dependencies (indices in 2.0) value references too.
+//! - a `derivative` attribute (the state's index in 2.0) names the state's value reference;
+//! - ModelStructure's `Unknown index=..` become `Output`, `ContinuousStateDerivative` and
+//!   `InitialUnknown` elements naming value references, their dependencies (indices in 2.0)
+//!   value references too (FMI 3.0 section 2.4.8: a Co-Simulation importer ignores the state
+//!   derivatives while providesDirectionalDerivatives is false);
+//! - a `ModelExchange` element is left out: the FMI 3.0 description is for Co-Simulation
+//!   (the project's FMI 3.0 archives serve only that interface).
 //!
 //! An attribute the conversion does not know is an error naming it, so that a new attribute in
 //! a model's XML cannot be dropped from its FMI 3.0 description unnoticed.
@@ -176,6 +181,7 @@ const TYPE_ELEMENT: &[(&str, Option<&str>)] = &[
     ("nominal", Some("nominal")),
     ("unbounded", Some("unbounded")),
     ("start", Some("start")),
+    ("derivative", Some("derivative")),
 ];
 
 /// Copies an element and its subtree as it is (UnitDefinitions, LogCategories,
@@ -245,7 +251,7 @@ pub fn from_fmi2(fmi2: &str) -> Result<String, Error> {
             "UnitDefinitions" | "LogCategories" | "DefaultExperiment" => {
                 copy_subtree(node, 1, &mut out)
             }
-            "ModelVariables" | "ModelStructure" => {}
+            "ModelVariables" | "ModelStructure" | "ModelExchange" => {}
             other => {
                 return Err(format!(
                     "element {other} has no FMI 3.0 counterpart the conversion knows"
@@ -273,6 +279,19 @@ pub fn from_fmi2(fmi2: &str) -> Result<String, Error> {
             .find(|n| n.is_element())
             .ok_or(format!("{what}: no type element"))?;
         let mut type_attrs = copied(typed, &what, TYPE_ELEMENT)?;
+        let state_vr = match v.derivative {
+            None => String::new(),
+            Some(index) => index
+                .checked_sub(1)
+                .and_then(|i| vrs.get(i))
+                .ok_or(format!("{what}: derivative {index} names no variable"))?
+                .to_string(),
+        };
+        for (k, value) in type_attrs.iter_mut() {
+            if *k == "derivative" {
+                *value = &state_vr;
+            }
+        }
         let string_start = if v.ty == "String" {
             let at = type_attrs.iter().position(|(k, _)| *k == "start");
             at.map(|i| type_attrs.remove(i).1)
@@ -323,6 +342,9 @@ pub fn from_fmi2(fmi2: &str) -> Result<String, Error> {
     };
     for u in &md.outputs {
         unknown(u, "Outputs", "Output", &mut out)?;
+    }
+    for u in &md.derivatives {
+        unknown(u, "Derivatives", "ContinuousStateDerivative", &mut out)?;
     }
     for u in &md.initial_unknowns {
         unknown(u, "InitialUnknowns", "InitialUnknown", &mut out)?;

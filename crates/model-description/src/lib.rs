@@ -1,7 +1,8 @@
 //! An FMI 2.0 modelDescription.xml read into plain data: the model's identity, its
 //! Co-Simulation capabilities, its log categories and default experiment, every
 //! ScalarVariable with the attributes FMI 2.0 defaults filled in (section 2.2.7), and
-//! ModelStructure's Outputs and InitialUnknowns with their dependencies.
+//! ModelStructure's Outputs, Derivatives and InitialUnknowns with their dependencies; whether
+//! it also declares Model Exchange (and with how many event indicators).
 //!
 //! The one reader of the project: the code generator (`fmi2-codegen`) turns it into an FMU's
 //! Rust tables, the engine (`cosim-engine`) reads imported FMUs with it, the packer
@@ -126,6 +127,10 @@ pub struct Variable {
     pub items: Vec<i64>,
     /// The description, empty when absent.
     pub description: String,
+    /// The `derivative` attribute: the 1-based index of the variable this one is the time
+    /// derivative of (FMI 2.0 writes the index, FMI 3.0 the value reference; both read as the
+    /// index).
+    pub derivative: Option<usize>,
 }
 
 /// The `dependencies` attribute of a ModelStructure Unknown.
@@ -173,6 +178,14 @@ pub struct ModelDescription {
     pub outputs: Vec<Unknown>,
     /// ModelStructure/InitialUnknowns.
     pub initial_unknowns: Vec<Unknown>,
+    /// ModelStructure/Derivatives (FMI 3.0: ContinuousStateDerivative), in the order of the
+    /// continuous-state vector.
+    pub derivatives: Vec<Unknown>,
+    /// ModelExchange/@modelIdentifier when the description declares Model Exchange (FMI 2.0
+    /// only: the FMI 3.0 reader is for Co-Simulation).
+    pub model_exchange_identifier: Option<String>,
+    /// The root's numberOfEventIndicators (FMI 2.0; 0 when absent).
+    pub number_of_event_indicators: u32,
 }
 
 impl ModelDescription {
@@ -256,12 +269,29 @@ pub fn parse(text: &str) -> Result<ModelDescription, Error> {
             })
             .collect()
     };
-    Ok(common.with(
+    let mut md = common.with(
         fmi_version,
         variables,
         unknowns("Outputs")?,
         unknowns("InitialUnknowns")?,
-    ))
+    );
+    md.derivatives = unknowns("Derivatives")?;
+    md.model_exchange_identifier = match child("ModelExchange") {
+        None => None,
+        Some(me) => Some(
+            me.attribute("modelIdentifier")
+                .ok_or("ModelExchange has no modelIdentifier")?
+                .to_string(),
+        ),
+    };
+    md.number_of_event_indicators = match root.attribute("numberOfEventIndicators") {
+        None => 0,
+        Some(n) => n
+            .trim()
+            .parse()
+            .map_err(|_| format!("numberOfEventIndicators {n:?} is not a count"))?,
+    };
+    Ok(md)
 }
 
 /// What both FMI versions write alike: the root's identity (the guid or instantiation token
@@ -346,6 +376,9 @@ impl Common {
             variables,
             outputs,
             initial_unknowns,
+            derivatives: Vec::new(),
+            model_exchange_identifier: None,
+            number_of_event_indicators: 0,
         }
     }
 }
@@ -401,7 +434,18 @@ fn variable(root: roxmltree::Node, sv: roxmltree::Node) -> Result<Variable, Erro
         min = min.or(Some(lo.to_string()));
         max = max.or(Some(hi.to_string()));
     }
+    let derivative = match tnode.attribute("derivative") {
+        None => None,
+        Some(d) => Some(
+            d.trim()
+                .parse::<usize>()
+                .ok()
+                .filter(|&i| i > 0)
+                .ok_or(format!("{name}: derivative {d:?} is not a variable index"))?,
+        ),
+    };
     Ok(Variable {
+        derivative,
         start: tnode.attribute("start").map(str::to_string),
         unit: tnode.attribute("unit").map(str::to_string),
         description: sv.attribute("description").unwrap_or("").to_string(),

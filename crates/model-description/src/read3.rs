@@ -42,7 +42,7 @@ pub fn parse(text: &str) -> Result<ModelDescription, Error> {
         ["canGetAndSetFMUState", "canSerializeFMUState"],
     )?;
     let model_vars = child("ModelVariables").ok_or("no ModelVariables")?;
-    let variables = model_vars
+    let mut variables = model_vars
         .children()
         .filter(|n| n.is_element())
         .map(|n| variable(root, n))
@@ -91,12 +91,28 @@ pub fn parse(text: &str) -> Result<ModelDescription, Error> {
             })
             .collect()
     };
-    Ok(common.with(
-        fmi_version,
-        variables,
-        unknowns("Output")?,
-        unknowns("InitialUnknown")?,
-    ))
+    let outputs = unknowns("Output")?;
+    let initial_unknowns = unknowns("InitialUnknown")?;
+    let derivatives = unknowns("ContinuousStateDerivative")?;
+    // `derivative` names the state by value reference in FMI 3.0: read as its index.
+    let nodes = model_vars.children().filter(|n| n.is_element());
+    for (v, node) in variables.iter_mut().zip(nodes) {
+        if let Some(d) = node.attribute("derivative") {
+            let index = d
+                .parse::<u32>()
+                .ok()
+                .and_then(|vr| index_of.get(&vr).copied());
+            v.derivative = Some(index.ok_or_else(|| {
+                format!(
+                    "{}: derivative {d:?} is no variable's value reference",
+                    v.name
+                )
+            })?);
+        }
+    }
+    let mut md = common.with(fmi_version, variables, outputs, initial_unknowns);
+    md.derivatives = derivatives;
+    Ok(md)
 }
 
 fn variable(root: roxmltree::Node, node: roxmltree::Node) -> Result<Variable, Error> {
@@ -188,6 +204,7 @@ fn variable(root: roxmltree::Node, node: roxmltree::Node) -> Result<Variable, Er
         max,
         unit,
         items,
+        derivative: None,
     })
 }
 
@@ -202,6 +219,7 @@ mod tests {
     #[test]
     fn a_written_description_reads_back_as_its_fmi2_source() {
         let fmi2 = r#"<fmiModelDescription fmiVersion="2.0" modelName="M" guid="{1}">
+          <ModelExchange modelIdentifier="M"/>
           <CoSimulation modelIdentifier="M" canGetAndSetFMUstate="true" canSerializeFMUstate="true"/>
           <LogCategories><Category name="logStatusError"/></LogCategories>
           <DefaultExperiment stepSize="0.002"/>
@@ -211,10 +229,12 @@ mod tests {
             <ScalarVariable name="y" valueReference="1" causality="output"><Real unit="m"/></ScalarVariable>
             <ScalarVariable name="w" valueReference="0" causality="output" variability="discrete"><Boolean/></ScalarVariable>
             <ScalarVariable name="s" valueReference="0" causality="parameter" variability="fixed"><String start="a b"/></ScalarVariable>
+            <ScalarVariable name="der(y)" valueReference="2"><Real derivative="3"/></ScalarVariable>
           </ModelVariables>
           <ModelStructure>
             <Outputs><Unknown index="3" dependencies="2"/><Unknown index="4" dependencies=""/></Outputs>
-            <InitialUnknowns><Unknown index="3"/></InitialUnknowns>
+            <Derivatives><Unknown index="6" dependencies="2 3"/></Derivatives>
+            <InitialUnknowns><Unknown index="3"/><Unknown index="6"/></InitialUnknowns>
           </ModelStructure>
         </fmiModelDescription>"#;
         let two = crate::parse(fmi2).unwrap();
@@ -285,6 +305,16 @@ mod tests {
             names(&three, &three.initial_unknowns),
             names(&two, &two.initial_unknowns)
         );
+        assert_eq!(
+            names(&three, &three.derivatives),
+            names(&two, &two.derivatives)
+        );
+        let state_of = |md: &ModelDescription, name: &str| {
+            let d = md.variable(name).unwrap().derivative.unwrap();
+            md.at_index(d).unwrap().name.clone()
+        };
+        assert_eq!(state_of(&two, "der(y)"), "y");
+        assert_eq!(state_of(&three, "der(y)"), "y");
     }
 
     #[test]

@@ -2,8 +2,10 @@
 //! RigidFlexibleArm.xml (name, value reference, causality, variability, type, unit, start,
 //! range, description) and its whole ModelStructure appear verbatim, in the same order (so
 //! every index stays valid), except that the plant's tunable parameters are fixed (the rig
-//! takes its parameters at configuration); the only additions are the proxy's rig_* parameters. When
-//! this fails, rerun scripts/gen-rigproxy-xml.py.
+//! takes its parameters at configuration); the only additions are the proxy's rig_* parameters,
+//! and the only omission the plant's Model Exchange part (the der(...) variables, the
+//! Derivatives, their InitialUnknowns: a rig cannot hand its states to an importer's solver).
+//! When this fails, rerun scripts/gen-rigproxy-xml.py.
 
 fn blocks(xml: &str) -> Vec<&str> {
     let mut out = Vec::new();
@@ -28,9 +30,18 @@ const PROXY: &str = include_str!("../../../modelDescription/RigProxy.xml");
 
 #[test]
 fn the_proxy_has_the_plants_variables_verbatim_and_only_rig_parameters_besides() {
-    let plant = blocks(PLANT);
+    let all = blocks(PLANT);
+    // the plant's Model Exchange state derivatives, its last variables, are not the proxy's
+    let plant: Vec<&str> = all
+        .iter()
+        .copied()
+        .filter(|b| !b.contains(" derivative=\""))
+        .collect();
+    assert_eq!(all.len() - plant.len(), 18);
+    assert_eq!(all[..plant.len()], plant[..], "the derivatives come last");
     let proxy = blocks(PROXY);
     assert!(plant.len() > 50);
+    assert!(!PROXY.contains("derivative=") && !PROXY.contains("<ModelExchange"));
     // verbatim, but for the plant's tunable parameters, fixed on the proxy (the rig takes its
     // parameters at configuration)
     let mut fixed_here = Vec::new();
@@ -56,10 +67,17 @@ fn the_proxy_has_the_plants_variables_verbatim_and_only_rig_parameters_besides()
         assert!(extra.contains("causality=\"parameter\""), "{extra}");
     }
     assert_eq!(proxy.len() - plant.len(), 10);
-    assert_eq!(
-        section(PLANT, "ModelStructure"),
-        section(PROXY, "ModelStructure")
-    );
+    // the plant's structure without Derivatives and without the derivatives' InitialUnknowns
+    let mut structure = section(PLANT, "ModelStructure").to_string();
+    let derivatives = section(PLANT, "Derivatives").to_string() + "</Derivatives>\n";
+    assert!(structure.contains(&derivatives));
+    structure = structure.replacen(&format!("  {derivatives}"), "", 1);
+    for index in plant.len() + 1..=all.len() {
+        let line = format!("    <Unknown index=\"{index}\"/>\n");
+        assert!(structure.contains(&line), "{line}");
+        structure = structure.replacen(&line, "", 1);
+    }
+    assert_eq!(structure, section(PROXY, "ModelStructure"));
     assert_eq!(
         section(PLANT, "UnitDefinitions"),
         section(PROXY, "UnitDefinitions")

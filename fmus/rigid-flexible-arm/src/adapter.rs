@@ -6,9 +6,9 @@
 use crate::description as md;
 use flexarm::arm::dynamics::{ArmModel, ArmState};
 use flexarm::arm::params::{ArmParams, MAX_MODES};
-use flexarm::arm::simulator::{ArmRun, StepLimits};
+use flexarm::arm::simulator::{ArmRun, NX, StepLimits};
 use flexarm::arm::validity::{ValidityEvent, ValidityLimit};
-use fmi_slave::{FmuModel, Logger, ModelResult, StepOutcome, ValueError};
+use fmi_slave::{ContinuousModel, FmuModel, Logger, ModelResult, StepOutcome, ValueError};
 use md::vr::{boolean as b, integer as i, real as r};
 use serde::{Deserialize, Serialize};
 
@@ -20,6 +20,53 @@ const DQ_0: [u32; MAX_MODES] = [r::DQ1_0, r::DQ2_0, r::DQ3_0, r::DQ4_0, r::DQ5_0
 const Q: [u32; MAX_MODES] = [r::Q1, r::Q2, r::Q3, r::Q4, r::Q5, r::Q6];
 const DQ: [u32; MAX_MODES] = [r::DQ1, r::DQ2, r::DQ3, r::DQ4, r::DQ5, r::DQ6];
 const F: [u32; MAX_MODES] = [r::F1, r::F2, r::F3, r::F4, r::F5, r::F6];
+
+/// The Model Exchange state vector, in the order of `ArmRun::state_vector`: the XML's
+/// ModelStructure/Derivatives must list the derivatives of these, in this order (checked at
+/// compile time below).
+const STATE_ORDER: [u32; NX] = [
+    r::THETA1,
+    r::THETA2,
+    r::Q1,
+    r::Q2,
+    r::Q3,
+    r::Q4,
+    r::Q5,
+    r::Q6,
+    r::DTHETA1,
+    r::DTHETA2,
+    r::DQ1,
+    r::DQ2,
+    r::DQ3,
+    r::DQ4,
+    r::DQ5,
+    r::DQ6,
+    r::WORK_INPUT,
+    r::ENERGY_DISSIPATED,
+];
+
+const _: () = {
+    let states = md::CONTINUOUS_STATES;
+    assert!(
+        states.len() == NX,
+        "the XML declares one state per entry of the state vector"
+    );
+    let mut k = 0;
+    while k < NX {
+        assert!(
+            states[k].state == STATE_ORDER[k],
+            "ModelStructure/Derivatives is in the order of ArmRun::state_vector"
+        );
+        k += 1;
+    }
+};
+
+/// The index in the state vector of the derivative variable `vr`.
+fn derivative_of(vr: u32) -> Option<usize> {
+    md::CONTINUOUS_STATES
+        .iter()
+        .position(|s| s.derivative == vr)
+}
 
 /// The mode a per-mode value reference belongs to (0-based).
 /// The name of Real parameter `vr` (the arm's parameters are set and read by name, through
@@ -56,6 +103,9 @@ pub struct ArmFmu {
     d: [f64; 2],
     /// Time-dependent part; None until the parameters are final enough to build it.
     run: Option<ArmRun>,
+    /// Model Exchange: when the validity monitor last looked at the run (the start time, then
+    /// each completed integrator step).
+    observed_at: f64,
     /// Derived from `params`; rebuilt after deserialization (deterministic).
     #[serde(skip)]
     model: Option<ArmModel>,
@@ -140,9 +190,25 @@ impl ArmFmu {
             thickness: self.thickness,
             gauge_x: self.gauge_x,
             q: run.state.q(),
+            tau: self.tau(),
             tip: None,
             y: None,
+            rate: None,
         }
+    }
+
+    /// The joint torques u + d.
+    fn tau(&self) -> [f64; 2] {
+        [self.u[0] + self.d[0], self.u[1] + self.d[1]]
+    }
+
+    /// The model and the run, after `ensure_ready` succeeded.
+    fn ready(&mut self) -> ModelResult<(&ArmModel, &mut ArmRun)> {
+        self.ensure_ready()?;
+        Ok((
+            self.model.as_ref().expect("ensured"),
+            self.run.as_mut().expect("ensured"),
+        ))
     }
 
     /// A parameter that the model depends on changed: rebuild lazily.
@@ -177,8 +243,10 @@ struct Readout<'a> {
     thickness: f64,
     gauge_x: [f64; 2],
     q: flexarm::arm::integrals::ModeVec,
+    tau: [f64; 2],
     tip: Option<[f64; 2]>,
     y: Option<[f64; 2]>,
+    rate: Option<[f64; NX]>,
 }
 
 impl Readout<'_> {
@@ -215,6 +283,8 @@ impl Readout<'_> {
                     s.vel[2 + k]
                 } else if let Some(k) = mode_of(&F, vr) {
                     model.mode_frequencies()[k] / (2.0 * std::f64::consts::PI)
+                } else if let Some(k) = derivative_of(vr) {
+                    self.rate()[k]
                 } else {
                     return None;
                 }
@@ -225,6 +295,12 @@ impl Readout<'_> {
     fn tip(&mut self) -> [f64; 2] {
         let (model, pos) = (self.model, &self.run.state.pos);
         *self.tip.get_or_insert_with(|| model.tip_position(pos))
+    }
+
+    /// The state vector's time derivative, computed once per request.
+    fn rate(&mut self) -> [f64; NX] {
+        let (model, run, tau) = (self.model, self.run, self.tau);
+        *self.rate.get_or_insert_with(|| run.state_rate(model, tau))
     }
 
     fn y(&mut self) -> [f64; 2] {
@@ -263,6 +339,7 @@ impl FmuModel for ArmFmu {
             u: [0.0; 2],
             d: [0.0; 2],
             run: None,
+            observed_at: 0.0,
             model: None,
         }
     }
@@ -401,7 +478,8 @@ impl FmuModel for ArmFmu {
         }
     }
 
-    fn enter_initialization(&mut self, _start_time: f64, _log: &Logger) -> ModelResult<()> {
+    fn enter_initialization(&mut self, start_time: f64, _log: &Logger) -> ModelResult<()> {
+        self.observed_at = start_time;
         self.ensure_ready().map(|_| ())
     }
 
@@ -421,7 +499,7 @@ impl FmuModel for ArmFmu {
     }
 
     fn do_step(&mut self, t: f64, h: f64, log: &Logger) -> ModelResult<StepOutcome> {
-        let tau = [self.u[0] + self.d[0], self.u[1] + self.d[1]];
+        let tau = self.tau();
         let limits = StepLimits {
             max_internal_step: self.max_internal_step,
             min_internal_step: self.min_internal_step,
@@ -473,5 +551,49 @@ impl FmuModel for ArmFmu {
             Some(_) => Some(self.build_model()?),
         };
         Ok(())
+    }
+}
+
+/// FMI 2.0 Model Exchange: the importer integrates `ArmRun::state_vector` (18 states: the
+/// joint angles and the six modal coordinates, their rates, the work input and the dissipated
+/// energy; the modes beyond n_modes held at 0) with the right-hand side the Co-Simulation
+/// integrator uses, and the validity monitor looks at each completed integrator step.
+impl ContinuousModel for ArmFmu {
+    fn continuous_states(&mut self, x: &mut [f64]) -> ModelResult<()> {
+        let (_, run) = self.ready()?;
+        x.copy_from_slice(&run.state_vector());
+        Ok(())
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) -> ModelResult<()> {
+        let x: &[f64; NX] = x
+            .try_into()
+            .map_err(|_| format!("{} states given, the arm has {NX}", x.len()))?;
+        let (model, run) = self.ready()?;
+        run.set_state_vector(model, x);
+        Ok(())
+    }
+
+    fn derivatives(&mut self, dx: &mut [f64]) -> ModelResult<()> {
+        let tau = self.tau();
+        let (model, run) = self.ready()?;
+        dx.copy_from_slice(&run.state_rate(model, tau));
+        Ok(())
+    }
+
+    fn completed_integrator_step(&mut self, t: f64, log: &Logger) -> ModelResult<StepOutcome> {
+        let dt = (t - self.observed_at).max(0.0);
+        let (model, run) = self.ready()?;
+        let events = run.observe(model, dt, t);
+        let v = &run.validity;
+        for e in events.iter().filter(|e| e.entered) {
+            Self::log_entry(log, e, v.omega_soft, v.deflection_bound, v.hold_time);
+        }
+        self.observed_at = t;
+        Ok(if events.iter().any(|e| e.entered) {
+            StepOutcome::Warning
+        } else {
+            StepOutcome::Ok
+        })
     }
 }

@@ -1,5 +1,6 @@
 //! The release FMU libraries export the 34 FMI 2.0 common and Co-Simulation functions, the 75
-//! functions of FMI 3.0's fmi3Functions.h, and nothing else (`nm -D --defined-only`, binutils): no Rust symbol, no stray C symbol such as
+//! functions of FMI 3.0's fmi3Functions.h, the plant the 10 FMI 2.0 Model Exchange functions
+//! too, and nothing else (`nm -D --defined-only`, binutils): no Rust symbol, no stray C symbol such as
 //! fmi-sys's `callback_log`. Needs the release libraries (`cargo run --release -p fmu-pack`).
 
 use std::process::Command;
@@ -25,7 +26,7 @@ fn exported(lib_name: &str) -> Vec<String> {
 }
 
 #[test]
-fn each_fmu_library_exports_exactly_the_fmi2_and_fmi3_entry_points() {
+fn each_fmu_library_exports_exactly_the_entry_points_of_its_interfaces() {
     let mut expected: Vec<String> = fmi_slave::ENTRY_POINTS
         .iter()
         .chain(fmi_slave::fmi3::ENTRY_POINTS)
@@ -33,7 +34,19 @@ fn each_fmu_library_exports_exactly_the_fmi2_and_fmi3_entry_points() {
         .collect();
     expected.sort();
     assert_eq!(expected.len(), 34 + 75);
-    for lib in ["rigid_flexible_arm", "ifntsmc", "rig_proxy"] {
+    for lib in ["ifntsmc", "rig_proxy"] {
         assert_eq!(exported(lib), expected, "lib{lib}.so");
     }
+    expected.extend(
+        fmi_slave::MODEL_EXCHANGE_ENTRY_POINTS
+            .iter()
+            .map(|s| s.to_string()),
+    );
+    expected.sort();
+    assert_eq!(expected.len(), 34 + 75 + 10);
+    assert_eq!(
+        exported("rigid_flexible_arm"),
+        expected,
+        "librigid_flexible_arm.so"
+    );
 }

@@ -51,7 +51,7 @@ fn cycles_lose_nothing_under_valgrind_with(
 fn plant_cycles_lose_nothing_under_valgrind() {
     cycles_lose_nothing_under_valgrind(
         "rigid_flexible_arm",
-        rigid_flexible_arm::description::GUID,
+        &fmu_leak_check::guid("RigidFlexibleArm"),
         1000,
     );
 }
@@ -61,7 +61,7 @@ fn plant_cycles_lose_nothing_under_valgrind() {
 fn plant_fmi3_cycles_lose_nothing_under_valgrind() {
     cycles_lose_nothing_under_valgrind_with(
         "rigid_flexible_arm",
-        rigid_flexible_arm::description::GUID,
+        &fmu_leak_check::guid("RigidFlexibleArm"),
         300,
         &["--fmi3".to_string()],
     );
@@ -71,7 +71,7 @@ fn plant_fmi3_cycles_lose_nothing_under_valgrind() {
 fn controller_fmi3_cycles_lose_nothing_under_valgrind() {
     cycles_lose_nothing_under_valgrind_with(
         "ifntsmc",
-        ifntsmc::description::GUID,
+        &fmu_leak_check::guid("IFNTSMC"),
         50,
         &["--fmi3".to_string()],
     );
@@ -79,12 +79,11 @@ fn controller_fmi3_cycles_lose_nothing_under_valgrind() {
 
 #[test]
 fn controller_cycles_lose_nothing_under_valgrind() {
-    cycles_lose_nothing_under_valgrind("ifntsmc", ifntsmc::description::GUID, 100);
+    cycles_lose_nothing_under_valgrind("ifntsmc", &fmu_leak_check::guid("IFNTSMC"), 100);
 }
 
 #[test]
 fn rig_proxy_cycles_against_the_emulator_lose_nothing_under_valgrind() {
-    use rig_proxy::description::vr;
     // the release emulator (scripts/test.sh builds it), serving the cycles one after another
     let emulator = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../../target/release/rig-emulator");
@@ -110,13 +109,13 @@ fn rig_proxy_cycles_against_the_emulator_lose_nothing_under_valgrind() {
     let extra = [
         "--rig".to_string(),
         port,
-        vr::integer::RIG_PORT.to_string(),
-        vr::real::RIG_REPLY_TIMEOUT.to_string(),
+        fmu_leak_check::vr("RigProxy", "rig_port").to_string(),
+        fmu_leak_check::vr("RigProxy", "rig_reply_timeout").to_string(),
     ];
     let run = std::panic::catch_unwind(|| {
         cycles_lose_nothing_under_valgrind_with(
             "rig_proxy",
-            rig_proxy::description::GUID,
+            &fmu_leak_check::guid("RigProxy"),
             cycles,
             &extra,
         )

@@ -80,7 +80,7 @@ pub unsafe fn set_fmu_state<M: FmuModel, I: Interface>(
     let f = |inst: &mut Instance<M>| {
         // SAFETY: per the contract.
         let s = unsafe { boxed_state::<M>(state)? };
-        inst.restore(s.snapshot.clone());
+        inst.restore(s.snapshot.clone())?;
         Ok(OK)
     };
     // SAFETY: `c` is NULL or ours per the contract.

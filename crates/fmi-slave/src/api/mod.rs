@@ -19,6 +19,7 @@ use std::ffi::{CStr, CString, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
 mod fmu_state;
+pub mod model_exchange;
 mod status_kind;
 mod values;
 
@@ -47,6 +48,11 @@ pub trait Interface: 'static {
     fn allowed(call: Self::Call, machine: MachineState) -> bool;
     /// The standard's name of `machine` in this interface.
     fn state_name(machine: MachineState) -> &'static str;
+    /// Why an instance made for Model Exchange (`model_exchange`) or Co-Simulation refuses
+    /// `call`, a function of the other interface; None when the call is its own.
+    fn refuses(_call: Self::Call, _model_exchange: bool) -> Option<&'static str> {
+        None
+    }
 }
 
 /// FMI 2.0 Co-Simulation: the table of `state_machine`.
@@ -62,6 +68,18 @@ impl Interface for Fmi2 {
     }
     fn state_name(machine: MachineState) -> &'static str {
         machine.name()
+    }
+    fn refuses(call: Call, model_exchange: bool) -> Option<&'static str> {
+        use crate::state_machine::Which;
+        match (call.interface(), model_exchange) {
+            (Which::CoSimulation, true) => Some(
+                "a Co-Simulation function, and this instance was instantiated for Model Exchange",
+            ),
+            (Which::ModelExchange, false) => Some(
+                "a Model Exchange function, and this instance was instantiated for Co-Simulation",
+            ),
+            _ => None,
+        }
     }
 }
 
@@ -151,6 +169,9 @@ pub(crate) unsafe fn call<M: FmuModel, I: Interface>(
     }
     let result = catch_unwind(AssertUnwindSafe(|| {
         inst.trace(function, String::new);
+        if let Some(why) = I::refuses(allowed, inst.model_exchange) {
+            return Err(Fault::error(why));
+        }
         if !I::allowed(allowed, inst.machine) {
             return Err(Fault::error(format!(
                 "illegal call sequence (called in state {})",
@@ -282,12 +303,21 @@ pub unsafe fn instantiate<M: FmuModel>(
         if name.is_empty() {
             return reject("instanceName is NULL or empty".into());
         }
-        if fmu_type != fmi2Type_fmi2CoSimulation {
-            return reject(format!(
-                "fmuType {fmu_type} is not supported: {} provides Co-Simulation only",
-                desc.model_identifier
-            ));
-        }
+        let model_exchange = match fmu_type {
+            t if t == fmi2Type_fmi2CoSimulation => false,
+            t if t == fmi2Type_fmi2ModelExchange && desc.model_exchange => true,
+            t if t == fmi2Type_fmi2ModelExchange => {
+                return reject(format!(
+                    "fmuType fmi2ModelExchange is not supported: {} provides Co-Simulation only",
+                    desc.model_identifier
+                ));
+            }
+            other => {
+                return reject(format!(
+                    "fmuType {other} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"
+                ));
+            }
+        };
         // SAFETY: as above.
         match unsafe { c_str(guid) } {
             Some(g) if g == desc.guid => {}
@@ -295,7 +325,10 @@ pub unsafe fn instantiate<M: FmuModel>(
             None => return reject("fmuGUID is NULL".into()),
         }
         match Instance::<M>::new(logger) {
-            Ok(instance) => Component::into_handle::<Fmi2>(instance),
+            Ok(mut instance) => {
+                instance.model_exchange = model_exchange;
+                Component::into_handle::<Fmi2>(instance)
+            }
             Err(failed) => {
                 let (logger, e) = *failed;
                 logger.log(

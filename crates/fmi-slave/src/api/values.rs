@@ -45,8 +45,15 @@ pub unsafe fn set<M: FmuModel, T: FmiType>(
         inst.set::<T>(vrs, decoded)?;
         Ok(OK)
     };
+    // fmi2SetReal has its own row in the Model Exchange table (continuous inputs in
+    // continuousTimeMode).
+    let allowed = if T::TYPE == crate::description::VarType::Real {
+        Call::SetReal
+    } else {
+        Call::Set
+    };
     // SAFETY: `c` is NULL or ours per the contract.
-    unsafe { call::<M, Fmi2>(c, function, Call::Set, f) }
+    unsafe { call::<M, Fmi2>(c, function, allowed, f) }
 }
 
 /// Decoders for `set`: the numeric ones are plain conversions.

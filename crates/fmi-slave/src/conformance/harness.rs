@@ -404,6 +404,18 @@ impl Slave {
         guid: &str,
         logging_on: bool,
     ) -> (Option<Self>, Box<LogSink>) {
+        Self::try_new_as(api, name, guid, logging_on, fmi2Type_fmi2CoSimulation)
+    }
+
+    /// As [`try_new`](Self::try_new), instantiated as `fmu_type` (fmi2ModelExchange or
+    /// fmi2CoSimulation).
+    pub fn try_new_as(
+        api: Fmi2Api,
+        name: &str,
+        guid: &str,
+        logging_on: bool,
+        fmu_type: fmi2Type,
+    ) -> (Option<Self>, Box<LogSink>) {
         let log = LogSink::new();
         let callbacks = Box::new(callbacks(&log));
         let cname = CString::new(name).unwrap();
@@ -412,7 +424,7 @@ impl Slave {
         let c = unsafe {
             (api.instantiate)(
                 cname.as_ptr(),
-                fmi2Type_fmi2CoSimulation,
+                fmu_type,
                 cguid.as_ptr(),
                 c"file:///tmp".as_ptr(),
                 &*callbacks,

@@ -8,6 +8,7 @@
 
 pub mod fmi3;
 mod harness;
+pub mod model_exchange;
 pub mod suite;
 
 pub use harness::*;

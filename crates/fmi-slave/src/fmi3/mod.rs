@@ -103,6 +103,9 @@ impl State3 {
             | MachineState::StepCanceled
             | MachineState::Terminated
             | MachineState::Error => State3::Terminated,
+            // FMI 2.0 Model Exchange states: an FMI 3.0 instance refuses a snapshot taken in
+            // them (`Instance::restore`), so none is ever here; terminated keeps the view total.
+            MachineState::EventMode | MachineState::ContinuousTimeMode => State3::Terminated,
         }
     }
 

@@ -49,17 +49,27 @@ pub fn instantiate_rejects_bad_arguments(t: &Target) {
             null
         }
     };
-    assert!(inst(
-        c"me".as_ptr(),
-        fmi2Type_fmi2ModelExchange,
-        guid.as_ptr(),
-        &cb
-    ));
-    assert!(
-        sink.find(&["fmuType", "Co-Simulation only"]).is_some(),
+    // Model Exchange: made when the XML declares it, refused with the reason otherwise
+    assert_eq!(
+        inst(
+            c"me".as_ptr(),
+            fmi2Type_fmi2ModelExchange,
+            guid.as_ptr(),
+            &cb
+        ),
+        !t.description.model_exchange,
         "{}",
         sink.dump()
     );
+    if !t.description.model_exchange {
+        assert!(
+            sink.find(&["fmuType", "Co-Simulation only"]).is_some(),
+            "{}",
+            sink.dump()
+        );
+    }
+    assert!(inst(c"x".as_ptr(), 7, guid.as_ptr(), &cb), "fmuType 7");
+    assert!(sink.find(&["fmuType 7"]).is_some(), "{}", sink.dump());
     let cs = fmi2Type_fmi2CoSimulation;
     assert!(inst(c"x".as_ptr(), cs, guid.as_ptr(), std::ptr::null()));
     assert!(inst(c"x".as_ptr(), cs, guid.as_ptr(), &no_logger));
