@@ -35,7 +35,8 @@ if [ ${#files[@]} -eq 0 ]; then
          src/arm/dynamics.rs src/arm/simulator.rs src/arm/validity.rs
          crates/fmi-slave/src/state_machine.rs crates/fmi-slave/src/instance.rs
          crates/fmi-slave/src/value_type.rs crates/fmi-slave/src/fmi3/mod.rs
-         crates/fmi-slave/src/fmi3/api.rs crates/cosim-engine/src/slave.rs
+         crates/fmi-slave/src/fmi3/api.rs crates/fmi-slave/src/model_exchange.rs
+         crates/fmi-slave/src/api/model_exchange.rs crates/cosim-engine/src/slave.rs
          crates/cosim-engine/src/execution.rs crates/cosim-engine/src/algorithm.rs
          crates/cosim-engine/src/recorder.rs crates/cosim-engine/src/observer.rs
          crates/dcp/src/master.rs
