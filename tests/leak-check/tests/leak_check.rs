@@ -1,5 +1,6 @@
 //! valgrind over instantiate/step/state/free cycles of the release FMU libraries (1000 for the
-//! plant, 100 for the controller, whose initialisation runs the closed-loop linearisation, 20
+//! plant, 300 more through its FMI 3.0 and 300 through its Model Exchange entry points, 100 for
+//! the controller, whose initialisation runs the closed-loop linearisation, 20
 //! for RigProxy against the release rig emulator: connection, heartbeat thread, DCP steps,
 //! stop and deregister): no definitely or indirectly lost bytes, no invalid access. Needs
 //! valgrind and the release libraries (`cargo run --release -p fmu-pack`, `cargo build
@@ -64,6 +65,18 @@ fn plant_fmi3_cycles_lose_nothing_under_valgrind() {
         &fmu_leak_check::guid("RigidFlexibleArm"),
         300,
         &["--fmi3".to_string()],
+    );
+}
+
+/// The same through the FMI 2.0 Model Exchange entry points of the same library.
+#[test]
+fn plant_model_exchange_cycles_lose_nothing_under_valgrind() {
+    let md = fmu_leak_check::description("RigidFlexibleArm");
+    cycles_lose_nothing_under_valgrind_with(
+        "rigid_flexible_arm",
+        &md.guid,
+        300,
+        &["--me".to_string(), md.derivatives.len().to_string()],
     );
 }
 

@@ -64,6 +64,59 @@ macro_rules! fmi2_me_api {
     };
 }
 
+/// A shared library loaded with dlopen, with its common and its Model Exchange entry points
+/// (the leak check's cycles). The library stays loaded as long as this value lives.
+pub struct LoadedMeFmu {
+    /// The common and Co-Simulation entry points (and the first handle on the library).
+    pub fmu: LoadedFmu,
+    /// The Model Exchange entry points.
+    pub me: MeApi,
+    _lib: libloading::Library,
+}
+
+impl LoadedMeFmu {
+    /// # Safety
+    /// `path` must be a shared library of this project that exports the Model Exchange
+    /// functions.
+    pub unsafe fn load(path: &std::path::Path) -> Result<Self, String> {
+        // SAFETY: per the function contract.
+        let fmu = unsafe { LoadedFmu::load(path) }?;
+        // SAFETY: per the function contract (a second handle on the same library).
+        let lib = unsafe { libloading::Library::new(path) }
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        macro_rules! sym {
+            ($name:literal) => {
+                // SAFETY: the symbol has the standard FMI 2.0 signature (the FMU asserts it).
+                *unsafe { lib.get(concat!($name, "\0").as_bytes()) }
+                    .map_err(|e| format!("{}: {e}", $name))?
+            };
+        }
+        let me = MeApi {
+            enter_event_mode: sym!("fmi2EnterEventMode"),
+            new_discrete_states: sym!("fmi2NewDiscreteStates"),
+            enter_continuous_time_mode: sym!("fmi2EnterContinuousTimeMode"),
+            completed_integrator_step: sym!("fmi2CompletedIntegratorStep"),
+            set_time: sym!("fmi2SetTime"),
+            set_continuous_states: sym!("fmi2SetContinuousStates"),
+            get_event_indicators: sym!("fmi2GetEventIndicators"),
+            get_continuous_states: sym!("fmi2GetContinuousStates"),
+            get_derivatives: sym!("fmi2GetDerivatives"),
+            get_nominals: sym!("fmi2GetNominalsOfContinuousStates"),
+        };
+        Ok(LoadedMeFmu { fmu, me, _lib: lib })
+    }
+
+    /// A Model Exchange instance (logging off) with `nx` states; panics with the FMU's
+    /// messages if fmi2Instantiate returns NULL.
+    pub fn slave(&self, name: &str, guid: &str, nx: usize) -> MeSlave {
+        let (s, log) =
+            Slave::try_new_as(self.fmu.api, name, guid, false, fmi2Type_fmi2ModelExchange);
+        let s =
+            s.unwrap_or_else(|| panic!("fmi2Instantiate(ModelExchange) failed:\n{}", log.dump()));
+        MeSlave { s, me: self.me, nx }
+    }
+}
+
 /// The FMU under test: its common and Co-Simulation entry points, its Model Exchange ones and
 /// its variable table.
 #[derive(Clone, Copy)]
@@ -180,6 +233,17 @@ impl MeSlave {
         // SAFETY: a live instance; `x` holds x.len() elements.
         unsafe { (self.me.set_continuous_states)(self.s.c, x.as_ptr(), x.len()) }
     }
+    /// One explicit Euler step of `h` from `t` through the C ABI (set time, derivatives, set
+    /// states, completed integrator step).
+    pub fn euler_step(&self, t: f64, h: f64) {
+        let x = self.x().expect("fmi2GetContinuousStates");
+        let dx = self.dx().expect("fmi2GetDerivatives");
+        let next: Vec<f64> = x.iter().zip(&dx).map(|(x, d)| x + h * d).collect();
+        assert_eq!(self.set_time(t + h), OK, "{}", self.s.log.dump());
+        assert_eq!(self.set_x(&next), OK, "{}", self.s.log.dump());
+        assert_eq!(self.completed_step().0, OK, "{}", self.s.log.dump());
+    }
+
     fn vector(
         &self,
         f: unsafe extern "C" fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status,
@@ -621,6 +685,196 @@ pub fn fmu_states_stay_with_their_interface(t: &MeTarget) {
     assert_eq!(cs.free_state(&mut cs_state), OK);
 }
 
+/// One call of the random sequences below.
+#[derive(Clone, Debug)]
+enum MeOp {
+    Setup(f64),
+    Enter,
+    Exit,
+    NewDiscreteStates,
+    EnterCtm,
+    EnterEventMode,
+    SetTime(f64),
+    /// The current states with entry `.0` (modulo nx) replaced by `.1`, given with `.2` more
+    /// or fewer elements.
+    SetStates(usize, f64, i8),
+    GetStates(i8),
+    GetDerivatives(i8),
+    GetNominals,
+    EventIndicators(usize),
+    CompletedStep,
+    SetReal(usize, f64),
+    GetReal(usize),
+    Terminate,
+    Reset,
+    GetSetFreeState,
+    DoStep,
+}
+
+fn me_op() -> impl proptest::strategy::Strategy<Value = MeOp> {
+    use proptest::prelude::*;
+    let value = || {
+        prop_oneof![
+            Just(0.0),
+            Just(f64::NAN),
+            Just(f64::INFINITY),
+            Just(f64::NEG_INFINITY),
+            Just(f64::MAX),
+            Just(1e300),
+            Just(5e-324),
+            -10.0..10.0f64,
+            -1e9..1e9f64,
+        ]
+    };
+    let size = || prop_oneof![Just(0i8), Just(0i8), Just(0i8), Just(-1i8), Just(1i8)];
+    prop_oneof![
+        value().prop_map(MeOp::Setup),
+        Just(MeOp::Enter),
+        Just(MeOp::Exit),
+        Just(MeOp::NewDiscreteStates),
+        Just(MeOp::EnterCtm),
+        Just(MeOp::EnterEventMode),
+        prop_oneof![value(), 0.0..1.0f64].prop_map(MeOp::SetTime),
+        (any::<usize>(), value(), size()).prop_map(|(i, x, d)| MeOp::SetStates(i, x, d)),
+        size().prop_map(MeOp::GetStates),
+        size().prop_map(MeOp::GetDerivatives),
+        Just(MeOp::GetNominals),
+        prop_oneof![Just(0usize), Just(1usize), Just(1000usize)].prop_map(MeOp::EventIndicators),
+        Just(MeOp::CompletedStep),
+        (any::<usize>(), value()).prop_map(|(i, x)| MeOp::SetReal(i, x)),
+        any::<usize>().prop_map(MeOp::GetReal),
+        Just(MeOp::Terminate),
+        Just(MeOp::Reset),
+        Just(MeOp::GetSetFreeState),
+        Just(MeOp::DoStep),
+    ]
+}
+
+fn me_apply(
+    t: &MeTarget,
+    m: &MeSlave,
+    op: &MeOp,
+) -> Result<(), proptest::test_runner::TestCaseError> {
+    use proptest::prelude::*;
+    let started = std::time::Instant::now();
+    let nx = m.nx;
+    let sized = |d: i8| (nx as isize + d as isize).max(0) as usize;
+    let finite = |r: Result<Vec<f64>, fmi2Status>, what: &str| match r {
+        Ok(v) => {
+            prop_assert!(
+                v.iter().all(|x| x.is_finite()),
+                "{what} returned OK with {v:?}"
+            );
+            Ok(OK)
+        }
+        Err(st) => Ok(st),
+    };
+    let reals: Vec<u32> = t
+        .description
+        .variables
+        .iter()
+        .filter(|v| v.ty == VarType::Real)
+        .map(|v| v.vr)
+        .collect();
+    let status = match op {
+        // SAFETY: a live instance.
+        MeOp::Setup(t0) => unsafe { (m.s.api.setup_experiment)(m.s.c, 0, 0.0, *t0, 0, 0.0) },
+        MeOp::Enter => m.s.enter_init(),
+        MeOp::Exit => m.s.exit_init(),
+        MeOp::NewDiscreteStates => m.new_discrete_states().map_or_else(|st| st, |_| OK),
+        MeOp::EnterCtm => m.enter_ctm(),
+        MeOp::EnterEventMode => m.enter_event_mode(),
+        MeOp::SetTime(time) => m.set_time(*time),
+        MeOp::SetStates(i, x, d) => {
+            let mut v = m.x().unwrap_or_else(|_| vec![0.0; nx]);
+            v[*i % nx] = *x;
+            v.resize(sized(*d), 0.0);
+            m.set_x(&v)
+        }
+        MeOp::GetStates(d) => finite(m.vector(m.me.get_continuous_states, sized(*d)), "x")?,
+        MeOp::GetDerivatives(d) => finite(m.vector(m.me.get_derivatives, sized(*d)), "dx")?,
+        MeOp::GetNominals => finite(m.nominals(), "nominals")?,
+        MeOp::EventIndicators(ni) => {
+            let mut z = vec![0.0; *ni];
+            // SAFETY: a live instance; `z` holds ni elements.
+            unsafe { (m.me.get_event_indicators)(m.s.c, z.as_mut_ptr(), *ni) }
+        }
+        MeOp::CompletedStep => {
+            let (st, enter, terminate) = m.completed_step();
+            if st == OK {
+                prop_assert!(enter == 0 && terminate == 0);
+            }
+            st
+        }
+        MeOp::SetReal(i, x) => m.s.set_real(reals[i % reals.len()], *x),
+        MeOp::GetReal(i) => match m.s.get_real(reals[i % reals.len()]) {
+            Ok(x) => {
+                prop_assert!(x.is_finite(), "fmi2GetReal returned OK with {x}");
+                OK
+            }
+            Err(st) => st,
+        },
+        MeOp::Terminate => m.s.terminate(),
+        MeOp::Reset => m.s.reset(),
+        MeOp::GetSetFreeState => match m.s.get_state() {
+            Ok(mut st) => {
+                let r = m.s.set_state(st);
+                m.s.free_state(&mut st);
+                r
+            }
+            Err(e) => e,
+        },
+        MeOp::DoStep => {
+            let st = m.s.do_step(0.0, 0.001);
+            prop_assert_ne!(st, OK, "fmi2DoStep on a Model Exchange instance");
+            st
+        }
+    };
+    prop_assert!(
+        (OK..=fmi2Status_fmi2Pending).contains(&status),
+        "{op:?} returned status {status}"
+    );
+    prop_assert!(
+        started.elapsed() < std::time::Duration::from_secs(10),
+        "{op:?} took {:?}",
+        started.elapsed()
+    );
+    Ok(())
+}
+
+/// Conformance check: random Model Exchange call sequences over the C ABI (200 sequences of up
+/// to 40 calls: any order, hostile times, states and values, wrong vector sizes) return defined
+/// statuses in bounded time, an fmi2OK carries finite numbers, and fmi2Reset then gives an
+/// instance that runs the standard sequence.
+pub fn random_model_exchange_sequences_end_in_defined_states(t: &MeTarget) {
+    use proptest::prelude::*;
+    use proptest::test_runner::{Config, TestRunner};
+    let mut runner = TestRunner::new(Config {
+        cases: 200,
+        failure_persistence: None,
+        ..Config::default()
+    });
+    runner
+        .run(&proptest::collection::vec(me_op(), 1..40), |ops| {
+            let m = t.slave("me-fuzz");
+            for op in &ops {
+                me_apply(t, &m, op)?;
+            }
+            prop_assert_eq!(m.s.reset(), OK, "{}", m.s.log.dump());
+            prop_assert_eq!(m.s.setup(0.0), OK);
+            prop_assert_eq!(m.s.enter_init(), OK);
+            prop_assert_eq!(m.s.exit_init(), OK, "{}", m.s.log.dump());
+            prop_assert!(m.new_discrete_states().is_ok());
+            prop_assert_eq!(m.enter_ctm(), OK);
+            m.euler_step(0.0, 1e-4);
+            for e in m.s.log.entries() {
+                prop_assert_eq!(&e.format, "%s");
+            }
+            Ok(())
+        })
+        .unwrap_or_else(|e| panic!("{e}"));
+}
+
 /// `model_exchange_tests!(target())`: one `#[test]` per Model Exchange check.
 #[macro_export]
 macro_rules! model_exchange_tests {
@@ -629,7 +883,8 @@ macro_rules! model_exchange_tests {
             model_exchange_state_table each_instance_serves_its_own_interface
             vectors_are_checked states_and_derivatives_are_their_variables
             integrating_the_derivatives_reproduces_a_co_simulation_step
-            what_may_be_set_depends_on_the_mode fmu_states_stay_with_their_interface);
+            what_may_be_set_depends_on_the_mode fmu_states_stay_with_their_interface
+            random_model_exchange_sequences_end_in_defined_states);
     };
     (@each $target:expr; $($check:ident)*) => {
         $(

@@ -12,6 +12,12 @@
 //! `fmu-cycles LIB.so TOKEN N --fmi3`: the cycles through the library's FMI 3.0 entry points:
 //! instantiate, initialise, 10 steps, the FMU state got, serialised, deserialised, set and both
 //! freed, an error (to Terminated), fmi3Reset, one more step, free instance.
+//!
+//! `fmu-cycles LIB.so GUID N --me NX`: the cycles through the FMI 2.0 Model Exchange entry
+//! points (an instance with NX continuous states): instantiate as Model Exchange, initialise,
+//! the event update, continuous-time mode, 10 explicit Euler steps (time, derivatives, states,
+//! completed integrator step), the FMU state got, serialised, deserialised, set and freed, an
+//! event, an error, fmi2Reset, free instance.
 
 use fmi_slave::conformance::{ERROR, LoadedFmu, OK, Slave};
 use fmi_slave::sys::*;
@@ -21,9 +27,19 @@ fn main() {
     if args.len() != 4
         && !(args.len() == 8 && args[4] == "--rig")
         && !(args.len() == 5 && args[4] == "--fmi3")
+        && !(args.len() == 6 && args[4] == "--me")
     {
-        eprintln!("usage: fmu-cycles LIB.so GUID N [--rig PORT VR_PORT VR_TIMEOUT | --fmi3]");
+        eprintln!(
+            "usage: fmu-cycles LIB.so GUID N [--rig PORT VR_PORT VR_TIMEOUT | --fmi3 | --me NX]"
+        );
         std::process::exit(2);
+    }
+    if args.len() == 6 {
+        let n: usize = args[3].parse().expect("N must be a count");
+        let nx: usize = args[5].parse().expect("NX must be a count");
+        me_cycles(std::path::Path::new(&args[1]), &args[2], n, nx);
+        println!("fmu-cycles: {n} cycles done");
+        return;
     }
     if args.len() == 5 {
         let n: usize = args[3].parse().expect("N must be a count");
@@ -114,6 +130,39 @@ fn fmi3_cycles(lib: &std::path::Path, token: &str, n: usize) {
         s.initialize(0.0);
         assert_eq!(s.do_step(0.0, 0.002).status, OK3);
         drop(s);
+    }
+    drop(fmu);
+}
+
+fn me_cycles(lib: &std::path::Path, guid: &str, n: usize, nx: usize) {
+    use fmi_slave::conformance::model_exchange::LoadedMeFmu;
+    // SAFETY: a library of this project that exports the Model Exchange functions.
+    let fmu = unsafe { LoadedMeFmu::load(lib) }.unwrap_or_else(|e| {
+        eprintln!("fmu-cycles: {e}");
+        std::process::exit(2)
+    });
+    for k in 0..n {
+        let m = fmu.slave(&format!("me-cycle-{k}"), guid, nx);
+        assert_eq!(m.s.setup(0.0), OK);
+        assert_eq!(m.s.enter_init(), OK);
+        assert_eq!(m.s.exit_init(), OK, "{}", m.s.log.dump());
+        assert!(m.new_discrete_states().is_ok());
+        assert_eq!(m.enter_ctm(), OK);
+        for i in 0..10 {
+            m.euler_step(i as f64 * 1e-4, 1e-4);
+        }
+        let mut st = m.s.get_state().expect("fmi2GetFMUstate");
+        let bytes = m.s.serialize(st);
+        let mut st2 = std::ptr::null_mut();
+        assert_eq!(m.s.deserialize(&bytes, &mut st2), OK);
+        assert_eq!(m.s.set_state(st2), OK);
+        assert_eq!(m.s.free_state(&mut st), OK);
+        assert_eq!(m.s.free_state(&mut st2), OK);
+        assert_eq!(m.enter_event_mode(), OK);
+        // an error path: its message allocation must not leak either
+        assert_eq!(m.s.set_real(987_654, 1.0), ERROR);
+        assert_eq!(m.s.reset(), OK);
+        drop(m);
     }
     drop(fmu);
 }
