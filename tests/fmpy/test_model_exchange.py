@@ -8,6 +8,10 @@ Tolerances (measured on this model, docs/fmi.md "Model Exchange"): the Co-Simula
 within 2e-11 of one with 8x finer sub-steps in every state, far below CVode's error, so the
 difference ME - CS is CVode's, and it falls in proportion to CVode's relative tolerance (abstol =
 rtol x nominal, the nominals 1)."""
+import json
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
@@ -24,10 +28,10 @@ STATES = (["theta1", "theta2"] + [f"q{k}" for k in range(1, 7)]
 START = {"u1": 0.2, "u2": 0.05, "theta2_0": 0.3, "q1_0": 0.002}
 
 
-def run(fmu, fmi_type, start=START, outputs=STATES, stop=STOP, rtol=None, logger=None):
+def run(fmu, fmi_type, start=START, outputs=STATES, stop=STOP, rtol=None):
     kwargs = {} if rtol is None else {"relative_tolerance": rtol, "solver": "CVode"}
     return simulate_fmu(fmu, fmi_type=fmi_type, stop_time=stop, output_interval=H,
-                        start_values=dict(start), output=outputs, logger=logger, **kwargs)
+                        start_values=dict(start), output=outputs, **kwargs)
 
 
 def max_abs_difference(a, b, names):
@@ -90,25 +94,45 @@ def test_six_modes_with_stiffening_agree_too(arm_fmu):
     assert np.max(np.abs(cs["q6"])) > 1e-9  # the sixth mode is in the run
 
 
+# fmpy 0.3.32 keeps the Python logger of an FMI 2.0 simulate_fmu(..., logger=f) in one global of
+# its native logging proxy, which outlives the call: a later FMU in the same process that logs
+# through fmpy's default logger then calls a freed ctypes thunk and crashes (seen here as a
+# segfault in RigProxy's fmi2ExitInitializationMode in a later test). The run that captures
+# messages therefore goes in a process of its own.
+VALIDITY_RUN = """
+import json, sys
+import numpy as np
+from fmpy import simulate_fmu
+fmu, fmi_type, start = sys.argv[1], sys.argv[2], json.loads(sys.argv[3])
+messages = []
+def logger(component, environment, status, category, message):
+    messages.append((status, category.decode(), message.decode()))
+kwargs = {"relative_tolerance": 1e-10, "solver": "CVode"} if fmi_type == "ModelExchange" else {}
+r = simulate_fmu(fmu, fmi_type=fmi_type, stop_time=1.0, output_interval=0.002, start_values=start,
+                 output=["validity_warning", "deflection_exceeded", "deflection_ratio"], logger=logger,
+                 **kwargs)
+print(json.dumps({"time": r["time"].tolist(), "warning": r["validity_warning"].tolist(),
+                  "exceeded": r["deflection_exceeded"].tolist(),
+                  "ratio": r["deflection_ratio"].tolist(), "messages": messages}))
+"""
+
+
 def test_the_validity_monitor_sees_the_crossing_at_the_same_point(arm_fmu):
     # a small-deflection bound of 0.9 % of L2, which the excited first mode crosses at 0.162 s
     start = {**START, "deflection_limit": 0.009}
-    outputs = ["validity_warning", "deflection_exceeded", "deflection_ratio"]
     seen = {}
     for fmi_type in ["ModelExchange", "CoSimulation"]:
-        messages = []
-
-        def logger(component, environment, status, category, message):
-            messages.append((status, category.decode(), message.decode()))
-
-        r = run(arm_fmu, fmi_type, start=start, outputs=outputs, stop=1.0, rtol=1e-10,
-                logger=logger)
-        first = int(np.argmax(r["validity_warning"]))
-        assert r["validity_warning"][first] and not r["validity_warning"][:first].any()
-        assert r["deflection_exceeded"][-1]
-        assert r["deflection_ratio"][first] >= 1.0 > r["deflection_ratio"][first - 1]
-        warnings = [m for s, c, m in messages if c == "logValidity" and s == 1]
-        assert len(warnings) == 1 and "small-deflection bound" in warnings[0], messages
+        out = subprocess.run([sys.executable, "-c", VALIDITY_RUN, arm_fmu, fmi_type, json.dumps(start)],
+                             capture_output=True, text=True, timeout=120)
+        assert out.returncode == 0, out.stderr
+        r = json.loads(out.stdout.strip().splitlines()[-1])
+        warning = np.array(r["warning"], dtype=bool)
+        first = int(np.argmax(warning))
+        assert warning[first] and not warning[:first].any()
+        assert r["exceeded"][-1]
+        assert r["ratio"][first] >= 1.0 > r["ratio"][first - 1]
+        warnings = [m for s, c, m in r["messages"] if c == "logValidity" and s == 1]
+        assert len(warnings) == 1 and "small-deflection bound" in warnings[0], r["messages"]
         seen[fmi_type] = (r["time"][first], warnings[0].split(":")[0])
     # the same output point, and the message names it: ME at the completed step fmpy reports
     # (each output point), CS at the 1 ms sub-step, here the same instant

@@ -51,13 +51,15 @@ def test_validate_fmu_reports_nothing(proxy_fmu):
 
 def test_the_ports_are_the_plants(proxy_fmu, arm_fmu):
     # the plant's tunable parameters are fixed on the proxy (the rig takes its parameters at
-    # configuration); everything else is the plant's
+    # configuration); everything else is the plant's, but for the plant's Model Exchange state
+    # derivatives (a rig cannot hand its states to an importer's solver)
     def ports(path, tunable_as_fixed=False):
         md = read_model_description(path)
         return {(v.name, v.causality,
                  "fixed" if tunable_as_fixed and v.variability == "tunable" else v.variability,
                  v.type, v.unit, v.start)
-                for v in md.modelVariables if not v.name.startswith("rig_")}
+                for v in md.modelVariables
+                if not v.name.startswith("rig_") and v.derivative is None}
     assert ports(proxy_fmu) == ports(arm_fmu, tunable_as_fixed=True)
     plant_tunable = {v.name for v in read_model_description(arm_fmu).modelVariables
                      if v.variability == "tunable"}

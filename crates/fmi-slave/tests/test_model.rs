@@ -1,10 +1,12 @@
 //! A tiny model for the layer's own tests: an integrator x' = k (u - x), y = gain x, with one
 //! variable of each kind the suite probes (input, fixed and tunable parameters, outputs, a
-//! calculated parameter, an Integer, a Boolean and a String), and the whole conformance suite
-//! run against it. Knowing nothing of the arm, it shows the layer alone is conformant.
+//! calculated parameter, an Integer, a Boolean and a String), and its state x with its
+//! derivative der(x) for Model Exchange; the FMI 2.0 Co-Simulation, FMI 2.0 Model Exchange and
+//! FMI 3.0 suites run against it. Knowing nothing of the arm, it shows the layer alone is
+//! conformant.
 
 use fmi_slave::description::*;
-use fmi_slave::{FmuModel, Logger, ModelResult, StepOutcome};
+use fmi_slave::{ContinuousModel, FmuModel, Logger, ModelResult, StepOutcome};
 use serde::{Deserialize, Serialize};
 
 #[allow(clippy::too_many_arguments)]
@@ -138,6 +140,17 @@ const VARS: &[Variable] = &[
         None,
         None,
     ),
+    var(
+        "der(x)",
+        6,
+        T::Real,
+        C::Local,
+        V::Continuous,
+        In::Calculated,
+        Start::None,
+        None,
+        None,
+    ),
 ];
 
 fn lookup(ty: VarType, vr: u32) -> Option<&'static Variable> {
@@ -177,8 +190,11 @@ impl FmuModel for Tiny {
             },
         ],
         initial_unknowns: &[],
-        continuous_states: &[],
-        model_exchange: false,
+        continuous_states: &[ContinuousState {
+            state: 3,
+            derivative: 6,
+        }],
+        model_exchange: true,
         lookup,
     };
     fn new() -> Self {
@@ -199,6 +215,7 @@ impl FmuModel for Tiny {
             3 => self.x,
             4 => self.gain * self.x,
             5 => 1.0 / self.k,
+            6 => self.k * (self.u - self.x),
             _ => return Err(format!("no Real {vr}")),
         })
     }
@@ -241,7 +258,32 @@ impl FmuModel for Tiny {
     }
 }
 
+/// Model Exchange: the state x, its derivative k (u - x); the nominal of x is k, so that a k of
+/// 0 (its minimum) shows the layer refusing a nominal that is not > 0.
+impl ContinuousModel for Tiny {
+    fn continuous_states(&mut self, x: &mut [f64]) -> ModelResult<()> {
+        x[0] = self.x;
+        Ok(())
+    }
+    fn set_continuous_states(&mut self, x: &[f64]) -> ModelResult<()> {
+        self.x = x[0];
+        Ok(())
+    }
+    fn derivatives(&mut self, dx: &mut [f64]) -> ModelResult<()> {
+        dx[0] = self.k * (self.u - self.x);
+        Ok(())
+    }
+    fn nominals(&mut self, nominals: &mut [f64]) -> ModelResult<()> {
+        nominals[0] = self.k;
+        Ok(())
+    }
+    fn completed_integrator_step(&mut self, _t: f64, _log: &Logger) -> ModelResult<StepOutcome> {
+        Ok(StepOutcome::Ok)
+    }
+}
+
 fmi_slave::export_fmi2!(Tiny);
+fmi_slave::export_fmi2_me!(Tiny);
 fmi_slave::export_fmi3!(Tiny);
 
 fn target() -> fmi_slave::conformance::suite::Target {
@@ -264,6 +306,45 @@ mod fmi3 {
     }
 
     fmi_slave::conformance3_tests!(target());
+}
+
+/// The Model Exchange suite against the same model.
+mod model_exchange {
+    use super::*;
+
+    fn target() -> fmi_slave::conformance::model_exchange::MeTarget {
+        fmi_slave::conformance::model_exchange::MeTarget {
+            api: fmi_slave::fmi2_api!(crate),
+            me: fmi_slave::fmi2_me_api!(crate),
+            description: Tiny::DESCRIPTION,
+        }
+    }
+
+    fmi_slave::model_exchange_tests!(target());
+
+    /// A nominal the model gives that is not finite and > 0 is an error naming the state's
+    /// index; the least positive double is a nominal.
+    #[test]
+    fn a_nominal_that_is_not_positive_is_an_error() {
+        for (k, ok) in [(0.0, false), (5e-324, true), (2.0, true)] {
+            let m = target().slave("nominals");
+            assert_eq!(m.s.set_real(1, k), 0);
+            match m.nominals() {
+                Ok(n) => assert!(ok && n == [k], "k = {k}: {n:?}"),
+                Err(st) => {
+                    assert!(!ok, "k = {k}");
+                    fmi_slave::conformance::assert_error_logged(
+                        &m.s,
+                        st,
+                        &[
+                            "fmi2GetNominalsOfContinuousStates",
+                            "nominal of state 0 is 0",
+                        ],
+                    );
+                }
+            }
+        }
+    }
 }
 
 #[test]

@@ -636,6 +636,30 @@ pub fn what_may_be_set_depends_on_the_mode(t: &MeTarget) {
         m.set_time(0.1),
         &["fmi2SetTime", "before the last event at 0.25"],
     );
+    let m = t.running("me-time-2");
+    assert_eq!(m.enter_event_mode(), OK);
+    assert!(m.new_discrete_states().is_ok());
+    assert_eq!(m.enter_ctm(), OK);
+    assert_eq!(
+        m.set_time(0.3),
+        OK,
+        "forward after an event: {}",
+        m.s.log.dump()
+    );
+    // the tolerance is relative to the event's time (1e-9): on a clock at 1e6 s, 0.5 ms before
+    // the event is the event, 2 ms before is not
+    let m = t.slave("me-time-3");
+    assert_eq!(m.s.setup(1e6), OK);
+    assert_eq!(m.s.enter_init(), OK);
+    assert_eq!(m.s.exit_init(), OK);
+    assert!(m.new_discrete_states().is_ok());
+    assert_eq!(m.enter_ctm(), OK);
+    assert_eq!(m.set_time(1e6 - 5e-4), OK, "{}", m.s.log.dump());
+    assert_error_logged(
+        &m.s,
+        m.set_time(1e6 - 2e-3),
+        &["fmi2SetTime", "before the last event"],
+    );
 }
 
 /// Conformance check: an FMU state taken in continuousTimeMode restores a Model Exchange
