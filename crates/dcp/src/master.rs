@@ -851,11 +851,13 @@ impl Master {
         }
     }
 
-    /// A refusal with 0x1003 asks the slave's state, to say why: a slave that restarted
-    /// (ALIVE) or fell into its error state is reported as such.
+    /// A refusal with 0x1003 (not allowed in this state) or 0x200D (the state id the request
+    /// names is not the slave's) asks the slave's state, to say why: a slave that restarted
+    /// (ALIVE) or fell into its error state is reported as such. (A slave whose watchdog trips
+    /// between STC_do_step and STC_send_outputs answers the latter with 0x200D.)
     fn explain(&mut self, e: LinkError) -> LinkError {
         let LinkError::Refused {
-            code: ErrorCode::ProtocolErrorPduNotAllowedInThisState,
+            code: ErrorCode::ProtocolErrorPduNotAllowedInThisState | ErrorCode::InvalidStateId,
             ..
         } = &e
         else {

@@ -1230,6 +1230,34 @@ fn a_slave_that_failed_between_steps_is_reported_in_its_error_state() {
 }
 
 #[test]
+fn an_outputs_request_refused_for_its_state_id_asks_the_slaves_state() {
+    use dcp::pdu::type_id::STC_SEND_OUTPUTS;
+    // a slave whose watchdog trips between STC_do_step and STC_send_outputs answers the latter
+    // with INVALID_STATE_ID (its state is no longer COMPUTED): the master asks the state, to
+    // report an error state as such (crates/dcp/tests/loopback.rs's heartbeat test meets it
+    // when its timing falls that way); here the first STC_send_outputs, the initial outputs',
+    // is refused while the slave is INITIALIZED, so the refusal is the error, after one state
+    // query
+    let script = Script {
+        forge_refusal: Some((STC_SEND_OUTPUTS, ErrorCode::InvalidStateId)),
+        ..Script::default()
+    };
+    with_scripted_slave(script, quick, |m| {
+        let polls = m.counters().state_polls;
+        let e = m.initialize(&[0.0]).unwrap_err();
+        assert_eq!(
+            e,
+            LinkError::Refused {
+                request: "STC_send_outputs".into(),
+                code: ErrorCode::InvalidStateId
+            }
+        );
+        assert_eq!(m.counters().state_polls, polls + 1, "{:?}", m.counters());
+        assert_eq!(m.slave_state(), State::Initialized);
+    });
+}
+
+#[test]
 fn a_refusal_the_slaves_state_does_not_explain_is_reported_as_the_refusal() {
     use dcp::pdu::type_id::STC_INITIALIZE;
     // STC_initialize refused once with 0x1003 although the slave is CONFIGURED (as a slave
