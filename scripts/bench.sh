@@ -49,6 +49,10 @@ for name, t in get_all:
 for name, t in [(k, v) for k, v in est.items() if k.startswith("fmu/plant fmi3GetFloat64 of all ")]:
     n = int(re.search(r"of all (\d+) Real", name).group(1))
     print(f"plant fmi3GetFloat64, per value:    {t / n * 1e9:10.1f} ns  ({n} outputs in one call, {us(t).strip()})")
+for n in (2, 6):
+    rhs, step = est.get(f"fmu/plant Model Exchange right-hand side n_modes={n}"), est.get(f"fmu/plant doStep 2 ms n_modes={n}")
+    if rhs and step:
+        print(f"plant ME right-hand side, n_modes={n}: {us(rhs)}  (set 18 states, get 18 derivatives; one CS doStep of 2 ms: {us(step).strip()})")
 if bare and m0 and m1 and m2:
     print(f"master step, recording time only:   {us(m0)}  = {m0 / bare:.2f} x the bare loop ({us(bare).strip()});"
           f" stepping the 5 s case at a real-time factor of {0.002 / m0:,.0f}")

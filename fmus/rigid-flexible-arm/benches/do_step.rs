@@ -2,7 +2,8 @@
 //! every n_modes, with the inputs set each step as a master does; one fmi2GetReal of every
 //! Real output after a step (what a master recording every output reads); and that fmi2GetReal
 //! alone, at one point, whose time over the number of outputs is the layer's per-value cost
-//! (scripts/bench.sh prints it).
+//! (scripts/bench.sh prints it); and through Model Exchange, one right-hand side as a solver
+//! asks for it (fmi2SetContinuousStates, fmi2GetDerivatives), per n_modes.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use fmi_slave::conformance::{OK, Slave};
@@ -109,11 +110,54 @@ fn get_outputs_alone_fmi3(c: &mut Criterion) {
     );
 }
 
+/// One right-hand side through Model Exchange, as an importer's solver evaluates it: the 18
+/// states set (a state moved a little each time, so nothing can be cached), the 18 derivatives
+/// read. The Co-Simulation step above takes 14 right-hand sides inside the model (two RK6
+/// sub-steps of 7 stages) for n_modes <= 2.
+fn model_exchange_rhs(c: &mut Criterion) {
+    use fmi_slave::conformance::model_exchange::MeTarget;
+    let t = MeTarget {
+        api: fmi_slave::fmi2_api!(rigid_flexible_arm),
+        me: fmi_slave::fmi2_me_api!(rigid_flexible_arm),
+        description: md::DESCRIPTION,
+    };
+    for n in [2, 6] {
+        let m = t.slave("bench-me");
+        assert_eq!(m.s.set_integer(vr::integer::N_MODES, n), OK);
+        assert_eq!(m.s.setup(0.0), OK);
+        assert_eq!(m.s.enter_init(), OK);
+        assert_eq!(m.s.exit_init(), OK);
+        assert!(m.new_discrete_states().is_ok());
+        assert_eq!(m.enter_ctm(), OK);
+        assert_eq!(m.s.set_real(vr::real::U1, 0.01), OK);
+        let mut x = m.x().unwrap();
+        let mut dx = vec![0.0; x.len()];
+        let mut k = 0u64;
+        c.bench_function(
+            &format!("fmu/plant Model Exchange right-hand side n_modes={n}"),
+            |b| {
+                b.iter(|| {
+                    k += 1;
+                    x[1] = 1e-6 * (k % 1000) as f64;
+                    // SAFETY: a live Model Exchange instance; both buffers hold one slot per state.
+                    let st = unsafe {
+                        (t.me.set_continuous_states)(m.s.c, x.as_ptr(), x.len());
+                        (t.me.get_derivatives)(m.s.c, dx.as_mut_ptr(), dx.len())
+                    };
+                    assert_eq!(st, OK);
+                    std::hint::black_box(&dx);
+                })
+            },
+        );
+    }
+}
+
 criterion_group!(
     benches,
     do_step,
     get_outputs,
     get_outputs_alone,
-    get_outputs_alone_fmi3
+    get_outputs_alone_fmi3,
+    model_exchange_rhs
 );
 criterion_main!(benches);

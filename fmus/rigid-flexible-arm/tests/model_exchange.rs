@@ -1,0 +1,132 @@
+//! The plant through FMI 2.0 Model Exchange, what only this model can show (the layer's suite,
+//! run in conformance.rs, is model-agnostic): the disturbance adds to the torque in the
+//! right-hand side as in the Co-Simulation step, and the validity monitor, looking at the
+//! completed integrator steps, counts the time outside the domain as Co-Simulation's watch of
+//! every sub-step does.
+
+use fmi_slave::conformance::model_exchange::{MeSlave, MeTarget};
+use fmi_slave::conformance::{OK, Slave};
+use rigid_flexible_arm::description::{self as md, vr::real as r};
+
+fn target() -> MeTarget {
+    MeTarget {
+        api: fmi_slave::fmi2_api!(rigid_flexible_arm),
+        me: fmi_slave::fmi2_me_api!(rigid_flexible_arm),
+        description: md::DESCRIPTION,
+    }
+}
+
+/// Classic RK4 through the C ABI from `t0`, `n` steps of `h`, a completed integrator step
+/// every `every` steps.
+fn integrate(m: &MeSlave, t0: f64, h: f64, n: usize, every: usize) {
+    let mut x = m.x().unwrap();
+    let f = |t: f64, x: &[f64]| {
+        assert_eq!(m.set_time(t), OK);
+        assert_eq!(m.set_x(x), OK, "{}", m.s.log.dump());
+        m.dx().unwrap()
+    };
+    let axpy = |x: &[f64], a: f64, k: &[f64]| -> Vec<f64> {
+        x.iter().zip(k).map(|(x, k)| x + a * k).collect()
+    };
+    for i in 0..n {
+        let t = t0 + i as f64 * h;
+        let k1 = f(t, &x);
+        let k2 = f(t + h / 2.0, &axpy(&x, h / 2.0, &k1));
+        let k3 = f(t + h / 2.0, &axpy(&x, h / 2.0, &k2));
+        let k4 = f(t + h, &axpy(&x, h, &k3));
+        for j in 0..x.len() {
+            x[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+        }
+        assert_eq!(m.set_time(t + h), OK);
+        assert_eq!(m.set_x(&x), OK);
+        if (i + 1) % every == 0 {
+            let (st, _, _) = m.completed_step();
+            assert!(
+                st == OK || st == fmi_slave::conformance::WARNING,
+                "{}",
+                m.s.log.dump()
+            );
+        }
+    }
+}
+
+#[test]
+fn the_disturbance_adds_to_the_torque_in_both_interfaces() {
+    // u + d = 0.125 both ways, exactly
+    let run_me = |u: f64, d: f64| {
+        let m = target().running("me-d");
+        assert_eq!(m.s.set_real(r::U1, u), OK);
+        assert_eq!(m.s.set_real(r::D1, d), OK);
+        m.dx().unwrap()
+    };
+    assert_eq!(run_me(0.25, -0.125), run_me(0.125, 0.0));
+    assert_ne!(run_me(0.25, -0.125), run_me(0.25, 0.0));
+    let run_cs = |u: f64, d: f64| {
+        let s = Slave::new(target().api, "cs-d", md::GUID);
+        s.initialize();
+        assert_eq!(s.set_real(r::U1, u), OK);
+        assert_eq!(s.set_real(r::D1, d), OK);
+        assert_eq!(s.do_step(0.0, 0.002), OK);
+        s.get_reals(&[r::THETA1, r::DTHETA1, r::WORK_INPUT])
+    };
+    assert_eq!(run_cs(0.25, -0.125), run_cs(0.125, 0.0));
+    assert_ne!(run_cs(0.25, -0.125), run_cs(0.25, 0.0));
+}
+
+/// The validity summary's "T s outside in total" of a run.
+fn time_outside(s: &Slave) -> f64 {
+    let e = s
+        .log
+        .find(&["validity summary", "s outside in total"])
+        .unwrap_or_else(|| panic!("no validity summary:\n{}", s.log.dump()));
+    let before = e.text.split(" s outside in total").next().unwrap();
+    before.rsplit(' ').next().unwrap().parse().unwrap()
+}
+
+#[test]
+fn the_time_outside_the_domain_is_counted_as_in_co_simulation() {
+    // a small-deflection bound of 0.9 % of L2, which the excited first mode crosses at 0.162 s
+    // and leaves for a while (docs/fmi.md, "Model Exchange")
+    let setup = |s: &Slave| {
+        for (vr, x) in [
+            (r::THETA2_0, 0.3),
+            (r::Q1_0, 0.002),
+            (r::DEFLECTION_LIMIT, 0.009),
+        ] {
+            assert_eq!(s.set_real(vr, x), OK);
+        }
+    };
+    let m = target().slave("me-validity");
+    setup(&m.s);
+    assert_eq!(m.s.setup(0.0), OK);
+    assert_eq!(m.s.enter_init(), OK);
+    assert_eq!(m.s.exit_init(), OK);
+    assert!(m.new_discrete_states().is_ok());
+    assert_eq!(m.enter_ctm(), OK);
+    for (vr, x) in [(r::U1, 0.2), (r::U2, 0.05)] {
+        assert_eq!(m.s.set_real(vr, x), OK);
+    }
+    // RK4 steps of 0.1 ms, a completed step each 1 ms: the observations of the CS watch
+    integrate(&m, 0.0, 1e-4, 10_000, 10);
+    assert_eq!(m.s.terminate(), OK);
+    let me = time_outside(&m.s);
+
+    let cs = Slave::new(target().api, "cs-validity", md::GUID);
+    setup(&cs);
+    cs.initialize();
+    for (vr, x) in [(r::U1, 0.2), (r::U2, 0.05)] {
+        assert_eq!(cs.set_real(vr, x), OK);
+    }
+    for k in 0..500 {
+        let st = cs.do_step(k as f64 * 0.002, 0.002);
+        assert!(st == OK || st == fmi_slave::conformance::WARNING);
+    }
+    assert_eq!(cs.terminate(), OK);
+    let cs = time_outside(&cs);
+    assert!(cs > 0.01, "the run leaves the domain for a while: {cs} s");
+    // the same observation instants, states a 1e-10 apart: the same count to the 1 ms grid
+    assert!(
+        (me - cs).abs() <= 1e-3 + 1e-9,
+        "ME {me} s outside, CS {cs} s"
+    );
+}
