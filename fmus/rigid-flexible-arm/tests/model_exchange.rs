@@ -52,25 +52,27 @@ fn integrate(m: &MeSlave, t0: f64, h: f64, n: usize, every: usize) {
 
 #[test]
 fn the_disturbance_adds_to_the_torque_in_both_interfaces() {
-    // u + d = 0.125 both ways, exactly
-    let run_me = |u: f64, d: f64| {
-        let m = target().running("me-d");
-        assert_eq!(m.s.set_real(r::U1, u), OK);
-        assert_eq!(m.s.set_real(r::D1, d), OK);
-        m.dx().unwrap()
-    };
-    assert_eq!(run_me(0.25, -0.125), run_me(0.125, 0.0));
-    assert_ne!(run_me(0.25, -0.125), run_me(0.25, 0.0));
-    let run_cs = |u: f64, d: f64| {
-        let s = Slave::new(target().api, "cs-d", md::GUID);
-        s.initialize();
-        assert_eq!(s.set_real(r::U1, u), OK);
-        assert_eq!(s.set_real(r::D1, d), OK);
-        assert_eq!(s.do_step(0.0, 0.002), OK);
-        s.get_reals(&[r::THETA1, r::DTHETA1, r::WORK_INPUT])
-    };
-    assert_eq!(run_cs(0.25, -0.125), run_cs(0.125, 0.0));
-    assert_ne!(run_cs(0.25, -0.125), run_cs(0.25, 0.0));
+    // u + d = 0.125 both ways, exactly, on each joint
+    for (u_vr, d_vr) in [(r::U1, r::D1), (r::U2, r::D2)] {
+        let run_me = |u: f64, d: f64| {
+            let m = target().running("me-d");
+            assert_eq!(m.s.set_real(u_vr, u), OK);
+            assert_eq!(m.s.set_real(d_vr, d), OK);
+            m.dx().unwrap()
+        };
+        assert_eq!(run_me(0.25, -0.125), run_me(0.125, 0.0));
+        assert_ne!(run_me(0.25, -0.125), run_me(0.25, 0.0));
+        let run_cs = |u: f64, d: f64| {
+            let s = Slave::new(target().api, "cs-d", md::GUID);
+            s.initialize();
+            assert_eq!(s.set_real(u_vr, u), OK);
+            assert_eq!(s.set_real(d_vr, d), OK);
+            assert_eq!(s.do_step(0.0, 0.002), OK);
+            s.get_reals(&[r::THETA1, r::THETA2, r::DTHETA1, r::DTHETA2, r::WORK_INPUT])
+        };
+        assert_eq!(run_cs(0.25, -0.125), run_cs(0.125, 0.0));
+        assert_ne!(run_cs(0.25, -0.125), run_cs(0.25, 0.0));
+    }
 }
 
 /// The validity summary's "T s outside in total" of a run.
