@@ -255,10 +255,15 @@ mod tests {
             (Call::CancelStep,                ".  .  .  x   .  .   .  .  ."),
             (Call::GetStatus,                 ".  .  x  x   x  .   x  .  ."),
         ];
-        for (call, row) in rows {
+        assert_rows(&STATES, &rows);
+    }
+
+    /// Each row's marks ("x" = may be called) against the masks, one column per state.
+    fn assert_rows(states: &[MachineState], rows: &[(Call, &str)]) {
+        for &(call, row) in rows {
             let marks: Vec<&str> = row.split_whitespace().collect();
-            assert_eq!(marks.len(), STATES.len(), "{call:?}: row {row:?}");
-            for (state, mark) in STATES.iter().zip(marks) {
+            assert_eq!(marks.len(), states.len(), "{call:?}: row {row:?}");
+            for (state, mark) in states.iter().zip(marks) {
                 assert_eq!(
                     call.is_allowed_in(*state),
                     mark == "x",
@@ -312,23 +317,10 @@ mod tests {
             (Call::GetNominals,               "x  x  x  x   x  x  ."),
             (Call::GetStatus,                 ".  .  .  .   x  .  ."),
         ];
-        for (call, row) in rows {
-            let marks: Vec<&str> = row.split_whitespace().collect();
-            assert_eq!(marks.len(), STATES.len(), "{call:?}: row {row:?}");
-            for (state, mark) in STATES.iter().zip(marks) {
-                // A Co-Simulation function passes the mask in terminated (GetStatus) but is
-                // refused by interface: the row shows the mask.
-                assert_eq!(
-                    call.is_allowed_in(*state),
-                    mark == "x",
-                    "{call:?} in {}: the standard's table says {mark:?}",
-                    state.name()
-                );
-            }
-            if call == Call::GetStatus {
-                assert_eq!(call.interface(), Which::CoSimulation);
-            }
-        }
+        // A Co-Simulation function passes the mask in terminated (GetStatus) but is refused
+        // by interface: the row shows the mask.
+        assert_rows(&STATES, &rows);
+        assert_eq!(Call::GetStatus.interface(), Which::CoSimulation);
         // The Model Exchange functions are never legal in a Co-Simulation state, and the
         // reverse: the shared mask cannot let one interface's call through the other's states.
         for call in [

@@ -124,11 +124,7 @@ fn model_exchange_rhs(c: &mut Criterion) {
     for n in [2, 6] {
         let m = t.slave("bench-me");
         assert_eq!(m.s.set_integer(vr::integer::N_MODES, n), OK);
-        assert_eq!(m.s.setup(0.0), OK);
-        assert_eq!(m.s.enter_init(), OK);
-        assert_eq!(m.s.exit_init(), OK);
-        assert!(m.new_discrete_states().is_ok());
-        assert_eq!(m.enter_ctm(), OK);
+        m.start(0.0);
         assert_eq!(m.s.set_real(vr::real::U1, 0.01), OK);
         let mut x = m.x().unwrap();
         let mut dx = vec![0.0; x.len()];

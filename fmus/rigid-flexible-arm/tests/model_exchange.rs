@@ -4,7 +4,7 @@
 //! completed integrator steps, counts the time outside the domain as Co-Simulation's watch of
 //! every sub-step does.
 
-use fmi_slave::conformance::model_exchange::{MeSlave, MeTarget};
+use fmi_slave::conformance::model_exchange::{MeTarget, rk4};
 use fmi_slave::conformance::{OK, Slave};
 use rigid_flexible_arm::description::{self as md, vr::real as r};
 
@@ -13,40 +13,6 @@ fn target() -> MeTarget {
         api: fmi_slave::fmi2_api!(rigid_flexible_arm),
         me: fmi_slave::fmi2_me_api!(rigid_flexible_arm),
         description: md::DESCRIPTION,
-    }
-}
-
-/// Classic RK4 through the C ABI from `t0`, `n` steps of `h`, a completed integrator step
-/// every `every` steps.
-fn integrate(m: &MeSlave, t0: f64, h: f64, n: usize, every: usize) {
-    let mut x = m.x().unwrap();
-    let f = |t: f64, x: &[f64]| {
-        assert_eq!(m.set_time(t), OK);
-        assert_eq!(m.set_x(x), OK, "{}", m.s.log.dump());
-        m.dx().unwrap()
-    };
-    let axpy = |x: &[f64], a: f64, k: &[f64]| -> Vec<f64> {
-        x.iter().zip(k).map(|(x, k)| x + a * k).collect()
-    };
-    for i in 0..n {
-        let t = t0 + i as f64 * h;
-        let k1 = f(t, &x);
-        let k2 = f(t + h / 2.0, &axpy(&x, h / 2.0, &k1));
-        let k3 = f(t + h / 2.0, &axpy(&x, h / 2.0, &k2));
-        let k4 = f(t + h, &axpy(&x, h, &k3));
-        for j in 0..x.len() {
-            x[j] += h / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-        }
-        assert_eq!(m.set_time(t + h), OK);
-        assert_eq!(m.set_x(&x), OK);
-        if (i + 1) % every == 0 {
-            let (st, _, _) = m.completed_step();
-            assert!(
-                st == OK || st == fmi_slave::conformance::WARNING,
-                "{}",
-                m.s.log.dump()
-            );
-        }
     }
 }
 
@@ -100,16 +66,12 @@ fn the_time_outside_the_domain_is_counted_as_in_co_simulation() {
     };
     let m = target().slave("me-validity");
     setup(&m.s);
-    assert_eq!(m.s.setup(0.0), OK);
-    assert_eq!(m.s.enter_init(), OK);
-    assert_eq!(m.s.exit_init(), OK);
-    assert!(m.new_discrete_states().is_ok());
-    assert_eq!(m.enter_ctm(), OK);
+    m.start(0.0);
     for (vr, x) in [(r::U1, 0.2), (r::U2, 0.05)] {
         assert_eq!(m.s.set_real(vr, x), OK);
     }
     // RK4 steps of 0.1 ms, a completed step each 1 ms: the observations of the CS watch
-    integrate(&m, 0.0, 1e-4, 10_000, 10);
+    rk4(&m, 0.0, 1e-4, 10_000, 10);
     assert_eq!(m.s.terminate(), OK);
     let me = time_outside(&m.s);
 

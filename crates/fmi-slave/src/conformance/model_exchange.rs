@@ -159,12 +159,7 @@ impl MeTarget {
     /// A Model Exchange instance initialised at t = 0, in continuousTimeMode.
     pub fn running(&self, name: &str) -> MeSlave {
         let m = self.slave(name);
-        assert_eq!(m.s.setup(0.0), OK);
-        assert_eq!(m.s.enter_init(), OK);
-        assert_eq!(m.s.exit_init(), OK, "{}", m.s.log.dump());
-        let info = m.new_discrete_states().expect("fmi2NewDiscreteStates");
-        assert_eq!(info.newDiscreteStatesNeeded, 0);
-        assert_eq!(m.enter_ctm(), OK);
+        m.start(0.0);
         m
     }
 
@@ -189,6 +184,17 @@ impl MeTarget {
 }
 
 impl MeSlave {
+    /// The standard's start (FMI 2.0.4 section 3.2.3) at `t0`: fmi2SetupExperiment, the
+    /// initialisation, the event update (which must need no second round), continuousTimeMode.
+    pub fn start(&self, t0: f64) {
+        assert_eq!(self.s.setup(t0), OK);
+        assert_eq!(self.s.enter_init(), OK);
+        assert_eq!(self.s.exit_init(), OK, "{}", self.s.log.dump());
+        let info = self.new_discrete_states().expect("fmi2NewDiscreteStates");
+        assert_eq!(info.newDiscreteStatesNeeded, 0);
+        assert_eq!(self.enter_ctm(), OK);
+    }
+
     /// fmi2EnterEventMode.
     pub fn enter_event_mode(&self) -> fmi2Status {
         // SAFETY: `self.s.c` is a live instance of these entry points (freed only when `s` drops).
@@ -496,8 +502,10 @@ pub fn states_and_derivatives_are_their_variables(t: &MeTarget) {
 }
 
 /// The right-hand side through the C ABI, integrated by classic RK4 from `t0` over `n` steps
-/// of `h` with the inputs held (set_time before each evaluation, as an integrator does).
-fn rk4(m: &MeSlave, t0: f64, h: f64, n: usize) -> Vec<f64> {
+/// of `h` with the inputs held (set_time before each evaluation, as an integrator does), a
+/// completed integrator step after every `every` steps (OK or, for something the model
+/// logged, Warning). Returns the final states.
+pub fn rk4(m: &MeSlave, t0: f64, h: f64, n: usize, every: usize) -> Vec<f64> {
     let mut x = m.x().unwrap();
     let f = |t: f64, x: &[f64]| {
         assert_eq!(m.set_time(t), OK, "{}", m.s.log.dump());
@@ -518,7 +526,11 @@ fn rk4(m: &MeSlave, t0: f64, h: f64, n: usize) -> Vec<f64> {
         }
         assert_eq!(m.set_time(t + h), OK);
         assert_eq!(m.set_x(&x), OK);
-        assert_eq!(m.completed_step().0, OK, "{}", m.s.log.dump());
+        if (i + 1) % every.max(1) == 0 {
+            let (st, enter, terminate) = m.completed_step();
+            assert!(st == OK || st == WARNING, "{}", m.s.log.dump());
+            assert_eq!((enter, terminate), (0, 0));
+        }
     }
     x
 }
@@ -537,7 +549,7 @@ pub fn integrating_the_derivatives_reproduces_a_co_simulation_step(t: &MeTarget)
     t.drive(&m.s);
     let x0 = m.x().unwrap();
     let nominals = m.nominals().unwrap();
-    let me = rk4(&m, 0.0, 1e-5, 1000);
+    let me = rk4(&m, 0.0, 1e-5, 1000, 1);
     assert_ne!(me, x0, "the inputs move the model");
     let cs = Slave::new(t.api, "cs-step", t.description.guid);
     cs.initialize();
@@ -649,11 +661,7 @@ pub fn what_may_be_set_depends_on_the_mode(t: &MeTarget) {
     // the tolerance is relative to the event's time (1e-9): on a clock at 1e6 s, 0.5 ms before
     // the event is the event, 2 ms before is not
     let m = t.slave("me-time-3");
-    assert_eq!(m.s.setup(1e6), OK);
-    assert_eq!(m.s.enter_init(), OK);
-    assert_eq!(m.s.exit_init(), OK);
-    assert!(m.new_discrete_states().is_ok());
-    assert_eq!(m.enter_ctm(), OK);
+    m.start(1e6);
     assert_eq!(m.set_time(1e6 - 5e-4), OK, "{}", m.s.log.dump());
     assert_error_logged(
         &m.s,
@@ -671,11 +679,11 @@ pub fn fmu_states_stay_with_their_interface(t: &MeTarget) {
     }
     let m = t.running("me-state");
     t.drive(&m.s);
-    let _ = rk4(&m, 0.0, 1e-4, 10);
+    let _ = rk4(&m, 0.0, 1e-4, 10, 1);
     let st = m.s.get_state().unwrap();
     let saved = (m.x().unwrap(), m.dx().unwrap());
     let bytes = m.s.serialize(st);
-    let _ = rk4(&m, 1e-3, 1e-4, 10);
+    let _ = rk4(&m, 1e-3, 1e-4, 10, 1);
     assert_ne!(m.x().unwrap(), saved.0);
     assert_eq!(m.s.set_state(st), OK, "{}", m.s.log.dump());
     assert_eq!((m.x().unwrap(), m.dx().unwrap()), saved);
@@ -736,20 +744,8 @@ enum MeOp {
 }
 
 fn me_op() -> impl proptest::strategy::Strategy<Value = MeOp> {
+    use super::suite::fuzz_value as value;
     use proptest::prelude::*;
-    let value = || {
-        prop_oneof![
-            Just(0.0),
-            Just(f64::NAN),
-            Just(f64::INFINITY),
-            Just(f64::NEG_INFINITY),
-            Just(f64::MAX),
-            Just(1e300),
-            Just(5e-324),
-            -10.0..10.0f64,
-            -1e9..1e9f64,
-        ]
-    };
     let size = || prop_oneof![Just(0i8), Just(0i8), Just(0i8), Just(-1i8), Just(1i8)];
     prop_oneof![
         value().prop_map(MeOp::Setup),

@@ -143,11 +143,7 @@ fn me_cycles(lib: &std::path::Path, guid: &str, n: usize, nx: usize) {
     });
     for k in 0..n {
         let m = fmu.slave(&format!("me-cycle-{k}"), guid, nx);
-        assert_eq!(m.s.setup(0.0), OK);
-        assert_eq!(m.s.enter_init(), OK);
-        assert_eq!(m.s.exit_init(), OK, "{}", m.s.log.dump());
-        assert!(m.new_discrete_states().is_ok());
-        assert_eq!(m.enter_ctm(), OK);
+        m.start(0.0);
         for i in 0..10 {
             m.euler_step(i as f64 * 1e-4, 1e-4);
         }

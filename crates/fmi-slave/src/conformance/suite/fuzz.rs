@@ -34,7 +34,9 @@ enum Op {
     SerializeRoundTrip,
 }
 
-fn value() -> impl Strategy<Value = f64> {
+/// A hostile or ordinary f64: the values every random sequence draws from (the Model Exchange
+/// sequences too).
+pub(crate) fn value() -> impl Strategy<Value = f64> {
     prop_oneof![
         Just(0.0),
         Just(f64::NAN),

@@ -24,6 +24,7 @@ mod values;
 
 pub use dependencies::*;
 pub use fmu_state::*;
+pub(crate) use fuzz::value as fuzz_value;
 pub use fuzz::*;
 pub use lifecycle::*;
 pub use logging::*;
