@@ -9,8 +9,9 @@ use serde::{Deserialize, Serialize};
 
 /// First field of every boxed state, checked before the pointer is trusted any further.
 pub const STATE_MAGIC: u64 = 0x464c_5841_524d_5354; // "FLXARMST"
-/// Bumped whenever the serialized layout of the header or of a model changes incompatibly.
-pub const FORMAT_VERSION: u32 = 5;
+/// Bumped whenever the serialized layout of the header or of a model changes incompatibly
+/// (6: the instance's last event time, for Model Exchange, and the plant's monitor clock).
+pub const FORMAT_VERSION: u32 = 6;
 const SERIAL_MAGIC: [u8; 8] = *b"FLXFMU2S";
 
 /// What an fmi2FMUstate points to: a checked header and the snapshot.
