@@ -176,6 +176,11 @@ impl MeTarget {
         }
     }
 
+    /// One value reference per continuous state (its own, or its derivative's), in order.
+    fn vrs(&self, f: impl Fn(&crate::description::ContinuousState) -> u32) -> Vec<u32> {
+        self.description.continuous_states.iter().map(f).collect()
+    }
+
     fn variable(&self, vr: u32) -> &'static Variable {
         self.description
             .variable(VarType::Real, vr)
@@ -463,18 +468,8 @@ pub fn vectors_are_checked(t: &MeTarget) {
 /// Conformance check: the state vector is the state variables and the derivatives are the
 /// derivative variables (ModelStructure/Derivatives), in every mode where both are readable.
 pub fn states_and_derivatives_are_their_variables(t: &MeTarget) {
-    let states: Vec<u32> = t
-        .description
-        .continuous_states
-        .iter()
-        .map(|s| s.state)
-        .collect();
-    let derivatives: Vec<u32> = t
-        .description
-        .continuous_states
-        .iter()
-        .map(|s| s.derivative)
-        .collect();
+    let states = t.vrs(|s| s.state);
+    let derivatives = t.vrs(|s| s.derivative);
     let m = t.slave("me-variables");
     assert_eq!(m.s.setup(0.0), OK);
     assert_eq!(m.s.enter_init(), OK);
@@ -539,12 +534,7 @@ pub fn rk4(m: &MeSlave, t0: f64, h: f64, n: usize, every: usize) -> Vec<f64> {
 /// 1000 steps over 10 ms) gives the states a Co-Simulation step of 10 ms gives, to 1e-9 of each
 /// state's nominal and magnitude: the two interfaces run one model.
 pub fn integrating_the_derivatives_reproduces_a_co_simulation_step(t: &MeTarget) {
-    let states: Vec<u32> = t
-        .description
-        .continuous_states
-        .iter()
-        .map(|s| s.state)
-        .collect();
+    let states = t.vrs(|s| s.state);
     let m = t.running("me-rk4");
     t.drive(&m.s);
     let x0 = m.x().unwrap();
