@@ -3,6 +3,7 @@
 //! Nothing here knows about FMI; fmus/rigid-flexible-arm adapts it to the slave layer.
 
 pub mod dynamics;
+pub mod exact;
 pub mod integrals;
 pub mod modes;
 pub mod params;
