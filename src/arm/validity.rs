@@ -100,8 +100,20 @@ impl ValidityMonitor {
         state: &ArmState,
         dt: f64,
     ) -> impl Iterator<Item = ValidityEvent> + use<> {
-        self.omega_ratio = (state.vel[0] + state.vel[1]).abs() / self.omega_soft;
-        self.deflection_ratio = model.tip_deflection(&state.q()).abs() / self.deflection_bound;
+        let omega = state.vel[0] + state.vel[1];
+        self.observe_values(omega, model.tip_deflection(&state.q()), dt)
+    }
+
+    /// [`observe`](Self::observe) with the link-2 rate `omega` and the tip deflection `w_tip`
+    /// given: for a plant whose tip deflection is not the assumed-modes one (the exact arm).
+    pub fn observe_values(
+        &mut self,
+        omega: f64,
+        w_tip: f64,
+        dt: f64,
+    ) -> impl Iterator<Item = ValidityEvent> + use<> {
+        self.omega_ratio = omega.abs() / self.omega_soft;
+        self.deflection_ratio = w_tip.abs() / self.deflection_bound;
         let mut events = [None, None];
         let hold = self.hold_time;
         let [soft, defl] = &mut self.stats;

@@ -34,7 +34,7 @@ fn each_fmu_library_exports_exactly_the_entry_points_of_its_interfaces() {
         .collect();
     expected.sort();
     assert_eq!(expected.len(), 34 + 75);
-    for lib in ["ifntsmc", "rig_proxy"] {
+    for lib in ["ifntsmc", "rig_proxy", "exact_arm"] {
         assert_eq!(exported(lib), expected, "lib{lib}.so");
     }
     expected.extend(

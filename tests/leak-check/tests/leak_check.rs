@@ -80,6 +80,14 @@ fn plant_model_exchange_cycles_lose_nothing_under_valgrind() {
     );
 }
 
+/// The exact plant, FMI 2.0 and FMI 3.0.
+#[test]
+fn exact_plant_cycles_lose_nothing_under_valgrind() {
+    let guid = fmu_leak_check::guid("ExactArm");
+    cycles_lose_nothing_under_valgrind("exact_arm", &guid, 200);
+    cycles_lose_nothing_under_valgrind_with("exact_arm", &guid, 100, &["--fmi3".to_string()]);
+}
+
 #[test]
 fn controller_fmi3_cycles_lose_nothing_under_valgrind() {
     cycles_lose_nothing_under_valgrind_with(
