@@ -19,7 +19,7 @@ fi
 if [ ! -x .venv/bin/python ]; then
   python3 -m venv .venv || { timeout 600 apt-get install -y -qq python3-venv >/dev/null && python3 -m venv .venv; }
 fi
-if ! .venv/bin/python -c "import fmpy, pytest, numpy, libcosimpy, xmlschema, pyarrow" >/dev/null 2>&1 \
+if ! .venv/bin/python -c "import fmpy, pytest, numpy, libcosimpy, xmlschema, pyarrow, exudyn" >/dev/null 2>&1 \
    || [ "$(.venv/bin/python -c 'import fmpy; print(fmpy.__version__)')" != "0.3.32" ]; then
   echo "setup: installing the Python test requirements into .venv"
   timeout 900 .venv/bin/pip install -q --disable-pip-version-check -r tests/fmpy/requirements.txt

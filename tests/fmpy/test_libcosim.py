@@ -22,7 +22,7 @@ log_output_level(CosimLogLevel.WARNING)  # libcosim's default prints every FMI c
 STOP = 1.0
 STEP = 0.002
 NS = 1_000_000_000  # libcosim counts time in integer nanoseconds
-METHOD = {"smc2": 1, "ifntsmc2": 4}
+METHOD = {"smc2": 1, "ifntsmc2": 4, "ifntsmc2-exact": 4}
 
 
 def variable(execution, slave, name):
@@ -32,7 +32,7 @@ def variable(execution, slave, name):
     raise AssertionError(f"{name} not found in slave {slave}")
 
 
-@pytest.mark.parametrize("name", ["smc2", "ifntsmc2"])
+@pytest.mark.parametrize("name", ["smc2", "ifntsmc2", "ifntsmc2-exact"])
 def test_libcosim_runs_the_system_with_its_method_and_matches_the_jacobi_master(
         ssp_dir, cosim_binary, tmp_path, name):
     execution = CosimExecution.from_ssp_file(str(ssp_dir / f"{name}.ssp"), step_size=round(STEP * NS))

@@ -22,12 +22,12 @@ def _starts(fmu, prefix):
 
 
 DEFAULT_CONTROLLER = _starts("IFNTSMC.fmu", "controller")
-DEFAULT_PLANT = _starts("RigidFlexibleArm.fmu", "plant")
+DEFAULT_PLANTS = {fmu: _starts(fmu, "plant") for fmu in ("RigidFlexibleArm.fmu", "ExactArm.fmu")}
 
 SYSTEMS = ["smc2", "ntsmc2", "fntsmc2", "ifntsmc2", "ifntsmc1", "smc2-limited", "ntsmc2-limited",
            "fntsmc2-limited", "ifntsmc2-limited", "rig-ifntsmc2", "rig-ifntsmc2-sensors",
            "smc2-truth", "ntsmc2-truth", "fntsmc2-truth", "ifntsmc2-truth", "ifntsmc1-truth",
-           "rig-ifntsmc2-sensors-truth"]
+           "rig-ifntsmc2-sensors-truth", "smc2-exact", "ifntsmc2-exact"]
 # rig variants: RigProxy.fmu in place of the plant, run against the rig emulator
 RIG_SYSTEMS = {"rig-ifntsmc2-proxy": "rig-ifntsmc2", "rig-ifntsmc2-sensors-proxy": "rig-ifntsmc2-sensors"}
 
@@ -79,8 +79,12 @@ def test_system_validates_and_runs_in_fmpy_simulate_ssp_with_its_parameters(ssp_
     changes = {k: v for k, v in controller.items() if k not in DEFAULT_CONTROLLER or
                _number(DEFAULT_CONTROLLER[k]) != _number(v)}
     # (the plant's alpha only changes its output y2, which no system connects or records)
-    plant_changes = [p.name for p in params.parameters if p.name.startswith("plant.") and
-                     p.name != "plant.alpha" and _number(p.value) != _number(DEFAULT_PLANT.get(p.name, p.value))]
+    # the plant's defaults are its own FMU's (RigidFlexibleArm or ExactArm); a later binding wins
+    plant_fmu = [c for c in ssd.system.elements if c.name == "plant"][0].source.rsplit("/", 1)[-1]
+    default_plant = DEFAULT_PLANTS[plant_fmu]
+    final = {p.name: p.value for p in params.parameters if p.name.startswith("plant.")}
+    plant_changes = [k for k, v in final.items() if k != "plant.alpha" and
+                     _number(v) != _number(default_plant.get(k, v))]
     same = np.array_equal(bound["plant.theta2"], defaults["plant.theta2"])
     assert same == (not changes and not plant_changes), (name, changes, plant_changes)
 
