@@ -73,10 +73,10 @@
   <ScalarVariable name="w_tip" valueReference="18" description="transverse tip deflection w(L2) of link 2 in its own frame" causality="output" variability="continuous">
     <Real unit="m"/>
   </ScalarVariable>
-  <ScalarVariable name="x_tip" valueReference="19" description="tip x position in the plane" causality="output" variability="continuous">
+  <ScalarVariable name="x_tip" valueReference="19" description="tip x position in the plane (with geometric_stiffening, the axial shortening -1/2 int w'^2 dx of the bent link included)" causality="output" variability="continuous">
     <Real unit="m"/>
   </ScalarVariable>
-  <ScalarVariable name="y_tip" valueReference="20" description="tip y position in the plane" causality="output" variability="continuous">
+  <ScalarVariable name="y_tip" valueReference="20" description="tip y position in the plane (with geometric_stiffening, the axial shortening of the bent link included)" causality="output" variability="continuous">
     <Real unit="m"/>
   </ScalarVariable>
   <ScalarVariable name="y1" valueReference="21" description="redefined output y1 = theta1 (paper eq. 4)" causality="output" variability="continuous">

@@ -380,3 +380,35 @@ fn bad_input_is_refused_naming_the_parameter_or_the_time() {
         );
     }
 }
+
+#[test]
+fn the_stiffened_plants_tip_includes_the_foreshortening_the_exact_model_has_to_higher_order() {
+    for a1 in [0.02, 0.04] {
+        let mut p = ArmParams::set_a();
+        p.n_modes = 2;
+        let exact = ExactModel::new(&p, StructuralDamping::Modal, 16).unwrap();
+        let mut pos = GVec::zeros();
+        pos[0] = 0.3;
+        pos[1] = 0.4;
+        pos[2] = a1;
+        pos[3] = -0.1 * a1;
+        let shape = exact.shape(&pos);
+        let [axial, _] = ExactModel::tip_in_hub_frame(&shape);
+        let shortening = axial - p.l2;
+        p.geometric_stiffening = true;
+        let stiff = ArmModel::new(&p).unwrap();
+        let q = pos.fixed_rows::<MAX_MODES>(2).into_owned();
+        let u = stiff.tip_foreshortening(&q);
+        // second order in the deflection: the rest is fourth order
+        println!("a1 = {a1}: exact shortening {shortening:.4e} m, -1/2 q'Gq {u:.4e} m");
+        assert!(u < 0.0 && ((u - shortening) / shortening).abs() < a1 * a1, "{u} {shortening}");
+        // the tip position carries it along the link's axis; without stiffening it does not
+        let (s12, c12) = (pos[0] + pos[1]).sin_cos();
+        p.geometric_stiffening = false;
+        let linear = ArmModel::new(&p).unwrap();
+        let (with, without) = (stiff.tip_position(&pos), linear.tip_position(&pos));
+        assert!((with[0] - without[0] - u * c12).abs() < 1e-15);
+        assert!((with[1] - without[1] - u * s12).abs() < 1e-15);
+        assert_eq!(linear.tip_foreshortening(&q), 0.0);
+    }
+}

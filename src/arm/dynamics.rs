@@ -145,6 +145,7 @@ impl ArmModel {
             .chain(ints.k.iter().copied())
             .chain(ints.kg.iter().copied())
             .chain(ints.kc.iter().copied())
+            .chain(ints.g.iter().copied())
             .chain(ints.mqq_inv.iter().copied())
             .chain(self.delta.iter().copied());
         for x in all {
@@ -392,15 +393,29 @@ impl ArmModel {
         self.ints.phi_tip.dot(q)
     }
 
-    /// Tip position in the plane.
+    /// The axial shortening of link 2 at its tip, u(L2) = -1/2 int w'^2 dx = -1/2 q^T G q, kept
+    /// with geometric stiffening (the model it belongs to); 0 without it, the paper's linear
+    /// kinematics (docs/model.md, "Geometric stiffening").
+    pub fn tip_foreshortening(&self, q: &ModeVec) -> f64 {
+        if !self.params.geometric_stiffening {
+            return 0.0;
+        }
+        let n = self.n_modes();
+        -0.5 * dot(q, &mat_vec(&self.ints.g, q, n), n)
+    }
+
+    /// Tip position in the plane: x_tip = L1 cos th1 + (L2 + u) cos(th1 + th2) - w sin(th1 + th2)
+    /// and likewise y_tip, u the foreshortening (0 without stiffening).
     pub fn tip_position(&self, pos: &GVec) -> [f64; 2] {
         let p = &self.params;
-        let w = self.tip_deflection(&pos.fixed_rows::<MAX_MODES>(2).into_owned());
+        let q = pos.fixed_rows::<MAX_MODES>(2).into_owned();
+        let w = self.tip_deflection(&q);
+        let axial = p.l2 + self.tip_foreshortening(&q);
         let (s1, c1) = pos[0].sin_cos();
         let (s12, c12) = (pos[0] + pos[1]).sin_cos();
         [
-            p.l1 * c1 + p.l2 * c12 - w * s12,
-            p.l1 * s1 + p.l2 * s12 + w * c12,
+            p.l1 * c1 + axial * c12 - w * s12,
+            p.l1 * s1 + axial * s12 + w * c12,
         ]
     }
 

@@ -47,6 +47,9 @@ pub struct ModalIntegrals {
     /// Geometric stiffening from the motion of joint 2 (distance L1 from joint 1):
     /// Kc_ij = int [rho (L2 - x) + m_tip] phi_i' phi_j' dx.
     pub kc: ModeMat,
+    /// Foreshortening: G_ij = int phi_i' phi_j' dx, the axial shortening of the bent link at its
+    /// tip being -1/2 q^T G q to second order.
+    pub g: ModeMat,
     /// Mqq^-1 over the active modes (zero elsewhere): Mqq is constant, so the equations of
     /// motion are solved through a 2 x 2 Schur complement (dynamics.rs).
     pub mqq_inv: ModeMat,
@@ -73,6 +76,7 @@ impl ModalIntegrals {
             dphi_tip: ModeVec::zeros(),
             kg: ModeMat::zeros(),
             kc: ModeMat::zeros(),
+            g: ModeMat::zeros(),
             mqq_inv: ModeMat::zeros(),
         };
         let m = &modes.modes;
@@ -99,6 +103,8 @@ impl ModalIntegrals {
                         * m[i].derivative(1, x)
                         * m[j].derivative(1, x)
                 });
+                out.g[(i, j)] =
+                    quad.integrate(0.0, l, |x| m[i].derivative(1, x) * m[j].derivative(1, x));
                 out.kc[(i, j)] = quad.integrate(0.0, l, |x| {
                     (p.rho * (l - x) + p.m_tip) * m[i].derivative(1, x) * m[j].derivative(1, x)
                 });
@@ -110,6 +116,7 @@ impl ModalIntegrals {
             &mut out.k,
             &mut out.kg,
             &mut out.kc,
+            &mut out.g,
         ] {
             for i in 0..n {
                 for j in 0..i {
