@@ -1,4 +1,5 @@
-//! The models without FMI: one communication step (RK6 sub-steps) of the arm (2 ms, every n_modes), one
+//! The models without FMI: one communication step (RK6 sub-steps) of the arm (2 ms, every n_modes) and of the
+//! exact arm (per resolution), one
 //! evaluation of the control law per method, and one update of the state estimator. `bash scripts/bench.sh` runs every benchmark and
 //! prints the figures side by side.
 
@@ -36,6 +37,39 @@ fn plant_step(c: &mut Criterion) {
                 t += 0.002;
             })
         });
+    }
+}
+
+/// One 2 ms step of the exact arm (docs/exact-model.md, "Speed") per resolution, from a bent and
+/// moving state so that the work is that of a large-deflection run.
+fn exact_step(c: &mut Criterion) {
+    use flexarm::arm::exact::{ExactModel, ExactRun, StructuralDamping};
+    use flexarm::arm::simulator::StepLimits;
+    for (n, nodes) in [(2, 8), (3, 8), (3, 12), (4, 12), (6, 16)] {
+        let mut p = ArmParams::set_a();
+        p.n_modes = n;
+        let model = ExactModel::new(&p, StructuralDamping::Modal, nodes).unwrap();
+        let mut start = ArmState::at_rest();
+        start.pos[2] = 0.15;
+        start.vel[0] = 1.0;
+        let mut run = ExactRun::new(start);
+        let mut t = 0.0;
+        c.bench_function(
+            &format!("core/exact arm step 2 ms n_modes={n} n_nodes={nodes}"),
+            |b| {
+                b.iter(|| {
+                    run.step(
+                        &model,
+                        black_box([0.01, 0.005]),
+                        0.002,
+                        &StepLimits::DEFAULT,
+                        t,
+                    )
+                    .unwrap();
+                    t += 0.002;
+                })
+            },
+        );
     }
 }
 
@@ -98,5 +132,11 @@ fn estimator_update(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, plant_step, controller_evaluation, estimator_update);
+criterion_group!(
+    benches,
+    plant_step,
+    exact_step,
+    controller_evaluation,
+    estimator_update
+);
 criterion_main!(benches);

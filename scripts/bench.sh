@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The benchmarks, one command (not part of the test command): criterion benches of the models
-# (plant step per n_modes, controller evaluation per method), the plant FMU's doStep through its
+# (plant step per n_modes, exact arm step per resolution, controller evaluation per method), the plant FMU's doStep through its
 # C ABI and its fmi2GetReal of every output (the cost per value), the master (runs of 0.2 s
 # and 2.2 s recording time only, every output to CSV and every output to Parquet; opening the
 # .ssp alone; the paper's 5 s case end to end from .ssp to CSV and to Parquet), a bare
@@ -18,6 +18,8 @@ cargo bench --locked -q -p flexarm -p rigid-flexible-arm-fmu -p flexarm-cosim \
   --warm-up-time 1 --measurement-time 3 "$@" >target/bench.log 2>&1 \
   || { tail -40 target/bench.log; exit 1; }
 fmpy_json=$(cd tests/fmpy && ../../.venv/bin/python bench_fmpy.py 3 2>/dev/null | tail -1)
+# the exact plant's accuracy-cost curve and its speed against Exudyn (about 40 s)
+(cd tests/fmpy && ../../.venv/bin/python -W ignore bench_exact.py)
 .venv/bin/python - "$fmpy_json" <<'PY'
 import json, pathlib, re, sys
 root = pathlib.Path("target/criterion")

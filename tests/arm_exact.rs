@@ -401,7 +401,10 @@ fn the_stiffened_plants_tip_includes_the_foreshortening_the_exact_model_has_to_h
         let u = stiff.tip_foreshortening(&q);
         // second order in the deflection: the rest is fourth order
         println!("a1 = {a1}: exact shortening {shortening:.4e} m, -1/2 q'Gq {u:.4e} m");
-        assert!(u < 0.0 && ((u - shortening) / shortening).abs() < a1 * a1, "{u} {shortening}");
+        assert!(
+            u < 0.0 && ((u - shortening) / shortening).abs() < a1 * a1,
+            "{u} {shortening}"
+        );
         // the tip position carries it along the link's axis; without stiffening it does not
         let (s12, c12) = (pos[0] + pos[1]).sin_cos();
         p.geometric_stiffening = false;

@@ -23,18 +23,20 @@ UNDAMPED = {"zeta1": 0.0, "zeta2": 0.0, "zeta3": 0.0, "zeta4": 0.0, "zeta5": 0.0
             "mu1": 0.0, "mu2": 0.0}
 
 
-def replay_fmu(path, torques, integers=None):
+def replay_fmu(path, torques, integers=None, reals=None):
     """Steps the plant FMU through the torque series; w_tip, x_tip, y_tip, theta1, theta2 at
     the end of every step."""
     md = read_model_description(path)
     vr = {v.name: v.valueReference for v in md.modelVariables}
     s = FMU2Slave(guid=md.guid, unzipDirectory=extract(path),
                   modelIdentifier=md.coSimulation.modelIdentifier, instanceName="plant")
-    s.instantiate()
+    s.instantiate(loggingOn=False)
     s.setupExperiment(startTime=0.0)
     s.setReal([vr[k] for k in UNDAMPED], list(UNDAMPED.values()))
     for k, v in (integers or {}).items():
         s.setInteger([vr[k]], [v])
+    for k, v in (reals or {}).items():
+        s.setReal([vr[k]], [v])
     s.enterInitializationMode()
     s.exitInitializationMode()
     names = ["w_tip", "x_tip", "y_tip", "theta1", "theta2"]
