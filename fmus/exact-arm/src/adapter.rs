@@ -17,9 +17,6 @@ const CATEGORY_VALIDITY: &str = "logValidity";
 
 /// The resolution the FMU starts with (the XML's start value of n_modes).
 pub const DEFAULT_SHAPE_FUNCTIONS: usize = 3;
-/// The grid the FMU starts with (the XML's start value of n_nodes).
-pub const DEFAULT_FMU_NODES: usize = 8;
-const _: () = assert!(DEFAULT_FMU_NODES <= DEFAULT_NODES);
 
 /// Per-mode variables, mode k at index k - 1.
 const Q_0: [u32; MAX_MODES] = [r::Q1_0, r::Q2_0, r::Q3_0, r::Q4_0, r::Q5_0, r::Q6_0];
@@ -259,7 +256,7 @@ impl FmuModel for ExactArmFmu {
         ExactArmFmu {
             params,
             damping: StructuralDamping::Modal,
-            nodes: DEFAULT_FMU_NODES,
+            nodes: DEFAULT_NODES,
             alpha: 0.0,
             thickness: 0.0,
             gauge_x: [0.0; 2],

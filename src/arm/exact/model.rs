@@ -48,9 +48,10 @@ impl StructuralDamping {
     }
 }
 
-/// Default number of grid nodes (docs/exact-model.md, "Resolution": the cumulative rule's
-/// error at 12 nodes is below 1e-9 of the tip deflection up to 4 shape functions).
-pub const DEFAULT_NODES: usize = 12;
+/// Default number of grid nodes, the FMU's: with 3 shape functions, 8 nodes are within 0.02 %
+/// of peak w_tip of the converged setting on the SMC-2 replay, as close as 12 nodes
+/// (docs/exact-model.md, "Speed").
+pub const DEFAULT_NODES: usize = 8;
 
 /// Points of the kinematics: the N nodes and the tip.
 const P: usize = MAX_NODES + 1;
