@@ -5,6 +5,7 @@
 <fmiModelDescription fmiVersion="2.0" modelName="ExactArm" guid="{9d3c71a4-5b2e-4f08-a6d1-e07c2b8f4a15}"
   description="Planar two-link rigid-flexible manipulator with link 2 geometrically exact: an inextensible Euler-Bernoulli elastica of any deflection, its angle field a Ritz sum of the clamped-mass modes slopes. Default parameters: set A (De Luca and Siciliano 1991, link 1 rigid)."
   author="rigid-flexible arm co-simulation project" version="0.1.0" generationTool="scripts/gen-exactarm-xml.py, checked by fmi2-codegen" variableNamingConvention="flat" numberOfEventIndicators="0">
+<ModelExchange modelIdentifier="ExactArm" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
 <CoSimulation modelIdentifier="ExactArm" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
 <UnitDefinitions>
   <Unit name="N.m"><BaseUnit kg="1" m="2" s="-2"/></Unit>
@@ -293,6 +294,96 @@
   <ScalarVariable name="geometric_stiffening" valueReference="3" description="always true: the exact kinematics include every geometric effect; false is refused (the paper's model is RigidFlexibleArm.fmu)" causality="parameter" variability="fixed" initial="exact">
     <Boolean start="true"/>
   </ScalarVariable>
+  <ScalarVariable name="der(theta1)" valueReference="300" description="time derivative of theta1 (a Model Exchange state derivative; equals dtheta1)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="rad/s" derivative="5"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(theta2)" valueReference="301" description="time derivative of theta2 (a Model Exchange state derivative; equals dtheta2)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="rad/s" derivative="6"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(a1)" valueReference="302" description="time derivative of a1 (a Model Exchange state derivative; equals da1)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s" derivative="106"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(a2)" valueReference="303" description="time derivative of a2 (a Model Exchange state derivative; equals da2)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s" derivative="107"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(a3)" valueReference="304" description="time derivative of a3 (a Model Exchange state derivative; equals da3)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s" derivative="108"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(a4)" valueReference="305" description="time derivative of a4 (a Model Exchange state derivative; equals da4)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s" derivative="109"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(a5)" valueReference="306" description="time derivative of a5 (a Model Exchange state derivative; equals da5)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s" derivative="110"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(a6)" valueReference="307" description="time derivative of a6 (a Model Exchange state derivative; equals da6)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s" derivative="111"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(dtheta1)" valueReference="308" description="time derivative of dtheta1: the acceleration the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="rad/s2" derivative="7"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(dtheta2)" valueReference="309" description="time derivative of dtheta2: the acceleration the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="rad/s2" derivative="8"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(da1)" valueReference="310" description="time derivative of da1: the acceleration of shape function 1 the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s2" derivative="112"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(da2)" valueReference="311" description="time derivative of da2: the acceleration of shape function 2 the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s2" derivative="113"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(da3)" valueReference="312" description="time derivative of da3: the acceleration of shape function 3 the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s2" derivative="114"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(da4)" valueReference="313" description="time derivative of da4: the acceleration of shape function 4 the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s2" derivative="115"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(da5)" valueReference="314" description="time derivative of da5: the acceleration of shape function 5 the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s2" derivative="116"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(da6)" valueReference="315" description="time derivative of da6: the acceleration of shape function 6 the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s2" derivative="117"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(work_input)" valueReference="316" description="power of the joint torques, dtheta^T (u + d) (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="W" derivative="21"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(energy_dissipated)" valueReference="317" description="joint and structural damping power (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="W" derivative="22"/>
+  </ScalarVariable>
+  <ScalarVariable name="a1" valueReference="400" description="coefficient of shape function 1 (the slope of clamped-mass mode 1) in the angle field of link 2: a Model Exchange state (0 when n_modes &lt; 1)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m"/>
+  </ScalarVariable>
+  <ScalarVariable name="a2" valueReference="401" description="coefficient of shape function 2 (the slope of clamped-mass mode 2) in the angle field of link 2: a Model Exchange state (0 when n_modes &lt; 2)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m"/>
+  </ScalarVariable>
+  <ScalarVariable name="a3" valueReference="402" description="coefficient of shape function 3 (the slope of clamped-mass mode 3) in the angle field of link 2: a Model Exchange state (0 when n_modes &lt; 3)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m"/>
+  </ScalarVariable>
+  <ScalarVariable name="a4" valueReference="403" description="coefficient of shape function 4 (the slope of clamped-mass mode 4) in the angle field of link 2: a Model Exchange state (0 when n_modes &lt; 4)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m"/>
+  </ScalarVariable>
+  <ScalarVariable name="a5" valueReference="404" description="coefficient of shape function 5 (the slope of clamped-mass mode 5) in the angle field of link 2: a Model Exchange state (0 when n_modes &lt; 5)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m"/>
+  </ScalarVariable>
+  <ScalarVariable name="a6" valueReference="405" description="coefficient of shape function 6 (the slope of clamped-mass mode 6) in the angle field of link 2: a Model Exchange state (0 when n_modes &lt; 6)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m"/>
+  </ScalarVariable>
+  <ScalarVariable name="da1" valueReference="406" description="rate of a1: a Model Exchange state (0 when n_modes &lt; 1)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s"/>
+  </ScalarVariable>
+  <ScalarVariable name="da2" valueReference="407" description="rate of a2: a Model Exchange state (0 when n_modes &lt; 2)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s"/>
+  </ScalarVariable>
+  <ScalarVariable name="da3" valueReference="408" description="rate of a3: a Model Exchange state (0 when n_modes &lt; 3)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s"/>
+  </ScalarVariable>
+  <ScalarVariable name="da4" valueReference="409" description="rate of a4: a Model Exchange state (0 when n_modes &lt; 4)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s"/>
+  </ScalarVariable>
+  <ScalarVariable name="da5" valueReference="410" description="rate of a5: a Model Exchange state (0 when n_modes &lt; 5)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s"/>
+  </ScalarVariable>
+  <ScalarVariable name="da6" valueReference="411" description="rate of a6: a Model Exchange state (0 when n_modes &lt; 6)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s"/>
+  </ScalarVariable>
   <ScalarVariable name="n_nodes" valueReference="2" description="Gauss-Legendre nodes over link 2 for the centreline integrals (4 to 24); 8 integrates 3 shape functions to 1e-7 of peak w_tip" causality="parameter" variability="fixed" initial="exact">
     <Integer min="4" max="24" start="8"/>
   </ScalarVariable>
@@ -334,6 +425,26 @@
     <Unknown index="69" dependencies=""/>
     <Unknown index="70" dependencies=""/>
   </Outputs>
+  <Derivatives>
+    <Unknown index="88" dependencies="7"/>
+    <Unknown index="89" dependencies="8"/>
+    <Unknown index="90" dependencies="112"/>
+    <Unknown index="91" dependencies="113"/>
+    <Unknown index="92" dependencies="114"/>
+    <Unknown index="93" dependencies="115"/>
+    <Unknown index="94" dependencies="116"/>
+    <Unknown index="95" dependencies="117"/>
+    <Unknown index="96" dependencies="1 2 3 4 5 6 7 8 106 107 108 109 110 111 112 113 114 115 116 117"/>
+    <Unknown index="97" dependencies="1 2 3 4 5 6 7 8 106 107 108 109 110 111 112 113 114 115 116 117"/>
+    <Unknown index="98" dependencies="1 2 3 4 5 6 7 8 106 107 108 109 110 111 112 113 114 115 116 117"/>
+    <Unknown index="99" dependencies="1 2 3 4 5 6 7 8 106 107 108 109 110 111 112 113 114 115 116 117"/>
+    <Unknown index="100" dependencies="1 2 3 4 5 6 7 8 106 107 108 109 110 111 112 113 114 115 116 117"/>
+    <Unknown index="101" dependencies="1 2 3 4 5 6 7 8 106 107 108 109 110 111 112 113 114 115 116 117"/>
+    <Unknown index="102" dependencies="1 2 3 4 5 6 7 8 106 107 108 109 110 111 112 113 114 115 116 117"/>
+    <Unknown index="103" dependencies="1 2 3 4 5 6 7 8 106 107 108 109 110 111 112 113 114 115 116 117"/>
+    <Unknown index="104" dependencies="1 2 3 4 7 8"/>
+    <Unknown index="105" dependencies="7 8 112 113 114 115 116 117"/>
+  </Derivatives>
   <InitialUnknowns>
     <Unknown index="5" dependencies="46"/>
     <Unknown index="6" dependencies="47"/>
@@ -374,6 +485,36 @@
     <Unknown index="72" dependencies="30 34 35 36 37 58"/>
     <Unknown index="73" dependencies="30 34 35 36 37 58"/>
     <Unknown index="74" dependencies="30 34 35 36 37 58"/>
+    <Unknown index="88"/>
+    <Unknown index="89"/>
+    <Unknown index="90"/>
+    <Unknown index="91"/>
+    <Unknown index="92"/>
+    <Unknown index="93"/>
+    <Unknown index="94"/>
+    <Unknown index="95"/>
+    <Unknown index="96"/>
+    <Unknown index="97"/>
+    <Unknown index="98"/>
+    <Unknown index="99"/>
+    <Unknown index="100"/>
+    <Unknown index="101"/>
+    <Unknown index="102"/>
+    <Unknown index="103"/>
+    <Unknown index="104"/>
+    <Unknown index="105"/>
+    <Unknown index="106" dependencies="50"/>
+    <Unknown index="107" dependencies="51"/>
+    <Unknown index="108" dependencies="79"/>
+    <Unknown index="109" dependencies="80"/>
+    <Unknown index="110" dependencies="81"/>
+    <Unknown index="111" dependencies="82"/>
+    <Unknown index="112" dependencies="52"/>
+    <Unknown index="113" dependencies="53"/>
+    <Unknown index="114" dependencies="83"/>
+    <Unknown index="115" dependencies="84"/>
+    <Unknown index="116" dependencies="85"/>
+    <Unknown index="117" dependencies="86"/>
   </InitialUnknowns>
 </ModelStructure>
 </fmiModelDescription>

@@ -5,7 +5,8 @@ the assumed-modes plant for the exact one by changing one component's source; th
 of what means something else here rewritten (the modal coordinates are projections, n_modes the
 resolution, the validity outputs); the exact plant's own parameters (n_nodes, damping_law)
 appended after the plant's variables so that every index of the model structure stays valid.
-Co-Simulation only for now: the plant's Model Exchange part is left out (as for RigProxy).
+Model Exchange as the plant, with the shape functions' coefficients a_k in place of its q_k as
+states.
 fmus/exact-arm/tests/interface.rs fails when the two files drift apart; rerun this script after
 changing the plant's XML. Physics: docs/exact-model.md."""
 import pathlib
@@ -20,13 +21,33 @@ head_comment = """<!-- ExactArm.fmu: the arm with link 2 geometrically exact (an
 
 x = re.sub(r"<!--.*?-->", head_comment, plant, count=1, flags=re.S)
 names = re.findall(r'<ScalarVariable name="([^"]*)"', plant)
-derivative_indices = [i + 1 for i, n in enumerate(names) if n.startswith("der(")]
-assert derivative_indices == list(range(len(names) - len(derivative_indices) + 1, len(names) + 1))
-x = re.sub(r"<ModelExchange [^>]*/>\n", "", x, count=1)
-x = re.sub(r'  <ScalarVariable name="der\([^"]*\)".*?</ScalarVariable>\n', "", x, flags=re.S)
-x = re.sub(r"  <Derivatives>.*?</Derivatives>\n", "", x, count=1, flags=re.S)
-for i in derivative_indices:
-    x = x.replace(f'    <Unknown index="{i}"/>\n', "", 1)
+index = {n: i + 1 for i, n in enumerate(names)}
+# Model Exchange: the states are theta1, theta2, a1..a6 (the shape functions' coefficients, new
+# local variables appended after the plant's), their rates, work_input and energy_dissipated;
+# the plant's der(q_k), der(dq_k) become der(a_k), der(da_k), every reference to q_k / dq_k in
+# ModelStructure/Derivatives a reference to a_k / da_k.
+state_index = {}
+for k in range(1, 7):
+    state_index[index[f"q{k}"]] = len(names) + k
+    state_index[index[f"dq{k}"]] = len(names) + 6 + k
+for k in range(1, 7):
+    for old_name, new_name, state in [(f"q{k}", f"a{k}", f"a{k}"), (f"dq{k}", f"da{k}", f"da{k}")]:
+        pattern = rf'<ScalarVariable name="der\({old_name}\)" (valueReference="\d+") description="[^"]*"(.*?)derivative="\d+"'
+        text = (f"time derivative of {state} (a Model Exchange state derivative; equals da{k})" if state.startswith("a")
+                else f"time derivative of {state}: the acceleration of shape function {k} the equations of motion give (a Model Exchange state derivative)")
+        x, count = re.subn(pattern, lambda m: f'<ScalarVariable name="der({new_name})" {m.group(1)} description="{text}"{m.group(2)}derivative="{state_index[index[old_name]]}"',
+                           x, count=1, flags=re.S)
+        assert count == 1, old_name
+derivatives = re.search(r"<Derivatives>.*?</Derivatives>", x, flags=re.S)
+
+
+def remap(match):
+    deps = sorted(state_index.get(int(d), int(d)) for d in match.group(2).split())
+    return f'<Unknown index="{match.group(1)}" dependencies="{" ".join(map(str, deps))}"/>'
+
+
+block = re.sub(r'<Unknown index="(\d+)" dependencies="([^"]*)"/>', remap, derivatives.group(0))
+x = x[:derivatives.start()] + block + x[derivatives.end():]
 x = x.replace('modelName="RigidFlexibleArm"', 'modelName="ExactArm"')
 x = x.replace('modelIdentifier="RigidFlexibleArm"', 'modelIdentifier="ExactArm"')
 x = re.sub(r'guid="\{[^}]*\}"', 'guid="{9d3c71a4-5b2e-4f08-a6d1-e07c2b8f4a15}"', x, count=1)
@@ -80,7 +101,6 @@ describe("alpha_star", "L2 / (phi(L2)^T Mqq^-1 v) of the linearisation: output r
 
 # The projections couple every shape function (the centreline is nonlinear in the a_k): q_i
 # depends on every q_k_0, dq_i on every q_k_0 and dq_k_0.
-index = {n: i + 1 for i, n in enumerate(names)}
 q0 = [index[f"q{k}_0"] for k in range(1, 7)]
 dq0 = [index[f"dq{k}_0"] for k in range(1, 7)]
 initial = re.search(r"<InitialUnknowns>.*?</InitialUnknowns>", x, flags=re.S)
@@ -92,7 +112,20 @@ for k in range(1, 7):
         assert count == 1, name
 x = x[:initial.start()] + block + x[initial.end():]
 
-own = """  <ScalarVariable name="n_nodes" valueReference="2" description="Gauss-Legendre nodes over link 2 for the centreline integrals (4 to 24); 8 integrates 3 shape functions to 1e-7 of peak w_tip" causality="parameter" variability="fixed" initial="exact">
+states = "".join(
+    f"""  <ScalarVariable name="a{k}" valueReference="{399 + k}" description="coefficient of shape function {k} (the slope of clamped-mass mode {k}) in the angle field of link 2: a Model Exchange state (0 when n_modes &lt; {k})" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m"/>
+  </ScalarVariable>
+""" for k in range(1, 7)) + "".join(
+    f"""  <ScalarVariable name="da{k}" valueReference="{405 + k}" description="rate of a{k}: a Model Exchange state (0 when n_modes &lt; {k})" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s"/>
+  </ScalarVariable>
+""" for k in range(1, 7))
+# the new states are initial unknowns, each set by its own start parameter
+unknowns = "".join(f'    <Unknown index="{len(names) + k}" dependencies="{index[f"q{k}_0"]}"/>\n' for k in range(1, 7)) + \
+    "".join(f'    <Unknown index="{len(names) + 6 + k}" dependencies="{index[f"dq{k}_0"]}"/>\n' for k in range(1, 7))
+x = x.replace("  </InitialUnknowns>", unknowns + "  </InitialUnknowns>", 1)
+own = states + """  <ScalarVariable name="n_nodes" valueReference="2" description="Gauss-Legendre nodes over link 2 for the centreline integrals (4 to 24); 8 integrates 3 shape functions to 1e-7 of peak w_tip" causality="parameter" variability="fixed" initial="exact">
     <Integer min="4" max="24" start="8"/>
   </ScalarVariable>
   <ScalarVariable name="damping_law" valueReference="3" description="structural damping of link 2: 0 modal (2 zeta_i omega_i m_i on the curvature field's modal components, as the assumed-modes plant), 1 Kelvin-Voigt on the curvature rate (eta = 2 zeta1 / omega_1; mode i then has zeta1 omega_i / omega_1)" causality="parameter" variability="fixed" initial="exact">

@@ -16,7 +16,7 @@ from conftest import ROOT
 from test_rig_proxy import start_emulator
 
 FMU3_DIR = ROOT / "target" / "fmu3"
-NAMES = ["RigidFlexibleArm", "IFNTSMC", "RigProxy"]
+NAMES = ["RigidFlexibleArm", "ExactArm", "IFNTSMC", "RigProxy"]
 H = 0.002
 PLANT_OUTPUTS = ["theta1", "theta2", "dtheta1", "dtheta2", "q1", "q2", "dq1", "dq2"]
 
@@ -57,10 +57,11 @@ PLANT_INPUT = np.array([(0.0, 0.2, -0.1), (0.5, -0.3, 0.15), (1.0, -0.3, 0.15)],
                        dtype=[("time", np.float64), ("u1", np.float64), ("u2", np.float64)])
 
 
-def test_the_plant_alone_gives_the_fmi2_results_bit_for_bit():
+@pytest.mark.parametrize("plant", ["RigidFlexibleArm", "ExactArm"])
+def test_the_plant_alone_gives_the_fmi2_results_bit_for_bit(plant):
     runs = [simulate_fmu(path, stop_time=1.0, output_interval=H, step_size=H,
                          start_values=PLANT_START, input=PLANT_INPUT)
-            for path in (fmu2("RigidFlexibleArm"), fmu3("RigidFlexibleArm"))]
+            for path in (fmu2(plant), fmu3(plant))]
     two, three = runs
     assert two.dtype.names == three.dtype.names
     for n in two.dtype.names:

@@ -24,7 +24,7 @@ def fmi3(name):
     return str(path)
 
 
-@pytest.mark.parametrize("name", ["RigidFlexibleArm", "IFNTSMC", "RigProxy"])
+@pytest.mark.parametrize("name", ["RigidFlexibleArm", "ExactArm", "IFNTSMC", "RigProxy"])
 def test_the_fmi3_description_is_valid_and_names_what_the_fmi2_one_names(name):
     md3 = read_model_description(fmi3(name), validate=True, validate_variable_names=True,
                                  validate_model_structure=True)

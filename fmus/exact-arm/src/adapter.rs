@@ -7,9 +7,10 @@ use crate::description as md;
 use flexarm::arm::dynamics::ArmState;
 use flexarm::arm::exact::{DEFAULT_NODES, ExactModel, ExactRun, Shape, StructuralDamping};
 use flexarm::arm::params::{ArmParams, MAX_MODES};
+use flexarm::arm::simulator::NX;
 use flexarm::arm::simulator::StepLimits;
 use flexarm::arm::validity::ValidityMonitor;
-use fmi_slave::{FmuModel, Logger, ModelResult, StepOutcome, ValueError};
+use fmi_slave::{ContinuousModel, FmuModel, Logger, ModelResult, StepOutcome, ValueError};
 use md::vr::{boolean as b, integer as i, real as r};
 use serde::{Deserialize, Serialize};
 
@@ -24,6 +25,55 @@ const DQ_0: [u32; MAX_MODES] = [r::DQ1_0, r::DQ2_0, r::DQ3_0, r::DQ4_0, r::DQ5_0
 const Q: [u32; MAX_MODES] = [r::Q1, r::Q2, r::Q3, r::Q4, r::Q5, r::Q6];
 const DQ: [u32; MAX_MODES] = [r::DQ1, r::DQ2, r::DQ3, r::DQ4, r::DQ5, r::DQ6];
 const F: [u32; MAX_MODES] = [r::F1, r::F2, r::F3, r::F4, r::F5, r::F6];
+const A: [u32; MAX_MODES] = [r::A1, r::A2, r::A3, r::A4, r::A5, r::A6];
+const DA: [u32; MAX_MODES] = [r::DA1, r::DA2, r::DA3, r::DA4, r::DA5, r::DA6];
+
+/// The Model Exchange state vector, in the order of `ExactRun::state_vector`: the XML's
+/// ModelStructure/Derivatives lists the derivatives of these, in this order (checked at compile
+/// time below).
+const STATE_ORDER: [u32; NX] = [
+    r::THETA1,
+    r::THETA2,
+    r::A1,
+    r::A2,
+    r::A3,
+    r::A4,
+    r::A5,
+    r::A6,
+    r::DTHETA1,
+    r::DTHETA2,
+    r::DA1,
+    r::DA2,
+    r::DA3,
+    r::DA4,
+    r::DA5,
+    r::DA6,
+    r::WORK_INPUT,
+    r::ENERGY_DISSIPATED,
+];
+
+const _: () = {
+    let states = md::CONTINUOUS_STATES;
+    assert!(
+        states.len() == NX,
+        "one state per entry of the state vector"
+    );
+    let mut k = 0;
+    while k < NX {
+        assert!(
+            states[k].state == STATE_ORDER[k],
+            "ModelStructure/Derivatives is in the order of ExactRun::state_vector"
+        );
+        k += 1;
+    }
+};
+
+/// The index in the state vector of the derivative variable `vr`.
+fn derivative_of(vr: u32) -> Option<usize> {
+    md::CONTINUOUS_STATES
+        .iter()
+        .position(|s| s.derivative == vr)
+}
 
 fn mode_of(table: &[u32; MAX_MODES], vr: u32) -> Option<usize> {
     table.iter().position(|&v| v == vr)
@@ -49,6 +99,9 @@ pub struct ExactArmFmu {
     initial: ArmState,
     limits: StepLimits,
     deflection_limit: f64,
+    /// Model Exchange: when the monitor last looked at the run (the start time, then each
+    /// completed integrator step).
+    observed_at: f64,
     validity_hold_time: f64,
     u: [f64; 2],
     d: [f64; 2],
@@ -169,8 +222,10 @@ impl ExactArmFmu {
             alpha: self.alpha,
             thickness: self.thickness,
             gauge_x: self.gauge_x,
+            tau: self.tau(),
             shape: None,
             projection: None,
+            rate: None,
         }
     }
 }
@@ -183,8 +238,10 @@ struct Readout<'a> {
     alpha: f64,
     thickness: f64,
     gauge_x: [f64; 2],
+    tau: [f64; 2],
     shape: Option<Shape>,
     projection: Option<([f64; MAX_MODES], [f64; MAX_MODES])>,
+    rate: Option<[f64; NX]>,
 }
 
 impl Readout<'_> {
@@ -204,6 +261,12 @@ impl Readout<'_> {
             self.projection = Some(p);
         }
         self.projection.expect("set above")
+    }
+
+    /// The state vector's time derivative, computed once per request.
+    fn rate(&mut self) -> [f64; NX] {
+        let (model, run, tau) = (self.model, self.run, self.tau);
+        *self.rate.get_or_insert_with(|| run.state_rate(model, tau))
     }
 
     fn output(&mut self, vr: u32) -> Option<f64> {
@@ -238,6 +301,12 @@ impl Readout<'_> {
                     self.projection().1[k]
                 } else if let Some(k) = mode_of(&F, vr) {
                     model.linear.mode_frequencies()[k] / (2.0 * std::f64::consts::PI)
+                } else if let Some(k) = mode_of(&A, vr) {
+                    s.pos[2 + k]
+                } else if let Some(k) = mode_of(&DA, vr) {
+                    s.vel[2 + k]
+                } else if let Some(k) = derivative_of(vr) {
+                    self.rate()[k]
                 } else {
                     return None;
                 }
@@ -263,6 +332,7 @@ impl FmuModel for ExactArmFmu {
             initial: ArmState::at_rest(),
             limits: StepLimits::DEFAULT,
             deflection_limit: 0.1,
+            observed_at: 0.0,
             validity_hold_time: 0.5,
             u: [0.0; 2],
             d: [0.0; 2],
@@ -412,7 +482,8 @@ impl FmuModel for ExactArmFmu {
         }
     }
 
-    fn enter_initialization(&mut self, _start_time: f64, _log: &Logger) -> ModelResult<()> {
+    fn enter_initialization(&mut self, start_time: f64, _log: &Logger) -> ModelResult<()> {
+        self.observed_at = start_time;
         self.ensure_ready()
     }
 
@@ -457,5 +528,48 @@ impl FmuModel for ExactArmFmu {
             Some(_) => Some(self.build_model()?),
         };
         Ok(())
+    }
+}
+
+/// FMI 2.0 Model Exchange: the importer integrates `ExactRun::state_vector` (18 states: the joint
+/// angles and the six shape-function coefficients a_k, their rates, the work input and the
+/// dissipated energy; the a_k beyond n_modes held at 0) with the right-hand side the
+/// Co-Simulation integrator uses; the deflection monitor looks at each completed integrator step.
+impl ContinuousModel for ExactArmFmu {
+    fn continuous_states(&mut self, x: &mut [f64]) -> ModelResult<()> {
+        self.ensure_ready()?;
+        x.copy_from_slice(&self.run.as_ref().expect("ensured").state_vector());
+        Ok(())
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) -> ModelResult<()> {
+        let x: &[f64; NX] = x
+            .try_into()
+            .map_err(|_| format!("{} states given, the exact arm has {NX}", x.len()))?;
+        self.ensure_ready()?;
+        let n = self.params.n_modes;
+        self.run.as_mut().expect("ensured").set_state_vector(n, x);
+        Ok(())
+    }
+
+    fn derivatives(&mut self, dx: &mut [f64]) -> ModelResult<()> {
+        let tau = self.tau();
+        self.ensure_ready()?;
+        let model = self.model.as_ref().expect("ensured");
+        dx.copy_from_slice(&self.run.as_ref().expect("ensured").state_rate(model, tau));
+        Ok(())
+    }
+
+    fn completed_integrator_step(&mut self, t: f64, _log: &Logger) -> ModelResult<StepOutcome> {
+        let dt = (t - self.observed_at).max(0.0);
+        self.ensure_ready()?;
+        let model = self.model.as_ref().expect("ensured");
+        let run = self.run.as_ref().expect("ensured");
+        let w = ExactModel::tip_in_hub_frame(&model.shape(&run.state.pos))[1];
+        let omega = run.state.vel[0] + run.state.vel[1];
+        let monitor = self.monitor.as_mut().expect("ensured");
+        let _ = monitor.observe_values(omega, w, dt);
+        self.observed_at = t;
+        Ok(StepOutcome::Ok)
     }
 }

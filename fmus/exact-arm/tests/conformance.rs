@@ -1,4 +1,4 @@
-//! The layer's FMI 2.0 Co-Simulation and FMI 3.0 Co-Simulation conformance suites (state table for every entry point, bad input,
+//! The layer's FMI 2.0 Co-Simulation FMI 3.0 Co-Simulation and FMI 2.0 Model Exchange conformance suites (state table for every entry point, bad input,
 //! FMU state, threads, ...) run against ExactArm through its C entry points.
 
 use fmi_slave::conformance::suite::Target;
@@ -26,4 +26,17 @@ mod fmi3 {
     }
 
     fmi_slave::conformance3_tests!(target());
+}
+
+/// The FMI 2.0 Model Exchange suite against the same binary's Model Exchange entry points.
+mod model_exchange {
+    fn target() -> fmi_slave::conformance::model_exchange::MeTarget {
+        fmi_slave::conformance::model_exchange::MeTarget {
+            api: fmi_slave::fmi2_api!(exact_arm),
+            me: fmi_slave::fmi2_me_api!(exact_arm),
+            description: exact_arm::description::DESCRIPTION,
+        }
+    }
+
+    fmi_slave::model_exchange_tests!(target());
 }

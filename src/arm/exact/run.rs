@@ -114,6 +114,18 @@ impl ExactRun {
         pack(&self.state, &self.ledger).into()
     }
 
+    /// Takes `x` (the order of [`state_vector`](Self::state_vector)) as the integrated state;
+    /// the coefficients beyond `n_modes` are held at 0, whatever `x` says.
+    pub fn set_state_vector(&mut self, n_modes: usize, x: &[f64; NX]) {
+        let (mut state, ledger) = unpack(&X::from(*x));
+        for k in n_modes..crate::arm::params::MAX_MODES {
+            state.pos[2 + k] = 0.0;
+            state.vel[2 + k] = 0.0;
+        }
+        self.state = state;
+        self.ledger = ledger;
+    }
+
     /// The time derivative of [`state_vector`](Self::state_vector).
     pub fn state_rate(&self, model: &ExactModel, tau: [f64; 2]) -> [f64; NX] {
         derivative(model, &pack(&self.state, &self.ledger), tau).into()

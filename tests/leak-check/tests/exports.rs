@@ -34,7 +34,7 @@ fn each_fmu_library_exports_exactly_the_entry_points_of_its_interfaces() {
         .collect();
     expected.sort();
     assert_eq!(expected.len(), 34 + 75);
-    for lib in ["ifntsmc", "rig_proxy", "exact_arm"] {
+    for lib in ["ifntsmc", "rig_proxy"] {
         assert_eq!(exported(lib), expected, "lib{lib}.so");
     }
     expected.extend(
@@ -44,9 +44,7 @@ fn each_fmu_library_exports_exactly_the_entry_points_of_its_interfaces() {
     );
     expected.sort();
     assert_eq!(expected.len(), 34 + 75 + 10);
-    assert_eq!(
-        exported("rigid_flexible_arm"),
-        expected,
-        "librigid_flexible_arm.so"
-    );
+    for lib in ["rigid_flexible_arm", "exact_arm"] {
+        assert_eq!(exported(lib), expected, "lib{lib}.so");
+    }
 }

@@ -80,12 +80,18 @@ fn plant_model_exchange_cycles_lose_nothing_under_valgrind() {
     );
 }
 
-/// The exact plant, FMI 2.0 and FMI 3.0.
+/// The exact plant: FMI 2.0 and FMI 3.0 Co-Simulation, FMI 2.0 Model Exchange.
 #[test]
 fn exact_plant_cycles_lose_nothing_under_valgrind() {
-    let guid = fmu_leak_check::guid("ExactArm");
-    cycles_lose_nothing_under_valgrind("exact_arm", &guid, 200);
-    cycles_lose_nothing_under_valgrind_with("exact_arm", &guid, 100, &["--fmi3".to_string()]);
+    let md = fmu_leak_check::description("ExactArm");
+    cycles_lose_nothing_under_valgrind("exact_arm", &md.guid, 200);
+    cycles_lose_nothing_under_valgrind_with("exact_arm", &md.guid, 100, &["--fmi3".to_string()]);
+    cycles_lose_nothing_under_valgrind_with(
+        "exact_arm",
+        &md.guid,
+        100,
+        &["--me".to_string(), md.derivatives.len().to_string()],
+    );
 }
 
 #[test]
