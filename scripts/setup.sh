@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what building and testing need on a fresh Debian machine (run as root, as CI does):
-# libclang for bindgen, valgrind for the leak check, and a Python venv (.venv) with fmpy.
+# libclang for bindgen, valgrind for the leak check, Slurm and munge for the sweep recipe's test,
+# and a Python venv (.venv) with fmpy.
 # Idempotent: installs only what is missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -9,6 +10,9 @@ need=()
 [ -e /usr/lib/llvm-14/lib/libclang.so ] || ls /usr/lib/llvm-*/lib/libclang.so >/dev/null 2>&1 || need+=(libclang-dev)
 command -v valgrind >/dev/null 2>&1 || need+=(valgrind)
 command -v cc >/dev/null 2>&1 || need+=(gcc)
+# a single-node Slurm for tests/fmpy/test_slurm.py (the sweep recipe on a real scheduler)
+[ -x /usr/sbin/slurmctld ] || command -v slurmctld >/dev/null 2>&1 || need+=(slurm-wlm)
+[ -x /usr/sbin/munged ] || command -v munged >/dev/null 2>&1 || need+=(munge)
 if [ ${#need[@]} -gt 0 ]; then
   echo "setup: installing ${need[*]}"
   export DEBIAN_FRONTEND=noninteractive

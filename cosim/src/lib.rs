@@ -13,6 +13,7 @@ pub mod plots;
 pub mod pulse;
 pub mod robust;
 pub mod scenario;
+pub mod shard;
 pub mod simulate;
 pub mod sweep;
 pub mod truth;

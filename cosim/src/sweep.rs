@@ -21,7 +21,8 @@
 //! parameter varies slowest), each grid point `samples` times with its own random draws; case
 //! k's draws come from a generator seeded with (seed, k), so a case is the same whichever
 //! process runs it. `--shard i/N` runs the cases k with k mod N = i - 1 and writes
-//! `shard-i-of-N.csv`; `flexarm-cosim merge` joins shards into the table an unsharded run
+//! `shard-i-of-N.csv` with its manifest `shard-i-of-N.toml` (`shard.rs`); `flexarm-cosim merge`
+//! checks that the shards are one whole sweep and joins them into what an unsharded run
 //! writes; `--jobs N` runs N shards on N threads of this process and merges them (the
 //! engine keeps each execution's FMU messages apart). A case that fails is a row with its
 //! error, not the end of the sweep.
@@ -64,6 +65,9 @@ pub struct Spec {
     /// Parameters drawn uniformly from a range.
     #[serde(default)]
     pub random: Vec<RandomParameter>,
+    /// The spec file's text, as read (a shard's manifest carries it).
+    #[serde(skip)]
+    pub text: String,
 }
 
 fn one() -> usize {
@@ -109,14 +113,20 @@ impl Spec {
         }
         let text = std::fs::read_to_string(path)
             .with_context(|| format!("sweep spec {}", path.display()))?;
-        let mut spec: Spec =
-            toml::from_str(&text).with_context(|| format!("sweep spec {}", path.display()))?;
+        let mut spec =
+            Self::from_text(&text).with_context(|| format!("sweep spec {}", path.display()))?;
         if spec.system.is_relative() {
             let dir = path.parent().unwrap_or(Path::new("."));
             spec.system = dir.join(&spec.system);
         }
-        spec.check()
-            .with_context(|| format!("sweep spec {}", path.display()))?;
+        Ok(spec)
+    }
+
+    /// The spec of `text`, checked; its system path as written.
+    pub fn from_text(text: &str) -> Result<Spec> {
+        let mut spec: Spec = toml::from_str(text)?;
+        spec.check()?;
+        spec.text = text.to_string();
         Ok(spec)
     }
 
@@ -202,7 +212,11 @@ impl Spec {
 /// `sweep`: a parameter sweep.
 #[derive(clap::Args)]
 pub struct SweepArgs {
-    /// The sweep spec (TOML; see `flexarm-cosim sweep --help` and docs/master.md).
+    /// The sweep spec, TOML: `system = "target/ssp/ifntsmc2.ssp"` (relative to the spec's
+    /// folder), optional `stop = 5.0`, `samples = 10` (random draws per grid point, default 1),
+    /// `seed = 1`; any number of `[[grid]]` tables with `name = "controller.ks1"` (a component's
+    /// parameter) and `values = [40.0, 60.0]`, and of `[[random]]` tables with `name`, `min`,
+    /// `max` (uniform in [min, max)). docs/master.md has more.
     pub spec: PathBuf,
     /// Output folder: sweep.csv, sweep.parquet and sweep.svg (or shard-i-of-N.csv with --shard).
     #[arg(long, default_value = "out/sweep")]
@@ -225,12 +239,16 @@ pub struct SweepArgs {
 /// `merge`: joins shard tables.
 #[derive(clap::Args)]
 pub struct MergeArgs {
-    /// The shard tables to join (shard-*-of-N.csv).
+    /// The shard tables to join (shard-*-of-N.csv, each with its manifest shard-*-of-N.toml).
     #[arg(required = true)]
     pub shards: Vec<PathBuf>,
-    /// The merged table.
+    /// The merged table; the typed table and the plot go beside it (.parquet, .svg).
     #[arg(long)]
     pub out: PathBuf,
+    /// Write what is there when shards or cases are missing (they are named on stderr);
+    /// without it a set that is not one whole sweep is refused and nothing is written.
+    #[arg(long)]
+    pub allow_partial: bool,
 }
 
 fn parse_shard(s: &str) -> Result<(usize, usize)> {
@@ -495,20 +513,62 @@ fn summary_plot(spec: &Spec, table: &str, path: &Path) -> Result<()> {
     crate::plots::scatter(path, &title, 2, &panels)
 }
 
-/// Runs `merge`.
+/// The case numbers of a shard table's rows, in order.
+fn case_numbers(table: &str, path: &Path) -> Result<Vec<usize>> {
+    table
+        .lines()
+        .skip(1)
+        .map(|l| {
+            l.split(',')
+                .next()
+                .and_then(|c| c.parse().ok())
+                .with_context(|| format!("{}: a row without a case number: {l}", path.display()))
+        })
+        .collect()
+}
+
+/// The largest shard table `merge` reads.
+pub const MAX_SHARD_BYTES: u64 = 1 << 30;
+
+/// Runs `merge`: checks that the shards are one whole sweep (docs/master.md, "Sweeps on a
+/// cluster"), then writes the table, the typed table and the plot an unsharded run writes.
 pub fn merge_cli(a: &MergeArgs) -> Result<()> {
-    let tables = a
-        .shards
-        .iter()
-        .map(|p| std::fs::read_to_string(p).with_context(|| format!("{}", p.display())))
-        .collect::<Result<Vec<_>>>()?;
+    let mut tables = Vec::new();
+    let mut shards = Vec::new();
+    for p in &a.shards {
+        let len = std::fs::metadata(p)
+            .with_context(|| format!("{}", p.display()))?
+            .len();
+        if len > MAX_SHARD_BYTES {
+            bail!("{}: {len} bytes, more than {MAX_SHARD_BYTES}", p.display());
+        }
+        let table = std::fs::read_to_string(p).with_context(|| format!("{}", p.display()))?;
+        let manifest = crate::shard::read(p)?;
+        let rows = case_numbers(&table, p)?;
+        shards.push((p.clone(), manifest, rows));
+        tables.push(table);
+    }
+    let (sweep, gaps) = crate::shard::check(&shards)?;
+    let missing = gaps.describe(sweep.shards, sweep.cases);
+    if !gaps.is_empty() && !a.allow_partial {
+        bail!(
+            "not one whole sweep, nothing written: {missing} (--allow-partial writes what is there)"
+        );
+    }
+    let spec = Spec::from_text(&shards[0].1.spec).context("the spec in the shards' manifests")?;
     let merged = merge_tables(&tables)?;
     std::fs::write(&a.out, &merged).with_context(|| format!("{}", a.out.display()))?;
+    write_table_parquet(&spec, &merged, &a.out.with_extension("parquet"))?;
+    summary_plot(&spec, &merged, &a.out.with_extension("svg"))?;
     println!(
-        "{}: {} cases",
+        "{} (and .parquet, .svg): {} of {} cases",
         a.out.display(),
-        merged.lines().count().saturating_sub(1)
+        merged.lines().count().saturating_sub(1),
+        sweep.cases
     );
+    if !gaps.is_empty() {
+        eprintln!("merge: partial table: {missing}");
+    }
     Ok(())
 }
 
@@ -530,6 +590,14 @@ pub fn run_cli(a: &SweepArgs) -> Result<()> {
         let table = run_shard(&spec, &system, (i, total), &a.out, a.keep_cases, &progress)?;
         let path = a.out.join(format!("shard-{i}-of-{total}.csv"));
         std::fs::write(&path, &table).with_context(|| format!("{}", path.display()))?;
+        let manifest = crate::shard::Manifest {
+            format: crate::shard::FORMAT,
+            shard: i,
+            sweep: crate::shard::identity(&spec.text, &spec.system, total, n)?,
+            held: crate::shard::cases_of(i, total, n).collect(),
+            spec: spec.text.clone(),
+        };
+        crate::shard::write(&manifest, &path)?;
         if !a.progress_lines {
             println!(
                 "{}: {} of {n} cases, {:.2} s",

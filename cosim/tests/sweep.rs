@@ -213,3 +213,201 @@ fn the_slurm_and_kubernetes_entry_points_run_shards_that_merge_to_one_table() {
         !o.status.success() && String::from_utf8_lossy(&o.stderr).contains("SLURM_ARRAY_TASK_ID")
     );
 }
+
+/// Runs shard i of n of `spec` into `out`.
+fn shard(spec: &str, out: &Path, i: usize, n: usize) {
+    let (ok, _, err) = cosim(&[
+        "sweep",
+        spec,
+        "--out",
+        out.to_str().unwrap(),
+        "--shard",
+        &format!("{i}/{n}"),
+    ]);
+    assert!(ok, "{err}");
+}
+
+fn merge(parts: &[PathBuf], out: &Path, extra: &[&str]) -> (bool, String, String) {
+    let mut args = vec!["merge".to_string()];
+    args.extend(parts.iter().map(|p| p.display().to_string()));
+    args.extend(["--out".to_string(), out.display().to_string()]);
+    args.extend(extra.iter().map(|s| s.to_string()));
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    cosim(&args)
+}
+
+/// Merge refuses a set of shards that is not one whole sweep, naming what is wrong, and writes
+/// nothing; --allow-partial writes what is there and names what is missing; a whole set gives
+/// the unsharded run's CSV byte for byte, and its Parquet table and plot too.
+#[test]
+fn merge_refuses_a_partial_or_mixed_set_of_shards_naming_what_is_wrong() {
+    let d = dir("sweep-merge-checks");
+    let spec = write_spec(&d, "");
+    let s = spec.to_str().unwrap();
+    let one = d.join("one");
+    let (ok, _, err) = cosim(&["sweep", s, "--out", one.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    let out = d.join("shards");
+    for i in 1..=3 {
+        shard(s, &out, i, 3);
+    }
+    let part = |i: usize| out.join(format!("shard-{i}-of-3.csv"));
+    let manifest = std::fs::read_to_string(out.join("shard-2-of-3.toml")).unwrap();
+    assert!(
+        manifest.contains("shard = 2")
+            && manifest.contains("spec_sha256")
+            && manifest.contains("held = [1, 4]"),
+        "{manifest}"
+    );
+    // a missing shard
+    let merged = d.join("merged.csv");
+    let (ok, _, err) = merge(&[part(1), part(3)], &merged, &[]);
+    assert!(
+        !ok && err.contains("shard(s) 2 of 3 missing") && err.contains("case 1, 4"),
+        "{err}"
+    );
+    assert!(!merged.exists(), "nothing written");
+    let (ok, out_text, err) = merge(&[part(1), part(3)], &merged, &["--allow-partial"]);
+    assert!(
+        ok && out_text.contains("4 of 6 cases") && err.contains("shard(s) 2 of 3 missing"),
+        "{out_text} {err}"
+    );
+    std::fs::remove_file(&merged).unwrap();
+    // a shard of another spec (another seed) among them
+    let foreign_dir = d.join("foreign");
+    let other = write_spec(&foreign_dir, "").to_str().unwrap().to_string();
+    std::fs::write(
+        &other,
+        std::fs::read_to_string(&other)
+            .unwrap()
+            .replace("seed = 3", "seed = 4"),
+    )
+    .unwrap();
+    shard(&other, &foreign_dir, 2, 3);
+    let (ok, _, err) = merge(
+        &[part(1), foreign_dir.join("shard-2-of-3.csv"), part(3)],
+        &merged,
+        &[],
+    );
+    assert!(
+        !ok && err.contains("foreign/shard-2-of-3.csv is a shard of another sweep")
+            && err.contains("spec"),
+        "{err}"
+    );
+    assert!(!merged.exists());
+    // a shard of another split, a table without its manifest, one shard given twice
+    shard(s, &foreign_dir, 1, 2);
+    let (ok, _, err) = merge(
+        &[part(1), foreign_dir.join("shard-1-of-2.csv")],
+        &merged,
+        &[],
+    );
+    assert!(!ok && err.contains("shard count N is 2, not 3"), "{err}");
+    std::fs::copy(part(3), d.join("loose.csv")).unwrap();
+    let (ok, _, err) = merge(&[part(1), d.join("loose.csv")], &merged, &[]);
+    assert!(!ok && err.contains("has no manifest"), "{err}");
+    let (ok, _, err) = merge(&[part(1), part(1)], &merged, &[]);
+    assert!(!ok && err.contains("given twice"), "{err}");
+    // a table cut short behind its manifest's back
+    let cut = d.join("cut");
+    shard(s, &cut, 3, 3);
+    let text = std::fs::read_to_string(cut.join("shard-3-of-3.csv")).unwrap();
+    let first_two: Vec<&str> = text.lines().take(2).collect();
+    std::fs::write(cut.join("shard-3-of-3.csv"), first_two.join("\n") + "\n").unwrap();
+    let (ok, _, err) = merge(
+        &[part(1), part(2), cut.join("shard-3-of-3.csv")],
+        &merged,
+        &[],
+    );
+    assert!(
+        !ok && err.contains("does not hold the cases its manifest lists"),
+        "{err}"
+    );
+    // the whole set: what the unsharded run writes
+    let (ok, _, err) = merge(&[part(3), part(1), part(2)], &merged, &[]);
+    assert!(ok, "{err}");
+    assert_eq!(
+        std::fs::read_to_string(&merged).unwrap(),
+        std::fs::read_to_string(one.join("sweep.csv")).unwrap()
+    );
+    assert_eq!(
+        std::fs::read(d.join("merged.parquet")).unwrap(),
+        std::fs::read(one.join("sweep.parquet")).unwrap()
+    );
+    assert!(
+        std::fs::read_to_string(d.join("merged.svg"))
+            .unwrap()
+            .contains("<svg")
+    );
+}
+
+/// The Slurm script maps any array range onto shards 1..N, refuses a list, puts its log in the
+/// output folder and names FLEXARM_COSIM when the binary is missing.
+#[test]
+fn the_slurm_script_takes_any_range_and_names_what_is_wrong() {
+    let d = dir("sweep-slurm-ranges");
+    let spec = write_spec(&d, "");
+    let s = spec.to_str().unwrap();
+    let one = d.join("one");
+    let (ok, _, err) = cosim(&["sweep", s, "--out", one.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    let table = std::fs::read_to_string(one.join("sweep.csv")).unwrap();
+    let deploy = Path::new(env!("CARGO_MANIFEST_DIR")).join("../deploy");
+    let task = |out: &Path, id: usize, range: (usize, usize, usize), count: usize, bin: &str| {
+        Command::new("bash")
+            .arg(deploy.join("sweep-slurm.sh"))
+            .args([s, out.to_str().unwrap()])
+            .env("FLEXARM_COSIM", bin)
+            .env("SLURM_ARRAY_JOB_ID", "77")
+            .env("SLURM_ARRAY_TASK_ID", id.to_string())
+            .env("SLURM_ARRAY_TASK_COUNT", count.to_string())
+            .env("SLURM_ARRAY_TASK_MIN", range.0.to_string())
+            .env("SLURM_ARRAY_TASK_MAX", range.1.to_string())
+            .env("SLURM_ARRAY_TASK_STEP", range.2.to_string())
+            .output()
+            .unwrap()
+    };
+    let bin = env!("CARGO_BIN_EXE_flexarm-cosim");
+    for (name, range) in [("zero-based", (0, 2, 1)), ("stepped", (1, 5, 2))] {
+        let out = d.join(name);
+        for id in (range.0..=range.1).step_by(range.2) {
+            let o = task(&out, id, range, 3, bin);
+            assert!(
+                o.status.success(),
+                "{name} {id}: {}",
+                String::from_utf8_lossy(&o.stderr)
+            );
+            assert!(out.join(format!("flexarm-sweep-77_{id}.log")).exists());
+        }
+        let parts: Vec<PathBuf> = (1..=3)
+            .map(|i| out.join(format!("shard-{i}-of-3.csv")))
+            .collect();
+        let (ok, _, err) = merge(&parts, &out.join("sweep.csv"), &[]);
+        assert!(ok, "{err}");
+        assert_eq!(
+            std::fs::read_to_string(out.join("sweep.csv")).unwrap(),
+            table,
+            "{name}"
+        );
+    }
+    // --array=1,5,9: min 1, max 9, step 1 (Slurm sets no step for a list), 3 tasks
+    let o = task(&d.join("list"), 5, (1, 9, 1), 3, bin);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("not one range"),
+        "{err}"
+    );
+    let o = task(
+        &d.join("nobin"),
+        1,
+        (1, 3, 1),
+        3,
+        "/nonexistent/flexarm-cosim",
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(127));
+    assert!(
+        err.contains("FLEXARM_COSIM") && err.contains("/nonexistent/flexarm-cosim"),
+        "{err}"
+    );
+}
