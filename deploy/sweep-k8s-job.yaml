@@ -1,6 +1,7 @@
 # A sweep as a Kubernetes Indexed Job: 16 pods, one shard each, results on a shared volume.
-# Build an image with flexarm-cosim, deploy/sweep-k8s-entry.sh and the .ssp files, set
-# `image` and the volume, then:
+# The image: `bash deploy/build-image.sh` (FROM scratch, the binary and its libraries; push it
+# where the cluster pulls from and set `image`). The spec and the .ssp it names go on the
+# volume (the spec's `system` relative to it). Then:
 #   kubectl apply -f deploy/sweep-k8s-job.yaml
 #   kubectl wait --for=condition=complete job/flexarm-sweep --timeout=2h
 #   flexarm-cosim merge /results/sweep/shard-*-of-16.csv --out /results/sweep/sweep.csv
@@ -19,15 +20,11 @@ spec:
       restartPolicy: Never
       containers:
         - name: shard
-          image: flexarm-cosim:latest
-          command: ["/opt/flexarm/sweep-k8s-entry.sh"]
-          env:
-            - name: SWEEP_SHARDS
-              value: "16"
-            - name: SWEEP_SPEC
-              value: /results/spec.toml
-            - name: SWEEP_OUT
-              value: /results/sweep
+          image: localhost/flexarm-cosim:0.1.0
+          # the image has no shell: the binary takes its shard from JOB_COMPLETION_INDEX itself
+          # (an image with a shell may run deploy/sweep-k8s-entry.sh instead)
+          args: ["sweep", "/results/spec.toml", "--out", "/results/sweep",
+                 "--shard-env", "JOB_COMPLETION_INDEX/16"]
           resources:
             requests:
               cpu: "1"

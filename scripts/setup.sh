@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what building and testing need on a fresh Debian machine (run as root, as CI does):
 # libclang for bindgen, valgrind for the leak check, Slurm and munge for the sweep recipe's test,
-# and a Python venv (.venv) with fmpy.
+# podman and runc for its container image, and a Python venv (.venv) with fmpy.
 # Idempotent: installs only what is missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,6 +13,9 @@ command -v cc >/dev/null 2>&1 || need+=(gcc)
 # a single-node Slurm for tests/fmpy/test_slurm.py (the sweep recipe on a real scheduler)
 [ -x /usr/sbin/slurmctld ] || command -v slurmctld >/dev/null 2>&1 || need+=(slurm-wlm)
 [ -x /usr/sbin/munged ] || command -v munged >/dev/null 2>&1 || need+=(munge)
+# podman and runc for tests/fmpy/test_container.py (the Kubernetes recipe's image)
+command -v podman >/dev/null 2>&1 || need+=(podman)
+[ -x /usr/sbin/runc ] || command -v runc >/dev/null 2>&1 || need+=(runc)
 if [ ${#need[@]} -gt 0 ]; then
   echo "setup: installing ${need[*]}"
   export DEBIAN_FRONTEND=noninteractive

@@ -222,8 +222,12 @@ pub struct SweepArgs {
     #[arg(long, default_value = "out/sweep")]
     pub out: PathBuf,
     /// Run only the cases of shard i of N (1-based), e.g. --shard 2/4.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "shard_env")]
     pub shard: Option<String>,
+    /// Run shard VALUE+1 of N, VALUE the 0-based index in the environment variable VAR, e.g.
+    /// --shard-env JOB_COMPLETION_INDEX/16 in a Kubernetes Indexed Job (no shell needed).
+    #[arg(long, value_name = "VAR/N")]
+    pub shard_env: Option<String>,
     /// Run N shards on N threads of this process and merge them (default 1).
     #[arg(long, default_value_t = 1)]
     pub jobs: usize,
@@ -267,6 +271,21 @@ fn parse_shard(s: &str) -> Result<(usize, usize)> {
         bail!("--shard {s}: needs 1 <= i <= N");
     }
     Ok((i, n))
+}
+
+/// `--shard-env VAR/N`: shard (VAR's value + 1) of N.
+fn shard_from_env(s: &str) -> Result<(usize, usize)> {
+    let (var, n) = s
+        .split_once('/')
+        .with_context(|| format!("--shard-env {s}: expected VAR/N"))?;
+    let value = std::env::var(var)
+        .with_context(|| format!("--shard-env {s}: the environment variable {var} is not set"))?;
+    let index: usize = value
+        .trim()
+        .parse()
+        .with_context(|| format!("--shard-env {s}: {var} = {value:?} is not a 0-based index"))?;
+    parse_shard(&format!("{}/{n}", index.saturating_add(1)))
+        .with_context(|| format!("--shard-env {s} with {var} = {value}"))
 }
 
 fn header(spec: &Spec) -> String {
@@ -579,8 +598,12 @@ pub fn run_cli(a: &SweepArgs) -> Result<()> {
         .with_context(|| format!("cannot create {}", a.out.display()))?;
     let started = std::time::Instant::now();
     let n = spec.case_count();
-    if let Some(s) = &a.shard {
-        let (i, total) = parse_shard(s)?;
+    let shard = match (&a.shard, &a.shard_env) {
+        (Some(s), _) => Some(parse_shard(s)?),
+        (None, Some(s)) => Some(shard_from_env(s)?),
+        (None, None) => None,
+    };
+    if let Some((i, total)) = shard {
         let progress = if a.progress_lines {
             Progress::Lines
         } else {

@@ -242,6 +242,7 @@ fn merge(parts: &[PathBuf], out: &Path, extra: &[&str]) -> (bool, String, String
 #[test]
 fn merge_refuses_a_partial_or_mixed_set_of_shards_naming_what_is_wrong() {
     let d = dir("sweep-merge-checks");
+    let _ = std::fs::remove_dir_all(&d); // a fresh folder: nothing of an earlier run
     let spec = write_spec(&d, "");
     let s = spec.to_str().unwrap();
     let one = d.join("one");
@@ -346,6 +347,7 @@ fn merge_refuses_a_partial_or_mixed_set_of_shards_naming_what_is_wrong() {
 #[test]
 fn the_slurm_script_takes_any_range_and_names_what_is_wrong() {
     let d = dir("sweep-slurm-ranges");
+    let _ = std::fs::remove_dir_all(&d);
     let spec = write_spec(&d, "");
     let s = spec.to_str().unwrap();
     let one = d.join("one");
