@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The merge of a sweep run by deploy/sweep-slurm.sh, chained after its array:
 #
-#   sbatch --dependency=afterok:<array job id> --kill-on-invalid-dep=yes deploy/sweep-merge-slurm.sh OUT_DIR
+#   sbatch --dependency=afterok:<array job id> deploy/sweep-merge-slurm.sh OUT_DIR
 #
+# (--kill-on-invalid-dep=yes is set below: the merge ends at once when a task failed, where
+# Slurm would otherwise keep it pending for ever, DependencyNeverSatisfied.)
 # Writes OUT_DIR/sweep.csv, sweep.parquet and sweep.svg, or fails naming the missing or foreign
 # shards (nothing written). Log: OUT_DIR/flexarm-merge-<job>.log. FLEXARM_COSIM overrides the
 # binary's path.
@@ -10,6 +12,7 @@
 #SBATCH --cpus-per-task=1
 #SBATCH --time=00:30:00
 #SBATCH --output=/dev/null
+#SBATCH --kill-on-invalid-dep=yes
 set -euo pipefail
 out="${1:?usage: sweep-merge-slurm.sh OUT_DIR}"
 log="$out/flexarm-merge-${SLURM_JOB_ID:-local}.log"

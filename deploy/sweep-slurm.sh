@@ -3,11 +3,12 @@
 # array, checks that the shards are one whole sweep and writes what an unsharded run writes.
 #
 #   jid=$(sbatch --parsable --array=1-16 deploy/sweep-slurm.sh spec.toml out/sweep)
-#   sbatch --dependency=afterok:$jid --kill-on-invalid-dep=yes deploy/sweep-merge-slurm.sh out/sweep
+#   sbatch --dependency=afterok:$jid deploy/sweep-merge-slurm.sh out/sweep
 #
 # Any range works (--array=0-15, 1-31:2, 1-16%4): task ids map to shards 1..N in order, N the
-# range's length; a list (--array=1,5,9) is refused. --kill-on-invalid-dep=yes makes the merge
-# fail at once when a task failed (without it, it waits forever, DependencyNeverSatisfied).
+# range's length; a list (--array=1,5,9) is refused. The merge script sets
+# --kill-on-invalid-dep=yes, so it fails at once when a task failed (without it, it would wait
+# for ever, DependencyNeverSatisfied).
 # Every task needs the flexarm-cosim binary and the .ssp the spec names on a shared file
 # system; FLEXARM_COSIM overrides the binary's path. Each task's log is
 # OUT_DIR/flexarm-sweep-<job>_<task>.log. Outside Slurm the same script runs a shard when the

@@ -594,9 +594,12 @@ pub fn merge_cli(a: &MergeArgs) -> Result<()> {
 /// Runs `sweep`.
 pub fn run_cli(a: &SweepArgs) -> Result<()> {
     let spec = Spec::read(&a.spec)?;
-    std::fs::create_dir_all(&a.out)
-        .with_context(|| format!("cannot create {}", a.out.display()))?;
     let started = std::time::Instant::now();
+    // the output folder is made once the system opened: a missing system leaves nothing behind
+    let create_out = || {
+        std::fs::create_dir_all(&a.out)
+            .with_context(|| format!("cannot create {}", a.out.display()))
+    };
     let n = spec.case_count();
     let shard = match (&a.shard, &a.shard_env) {
         (Some(s), _) => Some(parse_shard(s)?),
@@ -610,6 +613,7 @@ pub fn run_cli(a: &SweepArgs) -> Result<()> {
             Progress::Quiet
         };
         let system = System::resolve(ssp::open(&spec.system)?)?;
+        create_out()?;
         let table = run_shard(&spec, &system, (i, total), &a.out, a.keep_cases, &progress)?;
         let path = a.out.join(format!("shard-{i}-of-{total}.csv"));
         std::fs::write(&path, &table).with_context(|| format!("{}", path.display()))?;
@@ -637,6 +641,7 @@ pub fn run_cli(a: &SweepArgs) -> Result<()> {
     let bar = progress_bar(n);
     // the FMUs are unpacked and loaded once, not per case or per job
     let system = System::resolve(ssp::open(&spec.system)?)?;
+    create_out()?;
     let table = if a.jobs == 1 {
         run_shard(
             &spec,

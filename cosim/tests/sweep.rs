@@ -413,3 +413,25 @@ fn the_slurm_script_takes_any_range_and_names_what_is_wrong() {
         "{err}"
     );
 }
+
+#[test]
+fn a_spec_whose_system_does_not_open_leaves_no_output_folder() {
+    let d = dir("sweep-no-system");
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    let spec = d.join("spec.toml");
+    std::fs::write(&spec, "system = \"missing.ssp\"\n").unwrap();
+    let out = d.join("out");
+    for extra in [&[][..], &["--shard", "1/2"][..]] {
+        let mut args = vec![
+            "sweep",
+            spec.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        let (ok, _, err) = cosim(&args);
+        assert!(!ok && err.contains("missing.ssp"), "{err}");
+        assert!(!out.exists(), "{extra:?}");
+    }
+}

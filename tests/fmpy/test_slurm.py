@@ -179,7 +179,8 @@ def test_the_recipe_on_a_real_slurm_gives_the_unsharded_table_and_merge_refuses_
     out = tmp_path / "cancelled"
     job = slurm.run(["sbatch", "--parsable", "--hold", "--array=1-4", str(DEPLOY / "sweep-slurm.sh"), str(s), str(out)],
                     cwd=tmp_path).stdout.strip()
-    merge = slurm.run(["sbatch", "--parsable", f"--dependency=afterok:{job}", "--kill-on-invalid-dep=yes",
+    # (no --kill-on-invalid-dep here: the merge script's own #SBATCH line sets it)
+    merge = slurm.run(["sbatch", "--parsable", f"--dependency=afterok:{job}",
                        str(DEPLOY / "sweep-merge-slurm.sh"), str(out)], cwd=tmp_path).stdout.strip()
     slurm.run(["scancel", f"{job}_2"])
     slurm.run(["scontrol", "release", job])
