@@ -289,7 +289,9 @@ impl ArmRun {
     }
 }
 
-fn pack(s: &ArmState, l: &EnergyLedger) -> X {
+/// The state vector of a run: Q, Qdot, work input, dissipated energy (the layout both the
+/// assumed-modes and the exact arm integrate).
+pub(crate) fn pack(s: &ArmState, l: &EnergyLedger) -> X {
     let mut x = X::zeros();
     x.fixed_rows_mut::<{ super::dynamics::DOF }>(0)
         .copy_from(&s.pos);
@@ -300,7 +302,8 @@ fn pack(s: &ArmState, l: &EnergyLedger) -> X {
     x
 }
 
-fn unpack(x: &X) -> (ArmState, EnergyLedger) {
+/// The inverse of [`pack`].
+pub(crate) fn unpack(x: &X) -> (ArmState, EnergyLedger) {
     let d = super::dynamics::DOF;
     let pos: GVec = x.fixed_rows::<{ super::dynamics::DOF }>(0).into_owned();
     let vel: GVec = x.fixed_rows::<{ super::dynamics::DOF }>(d).into_owned();
@@ -313,7 +316,30 @@ fn unpack(x: &X) -> (ArmState, EnergyLedger) {
     )
 }
 
-fn derivative(model: &ArmModel, x: &X, tau: [f64; 2]) -> X {
+/// What the integrator needs of an arm model: the accelerations and the ledger's two powers.
+pub(crate) trait ArmDynamics {
+    /// Qddot for joint torques tau.
+    fn acceleration(&self, state: &ArmState, tau: [f64; 2]) -> GVec;
+    /// th_dot^T tau.
+    fn input_power(&self, state: &ArmState, tau: [f64; 2]) -> f64;
+    /// The power the damping dissipates.
+    fn dissipation_power(&self, state: &ArmState) -> f64;
+}
+
+impl ArmDynamics for ArmModel {
+    fn acceleration(&self, state: &ArmState, tau: [f64; 2]) -> GVec {
+        ArmModel::acceleration(self, state, tau)
+    }
+    fn input_power(&self, state: &ArmState, tau: [f64; 2]) -> f64 {
+        ArmModel::input_power(self, state, tau)
+    }
+    fn dissipation_power(&self, state: &ArmState) -> f64 {
+        ArmModel::dissipation_power(self, state)
+    }
+}
+
+/// The time derivative of a packed state vector.
+pub(crate) fn derivative(model: &impl ArmDynamics, x: &X, tau: [f64; 2]) -> X {
     let (state, _) = unpack(x);
     let acc = model.acceleration(&state, tau);
     let mut dx = X::zeros();

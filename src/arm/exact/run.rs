@@ -3,8 +3,10 @@
 //! rule and work limits, `simulator.rs`) on the exact right-hand side.
 
 use super::model::ExactModel;
-use crate::arm::dynamics::{ArmState, DOF, GVec};
-use crate::arm::simulator::{EnergyLedger, NX, StepError, StepLimits, rk6_step};
+use crate::arm::dynamics::{ArmState, GVec};
+use crate::arm::simulator::{
+    ArmDynamics, EnergyLedger, NX, StepError, StepLimits, derivative, pack, rk6_step, unpack,
+};
 use nalgebra::SVector;
 use serde::{Deserialize, Serialize};
 
@@ -24,36 +26,16 @@ pub struct ExactRun {
     pub ledger: EnergyLedger,
 }
 
-fn pack(s: &ArmState, l: &EnergyLedger) -> X {
-    let mut x = X::zeros();
-    x.fixed_rows_mut::<DOF>(0).copy_from(&s.pos);
-    x.fixed_rows_mut::<DOF>(DOF).copy_from(&s.vel);
-    x[NX - 2] = l.work_input;
-    x[NX - 1] = l.dissipated;
-    x
-}
-
-fn unpack(x: &X) -> (ArmState, EnergyLedger) {
-    let pos: GVec = x.fixed_rows::<DOF>(0).into_owned();
-    let vel: GVec = x.fixed_rows::<DOF>(DOF).into_owned();
-    (
-        ArmState { pos, vel },
-        EnergyLedger {
-            work_input: x[NX - 2],
-            dissipated: x[NX - 1],
-        },
-    )
-}
-
-fn derivative(model: &ExactModel, x: &X, tau: [f64; 2]) -> X {
-    let (state, _) = unpack(x);
-    let acc = model.acceleration(&state, tau);
-    let mut dx = X::zeros();
-    dx.fixed_rows_mut::<DOF>(0).copy_from(&state.vel);
-    dx.fixed_rows_mut::<DOF>(DOF).copy_from(&acc);
-    dx[NX - 2] = model.input_power(&state, tau);
-    dx[NX - 1] = model.dissipation_power(&state);
-    dx
+impl ArmDynamics for ExactModel {
+    fn acceleration(&self, state: &ArmState, tau: [f64; 2]) -> GVec {
+        ExactModel::acceleration(self, state, tau)
+    }
+    fn input_power(&self, state: &ArmState, tau: [f64; 2]) -> f64 {
+        ExactModel::input_power(self, state, tau)
+    }
+    fn dissipation_power(&self, state: &ArmState) -> f64 {
+        ExactModel::dissipation_power(self, state)
+    }
 }
 
 impl ExactRun {
