@@ -25,6 +25,43 @@ pub struct BoxedState<M> {
     pub snapshot: Snapshot<M>,
 }
 
+/// Most FMU states the library keeps alive at once, over all instances (each is one snapshot;
+/// an importer that never frees its states is refused here rather than by the allocator).
+pub const MAX_LIVE_STATES: usize = 100_000;
+
+/// The addresses of the FMU states this library handed out (get or deserialize) and has not
+/// freed. A pointer is looked up here before anything is read through it, so a handle an
+/// importer gets wrong (a freed state, a state of another library, the state passed where its
+/// address belongs) is an error, not a read of memory that is not a state.
+static LIVE: std::sync::Mutex<std::collections::BTreeSet<usize>> =
+    std::sync::Mutex::new(std::collections::BTreeSet::new());
+
+fn live() -> std::sync::MutexGuard<'static, std::collections::BTreeSet<usize>> {
+    LIVE.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+/// Whether `p` is a state this library handed out and has not freed.
+pub fn is_live(p: usize) -> bool {
+    live().contains(&p)
+}
+
+/// Records a state handed out; an error when `MAX_LIVE_STATES` are alive already.
+pub fn register(p: usize) -> Result<(), String> {
+    let mut set = live();
+    if set.len() >= MAX_LIVE_STATES {
+        return Err(format!(
+            "{MAX_LIVE_STATES} FMU states are alive already (MAX_LIVE_STATES): free some first"
+        ));
+    }
+    set.insert(p);
+    Ok(())
+}
+
+/// Forgets a state being freed; false if it was not alive.
+pub fn unregister(p: usize) -> bool {
+    live().remove(&p)
+}
+
 #[derive(Serialize, Deserialize)]
 struct Header {
     magic: [u8; 8],

@@ -11,8 +11,12 @@ unsafe fn boxed_state<'a, M: FmuModel>(state: fmi2FMUstate) -> CallResult<&'a mu
         return Err(Fault::error("FMUstate is NULL"));
     }
     let foreign = || Fault::error("FMUstate was not created by this FMU (or was already freed)");
-    // SAFETY: BoxedState is repr(C) with the magic first; per the contract `state` points to
-    // at least one word, and only that word is read before the magic is checked.
+    // nothing is read through a pointer this library did not hand out (or already freed)
+    if !fmu_state::is_live(state as usize) {
+        return Err(foreign());
+    }
+    // SAFETY: `state` is a live state of this library (registered by `put_state`, not yet
+    // freed): a BoxedState, repr(C) with the magic first.
     if unsafe { (state as *const u64).read_unaligned() } != STATE_MAGIC {
         return Err(foreign());
     }
@@ -45,8 +49,14 @@ unsafe fn put_state<M: FmuModel>(
             guid: M::DESCRIPTION.guid,
             snapshot,
         });
+        let p = Box::into_raw(b);
+        if let Err(e) = fmu_state::register(p as usize) {
+            // SAFETY: `p` came from Box::into_raw just above and was handed to nobody.
+            drop(unsafe { Box::from_raw(p) });
+            return Err(Fault::error(e));
+        }
         // SAFETY: as above.
-        unsafe { *slot = Box::into_raw(b) as fmi2FMUstate };
+        unsafe { *slot = p as fmi2FMUstate };
     } else {
         // SAFETY: `*slot` is NULL (handled) or a state of ours per the contract.
         unsafe { boxed_state::<M>(current) }?.snapshot = snapshot;
@@ -95,13 +105,25 @@ pub unsafe fn free_fmu_state<M: FmuModel, I: Interface>(
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     let f = |_: &mut Instance<M>| {
-        // SAFETY: `state` is NULL or valid per the contract.
-        if state.is_null() || unsafe { (*state).is_null() } {
+        if state.is_null() {
             return Ok(OK);
         }
-        // SAFETY: `*state` is a state of ours per the contract; the magic is checked.
+        // an importer that passes the state where the address of its variable belongs (fmusim
+        // 0.0.39 does in fmi3FreeFMUState): refused before `*state` would read the state's
+        // first word as a pointer
+        if fmu_state::is_live(state as usize) {
+            return Err(Fault::error(format!(
+                "{function} was given the FMU state itself, not the address of the variable that holds it; nothing freed"
+            )));
+        }
+        // SAFETY: `state` is valid per the contract (and not one of our states, checked above).
+        if unsafe { (*state).is_null() } {
+            return Ok(OK);
+        }
+        // SAFETY: `*state` is checked against the live states before it is read through.
         let s = unsafe { boxed_state::<M>(*state)? };
         s.magic = 0;
+        fmu_state::unregister(s as *mut BoxedState<M> as usize);
         // SAFETY: the pointer came from Box::into_raw in `put_state` and is freed once: the
         // magic is cleared and the importer's pointer set to NULL.
         unsafe {

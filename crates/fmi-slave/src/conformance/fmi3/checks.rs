@@ -620,6 +620,15 @@ pub fn fmi3_fmu_state_round_trips_bit_for_bit(t: &Target3) {
         "a deserialised state must continue bit for bit"
     );
     assert_eq!(s.free_state(&mut back), OK3);
+    // the state itself where the address of its variable belongs (as fmusim 0.0.39 passes it):
+    // an error that frees nothing, in an instance of its own (an error ends an instance)
+    let wrong = t.slave("state-wrong-handle");
+    wrong.initialize(0.0);
+    // SAFETY: a live instance; `saved` is a live state, passed (wrongly) as the address of one.
+    let status =
+        unsafe { (wrong.api.free_fmu_state.unwrap())(wrong.c, saved as *mut fmi3FMUState) };
+    wrong.assert_error(status, &["fmi3FreeFMUState", "the FMU state itself"]);
+    assert_eq!(s.set_state(saved), OK3, "the state survived");
     assert_eq!(s.free_state(&mut saved), OK3);
     assert!(saved.is_null() && back.is_null());
     s.assert_error(

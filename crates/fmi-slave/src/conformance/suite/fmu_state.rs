@@ -168,6 +168,49 @@ pub fn corrupt_foreign_and_future_states_are_refused(t: &Target) {
     d.free_state(&mut st);
 }
 
+/// Conformance check: FMU-state handles an importer gets wrong are errors, not crashes. The
+/// state itself passed to fmi2FreeFMUstate where the address of its variable belongs (fmusim
+/// 0.0.39 does so in fmi3FreeFMUState) is refused and frees nothing; a freed state handed back
+/// to fmi2SetFMUstate, fmi2SerializedFMUstateSize or fmi2FreeFMUstate is refused without being
+/// read.
+pub fn fmu_state_handles_an_importer_gets_wrong_are_refused(t: &Target) {
+    if !t.has_fmu_state() {
+        return fmu_state_functions_are_refused(t);
+    }
+    let s = t.slave("state-handles");
+    s.initialize();
+    let mut st = s.get_state().unwrap();
+    // SAFETY: s.c is live; `st` is a live state, passed (wrongly) where its address belongs.
+    let status = unsafe { (s.api.free_fmu_state)(s.c, st as *mut fmi2FMUstate) };
+    assert_error_logged(
+        &s,
+        status,
+        &["fmi2FreeFMUstate", "the FMU state itself", "nothing freed"],
+    );
+    // the state is still alive and restores (in a fresh instance: the first is in error now)
+    let r = t.slave("state-handles-2");
+    r.initialize();
+    assert_eq!(r.set_state(st), OK, "{}", r.log.dump());
+    let freed = st;
+    assert_eq!(r.free_state(&mut st), OK);
+    assert!(st.is_null());
+    let u = t.slave("state-handles-3");
+    u.initialize();
+    let status = u.set_state(freed);
+    assert_error_logged(&u, status, &["fmi2SetFMUstate", "already freed"]);
+    let v = t.slave("state-handles-4");
+    v.initialize();
+    let mut n = 0usize;
+    // SAFETY: v.c is live; `freed` is not read by the FMU (it is not a live state); `n` is local.
+    let status = unsafe { (v.api.serialized_fmu_state_size)(v.c, freed, &mut n) };
+    assert_error_logged(&v, status, &["fmi2SerializedFMUstateSize", "already freed"]);
+    let w = t.slave("state-handles-5");
+    w.initialize();
+    let mut again = freed;
+    let status = w.free_state(&mut again);
+    assert_error_logged(&w, status, &["fmi2FreeFMUstate", "already freed"]);
+}
+
 /// A state taken in any reachable state, with inputs changed since the last step (pending
 /// values), restores the same way through fmi2SetFMUstate and through its own serialisation:
 /// fmi2DeSerializeFMUstate accepts whatever fmi2GetFMUstate captured.

@@ -147,6 +147,7 @@ macro_rules! conformance_tests {
             setup_experiment_arguments_are_checked state_table
             unsupported_capabilities_answer_error set_debug_logging
             fmu_state_round_trips_bit_for_bit corrupt_foreign_and_future_states_are_refused
+            fmu_state_handles_an_importer_gets_wrong_are_refused
             reset_returns_to_start_values threads_equal_serial_runs
             initial_unknowns_declare_their_dependencies
             states_from_every_state_restore_by_set_and_by_deserialize
