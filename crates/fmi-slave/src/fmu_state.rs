@@ -57,9 +57,16 @@ pub fn register(p: usize) -> Result<(), String> {
     Ok(())
 }
 
-/// Forgets a state being freed; false if it was not alive.
+/// Forgets a state being freed; false if it was not alive. The set gives its memory back when
+/// it becomes empty (an emptied BTreeSet keeps its root node, which would be lost when the
+/// library is unloaded: a static is never dropped).
 pub fn unregister(p: usize) -> bool {
-    live().remove(&p)
+    let mut set = live();
+    let removed = set.remove(&p);
+    if set.is_empty() {
+        *set = std::collections::BTreeSet::new();
+    }
+    removed
 }
 
 #[derive(Serialize, Deserialize)]
