@@ -8,6 +8,7 @@
 use cosim_engine::{RunOptions, System, run, ssp};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::path::PathBuf;
+use std::sync::Arc;
 
 fn system_path() -> PathBuf {
     test_support::packed_ssp("ifntsmc2")
@@ -29,7 +30,7 @@ fn master(c: &mut Criterion) {
         path.display()
     );
     let out = std::env::temp_dir().join(format!("flexarm-bench-{}.csv", std::process::id()));
-    let system = System::resolve(ssp::open(&path).unwrap()).unwrap();
+    let system = Arc::new(System::resolve(ssp::open(&path).unwrap()).unwrap());
     let mut g = c.benchmark_group("master");
     g.sample_size(20);
     // Two lengths per recording mode: the difference divided by 1000 steps is the cost of a
@@ -43,7 +44,7 @@ fn master(c: &mut Criterion) {
     ] {
         for stop in [0.2, 2.2] {
             g.bench_function(format!("run of {stop} s, recording {label}"), |b| {
-                b.iter(|| run(&system, &options(stop, vars.clone()), file).unwrap())
+                b.iter(|| run(Arc::clone(&system), &options(stop, vars.clone()), file).unwrap())
             });
         }
     }
@@ -54,7 +55,7 @@ fn master(c: &mut Criterion) {
         g.bench_function(format!("5 s paper case end to end, .ssp to {label}"), |b| {
             b.iter(|| {
                 let system = System::resolve(ssp::open(&path).unwrap()).unwrap();
-                run(&system, &options(5.0, None), file).unwrap()
+                run(system, &options(5.0, None), file).unwrap()
             })
         });
     }

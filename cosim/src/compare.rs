@@ -175,13 +175,17 @@ fn run_system(
     name: &str,
     out_dir: &std::path::Path,
     duration: f64,
+    verbose: bool,
 ) -> Result<(Series, f64)> {
     let path = ssp_dir.join(format!("{name}.ssp"));
     let system = System::resolve(ssp::open(&path)?)?;
-    let opts = recorded_run(&system, 0.0, duration);
+    let mut opts = recorded_run(&system, 0.0, duration);
+    if verbose {
+        opts.forward = cosim_engine::Forward::Stderr;
+    }
     let csv = out_dir.join(format!("{name}.csv"));
     let started = Instant::now();
-    let report = run(&system, &opts, &csv).with_context(|| format!("system {name}"))?;
+    let report = run(system, &opts, &csv).with_context(|| format!("system {name}"))?;
     let wall = started.elapsed().as_secs_f64();
     let line = report.messages.summary_line();
     if !line.is_empty() {
@@ -347,7 +351,6 @@ fn sensitivity(duration: f64) -> Result<String> {
 
 /// Runs `compare`.
 pub fn run_cli(a: &CompareArgs) -> Result<()> {
-    cosim_engine::install_logger(a.verbose);
     if !a.ssp_dir.join("smc2.ssp").exists() {
         bail!(
             "{} has no systems: run `cargo run --release -p fmu-pack` first",
@@ -370,7 +373,7 @@ pub fn run_cli(a: &CompareArgs) -> Result<()> {
     ] {
         let mut rows = Vec::new();
         for n in names {
-            let (s, wall) = run_system(&a.ssp_dir, n, &a.out_dir, a.duration)?;
+            let (s, wall) = run_system(&a.ssp_dir, n, &a.out_dir, a.duration, a.verbose)?;
             let f = figures(&s);
             rows.push((s, f, wall));
         }
@@ -388,7 +391,13 @@ pub fn run_cli(a: &CompareArgs) -> Result<()> {
         writeln!(report, "Plot: {}\n", plot.display()).unwrap();
         groups.push(rows);
     }
-    let (rig, wall) = run_system(&a.ssp_dir, "rig-ifntsmc2", &a.out_dir, a.duration)?;
+    let (rig, wall) = run_system(
+        &a.ssp_dir,
+        "rig-ifntsmc2",
+        &a.out_dir,
+        a.duration,
+        a.verbose,
+    )?;
     let rf = figures(&rig);
     writeln!(
         report,

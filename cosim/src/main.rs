@@ -46,7 +46,6 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    cosim_engine::install_logger(false);
     let result = match cli.command {
         Command::Simulate(args) => simulate::run_cli(&args),
         Command::Compare(args) => compare::run_cli(&args),

@@ -4,6 +4,7 @@
 use anyhow::{Context, Result, bail};
 use cosim_engine::{Execution, System, Value, VarType};
 use std::path::PathBuf;
+use std::sync::Arc;
 use std::time::Instant;
 
 /// `pulse`: the plant under a torque pulse.
@@ -38,7 +39,7 @@ pub fn run(a: &PulseArgs) -> Result<()> {
         bail!("--step and --duration must be > 0 and --width >= 0");
     }
     // The same loading path and checks as the master's components.
-    let system = System::from_fmu(&a.fmu, "pulse")?;
+    let system = Arc::new(System::from_fmu(&a.fmu, "pulse")?);
     let description = &system.components[0].fmu.description;
     for name in ["u1", "u2"] {
         description
@@ -57,7 +58,7 @@ pub fn run(a: &PulseArgs) -> Result<()> {
         a.step,
         cosim_engine::limits::DEFAULT_MAX_STEPS,
     )?;
-    let mut exec = Execution::new(&system, a.step)?;
+    let mut exec = Execution::new(Arc::clone(&system), a.step)?;
     exec.initialize()?;
 
     if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
@@ -72,7 +73,7 @@ pub fn run(a: &PulseArgs) -> Result<()> {
     let w_tip = outputs.iter().position(|o| o.0 == "w_tip");
     let mut peak_w: f64 = 0.0;
     let started = Instant::now();
-    let mut record = |exec: &mut Execution<'_>, t: f64, peak: &mut f64| -> Result<()> {
+    let mut record = |exec: &mut Execution, t: f64, peak: &mut f64| -> Result<()> {
         exec.with_fmus(|f| f.get_real(0, &vrs, &mut values))?;
         if let Some(i) = w_tip {
             *peak = peak.max(values[i].abs());

@@ -2,7 +2,7 @@
 //! results as CSV.
 
 use anyhow::{Context, Result, bail};
-use cosim_engine::{AlgorithmKind, RunOptions, System, run, ssp};
+use cosim_engine::{AlgorithmKind, Forward, RunOptions, System, run, ssp};
 use std::path::PathBuf;
 
 /// `simulate`: one system run.
@@ -120,9 +120,13 @@ pub fn run_cli(a: &SimulateArgs) -> Result<()> {
         progress: a.progress,
         variables: a.variables.clone(),
         max_steps: a.max_steps,
+        forward: if a.verbose {
+            Forward::Stderr
+        } else {
+            Forward::Nowhere
+        },
     };
-    cosim_engine::install_logger(a.verbose);
-    let report = run(&system, &opts, &out)?;
+    let report = run(system, &opts, &out)?;
     let summary = report.messages.summary();
     if !summary.is_empty() && !a.verbose {
         eprintln!("{summary}");

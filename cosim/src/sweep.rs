@@ -39,6 +39,7 @@ use cosim_engine::{Execution, Output, System, run_on, ssp};
 use serde::Deserialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// The most cases one sweep may have (checked before anything runs).
 pub const MAX_CASES: usize = 1_000_000;
@@ -313,7 +314,7 @@ struct CaseContext<'a> {
 
 /// One case: the system (loaded once) with the case's parameters on top of its own, run in
 /// memory on the shard's execution (reset), its figures.
-fn run_case(exec: &mut Execution<'_>, cx: &CaseContext<'_>, k: usize) -> String {
+fn run_case(exec: &mut Execution, cx: &CaseContext<'_>, k: usize) -> String {
     let CaseContext {
         spec,
         stop,
@@ -410,7 +411,7 @@ fn progress_bar(len: usize) -> indicatif::ProgressBar {
 /// Runs the cases of `shard` (i, N) of `system` on one execution; returns the table's text.
 fn run_shard(
     spec: &Spec,
-    system: &System,
+    system: &Arc<System>,
     shard: (usize, usize),
     dir: &Path,
     keep: bool,
@@ -429,7 +430,7 @@ fn run_shard(
     table.push('\n');
     let n = spec.case_count();
     let step = system.spec.step_size.unwrap_or(0.002);
-    let mut exec = Execution::new(system, step)?;
+    let mut exec = Execution::new(Arc::clone(system), step)?;
     let cx = CaseContext {
         spec,
         stop,
@@ -612,7 +613,7 @@ pub fn run_cli(a: &SweepArgs) -> Result<()> {
         } else {
             Progress::Quiet
         };
-        let system = System::resolve(ssp::open(&spec.system)?)?;
+        let system = Arc::new(System::resolve(ssp::open(&spec.system)?)?);
         create_out()?;
         let table = run_shard(&spec, &system, (i, total), &a.out, a.keep_cases, &progress)?;
         let path = a.out.join(format!("shard-{i}-of-{total}.csv"));
@@ -640,7 +641,7 @@ pub fn run_cli(a: &SweepArgs) -> Result<()> {
     }
     let bar = progress_bar(n);
     // the FMUs are unpacked and loaded once, not per case or per job
-    let system = System::resolve(ssp::open(&spec.system)?)?;
+    let system = Arc::new(System::resolve(ssp::open(&spec.system)?)?);
     create_out()?;
     let table = if a.jobs == 1 {
         run_shard(
@@ -677,7 +678,7 @@ pub fn run_cli(a: &SweepArgs) -> Result<()> {
 fn run_threads(
     a: &SweepArgs,
     spec: &Spec,
-    system: &System,
+    system: &Arc<System>,
     bar: &indicatif::ProgressBar,
 ) -> Result<String> {
     let tables = std::thread::scope(|scope| {

@@ -130,7 +130,7 @@ fn run_one(ssp_dir: &Path, name: &str, out_dir: &Path, duration: f64) -> Result<
     variables.extend(SHAPE_PARAMETERS.iter().map(|s| s.to_string()));
     opts.variables = Some(variables);
     let csv = out_dir.join(format!("{name}.csv"));
-    run(&system, &opts, &csv).with_context(|| format!("system {name}"))?;
+    run(system, &opts, &csv).with_context(|| format!("system {name}"))?;
     let series = read_series(name, &csv)?;
     let figures = figures(&series);
     let cols = read_columns(&csv, &modal.iter().map(String::as_str).collect::<Vec<_>>())?;
@@ -198,7 +198,6 @@ pub fn adequate(design: &Figures, truth: &Figures) -> bool {
 
 /// Runs `truth`.
 pub fn run_cli(a: &TruthArgs) -> Result<()> {
-    cosim_engine::install_logger(false);
     if !a.ssp_dir.join("ifntsmc2-truth.ssp").exists() {
         bail!(
             "{} has no truth systems: run `cargo run --release -p fmu-pack` first",

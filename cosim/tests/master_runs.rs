@@ -2,6 +2,7 @@
 //! the one-sample delay it adds; real-time pacing reports its statistics; every subcommand has
 //! --help. (Gauss-Seidel against fmpy: tests/fmpy/test_systems.py.)
 
+use std::sync::Arc;
 use test_support::packed_ssp as ssp;
 
 fn run(args: &[&str]) -> (bool, String, String) {
@@ -156,14 +157,14 @@ fn every_subcommand_has_help() {
 #[test]
 fn pacing_waits_for_each_steps_due_time_and_counts_overruns() {
     use cosim_engine::{Execution, Output, RunOptions, System, run_on};
-    let system = System::open(&ssp("ifntsmc2")).unwrap();
+    let system = Arc::new(System::open(&ssp("ifntsmc2")).unwrap());
     let options = |f: f64| RunOptions {
         stop: 0.2,
         realtime: Some(f),
         variables: Some(vec!["plant.theta2".into()]),
         ..RunOptions::default()
     };
-    let mut exec = Execution::new(&system, 0.002).unwrap();
+    let mut exec = Execution::new(Arc::clone(&system), 0.002).unwrap();
     // The wall time around the whole run: the pacing's clock starts inside the initialisation
     // (at the observers' `started`), before the report's `wall` does, so only a clock started
     // before the run is sure to see the full 0.4 s (the report's fell 0.4 ms short once).

@@ -11,6 +11,7 @@ use cosim_engine::{
 use parquet::file::reader::{FileReader, SerializedFileReader};
 use parquet::record::Field;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use test_support::packed_ssp as ssp_path;
 
@@ -90,9 +91,9 @@ fn assert_same_bits(a: &Table, b: &Table, what: &str) {
 #[test]
 fn a_parquet_recording_holds_the_csv_values_bit_for_bit_with_the_declared_types() {
     let d = scratch("types");
-    let system = System::resolve(ssp::open(&ssp_path("ifntsmc2")).unwrap()).unwrap();
-    run(&system, &options(0.5), &d.join("run.csv")).unwrap();
-    run(&system, &options(0.5), &d.join("run.parquet")).unwrap();
+    let system = Arc::new(System::resolve(ssp::open(&ssp_path("ifntsmc2")).unwrap()).unwrap());
+    run(Arc::clone(&system), &options(0.5), &d.join("run.csv")).unwrap();
+    run(Arc::clone(&system), &options(0.5), &d.join("run.parquet")).unwrap();
     let csv = read_csv(&d.join("run.csv"));
     let (pq, kinds, groups) = read_parquet(&d.join("run.parquet"));
     assert_same_bits(&csv, &pq, "CSV against Parquet");
@@ -138,7 +139,7 @@ fn a_parquet_recording_holds_the_csv_values_bit_for_bit_with_the_declared_types(
 #[test]
 fn boolean_outputs_are_recorded_as_the_fmu_reports_them() {
     let d = scratch("booleans");
-    let system = System::resolve(ssp::open(&ssp_path("ifntsmc2")).unwrap()).unwrap();
+    let system = Arc::new(System::resolve(ssp::open(&ssp_path("ifntsmc2")).unwrap()).unwrap());
     let mut opts = options(0.5);
     opts.variables = names(&[
         "plant.validity_warning",
@@ -148,9 +149,9 @@ fn boolean_outputs_are_recorded_as_the_fmu_reports_them() {
         "plant.L2",
         "plant.deflection_limit",
     ]);
-    run(&system, &opts, &d.join("flags.csv")).unwrap();
-    run(&system, &opts, &d.join("flags.parquet")).unwrap();
-    let mut exec = Execution::new(&system, opts.step).unwrap();
+    run(Arc::clone(&system), &opts, &d.join("flags.csv")).unwrap();
+    run(Arc::clone(&system), &opts, &d.join("flags.parquet")).unwrap();
+    let mut exec = Execution::new(Arc::clone(&system), opts.step).unwrap();
     let (_, table) = run_on(&mut exec, &opts, &Output::Memory).unwrap();
     let table = table.unwrap();
     let csv = read_csv(&d.join("flags.csv"));
@@ -201,7 +202,7 @@ fn boolean_outputs_are_recorded_as_the_fmu_reports_them() {
 fn integer_columns_hold_their_own_values_and_the_file_names_its_writer() {
     use parquet::basic::Compression;
     let d = scratch("integers");
-    let system = System::resolve(ssp::open(&ssp_path("ifntsmc2")).unwrap()).unwrap();
+    let system = Arc::new(System::resolve(ssp::open(&ssp_path("ifntsmc2")).unwrap()).unwrap());
     let mut opts = options(0.1);
     opts.variables = names(&[
         "plant.n_modes",
@@ -211,13 +212,13 @@ fn integer_columns_hold_their_own_values_and_the_file_names_its_writer() {
         "controller.switching",
     ]);
     let path = d.join("ints.parquet");
-    let report = run(&system, &opts, &path).unwrap();
+    let report = run(Arc::clone(&system), &opts, &path).unwrap();
     assert_eq!(
         (report.steps, report.rows),
         (50, 51),
         "0.1 s: 50 steps, 51 rows"
     );
-    run(&system, &opts, &d.join("ints.csv")).unwrap();
+    run(Arc::clone(&system), &opts, &d.join("ints.csv")).unwrap();
     let (pq, kinds, _) = read_parquet(&path);
     assert_same_bits(&read_csv(&d.join("ints.csv")), &pq, "CSV against Parquet");
     assert_eq!(
@@ -249,11 +250,11 @@ fn integer_columns_hold_their_own_values_and_the_file_names_its_writer() {
 #[test]
 fn a_long_parquet_recording_is_written_in_bounded_row_groups() {
     let d = scratch("groups");
-    let system = System::resolve(ssp::open(&ssp_path("smc2")).unwrap()).unwrap();
+    let system = Arc::new(System::resolve(ssp::open(&ssp_path("smc2")).unwrap()).unwrap());
     let mut opts = options(40.0);
     opts.variables = Some(vec!["plant.theta2".into(), "controller.u2".into()]);
-    run(&system, &opts, &d.join("long.parquet")).unwrap();
-    run(&system, &opts, &d.join("long.csv")).unwrap();
+    run(Arc::clone(&system), &opts, &d.join("long.parquet")).unwrap();
+    run(Arc::clone(&system), &opts, &d.join("long.csv")).unwrap();
     let (pq, _, groups) = read_parquet(&d.join("long.parquet"));
     assert_eq!(
         groups,
@@ -266,19 +267,22 @@ fn a_long_parquet_recording_is_written_in_bounded_row_groups() {
 #[test]
 fn an_in_memory_run_equals_the_file_run_and_a_reset_execution_runs_like_a_new_one() {
     let d = scratch("pool");
-    let mut system = System::resolve(ssp::open(&ssp_path("ifntsmc2")).unwrap()).unwrap();
-    run(&system, &options(1.0), &d.join("fresh.csv")).unwrap();
+    let mut system = Arc::new(System::resolve(ssp::open(&ssp_path("ifntsmc2")).unwrap()).unwrap());
+    run(Arc::clone(&system), &options(1.0), &d.join("fresh.csv")).unwrap();
     let fresh = read_csv(&d.join("fresh.csv"));
-    system
+    // the run's execution is gone: the system is this test's alone again
+    Arc::get_mut(&mut system)
+        .unwrap()
         .set_parameter_text("controller.c1=2.5", "--set")
         .unwrap();
-    run(&system, &options(1.0), &d.join("other.csv")).unwrap();
+    run(Arc::clone(&system), &options(1.0), &d.join("other.csv")).unwrap();
     let other_file = read_csv(&d.join("other.csv"));
-    system
+    Arc::get_mut(&mut system)
+        .unwrap()
         .set_parameter_text("controller.c1=2.0", "--set")
         .unwrap();
 
-    let mut exec = Execution::new(&system, 0.002).unwrap();
+    let mut exec = Execution::new(Arc::clone(&system), 0.002).unwrap();
     let (_, first) = run_on(&mut exec, &options(1.0), &Output::Memory).unwrap();
     // a second run on the reset instances with another parameter value, then a third with
     // the system's own: each equals a run on new instances
@@ -312,8 +316,8 @@ fn a_parquet_run_that_fails_mid_way_keeps_the_rows_so_far_in_a_complete_file() {
     let d = scratch("midrun");
     std::fs::create_dir_all(d.join("resources")).unwrap();
     common::write_midrun_system(&d);
-    let system = System::resolve(ssp::open(&d).unwrap()).unwrap();
-    let e = run(&system, &options(5.0), &d.join("out.parquet")).unwrap_err();
+    let system = Arc::new(System::resolve(ssp::open(&d).unwrap()).unwrap());
+    let e = run(Arc::clone(&system), &options(5.0), &d.join("out.parquet")).unwrap_err();
     assert!(format!("{e:#}").contains("results up to"), "{e:#}");
     let (pq, _, groups) = read_parquet(&d.join("out.parquet"));
     let rows = pq.columns[0].len();
@@ -329,11 +333,11 @@ fn a_parquet_run_that_fails_mid_way_keeps_the_rows_so_far_in_a_complete_file() {
 #[test]
 fn a_run_that_fails_before_recording_still_writes_its_log_and_a_bare_error() {
     let d = scratch("early");
-    let system = System::resolve(ssp::open(&ssp_path("ifntsmc2")).unwrap()).unwrap();
+    let system = Arc::new(System::resolve(ssp::open(&ssp_path("ifntsmc2")).unwrap()).unwrap());
     let mut opts = options(0.1);
     opts.variables = Some(vec!["nosuch.theta2".into()]);
     let out = d.join("not/yet/made/run.csv");
-    let e = run(&system, &opts, &out).unwrap_err();
+    let e = run(Arc::clone(&system), &opts, &out).unwrap_err();
     assert_eq!(
         format!("{e:#}"),
         "variable nosuch.theta2: no component nosuch"

@@ -5,6 +5,7 @@
 //! with its own variable names.
 
 use cosim_engine::{Execution, Output, Recorder, System};
+use std::sync::Arc;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
@@ -15,8 +16,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if names.is_empty() {
         names = vec!["plant.theta2".into(), "controller.u2".into()];
     }
-    let system = System::open(path.as_ref())?;
-    let mut exec = Execution::new(&system, 0.002)?;
+    let system = Arc::new(System::open(path.as_ref())?);
+    let mut exec = Execution::new(Arc::clone(&system), 0.002)?;
     let recorder = exec.add_observer(Recorder::new(&system, &Output::Memory, Some(&names))?);
     exec.initialize()?;
     for k in 1..=500 {

@@ -23,7 +23,7 @@ use crate::system::{Link, System};
 use crate::{Error, Result};
 
 /// A co-simulation algorithm: what the execution calls at each stage of a run.
-pub trait Algorithm {
+pub trait Algorithm: Send {
     /// The name recorded with the results (the RunReport, the Parquet metadata).
     fn name(&self) -> &str;
 
@@ -233,6 +233,7 @@ fn batches(links: &[Link]) -> Vec<Batch> {
 struct Transit {
     reals: Vec<f64>,
     ints: Vec<i32>,
+    bools: Vec<bool>,
 }
 
 fn string_link(b: &Batch) -> Error {
@@ -249,10 +250,9 @@ fn get_batch(fmus: &mut Instances<'_>, b: &Batch, v: &mut Transit) -> Result<()>
             v.ints.resize(b.from_vrs.len(), 0);
             fmus.get_integer(b.from, &b.from_vrs, &mut v.ints)
         }
-        // passes on fmi2True / fmi2False, whatever non-zero int the source used
         VarType::Boolean => {
-            v.ints.resize(b.from_vrs.len(), 0);
-            fmus.get_boolean(b.from, &b.from_vrs, &mut v.ints)
+            v.bools.resize(b.from_vrs.len(), false);
+            fmus.get_boolean(b.from, &b.from_vrs, &mut v.bools)
         }
         VarType::String => Err(string_link(b)),
     }
@@ -262,7 +262,7 @@ fn set_batch(fmus: &mut Instances<'_>, b: &Batch, v: &Transit) -> Result<()> {
     match b.ty {
         VarType::Real => fmus.set_real(b.to, &b.to_vrs, &v.reals),
         VarType::Integer => fmus.set_integer(b.to, &b.to_vrs, &v.ints),
-        VarType::Boolean => fmus.set_boolean(b.to, &b.to_vrs, &v.ints),
+        VarType::Boolean => fmus.set_boolean(b.to, &b.to_vrs, &v.bools),
         VarType::String => Err(string_link(b)),
     }
 }

@@ -9,8 +9,31 @@
 use anyhow::{Context, Result};
 use std::collections::HashMap;
 
-/// The FMI 2.0 variable types, shared with the FMUs' own layer.
-pub use fmi_slave::description::VarType;
+/// A variable's type as the engine exchanges it (FMI 2.0's four; FMI 3.0's Float64 is a Real,
+/// Int32 an Integer; an Enumeration is an Integer).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum VarType {
+    /// A 64-bit float.
+    Real,
+    /// A 32-bit signed integer.
+    Integer,
+    /// A boolean.
+    Boolean,
+    /// A text.
+    String,
+}
+
+impl VarType {
+    /// `Real`, `Integer`, `Boolean` or `String`.
+    pub fn name(self) -> &'static str {
+        match self {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::Boolean => "Boolean",
+            VarType::String => "String",
+        }
+    }
+}
 
 /// One ScalarVariable.
 #[derive(Clone, Debug)]

@@ -6,11 +6,12 @@ use crate::algorithm::{Algorithm, AlgorithmKind};
 use crate::cache::ValueCache;
 use crate::description::{VarType, Variable};
 use crate::instances::{Instances, calls, each};
-use crate::messages::{self, Capture, Messages};
+use crate::messages::{Capture, Forward, MessageLog, Messages};
 use crate::observer::{Observer, Point, StepDone};
 use crate::slave::{Function, Slave};
 use crate::ssp::Value;
 use crate::system::{Parameter, System};
+use crate::variable::{Kind, Var};
 use crate::{Error, Result};
 use std::sync::Arc;
 use std::time::Instant;
@@ -31,10 +32,12 @@ enum State {
     Failed,
 }
 
-/// A system being run.
-pub struct Execution<'s> {
-    system: &'s System,
-    instances: Vec<Slave>,
+/// A system being run. It owns (a share of) its system, so a program can keep both in one
+/// struct, and it is `Send`: an execution moves to another thread (it is never used from two at
+/// once).
+pub struct Execution {
+    system: Arc<System>,
+    instances: Vec<Box<dyn Slave>>,
     /// The Real values read at the current communication point.
     cache: ValueCache,
     parameters: Vec<Vec<Parameter>>,
@@ -52,16 +55,16 @@ fn observer_error(e: Box<dyn std::error::Error + Send + Sync>) -> Error {
     Error::Observer(e.to_string())
 }
 
-impl<'s> Execution<'s> {
-    /// An execution of `system`, with the system's parameters, its start time, the
-    /// communication step `step_size` and the default algorithm (propagating). The FMUs are
-    /// instantiated when first needed (`initialize`, or a read before it); their messages are
-    /// this execution's (`take_messages`).
-    pub fn new(system: &'s System, step_size: f64) -> Result<Self> {
+impl Execution {
+    /// An execution of `system` (a `System`, or an `Arc` of one shared by several executions),
+    /// with the system's parameters, its start time, the communication step `step_size` and the
+    /// default algorithm (propagating). The slaves are instantiated when first needed
+    /// (`initialize`, or a read before it); their messages are this execution's
+    /// (`take_messages`).
+    pub fn new(system: impl Into<Arc<System>>, step_size: f64) -> Result<Self> {
         check_step(step_size)?;
-        messages::install_quietly();
+        let system: Arc<System> = system.into();
         Ok(Execution {
-            system,
             instances: Vec::new(),
             cache: ValueCache::new(&system.components),
             parameters: system
@@ -74,6 +77,7 @@ impl<'s> Execution<'s> {
             next_observer: 0,
             capture: Arc::new(Capture::default()),
             start: system.spec.start_time,
+            system,
             step_size,
             steps: 0,
             state: State::Instantiated,
@@ -85,12 +89,14 @@ impl<'s> Execution<'s> {
         if self.instances.len() == self.system.components.len() {
             return Ok(());
         }
-        let _scope = messages::scope(&self.capture);
         self.instances.clear();
         self.cache.forget_all();
         for c in &self.system.components {
-            match c.fmu.instantiate(&c.name) {
-                Ok(i) => self.instances.push(i),
+            match c
+                .fmu
+                .instantiate(&c.name, &MessageLog::new(&self.capture, &c.name))
+            {
+                Ok(i) => self.instances.push(Box::new(i)),
                 Err(e) => {
                     self.state = State::Failed;
                     return Err(e);
@@ -119,8 +125,8 @@ impl<'s> Execution<'s> {
     }
 
     /// The system.
-    pub fn system(&self) -> &'s System {
-        self.system
+    pub fn system(&self) -> &Arc<System> {
+        &self.system
     }
 
     /// The current communication point: start + steps x step size.
@@ -184,7 +190,13 @@ impl<'s> Execution<'s> {
     /// the system's parameter files (before initialisation).
     pub fn set_parameter(&mut self, name: &str, value: Value) -> Result<()> {
         self.before_initialisation("set_parameter")?;
-        let (ci, v) = self.system.variable(name)?;
+        self.push_start(name, value, "set_parameter")
+    }
+
+    /// A start value for initialisation: the variable must be a parameter or an input.
+    fn push_start(&mut self, name: &str, value: Value, origin: &str) -> Result<()> {
+        let system = Arc::clone(&self.system);
+        let (ci, v) = system.variable(name)?;
         if !(v.causality == "parameter" || v.causality == "input") {
             return Err(Error::Variable(format!(
                 "{name} is a {}, not a parameter or an input",
@@ -207,15 +219,39 @@ impl<'s> Execution<'s> {
         self.parameters[ci].push(Parameter {
             variable: v.clone(),
             value,
-            origin: "set_parameter".into(),
+            origin: origin.into(),
         });
         Ok(())
+    }
+
+    /// The value of the variable `var` (a handle from `System::var`): no name is looked up.
+    pub fn get<T: Kind>(&mut self, var: &Var<T>) -> Result<T> {
+        var.check(self.system.id)?;
+        self.instantiate()?;
+        T::get(&mut self.fmus(), var.component, var.vr).map_err(|e| e.context(var.name()))
+    }
+
+    /// Sets the variable `var`: before initialisation its start value (a parameter or an
+    /// input, set at initialisation after the system's parameter files); while running, at
+    /// once (an input, or a parameter the model lets change; an input a connection feeds is
+    /// overwritten at the next exchange).
+    pub fn set<T: Kind>(&mut self, var: &Var<T>, value: T) -> Result<()> {
+        var.check(self.system.id)?;
+        match self.state {
+            State::Instantiated => self.push_start(var.name(), value.into_value(), "set"),
+            State::Running => T::set(&mut self.fmus(), var.component, var.vr, &value)
+                .map_err(|e| e.context(var.name())),
+            s => Err(Error::State(format!(
+                "set {}: the execution is {s:?}; reset it to run again",
+                var.name()
+            ))),
+        }
     }
 
     /// Sets a parameter from text, `component.variable=value` (`System::set_parameter_text`).
     pub fn set_parameter_text(&mut self, item: &str, origin: &str) -> Result<()> {
         self.before_initialisation("set_parameter_text")?;
-        let (ci, p) = crate::system::parse_setting(self.system, item, origin)?;
+        let (ci, p) = crate::system::parse_setting(&self.system, item, origin)?;
         self.parameters[ci].push(p);
         Ok(())
     }
@@ -280,8 +316,7 @@ impl<'s> Execution<'s> {
 
     fn initialize_inner(&mut self) -> Result<()> {
         self.instantiate()?;
-        let _scope = messages::scope(&self.capture);
-        self.algorithm.setup(self.system)?;
+        self.algorithm.setup(&self.system)?;
         let start = self.start;
         let parameters = std::mem::take(&mut self.parameters);
         let set = (|| {
@@ -371,7 +406,6 @@ impl<'s> Execution<'s> {
     }
 
     fn step_inner(&mut self) -> Result<()> {
-        let _scope = messages::scope(&self.capture);
         let t = self.time();
         let h = self.step_size;
         let started = Instant::now();
@@ -426,7 +460,6 @@ impl<'s> Execution<'s> {
         let (ci, v) = self.system.variable(name)?;
         let (vr, ty) = (v.vr, v.ty);
         self.instantiate()?;
-        let _scope = messages::scope(&self.capture);
         let mut fmus = self.fmus();
         match ty {
             VarType::Real => {
@@ -440,9 +473,9 @@ impl<'s> Execution<'s> {
                 Ok(f64::from(x[0]))
             }
             VarType::Boolean => {
-                let mut x = [0];
+                let mut x = [false];
                 fmus.get_boolean(ci, &[vr], &mut x)?;
-                Ok(f64::from(x[0]))
+                Ok(f64::from(u8::from(x[0])))
             }
             VarType::String => Err(Error::Variable(format!(
                 "{name} is a String; value reads numbers"
@@ -450,17 +483,22 @@ impl<'s> Execution<'s> {
         }
     }
 
-    /// Sets an input (or a tunable parameter) between steps, `component.variable`. An input
-    /// that a connection feeds is overwritten at the next exchange.
+    /// Sets `component.variable`: before initialisation its start value (as `set_parameter`),
+    /// while running at once (as `set`). An input that a connection feeds is overwritten at
+    /// the next exchange.
     pub fn set_value(&mut self, name: &str, value: Value) -> Result<()> {
-        if self.state != State::Running {
-            return Err(Error::State(format!(
-                "set_value {name}: only while running (use set_parameter before initialisation)"
-            )));
+        match self.state {
+            State::Instantiated => return self.push_start(name, value, "set_value"),
+            State::Running => {}
+            s => {
+                return Err(Error::State(format!(
+                    "set_value {name}: the execution is {s:?}; reset it to run again"
+                )));
+            }
         }
-        let (ci, v) = self.system.variable(name)?;
+        let system = Arc::clone(&self.system);
+        let (ci, v) = system.variable(name)?;
         let v = v.clone();
-        let _scope = messages::scope(&self.capture);
         let mut fmus = self.fmus();
         set_value(&mut fmus, ci, &v, &value).map_err(|e| e.context(name))
     }
@@ -469,7 +507,6 @@ impl<'s> Execution<'s> {
     /// variables at once, an FMU's own order of calls); their messages stay this execution's.
     pub fn with_fmus<R>(&mut self, f: impl FnOnce(&mut Instances<'_>) -> Result<R>) -> Result<R> {
         self.instantiate()?;
-        let _scope = messages::scope(&self.capture);
         f(&mut self.fmus())
     }
 
@@ -482,7 +519,6 @@ impl<'s> Execution<'s> {
             )));
         }
         let finished = self.finish_observers();
-        let _scope = messages::scope(&self.capture);
         let mut fmus = self.fmus();
         let terminated = each(&mut fmus, Function::Terminate, "", calls::terminate);
         self.state = if terminated.is_ok() {
@@ -506,7 +542,6 @@ impl<'s> Execution<'s> {
             .map(|c| c.parameters.clone())
             .collect();
         self.steps = 0;
-        let _scope = messages::scope(&self.capture);
         if self.state == State::Failed || self.instances.len() != self.system.components.len() {
             // new instances at the next initialisation
             self.instances.clear();
@@ -537,12 +572,17 @@ impl<'s> Execution<'s> {
     pub fn take_messages(&mut self) -> Messages {
         self.capture.take()
     }
+
+    /// Where the FMUs' messages go as they arrive, besides being kept for `take_messages`:
+    /// stderr, the program's `log` logger, or nowhere (the default).
+    pub fn forward_messages(&mut self, to: Forward) {
+        self.capture.set_forward(to);
+    }
 }
 
-impl Drop for Execution<'_> {
+impl Drop for Execution {
     fn drop(&mut self) {
         // fmi2FreeInstance may log: the messages are this execution's, not the next one's
-        let _scope = messages::scope(&self.capture);
         self.instances.clear();
     }
 }
@@ -561,7 +601,7 @@ fn set_value(fmus: &mut Instances<'_>, ci: usize, v: &Variable, value: &Value) -
     match value {
         Value::Real(x) => fmus.set_real(ci, &[v.vr], &[*x]),
         Value::Integer(x) => fmus.set_integer(ci, &[v.vr], &[*x]),
-        Value::Boolean(x) => fmus.set_boolean(ci, &[v.vr], &[i32::from(*x)]),
+        Value::Boolean(x) => fmus.set_boolean(ci, &[v.vr], &[*x]),
         Value::String(text) => fmus.set_string(ci, v.vr, text),
     }
 }

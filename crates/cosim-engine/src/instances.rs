@@ -1,24 +1,18 @@
-//! The FMU instances of an execution as algorithms and observers see them: get, set and step
-//! by component index, each failure an `Error::Fmu` naming the component and the function.
+//! The slaves of an execution as algorithms see them: get, set and step by component index,
+//! each failure an `Error::Fmu` naming the component and the function.
 
 use crate::cache::ValueCache;
 use crate::slave::{Function, Slave};
+
 use crate::system::Component;
 use crate::{Error, Result};
 
 /// The instances of an execution's components, indexed as `System::components`.
 pub struct Instances<'a> {
-    pub(crate) inner: &'a mut [Slave],
+    pub(crate) inner: &'a mut [Box<dyn Slave>],
     pub(crate) components: &'a [Component],
     /// The Real values read at the current communication point (cache.rs).
     pub(crate) cache: &'a mut ValueCache,
-}
-
-/// An FMI Boolean read as an int: fmi2True is 1 and fmi2False 0 (FMI 2.0.4 section 2.1.2);
-/// any other non-zero value an FMU returns is read as true, as C would (an FMI 3.0 bool arrives
-/// as 0 or 1). The one decoding of every Boolean the engine reads.
-pub(crate) fn fmi_true(x: i32) -> bool {
-    x != 0
 }
 
 impl Instances<'_> {
@@ -38,12 +32,7 @@ impl Instances<'_> {
     }
 
     fn failed(&self, c: usize, function: Function, e: impl std::fmt::Display) -> Error {
-        failed(
-            self.components,
-            c,
-            function.name(self.inner[c].version()),
-            e,
-        )
+        failed(self.components, c, self.inner[c].function_name(function), e)
     }
 
     /// fmi2GetReal of `vrs` into `out` (same length). A value already read at this
@@ -59,7 +48,7 @@ impl Instances<'_> {
             Err(e) => Err(failed(
                 components,
                 c,
-                Function::GetReal.name(inner[c].version()),
+                inner[c].function_name(Function::GetReal),
                 e,
             )),
         })
@@ -73,16 +62,19 @@ impl Instances<'_> {
         }
     }
 
-    /// fmi2GetBoolean of `vrs` into `out`, each value 1 (true) or 0 (false) whatever non-zero
-    /// int the FMU used for true.
-    pub fn get_boolean(&mut self, c: usize, vrs: &[u32], out: &mut [i32]) -> Result<()> {
+    /// fmi2GetBoolean of `vrs` into `out`.
+    pub fn get_boolean(&mut self, c: usize, vrs: &[u32], out: &mut [bool]) -> Result<()> {
         match self.inner[c].get_boolean(vrs, out) {
-            Ok(_) => {
-                out.iter_mut().for_each(|x| *x = i32::from(fmi_true(*x)));
-                Ok(())
-            }
+            Ok(_) => Ok(()),
             Err(e) => Err(self.failed(c, Function::GetBoolean, e)),
         }
+    }
+
+    /// fmi2GetString of `vrs`.
+    pub fn get_string(&mut self, c: usize, vrs: &[u32]) -> Result<Vec<String>> {
+        self.inner[c]
+            .get_string(vrs)
+            .map_err(|e| self.failed(c, Function::GetString, e))
     }
 
     /// fmi2SetReal.
@@ -108,8 +100,8 @@ impl Instances<'_> {
         }
     }
 
-    /// fmi2SetBoolean (0 is false, anything else true).
-    pub fn set_boolean(&mut self, c: usize, vrs: &[u32], values: &[i32]) -> Result<()> {
+    /// fmi2SetBoolean.
+    pub fn set_boolean(&mut self, c: usize, vrs: &[u32], values: &[bool]) -> Result<()> {
         self.cache.forget(c);
         match self.inner[c].set_boolean(vrs, values) {
             Ok(_) => Ok(()),
@@ -119,14 +111,14 @@ impl Instances<'_> {
 
     /// fmi2SetString of one variable; a text holding a NUL byte is refused.
     pub fn set_string(&mut self, c: usize, vr: u32, text: &str) -> Result<()> {
-        let c_text = std::ffi::CString::new(text).map_err(|_| {
-            Error::Variable(format!(
+        if text.contains('\0') {
+            return Err(Error::Variable(format!(
                 "{}: a String value for value reference {vr} holds a NUL byte",
                 self.components[c].name
-            ))
-        })?;
+            )));
+        }
         self.cache.forget(c);
-        match self.inner[c].set_string(&[vr], &[c_text]) {
+        match self.inner[c].set_string(&[vr], &[text]) {
             Ok(_) => Ok(()),
             Err(e) => Err(self.failed(c, Function::SetString, e)),
         }
@@ -140,20 +132,18 @@ impl Instances<'_> {
             Ok(_) => Ok(()),
             Err(e) => Err(Error::Fmu {
                 component: self.components[c].name.clone(),
-                function: Function::DoStep.name(self.inner[c].version()),
+                function: self.inner[c].function_name(Function::DoStep),
                 at: format!(" at t = {t}"),
-                message: format!(
-                    "returned {e}; the run stopped, the results up to t = {t} are written"
-                ),
+                message: format!("{e}; the run stopped, the results up to t = {t} are written"),
             }),
         }
     }
 
     /// Component `c`'s instance for a Common call (initialisation, terminate, reset), after
     /// which none of its values read before is trusted.
-    pub(crate) fn common(&mut self, c: usize) -> &mut Slave {
+    pub(crate) fn common(&mut self, c: usize) -> &mut dyn Slave {
         self.cache.forget(c);
-        &mut self.inner[c]
+        &mut *self.inner[c]
     }
 }
 
@@ -167,7 +157,7 @@ fn failed(
         component: components[c].name.clone(),
         function,
         at: String::new(),
-        message: format!("returned {e}"),
+        message: e.to_string(),
     }
 }
 
@@ -177,11 +167,11 @@ pub(crate) fn each(
     fmus: &mut Instances<'_>,
     function: Function,
     hint: &str,
-    mut call: impl FnMut(&mut Slave) -> std::result::Result<(), String>,
+    mut call: impl FnMut(&mut dyn Slave) -> std::result::Result<(), String>,
 ) -> Result<()> {
     for c in 0..fmus.len() {
         let slave = fmus.common(c);
-        let name = function.name(slave.version());
+        let name = slave.function_name(function);
         if let Err(e) = call(slave) {
             return Err(Error::Fmu {
                 component: fmus.name(c).to_string(),
@@ -200,23 +190,23 @@ pub(crate) mod calls {
 
     pub(crate) fn setup_experiment(
         start: f64,
-    ) -> impl FnMut(&mut Slave) -> std::result::Result<(), String> {
+    ) -> impl FnMut(&mut dyn Slave) -> std::result::Result<(), String> {
         move |i| i.setup_experiment(start)
     }
 
-    pub(crate) fn enter_initialization_mode(i: &mut Slave) -> std::result::Result<(), String> {
+    pub(crate) fn enter_initialization_mode(i: &mut dyn Slave) -> std::result::Result<(), String> {
         i.enter_initialization_mode()
     }
 
-    pub(crate) fn exit_initialization_mode(i: &mut Slave) -> std::result::Result<(), String> {
+    pub(crate) fn exit_initialization_mode(i: &mut dyn Slave) -> std::result::Result<(), String> {
         i.exit_initialization_mode()
     }
 
-    pub(crate) fn terminate(i: &mut Slave) -> std::result::Result<(), String> {
+    pub(crate) fn terminate(i: &mut dyn Slave) -> std::result::Result<(), String> {
         i.terminate()
     }
 
-    pub(crate) fn reset(i: &mut Slave) -> std::result::Result<(), String> {
+    pub(crate) fn reset(i: &mut dyn Slave) -> std::result::Result<(), String> {
         i.reset()
     }
 }

@@ -21,9 +21,9 @@
 //!
 //! # fn main() -> cosim_engine::Result<()> {
 //! let system = System::open("target/ssp/ifntsmc2.ssp".as_ref())?;
-//! let mut exec = Execution::new(&system, 0.002)?;
+//! let mut exec = Execution::new(system, 0.002)?;
 //! let theta = ["plant.theta1".to_string(), "plant.theta2".to_string()];
-//! let rec = exec.add_observer(Recorder::new(&system, &Output::Memory, Some(&theta))?);
+//! let rec = exec.add_observer(Recorder::new(exec.system(), &Output::Memory, Some(&theta))?);
 //! exec.initialize()?;
 //! for _ in 0..500 {
 //!     exec.step()?;
@@ -54,6 +54,7 @@ mod run;
 mod slave;
 pub mod ssp;
 mod system;
+mod variable;
 
 pub use algorithm::{Algorithm, AlgorithmKind, FixedStep, GaussSeidel};
 pub use description::{ModelDescription, VarType, Variable};
@@ -61,9 +62,7 @@ pub use error::{Error, Result};
 pub use execution::{Execution, ObserverId};
 pub use fmu::Fmu;
 pub use instances::Instances;
-pub use messages::{
-    FIRST_FEW, MAX_MESSAGES, Message, Messages, install as install_logger, log_path, unattributed,
-};
+pub use messages::{FIRST_FEW, Forward, MAX_MESSAGES, Message, MessageLog, Messages, log_path};
 pub use observer::{
     Observer, ObserverResult, Pacing, Point, Progress, RunStart, STEP_TIME_BUCKETS, StepDone,
     StepTimes,
@@ -73,5 +72,7 @@ pub use recorder::{
     MAX_MEMORY_VALUES, Output, ROW_GROUP_ROWS, Recorder, Table, is_parquet, parquet_properties,
 };
 pub use run::{RunOptions, RunReport, run, run_on};
+pub use slave::{Function, Slave, SlaveResult};
 pub use ssp::Value;
 pub use system::{Component, LOAD_THREADS, Link, Parameter, System};
+pub use variable::{Kind, Var};

@@ -1,17 +1,16 @@
-//! The FMUs' log messages, kept per execution. The fmi crate forwards every message an FMU
-//! logs to the `log` facade, with the instance name as target and no trace of the execution
-//! it belongs to. The engine installs a collector as the process's logger and routes each
-//! message to the execution whose call into the FMU is running on the logging thread (each
-//! execution marks its calls with a thread-local scope), so two executions on two threads keep
-//! their messages apart. A message logged outside every scope (an FMU's own thread) is kept
-//! in a process-wide store, `unattributed()`. Each store is bounded (`MAX_MESSAGES`, the rest
-//! counted); `install(true)` also echoes every message to stderr as it arrives.
+//! The messages of an execution's slaves, kept per execution. Each FMU instance is made with
+//! its own sink (fmi-import: the sink sits behind the instance's environment pointer, so the
+//! FMU's logger callback finds it on any thread); the sink is a [`MessageLog`] naming the
+//! component and holding the execution's store. No process-wide logger is installed: a program
+//! keeps its own (`env_logger`, anything), before or after, and every message still reaches
+//! `Execution::take_messages`. Each store is bounded (`MAX_MESSAGES`, the rest counted). A
+//! message can also be passed on as it arrives ([`Forward`]): printed to stderr, or given to
+//! the `log` crate's logger of the program (target: the component's name).
 
-use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicU8, Ordering};
 use std::sync::{Arc, Mutex};
 
 /// Messages kept per execution; beyond this they are only counted.
@@ -19,15 +18,29 @@ pub const MAX_MESSAGES: usize = 100_000;
 /// Messages printed with a run's summary.
 pub const FIRST_FEW: usize = 3;
 
-/// One message an FMU logged.
+/// One message a slave logged.
 #[derive(Clone, Debug)]
 pub struct Message {
     /// The instance that logged it (the component's name).
     pub component: String,
-    /// Error for fmi2Error and fmi2Fatal, Warn for fmi2Warning, Info for fmi2OK.
+    /// Error for Error and Fatal, Warn for Warning and Discard, Info for OK.
     pub level: log::Level,
+    /// The FMU's log category (empty when it gave none).
+    pub category: String,
     /// The text.
     pub text: String,
+}
+
+/// Where messages go besides the execution's store, as they arrive.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Forward {
+    /// Only kept (the default).
+    #[default]
+    Nowhere,
+    /// Also printed to stderr, `[LEVEL component] text`.
+    Stderr,
+    /// Also given to the program's `log` logger, with the component's name as target.
+    Log,
 }
 
 #[derive(Default)]
@@ -40,15 +53,45 @@ struct Store {
 #[derive(Default)]
 pub(crate) struct Capture {
     store: Mutex<Store>,
+    forward: AtomicU8,
 }
 
 impl Capture {
     fn push(&self, m: Message) {
+        match self.forward() {
+            Forward::Nowhere => {}
+            Forward::Stderr => eprintln!("[{} {}] {}", m.level, m.component, m.text),
+            Forward::Log => log::logger().log(
+                &log::Record::builder()
+                    .args(format_args!("{}", m.text))
+                    .level(m.level)
+                    .target(&m.component)
+                    .module_path_static(Some("cosim_engine::messages"))
+                    .build(),
+            ),
+        }
         let mut store = self.store.lock().unwrap_or_else(|p| p.into_inner());
         if store.messages.len() < MAX_MESSAGES {
             store.messages.push(m);
         } else {
             store.dropped += 1;
+        }
+    }
+
+    pub(crate) fn set_forward(&self, f: Forward) {
+        let code = match f {
+            Forward::Nowhere => 0,
+            Forward::Stderr => 1,
+            Forward::Log => 2,
+        };
+        self.forward.store(code, Ordering::Relaxed);
+    }
+
+    pub(crate) fn forward(&self) -> Forward {
+        match self.forward.load(Ordering::Relaxed) {
+            1 => Forward::Stderr,
+            2 => Forward::Log,
+            _ => Forward::Nowhere,
         }
     }
 
@@ -64,119 +107,56 @@ impl Capture {
     }
 }
 
-thread_local! {
-    /// The capture of the execution whose FMU call runs on this thread.
-    static CURRENT: RefCell<Option<Arc<Capture>>> = const { RefCell::new(None) };
-    /// The component whose FMI 3.0 call runs on this thread (the fmi crate's FMI 3.0 callback
-    /// names the log category, not the instance).
-    static COMPONENT: RefCell<Option<Arc<str>>> = const { RefCell::new(None) };
+/// Where one component's messages go: its execution's store, under its name. An FMU's
+/// instance gets one as its sink; a slave written in Rust gets one to log with.
+#[derive(Clone)]
+pub struct MessageLog {
+    capture: Arc<Capture>,
+    component: Arc<str>,
 }
 
-/// While alive, messages logged on this thread are attributed to `component`.
-pub(crate) struct ComponentScope {
-    previous: Option<Arc<str>>,
-}
-
-/// Attributes this thread's messages to `component` until the returned scope is dropped.
-pub(crate) fn component(component: &Arc<str>) -> ComponentScope {
-    let previous = COMPONENT.with(|c| c.replace(Some(Arc::clone(component))));
-    ComponentScope { previous }
-}
-
-impl Drop for ComponentScope {
-    fn drop(&mut self) {
-        let previous = self.previous.take();
-        COMPONENT.with(|c| *c.borrow_mut() = previous);
+impl std::fmt::Debug for MessageLog {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("MessageLog")
+            .field("component", &self.component)
+            .finish_non_exhaustive()
     }
 }
 
-/// While alive, messages logged on this thread go to one execution's capture.
-pub(crate) struct Scope {
-    previous: Option<Arc<Capture>>,
-}
-
-/// Routes this thread's messages to `capture` until the returned scope is dropped (scopes
-/// nest: the previous one is restored).
-pub(crate) fn scope(capture: &Arc<Capture>) -> Scope {
-    let previous = CURRENT.with(|c| c.replace(Some(Arc::clone(capture))));
-    Scope { previous }
-}
-
-impl Drop for Scope {
-    fn drop(&mut self) {
-        let previous = self.previous.take();
-        CURRENT.with(|c| *c.borrow_mut() = previous);
-    }
-}
-
-struct Collector {
-    unattributed: Capture,
-    verbose: AtomicBool,
-}
-
-static COLLECTOR: Collector = Collector {
-    unattributed: Capture {
-        store: Mutex::new(Store {
-            messages: Vec::new(),
-            dropped: 0,
-        }),
-    },
-    verbose: AtomicBool::new(false),
-};
-
-impl log::Log for Collector {
-    fn enabled(&self, m: &log::Metadata) -> bool {
-        m.level() <= log::Level::Info
-    }
-    fn log(&self, r: &log::Record) {
-        if !self.enabled(r.metadata()) {
-            return;
+impl MessageLog {
+    pub(crate) fn new(capture: &Arc<Capture>, component: &str) -> Self {
+        MessageLog {
+            capture: Arc::clone(capture),
+            component: Arc::from(component),
         }
-        let text = r.args().to_string();
-        let component = COMPONENT
-            .try_with(|c| c.borrow().as_deref().map(str::to_string))
-            .ok()
-            .flatten()
-            .unwrap_or_else(|| r.target().to_string());
-        if self.verbose.load(Ordering::Relaxed) {
-            eprintln!("[{} {component}] {text}", r.level());
-        }
-        let m = Message {
-            component,
-            level: r.level(),
-            text,
+    }
+
+    /// Keeps one message of the component.
+    pub fn log(&self, level: log::Level, category: &str, text: &str) {
+        self.capture.push(Message {
+            component: self.component.to_string(),
+            level,
+            category: category.to_string(),
+            text: text.to_string(),
+        });
+    }
+
+    /// The component's name.
+    pub fn component(&self) -> &str {
+        &self.component
+    }
+}
+
+impl fmi_import::Sink for MessageLog {
+    fn message(&self, status: fmi_import::Status, category: &str, text: &str) {
+        use fmi_import::Status as S;
+        let level = match status {
+            S::Ok => log::Level::Info,
+            S::Error | S::Fatal => log::Level::Error,
+            S::Warning | S::Discard | S::Pending | S::Unknown(_) => log::Level::Warn,
         };
-        let current = CURRENT.try_with(|c| c.borrow().clone()).ok().flatten();
-        match current {
-            Some(capture) => capture.push(m),
-            None => self.unattributed.push(m),
-        }
+        self.log(level, category, text);
     }
-    fn flush(&self) {}
-}
-
-/// Installs the collector as the process's logger (the first call; an execution calls it
-/// too) and sets whether each message is echoed to stderr. Returns false if another logger
-/// was installed first: the FMUs' messages then go to that logger and no execution sees them.
-pub fn install(verbose: bool) -> bool {
-    COLLECTOR.verbose.store(verbose, Ordering::Relaxed);
-    install_quietly()
-}
-
-/// Installs the collector without changing the echo setting.
-pub(crate) fn install_quietly() -> bool {
-    if log::set_logger(&COLLECTOR).is_ok() {
-        log::set_max_level(log::LevelFilter::Info);
-        return true;
-    }
-    // set_logger fails also when the collector itself is installed: compare the addresses
-    std::ptr::addr_eq(log::logger(), &COLLECTOR as &dyn log::Log)
-}
-
-/// Takes the messages logged outside every execution's calls (an FMU's own threads, or FMUs
-/// driven without an execution) since the last call.
-pub fn unattributed() -> Messages {
-    COLLECTOR.unattributed.take()
 }
 
 /// What an execution's FMUs logged.

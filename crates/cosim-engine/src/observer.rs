@@ -47,7 +47,7 @@ pub struct StepDone {
 
 /// Watches an execution. Every method has an empty default; observers are called in the order
 /// they were added, and an error stops the run like an FMU's.
-pub trait Observer: Any {
+pub trait Observer: Any + Send {
     /// The FMUs are initialised: the run starts.
     fn started(&mut self, run: &RunStart<'_>) -> ObserverResult {
         let _ = run;

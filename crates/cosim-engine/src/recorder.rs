@@ -417,8 +417,9 @@ impl Recorder {
                     self.values[k] = Sample::Integer(x[0]);
                 }
                 VarType::Boolean => {
-                    fmus.get_boolean(ci, &[vr], &mut x)?;
-                    self.values[k] = Sample::Boolean(x[0] != 0);
+                    let mut b = [false];
+                    fmus.get_boolean(ci, &[vr], &mut b)?;
+                    self.values[k] = Sample::Boolean(b[0]);
                 }
                 VarType::String => bail!("String variables are not recorded"),
             }

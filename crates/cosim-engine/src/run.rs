@@ -4,12 +4,13 @@
 
 use crate::algorithm::AlgorithmKind;
 use crate::execution::Execution;
-use crate::messages::Messages;
+use crate::messages::{Forward, Messages};
 use crate::observer::{Pacing, Progress, StepTimes};
 use crate::recorder::{Output, Recorder, Table};
 use crate::system::System;
 use crate::{Error, Result};
 use std::path::Path;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// What to run.
@@ -31,6 +32,8 @@ pub struct RunOptions {
     pub variables: Option<Vec<String>>,
     /// Most communication steps a run may take (checked before the run starts).
     pub max_steps: u64,
+    /// Where the FMUs' messages go as they arrive, besides the report (and the log file).
+    pub forward: Forward,
 }
 
 impl Default for RunOptions {
@@ -45,6 +48,7 @@ impl Default for RunOptions {
             progress: false,
             variables: None,
             max_steps: crate::limits::DEFAULT_MAX_STEPS,
+            forward: Forward::Nowhere,
         }
     }
 }
@@ -75,7 +79,7 @@ pub struct RunReport {
 /// Runs `system` and writes the results to `out` (CSV, or Parquet for a `.parquet` name)
 /// and the FMUs' messages to `out` with the extension `.log`, also when the run fails: the
 /// error then ends with the first messages and the file's name.
-pub fn run(system: &System, opts: &RunOptions, out: &Path) -> Result<RunReport> {
+pub fn run(system: impl Into<Arc<System>>, opts: &RunOptions, out: &Path) -> Result<RunReport> {
     let mut exec = Execution::new(system, opts.step)?;
     run_on(&mut exec, opts, &Output::File(out.to_path_buf())).map(|(report, _)| report)
 }
@@ -84,7 +88,7 @@ pub fn run(system: &System, opts: &RunOptions, out: &Path) -> Result<RunReport> 
 /// their instances), into any `Output`. An in-memory run returns its table and writes no log;
 /// its messages are in the report (and in the error, if it fails).
 pub fn run_on(
-    exec: &mut Execution<'_>,
+    exec: &mut Execution,
     opts: &RunOptions,
     out: &Output,
 ) -> Result<(RunReport, Option<Table>)> {
@@ -114,7 +118,7 @@ pub fn run_on(
 }
 
 fn run_collecting(
-    exec: &mut Execution<'_>,
+    exec: &mut Execution,
     opts: &RunOptions,
     out: &Output,
 ) -> Result<(RunReport, Option<Table>)> {
@@ -132,6 +136,7 @@ fn run_collecting(
     exec.set_start(opts.start)?;
     exec.set_step_size(opts.step)?;
     exec.set_algorithm(opts.algorithm.build())?;
+    exec.forward_messages(opts.forward);
     let recorder = exec.add_observer(Recorder::new(
         exec.system(),
         out,

@@ -1,12 +1,15 @@
-//! One FMU instance behind the calls the engine makes, FMI 2.0 or FMI 3.0 Co-Simulation (the
-//! fmi crate's two importers), so that algorithms, observers and the execution never ask which.
-//! A variable is addressed by its type as the engine sees it (Real, Integer, Boolean, String)
-//! and its value reference as the FMU declares it; an FMI 3.0 Real is a Float64, an Integer an
-//! Int32. What FMI 3.0 does differently is absorbed here:
+//! The seam between the engine and whatever takes part in a run: a [`Slave`] is one running
+//! instance of a component, driven through the calls of a Co-Simulation step (FMI's, named
+//! generically). The algorithms, observers and the execution know only this trait; an FMU
+//! (FMI 2.0 or 3.0, `FmiSlave` here) is one implementation, a model written in Rust (a closure,
+//! a test double, a remote slave) is another (`crate::model`).
+//!
+//! A variable is addressed by its value reference and its type as the engine sees it: Real,
+//! Integer, Boolean, String (an FMI 3.0 Float64 is a Real, an Int32 an Integer). What FMI 3.0
+//! does differently is absorbed in `FmiSlave`:
 //!
 //! - there is no fmi3SetupExperiment: the start time is kept and given to
 //!   fmi3EnterInitializationMode;
-//! - Booleans are C `bool`s, read and written as the engine's 0/1 ints;
 //! - fmi3DoStep reports through four flags: an early return, an event or a request to terminate
 //!   is an error here (the engine instantiates without event mode and without early return, so
 //!   an FMU that signals one breaks the contract, and a run that cannot continue is stopped
@@ -14,46 +17,81 @@
 //! - FMI 3.0 switches every log category off with `loggingOn = false` (section 2.3.1), and
 //!   every one on, the call trace too, with `true`: the instance is made with `false` and then
 //!   fmi3SetDebugLogging switches on every declared category but the call trace `logCalls`
-//!   (all of them when none is declared): the messages an FMI 2.0 instance of the project's
-//!   FMUs gives;
-//! - the fmi crate's FMI 3.0 callback names the log category, not the instance: each call runs
-//!   in a scope naming the component (`messages::component`), so that its messages are
-//!   attributed.
+//!   (all of them when none is declared): the messages an FMI 2.0 instance of the same FMU
+//!   gives with `loggingOn = false`.
 
 use crate::description::FmiVersion;
-use crate::messages;
-use fmi::fmi2::instance::{CoSimulation as _, Common as _};
-use fmi::fmi3::{CoSimulation as _, Common as _, GetSet as _};
-use std::ffi::CString;
-use std::sync::Arc;
+use fmi_import::fmi2::Fmi2Instance;
+use fmi_import::fmi3::Fmi3Instance;
 
-/// The FMI functions the engine calls, for naming one in an error.
+/// What a slave's call returns: an error is the text of what went wrong (for an FMU, the status
+/// it returned), which the engine puts after the component's and the function's names.
+pub type SlaveResult<T = ()> = std::result::Result<T, String>;
+
+/// The calls the engine makes on a slave, for naming one in an error.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Function {
+pub enum Function {
+    /// Read Reals.
     GetReal,
+    /// Read Integers.
     GetInteger,
+    /// Read Booleans.
     GetBoolean,
+    /// Read Strings.
+    GetString,
+    /// Write Reals.
     SetReal,
+    /// Write Integers.
     SetInteger,
+    /// Write Booleans.
     SetBoolean,
+    /// Write Strings.
     SetString,
+    /// One communication step.
     DoStep,
+    /// The start time, before initialisation.
     SetupExperiment,
+    /// Into initialisation mode.
     EnterInitializationMode,
+    /// Out of initialisation mode, ready to step.
     ExitInitializationMode,
+    /// The end of a run.
     Terminate,
+    /// Back to the state after instantiation.
     Reset,
 }
 
 impl Function {
-    /// The function's name in `version`.
-    pub(crate) fn name(self, version: FmiVersion) -> &'static str {
+    /// The call's name for a slave that is not an FMU.
+    pub fn generic_name(self) -> &'static str {
+        use Function as F;
+        match self {
+            F::GetReal => "get_real",
+            F::GetInteger => "get_integer",
+            F::GetBoolean => "get_boolean",
+            F::GetString => "get_string",
+            F::SetReal => "set_real",
+            F::SetInteger => "set_integer",
+            F::SetBoolean => "set_boolean",
+            F::SetString => "set_string",
+            F::DoStep => "do_step",
+            F::SetupExperiment => "setup_experiment",
+            F::EnterInitializationMode => "enter_initialization_mode",
+            F::ExitInitializationMode => "exit_initialization_mode",
+            F::Terminate => "terminate",
+            F::Reset => "reset",
+        }
+    }
+
+    /// The function's name in FMI `version`.
+    pub fn fmi_name(self, version: FmiVersion) -> &'static str {
         use Function as F;
         match version {
             FmiVersion::Fmi2 => match self {
                 F::GetReal => "fmi2GetReal",
                 F::GetInteger => "fmi2GetInteger",
                 F::GetBoolean => "fmi2GetBoolean",
+                F::GetString => "fmi2GetString",
                 F::SetReal => "fmi2SetReal",
                 F::SetInteger => "fmi2SetInteger",
                 F::SetBoolean => "fmi2SetBoolean",
@@ -69,6 +107,7 @@ impl Function {
                 F::GetReal => "fmi3GetFloat64",
                 F::GetInteger => "fmi3GetInt32",
                 F::GetBoolean => "fmi3GetBoolean",
+                F::GetString => "fmi3GetString",
                 F::SetReal => "fmi3SetFloat64",
                 F::SetInteger => "fmi3SetInt32",
                 F::SetBoolean => "fmi3SetBoolean",
@@ -85,29 +124,68 @@ impl Function {
     }
 }
 
-/// An FMI 3.0 instance and what the engine keeps beside it.
-pub(crate) struct Fmi3Slave {
-    instance: fmi::fmi3::instance::InstanceCS,
-    /// The start time of the next fmi3EnterInitializationMode (FMI 2.0's fmi2SetupExperiment).
-    start: f64,
-    /// The component's name, for attributing the instance's messages.
-    component: Arc<str>,
-    /// Reused for Booleans (the engine's ints, FMI 3.0's bools).
-    bools: Vec<bool>,
+/// One running instance of a component. The engine calls it in the order of a Co-Simulation
+/// run (FMI 2.0.4 section 4.2.4's state machine): `setup_experiment`, start values (sets),
+/// `enter_initialization_mode`, initial inputs (sets and gets), `exit_initialization_mode`,
+/// then gets, sets and `do_step` at each communication point, `terminate`; `reset` takes it
+/// back to the start. Slices passed together have equal lengths. A slave is moved between
+/// threads (an execution is `Send`) but never called from two at once.
+pub trait Slave: Send {
+    /// The name of `function` in errors (an FMU: its FMI function's name).
+    fn function_name(&self, function: Function) -> &'static str {
+        function.generic_name()
+    }
+
+    /// The start time of the run, before initialisation.
+    fn setup_experiment(&mut self, start: f64) -> SlaveResult;
+    /// Into initialisation mode: the start values are set.
+    fn enter_initialization_mode(&mut self) -> SlaveResult;
+    /// Out of initialisation mode: the initial inputs are set; the outputs are valid.
+    fn exit_initialization_mode(&mut self) -> SlaveResult;
+    /// From `t` to `t + h`.
+    fn do_step(&mut self, t: f64, h: f64) -> SlaveResult;
+    /// The run is over.
+    fn terminate(&mut self) -> SlaveResult;
+    /// Back to the state right after instantiation, for another run.
+    fn reset(&mut self) -> SlaveResult;
+
+    /// The Reals of `vrs` into `out`.
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> SlaveResult;
+    /// The Integers of `vrs` into `out`.
+    fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> SlaveResult;
+    /// The Booleans of `vrs` into `out`.
+    fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> SlaveResult;
+    /// The Strings of `vrs`, one per reference.
+    fn get_string(&mut self, vrs: &[u32]) -> SlaveResult<Vec<String>>;
+    /// Sets the Reals of `vrs`.
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> SlaveResult;
+    /// Sets the Integers of `vrs`.
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> SlaveResult;
+    /// Sets the Booleans of `vrs`.
+    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> SlaveResult;
+    /// Sets the Strings of `vrs`.
+    fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> SlaveResult;
 }
 
-/// One FMU instance (module documentation).
-pub(crate) enum Slave {
-    Fmi2(Box<fmi::fmi2::instance::InstanceCS>),
-    Fmi3(Box<Fmi3Slave>),
+/// An FMU instance, FMI 2.0 or 3.0 (module documentation).
+pub(crate) enum FmiSlave {
+    Fmi2 {
+        instance: Fmi2Instance,
+        /// Reused for Booleans (the engine's bools, FMI 2.0's ints).
+        ints: Vec<i32>,
+    },
+    Fmi3 {
+        instance: Fmi3Instance,
+        /// The start time of the next fmi3EnterInitializationMode.
+        start: f64,
+        ints: Vec<i32>,
+    },
 }
-
-type CallResult = std::result::Result<(), String>;
 
 /// The categories fmi3SetDebugLogging switches on after instantiation: every declared one but
 /// the call trace `logCalls`; an empty list (FMI 3.0: all of them) when none is declared; None
 /// (leave logging off) when the call trace is all there is.
-fn categories_to_switch_on(declared: &[String]) -> Option<Vec<&str>> {
+pub(crate) fn categories_to_switch_on(declared: &[String]) -> Option<Vec<&str>> {
     let on: Vec<&str> = declared
         .iter()
         .map(String::as_str)
@@ -116,232 +194,191 @@ fn categories_to_switch_on(declared: &[String]) -> Option<Vec<&str>> {
     (declared.is_empty() || !on.is_empty()).then_some(on)
 }
 
-/// Whether fmi3DoStep's flags say the step completed: the engine uses neither event mode nor
-/// early return, so an event, a request to terminate or an early return means it did not.
-fn completed(event: bool, terminate: bool, early: bool, last: f64) -> CallResult {
-    if event || terminate || early {
-        return Err(format!(
-            "returned OK with eventHandlingNeeded = {event}, terminateSimulation = {terminate}, \
-             earlyReturn = {early} (lastSuccessfulTime {last}); the engine uses neither event \
-             mode nor early return, so the step did not complete"
-        ));
+fn text(e: fmi_import::CallError) -> String {
+    match e {
+        fmi_import::CallError::Status(s) => format!("returned {s}"),
+        fmi_import::CallError::Arguments(m) => m,
     }
-    Ok(())
 }
 
-fn text(e: impl std::fmt::Display) -> String {
-    e.to_string()
-}
+impl FmiSlave {
+    pub(crate) fn fmi2(instance: Fmi2Instance) -> Self {
+        FmiSlave::Fmi2 {
+            instance,
+            ints: Vec::new(),
+        }
+    }
 
-impl Slave {
-    /// An FMI 3.0 instance made by the fmi crate (with `loggingOn = false`) for the component
-    /// `component`; switches on every declared log category but the call trace (module
-    /// documentation).
-    pub(crate) fn fmi3(
-        mut instance: fmi::fmi3::instance::InstanceCS,
-        component: &str,
-        log_categories: &[String],
-    ) -> std::result::Result<Self, String> {
-        let component: Arc<str> = Arc::from(component);
+    /// An FMI 3.0 instance made with `loggingOn = false`; switches on every declared log
+    /// category but the call trace (module documentation).
+    pub(crate) fn fmi3(mut instance: Fmi3Instance, log_categories: &[String]) -> SlaveResult<Self> {
         if let Some(on) = categories_to_switch_on(log_categories) {
-            let _named = messages::component(&component);
             instance
                 .set_debug_logging(true, &on)
-                .map_err(|e| format!("fmi3SetDebugLogging(true, {on:?}) returned {e}"))?;
+                .map_err(|e| format!("fmi3SetDebugLogging(true, {on:?}) {}", text(e)))?;
         }
-        Ok(Slave::Fmi3(Box::new(Fmi3Slave {
+        Ok(FmiSlave::Fmi3 {
             instance,
             start: 0.0,
-            component,
-            bools: Vec::new(),
-        })))
+            ints: Vec::new(),
+        })
     }
 
-    /// The FMI version of the instance.
-    pub(crate) fn version(&self) -> FmiVersion {
+    fn version(&self) -> FmiVersion {
         match self {
-            Slave::Fmi2(_) => FmiVersion::Fmi2,
-            Slave::Fmi3(_) => FmiVersion::Fmi3,
+            FmiSlave::Fmi2 { .. } => FmiVersion::Fmi2,
+            FmiSlave::Fmi3 { .. } => FmiVersion::Fmi3,
         }
     }
+}
 
-    /// The Reals (FMI 3.0: Float64s) of `vrs` into `out` (as long).
-    pub(crate) fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
-        match self {
-            Slave::Fmi2(i) => i.get_real(vrs, out).map(|_| ()).map_err(text),
-            Slave::Fmi3(s) => {
-                let _named = messages::component(&s.component);
-                s.instance.get_float64(vrs, out).map(|_| ()).map_err(text)
-            }
-        }
+impl Slave for FmiSlave {
+    fn function_name(&self, function: Function) -> &'static str {
+        function.fmi_name(self.version())
     }
 
-    /// The Integers (FMI 3.0: Int32s) of `vrs` into `out`.
-    pub(crate) fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
+    fn setup_experiment(&mut self, start: f64) -> SlaveResult {
         match self {
-            Slave::Fmi2(i) => i.get_integer(vrs, out).map(|_| ()).map_err(text),
-            Slave::Fmi3(s) => {
-                let _named = messages::component(&s.component);
-                s.instance.get_int32(vrs, out).map(|_| ()).map_err(text)
-            }
-        }
-    }
-
-    /// The Booleans of `vrs` into `out` as the FMU's ints (FMI 2.0) or 1/0 (FMI 3.0).
-    pub(crate) fn get_boolean(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
-        match self {
-            Slave::Fmi2(i) => i.get_boolean(vrs, out).map(|_| ()).map_err(text),
-            Slave::Fmi3(s) => {
-                let _named = messages::component(&s.component);
-                s.bools.clear();
-                s.bools.resize(vrs.len(), false);
-                s.instance.get_boolean(vrs, &mut s.bools).map_err(text)?;
-                for (o, &b) in out.iter_mut().zip(&s.bools) {
-                    *o = i32::from(b);
-                }
+            FmiSlave::Fmi2 { instance, .. } => instance.setup_experiment(start).map_err(text),
+            FmiSlave::Fmi3 { start: s, .. } => {
+                *s = start;
                 Ok(())
             }
         }
     }
 
-    /// Sets the Reals (Float64s) of `vrs`.
-    pub(crate) fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
+    fn enter_initialization_mode(&mut self) -> SlaveResult {
         match self {
-            Slave::Fmi2(i) => i.set_real(vrs, values).map(|_| ()).map_err(text),
-            Slave::Fmi3(s) => {
-                let _named = messages::component(&s.component);
-                s.instance
-                    .set_float64(vrs, values)
-                    .map(|_| ())
-                    .map_err(text)
-            }
+            FmiSlave::Fmi2 { instance, .. } => instance.enter_initialization_mode(),
+            FmiSlave::Fmi3 {
+                instance, start, ..
+            } => instance.enter_initialization_mode(*start),
         }
+        .map_err(text)
     }
 
-    /// Sets the Integers (Int32s) of `vrs`.
-    pub(crate) fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
+    fn exit_initialization_mode(&mut self) -> SlaveResult {
         match self {
-            Slave::Fmi2(i) => i.set_integer(vrs, values).map(|_| ()).map_err(text),
-            Slave::Fmi3(s) => {
-                let _named = messages::component(&s.component);
-                s.instance.set_int32(vrs, values).map(|_| ()).map_err(text)
-            }
+            FmiSlave::Fmi2 { instance, .. } => instance.exit_initialization_mode(),
+            FmiSlave::Fmi3 { instance, .. } => instance.exit_initialization_mode(),
         }
+        .map_err(text)
     }
 
-    /// Sets the Booleans of `vrs` (0 false, anything else true).
-    pub(crate) fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
+    /// noSetFMUStatePriorToCurrentPoint true: the engine never goes back.
+    fn do_step(&mut self, t: f64, h: f64) -> SlaveResult {
         match self {
-            Slave::Fmi2(i) => i.set_boolean(vrs, values).map(|_| ()).map_err(text),
-            Slave::Fmi3(s) => {
-                let _named = messages::component(&s.component);
-                s.bools.clear();
-                s.bools.extend(values.iter().map(|&x| x != 0));
-                s.instance
-                    .set_boolean(vrs, &s.bools)
-                    .map(|_| ())
-                    .map_err(text)
-            }
+            FmiSlave::Fmi2 { instance, .. } => instance.do_step(t, h, true),
+            FmiSlave::Fmi3 { instance, .. } => instance.do_step(t, h, true),
         }
+        .map_err(text)
     }
 
-    /// Sets the Strings of `vrs`.
-    pub(crate) fn set_string(&mut self, vrs: &[u32], values: &[CString]) -> CallResult {
+    fn terminate(&mut self) -> SlaveResult {
         match self {
-            Slave::Fmi2(i) => i.set_string(vrs, values).map_err(text),
-            Slave::Fmi3(s) => {
-                let _named = messages::component(&s.component);
-                s.instance.set_string(vrs, values).map_err(text)
-            }
+            FmiSlave::Fmi2 { instance, .. } => instance.terminate(),
+            FmiSlave::Fmi3 { instance, .. } => instance.terminate(),
         }
+        .map_err(text)
     }
 
-    /// One communication step from `t` by `h` (noSetFMUStatePriorToCurrentPoint true).
-    pub(crate) fn do_step(&mut self, t: f64, h: f64) -> CallResult {
+    /// The start time of FMI 3.0 back to 0, as after instantiation.
+    fn reset(&mut self) -> SlaveResult {
         match self {
-            Slave::Fmi2(i) => i.do_step(t, h, true).map(|_| ()).map_err(text),
-            Slave::Fmi3(s) => {
-                let _named = messages::component(&s.component);
-                let (mut event, mut terminate, mut early, mut last) = (false, false, false, t);
-                s.instance
-                    .do_step(
-                        t,
-                        h,
-                        true,
-                        &mut event,
-                        &mut terminate,
-                        &mut early,
-                        &mut last,
-                    )
-                    .map_err(text)?;
-                completed(event, terminate, early, last)
+            FmiSlave::Fmi2 { instance, .. } => instance.reset(),
+            FmiSlave::Fmi3 {
+                instance, start, ..
+            } => {
+                *start = 0.0;
+                instance.reset()
             }
         }
+        .map_err(text)
     }
 
-    /// fmi2SetupExperiment(start); FMI 3.0: the start kept for the initialisation.
-    pub(crate) fn setup_experiment(&mut self, start: f64) -> CallResult {
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> SlaveResult {
         match self {
-            Slave::Fmi2(i) => i
-                .setup_experiment(None, start, None)
-                .map(|_| ())
-                .map_err(text),
-            Slave::Fmi3(s) => {
-                s.start = start;
-                Ok(())
-            }
+            FmiSlave::Fmi2 { instance, .. } => instance.get_real(vrs, out),
+            FmiSlave::Fmi3 { instance, .. } => instance.get_float64(vrs, out),
         }
+        .map_err(text)
     }
 
-    /// Enter initialisation mode (FMI 3.0: at the start kept by `setup_experiment`).
-    pub(crate) fn enter_initialization_mode(&mut self) -> CallResult {
+    fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> SlaveResult {
         match self {
-            Slave::Fmi2(i) => i.enter_initialization_mode().map(|_| ()).map_err(text),
-            Slave::Fmi3(s) => {
-                let _named = messages::component(&s.component);
-                s.instance
-                    .enter_initialization_mode(None, s.start, None)
-                    .map(|_| ())
-                    .map_err(text)
-            }
+            FmiSlave::Fmi2 { instance, .. } => instance.get_integer(vrs, out),
+            FmiSlave::Fmi3 { instance, .. } => instance.get_int32(vrs, out),
         }
+        .map_err(text)
     }
 
-    /// Exit initialisation mode (FMI 3.0: to StepMode).
-    pub(crate) fn exit_initialization_mode(&mut self) -> CallResult {
-        match self {
-            Slave::Fmi2(i) => i.exit_initialization_mode().map(|_| ()).map_err(text),
-            Slave::Fmi3(s) => {
-                let _named = messages::component(&s.component);
-                s.instance
-                    .exit_initialization_mode()
-                    .map(|_| ())
-                    .map_err(text)
+    /// fmi2True is 1 and fmi2False 0 (FMI 2.0.4 section 2.1.2); any other non-zero int an FMU
+    /// returns is read as true, as C would.
+    fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> SlaveResult {
+        let (FmiSlave::Fmi2 { ints, .. } | FmiSlave::Fmi3 { ints, .. }) = self;
+        let mut buffer = std::mem::take(ints);
+        buffer.clear();
+        buffer.resize(vrs.len(), 0);
+        let r = match self {
+            FmiSlave::Fmi2 { instance, .. } => instance.get_boolean(vrs, &mut buffer),
+            FmiSlave::Fmi3 { instance, .. } => instance.get_boolean(vrs, &mut buffer),
+        }
+        .map_err(text);
+        if r.is_ok() {
+            for (o, &x) in out.iter_mut().zip(&buffer) {
+                *o = x != 0;
             }
         }
+        let (FmiSlave::Fmi2 { ints, .. } | FmiSlave::Fmi3 { ints, .. }) = self;
+        *ints = buffer;
+        r
     }
 
-    /// Terminate.
-    pub(crate) fn terminate(&mut self) -> CallResult {
+    fn get_string(&mut self, vrs: &[u32]) -> SlaveResult<Vec<String>> {
         match self {
-            Slave::Fmi2(i) => i.terminate().map(|_| ()).map_err(text),
-            Slave::Fmi3(s) => {
-                let _named = messages::component(&s.component);
-                s.instance.terminate().map(|_| ()).map_err(text)
-            }
+            FmiSlave::Fmi2 { instance, .. } => instance.get_string(vrs),
+            FmiSlave::Fmi3 { instance, .. } => instance.get_string(vrs),
         }
+        .map_err(text)
     }
 
-    /// Reset (the start time of FMI 3.0 back to 0, as after instantiation).
-    pub(crate) fn reset(&mut self) -> CallResult {
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> SlaveResult {
         match self {
-            Slave::Fmi2(i) => i.reset().map(|_| ()).map_err(text),
-            Slave::Fmi3(s) => {
-                let _named = messages::component(&s.component);
-                s.start = 0.0;
-                s.instance.reset().map(|_| ()).map_err(text)
-            }
+            FmiSlave::Fmi2 { instance, .. } => instance.set_real(vrs, values),
+            FmiSlave::Fmi3 { instance, .. } => instance.set_float64(vrs, values),
         }
+        .map_err(text)
+    }
+
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> SlaveResult {
+        match self {
+            FmiSlave::Fmi2 { instance, .. } => instance.set_integer(vrs, values),
+            FmiSlave::Fmi3 { instance, .. } => instance.set_int32(vrs, values),
+        }
+        .map_err(text)
+    }
+
+    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> SlaveResult {
+        let (FmiSlave::Fmi2 { ints, .. } | FmiSlave::Fmi3 { ints, .. }) = self;
+        let mut buffer = std::mem::take(ints);
+        buffer.clear();
+        buffer.extend(values.iter().map(|&b| i32::from(b)));
+        let r = match self {
+            FmiSlave::Fmi2 { instance, .. } => instance.set_boolean(vrs, &buffer),
+            FmiSlave::Fmi3 { instance, .. } => instance.set_boolean(vrs, &buffer),
+        }
+        .map_err(text);
+        let (FmiSlave::Fmi2 { ints, .. } | FmiSlave::Fmi3 { ints, .. }) = self;
+        *ints = buffer;
+        r
+    }
+
+    fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> SlaveResult {
+        match self {
+            FmiSlave::Fmi2 { instance, .. } => instance.set_string(vrs, values),
+            FmiSlave::Fmi3 { instance, .. } => instance.set_string(vrs, values),
+        }
+        .map_err(text)
     }
 }
 
@@ -359,21 +396,5 @@ mod tests {
             categories_to_switch_on(&declared),
             Some(vec!["logStatusError", "logValidity"])
         );
-    }
-
-    #[test]
-    fn a_step_with_any_flag_raised_did_not_complete() {
-        assert_eq!(completed(false, false, false, 0.002), Ok(()));
-        for (flags, name) in [
-            ((true, false, false), "eventHandlingNeeded = true"),
-            ((false, true, false), "terminateSimulation = true"),
-            ((false, false, true), "earlyReturn = true"),
-        ] {
-            let e = completed(flags.0, flags.1, flags.2, 0.001).unwrap_err();
-            assert!(
-                e.contains(name) && e.contains("lastSuccessfulTime 0.001"),
-                "{e}"
-            );
-        }
     }
 }

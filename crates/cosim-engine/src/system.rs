@@ -54,6 +54,15 @@ pub struct System {
     /// Links in the order that respects direct feedthrough: every input is set only after
     /// every input its source output depends on.
     pub links: Vec<Link>,
+    /// Tells this system's variable handles from another's.
+    pub(crate) id: u64,
+}
+
+/// The next system's id.
+static NEXT_SYSTEM: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+
+pub(crate) fn next_system_id() -> u64 {
+    NEXT_SYSTEM.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
 }
 
 fn ssd_type_matches(declared: &str, ty: VarType) -> bool {
@@ -174,6 +183,14 @@ impl System {
     /// The component named `name`: its index.
     pub fn component(&self, name: &str) -> Option<usize> {
         self.components.iter().position(|c| c.name == name)
+    }
+
+    /// A handle of the variable `component.variable` of type `T` (`f64` Real, `i32` Integer,
+    /// `bool` Boolean, `String` String), resolved once: an error names the variable, a missing
+    /// component, or the type it has.
+    pub fn var<T: crate::Kind>(&self, name: &str) -> crate::Result<crate::Var<T>> {
+        let (ci, v) = self.variable(name)?;
+        crate::Var::new(self.id, ci, v, name)
     }
 
     /// `component.variable`: the component's index and the variable.
@@ -438,6 +455,7 @@ impl System {
             spec,
             components,
             links,
+            id: next_system_id(),
         })
     }
 }

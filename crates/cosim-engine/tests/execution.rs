@@ -8,6 +8,7 @@ use cosim_engine::{
     AlgorithmKind, Error, Execution, Observer, ObserverResult, Output, Point, Recorder, RunOptions,
     StepDone, StepTimes, System, Table, Value, run_on,
 };
+use std::sync::Arc;
 
 use test_support::packed_ssp as ssp;
 
@@ -16,8 +17,8 @@ fn vars(list: &[&str]) -> Vec<String> {
 }
 
 /// Runs `system` by hand for `steps` steps of 2 ms with `algorithm`, recording `recorded`.
-fn by_hand(system: &System, algorithm: AlgorithmKind, steps: u64, recorded: &[&str]) -> Table {
-    let mut exec = Execution::new(system, 0.002).unwrap();
+fn by_hand(system: &Arc<System>, algorithm: AlgorithmKind, steps: u64, recorded: &[&str]) -> Table {
+    let mut exec = Execution::new(Arc::clone(system), 0.002).unwrap();
     exec.set_algorithm(algorithm.build()).unwrap();
     let names = vars(recorded);
     let rec = exec.add_observer(Recorder::new(system, &Output::Memory, Some(&names)).unwrap());
@@ -41,7 +42,7 @@ fn bits(t: &Table, name: &str) -> Vec<u64> {
 
 #[test]
 fn stepping_by_hand_gives_the_one_call_run_bit_for_bit() {
-    let system = System::open(&ssp("ifntsmc2")).unwrap();
+    let system = Arc::new(System::open(&ssp("ifntsmc2")).unwrap());
     let recorded = [
         "plant.theta1",
         "plant.theta2",
@@ -49,7 +50,7 @@ fn stepping_by_hand_gives_the_one_call_run_bit_for_bit() {
         "controller.u1",
     ];
     let hand = by_hand(&system, AlgorithmKind::Propagating, 500, &recorded);
-    let mut exec = Execution::new(&system, 0.002).unwrap();
+    let mut exec = Execution::new(Arc::clone(&system), 0.002).unwrap();
     let opts = RunOptions {
         stop: 1.0,
         variables: Some(vars(&recorded)),
@@ -70,8 +71,8 @@ fn stepping_by_hand_gives_the_one_call_run_bit_for_bit() {
 
 #[test]
 fn simulate_until_counts_steps_from_the_start_and_the_state_rules_hold() {
-    let system = System::open(&ssp("ifntsmc2")).unwrap();
-    let mut exec = Execution::new(&system, 0.002).unwrap();
+    let system = Arc::new(System::open(&ssp("ifntsmc2")).unwrap());
+    let mut exec = Execution::new(Arc::clone(&system), 0.002).unwrap();
     exec.set_parameter("controller.kqd21", Value::Real(0.5))
         .unwrap();
     // a wrong type or a name the system lacks is a Variable error, before anything runs
@@ -110,7 +111,7 @@ fn simulate_until_counts_steps_from_the_start_and_the_state_rules_hold() {
         "kqd21 = 0.5 was undone"
     );
     // a bound the caller set is a Limit error
-    let mut other = Execution::new(&system, 0.002).unwrap();
+    let mut other = Execution::new(Arc::clone(&system), 0.002).unwrap();
     let e = other.simulate_until(10.0, 100).unwrap_err();
     assert!(matches!(e, Error::Limit(_)), "{e}");
 }
@@ -124,7 +125,7 @@ fn simulate_until_counts_steps_from_the_start_and_the_state_rules_hold() {
 /// All stay close (0.05 rad on joint 2 after 1 s) and each is deterministic.
 #[test]
 fn the_three_algorithms_differ_as_their_definitions_say_and_stay_close() {
-    let system = System::open(&ssp("ntsmc2")).unwrap();
+    let system = Arc::new(System::open(&ssp("ntsmc2")).unwrap());
     let rec = ["plant.theta2", "plant.u1", "controller.u1"];
     let p = by_hand(&system, AlgorithmKind::Propagating, 500, &rec);
     let j = by_hand(&system, AlgorithmKind::Jacobi, 500, &rec);
@@ -150,7 +151,7 @@ fn the_three_algorithms_differ_as_their_definitions_say_and_stay_close() {
     assert_eq!(bits(&g, "plant.theta2"), bits(&p, "plant.theta2"));
     assert_eq!(bits(&g, "plant.u1"), bits(&p, "plant.u1"));
 
-    let memory = System::open(&ssp("ifntsmc2")).unwrap();
+    let memory = Arc::new(System::open(&ssp("ifntsmc2")).unwrap());
     let p = by_hand(&memory, AlgorithmKind::Propagating, 500, &rec);
     let g = by_hand(&memory, AlgorithmKind::GaussSeidel, 500, &rec);
     assert_ne!(last(&g).to_bits(), last(&p).to_bits());
@@ -203,8 +204,8 @@ impl Observer for Failing {
 
 #[test]
 fn several_observers_see_every_point_and_a_failing_one_stops_the_run() {
-    let system = System::open(&ssp("ifntsmc2")).unwrap();
-    let mut exec = Execution::new(&system, 0.002).unwrap();
+    let system = Arc::new(System::open(&ssp("ifntsmc2")).unwrap());
+    let mut exec = Execution::new(Arc::clone(&system), 0.002).unwrap();
     let probe = exec.add_observer(Probe::default());
     let times = exec.add_observer(StepTimes::default());
     exec.simulate_until(0.02, 1000).unwrap();
@@ -233,11 +234,11 @@ fn several_observers_see_every_point_and_a_failing_one_stops_the_run() {
 /// whose call made the FMU log it.
 #[test]
 fn two_executions_on_two_threads_keep_their_fmu_messages_apart() {
-    let system = System::open(&ssp("ifntsmc2")).unwrap();
+    let system = Arc::new(System::open(&ssp("ifntsmc2")).unwrap());
     std::thread::scope(|s| {
         let bad = s.spawn(|| {
             for _ in 0..20 {
-                let mut exec = Execution::new(&system, 0.002).unwrap();
+                let mut exec = Execution::new(Arc::clone(&system), 0.002).unwrap();
                 exec.set_parameter("plant.EI", Value::Real(-1.0)).unwrap();
                 let e = exec.simulate_until(0.01, 100).unwrap_err();
                 assert!(matches!(e, Error::Fmu { .. }), "{e}");
@@ -254,7 +255,7 @@ fn two_executions_on_two_threads_keep_their_fmu_messages_apart() {
         });
         let good = s.spawn(|| {
             for _ in 0..20 {
-                let mut exec = Execution::new(&system, 0.002).unwrap();
+                let mut exec = Execution::new(Arc::clone(&system), 0.002).unwrap();
                 exec.simulate_until(0.01, 100).unwrap();
                 exec.terminate().unwrap();
                 let m = exec.take_messages();
@@ -275,8 +276,8 @@ fn a_system_that_cannot_be_opened_says_why_by_kind() {
     );
     let e = System::from_fmu("no/such/plant.fmu".as_ref(), "plant").unwrap_err();
     assert!(matches!(&e, Error::Load(_) | Error::System(_)), "{e}");
-    let system = System::open(&ssp("ifntsmc2")).unwrap();
-    let e = Execution::new(&system, 0.0).err().unwrap();
+    let system = Arc::new(System::open(&ssp("ifntsmc2")).unwrap());
+    let e = Execution::new(Arc::clone(&system), 0.0).err().unwrap();
     assert!(matches!(e, Error::Limit(_)), "{e}");
     let e = Recorder::new(&system, &Output::Memory, Some(&vars(&["plant.nothing"])))
         .err()
@@ -294,9 +295,9 @@ fn a_system_that_cannot_be_opened_says_why_by_kind() {
 /// master's reports are byte-identical with and without the table).
 #[test]
 fn a_recorder_takes_the_values_the_exchange_read_without_asking_the_fmu_again() {
-    let system = System::open(&ssp("ifntsmc2")).unwrap();
+    let system = Arc::new(System::open(&ssp("ifntsmc2")).unwrap());
     let served = |recorded: &[&str], steps: u64| {
-        let mut exec = Execution::new(&system, 0.002).unwrap();
+        let mut exec = Execution::new(Arc::clone(&system), 0.002).unwrap();
         let names = vars(recorded);
         exec.add_observer(Recorder::new(&system, &Output::Memory, Some(&names)).unwrap());
         exec.initialize().unwrap();

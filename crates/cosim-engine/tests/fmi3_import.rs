@@ -6,12 +6,14 @@
 use cosim_engine::{Error, Execution, Output, Recorder, System, Table, Value};
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use test_support::{packed_fmu, packed_fmu3, packed_ssp, packed_ssp3, workspace_root};
 
 /// `seconds` of `system` at 2 ms, every output of every component recorded.
 fn run(system: &Path, seconds: f64) -> Table {
-    let system = System::open(system).unwrap_or_else(|e| panic!("{}: {e}", system.display()));
-    let mut exec = Execution::new(&system, 0.002).unwrap();
+    let system =
+        Arc::new(System::open(system).unwrap_or_else(|e| panic!("{}: {e}", system.display())));
+    let mut exec = Execution::new(Arc::clone(&system), 0.002).unwrap();
     let rec = exec.add_observer(Recorder::new(&system, &Output::Memory, None).unwrap());
     exec.simulate_until(seconds, 1_000_000).unwrap();
     exec.terminate().unwrap();
@@ -78,8 +80,8 @@ fn a_system_may_mix_fmi2_and_fmi3_components() {
 
 #[test]
 fn an_fmi3_components_messages_are_its_own() {
-    let system = System::open(&packed_ssp3("ifntsmc2")).unwrap();
-    let mut exec = Execution::new(&system, 0.002).unwrap();
+    let system = Arc::new(System::open(&packed_ssp3("ifntsmc2")).unwrap());
+    let mut exec = Execution::new(Arc::clone(&system), 0.002).unwrap();
     exec.set_parameter("plant.EI", Value::Real(-1.0)).unwrap();
     let e = exec.simulate_until(0.01, 100).unwrap_err();
     match &e {
@@ -103,7 +105,7 @@ fn an_fmi3_components_messages_are_its_own() {
         m.messages
     );
     // a clean run: no message at all (the call trace stays off)
-    let mut exec = Execution::new(&system, 0.002).unwrap();
+    let mut exec = Execution::new(Arc::clone(&system), 0.002).unwrap();
     exec.simulate_until(0.01, 100).unwrap();
     exec.terminate().unwrap();
     assert!(exec.take_messages().messages.is_empty());
@@ -114,8 +116,8 @@ fn an_fmi3_components_messages_are_its_own() {
 #[test]
 fn an_fmi3_system_logs_what_its_fmi2_twin_logs() {
     let messages = |path: &Path| {
-        let system = System::open(path).unwrap();
-        let mut exec = Execution::new(&system, 0.002).unwrap();
+        let system = Arc::new(System::open(path).unwrap());
+        let mut exec = Execution::new(Arc::clone(&system), 0.002).unwrap();
         exec.simulate_until(1.0, 1_000).unwrap();
         exec.terminate().unwrap();
         exec.take_messages()
@@ -136,8 +138,8 @@ fn an_fmi3_system_logs_what_its_fmi2_twin_logs() {
 /// An FMI 3.0 call that fails is named with the function and the status the FMU returned.
 #[test]
 fn a_failing_fmi3_call_names_the_function_and_the_status() {
-    let system = System::open(&packed_ssp3("ifntsmc2")).unwrap();
-    let mut exec = Execution::new(&system, 0.002).unwrap();
+    let system = Arc::new(System::open(&packed_ssp3("ifntsmc2")).unwrap());
+    let mut exec = Execution::new(Arc::clone(&system), 0.002).unwrap();
     exec.simulate_until(0.01, 100).unwrap();
     let e = exec
         .set_value("plant.theta1_0", Value::Real(0.1))
@@ -247,8 +249,8 @@ fn an_fmi3_archive_the_engine_cannot_run_is_refused_by_name() {
         str::to_string,
     );
     let d = system_with("token-system", &token, &packed_fmu("IFNTSMC"));
-    let system = System::open(&d).unwrap();
-    let e = Execution::new(&system, 0.002)
+    let system = Arc::new(System::open(&d).unwrap());
+    let e = Execution::new(Arc::clone(&system), 0.002)
         .and_then(|mut x| x.simulate_until(0.01, 100))
         .unwrap_err();
     assert!(e.to_string().contains("fmi3InstantiateCoSimulation"), "{e}");

@@ -1,0 +1,179 @@
+//! Typed variable handles, resolved once: `system.var::<f64>("plant.theta2")` looks the name up
+//! and checks the type; the handle then addresses the variable by component index and value
+//! reference, with no string work when it is read or set (`Execution::get` / `set`,
+//! `Point::get`). The value type is the handle's type: `f64` for Real, `i32` for Integer,
+//! `bool` for Boolean, `String` for String. A handle knows the system it came from, and another
+//! system's execution refuses it.
+
+use crate::description::VarType;
+use crate::instances::Instances;
+use crate::ssp::Value;
+use crate::{Error, Result};
+use std::marker::PhantomData;
+use std::sync::Arc;
+
+mod sealed {
+    pub trait Sealed {}
+    impl Sealed for f64 {}
+    impl Sealed for i32 {}
+    impl Sealed for bool {}
+    impl Sealed for String {}
+}
+
+/// A value type a variable can have: `f64`, `i32`, `bool` or `String`.
+pub trait Kind: sealed::Sealed + Clone + std::fmt::Debug + Send + Sync + 'static {
+    /// The variable type it reads and writes.
+    const TYPE: VarType;
+    #[doc(hidden)]
+    fn get(fmus: &mut Instances<'_>, c: usize, vr: u32) -> Result<Self>;
+    #[doc(hidden)]
+    fn set(fmus: &mut Instances<'_>, c: usize, vr: u32, value: &Self) -> Result<()>;
+    /// The value as the engine's `Value`.
+    fn into_value(self) -> Value;
+}
+
+impl Kind for f64 {
+    const TYPE: VarType = VarType::Real;
+    fn get(fmus: &mut Instances<'_>, c: usize, vr: u32) -> Result<Self> {
+        let mut x = [0.0];
+        fmus.get_real(c, &[vr], &mut x)?;
+        Ok(x[0])
+    }
+    fn set(fmus: &mut Instances<'_>, c: usize, vr: u32, value: &Self) -> Result<()> {
+        fmus.set_real(c, &[vr], &[*value])
+    }
+    fn into_value(self) -> Value {
+        Value::Real(self)
+    }
+}
+
+impl Kind for i32 {
+    const TYPE: VarType = VarType::Integer;
+    fn get(fmus: &mut Instances<'_>, c: usize, vr: u32) -> Result<Self> {
+        let mut x = [0];
+        fmus.get_integer(c, &[vr], &mut x)?;
+        Ok(x[0])
+    }
+    fn set(fmus: &mut Instances<'_>, c: usize, vr: u32, value: &Self) -> Result<()> {
+        fmus.set_integer(c, &[vr], &[*value])
+    }
+    fn into_value(self) -> Value {
+        Value::Integer(self)
+    }
+}
+
+impl Kind for bool {
+    const TYPE: VarType = VarType::Boolean;
+    fn get(fmus: &mut Instances<'_>, c: usize, vr: u32) -> Result<Self> {
+        let mut x = [false];
+        fmus.get_boolean(c, &[vr], &mut x)?;
+        Ok(x[0])
+    }
+    fn set(fmus: &mut Instances<'_>, c: usize, vr: u32, value: &Self) -> Result<()> {
+        fmus.set_boolean(c, &[vr], &[*value])
+    }
+    fn into_value(self) -> Value {
+        Value::Boolean(self)
+    }
+}
+
+impl Kind for String {
+    const TYPE: VarType = VarType::String;
+    fn get(fmus: &mut Instances<'_>, c: usize, vr: u32) -> Result<Self> {
+        let mut v = fmus.get_string(c, &[vr])?;
+        Ok(v.pop().unwrap_or_default())
+    }
+    fn set(fmus: &mut Instances<'_>, c: usize, vr: u32, value: &Self) -> Result<()> {
+        fmus.set_string(c, vr, value)
+    }
+    fn into_value(self) -> Value {
+        Value::String(self)
+    }
+}
+
+/// A resolved variable of type `T` (module documentation).
+pub struct Var<T: Kind> {
+    pub(crate) system: u64,
+    pub(crate) component: usize,
+    pub(crate) vr: u32,
+    pub(crate) causality: Arc<str>,
+    pub(crate) name: Arc<str>,
+    _type: PhantomData<fn() -> T>,
+}
+
+// by hand: a derive would ask T: Clone / Debug of the marker, which every Kind is anyway
+impl<T: Kind> Clone for Var<T> {
+    fn clone(&self) -> Self {
+        Var {
+            system: self.system,
+            component: self.component,
+            vr: self.vr,
+            causality: Arc::clone(&self.causality),
+            name: Arc::clone(&self.name),
+            _type: PhantomData,
+        }
+    }
+}
+
+impl<T: Kind> std::fmt::Debug for Var<T> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Var<{}>({})", T::TYPE.name(), self.name)
+    }
+}
+
+impl<T: Kind> Var<T> {
+    pub(crate) fn new(
+        system: u64,
+        component: usize,
+        v: &crate::Variable,
+        name: &str,
+    ) -> Result<Self> {
+        if v.ty != T::TYPE {
+            return Err(Error::Variable(format!(
+                "{name} is a {} variable; the handle asked for a {}",
+                v.ty.name(),
+                T::TYPE.name()
+            )));
+        }
+        Ok(Var {
+            system,
+            component,
+            vr: v.vr,
+            causality: Arc::from(v.causality.as_str()),
+            name: Arc::from(name),
+            _type: PhantomData,
+        })
+    }
+
+    /// `component.variable`.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The component's index in the system.
+    pub fn component(&self) -> usize {
+        self.component
+    }
+
+    /// The value reference.
+    pub fn value_reference(&self) -> u32 {
+        self.vr
+    }
+
+    /// The causality as the model declares it.
+    pub fn causality(&self) -> &str {
+        &self.causality
+    }
+
+    /// An error unless the handle comes from the system `id`.
+    pub(crate) fn check(&self, id: u64) -> Result<()> {
+        if self.system == id {
+            Ok(())
+        } else {
+            Err(Error::Variable(format!(
+                "{}: the handle comes from another system",
+                self.name
+            )))
+        }
+    }
+}
