@@ -160,7 +160,7 @@ pub fn recorded_run(system: &System, start: f64, stop: f64) -> RunOptions {
     RunOptions {
         start,
         stop,
-        step: system.spec.step_size.unwrap_or(0.002),
+        step: system.experiment.step_size.unwrap_or(0.002),
         algorithm: AlgorithmKind::Propagating,
         variables: Some(RECORDED.iter().map(|s| s.to_string()).collect()),
         ..RunOptions::default()

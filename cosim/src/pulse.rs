@@ -40,7 +40,7 @@ pub fn run(a: &PulseArgs) -> Result<()> {
     }
     // The same loading path and checks as the master's components.
     let system = Arc::new(System::from_fmu(&a.fmu, "pulse")?);
-    let description = &system.components[0].fmu.description;
+    let description = &system.components[0].description();
     for name in ["u1", "u2"] {
         description
             .variable(name)

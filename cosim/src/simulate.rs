@@ -70,13 +70,9 @@ pub fn algorithm(a: &SimulateArgs, system: &System) -> Result<AlgorithmKind> {
             other => bail!("unknown ordering {other:?} (gauss-seidel or jacobi; see --algorithm)"),
         });
     }
-    match &system.spec.algorithm {
-        Some(name) => AlgorithmKind::parse(name).with_context(|| {
-            format!(
-                "{}: the stepping annotation's algorithm",
-                system.spec.ssd_path.display()
-            )
-        }),
+    match &system.experiment.algorithm {
+        Some(name) => AlgorithmKind::parse(name)
+            .with_context(|| format!("{}: the stepping annotation's algorithm", system.origin())),
         None => Ok(AlgorithmKind::default()),
     }
 }
@@ -91,19 +87,19 @@ pub fn run_cli(a: &SimulateArgs) -> Result<()> {
     }
     let step = a
         .step
-        .or(system.spec.step_size)
+        .or(system.experiment.step_size)
         .or_else(|| {
             system
                 .components
                 .iter()
-                .filter_map(|c| c.fmu.description.default_step)
+                .filter_map(|c| c.description().default_step)
                 .reduce(f64::min)
         })
         .unwrap_or(0.002);
-    let stop = a.stop.or(system.spec.stop_time).with_context(|| {
+    let stop = a.stop.or(system.experiment.stop_time).with_context(|| {
         format!(
             "{}: no stop time (DefaultExperiment stopTime or --stop)",
-            system.spec.ssd_path.display()
+            system.origin()
         )
     })?;
     let algorithm = algorithm(a, &system)?;
@@ -112,7 +108,7 @@ pub fn run_cli(a: &SimulateArgs) -> Result<()> {
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("out/{name}.csv")));
     let opts = RunOptions {
-        start: system.spec.start_time,
+        start: system.experiment.start_time,
         stop,
         step,
         algorithm,

@@ -338,7 +338,7 @@ fn run_case(exec: &mut Execution, cx: &CaseContext<'_>, k: usize) -> String {
             )?;
         }
         let system = exec.system();
-        let opts = recorded_run(system, system.spec.start_time, stop);
+        let opts = recorded_run(system, system.experiment.start_time, stop);
         let name = format!("case {k}");
         // in memory; --keep-cases also writes the case's CSV (and its log)
         let (mut report, table) = run_on(exec, &opts, &Output::Memory)?;
@@ -419,7 +419,7 @@ fn run_shard(
 ) -> Result<String> {
     let stop = spec
         .stop
-        .or(system.spec.stop_time)
+        .or(system.experiment.stop_time)
         .context("no stop time (stop in the spec, or DefaultExperiment stopTime)")?;
     let cases = dir.join("cases");
     if keep {
@@ -429,7 +429,7 @@ fn run_shard(
     let mut table = header(spec);
     table.push('\n');
     let n = spec.case_count();
-    let step = system.spec.step_size.unwrap_or(0.002);
+    let step = system.experiment.step_size.unwrap_or(0.002);
     let mut exec = Execution::new(Arc::clone(system), step)?;
     let cx = CaseContext {
         spec,

@@ -110,7 +110,7 @@ fn a_parquet_recording_holds_the_csv_values_bit_for_bit_with_the_declared_types(
             .iter()
             .find_map(|c| {
                 let var = name.strip_prefix(&format!("{}.", c.name))?;
-                c.fmu.description.variable(var)
+                c.description().variable(var)
             })
             .map(|v| format!("{:?}", v.ty));
         if let Some(ty) = declared {

@@ -32,7 +32,7 @@ struct FmuCache {
 
 impl FmuCache {
     fn of(component: &Component) -> FmuCache {
-        let md = &component.fmu.description;
+        let md = component.description();
         let real = |name: &str| {
             md.variable(name)
                 .filter(|v| v.ty == VarType::Real)

@@ -35,7 +35,7 @@ impl VarType {
     }
 }
 
-/// One ScalarVariable.
+/// One variable.
 #[derive(Clone, Debug)]
 pub struct Variable {
     /// Its name.
@@ -50,6 +50,26 @@ pub struct Variable {
     pub unit: Option<String>,
 }
 
+impl Variable {
+    /// A variable without a unit; `causality` as FMI writes it (`input`, `output`,
+    /// `parameter`, `calculatedParameter`, `local`).
+    pub fn new(name: &str, vr: u32, ty: VarType, causality: &str) -> Self {
+        Variable {
+            name: name.to_string(),
+            vr,
+            ty,
+            causality: causality.to_string(),
+            unit: None,
+        }
+    }
+
+    /// The same variable with `unit`.
+    pub fn with_unit(mut self, unit: &str) -> Self {
+        self.unit = Some(unit.to_string());
+        self
+    }
+}
+
 /// The FMI version of an FMU: which importer and which entry points the engine uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FmiVersion {
@@ -59,9 +79,9 @@ pub enum FmiVersion {
     Fmi3,
 }
 
-/// The parts of an FMI 2.0 or 3.0 Co-Simulation model description the engine uses.
+/// What identifies an FMU's binary and how it logs: the FMI-only part of its description.
 #[derive(Clone, Debug)]
-pub struct ModelDescription {
+pub struct FmiIdentity {
     /// The FMI version.
     pub fmi_version: FmiVersion,
     /// The guid (FMI 3.0: the instantiationToken) the binary must accept.
@@ -70,7 +90,17 @@ pub struct ModelDescription {
     pub model_identifier: String,
     /// The LogCategories' names.
     pub log_categories: Vec<String>,
-    /// Every ScalarVariable, in the order of the file (index k is variable k + 1).
+}
+
+/// What the engine knows of a model: its variables with types, causalities and units, which
+/// inputs each output depends on directly (the feedthrough graph), a default step. Read from an
+/// FMU's modelDescription.xml, or written in code for a model in Rust
+/// ([`ModelDescription::new`]).
+#[derive(Clone, Debug)]
+pub struct ModelDescription {
+    /// The model's name (an FMU's modelName).
+    pub name: String,
+    /// Every variable, in the order of the file (index k is variable k + 1).
     pub variables: Vec<Variable>,
     by_name: HashMap<String, usize>,
     /// Output name -> the inputs it depends on directly (None: on every input).
@@ -80,12 +110,82 @@ pub struct ModelDescription {
 }
 
 impl ModelDescription {
-    /// Reads `xml`; `origin` names it in errors (the .fmu's path).
-    pub fn parse(xml: &str, origin: &str) -> crate::Result<Self> {
+    /// A description written in code: the model `name` with no variables yet (`with`).
+    pub fn new(name: &str) -> Self {
+        ModelDescription {
+            name: name.to_string(),
+            variables: Vec::new(),
+            by_name: HashMap::new(),
+            output_dependencies: HashMap::new(),
+            default_step: None,
+        }
+    }
+
+    /// Adds `variable`; a name or (per type) a value reference used twice is refused.
+    pub fn with(mut self, variable: Variable) -> crate::Result<Self> {
+        if self.by_name.contains_key(&variable.name) {
+            return Err(crate::Error::Variable(format!(
+                "model {}: variable {} declared twice",
+                self.name, variable.name
+            )));
+        }
+        if let Some(o) = self
+            .variables
+            .iter()
+            .find(|o| o.vr == variable.vr && o.ty == variable.ty)
+        {
+            return Err(crate::Error::Variable(format!(
+                "model {}: {} and {} share the {} value reference {}",
+                self.name,
+                o.name,
+                variable.name,
+                variable.ty.name(),
+                variable.vr
+            )));
+        }
+        self.by_name
+            .insert(variable.name.clone(), self.variables.len());
+        self.variables.push(variable);
+        Ok(self)
+    }
+
+    /// Declares that `output` depends directly on exactly `inputs` (none: no feedthrough). An
+    /// output without a declaration depends on every input.
+    pub fn with_dependencies(mut self, output: &str, inputs: &[&str]) -> crate::Result<Self> {
+        let bad = |m: String| crate::Error::Variable(format!("model {}: {m}", self.name));
+        match self.variable(output) {
+            Some(v) if v.causality == "output" => {}
+            _ => return Err(bad(format!("{output} is not an output"))),
+        }
+        for i in inputs {
+            match self.variable(i) {
+                Some(v) if v.causality == "input" => {}
+                _ => {
+                    return Err(bad(format!(
+                        "{output} depends on {i}, which is not an input"
+                    )));
+                }
+            }
+        }
+        self.output_dependencies.insert(
+            output.to_string(),
+            Some(inputs.iter().map(|s| s.to_string()).collect()),
+        );
+        Ok(self)
+    }
+
+    /// The default communication step.
+    pub fn with_default_step(mut self, h: f64) -> Self {
+        self.default_step = Some(h);
+        self
+    }
+
+    /// Reads an FMU's `xml`; `origin` names it in errors (the .fmu's path).
+    pub(crate) fn parse_fmu(xml: &str, origin: &str) -> crate::Result<(Self, FmiIdentity)> {
         Self::parse_chain(xml, origin).map_err(|e| crate::Error::from_chain(crate::Error::Load, e))
     }
 
-    fn parse_chain(xml: &str, origin: &str) -> Result<Self> {
+    fn parse_chain(xml: &str, origin: &str) -> Result<(Self, FmiIdentity)> {
         let md = model_description::parse_any(xml).map_err(|e| match e.kind {
             model_description::ErrorKind::WrongKind => anyhow::anyhow!(
                 "{origin}: an FMU of the wrong kind: {e}; the engine runs FMI 2.0 and FMI 3.0 Co-Simulation FMUs"
@@ -136,7 +236,7 @@ impl ModelDescription {
             output_dependencies.insert(var, deps);
         }
         let default_step = md.default_step_size.as_deref().and_then(|s| s.parse().ok());
-        Ok(ModelDescription {
+        let identity = FmiIdentity {
             fmi_version: if md.fmi_version.starts_with('3') {
                 FmiVersion::Fmi3
             } else {
@@ -145,11 +245,15 @@ impl ModelDescription {
             guid: md.guid,
             model_identifier: md.model_identifier,
             log_categories: md.log_categories,
+        };
+        let description = ModelDescription {
+            name: md.model_name,
             variables,
             by_name,
             output_dependencies,
             default_step,
-        })
+        };
+        Ok((description, identity))
     }
 
     /// The variable named `name`.

@@ -76,7 +76,7 @@ impl Execution {
             observers: Vec::new(),
             next_observer: 0,
             capture: Arc::new(Capture::default()),
-            start: system.spec.start_time,
+            start: system.experiment.start_time,
             system,
             step_size,
             steps: 0,
@@ -93,10 +93,10 @@ impl Execution {
         self.cache.forget_all();
         for c in &self.system.components {
             match c
-                .fmu
+                .model
                 .instantiate(&c.name, &MessageLog::new(&self.capture, &c.name))
             {
-                Ok(i) => self.instances.push(Box::new(i)),
+                Ok(i) => self.instances.push(i),
                 Err(e) => {
                     self.state = State::Failed;
                     return Err(e);

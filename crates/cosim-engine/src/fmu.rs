@@ -5,7 +5,7 @@
 //! the FMU is dropped) and reads the description with the project's reader; `fmi-import` opens
 //! the binary and makes the instances, each with its own message sink.
 
-use crate::description::{FmiVersion, ModelDescription};
+use crate::description::{FmiIdentity, FmiVersion, ModelDescription};
 use crate::messages::MessageLog;
 use crate::slave::FmiSlave;
 use anyhow::{Context, Result, anyhow, bail};
@@ -26,6 +26,8 @@ pub struct Fmu {
     pub path: PathBuf,
     /// Its model description.
     pub description: ModelDescription,
+    /// Its version, guid, model identifier and log categories.
+    pub identity: FmiIdentity,
     // dropped before the directory it was loaded from
     library: Library,
     /// fmuResourceLocation (FMI 2.0: a file URI) or resourcePath (FMI 3.0: a path).
@@ -37,7 +39,7 @@ impl std::fmt::Debug for Fmu {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Fmu")
             .field("path", &self.path)
-            .field("model_identifier", &self.description.model_identifier)
+            .field("model_identifier", &self.identity.model_identifier)
             .finish_non_exhaustive()
     }
 }
@@ -75,7 +77,7 @@ impl Fmu {
             crate::limits::MAX_MODEL_DESCRIPTION_BYTES,
             &format!("{shown}: modelDescription.xml"),
         )?;
-        let info = ModelDescription::parse(&xml, &shown.to_string())?;
+        let (description, info) = ModelDescription::parse_fmu(&xml, &shown.to_string())?;
         // FMI 2.0 section 2.3 and FMI 3.0 section 2.5.1.1: the platform's directory
         let platform = match info.fmi_version {
             FmiVersion::Fmi2 => "linux64",
@@ -116,7 +118,8 @@ impl Fmu {
         }
         Ok(Fmu {
             path: path.to_path_buf(),
-            description: info,
+            description,
+            identity: info,
             library,
             resources,
             _unpacked: dir,
@@ -133,11 +136,11 @@ impl Fmu {
             message: format!(
                 "{}: {function} of {name} failed ({e}); a guid the binary does not accept (modelDescription guid {}) is the usual cause, see the FMU's messages",
                 self.path.display(),
-                self.description.guid
+                self.identity.guid
             ),
         };
         let sink: Arc<dyn fmi_import::Sink> = Arc::new(log.clone());
-        let guid = &self.description.guid;
+        let guid = &self.identity.guid;
         match &self.library {
             Library::Fmi2(l) => l
                 .instantiate(name, guid, &self.resources, false, false, sink)
@@ -148,7 +151,7 @@ impl Fmu {
                 let instance = l
                     .instantiate_co_simulation(name, guid, &self.resources, false, false, sink)
                     .map_err(|e| failed(function, e))?;
-                FmiSlave::fmi3(instance, &self.description.log_categories)
+                FmiSlave::fmi3(instance, &self.identity.log_categories)
                     .map_err(|e| failed(function, e))
             }
         }

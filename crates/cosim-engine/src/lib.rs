@@ -39,6 +39,7 @@
 #![forbid(unsafe_code)]
 
 mod algorithm;
+mod builder;
 mod cache;
 mod description;
 mod error;
@@ -47,22 +48,26 @@ mod fmu;
 mod instances;
 pub mod limits;
 mod messages;
+mod model;
 mod observer;
 mod parallel;
 mod recorder;
 mod run;
+mod signal;
 mod slave;
 pub mod ssp;
 mod system;
 mod variable;
 
 pub use algorithm::{Algorithm, AlgorithmKind, FixedStep, GaussSeidel};
-pub use description::{ModelDescription, VarType, Variable};
+pub use builder::SystemBuilder;
+pub use description::{FmiIdentity, FmiVersion, ModelDescription, VarType, Variable};
 pub use error::{Error, Result};
 pub use execution::{Execution, ObserverId};
 pub use fmu::Fmu;
 pub use instances::Instances;
 pub use messages::{FIRST_FEW, Forward, MAX_MESSAGES, Message, MessageLog, Messages, log_path};
+pub use model::Model;
 pub use observer::{
     Observer, ObserverResult, Pacing, Point, Progress, RunStart, STEP_TIME_BUCKETS, StepDone,
     StepTimes,
@@ -72,7 +77,8 @@ pub use recorder::{
     MAX_MEMORY_VALUES, Output, ROW_GROUP_ROWS, Recorder, Table, is_parquet, parquet_properties,
 };
 pub use run::{RunOptions, RunReport, run, run_on};
+pub use signal::Signal;
 pub use slave::{Function, Slave, SlaveResult};
 pub use ssp::Value;
-pub use system::{Component, LOAD_THREADS, Link, Parameter, System};
+pub use system::{Component, Experiment, LOAD_THREADS, Link, Parameter, System};
 pub use variable::{Kind, Var};

@@ -97,8 +97,7 @@ impl Columns {
             None => {
                 for (ci, c) in system.components.iter().enumerate() {
                     for v in c
-                        .fmu
-                        .description
+                        .description()
                         .outputs()
                         .filter(|v| v.ty != VarType::String)
                     {

@@ -16,7 +16,10 @@
 use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
 
+mod resolve;
 pub mod write;
+
+pub(crate) use resolve::resolve;
 
 /// The annotation type of DefaultExperiment that carries the communication step and the
 /// algorithm.
