@@ -11,4 +11,8 @@ cargo clippy --locked --workspace --all-targets -- -D warnings
 cargo run --locked --release -p fmu-pack
 cargo build --locked --release -p flexarm-cosim -p rig-emulator -p rig-slave
 cargo test --locked --workspace
+# the engine's examples, each a program of its own that checks what it prints
+for example in step_by_hand paper_in_code multirate sensor_filter; do
+    cargo run --locked --release -q -p cosim-engine --example "$example"
+done
 .venv/bin/python -m pytest -q tests/fmpy

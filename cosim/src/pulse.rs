@@ -74,7 +74,7 @@ pub fn run(a: &PulseArgs) -> Result<()> {
     let mut peak_w: f64 = 0.0;
     let started = Instant::now();
     let mut record = |exec: &mut Execution, t: f64, peak: &mut f64| -> Result<()> {
-        exec.with_fmus(|f| f.get_real(0, &vrs, &mut values))?;
+        exec.read(|f| f.get_real(0, &vrs, &mut values))?;
         if let Some(i) = w_tip {
             *peak = peak.max(values[i].abs());
         }

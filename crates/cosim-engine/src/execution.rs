@@ -6,12 +6,14 @@ use crate::algorithm::{Algorithm, AlgorithmKind};
 use crate::cache::ValueCache;
 use crate::description::{VarType, Variable};
 use crate::instances::{Instances, calls, each};
+use crate::manipulator::Manipulator;
 use crate::messages::{Capture, Forward, MessageLog, Messages};
 use crate::observer::{Observer, Point, StepDone};
 use crate::slave::{Function, Slave};
 use crate::ssp::Value;
 use crate::system::{Parameter, System};
 use crate::variable::{Kind, Var};
+use crate::view::{View, Writer};
 use crate::{Error, Result};
 use std::sync::Arc;
 use std::time::Instant;
@@ -19,6 +21,10 @@ use std::time::Instant;
 /// Identifies an observer added to an execution.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct ObserverId(u64);
+
+/// Identifies a manipulator added to an execution.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct ManipulatorId(u64);
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum State {
@@ -43,6 +49,7 @@ pub struct Execution {
     parameters: Vec<Vec<Parameter>>,
     algorithm: Box<dyn Algorithm>,
     observers: Vec<(ObserverId, Box<dyn Observer>)>,
+    manipulators: Vec<(ManipulatorId, Box<dyn Manipulator>)>,
     next_observer: u64,
     capture: Arc<Capture>,
     start: f64,
@@ -74,6 +81,7 @@ impl Execution {
                 .collect(),
             algorithm: AlgorithmKind::default().build(),
             observers: Vec::new(),
+            manipulators: Vec::new(),
             next_observer: 0,
             capture: Arc::new(Capture::default()),
             start: system.experiment.start_time,
@@ -264,6 +272,34 @@ impl Execution {
         id
     }
 
+    /// Adds a manipulator; it acts from the next communication point on (after the exchange,
+    /// before the observers).
+    pub fn add_manipulator<M: Manipulator>(&mut self, manipulator: M) -> ManipulatorId {
+        let id = ManipulatorId(self.next_observer);
+        self.next_observer += 1;
+        self.manipulators.push((id, Box::new(manipulator)));
+        id
+    }
+
+    /// Removes the manipulator `id` and returns it, if it is one of type `M`.
+    pub fn remove_manipulator<M: Manipulator>(&mut self, id: ManipulatorId) -> Option<M> {
+        let k = self.manipulators.iter().position(|(i, _)| *i == id)?;
+        let any: &dyn std::any::Any = &*self.manipulators[k].1;
+        if !any.is::<M>() {
+            return None;
+        }
+        let (_, m) = self.manipulators.remove(k);
+        let any: Box<dyn std::any::Any> = m;
+        any.downcast::<M>().ok().map(|b| *b)
+    }
+
+    /// The manipulator `id`, if it is one of type `M`.
+    pub fn manipulator<M: Manipulator>(&self, id: ManipulatorId) -> Option<&M> {
+        let (_, m) = self.manipulators.iter().find(|(i, _)| *i == id)?;
+        let any: &dyn std::any::Any = &**m;
+        any.downcast_ref::<M>()
+    }
+
     /// Removes the observer `id` and returns it, if it is one of type `O`.
     pub fn remove_observer<O: Observer>(&mut self, id: ObserverId) -> Option<O> {
         let k = self.observers.iter().position(|(i, _)| *i == id)?;
@@ -377,16 +413,15 @@ impl Execution {
         for (_, o) in &mut self.observers {
             o.started(&run).map_err(observer_error)?;
         }
-        let mut point = Point {
-            time: start,
-            steps: 0,
-            fmus: &mut fmus,
-        };
-        for (_, o) in &mut self.observers {
-            o.observe(&mut point)
-                .map_err(|e| observer_error(e).context(format!("recording at t = {start}")))?;
-        }
-        Ok(())
+        at_point(
+            &mut fmus,
+            &self.system,
+            &mut *self.algorithm,
+            &mut self.manipulators,
+            &mut self.observers,
+            start,
+            0,
+        )
     }
 
     /// One communication step: initialises first if that was not done; the algorithm steps
@@ -426,15 +461,15 @@ impl Execution {
             step_size: h,
             wall: started.elapsed(),
         };
-        let mut point = Point {
-            time: now,
-            steps: self.steps,
-            fmus: &mut fmus,
-        };
-        for (_, o) in &mut self.observers {
-            o.observe(&mut point)
-                .map_err(|e| observer_error(e).context(format!("recording at t = {now}")))?;
-        }
+        at_point(
+            &mut fmus,
+            &self.system,
+            &mut *self.algorithm,
+            &mut self.manipulators,
+            &mut self.observers,
+            now,
+            self.steps,
+        )?;
         for (_, o) in &mut self.observers {
             o.step_complete(&done).map_err(observer_error)?;
         }
@@ -503,11 +538,16 @@ impl Execution {
         set_value(&mut fmus, ci, &v, &value).map_err(|e| e.context(name))
     }
 
-    /// Calls `f` with the FMUs, for what the other methods do not offer (reading many
-    /// variables at once, an FMU's own order of calls); their messages stay this execution's.
-    pub fn with_fmus<R>(&mut self, f: impl FnOnce(&mut Instances<'_>) -> Result<R>) -> Result<R> {
+    /// Calls `f` with a read-only view of the slaves, for reading many variables at once
+    /// (a batch of value references of one component in one call).
+    pub fn read<R>(&mut self, f: impl FnOnce(&mut View<'_, '_>) -> Result<R>) -> Result<R> {
         self.instantiate()?;
-        f(&mut self.fmus())
+        let system = self.system.id;
+        let mut view = View {
+            fmus: &mut self.fmus(),
+            system,
+        };
+        f(&mut view)
     }
 
     /// Lets the observers write out what they recorded, then fmi2Terminate on every FMU.
@@ -532,9 +572,11 @@ impl Execution {
 
     /// Back to the instantiated state, for another run on the same instances: fmi2Reset on
     /// every FMU (after a failure: fresh instances, since a failed instance may refuse it),
-    /// the parameters back to the system's, the observers removed (they belonged to the run).
+    /// the parameters back to the system's, the observers and manipulators removed (they
+    /// belonged to the run).
     pub fn reset(&mut self) -> Result<()> {
         self.observers.clear();
+        self.manipulators.clear();
         self.parameters = self
             .system
             .components
@@ -604,4 +646,49 @@ fn set_value(fmus: &mut Instances<'_>, ci: usize, v: &Variable, value: &Value) -
         Value::Boolean(x) => fmus.set_boolean(ci, &[v.vr], &[*x]),
         Value::String(text) => fmus.set_string(ci, v.vr, text),
     }
+}
+
+/// A communication point reached (after its exchange): the manipulators act (and if any set
+/// something, the links are exchanged again), then the observers see it.
+fn at_point(
+    fmus: &mut Instances<'_>,
+    system: &System,
+    algorithm: &mut dyn Algorithm,
+    manipulators: &mut [(ManipulatorId, Box<dyn Manipulator>)],
+    observers: &mut [(ObserverId, Box<dyn Observer>)],
+    time: f64,
+    steps: u64,
+) -> Result<()> {
+    if !manipulators.is_empty() {
+        let mut w = Writer {
+            view: View {
+                fmus: &mut *fmus,
+                system: system.id,
+            },
+            links: &system.links,
+            changed: false,
+        };
+        for (_, m) in manipulators.iter_mut() {
+            m.at_point(time, steps, &mut w)
+                .map_err(|e| observer_error(e).context(format!("manipulating at t = {time}")))?;
+        }
+        if w.changed {
+            algorithm
+                .exchange(fmus, time)
+                .map_err(|e| e.context(format!("t = {time}, after the manipulators")))?;
+        }
+    }
+    let mut point = Point {
+        time,
+        steps,
+        view: View {
+            fmus,
+            system: system.id,
+        },
+    };
+    for (_, o) in observers.iter_mut() {
+        o.observe(&mut point)
+            .map_err(|e| observer_error(e).context(format!("recording at t = {time}")))?;
+    }
+    Ok(())
 }

@@ -1,23 +1,64 @@
 //! What watches an execution, behind a trait: several observers at once, each told about the
-//! run's start, every communication point (after the exchange), every completed step and the
-//! run's end. The recorders (recorder.rs) are observers; so are the step-time statistics, the
-//! real-time pacing and the progress bar here.
+//! run's start, every communication point (after the exchange and the manipulators), every
+//! completed step and the run's end. An observer reads through a read-only [`View`]: what
+//! changes a run is a manipulator's (manipulator.rs). The recorders (recorder.rs) are
+//! observers; so are the step-time statistics, the real-time pacing and the progress bar here.
 
-use crate::instances::Instances;
+//!
+//! An observer reads; it has no way to set a variable or step a slave:
+//!
+//! ```
+//! use cosim_engine::{Observer, ObserverResult, Point};
+//! struct Reads;
+//! impl Observer for Reads {
+//!     fn observe(&mut self, point: &mut Point<'_, '_>) -> ObserverResult {
+//!         let mut x = [0.0];
+//!         point.get_real(0, &[0], &mut x)?;
+//!         Ok(())
+//!     }
+//! }
+//! ```
+//!
+//! ```compile_fail
+//! use cosim_engine::{Observer, ObserverResult, Point};
+//! struct Meddles;
+//! impl Observer for Meddles {
+//!     fn observe(&mut self, point: &mut Point<'_, '_>) -> ObserverResult {
+//!         point.set_real(0, &[0], &[1.0])?; // no such method on a read-only view
+//!         Ok(())
+//!     }
+//! }
+//! ```
+
+use crate::view::View;
 use std::any::Any;
 use std::time::{Duration, Instant};
 
 /// What an observer's call returns: any error (it becomes `Error::Observer`).
 pub type ObserverResult = std::result::Result<(), Box<dyn std::error::Error + Send + Sync>>;
 
-/// A communication point as observers see it: after the exchange, before the next step.
+/// A communication point as observers see it: after the exchange, before the next step. It
+/// reads the slaves as a [`View`] does (`point.get(&handle)`).
 pub struct Point<'a, 'b> {
     /// Its time.
     pub time: f64,
     /// Steps taken so far (0 at the start time).
     pub steps: u64,
-    /// The FMUs, to read what to record.
-    pub fmus: &'a mut Instances<'b>,
+    /// The slaves, read-only.
+    pub view: View<'a, 'b>,
+}
+
+impl<'a, 'b> std::ops::Deref for Point<'a, 'b> {
+    type Target = View<'a, 'b>;
+    fn deref(&self) -> &Self::Target {
+        &self.view
+    }
+}
+
+impl std::ops::DerefMut for Point<'_, '_> {
+    fn deref_mut(&mut self) -> &mut Self::Target {
+        &mut self.view
+    }
 }
 
 /// The start of a run, as observers see it.

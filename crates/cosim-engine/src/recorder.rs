@@ -15,9 +15,9 @@
 //! sink, it writes what was recorded when the run ends, also after a failed step.
 
 use crate::description::VarType;
-use crate::instances::Instances;
 use crate::observer::{Observer, ObserverResult, Point, RunStart};
 use crate::system::System;
+use crate::view::View;
 use anyhow::{Context, Result, anyhow, bail};
 use parquet::basic::{Compression, Repetition, Type as PhysicalType};
 use parquet::data_type::{BoolType, DoubleType, Int32Type};
@@ -396,7 +396,7 @@ impl Recorder {
 
     /// One row at time `t`: the Real columns with one fmi2GetReal per run of consecutive
     /// columns of a component, the others one by one.
-    fn record(&mut self, t: f64, fmus: &mut Instances<'_>) -> Result<()> {
+    fn record(&mut self, t: f64, fmus: &mut View<'_, '_>) -> Result<()> {
         self.values.clear();
         self.values
             .resize(self.cols.columns.len(), Sample::Real(0.0));
@@ -503,7 +503,8 @@ impl Observer for Recorder {
     }
 
     fn observe(&mut self, point: &mut Point<'_, '_>) -> ObserverResult {
-        Ok(self.record(point.time, point.fmus)?)
+        let t = point.time;
+        Ok(self.record(t, &mut point.view)?)
     }
 
     fn finished(&mut self) -> ObserverResult {

@@ -175,7 +175,7 @@ struct Probe {
 impl Observer for Probe {
     fn observe(&mut self, point: &mut Point<'_, '_>) -> ObserverResult {
         let mut w = [0.0];
-        point.fmus.get_real(0, &[0], &mut w)?;
+        point.get_real(0, &[0], &mut w)?;
         self.times.push(point.time);
         Ok(())
     }
