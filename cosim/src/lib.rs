@@ -9,6 +9,7 @@
 pub mod compare;
 pub mod in_process;
 pub mod metrics;
+pub mod parallel;
 pub mod plots;
 pub mod pulse;
 pub mod robust;

@@ -104,7 +104,7 @@ fn evaluate(c: &Controller, plant_base: &ArmParams, s: &Scenario) -> Outcome {
 /// The tuning's cost on a training set: the mean J of `c` over the scenarios, each on the
 /// design model with its tip mass (a failed run is J = infinity).
 pub fn mean_cost(c: &Controller, design: &ArmParams, train: &[Scenario], jobs: usize) -> f64 {
-    let js = cosim_engine::par_map(train, jobs, |s| evaluate(c, design, s).cost);
+    let js = crate::parallel::par_map(train, jobs, |s| evaluate(c, design, s).cost);
     js.iter().sum::<f64>() / js.len() as f64
 }
 
@@ -115,7 +115,7 @@ pub fn max_e_dot(
     train: &[Scenario],
     jobs: usize,
 ) -> Result<f64, String> {
-    let runs = cosim_engine::par_map(train, jobs, |s| {
+    let runs = crate::parallel::par_map(train, jobs, |s| {
         let plant = s.plant(design)?;
         run(c, &plant, s).map(|t| e_dot_max(&t))
     });
@@ -427,7 +427,7 @@ pub fn run_cli(a: &RobustArgs) -> Result<()> {
             .iter()
             .map(|&m| {
                 let c = Controller::new(tuned_params(&base, &tuned, m), nominal.clone());
-                cosim_engine::par_map(&test, jobs, |s| evaluate(&c, &truth, s))
+                crate::parallel::par_map(&test, jobs, |s| evaluate(&c, &truth, s))
             })
             .collect();
         let eval_s = t1.elapsed().as_secs_f64();

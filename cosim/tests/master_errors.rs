@@ -171,6 +171,27 @@ fn an_input_fed_twice_is_named_with_both_connections() {
     fails_with(&d, &["input controller.theta1 is fed twice", "line"]);
 }
 
+/// The stepping annotation's `ordering` attribute once meant what `algorithm` says now, with
+/// other names: it is refused by name, not read with a guess.
+#[test]
+fn the_old_ordering_attribute_is_refused_by_name() {
+    let d = fixture("ordering", |s| {
+        s.replacen(
+            r#"algorithm="propagating""#,
+            r#"ordering="gauss-seidel""#,
+            1,
+        )
+    });
+    fails_with(
+        &d,
+        &[
+            "SystemStructure.ssd:",
+            r#"Stepping ordering="gauss-seidel" is not read"#,
+            r#"algorithm="propagating""#,
+        ],
+    );
+}
+
 #[test]
 fn a_dangling_or_broken_fmu_is_named() {
     let d = fixture("dangling", |s| {

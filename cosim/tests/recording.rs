@@ -239,7 +239,7 @@ fn integer_columns_hold_their_own_values_and_the_file_names_its_writer() {
     let meta = reader.metadata();
     assert_eq!(
         meta.file_metadata().created_by(),
-        Some(format!("flexarm-cosim {}", env!("CARGO_PKG_VERSION")).as_str())
+        Some(format!("cosim-engine {}", env!("CARGO_PKG_VERSION")).as_str())
     );
     for c in meta.row_group(0).columns() {
         assert_eq!(c.compression(), Compression::SNAPPY, "{}", c.column_path());

@@ -6,7 +6,8 @@
 //! variable is seen with the FMI 2.0 type it exchanges as (Float64 as Real, Int32 as Integer)
 //! and its own value reference (unique per FMU in 3.0).
 
-use anyhow::{Context, Result};
+use crate::Result;
+use crate::error::{Context as _, err};
 use std::collections::HashMap;
 
 /// A variable's type as the engine exchanges it (FMI 2.0's four; FMI 3.0's Float64 is a Real,
@@ -182,16 +183,16 @@ impl ModelDescription {
 
     /// Reads an FMU's `xml`; `origin` names it in errors (the .fmu's path).
     pub(crate) fn parse_fmu(xml: &str, origin: &str) -> crate::Result<(Self, FmiIdentity)> {
-        Self::parse_chain(xml, origin).map_err(|e| crate::Error::from_chain(crate::Error::Load, e))
+        Self::parse_chain(xml, origin)
     }
 
     fn parse_chain(xml: &str, origin: &str) -> Result<(Self, FmiIdentity)> {
         let md = model_description::parse_any(xml).map_err(|e| match e.kind {
-            model_description::ErrorKind::WrongKind => anyhow::anyhow!(
+            model_description::ErrorKind::WrongKind => err!(Load,
                 "{origin}: an FMU of the wrong kind: {e}; the engine runs FMI 2.0 and FMI 3.0 Co-Simulation FMUs"
             ),
             model_description::ErrorKind::Invalid => {
-                anyhow::anyhow!("{origin}: modelDescription.xml: {e}")
+                err!(Load, "{origin}: modelDescription.xml: {e}")
             }
         })?;
         let variables: Vec<Variable> = md
@@ -218,7 +219,7 @@ impl ModelDescription {
         let name_at = |k: usize| md.at_index(k).map(|v| v.name.clone());
         let mut output_dependencies = HashMap::new();
         for u in &md.outputs {
-            let var = name_at(u.index).with_context(|| {
+            let var = name_at(u.index).with_kind(crate::Error::Load, || {
                 format!("{origin}: Outputs/Unknown index {} out of range", u.index)
             })?;
             let deps = match &u.dependencies {
@@ -226,7 +227,7 @@ impl ModelDescription {
                 model_description::Dependency::On(list) => Some(
                     list.iter()
                         .map(|&d| {
-                            name_at(d).with_context(|| {
+                            name_at(d).with_kind(crate::Error::Load, || {
                                 format!("{origin}: dependency {d} of {var} is not a variable index")
                             })
                         })

@@ -48,11 +48,6 @@ pub enum Error {
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 impl Error {
-    /// An error of kind `kind` from an `anyhow` chain, keeping every cause in the text.
-    pub(crate) fn from_chain(kind: fn(String) -> Error, e: anyhow::Error) -> Error {
-        kind(format!("{e:#}"))
-    }
-
     /// This error with `context` in front of its text (the kind kept; an FMU error keeps its
     /// component and function first and takes the context after its message).
     pub fn context(self, context: impl std::fmt::Display) -> Error {
@@ -92,5 +87,53 @@ impl Error {
                 message: fmu(message),
             },
         }
+    }
+}
+
+/// `return Err(Error::Kind(format!(..)))`: `fail!(System, "{file}: ...")`.
+macro_rules! fail {
+    ($kind:ident, $($t:tt)*) => {
+        return Err($crate::Error::$kind(format!($($t)*)))
+    };
+}
+
+/// `Error::Kind(format!(..))`, for `map_err` and `ok_or_else`.
+macro_rules! err {
+    ($kind:ident, $($t:tt)*) => {
+        $crate::Error::$kind(format!($($t)*))
+    };
+}
+
+pub(crate) use {err, fail};
+
+/// What went wrong under what the engine was doing: `with_kind(Error::Load, || "cannot open
+/// x")` turns any error into `kind("cannot open x: <error>")`; an engine error keeps its own
+/// kind and gets the text in front (`Error::context`). A `None` becomes `kind(text)`.
+pub(crate) trait Context<T> {
+    fn with_kind(self, kind: fn(String) -> Error, what: impl FnOnce() -> String) -> Result<T>;
+}
+
+impl<T, E: std::fmt::Display + 'static> Context<T> for std::result::Result<T, E> {
+    fn with_kind(self, kind: fn(String) -> Error, what: impl FnOnce() -> String) -> Result<T> {
+        self.map_err(|e| {
+            let any: Box<dyn std::any::Any> = Box::new(e);
+            match any.downcast::<Error>() {
+                Ok(engine) => engine.context(what()),
+                Err(other) => {
+                    // not an engine error: E, shown as it displays
+                    let e = other
+                        .downcast::<E>()
+                        .map(|b| b.to_string())
+                        .unwrap_or_default();
+                    kind(format!("{}: {e}", what()))
+                }
+            }
+        })
+    }
+}
+
+impl<T> Context<T> for Option<T> {
+    fn with_kind(self, kind: fn(String) -> Error, what: impl FnOnce() -> String) -> Result<T> {
+        self.ok_or_else(|| kind(what()))
     }
 }

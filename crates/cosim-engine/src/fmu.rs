@@ -5,10 +5,11 @@
 //! the FMU is dropped) and reads the description with the project's reader; `fmi-import` opens
 //! the binary and makes the instances, each with its own message sink.
 
+use crate::Result;
 use crate::description::{FmiIdentity, FmiVersion, ModelDescription};
+use crate::error::{Context as _, err, fail};
 use crate::messages::MessageLog;
 use crate::slave::FmiSlave;
-use anyhow::{Context, Result, anyhow, bail};
 use fmi_import::fmi2::Fmi2Library;
 use fmi_import::fmi3::Fmi3Library;
 use std::path::{Path, PathBuf};
@@ -47,31 +48,36 @@ impl std::fmt::Debug for Fmu {
 impl Fmu {
     /// Loads the .fmu at `path`; an error names the file and what is wrong with it.
     pub fn load(path: &Path) -> crate::Result<Self> {
-        Self::load_chain(path).map_err(|e| crate::Error::from_chain(crate::Error::Load, e))
+        Self::load_chain(path)
     }
 
     fn load_chain(path: &Path) -> Result<Self> {
         let shown = path.display();
         if !path.is_file() {
-            bail!("FMU file not found: {shown}");
+            fail!(Load, "FMU file not found: {shown}");
         }
-        let file = std::fs::File::open(path).with_context(|| format!("cannot open {shown}"))?;
+        let file = std::fs::File::open(path)
+            .with_kind(crate::Error::Load, || format!("cannot open {shown}"))?;
         let mut zip =
-            zip::ZipArchive::new(file).map_err(|e| anyhow!("{shown}: broken archive ({e})"))?;
+            zip::ZipArchive::new(file).map_err(|e| err!(Load, "{shown}: broken archive ({e})"))?;
         // The importer unpacks the whole archive: refuse one whose members declare more than
         // the limit before it does (docs/limits.md).
         let declared: u64 = (0..zip.len())
             .filter_map(|i| zip.by_index_raw(i).ok().map(|f| f.size()))
             .sum();
         if declared > crate::limits::MAX_SSP_MEMBER_BYTES {
-            bail!(
+            fail!(
+                Load,
                 "{shown}: the archive unpacks to {declared} bytes, more than the limit of {}",
                 crate::limits::MAX_SSP_MEMBER_BYTES
             );
         }
-        let member = zip
-            .by_name("modelDescription.xml")
-            .map_err(|_| anyhow!("{shown}: broken archive: no modelDescription.xml at its root"))?;
+        let member = zip.by_name("modelDescription.xml").map_err(|_| {
+            err!(
+                Load,
+                "{shown}: broken archive: no modelDescription.xml at its root"
+            )
+        })?;
         let xml = crate::limits::read_capped_from(
             member,
             crate::limits::MAX_MODEL_DESCRIPTION_BYTES,
@@ -85,33 +91,36 @@ impl Fmu {
         };
         let binary = format!("binaries/{platform}/{}.so", info.model_identifier);
         if zip.by_name(&binary).is_err() {
-            bail!("{shown}: no binary {binary} for this platform");
+            fail!(Load, "{shown}: no binary {binary} for this platform");
         }
         let dir = tempfile::Builder::new()
             .prefix("cosim-engine-fmu-")
             .tempdir()
-            .with_context(|| format!("{shown}: cannot create a directory to unpack it"))?;
+            .with_kind(crate::Error::Load, || {
+                format!("{shown}: cannot create a directory to unpack it")
+            })?;
         zip.extract(dir.path())
-            .map_err(|e| anyhow!("{shown}: cannot unpack: {e}"))?;
+            .map_err(|e| err!(Load, "{shown}: cannot unpack: {e}"))?;
         let lib = dir.path().join(&binary);
         let (library, resources, missing) = match info.fmi_version {
             FmiVersion::Fmi2 => {
-                let l = Fmi2Library::open(&lib).map_err(|e| anyhow!("{shown}: {e}"))?;
+                let l = Fmi2Library::open(&lib).map_err(|e| err!(Load, "{shown}: {e}"))?;
                 let missing = l.missing_entry_points();
                 let r = fmi_import::fmi2::resource_uri(dir.path())
-                    .map_err(|e| anyhow!("{shown}: {e}"))?;
+                    .map_err(|e| err!(Load, "{shown}: {e}"))?;
                 (Library::Fmi2(Arc::new(l)), r, missing)
             }
             FmiVersion::Fmi3 => {
-                let l = Fmi3Library::open(&lib).map_err(|e| anyhow!("{shown}: {e}"))?;
+                let l = Fmi3Library::open(&lib).map_err(|e| err!(Load, "{shown}: {e}"))?;
                 let missing = l.missing_entry_points();
                 let r = fmi_import::fmi3::resource_path(dir.path())
-                    .map_err(|e| anyhow!("{shown}: {e}"))?;
+                    .map_err(|e| err!(Load, "{shown}: {e}"))?;
                 (Library::Fmi3(Arc::new(l)), r, missing)
             }
         };
         if !missing.is_empty() {
-            bail!(
+            fail!(
+                Load,
                 "{shown}: {binary} lacks the required symbol(s) {}",
                 missing.join(", ")
             );

@@ -14,11 +14,12 @@
 //! The recorder is an observer: it records a row at every communication point; whatever the
 //! sink, it writes what was recorded when the run ends, also after a failed step.
 
+use crate::Result;
 use crate::description::VarType;
+use crate::error::{Context as _, err, fail};
 use crate::observer::{Observer, ObserverResult, Point, RunStart};
 use crate::system::System;
 use crate::view::View;
-use anyhow::{Context, Result, anyhow, bail};
 use parquet::basic::{Compression, Repetition, Type as PhysicalType};
 use parquet::data_type::{BoolType, DoubleType, Int32Type};
 use parquet::file::metadata::KeyValue;
@@ -112,14 +113,12 @@ impl Columns {
                     if v.ty == VarType::String {
                         return Err(crate::Error::Variable(format!(
                             "variable {n}: String variables are not recorded"
-                        ))
-                        .into());
+                        )));
                     }
                     if header.contains(n) {
                         return Err(crate::Error::Variable(format!(
                             "variable {n}: recorded twice"
-                        ))
-                        .into());
+                        )));
                     }
                     header.push(n.clone());
                     columns.push((ci, v.vr, v.ty));
@@ -138,7 +137,8 @@ impl Columns {
 /// within `MAX_MEMORY_VALUES`.
 fn room_for_a_row(rows: usize, columns: usize) -> Result<()> {
     if rows.saturating_add(1).saturating_mul(columns) > MAX_MEMORY_VALUES {
-        bail!(
+        fail!(
+            Observer,
             "an in-memory recording holds at most {MAX_MEMORY_VALUES} values; this run records {columns} columns, so at most {} rows",
             MAX_MEMORY_VALUES / columns
         );
@@ -168,7 +168,7 @@ pub fn parquet_properties(dictionary: bool) -> Arc<WriterProperties> {
         WriterProperties::builder()
             .set_compression(Compression::SNAPPY)
             .set_dictionary_enabled(dictionary)
-            .set_created_by(format!("flexarm-cosim {}", env!("CARGO_PKG_VERSION")))
+            .set_created_by(format!("cosim-engine {}", env!("CARGO_PKG_VERSION")))
             .build(),
     )
 }
@@ -190,32 +190,38 @@ impl ParquetSink {
         let mut fields = vec![Arc::new(
             Type::primitive_type_builder("time", PhysicalType::DOUBLE)
                 .with_repetition(Repetition::REQUIRED)
-                .build()?,
+                .build()
+                .map_err(observer)?,
         )];
         for (name, ty) in header[1..].iter().zip(types) {
             let physical = match ty {
                 VarType::Real => PhysicalType::DOUBLE,
                 VarType::Integer => PhysicalType::INT32,
                 VarType::Boolean => PhysicalType::BOOLEAN,
-                VarType::String => bail!("{name}: String variables are not recorded"),
+                VarType::String => fail!(Observer, "{name}: String variables are not recorded"),
             };
             fields.push(Arc::new(
                 Type::primitive_type_builder(name, physical)
                     .with_repetition(Repetition::REQUIRED)
-                    .build()?,
+                    .build()
+                    .map_err(observer)?,
             ));
         }
         let schema = Arc::new(
             Type::group_type_builder("run")
                 .with_fields(fields)
-                .build()?,
+                .build()
+                .map_err(observer)?,
         );
         // plain encoding: a dictionary costs time per value and most recorded signals never
         // repeat a value; Snappy still shrinks the constant columns
         let props = parquet_properties(false);
-        let file = File::create(path).with_context(|| format!("cannot write {shown}"))?;
+        let file = File::create(path)
+            .with_kind(crate::Error::Observer, || format!("cannot write {shown}"))?;
         let writer = SerializedFileWriter::new(BufWriter::new(file), schema, props)
-            .with_context(|| format!("{shown}: cannot start the Parquet file"))?;
+            .with_kind(crate::Error::Observer, || {
+                format!("{shown}: cannot start the Parquet file")
+            })?;
         let count = |t: VarType| types.iter().filter(|&&x| x == t).count();
         Ok(ParquetSink {
             writer,
@@ -259,39 +265,43 @@ impl ParquetSink {
             return Ok(());
         }
         let shown = self.path.display().to_string();
-        let mut group = self.writer.next_row_group()?;
+        let mut group = self.writer.next_row_group().map_err(observer)?;
         let (mut r, mut i, mut b) = (0, 0, 0);
         let mut column = 0usize;
-        while let Some(mut col) = group.next_column()? {
+        while let Some(mut col) = group.next_column().map_err(observer)? {
             if column == 0 {
                 col.typed::<DoubleType>()
-                    .write_batch(&self.time, None, None)?;
+                    .write_batch(&self.time, None, None)
+                    .map_err(observer)?;
             } else {
                 match self.types[column - 1] {
                     VarType::Real => {
                         col.typed::<DoubleType>()
-                            .write_batch(&self.reals[r], None, None)?;
+                            .write_batch(&self.reals[r], None, None)
+                            .map_err(observer)?;
                         r += 1;
                     }
                     VarType::Integer => {
                         col.typed::<Int32Type>()
-                            .write_batch(&self.ints[i], None, None)?;
+                            .write_batch(&self.ints[i], None, None)
+                            .map_err(observer)?;
                         i += 1;
                     }
                     VarType::Boolean => {
                         col.typed::<BoolType>()
-                            .write_batch(&self.bools[b], None, None)?;
+                            .write_batch(&self.bools[b], None, None)
+                            .map_err(observer)?;
                         b += 1;
                     }
                     VarType::String => unreachable!("refused when the sink was created"),
                 }
             }
-            col.close()?;
+            col.close().map_err(observer)?;
             column += 1;
         }
-        group
-            .close()
-            .with_context(|| format!("{shown}: writing a row group"))?;
+        group.close().with_kind(crate::Error::Observer, || {
+            format!("{shown}: writing a row group")
+        })?;
         self.time.clear();
         self.reals.iter_mut().for_each(Vec::clear);
         self.ints.iter_mut().for_each(Vec::clear);
@@ -302,9 +312,9 @@ impl ParquetSink {
     fn finish(mut self) -> Result<()> {
         self.flush_row_group()?;
         let shown = self.path.display().to_string();
-        self.writer
-            .close()
-            .with_context(|| format!("{shown}: writing the Parquet footer"))?;
+        self.writer.close().with_kind(crate::Error::Observer, || {
+            format!("{shown}: writing the Parquet footer")
+        })?;
         Ok(())
     }
 }
@@ -342,13 +352,7 @@ impl Recorder {
     /// output file (and its folder) now, so that a path that cannot be written fails before
     /// the run.
     pub fn new(system: &System, out: &Output, chosen: Option<&[String]>) -> crate::Result<Self> {
-        Self::create(system, out, chosen).map_err(|e| {
-            let kind = match e.root_cause().downcast_ref::<crate::Error>() {
-                Some(crate::Error::Variable(_)) => crate::Error::Variable,
-                _ => crate::Error::Observer,
-            };
-            crate::Error::from_chain(kind, e)
-        })
+        Self::create(system, out, chosen)
     }
 
     fn create(system: &System, out: &Output, chosen: Option<&[String]>) -> Result<Self> {
@@ -357,21 +361,24 @@ impl Recorder {
             Output::Memory => Sink::Memory(vec![Vec::new(); cols.header.len()]),
             Output::File(path) => {
                 if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-                    std::fs::create_dir_all(dir)
-                        .with_context(|| format!("cannot create {}", dir.display()))?;
+                    std::fs::create_dir_all(dir).with_kind(crate::Error::Observer, || {
+                        format!("cannot create {}", dir.display())
+                    })?;
                 }
                 if is_parquet(path) {
                     let types: Vec<VarType> = cols.columns.iter().map(|c| c.2).collect();
                     Sink::Parquet(Box::new(ParquetSink::create(path, &cols.header, &types)?))
                 } else {
-                    let file = File::create(path)
-                        .with_context(|| format!("cannot write {}", path.display()))?;
+                    let file = File::create(path).with_kind(crate::Error::Observer, || {
+                        format!("cannot write {}", path.display())
+                    })?;
                     let mut w = BufWriter::with_capacity(1 << 16, file);
                     let mut header = csv::Writer::from_writer(Vec::new());
-                    header.write_record(&cols.header)?;
-                    let header = header.into_inner().map_err(|e| anyhow!("{e}"))?;
-                    w.write_all(&header)
-                        .with_context(|| format!("cannot write {}", path.display()))?;
+                    header.write_record(&cols.header).map_err(observer)?;
+                    let header = header.into_inner().map_err(|e| err!(Observer, "{e}"))?;
+                    w.write_all(&header).with_kind(crate::Error::Observer, || {
+                        format!("cannot write {}", path.display())
+                    })?;
                     Sink::Csv(w)
                 }
             }
@@ -420,16 +427,16 @@ impl Recorder {
                     fmus.get_boolean(ci, &[vr], &mut b)?;
                     self.values[k] = Sample::Boolean(b[0]);
                 }
-                VarType::String => bail!("String variables are not recorded"),
+                VarType::String => fail!(Observer, "String variables are not recorded"),
             }
         }
         match &mut self.sink {
             Sink::Csv(w) => {
                 let mut number = ryu::Buffer::new();
                 let mut int = itoa::Buffer::new();
-                w.write_all(number.format(t).as_bytes())?;
+                w.write_all(number.format(t).as_bytes()).map_err(observer)?;
                 for v in &self.values {
-                    w.write_all(b",")?;
+                    w.write_all(b",").map_err(observer)?;
                     let text = match *v {
                         Sample::Real(x) => number.format(x),
                         Sample::Integer(x) => int.format(x),
@@ -441,12 +448,12 @@ impl Recorder {
                             }
                         }
                     };
-                    w.write_all(text.as_bytes())?;
+                    w.write_all(text.as_bytes()).map_err(observer)?;
                 }
-                w.write_all(b"\n")?;
+                w.write_all(b"\n").map_err(observer)?;
             }
             Sink::Parquet(p) => p.push(t, &self.values)?,
-            Sink::Done => bail!("the recording was already written out"),
+            Sink::Done => fail!(Observer, "the recording was already written out"),
             Sink::Memory(cols) => {
                 room_for_a_row(self.rows, cols.len())?;
                 cols[0].push(t);
@@ -469,8 +476,9 @@ impl Recorder {
         match std::mem::replace(&mut self.sink, Sink::Done) {
             Sink::Csv(mut w) => {
                 let shown = self.path.as_deref().unwrap_or(Path::new("?")).display();
-                w.flush()
-                    .with_context(|| format!("writing the results to {shown}"))?;
+                w.flush().with_kind(crate::Error::Observer, || {
+                    format!("writing the results to {shown}")
+                })?;
             }
             Sink::Parquet(p) => p.finish()?,
             memory @ Sink::Memory(_) => self.sink = memory,
@@ -510,6 +518,11 @@ impl Observer for Recorder {
     fn finished(&mut self) -> ObserverResult {
         Ok(self.write_out()?)
     }
+}
+
+/// A failure of the writers (CSV, Parquet, the file system) as the recorder's error.
+fn observer(e: impl std::fmt::Display) -> crate::Error {
+    crate::Error::Observer(e.to_string())
 }
 
 #[cfg(test)]

@@ -7,13 +7,15 @@
 //! Boolean; parameter bindings on the system or on a component, each naming an .ssv file whose
 //! parameters are matched by variable name (a binding on the system applies to every
 //! component; a parameter no bound component has is an error). The communication step and the
-//! algorithm come from the annotation `org.flexarm.stepping` of DefaultExperiment
-//! (`<flexarm:Stepping stepSize="0.002" algorithm="propagating"/>`), the command line, or the
-//! FMUs' DefaultExperiment stepSize, in that order of precedence (command line first). The
-//! annotation's older attribute `ordering` is still read with its old meaning:
-//! `gauss-seidel` was the propagating fixed step, `jacobi` the Jacobi one (algorithm.rs).
+//! algorithm come from the annotation `org.cosim-engine.stepping` of DefaultExperiment
+//! (`<engine:Stepping xmlns:engine="urn:cosim-engine:ssp:stepping" stepSize="0.002"
+//! algorithm="propagating"/>`), the command line, or the FMUs' DefaultExperiment stepSize, in
+//! that order of precedence (command line first). Other annotations are skipped, as SSP 1.0
+//! section 6 allows. An `ordering` attribute on Stepping (a meaning this reader no longer has)
+//! is refused by name.
 
-use anyhow::{Context, Result, bail};
+use crate::Result;
+use crate::error::{Context as _, err, fail};
 use std::path::{Path, PathBuf};
 
 mod resolve;
@@ -23,7 +25,7 @@ pub(crate) use resolve::resolve;
 
 /// The annotation type of DefaultExperiment that carries the communication step and the
 /// algorithm.
-pub const STEPPING_ANNOTATION: &str = "org.flexarm.stepping";
+pub const STEPPING_ANNOTATION: &str = "org.cosim-engine.stepping";
 
 /// A connector's kind (SSP 1.0 section 5.3.5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -149,7 +151,7 @@ pub struct SystemSpec {
     pub stop_time: Option<f64>,
     /// The stepping annotation's stepSize.
     pub step_size: Option<f64>,
-    /// The stepping annotation's algorithm (or its older `ordering`, translated).
+    /// The stepping annotation's algorithm.
     pub algorithm: Option<String>,
     /// Keeps an unpacked archive alive.
     pub(crate) _unpacked: Option<std::sync::Arc<TempDir>>,
@@ -197,12 +199,12 @@ pub fn open(path: &Path) -> crate::Result<SystemSpec> {
 /// extracted whole: only the members the SSD references, each and all together within
 /// `limits::MAX_SSP_MEMBER_BYTES` and `MAX_SSP_TOTAL_BYTES`.
 pub fn open_with(path: &Path, allow_outside: bool) -> crate::Result<SystemSpec> {
-    open_chain(path, allow_outside).map_err(|e| crate::Error::from_chain(crate::Error::System, e))
+    open_chain(path, allow_outside)
 }
 
 fn open_chain(path: &Path, allow_outside: bool) -> Result<SystemSpec> {
     if !path.exists() {
-        bail!("system not found: {}", path.display());
+        fail!(System, "system not found: {}", path.display());
     }
     if path.is_dir() {
         return read_ssd(
@@ -216,17 +218,28 @@ fn open_chain(path: &Path, allow_outside: bool) -> Result<SystemSpec> {
         let root = path.parent().unwrap_or(Path::new(".")).to_path_buf();
         return read_ssd(path, root, None, allow_outside);
     }
-    let file =
-        std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
-    let mut zip = zip::ZipArchive::new(file)
-        .with_context(|| format!("{}: broken archive (not a zip file)", path.display()))?;
-    let dir = std::env::temp_dir().join(format!("flexarm-ssp-{}-{}", std::process::id(), unique()));
-    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let file = std::fs::File::open(path).with_kind(crate::Error::System, || {
+        format!("cannot open {}", path.display())
+    })?;
+    let mut zip = zip::ZipArchive::new(file).with_kind(crate::Error::System, || {
+        format!("{}: broken archive (not a zip file)", path.display())
+    })?;
+    let dir = std::env::temp_dir().join(format!(
+        "cosim-engine-ssp-{}-{}",
+        std::process::id(),
+        unique()
+    ));
+    std::fs::create_dir_all(&dir).with_kind(crate::Error::System, || {
+        format!("cannot create {}", dir.display())
+    })?;
     let guard = std::sync::Arc::new(TempDir(dir.clone()));
     let shown = path.display().to_string();
     let ssd_text = {
         let member = zip.by_name("SystemStructure.ssd").map_err(|_| {
-            anyhow::anyhow!("{shown}: broken archive: no SystemStructure.ssd at its root")
+            err!(
+                System,
+                "{shown}: broken archive: no SystemStructure.ssd at its root"
+            )
         })?;
         crate::limits::read_capped_from(
             member,
@@ -235,7 +248,9 @@ fn open_chain(path: &Path, allow_outside: bool) -> Result<SystemSpec> {
         )?
     };
     std::fs::write(dir.join("SystemStructure.ssd"), &ssd_text)
-        .with_context(|| format!("cannot write into {}", dir.display()))?;
+        .with_kind(crate::Error::System, || {
+            format!("cannot write into {}", dir.display())
+        })?;
     let mut total = 0u64;
     for reference in referenced_sources(&ssd_text) {
         let name = reference.trim_start_matches("./");
@@ -249,15 +264,20 @@ fn open_chain(path: &Path, allow_outside: bool) -> Result<SystemSpec> {
             crate::limits::MAX_SSP_MEMBER_BYTES.min(crate::limits::MAX_SSP_TOTAL_BYTES - total);
         let target = dir.join(name);
         if let Some(parent) = target.parent() {
-            std::fs::create_dir_all(parent)
-                .with_context(|| format!("cannot create {}", parent.display()))?;
+            std::fs::create_dir_all(parent).with_kind(crate::Error::System, || {
+                format!("cannot create {}", parent.display())
+            })?;
         }
-        let mut out = std::fs::File::create(&target)
-            .with_context(|| format!("cannot write {}", target.display()))?;
+        let mut out = std::fs::File::create(&target).with_kind(crate::Error::System, || {
+            format!("cannot write {}", target.display())
+        })?;
         let copied = std::io::copy(&mut std::io::Read::take(member, cap + 1), &mut out)
-            .with_context(|| format!("{shown}: broken archive member {name}"))?;
+            .with_kind(crate::Error::System, || {
+                format!("{shown}: broken archive member {name}")
+            })?;
         if copied > cap {
-            bail!(
+            fail!(
+                System,
                 "{shown}: member {name} is larger than the limit of {cap} bytes (at most {} per member, {} per archive)",
                 crate::limits::MAX_SSP_MEMBER_BYTES,
                 crate::limits::MAX_SSP_TOTAL_BYTES
@@ -298,13 +318,15 @@ fn read_ssd(
         crate::limits::MAX_SSD_BYTES,
         &ssd.display().to_string(),
     )?;
-    let doc = roxmltree::Document::parse(&text)
-        .with_context(|| format!("{}: not well-formed XML", ssd.display()))?;
+    let doc = roxmltree::Document::parse(&text).with_kind(crate::Error::System, || {
+        format!("{}: not well-formed XML", ssd.display())
+    })?;
     let lines = Lines::new(&text);
     let f = ssd.display();
     let top = doc.root_element();
     if top.tag_name().name() != "SystemStructureDescription" {
-        bail!(
+        fail!(
+            System,
             "{f}: the root element is {}, not SystemStructureDescription",
             top.tag_name().name()
         );
@@ -312,42 +334,49 @@ fn read_ssd(
     let system = top
         .children()
         .find(|n| n.has_tag_name("System"))
-        .with_context(|| format!("{f}: no System element"))?;
+        .with_kind(crate::Error::System, || format!("{f}: no System element"))?;
     let mut components = Vec::new();
     if let Some(elements) = system.children().find(|n| n.has_tag_name("Elements")) {
         for e in elements.children().filter(|n| n.is_element()) {
             let line = lines.of(e);
             match e.tag_name().name() {
                 "Component" => {}
-                other => bail!(
+                other => fail!(
+                    System,
                     "{f}:{line}: element {other} is not supported (only flat systems of FMU components)"
                 ),
             }
             let name = e
                 .attribute("name")
-                .with_context(|| format!("{f}:{line}: Component without name"))?
+                .with_kind(crate::Error::System, || {
+                    format!("{f}:{line}: Component without name")
+                })?
                 .to_string();
             let ty = e
                 .attribute("type")
                 .unwrap_or("application/x-fmu-sharedlibrary");
             if ty != "application/x-fmu-sharedlibrary" {
-                bail!(
+                fail!(
+                    System,
                     "{f}:{line}: component {name} has type {ty}; only FMUs (application/x-fmu-sharedlibrary) are supported"
                 );
             }
             let source = e
                 .attribute("source")
-                .with_context(|| format!("{f}:{line}: component {name} has no source"))?
+                .with_kind(crate::Error::System, || {
+                    format!("{f}:{line}: component {name} has no source")
+                })?
                 .to_string();
             if !allow_outside && !crate::limits::stays_inside(&source) {
-                bail!(
+                fail!(
+                    System,
                     "{f}:{line}: component {name}: source {source} points outside the system (an absolute path or ..); run with --allow-outside-references to load it"
                 );
             }
             let connectors = read_connectors(&lines, e, &f.to_string(), &name)?;
             let parameter_sources = read_bindings(&lines, e, &f.to_string(), &name, allow_outside)?;
             if components.iter().any(|c: &ComponentSpec| c.name == name) {
-                bail!("{f}:{line}: component name {name} is used twice");
+                fail!(System, "{f}:{line}: component name {name} is used twice");
             }
             components.push(ComponentSpec {
                 name,
@@ -359,7 +388,7 @@ fn read_ssd(
         }
     }
     if components.is_empty() {
-        bail!("{f}: the system has no components");
+        fail!(System, "{f}: the system has no components");
     }
     let mut connections = Vec::new();
     if let Some(conns) = system.children().find(|n| n.has_tag_name("Connections")) {
@@ -367,17 +396,20 @@ fn read_ssd(
             let line = lines.of(c);
             let get = |a: &str| c.attribute(a).map(str::to_string);
             let (Some(se), Some(ee)) = (get("startElement"), get("endElement")) else {
-                bail!(
+                fail!(
+                    System,
                     "{f}:{line}: connections to system connectors (no startElement or endElement) are not supported"
                 );
             };
             connections.push(ConnectionSpec {
                 start_element: se,
-                start_connector: get("startConnector")
-                    .with_context(|| format!("{f}:{line}: Connection without startConnector"))?,
+                start_connector: get("startConnector").with_kind(crate::Error::System, || {
+                    format!("{f}:{line}: Connection without startConnector")
+                })?,
                 end_element: ee,
-                end_connector: get("endConnector")
-                    .with_context(|| format!("{f}:{line}: Connection without endConnector"))?,
+                end_connector: get("endConnector").with_kind(crate::Error::System, || {
+                    format!("{f}:{line}: Connection without endConnector")
+                })?,
                 line,
             });
         }
@@ -390,7 +422,7 @@ fn read_ssd(
         let num = |a: &str| -> Result<Option<f64>> {
             de.attribute(a)
                 .map(|v| {
-                    v.parse::<f64>().with_context(|| {
+                    v.parse::<f64>().with_kind(crate::Error::System, || {
                         format!("{f}:{line}: DefaultExperiment {a}=\"{v}\" is not a number")
                     })
                 })
@@ -404,17 +436,15 @@ fn read_ssd(
         for s in annotations.flat_map(|a| a.children().filter(|n| n.has_tag_name("Stepping"))) {
             let line = lines.of(s);
             if let Some(v) = s.attribute("stepSize") {
-                step_size = Some(v.parse::<f64>().with_context(|| {
+                step_size = Some(v.parse::<f64>().with_kind(crate::Error::System, || {
                     format!("{f}:{line}: Stepping stepSize=\"{v}\" is not a number")
                 })?);
             }
-            // the older attribute, by its old meaning: "gauss-seidel" was the fixed step
-            // propagating along the feedthrough order
             if let Some(o) = s.attribute("ordering") {
-                algorithm = Some(match o {
-                    "gauss-seidel" | "gs" => "propagating".to_string(),
-                    other => other.to_string(),
-                });
+                fail!(
+                    System,
+                    "{f}:{line}: Stepping ordering=\"{o}\" is not read (its meaning changed): write algorithm=\"propagating\", \"jacobi\" or \"gauss-seidel\""
+                );
             }
             if let Some(a) = s.attribute("algorithm") {
                 algorithm = Some(a.to_string());
@@ -450,7 +480,9 @@ fn read_connectors(
         let line = lines.of(c);
         let name = c
             .attribute("name")
-            .with_context(|| format!("{f}:{line}: Connector of {owner} without name"))?
+            .with_kind(crate::Error::System, || {
+                format!("{f}:{line}: Connector of {owner} without name")
+            })?
             .to_string();
         let kind = match c.attribute("kind") {
             Some("input") => ConnectorKind::Input,
@@ -458,7 +490,7 @@ fn read_connectors(
             Some("parameter") => ConnectorKind::Parameter,
             Some("calculatedParameter") => ConnectorKind::CalculatedParameter,
             Some(_) => ConnectorKind::Other,
-            None => bail!("{f}:{line}: connector {owner}.{name} has no kind"),
+            None => fail!(System, "{f}:{line}: connector {owner}.{name} has no kind"),
         };
         let t = c.children().find(|n| {
             n.is_element()
@@ -492,11 +524,13 @@ fn read_bindings(
     {
         let line = lines.of(b);
         match b.attribute("source") {
-            Some(s) if !allow_outside && !crate::limits::stays_inside(s) => bail!(
+            Some(s) if !allow_outside && !crate::limits::stays_inside(s) => fail!(
+                System,
                 "{f}:{line}: parameter file {s} of {owner} points outside the system (an absolute path or ..); run with --allow-outside-references to read it"
             ),
             Some(s) => out.push(s.to_string()),
-            None => bail!(
+            None => fail!(
+                System,
                 "{f}:{line}: inline ParameterValues of {owner} are not supported; reference an .ssv file with source"
             ),
         }
@@ -506,12 +540,13 @@ fn read_bindings(
 
 /// Reads an .ssv parameter set; `shown_as` names it in errors.
 pub fn read_ssv(path: &Path, shown_as: &str) -> crate::Result<Vec<ParameterValue>> {
-    read_ssv_chain(path, shown_as).map_err(|e| crate::Error::from_chain(crate::Error::System, e))
+    read_ssv_chain(path, shown_as)
 }
 
 fn read_ssv_chain(path: &Path, shown_as: &str) -> Result<Vec<ParameterValue>> {
     if !path.is_file() {
-        bail!(
+        fail!(
+            System,
             "parameter file {shown_as} not found or unreadable ({})",
             path.display()
         );
@@ -521,12 +556,14 @@ fn read_ssv_chain(path: &Path, shown_as: &str) -> Result<Vec<ParameterValue>> {
         crate::limits::MAX_SSV_BYTES,
         &format!("parameter file {shown_as}"),
     )?;
-    let doc = roxmltree::Document::parse(&text)
-        .with_context(|| format!("{shown_as}: not well-formed XML"))?;
+    let doc = roxmltree::Document::parse(&text).with_kind(crate::Error::System, || {
+        format!("{shown_as}: not well-formed XML")
+    })?;
     let lines = Lines::new(&text);
     let top = doc.root_element();
     if top.tag_name().name() != "ParameterSet" {
-        bail!(
+        fail!(
+            System,
             "{shown_as}: the root element is {}, not ParameterSet",
             top.tag_name().name()
         );
@@ -536,27 +573,38 @@ fn read_ssv_chain(path: &Path, shown_as: &str) -> Result<Vec<ParameterValue>> {
         let line = lines.of(p);
         let name = p
             .attribute("name")
-            .with_context(|| format!("{shown_as}:{line}: Parameter without name"))?
+            .with_kind(crate::Error::System, || {
+                format!("{shown_as}:{line}: Parameter without name")
+            })?
             .to_string();
         let v = p
             .children()
             .find(|n| n.is_element())
-            .with_context(|| format!("{shown_as}:{line}: parameter {name} has no value"))?;
-        let raw = v.attribute("value").with_context(|| {
+            .with_kind(crate::Error::System, || {
+                format!("{shown_as}:{line}: parameter {name} has no value")
+            })?;
+        let raw = v.attribute("value").with_kind(crate::Error::System, || {
             format!("{shown_as}:{line}: parameter {name} has no value attribute")
         })?;
         let bad =
             |t: &str| format!("{shown_as}:{line}: parameter {name}: \"{raw}\" is not a valid {t}");
         let value = match v.tag_name().name() {
-            "Real" => Value::Real(raw.parse().with_context(|| bad("Real"))?),
-            "Integer" => Value::Integer(raw.parse().with_context(|| bad("Integer"))?),
+            "Real" => Value::Real(
+                raw.parse()
+                    .with_kind(crate::Error::System, || bad("Real"))?,
+            ),
+            "Integer" => Value::Integer(
+                raw.parse()
+                    .with_kind(crate::Error::System, || bad("Integer"))?,
+            ),
             "Boolean" => Value::Boolean(match raw {
                 "true" | "1" => true,
                 "false" | "0" => false,
-                _ => bail!(bad("Boolean")),
+                _ => return Err(crate::Error::System(bad("Boolean"))),
             }),
             "String" => Value::String(raw.to_string()),
-            other => bail!(
+            other => fail!(
+                System,
                 "{shown_as}:{line}: parameter {name}: type {other} is not supported (Real, Integer, Boolean, String)"
             ),
         };

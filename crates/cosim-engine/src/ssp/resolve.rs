@@ -34,6 +34,21 @@ fn kind_matches(kind: ConnectorKind, causality: &str) -> bool {
     )
 }
 
+/// Loads every FMU of `paths` on at most `threads` threads (consecutive runs of the paths per
+/// thread), the results in the paths' order.
+fn load_all(paths: &[std::path::PathBuf], threads: usize) -> Vec<Result<Fmu>> {
+    let per_thread = paths.len().div_ceil(threads.max(1)).max(1);
+    std::thread::scope(|s| {
+        let runs: Vec<_> = paths
+            .chunks(per_thread)
+            .map(|run| s.spawn(move || run.iter().map(|p| Fmu::load(p)).collect::<Vec<_>>()))
+            .collect();
+        runs.into_iter()
+            .flat_map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
+            .collect()
+    })
+}
+
 /// The system `spec` describes (module documentation).
 pub(crate) fn resolve(spec: SystemSpec) -> Result<System> {
     let f = spec.ssd_path.display().to_string();
@@ -56,7 +71,7 @@ pub(crate) fn resolve(spec: SystemSpec) -> Result<System> {
     // Unpacking (inflating the binaries) and loading dominate opening a system: one
     // component per core at a time; the first error in component order is reported.
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let loaded = crate::parallel::par_map(&paths, cores.min(LOAD_THREADS), |p| Fmu::load(p));
+    let loaded = load_all(&paths, cores.min(LOAD_THREADS));
     let mut b = SystemBuilder::new(&spec.name);
     b.source(&spec.ssd_path);
     for (c, fmu) in spec.components.iter().zip(loaded) {

@@ -13,7 +13,7 @@ use std::path::Path;
 use zip::write::SimpleFileOptions;
 
 /// Every `source` of a Component or ParameterBinding in an SSD text, sorted, each once.
-pub fn referenced_sources(ssd: &str) -> Result<Vec<String>, String> {
+pub(crate) fn referenced_sources(ssd: &str) -> Result<Vec<String>, String> {
     let doc = roxmltree::Document::parse(ssd).map_err(|e| format!("XML parse error: {e}"))?;
     let mut out: Vec<String> = doc
         .descendants()
@@ -28,7 +28,7 @@ pub fn referenced_sources(ssd: &str) -> Result<Vec<String>, String> {
 
 /// The `resources/...` files an SSD references (component sources and parameter bindings);
 /// an archive holds nothing else, so any other source is an error naming it.
-pub fn referenced_resources(ssd: &str) -> Result<Vec<String>, String> {
+pub(crate) fn referenced_resources(ssd: &str) -> Result<Vec<String>, String> {
     let out = referenced_sources(ssd)?;
     for r in &out {
         if !r.starts_with("resources/") || r.contains("..") || r.contains('\\') {

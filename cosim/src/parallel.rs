@@ -1,5 +1,5 @@
-//! A bounded parallel map on scoped threads (the robust study's scenarios, the system's FMU
-//! loading): `jobs` workers take the items in turn; the results keep the items' order.
+//! The studies' bounded parallel map on scoped threads (the robust study's scenarios): `jobs`
+//! workers take the items in turn; the results keep the items' order.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
