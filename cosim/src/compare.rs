@@ -1,5 +1,6 @@
-//! `flexarm-cosim compare`: runs a set of systems through the master, writes the paper's Table 4
-//! form (joint-2 response improvement and end-vibration reduction of each method against
+//! The paper's comparison as a function from a [`CompareConfig`] to a [`CompareReport`] (the
+//! command line `flexarm-cosim compare` is `cli/compare.rs`): runs a set of systems through the
+//! master; the report renders the paper's Table 4 form (joint-2 response improvement and end-vibration reduction of each method against
 //! SMC-2), a table of every run's figures with its validity flag, a sensitivity table for the
 //! choices the paper leaves open (SMC slope, fuzzy output universe), and overlaid plots.
 //!
@@ -9,7 +10,6 @@
 //! ts2(SMC-2); vibration reduction = (RMS_w(SMC-2) - RMS_w(X)) / RMS_w(SMC-2).
 
 use crate::metrics::{Figures, Series, figures};
-use crate::plots;
 use anyhow::{Context, Result, bail};
 use cosim_engine::{AlgorithmKind, RunOptions, System, run, ssp};
 use flexarm::arm::{ArmModel, ArmParams, ArmState};
@@ -41,49 +41,17 @@ pub const RECORDED: &[&str] = &[
     "plant.validity_warning",
 ];
 
-/// `table`: the figures of recorded step runs.
-#[derive(clap::Args)]
-pub struct TableArgs {
-    /// Result CSVs of step runs (simulate --variables with the columns of `RECORDED`:
-    /// plant.theta1, plant.theta2, plant.w_tip, controller.u1, controller.u2, controller.yd1,
-    /// controller.yd2, plant.L2, plant.validity_warning); each row is named by its file stem.
-    #[arg(required = true)]
-    pub csv: Vec<PathBuf>,
-}
-
-/// `flexarm-cosim table`: the figures table of the comparison for any recorded runs (the rig
-/// variant beside the simulation variant, for instance).
-pub fn table_cli(a: &TableArgs) -> Result<()> {
-    let mut rows = Vec::new();
-    for path in &a.csv {
-        let name = path
-            .file_stem()
-            .and_then(|s| s.to_str())
-            .unwrap_or("?")
-            .to_string();
-        let s = read_series(&name, path)?;
-        let f = figures(&s);
-        rows.push((s, f, f64::NAN));
-    }
-    print!("{}", figures_table(&rows));
-    Ok(())
-}
-
-/// `compare`: the paper's comparison.
-#[derive(clap::Args)]
-pub struct CompareArgs {
+/// What the comparison runs.
+#[derive(Clone, Debug)]
+pub struct CompareConfig {
     /// Where the assembled systems are (fmu-pack writes target/ssp).
-    #[arg(long, default_value = "target/ssp")]
     pub ssp_dir: PathBuf,
-    /// Print every FMU message as it arrives (they always go to a .log beside each CSV).
-    #[arg(long)]
-    pub verbose: bool,
-    /// Output directory for CSVs, tables and plots.
-    #[arg(long, default_value = "out/compare")]
+    /// Where each run's CSV and .log go.
     pub out_dir: PathBuf,
     /// Simulated time per run (s); the paper's case is 5 s.
-    #[arg(long, default_value_t = 5.0)]
     pub duration: f64,
+    /// Print every FMU message to stderr as it arrives (they always go to the .log files).
+    pub echo_messages: bool,
 }
 
 /// The named columns of a recorded CSV (the master's output), as numbers.
@@ -167,8 +135,17 @@ pub fn recorded_run(system: &System, start: f64, stop: f64) -> RunOptions {
     }
 }
 
-/// One line per system whose FMUs logged something, for the report's last section.
-static MESSAGES: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
+/// One system's run: its series, figures and wall time, and the summary of its FMU messages.
+pub struct CompareRun {
+    /// The recorded series (named by the system).
+    pub series: Series,
+    /// Its figures.
+    pub figures: Figures,
+    /// The run's wall time (s); NaN when not measured (`table`).
+    pub wall: f64,
+    /// One line of what its FMUs logged (empty when nothing).
+    pub messages: String,
+}
 
 fn run_system(
     ssp_dir: &std::path::Path,
@@ -176,7 +153,7 @@ fn run_system(
     out_dir: &std::path::Path,
     duration: f64,
     verbose: bool,
-) -> Result<(Series, f64)> {
+) -> Result<CompareRun> {
     let path = ssp_dir.join(format!("{name}.ssp"));
     let system = System::resolve(ssp::open(&path)?)?;
     let mut opts = recorded_run(&system, 0.0, duration);
@@ -187,14 +164,13 @@ fn run_system(
     let started = Instant::now();
     let report = run(system, &opts, &csv).with_context(|| format!("system {name}"))?;
     let wall = started.elapsed().as_secs_f64();
-    let line = report.messages.summary_line();
-    if !line.is_empty() {
-        MESSAGES
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .push(format!("{name}: {line}"));
-    }
-    Ok((read_series(name, &csv)?, wall))
+    let series = read_series(name, &csv)?;
+    Ok(CompareRun {
+        figures: figures(&series),
+        series,
+        wall,
+        messages: report.messages.summary_line(),
+    })
 }
 
 fn pct(base: f64, x: f64) -> f64 {
@@ -206,11 +182,18 @@ pub fn headline(base: &Figures, x: &Figures) -> (f64, f64) {
     (pct(base.settle[1], x.settle[1]), pct(base.rms_w, x.rms_w))
 }
 
-fn figures_table(rows: &[(Series, Figures, f64)]) -> String {
+/// The table of every run's figures (the `table` command prints it for recorded CSVs).
+pub fn figures_table(rows: &[CompareRun]) -> String {
     let mut t = String::from(
         "| system | settle 1 / 2 (s) | overshoot 1 / 2 (%) | RMS w (m) | peak w (m) | peak w / L2 | TV u1 / u2 (N m/s) | peak u1 / u2 (N m) | validity | run time (s) |\n|---|---|---|---|---|---|---|---|---|---|\n",
     );
-    for (s, f, wall) in rows {
+    for CompareRun {
+        series: s,
+        figures: f,
+        wall,
+        ..
+    } in rows
+    {
         writeln!(
             t,
             "| {} | {:.3} / {:.3} | {:.2} / {:.2} | {:.3e} | {:.4} | {:.3} | {:.1} / {:.1} | {:.2} / {:.2} | {} | {} |",
@@ -234,12 +217,14 @@ fn figures_table(rows: &[(Series, Figures, f64)]) -> String {
     t
 }
 
-fn table4(rows: &[(Series, Figures, f64)], baseline: &str) -> Result<String> {
-    let base = rows
+fn table4(rows: &[CompareRun], baseline: &str) -> String {
+    let Some(base) = rows
         .iter()
-        .find(|r| r.0.name == baseline)
-        .with_context(|| format!("baseline {baseline} was not run"))?
-        .1;
+        .find(|r| r.series.name == baseline)
+        .map(|r| r.figures)
+    else {
+        return format!("baseline {baseline} was not run\n");
+    };
     let paper = |n: &str| match n {
         "ifntsmc2" | "ifntsmc2-limited" => "25.1 % / 30.5 %",
         "fntsmc2" | "fntsmc2-limited" => "13.6 % / 19.1 %",
@@ -248,7 +233,12 @@ fn table4(rows: &[(Series, Figures, f64)], baseline: &str) -> Result<String> {
     let mut t = format!(
         "| method vs {baseline} | joint-2 response improvement | end-vibration reduction (RMS w) | peak-w reduction | paper (rig, Table 4) |\n|---|---|---|---|---|\n"
     );
-    for (s, f, _) in rows.iter().filter(|r| r.0.name != baseline) {
+    for CompareRun {
+        series: s,
+        figures: f,
+        ..
+    } in rows.iter().filter(|r| r.series.name != baseline)
+    {
         let (resp, vib) = headline(&base, f);
         writeln!(
             t,
@@ -259,29 +249,55 @@ fn table4(rows: &[(Series, Figures, f64)], baseline: &str) -> Result<String> {
         )
         .unwrap();
     }
-    Ok(t)
+    t
 }
 
-fn ordering_verdict(rows: &[(Series, Figures, f64)], names: [&str; 3]) -> String {
-    let get = |n: &str| rows.iter().find(|r| r.0.name == n).map(|r| r.1);
-    let (Some(i), Some(f), Some(s)) = (get(names[0]), get(names[1]), get(names[2])) else {
+/// The paper's ordering (IFNTSMC > FNTSMC > SMC) on one group's runs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ordering {
+    /// The three systems, best claimed first.
+    pub names: [String; 3],
+    /// Their joint-2 settling times (s).
+    pub settle: [f64; 3],
+    /// Their RMS tip deflections (m).
+    pub rms_w: [f64; 3],
+    /// Whether settling is ordered as claimed.
+    pub response_holds: bool,
+    /// Whether the RMS tip deflection is.
+    pub vibration_holds: bool,
+}
+
+/// The ordering of `names` on `rows` (None: not all three ran).
+pub fn ordering(rows: &[CompareRun], names: [&str; 3]) -> Option<Ordering> {
+    let get = |n: &str| rows.iter().find(|r| r.series.name == n).map(|r| r.figures);
+    let (i, f, s) = (get(names[0])?, get(names[1])?, get(names[2])?);
+    Some(Ordering {
+        names: names.map(str::to_string),
+        settle: [i.settle[1], f.settle[1], s.settle[1]],
+        rms_w: [i.rms_w, f.rms_w, s.rms_w],
+        response_holds: i.settle[1] < f.settle[1] && f.settle[1] < s.settle[1],
+        vibration_holds: i.rms_w < f.rms_w && f.rms_w < s.rms_w,
+    })
+}
+
+fn ordering_verdict(o: Option<&Ordering>) -> String {
+    let Some(o) = o else {
         return "ordering: not all of the three systems ran".into();
     };
-    let resp = i.settle[1] < f.settle[1] && f.settle[1] < s.settle[1];
-    let vib = i.rms_w < f.rms_w && f.rms_w < s.rms_w;
+    let said = |holds: bool| if holds { "holds" } else { "does NOT hold" };
     format!(
         "Ordering {} > {} > {}: joint-2 settling {} ({:.3} / {:.3} / {:.3} s); RMS tip vibration {} ({:.3e} / {:.3e} / {:.3e} m).",
-        names[0],
-        names[1],
-        names[2],
-        if resp { "holds" } else { "does NOT hold" },
-        i.settle[1],
-        f.settle[1],
-        s.settle[1],
-        if vib { "holds" } else { "does NOT hold" },
-        i.rms_w,
-        f.rms_w,
-        s.rms_w
+        o.names[0],
+        o.names[1],
+        o.names[2],
+        said(o.response_holds),
+        o.settle[0],
+        o.settle[1],
+        o.settle[2],
+        said(o.vibration_holds),
+        o.rms_w[0],
+        o.rms_w[1],
+        o.rms_w[2]
     )
 }
 
@@ -306,19 +322,59 @@ fn in_process_figures(params: ControllerParams, duration: f64) -> Result<Figures
     ))
 }
 
-fn sensitivity(duration: f64) -> Result<String> {
+/// The sensitivity to the choices the paper leaves open, on the in-process loop.
+pub struct Sensitivity {
+    /// IFNTSMC-2 at its tuned gains.
+    pub ifntsmc: Figures,
+    /// SMC-2 at the tuned slope.
+    pub smc: Figures,
+    /// SMC-2 at each slope c (or why it failed).
+    pub slope: Vec<(f64, std::result::Result<Figures, String>)>,
+    /// IFNTSMC-2 at each fuzzy output universe Y.
+    pub universe: Vec<(f64, Figures)>,
+}
+
+/// The sensitivity runs of `duration` s each.
+pub fn sensitivity(duration: f64) -> Result<Sensitivity> {
     let two = ControllerParams::paper_two_mode();
     let ifntsmc = in_process_figures(two.clone(), duration)?;
-    let mut t = String::from(
-        "SMC slope c (IFNTSMC-2 fixed at its tuned gains):\n\n| c | SMC-2 settle 2 (s) | SMC-2 RMS w (m) | IFNTSMC-2 response improvement | IFNTSMC-2 vibration reduction |\n|---|---|---|---|---|\n",
-    );
+    let mut slope = Vec::new();
     for c in [0.5, 1.0, 2.0, 5.0] {
         let mut p = two.clone();
         p.method = Method::Smc;
         p.c = [c; 2];
-        match in_process_figures(p, duration) {
+        slope.push((
+            c,
+            in_process_figures(p, duration).map_err(|e| e.to_string()),
+        ));
+    }
+    let mut smc = two.clone();
+    smc.method = Method::Smc;
+    let smc = in_process_figures(smc, duration)?;
+    let mut universe = Vec::new();
+    for y in [0.01, 0.1, 1.0, 3.0, 10.0] {
+        let mut p = two.clone();
+        p.fuzzy.d_sd *= y / p.fuzzy.y;
+        p.fuzzy.y = y;
+        universe.push((y, in_process_figures(p, duration)?));
+    }
+    Ok(Sensitivity {
+        ifntsmc,
+        smc,
+        slope,
+        universe,
+    })
+}
+
+fn sensitivity_tables(s: &Sensitivity) -> String {
+    let ifntsmc = s.ifntsmc;
+    let mut t = String::from(
+        "SMC slope c (IFNTSMC-2 fixed at its tuned gains):\n\n| c | SMC-2 settle 2 (s) | SMC-2 RMS w (m) | IFNTSMC-2 response improvement | IFNTSMC-2 vibration reduction |\n|---|---|---|---|---|\n",
+    );
+    for (c, run) in &s.slope {
+        match run {
             Ok(smc) => {
-                let (r, v) = headline(&smc, &ifntsmc);
+                let (r, v) = headline(smc, &ifntsmc);
                 writeln!(
                     t,
                     "| {c} | {:.3} | {:.3e} | {r:.1} % | {v:.1} % |",
@@ -329,16 +385,10 @@ fn sensitivity(duration: f64) -> Result<String> {
             Err(e) => writeln!(t, "| {c} | failed: {e} | | | |").unwrap(),
         }
     }
-    let mut smc = two.clone();
-    smc.method = Method::Smc;
-    let smc = in_process_figures(smc, duration)?;
+    let smc = s.smc;
     t.push_str("\nFuzzy output universe Y of IFNTSMC-2 (tuned: 3; D_sd scaled with Y, so the one-sample loop gain bound stays 0.5), against SMC-2 with the tuned c:\n\n| Y (N m) | settle 2 (s) | RMS w (m) | response improvement | vibration reduction |\n|---|---|---|---|---|\n");
-    for y in [0.01, 0.1, 1.0, 3.0, 10.0] {
-        let mut p = two.clone();
-        p.fuzzy.d_sd *= y / p.fuzzy.y;
-        p.fuzzy.y = y;
-        let f = in_process_figures(p, duration)?;
-        let (r, v) = headline(&smc, &f);
+    for (y, f) in &s.universe {
+        let (r, v) = headline(&smc, f);
         writeln!(
             t,
             "| {y} | {:.3} | {:.3e} | {r:.1} % | {v:.1} % |",
@@ -346,22 +396,117 @@ fn sensitivity(duration: f64) -> Result<String> {
         )
         .unwrap();
     }
-    Ok(t)
+    t
 }
 
-/// Runs `compare`.
-pub fn run_cli(a: &CompareArgs) -> Result<()> {
-    if !a.ssp_dir.join("smc2.ssp").exists() {
+/// One group of the comparison: its title, its runs (the baseline first), the ordering.
+pub struct Group {
+    /// The group's title.
+    pub title: &'static str,
+    /// A short name for its files (`paper`, `limited`).
+    pub stem: &'static str,
+    /// Its runs, in the order of its systems; the first is the baseline.
+    pub runs: Vec<CompareRun>,
+    /// The paper's ordering IFNTSMC > FNTSMC > SMC on it.
+    pub ordering: Option<Ordering>,
+}
+
+/// What the comparison measured.
+pub struct CompareReport {
+    /// The paper's step and the torque-limited variant.
+    pub groups: Vec<Group>,
+    /// IFNTSMC-2 on the rig geometry.
+    pub rig: CompareRun,
+    /// The sensitivity study.
+    pub sensitivity: Sensitivity,
+    /// The whole comparison's wall time (s).
+    pub wall: f64,
+}
+
+impl CompareReport {
+    /// The run of `system`, in any group.
+    pub fn run(&self, system: &str) -> Option<&CompareRun> {
+        self.groups
+            .iter()
+            .flat_map(|g| &g.runs)
+            .chain(std::iter::once(&self.rig))
+            .find(|r| r.series.name == system)
+    }
+
+    /// The report as markdown; `plots[k]` is the plot file of group k, named under its tables.
+    pub fn markdown(&self, plots: &[PathBuf]) -> String {
+        let mut report =
+            String::from("# Comparison (measured on this code; set A unless named otherwise)\n\n");
+        for (k, g) in self.groups.iter().enumerate() {
+            writeln!(
+                report,
+                "## {}\n\n{}\n{}\n",
+                g.title,
+                table4(&g.runs, &g.runs[0].series.name),
+                figures_table(&g.runs)
+            )
+            .unwrap();
+            writeln!(report, "{}\n", ordering_verdict(g.ordering.as_ref())).unwrap();
+            if let Some(plot) = plots.get(k) {
+                writeln!(report, "Plot: {}\n", plot.display()).unwrap();
+            }
+        }
+        let (rig, rf) = (&self.rig.series, &self.rig.figures);
+        writeln!(
+            report,
+            "## Rig geometry (L1 = 0.33 m, L2 = 0.30 m, targets 28.130 / 29.868 deg), IFNTSMC-2\n\nsettling {:.3} / {:.3} s, peak w / L2 = {:.3} ({}), peak torque {:.2} / {:.2} N m, run time {:.3} s\n",
+            rf.settle[0],
+            rf.settle[1],
+            rf.peak_w_rel,
+            if rig.left_validity { "left the validity domain" } else { "inside the validity domain" },
+            rf.peak_u[0],
+            rf.peak_u[1],
+            self.rig.wall
+        )
+        .unwrap();
+        writeln!(report, "## Sensitivity to the choices the paper leaves open (in-process loop, bit-identical to the FMU pair)\n\n{}", sensitivity_tables(&self.sensitivity)).unwrap();
+        let messages: Vec<String> = self
+            .groups
+            .iter()
+            .flat_map(|g| &g.runs)
+            .chain(std::iter::once(&self.rig))
+            .filter(|r| !r.messages.is_empty())
+            .map(|r| format!("- {}: {}", r.series.name, r.messages))
+            .collect();
+        if !messages.is_empty() {
+            writeln!(
+                report,
+                "## FMU messages (validity warnings and summaries; one .log beside each CSV)\n\n{}\n",
+                messages.join("\n")
+            )
+            .unwrap();
+        }
+        writeln!(report, "Total time of the comparison: {:.2} s", self.wall).unwrap();
+        report
+    }
+}
+
+/// The comparison: the paper's systems and their torque-limited variants, the rig geometry and
+/// the sensitivity runs; each run's CSV and .log in `cfg.out_dir`.
+pub fn study(cfg: &CompareConfig) -> Result<CompareReport> {
+    if !cfg.ssp_dir.join("smc2.ssp").exists() {
         bail!(
             "{} has no systems: run `cargo run --release -p fmu-pack` first",
-            a.ssp_dir.display()
+            cfg.ssp_dir.display()
         );
     }
-    std::fs::create_dir_all(&a.out_dir)
-        .with_context(|| format!("cannot create {}", a.out_dir.display()))?;
+    std::fs::create_dir_all(&cfg.out_dir)
+        .with_context(|| format!("cannot create {}", cfg.out_dir.display()))?;
     let started = Instant::now();
-    let mut report =
-        String::from("# Comparison (measured on this code; set A unless named otherwise)\n\n");
+    let run = |n: &str| {
+        run_system(
+            &cfg.ssp_dir,
+            n,
+            &cfg.out_dir,
+            cfg.duration,
+            cfg.echo_messages,
+        )
+    };
     let mut groups = Vec::new();
     for (title, names, stem) in [
         (
@@ -371,73 +516,23 @@ pub fn run_cli(a: &CompareArgs) -> Result<()> {
         ),
         ("Torque-limited: |u| <= 5 N m", LIMITED_SYSTEMS, "limited"),
     ] {
-        let mut rows = Vec::new();
-        for n in names {
-            let (s, wall) = run_system(&a.ssp_dir, n, &a.out_dir, a.duration, a.verbose)?;
-            let f = figures(&s);
-            rows.push((s, f, wall));
-        }
-        writeln!(
-            report,
-            "## {title}\n\n{}\n{}\n",
-            table4(&rows, names[0])?,
-            figures_table(&rows)
-        )
-        .unwrap();
-        let order = [names[3], names[2], names[0]];
-        writeln!(report, "{}\n", ordering_verdict(&rows, order)).unwrap();
-        let plot = a.out_dir.join(format!("{stem}.svg"));
-        plots::overlay(&plot, title, &rows.iter().map(|r| &r.0).collect::<Vec<_>>())?;
-        writeln!(report, "Plot: {}\n", plot.display()).unwrap();
-        groups.push(rows);
+        let runs = names.iter().map(|n| run(n)).collect::<Result<Vec<_>>>()?;
+        let ordering = ordering(&runs, [names[3], names[2], names[0]]);
+        groups.push(Group {
+            title,
+            stem,
+            runs,
+            ordering,
+        });
     }
-    let (rig, wall) = run_system(
-        &a.ssp_dir,
-        "rig-ifntsmc2",
-        &a.out_dir,
-        a.duration,
-        a.verbose,
-    )?;
-    let rf = figures(&rig);
-    writeln!(
-        report,
-        "## Rig geometry (L1 = 0.33 m, L2 = 0.30 m, targets 28.130 / 29.868 deg), IFNTSMC-2\n\nsettling {:.3} / {:.3} s, peak w / L2 = {:.3} ({}), peak torque {:.2} / {:.2} N m, run time {wall:.3} s\n",
-        rf.settle[0],
-        rf.settle[1],
-        rf.peak_w_rel,
-        if rig.left_validity { "left the validity domain" } else { "inside the validity domain" },
-        rf.peak_u[0],
-        rf.peak_u[1]
-    )
-    .unwrap();
-    writeln!(report, "## Sensitivity to the choices the paper leaves open (in-process loop, bit-identical to the FMU pair)\n\n{}", sensitivity(a.duration)?).unwrap();
-    let messages = std::mem::take(&mut *MESSAGES.lock().unwrap_or_else(|p| p.into_inner()));
-    if !messages.is_empty() {
-        writeln!(
-            report,
-            "## FMU messages (validity warnings and summaries; one .log beside each CSV)\n\n{}\n",
-            messages
-                .iter()
-                .map(|m| format!("- {m}"))
-                .collect::<Vec<_>>()
-                .join("\n")
-        )
-        .unwrap();
-    }
-    writeln!(
-        report,
-        "Total time of the comparison: {:.2} s",
-        started.elapsed().as_secs_f64()
-    )
-    .unwrap();
-    let table = a.out_dir.join("comparison.md");
-    std::fs::write(&table, &report).with_context(|| format!("cannot write {}", table.display()))?;
-    println!(
-        "{report}\nTables: {}\nPlots and CSVs: {}",
-        table.display(),
-        a.out_dir.display()
-    );
-    Ok(())
+    let rig = run("rig-ifntsmc2")?;
+    let sensitivity = sensitivity(cfg.duration)?;
+    Ok(CompareReport {
+        groups,
+        rig,
+        sensitivity,
+        wall: started.elapsed().as_secs_f64(),
+    })
 }
 
 #[cfg(test)]

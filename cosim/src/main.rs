@@ -2,8 +2,10 @@
 //! `compare` the paper's comparison; `loop` (in-process reference), `tune` (the tuning
 //! procedure) and `pulse` (the plant FMU under a torque pulse) are the helpers.
 
+mod cli;
+
 use clap::{Parser, Subcommand};
-use flexarm_cosim::{compare, in_process, pulse, robust, simulate, sweep, truth, tune};
+use flexarm_cosim::{in_process, pulse, robust, simulate, sweep, tune};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -20,7 +22,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run the paper's comparison (Table 4 form, sensitivity, torque-limited case, plots).
-    Compare(compare::CompareArgs),
+    Compare(cli::compare::CompareArgs),
     /// Run an SSP system (.ssp, .ssd or a directory) and write its outputs as CSV.
     Simulate(simulate::SimulateArgs),
     /// Simulate RigidFlexibleArm.fmu under a joint-torque pulse and write every output as CSV.
@@ -30,7 +32,7 @@ enum Command {
     /// Run the tuning procedure (cosim/src/tuning/mod.rs) and print the gains and costs.
     Tune(tune::TuneArgs),
     /// Print the comparison's figures table for recorded step runs (CSV files).
-    Table(compare::TableArgs),
+    Table(cli::compare::TableArgs),
     /// Run a system over a grid and a seeded random sample of parameters (a TOML spec), one
     /// row of metrics per case; --jobs N on N threads, --shard i/N for clusters.
     Sweep(sweep::SweepArgs),
@@ -38,7 +40,7 @@ enum Command {
     Merge(sweep::MergeArgs),
     /// The truth-model study: each controller on its design plant and on the 6-mode stiffened
     /// plant, with the spillover into modes 3-6 and the adequacy verdict (docs/truth-model.md).
-    Truth(truth::TruthArgs),
+    Truth(cli::truth::TruthArgs),
     /// The robustness study: per torque-limit regime, every method tuned on seeded training
     /// scenarios, evaluated on held-out ones on the truth model (docs/robustness.md).
     Robust(robust::RobustArgs),
@@ -48,14 +50,14 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Simulate(args) => simulate::run_cli(&args),
-        Command::Compare(args) => compare::run_cli(&args),
+        Command::Compare(args) => cli::compare::run(&args),
         Command::Pulse(args) => pulse::run(&args),
         Command::Loop(args) => in_process::run(&args),
         Command::Tune(args) => tune::run(&args),
-        Command::Table(args) => compare::table_cli(&args),
+        Command::Table(args) => cli::compare::table(&args),
         Command::Sweep(args) => sweep::run_cli(&args),
         Command::Merge(args) => sweep::merge_cli(&args),
-        Command::Truth(args) => truth::run_cli(&args),
+        Command::Truth(args) => cli::truth::run(&args),
         Command::Robust(args) => robust::run_cli(&args),
     };
     match result {

@@ -1,4 +1,5 @@
-//! `flexarm-cosim truth`: the truth-model study (docs/truth-model.md). Each controller, designed
+//! The truth-model study (docs/truth-model.md), as a function from a [`TruthConfig`] to a
+//! [`TruthReport`] (the command line `flexarm-cosim truth` is `cli/truth.rs`). Each controller, designed
 //! on its nominal model (2 modes, or 1 for IFNTSMC-1, no stiffening), runs once against the
 //! plant it was designed on and once against the truth model (the same arm with 6 modes and
 //! geometric stiffening, `systems/params/truth.ssv`), through the master and the FMUs. The
@@ -13,7 +14,6 @@
 
 use crate::compare::{RECORDED, read_columns, read_series, recorded_run};
 use crate::metrics::{Figures, Series, figures};
-use crate::plots;
 use anyhow::{Context, Result, bail};
 use cosim_engine::{System, run, ssp};
 use flexarm::arm::{ArmModel, ArmParams, MAX_MODES};
@@ -41,17 +41,14 @@ pub const ADEQUACY_TOLERANCE: f64 = 0.10;
 /// The plant parameters the modal bookkeeping needs, recorded beside the figures.
 const SHAPE_PARAMETERS: [&str; 4] = ["plant.rho", "plant.EI", "plant.m_tip", "plant.J_tip"];
 
-/// `truth`: the truth-model study.
-#[derive(clap::Args)]
-pub struct TruthArgs {
+/// What the study runs.
+#[derive(Clone, Debug)]
+pub struct TruthConfig {
     /// Where the assembled systems are (fmu-pack writes target/ssp).
-    #[arg(long, default_value = "target/ssp")]
     pub ssp_dir: PathBuf,
-    /// Output directory for CSVs, the report and the plot.
-    #[arg(long, default_value = "out/truth")]
+    /// Where each run's CSV goes.
     pub out_dir: PathBuf,
     /// Simulated time per run (s); the paper's case is 5 s.
-    #[arg(long, default_value_t = 5.0)]
     pub duration: f64,
 }
 
@@ -196,46 +193,113 @@ pub fn adequate(design: &Figures, truth: &Figures) -> bool {
             .all(|c| c.abs() <= ADEQUACY_TOLERANCE)
 }
 
-/// Runs `truth`.
-pub fn run_cli(a: &TruthArgs) -> Result<()> {
-    if !a.ssp_dir.join("ifntsmc2-truth.ssp").exists() {
-        bail!(
-            "{} has no truth systems: run `cargo run --release -p fmu-pack` first",
-            a.ssp_dir.display()
-        );
-    }
-    std::fs::create_dir_all(&a.out_dir)
-        .with_context(|| format!("cannot create {}", a.out_dir.display()))?;
-    let mut rows = Vec::new();
-    for &(design, truth, label) in PAIRS {
-        let d = run_one(&a.ssp_dir, design, &a.out_dir, a.duration)?;
-        let t = run_one(&a.ssp_dir, truth, &a.out_dir, a.duration)?;
-        rows.push((label, d, t));
-    }
-    let report = report(&rows, a.duration);
-    let plot = a.out_dir.join("truth.svg");
-    let picked: Vec<&Series> = rows
-        .iter()
-        .filter(|r| r.0.starts_with("IFNTSMC"))
-        .flat_map(|r| [&r.1.series, &r.2.series])
-        .collect();
-    plots::overlay(
-        &plot,
-        "IFNTSMC-2 and IFNTSMC-1 on their design plants and on the truth model",
-        &picked,
-    )?;
-    let path = a.out_dir.join("truth.md");
-    std::fs::write(&path, format!("{report}\nPlot: {}\n", plot.display()))
-        .with_context(|| format!("cannot write {}", path.display()))?;
-    println!(
-        "{report}\nReport: {}\nPlot: {}",
-        path.display(),
-        plot.display()
-    );
-    Ok(())
+/// One controller on its design plant and on the truth model.
+pub struct TruthPair {
+    /// The method's label (`IFNTSMC-2`).
+    pub label: &'static str,
+    /// The run on the design plant.
+    pub design: TruthRun,
+    /// The run on the truth model.
+    pub truth: TruthRun,
 }
 
-fn report(rows: &[(&str, TruthRun, TruthRun)], duration: f64) -> String {
+impl TruthPair {
+    /// The relative changes of the criterion's figures (`criterion_changes`).
+    pub fn changes(&self) -> [f64; 3] {
+        criterion_changes(&self.design.figures, &self.truth.figures)
+    }
+
+    /// The largest of them (`largest_change`).
+    pub fn largest_change(&self) -> f64 {
+        largest_change(&self.design.figures, &self.truth.figures)
+    }
+
+    /// Whether the nominal model is adequate for this controller (`adequate`).
+    pub fn adequate(&self) -> bool {
+        adequate(&self.design.figures, &self.truth.figures)
+    }
+}
+
+/// The paper's claim, judged on the truth model (IFNTSMC-2 against IFNTSMC-1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Claim {
+    /// "The 2-mode model is adequate": IFNTSMC-2's nominal model is.
+    pub two_mode_adequate: bool,
+    /// "The 1-mode model is not": IFNTSMC-1's is not.
+    pub one_mode_inadequate: bool,
+    /// Its evidence, on the truth plant: IFNTSMC-1 varies its torque more than IFNTSMC-2.
+    pub more_jitter_with_one_mode: bool,
+    /// And has the larger peak tip deflection.
+    pub larger_amplitude_with_one_mode: bool,
+}
+
+/// What the study measured.
+pub struct TruthReport {
+    /// The simulated time per run (s).
+    pub duration: f64,
+    /// One row per controller, in the order of `PAIRS`.
+    pub pairs: Vec<TruthPair>,
+}
+
+impl TruthReport {
+    /// The pair labelled `label`.
+    pub fn pair(&self, label: &str) -> Option<&TruthPair> {
+        self.pairs.iter().find(|p| p.label == label)
+    }
+
+    /// The paper's claim, when both IFNTSMC pairs ran.
+    pub fn claim(&self) -> Option<Claim> {
+        let (two, one) = (self.pair("IFNTSMC-2")?, self.pair("IFNTSMC-1")?);
+        let (f2, f1) = (&two.truth.figures, &one.truth.figures);
+        Some(Claim {
+            two_mode_adequate: two.adequate(),
+            one_mode_inadequate: !one.adequate(),
+            more_jitter_with_one_mode: f2.tv[0] + f2.tv[1] < f1.tv[0] + f1.tv[1],
+            larger_amplitude_with_one_mode: f2.peak_w < f1.peak_w,
+        })
+    }
+
+    /// The report as markdown (the tables and the verdict).
+    pub fn markdown(&self) -> String {
+        report(&self.pairs, self.duration)
+    }
+}
+
+/// The study: every pair of `PAIRS` run for `cfg.duration` s, each run's CSV in `cfg.out_dir`.
+pub fn study(cfg: &TruthConfig) -> Result<TruthReport> {
+    if !cfg.ssp_dir.join("ifntsmc2-truth.ssp").exists() {
+        bail!(
+            "{} has no truth systems: run `cargo run --release -p fmu-pack` first",
+            cfg.ssp_dir.display()
+        );
+    }
+    std::fs::create_dir_all(&cfg.out_dir)
+        .with_context(|| format!("cannot create {}", cfg.out_dir.display()))?;
+    let mut pairs = Vec::new();
+    for &(design, truth, label) in PAIRS {
+        pairs.push(TruthPair {
+            label,
+            design: run_one(&cfg.ssp_dir, design, &cfg.out_dir, cfg.duration)?,
+            truth: run_one(&cfg.ssp_dir, truth, &cfg.out_dir, cfg.duration)?,
+        });
+    }
+    Ok(TruthReport {
+        duration: cfg.duration,
+        pairs,
+    })
+}
+
+/// The series of the two IFNTSMC pairs, as the study's plot overlays them.
+pub fn plotted(report: &TruthReport) -> Vec<&Series> {
+    report
+        .pairs
+        .iter()
+        .filter(|p| p.label.starts_with("IFNTSMC"))
+        .flat_map(|p| [&p.design.series, &p.truth.series])
+        .collect()
+}
+
+fn report(rows: &[TruthPair], duration: f64) -> String {
     let mut r = format!(
         "# Truth-model study (set A, the paper's 0.5 rad step, {duration} s)\n\n\
          Design plant: the controller's own nominal model (2 modes; 1 for IFNTSMC-1), no stiffening.\n\
@@ -243,7 +307,12 @@ fn report(rows: &[(&str, TruthRun, TruthRun)], duration: f64) -> String {
          | method | plant | settle 2 (s) | RMS w (m) | peak w / L2 | TV u1 + u2 (N m/s) | peak u1 / u2 (N m) | validity |\n\
          |---|---|---|---|---|---|---|---|\n"
     );
-    for (label, d, t) in rows {
+    for TruthPair {
+        label,
+        design: d,
+        truth: t,
+    } in rows
+    {
         for (which, x) in [("design", d), ("truth", t)] {
             let f = &x.figures;
             writeln!(
@@ -269,7 +338,10 @@ fn report(rows: &[(&str, TruthRun, TruthRun)], duration: f64) -> String {
          | method | RMS w from modes 3-6 (m) | its share of RMS w | peak (m) | share of the modal energy (time integral) | peak energy in modes 3-6 (J) |\n\
          |---|---|---|---|---|---|\n",
     );
-    for (label, _, t) in rows {
+    for TruthPair {
+        label, truth: t, ..
+    } in rows
+    {
         if let Some(s) = &t.spillover {
             writeln!(
                 r,
@@ -290,7 +362,12 @@ fn report(rows: &[(&str, TruthRun, TruthRun)], duration: f64) -> String {
         100.0 * ADEQUACY_TOLERANCE
     )
     .unwrap();
-    for (label, d, t) in rows {
+    for TruthPair {
+        label,
+        design: d,
+        truth: t,
+    } in rows
+    {
         let c = criterion_changes(&d.figures, &t.figures);
         writeln!(
             r,
@@ -307,11 +384,11 @@ fn report(rows: &[(&str, TruthRun, TruthRun)], duration: f64) -> String {
         )
         .unwrap();
     }
-    let find = |l: &str| rows.iter().find(|r| r.0 == l);
+    let find = |l: &str| rows.iter().find(|r| r.label == l);
     if let (Some(two), Some(one)) = (find("IFNTSMC-2"), find("IFNTSMC-1")) {
-        let two_ok = adequate(&two.1.figures, &two.2.figures);
-        let one_ok = adequate(&one.1.figures, &one.2.figures);
-        let (f2, f1) = (&two.2.figures, &one.2.figures);
+        let two_ok = two.adequate();
+        let one_ok = one.adequate();
+        let (f2, f1) = (&two.truth.figures, &one.truth.figures);
         let jitter = f2.tv[0] + f2.tv[1] < f1.tv[0] + f1.tv[1];
         let amplitude = f2.peak_w < f1.peak_w;
         writeln!(
@@ -321,13 +398,13 @@ fn report(rows: &[(&str, TruthRun, TruthRun)], duration: f64) -> String {
              - \"the 1-mode model is not\" (IFNTSMC-1): {} (largest change {:.1} %, tolerance {:.0} %).\n\
              - its evidence (section 6: IFNTSMC-1 has more torque jitter and a larger end amplitude than IFNTSMC-2), on the truth plant: torque variation {:.1} vs {:.1} N m/s ({}), peak |w| {:.4} vs {:.4} m ({}).",
             if two_ok { "holds" } else { "does NOT hold" },
-            100.0 * largest_change(&two.1.figures, &two.2.figures),
+            100.0 * two.largest_change(),
             if one_ok {
                 "does NOT hold: the 1-mode design is adequate by the same criterion"
             } else {
                 "holds"
             },
-            100.0 * largest_change(&one.1.figures, &one.2.figures),
+            100.0 * one.largest_change(),
             100.0 * ADEQUACY_TOLERANCE,
             f2.tv[0] + f2.tv[1],
             f1.tv[0] + f1.tv[1],

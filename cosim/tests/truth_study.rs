@@ -1,68 +1,88 @@
-//! `flexarm-cosim truth` end to end on the assembled systems (short runs): every pair runs, the
-//! truth runs (and only they) have spillover rows, the adequacy column says what its own numbers
-//! say, and the verdict on the paper's claim is printed.
+//! The truth-model study through its report (short runs on the assembled systems): every pair
+//! runs, the truth runs (and only they) carry spillover, the verdicts follow from the figures by
+//! the stated criterion, the claim is judged; and `flexarm-cosim truth` writes exactly the
+//! report's markdown, with the plot.
 
+use flexarm_cosim::truth::{ADEQUACY_TOLERANCE, PAIRS, TruthConfig, study};
 use std::process::Command;
 
-fn percent(cell: &str) -> f64 {
-    cell.trim().trim_end_matches('%').trim().parse().unwrap()
+fn config(name: &str, duration: f64) -> TruthConfig {
+    TruthConfig {
+        ssp_dir: test_support::packed_ssp("ifntsmc2-truth")
+            .parent()
+            .unwrap()
+            .to_path_buf(),
+        out_dir: test_support::scratch_dir("flexarm-truth", name),
+        duration,
+    }
 }
 
 #[test]
-fn truth_writes_the_side_by_side_table_the_spillover_and_the_verdict() {
-    let ssp = test_support::packed_ssp("ifntsmc2-truth")
-        .parent()
-        .unwrap()
-        .to_path_buf();
-    let out = std::env::temp_dir().join(format!("flexarm-truth-{}", std::process::id()));
+fn the_report_holds_every_pair_its_spillover_and_verdicts_that_follow_from_its_figures() {
+    let report = study(&config("fields", 2.0)).unwrap();
+    assert_eq!(report.pairs.len(), PAIRS.len());
+    for p in &report.pairs {
+        // the design plants have 2 (or 1) modes: no spillover; the truth runs have modes 3-6,
+        // present but small
+        assert!(p.design.spillover.is_none(), "{}", p.label);
+        let s = p.truth.spillover.unwrap_or_else(|| panic!("{}", p.label));
+        assert!(s.w_share > 0.0 && s.w_share < 0.05, "{}: {s:?}", p.label);
+        assert!(
+            s.energy_share > 0.0 && s.energy_share < 1.0,
+            "{}: {s:?}",
+            p.label
+        );
+        // the verdict is the criterion applied to the figures
+        let c = p.changes();
+        let worst = c.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if p.truth.figures.settle[1].is_finite() {
+            assert_eq!(p.largest_change(), worst, "{}", p.label);
+        } else {
+            assert_eq!(p.largest_change(), f64::INFINITY);
+        }
+        assert_eq!(
+            p.adequate(),
+            p.largest_change() <= ADEQUACY_TOLERANCE,
+            "{}",
+            p.label
+        );
+        assert!(p.design.series.t.len() == 1001 && p.truth.series.t.len() == 1001);
+    }
+    let claim = report.claim().expect("both IFNTSMC pairs ran");
+    let two = report.pair("IFNTSMC-2").unwrap();
+    let one = report.pair("IFNTSMC-1").unwrap();
+    assert_eq!(claim.two_mode_adequate, two.adequate());
+    assert_eq!(claim.one_mode_inadequate, !one.adequate());
+    assert_eq!(
+        claim.larger_amplitude_with_one_mode,
+        two.truth.figures.peak_w < one.truth.figures.peak_w
+    );
+    // the markdown renders the same report
+    let md = report.markdown();
+    for p in &report.pairs {
+        for plant in ["design", "truth"] {
+            assert!(md.contains(&format!("| {} | {plant} |", p.label)), "{md}");
+        }
+    }
+    assert!(md.contains("the 2-mode model is adequate") && md.contains("the 1-mode model is not"));
+}
+
+#[test]
+fn the_command_line_writes_the_reports_markdown_and_the_plot() {
+    let cfg = config("cli", 0.5);
     let o = Command::new(env!("CARGO_BIN_EXE_flexarm-cosim"))
-        .args(["truth", "--duration", "2.0", "--ssp-dir"])
-        .arg(&ssp)
+        .args(["truth", "--duration", "0.5", "--ssp-dir"])
+        .arg(&cfg.ssp_dir)
         .arg("--out-dir")
-        .arg(&out)
+        .arg(&cfg.out_dir)
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let report = std::fs::read_to_string(out.join("truth.md")).unwrap();
-    for label in ["SMC-2", "NTSMC-2", "FNTSMC-2", "IFNTSMC-2", "IFNTSMC-1"] {
-        for plant in ["design", "truth"] {
-            assert!(
-                report.contains(&format!("| {label} | {plant} |")),
-                "no {label} {plant} row:\n{report}"
-            );
-        }
-    }
-    // spillover: one row per truth run, modes 3-6 present but small
-    let spill: Vec<&str> = report
-        .lines()
-        .skip_while(|l| !l.starts_with("## Spillover"))
-        .skip(4)
-        .take_while(|l| l.starts_with('|'))
-        .collect();
-    assert_eq!(spill.len(), 6, "{report}");
-    for row in &spill {
-        let share = percent(row.split('|').nth(3).unwrap());
-        assert!(share > 0.0 && share < 5.0, "{row}");
-    }
-    // adequacy: "yes" exactly when the largest change is within the stated tolerance
-    let rows: Vec<&str> = report
-        .lines()
-        .skip_while(|l| !l.starts_with("## Is the nominal model adequate"))
-        .skip(4)
-        .take_while(|l| l.starts_with('|'))
-        .collect();
-    assert_eq!(rows.len(), 6, "{report}");
-    for row in rows {
-        let cells: Vec<&str> = row.split('|').collect();
-        let changes: Vec<f64> = (2..5).map(|i| percent(cells[i])).collect();
-        let largest = percent(cells[5]);
-        let worst = changes.iter().fold(0.0f64, |m, c| m.max(c.abs()));
-        assert!((largest - worst).abs() <= 0.051, "{row}");
-        assert_eq!(cells[6].trim() == "yes", largest <= 10.0, "{row}");
-    }
-    assert!(report.contains("the 2-mode model is adequate"));
-    assert!(report.contains("the 1-mode model is not"));
-    let svg = std::fs::read_to_string(out.join("truth.svg")).unwrap();
+    let written = std::fs::read_to_string(cfg.out_dir.join("truth.md")).unwrap();
+    let again = study(&config("cli-again", 0.5)).unwrap().markdown();
+    let plot = cfg.out_dir.join("truth.svg");
+    assert_eq!(written, format!("{again}\nPlot: {}\n", plot.display()));
+    let svg = std::fs::read_to_string(plot).unwrap();
     assert!(svg.contains("ifntsmc1-truth") && svg.matches("<polyline").count() >= 20);
-    assert!(out.join("ifntsmc2-truth.csv").exists());
+    assert!(cfg.out_dir.join("ifntsmc2-truth.csv").exists());
 }
