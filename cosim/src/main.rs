@@ -5,7 +5,7 @@
 mod cli;
 
 use clap::{Parser, Subcommand};
-use flexarm_cosim::{in_process, pulse, robust, simulate, sweep, tune};
+use flexarm_cosim::{in_process, pulse, simulate, sweep, tune};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -43,7 +43,7 @@ enum Command {
     Truth(cli::truth::TruthArgs),
     /// The robustness study: per torque-limit regime, every method tuned on seeded training
     /// scenarios, evaluated on held-out ones on the truth model (docs/robustness.md).
-    Robust(robust::RobustArgs),
+    Robust(cli::robust::RobustArgs),
 }
 
 fn main() -> ExitCode {
@@ -58,7 +58,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => sweep::run_cli(&args),
         Command::Merge(args) => sweep::merge_cli(&args),
         Command::Truth(args) => cli::truth::run(&args),
-        Command::Robust(args) => robust::run_cli(&args),
+        Command::Robust(args) => cli::robust::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

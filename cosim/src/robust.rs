@@ -1,4 +1,6 @@
-//! `flexarm-cosim robust`: the robustness study (docs/robustness.md). Per torque-limit regime,
+//! The robustness study (docs/robustness.md), as a function from a [`RobustConfig`] to a
+//! [`RobustReport`] (the command line `flexarm-cosim robust` is `cli/robust.rs`). Per
+//! torque-limit regime,
 //! every method is tuned by the one tuning procedure (cosim/src/tuning/mod.rs) on a training set of
 //! seeded scenarios on the 2-mode design model, then evaluated on a held-out set on the truth
 //! model (6 modes, geometric stiffening), all on the sensor path (quantised encoders, noisy
@@ -8,12 +10,12 @@
 //! ordering IFNTSMC > FNTSMC > SMC with how sure it is; box plots per regime.
 //!
 //! The runs are the in-process loop (bit-identical to the FMU pair, tests/fmpy), in parallel on
-//! `--jobs` threads.
+//! `jobs` threads.
 
 use crate::plots::COLOURS;
 use crate::scenario::{Outcome, REGIMES, Regime, Scenario, outcome, run, truth_params};
 use crate::tuning::{Tuned, e_dot_max, tune_with};
-use anyhow::{Context, Result, anyhow};
+use anyhow::{Result, anyhow};
 use flexarm::arm::{ArmModel, ArmParams};
 use flexarm::control::{Controller, ControllerParams, Method};
 use plotters::prelude::*;
@@ -37,24 +39,17 @@ pub const MAX_TEST: usize = 100_000;
 /// Most threads.
 pub const MAX_JOBS: usize = 256;
 
-/// `robust`: the robustness study.
-#[derive(clap::Args, Clone)]
-pub struct RobustArgs {
-    /// Training scenarios per regime (the tuning's cost is their mean J).
-    #[arg(long, default_value_t = 12)]
+/// What the study runs.
+#[derive(Clone, Copy, Debug)]
+pub struct RobustConfig {
+    /// Training scenarios per regime (the tuning's cost is their mean J), 1..=`MAX_TRAIN`.
     pub train: usize,
-    /// Held-out scenarios per regime, run on the truth model.
-    #[arg(long, default_value_t = 200)]
+    /// Held-out scenarios per regime, run on the truth model, 2..=`MAX_TEST`.
     pub test: usize,
-    /// Seed of the training set (the held-out set uses seed + 1000003).
-    #[arg(long, default_value_t = 2022)]
+    /// Seed of the training set (the held-out set uses seed + `HELD_OUT_SEED_OFFSET`).
     pub seed: u64,
-    /// Threads (default: all cores).
-    #[arg(long)]
-    pub jobs: Option<usize>,
-    /// Output directory for the report, the per-scenario table and the box plots.
-    #[arg(long, default_value = "out/robust")]
-    pub out_dir: PathBuf,
+    /// Threads, 1..=`MAX_JOBS`.
+    pub jobs: usize,
 }
 
 /// The controller of `method` with the tuned gains.
@@ -325,7 +320,13 @@ fn ordering(ifntsmc_vs_fntsmc: &str, fntsmc_vs_smc: &str) -> &'static str {
     }
 }
 
-fn box_plot(path: &Path, title: &str, results: &[Vec<Outcome>]) -> Result<()> {
+/// The box plots of one regime's held-out results (one panel per figure) into `path`.
+pub fn box_plot(path: &Path, r: &RegimeReport) -> Result<()> {
+    let title = format!(
+        "Held-out scenarios on the truth model, torque limit {}",
+        r.regime.name
+    );
+    let (title, results) = (title.as_str(), &r.results);
     let root = SVGBackend::new(path, (1500, 460)).into_drawing_area();
     root.fill(&WHITE)
         .map_err(|e| anyhow!("{}: {e}", path.display()))?;
@@ -384,41 +385,86 @@ fn box_plot(path: &Path, title: &str, results: &[Vec<Outcome>]) -> Result<()> {
     Ok(())
 }
 
-/// Runs `robust`.
-pub fn run_cli(a: &RobustArgs) -> Result<()> {
-    let jobs = a
-        .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if !(1..=MAX_TRAIN).contains(&a.train) || !(2..=MAX_TEST).contains(&a.test) {
+/// One paired comparison of two methods on the held-out set.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Comparison {
+    /// The method whose figures come first (x - y).
+    pub x: Method,
+    /// The other.
+    pub y: Method,
+    /// Per figure (settling, RMS w, TV): the median of the paired differences and its
+    /// bootstrap interval (point, low, high).
+    pub intervals: [(f64, f64, f64); 3],
+    /// Per figure: `better`, `worse` or undecided (`verdict`).
+    pub verdicts: [&'static str; 3],
+}
+
+/// The pairs compared, in table order; the first two are the ordering's steps.
+pub const COMPARED: [(Method, Method); 4] = [
+    (Method::Ifntsmc, Method::Fntsmc),
+    (Method::Fntsmc, Method::Smc),
+    (Method::Ifntsmc, Method::Smc),
+    (Method::Fntsmc, Method::Ntsmc),
+];
+
+/// One torque-limit regime: the tuning, the held-out results, the comparisons, the ordering.
+pub struct RegimeReport {
+    /// The regime.
+    pub regime: Regime,
+    /// The gains the procedure chose on the training set.
+    pub tuned: Tuned,
+    /// Wall time of the tuning (s).
+    pub tune_seconds: f64,
+    /// Wall time of the evaluation (s).
+    pub eval_seconds: f64,
+    /// The held-out scenarios.
+    pub test: Vec<Scenario>,
+    /// Per method of `METHODS`, the outcome of each held-out scenario.
+    pub results: Vec<Vec<Outcome>>,
+    /// The paired comparisons of `COMPARED`.
+    pub comparisons: Vec<Comparison>,
+    /// Per figure, the verdict on the paper's ordering IFNTSMC > FNTSMC > SMC.
+    pub ordering: [&'static str; 3],
+}
+
+impl RegimeReport {
+    /// The outcomes of `method`.
+    pub fn outcomes(&self, method: Method) -> &[Outcome] {
+        let i = METHODS.iter().position(|&m| m == method).expect("a method");
+        &self.results[i]
+    }
+}
+
+/// What the study measured.
+pub struct RobustReport {
+    /// What it ran.
+    pub config: RobustConfig,
+    /// One per regime of `REGIMES`.
+    pub regimes: Vec<RegimeReport>,
+    /// The whole study's wall time (s).
+    pub wall: f64,
+}
+
+/// The study (module documentation); an error names the size out of its range.
+pub fn study(cfg: &RobustConfig) -> Result<RobustReport> {
+    if !(1..=MAX_TRAIN).contains(&cfg.train) || !(2..=MAX_TEST).contains(&cfg.test) {
         return Err(anyhow!(
             "--train must be in 1..={MAX_TRAIN} and --test in 2..={MAX_TEST} (got {} and {})",
-            a.train,
-            a.test
+            cfg.train,
+            cfg.test
         ));
     }
-    if !(1..=MAX_JOBS).contains(&jobs) {
-        return Err(anyhow!("--jobs {jobs}: between 1 and {MAX_JOBS}"));
+    if !(1..=MAX_JOBS).contains(&cfg.jobs) {
+        return Err(anyhow!("--jobs {}: between 1 and {MAX_JOBS}", cfg.jobs));
     }
-    std::fs::create_dir_all(&a.out_dir)
-        .with_context(|| format!("cannot create {}", a.out_dir.display()))?;
-    let started = std::time::Instant::now();
+    let (jobs, started) = (cfg.jobs, std::time::Instant::now());
     let truth = truth_params();
-    let mut report = format!(
-        "# Robustness study (set A, the paper's 0.5 rad step, 5 s)\n\n\
-         Per regime: tuned on {} training scenarios (seed {}) on the 2-mode design model, evaluated on {} held-out scenarios (seed {}) on the truth model (6 modes, geometric stiffening); every run on the sensor path. Lower is better for every figure; intervals are {:.0} % paired percentile bootstraps ({} resamples) of the median difference.\n\n",
-        a.train,
-        a.seed,
-        a.test,
-        a.seed + HELD_OUT_SEED_OFFSET,
-        100.0 * CONFIDENCE,
-        BOOTSTRAP
-    );
-    let mut rows_csv = String::from("regime,method,scenario,settling,rms_w,tv,cost,settled\n");
+    let mut regimes = Vec::new();
     for (ri, regime) in REGIMES.iter().enumerate() {
-        let (train, test) = scenario_sets(a.seed, a.train, a.test, regime.torque_limit);
+        let (train, test) = scenario_sets(cfg.seed, cfg.train, cfg.test, regime.torque_limit);
         let t0 = std::time::Instant::now();
         let tuned = tune_regime(regime, &train, jobs)?;
-        let tune_s = t0.elapsed().as_secs_f64();
+        let tune_seconds = t0.elapsed().as_secs_f64();
         let mut base = ControllerParams::paper_two_mode();
         base.torque_limit = [regime.torque_limit; 2];
         let nominal = ArmModel::new(&base.nominal).map_err(|e| anyhow!("{e}"))?;
@@ -430,159 +476,198 @@ pub fn run_cli(a: &RobustArgs) -> Result<()> {
                 crate::parallel::par_map(&test, jobs, |s| evaluate(&c, &truth, s))
             })
             .collect();
-        let eval_s = t1.elapsed().as_secs_f64();
-        for (m, res) in METHODS.iter().zip(&results) {
-            for (s, o) in test.iter().zip(res) {
+        let eval_seconds = t1.elapsed().as_secs_f64();
+        let idx = |m: Method| METHODS.iter().position(|&x| x == m).expect("a method");
+        let comparisons: Vec<Comparison> = COMPARED
+            .iter()
+            .enumerate()
+            .map(|(pi, &(x, y))| {
+                let intervals: [(f64, f64, f64); 3] = std::array::from_fn(|k| {
+                    let ax: Vec<f64> = results[idx(x)].iter().map(|o| pick(o, k)).collect();
+                    let ay: Vec<f64> = results[idx(y)].iter().map(|o| pick(o, k)).collect();
+                    paired_median_difference(&ax, &ay, cfg.seed ^ ((ri * 16 + pi * 4 + k) as u64))
+                });
+                Comparison {
+                    x,
+                    y,
+                    verdicts: intervals.map(verdict),
+                    intervals,
+                }
+            })
+            .collect();
+        let ordering = std::array::from_fn(|k| {
+            ordering(comparisons[0].verdicts[k], comparisons[1].verdicts[k])
+        });
+        regimes.push(RegimeReport {
+            regime: *regime,
+            tuned,
+            tune_seconds,
+            eval_seconds,
+            test,
+            results,
+            comparisons,
+            ordering,
+        });
+    }
+    Ok(RobustReport {
+        config: *cfg,
+        regimes,
+        wall: started.elapsed().as_secs_f64(),
+    })
+}
+
+impl RobustReport {
+    /// The per-scenario table: regime, method, scenario and its figures, one row each.
+    pub fn per_scenario_csv(&self) -> String {
+        let mut rows_csv = String::from("regime,method,scenario,settling,rms_w,tv,cost,settled\n");
+        for r in &self.regimes {
+            for (m, res) in METHODS.iter().zip(&r.results) {
+                for (s, o) in r.test.iter().zip(res) {
+                    writeln!(
+                        rows_csv,
+                        "{},{},{},{},{},{},{},{}",
+                        r.regime.torque_limit,
+                        m.name(),
+                        s.index,
+                        o.settling,
+                        o.rms_w,
+                        o.tv,
+                        o.cost,
+                        u8::from(o.settled)
+                    )
+                    .unwrap();
+                }
+            }
+        }
+        rows_csv
+    }
+
+    /// The report as markdown; `plots[k]` is the box-plot file of regime k, named under it.
+    pub fn markdown(&self, plots: &[PathBuf]) -> String {
+        let c = &self.config;
+        let mut report = format!(
+            "# Robustness study (set A, the paper's 0.5 rad step, 5 s)\n\n\
+             Per regime: tuned on {} training scenarios (seed {}) on the 2-mode design model, evaluated on {} held-out scenarios (seed {}) on the truth model (6 modes, geometric stiffening); every run on the sensor path. Lower is better for every figure; intervals are {:.0} % paired percentile bootstraps ({} resamples) of the median difference.\n\n",
+            c.train,
+            c.seed,
+            c.test,
+            c.seed + HELD_OUT_SEED_OFFSET,
+            100.0 * CONFIDENCE,
+            BOOTSTRAP
+        );
+        for (ri, r) in self.regimes.iter().enumerate() {
+            regime_markdown(&mut report, r);
+            if let Some(plot) = plots.get(ri) {
                 writeln!(
-                    rows_csv,
-                    "{},{},{},{},{},{},{},{}",
-                    regime.torque_limit,
-                    m.name(),
-                    s.index,
-                    o.settling,
-                    o.rms_w,
-                    o.tv,
-                    o.cost,
-                    u8::from(o.settled)
+                    report,
+                    "\nBox plots (box: quartiles, line: median, whiskers: extremes): {}\n",
+                    plot.display()
                 )
                 .unwrap();
             }
         }
         writeln!(
             report,
-            "## Torque limit {}\n\nTuned (tuning {tune_s:.1} s, evaluation {eval_s:.1} s): kq21 = {}, kqd21 = {}, c = {}, FNTSMC Y = {} (D_sd {:.4}), IFNTSMC Y = {}, tau = {}, xi = {} (D_sd {:.4}); training J: {}. Grid searches ended: {}.\n",
-            regime.name,
-            tuned.kq21,
-            tuned.kqd21,
-            tuned.c,
-            tuned.y_fntsmc,
-            tuned.d_sd_fntsmc,
-            tuned.y_ifntsmc,
-            tuned.tau,
-            tuned.xi,
-            tuned.d_sd,
-            tuned
-                .costs
-                .iter()
-                .map(|(m, j)| format!("{} {j:.4}", m.name()))
-                .collect::<Vec<_>>()
-                .join(", "),
-            tuned
-                .edges
-                .iter()
-                .map(|(n, e)| format!("{n} {e:?}"))
-                .collect::<Vec<_>>()
-                .join(", ")
+            "Total time: {:.1} s on {} threads.",
+            self.wall, c.jobs
         )
         .unwrap();
-        report.push_str("| method | settled | settling median [IQR] worst (s) | RMS w median [IQR] worst (m) | TV median [IQR] worst (N m/s) |\n|---|---|---|---|---|\n");
-        for (m, res) in METHODS.iter().zip(&results) {
-            let cells: Vec<String> = (0..3)
-                .map(|k| {
-                    let s = summary(&res.iter().map(|o| pick(o, k)).collect::<Vec<_>>());
-                    format!(
-                        "{} [{}, {}] {}",
-                        fmt(k, s.median, false),
-                        fmt(k, s.q1, false),
-                        fmt(k, s.q3, false),
-                        fmt(k, s.worst, false)
-                    )
-                })
-                .collect();
-            writeln!(
-                report,
-                "| {} | {} / {} | {} | {} | {} |",
-                m.name(),
-                res.iter().filter(|o| o.settled).count(),
-                res.len(),
-                cells[0],
-                cells[1],
-                cells[2]
-            )
-            .unwrap();
-        }
-        report.push_str("\n| comparison (x - y) | settling | RMS w | TV |\n|---|---|---|---|\n");
-        let idx = |m: Method| METHODS.iter().position(|&x| x == m).expect("a method");
-        let pairs = [
-            (Method::Ifntsmc, Method::Fntsmc),
-            (Method::Fntsmc, Method::Smc),
-            (Method::Ifntsmc, Method::Smc),
-            (Method::Fntsmc, Method::Ntsmc),
-        ];
-        let mut verdicts = Vec::new();
-        for (pi, (x, y)) in pairs.iter().enumerate() {
-            let mut cells = Vec::new();
-            let mut v = Vec::new();
-            for k in 0..3 {
-                let ax: Vec<f64> = results[idx(*x)].iter().map(|o| pick(o, k)).collect();
-                let ay: Vec<f64> = results[idx(*y)].iter().map(|o| pick(o, k)).collect();
-                let ci =
-                    paired_median_difference(&ax, &ay, a.seed ^ ((ri * 16 + pi * 4 + k) as u64));
-                cells.push(format!(
+        report
+    }
+}
+
+fn regime_markdown(report: &mut String, r: &RegimeReport) {
+    let tuned = &r.tuned;
+    writeln!(
+        report,
+        "## Torque limit {}\n\nTuned (tuning {:.1} s, evaluation {:.1} s): kq21 = {}, kqd21 = {}, c = {}, FNTSMC Y = {} (D_sd {:.4}), IFNTSMC Y = {}, tau = {}, xi = {} (D_sd {:.4}); training J: {}. Grid searches ended: {}.\n",
+        r.regime.name,
+        r.tune_seconds,
+        r.eval_seconds,
+        tuned.kq21,
+        tuned.kqd21,
+        tuned.c,
+        tuned.y_fntsmc,
+        tuned.d_sd_fntsmc,
+        tuned.y_ifntsmc,
+        tuned.tau,
+        tuned.xi,
+        tuned.d_sd,
+        tuned
+            .costs
+            .iter()
+            .map(|(m, j)| format!("{} {j:.4}", m.name()))
+            .collect::<Vec<_>>()
+            .join(", "),
+        tuned
+            .edges
+            .iter()
+            .map(|(n, e)| format!("{n} {e:?}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
+    .unwrap();
+    report.push_str("| method | settled | settling median [IQR] worst (s) | RMS w median [IQR] worst (m) | TV median [IQR] worst (N m/s) |\n|---|---|---|---|---|\n");
+    for (m, res) in METHODS.iter().zip(&r.results) {
+        let cells: Vec<String> = (0..3)
+            .map(|k| {
+                let s = summary(&res.iter().map(|o| pick(o, k)).collect::<Vec<_>>());
+                format!(
+                    "{} [{}, {}] {}",
+                    fmt(k, s.median, false),
+                    fmt(k, s.q1, false),
+                    fmt(k, s.q3, false),
+                    fmt(k, s.worst, false)
+                )
+            })
+            .collect();
+        writeln!(
+            report,
+            "| {} | {} / {} | {} | {} | {} |",
+            m.name(),
+            res.iter().filter(|o| o.settled).count(),
+            res.len(),
+            cells[0],
+            cells[1],
+            cells[2]
+        )
+        .unwrap();
+    }
+    report.push_str("\n| comparison (x - y) | settling | RMS w | TV |\n|---|---|---|---|\n");
+    for cmp in &r.comparisons {
+        let cells: Vec<String> = (0..3)
+            .map(|k| {
+                let ci = cmp.intervals[k];
+                format!(
                     "{} [{}, {}] {}",
                     fmt(k, ci.0, true),
                     fmt(k, ci.1, true),
                     fmt(k, ci.2, true),
-                    verdict(ci)
-                ));
-                v.push(verdict(ci));
-            }
-            verdicts.push(v);
-            writeln!(
-                report,
-                "| {} - {} | {} | {} | {} |",
-                x.name(),
-                y.name(),
-                cells[0],
-                cells[1],
-                cells[2]
-            )
-            .unwrap();
-        }
-        report.push_str("\nThe paper's ordering IFNTSMC > FNTSMC > SMC, per figure (both steps must be \"better\" with the interval clear of 0):\n\n");
-        for k in 0..3 {
-            let (a1, a2) = (verdicts[0][k], verdicts[1][k]);
-            let v = ordering(a1, a2);
-            writeln!(
-                report,
-                "- {}: {v} (IFNTSMC vs FNTSMC {a1}, FNTSMC vs SMC {a2})",
-                FIGURES[k].0
-            )
-            .unwrap();
-        }
-        let plot = a.out_dir.join(format!("robust-{}.svg", ri + 1));
-        box_plot(
-            &plot,
-            &format!(
-                "Held-out scenarios on the truth model, torque limit {}",
-                regime.name
-            ),
-            &results,
-        )?;
+                    cmp.verdicts[k]
+                )
+            })
+            .collect();
         writeln!(
             report,
-            "\nBox plots (box: quartiles, line: median, whiskers: extremes): {}\n",
-            plot.display()
+            "| {} - {} | {} | {} | {} |",
+            cmp.x.name(),
+            cmp.y.name(),
+            cells[0],
+            cells[1],
+            cells[2]
         )
         .unwrap();
     }
-    writeln!(
-        report,
-        "Total time: {:.1} s on {jobs} threads.",
-        started.elapsed().as_secs_f64()
-    )
-    .unwrap();
-    let path = a.out_dir.join("robust.md");
-    std::fs::write(&path, &report).with_context(|| format!("cannot write {}", path.display()))?;
-    let table = a.out_dir.join("robust.csv");
-    std::fs::write(&table, &rows_csv)
-        .with_context(|| format!("cannot write {}", table.display()))?;
-    println!(
-        "{report}\nReport: {}\nPer-scenario table: {}",
-        path.display(),
-        table.display()
-    );
-    Ok(())
+    report.push_str("\nThe paper's ordering IFNTSMC > FNTSMC > SMC, per figure (both steps must be \"better\" with the interval clear of 0):\n\n");
+    for k in 0..3 {
+        let (a1, a2) = (r.comparisons[0].verdicts[k], r.comparisons[1].verdicts[k]);
+        writeln!(
+            report,
+            "- {}: {} (IFNTSMC vs FNTSMC {a1}, FNTSMC vs SMC {a2})",
+            FIGURES[k].0, r.ordering[k]
+        )
+        .unwrap();
+    }
 }
 
 #[cfg(test)]

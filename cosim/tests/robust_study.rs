@@ -1,9 +1,12 @@
-//! `flexarm-cosim robust` end to end at a small size: the report has one section per regime with
-//! the tuned gains, a summary row per method, the paired comparisons and the ordering verdicts;
-//! the per-scenario table has a row per regime, method and held-out scenario; the box plots are
-//! drawn; and bad sizes are refused naming the option.
+//! The robustness study at a small size, through its report and through `flexarm-cosim robust`:
+//! the report has per regime the tuned gains, an outcome per method and held-out scenario, the
+//! paired comparisons with verdicts that follow from their intervals and the ordering that
+//! follows from the verdicts; the markdown and the per-scenario table written by the command
+//! line agree with each other (recomputed here), the box plots are drawn; bad sizes are refused
+//! naming the option.
 
-use flexarm_cosim::robust::fmt;
+use flexarm_cosim::robust::{COMPARED, METHODS, RobustConfig, fmt, study, verdict};
+use flexarm_cosim::scenario::REGIMES;
 use std::path::PathBuf;
 use std::process::Command;
 
@@ -60,7 +63,66 @@ fn robust_writes_the_report_the_table_and_the_box_plots() {
 }
 
 #[test]
+fn the_report_holds_every_outcome_and_verdicts_that_follow_from_its_intervals() {
+    let cfg = RobustConfig {
+        train: 1,
+        test: 4,
+        seed: 2022,
+        jobs: 2,
+    };
+    let report = study(&cfg).unwrap();
+    assert_eq!(report.regimes.len(), REGIMES.len());
+    for r in &report.regimes {
+        assert_eq!(r.test.len(), 4);
+        assert_eq!(r.results.len(), METHODS.len());
+        assert!(r.results.iter().all(|res| res.len() == 4));
+        assert_eq!(r.comparisons.len(), COMPARED.len());
+        for (cmp, &(x, y)) in r.comparisons.iter().zip(&COMPARED) {
+            assert_eq!((cmp.x, cmp.y), (x, y));
+            for k in 0..3 {
+                let (point, lo, hi) = cmp.intervals[k];
+                assert!(lo <= point && point <= hi, "{cmp:?}");
+                assert_eq!(cmp.verdicts[k], verdict(cmp.intervals[k]));
+            }
+        }
+        for k in 0..3 {
+            let steps = [r.comparisons[0].verdicts[k], r.comparisons[1].verdicts[k]];
+            let want = if steps == ["better", "better"] {
+                "holds"
+            } else if steps.contains(&"worse") {
+                "does NOT hold"
+            } else {
+                "undecided (an interval contains 0)"
+            };
+            assert_eq!(r.ordering[k], want);
+        }
+        assert!(
+            r.outcomes(flexarm::control::Method::Ifntsmc)
+                .iter()
+                .all(|o| o.rms_w > 0.0)
+        );
+    }
+    assert_eq!(report.per_scenario_csv().lines().count(), 1 + 2 * 4 * 4);
+    let md = report.markdown(&[]);
+    assert_eq!(md.matches("## Torque limit").count(), 2);
+}
+
+#[test]
 fn sizes_that_cannot_give_a_statistic_are_refused() {
+    let bad = |train, test, jobs| {
+        study(&RobustConfig {
+            train,
+            test,
+            seed: 1,
+            jobs,
+        })
+        .err()
+        .unwrap()
+        .to_string()
+    };
+    assert!(bad(0, 4, 1).contains("train must be in 1..=1000"));
+    assert!(bad(1, 1, 1).contains("test in 2..=100000"));
+    assert!(bad(1, 4, 0).contains("jobs 0: between 1 and 256"));
     let out = std::env::temp_dir().join(format!("flexarm-robust-bad-{}", std::process::id()));
     for (args, needle) in [
         (&["--train", "0"][..], "--train must be in 1..=1000"),

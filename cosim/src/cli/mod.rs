@@ -2,4 +2,5 @@
 //! of the library (`flexarm_cosim::truth::study`, ...) and writes what it returns.
 
 pub mod compare;
+pub mod robust;
 pub mod truth;
