@@ -659,12 +659,12 @@ fn regime_markdown(report: &mut String, r: &RegimeReport) {
         .unwrap();
     }
     report.push_str("\nThe paper's ordering IFNTSMC > FNTSMC > SMC, per figure (both steps must be \"better\" with the interval clear of 0):\n\n");
-    for k in 0..3 {
+    for (k, (figure, _)) in FIGURES.iter().enumerate() {
         let (a1, a2) = (r.comparisons[0].verdicts[k], r.comparisons[1].verdicts[k]);
         writeln!(
             report,
-            "- {}: {} (IFNTSMC vs FNTSMC {a1}, FNTSMC vs SMC {a2})",
-            FIGURES[k].0, r.ordering[k]
+            "- {figure}: {} (IFNTSMC vs FNTSMC {a1}, FNTSMC vs SMC {a2})",
+            r.ordering[k]
         )
         .unwrap();
     }
