@@ -5,7 +5,7 @@
 mod cli;
 
 use clap::{Parser, Subcommand};
-use flexarm_cosim::{in_process, pulse, simulate, sweep, tune};
+use flexarm_cosim::{in_process, pulse, simulate, tune};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -35,9 +35,9 @@ enum Command {
     Table(cli::compare::TableArgs),
     /// Run a system over a grid and a seeded random sample of parameters (a TOML spec), one
     /// row of metrics per case; --jobs N on N threads, --shard i/N for clusters.
-    Sweep(sweep::SweepArgs),
+    Sweep(cli::sweep::SweepArgs),
     /// Join the shard tables of a sweep into the table an unsharded run writes.
-    Merge(sweep::MergeArgs),
+    Merge(cli::sweep::MergeArgs),
     /// The truth-model study: each controller on its design plant and on the 6-mode stiffened
     /// plant, with the spillover into modes 3-6 and the adequacy verdict (docs/truth-model.md).
     Truth(cli::truth::TruthArgs),
@@ -55,8 +55,8 @@ fn main() -> ExitCode {
         Command::Loop(args) => in_process::run(&args),
         Command::Tune(args) => tune::run(&args),
         Command::Table(args) => cli::compare::table(&args),
-        Command::Sweep(args) => sweep::run_cli(&args),
-        Command::Merge(args) => sweep::merge_cli(&args),
+        Command::Sweep(args) => cli::sweep::run(&args),
+        Command::Merge(args) => cli::sweep::merge(&args),
         Command::Truth(args) => cli::truth::run(&args),
         Command::Robust(args) => cli::robust::run(&args),
     };

@@ -3,4 +3,5 @@
 
 pub mod compare;
 pub mod robust;
+pub mod sweep;
 pub mod truth;
