@@ -1,22 +1,19 @@
-//! The project's studies and command line over the co-simulation engine (`cosim-engine`):
-//! running a system (`simulate`), the paper's comparison (`compare`, `metrics`, `plots`), the
-//! parameter sweep (`sweep`), the truth-model and robustness studies (`truth`, `robust`) and
-//! the helper runs (`pulse`, `in_process`, `tune`). The binary `flexarm-cosim` (src/main.rs)
-//! is its command line; tests drive the same functions directly.
+//! The project's studies over the co-simulation engine (`cosim-engine`), as functions from a
+//! typed config to a typed report: the paper's comparison (`compare`, with `metrics` and
+//! `plots`), the truth-model and robustness studies (`truth`, `robust`, with `scenario` and
+//! `tuning`), and the parameter sweep (`sweep`, `shard`). The binary `flexarm-cosim`
+//! (src/main.rs, src/cli/) is the command line over them: it owns the arguments and the files;
+//! tests drive the same functions directly.
 
 #![deny(missing_docs)]
 
 pub mod compare;
-pub mod in_process;
 pub mod metrics;
 pub mod parallel;
 pub mod plots;
-pub mod pulse;
 pub mod robust;
 pub mod scenario;
 pub mod shard;
-pub mod simulate;
 pub mod sweep;
 pub mod truth;
-pub mod tune;
 pub mod tuning;

@@ -5,7 +5,7 @@
 mod cli;
 
 use clap::{Parser, Subcommand};
-use flexarm_cosim::{in_process, pulse, simulate, tune};
+use cli::{in_process, pulse, simulate, tune};
 use std::process::ExitCode;
 
 #[derive(Parser)]

@@ -1,7 +1,13 @@
-//! The command line's subcommands that own their arguments, paths and files; each calls a study
-//! of the library (`flexarm_cosim::truth::study`, ...) and writes what it returns.
+//! The command line's subcommands, each owning its arguments, paths and files: the studies'
+//! (`compare`, `truth`, `robust`, `sweep`) call a function of the library
+//! (`flexarm_cosim::truth::study`, ...) and write what it returns; `simulate` runs a system, and
+//! the helpers `pulse`, `loop` (`in_process`) and `tune` are commands only.
 
 pub mod compare;
+pub mod in_process;
+pub mod pulse;
 pub mod robust;
+pub mod simulate;
 pub mod sweep;
 pub mod truth;
+pub mod tune;

@@ -2,9 +2,9 @@
 //! 2-mode and 1-mode parameter sets and prints the gains, the costs of every method, and the
 //! start-value lines for modelDescription/IFNTSMC.xml (2-mode set).
 
-use crate::tuning::tune;
 use anyhow::{Result, anyhow};
 use flexarm::control::ControllerParams;
+use flexarm_cosim::tuning::tune;
 
 /// `tune`: no options.
 #[derive(clap::Args)]
