@@ -53,19 +53,7 @@ impl Model for Lag {
     }
 }
 
-impl LagSlave {
-    fn only(&self, what: &str) -> SlaveResult {
-        Err(format!("the lag has no {what} variables"))
-    }
-}
-
 impl Slave for LagSlave {
-    fn setup_experiment(&mut self, _start: f64) -> SlaveResult {
-        Ok(())
-    }
-    fn enter_initialization_mode(&mut self) -> SlaveResult {
-        Ok(())
-    }
     /// The filter starts settled on its initial input.
     fn exit_initialization_mode(&mut self) -> SlaveResult {
         self.y = self.u;
@@ -105,24 +93,6 @@ impl Slave for LagSlave {
             }
         }
         Ok(())
-    }
-    fn get_integer(&mut self, _: &[u32], _: &mut [i32]) -> SlaveResult {
-        self.only("Integer")
-    }
-    fn get_boolean(&mut self, _: &[u32], _: &mut [bool]) -> SlaveResult {
-        self.only("Boolean")
-    }
-    fn get_string(&mut self, _: &[u32]) -> SlaveResult<Vec<String>> {
-        Err("the lag has no String variables".into())
-    }
-    fn set_integer(&mut self, _: &[u32], _: &[i32]) -> SlaveResult {
-        self.only("Integer")
-    }
-    fn set_boolean(&mut self, _: &[u32], _: &[bool]) -> SlaveResult {
-        self.only("Boolean")
-    }
-    fn set_string(&mut self, _: &[u32], _: &[&str]) -> SlaveResult {
-        self.only("String")
     }
 }
 

@@ -18,13 +18,14 @@ pub enum Error {
     /// type or causality, or a value does not parse as its type.
     #[error("{0}")]
     Variable(String),
-    /// An FMU function returned Error, Discard or Fatal (or instantiation failed). The FMU's
-    /// messages of the execution, if any, end the text.
+    /// A slave's call failed: an FMU function returned Error, Discard or Fatal (or
+    /// instantiation failed), or a model in Rust returned an error. The execution's messages,
+    /// if any, end the text.
     #[error("{component}: {function}{at}: {message}")]
     Fmu {
-        /// The component (FMU instance) whose call failed.
+        /// The component (the slave's instance name) whose call failed.
         component: String,
-        /// The FMI function, e.g. `fmi2DoStep`.
+        /// The function, e.g. `fmi2DoStep` (a model in Rust: `do_step`).
         function: &'static str,
         /// ` at t = ...` when the call belongs to a communication point, else empty.
         at: String,
@@ -39,7 +40,8 @@ pub enum Error {
     /// initialisation, a step after a failure or after terminate).
     #[error("{0}")]
     State(String),
-    /// An observer failed (a recorder that cannot write its file).
+    /// An observer or a manipulator failed (a recorder that cannot write its file, a scenario
+    /// set refused).
     #[error("{0}")]
     Observer(String),
 }

@@ -44,7 +44,6 @@ impl Model for Signal {
     fn instantiate(&self, _name: &str, _log: &MessageLog) -> Result<Box<dyn Slave>> {
         Ok(Box::new(SignalSlave {
             f: Arc::clone(&self.f),
-            t: 0.0,
             y: vec![0.0; self.description.variables.len()],
         }))
     }
@@ -56,18 +55,12 @@ impl Model for Signal {
 
 struct SignalSlave {
     f: Arc<SignalFn>,
-    t: f64,
     y: Vec<f64>,
 }
 
 impl SignalSlave {
     fn at(&mut self, t: f64) {
-        self.t = t;
         (self.f)(t, &mut self.y);
-    }
-
-    fn none(&self, what: &str) -> SlaveResult {
-        Err(format!("a signal has no {what} variables"))
     }
 }
 
@@ -76,17 +69,8 @@ impl Slave for SignalSlave {
         self.at(start);
         Ok(())
     }
-    fn enter_initialization_mode(&mut self) -> SlaveResult {
-        Ok(())
-    }
-    fn exit_initialization_mode(&mut self) -> SlaveResult {
-        Ok(())
-    }
     fn do_step(&mut self, t: f64, h: f64) -> SlaveResult {
         self.at(t + h);
-        Ok(())
-    }
-    fn terminate(&mut self) -> SlaveResult {
         Ok(())
     }
     fn reset(&mut self) -> SlaveResult {
@@ -102,25 +86,7 @@ impl Slave for SignalSlave {
         }
         Ok(())
     }
-    fn get_integer(&mut self, _: &[u32], _: &mut [i32]) -> SlaveResult {
-        self.none("Integer")
-    }
-    fn get_boolean(&mut self, _: &[u32], _: &mut [bool]) -> SlaveResult {
-        self.none("Boolean")
-    }
-    fn get_string(&mut self, _: &[u32]) -> SlaveResult<Vec<String>> {
-        Err("a signal has no String variables".into())
-    }
     fn set_real(&mut self, _: &[u32], _: &[f64]) -> SlaveResult {
         Err("a signal's outputs cannot be set".into())
-    }
-    fn set_integer(&mut self, _: &[u32], _: &[i32]) -> SlaveResult {
-        self.none("Integer")
-    }
-    fn set_boolean(&mut self, _: &[u32], _: &[bool]) -> SlaveResult {
-        self.none("Boolean")
-    }
-    fn set_string(&mut self, _: &[u32], _: &[&str]) -> SlaveResult {
-        self.none("String")
     }
 }

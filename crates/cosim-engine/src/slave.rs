@@ -136,35 +136,70 @@ pub trait Slave: Send {
         function.generic_name()
     }
 
-    /// The start time of the run, before initialisation.
-    fn setup_experiment(&mut self, start: f64) -> SlaveResult;
-    /// Into initialisation mode: the start values are set.
-    fn enter_initialization_mode(&mut self) -> SlaveResult;
-    /// Out of initialisation mode: the initial inputs are set; the outputs are valid.
-    fn exit_initialization_mode(&mut self) -> SlaveResult;
+    /// The start time of the run, before initialisation (default: nothing to do).
+    fn setup_experiment(&mut self, start: f64) -> SlaveResult {
+        let _ = start;
+        Ok(())
+    }
+    /// Into initialisation mode: the start values are set (default: nothing to do).
+    fn enter_initialization_mode(&mut self) -> SlaveResult {
+        Ok(())
+    }
+    /// Out of initialisation mode: the initial inputs are set; the outputs are valid
+    /// (default: nothing to do).
+    fn exit_initialization_mode(&mut self) -> SlaveResult {
+        Ok(())
+    }
     /// From `t` to `t + h`.
     fn do_step(&mut self, t: f64, h: f64) -> SlaveResult;
-    /// The run is over.
-    fn terminate(&mut self) -> SlaveResult;
+    /// The run is over (default: nothing to do).
+    fn terminate(&mut self) -> SlaveResult {
+        Ok(())
+    }
     /// Back to the state right after instantiation, for another run.
     fn reset(&mut self) -> SlaveResult;
 
     /// The Reals of `vrs` into `out`.
     fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> SlaveResult;
-    /// The Integers of `vrs` into `out`.
-    fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> SlaveResult;
-    /// The Booleans of `vrs` into `out`.
-    fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> SlaveResult;
-    /// The Strings of `vrs`, one per reference.
-    fn get_string(&mut self, vrs: &[u32]) -> SlaveResult<Vec<String>>;
     /// Sets the Reals of `vrs`.
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> SlaveResult;
-    /// Sets the Integers of `vrs`.
-    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> SlaveResult;
-    /// Sets the Booleans of `vrs`.
-    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> SlaveResult;
-    /// Sets the Strings of `vrs`.
-    fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> SlaveResult;
+    /// The Integers of `vrs` into `out` (default: the slave has none).
+    fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> SlaveResult {
+        let _ = out;
+        none("Integer", vrs)
+    }
+    /// The Booleans of `vrs` into `out` (default: the slave has none).
+    fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> SlaveResult {
+        let _ = out;
+        none("Boolean", vrs)
+    }
+    /// The Strings of `vrs`, one per reference (default: the slave has none).
+    fn get_string(&mut self, vrs: &[u32]) -> SlaveResult<Vec<String>> {
+        none("String", vrs).map(|()| Vec::new())
+    }
+    /// Sets the Integers of `vrs` (default: the slave has none).
+    fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> SlaveResult {
+        let _ = values;
+        none("Integer", vrs)
+    }
+    /// Sets the Booleans of `vrs` (default: the slave has none).
+    fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> SlaveResult {
+        let _ = values;
+        none("Boolean", vrs)
+    }
+    /// Sets the Strings of `vrs` (default: the slave has none).
+    fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> SlaveResult {
+        let _ = values;
+        none("String", vrs)
+    }
+}
+
+/// The error of a slave asked for a type of variable it does not have (none asked: no error).
+fn none(ty: &str, vrs: &[u32]) -> SlaveResult {
+    match vrs.first() {
+        None => Ok(()),
+        Some(vr) => Err(format!("no {ty} variable with value reference {vr}")),
+    }
 }
 
 /// An FMU instance, FMI 2.0 or 3.0 (module documentation).
@@ -385,6 +420,48 @@ impl Slave for FmiSlave {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A slave with Reals only, written with the trait's defaults.
+    struct RealsOnly;
+
+    impl Slave for RealsOnly {
+        fn do_step(&mut self, _: f64, _: f64) -> SlaveResult {
+            Ok(())
+        }
+        fn reset(&mut self) -> SlaveResult {
+            Ok(())
+        }
+        fn get_real(&mut self, _: &[u32], _: &mut [f64]) -> SlaveResult {
+            Ok(())
+        }
+        fn set_real(&mut self, _: &[u32], _: &[f64]) -> SlaveResult {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn a_slave_without_a_type_refuses_its_variables_by_value_reference() {
+        let mut s = RealsOnly;
+        assert_eq!(
+            s.get_integer(&[3], &mut [0]),
+            Err("no Integer variable with value reference 3".to_string())
+        );
+        assert!(
+            s.set_boolean(&[7], &[true])
+                .unwrap_err()
+                .contains("no Boolean variable")
+        );
+        assert!(
+            s.get_string(&[1])
+                .unwrap_err()
+                .contains("no String variable")
+        );
+        // asking for none is no error, and the life cycle defaults do nothing
+        assert_eq!(s.get_integer(&[], &mut []), Ok(()));
+        assert_eq!(s.setup_experiment(0.0), Ok(()));
+        assert_eq!(s.terminate(), Ok(()));
+        assert_eq!(s.function_name(Function::DoStep), "do_step");
+    }
 
     #[test]
     fn every_declared_category_but_the_call_trace_is_switched_on() {

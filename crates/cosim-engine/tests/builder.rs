@@ -199,19 +199,7 @@ impl Model for Gain {
 }
 
 impl Slave for GainSlave {
-    fn setup_experiment(&mut self, _: f64) -> SlaveResult {
-        Ok(())
-    }
-    fn enter_initialization_mode(&mut self) -> SlaveResult {
-        Ok(())
-    }
-    fn exit_initialization_mode(&mut self) -> SlaveResult {
-        Ok(())
-    }
     fn do_step(&mut self, _: f64, _: f64) -> SlaveResult {
-        Ok(())
-    }
-    fn terminate(&mut self) -> SlaveResult {
         Ok(())
     }
     fn reset(&mut self) -> SlaveResult {
@@ -228,15 +216,6 @@ impl Slave for GainSlave {
         }
         Ok(())
     }
-    fn get_integer(&mut self, _: &[u32], _: &mut [i32]) -> SlaveResult {
-        Err("no Integers".into())
-    }
-    fn get_boolean(&mut self, _: &[u32], _: &mut [bool]) -> SlaveResult {
-        Err("no Booleans".into())
-    }
-    fn get_string(&mut self, _: &[u32]) -> SlaveResult<Vec<String>> {
-        Err("no Strings".into())
-    }
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> SlaveResult {
         match vrs {
             [0] => {
@@ -245,15 +224,6 @@ impl Slave for GainSlave {
             }
             _ => Err(format!("only u can be set, not {vrs:?}")),
         }
-    }
-    fn set_integer(&mut self, _: &[u32], _: &[i32]) -> SlaveResult {
-        Err("no Integers".into())
-    }
-    fn set_boolean(&mut self, _: &[u32], _: &[bool]) -> SlaveResult {
-        Err("no Booleans".into())
-    }
-    fn set_string(&mut self, _: &[u32], _: &[&str]) -> SlaveResult {
-        Err("no Strings".into())
     }
 }
 
