@@ -114,14 +114,19 @@ impl<M: FmuModel> Instance<M> {
         })
     }
 
-    /// Logs a call when `logCalls` is on.
-    pub fn trace(&self, function: &str, detail: impl FnOnce() -> String) {
+    /// Logs a call when `logCalls` is on: `function()` at the level of `outcome`, the status
+    /// it returned (written after the call, so the log says what the call did: a failed
+    /// fmi3ExitInitializationMode is `[Error] fmi3ExitInitializationMode(): Error`).
+    pub fn trace(&self, function: &str, outcome: Level) {
         if self.logger.is_enabled(CATEGORY_CALLS) {
-            self.logger.log(
-                Level::Ok,
-                CATEGORY_CALLS,
-                &format!("{function}({})", detail()),
-            );
+            let said = match outcome {
+                Level::Ok => "OK",
+                Level::Warning => "Warning",
+                Level::Error => "Error",
+                Level::Fatal => "Fatal",
+            };
+            self.logger
+                .log_call(outcome, &format!("{function}(): {said}"));
         }
     }
 

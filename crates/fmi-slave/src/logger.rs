@@ -171,6 +171,16 @@ impl Logger {
         } else {
             category
         };
+        self.log_in(level, category, message);
+    }
+
+    /// One entry of the call trace: in `logCalls` whatever its level (a failed call is traced
+    /// with the status it returned, beside the error message `log` sent to logStatusError).
+    pub fn log_call(&self, level: Level, message: &str) {
+        self.log_in(level, CATEGORY_CALLS, message);
+    }
+
+    fn log_in(&self, level: Level, category: &str, message: &str) {
         let Some(i) = self.index(category) else {
             // A model asked for an undeclared category: report under warnings instead.
             if category != CATEGORY_WARNING {

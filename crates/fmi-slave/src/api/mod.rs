@@ -168,7 +168,6 @@ pub(crate) unsafe fn call<M: FmuModel, I: Interface>(
         return FATAL;
     }
     let result = catch_unwind(AssertUnwindSafe(|| {
-        inst.trace(function, String::new);
         if let Some(why) = I::refuses(allowed, inst.model_exchange) {
             return Err(Fault::error(why));
         }
@@ -186,7 +185,7 @@ pub(crate) unsafe fn call<M: FmuModel, I: Interface>(
         }
         f(inst)
     }));
-    match result {
+    let status = match result {
         Ok(Ok(status)) => status,
         Ok(Err(fault)) => {
             inst.fail(function, &fault, I::ERROR_STATE);
@@ -200,6 +199,19 @@ pub(crate) unsafe fn call<M: FmuModel, I: Interface>(
             inst.fail(function, &fault, I::ERROR_STATE);
             ERROR
         }
+    };
+    // the call trace says what the call returned, after it (never "OK" before a failure)
+    inst.trace(function, outcome(status));
+    status
+}
+
+/// The log level of a returned status (Discard, an unusable state, logs as a warning).
+fn outcome(status: fmi2Status) -> Level {
+    match status {
+        OK => Level::Ok,
+        ERROR => Level::Error,
+        FATAL => Level::Fatal,
+        _ => Level::Warning,
     }
 }
 
@@ -350,7 +362,7 @@ pub unsafe fn instantiate<M: FmuModel>(
 pub unsafe fn free_instance<M: FmuModel, I: Interface>(c: *mut std::ffi::c_void, function: &str) {
     // SAFETY: forwarded contract.
     if let Some(comp) = unsafe { component::<M, I>(c) } {
-        comp.instance.trace(function, String::new);
+        comp.instance.trace(function, Level::Ok);
         comp.magic = 0;
         // SAFETY: the pointer came from Box::into_raw in `instantiate`.
         let boxed = unsafe { Box::from_raw(c as *mut Component<M>) };

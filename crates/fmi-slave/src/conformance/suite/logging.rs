@@ -69,4 +69,36 @@ pub fn set_debug_logging(t: &Target) {
         );
         assert_eq!(e.format, "%s", "messages go through a %s format");
     }
+    // the trace is written after the call with what it returned: an illegal call is traced as
+    // an Error after its error message, never as OK before it
+    s.log.clear();
+    let st = s.exit_init();
+    assert_eq!(st, ERROR, "fmi2ExitInitializationMode in step mode");
+    let entries = s.log.entries();
+    let traced = entries
+        .iter()
+        .position(|e| e.category == "logCalls" && e.text.starts_with("fmi2ExitInitializationMode("))
+        .unwrap_or_else(|| panic!("no trace:\n{}", s.log.dump()));
+    assert_eq!(entries[traced].status, ERROR, "{}", s.log.dump());
+    assert!(
+        entries[traced].text.ends_with("): Error"),
+        "{}",
+        s.log.dump()
+    );
+    let message = entries
+        .iter()
+        .position(|e| e.category != "logCalls" && e.text.contains("illegal call sequence"))
+        .unwrap_or_else(|| panic!("no error message:\n{}", s.log.dump()));
+    assert!(
+        message < traced,
+        "the outcome is traced after the call:\n{}",
+        s.log.dump()
+    );
+    assert!(
+        !entries
+            .iter()
+            .any(|e| e.text == "fmi2ExitInitializationMode(): OK"),
+        "{}",
+        s.log.dump()
+    );
 }
