@@ -43,16 +43,6 @@ pub struct SystemBuilder {
     fed: HashMap<(usize, u32), String>,
 }
 
-fn value_fits(value: &Value, ty: VarType) -> bool {
-    matches!(
-        (value, ty),
-        (Value::Real(_), VarType::Real)
-            | (Value::Integer(_), VarType::Integer)
-            | (Value::Boolean(_), VarType::Boolean)
-            | (Value::String(_), VarType::String)
-    )
-}
-
 impl SystemBuilder {
     /// An empty system called `name`, starting at 0.
     pub fn new(name: &str) -> Self {
@@ -243,7 +233,7 @@ impl SystemBuilder {
                 c.name, v.name, v.causality
             )));
         }
-        if !value_fits(&value, v.ty) {
+        if !value.fits(v.ty) {
             return Err(bad(format!(
                 "parameter {shown}: type mismatch with {}.{} ({})",
                 c.name,

@@ -211,14 +211,7 @@ impl Execution {
                 v.causality
             )));
         }
-        let fits = matches!(
-            (&value, v.ty),
-            (Value::Real(_), VarType::Real)
-                | (Value::Integer(_), VarType::Integer)
-                | (Value::Boolean(_), VarType::Boolean)
-                | (Value::String(_), VarType::String)
-        );
-        if !fits {
+        if !value.fits(v.ty) {
             return Err(Error::Variable(format!(
                 "{name} is a {} variable, the value {value:?} is not",
                 v.ty.name()

@@ -114,6 +114,18 @@ pub enum Value {
 }
 
 impl Value {
+    /// Whether the value is of type `ty` (Real, Integer, Boolean, String).
+    pub fn fits(&self, ty: crate::VarType) -> bool {
+        use crate::VarType;
+        matches!(
+            (self, ty),
+            (Value::Real(_), VarType::Real)
+                | (Value::Integer(_), VarType::Integer)
+                | (Value::Boolean(_), VarType::Boolean)
+                | (Value::String(_), VarType::String)
+        )
+    }
+
     /// `text` read as a value of `ty` (Boolean: true, false, 1 or 0), or None.
     pub fn parse(ty: crate::VarType, text: &str) -> Option<Value> {
         use crate::VarType;
