@@ -62,6 +62,31 @@ fn observer_error(e: Box<dyn std::error::Error + Send + Sync>) -> Error {
     Error::Observer(e.to_string())
 }
 
+/// `remove_X` (removes the X `id` and returns it, if it is of the type asked for) and `X`
+/// (a reference to it, likewise) for one of the execution's lists of boxed trait objects.
+macro_rules! typed_access {
+    ($remove:ident, $get:ident, $list:ident, $trait:ident, $id:ty, $what:literal) => {
+        #[doc = concat!("Removes the ", $what, " `id` and returns it, if it is one of type `T`.")]
+        pub fn $remove<T: $trait>(&mut self, id: $id) -> Option<T> {
+            let k = self.$list.iter().position(|(i, _)| *i == id)?;
+            let any: &dyn std::any::Any = &*self.$list[k].1;
+            if !any.is::<T>() {
+                return None;
+            }
+            let (_, x) = self.$list.remove(k);
+            let any: Box<dyn std::any::Any> = x;
+            any.downcast::<T>().ok().map(|b| *b)
+        }
+
+        #[doc = concat!("The ", $what, " `id`, if it is one of type `T`.")]
+        pub fn $get<T: $trait>(&self, id: $id) -> Option<&T> {
+            let (_, x) = self.$list.iter().find(|(i, _)| *i == id)?;
+            let any: &dyn std::any::Any = &**x;
+            any.downcast_ref::<T>()
+        }
+    };
+}
+
 impl Execution {
     /// An execution of `system` (a `System`, or an `Arc` of one shared by several executions),
     /// with the system's parameters, its start time, the communication step `step_size` and the
@@ -274,43 +299,22 @@ impl Execution {
         id
     }
 
-    /// Removes the manipulator `id` and returns it, if it is one of type `M`.
-    pub fn remove_manipulator<M: Manipulator>(&mut self, id: ManipulatorId) -> Option<M> {
-        let k = self.manipulators.iter().position(|(i, _)| *i == id)?;
-        let any: &dyn std::any::Any = &*self.manipulators[k].1;
-        if !any.is::<M>() {
-            return None;
-        }
-        let (_, m) = self.manipulators.remove(k);
-        let any: Box<dyn std::any::Any> = m;
-        any.downcast::<M>().ok().map(|b| *b)
-    }
-
-    /// The manipulator `id`, if it is one of type `M`.
-    pub fn manipulator<M: Manipulator>(&self, id: ManipulatorId) -> Option<&M> {
-        let (_, m) = self.manipulators.iter().find(|(i, _)| *i == id)?;
-        let any: &dyn std::any::Any = &**m;
-        any.downcast_ref::<M>()
-    }
-
-    /// Removes the observer `id` and returns it, if it is one of type `O`.
-    pub fn remove_observer<O: Observer>(&mut self, id: ObserverId) -> Option<O> {
-        let k = self.observers.iter().position(|(i, _)| *i == id)?;
-        let any: &dyn std::any::Any = &*self.observers[k].1;
-        if !any.is::<O>() {
-            return None;
-        }
-        let (_, o) = self.observers.remove(k);
-        let any: Box<dyn std::any::Any> = o;
-        any.downcast::<O>().ok().map(|b| *b)
-    }
-
-    /// The observer `id`, if it is one of type `O`.
-    pub fn observer<O: Observer>(&self, id: ObserverId) -> Option<&O> {
-        let (_, o) = self.observers.iter().find(|(i, _)| *i == id)?;
-        let any: &dyn std::any::Any = &**o;
-        any.downcast_ref::<O>()
-    }
+    typed_access!(
+        remove_manipulator,
+        manipulator,
+        manipulators,
+        Manipulator,
+        ManipulatorId,
+        "manipulator"
+    );
+    typed_access!(
+        remove_observer,
+        observer,
+        observers,
+        Observer,
+        ObserverId,
+        "observer"
+    );
 
     /// Marks the execution failed and lets every observer write out what it has: the error
     /// returned is `e` (with a note if an observer could not finish).

@@ -8,45 +8,6 @@ use std::ffi::{c_char, c_int, c_void};
 use std::path::Path;
 use std::sync::Arc;
 
-/// Every FMI 2.0 common and Co-Simulation function (FMI 2.0.4 sections 2.1 and 4.2): what a
-/// Co-Simulation FMU must export.
-pub const ENTRY_POINTS: &[&str] = &[
-    "fmi2GetTypesPlatform",
-    "fmi2GetVersion",
-    "fmi2SetDebugLogging",
-    "fmi2Instantiate",
-    "fmi2FreeInstance",
-    "fmi2SetupExperiment",
-    "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode",
-    "fmi2Terminate",
-    "fmi2Reset",
-    "fmi2GetReal",
-    "fmi2GetInteger",
-    "fmi2GetBoolean",
-    "fmi2GetString",
-    "fmi2SetReal",
-    "fmi2SetInteger",
-    "fmi2SetBoolean",
-    "fmi2SetString",
-    "fmi2GetFMUstate",
-    "fmi2SetFMUstate",
-    "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize",
-    "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative",
-    "fmi2SetRealInputDerivatives",
-    "fmi2GetRealOutputDerivatives",
-    "fmi2DoStep",
-    "fmi2CancelStep",
-    "fmi2GetStatus",
-    "fmi2GetRealStatus",
-    "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus",
-    "fmi2GetStringStatus",
-];
-
 unsafe extern "C" {
     /// The variadic logger of src/fmi2_logger.c: formats, then calls `fmi_import_fmi2_message`.
     fn fmi_import_fmi2_logger(
@@ -104,13 +65,60 @@ impl std::fmt::Debug for Fmi2Library {
     }
 }
 
-macro_rules! missing {
-    ($binding:expr; $($f:ident),* $(,)?) => {{
-        let mut missing = Vec::new();
-        $( if $binding.$f.is_err() { missing.push(stringify!($f)); } )*
-        missing
-    }};
+macro_rules! entry_points {
+    ($($f:ident),* $(,)?) => {
+        /// Every FMI 2.0 common and Co-Simulation function (FMI 2.0.4 sections 2.1 and 4.2):
+        /// what a Co-Simulation FMU must export.
+        pub const ENTRY_POINTS: &[&str] = &[$(stringify!($f)),*];
+
+        impl Fmi2Library {
+            /// The functions of [`ENTRY_POINTS`] the library does not export (empty when it
+            /// exports them all).
+            pub fn missing_entry_points(&self) -> Vec<&'static str> {
+                let mut missing = Vec::new();
+                $( if self.binding.$f.is_err() { missing.push(stringify!($f)); } )*
+                missing
+            }
+        }
+    };
 }
+
+entry_points!(
+    fmi2GetTypesPlatform,
+    fmi2GetVersion,
+    fmi2SetDebugLogging,
+    fmi2Instantiate,
+    fmi2FreeInstance,
+    fmi2SetupExperiment,
+    fmi2EnterInitializationMode,
+    fmi2ExitInitializationMode,
+    fmi2Terminate,
+    fmi2Reset,
+    fmi2GetReal,
+    fmi2GetInteger,
+    fmi2GetBoolean,
+    fmi2GetString,
+    fmi2SetReal,
+    fmi2SetInteger,
+    fmi2SetBoolean,
+    fmi2SetString,
+    fmi2GetFMUstate,
+    fmi2SetFMUstate,
+    fmi2FreeFMUstate,
+    fmi2SerializedFMUstateSize,
+    fmi2SerializeFMUstate,
+    fmi2DeSerializeFMUstate,
+    fmi2GetDirectionalDerivative,
+    fmi2SetRealInputDerivatives,
+    fmi2GetRealOutputDerivatives,
+    fmi2DoStep,
+    fmi2CancelStep,
+    fmi2GetStatus,
+    fmi2GetRealStatus,
+    fmi2GetIntegerStatus,
+    fmi2GetBooleanStatus,
+    fmi2GetStringStatus,
+);
 
 impl Fmi2Library {
     /// dlopen of the binary at `path`; its entry points are looked up, none is required yet
@@ -122,22 +130,6 @@ impl Fmi2Library {
         let binding = unsafe { b::Fmi2Binding::new(path) }
             .map_err(|e| format!("cannot load {}: {e}", path.display()))?;
         Ok(Fmi2Library { binding })
-    }
-
-    /// The functions of [`ENTRY_POINTS`] the library does not export (empty when it exports
-    /// them all).
-    pub fn missing_entry_points(&self) -> Vec<&'static str> {
-        missing!(self.binding;
-            fmi2GetTypesPlatform, fmi2GetVersion, fmi2SetDebugLogging, fmi2Instantiate,
-            fmi2FreeInstance, fmi2SetupExperiment, fmi2EnterInitializationMode,
-            fmi2ExitInitializationMode, fmi2Terminate, fmi2Reset, fmi2GetReal, fmi2GetInteger,
-            fmi2GetBoolean, fmi2GetString, fmi2SetReal, fmi2SetInteger, fmi2SetBoolean,
-            fmi2SetString, fmi2GetFMUstate, fmi2SetFMUstate, fmi2FreeFMUstate,
-            fmi2SerializedFMUstateSize, fmi2SerializeFMUstate, fmi2DeSerializeFMUstate,
-            fmi2GetDirectionalDerivative, fmi2SetRealInputDerivatives,
-            fmi2GetRealOutputDerivatives, fmi2DoStep, fmi2CancelStep, fmi2GetStatus,
-            fmi2GetRealStatus, fmi2GetIntegerStatus, fmi2GetBooleanStatus, fmi2GetStringStatus,
-        )
     }
 
     /// fmi2Instantiate(name, fmi2CoSimulation, guid, resource_uri, visible, logging_on) with
