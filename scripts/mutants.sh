@@ -102,7 +102,7 @@ for f in "${files[@]}"; do
       git worktree remove --force "$tree" 2>/dev/null || rm -rf "$tree"
       git worktree add -q --detach "$tree" HEAD
       mkdir -p "$tree/target"
-      cp -r target/fmu target/ssp target/fmu3 target/ssp3 "$tree/target/"
+      cp -r target/fmu target/ssp target/fmu3 target/ssp3 target/test-fmu target/test-fmu3 "$tree/target/"
       (cd "$tree" && cargo mutants --in-place --file "$f" "${args[@]}" --output "$OLDPWD/$out" \
         --timeout-multiplier 3 -- --lib --test master_runs --test master_errors \
         --test recording --test sweep --test compare_runs --test fmi_crate_import) || true
@@ -122,7 +122,7 @@ for f in "${files[@]}"; do
         crates/cosim-engine/*)
           cargo run --locked --release -q -p fmu-pack
           mkdir -p "$tree/target"
-          cp -r target/fmu target/ssp target/fmu3 target/ssp3 "$tree/target/"
+          cp -r target/fmu target/ssp target/fmu3 target/ssp3 target/test-fmu target/test-fmu3 "$tree/target/"
           ;;
       esac
       export CARGO_TARGET_DIR="$PWD/target/mutants"

@@ -25,11 +25,16 @@ struct FmuCrate {
     /// Files copied into the archive's resources/ (`[package.metadata.fmu] resources`,
     /// paths relative to the crate).
     resources: Vec<PathBuf>,
+    /// A test FMU (`[package.metadata.test-fmu]`): packed into target/test-fmu/ and
+    /// target/test-fmu3/, apart from the project's FMUs and out of every system.
+    test: bool,
 }
 
 /// The FMU crates of the workspace, found from `cargo metadata`: every member whose
 /// Cargo.toml has `[package.metadata.fmu] model-description = "<file under modelDescription/>"`
-/// and a cdylib target. Adding an FMU needs no change here.
+/// and a cdylib target. Adding an FMU needs no change here. A test FMU (one an importer's tests
+/// run, such as crates/tiny-fmu) says `[package.metadata.test-fmu] model-description =
+/// "<file beside its Cargo.toml>"` instead.
 fn fmu_crates(cargo: &str, root: &Path) -> Result<Vec<FmuCrate>, String> {
     let out = Command::new(cargo)
         .current_dir(root)
@@ -46,7 +51,12 @@ fn fmu_crates(cargo: &str, root: &Path) -> Result<Vec<FmuCrate>, String> {
         .map_err(|e| format!("cargo metadata printed no JSON: {e}"))?;
     let mut fmus = Vec::new();
     for p in meta["packages"].as_array().into_iter().flatten() {
-        let Some(xml) = p["metadata"]["fmu"]["model-description"].as_str() else {
+        let (key, test) = if p["metadata"]["test-fmu"].is_object() {
+            ("test-fmu", true)
+        } else {
+            ("fmu", false)
+        };
+        let Some(xml) = p["metadata"][key]["model-description"].as_str() else {
             continue;
         };
         let name = p["name"].as_str().unwrap_or("?").to_string();
@@ -68,7 +78,7 @@ fn fmu_crates(cargo: &str, root: &Path) -> Result<Vec<FmuCrate>, String> {
             .as_str()
             .map(|m| Path::new(m).parent().unwrap_or(root).to_path_buf())
             .unwrap_or_else(|| root.to_path_buf());
-        let resources = p["metadata"]["fmu"]["resources"]
+        let resources = p["metadata"][key]["resources"]
             .as_array()
             .into_iter()
             .flatten()
@@ -78,11 +88,17 @@ fn fmu_crates(cargo: &str, root: &Path) -> Result<Vec<FmuCrate>, String> {
                 ))
             })
             .collect::<Result<Vec<_>, _>>()?;
+        let xml = if test {
+            crate_dir.join(xml)
+        } else {
+            root.join("modelDescription").join(xml)
+        };
         fmus.push(FmuCrate {
             package: name,
             lib_name,
-            xml: root.join("modelDescription").join(xml),
+            xml,
             resources,
+            test,
         });
     }
     if fmus.is_empty() {
@@ -118,7 +134,7 @@ fn target_dir(root: &Path) -> PathBuf {
 fn run() -> Result<(), String> {
     if std::env::args().any(|a| a == "--help" || a == "-h") {
         println!(
-            "usage: cargo run --release -p fmu-pack [-- --quiet]\n\nBuilds the FMU cdylibs (release), writes target/fmu/<modelIdentifier>.fmu (FMI 2.0), target/fmu3/<modelIdentifier>.fmu (FMI 3.0), target/fmi3-descriptions/<modelIdentifier>.xml, target/ssp/<system>.ssp and target/ssp3/<system>.ssp (the systems over the FMI 3.0 archives).\n--quiet: no cargo progress output."
+            "usage: cargo run --release -p fmu-pack [-- --quiet]\n\nBuilds the FMU cdylibs (release), writes target/fmu/<modelIdentifier>.fmu (FMI 2.0), target/fmu3/<modelIdentifier>.fmu (FMI 3.0), target/fmi3-descriptions/<modelIdentifier>.xml, target/ssp/<system>.ssp and target/ssp3/<system>.ssp (the systems over the FMI 3.0 archives), and the test FMUs (importers' tests run them) into target/test-fmu/ and target/test-fmu3/.\n--quiet: no cargo progress output."
         );
         return Ok(());
     }
@@ -152,7 +168,9 @@ fn run() -> Result<(), String> {
         std::fs::create_dir_all(dir)
             .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     }
+    let (test_dir, test3_dir) = (target.join("test-fmu"), target.join("test-fmu3"));
     let mut packed = Vec::new();
+    let mut tests = Vec::new();
     for f in &fmus {
         let xml_path = &f.xml;
         let xml = std::fs::read_to_string(xml_path)
@@ -161,13 +179,22 @@ fn run() -> Result<(), String> {
             archive::model_identifier(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
         let fmi3 = model_description::fmi3::from_fmi2(&xml)
             .map_err(|e| format!("{}: its FMI 3.0 description: {e}", xml_path.display()))?;
-        let fmi3_path = fmi3_dir.join(format!("{id}.xml"));
-        std::fs::write(&fmi3_path, &fmi3)
-            .map_err(|e| format!("cannot write {}: {e}", fmi3_path.display()))?;
+        let (dir2, dir3) = if f.test {
+            for dir in [&test_dir, &test3_dir] {
+                std::fs::create_dir_all(dir)
+                    .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+            }
+            (&test_dir, &test3_dir)
+        } else {
+            let fmi3_path = fmi3_dir.join(format!("{id}.xml"));
+            std::fs::write(&fmi3_path, &fmi3)
+                .map_err(|e| format!("cannot write {}: {e}", fmi3_path.display()))?;
+            (&out_dir, &fmu3_dir)
+        };
         let lib = target.join("release").join(format!("lib{}.so", f.lib_name));
         archive::check_exports(&lib, model_exchange)?;
         let docs = docs::index_html(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
-        let fmu = out_dir.join(format!("{id}.fmu"));
+        let fmu = dir2.join(format!("{id}.fmu"));
         archive::write_fmu(
             &fmu,
             archive::Version::Fmi2,
@@ -177,7 +204,7 @@ fn run() -> Result<(), String> {
             &docs,
             &f.resources,
         )?;
-        let fmu3 = fmu3_dir.join(format!("{id}.fmu"));
+        let fmu3 = dir3.join(format!("{id}.fmu"));
         archive::write_fmu(
             &fmu3,
             archive::Version::Fmi3,
@@ -188,7 +215,12 @@ fn run() -> Result<(), String> {
             &f.resources,
         )?;
         let size = std::fs::metadata(&fmu).map(|m| m.len()).unwrap_or(0);
-        packed.push(format!("{id}.fmu ({:.0} kB)", size as f64 / 1e3));
+        let line = format!("{id}.fmu ({:.0} kB)", size as f64 / 1e3);
+        if f.test {
+            tests.push(line)
+        } else {
+            packed.push(line)
+        }
     }
     // Systems: every systems/<name>/SystemStructure.ssd becomes target/ssp/<name>.ssp over the
     // FMI 2.0 archives and target/ssp3/<name>.ssp over the FMI 3.0 ones (the same names).
@@ -235,5 +267,13 @@ fn run() -> Result<(), String> {
         "{}: the same systems over the FMI 3.0 archives",
         ssp3_dir.display()
     );
+    if !tests.is_empty() {
+        println!(
+            "{} and {}: the test FMUs {}",
+            test_dir.display(),
+            test3_dir.display(),
+            tests.join(", ")
+        );
+    }
     Ok(())
 }

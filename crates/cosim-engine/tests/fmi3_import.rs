@@ -1,149 +1,79 @@
-//! The engine's FMI 3.0 import, on the project's packed FMI 3.0 archives (`target/fmu3/`) and
-//! the systems over them (`target/ssp3/`): every system runs as over the FMI 2.0 archives, bit
-//! for bit; a system mixes FMI 2.0 and 3.0 components; an FMI 3.0 component's messages are its
-//! own; an FMI 3.0 archive the engine cannot run is refused by name.
+//! The engine's FMI 3.0 import, on the FMI 3.0 archive of its test FMU (`common`): the chain
+//! over it runs as over the FMI 2.0 archive, bit for bit; a system mixes FMI 2.0 and 3.0
+//! components; an FMI 3.0 component's messages are its own; a failing FMI 3.0 call is named; an
+//! FMI 3.0 archive the engine cannot run is refused by name. (The project's own FMUs through
+//! both versions: cosim/tests/packed_systems.rs.)
 
-use cosim_engine::{Error, Execution, Output, Recorder, System, Table, Value};
+mod common;
+
+use common::*;
+use cosim_engine::{Error, Execution, System, Value};
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use test_support::{packed_fmu, packed_fmu3, packed_ssp, packed_ssp3, workspace_root};
 
-/// `seconds` of `system` at 2 ms, every output of every component recorded.
-fn run(system: &Path, seconds: f64) -> Table {
-    let system =
-        Arc::new(System::open(system).unwrap_or_else(|e| panic!("{}: {e}", system.display())));
-    let mut exec = Execution::new(Arc::clone(&system), 0.002).unwrap();
-    let rec = exec.add_observer(Recorder::new(&system, &Output::Memory, None).unwrap());
-    exec.simulate_until(seconds, 1_000_000).unwrap();
-    exec.terminate().unwrap();
-    exec.remove_observer::<Recorder>(rec)
-        .and_then(Recorder::into_table)
-        .unwrap()
-}
-
-fn assert_bitwise_equal(a: &Table, b: &Table, what: &str) {
-    assert_eq!(a.header, b.header, "{what}");
-    assert!(a.columns[0].len() > 100, "{what}: a run of some length");
-    for (name, (x, y)) in a.header.iter().zip(a.columns.iter().zip(&b.columns)) {
-        let xb: Vec<u64> = x.iter().map(|v| v.to_bits()).collect();
-        let yb: Vec<u64> = y.iter().map(|v| v.to_bits()).collect();
-        assert!(xb == yb, "{what}: {name} differs");
-    }
+fn open(d: &Path) -> Arc<System> {
+    Arc::new(System::open(d).unwrap_or_else(|e| panic!("{}: {e}", d.display())))
 }
 
 #[test]
-fn systems_over_the_fmi3_archives_run_as_over_the_fmi2_ones_bit_for_bit() {
-    for name in ["ifntsmc2", "smc2", "fntsmc2-limited", "ifntsmc2-truth"] {
-        let two = run(&packed_ssp(name), 1.0);
-        let three = run(&packed_ssp3(name), 1.0);
-        assert_bitwise_equal(&two, &three, name);
-        let theta = two.column("plant.theta1").unwrap();
-        assert!(
-            theta.last().unwrap() - theta[0] > 0.1,
-            "{name}: the arm moves"
-        );
-    }
-}
-
-/// A system directory: the ifntsmc2 system with the plant and the controller archives given.
-fn system_with(name: &str, plant: &Path, controller: &Path) -> PathBuf {
-    let d = test_support::scratch_dir("fmi3-import", name);
-    std::fs::copy(plant, d.join("resources/RigidFlexibleArm.fmu")).unwrap();
-    std::fs::copy(controller, d.join("resources/IFNTSMC.fmu")).unwrap();
-    let root = workspace_root();
-    for e in std::fs::read_dir(root.join("systems/params")).unwrap() {
-        let p = e.unwrap().path();
-        std::fs::copy(&p, d.join("resources").join(p.file_name().unwrap())).unwrap();
-    }
-    std::fs::copy(
-        root.join("systems/ifntsmc2/SystemStructure.ssd"),
-        d.join("SystemStructure.ssd"),
-    )
-    .unwrap();
-    d
+fn the_chain_over_the_fmi3_archive_runs_as_over_the_fmi2_one_bit_for_bit() {
+    let two = run_all(&chain("fmi2"), 1.0);
+    let three = run_all(&open(&chain_dir("fmi3", &tiny3(), &tiny3())), 1.0);
+    assert_bitwise_equal(&two, &three, "chain");
+    assert_close(two.column("a.x").unwrap(), &lead(100), "a.x");
 }
 
 #[test]
 fn a_system_may_mix_fmi2_and_fmi3_components() {
-    let reference = run(&packed_ssp("ifntsmc2"), 1.0);
-    let (arm2, arm3) = (
-        packed_fmu("RigidFlexibleArm"),
-        packed_fmu3("RigidFlexibleArm"),
-    );
-    let (ctl2, ctl3) = (packed_fmu("IFNTSMC"), packed_fmu3("IFNTSMC"));
-    for (name, plant, controller) in [("plant3", &arm3, &ctl2), ("controller3", &arm2, &ctl3)] {
-        let d = system_with(name, plant, controller);
-        assert_bitwise_equal(&reference, &run(&d, 1.0), name);
+    let reference = run_all(&chain("mixed-reference"), 1.0);
+    for (name, a, b) in [("a3", tiny3(), tiny()), ("b3", tiny(), tiny3())] {
+        let d = chain_dir(name, &a, &b);
+        assert_bitwise_equal(&reference, &run_all(&open(&d), 1.0), name);
     }
 }
 
 #[test]
 fn an_fmi3_components_messages_are_its_own() {
-    let system = Arc::new(System::open(&packed_ssp3("ifntsmc2")).unwrap());
-    let mut exec = Execution::new(Arc::clone(&system), 0.002).unwrap();
-    exec.set_parameter("plant.EI", Value::Real(-1.0)).unwrap();
-    let e = exec.simulate_until(0.01, 100).unwrap_err();
+    let system = open(&chain_dir("fmi3-messages", &tiny3(), &tiny3()));
+    let mut exec = Execution::new(Arc::clone(&system), H).unwrap();
+    exec.set_parameter("b.k", Value::Real(-1.0)).unwrap();
+    let e = exec.simulate_until(0.05, 100).unwrap_err();
     match &e {
         Error::Fmu {
             component,
             function,
             ..
         } => {
-            assert_eq!(component, "plant", "{e}");
+            assert_eq!(component, "b", "{e}");
             assert!(function.starts_with("fmi3"), "{e}");
         }
         other => panic!("{other}"),
     }
     let m = exec.take_messages();
-    assert!(!m.messages.is_empty(), "the plant said why");
+    assert!(!m.messages.is_empty(), "b said why");
     assert!(
         m.messages
             .iter()
-            .all(|m| m.component == "plant" && m.text.contains("EI")),
+            .all(|m| m.component == "b" && m.text.contains("(k)")),
         "{:?}",
         m.messages
     );
     // a clean run: no message at all (the call trace stays off)
-    let mut exec = Execution::new(Arc::clone(&system), 0.002).unwrap();
-    exec.simulate_until(0.01, 100).unwrap();
+    let mut exec = Execution::new(Arc::clone(&system), H).unwrap();
+    exec.simulate_until(0.05, 100).unwrap();
     exec.terminate().unwrap();
     assert!(exec.take_messages().messages.is_empty());
 }
 
-/// What the FMUs log (warnings and information too, not only errors) is the same through
-/// either version: the paper's case leaves the small-deflection domain, and both plants say so.
-#[test]
-fn an_fmi3_system_logs_what_its_fmi2_twin_logs() {
-    let messages = |path: &Path| {
-        let system = Arc::new(System::open(path).unwrap());
-        let mut exec = Execution::new(Arc::clone(&system), 0.002).unwrap();
-        exec.simulate_until(1.0, 1_000).unwrap();
-        exec.terminate().unwrap();
-        exec.take_messages()
-            .messages
-            .into_iter()
-            .map(|m| (m.component, m.level, m.text))
-            .collect::<Vec<_>>()
-    };
-    let two = messages(&packed_ssp("ifntsmc2"));
-    assert!(
-        two.iter()
-            .any(|(c, l, _)| c == "plant" && *l == log::Level::Warn),
-        "{two:?}"
-    );
-    assert_eq!(messages(&packed_ssp3("ifntsmc2")), two);
-}
-
-/// An FMI 3.0 call that fails is named with the function and the status the FMU returned.
+/// An FMI 3.0 call that fails is named with the function and the status the FMU returned: a
+/// fixed parameter set while running.
 #[test]
 fn a_failing_fmi3_call_names_the_function_and_the_status() {
-    let system = Arc::new(System::open(&packed_ssp3("ifntsmc2")).unwrap());
-    let mut exec = Execution::new(Arc::clone(&system), 0.002).unwrap();
-    exec.simulate_until(0.01, 100).unwrap();
-    let e = exec
-        .set_value("plant.theta1_0", Value::Real(0.1))
-        .unwrap_err();
+    let system = open(&chain_dir("fmi3-failing", &tiny3(), &tiny3()));
+    let mut exec = Execution::new(Arc::clone(&system), H).unwrap();
+    exec.simulate_until(0.05, 100).unwrap();
+    let e = exec.set_value("a.k", Value::Real(0.1)).unwrap_err();
     let text = e.to_string();
     assert!(
         text.contains("fmi3SetFloat64") && text.contains("returned Error"),
@@ -151,15 +81,11 @@ fn a_failing_fmi3_call_names_the_function_and_the_status() {
     );
 }
 
-/// A copy of the FMI 3.0 plant archive with its description edited and members renamed.
-fn edited_plant(
-    name: &str,
-    edit: impl Fn(String) -> String,
-    rename: impl Fn(&str) -> String,
-) -> PathBuf {
+/// A copy of the FMI 3.0 archive of the test FMU with its description edited and members renamed.
+fn edited(name: &str, edit: impl Fn(String) -> String, rename: impl Fn(&str) -> String) -> PathBuf {
     let d = test_support::scratch_dir("fmi3-import-edit", name);
-    let out = d.join("resources/RigidFlexibleArm.fmu");
-    let bytes = std::fs::read(packed_fmu3("RigidFlexibleArm")).unwrap();
+    let out = d.join("resources/Tiny.fmu");
+    let bytes = std::fs::read(tiny3()).unwrap();
     let mut zin = zip::ZipArchive::new(std::io::Cursor::new(bytes)).unwrap();
     let mut zout = zip::ZipWriter::new(std::fs::File::create(&out).unwrap());
     for i in 0..zin.len() {
@@ -179,20 +105,8 @@ fn edited_plant(
 }
 
 fn load_error(fmu: &Path) -> String {
-    let d = system_with(
-        &format!(
-            "err-{}",
-            fmu.parent()
-                .unwrap()
-                .parent()
-                .unwrap()
-                .file_name()
-                .unwrap()
-                .to_string_lossy()
-        ),
-        fmu,
-        &packed_fmu("IFNTSMC"),
-    );
+    let name = fmu.parent().unwrap().parent().unwrap().file_name().unwrap();
+    let d = chain_dir(&format!("err-{}", name.to_string_lossy()), fmu, &tiny());
     match System::open(&d) {
         Ok(_) => panic!("{} loaded", fmu.display()),
         Err(e) => {
@@ -204,14 +118,11 @@ fn load_error(fmu: &Path) -> String {
 
 #[test]
 fn an_fmi3_archive_the_engine_cannot_run_is_refused_by_name() {
-    let no_binary = edited_plant("no-binary", |x| x, |m| m.replace("x86_64-linux", "linux64"));
+    let no_binary = edited("no-binary", |x| x, |m| m.replace("x86_64-linux", "linux64"));
     let e = load_error(&no_binary);
-    assert!(
-        e.contains("no binary binaries/x86_64-linux/RigidFlexibleArm.so"),
-        "{e}"
-    );
+    assert!(e.contains("no binary binaries/x86_64-linux/Tiny.so"), "{e}");
 
-    let float32 = edited_plant(
+    let float32 = edited(
         "float32",
         |x| {
             x.replacen(
@@ -225,7 +136,7 @@ fn an_fmi3_archive_the_engine_cannot_run_is_refused_by_name() {
     let e = load_error(&float32);
     assert!(e.contains("f: type Float32 is not supported"), "{e}");
 
-    let version = edited_plant(
+    let version = edited(
         "version",
         |x| x.replacen(r#"fmiVersion="3.0""#, r#"fmiVersion="4.0""#, 1),
         str::to_string,
@@ -236,7 +147,7 @@ fn an_fmi3_archive_the_engine_cannot_run_is_refused_by_name() {
         "{e}"
     );
 
-    let token = edited_plant(
+    let token = edited(
         "token",
         |x| {
             let at = x.find("instantiationToken=\"").unwrap() + "instantiationToken=\"".len();
@@ -248,9 +159,9 @@ fn an_fmi3_archive_the_engine_cannot_run_is_refused_by_name() {
         },
         str::to_string,
     );
-    let d = system_with("token-system", &token, &packed_fmu("IFNTSMC"));
+    let d = chain_dir("token-system", &token, &tiny());
     let system = Arc::new(System::open(&d).unwrap());
-    let e = Execution::new(Arc::clone(&system), 0.002)
+    let e = Execution::new(Arc::clone(&system), H)
         .and_then(|mut x| x.simulate_until(0.01, 100))
         .unwrap_err();
     assert!(e.to_string().contains("fmi3InstantiateCoSimulation"), "{e}");

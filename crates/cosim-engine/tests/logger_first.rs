@@ -3,26 +3,28 @@
 //! `take_messages`, attributed to its component; with `Forward::Log` the messages also reach
 //! the program's logger. (A test binary of its own: the process's logger is set once.)
 
+mod common;
+
+use common::{H, chain};
 use cosim_engine::{Error, Execution, Forward, System, Value};
 use std::sync::Arc;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use test_support::packed_ssp as ssp;
 
 /// The program's logger: env_logger's, wrapped to count what reaches it from the engine.
 struct Counting {
     inner: env_logger::Logger,
-    from_plant: AtomicUsize,
+    from_b: AtomicUsize,
     texts: Mutex<Vec<String>>,
 }
 
 impl log::Log for Counting {
     fn enabled(&self, m: &log::Metadata) -> bool {
-        self.inner.enabled(m) || m.target() == "plant"
+        self.inner.enabled(m) || m.target() == "b"
     }
     fn log(&self, r: &log::Record) {
-        if r.target() == "plant" {
-            self.from_plant.fetch_add(1, Ordering::SeqCst);
+        if r.target() == "b" {
+            self.from_b.fetch_add(1, Ordering::SeqCst);
             self.texts.lock().unwrap().push(r.args().to_string());
         }
         self.inner.log(r);
@@ -40,7 +42,7 @@ fn install() -> &'static Counting {
             .build();
         let logger: &'static Counting = Box::leak(Box::new(Counting {
             inner,
-            from_plant: AtomicUsize::new(0),
+            from_b: AtomicUsize::new(0),
             texts: Mutex::new(Vec::new()),
         }));
         log::set_logger(logger).expect("nothing installed a logger before the program");
@@ -49,12 +51,12 @@ fn install() -> &'static Counting {
     })
 }
 
-/// Runs the arm with a flexural rigidity the plant refuses: it fails at initialisation and
+/// Runs the chain with a rate `b` refuses (below its minimum 0): it fails at initialisation and
 /// says why.
 fn refused_run(system: &Arc<System>, forward: Forward) -> Vec<cosim_engine::Message> {
-    let mut exec = Execution::new(Arc::clone(system), 0.002).unwrap();
+    let mut exec = Execution::new(Arc::clone(system), H).unwrap();
     exec.forward_messages(forward);
-    exec.set_parameter("plant.EI", Value::Real(-1.0)).unwrap();
+    exec.set_parameter("b.k", Value::Real(-1.0)).unwrap();
     let e = exec.simulate_until(0.01, 100).unwrap_err();
     assert!(matches!(e, Error::Fmu { .. }), "{e}");
     exec.take_messages().messages
@@ -63,24 +65,24 @@ fn refused_run(system: &Arc<System>, forward: Forward) -> Vec<cosim_engine::Mess
 #[test]
 fn the_programs_logger_stays_and_every_fmu_message_reaches_its_execution() {
     let logger = install();
-    let system = Arc::new(System::open(&ssp("ifntsmc2")).unwrap());
+    let system = chain("logger_first");
 
     let kept = refused_run(&system, Forward::Nowhere);
-    assert!(!kept.is_empty(), "the plant said why");
+    assert!(!kept.is_empty(), "b said why");
     assert!(
         kept.iter()
-            .all(|m| m.component == "plant" && m.text.contains("EI")),
+            .all(|m| m.component == "b" && m.text.contains("(k)")),
         "{kept:?}"
     );
     assert_eq!(
-        logger.from_plant.load(Ordering::SeqCst),
+        logger.from_b.load(Ordering::SeqCst),
         0,
         "kept only: nothing forwarded"
     );
 
     let forwarded = refused_run(&system, Forward::Log);
     assert_eq!(forwarded.len(), kept.len(), "forwarding keeps them as well");
-    assert_eq!(logger.from_plant.load(Ordering::SeqCst), forwarded.len());
+    assert_eq!(logger.from_b.load(Ordering::SeqCst), forwarded.len());
     let texts = logger.texts.lock().unwrap().clone();
     let mine: Vec<String> = forwarded.iter().map(|m| m.text.clone()).collect();
     assert_eq!(texts, mine, "the program's logger got the same texts");

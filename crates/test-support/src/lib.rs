@@ -1,7 +1,9 @@
 //! What the project's integration tests share, so that each test file does not write it again:
 //! the packed FMUs and systems (`target/fmu/*.fmu`, `target/ssp/*.ssp` and their FMI 3.0
-//! twins in `target/fmu3/`, `target/ssp3/`, under the workspace root, where `cargo run --release -p fmu-pack` writes them), a scratch directory per test
-//! and process, and a binary run with its output captured.
+//! twins in `target/fmu3/`, `target/ssp3/`, under the workspace root, where
+//! `cargo run --release -p fmu-pack` writes them), the test FMUs beside them
+//! (`target/test-fmu/`, `target/test-fmu3/`), a scratch directory per test and process, and a
+//! binary run with its output captured.
 //!
 //! The packed artifacts are looked up under `<workspace>/target` whatever `CARGO_TARGET_DIR`
 //! says: the tests run the archives the packer's default run made (scripts/mutants.sh copies
@@ -46,6 +48,18 @@ pub fn packed_fmu3(name: &str) -> PathBuf {
 /// `target/ssp3/<name>.ssp`, the system over the FMI 3.0 archives.
 pub fn packed_ssp3(name: &str) -> PathBuf {
     packed("ssp3", &format!("{name}.ssp"))
+}
+
+/// `target/test-fmu/<name>.fmu`, a test FMU (an FMI 2.0 archive of a crate that declares
+/// `[package.metadata.test-fmu]`, e.g. `test_fmu("Tiny")`, the slave layer's test model);
+/// panics with the command that makes it when it is missing.
+pub fn test_fmu(name: &str) -> PathBuf {
+    packed("test-fmu", &format!("{name}.fmu"))
+}
+
+/// `target/test-fmu3/<name>.fmu`, the FMI 3.0 archive of the same test FMU.
+pub fn test_fmu3(name: &str) -> PathBuf {
+    packed("test-fmu3", &format!("{name}.fmu"))
 }
 
 /// A fresh, empty directory `<tmp>/<prefix>-<pid>-<name>` with an empty `resources/` in it
