@@ -10,6 +10,7 @@
 //! ts2(SMC-2); vibration reduction = (RMS_w(SMC-2) - RMS_w(X)) / RMS_w(SMC-2).
 
 use crate::metrics::{Figures, Series, figures};
+use crate::model_error::{ModelError, plant_params, replay};
 use anyhow::{Context, Result, bail};
 use cosim_engine::{AlgorithmKind, RunOptions, System, run, ssp};
 use flexarm::arm::{ArmModel, ArmParams, ArmState};
@@ -145,6 +146,9 @@ pub struct CompareRun {
     pub wall: f64,
     /// One line of what its FMUs logged (empty when nothing).
     pub messages: String,
+    /// How far its plant model is from the exact arm on its torques (`model_error`); None for
+    /// a recording whose plant is not known (`table`).
+    pub model_error: Option<ModelError>,
 }
 
 fn run_system(
@@ -161,16 +165,78 @@ fn run_system(
         opts.forward = cosim_engine::Forward::Stderr;
     }
     let csv = out_dir.join(format!("{name}.csv"));
+    let params = plant_params(&system, "plant").with_context(|| format!("system {name}"))?;
     let started = Instant::now();
     let report = run(system, &opts, &csv).with_context(|| format!("system {name}"))?;
     let wall = started.elapsed().as_secs_f64();
     let series = read_series(name, &csv)?;
+    let model_error = series_model_error(&params, &series)
+        .with_context(|| format!("system {name}: the replay into the exact arm"))?;
     Ok(CompareRun {
         figures: figures(&series),
         series,
         wall,
         messages: report.messages.summary_line(),
+        model_error: Some(model_error),
     })
+}
+
+/// Largest difference between the run's recorded tip deflection and its torques replayed into
+/// its own plant model, as a share of the peak: beyond it the replay is not the run (a plant
+/// parameter the replay does not know, a disturbance) and the model error is refused.
+pub const REPLAY_TOLERANCE: f64 = 1e-6;
+
+/// The model error of a recorded run: its torques replayed into its plant's model and the exact
+/// arm (`model_error::replay`), at the run's sampling step; the replay into the plant's own
+/// model must give the recorded tip deflection (`REPLAY_TOLERANCE`).
+pub fn series_model_error(params: &ArmParams, s: &Series) -> Result<ModelError> {
+    let h = match s.t.as_slice() {
+        [t0, t1, ..] => t1 - t0,
+        _ => bail!("{}: fewer than two samples", s.name),
+    };
+    if s.t
+        .windows(2)
+        .any(|w| ((w[1] - w[0]) - h).abs() > 1e-9 * h.max(1.0))
+    {
+        bail!("{}: not sampled at a constant step", s.name);
+    }
+    let torques: Vec<[f64; 2]> = (0..s.t.len()).map(|k| [s.u[0][k], s.u[1][k]]).collect();
+    let (error, w_model) = replay(params, h, &torques)?;
+    let peak = s.w_tip.iter().fold(0.0f64, |m, w| m.max(w.abs()));
+    let apart = w_model
+        .iter()
+        .zip(&s.w_tip)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    if apart > REPLAY_TOLERANCE * peak.max(f64::MIN_POSITIVE) {
+        bail!(
+            "{}: the torques replayed into the run's own plant model give a tip deflection {apart:.3e} m from the recorded one (peak {peak:.3e} m): the replay is not the run",
+            s.name
+        );
+    }
+    Ok(error)
+}
+
+/// The table of every run's model error against the exact arm.
+pub fn model_error_table(rows: &[CompareRun]) -> String {
+    let mut t = String::from(
+        "| system | peak w exact (m) | w_tip error (% of peak) | tip position error (mm) | joint-angle drift (rad) | first > 1 % of peak (s) |\n|---|---|---|---|---|---|\n",
+    );
+    for r in rows {
+        let Some(m) = &r.model_error else { continue };
+        writeln!(
+            t,
+            "| {} | {:.4} | {:.2} % | {:.1} | {:.1e} | {} |",
+            r.series.name,
+            m.peak_w_exact,
+            100.0 * m.w_error,
+            1e3 * m.tip_error,
+            m.angle_drift,
+            m.first_crossing
+                .map_or("never".to_string(), |t| format!("{t:.3}"))
+        )
+        .unwrap();
+    }
+    t
 }
 
 fn pct(base: f64, x: f64) -> f64 {
@@ -447,6 +513,14 @@ impl CompareReport {
             )
             .unwrap();
             writeln!(report, "{}\n", ordering_verdict(g.ordering.as_ref())).unwrap();
+            writeln!(
+                report,
+                "How far each run's plant model is from the geometrically exact arm: its torques replayed open loop into both from rest (exact model: {} shape functions on {} nodes, the plant's modal damping).\n\n{}",
+                crate::model_error::EXACT_MODES,
+                crate::model_error::EXACT_NODES,
+                model_error_table(&g.runs)
+            )
+            .unwrap();
             if let Some(plot) = plots.get(k) {
                 writeln!(report, "Plot: {}\n", plot.display()).unwrap();
             }
@@ -462,6 +536,12 @@ impl CompareReport {
             rf.peak_u[0],
             rf.peak_u[1],
             self.rig.wall
+        )
+        .unwrap();
+        writeln!(
+            report,
+            "Its plant model against the exact arm (the same replay):\n\n{}",
+            model_error_table(std::slice::from_ref(&self.rig))
         )
         .unwrap();
         writeln!(report, "## Sensitivity to the choices the paper leaves open (in-process loop, bit-identical to the FMU pair)\n\n{}", sensitivity_tables(&self.sensitivity)).unwrap();

@@ -9,6 +9,7 @@
 
 pub mod compare;
 pub mod metrics;
+pub mod model_error;
 pub mod parallel;
 pub mod plots;
 pub mod robust;

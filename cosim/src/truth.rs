@@ -1,11 +1,14 @@
 //! The truth-model study (docs/truth-model.md), as a function from a [`TruthConfig`] to a
-//! [`TruthReport`] (the command line `flexarm-cosim truth` is `cli/truth.rs`). Each controller, designed
-//! on its nominal model (2 modes, or 1 for IFNTSMC-1, no stiffening), runs once against the
-//! plant it was designed on and once against the truth model (the same arm with 6 modes and
-//! geometric stiffening, `systems/params/truth.ssv`), through the master and the FMUs. The
-//! report puts the figures side by side, measures the spillover into modes 3-6 (their share of
-//! the tip deflection and of the modal energy) and states, by a named criterion, whether the
-//! paper's claim "the 2-mode model is adequate, the 1-mode is not" holds against the truth.
+//! [`TruthReport`] (the command line `flexarm-cosim truth` is `cli/truth.rs`). Each controller,
+//! designed on its nominal model (2 modes, or 1 for IFNTSMC-1, no stiffening), runs against
+//! three plants through the master and the FMUs: the plant it was designed on; the middle rung,
+//! the same assumed-modes arm with 6 modes and geometric stiffening (`systems/params/truth.ssv`,
+//! the study's truth before the exact plant existed); and the truth, the geometrically exact
+//! arm (ExactArm.fmu, `systems/params/exact.ssv`, docs/exact-model.md). The report puts the
+//! figures side by side, measures the spillover beyond mode 2 (their share of the tip
+//! deflection and of the modal energy) and states, by a named criterion, whether the paper's
+//! claim "the 2-mode model is adequate, the 1-mode is not" holds against the truth, and what the
+//! middle rung would have said.
 //!
 //! Criterion (`ADEQUACY_TOLERANCE`): a nominal model is adequate for a controller when moving
 //! from the design plant to the truth changes none of joint 2's settling time, the RMS tip
@@ -20,16 +23,17 @@ use flexarm::arm::{ArmModel, ArmParams, MAX_MODES};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-/// (design-plant system, truth system, label).
-pub const PAIRS: &[(&str, &str, &str)] = &[
-    ("smc2", "smc2-truth", "SMC-2"),
-    ("ntsmc2", "ntsmc2-truth", "NTSMC-2"),
-    ("fntsmc2", "fntsmc2-truth", "FNTSMC-2"),
-    ("ifntsmc2", "ifntsmc2-truth", "IFNTSMC-2"),
-    ("ifntsmc1", "ifntsmc1-truth", "IFNTSMC-1"),
+/// (design-plant system, stiffened 6-mode system, exact-plant system, label).
+pub const PAIRS: &[(&str, &str, &str, &str)] = &[
+    ("smc2", "smc2-truth", "smc2-exact", "SMC-2"),
+    ("ntsmc2", "ntsmc2-truth", "ntsmc2-exact", "NTSMC-2"),
+    ("fntsmc2", "fntsmc2-truth", "fntsmc2-exact", "FNTSMC-2"),
+    ("ifntsmc2", "ifntsmc2-truth", "ifntsmc2-exact", "IFNTSMC-2"),
+    ("ifntsmc1", "ifntsmc1-truth", "ifntsmc1-exact", "IFNTSMC-1"),
     (
         "rig-ifntsmc2-sensors",
         "rig-ifntsmc2-sensors-truth",
+        "rig-ifntsmc2-sensors-exact",
         "IFNTSMC-2 rig geometry, sensors",
     ),
 ];
@@ -193,17 +197,41 @@ pub fn adequate(design: &Figures, truth: &Figures) -> bool {
             .all(|c| c.abs() <= ADEQUACY_TOLERANCE)
 }
 
-/// One controller on its design plant and on the truth model.
+/// One controller on its design plant, on the middle rung and on the truth (the exact arm).
 pub struct TruthPair {
     /// The method's label (`IFNTSMC-2`).
     pub label: &'static str,
     /// The run on the design plant.
     pub design: TruthRun,
-    /// The run on the truth model.
+    /// The run on the assumed-modes arm with 6 modes and geometric stiffening (the middle
+    /// rung).
+    pub stiffened: TruthRun,
+    /// The run on the geometrically exact arm (the truth).
     pub truth: TruthRun,
 }
 
 impl TruthPair {
+    /// The relative changes design -> middle rung: what the study said before the exact plant.
+    pub fn stiffened_changes(&self) -> [f64; 3] {
+        criterion_changes(&self.design.figures, &self.stiffened.figures)
+    }
+
+    /// The largest of them.
+    pub fn stiffened_largest_change(&self) -> f64 {
+        largest_change(&self.design.figures, &self.stiffened.figures)
+    }
+
+    /// Whether the nominal model counts as adequate against the middle rung.
+    pub fn stiffened_adequate(&self) -> bool {
+        adequate(&self.design.figures, &self.stiffened.figures)
+    }
+
+    /// How far the middle rung is from the truth: the largest relative change middle rung ->
+    /// exact of the criterion's figures.
+    pub fn stiffened_error(&self) -> f64 {
+        largest_change(&self.stiffened.figures, &self.truth.figures)
+    }
+
     /// The relative changes of the criterion's figures (`criterion_changes`).
     pub fn changes(&self) -> [f64; 3] {
         criterion_changes(&self.design.figures, &self.truth.figures)
@@ -247,16 +275,16 @@ impl TruthReport {
         self.pairs.iter().find(|p| p.label == label)
     }
 
-    /// The paper's claim, when both IFNTSMC pairs ran.
+    /// The paper's claim judged on the truth (the exact arm), when both IFNTSMC pairs ran.
     pub fn claim(&self) -> Option<Claim> {
         let (two, one) = (self.pair("IFNTSMC-2")?, self.pair("IFNTSMC-1")?);
-        let (f2, f1) = (&two.truth.figures, &one.truth.figures);
-        Some(Claim {
-            two_mode_adequate: two.adequate(),
-            one_mode_inadequate: !one.adequate(),
-            more_jitter_with_one_mode: f2.tv[0] + f2.tv[1] < f1.tv[0] + f1.tv[1],
-            larger_amplitude_with_one_mode: f2.peak_w < f1.peak_w,
-        })
+        Some(claim_between(two, one, |p| &p.truth))
+    }
+
+    /// The same claim judged on the middle rung (what the study said before the exact plant).
+    pub fn claim_on_stiffened(&self) -> Option<Claim> {
+        let (two, one) = (self.pair("IFNTSMC-2")?, self.pair("IFNTSMC-1")?);
+        Some(claim_between(two, one, |p| &p.stiffened))
     }
 
     /// The report as markdown (the tables and the verdict).
@@ -265,9 +293,20 @@ impl TruthReport {
     }
 }
 
+fn claim_between(two: &TruthPair, one: &TruthPair, on: impl Fn(&TruthPair) -> &TruthRun) -> Claim {
+    let (f2, f1) = (&on(two).figures, &on(one).figures);
+    let adequate = |p: &TruthPair| adequate(&p.design.figures, &on(p).figures);
+    Claim {
+        two_mode_adequate: adequate(two),
+        one_mode_inadequate: !adequate(one),
+        more_jitter_with_one_mode: f2.tv[0] + f2.tv[1] < f1.tv[0] + f1.tv[1],
+        larger_amplitude_with_one_mode: f2.peak_w < f1.peak_w,
+    }
+}
+
 /// The study: every pair of `PAIRS` run for `cfg.duration` s, each run's CSV in `cfg.out_dir`.
 pub fn study(cfg: &TruthConfig) -> Result<TruthReport> {
-    if !cfg.ssp_dir.join("ifntsmc2-truth.ssp").exists() {
+    if !cfg.ssp_dir.join("ifntsmc2-exact.ssp").exists() {
         bail!(
             "{} has no truth systems: run `cargo run --release -p fmu-pack` first",
             cfg.ssp_dir.display()
@@ -276,10 +315,11 @@ pub fn study(cfg: &TruthConfig) -> Result<TruthReport> {
     std::fs::create_dir_all(&cfg.out_dir)
         .with_context(|| format!("cannot create {}", cfg.out_dir.display()))?;
     let mut pairs = Vec::new();
-    for &(design, truth, label) in PAIRS {
+    for &(design, stiffened, truth, label) in PAIRS {
         pairs.push(TruthPair {
             label,
             design: run_one(&cfg.ssp_dir, design, &cfg.out_dir, cfg.duration)?,
+            stiffened: run_one(&cfg.ssp_dir, stiffened, &cfg.out_dir, cfg.duration)?,
             truth: run_one(&cfg.ssp_dir, truth, &cfg.out_dir, cfg.duration)?,
         });
     }
@@ -295,29 +335,53 @@ pub fn plotted(report: &TruthReport) -> Vec<&Series> {
         .pairs
         .iter()
         .filter(|p| p.label.starts_with("IFNTSMC"))
-        .flat_map(|p| [&p.design.series, &p.truth.series])
+        .flat_map(|p| [&p.design.series, &p.stiffened.series, &p.truth.series])
         .collect()
+}
+
+/// The three runs of a pair, named as the report's rows name them.
+fn rungs(p: &TruthPair) -> [(&'static str, &TruthRun); 3] {
+    [
+        ("design", &p.design),
+        ("6 modes stiffened", &p.stiffened),
+        ("exact", &p.truth),
+    ]
+}
+
+fn verdict_line(claim: &Claim, two: f64, one: f64) -> String {
+    format!(
+        "\"the 2-mode model is adequate\" (IFNTSMC-2): {} (largest change {:.1} %); \"the 1-mode model is not\" (IFNTSMC-1): {} (largest change {:.1} %)",
+        if claim.two_mode_adequate {
+            "holds"
+        } else {
+            "does NOT hold"
+        },
+        100.0 * two,
+        if claim.one_mode_inadequate {
+            "holds"
+        } else {
+            "does NOT hold: the 1-mode design is adequate by the same criterion"
+        },
+        100.0 * one,
+    )
 }
 
 fn report(rows: &[TruthPair], duration: f64) -> String {
     let mut r = format!(
         "# Truth-model study (set A, the paper's 0.5 rad step, {duration} s)\n\n\
          Design plant: the controller's own nominal model (2 modes; 1 for IFNTSMC-1), no stiffening.\n\
-         Truth: 6 modes with geometric stiffening. Changes are truth relative to design.\n\n\
+         Middle rung: the assumed-modes arm with 6 modes and geometric stiffening (the study's truth before the exact plant).\n\
+         Truth: the geometrically exact arm (ExactArm, link 2 an inextensible elastica). Changes are relative to the design run.\n\n\
          | method | plant | settle 2 (s) | RMS w (m) | peak w / L2 | TV u1 + u2 (N m/s) | peak u1 / u2 (N m) | validity |\n\
          |---|---|---|---|---|---|---|---|\n"
     );
-    for TruthPair {
-        label,
-        design: d,
-        truth: t,
-    } in rows
-    {
-        for (which, x) in [("design", d), ("truth", t)] {
+    for p in rows {
+        for (which, x) in rungs(p) {
             let f = &x.figures;
             writeln!(
                 r,
-                "| {label} | {which} | {:.3} | {:.4e} | {:.3} | {:.1} | {:.2} / {:.2} | {} |",
+                "| {} | {which} | {:.3} | {:.4e} | {:.3} | {:.1} | {:.2} / {:.2} | {} |",
+                p.label,
                 f.settle[1],
                 f.rms_w,
                 f.peak_w_rel,
@@ -334,84 +398,80 @@ fn report(rows: &[TruthPair], duration: f64) -> String {
         }
     }
     r.push_str(
-        "\n## Spillover into modes 3-6 (truth runs)\n\n\
-         | method | RMS w from modes 3-6 (m) | its share of RMS w | peak (m) | share of the modal energy (time integral) | peak energy in modes 3-6 (J) |\n\
-         |---|---|---|---|---|---|\n",
+        "\n## Spillover beyond mode 2 (modes 3-6 of the middle rung; the exact arm's deflection projected on the clamped modes 3 to its n_modes)\n\n\
+         | method | plant | RMS w beyond mode 2 (m) | its share of RMS w | peak (m) | share of the modal energy (time integral) | peak energy beyond mode 2 (J) |\n\
+         |---|---|---|---|---|---|---|\n",
     );
-    for TruthPair {
-        label, truth: t, ..
-    } in rows
-    {
-        if let Some(s) = &t.spillover {
-            writeln!(
-                r,
-                "| {label} | {:.3e} | {:.2} % | {:.3e} | {:.3e} | {:.3e} |",
-                s.rms_w_high,
-                100.0 * s.w_share,
-                s.peak_w_high,
-                s.energy_share,
-                s.peak_energy_high
-            )
-            .unwrap();
+    for p in rows {
+        for (which, x) in &rungs(p)[1..] {
+            if let Some(s) = &x.spillover {
+                writeln!(
+                    r,
+                    "| {} | {which} | {:.3e} | {:.2} % | {:.3e} | {:.3e} | {:.3e} |",
+                    p.label,
+                    s.rms_w_high,
+                    100.0 * s.w_share,
+                    s.peak_w_high,
+                    s.energy_share,
+                    s.peak_energy_high
+                )
+                .unwrap();
+            }
         }
     }
     writeln!(
         r,
-        "\n## Is the nominal model adequate? (tolerance {:.0} % on joint-2 settling, RMS w and torque variation)\n\n\
-         | method | settle 2 change | RMS w change | TV change | largest (the tolerance it needs) | adequate |\n|---|---|---|---|---|---|",
+        "\n## Is the nominal model adequate? (tolerance {:.0} % on joint-2 settling, RMS w and torque variation; judged on the exact arm)\n\n\
+         | method | settle 2 change | RMS w change | TV change | largest (the tolerance it needs) | adequate | on the middle rung: largest, adequate | middle rung against the exact arm: largest change |\n|---|---|---|---|---|---|---|---|",
         100.0 * ADEQUACY_TOLERANCE
     )
     .unwrap();
-    for TruthPair {
-        label,
-        design: d,
-        truth: t,
-    } in rows
-    {
-        let c = criterion_changes(&d.figures, &t.figures);
+    let yes = |b: bool| if b { "yes" } else { "no" };
+    for p in rows {
+        let c = p.changes();
         writeln!(
             r,
-            "| {label} | {:+.1} % | {:+.1} % | {:+.1} % | {:.1} % | {} |",
+            "| {} | {:+.1} % | {:+.1} % | {:+.1} % | {:.1} % | {} | {:.1} %, {} | {:.1} % |",
+            p.label,
             100.0 * c[0],
             100.0 * c[1],
             100.0 * c[2],
-            100.0 * largest_change(&d.figures, &t.figures),
-            if adequate(&d.figures, &t.figures) {
-                "yes"
-            } else {
-                "no"
-            }
+            100.0 * p.largest_change(),
+            yes(p.adequate()),
+            100.0 * p.stiffened_largest_change(),
+            yes(p.stiffened_adequate()),
+            100.0 * p.stiffened_error(),
         )
         .unwrap();
     }
     let find = |l: &str| rows.iter().find(|r| r.label == l);
     if let (Some(two), Some(one)) = (find("IFNTSMC-2"), find("IFNTSMC-1")) {
-        let two_ok = two.adequate();
-        let one_ok = one.adequate();
+        let on_exact = claim_between(two, one, |p| &p.truth);
+        let on_stiffened = claim_between(two, one, |p| &p.stiffened);
         let (f2, f1) = (&two.truth.figures, &one.truth.figures);
-        let jitter = f2.tv[0] + f2.tv[1] < f1.tv[0] + f1.tv[1];
-        let amplitude = f2.peak_w < f1.peak_w;
         writeln!(
             r,
-            "\nThe paper's claim, against the truth model:\n\n\
-             - \"the 2-mode model is adequate\" (IFNTSMC-2): {} (largest change {:.1} %).\n\
-             - \"the 1-mode model is not\" (IFNTSMC-1): {} (largest change {:.1} %, tolerance {:.0} %).\n\
-             - its evidence (section 6: IFNTSMC-1 has more torque jitter and a larger end amplitude than IFNTSMC-2), on the truth plant: torque variation {:.1} vs {:.1} N m/s ({}), peak |w| {:.4} vs {:.4} m ({}).",
-            if two_ok { "holds" } else { "does NOT hold" },
-            100.0 * two.largest_change(),
-            if one_ok {
-                "does NOT hold: the 1-mode design is adequate by the same criterion"
-            } else {
-                "holds"
-            },
-            100.0 * one.largest_change(),
-            100.0 * ADEQUACY_TOLERANCE,
+            "\nThe paper's claim, against the truth (the exact arm):\n\n\
+             - {}.\n\
+             - its evidence (section 6: IFNTSMC-1 has more torque jitter and a larger end amplitude than IFNTSMC-2), on the exact arm: torque variation {:.1} vs {:.1} N m/s ({}), peak |w| {:.4} vs {:.4} m ({}).\n\
+             - on the middle rung the study said: {}; {}.",
+            verdict_line(&on_exact, two.largest_change(), one.largest_change()),
             f2.tv[0] + f2.tv[1],
             f1.tv[0] + f1.tv[1],
-            if jitter { "holds" } else { "does not hold" },
+            if on_exact.more_jitter_with_one_mode { "holds" } else { "does not hold" },
             f2.peak_w,
             f1.peak_w,
-            if amplitude { "holds" } else { "does not hold" },
+            if on_exact.larger_amplitude_with_one_mode { "holds" } else { "does not hold" },
+            verdict_line(
+                &on_stiffened,
+                two.stiffened_largest_change(),
+                one.stiffened_largest_change()
+            ),
+            if on_stiffened == on_exact {
+                "the exact arm changes no verdict"
+            } else {
+                "the exact arm changes the verdict"
+            },
         )
         .unwrap();
     }

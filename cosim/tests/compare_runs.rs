@@ -61,8 +61,27 @@ fn the_report_holds_both_groups_verdicts_from_their_figures_and_the_sensitivity(
         );
         for r in &g.runs {
             assert!(r.wall > 0.0 && r.series.t.len() == 501, "{}", r.series.name);
+            // every run's model error against the exact arm: measured, of the size
+            // (the paper's torques bend link 2 well past small deflections), the tips apart
+            let m = r.model_error.unwrap_or_else(|| panic!("{}", r.series.name));
+            assert!(m.peak_w_exact > 0.0, "{}: {m:?}", r.series.name);
+            assert!(
+                m.w_error > 1e-3 && m.w_error < 0.5,
+                "{}: {m:?}",
+                r.series.name
+            );
+            assert!(
+                m.tip_error > 1e-4 && m.tip_error < 0.1,
+                "{}: {m:?}",
+                r.series.name
+            );
         }
     }
+    // the stronger controller bends the arm further, and its model is further off
+    let error = |n: &str| report.run(n).unwrap().model_error.unwrap();
+    assert!(error("smc2").peak_w_exact > error("ifntsmc2").peak_w_exact);
+    assert!(error("smc2").w_error > error("ifntsmc2").w_error);
+    assert!(report.rig.model_error.is_some());
     // the limited group's torques stay within 5 N m
     for r in &report.groups[1].runs {
         assert!(

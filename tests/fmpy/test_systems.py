@@ -27,7 +27,8 @@ DEFAULT_PLANTS = {fmu: _starts(fmu, "plant") for fmu in ("RigidFlexibleArm.fmu",
 SYSTEMS = ["smc2", "ntsmc2", "fntsmc2", "ifntsmc2", "ifntsmc1", "smc2-limited", "ntsmc2-limited",
            "fntsmc2-limited", "ifntsmc2-limited", "rig-ifntsmc2", "rig-ifntsmc2-sensors",
            "smc2-truth", "ntsmc2-truth", "fntsmc2-truth", "ifntsmc2-truth", "ifntsmc1-truth",
-           "rig-ifntsmc2-sensors-truth", "smc2-exact", "ifntsmc2-exact"]
+           "rig-ifntsmc2-sensors-truth", "smc2-exact", "ntsmc2-exact", "fntsmc2-exact",
+           "ifntsmc2-exact", "ifntsmc1-exact", "rig-ifntsmc2-sensors-exact"]
 # rig variants: RigProxy.fmu in place of the plant, run against the rig emulator
 RIG_SYSTEMS = {"rig-ifntsmc2-proxy": "rig-ifntsmc2", "rig-ifntsmc2-sensors-proxy": "rig-ifntsmc2-sensors"}
 

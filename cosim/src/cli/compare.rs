@@ -76,6 +76,7 @@ pub fn table(a: &TableArgs) -> Result<()> {
             series,
             wall: f64::NAN,
             messages: String::new(),
+            model_error: None,
         });
     }
     print!("{}", compare::figures_table(&rows));

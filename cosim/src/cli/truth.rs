@@ -30,7 +30,7 @@ pub fn run(a: &TruthArgs) -> Result<()> {
     let plot = a.out_dir.join("truth.svg");
     plots::overlay(
         &plot,
-        "IFNTSMC-2 and IFNTSMC-1 on their design plants and on the truth model",
+        "IFNTSMC-2 and IFNTSMC-1 on their design plants, the 6-mode stiffened plant and the exact arm",
         &truth::plotted(&report),
     )?;
     let path = a.out_dir.join("truth.md");
