@@ -1,10 +1,13 @@
-//! The closed loop in-process: plant (`ArmRun`) and controller (`Controller`) code coupled with a
+//! The closed loop in-process: plant and controller (`Controller`) code coupled with a
 //! zero-order hold at the communication step, in the order a Gauss-Seidel master uses:
 //! at each t_k the controller reads the plant outputs, its torque is applied, the plant steps
 //! to t_k+1 and the controller commits its memory. The FMU pair coupled by a master must give
-//! the same numbers (tests/fmpy/test_closed_loop.py). Also the metrics of a step response.
+//! the same numbers (tests/fmpy/test_closed_loop.py). The plant is anything behind
+//! [`LoopPlant`]: the assumed-modes arm ([`AssumedModesPlant`], what [`simulate`] runs) or the
+//! geometrically exact one ([`ExactPlant`]). Also the metrics of a step response.
 
-use crate::arm::{ArmModel, ArmRun, ArmState};
+use crate::arm::exact::{ExactModel, ExactRun};
+use crate::arm::{ArmModel, ArmRun, ArmState, GVec, StepLimits};
 use crate::control::{ControlInputs, Controller, Memory};
 use crate::estimator::{EstimatorMemory, StateEstimator};
 use crate::sensors::{SensorModel, Sensors};
@@ -65,6 +68,105 @@ pub struct Measured<'a> {
     pub sensors: SensorModel,
 }
 
+/// What the loop needs of a plant, in the terms of the plant FMUs' outputs.
+pub trait LoopPlant {
+    /// The state as the controller reads it: the joint angles and rates, the modal coordinates
+    /// and their rates (`q_i`, `dq_i`; on the exact arm the projections of its deflection on
+    /// the clamped modes).
+    fn observed(&self) -> ArmState;
+    /// The curvature of link 2 at `x` (1/m), for the strain gauges.
+    fn curvature(&self, x: f64) -> f64;
+    /// The tip deflection w(L2) (m).
+    fn tip_deflection(&self) -> f64;
+    /// Advances by `h` from `t` with the joint torques `tau` held.
+    fn step(&mut self, tau: [f64; 2], h: f64, t: f64) -> Result<(), String>;
+}
+
+/// The assumed-modes arm as the loop's plant.
+pub struct AssumedModesPlant<'a> {
+    model: &'a ArmModel,
+    run: ArmRun,
+    max_internal_step: f64,
+}
+
+impl<'a> AssumedModesPlant<'a> {
+    /// `model` from `initial`, integrated with sub-steps of at most `max_internal_step`.
+    pub fn new(model: &'a ArmModel, initial: ArmState, max_internal_step: f64) -> Self {
+        AssumedModesPlant {
+            model,
+            run: ArmRun::new(model, initial, 0.1),
+            max_internal_step,
+        }
+    }
+}
+
+impl LoopPlant for AssumedModesPlant<'_> {
+    fn observed(&self) -> ArmState {
+        self.run.state
+    }
+    fn curvature(&self, x: f64) -> f64 {
+        self.model.curvature(x, &self.run.state.q())
+    }
+    fn tip_deflection(&self) -> f64 {
+        self.model.tip_deflection(&self.run.state.q())
+    }
+    fn step(&mut self, tau: [f64; 2], h: f64, t: f64) -> Result<(), String> {
+        self.run
+            .step(self.model, tau, h, self.max_internal_step, t)
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+    }
+}
+
+/// The geometrically exact arm as the loop's plant, read as ExactArm.fmu reads it out: the
+/// modal coordinates are the mass-weighted projections of the deflection on the clamped modes.
+pub struct ExactPlant<'a> {
+    model: &'a ExactModel,
+    run: ExactRun,
+    limits: StepLimits,
+}
+
+impl<'a> ExactPlant<'a> {
+    /// `model` from `initial` (its a_i in the modal slots), integrated within `limits`.
+    pub fn new(model: &'a ExactModel, initial: ArmState, limits: StepLimits) -> Self {
+        ExactPlant {
+            model,
+            run: ExactRun::new(initial),
+            limits,
+        }
+    }
+}
+
+impl LoopPlant for ExactPlant<'_> {
+    fn observed(&self) -> ArmState {
+        let s = &self.run.state;
+        let shape = self.model.shape(&s.pos);
+        let (q, dq) = self.model.modal_projection(s, &shape);
+        let mut pos = GVec::zeros();
+        let mut vel = GVec::zeros();
+        pos[0] = s.pos[0];
+        pos[1] = s.pos[1];
+        vel[0] = s.vel[0];
+        vel[1] = s.vel[1];
+        for k in 0..q.len() {
+            pos[2 + k] = q[k];
+            vel[2 + k] = dq[k];
+        }
+        ArmState { pos, vel }
+    }
+    fn curvature(&self, x: f64) -> f64 {
+        self.model.curvature(x, &self.run.state.pos)
+    }
+    fn tip_deflection(&self) -> f64 {
+        ExactModel::tip_in_hub_frame(&self.model.shape(&self.run.state.pos))[1]
+    }
+    fn step(&mut self, tau: [f64; 2], h: f64, t: f64) -> Result<(), String> {
+        self.run
+            .step(self.model, tau, h, &self.limits, t)
+            .map_err(|e| e.to_string())
+    }
+}
+
 /// Runs the loop; samples are taken at every t_k (the torque is the one applied from t_k).
 pub fn simulate(c: &Controller, cfg: &LoopConfig) -> Result<Vec<Sample>, String> {
     simulate_with(c, cfg, None)
@@ -76,6 +178,35 @@ pub fn simulate_with(
     cfg: &LoopConfig,
     measured: Option<&Measured>,
 ) -> Result<Vec<Sample>, String> {
+    let mut plant = AssumedModesPlant::new(cfg.plant, cfg.initial, cfg.max_internal_step);
+    let timing = Timing {
+        h: cfg.h,
+        duration: cfg.duration,
+        yd: cfg.yd,
+        disturbance: cfg.disturbance,
+    };
+    simulate_plant(c, &mut plant, &timing, measured)
+}
+
+/// The loop's schedule and reference, whatever the plant.
+pub struct Timing<'a> {
+    /// Communication step (s).
+    pub h: f64,
+    /// Length of the run (s).
+    pub duration: f64,
+    /// The step reference of y (rad).
+    pub yd: [f64; 2],
+    /// Disturbance torque d(t) on the joints.
+    pub disturbance: &'a dyn Fn(f64) -> [f64; 2],
+}
+
+/// The loop on any plant, with the controller on the sensor path when `measured` is given.
+pub fn simulate_plant(
+    c: &Controller,
+    plant: &mut dyn LoopPlant,
+    cfg: &Timing,
+    measured: Option<&Measured>,
+) -> Result<Vec<Sample>, String> {
     let n = (cfg.duration / cfg.h).round();
     if !(cfg.h > 0.0 && cfg.h.is_finite() && cfg.duration > 0.0 && n < MAX_SAMPLES as f64) {
         return Err(format!(
@@ -83,7 +214,6 @@ pub fn simulate_with(
             cfg.duration, cfg.h
         ));
     }
-    let mut run = ArmRun::new(cfg.plant, cfg.initial, 0.1);
     let mut mem = Memory::default();
     let mut est_mem = EstimatorMemory::default();
     let mut sensors = measured.map(|m| Sensors::new(m.sensors));
@@ -91,17 +221,17 @@ pub fn simulate_with(
     let mut trace = Vec::with_capacity(steps + 1);
     for k in 0..=steps {
         let t = k as f64 * cfg.h;
+        let observed = plant.observed();
         let state = match measured {
-            None => run.state,
+            None => observed,
             Some(m) => {
-                let q = run.state.q();
                 let sensed = sensors.as_mut().expect("built with `measured`");
                 let strain = m
                     .gauge_x
-                    .map(|x| sensed.strain(0.5 * m.thickness * cfg.plant.curvature(x, &q)));
+                    .map(|x| sensed.strain(0.5 * m.thickness * plant.curvature(x)));
                 let theta = [
-                    sensed.encoder(run.state.pos[0]),
-                    sensed.encoder(run.state.pos[1]),
+                    sensed.encoder(observed.pos[0]),
+                    sensed.encoder(observed.pos[1]),
                 ];
                 let (est, next) = m.estimator.estimate(theta, strain, cfg.h, &est_mem);
                 est_mem = next;
@@ -117,25 +247,18 @@ pub fn simulate_with(
         let out = c.evaluate(&inp, &mem);
         trace.push(Sample {
             t,
-            theta: [run.state.pos[0], run.state.pos[1]],
+            theta: [observed.pos[0], observed.pos[1]],
             y: out.y,
             u: out.u,
             u_m: out.u_m,
             s: out.s,
-            w_tip: cfg.plant.tip_deflection(&run.state.q()),
+            w_tip: plant.tip_deflection(),
         });
         if k == steps {
             break;
         }
         let d = (cfg.disturbance)(t);
-        run.step(
-            cfg.plant,
-            [out.u[0] + d[0], out.u[1] + d[1]],
-            cfg.h,
-            cfg.max_internal_step,
-            t,
-        )
-        .map_err(|e| e.to_string())?;
+        plant.step([out.u[0] + d[0], out.u[1] + d[1]], cfg.h, t)?;
         mem = Controller::commit(&out, cfg.h);
     }
     Ok(trace)

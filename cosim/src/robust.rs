@@ -2,18 +2,20 @@
 //! [`RobustReport`] (the command line `flexarm-cosim robust` is `cli/robust.rs`). Per
 //! torque-limit regime,
 //! every method is tuned by the one tuning procedure (cosim/src/tuning/mod.rs) on a training set of
-//! seeded scenarios on the 2-mode design model, then evaluated on a held-out set on the truth
-//! model (6 modes, geometric stiffening), all on the sensor path (quantised encoders, noisy
-//! strains, the controller's estimator). The report gives per method and regime the median,
-//! interquartile range and worst case of settling time, RMS tip deflection and torque variation,
-//! paired bootstrap confidence intervals of the differences, and the verdict on the paper's
-//! ordering IFNTSMC > FNTSMC > SMC with how sure it is; box plots per regime.
+//! seeded scenarios on the 2-mode design model, then evaluated on a held-out set on the truth,
+//! the geometrically exact arm, and on the middle rung (the assumed-modes arm with 6 modes and
+//! geometric stiffening, the study's truth before the exact arm), all on the sensor path
+//! (quantised encoders, noisy strains, the controller's estimator). The report gives per method
+//! and regime the median, interquartile range and worst case of settling time, RMS tip
+//! deflection and torque variation on the exact arm, paired bootstrap confidence intervals of the
+//! differences, and the verdict on the paper's ordering IFNTSMC > FNTSMC > SMC with how sure it
+//! is; the same verdicts and the medians on the middle rung; box plots per regime.
 //!
 //! The runs are the in-process loop (bit-identical to the FMU pair, tests/fmpy), in parallel on
 //! `jobs` threads.
 
 use crate::plots::COLOURS;
-use crate::scenario::{Outcome, REGIMES, Regime, Scenario, outcome, run, truth_params};
+use crate::scenario::{Outcome, REGIMES, Regime, Scenario, outcome, run, run_exact, truth_params};
 use crate::tuning::{Tuned, e_dot_max, tune_with};
 use anyhow::{Result, anyhow};
 use flexarm::arm::{ArmModel, ArmParams};
@@ -31,8 +33,8 @@ pub const CONFIDENCE: f64 = 0.95;
 /// The held-out set's seed is the training seed plus this (the two sets never share a scenario).
 pub const HELD_OUT_SEED_OFFSET: u64 = 1_000_003;
 /// Most scenarios per set and most threads one study accepts (each held-out scenario is four
-/// 5 s runs on the 6-mode truth model, about 0.35 s of work; the bounds keep a typo from asking
-/// for days of work or gigabytes of tables).
+/// 5 s runs on the exact arm and four on the middle rung, about 0.6 s of work; the bounds keep a
+/// typo from asking for days of work or gigabytes of tables).
 pub const MAX_TRAIN: usize = 1_000;
 /// Most held-out scenarios (see `MAX_TRAIN`).
 pub const MAX_TEST: usize = 100_000;
@@ -44,7 +46,7 @@ pub const MAX_JOBS: usize = 256;
 pub struct RobustConfig {
     /// Training scenarios per regime (the tuning's cost is their mean J), 1..=`MAX_TRAIN`.
     pub train: usize,
-    /// Held-out scenarios per regime, run on the truth model, 2..=`MAX_TEST`.
+    /// Held-out scenarios per regime, run on the exact arm and the middle rung, 2..=`MAX_TEST`.
     pub test: usize,
     /// Seed of the training set (the held-out set uses seed + `HELD_OUT_SEED_OFFSET`).
     pub seed: u64,
@@ -91,6 +93,16 @@ fn evaluate(c: &Controller, plant_base: &ArmParams, s: &Scenario) -> Outcome {
         return failed();
     };
     match run(c, &plant, s) {
+        Ok(trace) => outcome(&trace, plant.params.l2),
+        Err(_) => failed(),
+    }
+}
+
+fn evaluate_exact(c: &Controller, base: &ArmParams, s: &Scenario) -> Outcome {
+    let Ok(plant) = s.exact_plant(base) else {
+        return failed();
+    };
+    match run_exact(c, &plant, s) {
         Ok(trace) => outcome(&trace, plant.params.l2),
         Err(_) => failed(),
     }
@@ -323,7 +335,7 @@ fn ordering(ifntsmc_vs_fntsmc: &str, fntsmc_vs_smc: &str) -> &'static str {
 /// The box plots of one regime's held-out results (one panel per figure) into `path`.
 pub fn box_plot(path: &Path, r: &RegimeReport) -> Result<()> {
     let title = format!(
-        "Held-out scenarios on the truth model, torque limit {}",
+        "Held-out scenarios on the exact arm, torque limit {}",
         r.regime.name
     );
     let (title, results) = (title.as_str(), &r.results);
@@ -419,12 +431,18 @@ pub struct RegimeReport {
     pub eval_seconds: f64,
     /// The held-out scenarios.
     pub test: Vec<Scenario>,
-    /// Per method of `METHODS`, the outcome of each held-out scenario.
+    /// Per method of `METHODS`, the outcome of each held-out scenario on the exact arm.
     pub results: Vec<Vec<Outcome>>,
-    /// The paired comparisons of `COMPARED`.
+    /// The paired comparisons of `COMPARED` on the exact arm.
     pub comparisons: Vec<Comparison>,
-    /// Per figure, the verdict on the paper's ordering IFNTSMC > FNTSMC > SMC.
+    /// Per figure, the verdict on the paper's ordering IFNTSMC > FNTSMC > SMC on the exact arm.
     pub ordering: [&'static str; 3],
+    /// The same scenarios on the middle rung (6 modes, geometric stiffening), per method.
+    pub stiffened: Vec<Vec<Outcome>>,
+    /// The paired comparisons on the middle rung.
+    pub stiffened_comparisons: Vec<Comparison>,
+    /// The ordering's verdicts on the middle rung.
+    pub stiffened_ordering: [&'static str; 3],
 }
 
 impl RegimeReport {
@@ -445,6 +463,40 @@ pub struct RobustReport {
     pub wall: f64,
 }
 
+/// The bootstrap seeds of the exact arm's comparisons are the middle rung's xor this (the
+/// middle rung keeps the seeds it had as the study's truth, so its intervals are those).
+const EXACT_SEED: u64 = 0xE7AC_7A2A;
+
+/// The paired comparisons of `COMPARED` on one set of results (per method of `METHODS`) and
+/// the ordering's verdict per figure; the bootstrap seeded by `seed`, the regime and the pair.
+fn compare_methods(
+    results: &[Vec<Outcome>],
+    seed: u64,
+    ri: usize,
+) -> (Vec<Comparison>, [&'static str; 3]) {
+    let idx = |m: Method| METHODS.iter().position(|&x| x == m).expect("a method");
+    let comparisons: Vec<Comparison> = COMPARED
+        .iter()
+        .enumerate()
+        .map(|(pi, &(x, y))| {
+            let intervals: [(f64, f64, f64); 3] = std::array::from_fn(|k| {
+                let ax: Vec<f64> = results[idx(x)].iter().map(|o| pick(o, k)).collect();
+                let ay: Vec<f64> = results[idx(y)].iter().map(|o| pick(o, k)).collect();
+                paired_median_difference(&ax, &ay, seed ^ ((ri * 16 + pi * 4 + k) as u64))
+            });
+            Comparison {
+                x,
+                y,
+                verdicts: intervals.map(verdict),
+                intervals,
+            }
+        })
+        .collect();
+    let ordering =
+        std::array::from_fn(|k| ordering(comparisons[0].verdicts[k], comparisons[1].verdicts[k]));
+    (comparisons, ordering)
+}
+
 /// The study (module documentation); an error names the size out of its range.
 pub fn study(cfg: &RobustConfig) -> Result<RobustReport> {
     if !(1..=MAX_TRAIN).contains(&cfg.train) || !(2..=MAX_TEST).contains(&cfg.test) {
@@ -458,7 +510,7 @@ pub fn study(cfg: &RobustConfig) -> Result<RobustReport> {
         return Err(anyhow!("--jobs {}: between 1 and {MAX_JOBS}", cfg.jobs));
     }
     let (jobs, started) = (cfg.jobs, std::time::Instant::now());
-    let truth = truth_params();
+    let stiffened_params = truth_params();
     let mut regimes = Vec::new();
     for (ri, regime) in REGIMES.iter().enumerate() {
         let (train, test) = scenario_sets(cfg.seed, cfg.train, cfg.test, regime.torque_limit);
@@ -468,36 +520,23 @@ pub fn study(cfg: &RobustConfig) -> Result<RobustReport> {
         let mut base = ControllerParams::paper_two_mode();
         base.torque_limit = [regime.torque_limit; 2];
         let nominal = ArmModel::new(&base.nominal).map_err(|e| anyhow!("{e}"))?;
+        let exact_base = base.nominal.clone();
         let t1 = std::time::Instant::now();
-        let results: Vec<Vec<Outcome>> = METHODS
+        let controllers: Vec<Controller> = METHODS
             .iter()
-            .map(|&m| {
-                let c = Controller::new(tuned_params(&base, &tuned, m), nominal.clone());
-                crate::parallel::par_map(&test, jobs, |s| evaluate(&c, &truth, s))
-            })
+            .map(|&m| Controller::new(tuned_params(&base, &tuned, m), nominal.clone()))
+            .collect();
+        let results: Vec<Vec<Outcome>> = controllers
+            .iter()
+            .map(|c| crate::parallel::par_map(&test, jobs, |s| evaluate_exact(c, &exact_base, s)))
+            .collect();
+        let stiffened: Vec<Vec<Outcome>> = controllers
+            .iter()
+            .map(|c| crate::parallel::par_map(&test, jobs, |s| evaluate(c, &stiffened_params, s)))
             .collect();
         let eval_seconds = t1.elapsed().as_secs_f64();
-        let idx = |m: Method| METHODS.iter().position(|&x| x == m).expect("a method");
-        let comparisons: Vec<Comparison> = COMPARED
-            .iter()
-            .enumerate()
-            .map(|(pi, &(x, y))| {
-                let intervals: [(f64, f64, f64); 3] = std::array::from_fn(|k| {
-                    let ax: Vec<f64> = results[idx(x)].iter().map(|o| pick(o, k)).collect();
-                    let ay: Vec<f64> = results[idx(y)].iter().map(|o| pick(o, k)).collect();
-                    paired_median_difference(&ax, &ay, cfg.seed ^ ((ri * 16 + pi * 4 + k) as u64))
-                });
-                Comparison {
-                    x,
-                    y,
-                    verdicts: intervals.map(verdict),
-                    intervals,
-                }
-            })
-            .collect();
-        let ordering = std::array::from_fn(|k| {
-            ordering(comparisons[0].verdicts[k], comparisons[1].verdicts[k])
-        });
+        let (comparisons, ordering) = compare_methods(&results, cfg.seed ^ EXACT_SEED, ri);
+        let (stiffened_comparisons, stiffened_ordering) = compare_methods(&stiffened, cfg.seed, ri);
         regimes.push(RegimeReport {
             regime: *regime,
             tuned,
@@ -507,6 +546,9 @@ pub fn study(cfg: &RobustConfig) -> Result<RobustReport> {
             results,
             comparisons,
             ordering,
+            stiffened,
+            stiffened_comparisons,
+            stiffened_ordering,
         });
     }
     Ok(RobustReport {
@@ -517,25 +559,29 @@ pub fn study(cfg: &RobustConfig) -> Result<RobustReport> {
 }
 
 impl RobustReport {
-    /// The per-scenario table: regime, method, scenario and its figures, one row each.
+    /// The per-scenario table: regime, plant (`exact`, `stiffened`), method, scenario and its
+    /// figures, one row each.
     pub fn per_scenario_csv(&self) -> String {
-        let mut rows_csv = String::from("regime,method,scenario,settling,rms_w,tv,cost,settled\n");
+        let mut rows_csv =
+            String::from("regime,plant,method,scenario,settling,rms_w,tv,cost,settled\n");
         for r in &self.regimes {
-            for (m, res) in METHODS.iter().zip(&r.results) {
-                for (s, o) in r.test.iter().zip(res) {
-                    writeln!(
-                        rows_csv,
-                        "{},{},{},{},{},{},{},{}",
-                        r.regime.torque_limit,
-                        m.name(),
-                        s.index,
-                        o.settling,
-                        o.rms_w,
-                        o.tv,
-                        o.cost,
-                        u8::from(o.settled)
-                    )
-                    .unwrap();
+            for (plant, results) in [("exact", &r.results), ("stiffened", &r.stiffened)] {
+                for (m, res) in METHODS.iter().zip(results) {
+                    for (s, o) in r.test.iter().zip(res) {
+                        writeln!(
+                            rows_csv,
+                            "{},{plant},{},{},{},{},{},{},{}",
+                            r.regime.torque_limit,
+                            m.name(),
+                            s.index,
+                            o.settling,
+                            o.rms_w,
+                            o.tv,
+                            o.cost,
+                            u8::from(o.settled)
+                        )
+                        .unwrap();
+                    }
                 }
             }
         }
@@ -547,7 +593,7 @@ impl RobustReport {
         let c = &self.config;
         let mut report = format!(
             "# Robustness study (set A, the paper's 0.5 rad step, 5 s)\n\n\
-             Per regime: tuned on {} training scenarios (seed {}) on the 2-mode design model, evaluated on {} held-out scenarios (seed {}) on the truth model (6 modes, geometric stiffening); every run on the sensor path. Lower is better for every figure; intervals are {:.0} % paired percentile bootstraps ({} resamples) of the median difference.\n\n",
+             Per regime: tuned on {} training scenarios (seed {}) on the 2-mode design model, evaluated on {} held-out scenarios (seed {}) on the truth, the geometrically exact arm, and on the middle rung (the assumed-modes arm with 6 modes and geometric stiffening, the study's truth before the exact arm); every run on the sensor path. Lower is better for every figure; intervals are {:.0} % paired percentile bootstraps ({} resamples) of the median difference.\n\n",
             c.train,
             c.seed,
             c.test,
@@ -658,13 +704,46 @@ fn regime_markdown(report: &mut String, r: &RegimeReport) {
         )
         .unwrap();
     }
-    report.push_str("\nThe paper's ordering IFNTSMC > FNTSMC > SMC, per figure (both steps must be \"better\" with the interval clear of 0):\n\n");
+    report.push_str("\nThe paper's ordering IFNTSMC > FNTSMC > SMC on the exact arm, per figure (both steps must be \"better\" with the interval clear of 0):\n\n");
+    ordering_lines(report, &r.comparisons, &r.ordering);
+    report.push_str("\nOn the middle rung (6 modes, geometric stiffening), the same scenarios: medians, settled runs and the ordering.\n\n| method | settled | settling median (s) | RMS w median (m) | TV median (N m/s) |\n|---|---|---|---|---|\n");
+    for (m, res) in METHODS.iter().zip(&r.stiffened) {
+        let medians: Vec<String> = (0..3)
+            .map(|k| {
+                let s = summary(&res.iter().map(|o| pick(o, k)).collect::<Vec<_>>());
+                fmt(k, s.median, false)
+            })
+            .collect();
+        writeln!(
+            report,
+            "| {} | {} / {} | {} | {} | {} |",
+            m.name(),
+            res.iter().filter(|o| o.settled).count(),
+            res.len(),
+            medians[0],
+            medians[1],
+            medians[2]
+        )
+        .unwrap();
+    }
+    report.push('\n');
+    ordering_lines(report, &r.stiffened_comparisons, &r.stiffened_ordering);
+    let same = r.ordering == r.stiffened_ordering;
+    writeln!(
+        report,
+        "\nThe exact arm {} the middle rung's verdicts on the ordering.",
+        if same { "keeps" } else { "changes" }
+    )
+    .unwrap();
+}
+
+fn ordering_lines(report: &mut String, comparisons: &[Comparison], ordering: &[&str; 3]) {
     for (k, (figure, _)) in FIGURES.iter().enumerate() {
-        let (a1, a2) = (r.comparisons[0].verdicts[k], r.comparisons[1].verdicts[k]);
+        let (a1, a2) = (comparisons[0].verdicts[k], comparisons[1].verdicts[k]);
         writeln!(
             report,
             "- {figure}: {} (IFNTSMC vs FNTSMC {a1}, FNTSMC vs SMC {a2})",
-            r.ordering[k]
+            ordering[k]
         )
         .unwrap();
     }

@@ -5,8 +5,11 @@
 // Numeric code here indexes several parallel per-joint arrays with one index.
 #![allow(clippy::needless_range_loop)]
 
-use flexarm::arm::{ArmModel, ArmParams, ArmState, MAX_MODES};
-use flexarm::closed_loop::{LoopConfig, Measured, Sample, simulate_with};
+use flexarm::arm::exact::{ExactModel, StructuralDamping};
+use flexarm::arm::{ArmModel, ArmParams, ArmState, MAX_MODES, StepLimits};
+use flexarm::closed_loop::{
+    AssumedModesPlant, ExactPlant, LoopPlant, Measured, Sample, Timing, simulate_plant,
+};
 use flexarm::control::Controller;
 use flexarm::estimator::{EstimatorParams, StateEstimator};
 use flexarm::sensors::SensorModel;
@@ -119,12 +122,27 @@ impl Scenario {
         })
     }
 
-    /// The plant of this scenario: `base` (the nominal set, or the truth model's) with its tip
+    /// The plant of this scenario: `base` (the nominal set, or the middle rung's) with its tip
     /// mass scaled.
     pub fn plant(&self, base: &ArmParams) -> Result<ArmModel, String> {
         let mut p = base.clone();
         p.m_tip *= self.tip_mass_factor;
         ArmModel::new(&p).map_err(|e| e.to_string())
+    }
+
+    /// The geometrically exact arm of this scenario: `base` with its tip mass scaled, at the
+    /// resolution of `systems/params/exact.ssv` (`model_error::EXACT_MODES` shape functions on
+    /// `EXACT_NODES` nodes) with the modal damping of `base`'s ratios.
+    pub fn exact_plant(&self, base: &ArmParams) -> Result<ExactModel, String> {
+        let mut p = base.clone();
+        p.m_tip *= self.tip_mass_factor;
+        p.n_modes = crate::model_error::EXACT_MODES;
+        ExactModel::new(
+            &p,
+            StructuralDamping::Modal,
+            crate::model_error::EXACT_NODES,
+        )
+        .map_err(|e| e.to_string())
     }
 }
 
@@ -161,6 +179,30 @@ pub fn outcome(trace: &[Sample], l2: f64) -> Outcome {
 /// `s`: the controller's estimator is built on its own nominal model and sees the plant's
 /// strains with the scenario's noise and its quantised encoder angles.
 pub fn run(c: &Controller, plant: &ArmModel, s: &Scenario) -> Result<Vec<Sample>, String> {
+    let max_step = flexarm::arm::simulator::DEFAULT_MAX_INTERNAL_STEP;
+    run_on(
+        c,
+        &mut AssumedModesPlant::new(plant, ArmState::at_rest(), max_step),
+        s,
+    )
+}
+
+/// `run` on the geometrically exact arm `plant`, from rest, within the FMU's default step
+/// limits.
+pub fn run_exact(c: &Controller, plant: &ExactModel, s: &Scenario) -> Result<Vec<Sample>, String> {
+    run_on(
+        c,
+        &mut ExactPlant::new(plant, ArmState::at_rest(), StepLimits::DEFAULT),
+        s,
+    )
+}
+
+/// `run` on any plant.
+pub fn run_on(
+    c: &Controller,
+    plant: &mut dyn LoopPlant,
+    s: &Scenario,
+) -> Result<Vec<Sample>, String> {
     let gauges = GAUGES;
     let estimator = StateEstimator::new(&c.nominal, &gauges)?;
     let measured = Measured {
@@ -169,19 +211,17 @@ pub fn run(c: &Controller, plant: &ArmModel, s: &Scenario) -> Result<Vec<Sample>
         gauge_x: gauges.gauge_x,
         sensors: s.sensors,
     };
-    let cfg = LoopConfig {
+    let timing = Timing {
         h: H,
         duration: DURATION,
-        plant,
-        initial: ArmState::at_rest(),
-        max_internal_step: flexarm::arm::simulator::DEFAULT_MAX_INTERNAL_STEP,
         yd: TARGET,
         disturbance: &|t| s.disturbance(t),
     };
-    simulate_with(c, &cfg, Some(&measured))
+    simulate_plant(c, plant, &timing, Some(&measured))
 }
 
-/// The truth model's parameters: set A with 6 modes and geometric stiffening.
+/// The middle rung's parameters: set A with 6 modes and geometric stiffening (the exact arm's
+/// are set A, `Scenario::exact_plant`).
 pub fn truth_params() -> ArmParams {
     let mut p = ArmParams::set_a();
     p.n_modes = MAX_MODES;

@@ -1,7 +1,7 @@
 //! The robustness study at a small size, through its report and through `flexarm-cosim robust`:
-//! the report has per regime the tuned gains, an outcome per method and held-out scenario, the
-//! paired comparisons with verdicts that follow from their intervals and the ordering that
-//! follows from the verdicts; the markdown and the per-scenario table written by the command
+//! the report has per regime the tuned gains, an outcome per method and held-out scenario on the
+//! exact arm and on the middle rung, the paired comparisons on each with verdicts that follow
+//! from their intervals and the orderings that follow from the verdicts; the markdown and the per-scenario table written by the command
 //! line agree with each other (recomputed here), the box plots are drawn; bad sizes are refused
 //! naming the option.
 
@@ -43,7 +43,7 @@ fn robust_writes_the_report_the_table_and_the_box_plots() {
     }
     // each verdict line is one of the three outcomes
     let verdicts: Vec<&str> = report.lines().filter(|l| l.starts_with("- ")).collect();
-    assert_eq!(verdicts.len(), 6, "{report}");
+    assert_eq!(verdicts.len(), 12, "{report}");
     for v in verdicts {
         assert!(
             v.contains(": holds (") || v.contains(": does NOT hold (") || v.contains(": undecided"),
@@ -51,7 +51,7 @@ fn robust_writes_the_report_the_table_and_the_box_plots() {
         );
     }
     let table = std::fs::read_to_string(out.join("robust.csv")).unwrap();
-    assert_eq!(table.lines().count(), 1 + 2 * 4 * 4);
+    assert_eq!(table.lines().count(), 1 + 2 * 2 * 4 * 4);
     report_agrees_with_the_table(&report, &table, 4);
     for svg in ["robust-1.svg", "robust-2.svg"] {
         let text = std::fs::read_to_string(out.join(svg)).unwrap();
@@ -76,25 +76,34 @@ fn the_report_holds_every_outcome_and_verdicts_that_follow_from_its_intervals() 
         assert_eq!(r.test.len(), 4);
         assert_eq!(r.results.len(), METHODS.len());
         assert!(r.results.iter().all(|res| res.len() == 4));
-        assert_eq!(r.comparisons.len(), COMPARED.len());
-        for (cmp, &(x, y)) in r.comparisons.iter().zip(&COMPARED) {
-            assert_eq!((cmp.x, cmp.y), (x, y));
-            for k in 0..3 {
-                let (point, lo, hi) = cmp.intervals[k];
-                assert!(lo <= point && point <= hi, "{cmp:?}");
-                assert_eq!(cmp.verdicts[k], verdict(cmp.intervals[k]));
+        assert_eq!(r.stiffened.len(), METHODS.len());
+        assert!(r.stiffened.iter().all(|res| res.len() == 4));
+        // two plants, two sets of outcomes
+        assert_ne!(r.results, r.stiffened);
+        for (comparisons, ordering) in [
+            (&r.comparisons, &r.ordering),
+            (&r.stiffened_comparisons, &r.stiffened_ordering),
+        ] {
+            assert_eq!(comparisons.len(), COMPARED.len());
+            for (cmp, &(x, y)) in comparisons.iter().zip(&COMPARED) {
+                assert_eq!((cmp.x, cmp.y), (x, y));
+                for k in 0..3 {
+                    let (point, lo, hi) = cmp.intervals[k];
+                    assert!(lo <= point && point <= hi, "{cmp:?}");
+                    assert_eq!(cmp.verdicts[k], verdict(cmp.intervals[k]));
+                }
             }
-        }
-        for k in 0..3 {
-            let steps = [r.comparisons[0].verdicts[k], r.comparisons[1].verdicts[k]];
-            let want = if steps == ["better", "better"] {
-                "holds"
-            } else if steps.contains(&"worse") {
-                "does NOT hold"
-            } else {
-                "undecided (an interval contains 0)"
-            };
-            assert_eq!(r.ordering[k], want);
+            for (k, got) in ordering.iter().enumerate() {
+                let steps = [comparisons[0].verdicts[k], comparisons[1].verdicts[k]];
+                let want = if steps == ["better", "better"] {
+                    "holds"
+                } else if steps.contains(&"worse") {
+                    "does NOT hold"
+                } else {
+                    "undecided (an interval contains 0)"
+                };
+                assert_eq!(*got, want);
+            }
         }
         assert!(
             r.outcomes(flexarm::control::Method::Ifntsmc)
@@ -102,7 +111,7 @@ fn the_report_holds_every_outcome_and_verdicts_that_follow_from_its_intervals() 
                 .all(|o| o.rms_w > 0.0)
         );
     }
-    assert_eq!(report.per_scenario_csv().lines().count(), 1 + 2 * 4 * 4);
+    assert_eq!(report.per_scenario_csv().lines().count(), 1 + 2 * 2 * 4 * 4);
     let md = report.markdown(&[]);
     assert_eq!(md.matches("## Torque limit").count(), 2);
 }
@@ -179,22 +188,26 @@ fn sorted(mut v: Vec<f64>) -> Vec<f64> {
 /// line's agreement with its two verdicts.
 fn report_agrees_with_the_table(report: &str, table: &str, n: usize) {
     let methods = ["SMC", "NTSMC", "FNTSMC", "IFNTSMC"];
-    // (regime, method) -> rows by scenario: [settling, rms_w, tv], settled
-    let mut rows: std::collections::BTreeMap<(String, String), Vec<Row>> = Default::default();
+    // (regime, method) -> rows by scenario: [settling, rms_w, tv], settled; one map per plant
+    type Rows = std::collections::BTreeMap<(String, String), Vec<Row>>;
+    let (mut rows, mut stiffened): (Rows, Rows) = Default::default();
     for line in table.lines().skip(1) {
         let f: Vec<&str> = line.split(',').collect();
-        assert_eq!(f.len(), 8, "{line}");
+        assert_eq!(f.len(), 9, "{line}");
         let x = |i: usize| f[i].parse::<f64>().unwrap();
-        let r = rows
-            .entry((f[0].to_string(), f[1].to_string()))
-            .or_default();
+        let map = match f[1] {
+            "exact" => &mut rows,
+            "stiffened" => &mut stiffened,
+            p => panic!("plant {p} in {line}"),
+        };
+        let r = map.entry((f[0].to_string(), f[2].to_string())).or_default();
         assert_eq!(
-            f[2].parse::<usize>().unwrap(),
+            f[3].parse::<usize>().unwrap(),
             r.len(),
             "scenarios in order: {line}"
         );
-        assert!(f[7] == "0" || f[7] == "1", "{line}");
-        r.push(([x(3), x(4), x(5)], f[7] == "1"));
+        assert!(f[8] == "0" || f[8] == "1", "{line}");
+        r.push(([x(4), x(5), x(6)], f[8] == "1"));
     }
     let sections: Vec<&str> = report.split("## Torque limit ").skip(1).collect();
     let regimes: Vec<String> = rows
@@ -212,6 +225,25 @@ fn report_agrees_with_the_table(report: &str, table: &str, n: usize) {
             .find(|r| *r == limit)
             .unwrap_or_else(|| panic!("regime {limit}"));
         let get = |m: &str| &rows[&(regime.clone(), m.to_string())];
+        // the middle rung's medians, recomputed from its rows
+        for m in methods {
+            let r = &stiffened[&(regime.clone(), m.to_string())];
+            let settled = r.iter().filter(|x| x.1).count();
+            let medians: Vec<String> = (0..3)
+                .map(|k| {
+                    fmt(
+                        k,
+                        quantile7(&sorted(r.iter().map(|x| x.0[k]).collect()), 0.5),
+                        false,
+                    )
+                })
+                .collect();
+            let row = format!(
+                "| {m} | {settled} / {n} | {} | {} | {} |",
+                medians[0], medians[1], medians[2]
+            );
+            assert!(section.contains(&row), "no {row:?} in\n{section}");
+        }
         for m in methods {
             let r = get(m);
             assert_eq!(r.len(), n);
@@ -276,8 +308,25 @@ fn report_agrees_with_the_table(report: &str, table: &str, n: usize) {
             }
         }
         let ordering: Vec<&str> = section.lines().filter(|l| l.starts_with("- ")).collect();
-        assert_eq!(ordering.len(), 3);
-        for (k, line) in ordering.iter().enumerate() {
+        assert_eq!(
+            ordering.len(),
+            6,
+            "the exact arm's three, then the middle rung's"
+        );
+        // the middle rung's lines follow from the verdicts they name
+        for line in &ordering[3..] {
+            let both_better = line.contains("IFNTSMC vs FNTSMC better, FNTSMC vs SMC better");
+            let a_worse = line.contains("vs FNTSMC worse") || line.contains("vs SMC worse");
+            let expect = if both_better {
+                ": holds"
+            } else if a_worse {
+                ": does NOT hold"
+            } else {
+                ": undecided"
+            };
+            assert!(line.contains(expect), "{line}");
+        }
+        for (k, line) in ordering[..3].iter().enumerate() {
             let (a, b) = (
                 &verdicts[&("IFNTSMC", "FNTSMC", k)],
                 &verdicts[&("FNTSMC", "SMC", k)],

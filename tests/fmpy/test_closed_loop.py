@@ -6,6 +6,7 @@ import shutil
 import subprocess
 
 import numpy as np
+from conftest import FMU_DIR
 import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
@@ -87,6 +88,21 @@ CASES = [
     (1, "SMC", {"c1": 2.5, "c2": 2.5}, ("--c", "2.5")),
     (4, "IFNTSMC", {"kqd21": 0.5, "fz_Y": 0.3}, ("--kqd21", "0.5", "--fuzzy-y", "0.3")),
 ]
+
+
+def test_exact_fmu_with_the_controller_in_fmpy_equals_the_in_process_exact_loop_bit_for_bit(
+        controller_fmu, cosim_binary, tmp_path):
+    """ExactArm.fmu at its defaults under the IFNTSMC FMU in fmpy, against the in-process loop on
+    the exact model (`flexarm-cosim loop --plant exact`): the controller reads the plant's
+    projections q_i, dq_i through the FMI and in process alike."""
+    exact_fmu = str(FMU_DIR / "ExactArm.fmu")
+    fmu = fmu_loop(exact_fmu, controller_fmu, 4)
+    ref = rust_loop(cosim_binary, "IFNTSMC", tmp_path, ("--plant", "exact"))
+    assert fmu.shape == ref.shape
+    diff = np.abs(fmu - ref)
+    worst = np.unravel_index(np.argmax(diff), diff.shape)
+    assert (fmu == ref).all(), f"largest deviation {diff[worst]} at row {worst[0]} column {worst[1]}"
+    assert abs(fmu[-1, 2] - 0.5) < 5e-3
 
 
 @pytest.mark.parametrize("method,name,reals,extra", CASES)

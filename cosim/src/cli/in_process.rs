@@ -2,8 +2,11 @@
 //! reference the FMU co-simulations are compared with (tests/fmpy/test_closed_loop.py).
 
 use anyhow::{Context, Result, bail};
-use flexarm::arm::{ArmModel, ArmParams, ArmState};
-use flexarm::closed_loop::{LoopConfig, simulate, step_metrics};
+use flexarm::arm::exact::{ExactModel, StructuralDamping};
+use flexarm::arm::{ArmModel, ArmParams, ArmState, StepLimits};
+use flexarm::closed_loop::{
+    ExactPlant, LoopConfig, Timing, simulate, simulate_plant, step_metrics,
+};
 use flexarm::control::{Controller, ControllerParams, Method};
 use std::path::PathBuf;
 
@@ -34,6 +37,11 @@ pub struct LoopArgs {
     /// Override the fuzzy output universe Y (the FMU parameter fz_Y).
     #[arg(long)]
     pub fuzzy_y: Option<f64>,
+    /// The plant: `assumed-modes` (RigidFlexibleArm.fmu's model, with `--modes` modes) or
+    /// `exact` (ExactArm.fmu's, at its default resolution: 3 shape functions on 8 nodes, modal
+    /// damping).
+    #[arg(long, default_value = "assumed-modes")]
+    pub plant: String,
 }
 
 /// The method named `name` (SMC, NTSMC, FNTSMC, IFNTSMC; any case).
@@ -70,16 +78,40 @@ pub fn run(a: &LoopArgs) -> Result<()> {
     let nominal = ArmModel::new(&params.nominal).map_err(|e| anyhow::anyhow!("{e}"))?;
     let yd = [0.5, 0.5];
     let c = Controller::new(params, nominal);
-    let cfg = LoopConfig {
-        h: a.step,
-        duration: a.duration,
-        plant: &plant,
-        initial: ArmState::at_rest(),
-        max_internal_step: flexarm::arm::simulator::DEFAULT_MAX_INTERNAL_STEP,
-        yd,
-        disturbance: &|_| [0.0, 0.0],
-    };
-    let trace = simulate(&c, &cfg).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let trace = match a.plant.as_str() {
+        "assumed-modes" => {
+            let cfg = LoopConfig {
+                h: a.step,
+                duration: a.duration,
+                plant: &plant,
+                initial: ArmState::at_rest(),
+                max_internal_step: flexarm::arm::simulator::DEFAULT_MAX_INTERNAL_STEP,
+                yd,
+                disturbance: &|_| [0.0, 0.0],
+            };
+            simulate(&c, &cfg)
+        }
+        "exact" => {
+            let mut p = ArmParams::set_a();
+            p.n_modes = flexarm_cosim::model_error::EXACT_MODES;
+            let exact = ExactModel::new(
+                &p,
+                StructuralDamping::Modal,
+                flexarm_cosim::model_error::EXACT_NODES,
+            )
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
+            let mut plant = ExactPlant::new(&exact, ArmState::at_rest(), StepLimits::DEFAULT);
+            let timing = Timing {
+                h: a.step,
+                duration: a.duration,
+                yd,
+                disturbance: &|_| [0.0, 0.0],
+            };
+            simulate_plant(&c, &mut plant, &timing, None)
+        }
+        other => bail!("--plant {other:?}: assumed-modes or exact"),
+    }
+    .map_err(|e| anyhow::anyhow!("{e}"))?;
     if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
