@@ -1,5 +1,5 @@
-//! `flexarm-cosim simulate SYSTEM`: runs an SSP system (directory, .ssd or .ssp) and writes the
-//! results as CSV.
+//! `flexarm-cosim simulate SYSTEM`: runs an SSP system (directory, .ssd or .ssp) or a bare .fmu
+//! (a system of that one component) and writes the results as CSV.
 
 use anyhow::{Context, Result, bail};
 use cosim_engine::{AlgorithmKind, Forward, RunOptions, System, run, ssp};
@@ -8,13 +8,17 @@ use std::path::PathBuf;
 /// `simulate`: one system run.
 #[derive(clap::Args)]
 pub struct SimulateArgs {
-    /// The system: an .ssp archive, a SystemStructure.ssd, or a directory holding one.
+    /// The system: an .ssp archive, a SystemStructure.ssd, a directory holding one, or a bare
+    /// .fmu (FMI 2.0 or 3.0 Co-Simulation): one component named after the file, its
+    /// DefaultExperiment the run's defaults.
     pub system: PathBuf,
     /// Communication step (s); default: the SSD's stepping annotation, else the FMUs'
-    /// DefaultExperiment stepSize, else 0.002.
+    /// DefaultExperiment stepSize, else 0.002. A bare .fmu takes fmpy's default: its stepSize,
+    /// doubled while the run would take more than 1000 steps, else a round step that divides
+    /// the run into 500 to 1000 steps.
     #[arg(long)]
     pub step: Option<f64>,
-    /// Stop time (s); default: the SSD's DefaultExperiment stopTime.
+    /// Stop time (s); default: the SSD's DefaultExperiment stopTime (a bare FMU's).
     #[arg(long)]
     pub stop: Option<f64>,
     /// propagating (default: every FMU steps from the same point, the links taken along the
@@ -51,8 +55,9 @@ pub struct SimulateArgs {
     /// load code you did not hand it.
     #[arg(long)]
     pub allow_outside_references: bool,
-    /// Set a parameter after the system's parameter files: component.variable=value (Real,
-    /// Integer, Boolean or String; repeatable), e.g. --set plant.rig_port=8401.
+    /// Set a parameter, or the start value of an input no connection feeds, after the system's
+    /// parameter files: component.variable=value (Real, Integer, Boolean or String;
+    /// repeatable), e.g. --set plant.rig_port=8401.
     #[arg(long = "set", value_name = "COMPONENT.VARIABLE=VALUE")]
     pub set: Vec<String>,
 }
@@ -77,16 +82,73 @@ pub fn algorithm(a: &SimulateArgs, system: &System) -> Result<AlgorithmKind> {
     }
 }
 
+/// fmpy's communication step for a lone FMU over a run of `span` seconds (fmpy 0.3
+/// `simulate_fmu`): the declared step doubled while it gives more than 1000 steps, else
+/// `auto_interval`, a power of ten near span / 1000 scaled into 500 to 1000 steps. None for a
+/// span that is not finite and > 0.
+fn fmpy_step(span: f64, declared: Option<f64>) -> Option<f64> {
+    if !(span > 0.0 && span.is_finite()) {
+        return None;
+    }
+    if let Some(mut h) = declared.filter(|h| *h > 0.0 && h.is_finite()) {
+        while span / h > 1000.0 {
+            h *= 2.0;
+        }
+        return Some(h);
+    }
+    let mut h = 10f64.powf(span.log10().round() - 3.0);
+    let n = span / h;
+    if n >= 2500.0 {
+        h *= 5.0;
+    } else if n >= 2000.0 {
+        h *= 4.0;
+    } else if n >= 1000.0 {
+        h *= 2.0;
+    } else if n <= 200.0 {
+        h /= 5.0;
+    } else if n <= 250.0 {
+        h /= 4.0;
+    } else if n <= 500.0 {
+        h /= 2.0;
+    }
+    Some(h)
+}
+
 /// Runs `simulate`.
 pub fn run_cli(a: &SimulateArgs) -> Result<()> {
-    let spec = ssp::open_with(&a.system, a.allow_outside_references)?;
-    let name = spec.name.clone();
-    let mut system = System::resolve(spec)?;
+    let is_fmu = a
+        .system
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("fmu"));
+    let (name, mut system) = if is_fmu {
+        // the component is named after the file, without the dots a component name may not have
+        let name = a
+            .system
+            .file_stem()
+            .map(|s| s.to_string_lossy().replace('.', "_"))
+            .filter(|s| !s.is_empty())
+            .unwrap_or_else(|| "fmu".to_string());
+        let system = System::from_fmu(&a.system, &name)?;
+        (name, system)
+    } else {
+        let spec = ssp::open_with(&a.system, a.allow_outside_references)?;
+        let name = spec.name.clone();
+        (name, System::resolve(spec)?)
+    };
     for item in &a.set {
         system.set_parameter_text(item, "--set")?;
     }
+    let span = a
+        .stop
+        .or(system.experiment.stop_time)
+        .map(|t| t - system.experiment.start_time);
     let step = a
         .step
+        .or(if is_fmu {
+            span.and_then(|span| fmpy_step(span, system.experiment.step_size))
+        } else {
+            None
+        })
         .or(system.experiment.step_size)
         .or_else(|| {
             system
@@ -123,6 +185,12 @@ pub fn run_cli(a: &SimulateArgs) -> Result<()> {
         },
     };
     let report = run(system, &opts, &out)?;
+    if let Some(e) = &report.ended {
+        println!(
+            "{}: {e}, before the stop time {stop}: the run is complete to that point",
+            out.display()
+        );
+    }
     let summary = report.messages.summary();
     if !summary.is_empty() && !a.verbose {
         eprintln!("{summary}");
@@ -143,4 +211,30 @@ pub fn run_cli(a: &SimulateArgs) -> Result<()> {
         }
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fmpy_step;
+
+    /// The values fmpy 0.3.32 computes (`fmpy.simulation.auto_interval`, and `simulate_fmu`'s
+    /// doubling of a declared step) for the Reference-FMUs' experiments.
+    #[test]
+    fn the_default_step_of_a_lone_fmu_is_fmpys() {
+        let near = |got: Option<f64>, want: f64| {
+            let got = got.unwrap();
+            assert!((got - want).abs() <= 1e-12 * want, "{got} against {want}");
+        };
+        near(fmpy_step(20.0, Some(0.01)), 0.02); // VanDerPol: 2000 steps, doubled
+        near(fmpy_step(10.0, Some(0.2)), 0.2); // Stair
+        near(fmpy_step(3.0, Some(0.01)), 0.01); // BouncingBall
+        // no stepSize: fmpy.simulation.auto_interval
+        near(fmpy_step(2.0, None), 0.004);
+        near(fmpy_step(1.0, None), 0.002);
+        near(fmpy_step(10.0, None), 0.02);
+        near(fmpy_step(3.0, None), 0.005);
+        near(fmpy_step(1e8 - 1e-5, None), 1e5); // Roberts
+        assert_eq!(fmpy_step(0.0, None), None);
+        assert_eq!(fmpy_step(f64::NAN, Some(0.1)), None);
+    }
 }

@@ -108,6 +108,10 @@ pub struct ModelDescription {
     pub output_dependencies: HashMap<String, Option<Vec<String>>>,
     /// DefaultExperiment stepSize, if given.
     pub default_step: Option<f64>,
+    /// DefaultExperiment startTime, if given.
+    pub default_start: Option<f64>,
+    /// DefaultExperiment stopTime, if given.
+    pub default_stop: Option<f64>,
 }
 
 impl ModelDescription {
@@ -119,6 +123,8 @@ impl ModelDescription {
             by_name: HashMap::new(),
             output_dependencies: HashMap::new(),
             default_step: None,
+            default_start: None,
+            default_stop: None,
         }
     }
 
@@ -236,7 +242,20 @@ impl ModelDescription {
             };
             output_dependencies.insert(var, deps);
         }
+        let time = |t: &Option<String>, what: &str| -> Result<Option<f64>> {
+            match t.as_deref() {
+                None => Ok(None),
+                Some(s) => match s.trim().parse::<f64>() {
+                    Ok(x) if x.is_finite() => Ok(Some(x)),
+                    _ => Err(crate::Error::Load(format!(
+                        "{origin}: DefaultExperiment {what} {s:?} is not a finite number"
+                    ))),
+                },
+            }
+        };
         let default_step = md.default_step_size.as_deref().and_then(|s| s.parse().ok());
+        let default_start = time(&md.default_start_time, "startTime")?;
+        let default_stop = time(&md.default_stop_time, "stopTime")?;
         let identity = FmiIdentity {
             fmi_version: if md.fmi_version.starts_with('3') {
                 FmiVersion::Fmi3
@@ -253,6 +272,8 @@ impl ModelDescription {
             by_name,
             output_dependencies,
             default_step,
+            default_start,
+            default_stop,
         };
         Ok((description, identity))
     }

@@ -56,6 +56,29 @@ pub struct Execution {
     step_size: f64,
     steps: u64,
     state: State,
+    /// A component ended the simulation (`Slave::take_end`): the run is over at its time.
+    ended: Option<Ended>,
+}
+
+/// A component ended the simulation (an FMU: FMI 2.0 fmi2Discard with fmi2Terminated, FMI 3.0
+/// terminateSimulation): the run is over, normally, at the component's last successful time,
+/// the point at that time recorded like any other.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ended {
+    /// The component that ended it.
+    pub component: String,
+    /// Its last successful time: the run's last point.
+    pub time: f64,
+}
+
+impl std::fmt::Display for Ended {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} ended the simulation at t = {}",
+            self.component, self.time
+        )
+    }
 }
 
 fn observer_error(e: Box<dyn std::error::Error + Send + Sync>) -> Error {
@@ -114,6 +137,7 @@ impl Execution {
             step_size,
             steps: 0,
             state: State::Instantiated,
+            ended: None,
         })
     }
 
@@ -164,7 +188,16 @@ impl Execution {
 
     /// The current communication point: start + steps x step size.
     pub fn time(&self) -> f64 {
-        self.start + self.steps as f64 * self.step_size
+        match &self.ended {
+            Some(e) => e.time,
+            None => self.start + self.steps as f64 * self.step_size,
+        }
+    }
+
+    /// Whether a component ended the simulation, who and when (`Ended`): the run is over;
+    /// `terminate` and `reset` remain.
+    pub fn ended(&self) -> Option<&Ended> {
+        self.ended.as_ref()
     }
 
     /// Steps taken.
@@ -399,6 +432,7 @@ impl Execution {
         )?;
         self.state = State::Running;
         self.steps = 0;
+        self.ended = None;
         self.algorithm
             .exchange(&mut fmus, start)
             .map_err(|e| e.context(format!("t = {start}")))?;
@@ -433,6 +467,11 @@ impl Execution {
                 )));
             }
         }
+        if let Some(e) = &self.ended {
+            return Err(Error::State(format!(
+                "step: {e}, so the run is over; reset it to run again"
+            )));
+        }
         let result = self.step_inner();
         result.map_err(|e| self.fail(e))
     }
@@ -448,7 +487,28 @@ impl Execution {
         };
         self.algorithm.do_step(&mut fmus, t, h)?;
         self.steps += 1;
-        let now = self.start + self.steps as f64 * h;
+        let mut now = self.start + self.steps as f64 * h;
+        // a component that ended the simulation ends the run at its last successful time (the
+        // earliest, if several did), within the step
+        let mut ended: Option<Ended> = None;
+        for (ci, slave) in fmus.inner.iter_mut().enumerate() {
+            if let Some(at) = slave.take_end() {
+                let at = if at.is_finite() {
+                    at.clamp(t, now)
+                } else {
+                    now
+                };
+                if ended.as_ref().is_none_or(|e| at < e.time) {
+                    ended = Some(Ended {
+                        component: self.system.components[ci].name.clone(),
+                        time: at,
+                    });
+                }
+            }
+        }
+        if let Some(e) = &ended {
+            now = e.time;
+        }
         self.algorithm
             .exchange(&mut fmus, now)
             .map_err(|e| e.context(format!("t = {now}")))?;
@@ -470,6 +530,7 @@ impl Execution {
         for (_, o) in &mut self.observers {
             o.step_complete(&done).map_err(observer_error)?;
         }
+        self.ended = ended;
         Ok(())
     }
 
@@ -481,7 +542,7 @@ impl Execution {
         if self.state == State::Instantiated {
             self.initialize()?;
         }
-        while self.steps < target {
+        while self.steps < target && self.ended.is_none() {
             self.step()?;
         }
         Ok(())
@@ -581,6 +642,7 @@ impl Execution {
             .map(|c| c.parameters.clone())
             .collect();
         self.steps = 0;
+        self.ended = None;
         if self.state == State::Failed || self.instances.len() != self.system.components.len() {
             // new instances at the next initialisation
             self.instances.clear();

@@ -78,7 +78,7 @@ pub use algorithm::{Algorithm, AlgorithmKind, FixedStep, GaussSeidel};
 pub use builder::SystemBuilder;
 pub use description::{FmiIdentity, FmiVersion, ModelDescription, VarType, Variable};
 pub use error::{Error, Result};
-pub use execution::{Execution, ManipulatorId, ObserverId};
+pub use execution::{Ended, Execution, ManipulatorId, ObserverId};
 pub use fmu::Fmu;
 pub use instances::Instances;
 pub use manipulator::{Manipulator, ManipulatorResult, Scenario};

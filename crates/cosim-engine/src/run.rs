@@ -58,6 +58,9 @@ impl Default for RunOptions {
 pub struct RunReport {
     /// Communication steps taken.
     pub steps: usize,
+    /// A component ended the simulation before the stop time (the run is complete to that
+    /// time, not failed).
+    pub ended: Option<crate::Ended>,
     /// Rows recorded.
     pub rows: usize,
     /// The algorithm's name.
@@ -154,6 +157,8 @@ fn run_collecting(
     let started = Instant::now();
     exec.simulate_until(opts.stop, opts.max_steps)?;
     let wall = started.elapsed();
+    let ended = exec.ended().cloned();
+    let steps = exec.steps();
     exec.terminate()?;
     let rows = exec
         .observer::<Recorder>(recorder)
@@ -168,6 +173,7 @@ fn run_collecting(
     Ok((
         RunReport {
             steps: steps as usize,
+            ended,
             rows,
             algorithm: exec.algorithm().to_string(),
             wall,

@@ -10,10 +10,11 @@
 //!
 //! - there is no fmi3SetupExperiment: the start time is kept and given to
 //!   fmi3EnterInitializationMode;
-//! - fmi3DoStep reports through four flags: an early return, an event or a request to terminate
-//!   is an error here (the engine instantiates without event mode and without early return, so
-//!   an FMU that signals one breaks the contract, and a run that cannot continue is stopped
-//!   with its results kept);
+//! - fmi3DoStep reports through four flags: a request to terminate is the FMU ending the
+//!   simulation at its last successful time (`Slave::take_end`), as fmi2Discard with
+//!   fmi2Terminated is in FMI 2.0; an early return or an event is an error here (the engine
+//!   instantiates without event mode and without early return, so an FMU that signals one
+//!   breaks the contract, and a run that cannot continue is stopped with its results kept);
 //! - FMI 3.0 switches every log category off with `loggingOn = false` (section 2.3.1), and
 //!   every one on, the call trace too, with `true`: the instance is made with `false` and then
 //!   fmi3SetDebugLogging switches on every declared category but the call trace `logCalls`
@@ -152,6 +153,13 @@ pub trait Slave: Send {
     }
     /// From `t` to `t + h`.
     fn do_step(&mut self, t: f64, h: f64) -> SlaveResult;
+    /// Whether the last `do_step` ended the simulation, and at what time: the slave is done
+    /// (an FMU: FMI 2.0 fmi2Discard with fmi2Terminated, FMI 3.0 terminateSimulation, at its
+    /// last successful time). Asked once after every step; answering takes the end (default:
+    /// a slave that never ends the simulation).
+    fn take_end(&mut self) -> Option<f64> {
+        None
+    }
     /// The run is over (default: nothing to do).
     fn terminate(&mut self) -> SlaveResult {
         Ok(())
@@ -208,12 +216,16 @@ pub(crate) enum FmiSlave {
         instance: Fmi2Instance,
         /// Reused for Booleans (the engine's bools, FMI 2.0's ints).
         ints: Vec<i32>,
+        /// The last successful time of a step that ended the simulation, until asked.
+        ended: Option<f64>,
     },
     Fmi3 {
         instance: Fmi3Instance,
         /// The start time of the next fmi3EnterInitializationMode.
         start: f64,
         ints: Vec<i32>,
+        /// As for FMI 2.0.
+        ended: Option<f64>,
     },
 }
 
@@ -241,6 +253,7 @@ impl FmiSlave {
         FmiSlave::Fmi2 {
             instance,
             ints: Vec::new(),
+            ended: None,
         }
     }
 
@@ -256,6 +269,7 @@ impl FmiSlave {
             instance,
             start: 0.0,
             ints: Vec::new(),
+            ended: None,
         })
     }
 
@@ -300,13 +314,28 @@ impl Slave for FmiSlave {
         .map_err(text)
     }
 
-    /// noSetFMUStatePriorToCurrentPoint true: the engine never goes back.
+    /// noSetFMUStatePriorToCurrentPoint true: the engine never goes back. An FMU that ends the
+    /// simulation keeps its last successful time for `take_end`.
     fn do_step(&mut self, t: f64, h: f64) -> SlaveResult {
-        match self {
-            FmiSlave::Fmi2 { instance, .. } => instance.do_step(t, h, true),
-            FmiSlave::Fmi3 { instance, .. } => instance.do_step(t, h, true),
+        let (end, ended) = match self {
+            FmiSlave::Fmi2 {
+                instance, ended, ..
+            } => (instance.do_step(t, h, true), ended),
+            FmiSlave::Fmi3 {
+                instance, ended, ..
+            } => (instance.do_step(t, h, true), ended),
+        };
+        match end.map_err(text)? {
+            fmi_import::StepEnd::Completed => {}
+            fmi_import::StepEnd::Terminated { at } => *ended = Some(at),
         }
-        .map_err(text)
+        Ok(())
+    }
+
+    fn take_end(&mut self) -> Option<f64> {
+        match self {
+            FmiSlave::Fmi2 { ended, .. } | FmiSlave::Fmi3 { ended, .. } => ended.take(),
+        }
     }
 
     fn terminate(&mut self) -> SlaveResult {

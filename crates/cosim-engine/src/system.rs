@@ -121,10 +121,20 @@ pub(crate) fn parse_setting(
         .variable(var)
         .ok_or_else(|| bad(format!("{comp} has no variable {var}")))?
         .clone();
-    if v.causality != "parameter" {
+    if v.causality != "parameter" && v.causality != "input" {
         return Err(bad(format!(
-            "{comp}.{var} is a {}, not a parameter",
+            "{comp}.{var} is a {}, not a parameter or an input",
             v.causality
+        )));
+    }
+    if let Some(l) = system
+        .links
+        .iter()
+        .find(|l| l.to == (ci, v.vr) && l.ty == v.ty)
+    {
+        return Err(bad(format!(
+            "{comp}.{var} is fed by the connection {}: its start value would be overwritten",
+            l.label
         )));
     }
     let value = Value::parse(v.ty, value)
@@ -157,10 +167,19 @@ impl System {
     }
 
     /// A system of one FMU and nothing else: the component `name` from the .fmu at `path`,
-    /// no connections, no parameter files, starting at 0.
+    /// no connections, no parameter files; its experiment the FMU's DefaultExperiment (start
+    /// time, else 0; stop time and step size when it gives them).
     pub fn from_fmu(path: &Path, name: &str) -> crate::Result<Self> {
         let mut b = crate::SystemBuilder::new(name);
         b.source(path).add_fmu(name, path)?;
+        let d = b.components()[0].description().clone();
+        b.start_time(d.default_start.unwrap_or(0.0));
+        if let Some(t) = d.default_stop {
+            b.stop_time(t);
+        }
+        if let Some(h) = d.default_step {
+            b.step_size(h);
+        }
         b.build()
     }
 
@@ -202,10 +221,10 @@ impl System {
         Ok((ci, v))
     }
 
-    /// Sets a parameter from text, after the system's parameter files:
-    /// `component.variable=value`. The variable must be a parameter and the value must parse
-    /// as its type (Real, Integer, Boolean as true/false/1/0, String as is). `origin` names
-    /// the setting in later errors (e.g. `--set`).
+    /// Sets a parameter or an input's start value from text, after the system's parameter
+    /// files: `component.variable=value`. The variable must be a parameter or an input no
+    /// connection feeds, and the value must parse as its type (Real, Integer, Boolean as
+    /// true/false/1/0, String as is). `origin` names the setting in later errors (e.g. `--set`).
     pub fn set_parameter_text(&mut self, item: &str, origin: &str) -> crate::Result<()> {
         let (ci, p) = parse_setting(self, item, origin)?;
         self.components[ci].parameters.push(p);

@@ -2,7 +2,7 @@
 //! own [`Sink`] (crate documentation).
 
 use crate::sink::{Environment, Sink, Status, cut, deliver, text_of};
-use crate::{CallError, CallResult, c_text, c_texts, lengths};
+use crate::{CallError, CallResult, StepEnd, c_text, c_texts, lengths};
 use fmi_sys::fmi2 as b;
 use std::ffi::{c_char, c_int, c_void};
 use std::path::Path;
@@ -264,14 +264,53 @@ impl Fmi2Instance {
         status(unsafe { self.b().fmi2Reset(self.component) })
     }
 
-    /// fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint). Pending (an asynchronous step,
-    /// which a Co-Simulation FMU may only return when asked for one) is an error.
-    pub fn do_step(&mut self, t: f64, h: f64, no_set_prior: bool) -> CallResult {
+    /// fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint): completed, or, on fmi2Discard with
+    /// fmi2Terminated true, the FMU ended the simulation at its last successful time
+    /// (`StepEnd::Terminated`). Any other Discard is an error, and so is Pending (an
+    /// asynchronous step, which a Co-Simulation FMU may only return when asked for one).
+    pub fn do_step(&mut self, t: f64, h: f64, no_set_prior: bool) -> CallResult<StepEnd> {
         // SAFETY: a live component, plain values
-        status(unsafe {
+        let st = status(unsafe {
             self.b()
                 .fmi2DoStep(self.component, t, h, c_int::from(no_set_prior))
-        })
+        });
+        match st {
+            Ok(()) => Ok(StepEnd::Completed),
+            Err(CallError::Status(Status::Discard)) => match self.terminated()? {
+                Some(at) => Ok(StepEnd::Terminated { at }),
+                None => Err(CallError::Status(Status::Discard)),
+            },
+            Err(e) => Err(e),
+        }
+    }
+
+    /// After fmi2DoStep returned fmi2Discard: the FMU's last successful time if it ended the
+    /// simulation (fmi2GetBooleanStatus(fmi2Terminated) true, then
+    /// fmi2GetRealStatus(fmi2LastSuccessfulTime)), None if it did not. An FMU that cannot
+    /// answer either question did not say it ended: None.
+    fn terminated(&mut self) -> CallResult<Option<f64>> {
+        let mut done: b::fmi2Boolean = 0;
+        // SAFETY: a live component; one fmi2Boolean out-value
+        let asked = status(unsafe {
+            self.b().fmi2GetBooleanStatus(
+                self.component,
+                b::fmi2StatusKind_fmi2Terminated,
+                &mut done,
+            )
+        });
+        if asked.is_err() || done == 0 {
+            return Ok(None);
+        }
+        let mut last: b::fmi2Real = f64::NAN;
+        // SAFETY: as above; one fmi2Real out-value
+        let asked = status(unsafe {
+            self.b().fmi2GetRealStatus(
+                self.component,
+                b::fmi2StatusKind_fmi2LastSuccessfulTime,
+                &mut last,
+            )
+        });
+        Ok((asked.is_ok() && last.is_finite()).then_some(last))
     }
 
     /// fmi2GetReal of `vrs` into `out` (same length).

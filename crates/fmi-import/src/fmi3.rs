@@ -3,7 +3,7 @@
 //! return and without intermediate updates.
 
 use crate::sink::{Environment, Sink, Status, deliver, text_of};
-use crate::{CallError, CallResult, c_text, c_texts, lengths};
+use crate::{CallError, CallResult, StepEnd, c_text, c_texts, lengths};
 use fmi_sys::fmi3 as b;
 use std::ffi::{c_char, c_void};
 use std::path::Path;
@@ -227,17 +227,21 @@ fn status(s: b::fmi3Status) -> CallResult {
     }
 }
 
-/// Whether fmi3DoStep's flags say the step completed: without event mode and early return, an
-/// event, a request to terminate or an early return means it did not.
-fn completed(event: bool, terminate: bool, early: bool, last: f64) -> CallResult {
-    if event || terminate || early {
+/// What fmi3DoStep's flags say about the step: a request to terminate (and nothing else) is
+/// the FMU ending the simulation at its last successful time; without event mode and early
+/// return, an event or an early return means the step did not complete.
+fn completed(event: bool, terminate: bool, early: bool, last: f64) -> CallResult<StepEnd> {
+    if event || early {
         return Err(CallError::Arguments(format!(
             "returned OK with eventHandlingNeeded = {event}, terminateSimulation = {terminate}, \
              earlyReturn = {early} (lastSuccessfulTime {last}); the instance uses neither event \
              mode nor early return, so the step did not complete"
         )));
     }
-    Ok(())
+    if terminate {
+        return Ok(StepEnd::Terminated { at: last });
+    }
+    Ok(StepEnd::Completed)
 }
 
 impl Fmi3Instance {
@@ -284,9 +288,10 @@ impl Fmi3Instance {
         status(unsafe { self.b().fmi3Reset(self.instance) })
     }
 
-    /// fmi3DoStep(t, h, noSetFMUStatePriorToCurrentPoint); a step that raises any of the
-    /// flags did not complete (`completed`).
-    pub fn do_step(&mut self, t: f64, h: f64, no_set_prior: bool) -> CallResult {
+    /// fmi3DoStep(t, h, noSetFMUStatePriorToCurrentPoint): completed, or the FMU ended the
+    /// simulation (terminateSimulation); a step that raises the event or early-return flag did
+    /// not complete (`completed`).
+    pub fn do_step(&mut self, t: f64, h: f64, no_set_prior: bool) -> CallResult<StepEnd> {
         let (mut event, mut terminate, mut early, mut last) = (false, false, false, t);
         // SAFETY: a live instance; the four out-pointers point at locals
         status(unsafe {
@@ -472,11 +477,18 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_step_with_any_flag_raised_did_not_complete() {
-        assert_eq!(completed(false, false, false, 0.002), Ok(()));
+    fn a_step_with_an_event_or_early_return_did_not_complete_and_terminate_ends_the_run() {
+        assert_eq!(
+            completed(false, false, false, 0.002),
+            Ok(StepEnd::Completed)
+        );
+        assert_eq!(
+            completed(false, true, false, 0.001),
+            Ok(StepEnd::Terminated { at: 0.001 })
+        );
         for (flags, name) in [
             ((true, false, false), "eventHandlingNeeded = true"),
-            ((false, true, false), "terminateSimulation = true"),
+            ((true, true, false), "terminateSimulation = true"),
             ((false, false, true), "earlyReturn = true"),
         ] {
             let e = completed(flags.0, flags.1, flags.2, 0.001)

@@ -25,6 +25,20 @@ mod sink;
 
 pub use sink::{MAX_MESSAGE_BYTES, Sink, Status};
 
+/// How a communication step ended when the call succeeded.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum StepEnd {
+    /// The step reached t + h.
+    Completed,
+    /// The FMU ended the simulation: FMI 2.0 fmi2DoStep returned fmi2Discard with the status
+    /// fmi2Terminated true, FMI 3.0 fmi3DoStep set terminateSimulation. `at` is its last
+    /// successful time (fmi2LastSuccessfulTime, lastSuccessfulTime), the end of the run.
+    Terminated {
+        /// The FMU's last successful time.
+        at: f64,
+    },
+}
+
 /// Why a call did not succeed.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum CallError {

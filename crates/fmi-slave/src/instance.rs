@@ -406,7 +406,17 @@ impl<M: FmuModel> Instance<M> {
         }
         let outcome = self.model.do_step(t, h, &self.logger)?;
         self.time = t + h;
-        self.machine = MachineState::StepComplete;
+        // a model that ends the simulation: FMI 2.0's fmi2Discard leaves the instance in
+        // stepFailed (only status queries, getters, terminate, reset and free remain), FMI 3.0
+        // goes on in Step Mode with terminateSimulation raised, for the importer to terminate
+        self.machine = if outcome == StepOutcome::Terminate && !self.fmi3 {
+            MachineState::StepFailed
+        } else {
+            MachineState::StepComplete
+        };
+        if outcome == StepOutcome::Terminate {
+            self.terminated = true;
+        }
         Ok(outcome)
     }
 

@@ -14,6 +14,12 @@ pub enum StepOutcome {
     Ok,
     /// Completed, but something worth a warning happened (already logged by the model).
     Warning,
+    /// Completed, and the model asks to end the simulation here: Co-Simulation FMI 2.0
+    /// fmi2DoStep returns fmi2Discard with the status fmi2Terminated true and
+    /// fmi2LastSuccessfulTime the step's end (FMI 2.0.4 section 4.2.3), FMI 3.0 fmi3DoStep
+    /// returns fmi3OK with terminateSimulation true; Model Exchange
+    /// fmi2CompletedIntegratorStep sets terminateSimulation. The importer then terminates.
+    Terminate,
 }
 
 /// A model error: the layer logs it with the function name and returns fmi2Error.

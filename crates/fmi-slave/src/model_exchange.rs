@@ -31,9 +31,9 @@ pub struct EventInfo {
 pub struct StepCompleted {
     /// Event Mode must be entered (never: no step events here).
     pub enter_event_mode: bool,
-    /// The model asks to end the simulation (never here).
+    /// The model asks to end the simulation (`StepOutcome::Terminate`).
     pub terminate_simulation: bool,
-    /// OK, or Warning for something the model logged.
+    /// OK, Warning for something the model logged, or Terminate.
     pub outcome: StepOutcome,
 }
 
@@ -97,7 +97,7 @@ impl<M: ContinuousModel> Instance<M> {
             .completed_integrator_step(self.time, &self.logger)?;
         Ok(StepCompleted {
             enter_event_mode: false,
-            terminate_simulation: false,
+            terminate_simulation: outcome == StepOutcome::Terminate,
             outcome,
         })
     }

@@ -172,6 +172,10 @@ pub struct ModelDescription {
     pub log_categories: Vec<String>,
     /// DefaultExperiment/@stepSize as written.
     pub default_step_size: Option<String>,
+    /// DefaultExperiment/@startTime as written.
+    pub default_start_time: Option<String>,
+    /// DefaultExperiment/@stopTime as written.
+    pub default_stop_time: Option<String>,
     /// Every ScalarVariable, in the order of the file (index k is variable k + 1).
     pub variables: Vec<Variable>,
     /// ModelStructure/Outputs.
@@ -306,6 +310,8 @@ pub(crate) struct Common {
     can_serialize_fmu_state: bool,
     log_categories: Vec<String>,
     default_step_size: Option<String>,
+    default_start_time: Option<String>,
+    default_stop_time: Option<String>,
 }
 
 /// Reads the [`Common`] parts of a description whose root is `root`.
@@ -351,6 +357,12 @@ pub(crate) fn common(
         default_step_size: child("DefaultExperiment")
             .and_then(|n| n.attribute("stepSize"))
             .map(str::to_string),
+        default_start_time: child("DefaultExperiment")
+            .and_then(|n| n.attribute("startTime"))
+            .map(str::to_string),
+        default_stop_time: child("DefaultExperiment")
+            .and_then(|n| n.attribute("stopTime"))
+            .map(str::to_string),
     })
 }
 
@@ -373,6 +385,8 @@ impl Common {
             can_serialize_fmu_state: self.can_serialize_fmu_state,
             log_categories: self.log_categories,
             default_step_size: self.default_step_size,
+            default_start_time: self.default_start_time,
+            default_stop_time: self.default_stop_time,
             variables,
             outputs,
             initial_unknowns,

@@ -105,6 +105,7 @@ impl<M: FmuModel> Component<M> {
 
 const OK: fmi2Status = fmi2Status_fmi2OK;
 const WARNING: fmi2Status = fmi2Status_fmi2Warning;
+const DISCARD: fmi2Status = fmi2Status_fmi2Discard;
 const ERROR: fmi2Status = fmi2Status_fmi2Error;
 const FATAL: fmi2Status = fmi2Status_fmi2Fatal;
 
@@ -257,10 +258,21 @@ pub(crate) unsafe fn c_str<'a>(p: *const c_char) -> Option<&'a str> {
     unsafe { CStr::from_ptr(p) }.to_str().ok()
 }
 
+/// The status of a completed step (Model Exchange: of a completed integrator step, whose
+/// request to terminate travels in its flag, so it is OK there).
 fn ok_or_warning(outcome: StepOutcome) -> fmi2Status {
     match outcome {
-        StepOutcome::Ok => OK,
+        StepOutcome::Ok | StepOutcome::Terminate => OK,
         StepOutcome::Warning => WARNING,
+    }
+}
+
+/// fmi2DoStep's status: a model that ends the simulation makes it fmi2Discard, with
+/// fmi2Terminated true (`status_kind`).
+fn step_status(outcome: StepOutcome) -> fmi2Status {
+    match outcome {
+        StepOutcome::Terminate => DISCARD,
+        other => ok_or_warning(other),
     }
 }
 
@@ -505,7 +517,7 @@ pub unsafe fn do_step<M: FmuModel>(
     h: fmi2Real,
     _no_set_prior: fmi2Boolean,
 ) -> fmi2Status {
-    let f = |inst: &mut Instance<M>| inst.do_step(t, h).map(ok_or_warning);
+    let f = |inst: &mut Instance<M>| inst.do_step(t, h).map(step_status);
     // SAFETY: `c` is NULL or ours per the contract.
     unsafe { call::<M, Fmi2>(c, "fmi2DoStep", Call::DoStep, f) }
 }

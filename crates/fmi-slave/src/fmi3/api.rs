@@ -225,7 +225,7 @@ pub unsafe fn do_step<M: FmuModel>(
         *terminate = inst.terminated;
         *last = inst.time;
         Ok(match outcome? {
-            StepOutcome::Ok => OK,
+            StepOutcome::Ok | StepOutcome::Terminate => OK,
             StepOutcome::Warning => WARNING,
         })
     };

@@ -1,0 +1,128 @@
+"""Every Co-Simulation FMU of Reference-FMUs through `flexarm-cosim simulate X.fmu` and fmpy's
+simulate_fmu, at the same start, stop and step: the time column and every output both record
+must agree. Prints one table row per FMU and version and exits 1 if any row disagrees.
+
+usage: compare.py FMI2_DIR FMI3_DIR FLEXARM_COSIM_BINARY
+
+The experiment is the FMU's DefaultExperiment with the stop time capped at STOP_CAP (Roberts
+declares 1e8 s with a 1e-6 s internal solver step) and fmpy's step rule (the declared step,
+else fixedInternalStepSize, doubled while the run takes more than 1000 steps, else
+fmpy.simulation.auto_interval), passed explicitly to both. Agreement: every value within
+RTOL of the largest |value| of its column (plus ATOL) of fmpy's. RTOL is not 0 for one reason: fmpy passes
+(n + 1) h - n h as the communication step size, the engine h itself (the project's own
+fmpy loops do the same), so an FMU that integrates its clock over many small internal steps
+(Roberts: 1e-6 s) drifts apart by rounding, 4e-8 of y1 over 10 s.
+"""
+import csv
+import pathlib
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+from fmpy import read_model_description, simulate_fmu
+from fmpy.simulation import auto_interval
+
+STOP_CAP = 10.0
+RTOL, ATOL = 1e-6, 1e-12
+
+
+def experiment(md):
+    e = md.defaultExperiment
+    start = float(e.startTime) if e is not None and e.startTime is not None else 0.0
+    stop = float(e.stopTime) if e is not None and e.stopTime is not None else 1.0
+    stop = min(stop, start + STOP_CAP)
+    h = None
+    cs = md.coSimulation
+    if cs is not None and getattr(cs, "fixedInternalStepSize", None) is not None:
+        h = float(cs.fixedInternalStepSize)
+    elif e is not None and e.stepSize is not None:
+        h = float(e.stepSize)
+    if h is None:
+        h = auto_interval(stop - start)
+    else:
+        while (stop - start) / h > 1000:
+            h *= 2
+    return start, stop, h
+
+
+def engine(binary, fmu, start, stop, h, out):
+    r = subprocess.run([binary, "simulate", str(fmu), "--stop", repr(float(stop)), "--step", repr(float(h)),
+                        "--out", str(out)], capture_output=True, text=True, timeout=600)
+    if r.returncode != 0:
+        return None, (r.stderr.strip().splitlines() or ["exit %d" % r.returncode])[-1]
+    with open(out) as f:
+        rows = list(csv.reader(f))
+    header, data = rows[0], rows[1:]
+    # component.variable -> variable
+    names = [h.split(".", 1)[1] if "." in h else h for h in header]
+    cols = {n: np.array([float(row[i]) for row in data]) for i, n in enumerate(names)}
+    return cols, None
+
+
+def compare(binary, fmu, version):
+    md = read_model_description(str(fmu))
+    if md.coSimulation is None:
+        return None
+    start, stop, h = experiment(md)
+    with tempfile.TemporaryDirectory() as d:
+        got, err = engine(binary, fmu, start, stop, h, pathlib.Path(d) / "out.csv")
+    try:
+        ref = simulate_fmu(str(fmu), start_time=start, stop_time=stop, output_interval=h,
+                           fmi_type="CoSimulation")
+    except Exception as e:  # fmpy refuses it too
+        return (fmu.stem, version, f"{start:g}..{stop:g} step {h:g}", "-", f"fmpy: {e}"[:120], "-")
+    if got is None:
+        return (fmu.stem, version, f"{start:g}..{stop:g} step {h:g}", "-", f"engine: {err}"[:160],
+                "FAILS")
+    worst, compared, missing = 0.0, [], []
+    for name in ref.dtype.names:
+        if name == "time":
+            continue
+        if name not in got:
+            missing.append(name)
+            continue
+        a, b = got[name], np.asarray(ref[name], dtype=float)
+        if a.shape != b.shape:
+            return (fmu.stem, version, f"{start:g}..{stop:g} step {h:g}", f"{len(a)} / {len(b)}",
+                    f"{name}: {len(a)} rows against fmpy's {len(b)}", "DIFFERS")
+        compared.append(name)
+        d = np.abs(a - b)
+        worst = max(worst, float(d.max()) if len(d) else 0.0)
+        scale = float(np.abs(b).max()) if len(b) else 0.0
+        if (d > RTOL * scale + ATOL).any():
+            return (fmu.stem, version, f"{start:g}..{stop:g} step {h:g}", str(len(a)),
+                    f"{name}: largest difference {float(d.max()):.3g}", "DIFFERS")
+    t = got.get("time")
+    if t is None or t.shape != ref["time"].shape or not np.allclose(t, ref["time"], rtol=1e-12,
+                                                                      atol=1e-12):
+        return (fmu.stem, version, f"{start:g}..{stop:g} step {h:g}", "-",
+                "time columns differ", "DIFFERS")
+    note = f"{len(compared)} outputs, largest difference {worst:.3g}"
+    if missing:
+        note += "; not recorded by the engine: " + ", ".join(missing)
+    return (fmu.stem, version, f"{start:g}..{stop:g} step {h:g}", str(len(t)), note,
+            "agrees" if not missing else "agrees on what both record")
+
+
+def main():
+    fmi2, fmi3, binary = map(pathlib.Path, sys.argv[1:4])
+    rows = []
+    for version, d in (("2.0", fmi2), ("3.0", fmi3)):
+        for fmu in sorted(d.glob("*.fmu")):
+            r = compare(str(binary), fmu, version)
+            if r is None:
+                print(f"{fmu.stem} {version}: no Co-Simulation interface, left out", file=sys.stderr)
+                continue
+            rows.append(r)
+    print("| FMU | FMI | experiment | rows | outcome | verdict |")
+    print("|---|---|---|---|---|---|")
+    for r in rows:
+        print("| " + " | ".join(r) + " |")
+    bad = [r for r in rows if r[5] not in ("agrees", "agrees on what both record")]
+    print(f"\n{len(rows) - len(bad)} of {len(rows)} agree")
+    sys.exit(1 if bad else 0)
+
+
+if __name__ == "__main__":
+    main()
