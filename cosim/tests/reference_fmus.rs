@@ -3,13 +3,19 @@
 //! not vendor Reference-FMUs: with REFERENCE_FMUS_SRC unset the test says so and passes without
 //! running anything; with it set, the FMUs must have been built by
 //! `REFERENCE_FMUS_SRC=... bash interop/reference-fmus/run.sh`, and every row of the table
-//! must agree except those docs/reference-fmus.md lists as not yet supported.
+//! must agree, on every output or, for the FMUs docs/reference-fmus.md lists, on what both
+//! record.
 
 use std::path::Path;
 use std::process::Command;
 
-/// FMI 3.0 FMUs whose variables the engine does not handle yet (docs/reference-fmus.md).
-const NOT_YET: &[&str] = &["| Feedthrough | 3.0 |", "| StateSpace | 3.0 |"];
+/// FMI 3.0 FMUs with variables the engine leaves out (docs/reference-fmus.md): they must agree
+/// on what both record.
+const PARTIAL: &[&str] = &[
+    "| BouncingBall | 3.0 |",
+    "| Feedthrough | 3.0 |",
+    "| StateSpace | 3.0 |",
+];
 
 #[test]
 fn every_reference_fmu_runs_as_fmpy_runs_it() {
@@ -46,9 +52,14 @@ fn every_reference_fmu_runs_as_fmpy_runs_it() {
         .collect();
     assert!(rows.len() >= 14, "{text}");
     for row in rows {
-        if NOT_YET.iter().any(|n| row.starts_with(n)) {
-            continue;
+        if PARTIAL.iter().any(|n| row.starts_with(n)) {
+            assert!(
+                row.ends_with("| partial: agrees on what both record |"),
+                "{row}"
+            );
+        } else {
+            assert!(row.ends_with("| agrees |"), "{row}");
         }
-        assert!(row.contains("| agrees"), "{row}");
     }
+    assert!(out.status.success(), "{text}");
 }

@@ -4,6 +4,10 @@ must agree. Prints one table row per FMU and version and exits 1 if any row disa
 
 usage: compare.py FMI2_DIR FMI3_DIR FLEXARM_COSIM_BINARY
 
+A row is "agrees" when every output fmpy records is recorded by the engine and equal,
+"partial" when the engine leaves some out (FMI 3.0 types beyond FMI 2.0's, arrays, aliases)
+and the rest is equal, and fails or differs otherwise (exit 1).
+
 The experiment is the FMU's DefaultExperiment with the stop time capped at STOP_CAP (Roberts
 declares 1e8 s with a 1e-6 s internal solver step) and fmpy's step rule (the declared step,
 else fixedInternalStepSize, doubled while the run takes more than 1000 steps, else
@@ -102,7 +106,7 @@ def compare(binary, fmu, version):
     if missing:
         note += "; not recorded by the engine: " + ", ".join(missing)
     return (fmu.stem, version, f"{start:g}..{stop:g} step {h:g}", str(len(t)), note,
-            "agrees" if not missing else "agrees on what both record")
+            "agrees" if not missing else "partial: agrees on what both record")
 
 
 def main():
@@ -119,8 +123,11 @@ def main():
     print("|---|---|---|---|---|---|")
     for r in rows:
         print("| " + " | ".join(r) + " |")
-    bad = [r for r in rows if r[5] not in ("agrees", "agrees on what both record")]
-    print(f"\n{len(rows) - len(bad)} of {len(rows)} agree")
+    full = [r for r in rows if r[5] == "agrees"]
+    partial = [r for r in rows if r[5].startswith("partial")]
+    bad = [r for r in rows if r not in full and r not in partial]
+    print(f"\n{len(full)} of {len(rows)} agree on every output; {len(partial)} more agree on what "
+          f"both record; {len(bad)} fail or differ")
     sys.exit(1 if bad else 0)
 
 

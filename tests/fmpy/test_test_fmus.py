@@ -22,4 +22,4 @@ def test_the_test_fmus_run_in_the_engine_as_in_fmpy(cosim_binary):
         assert row.endswith("| agrees |"), row
     counter = [l for l in rows if l.startswith("| Counter")]
     assert all("| 46 |" in l for l in counter), counter  # 45 steps of 0.2 s and the start: t = 9
-    assert "4 of 4 agree" in r.stdout
+    assert "4 of 4 agree on every output" in r.stdout

@@ -139,11 +139,17 @@ impl SystemBuilder {
         let var = |ci: usize, name: &str, role: &str| -> Result<Variable> {
             let c = &self.components[ci];
             c.description().variable(name).cloned().ok_or_else(|| {
-                bad(format!(
-                    "connection {role}: unknown connector {}.{name} (no such variable in {})",
-                    c.name,
-                    c.model.source()
-                ))
+                match c.description().unsupported.iter().find(|(n, _)| n == name) {
+                    Some((_, why)) => bad(format!(
+                        "connection {role}: connector {}.{name}: {why}; the engine leaves it out",
+                        c.name
+                    )),
+                    None => bad(format!(
+                        "connection {role}: unknown connector {}.{name} (no such variable in {})",
+                        c.name,
+                        c.model.source()
+                    )),
+                }
             })
         };
         let sv = var(si, start, "start")?;
@@ -205,7 +211,8 @@ impl SystemBuilder {
             .ok_or_else(|| Error::Variable(format!("set_parameter {name}: no component {c}")))?;
         let at = format!("set_parameter {name}");
         if !self.push_parameter(ci, v, v, value, None, &at)? {
-            return Err(Error::Variable(format!("{at}: {c} has no variable {v}")));
+            let why = self.components[ci].description().missing(c, v);
+            return Err(Error::Variable(format!("{at}: {why}")));
         }
         Ok(self)
     }

@@ -91,6 +91,10 @@ pub struct FmiIdentity {
     pub model_identifier: String,
     /// The LogCategories' names.
     pub log_categories: Vec<String>,
+    /// FMI 3.0: the value references of the Enumerations, sorted. The engine exchanges them as
+    /// Integers; FMI 3.0 gives them Int64 accessors (fmi3GetInt64), not Int32's (empty for FMI
+    /// 2.0, whose Enumerations are fmi2Integer).
+    pub enumerations: Vec<u32>,
 }
 
 /// What the engine knows of a model: its variables with types, causalities and units, which
@@ -112,6 +116,10 @@ pub struct ModelDescription {
     pub default_start: Option<f64>,
     /// DefaultExperiment stopTime, if given.
     pub default_stop: Option<f64>,
+    /// Variables of the FMU the engine leaves out, as (name, why): FMI 3.0 types beyond FMI
+    /// 2.0's and arrays. A system that uses one is refused naming it (`missing`); the FMU runs
+    /// with the rest.
+    pub unsupported: Vec<(String, String)>,
 }
 
 impl ModelDescription {
@@ -125,6 +133,7 @@ impl ModelDescription {
             default_step: None,
             default_start: None,
             default_stop: None,
+            unsupported: Vec::new(),
         }
     }
 
@@ -254,6 +263,16 @@ impl ModelDescription {
             }
         };
         let default_step = md.default_step_size.as_deref().and_then(|s| s.parse().ok());
+        let mut enumerations: Vec<u32> = if md.fmi_version.starts_with('3') {
+            md.variables
+                .iter()
+                .filter(|v| v.element == "Enumeration")
+                .map(|v| v.vr)
+                .collect()
+        } else {
+            Vec::new()
+        };
+        enumerations.sort_unstable();
         let default_start = time(&md.default_start_time, "startTime")?;
         let default_stop = time(&md.default_stop_time, "stopTime")?;
         let identity = FmiIdentity {
@@ -265,6 +284,7 @@ impl ModelDescription {
             guid: md.guid,
             model_identifier: md.model_identifier,
             log_categories: md.log_categories,
+            enumerations,
         };
         let description = ModelDescription {
             name: md.model_name,
@@ -274,8 +294,18 @@ impl ModelDescription {
             default_step,
             default_start,
             default_stop,
+            unsupported: md.unsupported,
         };
         Ok((description, identity))
+    }
+
+    /// Why `component.name` is not a variable the engine can use: one it leaves out (with the
+    /// reason), or none by that name.
+    pub fn missing(&self, component: &str, name: &str) -> String {
+        match self.unsupported.iter().find(|(n, _)| n == name) {
+            Some((_, why)) => format!("{component}.{name}: {why}; the engine leaves it out"),
+            None => format!("{component} has no variable {name}"),
+        }
     }
 
     /// The variable named `name`.

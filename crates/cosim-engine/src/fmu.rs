@@ -160,8 +160,12 @@ impl Fmu {
                 let instance = l
                     .instantiate_co_simulation(name, guid, &self.resources, false, false, sink)
                     .map_err(|e| failed(function, e))?;
-                FmiSlave::fmi3(instance, &self.identity.log_categories)
-                    .map_err(|e| failed(function, e))
+                FmiSlave::fmi3(
+                    instance,
+                    &self.identity.log_categories,
+                    self.identity.enumerations.clone(),
+                )
+                .map_err(|e| failed(function, e))
             }
         }
     }

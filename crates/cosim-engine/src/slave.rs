@@ -224,6 +224,9 @@ pub(crate) enum FmiSlave {
         /// The start time of the next fmi3EnterInitializationMode.
         start: f64,
         ints: Vec<i32>,
+        /// The Enumerations' value references, sorted: exchanged as Integers, through
+        /// fmi3GetInt64 / fmi3SetInt64 (FMI 3.0 gives Enumerations Int64 accessors).
+        enumerations: Vec<u32>,
         /// As for FMI 2.0.
         ended: Option<f64>,
     },
@@ -259,7 +262,11 @@ impl FmiSlave {
 
     /// An FMI 3.0 instance made with `loggingOn = false`; switches on every declared log
     /// category but the call trace (module documentation).
-    pub(crate) fn fmi3(mut instance: Fmi3Instance, log_categories: &[String]) -> SlaveResult<Self> {
+    pub(crate) fn fmi3(
+        mut instance: Fmi3Instance,
+        log_categories: &[String],
+        enumerations: Vec<u32>,
+    ) -> SlaveResult<Self> {
         if let Some(on) = categories_to_switch_on(log_categories) {
             instance
                 .set_debug_logging(true, &on)
@@ -269,6 +276,7 @@ impl FmiSlave {
             instance,
             start: 0.0,
             ints: Vec::new(),
+            enumerations,
             ended: None,
         })
     }
@@ -368,12 +376,35 @@ impl Slave for FmiSlave {
         .map_err(text)
     }
 
+    /// FMI 3.0: Int32s with fmi3GetInt32, Enumerations one by one with fmi3GetInt64 (a value
+    /// outside Int32 is an error naming its value reference).
     fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> SlaveResult {
         match self {
-            FmiSlave::Fmi2 { instance, .. } => instance.get_integer(vrs, out),
-            FmiSlave::Fmi3 { instance, .. } => instance.get_int32(vrs, out),
+            FmiSlave::Fmi2 { instance, .. } => instance.get_integer(vrs, out).map_err(text),
+            FmiSlave::Fmi3 {
+                instance,
+                enumerations,
+                ..
+            } => {
+                if !vrs.iter().any(|vr| enumerations.binary_search(vr).is_ok()) {
+                    return instance.get_int32(vrs, out).map_err(text);
+                }
+                for (o, &vr) in out.iter_mut().zip(vrs) {
+                    if enumerations.binary_search(&vr).is_ok() {
+                        let mut x = [0i64];
+                        instance.get_int64(&[vr], &mut x).map_err(text)?;
+                        *o = i32::try_from(x[0]).map_err(|_| {
+                            format!("Enumeration {vr} is {}, outside the Integer range", x[0])
+                        })?;
+                    } else {
+                        let mut x = [0i32];
+                        instance.get_int32(&[vr], &mut x).map_err(text)?;
+                        *o = x[0];
+                    }
+                }
+                Ok(())
+            }
         }
-        .map_err(text)
     }
 
     /// fmi2True is 1 and fmi2False 0 (FMI 2.0.4 section 2.1.2); any other non-zero int an FMU
@@ -414,12 +445,28 @@ impl Slave for FmiSlave {
         .map_err(text)
     }
 
+    /// FMI 3.0: as `get_integer`, Enumerations with fmi3SetInt64.
     fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> SlaveResult {
         match self {
-            FmiSlave::Fmi2 { instance, .. } => instance.set_integer(vrs, values),
-            FmiSlave::Fmi3 { instance, .. } => instance.set_int32(vrs, values),
+            FmiSlave::Fmi2 { instance, .. } => instance.set_integer(vrs, values).map_err(text),
+            FmiSlave::Fmi3 {
+                instance,
+                enumerations,
+                ..
+            } => {
+                if !vrs.iter().any(|vr| enumerations.binary_search(vr).is_ok()) {
+                    return instance.set_int32(vrs, values).map_err(text);
+                }
+                for (&x, &vr) in values.iter().zip(vrs) {
+                    if enumerations.binary_search(&vr).is_ok() {
+                        instance.set_int64(&[vr], &[i64::from(x)]).map_err(text)?;
+                    } else {
+                        instance.set_int32(&[vr], &[x]).map_err(text)?;
+                    }
+                }
+                Ok(())
+            }
         }
-        .map_err(text)
     }
 
     fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> SlaveResult {

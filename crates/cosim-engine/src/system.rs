@@ -116,10 +116,10 @@ pub(crate) fn parse_setting(
     let ci = system
         .component(comp)
         .ok_or_else(|| bad(format!("no component {comp}")))?;
-    let v = system.components[ci]
-        .description()
+    let d = system.components[ci].description();
+    let v = d
         .variable(var)
-        .ok_or_else(|| bad(format!("{comp} has no variable {var}")))?
+        .ok_or_else(|| bad(d.missing(comp, var)))?
         .clone();
     if v.causality != "parameter" && v.causality != "input" {
         return Err(bad(format!(
@@ -212,12 +212,10 @@ impl System {
         let ci = self.component(comp).ok_or_else(|| {
             crate::Error::Variable(format!("variable {name}: no component {comp}"))
         })?;
-        let v = self.components[ci]
-            .description()
-            .variable(var)
-            .ok_or_else(|| {
-                crate::Error::Variable(format!("variable {name}: {comp} has no variable {var}"))
-            })?;
+        let d = self.components[ci].description();
+        let v = d.variable(var).ok_or_else(|| {
+            crate::Error::Variable(format!("variable {name}: {}", d.missing(comp, var)))
+        })?;
         Ok((ci, v))
     }
 

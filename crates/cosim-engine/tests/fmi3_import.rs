@@ -1,7 +1,8 @@
 //! The engine's FMI 3.0 import, on the FMI 3.0 archive of its test FMU (`common`): the chain
 //! over it runs as over the FMI 2.0 archive, bit for bit; a system mixes FMI 2.0 and 3.0
 //! components; an FMI 3.0 component's messages are its own; a failing FMI 3.0 call is named; an
-//! FMI 3.0 archive the engine cannot run is refused by name. (The project's own FMUs through
+//! FMI 3.0 archive the engine cannot run is refused by name, and one with a variable of a type
+//! the engine does not exchange runs without it, refusing only what uses it. (The project's own FMUs through
 //! both versions: cosim/tests/packed_systems.rs.)
 
 mod common;
@@ -133,8 +134,41 @@ fn an_fmi3_archive_the_engine_cannot_run_is_refused_by_name() {
         },
         str::to_string,
     );
-    let e = load_error(&float32);
-    assert!(e.contains("f: type Float32 is not supported"), "{e}");
+    // a variable of a type the engine does not exchange is left out: the FMU loads and runs
+    // with the rest, and what uses the variable is refused naming it
+    let d = chain_dir("float32-system", &float32, &tiny());
+    let system = open(&d);
+    assert_bitwise_equal(
+        &run_all(&system, 0.5),
+        &run_all(&chain("float32-reference"), 0.5),
+        "f left out",
+    );
+    let e = cosim_engine::Recorder::new(
+        &system,
+        &cosim_engine::Output::Memory,
+        Some(&names(&["a.f"])),
+    )
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(
+        e.contains("a.f: type Float32 is not supported") && e.contains("the engine leaves it out"),
+        "{e}"
+    );
+    let mut b = cosim_engine::SystemBuilder::new("uses-f");
+    b.add_fmu("a", &float32).unwrap();
+    b.add_fmu("b", &tiny()).unwrap();
+    let e = b.connect("a.f", "b.u").err().unwrap().to_string();
+    assert!(
+        e.contains("connector a.f: type Float32 is not supported"),
+        "{e}"
+    );
+    let e = b
+        .set_parameter("a.f", cosim_engine::Value::Real(1.0))
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(e.contains("a.f: type Float32"), "{e}");
 
     let version = edited(
         "version",

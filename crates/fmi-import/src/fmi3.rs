@@ -339,6 +339,21 @@ impl Fmi3Instance {
         })
     }
 
+    /// fmi3GetInt64 of `vrs` into `out` (FMI 3.0 Enumerations have Int64 accessors).
+    pub fn get_int64(&mut self, vrs: &[u32], out: &mut [i64]) -> CallResult {
+        lengths("fmi3GetInt64", vrs.len(), out.len())?;
+        // SAFETY: as get_float64
+        status(unsafe {
+            self.b().fmi3GetInt64(
+                self.instance,
+                vrs.as_ptr(),
+                vrs.len(),
+                out.as_mut_ptr(),
+                out.len(),
+            )
+        })
+    }
+
     /// fmi3GetBoolean of `vrs` into `out` as 1 (true) or 0 (false).
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
         lengths("fmi3GetBoolean", vrs.len(), out.len())?;
@@ -403,6 +418,21 @@ impl Fmi3Instance {
         // SAFETY: as set_float64
         status(unsafe {
             self.b().fmi3SetInt32(
+                self.instance,
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_ptr(),
+                values.len(),
+            )
+        })
+    }
+
+    /// fmi3SetInt64 of `vrs` (FMI 3.0 Enumerations).
+    pub fn set_int64(&mut self, vrs: &[u32], values: &[i64]) -> CallResult {
+        lengths("fmi3SetInt64", vrs.len(), values.len())?;
+        // SAFETY: as set_float64
+        status(unsafe {
+            self.b().fmi3SetInt64(
                 self.instance,
                 vrs.as_ptr(),
                 vrs.len(),

@@ -178,6 +178,11 @@ pub struct ModelDescription {
     pub default_stop_time: Option<String>,
     /// Every ScalarVariable, in the order of the file (index k is variable k + 1).
     pub variables: Vec<Variable>,
+    /// FMI 3.0 variables this reader leaves out, as (name, why): a type FMI 2.0 has no
+    /// counterpart of (Float32, the other integer widths, Binary, Clock) or an array. They are
+    /// not in `variables` and the ModelStructure entries that name them are dropped; an
+    /// importer refuses them only when something uses them (always empty for FMI 2.0).
+    pub unsupported: Vec<(String, String)>,
     /// ModelStructure/Outputs.
     pub outputs: Vec<Unknown>,
     /// ModelStructure/InitialUnknowns.
@@ -388,6 +393,7 @@ impl Common {
             default_start_time: self.default_start_time,
             default_stop_time: self.default_stop_time,
             variables,
+            unsupported: Vec::new(),
             outputs,
             initial_unknowns,
             derivatives: Vec::new(),

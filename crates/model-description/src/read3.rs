@@ -4,8 +4,10 @@
 //! String), value references as written (unique per FMU in 3.0), and ModelStructure's
 //! `Output` / `InitialUnknown` elements, whose value references become the 1-based variable
 //! indices FMI 2.0 uses. A variable of another type (Float32, the other integer widths, Binary,
-//! Clock) or with a `Dimension` (an array) is an error naming it: the importer has no way to
-//! exchange it.
+//! Clock) or with a `Dimension` (an array) is left out and listed in
+//! [`ModelDescription::unsupported`] with the reason, and so are the ModelStructure entries
+//! naming it: the importer has no way to exchange it, and refuses it by name only when a
+//! system uses it, while the FMU runs with the rest.
 
 use crate::{Dependency, Error, ModelDescription, Unknown, Variable, wrong_kind};
 use std::collections::HashMap;
@@ -42,11 +44,22 @@ pub fn parse(text: &str) -> Result<ModelDescription, Error> {
         ["canGetAndSetFMUState", "canSerializeFMUState"],
     )?;
     let model_vars = child("ModelVariables").ok_or("no ModelVariables")?;
-    let mut variables = model_vars
-        .children()
-        .filter(|n| n.is_element())
-        .map(|n| variable(root, n))
-        .collect::<Result<Vec<_>, _>>()?;
+    let mut variables = Vec::new();
+    let mut nodes = Vec::new();
+    let mut unsupported = Vec::new();
+    let mut left_out: std::collections::HashSet<u32> = std::collections::HashSet::new();
+    for n in model_vars.children().filter(|n| n.is_element()) {
+        match variable(root, n)? {
+            Read::Scalar(v) => {
+                variables.push(*v);
+                nodes.push(n);
+            }
+            Read::Unsupported { name, vr, why } => {
+                left_out.insert(vr);
+                unsupported.push((name, why));
+            }
+        }
+    }
     let mut index_of: HashMap<u32, usize> = HashMap::new();
     for (k, v) in variables.iter().enumerate() {
         if index_of.insert(v.vr, k + 1).is_some() {
@@ -58,10 +71,12 @@ pub fn parse(text: &str) -> Result<ModelDescription, Error> {
         }
     }
     let structure = child("ModelStructure").ok_or("no ModelStructure")?;
+    let names_left_out = |vr: &str| vr.parse::<u32>().is_ok_and(|vr| left_out.contains(&vr));
     let unknowns = |element: &str| -> Result<Vec<Unknown>, Error> {
         structure
             .children()
             .filter(|n| n.has_tag_name(element))
+            .filter(|u| !u.attribute("valueReference").is_some_and(names_left_out))
             .map(|u| {
                 let index_at = |vr: &str, what: &str| -> Result<usize, Error> {
                     vr.parse::<u32>()
@@ -80,6 +95,7 @@ pub fn parse(text: &str) -> Result<ModelDescription, Error> {
                     None => Dependency::All,
                     Some(list) => Dependency::On(
                         list.split_whitespace()
+                            .filter(|d| !names_left_out(d))
                             .map(|d| index_at(d, "dependency"))
                             .collect::<Result<_, _>>()?,
                     ),
@@ -95,7 +111,6 @@ pub fn parse(text: &str) -> Result<ModelDescription, Error> {
     let initial_unknowns = unknowns("InitialUnknown")?;
     let derivatives = unknowns("ContinuousStateDerivative")?;
     // `derivative` names the state by value reference in FMI 3.0: read as its index.
-    let nodes = model_vars.children().filter(|n| n.is_element());
     for (v, node) in variables.iter_mut().zip(nodes) {
         if let Some(d) = node.attribute("derivative") {
             let index = d
@@ -112,37 +127,43 @@ pub fn parse(text: &str) -> Result<ModelDescription, Error> {
     }
     let mut md = common.with(fmi_version, variables, outputs, initial_unknowns);
     md.derivatives = derivatives;
+    md.unsupported = unsupported;
     Ok(md)
 }
 
-fn variable(root: roxmltree::Node, node: roxmltree::Node) -> Result<Variable, Error> {
+/// One ModelVariables element: a scalar the reader keeps, or one it leaves out and why.
+enum Read {
+    Scalar(Box<Variable>),
+    Unsupported { name: String, vr: u32, why: String },
+}
+
+fn variable(root: roxmltree::Node, node: roxmltree::Node) -> Result<Read, Error> {
     let element = node.tag_name().name().to_string();
     let name = node
         .attribute("name")
         .ok_or(format!("a {element} variable without name"))?
         .to_string();
+    let vr: u32 = node
+        .attribute("valueReference")
+        .ok_or(format!("{name}: no valueReference"))?
+        .parse()
+        .map_err(|_| format!("{name}: valueReference is not an unsigned integer"))?;
     let ty = match element.as_str() {
         "Float64" => "Real",
         "Int32" | "Enumeration" => "Integer",
         "Boolean" => "Boolean",
         "String" => "String",
         other => {
-            return Err(format!(
-                "{name}: type {other} is not supported (Float64, Int32, Enumeration, Boolean and String are)"
-            )
-            .into());
+            let why = format!(
+                "type {other} is not supported (Float64, Int32, Enumeration, Boolean and String are)"
+            );
+            return Ok(Read::Unsupported { name, vr, why });
         }
     };
     if node.children().any(|n| n.has_tag_name("Dimension")) {
-        return Err(
-            format!("{name}: an array (Dimension); only scalar variables are supported").into(),
-        );
+        let why = "an array (Dimension); only scalar variables are supported".to_string();
+        return Ok(Read::Unsupported { name, vr, why });
     }
-    let vr: u32 = node
-        .attribute("valueReference")
-        .ok_or(format!("{name}: no valueReference"))?
-        .parse()
-        .map_err(|_| format!("{name}: valueReference is not an unsigned integer"))?;
     let causality = node.attribute("causality").unwrap_or("local").to_string();
     let variability = node
         .attribute("variability")
@@ -190,7 +211,7 @@ fn variable(root: roxmltree::Node, node: roxmltree::Node) -> Result<Variable, Er
             unit = unit.or_else(|| t.attribute("unit").map(str::to_string));
         }
     }
-    Ok(Variable {
+    Ok(Read::Scalar(Box::new(Variable {
         description: node.attribute("description").unwrap_or("").to_string(),
         name,
         vr,
@@ -205,7 +226,7 @@ fn variable(root: roxmltree::Node, node: roxmltree::Node) -> Result<Variable, Er
         unit,
         items,
         derivative: None,
-    })
+    })))
 }
 
 #[cfg(test)]
@@ -318,22 +339,45 @@ mod tests {
     }
 
     #[test]
-    fn what_an_fmi2_importer_cannot_exchange_is_refused_by_name() {
+    fn what_an_fmi2_importer_cannot_exchange_is_left_out_by_name_and_the_rest_is_read() {
         let doc = |vars: &str| {
             format!(
                 r#"<fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="t"><CoSimulation modelIdentifier="M"/><ModelVariables>{vars}</ModelVariables><ModelStructure/></fmiModelDescription>"#
             )
         };
-        let e = parse(&doc(r#"<Float32 name="f" valueReference="1"/>"#)).unwrap_err();
-        assert!(
-            e.message.contains("f: type Float32 is not supported"),
-            "{e}"
-        );
-        let e = parse(&doc(
-            r#"<Float64 name="a" valueReference="1"><Dimension start="3"/></Float64>"#,
+        let md = parse(&doc(
+            r#"<Float32 name="f" valueReference="1"/><Float64 name="a" valueReference="2"><Dimension start="3"/></Float64><Float64 name="x" valueReference="3" causality="output"/>"#,
+        )
+        .replace(
+            "<ModelStructure/>",
+            r#"<ModelStructure><Output valueReference="1"/><Output valueReference="3" dependencies="1 2"/></ModelStructure>"#,
         ))
-        .unwrap_err();
-        assert!(e.message.contains("a: an array"), "{e}");
+        .unwrap();
+        assert_eq!(md.variables.len(), 1);
+        assert_eq!(md.variables[0].name, "x");
+        assert_eq!(md.unsupported.len(), 2);
+        assert_eq!(md.unsupported[0].0, "f");
+        assert!(
+            md.unsupported[0]
+                .1
+                .contains("type Float32 is not supported"),
+            "{:?}",
+            md.unsupported
+        );
+        assert_eq!(md.unsupported[1].0, "a");
+        assert!(
+            md.unsupported[1].1.contains("an array"),
+            "{:?}",
+            md.unsupported
+        );
+        // the structure keeps x, at its new index, and drops what names the left-out ones
+        assert_eq!(
+            md.outputs,
+            vec![Unknown {
+                index: 1,
+                dependencies: Dependency::On(vec![])
+            }]
+        );
         let e = parse(&doc(
             r#"<Float64 name="a" valueReference="1"/><Int32 name="b" valueReference="1"/>"#,
         ))
