@@ -11,11 +11,7 @@ use std::process::Command;
 
 /// FMI 3.0 FMUs with variables the engine leaves out (docs/reference-fmus.md): they must agree
 /// on what both record.
-const PARTIAL: &[&str] = &[
-    "| BouncingBall | 3.0 |",
-    "| Feedthrough | 3.0 |",
-    "| StateSpace | 3.0 |",
-];
+const PARTIAL: &[&str] = &["| Feedthrough | 3.0 |", "| StateSpace | 3.0 |"];
 
 #[test]
 fn every_reference_fmu_runs_as_fmpy_runs_it() {

@@ -7,7 +7,8 @@
 //! Clock) or with a `Dimension` (an array) is left out and listed in
 //! [`ModelDescription::unsupported`] with the reason, and so are the ModelStructure entries
 //! naming it: the importer has no way to exchange it, and refuses it by name only when a
-//! system uses it, while the FMU runs with the rest.
+//! system uses it, while the FMU runs with the rest. An `<Alias>` is read as one more variable
+//! of its variable's value reference, type and causality, after every variable of the file.
 
 use crate::{Dependency, Error, ModelDescription, Unknown, Variable, wrong_kind};
 use std::collections::HashMap;
@@ -111,7 +112,7 @@ pub fn parse(text: &str) -> Result<ModelDescription, Error> {
     let initial_unknowns = unknowns("InitialUnknown")?;
     let derivatives = unknowns("ContinuousStateDerivative")?;
     // `derivative` names the state by value reference in FMI 3.0: read as its index.
-    for (v, node) in variables.iter_mut().zip(nodes) {
+    for (v, node) in variables.iter_mut().zip(nodes.iter()) {
         if let Some(d) = node.attribute("derivative") {
             let index = d
                 .parse::<u32>()
@@ -123,6 +124,30 @@ pub fn parse(text: &str) -> Result<ModelDescription, Error> {
                     v.name
                 )
             })?);
+        }
+    }
+    // FMI 3.0 section 2.4.7.6: an <Alias> is another name of its variable (same value
+    // reference, type and causality). Aliases go after every variable, so that the indices of
+    // the ModelStructure stay those of the file's variables, and an alias of an output gets
+    // the output's entry again under its own index.
+    let mut outputs = outputs;
+    for (k, node) in nodes.iter().enumerate() {
+        for a in node.children().filter(|n| n.has_tag_name("Alias")) {
+            let name = a
+                .attribute("name")
+                .ok_or(format!("{}: an Alias without name", variables[k].name))?;
+            let mut alias = variables[k].clone();
+            alias.name = name.to_string();
+            alias.description = a.attribute("description").unwrap_or("").to_string();
+            alias.derivative = None;
+            variables.push(alias);
+            let index = variables.len();
+            if let Some(u) = outputs.iter().find(|u| u.index == k + 1).cloned() {
+                outputs.push(Unknown {
+                    index,
+                    dependencies: u.dependencies,
+                });
+            }
         }
     }
     let mut md = common.with(fmi_version, variables, outputs, initial_unknowns);
@@ -336,6 +361,39 @@ mod tests {
         };
         assert_eq!(state_of(&two, "der(y)"), "y");
         assert_eq!(state_of(&three, "der(y)"), "y");
+    }
+
+    #[test]
+    fn an_alias_is_another_name_of_its_variable_after_every_variable() {
+        let md = parse(
+            r#"<fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="t"><CoSimulation modelIdentifier="M"/><ModelVariables><Float64 name="h" valueReference="1" causality="output" unit="m"><Alias name="h_ft" description="in feet"/></Float64><Float64 name="v" valueReference="2" causality="input"/></ModelVariables><ModelStructure><Output valueReference="1" dependencies="2"/></ModelStructure></fmiModelDescription>"#,
+        )
+        .unwrap();
+        let names: Vec<&str> = md.variables.iter().map(|v| v.name.as_str()).collect();
+        assert_eq!(names, ["h", "v", "h_ft"]);
+        let (h, alias) = (&md.variables[0], &md.variables[2]);
+        assert_eq!(
+            (alias.vr, alias.ty, alias.causality.as_str()),
+            (h.vr, h.ty, "output")
+        );
+        assert_eq!(
+            (alias.unit.as_deref(), alias.description.as_str()),
+            (Some("m"), "in feet")
+        );
+        // the output's entry again, under the alias's index, with the same dependencies
+        assert_eq!(
+            md.outputs,
+            vec![
+                Unknown {
+                    index: 1,
+                    dependencies: Dependency::On(vec![2])
+                },
+                Unknown {
+                    index: 3,
+                    dependencies: Dependency::On(vec![2])
+                }
+            ]
+        );
     }
 
     #[test]
