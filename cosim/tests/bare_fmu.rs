@@ -62,6 +62,7 @@ fn a_bare_fmu_runs_on_its_default_experiment_with_an_input_set() {
         "{}",
         r.stderr
     );
+    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
@@ -86,4 +87,5 @@ fn an_fmu_that_ends_the_simulation_ends_the_run_with_exit_0() {
         assert_eq!(t.len(), 46);
         assert!((t[45] - 9.0).abs() < 1e-12 && c[45] == 9.0, "{t:?} {c:?}");
     }
+    let _ = std::fs::remove_dir_all(&d);
 }

@@ -3,15 +3,10 @@
 //! not vendor Reference-FMUs: with REFERENCE_FMUS_SRC unset the test says so and passes without
 //! running anything; with it set, the FMUs must have been built by
 //! `REFERENCE_FMUS_SRC=... bash interop/reference-fmus/run.sh`, and every row of the table
-//! must agree, on every output or, for the FMUs docs/reference-fmus.md lists, on what both
-//! record.
+//! must agree on every output (docs/reference-fmus.md: 14 of 14).
 
 use std::path::Path;
 use std::process::Command;
-
-/// FMI 3.0 FMUs with variables the engine leaves out (docs/reference-fmus.md): they must agree
-/// on what both record.
-const PARTIAL: &[&str] = &["| Feedthrough | 3.0 |", "| StateSpace | 3.0 |"];
 
 #[test]
 fn every_reference_fmu_runs_as_fmpy_runs_it() {
@@ -48,14 +43,7 @@ fn every_reference_fmu_runs_as_fmpy_runs_it() {
         .collect();
     assert!(rows.len() >= 14, "{text}");
     for row in rows {
-        if PARTIAL.iter().any(|n| row.starts_with(n)) {
-            assert!(
-                row.ends_with("| partial: agrees on what both record |"),
-                "{row}"
-            );
-        } else {
-            assert!(row.ends_with("| agrees |"), "{row}");
-        }
+        assert!(row.ends_with("| agrees |"), "{row}");
     }
     assert!(out.status.success(), "{text}");
 }

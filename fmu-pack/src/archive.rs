@@ -34,6 +34,20 @@ pub fn check_exports(lib: &Path, model_exchange: bool) -> Result<(), String> {
     }
 }
 
+/// Checks that the library of an FMU of FMI 3.0 only exports every FMI 3.0 entry point.
+pub fn check_fmi3_exports(lib: &Path) -> Result<(), String> {
+    let missing = fmi_slave::exports::missing_fmi3_entry_points(lib)?;
+    if missing.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "{} does not export {}",
+            lib.display(),
+            missing.join(", ")
+        ))
+    }
+}
+
 /// The FMI version an archive is written for: where its binary goes.
 #[derive(Clone, Copy)]
 pub enum Version {

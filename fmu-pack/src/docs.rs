@@ -8,7 +8,7 @@ fn escape(s: &str) -> String {
 }
 
 pub fn index_html(xml: &str) -> Result<String, String> {
-    let md = model_description::parse(xml).map_err(|e| e.message)?;
+    let md = model_description::parse_any(xml).map_err(|e| e.message)?;
     let mut html = format!(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{0}</title></head><body>\n<h1>{0}</h1>\n<p>{1}</p>\n<p>guid {2}, FMI {3} Co-Simulation.</p>\n",
         escape(&md.model_name),

@@ -28,13 +28,17 @@ struct FmuCrate {
     /// A test FMU (`[package.metadata.test-fmu]`): packed into target/test-fmu/ and
     /// target/test-fmu3/, apart from the project's FMUs and out of every system.
     test: bool,
+    /// A test FMU whose description is FMI 3.0 as written (`model-description-3`, an FMU of
+    /// FMI 3.0 only, not made through the FMI layer): packed into target/test-fmu3/ alone.
+    fmi3_only: bool,
 }
 
 /// The FMU crates of the workspace, found from `cargo metadata`: every member whose
 /// Cargo.toml has `[package.metadata.fmu] model-description = "<file under modelDescription/>"`
 /// and a cdylib target. Adding an FMU needs no change here. A test FMU (one an importer's tests
 /// run, such as crates/tiny-fmu) says `[package.metadata.test-fmu] model-description =
-/// "<file beside its Cargo.toml>"` instead.
+/// "<file beside its Cargo.toml>"` instead, or `model-description-3 = "<file>"` for an FMU of
+/// FMI 3.0 only (crates/types-fmu).
 fn fmu_crates(cargo: &str, root: &Path) -> Result<Vec<FmuCrate>, String> {
     let out = Command::new(cargo)
         .current_dir(root)
@@ -56,7 +60,13 @@ fn fmu_crates(cargo: &str, root: &Path) -> Result<Vec<FmuCrate>, String> {
         } else {
             ("fmu", false)
         };
-        let Some(xml) = p["metadata"][key]["model-description"].as_str() else {
+        let fmi3_only = test && p["metadata"][key]["model-description-3"].is_string();
+        let description = if fmi3_only {
+            "model-description-3"
+        } else {
+            "model-description"
+        };
+        let Some(xml) = p["metadata"][key][description].as_str() else {
             continue;
         };
         let name = p["name"].as_str().unwrap_or("?").to_string();
@@ -99,6 +109,7 @@ fn fmu_crates(cargo: &str, root: &Path) -> Result<Vec<FmuCrate>, String> {
             xml,
             resources,
             test,
+            fmi3_only,
         });
     }
     if fmus.is_empty() {
@@ -175,6 +186,33 @@ fn run() -> Result<(), String> {
         let xml_path = &f.xml;
         let xml = std::fs::read_to_string(xml_path)
             .map_err(|e| format!("{}: {e}", xml_path.display()))?;
+        let lib = target.join("release").join(format!("lib{}.so", f.lib_name));
+        if f.fmi3_only {
+            std::fs::create_dir_all(&test3_dir)
+                .map_err(|e| format!("cannot create {}: {e}", test3_dir.display()))?;
+            let md = model_description::parse_fmi3(&xml)
+                .map_err(|e| format!("{}: {e}", xml_path.display()))?;
+            archive::check_fmi3_exports(&lib)?;
+            let docs =
+                docs::index_html(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
+            let fmu3 = test3_dir.join(format!("{}.fmu", md.model_identifier));
+            archive::write_fmu(
+                &fmu3,
+                archive::Version::Fmi3,
+                &md.model_identifier,
+                &xml,
+                &lib,
+                &docs,
+                &f.resources,
+            )?;
+            let size = std::fs::metadata(&fmu3).map(|m| m.len()).unwrap_or(0);
+            tests.push(format!(
+                "{}.fmu ({:.0} kB, FMI 3.0 only)",
+                md.model_identifier,
+                size as f64 / 1e3
+            ));
+            continue;
+        }
         let (id, model_exchange) =
             archive::model_identifier(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
         let fmi3 = model_description::fmi3::from_fmi2(&xml)
@@ -191,7 +229,6 @@ fn run() -> Result<(), String> {
                 .map_err(|e| format!("cannot write {}: {e}", fmi3_path.display()))?;
             (&out_dir, &fmu3_dir)
         };
-        let lib = target.join("release").join(format!("lib{}.so", f.lib_name));
         archive::check_exports(&lib, model_exchange)?;
         let docs = docs::index_html(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
         let fmu = dir2.join(format!("{id}.fmu"));

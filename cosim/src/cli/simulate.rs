@@ -56,8 +56,9 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub allow_outside_references: bool,
     /// Set a parameter, or the start value of an input no connection feeds, after the system's
-    /// parameter files: component.variable=value (Real, Integer, Boolean or String;
-    /// repeatable), e.g. --set plant.rig_port=8401.
+    /// parameter files: component.variable=value, read as the variable's type (a number, a
+    /// Boolean as true/false/1/0, a String as is, a Binary in hexadecimal; an array element
+    /// as c.y[2]; repeatable), e.g. --set plant.rig_port=8401.
     #[arg(long = "set", value_name = "COMPONENT.VARIABLE=VALUE")]
     pub set: Vec<String>,
 }

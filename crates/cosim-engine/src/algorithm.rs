@@ -20,6 +20,7 @@
 use crate::description::VarType;
 use crate::instances::Instances;
 use crate::system::{Link, System};
+use crate::value::Values;
 use crate::{Error, Result};
 
 /// A co-simulation algorithm: what the execution calls at each stage of a run.
@@ -228,16 +229,15 @@ fn batches(links: &[Link]) -> Vec<Batch> {
     out
 }
 
-/// The values of one batch in transit.
+/// The values of one batch in transit (of its type's field).
 #[derive(Default)]
 struct Transit {
     reals: Vec<f64>,
     ints: Vec<i32>,
     bools: Vec<bool>,
-}
-
-fn string_link(b: &Batch) -> Error {
-    Error::System(format!("{}: String connections are not supported", b.label))
+    strings: Vec<String>,
+    /// The types FMI 3.0 adds.
+    values: Option<Values>,
 }
 
 fn get_batch(fmus: &mut Instances<'_>, b: &Batch, v: &mut Transit) -> Result<()> {
@@ -254,7 +254,16 @@ fn get_batch(fmus: &mut Instances<'_>, b: &Batch, v: &mut Transit) -> Result<()>
             v.bools.resize(b.from_vrs.len(), false);
             fmus.get_boolean(b.from, &b.from_vrs, &mut v.bools)
         }
-        VarType::String => Err(string_link(b)),
+        VarType::String => {
+            v.strings = fmus.get_string(b.from, &b.from_vrs)?;
+            Ok(())
+        }
+        other => {
+            let values = v
+                .values
+                .get_or_insert_with(|| Values::zeros(other, 0).expect("a type FMI 3.0 adds"));
+            fmus.get_values(b.from, &b.from_vrs, values)
+        }
     }
 }
 
@@ -263,7 +272,14 @@ fn set_batch(fmus: &mut Instances<'_>, b: &Batch, v: &Transit) -> Result<()> {
         VarType::Real => fmus.set_real(b.to, &b.to_vrs, &v.reals),
         VarType::Integer => fmus.set_integer(b.to, &b.to_vrs, &v.ints),
         VarType::Boolean => fmus.set_boolean(b.to, &b.to_vrs, &v.bools),
-        VarType::String => Err(string_link(b)),
+        VarType::String => {
+            let texts: Vec<&str> = v.strings.iter().map(String::as_str).collect();
+            fmus.set_strings(b.to, &b.to_vrs, &texts)
+        }
+        _ => match &v.values {
+            Some(values) => fmus.set_values(b.to, &b.to_vrs, values),
+            None => Ok(()),
+        },
     }
 }
 

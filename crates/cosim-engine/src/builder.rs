@@ -240,14 +240,14 @@ impl SystemBuilder {
                 c.name, v.name, v.causality
             )));
         }
-        if !value.fits(v.ty) {
+        let Some(value) = value.to_type(v.ty) else {
             return Err(bad(format!(
                 "parameter {shown}: type mismatch with {}.{} ({})",
                 c.name,
                 v.name,
                 v.ty.name()
             )));
-        }
+        };
         if let (Some(a), Some(b)) = (unit, &v.unit)
             && a != b
         {

@@ -10,29 +10,98 @@ use crate::Result;
 use crate::error::{Context as _, err};
 use std::collections::HashMap;
 
-/// A variable's type as the engine exchanges it (FMI 2.0's four; FMI 3.0's Float64 is a Real,
-/// Int32 an Integer; an Enumeration is an Integer).
+/// A variable's type as the engine exchanges it: FMI 2.0's four (an FMI 3.0 Float64 is a
+/// Real, an Int32 an Integer) and the types FMI 3.0 adds (an FMI 3.0 Enumeration is an Int64,
+/// as its accessors are). Clocks are not exchanged.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum VarType {
-    /// A 64-bit float.
+    /// A 64-bit float (fmi2Real, fmi3Float64).
     Real,
-    /// A 32-bit signed integer.
+    /// A 32-bit signed integer (fmi2Integer, fmi3Int32).
     Integer,
     /// A boolean.
     Boolean,
     /// A text.
     String,
+    /// fmi3Float32.
+    Float32,
+    /// fmi3Int8.
+    Int8,
+    /// fmi3UInt8.
+    UInt8,
+    /// fmi3Int16.
+    Int16,
+    /// fmi3UInt16.
+    UInt16,
+    /// fmi3UInt32.
+    UInt32,
+    /// fmi3Int64 (and an FMI 3.0 Enumeration).
+    Int64,
+    /// fmi3UInt64.
+    UInt64,
+    /// fmi3Binary: a byte string.
+    Binary,
 }
 
 impl VarType {
-    /// `Real`, `Integer`, `Boolean` or `String`.
+    /// Every type, FMI 2.0's four first.
+    pub const ALL: [VarType; 13] = [
+        VarType::Real,
+        VarType::Integer,
+        VarType::Boolean,
+        VarType::String,
+        VarType::Float32,
+        VarType::Int8,
+        VarType::UInt8,
+        VarType::Int16,
+        VarType::UInt16,
+        VarType::UInt32,
+        VarType::Int64,
+        VarType::UInt64,
+        VarType::Binary,
+    ];
+
+    /// `Real`, `Integer`, `Boolean`, `String`, or the FMI 3.0 type's name (`Float32`, ...).
     pub fn name(self) -> &'static str {
         match self {
             VarType::Real => "Real",
             VarType::Integer => "Integer",
             VarType::Boolean => "Boolean",
             VarType::String => "String",
+            VarType::Float32 => "Float32",
+            VarType::Int8 => "Int8",
+            VarType::UInt8 => "UInt8",
+            VarType::Int16 => "Int16",
+            VarType::UInt16 => "UInt16",
+            VarType::UInt32 => "UInt32",
+            VarType::Int64 => "Int64",
+            VarType::UInt64 => "UInt64",
+            VarType::Binary => "Binary",
         }
+    }
+
+    /// The type named `name` by [`VarType::name`], or by the model-description reader
+    /// (which also writes FMI 3.0's `Float64` as Real and `Int32` as Integer).
+    pub fn from_name(name: &str) -> Option<VarType> {
+        match name {
+            "Float64" => Some(VarType::Real),
+            "Int32" => Some(VarType::Integer),
+            _ => VarType::ALL.into_iter().find(|t| t.name() == name),
+        }
+    }
+
+    /// Whether the engine exchanges it through the slave's typed calls of FMI 2.0's four
+    /// types (`Slave::get_real`, ...) rather than `Slave::get_values`.
+    pub fn is_fmi2(self) -> bool {
+        matches!(
+            self,
+            VarType::Real | VarType::Integer | VarType::Boolean | VarType::String
+        )
+    }
+
+    /// Whether its values are numbers (all but String and Binary; a Boolean as 0 or 1).
+    pub fn is_numeric(self) -> bool {
+        !matches!(self, VarType::String | VarType::Binary)
     }
 }
 
@@ -91,10 +160,23 @@ pub struct FmiIdentity {
     pub model_identifier: String,
     /// The LogCategories' names.
     pub log_categories: Vec<String>,
-    /// FMI 3.0: the value references of the Enumerations, sorted. The engine exchanges them as
-    /// Integers; FMI 3.0 gives them Int64 accessors (fmi3GetInt64), not Int32's (empty for FMI
-    /// 2.0, whose Enumerations are fmi2Integer).
-    pub enumerations: Vec<u32>,
+    /// FMI 3.0: the elements of array variables, sorted by the value reference the engine gives
+    /// each (empty for FMI 2.0, which has no arrays).
+    pub array_elements: Vec<ArrayElement>,
+}
+
+/// One element of an FMI 3.0 array variable, as the engine addresses it: a value reference of
+/// its own, after every reference the FMU declares (the FMU knows only the array's).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ArrayElement {
+    /// The value reference the engine gives the element.
+    pub vr: u32,
+    /// The array variable's value reference.
+    pub array: u32,
+    /// The element's place in the array's values (row-major), from 0.
+    pub index: usize,
+    /// How many elements the array has.
+    pub len: usize,
 }
 
 /// What the engine knows of a model: its variables with types, causalities and units, which
@@ -210,22 +292,47 @@ impl ModelDescription {
                 err!(Load, "{origin}: modelDescription.xml: {e}")
             }
         })?;
-        let variables: Vec<Variable> = md
+        // an array element gets a value reference of its own after every declared one; an
+        // alias of an element, its element's
+        let mut next = md
             .variables
             .iter()
-            .map(|v| Variable {
-                name: v.name.clone(),
-                vr: v.vr,
-                ty: match v.ty {
-                    "Real" => VarType::Real,
-                    "Integer" => VarType::Integer,
-                    "Boolean" => VarType::Boolean,
-                    _ => VarType::String,
+            .map(|v| v.vr)
+            .max()
+            .map_or(0, |m| u64::from(m) + 1);
+        let mut array_elements: Vec<ArrayElement> = Vec::new();
+        let mut variables: Vec<Variable> = Vec::with_capacity(md.variables.len());
+        for v in &md.variables {
+            let vr = match v.array {
+                None => v.vr,
+                Some(e) => match array_elements
+                    .iter()
+                    .find(|a| a.array == v.vr && a.index == e.index)
+                {
+                    Some(a) => a.vr,
+                    None => {
+                        let vr = u32::try_from(next).map_err(|_| {
+                            err!(Load, "{origin}: {}: no value reference left for the elements of the arrays", v.name)
+                        })?;
+                        next += 1;
+                        array_elements.push(ArrayElement {
+                            vr,
+                            array: v.vr,
+                            index: e.index,
+                            len: e.len,
+                        });
+                        vr
+                    }
                 },
+            };
+            variables.push(Variable {
+                name: v.name.clone(),
+                vr,
+                ty: VarType::from_name(v.ty).unwrap_or(VarType::String),
                 causality: v.causality.clone(),
                 unit: v.unit.clone(),
-            })
-            .collect();
+            });
+        }
         let by_name = variables
             .iter()
             .enumerate()
@@ -263,16 +370,6 @@ impl ModelDescription {
             }
         };
         let default_step = md.default_step_size.as_deref().and_then(|s| s.parse().ok());
-        let mut enumerations: Vec<u32> = if md.fmi_version.starts_with('3') {
-            md.variables
-                .iter()
-                .filter(|v| v.element == "Enumeration")
-                .map(|v| v.vr)
-                .collect()
-        } else {
-            Vec::new()
-        };
-        enumerations.sort_unstable();
         let default_start = time(&md.default_start_time, "startTime")?;
         let default_stop = time(&md.default_stop_time, "stopTime")?;
         let identity = FmiIdentity {
@@ -284,7 +381,7 @@ impl ModelDescription {
             guid: md.guid,
             model_identifier: md.model_identifier,
             log_categories: md.log_categories,
-            enumerations,
+            array_elements,
         };
         let description = ModelDescription {
             name: md.model_name,

@@ -4,7 +4,7 @@
 
 use crate::algorithm::{Algorithm, AlgorithmKind};
 use crate::cache::ValueCache;
-use crate::description::{VarType, Variable};
+use crate::description::Variable;
 use crate::instances::{Instances, calls, each};
 use crate::manipulator::Manipulator;
 use crate::messages::{Capture, Forward, MessageLog, Messages};
@@ -269,12 +269,12 @@ impl Execution {
                 v.causality
             )));
         }
-        if !value.fits(v.ty) {
+        let Some(value) = value.to_type(v.ty) else {
             return Err(Error::Variable(format!(
                 "{name} is a {} variable, the value {value:?} is not",
                 v.ty.name()
             )));
-        }
+        };
         self.parameters[ci].push(Parameter {
             variable: v.clone(),
             value,
@@ -548,32 +548,28 @@ impl Execution {
         Ok(())
     }
 
-    /// Reads a Real, Integer (as f64) or Boolean (as 0 or 1) variable, `component.variable`.
+    /// Reads a numeric variable, `component.variable`, as f64 ([`Value::as_f64`]: an Integer
+    /// exactly, a Boolean as 0 or 1, a 64-bit integer rounded beyond 2^53).
     pub fn value(&mut self, name: &str) -> Result<f64> {
         let (ci, v) = self.system.variable(name)?;
         let (vr, ty) = (v.vr, v.ty);
-        self.instantiate()?;
-        let mut fmus = self.fmus();
-        match ty {
-            VarType::Real => {
-                let mut x = [0.0];
-                fmus.get_real(ci, &[vr], &mut x)?;
-                Ok(x[0])
-            }
-            VarType::Integer => {
-                let mut x = [0];
-                fmus.get_integer(ci, &[vr], &mut x)?;
-                Ok(f64::from(x[0]))
-            }
-            VarType::Boolean => {
-                let mut x = [false];
-                fmus.get_boolean(ci, &[vr], &mut x)?;
-                Ok(f64::from(u8::from(x[0])))
-            }
-            VarType::String => Err(Error::Variable(format!(
-                "{name} is a String; value reads numbers"
-            ))),
+        if !ty.is_numeric() {
+            return Err(Error::Variable(format!(
+                "{name} is a {}; value reads numbers (value_of reads any type)",
+                ty.name()
+            )));
         }
+        self.instantiate()?;
+        let value = self.fmus().value(ci, vr, ty)?;
+        Ok(value.as_f64().unwrap_or(f64::NAN))
+    }
+
+    /// Reads `component.variable`, of any type.
+    pub fn value_of(&mut self, name: &str) -> Result<Value> {
+        let (ci, v) = self.system.variable(name)?;
+        let (vr, ty) = (v.vr, v.ty);
+        self.instantiate()?;
+        self.fmus().value(ci, vr, ty)
     }
 
     /// Sets `component.variable`: before initialisation its start value (as `set_parameter`),
@@ -699,12 +695,7 @@ fn check_step(h: f64) -> Result<()> {
 
 /// Sets one variable of component `ci` to `value` (of its type).
 fn set_value(fmus: &mut Instances<'_>, ci: usize, v: &Variable, value: &Value) -> Result<()> {
-    match value {
-        Value::Real(x) => fmus.set_real(ci, &[v.vr], &[*x]),
-        Value::Integer(x) => fmus.set_integer(ci, &[v.vr], &[*x]),
-        Value::Boolean(x) => fmus.set_boolean(ci, &[v.vr], &[*x]),
-        Value::String(text) => fmus.set_string(ci, v.vr, text),
-    }
+    fmus.set(ci, v.vr, value)
 }
 
 /// A communication point reached (after its exchange): the manipulators act (and if any set

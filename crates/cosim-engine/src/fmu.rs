@@ -163,7 +163,7 @@ impl Fmu {
                 FmiSlave::fmi3(
                     instance,
                     &self.identity.log_categories,
-                    self.identity.enumerations.clone(),
+                    self.identity.array_elements.clone(),
                 )
                 .map_err(|e| failed(function, e))
             }

@@ -2,7 +2,9 @@
 //! each failure an `Error::Fmu` naming the component and the function.
 
 use crate::cache::ValueCache;
+use crate::description::VarType;
 use crate::slave::{Function, Slave};
+use crate::value::{Value, Values};
 
 use crate::system::Component;
 use crate::{Error, Result};
@@ -121,6 +123,89 @@ impl Instances<'_> {
         match self.inner[c].set_string(&[vr], &[text]) {
             Ok(_) => Ok(()),
             Err(e) => Err(self.failed(c, Function::SetString, e)),
+        }
+    }
+
+    /// fmi2SetString of `vrs`; a text holding a NUL byte is refused.
+    pub fn set_strings(&mut self, c: usize, vrs: &[u32], values: &[&str]) -> Result<()> {
+        for (&vr, text) in vrs.iter().zip(values) {
+            if text.contains('\0') {
+                return Err(Error::Variable(format!(
+                    "{}: a String value for value reference {vr} holds a NUL byte",
+                    self.components[c].name
+                )));
+            }
+        }
+        self.cache.forget(c);
+        match self.inner[c].set_string(vrs, values) {
+            Ok(_) => Ok(()),
+            Err(e) => Err(self.failed(c, Function::SetString, e)),
+        }
+    }
+
+    /// The values of `vrs`, of a type FMI 3.0 adds (`out`'s), into `out`, resized to
+    /// `vrs.len()`.
+    pub fn get_values(&mut self, c: usize, vrs: &[u32], out: &mut Values) -> Result<()> {
+        out.resize(vrs.len());
+        let ty = out.ty();
+        match self.inner[c].get_values(vrs, out) {
+            Ok(_) if out.len() == vrs.len() => Ok(()),
+            Ok(_) => Err(self.failed(
+                c,
+                Function::GetValues(ty),
+                format!("{} values for {} value references", out.len(), vrs.len()),
+            )),
+            Err(e) => Err(self.failed(c, Function::GetValues(ty), e)),
+        }
+    }
+
+    /// Sets the values of `vrs`, of a type FMI 3.0 adds.
+    pub fn set_values(&mut self, c: usize, vrs: &[u32], values: &Values) -> Result<()> {
+        self.cache.forget(c);
+        match self.inner[c].set_values(vrs, values) {
+            Ok(_) => Ok(()),
+            Err(e) => Err(self.failed(c, Function::SetValues(values.ty()), e)),
+        }
+    }
+
+    /// The value of the variable `vr` of type `ty` of component `c`, whatever its type.
+    pub fn value(&mut self, c: usize, vr: u32, ty: VarType) -> Result<Value> {
+        Ok(match ty {
+            VarType::Real => {
+                let mut x = [0.0];
+                self.get_real(c, &[vr], &mut x)?;
+                Value::Real(x[0])
+            }
+            VarType::Integer => {
+                let mut x = [0];
+                self.get_integer(c, &[vr], &mut x)?;
+                Value::Integer(x[0])
+            }
+            VarType::Boolean => {
+                let mut x = [false];
+                self.get_boolean(c, &[vr], &mut x)?;
+                Value::Boolean(x[0])
+            }
+            VarType::String => Value::String(self.get_string(c, &[vr])?.pop().unwrap_or_default()),
+            other => {
+                let mut v = Values::zeros(other, 1).expect("a type FMI 3.0 adds");
+                self.get_values(c, &[vr], &mut v)?;
+                v.get(0).expect("one value, checked by get_values")
+            }
+        })
+    }
+
+    /// Sets the variable `vr` of component `c` to `value` (of the variable's type).
+    pub fn set(&mut self, c: usize, vr: u32, value: &Value) -> Result<()> {
+        match value {
+            Value::Real(x) => self.set_real(c, &[vr], &[*x]),
+            Value::Integer(x) => self.set_integer(c, &[vr], &[*x]),
+            Value::Boolean(x) => self.set_boolean(c, &[vr], &[*x]),
+            Value::String(text) => self.set_string(c, vr, text),
+            other => {
+                let v = Values::of(other).expect("a type FMI 3.0 adds");
+                self.set_values(c, &[vr], &v)
+            }
         }
     }
 

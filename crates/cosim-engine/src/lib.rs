@@ -71,12 +71,13 @@ mod signal;
 mod slave;
 pub mod ssp;
 mod system;
+mod value;
 mod variable;
 mod view;
 
 pub use algorithm::{Algorithm, AlgorithmKind, FixedStep, GaussSeidel};
 pub use builder::SystemBuilder;
-pub use description::{FmiIdentity, FmiVersion, ModelDescription, VarType, Variable};
+pub use description::{ArrayElement, FmiIdentity, FmiVersion, ModelDescription, VarType, Variable};
 pub use error::{Error, Result};
 pub use execution::{Ended, Execution, ManipulatorId, ObserverId};
 pub use fmu::Fmu;
@@ -94,7 +95,7 @@ pub use recorder::{
 pub use run::{RunOptions, RunReport, run, run_on};
 pub use signal::Signal;
 pub use slave::{Function, Slave, SlaveResult};
-pub use ssp::Value;
 pub use system::{Component, Experiment, LOAD_THREADS, Link, Parameter, System};
+pub use value::{Value, Values, from_hex, to_hex};
 pub use variable::{Kind, Var};
 pub use view::{View, Writer};

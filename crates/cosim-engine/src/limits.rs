@@ -21,6 +21,8 @@ pub const MAX_SSP_MEMBER_BYTES: u64 = 1 << 30;
 pub const MAX_SSP_TOTAL_BYTES: u64 = 4 << 30;
 /// Default for `--max-steps`: communication steps of one run.
 pub const DEFAULT_MAX_STEPS: u64 = 100_000_000;
+/// Largest FMI 3.0 Binary value taken from an FMU (bytes); a longer one is an error naming it.
+pub const MAX_BINARY_BYTES: usize = 16 << 20;
 /// The real-time factor (simulated seconds per wall second) accepted by `--realtime`.
 pub const REALTIME_RANGE: (f64, f64) = (1e-6, 1e9);
 

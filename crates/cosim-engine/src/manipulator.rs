@@ -128,6 +128,8 @@ impl std::fmt::Display for Value {
             Value::Integer(x) => write!(f, "{x}"),
             Value::Boolean(x) => write!(f, "{x}"),
             Value::String(x) => write!(f, "{x:?}"),
+            Value::Binary(x) => write!(f, "0x{}", crate::value::to_hex(x)),
+            other => f.write_str(&other.to_text()),
         }
     }
 }

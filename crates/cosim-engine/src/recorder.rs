@@ -2,14 +2,21 @@
 //! component) at each communication point, as one row, into a CSV file, a Parquet file or
 //! memory.
 //!
-//! - CSV (any other extension): a header `time,component.variable,...`, each number the
-//!   shortest text that reads back to the same double (ryu), written straight into the csv
-//!   writer's buffer; Integer as decimal, Boolean as 0/1.
-//! - Parquet (`.parquet`): one column per variable, `time` and Reals as DOUBLE, Integers as
-//!   INT32, Booleans as BOOLEAN, all REQUIRED, Snappy-compressed; a row group every
-//!   `ROW_GROUP_ROWS` rows, so the memory held is bounded whatever the run's length. The values
-//!   are the doubles themselves (no text), which is what makes recording every output cheap.
-//! - memory (the sweep's cases): every column as f64, bounded by `MAX_MEMORY_VALUES`.
+//! - CSV (any other extension): a header `time,component.variable,...`, each float the
+//!   shortest text that reads back to the same value (ryu; a Float32 as a float, not widened),
+//!   written straight into the csv writer's buffer; integers in decimal, Boolean as 0/1, a
+//!   String quoted as CSV needs, a Binary in hexadecimal.
+//! - Parquet (`.parquet`): one column per variable, all REQUIRED, Snappy-compressed, each of
+//!   its type: `time` and Reals DOUBLE, Float32 FLOAT, Integer INT32, Int8, UInt8, Int16,
+//!   UInt16 and UInt32 INT32 and Int64 and UInt64 INT64 with the integer logical type of their
+//!   width and sign (an unsigned value stored in its bits, as Parquet defines it), Boolean
+//!   BOOLEAN, String BYTE_ARRAY with the STRING logical type, Binary BYTE_ARRAY; a row group
+//!   every `ROW_GROUP_ROWS` rows, so the memory held is bounded whatever the run's length. The
+//!   values are the numbers themselves (no text), which is what makes recording every output
+//!   cheap.
+//! - memory (the sweep's cases): every column as f64 ([`Value::as_f64`]), bounded by
+//!   `MAX_MEMORY_VALUES`; Strings and Binaries are not recorded there (left out of "every
+//!   output", refused when named).
 //!
 //! The recorder is an observer: it records a row at every communication point; whatever the
 //! sink, it writes what was recorded when the run ends, also after a failed step.
@@ -19,9 +26,12 @@ use crate::description::VarType;
 use crate::error::{Context as _, err, fail};
 use crate::observer::{Observer, ObserverResult, Point, RunStart};
 use crate::system::System;
+use crate::value::Value;
 use crate::view::View;
-use parquet::basic::{Compression, Repetition, Type as PhysicalType};
-use parquet::data_type::{BoolType, DoubleType, Int32Type};
+use parquet::basic::{Compression, LogicalType, Repetition, Type as PhysicalType};
+use parquet::data_type::{
+    BoolType, ByteArray, ByteArrayType, DoubleType, FloatType, Int32Type, Int64Type,
+};
 use parquet::file::metadata::KeyValue;
 use parquet::file::properties::WriterProperties;
 use parquet::file::writer::SerializedFileWriter;
@@ -91,7 +101,8 @@ struct Columns {
 }
 
 impl Columns {
-    fn resolve(system: &System, chosen: Option<&[String]>) -> Result<Self> {
+    /// `numbers_only`: an in-memory recording, of f64 columns.
+    fn resolve(system: &System, chosen: Option<&[String]>, numbers_only: bool) -> Result<Self> {
         let mut header = vec!["time".to_string()];
         let mut columns = Vec::new();
         match chosen {
@@ -100,7 +111,7 @@ impl Columns {
                     for v in c
                         .description()
                         .outputs()
-                        .filter(|v| v.ty != VarType::String)
+                        .filter(|v| v.ty.is_numeric() || !numbers_only)
                     {
                         header.push(format!("{}.{}", c.name, v.name));
                         columns.push((ci, v.vr, v.ty));
@@ -110,9 +121,10 @@ impl Columns {
             Some(names) => {
                 for n in names {
                     let (ci, v) = system.variable(n)?;
-                    if v.ty == VarType::String {
+                    if numbers_only && !v.ty.is_numeric() {
                         return Err(crate::Error::Variable(format!(
-                            "variable {n}: String variables are not recorded"
+                            "variable {n}: a {} is not recorded in memory (columns of numbers); record it into a file",
+                            v.ty.name()
                         )));
                     }
                     if header.contains(n) {
@@ -173,14 +185,106 @@ pub fn parquet_properties(dictionary: bool) -> Arc<WriterProperties> {
     )
 }
 
+/// The values of one Parquet column in the current row group, in its physical type.
+enum ColumnBuf {
+    Double(Vec<f64>),
+    Float(Vec<f32>),
+    Int32(Vec<i32>),
+    Int64(Vec<i64>),
+    Bool(Vec<bool>),
+    Bytes(Vec<ByteArray>),
+}
+
+impl ColumnBuf {
+    /// The column of a variable of type `ty`: its physical type, its logical type, and the
+    /// buffer of its values.
+    fn of(ty: VarType) -> (PhysicalType, Option<LogicalType>, ColumnBuf) {
+        use ColumnBuf as C;
+        let int = |w: i8, signed: bool| Some(LogicalType::integer(w, signed));
+        match ty {
+            VarType::Real => (PhysicalType::DOUBLE, None, C::Double(Vec::new())),
+            VarType::Float32 => (PhysicalType::FLOAT, None, C::Float(Vec::new())),
+            VarType::Integer => (PhysicalType::INT32, None, C::Int32(Vec::new())),
+            VarType::Int8 => (PhysicalType::INT32, int(8, true), C::Int32(Vec::new())),
+            VarType::UInt8 => (PhysicalType::INT32, int(8, false), C::Int32(Vec::new())),
+            VarType::Int16 => (PhysicalType::INT32, int(16, true), C::Int32(Vec::new())),
+            VarType::UInt16 => (PhysicalType::INT32, int(16, false), C::Int32(Vec::new())),
+            VarType::UInt32 => (PhysicalType::INT32, int(32, false), C::Int32(Vec::new())),
+            VarType::Int64 => (PhysicalType::INT64, int(64, true), C::Int64(Vec::new())),
+            VarType::UInt64 => (PhysicalType::INT64, int(64, false), C::Int64(Vec::new())),
+            VarType::Boolean => (PhysicalType::BOOLEAN, None, C::Bool(Vec::new())),
+            VarType::String => (
+                PhysicalType::BYTE_ARRAY,
+                Some(LogicalType::String),
+                C::Bytes(Vec::new()),
+            ),
+            VarType::Binary => (PhysicalType::BYTE_ARRAY, None, C::Bytes(Vec::new())),
+        }
+    }
+
+    /// Appends `v`, a value of the column's variable's type. An unsigned 32- or 64-bit value
+    /// goes in as its bits (Parquet's unsigned logical types are read back so).
+    fn push(&mut self, v: &Value) {
+        use ColumnBuf as C;
+        match (self, v) {
+            (C::Double(c), Value::Real(x)) => c.push(*x),
+            (C::Float(c), Value::Float32(x)) => c.push(*x),
+            (C::Int32(c), Value::Integer(x)) => c.push(*x),
+            (C::Int32(c), Value::Int8(x)) => c.push(i32::from(*x)),
+            (C::Int32(c), Value::UInt8(x)) => c.push(i32::from(*x)),
+            (C::Int32(c), Value::Int16(x)) => c.push(i32::from(*x)),
+            (C::Int32(c), Value::UInt16(x)) => c.push(i32::from(*x)),
+            (C::Int32(c), Value::UInt32(x)) => c.push(*x as i32),
+            (C::Int64(c), Value::Int64(x)) => c.push(*x),
+            (C::Int64(c), Value::UInt64(x)) => c.push(*x as i64),
+            (C::Bool(c), Value::Boolean(x)) => c.push(*x),
+            (C::Bytes(c), Value::String(x)) => c.push(ByteArray::from(x.as_bytes().to_vec())),
+            (C::Bytes(c), Value::Binary(x)) => c.push(ByteArray::from(x.clone())),
+            _ => unreachable!("a column holds its variable's type"),
+        }
+    }
+
+    fn len(&self) -> usize {
+        match self {
+            ColumnBuf::Double(c) => c.len(),
+            ColumnBuf::Float(c) => c.len(),
+            ColumnBuf::Int32(c) => c.len(),
+            ColumnBuf::Int64(c) => c.len(),
+            ColumnBuf::Bool(c) => c.len(),
+            ColumnBuf::Bytes(c) => c.len(),
+        }
+    }
+
+    fn clear(&mut self) {
+        match self {
+            ColumnBuf::Double(c) => c.clear(),
+            ColumnBuf::Float(c) => c.clear(),
+            ColumnBuf::Int32(c) => c.clear(),
+            ColumnBuf::Int64(c) => c.clear(),
+            ColumnBuf::Bool(c) => c.clear(),
+            ColumnBuf::Bytes(c) => c.clear(),
+        }
+    }
+
+    fn write(&self, col: &mut parquet::file::writer::SerializedColumnWriter<'_>) -> Result<()> {
+        match self {
+            ColumnBuf::Double(c) => col.typed::<DoubleType>().write_batch(c, None, None),
+            ColumnBuf::Float(c) => col.typed::<FloatType>().write_batch(c, None, None),
+            ColumnBuf::Int32(c) => col.typed::<Int32Type>().write_batch(c, None, None),
+            ColumnBuf::Int64(c) => col.typed::<Int64Type>().write_batch(c, None, None),
+            ColumnBuf::Bool(c) => col.typed::<BoolType>().write_batch(c, None, None),
+            ColumnBuf::Bytes(c) => col.typed::<ByteArrayType>().write_batch(c, None, None),
+        }
+        .map_err(observer)?;
+        Ok(())
+    }
+}
+
 /// A Parquet file being written: the current row group's columns.
 struct ParquetSink {
     writer: SerializedFileWriter<BufWriter<File>>,
-    types: Vec<VarType>,
     time: Vec<f64>,
-    reals: Vec<Vec<f64>>,
-    ints: Vec<Vec<i32>>,
-    bools: Vec<Vec<bool>>,
+    columns: Vec<ColumnBuf>,
     path: PathBuf,
 }
 
@@ -193,19 +297,17 @@ impl ParquetSink {
                 .build()
                 .map_err(observer)?,
         )];
-        for (name, ty) in header[1..].iter().zip(types) {
-            let physical = match ty {
-                VarType::Real => PhysicalType::DOUBLE,
-                VarType::Integer => PhysicalType::INT32,
-                VarType::Boolean => PhysicalType::BOOLEAN,
-                VarType::String => fail!(Observer, "{name}: String variables are not recorded"),
-            };
+        let mut columns = Vec::with_capacity(types.len());
+        for (name, &ty) in header[1..].iter().zip(types) {
+            let (physical, logical, buffer) = ColumnBuf::of(ty);
             fields.push(Arc::new(
                 Type::primitive_type_builder(name, physical)
                     .with_repetition(Repetition::REQUIRED)
+                    .with_logical_type(logical)
                     .build()
                     .map_err(observer)?,
             ));
+            columns.push(buffer);
         }
         let schema = Arc::new(
             Type::group_type_builder("run")
@@ -222,36 +324,18 @@ impl ParquetSink {
             .with_kind(crate::Error::Observer, || {
                 format!("{shown}: cannot start the Parquet file")
             })?;
-        let count = |t: VarType| types.iter().filter(|&&x| x == t).count();
         Ok(ParquetSink {
             writer,
-            types: types.to_vec(),
             time: Vec::with_capacity(ROW_GROUP_ROWS),
-            reals: vec![Vec::with_capacity(ROW_GROUP_ROWS); count(VarType::Real)],
-            ints: vec![Vec::new(); count(VarType::Integer)],
-            bools: vec![Vec::new(); count(VarType::Boolean)],
+            columns,
             path: path.to_path_buf(),
         })
     }
 
-    fn push(&mut self, t: f64, values: &[Sample]) -> Result<()> {
+    fn push(&mut self, t: f64, values: &[Value]) -> Result<()> {
         self.time.push(t);
-        let (mut r, mut i, mut b) = (0, 0, 0);
-        for v in values {
-            match *v {
-                Sample::Real(x) => {
-                    self.reals[r].push(x);
-                    r += 1;
-                }
-                Sample::Integer(x) => {
-                    self.ints[i].push(x);
-                    i += 1;
-                }
-                Sample::Boolean(x) => {
-                    self.bools[b].push(x);
-                    b += 1;
-                }
-            }
+        for (c, v) in self.columns.iter_mut().zip(values) {
+            c.push(v);
         }
         if self.time.len() >= ROW_GROUP_ROWS {
             self.flush_row_group()?;
@@ -264,9 +348,9 @@ impl ParquetSink {
         if self.time.is_empty() {
             return Ok(());
         }
+        debug_assert!(self.columns.iter().all(|c| c.len() == self.time.len()));
         let shown = self.path.display().to_string();
         let mut group = self.writer.next_row_group().map_err(observer)?;
-        let (mut r, mut i, mut b) = (0, 0, 0);
         let mut column = 0usize;
         while let Some(mut col) = group.next_column().map_err(observer)? {
             if column == 0 {
@@ -274,27 +358,7 @@ impl ParquetSink {
                     .write_batch(&self.time, None, None)
                     .map_err(observer)?;
             } else {
-                match self.types[column - 1] {
-                    VarType::Real => {
-                        col.typed::<DoubleType>()
-                            .write_batch(&self.reals[r], None, None)
-                            .map_err(observer)?;
-                        r += 1;
-                    }
-                    VarType::Integer => {
-                        col.typed::<Int32Type>()
-                            .write_batch(&self.ints[i], None, None)
-                            .map_err(observer)?;
-                        i += 1;
-                    }
-                    VarType::Boolean => {
-                        col.typed::<BoolType>()
-                            .write_batch(&self.bools[b], None, None)
-                            .map_err(observer)?;
-                        b += 1;
-                    }
-                    VarType::String => unreachable!("refused when the sink was created"),
-                }
+                self.columns[column - 1].write(&mut col)?;
             }
             col.close().map_err(observer)?;
             column += 1;
@@ -303,9 +367,7 @@ impl ParquetSink {
             format!("{shown}: writing a row group")
         })?;
         self.time.clear();
-        self.reals.iter_mut().for_each(Vec::clear);
-        self.ints.iter_mut().for_each(Vec::clear);
-        self.bools.iter_mut().for_each(Vec::clear);
+        self.columns.iter_mut().for_each(ColumnBuf::clear);
         Ok(())
     }
 
@@ -329,14 +391,6 @@ enum Sink {
     Done,
 }
 
-/// A sample read for one column.
-#[derive(Clone, Copy, Debug)]
-enum Sample {
-    Real(f64),
-    Integer(i32),
-    Boolean(bool),
-}
-
 /// Records rows of a run into its `Output`.
 pub struct Recorder {
     path: Option<PathBuf>,
@@ -344,7 +398,7 @@ pub struct Recorder {
     sink: Sink,
     rows: usize,
     buffer: Vec<f64>,
-    values: Vec<Sample>,
+    values: Vec<Value>,
 }
 
 impl Recorder {
@@ -356,7 +410,7 @@ impl Recorder {
     }
 
     fn create(system: &System, out: &Output, chosen: Option<&[String]>) -> Result<Self> {
-        let cols = Columns::resolve(system, chosen)?;
+        let cols = Columns::resolve(system, chosen, *out == Output::Memory)?;
         let sink = match out {
             Output::Memory => Sink::Memory(vec![Vec::new(); cols.header.len()]),
             Output::File(path) => {
@@ -406,28 +460,17 @@ impl Recorder {
     fn record(&mut self, t: f64, fmus: &mut View<'_, '_>) -> Result<()> {
         self.values.clear();
         self.values
-            .resize(self.cols.columns.len(), Sample::Real(0.0));
+            .resize(self.cols.columns.len(), Value::Real(0.0));
         for (ci, first, vrs) in &self.cols.real_runs {
             self.buffer.resize(vrs.len(), 0.0);
             fmus.get_real(*ci, vrs, &mut self.buffer)?;
             for (k, x) in self.buffer.iter().enumerate() {
-                self.values[first + k] = Sample::Real(*x);
+                self.values[first + k] = Value::Real(*x);
             }
         }
         for (k, &(ci, vr, ty)) in self.cols.columns.iter().enumerate() {
-            let mut x = [0];
-            match ty {
-                VarType::Real => {}
-                VarType::Integer => {
-                    fmus.get_integer(ci, &[vr], &mut x)?;
-                    self.values[k] = Sample::Integer(x[0]);
-                }
-                VarType::Boolean => {
-                    let mut b = [false];
-                    fmus.get_boolean(ci, &[vr], &mut b)?;
-                    self.values[k] = Sample::Boolean(b[0]);
-                }
-                VarType::String => fail!(Observer, "String variables are not recorded"),
+            if ty != VarType::Real {
+                self.values[k] = fmus.value(ci, vr, ty)?;
             }
         }
         match &mut self.sink {
@@ -437,18 +480,14 @@ impl Recorder {
                 w.write_all(number.format(t).as_bytes()).map_err(observer)?;
                 for v in &self.values {
                     w.write_all(b",").map_err(observer)?;
-                    let text = match *v {
-                        Sample::Real(x) => number.format(x),
-                        Sample::Integer(x) => int.format(x),
-                        Sample::Boolean(x) => {
-                            if x {
-                                "1"
-                            } else {
-                                "0"
-                            }
-                        }
-                    };
-                    w.write_all(text.as_bytes()).map_err(observer)?;
+                    match v {
+                        Value::Real(x) => w.write_all(number.format(*x).as_bytes()),
+                        Value::Integer(x) => w.write_all(int.format(*x).as_bytes()),
+                        Value::Boolean(x) => w.write_all(if *x { b"1" } else { b"0" }),
+                        Value::String(x) => write_csv_text(w, x),
+                        other => w.write_all(other.to_text().as_bytes()),
+                    }
+                    .map_err(observer)?;
                 }
                 w.write_all(b"\n").map_err(observer)?;
             }
@@ -458,11 +497,7 @@ impl Recorder {
                 room_for_a_row(self.rows, cols.len())?;
                 cols[0].push(t);
                 for (c, v) in cols[1..].iter_mut().zip(&self.values) {
-                    c.push(match *v {
-                        Sample::Real(x) => x,
-                        Sample::Integer(x) => x as f64,
-                        Sample::Boolean(x) => f64::from(u8::from(x)),
-                    });
+                    c.push(v.as_f64().unwrap_or(f64::NAN));
                 }
             }
         }
@@ -518,6 +553,21 @@ impl Observer for Recorder {
     fn finished(&mut self) -> ObserverResult {
         Ok(self.write_out()?)
     }
+}
+
+/// A String as one CSV field (RFC 4180): as it is, or in double quotes (each inner quote
+/// doubled) when it holds a comma, a quote, a line break or leading or trailing space.
+fn write_csv_text(w: &mut impl std::io::Write, text: &str) -> std::io::Result<()> {
+    let quote = text.contains([',', '"', '\n', '\r'])
+        || text.starts_with(' ')
+        || text.ends_with(' ')
+        || text.is_empty();
+    if !quote {
+        return w.write_all(text.as_bytes());
+    }
+    w.write_all(b"\"")?;
+    w.write_all(text.replace('"', "\"\"").as_bytes())?;
+    w.write_all(b"\"")
 }
 
 /// A failure of the writers (CSV, Parquet, the file system) as the recorder's error.

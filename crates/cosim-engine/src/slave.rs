@@ -4,10 +4,15 @@
 //! (FMI 2.0 or 3.0, `FmiSlave` here) is one implementation, a model written in Rust (a closure,
 //! a test double, a remote slave) is another (`crate::model`).
 //!
-//! A variable is addressed by its value reference and its type as the engine sees it: Real,
-//! Integer, Boolean, String (an FMI 3.0 Float64 is a Real, an Int32 an Integer). What FMI 3.0
-//! does differently is absorbed in `FmiSlave`:
+//! A variable is addressed by its value reference and its type as the engine sees it
+//! ([`VarType`]): FMI 2.0's Real, Integer, Boolean and String through typed calls of their own
+//! (an FMI 3.0 Float64 is a Real, an Int32 an Integer), the types FMI 3.0 adds through
+//! [`Slave::get_values`] / [`Slave::set_values`]. What FMI 3.0 does differently is absorbed in
+//! `FmiSlave`:
 //!
+//! - an element of an array variable has a value reference of its own, given by the engine
+//!   (`ArrayElement`); the FMU is asked for the whole array and the element picked out, and an
+//!   element is set by reading the array, changing the element and setting the array back;
 //! - there is no fmi3SetupExperiment: the start time is kept and given to
 //!   fmi3EnterInitializationMode;
 //! - fmi3DoStep reports through four flags: a request to terminate is the FMU ending the
@@ -21,7 +26,8 @@
 //!   (all of them when none is declared): the messages an FMI 2.0 instance of the same FMU
 //!   gives with `loggingOn = false`.
 
-use crate::description::FmiVersion;
+use crate::description::{ArrayElement, FmiVersion, VarType};
+use crate::value::Values;
 use fmi_import::fmi2::Fmi2Instance;
 use fmi_import::fmi3::Fmi3Instance;
 
@@ -48,6 +54,10 @@ pub enum Function {
     SetBoolean,
     /// Write Strings.
     SetString,
+    /// Read values of a type FMI 3.0 adds.
+    GetValues(VarType),
+    /// Write values of a type FMI 3.0 adds.
+    SetValues(VarType),
     /// One communication step.
     DoStep,
     /// The start time, before initialisation.
@@ -75,6 +85,8 @@ impl Function {
             F::SetInteger => "set_integer",
             F::SetBoolean => "set_boolean",
             F::SetString => "set_string",
+            F::GetValues(_) => "get_values",
+            F::SetValues(_) => "set_values",
             F::DoStep => "do_step",
             F::SetupExperiment => "setup_experiment",
             F::EnterInitializationMode => "enter_initialization_mode",
@@ -97,6 +109,9 @@ impl Function {
                 F::SetInteger => "fmi2SetInteger",
                 F::SetBoolean => "fmi2SetBoolean",
                 F::SetString => "fmi2SetString",
+                // FMI 2.0 has none of these types: no FMI 2.0 slave is asked for them
+                F::GetValues(_) => "fmi2Get?",
+                F::SetValues(_) => "fmi2Set?",
                 F::DoStep => "fmi2DoStep",
                 F::SetupExperiment => "fmi2SetupExperiment",
                 F::EnterInitializationMode => "fmi2EnterInitializationMode",
@@ -113,6 +128,8 @@ impl Function {
                 F::SetInteger => "fmi3SetInt32",
                 F::SetBoolean => "fmi3SetBoolean",
                 F::SetString => "fmi3SetString",
+                F::GetValues(t) => fmi3_name(t, "fmi3Get"),
+                F::SetValues(t) => fmi3_name(t, "fmi3Set"),
                 F::DoStep => "fmi3DoStep",
                 // kept by the engine, given to fmi3EnterInitializationMode
                 F::SetupExperiment => "fmi3EnterInitializationMode",
@@ -121,6 +138,104 @@ impl Function {
                 F::Terminate => "fmi3Terminate",
                 F::Reset => "fmi3Reset",
             },
+        }
+    }
+}
+
+/// `fmi3Get<Type>` or `fmi3Set<Type>` (`prefix`) of a type FMI 3.0 adds.
+fn fmi3_name(t: VarType, prefix: &str) -> &'static str {
+    let get = prefix == "fmi3Get";
+    match t {
+        VarType::Float32 => {
+            if get {
+                "fmi3GetFloat32"
+            } else {
+                "fmi3SetFloat32"
+            }
+        }
+        VarType::Int8 => {
+            if get {
+                "fmi3GetInt8"
+            } else {
+                "fmi3SetInt8"
+            }
+        }
+        VarType::UInt8 => {
+            if get {
+                "fmi3GetUInt8"
+            } else {
+                "fmi3SetUInt8"
+            }
+        }
+        VarType::Int16 => {
+            if get {
+                "fmi3GetInt16"
+            } else {
+                "fmi3SetInt16"
+            }
+        }
+        VarType::UInt16 => {
+            if get {
+                "fmi3GetUInt16"
+            } else {
+                "fmi3SetUInt16"
+            }
+        }
+        VarType::UInt32 => {
+            if get {
+                "fmi3GetUInt32"
+            } else {
+                "fmi3SetUInt32"
+            }
+        }
+        VarType::Int64 => {
+            if get {
+                "fmi3GetInt64"
+            } else {
+                "fmi3SetInt64"
+            }
+        }
+        VarType::UInt64 => {
+            if get {
+                "fmi3GetUInt64"
+            } else {
+                "fmi3SetUInt64"
+            }
+        }
+        VarType::Binary => {
+            if get {
+                "fmi3GetBinary"
+            } else {
+                "fmi3SetBinary"
+            }
+        }
+        VarType::Real => {
+            if get {
+                "fmi3GetFloat64"
+            } else {
+                "fmi3SetFloat64"
+            }
+        }
+        VarType::Integer => {
+            if get {
+                "fmi3GetInt32"
+            } else {
+                "fmi3SetInt32"
+            }
+        }
+        VarType::Boolean => {
+            if get {
+                "fmi3GetBoolean"
+            } else {
+                "fmi3SetBoolean"
+            }
+        }
+        VarType::String => {
+            if get {
+                "fmi3GetString"
+            } else {
+                "fmi3SetString"
+            }
         }
     }
 }
@@ -200,6 +315,15 @@ pub trait Slave: Send {
         let _ = values;
         none("String", vrs)
     }
+    /// The values of `vrs`, of a type FMI 3.0 adds, into `out`: its variant is the type asked,
+    /// its length that of `vrs` (default: the slave has none).
+    fn get_values(&mut self, vrs: &[u32], out: &mut Values) -> SlaveResult {
+        none(out.ty().name(), vrs)
+    }
+    /// Sets the values of `vrs`, of a type FMI 3.0 adds (default: the slave has none).
+    fn set_values(&mut self, vrs: &[u32], values: &Values) -> SlaveResult {
+        none(values.ty().name(), vrs)
+    }
 }
 
 /// The error of a slave asked for a type of variable it does not have (none asked: no error).
@@ -224,12 +348,111 @@ pub(crate) enum FmiSlave {
         /// The start time of the next fmi3EnterInitializationMode.
         start: f64,
         ints: Vec<i32>,
-        /// The Enumerations' value references, sorted: exchanged as Integers, through
-        /// fmi3GetInt64 / fmi3SetInt64 (FMI 3.0 gives Enumerations Int64 accessors).
-        enumerations: Vec<u32>,
+        /// The elements of its array variables.
+        arrays: Arrays,
         /// As for FMI 2.0.
         ended: Option<f64>,
     },
+}
+
+/// The array elements of an FMI 3.0 instance, by the value reference the engine gives each:
+/// all of them after every reference the FMU declares, so a reference below the first is a
+/// scalar's.
+pub(crate) struct Arrays {
+    elements: Vec<ArrayElement>,
+}
+
+impl Arrays {
+    pub(crate) fn new(mut elements: Vec<ArrayElement>) -> Self {
+        elements.sort_by_key(|e| e.vr);
+        Arrays { elements }
+    }
+
+    fn element(&self, vr: u32) -> Option<&ArrayElement> {
+        self.elements
+            .binary_search_by_key(&vr, |e| e.vr)
+            .ok()
+            .map(|k| &self.elements[k])
+    }
+
+    fn any(&self, vrs: &[u32]) -> bool {
+        self.elements
+            .first()
+            .is_some_and(|e| vrs.iter().any(|&vr| vr >= e.vr))
+    }
+}
+
+type Get<T> = fn(&mut Fmi3Instance, &[u32], &mut [T]) -> fmi_import::CallResult;
+type Set<T> = fn(&mut Fmi3Instance, &[u32], &[T]) -> fmi_import::CallResult;
+
+/// `vrs` into `out` through `get` (an fmi3Get<Type>): the scalars in one call when no array
+/// element is asked; otherwise one by one, each array read whole once per run of its elements.
+fn read<T: Copy + Default>(
+    instance: &mut Fmi3Instance,
+    arrays: &Arrays,
+    vrs: &[u32],
+    out: &mut [T],
+    get: Get<T>,
+) -> SlaveResult {
+    if !arrays.any(vrs) {
+        return get(instance, vrs, out).map_err(text);
+    }
+    let mut whole: Vec<T> = Vec::new();
+    let mut held = None;
+    for (o, &vr) in out.iter_mut().zip(vrs) {
+        match arrays.element(vr) {
+            None => {
+                let mut x = [T::default()];
+                get(instance, &[vr], &mut x).map_err(text)?;
+                *o = x[0];
+            }
+            Some(e) => {
+                if held != Some(e.array) {
+                    whole.clear();
+                    whole.resize(e.len, T::default());
+                    get(instance, &[e.array], &mut whole).map_err(text)?;
+                    held = Some(e.array);
+                }
+                *o = whole[e.index];
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Sets `vrs` to `values` through `set`: the scalars in one call; an array element by reading
+/// its array (`get`), changing the element and setting the array, once per run of its
+/// elements.
+fn write<T: Copy + Default>(
+    instance: &mut Fmi3Instance,
+    arrays: &Arrays,
+    vrs: &[u32],
+    values: &[T],
+    get: Get<T>,
+    set: Set<T>,
+) -> SlaveResult {
+    if !arrays.any(vrs) {
+        return set(instance, vrs, values).map_err(text);
+    }
+    let mut k = 0;
+    while k < vrs.len() {
+        let Some(e) = arrays.element(vrs[k]).copied() else {
+            set(instance, &vrs[k..=k], &values[k..=k]).map_err(text)?;
+            k += 1;
+            continue;
+        };
+        let mut whole = vec![T::default(); e.len];
+        get(instance, &[e.array], &mut whole).map_err(text)?;
+        while let Some(f) = vrs.get(k).and_then(|&vr| arrays.element(vr)) {
+            if f.array != e.array {
+                break;
+            }
+            whole[f.index] = values[k];
+            k += 1;
+        }
+        set(instance, &[e.array], &whole).map_err(text)?;
+    }
+    Ok(())
 }
 
 /// The categories fmi3SetDebugLogging switches on after instantiation: every declared one but
@@ -265,7 +488,7 @@ impl FmiSlave {
     pub(crate) fn fmi3(
         mut instance: Fmi3Instance,
         log_categories: &[String],
-        enumerations: Vec<u32>,
+        array_elements: Vec<ArrayElement>,
     ) -> SlaveResult<Self> {
         if let Some(on) = categories_to_switch_on(log_categories) {
             instance
@@ -276,7 +499,7 @@ impl FmiSlave {
             instance,
             start: 0.0,
             ints: Vec::new(),
-            enumerations,
+            arrays: Arrays::new(array_elements),
             ended: None,
         })
     }
@@ -370,40 +593,19 @@ impl Slave for FmiSlave {
 
     fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> SlaveResult {
         match self {
-            FmiSlave::Fmi2 { instance, .. } => instance.get_real(vrs, out),
-            FmiSlave::Fmi3 { instance, .. } => instance.get_float64(vrs, out),
+            FmiSlave::Fmi2 { instance, .. } => instance.get_real(vrs, out).map_err(text),
+            FmiSlave::Fmi3 {
+                instance, arrays, ..
+            } => read(instance, arrays, vrs, out, Fmi3Instance::get_float64),
         }
-        .map_err(text)
     }
 
-    /// FMI 3.0: Int32s with fmi3GetInt32, Enumerations one by one with fmi3GetInt64 (a value
-    /// outside Int32 is an error naming its value reference).
     fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> SlaveResult {
         match self {
             FmiSlave::Fmi2 { instance, .. } => instance.get_integer(vrs, out).map_err(text),
             FmiSlave::Fmi3 {
-                instance,
-                enumerations,
-                ..
-            } => {
-                if !vrs.iter().any(|vr| enumerations.binary_search(vr).is_ok()) {
-                    return instance.get_int32(vrs, out).map_err(text);
-                }
-                for (o, &vr) in out.iter_mut().zip(vrs) {
-                    if enumerations.binary_search(&vr).is_ok() {
-                        let mut x = [0i64];
-                        instance.get_int64(&[vr], &mut x).map_err(text)?;
-                        *o = i32::try_from(x[0]).map_err(|_| {
-                            format!("Enumeration {vr} is {}, outside the Integer range", x[0])
-                        })?;
-                    } else {
-                        let mut x = [0i32];
-                        instance.get_int32(&[vr], &mut x).map_err(text)?;
-                        *o = x[0];
-                    }
-                }
-                Ok(())
-            }
+                instance, arrays, ..
+            } => read(instance, arrays, vrs, out, Fmi3Instance::get_int32),
         }
     }
 
@@ -415,10 +617,17 @@ impl Slave for FmiSlave {
         buffer.clear();
         buffer.resize(vrs.len(), 0);
         let r = match self {
-            FmiSlave::Fmi2 { instance, .. } => instance.get_boolean(vrs, &mut buffer),
-            FmiSlave::Fmi3 { instance, .. } => instance.get_boolean(vrs, &mut buffer),
-        }
-        .map_err(text);
+            FmiSlave::Fmi2 { instance, .. } => instance.get_boolean(vrs, &mut buffer).map_err(text),
+            FmiSlave::Fmi3 {
+                instance, arrays, ..
+            } => read(
+                instance,
+                arrays,
+                vrs,
+                &mut buffer,
+                Fmi3Instance::get_boolean,
+            ),
+        };
         if r.is_ok() {
             for (o, &x) in out.iter_mut().zip(&buffer) {
                 *o = x != 0;
@@ -439,33 +648,33 @@ impl Slave for FmiSlave {
 
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> SlaveResult {
         match self {
-            FmiSlave::Fmi2 { instance, .. } => instance.set_real(vrs, values),
-            FmiSlave::Fmi3 { instance, .. } => instance.set_float64(vrs, values),
+            FmiSlave::Fmi2 { instance, .. } => instance.set_real(vrs, values).map_err(text),
+            FmiSlave::Fmi3 {
+                instance, arrays, ..
+            } => write(
+                instance,
+                arrays,
+                vrs,
+                values,
+                Fmi3Instance::get_float64,
+                Fmi3Instance::set_float64,
+            ),
         }
-        .map_err(text)
     }
 
-    /// FMI 3.0: as `get_integer`, Enumerations with fmi3SetInt64.
     fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> SlaveResult {
         match self {
             FmiSlave::Fmi2 { instance, .. } => instance.set_integer(vrs, values).map_err(text),
             FmiSlave::Fmi3 {
+                instance, arrays, ..
+            } => write(
                 instance,
-                enumerations,
-                ..
-            } => {
-                if !vrs.iter().any(|vr| enumerations.binary_search(vr).is_ok()) {
-                    return instance.set_int32(vrs, values).map_err(text);
-                }
-                for (&x, &vr) in values.iter().zip(vrs) {
-                    if enumerations.binary_search(&vr).is_ok() {
-                        instance.set_int64(&[vr], &[i64::from(x)]).map_err(text)?;
-                    } else {
-                        instance.set_int32(&[vr], &[x]).map_err(text)?;
-                    }
-                }
-                Ok(())
-            }
+                arrays,
+                vrs,
+                values,
+                Fmi3Instance::get_int32,
+                Fmi3Instance::set_int32,
+            ),
         }
     }
 
@@ -475,10 +684,18 @@ impl Slave for FmiSlave {
         buffer.clear();
         buffer.extend(values.iter().map(|&b| i32::from(b)));
         let r = match self {
-            FmiSlave::Fmi2 { instance, .. } => instance.set_boolean(vrs, &buffer),
-            FmiSlave::Fmi3 { instance, .. } => instance.set_boolean(vrs, &buffer),
-        }
-        .map_err(text);
+            FmiSlave::Fmi2 { instance, .. } => instance.set_boolean(vrs, &buffer).map_err(text),
+            FmiSlave::Fmi3 {
+                instance, arrays, ..
+            } => write(
+                instance,
+                arrays,
+                vrs,
+                &buffer,
+                Fmi3Instance::get_boolean,
+                Fmi3Instance::set_boolean,
+            ),
+        };
         let (FmiSlave::Fmi2 { ints, .. } | FmiSlave::Fmi3 { ints, .. }) = self;
         *ints = buffer;
         r
@@ -490,6 +707,55 @@ impl Slave for FmiSlave {
             FmiSlave::Fmi3 { instance, .. } => instance.set_string(vrs, values),
         }
         .map_err(text)
+    }
+
+    fn get_values(&mut self, vrs: &[u32], out: &mut Values) -> SlaveResult {
+        let FmiSlave::Fmi3 {
+            instance, arrays, ..
+        } = self
+        else {
+            return Err(format!("FMI 2.0 has no {} variables", out.ty().name()));
+        };
+        match out {
+            Values::Float32(v) => read(instance, arrays, vrs, v, Fmi3Instance::get_float32),
+            Values::Int8(v) => read(instance, arrays, vrs, v, Fmi3Instance::get_int8),
+            Values::UInt8(v) => read(instance, arrays, vrs, v, Fmi3Instance::get_uint8),
+            Values::Int16(v) => read(instance, arrays, vrs, v, Fmi3Instance::get_int16),
+            Values::UInt16(v) => read(instance, arrays, vrs, v, Fmi3Instance::get_uint16),
+            Values::UInt32(v) => read(instance, arrays, vrs, v, Fmi3Instance::get_uint32),
+            Values::Int64(v) => read(instance, arrays, vrs, v, Fmi3Instance::get_int64),
+            Values::UInt64(v) => read(instance, arrays, vrs, v, Fmi3Instance::get_uint64),
+            Values::Binary(v) => {
+                *v = instance
+                    .get_binary(vrs, crate::limits::MAX_BINARY_BYTES)
+                    .map_err(text)?;
+                Ok(())
+            }
+        }
+    }
+
+    fn set_values(&mut self, vrs: &[u32], values: &Values) -> SlaveResult {
+        let FmiSlave::Fmi3 {
+            instance, arrays, ..
+        } = self
+        else {
+            return Err(format!("FMI 2.0 has no {} variables", values.ty().name()));
+        };
+        use Fmi3Instance as I;
+        match values {
+            Values::Float32(v) => write(instance, arrays, vrs, v, I::get_float32, I::set_float32),
+            Values::Int8(v) => write(instance, arrays, vrs, v, I::get_int8, I::set_int8),
+            Values::UInt8(v) => write(instance, arrays, vrs, v, I::get_uint8, I::set_uint8),
+            Values::Int16(v) => write(instance, arrays, vrs, v, I::get_int16, I::set_int16),
+            Values::UInt16(v) => write(instance, arrays, vrs, v, I::get_uint16, I::set_uint16),
+            Values::UInt32(v) => write(instance, arrays, vrs, v, I::get_uint32, I::set_uint32),
+            Values::Int64(v) => write(instance, arrays, vrs, v, I::get_int64, I::set_int64),
+            Values::UInt64(v) => write(instance, arrays, vrs, v, I::get_uint64, I::set_uint64),
+            Values::Binary(v) => {
+                let bytes: Vec<&[u8]> = v.iter().map(Vec::as_slice).collect();
+                instance.set_binary(vrs, &bytes).map_err(text)
+            }
+        }
     }
 }
 

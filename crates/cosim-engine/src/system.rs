@@ -221,8 +221,8 @@ impl System {
 
     /// Sets a parameter or an input's start value from text, after the system's parameter
     /// files: `component.variable=value`. The variable must be a parameter or an input no
-    /// connection feeds, and the value must parse as its type (Real, Integer, Boolean as
-    /// true/false/1/0, String as is). `origin` names the setting in later errors (e.g. `--set`).
+    /// connection feeds, and the value must parse as its type (`Value::parse`: a number in its
+    /// type's range, Boolean as true/false/1/0, String as is, Binary in hexadecimal). `origin` names the setting in later errors (e.g. `--set`).
     pub fn set_parameter_text(&mut self, item: &str, origin: &str) -> crate::Result<()> {
         let (ci, p) = parse_setting(self, item, origin)?;
         self.components[ci].parameters.push(p);

@@ -2,8 +2,9 @@
 //! and checks the type; the handle then addresses the variable by component index and value
 //! reference, with no string work when it is read or set (`Execution::get` / `set`,
 //! `Point::get`). The value type is the handle's type: `f64` for Real, `i32` for Integer,
-//! `bool` for Boolean, `String` for String. A handle knows the system it came from, and another
-//! system's execution refuses it.
+//! `bool` for Boolean, `String` for String, and for the types FMI 3.0 adds `f32`, `i8`, `u8`,
+//! `i16`, `u16`, `u32`, `i64` (also an FMI 3.0 Enumeration), `u64` and `Vec<u8>` (Binary). A
+//! handle knows the system it came from, and another system's execution refuses it.
 
 use crate::description::VarType;
 use crate::instances::Instances;
@@ -18,9 +19,18 @@ mod sealed {
     impl Sealed for i32 {}
     impl Sealed for bool {}
     impl Sealed for String {}
+    impl Sealed for f32 {}
+    impl Sealed for i8 {}
+    impl Sealed for u8 {}
+    impl Sealed for i16 {}
+    impl Sealed for u16 {}
+    impl Sealed for u32 {}
+    impl Sealed for i64 {}
+    impl Sealed for u64 {}
+    impl Sealed for Vec<u8> {}
 }
 
-/// A value type a variable can have: `f64`, `i32`, `bool` or `String`.
+/// A value type a variable can have (module documentation).
 pub trait Kind: sealed::Sealed + Clone + std::fmt::Debug + Send + Sync + 'static {
     /// The variable type it reads and writes.
     const TYPE: VarType;
@@ -90,6 +100,37 @@ impl Kind for String {
         Value::String(self)
     }
 }
+
+/// The Kind of a type FMI 3.0 adds: read and set as a `Value` of its variant.
+macro_rules! fmi3_kind {
+    ($t:ty, $variant:ident) => {
+        impl Kind for $t {
+            const TYPE: VarType = VarType::$variant;
+            fn get(fmus: &mut Instances<'_>, c: usize, vr: u32) -> Result<Self> {
+                match fmus.value(c, vr, VarType::$variant)? {
+                    Value::$variant(x) => Ok(x),
+                    other => unreachable!("value() of a {} gave {other:?}", stringify!($variant)),
+                }
+            }
+            fn set(fmus: &mut Instances<'_>, c: usize, vr: u32, value: &Self) -> Result<()> {
+                fmus.set(c, vr, &Value::$variant(value.clone()))
+            }
+            fn into_value(self) -> Value {
+                Value::$variant(self)
+            }
+        }
+    };
+}
+
+fmi3_kind!(f32, Float32);
+fmi3_kind!(i8, Int8);
+fmi3_kind!(u8, UInt8);
+fmi3_kind!(i16, Int16);
+fmi3_kind!(u16, UInt16);
+fmi3_kind!(u32, UInt32);
+fmi3_kind!(i64, Int64);
+fmi3_kind!(u64, UInt64);
+fmi3_kind!(Vec<u8>, Binary);
 
 /// A resolved variable of type `T` (module documentation).
 pub struct Var<T: Kind> {

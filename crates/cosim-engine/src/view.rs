@@ -3,7 +3,9 @@
 //! [`Writer`] (a manipulator's) also sets, by handle, what the next step starts from. Neither
 //! can step a slave or run a Common call: the execution keeps the run's order.
 
+use crate::description::VarType;
 use crate::instances::Instances;
+use crate::value::{Value, Values};
 use crate::variable::{Kind, Var};
 use crate::{Error, Result};
 
@@ -54,6 +56,16 @@ impl View<'_, '_> {
     /// The Strings of `vrs` of component `c`.
     pub fn get_string(&mut self, c: usize, vrs: &[u32]) -> Result<Vec<String>> {
         self.fmus.get_string(c, vrs)
+    }
+
+    /// The values of `vrs` of component `c`, of a type FMI 3.0 adds (`out`'s), into `out`.
+    pub fn get_values(&mut self, c: usize, vrs: &[u32], out: &mut Values) -> Result<()> {
+        self.fmus.get_values(c, vrs, out)
+    }
+
+    /// The value of variable `vr` of type `ty` of component `c`, whatever its type.
+    pub fn value(&mut self, c: usize, vr: u32, ty: VarType) -> Result<Value> {
+        self.fmus.value(c, vr, ty)
     }
 }
 

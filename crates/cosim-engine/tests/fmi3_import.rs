@@ -123,12 +123,12 @@ fn an_fmi3_archive_the_engine_cannot_run_is_refused_by_name() {
     let e = load_error(&no_binary);
     assert!(e.contains("no binary binaries/x86_64-linux/Tiny.so"), "{e}");
 
-    let float32 = edited(
-        "float32",
+    let clock = edited(
+        "clock",
         |x| {
             x.replacen(
                 "<ModelVariables>",
-                r#"<ModelVariables><Float32 name="f" valueReference="9000"/>"#,
+                r#"<ModelVariables><Clock name="f" valueReference="9000" intervalVariability="triggered"/>"#,
                 1,
             )
         },
@@ -136,11 +136,11 @@ fn an_fmi3_archive_the_engine_cannot_run_is_refused_by_name() {
     );
     // a variable of a type the engine does not exchange is left out: the FMU loads and runs
     // with the rest, and what uses the variable is refused naming it
-    let d = chain_dir("float32-system", &float32, &tiny());
+    let d = chain_dir("clock-system", &clock, &tiny());
     let system = open(&d);
     assert_bitwise_equal(
         &run_all(&system, 0.5),
-        &run_all(&chain("float32-reference"), 0.5),
+        &run_all(&chain("clock-reference"), 0.5),
         "f left out",
     );
     let e = cosim_engine::Recorder::new(
@@ -152,15 +152,15 @@ fn an_fmi3_archive_the_engine_cannot_run_is_refused_by_name() {
     .unwrap()
     .to_string();
     assert!(
-        e.contains("a.f: type Float32 is not supported") && e.contains("the engine leaves it out"),
+        e.contains("a.f: type Clock is not supported") && e.contains("the engine leaves it out"),
         "{e}"
     );
     let mut b = cosim_engine::SystemBuilder::new("uses-f");
-    b.add_fmu("a", &float32).unwrap();
+    b.add_fmu("a", &clock).unwrap();
     b.add_fmu("b", &tiny()).unwrap();
     let e = b.connect("a.f", "b.u").err().unwrap().to_string();
     assert!(
-        e.contains("connector a.f: type Float32 is not supported"),
+        e.contains("connector a.f: type Clock is not supported"),
         "{e}"
     );
     let e = b
@@ -168,7 +168,7 @@ fn an_fmi3_archive_the_engine_cannot_run_is_refused_by_name() {
         .err()
         .unwrap()
         .to_string();
-    assert!(e.contains("a.f: type Float32"), "{e}");
+    assert!(e.contains("a.f: type Clock"), "{e}");
 
     let version = edited(
         "version",

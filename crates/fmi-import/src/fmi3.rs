@@ -309,59 +309,15 @@ impl Fmi3Instance {
         completed(event, terminate, early, last)
     }
 
-    /// fmi3GetFloat64 of `vrs` into `out` (scalars: one value per reference).
-    pub fn get_float64(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
-        lengths("fmi3GetFloat64", vrs.len(), out.len())?;
-        // SAFETY: a live instance; `vrs` and `out` hold `vrs.len()` elements each
-        status(unsafe {
-            self.b().fmi3GetFloat64(
-                self.instance,
-                vrs.as_ptr(),
-                vrs.len(),
-                out.as_mut_ptr(),
-                out.len(),
-            )
-        })
-    }
-
-    /// fmi3GetInt32 of `vrs` into `out`.
-    pub fn get_int32(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
-        lengths("fmi3GetInt32", vrs.len(), out.len())?;
-        // SAFETY: as get_float64
-        status(unsafe {
-            self.b().fmi3GetInt32(
-                self.instance,
-                vrs.as_ptr(),
-                vrs.len(),
-                out.as_mut_ptr(),
-                out.len(),
-            )
-        })
-    }
-
-    /// fmi3GetInt64 of `vrs` into `out` (FMI 3.0 Enumerations have Int64 accessors).
-    pub fn get_int64(&mut self, vrs: &[u32], out: &mut [i64]) -> CallResult {
-        lengths("fmi3GetInt64", vrs.len(), out.len())?;
-        // SAFETY: as get_float64
-        status(unsafe {
-            self.b().fmi3GetInt64(
-                self.instance,
-                vrs.as_ptr(),
-                vrs.len(),
-                out.as_mut_ptr(),
-                out.len(),
-            )
-        })
-    }
-
     /// fmi3GetBoolean of `vrs` into `out` as 1 (true) or 0 (false).
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
-        lengths("fmi3GetBoolean", vrs.len(), out.len())?;
+        at_least("fmi3GetBoolean", vrs.len(), out.len())?;
         let mut bools = std::mem::take(&mut self.bools);
         bools.clear();
-        bools.resize(vrs.len(), false);
-        // SAFETY: a live instance; `vrs` and `bools` hold `vrs.len()` elements each (a C bool
-        // is a Rust bool, and the FMU writes only 0 or 1 into it: FMI 3.0.2 section 2.2.6.1)
+        bools.resize(out.len(), false);
+        // SAFETY: a live instance; `vrs` holds `vrs.len()` references, `bools` room for the
+        // `bools.len()` values passed as nValues (a C bool is a Rust bool, and the FMU writes
+        // only 0 or 1 into it: FMI 3.0.2 section 2.2.6.1)
         let r = status(unsafe {
             self.b().fmi3GetBoolean(
                 self.instance,
@@ -397,58 +353,14 @@ impl Fmi3Instance {
         Ok(ptrs.iter().map(|&p| unsafe { text_of(p) }).collect())
     }
 
-    /// fmi3SetFloat64.
-    pub fn set_float64(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
-        lengths("fmi3SetFloat64", vrs.len(), values.len())?;
-        // SAFETY: a live instance; both slices hold `vrs.len()` elements
-        status(unsafe {
-            self.b().fmi3SetFloat64(
-                self.instance,
-                vrs.as_ptr(),
-                vrs.len(),
-                values.as_ptr(),
-                values.len(),
-            )
-        })
-    }
-
-    /// fmi3SetInt32.
-    pub fn set_int32(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
-        lengths("fmi3SetInt32", vrs.len(), values.len())?;
-        // SAFETY: as set_float64
-        status(unsafe {
-            self.b().fmi3SetInt32(
-                self.instance,
-                vrs.as_ptr(),
-                vrs.len(),
-                values.as_ptr(),
-                values.len(),
-            )
-        })
-    }
-
-    /// fmi3SetInt64 of `vrs` (FMI 3.0 Enumerations).
-    pub fn set_int64(&mut self, vrs: &[u32], values: &[i64]) -> CallResult {
-        lengths("fmi3SetInt64", vrs.len(), values.len())?;
-        // SAFETY: as set_float64
-        status(unsafe {
-            self.b().fmi3SetInt64(
-                self.instance,
-                vrs.as_ptr(),
-                vrs.len(),
-                values.as_ptr(),
-                values.len(),
-            )
-        })
-    }
-
     /// fmi3SetBoolean (0 false, anything else true).
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
-        lengths("fmi3SetBoolean", vrs.len(), values.len())?;
+        at_least("fmi3SetBoolean", vrs.len(), values.len())?;
         let mut bools = std::mem::take(&mut self.bools);
         bools.clear();
         bools.extend(values.iter().map(|&x| x != 0));
-        // SAFETY: a live instance; `vrs` and `bools` hold `vrs.len()` elements each
+        // SAFETY: a live instance; `vrs` holds `vrs.len()` references, `bools` the `bools.len()`
+        // values passed as nValues
         let r = status(unsafe {
             self.b().fmi3SetBoolean(
                 self.instance,
@@ -474,6 +386,130 @@ impl Fmi3Instance {
                 self.instance,
                 vrs.as_ptr(),
                 vrs.len(),
+                ptrs.as_ptr(),
+                ptrs.len(),
+            )
+        })
+    }
+}
+
+/// fmi3Get<Type> / fmi3Set<Type> of the numeric types: `nValues` is the length of the value
+/// slice, each scalar taking one value and each array its elements (FMI 3.0.2 section 2.2.6.3),
+/// so the slice must hold at least one value per reference.
+macro_rules! numeric_accessors {
+    ($($get:ident $set:ident $cget:ident $cset:ident $t:ty;)*) => {
+        impl Fmi3Instance {
+            $(
+                #[doc = concat!(stringify!($cget), " of `vrs` into `out`.")]
+                pub fn $get(&mut self, vrs: &[u32], out: &mut [$t]) -> CallResult {
+                    at_least(stringify!($cget), vrs.len(), out.len())?;
+                    // SAFETY: a live instance; `vrs` holds `vrs.len()` references and `out`
+                    // room for the `out.len()` values passed as nValues
+                    status(unsafe {
+                        self.b().$cget(
+                            self.instance,
+                            vrs.as_ptr(),
+                            vrs.len(),
+                            out.as_mut_ptr(),
+                            out.len(),
+                        )
+                    })
+                }
+
+                #[doc = concat!(stringify!($cset), " of `vrs` to `values`.")]
+                pub fn $set(&mut self, vrs: &[u32], values: &[$t]) -> CallResult {
+                    at_least(stringify!($cset), vrs.len(), values.len())?;
+                    // SAFETY: as the getter; the FMU only reads the `values.len()` values
+                    status(unsafe {
+                        self.b().$cset(
+                            self.instance,
+                            vrs.as_ptr(),
+                            vrs.len(),
+                            values.as_ptr(),
+                            values.len(),
+                        )
+                    })
+                }
+            )*
+        }
+    };
+}
+
+numeric_accessors! {
+    get_float32 set_float32 fmi3GetFloat32 fmi3SetFloat32 f32;
+    get_float64 set_float64 fmi3GetFloat64 fmi3SetFloat64 f64;
+    get_int8 set_int8 fmi3GetInt8 fmi3SetInt8 i8;
+    get_uint8 set_uint8 fmi3GetUInt8 fmi3SetUInt8 u8;
+    get_int16 set_int16 fmi3GetInt16 fmi3SetInt16 i16;
+    get_uint16 set_uint16 fmi3GetUInt16 fmi3SetUInt16 u16;
+    get_int32 set_int32 fmi3GetInt32 fmi3SetInt32 i32;
+    get_uint32 set_uint32 fmi3GetUInt32 fmi3SetUInt32 u32;
+    get_int64 set_int64 fmi3GetInt64 fmi3SetInt64 i64;
+    get_uint64 set_uint64 fmi3GetUInt64 fmi3SetUInt64 u64;
+}
+
+fn at_least(what: &str, vrs: usize, values: usize) -> CallResult {
+    if values >= vrs {
+        Ok(())
+    } else {
+        Err(CallError::Arguments(format!(
+            "{what}: {vrs} value references but room for {values} values"
+        )))
+    }
+}
+
+impl Fmi3Instance {
+    /// fmi3GetBinary of `vrs` (scalars), each value copied out at once. A value longer than
+    /// `max_len` bytes is an error naming its value reference, not a copy.
+    pub fn get_binary(&mut self, vrs: &[u32], max_len: usize) -> CallResult<Vec<Vec<u8>>> {
+        let mut sizes = vec![0usize; vrs.len()];
+        let mut ptrs: Vec<b::fmi3Binary> = vec![std::ptr::null(); vrs.len()];
+        // SAFETY: a live instance; room for `vrs.len()` sizes and pointers
+        status(unsafe {
+            self.b().fmi3GetBinary(
+                self.instance,
+                vrs.as_ptr(),
+                vrs.len(),
+                sizes.as_mut_ptr(),
+                ptrs.as_mut_ptr(),
+                ptrs.len(),
+            )
+        })?;
+        let mut out = Vec::with_capacity(vrs.len());
+        for ((&p, &n), vr) in ptrs.iter().zip(&sizes).zip(vrs) {
+            if n > max_len {
+                return Err(CallError::Arguments(format!(
+                    "fmi3GetBinary: value reference {vr} returned {n} bytes, more than the {max_len} allowed"
+                )));
+            }
+            if n == 0 {
+                out.push(Vec::new());
+            } else if p.is_null() {
+                return Err(CallError::Arguments(format!(
+                    "fmi3GetBinary: value reference {vr} returned {n} bytes at a null pointer"
+                )));
+            } else {
+                // SAFETY: the FMU returned `n` bytes at `p`, valid until its next call (FMI
+                // 3.0.2 section 2.2.6.3); copied at once
+                out.push(unsafe { std::slice::from_raw_parts(p, n) }.to_vec());
+            }
+        }
+        Ok(out)
+    }
+
+    /// fmi3SetBinary of `vrs` (scalars) to `values`.
+    pub fn set_binary(&mut self, vrs: &[u32], values: &[&[u8]]) -> CallResult {
+        lengths("fmi3SetBinary", vrs.len(), values.len())?;
+        let sizes: Vec<usize> = values.iter().map(|v| v.len()).collect();
+        let ptrs: Vec<b::fmi3Binary> = values.iter().map(|v| v.as_ptr()).collect();
+        // SAFETY: a live instance; `sizes` and `ptrs` hold `vrs.len()` entries, each pointer
+        // to that many bytes, alive across the call
+        status(unsafe {
+            self.b().fmi3SetBinary(
+                self.instance,
+                vrs.as_ptr(),
+                vrs.len(),
+                sizes.as_ptr(),
                 ptrs.as_ptr(),
                 ptrs.len(),
             )

@@ -32,7 +32,7 @@
 pub mod fmi3;
 mod read3;
 
-pub use read3::parse as parse_fmi3;
+pub use read3::{MAX_ARRAY_ELEMENTS, parse as parse_fmi3};
 
 /// Reads an FMI 2.0 or an FMI 3.0 Co-Simulation description, by its fmiVersion ([`parse`],
 /// [`parse_fmi3`]); any other version is an error of kind [`ErrorKind::WrongKind`].
@@ -104,7 +104,10 @@ pub struct Variable {
     pub name: String,
     /// Its value reference.
     pub vr: u32,
-    /// "Real", "Integer" (also for Enumeration), "Boolean" or "String".
+    /// "Real", "Integer" (also for an FMI 2.0 Enumeration), "Boolean" or "String"; for FMI
+    /// 3.0, Float64 is "Real" and Int32 "Integer", the other types keep their element's name
+    /// ("Float32", "Int8", "UInt8", "Int16", "UInt16", "UInt32", "Int64", "UInt64", "Binary"),
+    /// and an Enumeration is "Int64" (its accessors in FMI 3.0).
     pub ty: &'static str,
     /// The type element as written ("Enumeration" stays visible here).
     pub element: String,
@@ -131,6 +134,20 @@ pub struct Variable {
     /// derivative of (FMI 2.0 writes the index, FMI 3.0 the value reference; both read as the
     /// index).
     pub derivative: Option<usize>,
+    /// FMI 3.0: this variable is one element of an array variable of fixed size, whose value
+    /// reference it shares (None for a scalar).
+    pub array: Option<ArrayElement>,
+}
+
+/// One element of an FMI 3.0 array variable (FMI 3.0.2 section 2.4.7.9): the array is read as
+/// one variable per element, named `a[i]` (`a[i,j]`, ...: 1-based indices, as the structured
+/// naming convention writes them), in row-major order, the order of fmi3Get/fmi3Set.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ArrayElement {
+    /// The element's position in the array's values, from 0.
+    pub index: usize,
+    /// How many elements the array has.
+    pub len: usize,
 }
 
 /// The `dependencies` attribute of a ModelStructure Unknown.
@@ -479,6 +496,7 @@ fn variable(root: roxmltree::Node, sv: roxmltree::Node) -> Result<Variable, Erro
         min,
         max,
         items,
+        array: None,
     })
 }
 

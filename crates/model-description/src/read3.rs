@@ -1,14 +1,20 @@
 //! Reading an FMI 3.0 Co-Simulation description (FMI 3.0.2 section 2.4) into the same
-//! [`ModelDescription`] as FMI 2.0, for an importer that runs both: the scalar variables of the
-//! four types FMI 2.0 has (Float64 as "Real", Int32 and Enumeration as "Integer", Boolean,
-//! String), value references as written (unique per FMU in 3.0), and ModelStructure's
-//! `Output` / `InitialUnknown` elements, whose value references become the 1-based variable
-//! indices FMI 2.0 uses. A variable of another type (Float32, the other integer widths, Binary,
-//! Clock) or with a `Dimension` (an array) is left out and listed in
+//! [`ModelDescription`] as FMI 2.0, for an importer that runs both: variables of every FMI 3.0
+//! type but Clock (Float64 as "Real", Int32 as "Integer", an Enumeration as "Int64", the others
+//! under their own names), value references as written (unique per FMU in 3.0), and
+//! ModelStructure's `Output` / `InitialUnknown` elements, whose value references become the
+//! 1-based variable indices FMI 2.0 uses.
+//!
+//! An array variable (with `Dimension`s) whose every size is known from the description (a
+//! `start`, or the start value of the structural parameter or constant its `valueReference`
+//! names) is read as one variable per element, `a[1]`, `a[2]`, ... (`a[1,1]`, `a[1,2]`, ... in
+//! row-major order), each marked with its place ([`crate::ArrayElement`]); a ModelStructure
+//! entry naming the array names every element. A Clock, a String or Binary array, and an array
+//! of a size the description does not fix are left out and listed in
 //! [`ModelDescription::unsupported`] with the reason, and so are the ModelStructure entries
-//! naming it: the importer has no way to exchange it, and refuses it by name only when a
-//! system uses it, while the FMU runs with the rest. An `<Alias>` is read as one more variable
-//! of its variable's value reference, type and causality, after every variable of the file.
+//! naming them: an importer refuses them by name only when a system uses them, while the FMU
+//! runs with the rest. An `<Alias>` is read as one more variable of its variable's value
+//! reference, type and causality, after every variable of the file.
 
 use crate::{Dependency, Error, ModelDescription, Unknown, Variable, wrong_kind};
 use std::collections::HashMap;
@@ -45,15 +51,18 @@ pub fn parse(text: &str) -> Result<ModelDescription, Error> {
         ["canGetAndSetFMUState", "canSerializeFMUState"],
     )?;
     let model_vars = child("ModelVariables").ok_or("no ModelVariables")?;
+    let elements: Vec<roxmltree::Node> = model_vars.children().filter(|n| n.is_element()).collect();
     let mut variables = Vec::new();
-    let mut nodes = Vec::new();
+    // each kept ModelVariables element and the 0-based indices of the variables it became
+    let mut nodes: Vec<(roxmltree::Node, std::ops::Range<usize>)> = Vec::new();
     let mut unsupported = Vec::new();
     let mut left_out: std::collections::HashSet<u32> = std::collections::HashSet::new();
-    for n in model_vars.children().filter(|n| n.is_element()) {
-        match variable(root, n)? {
-            Read::Scalar(v) => {
-                variables.push(*v);
-                nodes.push(n);
+    for &n in &elements {
+        match variable(root, n, &elements)? {
+            Read::Kept(vs) => {
+                let from = variables.len();
+                variables.extend(vs);
+                nodes.push((n, from..variables.len()));
             }
             Read::Unsupported { name, vr, why } => {
                 left_out.insert(vr);
@@ -61,12 +70,16 @@ pub fn parse(text: &str) -> Result<ModelDescription, Error> {
             }
         }
     }
-    let mut index_of: HashMap<u32, usize> = HashMap::new();
-    for (k, v) in variables.iter().enumerate() {
-        if index_of.insert(v.vr, k + 1).is_some() {
+    // value reference -> the 1-based indices of its variable (an array: of every element)
+    let mut index_of: HashMap<u32, Vec<usize>> = HashMap::new();
+    for (_, range) in &nodes {
+        let vr = variables[range.start].vr;
+        if index_of
+            .insert(vr, range.clone().map(|k| k + 1).collect())
+            .is_some()
+        {
             return Err(format!(
-                "value reference {} is used twice (FMI 3.0 section 2.4.7: unique per FMU)",
-                v.vr
+                "value reference {vr} is used twice (FMI 3.0 section 2.4.7: unique per FMU)"
             )
             .into());
         }
@@ -74,79 +87,90 @@ pub fn parse(text: &str) -> Result<ModelDescription, Error> {
     let structure = child("ModelStructure").ok_or("no ModelStructure")?;
     let names_left_out = |vr: &str| vr.parse::<u32>().is_ok_and(|vr| left_out.contains(&vr));
     let unknowns = |element: &str| -> Result<Vec<Unknown>, Error> {
-        structure
+        let indices_of = |vr: &str, what: &str| -> Result<&Vec<usize>, Error> {
+            vr.parse::<u32>()
+                .ok()
+                .and_then(|vr| index_of.get(&vr))
+                .ok_or_else(|| {
+                    format!("{element}: {what} {vr:?} is no variable's value reference").into()
+                })
+        };
+        let mut out = Vec::new();
+        for u in structure
             .children()
             .filter(|n| n.has_tag_name(element))
             .filter(|u| !u.attribute("valueReference").is_some_and(names_left_out))
-            .map(|u| {
-                let index_at = |vr: &str, what: &str| -> Result<usize, Error> {
-                    vr.parse::<u32>()
-                        .ok()
-                        .and_then(|vr| index_of.get(&vr).copied())
-                        .ok_or_else(|| {
-                            format!("{element}: {what} {vr:?} is no variable's value reference")
-                                .into()
-                        })
-                };
-                let vr = u
-                    .attribute("valueReference")
-                    .ok_or(format!("{element} without valueReference"))?;
-                let index = index_at(vr, "valueReference")?;
-                let dependencies = match u.attribute("dependencies") {
-                    None => Dependency::All,
-                    Some(list) => Dependency::On(
-                        list.split_whitespace()
-                            .filter(|d| !names_left_out(d))
-                            .map(|d| index_at(d, "dependency"))
-                            .collect::<Result<_, _>>()?,
-                    ),
-                };
-                Ok(Unknown {
+        {
+            let vr = u
+                .attribute("valueReference")
+                .ok_or(format!("{element} without valueReference"))?;
+            let dependencies = match u.attribute("dependencies") {
+                None => Dependency::All,
+                Some(list) => {
+                    let mut on = Vec::new();
+                    for d in list.split_whitespace().filter(|d| !names_left_out(d)) {
+                        on.extend(indices_of(d, "dependency")?);
+                    }
+                    Dependency::On(on)
+                }
+            };
+            for &index in indices_of(vr, "valueReference")? {
+                out.push(Unknown {
                     index,
-                    dependencies,
-                })
-            })
-            .collect()
+                    dependencies: dependencies.clone(),
+                });
+            }
+        }
+        Ok(out)
     };
     let outputs = unknowns("Output")?;
     let initial_unknowns = unknowns("InitialUnknown")?;
     let derivatives = unknowns("ContinuousStateDerivative")?;
-    // `derivative` names the state by value reference in FMI 3.0: read as its index.
-    for (v, node) in variables.iter_mut().zip(nodes.iter()) {
+    // `derivative` names the state by value reference in FMI 3.0: read as its index (an
+    // array's element k is the derivative of its state's element k).
+    for (node, range) in &nodes {
         if let Some(d) = node.attribute("derivative") {
-            let index = d
-                .parse::<u32>()
-                .ok()
-                .and_then(|vr| index_of.get(&vr).copied());
-            v.derivative = Some(index.ok_or_else(|| {
-                format!(
-                    "{}: derivative {d:?} is no variable's value reference",
-                    v.name
-                )
-            })?);
+            let states = d.parse::<u32>().ok().and_then(|vr| index_of.get(&vr));
+            for (j, k) in range.clone().enumerate() {
+                let index = states.and_then(|s| (s.len() == range.len()).then(|| s[j]));
+                variables[k].derivative = Some(index.ok_or_else(|| {
+                    format!(
+                        "{}: derivative {d:?} is no variable's value reference of its size",
+                        variables[k].name
+                    )
+                })?);
+            }
         }
     }
     // FMI 3.0 section 2.4.7.6: an <Alias> is another name of its variable (same value
     // reference, type and causality). Aliases go after every variable, so that the indices of
     // the ModelStructure stay those of the file's variables, and an alias of an output gets
-    // the output's entry again under its own index.
+    // the output's entry again under its own index. An alias of an array names its elements
+    // as the array's are named.
     let mut outputs = outputs;
-    for (k, node) in nodes.iter().enumerate() {
+    for (node, range) in &nodes {
         for a in node.children().filter(|n| n.has_tag_name("Alias")) {
-            let name = a
-                .attribute("name")
-                .ok_or(format!("{}: an Alias without name", variables[k].name))?;
-            let mut alias = variables[k].clone();
-            alias.name = name.to_string();
-            alias.description = a.attribute("description").unwrap_or("").to_string();
-            alias.derivative = None;
-            variables.push(alias);
-            let index = variables.len();
-            if let Some(u) = outputs.iter().find(|u| u.index == k + 1).cloned() {
-                outputs.push(Unknown {
-                    index,
-                    dependencies: u.dependencies,
-                });
+            let name = a.attribute("name").ok_or(format!(
+                "{}: an Alias without name",
+                variables[range.start].name
+            ))?;
+            for k in range.clone() {
+                let mut alias = variables[k].clone();
+                let own = &variables[range.start].name;
+                alias.name = match alias.array {
+                    None => name.to_string(),
+                    Some(_) => format!("{name}{}", &alias.name[own.find('[').unwrap_or(0)..]),
+                };
+                alias.description = a.attribute("description").unwrap_or("").to_string();
+                alias.derivative = None;
+                variables.push(alias);
+                let index = variables.len();
+                if let Some(u) = outputs.iter().find(|u| u.index == k + 1).cloned() {
+                    outputs.push(Unknown {
+                        index,
+                        dependencies: u.dependencies,
+                    });
+                }
             }
         }
     }
@@ -156,13 +180,94 @@ pub fn parse(text: &str) -> Result<ModelDescription, Error> {
     Ok(md)
 }
 
-/// One ModelVariables element: a scalar the reader keeps, or one it leaves out and why.
+/// One ModelVariables element: the variables the reader keeps (one, or an array's elements),
+/// or why it leaves it out.
 enum Read {
-    Scalar(Box<Variable>),
+    Kept(Vec<Variable>),
     Unsupported { name: String, vr: u32, why: String },
 }
 
-fn variable(root: roxmltree::Node, node: roxmltree::Node) -> Result<Read, Error> {
+/// The most elements an array variable is read as: more is refused as a limit, not read.
+pub const MAX_ARRAY_ELEMENTS: usize = 1 << 16;
+
+/// The sizes of an array's `Dimension`s (None: a scalar), or why they are not fixed.
+fn dimensions(
+    name: &str,
+    node: roxmltree::Node,
+    elements: &[roxmltree::Node],
+) -> Result<Option<Vec<usize>>, String> {
+    let dims: Vec<roxmltree::Node> = node
+        .children()
+        .filter(|n| n.has_tag_name("Dimension"))
+        .collect();
+    if dims.is_empty() {
+        return Ok(None);
+    }
+    let mut sizes = Vec::new();
+    for d in dims {
+        let size = match (d.attribute("start"), d.attribute("valueReference")) {
+            (Some(s), _) => s.trim().to_string(),
+            (None, Some(vr)) => {
+                let p = elements
+                    .iter()
+                    .find(|e| e.attribute("valueReference") == Some(vr))
+                    .ok_or(format!(
+                        "a Dimension names value reference {vr}, which no variable has"
+                    ))?;
+                let fixed = matches!(p.attribute("causality"), Some("structuralParameter"))
+                    || p.attribute("variability") == Some("constant");
+                match (fixed, p.attribute("start")) {
+                    (true, Some(s)) => s.trim().to_string(),
+                    _ => {
+                        return Err(format!(
+                            "an array sized by {}, which is neither a structural parameter nor a constant with a start value",
+                            p.attribute("name").unwrap_or("?")
+                        ));
+                    }
+                }
+            }
+            (None, None) => return Err("a Dimension with neither start nor valueReference".into()),
+        };
+        sizes.push(
+            size.parse::<usize>()
+                .map_err(|_| format!("{name}: Dimension size {size:?} is not a count"))?,
+        );
+    }
+    let total = sizes
+        .iter()
+        .try_fold(1usize, |a, &b| a.checked_mul(b))
+        .filter(|&n| n <= MAX_ARRAY_ELEMENTS)
+        .ok_or(format!(
+            "an array of more than {MAX_ARRAY_ELEMENTS} elements"
+        ))?;
+    if total == 0 {
+        return Err("an array of no elements".into());
+    }
+    Ok(Some(sizes))
+}
+
+/// The names of an array's elements in row-major order: `a[1]`, ... or `a[1,1]`, `a[1,2]`, ...
+fn element_names(name: &str, sizes: &[usize]) -> Vec<String> {
+    let total: usize = sizes.iter().product();
+    (0..total)
+        .map(|flat| {
+            let mut rest = flat;
+            let mut idx = vec![0; sizes.len()];
+            for (k, &n) in sizes.iter().enumerate().rev() {
+                idx[k] = rest % n + 1;
+                rest /= n;
+            }
+            let idx: Vec<String> = idx.iter().map(usize::to_string).collect();
+            format!("{name}[{}]", idx.join(","))
+        })
+        .collect()
+}
+
+fn variable(
+    root: roxmltree::Node,
+    node: roxmltree::Node,
+    elements: &[roxmltree::Node],
+) -> Result<Read, Error> {
     let element = node.tag_name().name().to_string();
     let name = node
         .attribute("name")
@@ -175,24 +280,36 @@ fn variable(root: roxmltree::Node, node: roxmltree::Node) -> Result<Read, Error>
         .map_err(|_| format!("{name}: valueReference is not an unsigned integer"))?;
     let ty = match element.as_str() {
         "Float64" => "Real",
-        "Int32" | "Enumeration" => "Integer",
+        "Int32" => "Integer",
+        "Enumeration" => "Int64",
+        "Float32" => "Float32",
+        "Int8" => "Int8",
+        "UInt8" => "UInt8",
+        "Int16" => "Int16",
+        "UInt16" => "UInt16",
+        "UInt32" => "UInt32",
+        "Int64" => "Int64",
+        "UInt64" => "UInt64",
         "Boolean" => "Boolean",
         "String" => "String",
+        "Binary" => "Binary",
         other => {
-            let why = format!(
-                "type {other} is not supported (Float64, Int32, Enumeration, Boolean and String are)"
-            );
+            let why = format!("type {other} is not supported (every FMI 3.0 type but Clock is)");
             return Ok(Read::Unsupported { name, vr, why });
         }
     };
-    if node.children().any(|n| n.has_tag_name("Dimension")) {
-        let why = "an array (Dimension); only scalar variables are supported".to_string();
+    let sizes = match dimensions(&name, node, elements) {
+        Ok(s) => s,
+        Err(why) => return Ok(Read::Unsupported { name, vr, why }),
+    };
+    if sizes.is_some() && matches!(ty, "String" | "Binary") {
+        let why = format!("a {element} array; arrays of numbers and Booleans are supported");
         return Ok(Read::Unsupported { name, vr, why });
     }
     let causality = node.attribute("causality").unwrap_or("local").to_string();
     let variability = node
         .attribute("variability")
-        .unwrap_or(if ty == "Real" {
+        .unwrap_or(if matches!(ty, "Real" | "Float32") {
             "continuous"
         } else {
             "discrete"
@@ -236,7 +353,7 @@ fn variable(root: roxmltree::Node, node: roxmltree::Node) -> Result<Read, Error>
             unit = unit.or_else(|| t.attribute("unit").map(str::to_string));
         }
     }
-    Ok(Read::Scalar(Box::new(Variable {
+    let scalar = Variable {
         description: node.attribute("description").unwrap_or("").to_string(),
         name,
         vr,
@@ -251,7 +368,33 @@ fn variable(root: roxmltree::Node, node: roxmltree::Node) -> Result<Read, Error>
         unit,
         items,
         derivative: None,
-    })))
+        array: None,
+    };
+    let Some(sizes) = sizes else {
+        return Ok(Read::Kept(vec![scalar]));
+    };
+    // an array's start is its elements' values, space-separated, in row-major order
+    let names = element_names(&scalar.name, &sizes);
+    let len = names.len();
+    let starts: Option<Vec<&str>> = scalar
+        .start
+        .as_deref()
+        .map(|s| s.split_whitespace().collect());
+    let kept = names
+        .into_iter()
+        .enumerate()
+        .map(|(index, name)| Variable {
+            name,
+            start: match &starts {
+                Some(s) if s.len() == len => Some(s[index].to_string()),
+                Some(s) if s.len() == 1 => Some(s[0].to_string()),
+                _ => None,
+            },
+            array: Some(crate::ArrayElement { index, len }),
+            ..scalar.clone()
+        })
+        .collect();
+    Ok(Read::Kept(kept))
 }
 
 #[cfg(test)]
@@ -397,45 +540,97 @@ mod tests {
     }
 
     #[test]
-    fn what_an_fmi2_importer_cannot_exchange_is_left_out_by_name_and_the_rest_is_read() {
+    fn every_type_but_clock_is_read_and_fixed_size_arrays_as_their_elements() {
         let doc = |vars: &str| {
             format!(
-                r#"<fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="t"><CoSimulation modelIdentifier="M"/><ModelVariables>{vars}</ModelVariables><ModelStructure/></fmiModelDescription>"#
+                r#"<fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="t"><CoSimulation modelIdentifier="M"/><TypeDefinitions><EnumerationType name="E"><Item name="a" value="1"/><Item name="b" value="4"/></EnumerationType></TypeDefinitions><ModelVariables>{vars}</ModelVariables><ModelStructure/></fmiModelDescription>"#
             )
         };
         let md = parse(&doc(
-            r#"<Float32 name="f" valueReference="1"/><Float64 name="a" valueReference="2"><Dimension start="3"/></Float64><Float64 name="x" valueReference="3" causality="output"/>"#,
+            r#"<Float32 name="f" valueReference="1" causality="output"/><UInt64 name="n" valueReference="2" causality="structuralParameter" variability="fixed" start="2"/><Float64 name="a" valueReference="3" causality="output"><Dimension start="3"/><Dimension valueReference="2"/></Float64><Float64 name="x" valueReference="4" causality="input" start="1 2"><Dimension valueReference="2"/></Float64><Clock name="c" valueReference="5"/><String name="s" valueReference="6"><Dimension start="2"/></String><Float64 name="z" valueReference="7"><Dimension valueReference="4"/></Float64><Enumeration name="e" declaredType="E" valueReference="8" start="4"/><Binary name="b" valueReference="9"/>"#,
         )
         .replace(
             "<ModelStructure/>",
-            r#"<ModelStructure><Output valueReference="1"/><Output valueReference="3" dependencies="1 2"/></ModelStructure>"#,
+            r#"<ModelStructure><Output valueReference="1" dependencies="5 4"/><Output valueReference="3" dependencies="4"/></ModelStructure>"#,
         ))
         .unwrap();
-        assert_eq!(md.variables.len(), 1);
-        assert_eq!(md.variables[0].name, "x");
-        assert_eq!(md.unsupported.len(), 2);
-        assert_eq!(md.unsupported[0].0, "f");
-        assert!(
-            md.unsupported[0]
-                .1
-                .contains("type Float32 is not supported"),
-            "{:?}",
-            md.unsupported
-        );
-        assert_eq!(md.unsupported[1].0, "a");
-        assert!(
-            md.unsupported[1].1.contains("an array"),
-            "{:?}",
-            md.unsupported
-        );
-        // the structure keeps x, at its new index, and drops what names the left-out ones
+        let got: Vec<(&str, &str, u32)> = md
+            .variables
+            .iter()
+            .map(|v| (v.name.as_str(), v.ty, v.vr))
+            .collect();
         assert_eq!(
-            md.outputs,
-            vec![Unknown {
-                index: 1,
-                dependencies: Dependency::On(vec![])
-            }]
+            got,
+            [
+                ("f", "Float32", 1),
+                ("n", "UInt64", 2),
+                ("a[1,1]", "Real", 3),
+                ("a[1,2]", "Real", 3),
+                ("a[2,1]", "Real", 3),
+                ("a[2,2]", "Real", 3),
+                ("a[3,1]", "Real", 3),
+                ("a[3,2]", "Real", 3),
+                ("x[1]", "Real", 4),
+                ("x[2]", "Real", 4),
+                ("e", "Int64", 8),
+                ("b", "Binary", 9),
+            ]
         );
+        assert_eq!(md.variables[0].variability, "continuous"); // a float's default
+        let a21 = &md.variables[4];
+        assert_eq!(a21.array, Some(crate::ArrayElement { index: 2, len: 6 }));
+        let x2 = &md.variables[9];
+        assert_eq!(
+            (x2.start.as_deref(), x2.causality.as_str()),
+            (Some("2"), "input")
+        );
+        assert_eq!(md.variables[10].element, "Enumeration");
+        assert_eq!(md.variables[10].max.as_deref(), Some("4"));
+        let why = |n: &str| {
+            md.unsupported
+                .iter()
+                .find(|(m, _)| m == n)
+                .unwrap()
+                .1
+                .clone()
+        };
+        assert!(
+            why("c").contains("type Clock is not supported"),
+            "{:?}",
+            md.unsupported
+        );
+        assert!(why("s").contains("a String array"), "{:?}", md.unsupported);
+        assert!(why("z").contains("sized by x"), "{:?}", md.unsupported);
+        // an entry naming the array names each element; a dependency on it, every element;
+        // the left-out Clock drops out of the list
+        let on_x = Dependency::On(vec![9, 10]);
+        assert_eq!(md.outputs.len(), 7);
+        assert_eq!(
+            md.outputs[0],
+            Unknown {
+                index: 1,
+                dependencies: on_x.clone()
+            }
+        );
+        assert_eq!(
+            md.outputs[1],
+            Unknown {
+                index: 3,
+                dependencies: on_x.clone()
+            }
+        );
+        assert_eq!(
+            md.outputs[6],
+            Unknown {
+                index: 8,
+                dependencies: on_x
+            }
+        );
+        let e = parse(&doc(
+            r#"<Float64 name="big" valueReference="1"><Dimension start="65537"/></Float64>"#,
+        ))
+        .unwrap();
+        assert!(e.variables.is_empty() && e.unsupported[0].1.contains("more than 65536"));
         let e = parse(&doc(
             r#"<Float64 name="a" valueReference="1"/><Int32 name="b" valueReference="1"/>"#,
         ))

@@ -49,7 +49,8 @@ pub struct ConnectorSpec {
     pub name: String,
     /// Its kind.
     pub kind: ConnectorKind,
-    /// "Real", "Integer", "Boolean", "String" or "Enumeration" when the SSD declares it.
+    /// The type element's name when the SSD declares it: SSP 1.0's "Real", "Integer",
+    /// "Boolean", "String", "Enumeration", "Binary", or an FMI 3.0 type's name (SSP 2.0).
     pub ty: Option<String>,
     /// The unit, when declared.
     pub unit: Option<String>,
@@ -100,47 +101,7 @@ pub struct ParameterValue {
     pub line: u32,
 }
 
-/// A value of one of the FMI 2.0 types.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Value {
-    /// fmi2Real
-    Real(f64),
-    /// fmi2Integer (and Enumeration)
-    Integer(i32),
-    /// fmi2Boolean
-    Boolean(bool),
-    /// fmi2String
-    String(String),
-}
-
-impl Value {
-    /// Whether the value is of type `ty` (Real, Integer, Boolean, String).
-    pub fn fits(&self, ty: crate::VarType) -> bool {
-        use crate::VarType;
-        matches!(
-            (self, ty),
-            (Value::Real(_), VarType::Real)
-                | (Value::Integer(_), VarType::Integer)
-                | (Value::Boolean(_), VarType::Boolean)
-                | (Value::String(_), VarType::String)
-        )
-    }
-
-    /// `text` read as a value of `ty` (Boolean: true, false, 1 or 0), or None.
-    pub fn parse(ty: crate::VarType, text: &str) -> Option<Value> {
-        use crate::VarType;
-        Some(match ty {
-            VarType::Real => Value::Real(text.trim().parse().ok()?),
-            VarType::Integer => Value::Integer(text.trim().parse().ok()?),
-            VarType::Boolean => Value::Boolean(match text.trim() {
-                "true" | "1" => true,
-                "false" | "0" => false,
-                _ => return None,
-            }),
-            VarType::String => Value::String(text.to_string()),
-        })
-    }
-}
+pub use crate::value::Value;
 
 /// An SSD as read: the system before its FMUs are loaded.
 #[derive(Clone, Debug)]
@@ -506,8 +467,8 @@ fn read_connectors(
         };
         let t = c.children().find(|n| {
             n.is_element()
-                && ["Real", "Integer", "Boolean", "String", "Enumeration"]
-                    .contains(&n.tag_name().name())
+                && (n.tag_name().name() == "Enumeration"
+                    || crate::VarType::from_name(n.tag_name().name()).is_some())
         });
         out.push(ConnectorSpec {
             name,
@@ -615,10 +576,14 @@ fn read_ssv_chain(path: &Path, shown_as: &str) -> Result<Vec<ParameterValue>> {
                 _ => return Err(crate::Error::System(bad("Boolean"))),
             }),
             "String" => Value::String(raw.to_string()),
-            other => fail!(
-                System,
-                "{shown_as}:{line}: parameter {name}: type {other} is not supported (Real, Integer, Boolean, String)"
-            ),
+            // SSP 1.0's Binary (hexadecimal), and the FMI 3.0 type names of SSP 2.0
+            other => match crate::VarType::from_name(other) {
+                Some(ty) => Value::parse(ty, raw).with_kind(crate::Error::System, || bad(other))?,
+                None => fail!(
+                    System,
+                    "{shown_as}:{line}: parameter {name}: type {other} is not supported (Real, Integer, Boolean, String, Binary, or an FMI 3.0 type's name)"
+                ),
+            },
         };
         out.push(ParameterValue {
             name,

@@ -12,15 +12,14 @@ use crate::{Error, Result};
 use std::collections::HashMap;
 use std::sync::Arc;
 
+/// Whether a connector's declared type names the variable's: SSP 1.0's Real, Integer,
+/// Boolean, String, Enumeration (an FMI 2.0 one is an Integer, an FMI 3.0 one an Int64) and
+/// Binary, and the FMI 3.0 type names (Float64, Float32, Int8, ... UInt64) SSP 2.0 adds.
 fn ssd_type_matches(declared: &str, ty: VarType) -> bool {
-    matches!(
-        (declared, ty),
-        ("Real", VarType::Real)
-            | ("Integer", VarType::Integer)
-            | ("Enumeration", VarType::Integer)
-            | ("Boolean", VarType::Boolean)
-            | ("String", VarType::String)
-    )
+    match declared {
+        "Enumeration" => matches!(ty, VarType::Integer | VarType::Int64),
+        other => VarType::from_name(other) == Some(ty),
+    }
 }
 
 fn kind_matches(kind: ConnectorKind, causality: &str) -> bool {
@@ -199,4 +198,25 @@ pub(crate) fn resolve(spec: SystemSpec) -> Result<System> {
         Error::System(m) => Error::System(format!("{f}: {m}")),
         other => other,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_declared_connector_type_names_ssp_1_and_fmi_3_types() {
+        assert!(ssd_type_matches("Real", VarType::Real));
+        assert!(ssd_type_matches("Float64", VarType::Real));
+        assert!(ssd_type_matches("Float32", VarType::Float32));
+        assert!(!ssd_type_matches("Real", VarType::Float32));
+        assert!(ssd_type_matches("Integer", VarType::Integer));
+        assert!(ssd_type_matches("Int32", VarType::Integer));
+        assert!(!ssd_type_matches("Integer", VarType::Int64));
+        assert!(ssd_type_matches("Enumeration", VarType::Integer));
+        assert!(ssd_type_matches("Enumeration", VarType::Int64));
+        assert!(ssd_type_matches("UInt64", VarType::UInt64));
+        assert!(ssd_type_matches("Binary", VarType::Binary));
+        assert!(!ssd_type_matches("Clock", VarType::Boolean));
+    }
 }
