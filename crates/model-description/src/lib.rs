@@ -351,8 +351,17 @@ pub(crate) fn common(
         .attribute("modelName")
         .ok_or("no modelName")?
         .to_string();
-    let cs = child("CoSimulation")
-        .ok_or_else(|| wrong_kind("no CoSimulation element (Model Exchange only?)".to_string()))?;
+    let cs = child("CoSimulation").ok_or_else(|| {
+        let offered: Vec<&str> = ["ModelExchange", "ScheduledExecution"]
+            .into_iter()
+            .filter(|k| child(k).is_some())
+            .collect();
+        wrong_kind(if offered.is_empty() {
+            "no CoSimulation element, and no other interface".to_string()
+        } else {
+            format!("no CoSimulation element ({} only)", offered.join(" and "))
+        })
+    })?;
     let model_identifier = cs
         .attribute("modelIdentifier")
         .ok_or("CoSimulation has no modelIdentifier")?

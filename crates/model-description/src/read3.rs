@@ -651,5 +651,13 @@ mod tests {
         ))
         .unwrap_err();
         assert_eq!(e.kind, ErrorKind::WrongKind);
+        assert!(e.message.contains("(ModelExchange only)"), "{e}");
+        let e = parse(&doc("").replace(
+            r#"<CoSimulation modelIdentifier="M"/>"#,
+            r#"<ScheduledExecution modelIdentifier="M"/>"#,
+        ))
+        .unwrap_err();
+        assert_eq!(e.kind, ErrorKind::WrongKind);
+        assert!(e.message.contains("(ScheduledExecution only)"), "{e}");
     }
 }
