@@ -18,6 +18,8 @@ cargo bench --locked -q -p flexarm -p rigid-flexible-arm-fmu -p flexarm-cosim \
   --warm-up-time 1 --measurement-time 3 "$@" >target/bench.log 2>&1 \
   || { tail -40 target/bench.log; exit 1; }
 fmpy_json=$(cd tests/fmpy && ../../.venv/bin/python bench_fmpy.py 3 2>/dev/null | tail -1)
+# the Python package against fmpy: a Python loop over step(), an observer, simulate (about 5 s)
+(cd tests/fmpy && ../../.venv/bin/python bench_python.py 5 2>/dev/null | grep -v "^\[" | head -5)
 # the exact plant's accuracy-cost curve and its speed against Exudyn (about 40 s)
 (cd tests/fmpy && ../../.venv/bin/python -W ignore bench_exact.py)
 .venv/bin/python - "$fmpy_json" <<'PY'

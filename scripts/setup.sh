@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what building and testing need on a fresh Debian machine (run as root, as CI does):
 # libclang for bindgen, valgrind for the leak check, Slurm and munge for the sweep recipe's test,
-# podman and runc for its container image, and a Python venv (.venv) with fmpy.
+# podman and runc for its container image, a Python venv (.venv) with fmpy, and the project's
+# own Python package cosim_engine built and installed into it (scripts/python-package.sh).
 # Idempotent: installs only what is missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,8 +27,12 @@ fi
 if [ ! -x .venv/bin/python ]; then
   python3 -m venv .venv || { timeout 600 apt-get install -y -qq python3-venv >/dev/null && python3 -m venv .venv; }
 fi
-if ! .venv/bin/python -c "import fmpy, pytest, numpy, libcosimpy, xmlschema, pyarrow, exudyn" >/dev/null 2>&1 \
+if ! .venv/bin/python -c "import fmpy, pytest, numpy, scipy, libcosimpy, xmlschema, pyarrow, exudyn" >/dev/null 2>&1 \
+   || [ ! -x .venv/bin/maturin ] \
    || [ "$(.venv/bin/python -c 'import fmpy; print(fmpy.__version__)')" != "0.3.32" ]; then
   echo "setup: installing the Python test requirements into .venv"
   timeout 900 .venv/bin/pip install -q --disable-pip-version-check -r tests/fmpy/requirements.txt
 fi
+
+# the engine as the Python package cosim_engine (pyo3 wheel), into .venv
+bash scripts/python-package.sh

@@ -6,6 +6,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
+# pyo3 (crates/cosim-engine-py) builds against the venv's Python, as the wheel does
+export PYO3_PYTHON="$PWD/.venv/bin/python"
 cargo fmt --all -- --check
 cargo clippy --locked --workspace --all-targets -- -D warnings
 cargo run --locked --release -p fmu-pack

@@ -381,6 +381,42 @@ pub fn run_shard(
     Ok(table)
 }
 
+/// Every case of `spec` on `system` with `jobs` threads (1 to 256), each a shard with its own
+/// execution of the one loaded system, merged into the table one job writes (the same text,
+/// byte for byte, whatever `jobs`). `dir` and `keep` as for `run_shard`.
+pub fn run_jobs(
+    spec: &Spec,
+    system: &Arc<System>,
+    jobs: usize,
+    dir: &Path,
+    keep: bool,
+    progress: &Progress,
+) -> Result<String> {
+    if jobs == 0 || jobs > 256 {
+        bail!("jobs {jobs}: between 1 and 256");
+    }
+    if jobs == 1 {
+        return run_shard(spec, system, (1, 1), dir, keep, progress);
+    }
+    let tables = std::thread::scope(|scope| {
+        let handles: Vec<_> = (1..=jobs)
+            .map(|i| {
+                let progress = progress.clone();
+                scope.spawn(move || run_shard(spec, system, (i, jobs), dir, keep, &progress))
+            })
+            .collect();
+        handles
+            .into_iter()
+            .enumerate()
+            .map(|(i, h)| {
+                h.join()
+                    .map_err(|_| anyhow::anyhow!("job {} of {jobs} panicked", i + 1))?
+            })
+            .collect::<Result<Vec<_>>>()
+    })?;
+    merge_tables(&tables)
+}
+
 /// Joins shard tables: one header, rows sorted by case number.
 pub fn merge_tables(tables: &[String]) -> Result<String> {
     let mut header: Option<&str> = None;

@@ -2,7 +2,7 @@
 //! (a system of that one component) and writes the results as CSV.
 
 use anyhow::{Context, Result, bail};
-use cosim_engine::{AlgorithmKind, Forward, RunOptions, System, run, ssp};
+use cosim_engine::{AlgorithmKind, Forward, RunOptions, System, plan, run};
 use std::path::PathBuf;
 
 /// `simulate`: one system run.
@@ -83,95 +83,21 @@ pub fn algorithm(a: &SimulateArgs, system: &System) -> Result<AlgorithmKind> {
     }
 }
 
-/// fmpy's communication step for a lone FMU over a run of `span` seconds (fmpy 0.3
-/// `simulate_fmu`): the declared step doubled while it gives more than 1000 steps, else
-/// `auto_interval`, a power of ten near span / 1000 scaled into 500 to 1000 steps. None for a
-/// span that is not finite and > 0.
-fn fmpy_step(span: f64, declared: Option<f64>) -> Option<f64> {
-    if !(span > 0.0 && span.is_finite()) {
-        return None;
-    }
-    if let Some(mut h) = declared.filter(|h| *h > 0.0 && h.is_finite()) {
-        while span / h > 1000.0 {
-            h *= 2.0;
-        }
-        return Some(h);
-    }
-    let mut h = 10f64.powf(span.log10().round() - 3.0);
-    let n = span / h;
-    if n >= 2500.0 {
-        h *= 5.0;
-    } else if n >= 2000.0 {
-        h *= 4.0;
-    } else if n >= 1000.0 {
-        h *= 2.0;
-    } else if n <= 200.0 {
-        h /= 5.0;
-    } else if n <= 250.0 {
-        h /= 4.0;
-    } else if n <= 500.0 {
-        h /= 2.0;
-    }
-    Some(h)
-}
-
 /// Runs `simulate`.
 pub fn run_cli(a: &SimulateArgs) -> Result<()> {
-    let is_fmu = a
-        .system
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("fmu"));
-    let (name, mut system) = if is_fmu {
-        // the component is named after the file, without the dots a component name may not have
-        let name = a
-            .system
-            .file_stem()
-            .map(|s| s.to_string_lossy().replace('.', "_"))
-            .filter(|s| !s.is_empty())
-            .unwrap_or_else(|| "fmu".to_string());
-        let system = System::from_fmu(&a.system, &name)?;
-        (name, system)
-    } else {
-        let spec = ssp::open_with(&a.system, a.allow_outside_references)?;
-        let name = spec.name.clone();
-        (name, System::resolve(spec)?)
-    };
+    let (mut system, is_fmu) = plan::open_any(&a.system, a.allow_outside_references)?;
+    let name = system.name.clone();
     for item in &a.set {
         system.set_parameter_text(item, "--set")?;
     }
-    let span = a
-        .stop
-        .or(system.experiment.stop_time)
-        .map(|t| t - system.experiment.start_time);
-    let step = a
-        .step
-        .or(if is_fmu {
-            span.and_then(|span| fmpy_step(span, system.experiment.step_size))
-        } else {
-            None
-        })
-        .or(system.experiment.step_size)
-        .or_else(|| {
-            system
-                .components
-                .iter()
-                .filter_map(|c| c.description().default_step)
-                .reduce(f64::min)
-        })
-        .unwrap_or(0.002);
-    let stop = a.stop.or(system.experiment.stop_time).with_context(|| {
-        format!(
-            "{}: no stop time (DefaultExperiment stopTime or --stop)",
-            system.origin()
-        )
-    })?;
+    let plan::Plan { start, stop, step } = plan::plan(&system, is_fmu, a.stop, a.step)?;
     let algorithm = algorithm(a, &system)?;
     let out = a
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("out/{name}.csv")));
     let opts = RunOptions {
-        start: system.experiment.start_time,
+        start,
         stop,
         step,
         algorithm,
@@ -212,30 +138,4 @@ pub fn run_cli(a: &SimulateArgs) -> Result<()> {
         }
     );
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::fmpy_step;
-
-    /// The values fmpy 0.3.32 computes (`fmpy.simulation.auto_interval`, and `simulate_fmu`'s
-    /// doubling of a declared step) for the Reference-FMUs' experiments.
-    #[test]
-    fn the_default_step_of_a_lone_fmu_is_fmpys() {
-        let near = |got: Option<f64>, want: f64| {
-            let got = got.unwrap();
-            assert!((got - want).abs() <= 1e-12 * want, "{got} against {want}");
-        };
-        near(fmpy_step(20.0, Some(0.01)), 0.02); // VanDerPol: 2000 steps, doubled
-        near(fmpy_step(10.0, Some(0.2)), 0.2); // Stair
-        near(fmpy_step(3.0, Some(0.01)), 0.01); // BouncingBall
-        // no stepSize: fmpy.simulation.auto_interval
-        near(fmpy_step(2.0, None), 0.004);
-        near(fmpy_step(1.0, None), 0.002);
-        near(fmpy_step(10.0, None), 0.02);
-        near(fmpy_step(3.0, None), 0.005);
-        near(fmpy_step(1e8 - 1e-5, None), 1e5); // Roberts
-        assert_eq!(fmpy_step(0.0, None), None);
-        assert_eq!(fmpy_step(f64::NAN, Some(0.1)), None);
-    }
 }

@@ -5,7 +5,7 @@
 use anyhow::{Context, Result, bail};
 use cosim_engine::{System, ssp};
 use flexarm_cosim::sweep::{
-    MAX_SHARD_BYTES, Progress, Spec, case_numbers, merge_tables, progress_bar, run_shard,
+    MAX_SHARD_BYTES, Progress, Spec, case_numbers, merge_tables, progress_bar, run_jobs, run_shard,
     summary_plot, write_table_parquet,
 };
 use std::path::PathBuf;
@@ -183,18 +183,14 @@ pub fn run(a: &SweepArgs) -> Result<()> {
     // the FMUs are unpacked and loaded once, not per case or per job
     let system = Arc::new(System::resolve(ssp::open(&spec.system)?)?);
     create_out()?;
-    let table = if a.jobs == 1 {
-        run_shard(
-            &spec,
-            &system,
-            (1, 1),
-            &a.out,
-            a.keep_cases,
-            &Progress::Bar(bar.clone()),
-        )?
-    } else {
-        run_threads(a, &spec, &system, &bar)?
-    };
+    let table = run_jobs(
+        &spec,
+        &system,
+        a.jobs,
+        &a.out,
+        a.keep_cases,
+        &Progress::Bar(bar.clone()),
+    )?;
     bar.finish_and_clear();
     let path = a.out.join("sweep.csv");
     std::fs::write(&path, &table).with_context(|| format!("{}", path.display()))?;
@@ -211,35 +207,6 @@ pub fn run(a: &SweepArgs) -> Result<()> {
         1e3 * wall / n.max(1) as f64
     );
     Ok(())
-}
-
-/// `--jobs N`: N shards on N threads, each with its own execution of the one loaded system,
-/// merged into the table one job writes.
-fn run_threads(
-    a: &SweepArgs,
-    spec: &Spec,
-    system: &Arc<System>,
-    bar: &indicatif::ProgressBar,
-) -> Result<String> {
-    let tables = std::thread::scope(|scope| {
-        let handles: Vec<_> = (1..=a.jobs)
-            .map(|i| {
-                let progress = Progress::Bar(bar.clone());
-                scope.spawn(move || {
-                    run_shard(spec, system, (i, a.jobs), &a.out, a.keep_cases, &progress)
-                })
-            })
-            .collect();
-        handles
-            .into_iter()
-            .enumerate()
-            .map(|(i, h)| {
-                h.join()
-                    .map_err(|_| anyhow::anyhow!("job {} of {} panicked", i + 1, a.jobs))?
-            })
-            .collect::<Result<Vec<_>>>()
-    })?;
-    merge_tables(&tables)
 }
 
 #[cfg(test)]

@@ -60,7 +60,7 @@ impl Error {
     }
 
     /// The same error with `text` appended (the FMU messages of a failed execution).
-    pub(crate) fn with_appendix(self, text: &str) -> Error {
+    pub fn with_appendix(self, text: &str) -> Error {
         if text.is_empty() {
             return self;
         }

@@ -65,6 +65,7 @@ mod manipulator;
 mod messages;
 mod model;
 mod observer;
+pub mod plan;
 mod recorder;
 mod run;
 mod signal;
