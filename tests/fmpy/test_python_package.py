@@ -248,3 +248,20 @@ def test_the_scipy_tuning_example_finds_a_gain_better_than_both_ends():
     assert 10.0 < out["ks2"] < 120.0, out
     assert out["cost"] < min(out["cost at the ends"].values()), out
     assert out["evaluations"] <= 26, out
+
+
+def test_the_stubs_declare_what_the_module_has():
+    import ast
+    import inspect
+    stubs = ROOT / "crates" / "cosim-engine-py" / "python" / "cosim_engine" / "_cosim_engine.pyi"
+    tree = ast.parse(stubs.read_text())
+    declared = {n.name for n in tree.body if isinstance(n, (ast.ClassDef, ast.FunctionDef))}
+    from cosim_engine import _cosim_engine as m
+    public = {n for n in dir(m) if not n.startswith("_")}
+    assert public == declared, (public ^ declared)
+    methods = {n.name: {f.name for f in n.body if isinstance(f, ast.FunctionDef)}
+               for n in tree.body if isinstance(n, ast.ClassDef)}
+    for cls, names in methods.items():
+        have = {n for n, _ in inspect.getmembers(getattr(m, cls)) if not n.startswith("_")}
+        assert {n for n in names if not n.startswith("_")} <= have, (cls, names - have)
+        assert have - {"args", "with_traceback", "add_note", "kind", "result"} <= names, (cls, have - names)

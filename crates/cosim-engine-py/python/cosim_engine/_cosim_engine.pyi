@@ -1,6 +1,6 @@
 """Type stubs of the extension module (crates/cosim-engine-py/src/lib.rs)."""
 from os import PathLike
-from typing import Dict, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -87,6 +87,10 @@ class Execution:
     def reset(self) -> None: ...
     def terminate(self) -> None: ...
     def messages(self) -> List[Message]: ...
+    def add_observer(self, callback: Callable[[float, Tuple[Scalar, ...]], object],
+                     variables: Sequence[Union[str, Var]] = ...) -> int:
+        """`callback(time, values)` at every communication point from now on; the id."""
+    def remove_observer(self, id: int) -> bool: ...
 
 
 class Result:
