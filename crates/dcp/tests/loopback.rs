@@ -1432,3 +1432,48 @@ fn duplicated_outputs_are_dropped_and_counted() {
         assert!((4..=5).contains(&stale), "{:?}", m.counters());
     });
 }
+
+/// The master's check of the answering id (`Pdu::sender` against its slave id) removed whole
+/// is what this catches (a hand mutant; cargo-mutants mutates inside the condition, not the
+/// condition): from the slave's own address, before every answer, a notification of
+/// ERROR_HANDLING and
+/// a refusal of the request just sent arrive as sender 9. Taken as this slave's, the first
+/// would put the master's view of the slave in ERROR_HANDLING and the second would refuse
+/// registration; dropped and counted, the run is exact.
+#[test]
+fn another_ids_answers_from_the_slaves_address_are_dropped_and_counted() {
+    let mut wrong = Vec::new();
+    for seq in 0..8u16 {
+        wrong.push(
+            dcp::Pdu::RspNack {
+                resp_seq_id: seq,
+                sender: 9,
+                exp_seq_id: seq,
+                error_code: ErrorCode::InvalidSequenceId as u16,
+            }
+            .encode(),
+        );
+    }
+    wrong.push(
+        dcp::Pdu::NtfStateChanged {
+            sender: 9,
+            state_id: State::ErrorHandling as u8,
+        }
+        .encode(),
+    );
+    let script = Script {
+        garbage_before_answers: wrong,
+        ..Script::default()
+    };
+    let (counters, _) = with_scripted_slave(script, settings, |m| {
+        m.initialize(&[0.0]).unwrap();
+        m.run(0).unwrap();
+        assert_eq!(run_steps(m, 5).unwrap(), expected(5, 1.0));
+        assert_eq!(m.slave_state(), State::Running);
+        m.stop().unwrap();
+        m.deregister().unwrap();
+        m.counters()
+    });
+    // nine misaddressed datagrams before each of at least the 10 answers of the session
+    assert!(counters.misaddressed >= 90, "{counters:?}");
+}
