@@ -2211,6 +2211,93 @@ mod tests {
         assert_eq!(r.s.state(), State::Configured);
     }
 
+    /// STC_register of another DCP major version is refused with INVALID_MAJOR_VERSION and
+    /// leaves the slave unregistered; version 1 then registers.
+    #[test]
+    fn a_register_of_another_major_version_is_refused_by_its_code() {
+        let t0 = Instant::now();
+        let mut s = Slave::new(SlaveSettings::new(desc(), 9), t0);
+        let mut out = Outbox::default();
+        let reg = |major| Pdu::StcRegister {
+            pdu_seq_id: 3,
+            receiver: 0,
+            state_id: 0,
+            slave_uuid: *b"unit-test-slave!",
+            op_mode: OpMode::Nrt as u8,
+            major_version: major,
+            minor_version: 0,
+        };
+        s.handle(&reg(2).encode(), MASTER, t0, &mut out);
+        assert_eq!(
+            Pdu::decode(&out.datagrams[0].1).unwrap(),
+            nack(0, 3, 0, ErrorCode::InvalidMajorVersion)
+        );
+        assert_eq!((s.master(), s.state()), (None, State::Alive));
+        out.datagrams.clear();
+        s.handle(&reg(1).encode(), MASTER, t0, &mut out);
+        assert_eq!(s.state(), State::Configuration);
+    }
+
+    /// STC_run at a negative time is refused with INVALID_START_TIME, the slave staying
+    /// CONFIGURED; the same request at time 0 then runs.
+    #[test]
+    fn a_run_at_a_negative_time_is_refused_by_its_code() {
+        let t0 = Instant::now();
+        let (mut s, mut out) = registered(t0, OpMode::Nrt);
+        let mut seq = 1u16;
+        let mut ask = |s: &mut Slave, out: &mut Outbox, p: &dyn Fn(u16, u8) -> Pdu| {
+            out.datagrams.clear();
+            s.handle(&p(seq, s.state() as u8).encode(), MASTER, t0, out);
+            let reply = Pdu::decode(&out.datagrams[0].1).unwrap();
+            seq += 1;
+            reply
+        };
+        let ack = |seq| Pdu::RspAck {
+            resp_seq_id: seq,
+            sender: 0,
+        };
+        assert_eq!(
+            ask(&mut s, &mut out, &|q, _| Pdu::CfgTimeRes {
+                pdu_seq_id: q,
+                receiver: 0,
+                numerator: 1,
+                denominator: 1000,
+            }),
+            ack(1)
+        );
+        assert_eq!(
+            ask(&mut s, &mut out, &|q, st| Pdu::StcPrepare {
+                pdu_seq_id: q,
+                receiver: 0,
+                state_id: st,
+            }),
+            ack(2)
+        );
+        assert_eq!(
+            ask(&mut s, &mut out, &|q, st| Pdu::StcConfigure {
+                pdu_seq_id: q,
+                receiver: 0,
+                state_id: st,
+            }),
+            ack(3)
+        );
+        assert_eq!(s.state(), State::Configured);
+        let run = |time: i64| {
+            move |q, st| Pdu::StcRun {
+                pdu_seq_id: q,
+                receiver: 0,
+                state_id: st,
+                time,
+            }
+        };
+        assert_eq!(
+            ask(&mut s, &mut out, &run(-1)),
+            nack(0, 4, 5, ErrorCode::InvalidStartTime)
+        );
+        assert_eq!(s.state(), State::Configured);
+        assert_eq!(ask(&mut s, &mut out, &run(0)), ack(5));
+    }
+
     #[test]
     fn the_slave_answers_as_the_id_its_master_gave_it_and_ignores_other_receivers() {
         let t = Instant::now();

@@ -137,3 +137,64 @@ fn a_step_is_refused_exactly_when_its_end_overflows() {
         ],
     );
 }
+
+/// A handle this layer did not make (here: eight zero bytes where a component would start, so
+/// the magic does not match) is refused with fmi2Error before anything behind it is read; the
+/// check removed whole would read a guid out of the zeros.
+#[test]
+fn a_handle_the_layer_did_not_make_is_refused_before_it_is_read() {
+    let forged = Box::into_raw(Box::new([0u64; 64])) as fmi_slave::sys::fmi2Component;
+    // SAFETY: fmi2DoStep of this test binary's Tiny export; `forged` is readable memory, which
+    // the layer must only inspect for its magic
+    let st = unsafe { fmi2DoStep(forged, 0.0, 0.01, 1) };
+    assert_eq!(st, fmi_slave::sys::fmi2Status_fmi2Error);
+    // SAFETY: the same for fmi2FreeInstance, which must leave a foreign pointer alone
+    unsafe { fmi2FreeInstance(forged) };
+    // SAFETY: made by Box::into_raw above and freed once, here
+    drop(unsafe { Box::from_raw(forged as *mut [u64; 64]) });
+}
+
+/// An FMI 3.0 instance handed to an FMI 2.0 function: the magic says which interface made a
+/// handle, so fmi2DoStep answers fmi2Error and fmi2FreeInstance leaves it alone (the check
+/// removed whole would step it as an FMI 2.0 instance and free it twice).
+#[test]
+fn a_handle_of_the_other_interface_is_refused_by_its_magic() {
+    use fmi_slave::fmi3::sys as s3;
+    unsafe extern "C" fn quiet(
+        _: *mut std::ffi::c_void,
+        _: s3::fmi3Status,
+        _: s3::fmi3String,
+        _: s3::fmi3String,
+    ) {
+    }
+    let name = std::ffi::CString::new("other").unwrap();
+    let token = std::ffi::CString::new(Tiny::DESCRIPTION.guid).unwrap();
+    let resources = std::ffi::CString::new("/tmp/").unwrap();
+    // SAFETY: this binary's Tiny exports, with valid strings and callback
+    let c3 = unsafe {
+        fmi3InstantiateCoSimulation(
+            name.as_ptr(),
+            token.as_ptr(),
+            resources.as_ptr(),
+            false,
+            false,
+            false,
+            false,
+            std::ptr::null(),
+            0,
+            std::ptr::null_mut(),
+            Some(quiet),
+            None,
+        )
+    };
+    assert!(!c3.is_null());
+    // SAFETY: a live FMI 3.0 instance given to FMI 2.0 entry points, which must refuse it
+    unsafe {
+        assert_eq!(
+            fmi2DoStep(c3, 0.0, 0.01, 1),
+            fmi_slave::sys::fmi2Status_fmi2Error
+        );
+        fmi2FreeInstance(c3);
+        fmi3FreeInstance(c3);
+    }
+}
