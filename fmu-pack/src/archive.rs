@@ -17,26 +17,22 @@ pub fn model_identifier(xml: &str) -> Result<(String, bool), String> {
 /// loading it).
 pub fn check_exports(lib: &Path, model_exchange: bool) -> Result<(), String> {
     let mut missing = fmi_slave::exports::missing_entry_points(lib)?;
-    missing.extend(fmi_slave::exports::missing_fmi3_entry_points(lib)?);
     if model_exchange {
         missing.extend(fmi_slave::exports::missing_model_exchange_entry_points(
             lib,
         )?);
     }
-    if missing.is_empty() {
-        Ok(())
-    } else {
-        Err(format!(
-            "{} does not export {}",
-            lib.display(),
-            missing.join(", ")
-        ))
-    }
+    missing_fmi3_or(lib, missing)
 }
 
 /// Checks that the library of an FMU of FMI 3.0 only exports every FMI 3.0 entry point.
 pub fn check_fmi3_exports(lib: &Path) -> Result<(), String> {
-    let missing = fmi_slave::exports::missing_fmi3_entry_points(lib)?;
+    missing_fmi3_or(lib, Vec::new())
+}
+
+/// The FMI 3.0 entry points `lib` lacks added to `missing`: an error naming them all, if any.
+fn missing_fmi3_or(lib: &Path, mut missing: Vec<&'static str>) -> Result<(), String> {
+    missing.extend(fmi_slave::exports::missing_fmi3_entry_points(lib)?);
     if missing.is_empty() {
         Ok(())
     } else {

@@ -113,17 +113,7 @@ impl Instances<'_> {
 
     /// fmi2SetString of one variable; a text holding a NUL byte is refused.
     pub fn set_string(&mut self, c: usize, vr: u32, text: &str) -> Result<()> {
-        if text.contains('\0') {
-            return Err(Error::Variable(format!(
-                "{}: a String value for value reference {vr} holds a NUL byte",
-                self.components[c].name
-            )));
-        }
-        self.cache.forget(c);
-        match self.inner[c].set_string(&[vr], &[text]) {
-            Ok(_) => Ok(()),
-            Err(e) => Err(self.failed(c, Function::SetString, e)),
-        }
+        self.set_strings(c, &[vr], &[text])
     }
 
     /// fmi2SetString of `vrs`; a text holding a NUL byte is refused.
