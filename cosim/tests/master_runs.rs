@@ -21,8 +21,7 @@ fn column(csv: &str, name: &str) -> Vec<f64> {
 
 #[test]
 fn jacobi_runs_and_feeds_the_plant_the_previous_samples_torque() {
-    let dir = std::env::temp_dir().join(format!("flexarm-master-runs-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = test_support::scratch_dir("flexarm-master-runs", "jacobi");
     let (gs, js) = (dir.join("gs.csv"), dir.join("jacobi.csv"));
     // NTSMC: its torque does not depend on the controller's memory, so under Jacobi the
     // plant's torque at sample k is exactly the controller's torque of sample k - 1.
@@ -113,7 +112,7 @@ fn jacobi_runs_and_feeds_the_plant_the_previous_samples_torque() {
 
 #[test]
 fn real_time_pacing_reports_step_statistics() {
-    let out_csv = std::env::temp_dir().join(format!("flexarm-rt-{}.csv", std::process::id()));
+    let out_csv = test_support::scratch_dir("flexarm-master-runs", "realtime").join("rt.csv");
     let (ok, out, err) = run(&[
         "simulate",
         ssp("ifntsmc2").to_str().unwrap(),

@@ -21,7 +21,7 @@ fn robust(out: &PathBuf, extra: &[&str]) -> std::process::Output {
 
 #[test]
 fn robust_writes_the_report_the_table_and_the_box_plots() {
-    let out = std::env::temp_dir().join(format!("flexarm-robust-{}", std::process::id()));
+    let out = test_support::scratch_dir("flexarm-robust", "report");
     let o = robust(&out, &["--train", "1", "--test", "4"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let report = std::fs::read_to_string(out.join("robust.md")).unwrap();
@@ -132,7 +132,7 @@ fn sizes_that_cannot_give_a_statistic_are_refused() {
     assert!(bad(0, 4, 1).contains("train must be in 1..=1000"));
     assert!(bad(1, 1, 1).contains("test in 2..=100000"));
     assert!(bad(1, 4, 0).contains("jobs 0: between 1 and 256"));
-    let out = std::env::temp_dir().join(format!("flexarm-robust-bad-{}", std::process::id()));
+    let out = test_support::scratch_dir("flexarm-robust", "bad");
     for (args, needle) in [
         (&["--train", "0"][..], "--train must be in 1..=1000"),
         (&["--test", "1"][..], "--test in 2..=100000"),

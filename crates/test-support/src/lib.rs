@@ -62,10 +62,23 @@ pub fn test_fmu3(name: &str) -> PathBuf {
     packed("test-fmu3", &format!("{name}.fmu"))
 }
 
-/// A fresh, empty directory `<tmp>/<prefix>-<pid>-<name>` with an empty `resources/` in it
-/// (a system's layout); what an earlier run of the same process id left there is removed.
+/// Where every test's scratch directories live: `target/test-scratch/` of this checkout.
+///
+/// Inside the checkout's `target/` rather than the system's temporary directory, so that a test
+/// run leaves nothing behind it outside the build tree and `cargo clean` takes it all; one
+/// directory per test name rather than per process, so that each run replaces what the last run
+/// of the same test left (kept until then, for a failure to be read) and the disk a run of the
+/// whole suite takes is bounded by one run's files, however often it runs. Two runs of the same
+/// test in one checkout at the same time would share a directory: the test command never starts
+/// two.
+pub fn scratch_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/test-scratch")
+}
+
+/// A fresh, empty directory `target/test-scratch/<prefix>-<name>` with an empty `resources/` in
+/// it (a system's layout); what an earlier run of the same test left there is removed first.
 pub fn scratch_dir(prefix: &str, name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("{prefix}-{}-{name}", std::process::id()));
+    let d = scratch_root().join(format!("{prefix}-{name}"));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(d.join("resources"))
         .unwrap_or_else(|e| panic!("cannot create {}: {e}", d.display()));
@@ -119,6 +132,10 @@ mod tests {
         std::fs::write(d.join("left-over"), "x").unwrap();
         let d = scratch_dir("test-support", "scratch");
         assert!(d.join("resources").is_dir() && !d.join("left-over").exists());
+        // in the checkout's build tree, named by the test alone (no process id to pile up)
+        assert_eq!(d.parent(), Some(scratch_root().as_path()));
+        assert!(scratch_root().ends_with("target/test-scratch"));
+        assert_eq!(d.file_name().unwrap(), "test-support-scratch");
         std::fs::remove_dir_all(&d).unwrap();
         let r = run("sh", &["-c", "echo out; echo err >&2; exit 3"]);
         assert!(!r.success);
