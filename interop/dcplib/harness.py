@@ -397,6 +397,153 @@ def case_faults(n=1500):
             ("pass" if ok else "FAIL") if label.startswith("10 % dup") else "seen")
 
 
+def proxy_fault_then_reset(dcpx, port, fault_at, fault, first=None, n_after=300):
+    """RigProxy.fmu under fmpy: steps with `torque` until a doStep fails (calling fault() before
+    step fault_at; at most 3000 steps), then fmi2Reset on the same instance, the parameters set
+    again (without `first`, the settings that made the fault) and another run of n_after steps
+    from t = 0. Returns the failing step, its error, the seconds from the reset to a connected
+    instance, and the second run's inputs, outputs and error."""
+    md = read_model_description(PROXY)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    log = []
+
+    def logger(_component, _name, _status, _category, message):
+        log.append(message.decode(errors="replace"))
+
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    addLoggerProxy(byref(callbacks))
+    s = FMU2Slave(guid=md.guid, unzipDirectory=extract(PROXY),
+                  modelIdentifier=md.coSimulation.modelIdentifier, instanceName="proxy")
+    s.instantiate(callbacks=callbacks, loggingOn=False)
+
+    def setup(params):
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        s.setString([vr["rig_description"]], [str(dcpx)])
+        s.setInteger([vr["rig_port"]], [port])
+        for name, value in (params or {}).items():
+            s.setReal([vr[name]], [value])
+        s.exitInitializationMode()
+
+    failed_at, error = None, None
+    setup(first)
+    for k in range(3000):
+        if k == fault_at:
+            fault()
+        s.setReal([vr["u1"], vr["u2"]], list(torque(k)))
+        try:
+            s.doStep(k * H, H)
+        except Exception as e:
+            failed_at, error = k, " ".join([str(e)] + [m for m in log if "rig at" in m][-1:])
+            break
+    began = time.monotonic()
+    us, ys, error2 = [], [], None
+    try:
+        s.reset()
+        setup(None)
+        reconnect = time.monotonic() - began
+        for k in range(n_after):
+            u = torque(k)
+            s.setReal([vr["u1"], vr["u2"]], list(u))
+            s.doStep(k * H, H)
+            us.append(u)
+            ys.append(s.getReal([vr[x] for x in ("theta1", "theta2", "dtheta1", "dtheta2")]))
+        s.terminate()
+    except Exception as e:
+        reconnect = time.monotonic() - began
+        error2 = " ".join([str(e)] + [m for m in log if "rig" in m][-2:])
+    with contextlib.suppress(Exception):
+        s.freeInstance()
+    LOGS.append(log)
+    return failed_at, error, reconnect, np.array(us), np.array(ys), error2
+
+
+def case_reset_after_a_fault():
+    """A DCPLib slave that faulted, and an importer that resets the same proxy instance and runs
+    again: the second run connects at once and is exact."""
+    # the slave restarted (killed and started again on its port) before step 300
+    port = free_port()
+    dcpx = rig_dcpx(OUT / "rig-reset-restart.dcpx", port, [(port, port)], heartbeat_ms=200)
+    start = lambda: subprocess.Popen([str(PEERS / "dcplib_rig_slave"), "--dcpx", str(dcpx), "--port",
+                                      str(port), "--max-seconds", "60"], stdout=subprocess.DEVNULL)
+    slaves = [start()]
+    time.sleep(0.3)
+
+    def restart():
+        slaves[0].kill()
+        slaves[0].wait(timeout=10)
+        slaves.append(start())
+        time.sleep(0.3)
+
+    cases = []
+    try:
+        cases.append(("restarted before step 300", "a new slave in ALIVE refuses the run's requests",
+                      proxy_fault_then_reset(dcpx, port, 300, restart)))
+    finally:
+        for p in slaves:
+            p.kill()
+            p.wait(timeout=10)
+    # its heartbeat monitor (200 ms) tripped: the first run sends INF_state every second
+    port = free_port()
+    dcpx = rig_dcpx(OUT / "rig-reset-heartbeat.dcpx", port, [(port, port)], heartbeat_ms=200)
+    with dcplib_slave(dcpx, port, seconds=60):
+        cases.append(("its heartbeat monitor tripped", "ERROR_HANDLING, then ERROR_RESOLVED",
+                      proxy_fault_then_reset(dcpx, port, -1, lambda: None,
+                                             first={"rig_heartbeat_period": 1.0})))
+    for label, dcplib, (at, error, reconnect, us, ys, error2) in cases:
+        exact = len(ys) == 300 and len(compare(us, ys)) == 0
+        ok = error is not None and error2 is None and exact and reconnect < 3.0
+        row(f"fmi2Reset of the proxy after the DCPLib slave faulted ({label}), and a second run",
+            dcplib,
+            f"doStep {at} fails ({(error or 'no error')[:120]}); reset to connected in {reconnect:.2f} s; "
+            f"second run {len(ys)} of 300 steps, exact: {exact}" + (f"; {error2[:150]}" if error2 else ""),
+            "pass" if ok else "FAIL")
+
+
+def case_dcplib_master_again(n=100):
+    """A DCPLib master recovers the emulator from its fault (the standard recovery), and a second
+    DCPLib master runs on it at once; a DCPLib master killed in its run (no deregistration)
+    leaves the emulator held: the next one is refused (0x1003) until the emulator forgets the
+    silent master (--forget-after-ms 1500), then runs."""
+    with emulator("--forget-after-ms", 1500, runs=4) as (port, dcpx, emu):
+        first = dcplib_master(dcpx, port, "--inputs", "u1,u2", "--outputs", "theta1", "--n", 100,
+                              "--heartbeat-ms", 40, "--case", "silence", "--silence-ms", 500)
+        began = time.monotonic()
+        out = OUT / "dcplib-master-again.csv"
+        second = dcplib_master(dcpx, port, "--inputs", "u1,u2", "--outputs", "theta1,theta2", "--n", n,
+                               "--heartbeat-ms", 40, "--out", out)
+        took = time.monotonic() - began
+        want = plant_reference(n)
+        got = np.loadtxt(out, delimiter=",")[:, 1:] if second.returncode == 0 else np.zeros((0, 2))
+        exact = got.shape == (n, 2) and bool(np.all(got == want[:, :2]))
+        row("a DCPLib master recovers the faulted emulator (INF_error, STC_reset, STC_deregister); a second DCPLib master runs",
+            f"first: {'recovered' if first.returncode == 0 else first.stdout.strip()[-120:]}; second: "
+            + ("ran" if second.returncode == 0 else second.stdout.strip()[-160:]),
+            f"the second registered at once and ran {n} steps in {took:.2f} s, equal to the plant FMU: {exact}",
+            "pass" if first.returncode == 0 and second.returncode == 0 and exact else "FAIL")
+        mport = free_port()
+        crashed = subprocess.Popen([str(PEERS / "dcplib_master"), "--dcpx", str(dcpx), "--port", str(port),
+                                    "--master-port", str(mport), "--inputs", "u1,u2", "--outputs", "theta1",
+                                    "--n", "100000", "--heartbeat-ms", "40"], stdout=subprocess.DEVNULL)
+        time.sleep(0.5)
+        crashed.kill()
+        crashed.wait(timeout=10)
+        refused = dcplib_master(dcpx, port, "--inputs", "u1,u2", "--outputs", "theta1", "--n", 10,
+                                "--timeout-ms", 300)
+        time.sleep(1.6)
+        after = dcplib_master(dcpx, port, "--inputs", "u1,u2", "--outputs", "theta1", "--n", 10,
+                              "--heartbeat-ms", 40)
+    ok = refused.returncode != 0 and after.returncode == 0
+    row("a DCPLib master killed in its run; another at once, and again after the emulator's forget time (1.5 s)",
+        f"at once: {refused.stdout.strip().splitlines()[-1][:140] if refused.stdout.strip() else refused.returncode}; "
+        f"after 1.6 s: {'ran' if after.returncode == 0 else after.stdout.strip()[-140:]}",
+        "the held emulator refuses the stranger's STC_register (0x1003) instead of ignoring it; it takes a master again once the silent one is forgotten",
+        "pass" if ok else "FAIL")
+
+
 def case_master_system():
     """RigProxy.fmu in the project's master: the rig system with the controller."""
     port = free_port()
@@ -455,12 +602,12 @@ def dcplib_master(dcpx, port, *extra):
 
 
 @contextlib.contextmanager
-def emulator(*extra, heartbeat_ms=100):
+def emulator(*extra, heartbeat_ms=100, runs=1):
     port = free_port()
     dcpx = OUT / f"emulator-{port}.dcpx"
     subprocess.run([str(EMULATOR), "--write-dcpx", str(dcpx), "--port", str(port),
                     "--heartbeat-ms", str(heartbeat_ms)] + [str(a) for a in extra], check=True, timeout=30)
-    with process([EMULATOR, "--port", port, "--heartbeat-ms", heartbeat_ms, "--max-runs", 1,
+    with process([EMULATOR, "--port", port, "--heartbeat-ms", heartbeat_ms, "--max-runs", runs,
                   "--max-seconds", 120] + list(extra), "listening on") as p:
         yield port, dcpx, p
 
@@ -596,11 +743,13 @@ def main():
     case_heartbeat_pauses()
     case_srt()
     case_slave_restart()
+    case_reset_after_a_fault()
     case_faults()
     case_master_system()
     case_dcplib_master_nrt()
     case_dcplib_master_pauses()
     case_dcplib_master_silence()
+    case_dcplib_master_again()
     case_dcplib_master_srt()
     case_dcplib_master_motor_rig()
     table = ["| case | DCPLib | the project | result |", "|---|---|---|---|"]

@@ -168,6 +168,8 @@ pub enum LinkError {
         /// The operating mode of the run.
         op_mode: OpMode,
     },
+    /// STC_register refused with 0x1003: the slave is not ALIVE, it serves another master.
+    Taken,
     /// The socket failed.
     Io(String),
     /// A configuration the master cannot carry out (names the variable or setting).
@@ -222,6 +224,10 @@ impl std::fmt::Display for LinkError {
             } => write!(
                 f,
                 "{request} is not allowed in state {state:?} ({op_mode:?}) by the slave state machine (DCP 1.0 section 3.2.5); not sent"
+            ),
+            LinkError::Taken => write!(
+                f,
+                "STC_register refused (0x1003, not allowed in the slave's state): the slave is registered to another master; it takes a new one once that master deregisters or has sent nothing for the slave's forget time (this project's slaves: 60 s unless --forget-after-ms)"
             ),
             LinkError::Io(e) => write!(f, "socket: {e}"),
             LinkError::Config(e) => write!(f, "configuration: {e}"),
@@ -365,6 +371,23 @@ impl Master {
             last_beat: Instant::now(),
             state_reports: 0,
         };
+        match m.register_and_configure(desc, binding, reply_to) {
+            Ok(()) => Ok(m),
+            Err(e) => {
+                m.abandon(&e);
+                Err(e)
+            }
+        }
+    }
+
+    /// The body of `connect` once the socket is bound and the binding checked.
+    fn register_and_configure(
+        &mut self,
+        desc: &SlaveDescription,
+        binding: &Binding,
+        reply_to: SocketAddrV4,
+    ) -> Result<(), LinkError> {
+        let m = self;
         let rx = m.s.slave_id;
         let uuid = desc.uuid;
         let op_mode = m.s.op_mode as u8;
@@ -476,8 +499,44 @@ impl Master {
             receiver: rx,
             state_id: st,
         })?;
-        m.wait_state(State::Configured)?;
-        Ok(m)
+        m.wait_state(State::Configured)
+    }
+
+    /// After a failed `connect`: takes the slave back to ALIVE if it registered this master,
+    /// best effort, each request sent twice at most, so that the next master (a reset
+    /// importer's, on a new socket) finds it free instead of held for the slave's forget time.
+    /// Without it, a master whose wait for the answer to STC_register ended before the answer
+    /// came left the slave registered to a socket that was gone, and the next STC_register
+    /// went unanswered (`a_connection_that_gave_up_leaves_the_rig_free_for_the_next_one` in
+    /// rig/emulator/tests/proxy_link.rs; seen once in the proxy's random call sequences). A
+    /// slave that never registered this master refuses what is sent, or never sees it.
+    fn abandon(&mut self, why: &LinkError) {
+        if matches!(why, LinkError::Timeout { .. }) {
+            // the unanswered request may have been executed and its answer lost: count it
+            // done (with its own id, a slave of this project would answer the copy of a
+            // request it executed, and DCPLib's would call it done, without executing this one)
+            self.seq = self.seq.wrapping_add(1);
+        }
+        if self.state == State::Alive {
+            // the lost answer may be STC_register's: the slave is then in CONFIGURATION
+            self.state = State::Configuration;
+        }
+        // one resend at most: a dead or mute slave costs little more than the failed request
+        self.s.retries = self.s.retries.min(1);
+        for _ in 0..2 {
+            if self.state != State::Configuration {
+                let _ = self.stop();
+            }
+            match self.deregister() {
+                // wrong about the id (the request was not executed after all): the slave
+                // named the one it expects, which is ours now
+                Err(LinkError::Refused {
+                    code: ErrorCode::InvalidSequenceId,
+                    ..
+                }) => continue,
+                _ => break,
+            }
+        }
     }
 
     /// What the master dropped or repeated so far.
@@ -856,6 +915,16 @@ impl Master {
     /// (ALIVE) or fell into its error state is reported as such. (A slave whose watchdog trips
     /// between STC_do_step and STC_send_outputs answers the latter with 0x200D.)
     fn explain(&mut self, e: LinkError) -> LinkError {
+        if let LinkError::Refused {
+            request,
+            code: ErrorCode::ProtocolErrorPduNotAllowedInThisState,
+        } = &e
+            && request == "STC_register"
+        {
+            // a slave that is not ALIVE answers only its own master's INF_state: asking would
+            // time out
+            return LinkError::Taken;
+        }
         let LinkError::Refused {
             code: ErrorCode::ProtocolErrorPduNotAllowedInThisState | ErrorCode::InvalidStateId,
             ..

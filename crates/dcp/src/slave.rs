@@ -7,7 +7,8 @@
 //! What it enforces (section 3.2.5 through `slave_state`, section 3.3.7 for the PDUs, and the
 //! interop notes of docs/dcp.md):
 //! - requests only from the master that registered, data only from its address: anything
-//!   else is dropped and counted (`Counters::foreign`); before a master registers, INF_state
+//!   else is dropped and counted (`Counters::foreign`), and another master's STC_register
+//!   refused (0x1003), so that it learns the slave is taken; before a master registers, INF_state
 //!   is answered and every request but STC_register refused (0x1003), so that a master
 //!   whose slave restarted finds out at once;
 //! - control sequence ids exactly last + 1, else RSP_nack INVALID_SEQUENCE_ID with the
@@ -778,6 +779,18 @@ impl Slave {
             && from != m
         {
             self.counters.foreign += 1;
+            // Another master's STC_register is refused (0x1003: the slave is not ALIVE), so
+            // that it learns the slave is taken instead of timing out; nothing else from a
+            // stranger is answered. The answer is sent as the receiver it asked for.
+            if let Ok(Pdu::StcRegister {
+                pdu_seq_id,
+                receiver,
+                ..
+            }) = Pdu::decode(bytes)
+            {
+                let code = ErrorCode::ProtocolErrorPduNotAllowedInThisState;
+                out.push(from, &nack(receiver, pdu_seq_id, 0, code));
+            }
             return None;
         }
         let pdu = match Pdu::decode(bytes) {
@@ -1989,9 +2002,29 @@ mod tests {
             }
         );
         assert_eq!(s.master(), Some(MASTER));
-        // registered: a datagram from elsewhere is foreign, whatever it holds
+        // registered: a datagram from elsewhere is foreign, whatever it holds; unanswered,
+        // but for another master's STC_register, refused (0x1003) so it learns the slave is
+        // taken, with the receiver it asked for as sender; the slave stays this master's
+        out.datagrams.clear();
         s.handle(&inf.encode(), other, t0, &mut out);
         assert_eq!(count(&s), (1, 0, 0, 3));
+        assert!(out.datagrams.is_empty());
+        s.handle(&reg(7, b"unit-test-slave!").encode(), other, t0, &mut out);
+        assert_eq!(count(&s), (2, 0, 0, 3));
+        assert_eq!(
+            (
+                out.datagrams[0].0,
+                Pdu::decode(&out.datagrams[0].1).unwrap()
+            ),
+            (
+                other,
+                nack(0, 7, 0, ErrorCode::ProtocolErrorPduNotAllowedInThisState)
+            )
+        );
+        assert_eq!(
+            (s.master(), s.state(), out.datagrams.len()),
+            (Some(MASTER), State::Configuration, 1)
+        );
         // a request out of sequence: INVALID_SEQUENCE_ID with the expected id
         out.datagrams.clear();
         let inf_at = |seq| Pdu::InfState {
@@ -2003,7 +2036,7 @@ mod tests {
             Pdu::decode(&out.datagrams[0].1).unwrap(),
             nack(0, 50, 42, ErrorCode::InvalidSequenceId)
         );
-        assert_eq!(count(&s), (1, 0, 0, 4));
+        assert_eq!(count(&s), (2, 0, 0, 4));
         // a state id that is not the slave's: INVALID_STATE_ID, and the sequence moves on
         out.datagrams.clear();
         let prepare = |seq, st: State| Pdu::StcPrepare {
@@ -2016,7 +2049,7 @@ mod tests {
             Pdu::decode(&out.datagrams[0].1).unwrap(),
             nack(0, 42, 43, ErrorCode::InvalidStateId)
         );
-        assert_eq!(count(&s), (1, 0, 0, 5));
+        assert_eq!(count(&s), (2, 0, 0, 5));
         // a request the slave cannot carry out: its error code, and the sequence moves on
         out.datagrams.clear();
         s.handle(
@@ -2029,7 +2062,7 @@ mod tests {
             Pdu::decode(&out.datagrams[0].1).unwrap(),
             nack(0, 43, 44, ErrorCode::IncompleteConfigTimeResolution)
         );
-        assert_eq!(count(&s), (1, 0, 0, 6));
+        assert_eq!(count(&s), (2, 0, 0, 6));
         out.datagrams.clear();
         s.handle(&inf_at(44).encode(), MASTER, t0, &mut out);
         assert!(matches!(
@@ -2039,7 +2072,7 @@ mod tests {
                 ..
             }
         ));
-        assert_eq!(count(&s), (1, 0, 0, 6), "an answered request is no refusal");
+        assert_eq!(count(&s), (2, 0, 0, 6), "an answered request is no refusal");
         // the same sequence id again with other bytes is no copy of the last request: not
         // its answer again, but INVALID_SEQUENCE_ID
         out.datagrams.clear();
@@ -2053,7 +2086,7 @@ mod tests {
             Pdu::decode(&out.datagrams[0].1).unwrap(),
             nack(0, 44, 45, ErrorCode::InvalidSequenceId)
         );
-        assert_eq!(count(&s), (1, 0, 0, 7));
+        assert_eq!(count(&s), (2, 0, 0, 7));
     }
 
     #[test]

@@ -4,7 +4,8 @@
 //! requests that follow the slave's own state (so that runs reach RUNNING and the error
 //! states), data PDUs with any sequence id, datagrams from strangers, and time passing.
 //! Whatever comes: no panic, a bounded answer to every datagram, a fault only ever into
-//! ERROR_RESOLVED, no answer to a stranger, only offered data ports bound.
+//! ERROR_RESOLVED, no answer to a stranger (but a refusal of its STC_register: the slave is
+//! taken), only offered data ports bound.
 //!
 //! A hostile slave at the master, on loopback: a real slave whose every datagram out may be
 //! dropped, cut, flipped, duplicated, misaddressed or followed by a random notification or
@@ -306,7 +307,20 @@ proptest! {
                     let ev = slave.handle(&bytes, STRANGER, t, &mut out);
                     if before_master == Some(MASTER) {
                         prop_assert_eq!(slave.counters().foreign, n + 1);
-                        prop_assert!(out.datagrams.iter().all(|d| d.0 != STRANGER), "a stranger got an answer");
+                        prop_assert_eq!(slave.master(), Some(MASTER));
+                        // a stranger gets no answer, but for STC_register a refusal (0x1003):
+                        // the slave is taken
+                        let to_stranger: Vec<Pdu> = out.datagrams.iter()
+                            .filter(|d| d.0 == STRANGER)
+                            .map(|d| Pdu::decode(&d.1).expect("well-formed"))
+                            .collect();
+                        match Pdu::decode(&bytes) {
+                            Ok(Pdu::StcRegister { pdu_seq_id, receiver, .. }) => prop_assert_eq!(
+                                to_stranger,
+                                vec![Pdu::RspNack { resp_seq_id: pdu_seq_id, sender: receiver, exp_seq_id: 0, error_code: 0x1003 }]
+                            ),
+                            _ => prop_assert!(to_stranger.is_empty(), "a stranger got an answer: {:?}", to_stranger),
+                        }
                     }
                     ev
                 }
@@ -351,10 +365,13 @@ proptest! {
                 prop_assert!(d.len() <= 64, "a {}-byte datagram", d.len());
                 let p = Pdu::decode(d).expect("the slave sends well-formed PDUs");
                 // registered before and after: every answer carries the id it was given
-                if let (Some(id), Some(_), Some(sender)) = (id_before, slave.master(), p.sender()) {
+                if let (Some(id), Some(_), Some(sender), true) = (id_before, slave.master(), p.sender(), slave.master() == Some(*to)) {
                     prop_assert_eq!(sender, id);
                 }
                 prop_assert!(*to == MASTER || *to == STRANGER || to.port() == 5000);
+                if slave.master().is_some_and(|m| m != *to) {
+                    continue; // the refusal of a stranger's STC_register: not the master's sequence
+                }
                 if let Some(q) = p.response_seq_id() {
                     if let Pdu::RspNack { exp_seq_id, .. } = p {
                         next = exp_seq_id;

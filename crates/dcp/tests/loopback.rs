@@ -5,7 +5,7 @@
 use dcp::dcpx::{Causality, UdpEndpoints, Variable};
 use dcp::master::{Binding, LinkError, Master, MasterSettings};
 use dcp::udp::{Faults, SlaveSocket};
-use dcp::{DataType, ErrorCode, Event, OpMode, Slave, SlaveDescription, SlaveSettings, State};
+use dcp::{DataType, ErrorCode, Event, OpMode, Pdu, Slave, SlaveDescription, SlaveSettings, State};
 use std::net::{Ipv4Addr, SocketAddrV4};
 use std::thread;
 use std::time::{Duration, Instant};
@@ -275,7 +275,8 @@ fn a_silent_slave_is_a_timeout_that_names_the_request() {
         "{e}"
     );
     assert!(t0.elapsed() < Duration::from_secs(2));
-    // the mute socket got the same bytes three times
+    // the mute socket got the same bytes three times, then the master's release of a
+    // registration it could not see (STC_deregister with the next id, sent twice at most)
     let mut buf = [0u8; 64];
     let mut got = Vec::new();
     mute.set_read_timeout(Some(Duration::from_millis(50)))
@@ -283,8 +284,20 @@ fn a_silent_slave_is_a_timeout_that_names_the_request() {
     while let Ok(n) = mute.recv(&mut buf) {
         got.push(buf[..n].to_vec());
     }
-    assert_eq!(got.len(), 3);
-    assert!(got.iter().all(|g| *g == got[0]));
+    assert_eq!(got.len(), 5);
+    assert!(got[..3].iter().all(|g| *g == got[0]));
+    let register_seq = match Pdu::decode(&got[0]).unwrap() {
+        Pdu::StcRegister { pdu_seq_id, .. } => pdu_seq_id,
+        p => panic!("{p:?}"),
+    };
+    for g in &got[3..] {
+        assert!(
+            matches!(Pdu::decode(g).unwrap(), Pdu::StcDeregister { pdu_seq_id, state_id, .. }
+                if pdu_seq_id == register_seq.wrapping_add(1) && state_id == State::Configuration as u8),
+            "{:?}",
+            Pdu::decode(g)
+        );
+    }
 }
 
 #[test]
@@ -734,8 +747,8 @@ fn a_master_without_the_key_is_not_heard() {
     let (steps, bad_tag, _) = slave.join().unwrap();
     assert_eq!(steps, 0);
     assert_eq!(
-        bad_tag, 6,
-        "3 plain + 3 wrongly keyed registrations, all dropped"
+        bad_tag, 10,
+        "3 plain + 3 wrongly keyed registrations and 2 + 2 releases, all dropped"
     );
 }
 

@@ -36,16 +36,16 @@ fn description_file() -> &'static str {
     })
 }
 
-/// Points the instance at a fresh emulator: rig_port and rig_description, again after every
-/// fmi2Reset with a new emulator, so that what one call sequence left in a rig (a fault, a
-/// master it still holds) cannot reach the next; the rig's own recovery is tested in
-/// proxy_link.rs and in the DCPLib harness.
+/// Points the instance at its emulator: rig_port and rig_description, again after every
+/// fmi2Reset at the same emulator, which is the instance's for its life. So whatever a call
+/// sequence left in the rig (a fault, a connection that gave up, a master it still holds),
+/// the reset instance must reconnect to it at once: the random sequences end with a reset
+/// and a step. (Until the master released a slave after a failed connection, 1 run in 6
+/// failed here: STC_register unanswered after a reset.)
 fn prepare(s: &Slave, peer: &mut Option<Peer>) {
-    *peer = None; // the previous emulator is stopped before the next starts
-    let emulator = peer.insert(Box::new(Emulator::start(&[
-        "--ticks-per-second",
-        TICKS_PER_SECOND,
-    ])));
+    let emulator = peer.get_or_insert_with(|| {
+        Box::new(Emulator::start(&["--ticks-per-second", TICKS_PER_SECOND]))
+    });
     let port = emulator.downcast_ref::<Emulator>().unwrap().port;
     assert_eq!(s.set_integer(vr::integer::RIG_PORT, i32::from(port)), 0);
     let path = CString::new(description_file()).unwrap();
@@ -70,7 +70,7 @@ fn target() -> Target {
 fmi_slave::conformance_tests!(target());
 
 /// The FMI 3.0 suite against the proxy's FMI 3.0 entry points, each instance (FMI 3.0, and the
-/// FMI 2.0 ones it is compared with) served by its own emulator as above.
+/// FMI 2.0 ones it is compared with) served by its own emulator, across resets, as above.
 mod fmi3 {
     use super::*;
     use fmi_slave::conformance::fmi3::{OK3, Slave3, Target3};
@@ -78,11 +78,9 @@ mod fmi3 {
     use fmi_slave::fmi3::value_reference;
 
     fn prepare3(s: &Slave3, peer: &mut Option<Peer>) {
-        *peer = None;
-        let emulator = peer.insert(Box::new(Emulator::start(&[
-            "--ticks-per-second",
-            TICKS_PER_SECOND,
-        ])));
+        let emulator = peer.get_or_insert_with(|| {
+            Box::new(Emulator::start(&["--ticks-per-second", TICKS_PER_SECOND]))
+        });
         let port = emulator.downcast_ref::<Emulator>().unwrap().port;
         let port_vr = value_reference(VarType::Integer, vr::integer::RIG_PORT);
         assert_eq!(

@@ -391,3 +391,219 @@ fn a_step_is_whole_ticks_within_the_masters_rounding_and_otherwise_refused() {
         .unwrap_or_else(|| panic!("{}", s.log.dump()));
     assert!(e.text.contains("communication step 0.0025 s"), "{}", e.text);
 }
+
+/// Points a reset instance at the rig again, as an importer does after fmi2Reset (which
+/// returns every parameter to its start value).
+fn point_again(s: &Slave, port: u16, dcpx: &std::path::Path) {
+    assert_eq!(s.set_integer(vr::integer::RIG_PORT, i32::from(port)), OK);
+    assert_eq!(s.set_integer(vr::integer::RIG_RETRIES, 2), OK);
+    assert_eq!(s.set_real(vr::real::RIG_REPLY_TIMEOUT, 0.02), OK);
+    set_string(s, vr::string::RIG_DESCRIPTION, dcpx.to_str().unwrap());
+}
+
+/// Runs until the rig's fault ends a doStep with fmi2Error (at most `n` steps, `gap` apart,
+/// with `pause` before the step `pause_at`), then fmi2Reset on the same instance, points it at
+/// the same rig and runs again: the new run connects at once (the reset's close took the rig
+/// out of its error state: STC_reset, STC_deregister; it does not wait for the rig to forget
+/// the old master, 60 s) and its 40 steps and fmi2Terminate are OK.
+fn fault_then_reset(
+    emulator: &Emulator,
+    dcpx: &std::path::Path,
+    faulty: impl Fn(&Slave),
+    pause: (usize, Duration),
+) -> String {
+    let s = instance(emulator.port, dcpx);
+    faulty(&s);
+    s.initialize();
+    let mut k = 0;
+    let mut failed = None;
+    for _ in 0..2000 {
+        if k == pause.0 {
+            std::thread::sleep(pause.1);
+        }
+        if let Err(e) = steps(&s, &mut k, 1, Duration::from_millis(1)) {
+            failed = Some(e);
+            break;
+        }
+    }
+    let (at, st) = failed.unwrap_or_else(|| panic!("the rig never faulted: {}", s.log.dump()));
+    assert_eq!(st, ERROR, "step {at}: {}", s.log.dump());
+    let fault = s
+        .log
+        .find(&["fmi2DoStep", "the rig at t"])
+        .map(|e| e.text)
+        .unwrap_or_default();
+    let began = Instant::now();
+    assert_eq!(s.reset(), OK, "{}", s.log.dump());
+    point_again(&s, emulator.port, dcpx);
+    assert_eq!(
+        connect(&s),
+        OK,
+        "after the fault: {fault}\n{}",
+        s.log.dump()
+    );
+    let reconnect = began.elapsed();
+    assert!(
+        reconnect < Duration::from_secs(3),
+        "reset and reconnect took {reconnect:?}: {}",
+        s.log.dump()
+    );
+    let mut k = 0;
+    assert_eq!(
+        steps(&s, &mut k, 40, Duration::ZERO),
+        Ok(()),
+        "{}",
+        s.log.dump()
+    );
+    assert_eq!(s.terminate(), OK, "{}", s.log.dump());
+    fault
+}
+
+#[test]
+fn after_the_heartbeat_monitor_trips_a_reset_instance_reconnects_to_the_rig_at_once() {
+    let dcpx = description("link-reset-heartbeat.dcpx", "200");
+    let emulator = Emulator::start(&["--heartbeat-ms", "200", "--max-runs", "2"]);
+    // a heartbeat every second for a monitor of 200 ms: the rig trips while the importer steps
+    let fault = fault_then_reset(
+        &emulator,
+        &dcpx,
+        |s| assert_eq!(s.set_real(vr::real::RIG_HEARTBEAT_PERIOD, 1.0), OK),
+        (usize::MAX, Duration::ZERO),
+    );
+    assert!(
+        fault.contains("error state") || fault.contains("ERROR"),
+        "{fault}"
+    );
+    let report = emulator.report();
+    assert!(
+        report.contains("runs 2 ") && report.contains(" faults 1 "),
+        "the rig's account: {report}"
+    );
+}
+
+#[test]
+fn after_the_silence_limit_trips_a_reset_instance_reconnects_to_the_rig_at_once() {
+    let dcpx = description("link-reset-silence.dcpx", "500");
+    let emulator = Emulator::start(&["--silence-ms", "50", "--max-runs", "2"]);
+    // the importer away for 400 ms: the heartbeat thread sends every 250 ms, more than the
+    // rig's 50 ms silence limit
+    let fault = fault_then_reset(&emulator, &dcpx, |_| {}, (30, Duration::from_millis(400)));
+    assert!(
+        fault.contains("error state") || fault.contains("ERROR"),
+        "{fault}"
+    );
+    let report = emulator.report();
+    assert!(
+        report.contains("runs 2 ") && report.contains(" faults 1 "),
+        "the rig's account: {report}"
+    );
+}
+
+#[test]
+fn after_the_rig_restarts_a_reset_instance_reconnects_to_it_at_once() {
+    let dcpx = description("link-reset-restart.dcpx", "500");
+    let emulator = Emulator::start(&["--restart-after-steps", "50", "--max-runs", "1"]);
+    let fault = fault_then_reset(&emulator, &dcpx, |_| {}, (usize::MAX, Duration::ZERO));
+    assert!(fault.contains("restarted"), "{fault}");
+    let report = emulator.report();
+    assert!(
+        report.contains("runs 1 ") && report.contains(" restarts 1 "),
+        "the rig's account: {report}"
+    );
+}
+
+#[test]
+fn a_connection_that_gave_up_leaves_the_rig_free_for_the_next_one() {
+    let dcpx = description("link-gave-up.dcpx", "500");
+    // the rig takes 5 ms before it handles each datagram; the first master waits 0.1 ms for an
+    // answer and never resends: the rig registers it after it has given up
+    let emulator = Emulator::start(&["--spike-probability", "1", "--spike-ms", "5"]);
+    let s = instance(emulator.port, &dcpx);
+    assert_eq!(s.set_integer(vr::integer::RIG_RETRIES, 0), OK);
+    assert_eq!(s.set_real(vr::real::RIG_REPLY_TIMEOUT, 1e-4), OK);
+    assert_eq!(connect(&s), ERROR, "{}", s.log.dump());
+    let gave_up = s
+        .log
+        .find(&["fmi2ExitInitializationMode", "the rig"])
+        .unwrap()
+        .text;
+    let began = Instant::now();
+    assert_eq!(s.reset(), OK, "{}", s.log.dump());
+    point_again(&s, emulator.port, &dcpx);
+    assert_eq!(connect(&s), OK, "after: {gave_up}\n{}", s.log.dump());
+    assert!(
+        began.elapsed() < Duration::from_secs(3),
+        "{:?}",
+        began.elapsed()
+    );
+    let mut k = 0;
+    assert_eq!(
+        steps(&s, &mut k, 20, Duration::ZERO),
+        Ok(()),
+        "{}",
+        s.log.dump()
+    );
+    assert_eq!(s.terminate(), OK, "{}", s.log.dump());
+}
+
+#[test]
+fn a_rig_serving_another_master_tells_a_second_one_so_and_keeps_serving_the_first() {
+    let dcpx = description("link-taken.dcpx", "500");
+    let emulator = Emulator::start(&[]);
+    let first = proxy(&emulator, &dcpx);
+    let second = instance(emulator.port, &dcpx);
+    assert_eq!(connect(&second), ERROR, "{}", second.log.dump());
+    let e = second
+        .log
+        .find(&["fmi2ExitInitializationMode", "the rig"])
+        .unwrap()
+        .text;
+    // refused at once (0x1003), not three reply timeouts of silence
+    assert!(
+        e.contains("registered to another master") && !e.contains("no answer"),
+        "{e}"
+    );
+    let mut k = 0;
+    assert_eq!(
+        steps(&first, &mut k, 20, Duration::ZERO),
+        Ok(()),
+        "{}",
+        first.log.dump()
+    );
+    assert_eq!(first.terminate(), OK, "{}", first.log.dump());
+}
+
+#[test]
+fn the_trace_has_each_steps_number_in_its_run_and_the_torques_it_ran_on() {
+    let dcpx = description("link-trace.dcpx", "500");
+    let trace = test_support::scratch_dir("rig-emulator", "trace").join("trace.csv");
+    let emulator = Emulator::start(&["--trace", trace.to_str().unwrap(), "--max-runs", "2"]);
+    for _ in 0..2 {
+        let s = proxy(&emulator, &dcpx);
+        let mut k = 0;
+        assert_eq!(
+            steps(&s, &mut k, 30, Duration::ZERO),
+            Ok(()),
+            "{}",
+            s.log.dump()
+        );
+        assert_eq!(s.terminate(), OK, "{}", s.log.dump());
+    }
+    drop(emulator.report());
+    let text = std::fs::read_to_string(&trace).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 60, "{text}");
+    for (i, line) in lines.iter().enumerate() {
+        let k = i % 30;
+        let f: Vec<&str> = line.split(',').collect();
+        // numbered from 1 in each run; the torque as set, to the bit
+        assert_eq!(f[0], (k + 1).to_string(), "{line}");
+        let u1: f64 = f[1].parse().unwrap();
+        assert_eq!(
+            u1.to_bits(),
+            (0.1 * (k as f64 * 0.01).sin()).to_bits(),
+            "{line}"
+        );
+        assert_eq!(f[2], "0.0", "{line}");
+    }
+}

@@ -36,6 +36,7 @@ fn start(desc: SlaveDescription) -> (u16, JoinHandle<Summary>) {
         max_runs: Some(1),
         max_time: Duration::from_secs(20),
         key: None,
+        trace: None,
     })
     .unwrap();
     let port = emu.port();
@@ -52,6 +53,15 @@ fn connect_with(
     port: u16,
     parameters: Vec<(u64, dcp::DataType, f64)>,
 ) -> Master {
+    try_connect(desc, port, parameters).unwrap()
+}
+
+/// `connect_with`, its failure returned.
+fn try_connect(
+    desc: &SlaveDescription,
+    port: u16,
+    parameters: Vec<(u64, dcp::DataType, f64)>,
+) -> Result<Master, dcp::LinkError> {
     let settings = MasterSettings::new(SocketAddrV4::new(Ipv4Addr::LOCALHOST, port));
     let of = |c: Causality| -> Vec<_> {
         desc.variables
@@ -65,10 +75,10 @@ fn connect_with(
         outputs: vec![(desc.variable("theta1").unwrap().vr, dcp::DataType::Float64)],
         parameters,
     };
-    let mut m = Master::connect(settings, desc, &binding).unwrap();
-    m.initialize(&[0.0; 4]).unwrap();
-    m.run(0).unwrap();
-    m
+    let mut m = Master::connect(settings, desc, &binding)?;
+    m.initialize(&[0.0; 4])?;
+    m.run(0)?;
+    Ok(m)
 }
 
 #[test]
@@ -82,11 +92,17 @@ fn master_silence_zeroes_the_torque_within_20_ms() {
     let mut starved = Vec::new();
     let s = loop {
         let (port, emu) = start(desc.clone());
-        let mut m = connect(&desc, port);
-        let early = (0..20)
-            .map(|_| m.step(&[5.0, -3.0, 0.0, 0.0], 2))
-            .find_map(Result::err);
-        drop(m); // the master falls silent
+        // (the connection itself can be starved past 10 ms as well: the same retry)
+        let early = match try_connect(&desc, port, vec![]) {
+            Ok(mut m) => {
+                let early = (0..20)
+                    .map(|_| m.step(&[5.0, -3.0, 0.0, 0.0], 2))
+                    .find_map(Result::err);
+                drop(m); // the master falls silent
+                early
+            }
+            Err(e) => Some(e),
+        };
         let s = emu.join().unwrap();
         match early {
             None => break s,
@@ -211,6 +227,7 @@ fn the_rig_runs_the_configured_plant_and_reports_each_joints_last_torque() {
             max_runs: None,
             max_time: Duration::from_millis(1500),
             key: None,
+            trace: None,
         })
         .unwrap();
         let port = emu.port();
