@@ -294,6 +294,9 @@
   <ScalarVariable name="geometric_stiffening" valueReference="3" description="always true: the exact kinematics include every geometric effect; false is refused (the paper's model is RigidFlexibleArm.fmu)" causality="parameter" variability="fixed" initial="exact">
     <Boolean start="true"/>
   </ScalarVariable>
+  <ScalarVariable name="validity_returns_warning" valueReference="4" description="kept for the plant's interface: this plant has no validity limit, so no step returns fmi2Warning whatever its value" causality="parameter" variability="fixed" initial="exact">
+    <Boolean start="true"/>
+  </ScalarVariable>
   <ScalarVariable name="der(theta1)" valueReference="300" description="time derivative of theta1 (a Model Exchange state derivative; equals dtheta1)" causality="local" variability="continuous" initial="calculated">
     <Real unit="rad/s" derivative="5"/>
   </ScalarVariable>
@@ -301,22 +304,22 @@
     <Real unit="rad/s" derivative="6"/>
   </ScalarVariable>
   <ScalarVariable name="der(a1)" valueReference="302" description="time derivative of a1 (a Model Exchange state derivative; equals da1)" causality="local" variability="continuous" initial="calculated">
-    <Real unit="m/s" derivative="106"/>
-  </ScalarVariable>
-  <ScalarVariable name="der(a2)" valueReference="303" description="time derivative of a2 (a Model Exchange state derivative; equals da2)" causality="local" variability="continuous" initial="calculated">
     <Real unit="m/s" derivative="107"/>
   </ScalarVariable>
-  <ScalarVariable name="der(a3)" valueReference="304" description="time derivative of a3 (a Model Exchange state derivative; equals da3)" causality="local" variability="continuous" initial="calculated">
+  <ScalarVariable name="der(a2)" valueReference="303" description="time derivative of a2 (a Model Exchange state derivative; equals da2)" causality="local" variability="continuous" initial="calculated">
     <Real unit="m/s" derivative="108"/>
   </ScalarVariable>
-  <ScalarVariable name="der(a4)" valueReference="305" description="time derivative of a4 (a Model Exchange state derivative; equals da4)" causality="local" variability="continuous" initial="calculated">
+  <ScalarVariable name="der(a3)" valueReference="304" description="time derivative of a3 (a Model Exchange state derivative; equals da3)" causality="local" variability="continuous" initial="calculated">
     <Real unit="m/s" derivative="109"/>
   </ScalarVariable>
-  <ScalarVariable name="der(a5)" valueReference="306" description="time derivative of a5 (a Model Exchange state derivative; equals da5)" causality="local" variability="continuous" initial="calculated">
+  <ScalarVariable name="der(a4)" valueReference="305" description="time derivative of a4 (a Model Exchange state derivative; equals da4)" causality="local" variability="continuous" initial="calculated">
     <Real unit="m/s" derivative="110"/>
   </ScalarVariable>
-  <ScalarVariable name="der(a6)" valueReference="307" description="time derivative of a6 (a Model Exchange state derivative; equals da6)" causality="local" variability="continuous" initial="calculated">
+  <ScalarVariable name="der(a5)" valueReference="306" description="time derivative of a5 (a Model Exchange state derivative; equals da5)" causality="local" variability="continuous" initial="calculated">
     <Real unit="m/s" derivative="111"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(a6)" valueReference="307" description="time derivative of a6 (a Model Exchange state derivative; equals da6)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s" derivative="112"/>
   </ScalarVariable>
   <ScalarVariable name="der(dtheta1)" valueReference="308" description="time derivative of dtheta1: the acceleration the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
     <Real unit="rad/s2" derivative="7"/>
@@ -325,22 +328,22 @@
     <Real unit="rad/s2" derivative="8"/>
   </ScalarVariable>
   <ScalarVariable name="der(da1)" valueReference="310" description="time derivative of da1: the acceleration of shape function 1 the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
-    <Real unit="m/s2" derivative="112"/>
-  </ScalarVariable>
-  <ScalarVariable name="der(da2)" valueReference="311" description="time derivative of da2: the acceleration of shape function 2 the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
     <Real unit="m/s2" derivative="113"/>
   </ScalarVariable>
-  <ScalarVariable name="der(da3)" valueReference="312" description="time derivative of da3: the acceleration of shape function 3 the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+  <ScalarVariable name="der(da2)" valueReference="311" description="time derivative of da2: the acceleration of shape function 2 the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
     <Real unit="m/s2" derivative="114"/>
   </ScalarVariable>
-  <ScalarVariable name="der(da4)" valueReference="313" description="time derivative of da4: the acceleration of shape function 4 the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+  <ScalarVariable name="der(da3)" valueReference="312" description="time derivative of da3: the acceleration of shape function 3 the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
     <Real unit="m/s2" derivative="115"/>
   </ScalarVariable>
-  <ScalarVariable name="der(da5)" valueReference="314" description="time derivative of da5: the acceleration of shape function 5 the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+  <ScalarVariable name="der(da4)" valueReference="313" description="time derivative of da4: the acceleration of shape function 4 the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
     <Real unit="m/s2" derivative="116"/>
   </ScalarVariable>
-  <ScalarVariable name="der(da6)" valueReference="315" description="time derivative of da6: the acceleration of shape function 6 the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+  <ScalarVariable name="der(da5)" valueReference="314" description="time derivative of da5: the acceleration of shape function 5 the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
     <Real unit="m/s2" derivative="117"/>
+  </ScalarVariable>
+  <ScalarVariable name="der(da6)" valueReference="315" description="time derivative of da6: the acceleration of shape function 6 the equations of motion give (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
+    <Real unit="m/s2" derivative="118"/>
   </ScalarVariable>
   <ScalarVariable name="der(work_input)" valueReference="316" description="power of the joint torques, dtheta^T (u + d) (a Model Exchange state derivative)" causality="local" variability="continuous" initial="calculated">
     <Real unit="W" derivative="21"/>
@@ -426,24 +429,24 @@
     <Unknown index="70" dependencies=""/>
   </Outputs>
   <Derivatives>
-    <Unknown index="88" dependencies="7"/>
-    <Unknown index="89" dependencies="8"/>
-    <Unknown index="90" dependencies="112"/>
+    <Unknown index="89" dependencies="7"/>
+    <Unknown index="90" dependencies="8"/>
     <Unknown index="91" dependencies="113"/>
     <Unknown index="92" dependencies="114"/>
     <Unknown index="93" dependencies="115"/>
     <Unknown index="94" dependencies="116"/>
     <Unknown index="95" dependencies="117"/>
-    <Unknown index="96" dependencies="1 2 3 4 5 6 7 8 106 107 108 109 110 111 112 113 114 115 116 117"/>
-    <Unknown index="97" dependencies="1 2 3 4 5 6 7 8 106 107 108 109 110 111 112 113 114 115 116 117"/>
-    <Unknown index="98" dependencies="1 2 3 4 5 6 7 8 106 107 108 109 110 111 112 113 114 115 116 117"/>
-    <Unknown index="99" dependencies="1 2 3 4 5 6 7 8 106 107 108 109 110 111 112 113 114 115 116 117"/>
-    <Unknown index="100" dependencies="1 2 3 4 5 6 7 8 106 107 108 109 110 111 112 113 114 115 116 117"/>
-    <Unknown index="101" dependencies="1 2 3 4 5 6 7 8 106 107 108 109 110 111 112 113 114 115 116 117"/>
-    <Unknown index="102" dependencies="1 2 3 4 5 6 7 8 106 107 108 109 110 111 112 113 114 115 116 117"/>
-    <Unknown index="103" dependencies="1 2 3 4 5 6 7 8 106 107 108 109 110 111 112 113 114 115 116 117"/>
-    <Unknown index="104" dependencies="1 2 3 4 7 8"/>
-    <Unknown index="105" dependencies="7 8 112 113 114 115 116 117"/>
+    <Unknown index="96" dependencies="118"/>
+    <Unknown index="97" dependencies="1 2 3 4 5 6 7 8 107 108 109 110 111 112 113 114 115 116 117 118"/>
+    <Unknown index="98" dependencies="1 2 3 4 5 6 7 8 107 108 109 110 111 112 113 114 115 116 117 118"/>
+    <Unknown index="99" dependencies="1 2 3 4 5 6 7 8 107 108 109 110 111 112 113 114 115 116 117 118"/>
+    <Unknown index="100" dependencies="1 2 3 4 5 6 7 8 107 108 109 110 111 112 113 114 115 116 117 118"/>
+    <Unknown index="101" dependencies="1 2 3 4 5 6 7 8 107 108 109 110 111 112 113 114 115 116 117 118"/>
+    <Unknown index="102" dependencies="1 2 3 4 5 6 7 8 107 108 109 110 111 112 113 114 115 116 117 118"/>
+    <Unknown index="103" dependencies="1 2 3 4 5 6 7 8 107 108 109 110 111 112 113 114 115 116 117 118"/>
+    <Unknown index="104" dependencies="1 2 3 4 5 6 7 8 107 108 109 110 111 112 113 114 115 116 117 118"/>
+    <Unknown index="105" dependencies="1 2 3 4 7 8"/>
+    <Unknown index="106" dependencies="7 8 113 114 115 116 117 118"/>
   </Derivatives>
   <InitialUnknowns>
     <Unknown index="5" dependencies="46"/>
@@ -485,7 +488,6 @@
     <Unknown index="72" dependencies="30 34 35 36 37 58"/>
     <Unknown index="73" dependencies="30 34 35 36 37 58"/>
     <Unknown index="74" dependencies="30 34 35 36 37 58"/>
-    <Unknown index="88"/>
     <Unknown index="89"/>
     <Unknown index="90"/>
     <Unknown index="91"/>
@@ -503,18 +505,19 @@
     <Unknown index="103"/>
     <Unknown index="104"/>
     <Unknown index="105"/>
-    <Unknown index="106" dependencies="50"/>
-    <Unknown index="107" dependencies="51"/>
-    <Unknown index="108" dependencies="79"/>
-    <Unknown index="109" dependencies="80"/>
-    <Unknown index="110" dependencies="81"/>
-    <Unknown index="111" dependencies="82"/>
-    <Unknown index="112" dependencies="52"/>
-    <Unknown index="113" dependencies="53"/>
-    <Unknown index="114" dependencies="83"/>
-    <Unknown index="115" dependencies="84"/>
-    <Unknown index="116" dependencies="85"/>
-    <Unknown index="117" dependencies="86"/>
+    <Unknown index="106"/>
+    <Unknown index="107" dependencies="50"/>
+    <Unknown index="108" dependencies="51"/>
+    <Unknown index="109" dependencies="79"/>
+    <Unknown index="110" dependencies="80"/>
+    <Unknown index="111" dependencies="81"/>
+    <Unknown index="112" dependencies="82"/>
+    <Unknown index="113" dependencies="52"/>
+    <Unknown index="114" dependencies="53"/>
+    <Unknown index="115" dependencies="83"/>
+    <Unknown index="116" dependencies="84"/>
+    <Unknown index="117" dependencies="85"/>
+    <Unknown index="118" dependencies="86"/>
   </InitialUnknowns>
 </ModelStructure>
 </fmiModelDescription>

@@ -296,6 +296,9 @@
   <ScalarVariable name="geometric_stiffening" valueReference="3" description="keep the foreshortening of link 2 to second order in q: centrifugal stiffening (off: the paper's model, which softens above omega_soft)" causality="parameter" variability="fixed" initial="exact">
     <Boolean start="false"/>
   </ScalarVariable>
+  <ScalarVariable name="validity_returns_warning" valueReference="4" description="sent to the rig with the other parameters (the emulator\'s plant takes it); the proxy\'s own steps are fmi2OK or fmi2Error, never fmi2Warning" causality="parameter" variability="fixed" initial="exact">
+    <Boolean start="true"/>
+  </ScalarVariable>
   <ScalarVariable name="rig_host" valueReference="0" description="IPv4 address of the DCP slave (the rig or the emulator)" causality="parameter" variability="fixed" initial="exact">
     <String start="127.0.0.1"/>
   </ScalarVariable>

@@ -295,6 +295,9 @@
   <ScalarVariable name="geometric_stiffening" valueReference="3" description="keep the foreshortening of link 2 to second order in q: centrifugal stiffening (off: the paper's model, which softens above omega_soft)" causality="parameter" variability="fixed" initial="exact">
     <Boolean start="false"/>
   </ScalarVariable>
+  <ScalarVariable name="validity_returns_warning" valueReference="4" description="true: a step in which the run leaves the validity domain returns fmi2Warning; false: fmi2OK with the same message logged (for importers that stop at the first warning, fmusim among them)" causality="parameter" variability="fixed" initial="exact">
+    <Boolean start="true"/>
+  </ScalarVariable>
   <ScalarVariable name="der(theta1)" valueReference="300" description="time derivative of theta1 (a Model Exchange state derivative; equals dtheta1)" causality="local" variability="continuous" initial="calculated">
     <Real unit="rad/s" derivative="5"/>
   </ScalarVariable>
@@ -385,15 +388,14 @@
     <Unknown index="70" dependencies=""/>
   </Outputs>
   <Derivatives>
-    <Unknown index="88" dependencies="7"/>
-    <Unknown index="89" dependencies="8"/>
-    <Unknown index="90" dependencies="11"/>
-    <Unknown index="91" dependencies="12"/>
-    <Unknown index="92" dependencies="67"/>
-    <Unknown index="93" dependencies="68"/>
-    <Unknown index="94" dependencies="69"/>
-    <Unknown index="95" dependencies="70"/>
-    <Unknown index="96" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 63 64 65 66 67 68 69 70"/>
+    <Unknown index="89" dependencies="7"/>
+    <Unknown index="90" dependencies="8"/>
+    <Unknown index="91" dependencies="11"/>
+    <Unknown index="92" dependencies="12"/>
+    <Unknown index="93" dependencies="67"/>
+    <Unknown index="94" dependencies="68"/>
+    <Unknown index="95" dependencies="69"/>
+    <Unknown index="96" dependencies="70"/>
     <Unknown index="97" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 63 64 65 66 67 68 69 70"/>
     <Unknown index="98" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 63 64 65 66 67 68 69 70"/>
     <Unknown index="99" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 63 64 65 66 67 68 69 70"/>
@@ -401,8 +403,9 @@
     <Unknown index="101" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 63 64 65 66 67 68 69 70"/>
     <Unknown index="102" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 63 64 65 66 67 68 69 70"/>
     <Unknown index="103" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 63 64 65 66 67 68 69 70"/>
-    <Unknown index="104" dependencies="1 2 3 4 7 8"/>
-    <Unknown index="105" dependencies="7 8 11 12 67 68 69 70"/>
+    <Unknown index="104" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 63 64 65 66 67 68 69 70"/>
+    <Unknown index="105" dependencies="1 2 3 4 7 8"/>
+    <Unknown index="106" dependencies="7 8 11 12 67 68 69 70"/>
   </Derivatives>
   <InitialUnknowns>
     <Unknown index="5" dependencies="46"/>
@@ -444,7 +447,6 @@
     <Unknown index="72" dependencies="30 34 35 36 37 58"/>
     <Unknown index="73" dependencies="30 34 35 36 37 58"/>
     <Unknown index="74" dependencies="30 34 35 36 37 58"/>
-    <Unknown index="88"/>
     <Unknown index="89"/>
     <Unknown index="90"/>
     <Unknown index="91"/>
@@ -462,6 +464,7 @@
     <Unknown index="103"/>
     <Unknown index="104"/>
     <Unknown index="105"/>
+    <Unknown index="106"/>
   </InitialUnknowns>
 </ModelStructure>
 </fmiModelDescription>

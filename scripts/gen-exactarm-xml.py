@@ -96,6 +96,7 @@ describe("softening_exceeded", "always false: no softening limit")
 describe("deflection_exceeded", "latched: |w_tip| reached deflection_limit * L2, the assumed-modes models' small-deflection bound (information: no limit of this plant)")
 describe("deflection_limit", "the assumed-modes models' small-deflection bound as a fraction of L2, for deflection_ratio and deflection_exceeded")
 describe("geometric_stiffening", "always true: the exact kinematics include every geometric effect; false is refused (the paper's model is RigidFlexibleArm.fmu)")
+describe("validity_returns_warning", "kept for the plant's interface: this plant has no validity limit, so no step returns fmi2Warning whatever its value")
 start("geometric_stiffening", "true")
 describe("alpha_star", "L2 / (phi(L2)^T Mqq^-1 v) of the linearisation: output redefinition with alpha below it keeps the small-deflection zero dynamics stable")
 

@@ -103,6 +103,9 @@ pub struct ExactArmFmu {
     /// completed integrator step).
     observed_at: f64,
     validity_hold_time: f64,
+    /// The plant's `validity_returns_warning`, kept for its getter: this plant has no validity
+    /// limit, so no step of it returns Warning whatever its value.
+    validity_returns_warning: bool,
     u: [f64; 2],
     d: [f64; 2],
     run: Option<ExactRun>,
@@ -334,6 +337,7 @@ impl FmuModel for ExactArmFmu {
             deflection_limit: 0.1,
             observed_at: 0.0,
             validity_hold_time: 0.5,
+            validity_returns_warning: true,
             u: [0.0; 2],
             d: [0.0; 2],
             run: None,
@@ -430,6 +434,10 @@ impl FmuModel for ExactArmFmu {
                 "geometric_stiffening = false is refused: the exact plant includes every geometric effect (the paper's model without them is RigidFlexibleArm.fmu)"
                     .into(),
             ),
+            b::VALIDITY_RETURNS_WARNING => {
+                self.validity_returns_warning = x;
+                Ok(())
+            }
             _ => Err(format!("value reference {vr} is not settable")),
         }
     }
@@ -473,6 +481,7 @@ impl FmuModel for ExactArmFmu {
     fn get_boolean(&mut self, vr: u32) -> ModelResult<bool> {
         match vr {
             b::GEOMETRIC_STIFFENING => Ok(true),
+            b::VALIDITY_RETURNS_WARNING => Ok(self.validity_returns_warning),
             b::VALIDITY_WARNING | b::SOFTENING_EXCEEDED => Ok(false),
             b::DEFLECTION_EXCEEDED => {
                 self.ensure_ready()?;

@@ -98,6 +98,9 @@ pub struct ArmFmu {
     max_substeps: usize,
     deflection_limit: f64,
     validity_hold_time: f64,
+    /// Whether a step that leaves the validity domain returns Warning (else OK, the message
+    /// logged the same): `validity_returns_warning`.
+    validity_returns_warning: bool,
     /// Inputs u and d, held over a communication step.
     u: [f64; 2],
     d: [f64; 2],
@@ -217,6 +220,17 @@ impl ArmFmu {
         self.run = None;
     }
 
+    /// A step's status: Warning when it entered an episode outside the validity domain and
+    /// `validity_returns_warning` is set (the standard's status for a result of doubtful
+    /// validity), else OK. The episode's message is logged either way.
+    fn outcome(&self, events: &[ValidityEvent]) -> StepOutcome {
+        if self.validity_returns_warning && events.iter().any(|e| e.entered) {
+            StepOutcome::Warning
+        } else {
+            StepOutcome::Ok
+        }
+    }
+
     /// The start of an episode outside the validity domain (its end is not logged: the
     /// summary at fmi2Terminate says how long the run spent outside).
     fn log_entry(log: &Logger, e: &ValidityEvent, omega_soft: f64, bound: f64, hold: f64) {
@@ -334,6 +348,7 @@ impl FmuModel for ArmFmu {
             max_internal_step: flexarm::arm::simulator::DEFAULT_MAX_INTERNAL_STEP,
             min_internal_step: 1e-7,
             max_substeps: 100_000,
+            validity_returns_warning: true,
             deflection_limit: 0.1,
             validity_hold_time: 0.5,
             u: [0.0; 2],
@@ -435,6 +450,10 @@ impl FmuModel for ArmFmu {
                 self.invalidate();
                 Ok(())
             }
+            b::VALIDITY_RETURNS_WARNING => {
+                self.validity_returns_warning = x;
+                Ok(())
+            }
             _ => Err(format!("value reference {vr} is not settable")),
         }
     }
@@ -465,8 +484,10 @@ impl FmuModel for ArmFmu {
     }
 
     fn get_boolean(&mut self, vr: u32) -> ModelResult<bool> {
-        if vr == b::GEOMETRIC_STIFFENING {
-            return Ok(self.params.geometric_stiffening);
+        match vr {
+            b::GEOMETRIC_STIFFENING => return Ok(self.params.geometric_stiffening),
+            b::VALIDITY_RETURNS_WARNING => return Ok(self.validity_returns_warning),
+            _ => {}
         }
         let (_, run) = self.ensure_ready()?;
         let v = &run.validity;
@@ -515,11 +536,7 @@ impl FmuModel for ArmFmu {
         for e in events.iter().filter(|e| e.entered) {
             Self::log_entry(log, e, v.omega_soft, v.deflection_bound, v.hold_time);
         }
-        Ok(if events.iter().any(|e| e.entered) {
-            StepOutcome::Warning
-        } else {
-            StepOutcome::Ok
-        })
+        Ok(self.outcome(&events))
     }
 
     fn terminate(&mut self, log: &Logger) -> ModelResult<()> {
@@ -590,10 +607,6 @@ impl ContinuousModel for ArmFmu {
             Self::log_entry(log, e, v.omega_soft, v.deflection_bound, v.hold_time);
         }
         self.observed_at = t;
-        Ok(if events.iter().any(|e| e.entered) {
-            StepOutcome::Warning
-        } else {
-            StepOutcome::Ok
-        })
+        Ok(self.outcome(&events))
     }
 }

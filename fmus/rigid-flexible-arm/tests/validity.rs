@@ -108,3 +108,49 @@ fn an_oscillation_around_the_bound_is_one_episode_reported_once_and_summarised()
         "{summary0}"
     );
 }
+
+/// `validity_returns_warning`: the same spin past omega_soft returns fmi2Warning at the step
+/// that leaves the domain by default, and fmi2OK with the parameter false (fmusim ends a run
+/// at its first fmi2Warning); the episode's message is logged the same, in logValidity, and
+/// the latched outputs say the same, either way.
+#[test]
+fn leaving_the_validity_domain_returns_warning_or_ok_as_the_policy_parameter_says() {
+    let spin = |returns_warning: Option<bool>| {
+        let s = slave("policy");
+        assert_eq!(s.set_real(vr::real::DEFLECTION_LIMIT, 2.0), OK);
+        if let Some(w) = returns_warning {
+            assert_eq!(s.set_boolean(vr::boolean::VALIDITY_RETURNS_WARNING, w), OK);
+        }
+        s.initialize();
+        assert_eq!(
+            s.get_boolean(vr::boolean::VALIDITY_RETURNS_WARNING),
+            Ok(returns_warning.unwrap_or(true))
+        );
+        assert_eq!(s.set_real(vr::real::U2, 0.3), OK);
+        let mut statuses = Vec::new();
+        for k in 0..5000 {
+            let st = s.do_step(k as f64 * 0.002, 0.002);
+            statuses.push(st);
+            if s.get_boolean(vr::boolean::SOFTENING_EXCEEDED).unwrap() {
+                break;
+            }
+        }
+        let e = s.log.find(&["omega_soft"]).expect("the episode's message");
+        assert_eq!(e.category, "logValidity");
+        (statuses, e.status)
+    };
+    let (default, _) = spin(None);
+    let (warn, logged_warn) = spin(Some(true));
+    let (ok, logged_ok) = spin(Some(false));
+    assert_eq!(default, warn);
+    // the same steps, the last (the one that left the domain) Warning or OK
+    assert_eq!(warn.len(), ok.len());
+    assert_eq!(warn.last(), Some(&WARNING));
+    assert!(ok.iter().all(|&st| st == OK), "{ok:?}");
+    assert!(warn[..warn.len() - 1].iter().all(|&st| st == OK));
+    // the message keeps the standard's level for doubtful results either way
+    assert_eq!(
+        (logged_warn, logged_ok),
+        (fmi2Status_fmi2Warning, fmi2Status_fmi2Warning)
+    );
+}

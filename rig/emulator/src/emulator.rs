@@ -40,6 +40,11 @@ pub struct EmulatorConfig {
     pub max_time: Duration,
     /// The authenticated mode's pre-shared key, None for plain DCP 1.0.
     pub key: Option<Vec<u8>>,
+    /// A file that gets one line per step computed, `k,u1,u2`: the step's number in its run
+    /// (1 at the first step of every run) and the torques it used, each in the shortest text
+    /// that reads back to the same f64 (so that a test can tell which inputs a step ran on).
+    /// Written through at every step, so that a killed emulator loses none.
+    pub trace: Option<std::path::PathBuf>,
 }
 
 /// What happened, for the report and the tests.
@@ -228,6 +233,14 @@ impl Emulator {
         let mut t = 0.0;
         let mut run_steps = 0u64;
         let mut registered = false;
+        let mut trace = match self.config.trace.as_ref().map(std::fs::File::create) {
+            None => None,
+            Some(Ok(f)) => Some(f),
+            Some(Err(e)) => {
+                summary.faults.push(format!("trace file: {e}"));
+                return summary;
+            }
+        };
         while Instant::now() < end {
             if self.config.max_runs.is_some_and(|n| summary.runs >= n) {
                 break;
@@ -299,6 +312,16 @@ impl Emulator {
                             summary.steps += 1;
                             run_steps += 1;
                             model = Some(m);
+                            // traced before the outputs leave: a step the master has is traced
+                            if let Some(f) = trace.as_mut() {
+                                use std::io::Write;
+                                let line =
+                                    format!("{run_steps},{:?},{:?}\n", torques[0], torques[1]);
+                                if let Err(e) = f.write_all(line.as_bytes()) {
+                                    summary.faults.push(format!("trace file: {e}"));
+                                    trace = None;
+                                }
+                            }
                             self.rig.step_done();
                         }
                         Err(e) => {

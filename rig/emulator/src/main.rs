@@ -96,6 +96,10 @@ struct Args {
     /// Try mlockall and SCHED_FIFO (priority 50), and report the outcome.
     #[arg(long)]
     realtime: bool,
+    /// Append one line per step to this file: `k,u1,u2`, the step's number in its run and the
+    /// torques it used (shortest round-trip text), written through at every step.
+    #[arg(long)]
+    trace: Option<std::path::PathBuf>,
 }
 
 fn main() -> anyhow::Result<()> {
@@ -160,6 +164,7 @@ fn main() -> anyhow::Result<()> {
             None => None,
             Some(k) => Some(dcp::auth::key_from_hex(k).map_err(|e| anyhow::anyhow!("--key: {e}"))?),
         },
+        trace: a.trace.clone(),
     };
     let emulator = Emulator::new(config)?;
     println!("listening on {}:{}", a.host, emulator.port());
