@@ -17,6 +17,8 @@ import sys
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 RIG = ["-p", "dcp", "-p", "rig-slave", "-p", "rig-emulator"]
 FMI = ["-p", "fmi-slave", "-p", "tiny-fmu", "-p", "counter-fmu"]
+# the one model of the project without FMU state is RigProxy, whose suites run in rig-emulator
+FMI_PROXY = FMI + ["-p", "rig-emulator", "--test", "proxy_conformance"]
 
 # (label, file, the condition's line as written, the crates whose tests run)
 MUTANTS = [
@@ -49,7 +51,7 @@ MUTANTS = [
     ("FMI layer: a call its state does not allow", "crates/fmi-slave/src/api/mod.rs",
      "        if !I::allowed(allowed, inst.machine) {", FMI),
     ("FMI layer: FMU-state calls of a model without them", "crates/fmi-slave/src/api/mod.rs",
-     "        if allowed == I::FMU_STATE && !M::CAN_GET_AND_SET_FMU_STATE {", FMI),
+     "        if allowed == I::FMU_STATE && !M::CAN_GET_AND_SET_FMU_STATE {", FMI_PROXY),
     ("FMI layer: no logger callback", "crates/fmi-slave/src/api/mod.rs",
      "        if functions.logger.is_none() {", FMI),
     ("FMI layer: an empty instance name", "crates/fmi-slave/src/api/mod.rs",
