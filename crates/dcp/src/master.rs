@@ -511,6 +511,10 @@ impl Master {
     /// rig/emulator/tests/proxy_link.rs; seen once in the proxy's random call sequences). A
     /// slave that never registered this master refuses what is sent, or never sees it.
     fn abandon(&mut self, why: &LinkError) {
+        if self.state == State::Alive && !matches!(why, LinkError::Timeout { .. }) {
+            // STC_register was refused (a taken slave, another UUID, ...): nothing registered
+            return;
+        }
         if matches!(why, LinkError::Timeout { .. }) {
             // the unanswered request may have been executed and its answer lost: count it
             // done (with its own id, a slave of this project would answer the copy of a
