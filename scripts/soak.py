@@ -364,7 +364,7 @@ def soak(a):
     check = TraceCheck(a.mode)
     k = 0  # steps of the whole soak
     steps = connections = recoveries = connect_retries = 0
-    wrong_outputs = wrong_segments = 0
+    wrong_outputs = 0
     wraps = 0
     errors = {}
     window_full = math.inf  # when the check's window of sent torques was full
@@ -383,7 +383,7 @@ def soak(a):
         samples.append((time.monotonic() - began, me, it))
 
     while time.monotonic() < end:
-        for attempt in range(MAX_CONNECT_ATTEMPTS):
+        for _ in range(MAX_CONNECT_ATTEMPTS):
             try:
                 ex.initialize()
                 break
@@ -456,9 +456,9 @@ def soak(a):
                 else:
                     want = recompute_dcplib(th, dth, u)
                 if got != want:
+                    # the first wrong step of a connection; the ones after it follow from it
                     wrong_outputs += 1
                     seg_wrong = True
-                    wrong_segments += 1
         wraps += seg_steps // 65536
         if time.monotonic() < end:
             ex.reset()
@@ -529,7 +529,8 @@ def table(f):
         ("steps the slave traced", f["traced_steps"]),
         ("steps on torques never sent", f["steps_on_inputs_never_sent"]),
         ("steps on the wrong step's torques", f["steps_on_wrong_inputs"]),
-        ("NRT: steps whose outputs differ from the recomputation", f["nrt_steps_with_wrong_outputs"]),
+        ("NRT: steps whose outputs differ from the recomputation (the first of each connection)",
+         f["nrt_steps_with_wrong_outputs"]),
         ("**wrong steps not reported as an error**", f"**{f['wrong_steps_not_reported']}**"),
         ("SRT: ticks on held inputs; steps whose outputs did not change",
          f"{f['srt_steps_on_held_inputs']}; {f['srt_steps_without_new_outputs']}"),
