@@ -296,7 +296,7 @@
   <ScalarVariable name="geometric_stiffening" valueReference="3" description="keep the foreshortening of link 2 to second order in q: centrifugal stiffening (off: the paper's model, which softens above omega_soft)" causality="parameter" variability="fixed" initial="exact">
     <Boolean start="false"/>
   </ScalarVariable>
-  <ScalarVariable name="validity_returns_warning" valueReference="4" description="sent to the rig with the other parameters (the emulator\'s plant takes it); the proxy\'s own steps are fmi2OK or fmi2Error, never fmi2Warning" causality="parameter" variability="fixed" initial="exact">
+  <ScalarVariable name="validity_returns_warning" valueReference="4" description="true: a step in which the run leaves the validity domain returns fmi2Warning; false: fmi2OK with the same message logged (for importers that stop at the first warning, fmusim among them)" causality="parameter" variability="fixed" initial="exact">
     <Boolean start="true"/>
   </ScalarVariable>
   <ScalarVariable name="rig_host" valueReference="0" description="IPv4 address of the DCP slave (the rig or the emulator)" causality="parameter" variability="fixed" initial="exact">

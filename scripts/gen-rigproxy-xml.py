@@ -49,9 +49,6 @@ x = x.replace('canGetAndSetFMUstate="true" canSerializeFMUstate="true"',
 x = re.sub(r'(causality="parameter" variability=)"tunable"', r'\1"fixed"', x)
 x = x.replace('description="output-redefinition parameter of y2 (tunable)"',
               'description="output-redefinition parameter of y2 (tunable on the plant; fixed here: the rig takes it at configuration)"')
-x = re.sub(r'(name="validity_returns_warning" valueReference="4" description=)"[^"]*"',
-           r'\1"sent to the rig with the other parameters (the emulator\'s plant takes it); the proxy\'s own steps are fmi2OK or fmi2Error, never fmi2Warning"',
-           x, count=1)
 x = x.replace('generationTool="hand-written, checked by fmi2-codegen"',
               'generationTool="scripts/gen-rigproxy-xml.py, checked by fmi2-codegen"')
 x = x.replace('<Category name="logCalls"', '<Category name="logRig" description="the DCP link: connection, configuration, faults, counters"/>\n  <Category name="logCalls"', 1)

@@ -109,8 +109,8 @@ fn the_built_in_description_matches_every_proxy_port_and_offers_no_unfed_input()
     assert_eq!(ports.inputs.len(), 4);
     // 31 outputs + 8 calculated parameters (f1..f6, omega_soft, alpha_star)
     assert_eq!(ports.outputs.len(), 39);
-    // 41 Real, 2 Integer, 1 Boolean parameter (geometric_stiffening)
-    assert_eq!(ports.parameters.len(), 44);
+    // 41 Real, 2 Integer, 2 Boolean parameters (geometric_stiffening, validity_returns_warning)
+    assert_eq!(ports.parameters.len(), 45);
 }
 
 #[test]
