@@ -226,6 +226,7 @@ fn set_key_switches_the_authenticated_mode_on() {
     m.deregister().unwrap();
     let (seen, .., dropped) = rig.join().unwrap();
     assert_eq!(seen, [(0.25, 0.5)]);
-    // the keyless master's STC_register and its 3 resends, counted as bad tags
-    assert_eq!(dropped, 4);
+    // the keyless master's STC_register and its 3 resends, then its release of a
+    // registration it could not see (STC_deregister, twice), counted as bad tags
+    assert_eq!(dropped, 6);
 }
