@@ -459,6 +459,17 @@ fn fault_then_reset(
     fault
 }
 
+/// `fault_then_reset`'s fault says one of `fault_says`, and the rig's account at its end has
+/// every one of `account`.
+fn fault_and_account(emulator: Emulator, fault: &str, fault_says: &[&str], account: &[&str]) {
+    assert!(fault_says.iter().any(|w| fault.contains(w)), "{fault}");
+    let report = emulator.report();
+    assert!(
+        account.iter().all(|w| report.contains(w)),
+        "the rig's account: {report}"
+    );
+}
+
 #[test]
 fn after_the_heartbeat_monitor_trips_a_reset_instance_reconnects_to_the_rig_at_once() {
     let dcpx = description("link-reset-heartbeat.dcpx", "200");
@@ -470,14 +481,11 @@ fn after_the_heartbeat_monitor_trips_a_reset_instance_reconnects_to_the_rig_at_o
         |s| assert_eq!(s.set_real(vr::real::RIG_HEARTBEAT_PERIOD, 1.0), OK),
         (usize::MAX, Duration::ZERO),
     );
-    assert!(
-        fault.contains("error state") || fault.contains("ERROR"),
-        "{fault}"
-    );
-    let report = emulator.report();
-    assert!(
-        report.contains("runs 2 ") && report.contains(" faults 1 "),
-        "the rig's account: {report}"
+    fault_and_account(
+        emulator,
+        &fault,
+        &["error state", "ERROR"],
+        &["runs 2 ", " faults 1 "],
     );
 }
 
@@ -488,14 +496,11 @@ fn after_the_silence_limit_trips_a_reset_instance_reconnects_to_the_rig_at_once(
     // the importer away for 400 ms: the heartbeat thread sends every 250 ms, more than the
     // rig's 50 ms silence limit
     let fault = fault_then_reset(&emulator, &dcpx, |_| {}, (30, Duration::from_millis(400)));
-    assert!(
-        fault.contains("error state") || fault.contains("ERROR"),
-        "{fault}"
-    );
-    let report = emulator.report();
-    assert!(
-        report.contains("runs 2 ") && report.contains(" faults 1 "),
-        "the rig's account: {report}"
+    fault_and_account(
+        emulator,
+        &fault,
+        &["error state", "ERROR"],
+        &["runs 2 ", " faults 1 "],
     );
 }
 
@@ -504,11 +509,11 @@ fn after_the_rig_restarts_a_reset_instance_reconnects_to_it_at_once() {
     let dcpx = description("link-reset-restart.dcpx", "500");
     let emulator = Emulator::start(&["--restart-after-steps", "50", "--max-runs", "1"]);
     let fault = fault_then_reset(&emulator, &dcpx, |_| {}, (usize::MAX, Duration::ZERO));
-    assert!(fault.contains("restarted"), "{fault}");
-    let report = emulator.report();
-    assert!(
-        report.contains("runs 1 ") && report.contains(" restarts 1 "),
-        "the rig's account: {report}"
+    fault_and_account(
+        emulator,
+        &fault,
+        &["restarted"],
+        &["runs 1 ", " restarts 1 "],
     );
 }
 
