@@ -138,9 +138,8 @@ def torque(k):
     return 0.3 * math.sin(0.013 * k), -0.2 * math.cos(0.007 * k)
 
 
-def proxy_run(dcpx, port, n, mode=2, pauses=(), extra=None, hooks=None):
-    """RigProxy.fmu under fmpy, stepped n times at 2 ms with `torque`; returns the inputs set,
-    the outputs after each step and the proxy's log."""
+def proxy_instance():
+    """RigProxy.fmu instantiated under fmpy, its messages kept: (slave, value references, log)."""
     md = read_model_description(PROXY)
     vr = {v.name: v.valueReference for v in md.modelVariables}
     log = []
@@ -156,6 +155,13 @@ def proxy_run(dcpx, port, n, mode=2, pauses=(), extra=None, hooks=None):
     s = FMU2Slave(guid=md.guid, unzipDirectory=extract(PROXY),
                   modelIdentifier=md.coSimulation.modelIdentifier, instanceName="proxy")
     s.instantiate(callbacks=callbacks, loggingOn=False)
+    return s, vr, log
+
+
+def proxy_run(dcpx, port, n, mode=2, pauses=(), extra=None, hooks=None):
+    """RigProxy.fmu under fmpy, stepped n times at 2 ms with `torque`; returns the inputs set,
+    the outputs after each step and the proxy's log."""
+    s, vr, log = proxy_instance()
     s.setupExperiment(startTime=0.0)
     s.enterInitializationMode()
     s.setString([vr["rig_description"]], [str(dcpx)])
@@ -403,21 +409,7 @@ def proxy_fault_then_reset(dcpx, port, fault_at, fault, first=None, n_after=300)
     again (without `first`, the settings that made the fault) and another run of n_after steps
     from t = 0. Returns the failing step, its error, the seconds from the reset to a connected
     instance, and the second run's inputs, outputs and error."""
-    md = read_model_description(PROXY)
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    log = []
-
-    def logger(_component, _name, _status, _category, message):
-        log.append(message.decode(errors="replace"))
-
-    callbacks = fmi2CallbackFunctions()
-    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
-    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-    addLoggerProxy(byref(callbacks))
-    s = FMU2Slave(guid=md.guid, unzipDirectory=extract(PROXY),
-                  modelIdentifier=md.coSimulation.modelIdentifier, instanceName="proxy")
-    s.instantiate(callbacks=callbacks, loggingOn=False)
+    s, vr, log = proxy_instance()
 
     def setup(params):
         s.setupExperiment(startTime=0.0)
