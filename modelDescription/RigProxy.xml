@@ -158,7 +158,7 @@
   <ScalarVariable name="mu2" valueReference="112" description="viscous damping of joint 2" causality="parameter" variability="fixed" initial="exact">
     <Real unit="N.m.s/rad" min="0.0" max="1000000.0" start="0.01"/>
   </ScalarVariable>
-  <ScalarVariable name="alpha" valueReference="113" description="output-redefinition parameter of y2 (tunable on the plant; fixed here: the rig takes it at configuration)" causality="parameter" variability="fixed" initial="exact">
+  <ScalarVariable name="alpha" valueReference="113" description="output-redefinition parameter of y2 (tunable)" causality="parameter" variability="tunable" initial="exact">
     <Real min="-1.0" max="1.0" start="0.7"/>
   </ScalarVariable>
   <ScalarVariable name="thickness" valueReference="114" description="thickness of link 2 for the strain outputs" causality="parameter" variability="fixed" initial="exact">

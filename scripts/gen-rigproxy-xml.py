@@ -3,8 +3,9 @@
 variables (names, value references, types, units, causalities, start values, structure), so
 that a system swaps the plant for the proxy by changing one component's source, plus the
 proxy's own parameters (rig_*), appended after the plant's variables so that every index of
-the model structure stays valid. One change: parameters the plant declares tunable are fixed
-here (the rig takes its parameters at configuration). What the plant offers for FMI 2.0 Model
+the model structure stays valid. A parameter the plant declares tunable stays tunable: the
+proxy sends a change to the rig with DCP's DAT_parameter (docs/dcp.md, "Tunable parameters").
+What the plant offers for FMI 2.0 Model
 Exchange is left out (the ModelExchange element, the der(...) variables of its continuous states,
 ModelStructure/Derivatives and the derivatives' InitialUnknowns): a rig cannot hand its states to
 an importer's solver, so the proxy is Co-Simulation only. The test
@@ -42,13 +43,6 @@ x = re.sub(r'description="Planar[^"]*"',
            x, count=1)
 x = x.replace('canGetAndSetFMUstate="true" canSerializeFMUstate="true"',
               'canGetAndSetFMUstate="false" canSerializeFMUstate="false"')
-# The rig takes its parameters once, at configuration (the slave description declares them
-# fixed, and DCP 1.0 tunable parameters would need a parameter network channel the project's
-# slave does not offer): a parameter the plant declares tunable is fixed on the proxy, so an
-# importer is not promised a change the proxy would refuse.
-x = re.sub(r'(causality="parameter" variability=)"tunable"', r'\1"fixed"', x)
-x = x.replace('description="output-redefinition parameter of y2 (tunable)"',
-              'description="output-redefinition parameter of y2 (tunable on the plant; fixed here: the rig takes it at configuration)"')
 x = x.replace('generationTool="hand-written, checked by fmi2-codegen"',
               'generationTool="scripts/gen-rigproxy-xml.py, checked by fmi2-codegen"')
 x = x.replace('<Category name="logCalls"', '<Category name="logRig" description="the DCP link: connection, configuration, faults, counters"/>\n  <Category name="logCalls"', 1)

@@ -79,8 +79,8 @@ def free_port():
 def relay_main(front_port, slave_port, faults, seed, stop, ready, counts_out, until):
     """Forwards datagrams between the proxy (whoever sends to `front_port`) and the slave's
     control port. CFG_target_network_information is rewritten to the relay's own output socket
-    and CFG_source_network_information to the slave's control port, so that every datagram
-    passes through here. Each datagram, either way, may be lost, sent twice, held back behind
+    and CFG_source_network_information and CFG_param_network_information to the slave's
+    control port, so that every datagram passes through here. Each datagram, either way, may be lost, sent twice, held back behind
     the next one of its direction, or delayed by `delay_ms`."""
     front = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     front.bind(("127.0.0.1", front_port))
@@ -133,7 +133,7 @@ def relay_main(front_port, slave_port, faults, seed, stop, ready, counts_out, un
                 continue
             if sock is front:
                 proxy = addr
-                if data[:1] in (b"\x25", b"\x26") and len(data) == 13:
+                if data[:1] in (b"\x25", b"\x26", b"\x29") and len(data) == 13:
                     to = outs.getsockname()[1] if data[0] == 0x25 else slave_port
                     data = data[:7] + to.to_bytes(2, "little") + (0x7F000001).to_bytes(4, "little")
                 send(back, data, slave, "down")

@@ -55,7 +55,7 @@ def free_port():
         return s.getsockname()[1]
 
 
-def rig_dcpx(path, port, data_ports, heartbeat_ms=20):
+def rig_dcpx(path, port, data_ports, heartbeat_ms=20, tunable=False):
     """The DCPLib rig's description: torques and disturbances in, joint angles and rates out,
     written in the form the project's writer uses (initialization="false"). One tick is the
     2 ms step: DCPLib's reader ignores Output/@defaultSteps (every output reads 1), so a
@@ -71,6 +71,14 @@ def rig_dcpx(path, port, data_ports, heartbeat_ms=20):
         var.append(f'''    <Variable name="{name}" valueReference="{vr}" variability="continuous">
       <Output defaultSteps="1" fixedSteps="true" initialization="false"><Float64/></Output>
     </Variable>''')
+    param_xml = ""
+    if tunable:
+        # the plant's output-redefinition parameter, tunable, received on the control port
+        var.append('''    <Variable name="alpha" valueReference="20" variability="tunable">
+      <Parameter><Float64 start="0.7"/></Parameter>
+    </Variable>''')
+        param_xml = (f'\n      <DAT_parameter host="127.0.0.1">\n        <AvailablePort port="{port}"/>'
+                     '\n      </DAT_parameter>')
     vars_xml = "\n".join(var)
     path.write_text(f'''<?xml version="1.0" encoding="UTF-8"?>
 <dcpSlaveDescription dcpMajorVersion="1" dcpMinorVersion="0" dcpSlaveName="DcplibRig" uuid="{UUID}" variableNamingConvention="flat">
@@ -89,7 +97,7 @@ def rig_dcpx(path, port, data_ports, heartbeat_ms=20):
       <Control host="127.0.0.1" port="{port}"/>
       <DAT_input_output host="127.0.0.1">
 {data}
-      </DAT_input_output>
+      </DAT_input_output>{param_xml}
     </UDP_IPv4>
   </TransportProtocols>
   <CapabilityFlags canAcceptConfigPdus="true" canHandleReset="true" canHandleVariableSteps="false" canMonitorHeartbeat="true" canProvideLogOnRequest="false" canProvideLogOnNotification="false"/>
@@ -158,9 +166,10 @@ def proxy_instance():
     return s, vr, log
 
 
-def proxy_run(dcpx, port, n, mode=2, pauses=(), extra=None, hooks=None):
+def proxy_run(dcpx, port, n, mode=2, pauses=(), extra=None, hooks=None, alpha=None):
     """RigProxy.fmu under fmpy, stepped n times at 2 ms with `torque`; returns the inputs set,
-    the outputs after each step and the proxy's log."""
+    the outputs after each step and the proxy's log. `alpha`: {k: value} sets the tunable
+    parameter alpha before doStep k (0-based)."""
     s, vr, log = proxy_instance()
     s.setupExperiment(startTime=0.0)
     s.enterInitializationMode()
@@ -183,6 +192,8 @@ def proxy_run(dcpx, port, n, mode=2, pauses=(), extra=None, hooks=None):
                 time.sleep(pauses[k])
             if hooks and k in hooks:
                 hooks[k]()
+            if alpha and k in alpha:
+                s.setReal([vr["alpha"]], [alpha[k]])
             s.doStep(t, H)
             t = (k + 1) * H
             us.append(u)
@@ -311,8 +322,8 @@ class Relay:
     """A faulty network between the proxy and a DCPLib slave: the proxy talks to `port`, the
     relay to the slave's control port. CFG_target_network_information is rewritten to point
     at the relay, so the slave's outputs come through it as well (the proxy takes datagrams
-    from the slave's address only), and CFG_source_network_information to the slave's own
-    port (the one the relay sends to). Each datagram, either way, may be lost, duplicated or
+    from the slave's address only), and CFG_source_network_information and
+    CFG_param_network_information to the slave's own port (the one the relay sends to). Each datagram, either way, may be lost, duplicated or
     held back behind the next one (seeded); the relay stops with the case (bounded)."""
 
     def __init__(self, slave_port, loss=0.0, duplicate=0.0, reorder=0.0, seed=1):
@@ -358,9 +369,10 @@ class Relay:
                 data, addr = sock.recvfrom(70000)
                 if sock is self.front:
                     self.proxy = addr
-                    # CFG_target_network_information: the outputs to the relay; CFG_source_
-                    # network_information: the inputs to the slave's own port, through the relay
-                    if data[:1] in (b"\x25", b"\x26") and len(data) == 13:
+                    # CFG_target_network_information: the outputs to the relay; CFG_source_ and
+                    # CFG_param_network_information: inputs and tunable parameters to the slave's
+                    # own port, through the relay
+                    if data[:1] in (b"\x25", b"\x26", b"\x29") and len(data) == 13:
                         to = self.outs.getsockname()[1] if data[0] == 0x25 else self.slave[1]
                         data = data[:7] + to.to_bytes(2, "little") + (0x7F000001).to_bytes(4, "little")
                     self.send(self.back, data, self.slave, "down")
@@ -604,8 +616,10 @@ def emulator(*extra, heartbeat_ms=100, runs=1):
         yield port, dcpx, p
 
 
-def plant_reference(n):
-    """The plant FMU stepped as the emulator steps it (2 ms, inputs of dcplib_master)."""
+def plant_reference(n, outputs=("theta1", "theta2", "w_tip"), alpha=None):
+    """The plant FMU stepped as the emulator steps it (2 ms, inputs of dcplib_master);
+    `alpha` = (k, value) sets the tunable alpha before step k (1-based), as dcplib_master
+    --tunable alpha --tunable-at k --tunable-value value does."""
     md = read_model_description(PLANT)
     vr = {v.name: v.valueReference for v in md.modelVariables}
     s = FMU2Slave(guid=md.guid, unzipDirectory=extract(PLANT),
@@ -616,10 +630,12 @@ def plant_reference(n):
     s.exitInitializationMode()
     ys, t = [], 0.0
     for k in range(1, n + 1):
+        if alpha and k == alpha[0]:
+            s.setReal([vr["alpha"]], [alpha[1]])
         s.setReal([vr["u1"], vr["u2"]], [0.1 * math.sin(0.01 * k), 0.2 * math.sin(0.01 * k)])
         s.doStep(t, H)
         t = k * H
-        ys.append(s.getReal([vr["theta1"], vr["theta2"], vr["w_tip"]]))
+        ys.append(s.getReal([vr[x] for x in outputs]))
     s.terminate()
     s.freeInstance()
     return np.array(ys)
@@ -640,6 +656,56 @@ def case_dcplib_master_nrt(n=1000):
         "registers with receiver 7, checks every answer's sender",
         f"answers as 7; outputs equal the plant FMU stepped directly: {equal} of {n}",
         "pass" if equal == n else "FAIL")
+
+
+def case_tunable_to_dcplib_slave(n=1000, runs=3):
+    """The proxy's tunable alpha, changed during the run, reaches DCPLib's slave: its trace
+    holds alpha as each step found it."""
+    changes = {100: 0.2, 101: -0.3, 600: 0.9}
+    expected, a = [], 0.7
+    for k in range(n):
+        a = changes.get(k, a)
+        expected.append(a)
+    results = []
+    for r in range(runs):
+        port = free_port()
+        dcpx = rig_dcpx(OUT / "rig-tunable.dcpx", port, [(port, port)], tunable=True)
+        trace = OUT / f"tunable-trace-{r}.csv"
+        with dcplib_slave(dcpx, port, trace=trace):
+            us, ys, error = proxy_run(dcpx, port, n, alpha=changes)
+        if error:
+            results.append(f"error: {error}")
+            continue
+        tr = np.loadtxt(trace, delimiter=",", ndmin=2)
+        wrong = int(np.count_nonzero(tr[:, 5] != np.array(expected[: len(tr)])))
+        stale = compare(us, ys)
+        results.append(wrong if len(tr) == n and len(stale) == 0 else f"{wrong} ({len(tr)} steps traced)")
+    ok = all(x == 0 for x in results)
+    row(f"NRT, proxy (fmpy) changes its tunable alpha 3 times during the run -> DCPLib slave, {runs} runs of {n} steps",
+        "takes CFG_tunable_parameter, CFG_param_network_information and DAT_parameter",
+        "DAT_parameter before the step's inputs, on the control port",
+        f"{'pass' if ok else 'FAIL'}: steps on another alpha than the one set before them, per run {results}")
+
+
+def case_dcplib_master_tunable(n=600, at=200, value=-0.4):
+    with emulator() as (port, dcpx, emu):
+        out = OUT / "dcplib-master-tunable.csv"
+        r = dcplib_master(dcpx, port, "--inputs", "u1,u2", "--outputs", "theta2,w_tip,y2", "--n", n,
+                          "--heartbeat-ms", 40, "--tunable", "alpha", "--tunable-at", at,
+                          "--tunable-value", value, "--out", out)
+    label = f"NRT, DCPLib master sets the emulator's tunable alpha to {value} at step {at} of {n}"
+    if r.returncode != 0:
+        row(label, r.stdout.strip()[-200:], "", "FAIL")
+        return
+    got = np.loadtxt(out, delimiter=",")[:, 1:]
+    want = plant_reference(n, outputs=("theta2", "w_tip", "y2"), alpha=(at, value))
+    equal = int(np.count_nonzero(np.all(got == want, axis=1)))
+    unchanged = plant_reference(n, outputs=("theta2", "w_tip", "y2"))
+    moved = int(np.count_nonzero(got[:, 2] != unchanged[:, 2]))
+    row(label, "CFG_tunable_parameter, CFG_param_network_information, one DAT_parameter",
+        f"outputs (theta2, w_tip, y2) equal the plant FMU with the same change: {equal} of {n}; "
+        f"y2 differs from the unchanged run on {moved} steps",
+        "pass" if equal == n and moved == n - at + 1 else "FAIL")
 
 
 def emulator_report(emu):
@@ -744,6 +810,8 @@ def main():
     case_dcplib_master_again()
     case_dcplib_master_srt()
     case_dcplib_master_motor_rig()
+    case_tunable_to_dcplib_slave()
+    case_dcplib_master_tunable()
     table = ["| case | DCPLib | the project | result |", "|---|---|---|---|"]
     table += [f"| {c} | {d} | {p} | {r} |" for c, d, p, r in rows]
     (OUT / "interop.md").write_text("\n".join(table) + "\n")

@@ -50,17 +50,15 @@ def test_validate_fmu_reports_nothing(proxy_fmu):
 
 
 def test_the_ports_are_the_plants(proxy_fmu, arm_fmu):
-    # the plant's tunable parameters are fixed on the proxy (the rig takes its parameters at
-    # configuration); everything else is the plant's, but for the plant's Model Exchange state
-    # derivatives (a rig cannot hand its states to an importer's solver)
-    def ports(path, tunable_as_fixed=False):
+    # everything is the plant's, tunable parameters too (a change goes to the rig as DCP's
+    # DAT_parameter), but for the plant's Model Exchange state derivatives (a rig cannot hand
+    # its states to an importer's solver)
+    def ports(path):
         md = read_model_description(path)
-        return {(v.name, v.causality,
-                 "fixed" if tunable_as_fixed and v.variability == "tunable" else v.variability,
-                 v.type, v.unit, v.start)
+        return {(v.name, v.causality, v.variability, v.type, v.unit, v.start)
                 for v in md.modelVariables
                 if not v.name.startswith("rig_") and v.derivative is None}
-    assert ports(proxy_fmu) == ports(arm_fmu, tunable_as_fixed=True)
+    assert ports(proxy_fmu) == ports(arm_fmu)
     plant_tunable = {v.name for v in read_model_description(arm_fmu).modelVariables
                      if v.variability == "tunable"}
     assert plant_tunable == {"alpha"}
@@ -125,6 +123,60 @@ def test_against_the_emulator_the_proxy_gives_the_plants_results_exactly(proxy_f
     for name in outputs:
         assert np.allclose(plant[name], proxy[name], rtol=0, atol=1e-12), name
     assert np.array_equal(plant["theta1"][:20], proxy["theta1"][:20])
+
+
+def stepped(fmu, reals, n, alpha, outputs):
+    """`fmu` stepped n times by hand (FMU2Slave, a constant 2 ms step) with `reals` set in
+    initialisation and the tunable alpha set to alpha[k] before doStep k; the outputs after
+    each step."""
+    from fmpy import extract
+    from fmpy.fmi2 import FMU2Slave
+    md = read_model_description(fmu)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    s = FMU2Slave(guid=md.guid, unzipDirectory=extract(fmu),
+                  modelIdentifier=md.coSimulation.modelIdentifier, instanceName="stepped")
+    s.instantiate()
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    for name, x in reals.items():
+        if isinstance(x, int):
+            s.setInteger([vr[name]], [x])
+        else:
+            s.setReal([vr[name]], [x])
+    s.exitInitializationMode()
+    rows = []
+    for k in range(n):
+        if k in alpha:
+            s.setReal([vr["alpha"]], [alpha[k]])
+        s.setReal([vr["u1"], vr["u2"]], [0.3 * np.sin(0.02 * k), -0.2 * np.cos(0.015 * k)])
+        s.doStep(k * 0.002, 0.002)
+        rows.append(s.getReal([vr[x] for x in outputs]))
+    s.terminate()
+    s.freeInstance()
+    return np.array(rows)
+
+
+def test_alpha_tuned_during_the_run_reaches_the_rig_and_the_proxy_equals_the_plant(
+        proxy_fmu, arm_fmu, emulator_binary):
+    # alpha is tunable on the proxy as on the plant: a change in step mode goes to the rig as a
+    # DAT_parameter before the next step's inputs, so the step after it uses it
+    alpha = {150: 0.2, 151: -0.6, 400: 1.0}
+    outputs = ["theta2", "w_tip", "y1", "y2"]
+    start = {"theta1_0": 0.3, "q1_0": 0.002}
+    n = 500
+    plant = stepped(arm_fmu, start, n, alpha, outputs)
+    emu, port = start_emulator(emulator_binary)
+    try:
+        proxy = stepped(proxy_fmu, {**start, "rig_port": port}, n, alpha, outputs)
+    finally:
+        report = emu.communicate(timeout=30)[0]
+    assert f"runs 1 steps {n} " in report and " faults 0 " in report, report
+    assert np.array_equal(plant, proxy), np.nonzero(np.any(plant != proxy, axis=1))[0][:5]
+    # and alpha acted: the run without its changes differs in y2 from step 150 on, only there
+    unchanged = stepped(arm_fmu, start, n, {}, outputs)
+    moved = np.nonzero(unchanged[:, 3] != proxy[:, 3])[0]
+    assert moved[0] == 150 and len(moved) == n - 150, moved[:5]
+    assert np.array_equal(unchanged[:, :3], proxy[:, :3])
 
 
 def test_no_rig_is_an_error_that_names_the_address(proxy_fmu):

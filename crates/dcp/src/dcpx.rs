@@ -73,6 +73,10 @@ pub struct Variable {
     /// the data sequence ids) before the slave enters its error state (`maxConsecMissedPdus`
     /// of the Variable element); None: no limit.
     pub max_consec_missed_pdus: Option<u32>,
+    /// Parameters: `variability="tunable"`, so that a master may change it during the run
+    /// (CFG_tunable_parameter, then DAT_parameter); false for a fixed parameter, which only
+    /// CFG_parameter sets, and for every input and output.
+    pub tunable: bool,
     /// Its description, empty when absent.
     pub description: String,
 }
@@ -86,6 +90,9 @@ pub struct UdpEndpoints {
     pub control_port: Option<u16>,
     /// Ports the slave can receive DAT_input_output on (ranges expanded lazily: from, to).
     pub data_ports: Vec<(u16, u16)>,
+    /// Ports the slave can receive DAT_parameter on (the DAT_parameter element), as
+    /// `data_ports`.
+    pub param_ports: Vec<(u16, u16)>,
     /// The largest PDU the slave accepts (maxPduSize).
     pub max_pdu_size: u32,
 }
@@ -95,6 +102,13 @@ impl UdpEndpoints {
     /// port of an AvailablePortRange).
     pub fn offers_data_port(&self, port: u16) -> bool {
         self.data_ports
+            .iter()
+            .any(|&(a, b)| (a..=b).contains(&port))
+    }
+
+    /// Whether the description offers `port` for DAT_parameter.
+    pub fn offers_param_port(&self, port: u16) -> bool {
+        self.param_ports
             .iter()
             .any(|&(a, b)| (a..=b).contains(&port))
     }
@@ -282,29 +296,14 @@ impl SlaveDescription {
             None => None,
             Some(u) => {
                 let control = child(u, "Control");
-                let mut data_ports = Vec::new();
-                if let Some(d) = child(u, "DAT_input_output") {
-                    for p in d.children().filter(|c| c.is_element()) {
-                        let range = match p.tag_name().name() {
-                            "AvailablePort" => {
-                                let x = attr(p, "port", "AvailablePort")?.unwrap_or(0u16);
-                                (x, x)
-                            }
-                            "AvailablePortRange" => (
-                                attr(p, "from", "AvailablePortRange")?.unwrap_or(0u16),
-                                attr(p, "to", "AvailablePortRange")?.unwrap_or(0u16),
-                            ),
-                            _ => continue,
-                        };
-                        if range.0 > range.1 {
-                            return err(format!(
-                                "AvailablePortRange from {} > to {}",
-                                range.0, range.1
-                            ));
-                        }
-                        data_ports.push(range);
-                    }
-                }
+                let data_ports = match child(u, "DAT_input_output") {
+                    Some(d) => port_list(d)?,
+                    None => Vec::new(),
+                };
+                let param_ports = match child(u, "DAT_parameter") {
+                    Some(d) => port_list(d)?,
+                    None => Vec::new(),
+                };
                 Some(UdpEndpoints {
                     control_host: control.and_then(|c| c.attribute("host")).map(String::from),
                     control_port: match control {
@@ -312,6 +311,7 @@ impl SlaveDescription {
                         None => None,
                     },
                     data_ports,
+                    param_ports,
                     max_pdu_size: attr(u, "maxPduSize", "UDP_IPv4")?.unwrap_or(65_507),
                 })
             }
@@ -386,6 +386,15 @@ impl SlaveDescription {
             if causality == Causality::Output {
                 check_output_initialization(kind, &what)?;
             }
+            let tunable = match (v.attribute("variability"), causality) {
+                (Some("tunable"), Causality::Parameter) => true,
+                (Some("tunable"), _) => {
+                    return err(format!(
+                        "{what}: variability=\"tunable\" is for parameters, not a {causality:?}"
+                    ));
+                }
+                _ => false,
+            };
             if variables.iter().any(|x| x.name == vname) {
                 return err(format!("{what} is declared twice"));
             }
@@ -404,6 +413,7 @@ impl SlaveDescription {
                 min,
                 max,
                 max_consec_missed_pdus,
+                tunable,
                 description: v.attribute("description").unwrap_or("").to_string(),
             });
         }
@@ -504,14 +514,14 @@ impl SlaveDescription {
                 .unwrap_or_default();
             let _ = writeln!(x, "      <Control{host}{port}/>");
             let _ = writeln!(x, "      <DAT_input_output{host}>");
-            for &(a, b) in &u.data_ports {
-                if a == b {
-                    let _ = writeln!(x, r#"        <AvailablePort port="{a}"/>"#);
-                } else {
-                    let _ = writeln!(x, r#"        <AvailablePortRange from="{a}" to="{b}"/>"#);
-                }
+            write_ports(&mut x, &u.data_ports);
+            x.push_str("      </DAT_input_output>\n");
+            if !u.param_ports.is_empty() {
+                let _ = writeln!(x, "      <DAT_parameter{host}>");
+                write_ports(&mut x, &u.param_ports);
+                x.push_str("      </DAT_parameter>\n");
             }
-            x.push_str("      </DAT_input_output>\n    </UDP_IPv4>\n");
+            x.push_str("    </UDP_IPv4>\n");
         }
         x.push_str("  </TransportProtocols>\n");
         let _ = writeln!(
@@ -527,6 +537,7 @@ impl SlaveDescription {
                 format!(r#" description="{}""#, esc(&v.description))
             };
             let variability = match (v.causality, v.data_type) {
+                (Causality::Parameter, _) if v.tunable => "tunable",
                 (Causality::Parameter, _) => "fixed",
                 (_, DataType::Uint8) => "discrete",
                 _ => "continuous",
@@ -595,6 +606,44 @@ fn check_output_initialization(output: roxmltree::Node, what: &str) -> Result<()
     Ok(())
 }
 
+/// The AvailablePort / AvailablePortRange children of a DAT_input_output or DAT_parameter
+/// element, as (from, to).
+fn port_list(d: roxmltree::Node) -> Result<Vec<(u16, u16)>, DcpxError> {
+    let mut ports = Vec::new();
+    for p in d.children().filter(|c| c.is_element()) {
+        let range = match p.tag_name().name() {
+            "AvailablePort" => {
+                let x = attr(p, "port", "AvailablePort")?.unwrap_or(0u16);
+                (x, x)
+            }
+            "AvailablePortRange" => (
+                attr(p, "from", "AvailablePortRange")?.unwrap_or(0u16),
+                attr(p, "to", "AvailablePortRange")?.unwrap_or(0u16),
+            ),
+            _ => continue,
+        };
+        if range.0 > range.1 {
+            return err(format!(
+                "AvailablePortRange from {} > to {}",
+                range.0, range.1
+            ));
+        }
+        ports.push(range);
+    }
+    Ok(ports)
+}
+
+/// Writes port ranges as AvailablePort / AvailablePortRange elements.
+fn write_ports(x: &mut String, ports: &[(u16, u16)]) {
+    for &(a, b) in ports {
+        if a == b {
+            let _ = writeln!(x, r#"        <AvailablePort port="{a}"/>"#);
+        } else {
+            let _ = writeln!(x, r#"        <AvailablePortRange from="{a}" to="{b}"/>"#);
+        }
+    }
+}
+
 /// A start value as the schema's lexical form: shortest round-trip for floats, integer digits
 /// for the integer types.
 fn fmt_start(x: f64, t: DataType) -> String {
@@ -621,6 +670,7 @@ mod tests {
                 control_host: Some("127.0.0.1".into()),
                 control_port: Some(8100),
                 data_ports: vec![(8100, 8100), (8101, 8110)],
+                param_ports: vec![],
                 max_pdu_size: 65_507,
             }),
             can_monitor_heartbeat: true,
@@ -635,6 +685,7 @@ mod tests {
                     min: Some(-2.0),
                     max: Some(2.5),
                     max_consec_missed_pdus: None,
+                    tunable: false,
                     description: String::new(),
                 },
                 Variable {
@@ -646,6 +697,7 @@ mod tests {
                     min: None,
                     max: None,
                     max_consec_missed_pdus: None,
+                    tunable: false,
                     description: "out".into(),
                 },
                 Variable {
@@ -657,6 +709,7 @@ mod tests {
                     min: None,
                     max: None,
                     max_consec_missed_pdus: None,
+                    tunable: false,
                     description: String::new(),
                 },
             ],
@@ -684,6 +737,7 @@ mod tests {
             min: None,
             max: None,
             max_consec_missed_pdus: None,
+            tunable: false,
             description: String::new(),
         });
         let x = d.to_xml();
@@ -773,6 +827,42 @@ mod tests {
         ] {
             assert_eq!(u.offers_data_port(port), offered, "port {port}");
         }
+    }
+
+    #[test]
+    fn tunable_parameters_and_their_ports_round_trip_and_tunable_is_for_parameters_only() {
+        let mut d = sample();
+        let n = d.variables.iter().position(|v| v.name == "n").unwrap();
+        d.variables[n].tunable = true;
+        if let Some(u) = d.udp.as_mut() {
+            u.param_ports = vec![(8100, 8100), (8200, 8210)];
+        }
+        let x = d.to_xml();
+        assert!(
+            x.contains(r#"name="n" valueReference="3" variability="tunable""#),
+            "{x}"
+        );
+        assert!(
+            x.contains("<DAT_parameter host=\"127.0.0.1\">\n        <AvailablePort port=\"8100\"/>\n        <AvailablePortRange from=\"8200\" to=\"8210\"/>\n      </DAT_parameter>\n    </UDP_IPv4>"),
+            "{x}"
+        );
+        let back = SlaveDescription::parse(&x).unwrap();
+        assert_eq!(back, d);
+        let u = back.udp.unwrap();
+        for (port, offered) in [(8100, true), (8101, false), (8205, true), (8211, false)] {
+            assert_eq!(u.offers_param_port(port), offered, "port {port}");
+        }
+        // without tunable parameters the element is not written
+        assert!(!sample().to_xml().contains("DAT_parameter"));
+        let bad = sample().to_xml().replace(
+            r#"name="u" valueReference="1" variability="continuous""#,
+            r#"name="u" valueReference="1" variability="tunable""#,
+        );
+        let e = SlaveDescription::parse(&bad).unwrap_err().0;
+        assert!(
+            e.contains("variable u") && e.contains("for parameters"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -32,6 +32,14 @@ use std::time::{Duration, Instant};
 pub const INPUT_DATA_ID: u16 = 0;
 /// The data id of the slave's outputs to the master.
 pub const OUTPUT_DATA_ID: u16 = 1;
+/// The param id of the master's tunable parameters (DAT_parameter).
+pub const PARAM_ID: u16 = 0;
+/// How many steps carry a change of the tunable parameters: the DAT_parameter goes out
+/// before the inputs of the first step after the change and again, the same bytes (same
+/// sequence id, a duplicate the slave drops), before the inputs of the next ones. DCP 1.0
+/// acknowledges no DAT PDU; with a fraction p of datagrams lost, a change reaches the slave
+/// one step late with probability about p, and not at all with about p^3 (docs/dcp.md).
+pub const PARAMETER_COPIES: u32 = 3;
 
 /// How the master reaches and drives one slave.
 #[derive(Clone, Debug)]
@@ -40,6 +48,8 @@ pub struct MasterSettings {
     pub slave: SocketAddrV4,
     /// The slave's data port (DAT_input_output); often its control port.
     pub slave_data_port: u16,
+    /// The slave's port for tunable parameters (DAT_parameter); often its control port.
+    pub slave_param_port: u16,
     /// The master's own address (port 0: any).
     pub bind: SocketAddrV4,
     /// The operating mode asked for in STC_register.
@@ -77,6 +87,7 @@ impl MasterSettings {
         MasterSettings {
             slave,
             slave_data_port: slave.port(),
+            slave_param_port: slave.port(),
             bind: SocketAddrV4::new(bind_ip, 0),
             op_mode: OpMode::Nrt,
             time_res: (1, 1000),
@@ -120,6 +131,22 @@ pub fn input_port(desc: &SlaveDescription, control: u16) -> InputPort {
     }
 }
 
+/// The port for tunable parameters (DAT_parameter), by the rule of `input_port` applied to
+/// the description's DAT_parameter ports.
+pub fn param_port(desc: &SlaveDescription, control: u16) -> InputPort {
+    let Some(u) = desc.udp.as_ref() else {
+        return InputPort::Control;
+    };
+    let described = u.control_port.unwrap_or(control);
+    match u.param_ports.first() {
+        None => InputPort::Control,
+        Some(_) if u.offers_param_port(described) || u.offers_param_port(control) => {
+            InputPort::Control
+        }
+        Some(&(first, _)) => InputPort::Separate(first),
+    }
+}
+
 /// Which slave variables the master exchanges: value references with their types, in the
 /// order of the values passed to and returned from `step`.
 #[derive(Clone, Debug, Default)]
@@ -130,6 +157,11 @@ pub struct Binding {
     pub outputs: Vec<(u64, DataType)>,
     /// Parameters sent in configuration: (value reference, data type, value).
     pub parameters: Vec<(u64, DataType, f64)>,
+    /// Tunable parameters the master may change during the run (`Master::set_tunables`), in
+    /// the order of the values passed there: (value reference, data type). Each must be a
+    /// tunable parameter of the slave; its value at configuration is the one `parameters`
+    /// gives it, else the description's start value.
+    pub tunables: Vec<(u64, DataType)>,
 }
 
 /// Why a link call failed.
@@ -261,6 +293,8 @@ pub struct MasterCounters {
     /// Responses and notifications from the slave's address with another sender id
     /// (ignored).
     pub misaddressed: u64,
+    /// DAT_parameter datagrams sent (every copy, `PARAMETER_COPIES`).
+    pub parameter_pdus: u64,
 }
 
 /// The master toward one slave over UDP: registers, configures, steps or exchanges, keeps the
@@ -287,6 +321,13 @@ pub struct Master {
     last_beat: Instant,
     /// States the slave reported (notifications and INF_state answers), counted.
     state_reports: u64,
+    tunable_types: Vec<DataType>,
+    /// The tunable parameters' values as last set (bit patterns compared for a change).
+    tunable_values: Vec<f64>,
+    param_seq: u16,
+    /// The newest DAT_parameter and how many more steps send it.
+    param_pdu: Option<Vec<u8>>,
+    param_copies_left: u32,
 }
 
 enum Reply {
@@ -345,6 +386,26 @@ impl Master {
                 }
             }
         }
+        for &(vr, t) in &binding.tunables {
+            let ok = desc.by_vr(vr).is_some_and(|v| {
+                v.causality == Causality::Parameter && v.tunable && v.data_type == t
+            });
+            if !ok || !payload::supported(t) {
+                return Err(LinkError::Config(format!(
+                    "the slave {} has no tunable parameter with value reference {vr} of type {t:?}",
+                    desc.name
+                )));
+            }
+        }
+        let tunable_values = binding
+            .tunables
+            .iter()
+            .map(|&(vr, _)| {
+                let set = binding.parameters.iter().find(|p| p.0 == vr).map(|p| p.2);
+                set.or_else(|| desc.by_vr(vr).and_then(|v| v.start))
+                    .unwrap_or(0.0)
+            })
+            .collect();
         let auth = match &s.key {
             None => None,
             Some(k) => {
@@ -370,6 +431,11 @@ impl Master {
             heartbeat: None,
             last_beat: Instant::now(),
             state_reports: 0,
+            tunable_types: binding.tunables.iter().map(|x| x.1).collect(),
+            tunable_values,
+            param_seq: 0,
+            param_pdu: None,
+            param_copies_left: 0,
         };
         match m.register_and_configure(desc, binding, reply_to) {
             Ok(()) => Ok(m),
@@ -488,6 +554,30 @@ impl Master {
                 payload: bytes.clone(),
             })?;
         }
+        if !binding.tunables.is_empty() {
+            for (pos, &(vr, t)) in binding.tunables.iter().enumerate() {
+                m.cfg("CFG_tunable_parameter", |seq| Pdu::CfgTunableParameter {
+                    pdu_seq_id: seq,
+                    receiver: rx,
+                    param_id: PARAM_ID,
+                    pos: pos as u16,
+                    parameter_vr: vr,
+                    source_data_type: t as u8,
+                })?;
+            }
+            let endpoint_param = Ipv4Endpoint::new(
+                TransportProtocol::UdpIpv4 as u8,
+                SocketAddrV4::new(*m.s.slave.ip(), m.s.slave_param_port),
+            );
+            m.cfg("CFG_param_network_information", |seq| {
+                Pdu::CfgParamNetworkInformation {
+                    pdu_seq_id: seq,
+                    receiver: rx,
+                    param_id: PARAM_ID,
+                    endpoint: endpoint_param,
+                }
+            })?;
+        }
         m.stc("STC_prepare", |seq, st| Pdu::StcPrepare {
             pdu_seq_id: seq,
             receiver: rx,
@@ -572,6 +662,7 @@ impl Master {
     /// sent first (scope initialization).
     pub fn initialize(&mut self, inputs: &[f64]) -> Result<Vec<f64>, LinkError> {
         let rx = self.s.slave_id;
+        self.send_parameters()?;
         self.send_inputs(inputs)?;
         self.stc("STC_initialize", |seq, st| Pdu::StcInitialize {
             pdu_seq_id: seq,
@@ -611,6 +702,7 @@ impl Master {
         // it cannot pass for the next step's inputs (a new id would: the next STC_do_step,
         // arriving before its own inputs, would run on this step's).
         self.heartbeat_if_due()?;
+        self.send_parameters()?;
         let input = self.input_pdu(inputs)?;
         let mut attempts = 0;
         loop {
@@ -648,6 +740,7 @@ impl Master {
         until: Instant,
     ) -> Result<Option<Vec<f64>>, LinkError> {
         self.heartbeat_if_due()?;
+        self.send_parameters()?;
         self.send_inputs(inputs)?;
         self.fresh_outputs = false;
         while let Some(wait) = until.checked_duration_since(Instant::now()) {
@@ -768,6 +861,61 @@ impl Master {
                 ErrorCode::from_repr(code).unwrap_or(ErrorCode::ProtocolErrorGeneric);
         }
         Ok(self.last_error_code)
+    }
+
+    /// New values of the binding's tunable parameters, in its order; true if any changed.
+    /// A change is sent as one DAT_parameter (the next param sequence id) before the inputs
+    /// of the next `initialize`, `step` or `exchange`, and again before those of the
+    /// `PARAMETER_COPIES - 1` after it; the slave takes it at once, so the step it precedes
+    /// runs on it unless the datagram is lost or overtaken (DCP 1.0 acknowledges no DAT PDU).
+    pub fn set_tunables(&mut self, values: &[f64]) -> Result<bool, LinkError> {
+        if values.len() != self.tunable_types.len() {
+            return Err(LinkError::Config(format!(
+                "{} tunable parameter values for {} configured tunable parameters",
+                values.len(),
+                self.tunable_types.len()
+            )));
+        }
+        let same = values
+            .iter()
+            .zip(&self.tunable_values)
+            .all(|(a, b)| a.to_bits() == b.to_bits());
+        if same {
+            return Ok(false);
+        }
+        let mut bytes = Vec::with_capacity(8 * values.len());
+        for (&t, &x) in self.tunable_types.iter().zip(values) {
+            payload::put(&mut bytes, t, x);
+        }
+        let pdu = Pdu::DatParameter {
+            pdu_seq_id: self.param_seq,
+            param_id: PARAM_ID,
+            payload: bytes,
+        };
+        self.param_seq = self.param_seq.wrapping_add(1);
+        self.param_pdu = Some(pdu.encode());
+        self.param_copies_left = PARAMETER_COPIES;
+        self.tunable_values = values.to_vec();
+        Ok(true)
+    }
+
+    /// The tunable parameters' values as last set.
+    pub fn tunables(&self) -> &[f64] {
+        &self.tunable_values
+    }
+
+    /// The newest DAT_parameter, while it has copies left to send (`set_tunables`).
+    fn send_parameters(&mut self) -> Result<(), LinkError> {
+        if self.param_copies_left == 0 {
+            return Ok(());
+        }
+        let Some(bytes) = self.param_pdu.clone() else {
+            return Ok(());
+        };
+        self.param_copies_left -= 1;
+        self.counters.parameter_pdus += 1;
+        let to = SocketAddrV4::new(*self.s.slave.ip(), self.s.slave_param_port);
+        self.send(&bytes, to)
     }
 
     /// The input PDU for these values with the next data sequence id (None without inputs).

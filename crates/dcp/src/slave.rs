@@ -30,7 +30,13 @@
 //!   own receiver as sender, as DCPLib does;
 //! - data ports: inputs are received on the control port or on any port the description
 //!   offers for DAT_input_output (AvailablePort, AvailablePortRange), bound by the I/O layer
-//!   when CFG_source_network_information names it (`Slave::handle_binding`);
+//!   when CFG_source_network_information names it (`Slave::handle_binding`); tunable
+//!   parameters the same way, on the ports of the DAT_parameter element;
+//! - tunable parameters (CFG_tunable_parameter, CFG_param_network_information, DAT_parameter):
+//!   only a parameter the description declares tunable, taken from CONFIGURED to COMPUTED
+//!   with the inputs' sequence rules, and read by the application at its next step; DCP 1.0
+//!   acknowledges no DAT PDU, so a lost DAT_parameter is seen only as the gap before the next
+//!   one (the project's master sends each change with several steps, docs/dcp.md);
 //! - the heartbeat monitor of DCP 1.0 section 3.4.9.2: from STC_register on, more than the
 //!   description's MaximumPeriodicInterval between two INF_state (other traffic does not
 //!   count, as in DCPLib) puts the slave into its error state, and the application gets
@@ -174,6 +180,10 @@ struct Config {
     scopes: BTreeMap<u16, Scope>,
     targets: BTreeMap<u16, SocketAddrV4>,
     sources: BTreeMap<u16, u16>,
+    /// param id -> position -> (value reference, source type): the tunable parameters
+    tunables: BTreeMap<u16, BTreeMap<u16, (u64, DataType)>>,
+    /// param id -> the port its DAT_parameter arrives on
+    param_sources: BTreeMap<u16, u16>,
 }
 
 /// A DCP slave without I/O: datagrams in, datagrams (`Outbox`) and application events out.
@@ -197,6 +207,8 @@ pub struct Slave {
     values: HashMap<u64, f64>,
     out_seq: BTreeMap<u16, u16>,
     last_in_seq: BTreeMap<u16, u16>,
+    /// param id -> the newest DAT_parameter's sequence id
+    last_param_seq: BTreeMap<u16, u16>,
     fresh: BTreeMap<u16, bool>,
     resume: State,
     last_contact: Instant,
@@ -398,6 +410,7 @@ impl Slave {
             values: HashMap::new(),
             out_seq: BTreeMap::new(),
             last_in_seq: BTreeMap::new(),
+            last_param_seq: BTreeMap::new(),
             fresh: BTreeMap::new(),
             resume: State::Running,
             last_contact: now,
@@ -473,12 +486,14 @@ impl Slave {
     }
 
     /// The ports other than the control port that CFG_source_network_information configured
-    /// for inputs: the I/O layer receives on these too.
+    /// for inputs, or CFG_param_network_information for tunable parameters: the I/O layer
+    /// receives on these too.
     pub fn data_ports(&self) -> Vec<u16> {
         let mut ports: Vec<u16> = self
             .config
             .sources
             .values()
+            .chain(self.config.param_sources.values())
             .copied()
             .filter(|&p| p != self.settings.local_port)
             .collect();
@@ -613,6 +628,7 @@ impl Slave {
         self.config = Config::default();
         self.out_seq.clear();
         self.last_in_seq.clear();
+        self.last_param_seq.clear();
         self.fresh.clear();
         self.next_tick = None;
         self.load_start_values();
@@ -822,6 +838,19 @@ impl Slave {
             self.last_contact = now;
             return self.on_data(*pdu_seq_id, *data_id, payload, out);
         }
+        if let Pdu::DatParameter {
+            pdu_seq_id,
+            param_id,
+            payload,
+        } = &pdu
+        {
+            if self.master.is_none() {
+                self.counters.foreign += 1;
+                return None;
+            }
+            self.last_contact = now;
+            return self.on_parameter(*pdu_seq_id, *param_id, payload, out);
+        }
         let Some(RequestHeader {
             seq,
             receiver,
@@ -969,16 +998,86 @@ impl Slave {
         }
     }
 
-    /// The most consecutive input PDUs of `data_id` that may go missing: the smallest
-    /// `maxConsecMissedPdus` of the inputs configured on it.
-    fn missed_limit(&self, data_id: u16) -> Option<u32> {
+    /// The most consecutive data PDUs carrying `positions` that may go missing: the smallest
+    /// `maxConsecMissedPdus` of the variables configured there.
+    fn missed_limit(&self, positions: &BTreeMap<u16, (u64, DataType)>) -> Option<u32> {
         let desc = &self.settings.description;
-        self.config
-            .inputs
-            .get(&data_id)?
+        positions
             .values()
             .filter_map(|&(vr, _)| desc.by_vr(vr).and_then(|v| v.max_consec_missed_pdus))
             .min()
+    }
+
+    /// Whether data PDUs (inputs, tunable parameters) are taken in the current state: from
+    /// CONFIGURED to COMPUTED, the states of a configured run.
+    fn receives_data(&self) -> bool {
+        matches!(
+            self.state,
+            State::Configured
+                | State::Initializing
+                | State::Initialized
+                | State::Synchronizing
+                | State::Synchronized
+                | State::Running
+                | State::Computing
+                | State::Computed
+        )
+    }
+
+    /// A DAT_parameter: the tunable parameters of `param_id`, taken at once (the application
+    /// reads them with `value` at its next step). The sequence rules are those of the inputs:
+    /// a duplicate or older PDU is dropped and counted, a gap counted and limited by the
+    /// parameters' `maxConsecMissedPdus`. DCP 1.0 acknowledges no DAT PDU: a lost one is
+    /// known to the slave only by the gap the next one shows (docs/dcp.md, "Tunable
+    /// parameters").
+    fn on_parameter(
+        &mut self,
+        seq: u16,
+        param_id: u16,
+        payload_bytes: &[u8],
+        out: &mut Outbox,
+    ) -> Option<Event> {
+        let Some(positions) = self.config.tunables.get(&param_id) else {
+            self.counters.malformed += 1;
+            return None;
+        };
+        if !self.receives_data() {
+            self.counters.malformed += 1;
+            return None;
+        }
+        let missed = match self.last_param_seq.get(&param_id) {
+            Some(&last) if !newer(seq, last) => {
+                self.counters.stale_data += 1;
+                return None;
+            }
+            Some(&last) => u32::from(seq.wrapping_sub(last)) - 1,
+            None => 0,
+        };
+        let types: Vec<DataType> = positions.values().map(|&(_, t)| t).collect();
+        let limit = self.missed_limit(positions);
+        let Ok(values) = payload::read(&types, payload_bytes) else {
+            self.counters.malformed += 1;
+            return None;
+        };
+        self.counters.missed_data += u64::from(missed);
+        if let Some(limit) = limit
+            && missed > limit
+        {
+            self.last_param_seq.insert(param_id, seq);
+            return self.trip(
+                ErrorCode::ProtocolErrorGeneric,
+                format!(
+                    "{missed} consecutive DAT_parameter PDUs of param id {param_id} missing (maxConsecMissedPdus {limit}): safe state"
+                ),
+                out,
+            );
+        }
+        let positions = self.config.tunables.get(&param_id)?;
+        self.last_param_seq.insert(param_id, seq);
+        for (&(vr, _), x) in positions.values().zip(values) {
+            self.values.insert(vr, x);
+        }
+        None
     }
 
     fn on_data(
@@ -992,18 +1091,7 @@ impl Slave {
             self.counters.malformed += 1;
             return None;
         };
-        let receiving = matches!(
-            self.state,
-            State::Configured
-                | State::Initializing
-                | State::Initialized
-                | State::Synchronizing
-                | State::Synchronized
-                | State::Running
-                | State::Computing
-                | State::Computed
-        );
-        if !receiving {
+        if !self.receives_data() {
             self.counters.malformed += 1;
             return None;
         }
@@ -1017,12 +1105,13 @@ impl Slave {
             None => 0,
         };
         let types: Vec<DataType> = positions.values().map(|&(_, t)| t).collect();
+        let limit = self.missed_limit(positions);
         let Ok(values) = payload::read(&types, payload_bytes) else {
             self.counters.malformed += 1;
             return None;
         };
         self.counters.missed_data += u64::from(missed);
-        if let Some(limit) = self.missed_limit(data_id)
+        if let Some(limit) = limit
             && missed > limit
         {
             self.last_in_seq.insert(data_id, seq);
@@ -1205,9 +1294,58 @@ impl Slave {
                 cfg_allowed()?;
                 self.reset_run();
             }
-            Pdu::CfgTunableParameter { .. }
-            | Pdu::CfgParamNetworkInformation { .. }
-            | Pdu::CfgLogging { .. } => {
+            Pdu::CfgTunableParameter {
+                param_id,
+                pos,
+                parameter_vr,
+                source_data_type,
+                ..
+            } => {
+                cfg_allowed()?;
+                let v = desc
+                    .by_vr(*parameter_vr)
+                    .filter(|v| v.causality == Causality::Parameter && v.tunable)
+                    .ok_or(ErrorCode::InvalidValueReference)?;
+                let t = DataType::from_repr(*source_data_type)
+                    .filter(|&t| t == v.data_type && payload::supported(t))
+                    .ok_or(ErrorCode::InvalidSourceDataType)?;
+                let elsewhere = self.config.tunables.iter().any(|(&id, m)| {
+                    m.iter()
+                        .any(|(&q, x)| x.0 == *parameter_vr && (id, q) != (*param_id, *pos))
+                });
+                if elsewhere {
+                    return Err(ErrorCode::InvalidValueReference);
+                }
+                self.config
+                    .tunables
+                    .entry(*param_id)
+                    .or_default()
+                    .insert(*pos, (*parameter_vr, t));
+            }
+            Pdu::CfgParamNetworkInformation {
+                param_id, endpoint, ..
+            } => {
+                cfg_allowed()?;
+                if endpoint.transport_protocol != 0 {
+                    return Err(ErrorCode::InvalidTransportProtocol);
+                }
+                // as for inputs: the control port, or a port the description offers for
+                // DAT_parameter, if the I/O layer can open it
+                let port = endpoint.port;
+                let offered = desc.udp.as_ref().is_some_and(|u| u.offers_param_port(port));
+                let open = |p: &u16| *p == port;
+                let usable = port == self.settings.local_port
+                    || (port != 0
+                        && offered
+                        && (self.config.sources.values().any(open)
+                            || self.config.param_sources.values().any(open)
+                            || bind(port)));
+                if !usable {
+                    return Err(ErrorCode::InvalidNetworkInformation);
+                }
+                self.config.param_sources.insert(*param_id, port);
+            }
+            Pdu::CfgLogging { .. } => {
                 cfg_allowed()?;
                 return Err(ErrorCode::NotSupportedPdu);
             }
@@ -1284,6 +1422,19 @@ impl Slave {
         }
         if c.inputs.keys().any(|id| !c.sources.contains_key(id)) {
             return Err(ErrorCode::IncompleteConfigNwInfoInput);
+        }
+        if !c
+            .tunables
+            .values()
+            .all(|m| gap_free(&mut m.keys().copied()))
+        {
+            return Err(ErrorCode::IncompleteConfigGapTunablePos);
+        }
+        if c.tunables
+            .keys()
+            .any(|id| !c.param_sources.contains_key(id))
+        {
+            return Err(ErrorCode::IncompleteConfigNwInfoTunable);
         }
         // every input and output of the description is configured at most once
         let mut seen = std::collections::HashSet::new();
@@ -1389,6 +1540,7 @@ mod tests {
                 control_host: None,
                 control_port: Some(9),
                 data_ports: vec![],
+                param_ports: vec![],
                 max_pdu_size: 65_507,
             }),
             can_monitor_heartbeat: true,
@@ -1402,6 +1554,7 @@ mod tests {
                 min: None,
                 max: None,
                 max_consec_missed_pdus: None,
+                tunable: false,
                 description: String::new(),
             }],
         }
@@ -1772,6 +1925,7 @@ mod tests {
             min: None,
             max: None,
             max_consec_missed_pdus: None,
+            tunable: false,
             description: String::new(),
         };
         d.variables.push(var("u", 1, Causality::Input));
@@ -2646,5 +2800,230 @@ mod tests {
         // the tick is no deadline any more (it would be in the past, and a poll loop waiting
         // for it would spin)
         assert_eq!(r.s.next_deadline(r.t), r.t + Duration::from_millis(100));
+    }
+
+    /// `desc_io()` with a tunable parameter k (vr 20, start 1, at most 2 DAT_parameter PDUs
+    /// missing in a row), a fixed one f (vr 21), and DAT_parameter offered on ports 9 and 30.
+    fn desc_tunable() -> SlaveDescription {
+        let mut d = desc_io();
+        let param = |name: &str, vr, tunable: bool| Variable {
+            name: name.into(),
+            vr,
+            causality: Causality::Parameter,
+            data_type: DataType::Float64,
+            start: Some(1.0),
+            min: None,
+            max: None,
+            max_consec_missed_pdus: tunable.then_some(2),
+            tunable,
+            description: String::new(),
+        };
+        d.variables.push(param("k", 20, true));
+        d.variables.push(param("f", 21, false));
+        if let Some(u) = d.udp.as_mut() {
+            u.param_ports = vec![(9, 9), (30, 30)];
+        }
+        d
+    }
+
+    #[test]
+    fn tunable_parameters_are_checked_when_configured_and_taken_from_dat_parameter() {
+        use crate::pdu::Ipv4Endpoint;
+        let t = Instant::now();
+        let (s, out) = registered_with(desc_tunable(), t, OpMode::Nrt);
+        let mut m = Session { s, out, seq: 1, t };
+        let code = |p: Pdu| match p {
+            Pdu::RspNack { error_code, .. } => ErrorCode::from_repr(error_code),
+            other => panic!("not a refusal: {other:?}"),
+        };
+        let tunable = |vr: u64, pos: u16, t: DataType| {
+            move |q, _| Pdu::CfgTunableParameter {
+                pdu_seq_id: q,
+                receiver: 0,
+                param_id: 4,
+                pos,
+                parameter_vr: vr,
+                source_data_type: t as u8,
+            }
+        };
+        let f64t = DataType::Float64;
+        // only a parameter the description declares tunable, as its own type
+        assert_eq!(
+            code(m.req(tunable(21, 0, f64t))),
+            Some(ErrorCode::InvalidValueReference)
+        );
+        assert_eq!(
+            code(m.req(tunable(1, 0, f64t))),
+            Some(ErrorCode::InvalidValueReference)
+        );
+        assert_eq!(
+            code(m.req(tunable(99, 0, f64t))),
+            Some(ErrorCode::InvalidValueReference)
+        );
+        assert_eq!(
+            code(m.req(tunable(20, 0, DataType::Float32))),
+            Some(ErrorCode::InvalidSourceDataType)
+        );
+        // at position 1 of param id 4: a gap before it, and no network information yet
+        m.ack(tunable(20, 1, f64t));
+        m.ack(|q, _| Pdu::CfgTimeRes {
+            pdu_seq_id: q,
+            receiver: 0,
+            numerator: 1,
+            denominator: 1000,
+        });
+        let prepare = |q, st| Pdu::StcPrepare {
+            pdu_seq_id: q,
+            receiver: 0,
+            state_id: st,
+        };
+        assert_eq!(
+            code(m.req(prepare)),
+            Some(ErrorCode::IncompleteConfigGapTunablePos)
+        );
+        // each parameter at one place: k cannot also be at position 0
+        assert_eq!(
+            code(m.req(tunable(20, 0, f64t))),
+            Some(ErrorCode::InvalidValueReference)
+        );
+        m.ack(|q, _| Pdu::CfgClear {
+            pdu_seq_id: q,
+            receiver: 0,
+        });
+        m.ack(|q, _| Pdu::CfgTimeRes {
+            pdu_seq_id: q,
+            receiver: 0,
+            numerator: 1,
+            denominator: 1000,
+        });
+        m.ack(tunable(20, 0, f64t));
+        assert_eq!(
+            code(m.req(prepare)),
+            Some(ErrorCode::IncompleteConfigNwInfoTunable)
+        );
+        let net = |port: u16, protocol: u8| {
+            move |q, _| Pdu::CfgParamNetworkInformation {
+                pdu_seq_id: q,
+                receiver: 0,
+                param_id: 4,
+                endpoint: Ipv4Endpoint::new(
+                    protocol,
+                    SocketAddrV4::new(std::net::Ipv4Addr::LOCALHOST, port),
+                ),
+            }
+        };
+        // a port the description does not offer for DAT_parameter, another transport
+        assert_eq!(
+            code(m.req(net(31, 0))),
+            Some(ErrorCode::InvalidNetworkInformation)
+        );
+        assert_eq!(
+            code(m.req(net(9, 1))),
+            Some(ErrorCode::InvalidTransportProtocol)
+        );
+        // an offered port the I/O layer cannot open is refused as well (`handle` opens none)
+        assert_eq!(
+            code(m.req(net(30, 0))),
+            Some(ErrorCode::InvalidNetworkInformation)
+        );
+        m.ack(net(9, 0));
+        assert_eq!(
+            m.s.value(20),
+            Some(1.0),
+            "the start value until a DAT_parameter"
+        );
+        m.configure();
+        let param = |m: &mut Session, seq: u16, id: u16, x: f64| {
+            let p = Pdu::DatParameter {
+                pdu_seq_id: seq,
+                param_id: id,
+                payload: x.to_le_bytes().to_vec(),
+            };
+            m.s.handle(&p.encode(), MASTER, m.t, &mut m.out);
+        };
+        let before = m.s.counters();
+        param(&mut m, 0, 4, 2.5);
+        assert_eq!(m.s.value(20), Some(2.5), "taken at once in CONFIGURED");
+        // a duplicate and an older PDU are dropped and counted, never applied
+        param(&mut m, 0, 4, 7.0);
+        param(&mut m, 65_535, 4, 7.0);
+        assert_eq!(m.s.value(20), Some(2.5));
+        // another param id, a payload of the wrong length: dropped as malformed
+        param(&mut m, 1, 5, 7.0);
+        let short = Pdu::DatParameter {
+            pdu_seq_id: 1,
+            param_id: 4,
+            payload: vec![0; 4],
+        };
+        m.s.handle(&short.encode(), MASTER, m.t, &mut m.out);
+        // from a stranger: dropped as foreign
+        let stranger = SocketAddrV4::new(std::net::Ipv4Addr::LOCALHOST, 5001);
+        let p = Pdu::DatParameter {
+            pdu_seq_id: 1,
+            param_id: 4,
+            payload: 9.0f64.to_le_bytes().to_vec(),
+        };
+        m.s.handle(&p.encode(), stranger, m.t, &mut m.out);
+        assert_eq!(m.s.value(20), Some(2.5));
+        let c = m.s.counters();
+        assert_eq!(
+            (
+                c.stale_data - before.stale_data,
+                c.malformed - before.malformed,
+                c.foreign - before.foreign
+            ),
+            (2, 2, 1)
+        );
+        // two PDUs missing (ids 1 and 2) is within maxConsecMissedPdus: taken, gap counted
+        param(&mut m, 3, 4, 3.5);
+        assert_eq!(m.s.value(20), Some(3.5));
+        assert_eq!(m.s.counters().missed_data - before.missed_data, 2);
+        assert_eq!(m.s.state(), State::Configured);
+        // three missing in a row: the slave's error state, and the value is not taken
+        m.out.datagrams.clear();
+        param(&mut m, 7, 4, 4.5);
+        assert_eq!(m.s.state(), State::ErrorResolved);
+        assert_eq!(m.s.value(20), Some(3.5));
+    }
+
+    #[test]
+    fn a_tunable_parameter_on_an_offered_port_is_received_there() {
+        use crate::pdu::Ipv4Endpoint;
+        let t = Instant::now();
+        let (s, out) = registered_with(desc_tunable(), t, OpMode::Nrt);
+        let mut m = Session { s, out, seq: 1, t };
+        let mut opened = Vec::new();
+        let p = Pdu::CfgTunableParameter {
+            pdu_seq_id: 1,
+            receiver: 0,
+            param_id: 0,
+            pos: 0,
+            parameter_vr: 20,
+            source_data_type: DataType::Float64 as u8,
+        };
+        m.s.handle_binding(&p.encode(), MASTER, t, &mut m.out, &mut |port| {
+            opened.push(port);
+            true
+        });
+        let p = Pdu::CfgParamNetworkInformation {
+            pdu_seq_id: 2,
+            receiver: 0,
+            param_id: 0,
+            endpoint: Ipv4Endpoint::new(0, SocketAddrV4::new(std::net::Ipv4Addr::LOCALHOST, 30)),
+        };
+        m.out.datagrams.clear();
+        m.s.handle_binding(&p.encode(), MASTER, t, &mut m.out, &mut |port| {
+            opened.push(port);
+            true
+        });
+        assert_eq!(
+            Pdu::decode(&m.out.datagrams[0].1).unwrap(),
+            Pdu::RspAck {
+                resp_seq_id: 2,
+                sender: 0
+            }
+        );
+        assert_eq!(opened, [30]);
+        assert_eq!(m.s.data_ports(), [30]);
     }
 }

@@ -37,6 +37,7 @@ fn description() -> SlaveDescription {
         min: None,
         max: None,
         max_consec_missed_pdus: missed,
+        tunable: false,
         description: String::new(),
     };
     SlaveDescription {
@@ -51,6 +52,7 @@ fn description() -> SlaveDescription {
             control_host: Some("127.0.0.1".into()),
             control_port: Some(PORT),
             data_ports: vec![(PORT, PORT), (9100, 9110)],
+            param_ports: vec![],
             max_pdu_size: 65_507,
         }),
         can_monitor_heartbeat: true,
@@ -474,6 +476,7 @@ proptest! {
             inputs: vec![(1, DataType::Float64), (2, DataType::Float64)],
             outputs: vec![(10, DataType::Float64)],
             parameters: vec![(20, DataType::Float64, 2.0)],
+            tunables: vec![],
         };
         let t0 = Instant::now();
         let mut steps = 0;

@@ -24,6 +24,7 @@ fn description(port: u16) -> SlaveDescription {
         min: None,
         max: None,
         max_consec_missed_pdus: None,
+        tunable: false,
         description: String::new(),
     };
     SlaveDescription {
@@ -38,6 +39,7 @@ fn description(port: u16) -> SlaveDescription {
             control_host: Some("127.0.0.1".into()),
             control_port: Some(port),
             data_ports: vec![(port, port)],
+            param_ports: vec![],
             max_pdu_size: 65_507,
         }),
         can_monitor_heartbeat: true,
@@ -122,6 +124,7 @@ fn binding(k: f64) -> Binding {
         inputs: vec![(U, DataType::Float64)],
         outputs: vec![(Y, DataType::Float64)],
         parameters: vec![(K, DataType::Float64, k)],
+        tunables: vec![],
     }
 }
 
@@ -1489,4 +1492,79 @@ fn another_ids_answers_from_the_slaves_address_are_dropped_and_counted() {
     });
     // nine misaddressed datagrams before each of at least the 10 answers of the session
     assert!(counters.misaddressed >= 90, "{counters:?}");
+}
+
+/// The toy with its parameter k tunable, received on the control port.
+fn make_tunable(d: &mut SlaveDescription) {
+    for v in d.variables.iter_mut().filter(|v| v.vr == K) {
+        v.tunable = true;
+    }
+    if let Some(u) = d.udp.as_mut() {
+        u.param_ports = u.data_ports.clone();
+    }
+}
+
+#[test]
+fn a_tunable_parameter_set_during_the_run_is_used_from_the_next_step_on() {
+    let (port, slave) = spawn_slave_with(Faults::none(), Duration::from_secs(30), |s| {
+        make_tunable(&mut s.description)
+    });
+    let mut desc = description(port);
+    make_tunable(&mut desc);
+    let b = Binding {
+        tunables: vec![(K, DataType::Float64)],
+        ..binding(0.5)
+    };
+    let mut m = Master::connect(settings(port), &desc, &b).unwrap();
+    assert_eq!(m.tunables(), [0.5], "the configured value");
+    m.initialize(&[0.0]).unwrap();
+    m.run(0).unwrap();
+    let mut y = 0.0;
+    for i in 1..=200 {
+        if i == 101 {
+            assert!(m.set_tunables(&[2.0]).unwrap(), "a change");
+        }
+        if i == 150 {
+            assert!(
+                !m.set_tunables(&[2.0]).unwrap(),
+                "the same value is no change"
+            );
+        }
+        let k = if i <= 100 { 0.5 } else { 2.0 };
+        y += k * (i as f64) * 0.002;
+        assert_eq!(m.step(&[i as f64], 2).unwrap(), [y], "step {i}");
+    }
+    let sent = m.counters().parameter_pdus;
+    assert_eq!(sent, u64::from(dcp::master::PARAMETER_COPIES));
+    let e = m.set_tunables(&[1.0, 2.0]).unwrap_err().to_string();
+    assert!(e.contains("2 tunable parameter values for 1"), "{e}");
+    m.stop().unwrap();
+    m.deregister().unwrap();
+    drop(m);
+    let (state, counters, _) = slave.join().unwrap();
+    assert_eq!(state, State::Alive);
+    // the copies after the first are duplicates to the slave: dropped, counted
+    assert_eq!(counters.stale_data, sent - 1, "{counters:?}");
+    assert_eq!(
+        (counters.refused, counters.missed_data),
+        (0, 0),
+        "{counters:?}"
+    );
+}
+
+#[test]
+fn a_binding_may_tune_only_what_the_slave_declares_tunable() {
+    let desc = description(9);
+    let b = Binding {
+        tunables: vec![(K, DataType::Float64)],
+        ..binding(0.5)
+    };
+    let e = match Master::connect(settings(9), &desc, &b) {
+        Err(e) => e.to_string(),
+        Ok(_) => panic!("a fixed parameter was configured as tunable"),
+    };
+    assert!(
+        e.contains("no tunable parameter with value reference 3"),
+        "{e}"
+    );
 }

@@ -1,14 +1,16 @@
 //! The proxy as an FMI model: the plant's variables held as values, exchanged with the DCP
 //! slave through `link`. The rig is configured at the first moment the slave's values are
 //! needed: an output read during initialisation, or fmi2ExitInitializationMode. From then on
-//! the parameters are the slave's and cannot change (an error naming the parameter).
+//! the parameters are the slave's and cannot change (an error naming the parameter), but for
+//! the tunable ones the slave also declares tunable: in step mode a change goes to the rig
+//! with the next doStep (DAT_parameter, before the step's inputs).
 #![forbid(unsafe_code)]
 
 use crate::description::{self as md, DESCRIPTION};
 use crate::link::{Link, LinkSettings};
 use crate::ports::{Port, Ports, match_ports};
 use dcp::{OpMode, SlaveDescription};
-use fmi_slave::description::{Causality, VarType};
+use fmi_slave::description::{Causality, VarType, Variability};
 use fmi_slave::instance::TIME_TOLERANCE;
 use fmi_slave::{FmuModel, Logger, ModelResult, StepOutcome};
 use md::vr::{boolean as b, integer as i, real as r, string as s};
@@ -192,7 +194,7 @@ impl RigProxy {
             self.store(p, x);
         }
         self.pending_log.push(format!(
-            "connected to {} at {}:{} ({:?}, {} s per tick): {} inputs, {} outputs, {} parameters exchanged",
+            "connected to {} at {}:{} ({:?}, {} s per tick): {} inputs, {} outputs, {} parameters exchanged ({} of them tunable during the run)",
             desc.name,
             settings.host,
             settings.port,
@@ -200,7 +202,8 @@ impl RigProxy {
             link.resolution,
             ports.inputs.len(),
             ports.outputs.len(),
-            ports.parameters.len()
+            ports.parameters.len(),
+            ports.tunables.len()
         ));
         if !ports.missing.is_empty() {
             self.pending_log.push(format!(
@@ -218,17 +221,26 @@ impl RigProxy {
         }
     }
 
-    /// A parameter may not change once the slave has it. A parameter set before then may
-    /// fix what made a connection fail: the next attempt is made afresh.
+    /// A parameter may not change once the slave has it, but for a tunable one the slave
+    /// takes as tunable, in step mode (the next doStep sends it). A parameter set before then
+    /// may fix what made a connection fail: the next attempt is made afresh.
     fn settable(&mut self, ty: VarType, vr: u32) -> ModelResult<()> {
-        let is_param = DESCRIPTION
-            .variable(ty, vr)
-            .is_some_and(|v| v.causality == Causality::Parameter);
-        if is_param && self.link.0.is_some() {
-            let name = DESCRIPTION.variable(ty, vr).map_or("?", |v| v.name);
-            return Err(format!(
-                "parameter {name} cannot change: the rig is already configured with its value"
-            ));
+        let var = DESCRIPTION.variable(ty, vr);
+        let is_param = var.is_some_and(|v| v.causality == Causality::Parameter);
+        if is_param && let Some(slot) = self.link.0.as_deref() {
+            let sent_when_changed = slot.1.tunables.iter().any(|p| p.ty == ty && p.fmi_vr == vr);
+            if sent_when_changed && !self.initializing {
+                return Ok(());
+            }
+            let name = var.map_or("?", |v| v.name);
+            let why = if sent_when_changed {
+                "during initialisation once the rig is configured (its initial outputs are in); set it before the first output is read, or after fmi2ExitInitializationMode"
+            } else if var.is_some_and(|v| v.variability == Variability::Tunable) {
+                "the rig is configured with its value, and its description does not declare it tunable"
+            } else {
+                "the rig is already configured with its value"
+            };
+            return Err(format!("parameter {name} cannot change: {why}"));
         }
         if is_param {
             self.connect_error = None;
@@ -373,7 +385,9 @@ impl FmuModel for RigProxy {
             ))
         } else {
             let inputs: Vec<f64> = ports.inputs.iter().map(|p| self.value_of(p)).collect();
-            link.step(&inputs, steps as u32, t + h - start_time)
+            let tunables: Vec<f64> = ports.tunables.iter().map(|p| self.value_of(p)).collect();
+            link.set_tunables(&tunables)
+                .and_then(|()| link.step(&inputs, steps as u32, t + h - start_time))
                 .map_err(|e| format!("the rig at t = {t} s: {e}"))
         };
         // the link is kept either way, for fmi2Terminate's report
@@ -411,7 +425,7 @@ impl FmuModel for RigProxy {
             )
         };
         let mut text = format!(
-            "rig link: {} steps, step time mean {:.3} ms, {}; resends {}, input resends {}, state polls {}, heartbeats {} ({} while paused), foreign datagrams dropped {}, misaddressed {}",
+            "rig link: {} steps, step time mean {:.3} ms, {}; resends {}, input resends {}, state polls {}, heartbeats {} ({} while paused), foreign datagrams dropped {}, misaddressed {}, DAT_parameter sent {}",
             st.step_times.count,
             ms(st.step_times.mean()),
             times(&st.step_times),
@@ -422,6 +436,7 @@ impl FmuModel for RigProxy {
             st.heartbeats,
             c.foreign,
             c.misaddressed,
+            c.parameter_pdus,
         );
         if st.deadline_offsets.count > 0 {
             text.push_str(&format!(

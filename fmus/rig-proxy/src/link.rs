@@ -16,7 +16,7 @@
 //! longer for the outputs of the slave's tick at that time (the previous outputs if none
 //! came, counted).
 
-use dcp::master::{InputPort, Master, MasterCounters, MasterSettings, input_port};
+use dcp::master::{InputPort, Master, MasterCounters, MasterSettings, input_port, param_port};
 use dcp::{Binding, OpMode, SlaveDescription, State};
 use std::net::{Ipv4Addr, SocketAddrV4};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -168,9 +168,22 @@ impl Link {
                 ));
             }
         };
+        // tunable parameters by the same rule: a DAT_parameter on another socket than the
+        // STC_do_step after it may arrive after the step
+        let params_port = match param_port(desc, s.port) {
+            InputPort::Control => s.port,
+            InputPort::Separate(p) if s.mode != OpMode::Nrt || s.allow_separate_data_port => p,
+            InputPort::Separate(p) if binding.tunables.is_empty() => p,
+            InputPort::Separate(p) => {
+                return Err(format!(
+                    "the slave description offers tunable parameters (DAT_parameter) only on ports other than its Control port (first: {p}); in NRT a step could run on the previous value without an error. Offer the Control port for DAT_parameter, use SRT, or set rig_allow_separate_data_port = true to accept that risk"
+                ));
+            }
+        };
         let settings = MasterSettings {
             slave: SocketAddrV4::new(s.host, s.port),
             slave_data_port: data_port,
+            slave_param_port: params_port,
             bind: SocketAddrV4::new(
                 if s.host.is_loopback() {
                     Ipv4Addr::LOCALHOST
@@ -284,6 +297,18 @@ impl Link {
         let out = r?;
         self.outputs.clone_from(&out);
         Ok(out)
+    }
+
+    /// New values of the tunable parameters (the binding's order): a change goes to the rig
+    /// before the next step's inputs (`dcp::master::Master::set_tunables`).
+    pub fn set_tunables(&mut self, values: &[f64]) -> Result<(), String> {
+        if values.is_empty() {
+            return Ok(());
+        }
+        let mut m = lock(&self.shared.master);
+        m.set_tunables(values)
+            .map(|_| ())
+            .map_err(|e| e.to_string())
     }
 
     /// The master's counters (resends, heartbeats, dropped datagrams).

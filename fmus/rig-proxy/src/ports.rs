@@ -3,7 +3,9 @@
 //! plant (a third-party rig offers a subset). Rules (docs/dcp.md, "RigProxy.fmu"):
 //! - a proxy input goes to the slave input of the same name; a proxy output or calculated
 //!   parameter comes from the slave output of that name; a proxy parameter is sent with
-//!   CFG_parameter to the slave parameter of that name;
+//!   CFG_parameter to the slave parameter of that name; a proxy parameter that is tunable,
+//!   matched with a slave parameter its description declares tunable, is also configured
+//!   with CFG_tunable_parameter, and a change during the run goes out as DAT_parameter;
 //! - a proxy variable the slave does not offer keeps its start value, and is listed at
 //!   initialisation (`Ports::missing`);
 //! - a slave input no proxy input feeds is an error (the slave would run on its start value
@@ -12,7 +14,7 @@
 
 use dcp::dcpx::{Causality as DcpCausality, SlaveDescription};
 use dcp::{Binding, DataType};
-use fmi_slave::description::{Causality, ModelDescription, VarType, Variable};
+use fmi_slave::description::{Causality, ModelDescription, VarType, Variability, Variable};
 
 /// A proxy variable and the slave variable it is matched with.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -36,6 +38,9 @@ pub struct Ports {
     pub outputs: Vec<Port>,
     /// Proxy parameters sent in configuration.
     pub parameters: Vec<Port>,
+    /// The tunable ones among them that the slave also declares tunable: sent again with
+    /// DAT_parameter when they change during the run.
+    pub tunables: Vec<Port>,
     /// Proxy variables the slave does not offer (they keep their start values).
     pub missing: Vec<&'static str>,
 }
@@ -89,7 +94,12 @@ pub fn match_ports(md: &ModelDescription, slave: &SlaveDescription) -> Result<Po
         match want {
             DcpCausality::Input => ports.inputs.push(port),
             DcpCausality::Output => ports.outputs.push(port),
-            DcpCausality::Parameter => ports.parameters.push(port),
+            DcpCausality::Parameter => {
+                if v.variability == Variability::Tunable && s.tunable {
+                    ports.tunables.push(port);
+                }
+                ports.parameters.push(port);
+            }
         }
     }
     for s in slave
@@ -125,6 +135,11 @@ impl Ports {
                 .parameters
                 .iter()
                 .map(|p| (p.dcp_vr, p.data_type, value(p)))
+                .collect(),
+            tunables: self
+                .tunables
+                .iter()
+                .map(|p| (p.dcp_vr, p.data_type))
                 .collect(),
         }
     }

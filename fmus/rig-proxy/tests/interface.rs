@@ -1,8 +1,8 @@
 //! RigProxy.xml carries the plant's interface unchanged: every ScalarVariable of
 //! RigidFlexibleArm.xml (name, value reference, causality, variability, type, unit, start,
 //! range, description) and its whole ModelStructure appear verbatim, in the same order (so
-//! every index stays valid), except that the plant's tunable parameters are fixed (the rig
-//! takes its parameters at configuration); the only additions are the proxy's rig_* parameters,
+//! every index stays valid), tunable parameters tunable (a change goes to the rig as DCP's
+//! DAT_parameter); the only additions are the proxy's rig_* parameters,
 //! and the only omission the plant's Model Exchange part (the der(...) variables, the
 //! Derivatives, their InitialUnknowns: a rig cannot hand its states to an importer's solver).
 //! When this fails, rerun scripts/gen-rigproxy-xml.py.
@@ -42,26 +42,21 @@ fn the_proxy_has_the_plants_variables_verbatim_and_only_rig_parameters_besides()
     let proxy = blocks(PROXY);
     assert!(plant.len() > 50);
     assert!(!PROXY.contains("derivative=") && !PROXY.contains("<ModelExchange"));
-    // verbatim, but for the plant's tunable parameters, fixed on the proxy (the rig takes its
-    // parameters at configuration)
-    let mut fixed_here = Vec::new();
-    for (p, q) in plant.iter().zip(&proxy) {
-        if p.contains("causality=\"parameter\" variability=\"tunable\"") {
-            let name = p.split('"').nth(1).unwrap();
-            fixed_here.push(name);
-            let expected = p
-                .replace("variability=\"tunable\"", "variability=\"fixed\"")
-                .replace(
-                    "(tunable)\"",
-                    "(tunable on the plant; fixed here: the rig takes it at configuration)\"",
-                );
-            assert_eq!(*q, expected, "{name}");
-        } else {
-            assert_eq!(p, q, "the plant's variables, in order");
-        }
-    }
-    assert_eq!(fixed_here, ["alpha"]);
-    assert!(!PROXY.contains("variability=\"tunable\""));
+    assert_eq!(
+        plant,
+        proxy[..plant.len()],
+        "the plant's variables, verbatim, in order"
+    );
+    let tunable: Vec<&str> = proxy
+        .iter()
+        .filter(|b| b.contains("variability=\"tunable\""))
+        .map(|b| b.split('"').nth(1).unwrap())
+        .collect();
+    assert_eq!(
+        tunable,
+        ["alpha"],
+        "the plant's tunable parameter, tunable on the proxy"
+    );
     for extra in &proxy[plant.len()..] {
         assert!(extra.starts_with("<ScalarVariable name=\"rig_"), "{extra}");
         assert!(extra.contains("causality=\"parameter\""), "{extra}");

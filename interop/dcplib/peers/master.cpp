@@ -6,11 +6,15 @@
 // usage: dcplib_master --dcpx FILE --port P --master-port M [--id N] [--mode nrt|srt]
 //          --inputs a,b --outputs x,y [--steps-per-tick K] [--n N] [--heartbeat-ms H]
 //          [--pause-every K --pause-ms T] [--case run|silence] [--silence-ms S] [--srt-seconds S]
-//          [--out CSV] [--timeout-ms T]
+//          [--out CSV] [--timeout-ms T] [--tunable NAME --tunable-at K --tunable-value X]
 // Inputs at step k (1-based), input j (0-based): 0.1 * (j + 1) * sin(0.01 * k) (set at step 0
 // too, for the initialisation). NRT: --out gets one row per step, "k,out1,out2,...", with the
 // outputs after the step, printed with 17 significant digits. SRT: the count of output PDUs
 // received over --srt-seconds.
+// --tunable: the slave's tunable parameter NAME (float64) is configured with
+// CFG_tunable_parameter (param id 0) and CFG_param_network_information (the control port), and
+// set to X with one DAT_parameter sent before the inputs of step K (once, as DCPLib's master
+// sends parameters).
 // Cases: run (stop, deregister), silence (no PDU at all for --silence-ms, then INF_state,
 // INF_error, STC_reset, STC_deregister: the standard recovery).
 // (the include order of DCPLib's own examples: its headers are not self-contained)
@@ -145,6 +149,9 @@ int main(int argc, char **argv) {
     double srt_seconds = std::atof(arg(argc, argv, "--srt-seconds", "2"));
     const char *out_path = arg(argc, argv, "--out", nullptr);
     timeout_ms = std::atoi(arg(argc, argv, "--timeout-ms", "2000"));
+    std::string tunable = arg(argc, argv, "--tunable", "");
+    long tunable_at = std::atol(arg(argc, argv, "--tunable-at", "1"));
+    double tunable_value = std::atof(arg(argc, argv, "--tunable-value", "0"));
     if (path == nullptr || port <= 0 || master_port <= 0 || outputs.empty()) {
         std::fprintf(stderr, "usage: see the head of %s's source\n", argv[0]);
         return 2;
@@ -164,6 +171,11 @@ int main(int argc, char **argv) {
             if (v.name == name && ((output && v.Output) || (!output && v.Input))) return v.valueReference;
         fail("no " + std::string(output ? "output " : "input ") + name + " in " + path);
     };
+    auto parameter_vr = [&](const std::string &name) -> uint64_t {
+        for (auto &v : desc->Variables)
+            if (v.name == name && v.Parameter) return v.valueReference;
+        fail("no parameter " + name + " in " + path);
+    };
     const uint32_t ip = asio::ip::address_v4::from_string("127.0.0.1").to_ulong();
     UdpDriver driver("127.0.0.1", (uint16_t) master_port);
     DcpManagerMaster manager(driver.getDcpDriver());
@@ -173,6 +185,8 @@ int main(int argc, char **argv) {
     driver.getDcpDriver().setSlaveNetworkInformation(id, net);
     // inputs (data id 1) go to the slave's control port: one socket, one order
     driver.getDcpDriver().setTargetNetworkInformation(1, net);
+    // tunable parameters (param id 0) too
+    driver.getDcpDriver().setTargetParamNetworkInformation(0, net);
     manager.setAckReceivedListener<SYNC>([](uint8_t s, uint16_t q) { inbox.push({Kind::Ack, s, q, 0, 0, {}}); });
     manager.setNAckReceivedListener<SYNC>([](uint8_t s, uint16_t q, DcpError e) { inbox.push({Kind::Nack, s, q, 0, (int) e, {}}); });
     manager.setStateAckReceivedListener<SYNC>([](uint8_t s, uint16_t q, DcpState st) { inbox.push({Kind::StateAck, s, q, (int) st, 0, {}}); });
@@ -221,6 +235,12 @@ int main(int argc, char **argv) {
     acked("CFG_scope (outputs)");
     manager.CFG_target_network_information_UDP(id, 2, ip, (uint16_t) master_port);
     acked("CFG_target_network_information");
+    if (!tunable.empty()) {
+        manager.CFG_tunable_parameter(id, 0, 0, parameter_vr(tunable), DcpDataType::float64);
+        acked("CFG_tunable_parameter");
+        manager.CFG_param_network_information_UDP(id, 0, ip, (uint16_t) port);
+        acked("CFG_param_network_information");
+    }
     manager.STC_prepare(id, DcpState::CONFIGURATION);
     acked("STC_prepare");
     reach(DcpState::PREPARED, "STC_prepare");
@@ -263,6 +283,11 @@ int main(int argc, char **argv) {
     FILE *out = out_path ? std::fopen(out_path, "w") : nullptr;
     if (op == DcpOpMode::NRT) {
         for (long k = 1; k <= n; k++) {
+            if (!tunable.empty() && k == tunable_at) {
+                uint8_t p[8];
+                std::memcpy(p, &tunable_value, 8);
+                manager.DAT_parameter(0, p, 8);
+            }
             send_inputs(k);
             manager.STC_do_step(id, DcpState::RUNNING, steps);
             acked("STC_do_step");

@@ -7,8 +7,10 @@
 //     dtheta_i += dt * (u_i + d_i);   theta_i += dt * dtheta_i;
 // starting from 0. Inputs u1, u2, d1, d2 and outputs theta1, theta2, dtheta1, dtheta2 are
 // found by name in the description (a missing input reads 0, a missing output is skipped);
-// every other output reads 0. With --trace, each step appends "k,u1,u2,theta1,theta2" to a
-// file (the inputs the step used), so a test can tell a stale step from a wrong one.
+// every other output reads 0. With --trace, each step appends "k,u1,u2,theta1,theta2,alpha" to
+// a file (the inputs the step used, and the parameter alpha as the step found it: 0 when the
+// description has none), so a test can tell a stale step from a wrong one, and see when a
+// DAT_parameter reached DCPLib.
 //
 // usage: dcplib_rig_slave --dcpx FILE --port P [--host H] [--max-seconds S] [--trace FILE]
 //          [--verbose 1]   (DCPLib's own log on stdout)
@@ -39,6 +41,9 @@ struct Rig {
     DcpManagerSlave *manager = nullptr;
     std::map<std::string, uint64_t> in_vr, out_vr;
     std::map<std::string, float64_t *> in, out;
+    bool has_alpha = false;
+    uint64_t alpha_vr = 0;
+    float64_t *alpha = nullptr;
     std::vector<float64_t *> all_outputs;
     std::vector<uint64_t> output_vrs;
     uint32_t num = 1, den = 1000;
@@ -62,6 +67,7 @@ struct Rig {
         in.clear(); out.clear();
         for (auto &p : in_vr) in[p.first] = manager->getInput<float64_t *>(p.second);
         for (auto &p : out_vr) out[p.first] = manager->getOutput<float64_t *>(p.second);
+        alpha = has_alpha ? manager->getParameter<float64_t *>(alpha_vr) : nullptr;
         for (uint64_t vr : output_vrs) {
             float64_t *o = manager->getOutput<float64_t *>(vr);
             if (o != nullptr) *o = 0.0;
@@ -80,7 +86,8 @@ struct Rig {
         publish();
         k++;
         if (trace) {
-            std::fprintf(trace, "%ld,%.17g,%.17g,%.17g,%.17g\n", k, input("u1"), input("u2"), th[0], th[1]);
+            std::fprintf(trace, "%ld,%.17g,%.17g,%.17g,%.17g,%.17g\n", k, input("u1"), input("u2"), th[0], th[1],
+                         alpha == nullptr ? 0.0 : *alpha);
             std::fflush(trace);
         }
     }
@@ -112,6 +119,10 @@ int main(int argc, char **argv) {
     if (trace) rig.trace = std::fopen(trace, "w");
     for (auto &v : desc->Variables) {
         if (v.Input != nullptr) rig.in_vr[v.name] = v.valueReference;
+        if (v.Parameter != nullptr && v.name == "alpha") {
+            rig.has_alpha = true;
+            rig.alpha_vr = v.valueReference;
+        }
         if (v.Output != nullptr) {
             rig.output_vrs.push_back(v.valueReference);
             rig.out_vr[v.name] = v.valueReference;

@@ -2,12 +2,12 @@
 //! modelDescription/RigidFlexibleArm.xml). DCP has one value-reference space, FMI one per
 //! type: Real variables keep their value reference, Integer ones get 1000 + vr, Boolean ones
 //! 2000 + vr (sent as uint8). Parameters become DCP parameters with the plant's start
-//! values, calculated parameters and outputs DCP outputs, inputs DCP inputs; the torques
+//! values (tunable ones tunable, received on the control port), calculated parameters and outputs DCP outputs, inputs DCP inputs; the torques
 //! (u1, u2) are clamped by the slave to +-`torque_limit`.
 
 use dcp::dcpx::{Causality, UdpEndpoints, Variable};
 use dcp::{DataType, OpMode, SlaveDescription};
-use fmi_slave::description::{Causality as FmiCausality, Start, VarType};
+use fmi_slave::description::{Causality as FmiCausality, Start, VarType, Variability};
 use rigid_flexible_arm::description::DESCRIPTION;
 
 /// The emulator's uuid (fixed: the proxy checks it at STC_register).
@@ -66,9 +66,16 @@ pub fn arm_rig(host: &str, port: u16, torque_limit: f64, heartbeat_ms: u32) -> S
             min: if torque { Some(-torque_limit) } else { None },
             max: if torque { Some(torque_limit) } else { None },
             max_consec_missed_pdus: None,
+            tunable: causality == Causality::Parameter && v.variability == Variability::Tunable,
             description: v.description.to_string(),
         });
     }
+    // tunable parameters arrive on the control port, as the inputs do
+    let param_ports = if variables.iter().any(|v| v.tunable) {
+        vec![(port, port)]
+    } else {
+        Vec::new()
+    };
     SlaveDescription {
         name: "RigidFlexibleArmRig".into(),
         uuid: dcp::dcpx::parse_uuid(UUID).expect("a valid literal"),
@@ -81,6 +88,7 @@ pub fn arm_rig(host: &str, port: u16, torque_limit: f64, heartbeat_ms: u32) -> S
             control_host: Some(host.to_string()),
             control_port: Some(port),
             data_ports: vec![(port, port)],
+            param_ports,
             max_pdu_size: 65_507,
         }),
         can_monitor_heartbeat: true,

@@ -89,6 +89,8 @@ struct Port {
     ty: VarType,
     fmi_vr: u32,
     causality: Causality,
+    /// A tunable parameter: read again before every step (DAT_parameter may change it).
+    tunable: bool,
     sensor: Option<SensorKind>,
 }
 
@@ -139,6 +141,7 @@ impl Emulator {
                 ty: p.ty,
                 fmi_vr: p.vr,
                 causality: v.causality,
+                tunable: v.tunable,
                 sensor,
             });
         }
@@ -197,6 +200,32 @@ impl Emulator {
                 None => x,
             };
             self.rig.set_output(p.dcp_vr, x);
+        }
+        Ok(())
+    }
+
+    /// The tunable parameters' current values (a DAT_parameter may have changed them since
+    /// the last step) into the model, before a step.
+    fn read_tunables(&mut self, m: &mut ArmFmu) -> Result<(), String> {
+        for p in self.ports.iter().filter(|p| p.tunable) {
+            let x = self.rig.value(p.dcp_vr).unwrap_or(0.0);
+            // the range an FMI importer is held to (a DCP master is not checked by DCP)
+            if let Some(v) = DESCRIPTION.variable(p.ty, p.fmi_vr)
+                && (v.min.is_some_and(|lo| x < lo) || v.max.is_some_and(|hi| x > hi) || x.is_nan())
+            {
+                return Err(format!(
+                    "tunable parameter {} = {x} from DAT_parameter is outside its range [{}, {}]",
+                    v.name,
+                    v.min.unwrap_or(f64::NEG_INFINITY),
+                    v.max.unwrap_or(f64::INFINITY)
+                ));
+            }
+            match p.ty {
+                VarType::Real => m.set_real(p.fmi_vr, x)?,
+                VarType::Integer => m.set_integer(p.fmi_vr, x as i32)?,
+                VarType::Boolean => m.set_boolean(p.fmi_vr, x != 0.0)?,
+                VarType::String => {}
+            }
         }
         Ok(())
     }
@@ -302,7 +331,8 @@ impl Emulator {
                     };
                     let mut torques = [0.0; 2];
                     let r = self
-                        .read_inputs(&mut m, &mut torques)
+                        .read_tunables(&mut m)
+                        .and_then(|_| self.read_inputs(&mut m, &mut torques))
                         .and_then(|_| m.do_step(t, dt, &log).map(|_| ()))
                         .and_then(|_| self.write_outputs(&mut m, &mut sensors));
                     summary.last_torques = torques;

@@ -74,6 +74,7 @@ fn try_connect(
         inputs: of(Causality::Input),
         outputs: vec![(desc.variable("theta1").unwrap().vr, dcp::DataType::Float64)],
         parameters,
+        tunables: vec![],
     };
     let mut m = Master::connect(settings, desc, &binding)?;
     m.initialize(&[0.0; 4])?;

@@ -138,7 +138,8 @@ int32_t rig_slave_wait(RigSlave *s, double max_wait_s, struct RigEventInfo *info
 double rig_slave_input(RigSlave *s, uint64_t vr);
 
 /**
- * A variable's current value (parameters after RIG_EVENT_CONFIGURE); NaN if unknown.
+ * A variable's current value (parameters after RIG_EVENT_CONFIGURE; a tunable parameter as
+ * the newest DAT_parameter set it, so read it at every RIG_EVENT_STEP); NaN if unknown.
  *
  * # Safety
  * `s` is NULL or a live slave.

@@ -276,7 +276,8 @@ pub unsafe extern "C" fn rig_slave_input(s: *mut RigSlave, vr: u64) -> f64 {
     unsafe { slave(s) }.map_or(0.0, |s| s.input(vr))
 }
 
-/// A variable's current value (parameters after RIG_EVENT_CONFIGURE); NaN if unknown.
+/// A variable's current value (parameters after RIG_EVENT_CONFIGURE; a tunable parameter as
+/// the newest DAT_parameter set it, so read it at every RIG_EVENT_STEP); NaN if unknown.
 ///
 /// # Safety
 /// `s` is NULL or a live slave.

@@ -1,7 +1,8 @@
 //! The C ABI from C: examples/c/motor_rig.c is compiled against the generated header and
 //! the static library, started, and driven by the DCP master over loopback. Checks: the
 //! header in include/ is the one cbindgen generates, the motor follows the clamped torque
-//! exactly, and the program sees the master's parameter.
+//! exactly, and the program sees the master's parameter J, and its change during the run
+//! (tunable: DAT_parameter) from the next step on.
 
 use dcp::dcpx::{Causality, UdpEndpoints, Variable};
 use dcp::master::{Binding, Master, MasterSettings};
@@ -36,6 +37,7 @@ fn description() -> SlaveDescription {
         min: range.map(|r| r.0),
         max: range.map(|r| r.1),
         max_consec_missed_pdus: None,
+        tunable: false,
         description: String::new(),
     };
     SlaveDescription {
@@ -50,6 +52,7 @@ fn description() -> SlaveDescription {
             control_host: Some("127.0.0.1".into()),
             control_port: None,
             data_ports: vec![],
+            param_ports: vec![],
             max_pdu_size: 65_507,
         }),
         can_monitor_heartbeat: true,
@@ -59,7 +62,10 @@ fn description() -> SlaveDescription {
             var("angle", 10, Causality::Output, None, None),
             var("omega", 11, Causality::Output, None, None),
             var("tau_applied", 12, Causality::Output, None, None),
-            var("J", 20, Causality::Parameter, Some(1.0), None),
+            Variable {
+                tunable: true,
+                ..var("J", 20, Causality::Parameter, Some(1.0), None)
+            },
         ],
     }
 }
@@ -123,17 +129,23 @@ fn the_c_example_serves_a_run() {
             (12, DataType::Float64),
         ],
         parameters: vec![(20, DataType::Float64, 0.5)],
+        tunables: vec![(20, DataType::Float64)],
     };
     let mut m = Master::connect(settings, &desc, &binding).unwrap();
     assert_eq!(m.initialize(&[0.0]).unwrap(), vec![0.0, 0.0, 0.0]);
     m.run(0).unwrap();
-    // 50 steps at 1 N.m, then 50 steps asking for 10 N.m: the slave clamps to 2
+    // 50 steps at 1 N.m, then 50 steps asking for 10 N.m: the slave clamps to 2; J halved
+    // from step 70 on
     let (mut angle, mut omega) = (0.0f64, 0.0f64);
     for k in 0..100 {
         let asked = if k < 50 { 1.0 } else { 10.0 };
+        if k == 70 {
+            assert!(m.set_tunables(&[0.25]).unwrap());
+        }
+        let inertia = if k < 70 { 0.5 } else { 0.25 };
         let out = m.step(&[asked], 2).unwrap();
         let tau = asked.min(2.0);
-        omega += tau / 0.5 * 0.002;
+        omega += tau / inertia * 0.002;
         angle += omega * 0.002;
         assert_eq!(out, vec![angle, omega, tau], "step {k}");
     }

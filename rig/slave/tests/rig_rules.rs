@@ -26,6 +26,7 @@ fn description(heartbeat_ms: u32) -> SlaveDescription {
         min: range.map(|r| r.0),
         max: range.map(|r| r.1),
         max_consec_missed_pdus: None,
+        tunable: false,
         description: String::new(),
     };
     SlaveDescription {
@@ -40,6 +41,7 @@ fn description(heartbeat_ms: u32) -> SlaveDescription {
             control_host: Some("127.0.0.1".into()),
             control_port: None,
             data_ports: vec![],
+            param_ports: vec![],
             max_pdu_size: 65_507,
         }),
         can_monitor_heartbeat: true,
@@ -139,6 +141,7 @@ fn connect(
         inputs: vec![(U1, DataType::Float64), (U2, DataType::Float64)],
         outputs: vec![(Y, DataType::Float64)],
         parameters: vec![],
+        tunables: vec![],
     };
     Master::connect(settings, desc, &binding)
 }

@@ -1,7 +1,9 @@
 /* A rig program in C against the rig slave library: one motor driving an inertia.
  * It stands for the real thing (motion-card SDK, encoder, drive): the model here is
  *   omega += tau / J * dt,  angle += omega * dt,
- * with tau as the slave hands it over (clamped to the .dcpx range, zero outside a run).
+ * with tau as the slave hands it over (clamped to the .dcpx range, zero outside a run), and
+ * J the tunable parameter as the master last set it (CFG_parameter, then DAT_parameter):
+ * read again at every step.
  *
  * usage: motor_rig <slave.dcpx> [max_seconds]
  * Prints "port <n>" once listening, serves one master until it deregisters (or the time is
@@ -58,6 +60,7 @@ int main(int argc, char **argv) {
             break;
         case RIG_EVENT_STEP: {
             double tau = rig_slave_input(s, VR_TAU); /* what the drive is told */
+            inertia = rig_slave_value(s, VR_INERTIA); /* the newest DAT_parameter's */
             omega += tau / inertia * ev.dt;
             angle += omega * ev.dt;
             rig_slave_set_output(s, VR_ANGLE, angle);
