@@ -33,12 +33,14 @@ relay and the slaves end with the soak.
 """
 import argparse
 import collections
+import contextlib
 import heapq
 import json
 import math
 import multiprocessing as mp
 import os
 import pathlib
+import queue
 import random
 import re
 import select
@@ -76,12 +78,35 @@ def free_port():
 # ---------------------------------------------------------------------------------------------
 # The relay: a faulty network between the proxy and the slave, in a process of its own.
 
-def relay_main(front_port, slave_port, faults, seed, stop, ready, counts_out, until):
+CAPTURE = 96  # datagrams the relay remembers, for a capture at an error (--capture)
+
+
+def pdu_summary(data):
+    """A datagram in a few words for a capture (DCP 1.0 section 3.3.7): a request's or data
+    PDU's sequence id, a response's answered id, a notification's state."""
+    if not data:
+        return "empty"
+    t = data[0]
+    word = int.from_bytes(data[1:3], "little") if len(data) >= 3 else None
+    if t == 0xE0 and len(data) >= 3:
+        return f"0x{t:02X} NTF_state_changed state {data[2]}"
+    if 0xB0 <= t <= 0xBF and word is not None:
+        return f"0x{t:02X} answers {word}" + (f" code 0x{int.from_bytes(data[6:8], 'little'):04X}"
+                                               if t == 0xB1 and len(data) >= 8 else "")
+    if word is not None:
+        return f"0x{t:02X} seq {word} len {len(data)}"
+    return f"0x{t:02X} len {len(data)}"
+
+
+def relay_main(front_port, slave_port, faults, seed, stop, ready, counts_out, until, dumps=None,
+               dumped=None):
     """Forwards datagrams between the proxy (whoever sends to `front_port`) and the slave's
     control port. CFG_target_network_information is rewritten to the relay's own output socket
     and CFG_source_network_information and CFG_param_network_information to the slave's
-    control port, so that every datagram passes through here. Each datagram, either way, may be lost, sent twice, held back behind
-    the next one of its direction, or delayed by `delay_ms`."""
+    control port, so that every datagram passes through here. Each datagram, either way, may be
+    lost, sent twice, held back behind the next one of its direction, or delayed by `delay_ms`. With `dumps` (a queue of paths),
+    the last CAPTURE datagrams (time, direction, what became of each) go to each path asked
+    for, and `dumped` gets the path back."""
     front = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     front.bind(("127.0.0.1", front_port))
     back = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
@@ -96,6 +121,11 @@ def relay_main(front_port, slave_port, faults, seed, stop, ready, counts_out, un
     late = []  # (due, n, sock, data, to)
     n = 0
     proxy = None
+    recent = collections.deque(maxlen=CAPTURE)
+
+    def note(direction, data, fate):
+        if dumps is not None:
+            recent.append((round(time.monotonic(), 6), direction, fate, pdu_summary(data)))
 
     def send(sock, data, to, direction):
         nonlocal n
@@ -103,25 +133,36 @@ def relay_main(front_port, slave_port, faults, seed, stop, ready, counts_out, un
         r = rng.random
         if r() < faults["loss"]:
             counts["lost"] += 1
+            note(direction, data, "lost")
             return
         if r() < faults["delay_probability"]:
             counts["delayed"] += 1
             n += 1
             heapq.heappush(late, (time.monotonic() + faults["delay_ms"] / 1e3, n, sock, data, to))
+            note(direction, data, "delayed")
             return
         if direction not in held and r() < faults["reorder"]:
             counts["reordered"] += 1
             held[direction] = (sock, data, to)
+            note(direction, data, "held")
             return
         sock.sendto(data, to)
+        note(direction, data, "sent")
         if r() < faults["duplicate"]:
             counts["duplicated"] += 1
             sock.sendto(data, to)
+            note(direction, data, "sent again")
         if direction in held:
             hs, hd, ht = held.pop(direction)
             hs.sendto(hd, ht)
+            note(direction, hd, "sent (held)")
 
     while not stop.is_set() and time.monotonic() < until:
+        while dumps is not None and not dumps.empty():
+            path = dumps.get()
+            with open(path, "w") as f:
+                json.dump(list(recent), f, indent=0)
+            dumped.put(path)
         wait = 0.01
         if late:
             wait = max(0.0, min(wait, late[0][0] - time.monotonic()))
@@ -144,6 +185,7 @@ def relay_main(front_port, slave_port, faults, seed, stop, ready, counts_out, un
             _, _, sock, data, to = heapq.heappop(late)
             try:
                 sock.sendto(data, to)
+                note("down" if sock is back else "up", data, "sent (delayed)")
             except OSError:
                 pass
     counts_out.put(counts)
@@ -333,10 +375,12 @@ def soak(a):
     relay_port, slave_port = free_port(), free_port()
     ctx = mp.get_context("spawn")
     stop, ready, counts_q = ctx.Event(), ctx.Event(), ctx.Queue()
+    dumps, dumped = (ctx.Queue(), ctx.Queue()) if a.capture else (None, None)
     faults = {"loss": a.loss, "duplicate": a.duplicate, "reorder": a.reorder,
               "delay_probability": a.delay_probability, "delay_ms": a.delay_ms}
     relay = ctx.Process(target=relay_main, args=(relay_port, slave_port, faults, a.seed, stop, ready,
-                                                 counts_q, time.monotonic() + a.seconds + 600), daemon=True)
+                                                 counts_q, time.monotonic() + a.seconds + 600, dumps,
+                                                 dumped), daemon=True)
     relay.start()
     if not ready.wait(timeout=60):
         raise SystemExit("soak: the relay did not start within 60 s")
@@ -442,6 +486,13 @@ def soak(a):
                     error_log.append((round(time.monotonic() - began, 3),
                                       round(time.monotonic() - slave.started, 3),
                                       (why[-1] if why else str(e))[:300]))
+                    if dumps is not None:
+                        # what the relay saw last: which datagram went unanswered, and where
+                        path = work / f"capture-{len(error_log)}.json"
+                        dumps.put(str(path))
+                        with contextlib.suppress(queue.Empty):
+                            dumped.get(timeout=5)
+                        error_log[-1] += (str(path),)
                 failed_before = True
                 break
             steps += 1
@@ -560,6 +611,9 @@ def main():
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--keep", action="store_true",
                    help="keep the run's folder under target/soak/ (the slave's traces)")
+    p.add_argument("--capture", action="store_true",
+                   help="at each error in a step, write the relay's last datagrams to capture-N.json "
+                        "in the run's folder (use with --keep)")
     p.add_argument("--out", type=pathlib.Path)
     p.add_argument("--json", type=pathlib.Path)
     a = p.parse_args()

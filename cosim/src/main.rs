@@ -1,6 +1,12 @@
-//! `flexarm-cosim`: the co-simulation master of the project. `simulate` runs an SSP system,
-//! `compare` the paper's comparison; `loop` (in-process reference), `tune` (the tuning
-//! procedure) and `pulse` (the plant FMU under a torque pulse) are the helpers.
+//! `flexarm-cosim`: the co-simulation master of the project, one subcommand per job:
+//! - `simulate`: an SSP system (.ssp, .ssd or a directory) to CSV or Parquet;
+//! - `compare`: the paper's comparison (docs/results.md); `table`: its figures from recorded runs;
+//! - `truth`: every controller on the design plant, the stiffened 6-mode plant and the exact arm;
+//! - `robust`: the robustness study over held-out scenarios;
+//! - `sweep`: a system over a grid and a random sample of parameters; `merge`: its shard tables;
+//! - `tune`: the tuning procedure; `loop`: plant and controller in-process (no FMI);
+//!   `pulse`: the plant FMU under a joint-torque pulse.
+//! A test (`every_subcommand_is_listed_in_the_header`) keeps this list whole.
 
 mod cli;
 
@@ -65,6 +71,29 @@ fn main() -> ExitCode {
         Err(e) => {
             eprintln!("flexarm-cosim: error: {e:#}");
             ExitCode::FAILURE
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::CommandFactory;
+
+    #[test]
+    fn every_subcommand_is_listed_in_the_header() {
+        let header = include_str!("main.rs")
+            .lines()
+            .take_while(|l| l.starts_with("//!"))
+            .collect::<Vec<_>>()
+            .join("\n");
+        let cli = super::Cli::command();
+        let names: Vec<&str> = cli.get_subcommands().map(|c| c.get_name()).collect();
+        assert!(names.len() >= 10, "{names:?}");
+        for name in names {
+            assert!(
+                header.contains(&format!("`{name}`")),
+                "the header of cosim/src/main.rs does not list `{name}`"
+            );
         }
     }
 }

@@ -1,12 +1,10 @@
 //! The variable table of this FMU, generated from its model description by fmi2-codegen
-//! (the file is the one named in Cargo.toml, `[package.metadata.fmu] model-description`).
-//! Project policy: every FMU declares the log categories the slave layer logs in.
+//! (the file is the one named in Cargo.toml, `[package.metadata.fmu] model-description`), under
+//! the slave layer's policy: it declares the categories the layer logs in.
 
 fn main() {
-    let policy = fmi2_codegen::Policy {
-        required_log_categories: ["logStatusError", "logStatusWarning", "logCalls"]
-            .map(String::from)
-            .to_vec(),
-    };
-    fmi2_codegen::build_fmu_description("../../modelDescription/IFNTSMC.xml", &policy);
+    fmi2_codegen::build_fmu_description(
+        "../../modelDescription/IFNTSMC.xml",
+        &fmi2_codegen::Policy::slave_layer(&[]),
+    );
 }

@@ -1,10 +1,10 @@
-//! The variable table of this FMU, generated from its model description by fmi2-codegen.
+//! The variable table of this FMU, generated from its model description by fmi2-codegen
+//! (the file is the one named in Cargo.toml, `[package.metadata.fmu] model-description`), under
+//! the slave layer's policy: it declares the categories the layer logs in, and `logRig`, its own.
 
 fn main() {
-    let policy = fmi2_codegen::Policy {
-        required_log_categories: ["logStatusError", "logStatusWarning", "logCalls", "logRig"]
-            .map(String::from)
-            .to_vec(),
-    };
-    fmi2_codegen::build_fmu_description("../../modelDescription/RigProxy.xml", &policy);
+    fmi2_codegen::build_fmu_description(
+        "../../modelDescription/RigProxy.xml",
+        &fmi2_codegen::Policy::slave_layer(&["logRig"]),
+    );
 }

@@ -38,6 +38,25 @@ pub struct Policy {
     pub required_log_categories: Vec<String>,
 }
 
+/// The categories fmi-slave logs in (errors, warnings, the call trace): every model served by
+/// the layer declares them.
+pub const SLAVE_LAYER_LOG_CATEGORIES: [&str; 3] =
+    ["logStatusError", "logStatusWarning", "logCalls"];
+
+impl Policy {
+    /// The policy of a model served by fmi-slave: the layer's log categories, and `own`, the
+    /// categories the model itself logs in.
+    pub fn slave_layer(own: &[&str]) -> Policy {
+        Policy {
+            required_log_categories: SLAVE_LAYER_LOG_CATEGORIES
+                .iter()
+                .chain(own)
+                .map(|c| c.to_string())
+                .collect(),
+        }
+    }
+}
+
 /// parse + check + emit of one file; the error names the file.
 pub fn generate_file(path: &Path, policy: &Policy) -> Result<String, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
