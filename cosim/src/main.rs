@@ -6,6 +6,7 @@
 //! - `sweep`: a system over a grid and a random sample of parameters; `merge`: its shard tables;
 //! - `tune`: the tuning procedure; `loop`: plant and controller in-process (no FMI);
 //!   `pulse`: the plant FMU under a joint-torque pulse.
+//!
 //! A test (`every_subcommand_is_listed_in_the_header`) keeps this list whole.
 
 mod cli;
