@@ -19,7 +19,7 @@
 //! every STC request: one the slave would refuse is not sent (`LinkError::NotAllowed`).
 
 use crate::auth::{AuthCounters, Authenticator, Direction};
-use crate::dcpx::{Causality, SlaveDescription};
+use crate::dcpx::{Causality, SlaveDescription, UdpEndpoints};
 use crate::ids::{DataType, ErrorCode, OpMode, Scope, State, TransportProtocol};
 use crate::payload;
 use crate::pdu::{Ipv4Endpoint, Pdu};
@@ -118,31 +118,30 @@ pub enum InputPort {
 /// among them: the description's own Control port, which follows the port actually used, or
 /// `control` itself), else the first port it offers.
 pub fn input_port(desc: &SlaveDescription, control: u16) -> InputPort {
-    let Some(u) = desc.udp.as_ref() else {
-        return InputPort::Control;
-    };
-    let described = u.control_port.unwrap_or(control);
-    match u.data_ports.first() {
-        None => InputPort::Control,
-        Some(_) if u.offers_data_port(described) || u.offers_data_port(control) => {
-            InputPort::Control
-        }
-        Some(&(first, _)) => InputPort::Separate(first),
-    }
+    data_port(desc, control, |u| &u.data_ports)
 }
 
 /// The port for tunable parameters (DAT_parameter), by the rule of `input_port` applied to
 /// the description's DAT_parameter ports.
 pub fn param_port(desc: &SlaveDescription, control: u16) -> InputPort {
+    data_port(desc, control, |u| &u.param_ports)
+}
+
+/// The rule of `input_port` over the port ranges `offered` picks from the description.
+fn data_port(
+    desc: &SlaveDescription,
+    control: u16,
+    offered: impl Fn(&UdpEndpoints) -> &Vec<(u16, u16)>,
+) -> InputPort {
     let Some(u) = desc.udp.as_ref() else {
         return InputPort::Control;
     };
+    let ports = offered(u);
+    let offers = |port: u16| ports.iter().any(|&(a, b)| (a..=b).contains(&port));
     let described = u.control_port.unwrap_or(control);
-    match u.param_ports.first() {
+    match ports.first() {
         None => InputPort::Control,
-        Some(_) if u.offers_param_port(described) || u.offers_param_port(control) => {
-            InputPort::Control
-        }
+        Some(_) if offers(described) || offers(control) => InputPort::Control,
         Some(&(first, _)) => InputPort::Separate(first),
     }
 }

@@ -85,6 +85,15 @@ pub enum Event {
     Reset,
 }
 
+/// The two kinds of data PDU a slave receives, which share their sequence rules.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Data {
+    /// DAT_input_output, by data id.
+    Inputs,
+    /// DAT_parameter, by param id.
+    Tunables,
+}
+
 /// Datagrams to send, in order.
 #[derive(Debug, Default)]
 pub struct Outbox {
@@ -825,31 +834,26 @@ impl Slave {
                 return None;
             }
         };
-        if let Pdu::DatInputOutput {
-            pdu_seq_id,
-            data_id,
-            payload,
-        } = &pdu
-        {
+        let data = match &pdu {
+            Pdu::DatInputOutput {
+                pdu_seq_id,
+                data_id,
+                payload,
+            } => Some((Data::Inputs, *pdu_seq_id, *data_id, payload)),
+            Pdu::DatParameter {
+                pdu_seq_id,
+                param_id,
+                payload,
+            } => Some((Data::Tunables, *pdu_seq_id, *param_id, payload)),
+            _ => None,
+        };
+        if let Some((kind, seq, id, payload)) = data {
             if self.master.is_none() {
                 self.counters.foreign += 1;
                 return None;
             }
             self.last_contact = now;
-            return self.on_data(*pdu_seq_id, *data_id, payload, out);
-        }
-        if let Pdu::DatParameter {
-            pdu_seq_id,
-            param_id,
-            payload,
-        } = &pdu
-        {
-            if self.master.is_none() {
-                self.counters.foreign += 1;
-                return None;
-            }
-            self.last_contact = now;
-            return self.on_parameter(*pdu_seq_id, *param_id, payload, out);
+            return self.on_data(kind, seq, id, payload, out);
         }
         let Some(RequestHeader {
             seq,
@@ -1024,70 +1028,26 @@ impl Slave {
         )
     }
 
-    /// A DAT_parameter: the tunable parameters of `param_id`, taken at once (the application
-    /// reads them with `value` at its next step). The sequence rules are those of the inputs:
-    /// a duplicate or older PDU is dropped and counted, a gap counted and limited by the
-    /// parameters' `maxConsecMissedPdus`. DCP 1.0 acknowledges no DAT PDU: a lost one is
-    /// known to the slave only by the gap the next one shows (docs/dcp.md, "Tunable
-    /// parameters").
-    fn on_parameter(
-        &mut self,
-        seq: u16,
-        param_id: u16,
-        payload_bytes: &[u8],
-        out: &mut Outbox,
-    ) -> Option<Event> {
-        let Some(positions) = self.config.tunables.get(&param_id) else {
-            self.counters.malformed += 1;
-            return None;
-        };
-        if !self.receives_data() {
-            self.counters.malformed += 1;
-            return None;
-        }
-        let missed = match self.last_param_seq.get(&param_id) {
-            Some(&last) if !newer(seq, last) => {
-                self.counters.stale_data += 1;
-                return None;
-            }
-            Some(&last) => u32::from(seq.wrapping_sub(last)) - 1,
-            None => 0,
-        };
-        let types: Vec<DataType> = positions.values().map(|&(_, t)| t).collect();
-        let limit = self.missed_limit(positions);
-        let Ok(values) = payload::read(&types, payload_bytes) else {
-            self.counters.malformed += 1;
-            return None;
-        };
-        self.counters.missed_data += u64::from(missed);
-        if let Some(limit) = limit
-            && missed > limit
-        {
-            self.last_param_seq.insert(param_id, seq);
-            return self.trip(
-                ErrorCode::ProtocolErrorGeneric,
-                format!(
-                    "{missed} consecutive DAT_parameter PDUs of param id {param_id} missing (maxConsecMissedPdus {limit}): safe state"
-                ),
-                out,
-            );
-        }
-        let positions = self.config.tunables.get(&param_id)?;
-        self.last_param_seq.insert(param_id, seq);
-        for (&(vr, _), x) in positions.values().zip(values) {
-            self.values.insert(vr, x);
-        }
-        None
-    }
-
+    /// A data PDU: DAT_input_output (`Data::Inputs`) or DAT_parameter (`Data::Tunables`),
+    /// taken at once; the application reads the values with `value` at its next step. One set
+    /// of sequence rules for both: a duplicate or older PDU is dropped and counted, never a
+    /// fault; a gap is counted and limited by the smallest `maxConsecMissedPdus` of the
+    /// variables the PDU carries. DCP 1.0 acknowledges no DAT PDU: a lost one is known to the
+    /// slave only by the gap the next one shows (docs/dcp.md, "Tunable parameters").
     fn on_data(
         &mut self,
+        kind: Data,
         seq: u16,
-        data_id: u16,
+        id: u16,
         payload_bytes: &[u8],
         out: &mut Outbox,
     ) -> Option<Event> {
-        let Some(positions) = self.config.inputs.get(&data_id) else {
+        // (fields, not methods: the configuration stays borrowed while the counters change)
+        let (table, last_seen) = match kind {
+            Data::Inputs => (&self.config.inputs, &self.last_in_seq),
+            Data::Tunables => (&self.config.tunables, &self.last_param_seq),
+        };
+        let Some(positions) = table.get(&id) else {
             self.counters.malformed += 1;
             return None;
         };
@@ -1095,8 +1055,7 @@ impl Slave {
             self.counters.malformed += 1;
             return None;
         }
-        let missed = match self.last_in_seq.get(&data_id) {
-            // a duplicate or an older PDU (reordered): dropped and counted, never a fault
+        let missed = match last_seen.get(&id) {
             Some(&last) if !newer(seq, last) => {
                 self.counters.stale_data += 1;
                 return None;
@@ -1111,25 +1070,35 @@ impl Slave {
             return None;
         };
         self.counters.missed_data += u64::from(missed);
+        match kind {
+            Data::Inputs => self.last_in_seq.insert(id, seq),
+            Data::Tunables => self.last_param_seq.insert(id, seq),
+        };
         if let Some(limit) = limit
             && missed > limit
         {
-            self.last_in_seq.insert(data_id, seq);
+            let (pdus, of) = match kind {
+                Data::Inputs => ("input", "data id"),
+                Data::Tunables => ("DAT_parameter", "param id"),
+            };
             return self.trip(
                 ErrorCode::ProtocolErrorGeneric,
                 format!(
-                    "{missed} consecutive input PDUs of data id {data_id} missing (maxConsecMissedPdus {limit}): safe state"
+                    "{missed} consecutive {pdus} PDUs of {of} {id} missing (maxConsecMissedPdus {limit}): safe state"
                 ),
                 out,
             );
         }
-        // (looked up again: `trip` above needs the slave whole)
-        let positions = self.config.inputs.get(&data_id)?;
-        self.last_in_seq.insert(data_id, seq);
-        for (&(vr, _), x) in positions.values().zip(values) {
+        let table = match kind {
+            Data::Inputs => &self.config.inputs,
+            Data::Tunables => &self.config.tunables,
+        };
+        for (&(vr, _), x) in table.get(&id)?.values().zip(values) {
             self.values.insert(vr, x);
         }
-        self.fresh.insert(data_id, true);
+        if kind == Data::Inputs {
+            self.fresh.insert(id, true);
+        }
         None
     }
 

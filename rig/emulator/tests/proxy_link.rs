@@ -9,38 +9,21 @@
 
 mod common;
 
-use common::{Emulator, write_description};
+use common::{Emulator, proxy_instance, set_string, write_description};
 use fmi_slave::conformance::{ERROR, OK, Slave};
-use rig_proxy::description::{DESCRIPTION, vr};
-use std::ffi::CString;
+use rig_proxy::description::vr;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 const H: f64 = 0.002;
 
-/// A proxy instance (logging on, so its logRig messages are kept) pointed at `port` through
-/// the description in `dcpx`, with short reply timeouts; not initialised yet.
+/// A proxy instance pointed at `port` through the description in `dcpx`, with short reply
+/// timeouts; not initialised yet.
 fn instance(port: u16, dcpx: &std::path::Path) -> Slave {
-    let (s, log) = Slave::try_new(
-        fmi_slave::fmi2_api!(rig_proxy),
-        "proxy",
-        DESCRIPTION.guid,
-        true,
-    );
-    let s = s.unwrap_or_else(|| panic!("{}", log.dump()));
-    assert_eq!(s.set_integer(vr::integer::RIG_PORT, i32::from(port)), OK);
+    let s = proxy_instance(port, dcpx);
     assert_eq!(s.set_integer(vr::integer::RIG_RETRIES, 2), OK);
     assert_eq!(s.set_real(vr::real::RIG_REPLY_TIMEOUT, 0.02), OK);
-    set_string(&s, vr::string::RIG_DESCRIPTION, dcpx.to_str().unwrap());
     s
-}
-
-fn set_string(s: &Slave, vr: u32, text: &str) {
-    let text = CString::new(text).unwrap();
-    let (refs, values) = ([vr], [text.as_ptr()]);
-    // SAFETY: s.c is a live instance; one value reference and one NUL-terminated string.
-    let st = unsafe { (s.api.set_string)(s.c, refs.as_ptr(), 1, values.as_ptr()) };
-    assert_eq!(st, OK, "{}", s.log.dump());
 }
 
 /// `instance`, initialised.

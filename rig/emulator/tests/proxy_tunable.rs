@@ -12,38 +12,15 @@
 
 mod common;
 
-use common::{Emulator, write_description};
+use common::{Emulator, proxy_instance as instance, write_description};
 use dcp::master::{Binding, Master, MasterSettings};
 use dcp::{DataType, SlaveDescription};
-use fmi_slave::conformance::{ERROR, OK, Slave};
-use rig_proxy::description::{DESCRIPTION, vr};
-use std::ffi::CString;
+use fmi_slave::conformance::{ERROR, OK};
+use rig_proxy::description::vr;
 use std::net::{Ipv4Addr, SocketAddrV4};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 const H: f64 = 0.002;
-
-fn set_string(s: &Slave, vr: u32, text: &str) {
-    let text = CString::new(text).unwrap();
-    let (refs, values) = ([vr], [text.as_ptr()]);
-    // SAFETY: s.c is a live instance; one value reference and one NUL-terminated string.
-    let st = unsafe { (s.api.set_string)(s.c, refs.as_ptr(), 1, values.as_ptr()) };
-    assert_eq!(st, OK, "{}", s.log.dump());
-}
-
-/// A proxy instance pointed at `port` through the description in `dcpx`; not initialised.
-fn instance(port: u16, dcpx: &Path) -> Slave {
-    let (s, log) = Slave::try_new(
-        fmi_slave::fmi2_api!(rig_proxy),
-        "proxy",
-        DESCRIPTION.guid,
-        true,
-    );
-    let s = s.unwrap_or_else(|| panic!("{}", log.dump()));
-    assert_eq!(s.set_integer(vr::integer::RIG_PORT, i32::from(port)), OK);
-    set_string(&s, vr::string::RIG_DESCRIPTION, dcpx.to_str().unwrap());
-    s
-}
 
 fn description(name: &str) -> PathBuf {
     let path = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);

@@ -1,6 +1,9 @@
 //! Helpers of the tests that run RigProxy in-process against emulator processes.
 #![allow(dead_code)] // each test file uses its own part
 
+use fmi_slave::conformance::{OK, Slave};
+use rig_proxy::description::{DESCRIPTION, vr};
+use std::ffi::CString;
 use std::io::{BufRead, BufReader, Read};
 use std::process::{Child, ChildStdout, Command, Stdio};
 
@@ -66,4 +69,28 @@ pub fn write_description(path: &std::path::Path, args: &[&str]) {
         .status()
         .unwrap();
     assert!(st.success(), "rig-emulator --write-dcpx {}", path.display());
+}
+
+/// A RigProxy instance of this test binary (logging on, so its logRig messages are kept)
+/// pointed at `port` through the description in `dcpx`; not initialised yet.
+pub fn proxy_instance(port: u16, dcpx: &std::path::Path) -> Slave {
+    let (s, log) = Slave::try_new(
+        fmi_slave::fmi2_api!(rig_proxy),
+        "proxy",
+        DESCRIPTION.guid,
+        true,
+    );
+    let s = s.unwrap_or_else(|| panic!("{}", log.dump()));
+    assert_eq!(s.set_integer(vr::integer::RIG_PORT, i32::from(port)), OK);
+    set_string(&s, vr::string::RIG_DESCRIPTION, dcpx.to_str().unwrap());
+    s
+}
+
+/// fmi2SetString of one variable, asserted OK.
+pub fn set_string(s: &Slave, vr: u32, text: &str) {
+    let text = CString::new(text).unwrap();
+    let (refs, values) = ([vr], [text.as_ptr()]);
+    // SAFETY: s.c is a live instance; one value reference and one NUL-terminated string.
+    let st = unsafe { (s.api.set_string)(s.c, refs.as_ptr(), 1, values.as_ptr()) };
+    assert_eq!(st, OK, "{}", s.log.dump());
 }
