@@ -33,10 +33,10 @@ files=("$@")
 if [ ${#files[@]} -eq 0 ]; then
   files=(src/control/surface.rs src/control/law.rs src/control/fuzzy.rs cosim/src/tuning/mod.rs
          src/arm/dynamics.rs src/arm/simulator.rs src/arm/validity.rs
-         crates/fmi-slave/src/state_machine.rs crates/fmi-slave/src/instance.rs
-         crates/fmi-slave/src/value_type.rs crates/fmi-slave/src/fmi3/mod.rs
-         crates/fmi-slave/src/fmi3/api.rs crates/fmi-slave/src/model_exchange.rs
-         crates/fmi-slave/src/api/model_exchange.rs crates/cosim-engine/src/slave.rs
+         crates/fmi-slave/src/fmi2/state_table.rs crates/fmi-slave/src/core/instance.rs
+         crates/fmi-slave/src/core/value_type.rs crates/fmi-slave/src/fmi3/mod.rs
+         crates/fmi-slave/src/fmi3/entry.rs crates/fmi-slave/src/core/continuous_time.rs
+         crates/fmi-slave/src/fmi2/model_exchange.rs crates/cosim-engine/src/slave.rs
          crates/cosim-engine/src/execution.rs crates/cosim-engine/src/algorithm.rs
          crates/cosim-engine/src/recorder.rs crates/cosim-engine/src/observer.rs
          crates/dcp/src/master.rs

@@ -71,7 +71,7 @@ fn master(c: &mut Criterion) {
 /// controller, 2 torques back, two doSteps per step), nothing recorded; runs of 0.2 s and
 /// 2.2 s from fmi2Reset.
 fn bare_loop(c: &mut Criterion) {
-    use fmi_slave::conformance::{LoadedFmu, OK, Slave};
+    use fmi_conformance::{Instance, LoadedFmu, OK};
     let lib = |name: &str| {
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../target/release/lib{name}.so"))
     };
@@ -107,8 +107,8 @@ fn bare_loop(c: &mut Criterion) {
             LoadedFmu::load(&lib("ifntsmc")).unwrap(),
         )
     };
-    let plant = Slave::new(plant_lib.api, "plant", &guid(&plant_xml));
-    let ctl = Slave::new(ctl_lib.api, "controller", &guid(&ctl_xml));
+    let plant = Instance::new(plant_lib.fmi2().unwrap(), "plant", &guid(&plant_xml));
+    let ctl = Instance::new(ctl_lib.fmi2().unwrap(), "controller", &guid(&ctl_xml));
     let state = [
         "theta1", "theta2", "dtheta1", "dtheta2", "q1", "q2", "dq1", "dq2",
     ];

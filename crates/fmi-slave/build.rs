@@ -3,8 +3,7 @@
 //! every entry point against, and the status, type and callback definitions. Only the typedef
 //! header is bound, so no C function is declared or linked. (The fmi-sys crate binds the same
 //! headers but also exports a `callback_log` symbol from any cdylib linking it, so an FMU
-//! must not.) With the `conformance` feature, the test harness's variadic C logger is
-//! compiled too.
+//! must not.)
 
 use std::path::Path;
 
@@ -32,12 +31,4 @@ fn main() {
         .expect("bindgen of the FMI 3.0 headers (libclang must be installed)");
     let out = Path::new(&std::env::var("OUT_DIR").expect("OUT_DIR")).join("fmi3_types.rs");
     bindings.write_to_file(out).expect("writable OUT_DIR");
-
-    #[cfg(feature = "conformance")]
-    {
-        println!("cargo::rerun-if-changed=src/conformance/logger.c");
-        cc::Build::new()
-            .file("src/conformance/logger.c")
-            .compile("fmi2_conformance_logger");
-    }
 }

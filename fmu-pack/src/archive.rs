@@ -16,11 +16,9 @@ pub fn model_identifier(xml: &str) -> Result<(String, bool), String> {
 /// Exchange ones when its description declares Model Exchange (its symbol table, read without
 /// loading it).
 pub fn check_exports(lib: &Path, model_exchange: bool) -> Result<(), String> {
-    let mut missing = fmi_slave::exports::missing_entry_points(lib)?;
+    let mut missing = crate::exports::missing_entry_points(lib)?;
     if model_exchange {
-        missing.extend(fmi_slave::exports::missing_model_exchange_entry_points(
-            lib,
-        )?);
+        missing.extend(crate::exports::missing_model_exchange_entry_points(lib)?);
     }
     missing_fmi3_or(lib, missing)
 }
@@ -32,7 +30,7 @@ pub fn check_fmi3_exports(lib: &Path) -> Result<(), String> {
 
 /// The FMI 3.0 entry points `lib` lacks added to `missing`: an error naming them all, if any.
 fn missing_fmi3_or(lib: &Path, mut missing: Vec<&'static str>) -> Result<(), String> {
-    missing.extend(fmi_slave::exports::missing_fmi3_entry_points(lib)?);
+    missing.extend(crate::exports::missing_fmi3_entry_points(lib)?);
     if missing.is_empty() {
         Ok(())
     } else {

@@ -13,6 +13,7 @@
 
 mod archive;
 mod docs;
+mod exports;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};

@@ -9,12 +9,16 @@
 #![allow(unsafe_code)]
 
 use counter::Counter;
+use fmi_conformance::suite::Target;
 use fmi_slave::FmuModel;
-use fmi_slave::conformance::suite::Target;
 use fmi_slave::sys::*;
 
 fn target() -> Target {
-    Target::new(fmi_slave::fmi2_api!(counter), Counter::DESCRIPTION, 0.2)
+    Target::new(
+        fmi_conformance::fmi2_api!(counter),
+        Counter::DESCRIPTION,
+        0.2,
+    )
 }
 
 #[test]
@@ -48,14 +52,14 @@ fn fmi2_ends_the_simulation_with_discard_and_terminated_at_the_end_time() {
     s.initialize();
     assert_eq!(s.do_step(0.0, h), fmi2Status_fmi2Discard);
     let st = s.do_step(h, h);
-    fmi_slave::conformance::assert_error_logged(&s, st, &["fmi2DoStep", "stepFailed"]);
+    fmi_conformance::assert_error_logged(&s, st, &["fmi2DoStep", "stepFailed"]);
 }
 
 #[test]
 fn fmi3_ends_the_simulation_with_terminate_simulation_at_the_end_time() {
-    let t = fmi_slave::conformance::fmi3::Target3::new(
-        fmi_slave::fmi3_api!(counter),
-        fmi_slave::fmi2_api!(counter),
+    let t = fmi_conformance::fmi3::Target::new(
+        fmi_conformance::fmi3_api!(counter),
+        fmi_conformance::fmi2_api!(counter),
         Counter::DESCRIPTION,
         0.2,
     );

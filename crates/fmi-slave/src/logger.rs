@@ -46,7 +46,7 @@ impl Level {
 pub type Sink = std::sync::Arc<dyn Fn(Level, &str, &str) + Send + Sync>;
 
 /// An FMI 3.0 importer's fmi3LogMessageCallback (not variadic: the message is passed as is).
-pub type Fmi3Callback = crate::fmi3::sys::fmi3LogMessageCallback;
+pub type Fmi3Callback = crate::sys::fmi3::fmi3LogMessageCallback;
 
 /// An instance's logger: the importer's callback (FMI 2.0 or 3.0, or a Rust sink) and which
 /// categories are on.

@@ -1,5 +1,5 @@
 //! What a model implements to become an FMI 2.0 Co-Simulation slave. The generic layer
-//! (instance.rs, api.rs) owns the state machine, the argument checks and the logging; a
+//! (`core`, `dispatch`) owns the state machine, the argument checks and the logging; a
 //! model only sees value references it declared in its XML, already checked for causality,
 //! variability, range and finiteness.
 

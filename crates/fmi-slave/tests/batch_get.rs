@@ -3,7 +3,7 @@
 //! variable at the index it reports, and the finiteness check applied to every value after.
 //! The model here answers a request in one pass and counts how it is asked.
 
-use fmi_slave::conformance::{OK, Slave, assert_error_logged};
+use fmi_conformance::{Instance, OK, assert_error_logged};
 use fmi_slave::description::*;
 use fmi_slave::{FmuModel, Logger, ModelResult, StepOutcome, ValueError};
 use serde::{Deserialize, Serialize};
@@ -147,18 +147,22 @@ impl FmuModel for Batch {
 fmi_slave::export_fmi2!(Batch);
 
 /// An initialised instance whose model records its requests under `name`.
-fn slave(name: &str) -> Slave {
-    let s = Slave::new(fmi_slave::fmi2_api!(self), name, Batch::DESCRIPTION.guid);
+fn slave(name: &str) -> Instance {
+    let s = Instance::new(
+        fmi_conformance::fmi2_api!(self),
+        name,
+        Batch::DESCRIPTION.guid,
+    );
     s.initialize();
     // The model cannot see its instance name through the C ABI; it is given here directly.
     // SAFETY: `s.c` is a live Component<Batch> made by this file's export (same guid), used by
     // this thread only, and no other reference to it is alive during this write.
-    let comp = unsafe { &mut *(s.c as *mut fmi_slave::api::Component<Batch>) };
+    let comp = unsafe { &mut *(s.c as *mut fmi_slave::__private::dispatch::Component<Batch>) };
     comp.instance.model.name = name.to_string();
     s
 }
 
-fn get(s: &Slave, vrs: &[u32]) -> (fmi2Status, Vec<f64>) {
+fn get(s: &Instance, vrs: &[u32]) -> (fmi2Status, Vec<f64>) {
     let mut out = vec![f64::NAN; vrs.len()];
     // SAFETY: `s.c` is live; `vrs` and `out` have the same length.
     let st = unsafe { (s.api.get_real)(s.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };

@@ -7,10 +7,10 @@
 //! cannot both be linked into one test: their C entry points would collide; the generic
 //! entry points are called directly instead, as the export macros call them.)
 
-use fmi_slave::api;
-use fmi_slave::conformance::{ERROR, LogSink, OK, callbacks};
+use fmi_conformance::{ERROR, LogSink, OK, callbacks};
+use fmi_slave::__private::fmi2 as api;
+use fmi_slave::__private::value_type::Real;
 use fmi_slave::description::*;
-use fmi_slave::value_type::Real;
 use fmi_slave::{FmuModel, Logger, ModelResult, StepOutcome};
 use serde::{Deserialize, Serialize};
 
@@ -118,13 +118,13 @@ fn a_handle_of_another_model_of_the_layer_is_refused_and_left_intact() {
         );
         assert_eq!(v, -1.0, "nothing written");
         // nor free it: the handle stays First's, unchanged and usable
-        api::free_instance::<Second, api::Fmi2>(c, "fmi2FreeInstance");
+        api::free_instance::<Second, api::Rules>(c, "fmi2FreeInstance");
         assert_eq!(
             api::get::<First, Real>(c, "fmi2GetReal", x.as_ptr(), 1, &mut v),
             OK
         );
         assert_eq!(v, 0.0, "the Second's fmi2SetReal did not reach it");
         assert_eq!(api::do_step::<First>(c, 0.0, 0.1, 1), OK, "{}", sink.dump());
-        api::free_instance::<First, api::Fmi2>(c, "fmi2FreeInstance");
+        api::free_instance::<First, api::Rules>(c, "fmi2FreeInstance");
     }
 }

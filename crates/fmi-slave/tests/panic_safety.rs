@@ -3,12 +3,12 @@
 //! (from which fmi2Reset recovers), and never unwind into C. Each entry point that reaches
 //! model code is probed.
 
-use fmi_slave::api;
-use fmi_slave::conformance::{ERROR, LogSink, OK, callbacks};
+use fmi_conformance::{ERROR, LogSink, OK, callbacks};
+use fmi_slave::__private::fmi2 as api;
+use fmi_slave::__private::fmi2::Call;
+use fmi_slave::__private::value_type::{Boolean, Real};
 use fmi_slave::description::*;
-use fmi_slave::state_machine::Call;
 use fmi_slave::sys::*;
-use fmi_slave::value_type::{Boolean, Real};
 use fmi_slave::{FmuModel, Logger, ModelResult, StepOutcome};
 use serde::{Deserialize, Serialize};
 
@@ -167,14 +167,14 @@ fn panics_become_errors(at: f64, function: &str, probe: impl Fn(fmi2Component) -
             sink.dump()
         );
         assert_eq!(
-            api::reset::<Faulty, api::Fmi2>(c, "fmi2Reset", Call::Reset),
+            api::reset::<Faulty, api::Rules>(c, "fmi2Reset", Call::Reset),
             OK
         );
         assert_eq!(api::setup_experiment::<Faulty>(c, 0, 0.0, 0.0, 0, 0.0), OK);
         assert_eq!(api::enter_initialization_mode::<Faulty>(c), OK);
         assert_eq!(api::exit_initialization_mode::<Faulty>(c), OK);
         assert_eq!(api::do_step::<Faulty>(c, 0.0, 0.1, 1), OK);
-        api::free_instance::<Faulty, api::Fmi2>(c, "fmi2FreeInstance");
+        api::free_instance::<Faulty, api::Rules>(c, "fmi2FreeInstance");
     }
 }
 
@@ -208,7 +208,7 @@ fn a_panic_in_any_model_method_becomes_fmi2error_and_reset_recovers() {
     });
     panics_become_errors(7.0, "fmi2Terminate", |c| {
         // SAFETY: as above.
-        unsafe { api::terminate::<Faulty, api::Fmi2>(c, "fmi2Terminate", Call::Terminate) }
+        unsafe { api::terminate::<Faulty, api::Rules>(c, "fmi2Terminate", Call::Terminate) }
     });
     panics_become_errors(5.0, "fmi2ExitInitializationMode", |c| {
         // SAFETY: as above.

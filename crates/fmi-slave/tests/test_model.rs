@@ -14,41 +14,41 @@ fmi_slave::export_fmi2!(Tiny);
 fmi_slave::export_fmi2_me!(Tiny);
 fmi_slave::export_fmi3!(Tiny);
 
-fn target() -> fmi_slave::conformance::suite::Target {
-    fmi_slave::conformance::suite::Target::new(fmi_slave::fmi2_api!(self), Tiny::DESCRIPTION, 0.01)
+fn target() -> fmi_conformance::suite::Target {
+    fmi_conformance::suite::Target::new(fmi_conformance::fmi2_api!(self), Tiny::DESCRIPTION, 0.01)
 }
 
-fmi_slave::conformance_tests!(target());
+fmi_conformance::conformance_tests!(target());
 
 /// The FMI 3.0 suite against the same model (module documentation).
 mod fmi3 {
     use super::*;
 
-    fn target() -> fmi_slave::conformance::fmi3::Target3 {
-        fmi_slave::conformance::fmi3::Target3::new(
-            fmi_slave::fmi3_api!(crate),
-            fmi_slave::fmi2_api!(crate),
+    fn target() -> fmi_conformance::fmi3::Target {
+        fmi_conformance::fmi3::Target::new(
+            fmi_conformance::fmi3_api!(crate),
+            fmi_conformance::fmi2_api!(crate),
             Tiny::DESCRIPTION,
             0.01,
         )
     }
 
-    fmi_slave::conformance3_tests!(target());
+    fmi_conformance::conformance3_tests!(target());
 }
 
 /// The Model Exchange suite against the same model.
 mod model_exchange {
     use super::*;
 
-    fn target() -> fmi_slave::conformance::model_exchange::MeTarget {
-        fmi_slave::conformance::model_exchange::MeTarget {
-            api: fmi_slave::fmi2_api!(crate),
-            me: fmi_slave::fmi2_me_api!(crate),
+    fn target() -> fmi_conformance::model_exchange::Target {
+        fmi_conformance::model_exchange::Target {
+            api: fmi_conformance::fmi2_api!(crate),
+            me: fmi_conformance::fmi2_me_api!(crate),
             description: Tiny::DESCRIPTION,
         }
     }
 
-    fmi_slave::model_exchange_tests!(target());
+    fmi_conformance::model_exchange_tests!(target());
 
     /// A nominal the model gives that is not finite and > 0 is an error naming the state's
     /// index; the least positive double is a nominal.
@@ -61,7 +61,7 @@ mod model_exchange {
                 Ok(n) => assert!(ok && n == [k], "k = {k}: {n:?}"),
                 Err(st) => {
                     assert!(!ok, "k = {k}");
-                    fmi_slave::conformance::assert_error_logged(
+                    fmi_conformance::assert_error_logged(
                         &m.s,
                         st,
                         &[
@@ -101,7 +101,7 @@ fn a_non_finite_output_is_an_error_naming_the_variable_not_ok_with_nan() {
     assert_eq!(s.set_real(2, 1e308), 0); // gain (tunable, unbounded)
     assert_eq!(s.do_step(0.0, 1.0), 0);
     let st = s.get_real(4).unwrap_err(); // y = gain * x = inf
-    fmi_slave::conformance::assert_error_logged(&s, st, &["fmi2GetReal", "(y)", "non-finite"]);
+    fmi_conformance::assert_error_logged(&s, st, &["fmi2GetReal", "(y)", "non-finite"]);
 }
 
 /// The end of a step, t + h, must be finite, and only that is checked: on a clock at 1e200 a
@@ -127,7 +127,7 @@ fn a_step_is_refused_exactly_when_its_end_overflows() {
     assert_eq!(s.enter_init(), 0);
     assert_eq!(s.exit_init(), 0);
     let st = s.do_step(1e308, 1e308);
-    fmi_slave::conformance::assert_error_logged(
+    fmi_conformance::assert_error_logged(
         &s,
         st,
         &[

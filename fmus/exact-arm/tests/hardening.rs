@@ -3,14 +3,14 @@
 //! bounded time, and a failed step loses nothing recorded before it.
 
 use exact_arm::description::{self as md, vr};
-use fmi_slave::conformance::{Fmi2Api, OK, Slave, assert_error_logged, within};
+use fmi_conformance::{Fmi2Api, Instance, OK, assert_error_logged, within};
 
 fn api() -> Fmi2Api {
-    fmi_slave::fmi2_api!(exact_arm)
+    fmi_conformance::fmi2_api!(exact_arm)
 }
 
-fn slave(name: &str) -> Slave {
-    Slave::new(api(), name, md::GUID)
+fn slave(name: &str) -> Instance {
+    Instance::new(api(), name, md::GUID)
 }
 
 #[test]

@@ -5,7 +5,7 @@
 mod common;
 use common::*;
 
-use fmi_slave::conformance::{ERROR, OK, assert_error_logged, within};
+use fmi_conformance::{ERROR, OK, assert_error_logged, within};
 use ifntsmc::description::vr;
 
 #[test]

@@ -4,7 +4,7 @@
 mod common;
 use common::*;
 
-use fmi_slave::conformance::{OK, assert_error_logged};
+use fmi_conformance::{OK, assert_error_logged};
 use ifntsmc::description::vr;
 
 #[test]

@@ -8,7 +8,7 @@ use common::*;
 
 use flexarm::arm::{ArmModel, ArmState};
 use flexarm::control::{ControlInputs, Controller, ControllerParams, Memory};
-use fmi_slave::conformance::{OK, Slave, assert_error_logged};
+use fmi_conformance::{Instance, OK, assert_error_logged};
 use fmi_slave::sys::*;
 use ifntsmc::description::{self as md, vr};
 
@@ -23,7 +23,7 @@ const STATE_INPUTS: [u32; 8] = [
     vr::real::DQ2,
 ];
 
-fn set_state(s: &Slave, x: [f64; 8]) {
+fn set_state(s: &Instance, x: [f64; 8]) {
     for (r, v) in STATE_INPUTS.iter().zip(x) {
         assert_eq!(s.set_real(*r, v), OK, "{}", s.log.dump());
     }
@@ -151,7 +151,7 @@ fn outputs_follow_the_inputs_directly_and_do_step_stores_the_sliding_memory() {
 
 #[test]
 fn a_restored_state_continues_bit_for_bit_including_the_sliding_memory() {
-    let run = |s: &Slave, from: usize, to: usize| {
+    let run = |s: &Instance, from: usize, to: usize| {
         for k in from..to {
             let t = k as f64 * 0.002;
             set_state(
@@ -189,7 +189,7 @@ fn a_restored_state_continues_bit_for_bit_including_the_sliding_memory() {
     unsafe { (a.api.free_fmu_state)(a.c, &mut st) };
     // What a restored instance must answer before any step: the memory (s of the last sample,
     // its step) decides sdot and u_m at once.
-    let probe = |s: &Slave| {
+    let probe = |s: &Instance| {
         set_state(s, [0.25, 0.2, 0.001, 0.0, 0.3, 0.2, 0.0, 0.0]);
         s.get_reals(&[
             vr::real::SDOT1,

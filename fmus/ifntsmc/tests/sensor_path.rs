@@ -9,7 +9,7 @@ use common::*;
 use flexarm::arm::ArmModel;
 use flexarm::control::{ControlInputs, Controller, ControllerParams, Memory};
 use flexarm::estimator::{EstimatorMemory, EstimatorParams, StateEstimator};
-use fmi_slave::conformance::{OK, assert_error_logged};
+use fmi_conformance::{OK, assert_error_logged};
 use ifntsmc::description::vr;
 
 const SENSING: EstimatorParams = EstimatorParams {

@@ -10,8 +10,8 @@ use crate::description::{self as md, DESCRIPTION};
 use crate::link::{Link, LinkSettings};
 use crate::ports::{Port, Ports, match_ports};
 use dcp::{OpMode, SlaveDescription};
+use fmi_slave::TIME_TOLERANCE;
 use fmi_slave::description::{Causality, VarType, Variability};
-use fmi_slave::instance::TIME_TOLERANCE;
 use fmi_slave::{FmuModel, Logger, ModelResult, StepOutcome};
 use md::vr::{boolean as b, integer as i, real as r, string as s};
 use serde::{Deserialize, Serialize};
@@ -460,7 +460,7 @@ mod tests {
 
     /// A proxy as an importer gets it: the XML's start values applied.
     fn proxy() -> RigProxy {
-        fmi_slave::instance::fresh_model().unwrap()
+        fmi_slave::fresh_model().unwrap()
     }
 
     #[test]

@@ -6,7 +6,7 @@
 //! asks for it (fmi2SetContinuousStates, fmi2GetDerivatives), per n_modes.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use fmi_slave::conformance::{OK, Slave};
+use fmi_conformance::{Instance, OK};
 use rigid_flexible_arm::description::{self as md, vr};
 
 /// The value references of every Real output, in the order of the XML.
@@ -21,7 +21,11 @@ fn real_outputs() -> Vec<u32> {
 
 fn do_step(c: &mut Criterion) {
     for n in 1..=6 {
-        let s = Slave::new(fmi_slave::fmi2_api!(rigid_flexible_arm), "bench", md::GUID);
+        let s = Instance::new(
+            fmi_conformance::fmi2_api!(rigid_flexible_arm),
+            "bench",
+            md::GUID,
+        );
         assert_eq!(s.set_integer(vr::integer::N_MODES, n), OK);
         s.initialize();
         let mut k = 0u64;
@@ -37,7 +41,11 @@ fn do_step(c: &mut Criterion) {
 }
 
 fn get_outputs(c: &mut Criterion) {
-    let s = Slave::new(fmi_slave::fmi2_api!(rigid_flexible_arm), "bench", md::GUID);
+    let s = Instance::new(
+        fmi_conformance::fmi2_api!(rigid_flexible_arm),
+        "bench",
+        md::GUID,
+    );
     s.initialize();
     let vrs = real_outputs();
     let mut out = vec![0.0; vrs.len()];
@@ -65,7 +73,11 @@ fn get_outputs(c: &mut Criterion) {
 /// fmi2GetReal of every Real output at one point (no step in between: the values are the same
 /// each time, the work of computing them is not cached by the plant).
 fn get_outputs_alone(c: &mut Criterion) {
-    let s = Slave::new(fmi_slave::fmi2_api!(rigid_flexible_arm), "bench", md::GUID);
+    let s = Instance::new(
+        fmi_conformance::fmi2_api!(rigid_flexible_arm),
+        "bench",
+        md::GUID,
+    );
     s.initialize();
     assert_eq!(s.set_real(vr::real::U1, 0.01), OK);
     assert_eq!(s.do_step(0.0, 0.002), OK);
@@ -89,11 +101,15 @@ fn get_outputs_alone(c: &mut Criterion) {
 /// every Real output (their FMI 3.0 value references are the FMI 2.0 ones, so no mapping is
 /// copied), to show what the FMI 3.0 layer adds per value.
 fn get_outputs_alone_fmi3(c: &mut Criterion) {
-    use fmi_slave::conformance::fmi3::{OK3, Slave3};
-    let s = Slave3::new(fmi_slave::fmi3_api!(rigid_flexible_arm), "bench", md::GUID);
+    use fmi_conformance::fmi3;
+    let s = fmi3::Instance::new(
+        fmi_conformance::fmi3_api!(rigid_flexible_arm),
+        "bench",
+        md::GUID,
+    );
     s.initialize(0.0);
-    assert_eq!(s.set_f64(&[vr::real::U1], &[0.01]), OK3);
-    assert_eq!(s.do_step(0.0, 0.002).status, OK3);
+    assert_eq!(s.set_f64(&[vr::real::U1], &[0.01]), fmi3::OK);
+    assert_eq!(s.do_step(0.0, 0.002).status, fmi3::OK);
     let vrs = real_outputs();
     let mut out = vec![0.0; vrs.len()];
     let get = s.api.get_float64.unwrap();
@@ -103,7 +119,7 @@ fn get_outputs_alone_fmi3(c: &mut Criterion) {
             b.iter(|| {
                 // SAFETY: a live instance; `out` has one slot per value reference.
                 let st = unsafe { get(s.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) };
-                assert_eq!(st, OK3);
+                assert_eq!(st, fmi3::OK);
                 std::hint::black_box(&out);
             })
         },
@@ -115,10 +131,10 @@ fn get_outputs_alone_fmi3(c: &mut Criterion) {
 /// read. The Co-Simulation step above takes 14 right-hand sides inside the model (two RK6
 /// sub-steps of 7 stages) for n_modes <= 2.
 fn model_exchange_rhs(c: &mut Criterion) {
-    use fmi_slave::conformance::model_exchange::MeTarget;
-    let t = MeTarget {
-        api: fmi_slave::fmi2_api!(rigid_flexible_arm),
-        me: fmi_slave::fmi2_me_api!(rigid_flexible_arm),
+    use fmi_conformance::model_exchange;
+    let t = model_exchange::Target {
+        api: fmi_conformance::fmi2_api!(rigid_flexible_arm),
+        me: fmi_conformance::fmi2_me_api!(rigid_flexible_arm),
         description: md::DESCRIPTION,
     };
     for n in [2, 6] {

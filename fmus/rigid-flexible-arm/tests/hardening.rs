@@ -5,7 +5,7 @@
 mod common;
 use common::*;
 
-use fmi_slave::conformance::{OK, Slave, assert_error_logged, within};
+use fmi_conformance::{Instance, OK, assert_error_logged, within};
 use rigid_flexible_arm::description::vr;
 
 #[test]
@@ -98,5 +98,5 @@ fn a_state_with_a_pending_parameter_that_initialisation_refuses_still_deserialis
     assert_error_logged(&b, r, &["fmi2EnterInitializationMode", "gauge2_x", "0.8"]);
     b.free_state(&mut st2);
     a.free_state(&mut st);
-    let _: &Slave = &a;
+    let _: &Instance = &a;
 }

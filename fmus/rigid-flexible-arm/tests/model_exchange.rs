@@ -4,14 +4,14 @@
 //! completed integrator steps, counts the time outside the domain as Co-Simulation's watch of
 //! every sub-step does.
 
-use fmi_slave::conformance::model_exchange::{MeTarget, rk4};
-use fmi_slave::conformance::{OK, Slave};
+use fmi_conformance::model_exchange::{self, rk4};
+use fmi_conformance::{Instance, OK};
 use rigid_flexible_arm::description::{self as md, vr::real as r};
 
-fn target() -> MeTarget {
-    MeTarget {
-        api: fmi_slave::fmi2_api!(rigid_flexible_arm),
-        me: fmi_slave::fmi2_me_api!(rigid_flexible_arm),
+fn target() -> model_exchange::Target {
+    model_exchange::Target {
+        api: fmi_conformance::fmi2_api!(rigid_flexible_arm),
+        me: fmi_conformance::fmi2_me_api!(rigid_flexible_arm),
         description: md::DESCRIPTION,
     }
 }
@@ -29,7 +29,7 @@ fn the_disturbance_adds_to_the_torque_in_both_interfaces() {
         assert_eq!(run_me(0.25, -0.125), run_me(0.125, 0.0));
         assert_ne!(run_me(0.25, -0.125), run_me(0.25, 0.0));
         let run_cs = |u: f64, d: f64| {
-            let s = Slave::new(target().api, "cs-d", md::GUID);
+            let s = Instance::new(target().api, "cs-d", md::GUID);
             s.initialize();
             assert_eq!(s.set_real(u_vr, u), OK);
             assert_eq!(s.set_real(d_vr, d), OK);
@@ -42,7 +42,7 @@ fn the_disturbance_adds_to_the_torque_in_both_interfaces() {
 }
 
 /// The validity summary's "T s outside in total" of a run.
-fn time_outside(s: &Slave) -> f64 {
+fn time_outside(s: &Instance) -> f64 {
     let e = s
         .log
         .find(&["validity summary", "s outside in total"])
@@ -55,7 +55,7 @@ fn time_outside(s: &Slave) -> f64 {
 fn the_time_outside_the_domain_is_counted_as_in_co_simulation() {
     // a small-deflection bound of 0.9 % of L2, which the excited first mode crosses at 0.162 s
     // and leaves for a while (docs/fmi.md, "Model Exchange")
-    let setup = |s: &Slave| {
+    let setup = |s: &Instance| {
         for (vr, x) in [
             (r::THETA2_0, 0.3),
             (r::Q1_0, 0.002),
@@ -75,7 +75,7 @@ fn the_time_outside_the_domain_is_counted_as_in_co_simulation() {
     assert_eq!(m.s.terminate(), OK);
     let me = time_outside(&m.s);
 
-    let cs = Slave::new(target().api, "cs-validity", md::GUID);
+    let cs = Instance::new(target().api, "cs-validity", md::GUID);
     setup(&cs);
     cs.initialize();
     for (vr, x) in [(r::U1, 0.2), (r::U2, 0.05)] {
@@ -83,7 +83,7 @@ fn the_time_outside_the_domain_is_counted_as_in_co_simulation() {
     }
     for k in 0..500 {
         let st = cs.do_step(k as f64 * 0.002, 0.002);
-        assert!(st == OK || st == fmi_slave::conformance::WARNING);
+        assert!(st == OK || st == fmi_conformance::WARNING);
     }
     assert_eq!(cs.terminate(), OK);
     let cs = time_outside(&cs);

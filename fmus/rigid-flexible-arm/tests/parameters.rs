@@ -3,7 +3,7 @@
 mod common;
 use common::*;
 
-use fmi_slave::conformance::{OK, assert_error_logged};
+use fmi_conformance::{OK, assert_error_logged};
 use rigid_flexible_arm::description::vr;
 
 #[test]

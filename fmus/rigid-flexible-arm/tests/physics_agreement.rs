@@ -6,7 +6,7 @@ mod common;
 use common::*;
 
 use flexarm::arm::{ArmModel, ArmParams, ArmRun, ArmState};
-use fmi_slave::conformance::{OK, assert_error_logged};
+use fmi_conformance::{OK, assert_error_logged};
 use fmi_slave::sys::*;
 use rigid_flexible_arm::description::vr;
 
@@ -270,7 +270,7 @@ fn one_request_of_every_real_equals_one_request_per_variable_bit_for_bit() {
         .map(|v| v.vr)
         .collect();
     let bits = |xs: &[f64]| xs.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-    let one_by_one = |s: &fmi_slave::conformance::Slave| {
+    let one_by_one = |s: &fmi_conformance::Instance| {
         all.iter()
             .map(|&v| {
                 s.get_real(v)

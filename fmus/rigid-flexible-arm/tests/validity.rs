@@ -3,7 +3,7 @@
 mod common;
 use common::*;
 
-use fmi_slave::conformance::{OK, WARNING};
+use fmi_conformance::{OK, WARNING};
 use fmi_slave::sys::*;
 use rigid_flexible_arm::description::vr;
 

@@ -165,7 +165,7 @@ impl Emulator {
     }
 
     fn configure(&mut self) -> Result<ArmFmu, String> {
-        let mut m: ArmFmu = fmi_slave::instance::fresh_model()?;
+        let mut m: ArmFmu = fmi_slave::fresh_model()?;
         for p in self
             .ports
             .iter()

@@ -17,8 +17,8 @@
 mod common;
 
 use common::{Emulator, write_description};
-use fmi_slave::conformance::suite::Target;
-use fmi_slave::conformance::{Peer, Slave};
+use fmi_conformance::suite::Target;
+use fmi_conformance::{Instance, Peer};
 use rig_proxy::description::vr;
 use std::ffi::CString;
 use std::path::PathBuf;
@@ -42,7 +42,7 @@ fn description_file() -> &'static str {
 /// the reset instance must reconnect to it at once: the random sequences end with a reset
 /// and a step. (Until the master released a slave after a failed connection, 1 run in 6
 /// failed here: STC_register unanswered after a reset.)
-fn prepare(s: &Slave, peer: &mut Option<Peer>) {
+fn prepare(s: &Instance, peer: &mut Option<Peer>) {
     let emulator = peer.get_or_insert_with(|| {
         Box::new(Emulator::start(&["--ticks-per-second", TICKS_PER_SECOND]))
     });
@@ -60,24 +60,24 @@ fn target() -> Target {
     Target {
         prepare: Some(prepare),
         ..Target::new(
-            fmi_slave::fmi2_api!(rig_proxy),
+            fmi_conformance::fmi2_api!(rig_proxy),
             rig_proxy::description::DESCRIPTION,
             0.002,
         )
     }
 }
 
-fmi_slave::conformance_tests!(target());
+fmi_conformance::conformance_tests!(target());
 
 /// The FMI 3.0 suite against the proxy's FMI 3.0 entry points, each instance (FMI 3.0, and the
 /// FMI 2.0 ones it is compared with) served by its own emulator, across resets, as above.
 mod fmi3 {
     use super::*;
-    use fmi_slave::conformance::fmi3::{OK3, Slave3, Target3};
+    use fmi_conformance::fmi3;
     use fmi_slave::description::VarType;
     use fmi_slave::fmi3::value_reference;
 
-    fn prepare3(s: &Slave3, peer: &mut Option<Peer>) {
+    fn prepare3(s: &fmi3::Instance, peer: &mut Option<Peer>) {
         let emulator = peer.get_or_insert_with(|| {
             Box::new(Emulator::start(&["--ticks-per-second", TICKS_PER_SECOND]))
         });
@@ -85,32 +85,32 @@ mod fmi3 {
         let port_vr = value_reference(VarType::Integer, vr::integer::RIG_PORT);
         assert_eq!(
             s.set_i32(&[port_vr], &[i32::from(port)]),
-            OK3,
+            fmi3::OK,
             "{}",
             s.log.dump()
         );
         let description_vr = value_reference(VarType::String, vr::string::RIG_DESCRIPTION);
         assert_eq!(
             s.set_str(&[description_vr], &[description_file()]),
-            OK3,
+            fmi3::OK,
             "{}",
             s.log.dump()
         );
     }
 
-    fn target() -> Target3 {
-        Target3 {
+    fn target() -> fmi3::Target {
+        fmi3::Target {
             prepare: Some(prepare3),
             prepare2: Some(prepare),
             own_per_instance: &["rig_port"],
-            ..Target3::new(
-                fmi_slave::fmi3_api!(rig_proxy),
-                fmi_slave::fmi2_api!(rig_proxy),
+            ..fmi3::Target::new(
+                fmi_conformance::fmi3_api!(rig_proxy),
+                fmi_conformance::fmi2_api!(rig_proxy),
                 rig_proxy::description::DESCRIPTION,
                 0.002,
             )
         }
     }
 
-    fmi_slave::conformance3_tests!(target());
+    fmi_conformance::conformance3_tests!(target());
 }

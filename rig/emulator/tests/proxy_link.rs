@@ -10,7 +10,7 @@
 mod common;
 
 use common::{Emulator, proxy_instance, set_string, write_description};
-use fmi_slave::conformance::{ERROR, OK, Slave};
+use fmi_conformance::{ERROR, Instance, OK};
 use rig_proxy::description::vr;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -19,7 +19,7 @@ const H: f64 = 0.002;
 
 /// A proxy instance pointed at `port` through the description in `dcpx`, with short reply
 /// timeouts; not initialised yet.
-fn instance(port: u16, dcpx: &std::path::Path) -> Slave {
+fn instance(port: u16, dcpx: &std::path::Path) -> Instance {
     let s = proxy_instance(port, dcpx);
     assert_eq!(s.set_integer(vr::integer::RIG_RETRIES, 2), OK);
     assert_eq!(s.set_real(vr::real::RIG_REPLY_TIMEOUT, 0.02), OK);
@@ -27,14 +27,14 @@ fn instance(port: u16, dcpx: &std::path::Path) -> Slave {
 }
 
 /// `instance`, initialised.
-fn proxy(emulator: &Emulator, dcpx: &std::path::Path) -> Slave {
+fn proxy(emulator: &Emulator, dcpx: &std::path::Path) -> Instance {
     let s = instance(emulator.port, dcpx);
     s.initialize();
     s
 }
 
 /// fmi2ExitInitializationMode's status and the log of an instance set up by `setup`.
-fn connect(s: &Slave) -> u32 {
+fn connect(s: &Instance) -> u32 {
     assert_eq!(s.setup(0.0), OK);
     assert_eq!(s.enter_init(), OK);
     s.exit_init()
@@ -61,7 +61,7 @@ fn description(name: &str, heartbeat_ms: &str) -> PathBuf {
 
 /// Steps `n` times from step `k`, each with its own torque, sleeping `gap` after each; the
 /// first status that is not OK and its step.
-fn steps(s: &Slave, k: &mut usize, n: usize, gap: Duration) -> Result<(), (usize, u32)> {
+fn steps(s: &Instance, k: &mut usize, n: usize, gap: Duration) -> Result<(), (usize, u32)> {
     for _ in 0..n {
         assert_eq!(s.set_real(vr::real::U1, 0.1 * (*k as f64 * 0.01).sin()), OK);
         let st = s.do_step(*k as f64 * H, H);
@@ -377,7 +377,7 @@ fn a_step_is_whole_ticks_within_the_masters_rounding_and_otherwise_refused() {
 
 /// Points a reset instance at the rig again, as an importer does after fmi2Reset (which
 /// returns every parameter to its start value).
-fn point_again(s: &Slave, port: u16, dcpx: &std::path::Path) {
+fn point_again(s: &Instance, port: u16, dcpx: &std::path::Path) {
     assert_eq!(s.set_integer(vr::integer::RIG_PORT, i32::from(port)), OK);
     assert_eq!(s.set_integer(vr::integer::RIG_RETRIES, 2), OK);
     assert_eq!(s.set_real(vr::real::RIG_REPLY_TIMEOUT, 0.02), OK);
@@ -392,7 +392,7 @@ fn point_again(s: &Slave, port: u16, dcpx: &std::path::Path) {
 fn fault_then_reset(
     emulator: &Emulator,
     dcpx: &std::path::Path,
-    faulty: impl Fn(&Slave),
+    faulty: impl Fn(&Instance),
     pause: (usize, Duration),
 ) -> String {
     let s = instance(emulator.port, dcpx);

@@ -15,7 +15,7 @@ mod common;
 use common::{Emulator, proxy_instance as instance, write_description};
 use dcp::master::{Binding, Master, MasterSettings};
 use dcp::{DataType, SlaveDescription};
-use fmi_slave::conformance::{ERROR, OK};
+use fmi_conformance::{ERROR, OK};
 use rig_proxy::description::vr;
 use std::net::{Ipv4Addr, SocketAddrV4};
 use std::path::PathBuf;

@@ -239,7 +239,7 @@ fn the_rig_runs_the_configured_plant_and_reports_each_joints_last_torque() {
             port,
             vec![(flag, dcp::DataType::Uint8, f64::from(u8::from(stiffening)))],
         );
-        let mut plant: ArmFmu = fmi_slave::instance::fresh_model().unwrap();
+        let mut plant: ArmFmu = fmi_slave::fresh_model().unwrap();
         plant
             .set_boolean(b::GEOMETRIC_STIFFENING, stiffening)
             .unwrap();

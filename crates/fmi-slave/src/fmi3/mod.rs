@@ -1,5 +1,5 @@
 //! FMI 3.0 Co-Simulation, served from the same [`FmuModel`](crate::FmuModel) and the same
-//! [`Instance`](crate::instance::Instance) as FMI 2.0 (FMI 3.0.2, chapters 2 and 4; the
+//! instance (`core::Instance`) as FMI 2.0 (FMI 3.0.2, chapters 2 and 4; the
 //! project's notes are in docs/fmi.md, "FMI 3.0 Co-Simulation"). An FMU's cdylib calls
 //! [`export_fmi3!`](crate::export_fmi3) beside `export_fmi2!`: one binary, both sets of entry
 //! points, one model.
@@ -9,7 +9,7 @@
 //!   is its 2.0 one plus a fixed offset per type ([`value_reference`]); the independent
 //!   variable `time` that 3.0 declares is Float64 [`TIME_VALUE_REFERENCE`]. The description
 //!   writer (`model_description::fmi3`) applies the same rule; a test checks both agree.
-//! - the state table ([`Call3`]): fmi3Get* is legal in Instantiated (start values), an
+//! - the state table (`Call`): fmi3Get* is legal in Instantiated (start values), an
 //!   fmi3Error leads to Terminated instead of an error state (section 2.3.1), and there is no
 //!   fmi3SetupExperiment (fmi3EnterInitializationMode takes its arguments).
 //! - the functions of capabilities these models do not declare (event mode, clocks,
@@ -17,14 +17,14 @@
 //!   derivatives, Model Exchange and Scheduled Execution through a Co-Simulation instance)
 //!   exist and answer fmi3Error with the reason.
 
-use crate::api::Interface;
+use crate::core::MachineState;
 use crate::description::VarType;
-use crate::state_machine::MachineState;
+use crate::dispatch::Interface;
 
-pub mod api;
-pub mod export;
-#[allow(missing_docs)] // bindgen's output: the types of the official headers, as named there
-pub mod sys;
+pub mod entry;
+mod export;
+/// The C types of the official FMI 3.0.2 headers (bindgen's output).
+pub use crate::sys::fmi3 as sys;
 
 /// The independent variable `time`: a Float64 every FMI 3.0 description of the project declares
 /// (FMI 3.0 section 2.4.7.4 requires exactly one independent variable).
@@ -75,7 +75,7 @@ pub const fn type_name(ty: VarType) -> &'static str {
 /// update (sections 2.3 and 4.2), as a view of the instance's [`MachineState`]: the layer keeps
 /// one state variable for both interfaces.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum State3 {
+pub enum State {
     /// After fmi3InstantiateCoSimulation or fmi3Reset.
     Instantiated,
     /// Between fmi3EnterInitializationMode and fmi3ExitInitializationMode.
@@ -88,35 +88,35 @@ pub enum State3 {
     Fatal,
 }
 
-impl State3 {
+impl State {
     /// The FMI 3.0 state of an instance in `machine`.
-    pub const fn of(machine: MachineState) -> State3 {
+    pub const fn of(machine: MachineState) -> State {
         match machine {
-            MachineState::Instantiated => State3::Instantiated,
-            MachineState::InitializationMode => State3::InitializationMode,
-            MachineState::StepComplete => State3::StepMode,
-            MachineState::Fatal => State3::Fatal,
+            MachineState::Instantiated => State::Instantiated,
+            MachineState::InitializationMode => State::InitializationMode,
+            MachineState::StepComplete => State::StepMode,
+            MachineState::Fatal => State::Fatal,
             // Error (a state restored from an FMI 2.0 snapshot) and the FMI 2.0 step states
             // this layer never enters are, in FMI 3.0 terms, terminated.
             MachineState::StepInProgress
             | MachineState::StepFailed
             | MachineState::StepCanceled
             | MachineState::Terminated
-            | MachineState::Error => State3::Terminated,
+            | MachineState::Error => State::Terminated,
             // FMI 2.0 Model Exchange states: an FMI 3.0 instance refuses a snapshot taken in
             // them (`Instance::restore`), so none is ever here; terminated keeps the view total.
-            MachineState::EventMode | MachineState::ContinuousTimeMode => State3::Terminated,
+            MachineState::EventMode | MachineState::ContinuousTimeMode => State::Terminated,
         }
     }
 
     /// The standard's name of the state.
     pub const fn name(self) -> &'static str {
         match self {
-            State3::Instantiated => "Instantiated",
-            State3::InitializationMode => "InitializationMode",
-            State3::StepMode => "StepMode",
-            State3::Terminated => "Terminated",
-            State3::Fatal => "Fatal",
+            State::Instantiated => "Instantiated",
+            State::InitializationMode => "InitializationMode",
+            State::StepMode => "StepMode",
+            State::Terminated => "Terminated",
+            State::Fatal => "Fatal",
         }
     }
 
@@ -125,15 +125,15 @@ impl State3 {
     }
 }
 
-const I: u8 = State3::Instantiated.bit();
-const IM: u8 = State3::InitializationMode.bit();
-const SM: u8 = State3::StepMode.bit();
-const T: u8 = State3::Terminated.bit();
+const I: u8 = State::Instantiated.bit();
+const IM: u8 = State::InitializationMode.bit();
+const SM: u8 = State::StepMode.bit();
+const T: u8 = State::Terminated.bit();
 
 /// The FMI 3.0 functions whose legality depends on the state (fmi3GetVersion and the
 /// instantiate functions are always legal, fmi3FreeInstance too).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Call3 {
+pub enum Call {
     /// fmi3SetDebugLogging.
     SetDebugLogging,
     /// fmi3Reset.
@@ -162,40 +162,46 @@ pub enum Call3 {
     Unsupported,
 }
 
-impl Call3 {
+impl Call {
     /// The mask of the states the function may be called in.
     pub const fn allowed(self) -> u8 {
         match self {
-            Call3::SetDebugLogging | Call3::Reset | Call3::FmuState | Call3::Get => I | IM | SM | T,
-            Call3::Unsupported => I | IM | SM | T,
-            Call3::EnterInitializationMode => I,
-            Call3::ExitInitializationMode => IM,
-            Call3::Terminate | Call3::DoStep => SM,
-            Call3::Set => I | IM | SM,
-            Call3::GetDerivatives => IM | SM | T,
-            Call3::GetOutputDerivatives => SM | T,
+            Call::SetDebugLogging | Call::Reset | Call::FmuState | Call::Get => I | IM | SM | T,
+            Call::Unsupported => I | IM | SM | T,
+            Call::EnterInitializationMode => I,
+            Call::ExitInitializationMode => IM,
+            Call::Terminate | Call::DoStep => SM,
+            Call::Set => I | IM | SM,
+            Call::GetDerivatives => IM | SM | T,
+            Call::GetOutputDerivatives => SM | T,
         }
     }
 
     /// Whether the function may be called in `state`.
-    pub const fn is_allowed_in(self, state: State3) -> bool {
+    pub const fn is_allowed_in(self, state: State) -> bool {
         self.allowed() & state.bit() != 0
     }
 }
 
-/// FMI 3.0 Co-Simulation: the table of [`Call3`], errors to Terminated.
-pub struct Fmi3;
+/// FMI 3.0 Co-Simulation: the table of [`Call`], errors to Terminated.
+pub struct Rules;
 
-impl Interface for Fmi3 {
-    type Call = Call3;
+impl Interface for Rules {
+    type Call = Call;
     const MAGIC: u64 = 0x464c_5841_524d_3349; // "FLXARM3I"
-    const FMU_STATE: Call3 = Call3::FmuState;
+    const FMU_STATE: Call = Call::FmuState;
     const ERROR_STATE: MachineState = MachineState::Terminated;
-    fn allowed(call: Call3, machine: MachineState) -> bool {
-        call.is_allowed_in(State3::of(machine))
+    fn allowed(call: Call, machine: MachineState) -> bool {
+        call.is_allowed_in(State::of(machine))
     }
     fn state_name(machine: MachineState) -> &'static str {
-        State3::of(machine).name()
+        State::of(machine).name()
+    }
+    fn reference(ty: VarType, vr: u32) -> u32 {
+        value_reference(ty, vr)
+    }
+    fn type_name(ty: VarType) -> &'static str {
+        type_name(ty)
     }
 }
 
@@ -288,28 +294,28 @@ mod tests {
     /// Instantiated, InitializationMode, StepMode, Terminated, Fatal.
     #[test]
     fn every_mask_is_the_row_of_the_standards_states() {
-        const STATES: [State3; 5] = [
-            State3::Instantiated,
-            State3::InitializationMode,
-            State3::StepMode,
-            State3::Terminated,
-            State3::Fatal,
+        const STATES: [State; 5] = [
+            State::Instantiated,
+            State::InitializationMode,
+            State::StepMode,
+            State::Terminated,
+            State::Fatal,
         ];
         #[rustfmt::skip]
-        let rows: [(Call3, &str); 12] = [
+        let rows: [(Call, &str); 12] = [
             //                                I  IM SM T  F
-            (Call3::SetDebugLogging,         "x  x  x  x  ."),
-            (Call3::Reset,                   "x  x  x  x  ."),
-            (Call3::FmuState,                "x  x  x  x  ."),
-            (Call3::EnterInitializationMode, "x  .  .  .  ."),
-            (Call3::ExitInitializationMode,  ".  x  .  .  ."),
-            (Call3::Terminate,               ".  .  x  .  ."),
-            (Call3::Get,                     "x  x  x  x  ."),
-            (Call3::Set,                     "x  x  x  .  ."),
-            (Call3::DoStep,                  ".  .  x  .  ."),
-            (Call3::GetDerivatives,          ".  x  x  x  ."),
-            (Call3::GetOutputDerivatives,    ".  .  x  x  ."),
-            (Call3::Unsupported,             "x  x  x  x  ."),
+            (Call::SetDebugLogging,         "x  x  x  x  ."),
+            (Call::Reset,                   "x  x  x  x  ."),
+            (Call::FmuState,                "x  x  x  x  ."),
+            (Call::EnterInitializationMode, "x  .  .  .  ."),
+            (Call::ExitInitializationMode,  ".  x  .  .  ."),
+            (Call::Terminate,               ".  .  x  .  ."),
+            (Call::Get,                     "x  x  x  x  ."),
+            (Call::Set,                     "x  x  x  .  ."),
+            (Call::DoStep,                  ".  .  x  .  ."),
+            (Call::GetDerivatives,          ".  x  x  x  ."),
+            (Call::GetOutputDerivatives,    ".  .  x  x  ."),
+            (Call::Unsupported,             "x  x  x  x  ."),
         ];
         for (call, row) in rows {
             let marks: Vec<&str> = row.split_whitespace().collect();
@@ -327,11 +333,10 @@ mod tests {
 
     #[test]
     fn an_error_leads_to_terminated_and_the_step_states_read_as_the_standard_names_them() {
-        assert_eq!(State3::of(Fmi3::ERROR_STATE), State3::Terminated);
-        assert_eq!(State3::of(MachineState::Error), State3::Terminated);
-        assert_eq!(State3::of(MachineState::StepComplete), State3::StepMode);
-        assert_eq!(Fmi3::state_name(MachineState::StepComplete), "StepMode");
-        assert_ne!(Fmi3::MAGIC, crate::api::Fmi2::MAGIC);
+        assert_eq!(State::of(Rules::ERROR_STATE), State::Terminated);
+        assert_eq!(State::of(MachineState::Error), State::Terminated);
+        assert_eq!(State::of(MachineState::StepComplete), State::StepMode);
+        assert_eq!(Rules::state_name(MachineState::StepComplete), "StepMode");
     }
 
     #[test]

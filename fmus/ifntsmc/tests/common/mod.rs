@@ -2,13 +2,13 @@
 //! instance, and the stepping loop the plant tests share.
 #![allow(dead_code)]
 
-use fmi_slave::conformance::{Fmi2Api, Slave};
+use fmi_conformance::{Fmi2Api, Instance};
 use ifntsmc::description as md;
 
 pub fn api() -> Fmi2Api {
-    fmi_slave::fmi2_api!(ifntsmc)
+    fmi_conformance::fmi2_api!(ifntsmc)
 }
 
-pub fn slave(name: &str) -> Slave {
-    Slave::new(api(), name, md::GUID)
+pub fn slave(name: &str) -> Instance {
+    Instance::new(api(), name, md::GUID)
 }

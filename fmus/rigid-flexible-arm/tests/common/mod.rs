@@ -2,19 +2,19 @@
 //! instance, and the stepping loop the plant tests share.
 #![allow(dead_code)]
 
-use fmi_slave::conformance::{Fmi2Api, OK, Slave};
+use fmi_conformance::{Fmi2Api, Instance, OK};
 use rigid_flexible_arm::description::{self as md, vr};
 
 pub fn api() -> Fmi2Api {
-    fmi_slave::fmi2_api!(rigid_flexible_arm)
+    fmi_conformance::fmi2_api!(rigid_flexible_arm)
 }
 
-pub fn slave(name: &str) -> Slave {
-    Slave::new(api(), name, md::GUID)
+pub fn slave(name: &str) -> Instance {
+    Instance::new(api(), name, md::GUID)
 }
 
 /// Steps `from..to` at 2 ms with small sinusoidal torques, asserting OK.
-pub fn run_steps(s: &Slave, from: usize, to: usize) {
+pub fn run_steps(s: &Instance, from: usize, to: usize) {
     for k in from..to {
         let t = k as f64 * 0.002;
         assert_eq!(s.set_real(vr::real::U1, 0.2 * (5.0 * t).sin()), OK);

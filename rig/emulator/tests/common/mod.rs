@@ -1,7 +1,7 @@
 //! Helpers of the tests that run RigProxy in-process against emulator processes.
 #![allow(dead_code)] // each test file uses its own part
 
-use fmi_slave::conformance::{OK, Slave};
+use fmi_conformance::{Instance, OK};
 use rig_proxy::description::{DESCRIPTION, vr};
 use std::ffi::CString;
 use std::io::{BufRead, BufReader, Read};
@@ -73,9 +73,9 @@ pub fn write_description(path: &std::path::Path, args: &[&str]) {
 
 /// A RigProxy instance of this test binary (logging on, so its logRig messages are kept)
 /// pointed at `port` through the description in `dcpx`; not initialised yet.
-pub fn proxy_instance(port: u16, dcpx: &std::path::Path) -> Slave {
-    let (s, log) = Slave::try_new(
-        fmi_slave::fmi2_api!(rig_proxy),
+pub fn proxy_instance(port: u16, dcpx: &std::path::Path) -> Instance {
+    let (s, log) = Instance::try_new(
+        fmi_conformance::fmi2_api!(rig_proxy),
         "proxy",
         DESCRIPTION.guid,
         true,
@@ -87,7 +87,7 @@ pub fn proxy_instance(port: u16, dcpx: &std::path::Path) -> Slave {
 }
 
 /// fmi2SetString of one variable, asserted OK.
-pub fn set_string(s: &Slave, vr: u32, text: &str) {
+pub fn set_string(s: &Instance, vr: u32, text: &str) {
     let text = CString::new(text).unwrap();
     let (refs, values) = ([vr], [text.as_ptr()]);
     // SAFETY: s.c is a live instance; one value reference and one NUL-terminated string.

@@ -19,7 +19,7 @@
 //! completed integrator step), the FMU state got, serialised, deserialised, set and freed, an
 //! event, an error, fmi2Reset, free instance.
 
-use fmi_slave::conformance::{ERROR, LoadedFmu, OK, Slave};
+use fmi_conformance::{ERROR, Instance, LoadedFmu, OK};
 use fmi_slave::sys::*;
 
 fn main() {
@@ -52,13 +52,10 @@ fn main() {
         (num(5) as i32, num(6), num(7))
     });
     let n: usize = args[3].parse().expect("N must be a count");
-    // SAFETY: a library of this project.
-    let fmu = unsafe { LoadedFmu::load(std::path::Path::new(&args[1])) }.unwrap_or_else(|e| {
-        eprintln!("fmu-cycles: {e}");
-        std::process::exit(2)
-    });
+    let fmu = load(std::path::Path::new(&args[1]));
+    let api = fmu.fmi2().unwrap_or_else(|e| exit(&e));
     for k in 0..n {
-        let s = Slave::new(fmu.api, &format!("cycle-{k}"), &args[2]);
+        let s = Instance::new(api, &format!("cycle-{k}"), &args[2]);
         if let Some((port, vr_port, vr_timeout)) = rig {
             assert_eq!(s.setup(0.0), OK);
             assert_eq!(s.enter_init(), OK);
@@ -106,43 +103,35 @@ fn main() {
 }
 
 fn fmi3_cycles(lib: &std::path::Path, token: &str, n: usize) {
-    use fmi_slave::conformance::fmi3::{ERROR3, LoadedFmu3, OK3, Slave3};
-    // SAFETY: a library of this project.
-    let fmu = unsafe { LoadedFmu3::load(lib) }.unwrap_or_else(|e| {
-        eprintln!("fmu-cycles: {e}");
-        std::process::exit(2)
-    });
+    use fmi_conformance::fmi3;
+    let fmu = load(lib);
+    let api = fmu.fmi3().unwrap_or_else(|e| exit(&e));
     for k in 0..n {
-        let s = Slave3::new(fmu.api, &format!("cycle-{k}"), token);
+        let s = fmi3::Instance::new(api, &format!("cycle-{k}"), token);
         s.initialize(0.0);
         for i in 0..10 {
-            assert_eq!(s.do_step(i as f64 * 0.002, 0.002).status, OK3);
+            assert_eq!(s.do_step(i as f64 * 0.002, 0.002).status, fmi3::OK);
         }
         let mut st = s.get_state().expect("fmi3GetFMUState");
         let bytes = s.serialize(st).expect("fmi3SerializeFMUState");
         let mut st2 = s.deserialize(&bytes).expect("fmi3DeserializeFMUState");
-        assert_eq!(s.set_state(st2), OK3);
-        assert_eq!(s.free_state(&mut st), OK3);
-        assert_eq!(s.free_state(&mut st2), OK3);
+        assert_eq!(s.set_state(st2), fmi3::OK);
+        assert_eq!(s.free_state(&mut st), fmi3::OK);
+        assert_eq!(s.free_state(&mut st2), fmi3::OK);
         // an error path (to Terminated): its message allocation must not leak either
-        assert_eq!(s.set_f64(&[9_876], &[1.0]), ERROR3);
-        assert_eq!(s.reset(), OK3);
+        assert_eq!(s.set_f64(&[9_876], &[1.0]), fmi3::ERROR);
+        assert_eq!(s.reset(), fmi3::OK);
         s.initialize(0.0);
-        assert_eq!(s.do_step(0.0, 0.002).status, OK3);
+        assert_eq!(s.do_step(0.0, 0.002).status, fmi3::OK);
         drop(s);
     }
     drop(fmu);
 }
 
 fn me_cycles(lib: &std::path::Path, guid: &str, n: usize, nx: usize) {
-    use fmi_slave::conformance::model_exchange::LoadedMeFmu;
-    // SAFETY: a library of this project that exports the Model Exchange functions.
-    let fmu = unsafe { LoadedMeFmu::load(lib) }.unwrap_or_else(|e| {
-        eprintln!("fmu-cycles: {e}");
-        std::process::exit(2)
-    });
+    let fmu = load(lib);
     for k in 0..n {
-        let m = fmu.slave(&format!("me-cycle-{k}"), guid, nx);
+        let m = fmu.model_exchange_instance(&format!("me-cycle-{k}"), guid, nx);
         m.start(0.0);
         for i in 0..10 {
             m.euler_step(i as f64 * 1e-4, 1e-4);
@@ -161,4 +150,15 @@ fn me_cycles(lib: &std::path::Path, guid: &str, n: usize, nx: usize) {
         drop(m);
     }
     drop(fmu);
+}
+
+/// The library at `path`, or the process ends with the reason.
+fn load(path: &std::path::Path) -> LoadedFmu {
+    // SAFETY: the caller names a library of this project (the usage line says so).
+    unsafe { LoadedFmu::load(path) }.unwrap_or_else(|e| exit(&e))
+}
+
+fn exit(e: &str) -> ! {
+    eprintln!("fmu-cycles: {e}");
+    std::process::exit(2)
 }
