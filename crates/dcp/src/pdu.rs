@@ -110,6 +110,19 @@ impl Wire for Ipv4Endpoint {
     }
 }
 
+/// What every request PDU (STC_, CFG_, INF_) begins with (section 3.3.7): the control
+/// sequence id, the receiver and, for an STC_ PDU, the state id the master expects the slave
+/// in. Read from the `pdus!` table by [`Pdu::request_header`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RequestHeader {
+    /// The control sequence id.
+    pub pdu_seq_id: u16,
+    /// The slave the request is for.
+    pub receiver: u8,
+    /// The state id of an STC_ request; None for CFG_ and INF_.
+    pub state_id: Option<u8>,
+}
+
 /// The one table of the PDUs: each line gives the variant, its type_id constant and value,
 /// the standard's name, and the fields in wire order after the type_id (`; tail` names a
 /// variable-length byte tail that runs to the end of the datagram). The enum, `type_id`, the
@@ -169,6 +182,18 @@ macro_rules! pdus {
                 }
             }
 
+            /// The control sequence id, the receiver and (for an STC_ PDU) the state id of a
+            /// request PDU (every STC_, CFG_ and INF_ PDU: the ones whose fields begin
+            /// `pdu_seq_id, receiver`); None for a response or a data PDU.
+            pub fn request_header(&self) -> Option<RequestHeader> {
+                $(
+                    if let Pdu::$variant { .. } = self {
+                        return pdus!(@header self $variant [$($field)*]);
+                    }
+                )*
+                None
+            }
+
             /// The name of the PDU with this type_id, its length (with a variable tail: the
             /// least) and whether it has a variable tail; None for a type_id DCP 1.0 lacks.
             fn layout(id: u8) -> Option<(&'static str, usize, bool)> {
@@ -195,6 +220,27 @@ macro_rules! pdus {
             }
         }
     };
+    (@header $pdu:ident $variant:ident [pdu_seq_id receiver state_id $($rest:ident)*]) => {
+        match $pdu {
+            Pdu::$variant { pdu_seq_id, receiver, state_id, .. } => Some(RequestHeader {
+                pdu_seq_id: *pdu_seq_id,
+                receiver: *receiver,
+                state_id: Some(*state_id),
+            }),
+            _ => None,
+        }
+    };
+    (@header $pdu:ident $variant:ident [pdu_seq_id receiver $($rest:ident)*]) => {
+        match $pdu {
+            Pdu::$variant { pdu_seq_id, receiver, .. } => Some(RequestHeader {
+                pdu_seq_id: *pdu_seq_id,
+                receiver: *receiver,
+                state_id: None,
+            }),
+            _ => None,
+        }
+    };
+    (@header $pdu:ident $variant:ident [$($other:ident)*]) => { None };
     (@has_tail) => { false };
     (@has_tail $tail:ident) => { true };
 }
@@ -405,6 +451,56 @@ impl Pdu {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every request carries its control sequence id and receiver, an STC_ one its state id;
+    /// responses and data PDUs have no request header.
+    #[test]
+    fn request_headers_come_from_the_table() {
+        let stc = Pdu::StcDoStep {
+            pdu_seq_id: 7,
+            receiver: 3,
+            state_id: 9,
+            steps: 1,
+        };
+        assert_eq!(
+            stc.request_header(),
+            Some(RequestHeader {
+                pdu_seq_id: 7,
+                receiver: 3,
+                state_id: Some(9)
+            })
+        );
+        let cfg = Pdu::CfgClear {
+            pdu_seq_id: 65_535,
+            receiver: 1,
+        };
+        assert_eq!(
+            cfg.request_header(),
+            Some(RequestHeader {
+                pdu_seq_id: 65_535,
+                receiver: 1,
+                state_id: None
+            })
+        );
+        let inf = Pdu::InfLog {
+            pdu_seq_id: 2,
+            receiver: 4,
+            log_category: 0,
+            log_max_num: 1,
+        };
+        assert_eq!(inf.request_header().map(|h| h.receiver), Some(4));
+        let ack = Pdu::RspAck {
+            resp_seq_id: 7,
+            sender: 3,
+        };
+        assert_eq!(ack.request_header(), None);
+        let data = Pdu::DatInputOutput {
+            data_id: 1,
+            pdu_seq_id: 0,
+            payload: vec![],
+        };
+        assert_eq!(data.request_header(), None);
+    }
 
     /// The lengths the table gives each PDU are those of the standard's tables (section
     /// 3.3.7; with a variable tail, the least).

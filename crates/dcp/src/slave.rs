@@ -50,7 +50,7 @@
 use crate::dcpx::{Causality, SlaveDescription};
 use crate::ids::{DataType, ErrorCode, OpMode, Scope, State};
 use crate::payload;
-use crate::pdu::{Pdu, type_id};
+use crate::pdu::{Pdu, RequestHeader, type_id};
 use crate::slave_state::{self, Signal};
 use std::collections::{BTreeMap, HashMap};
 use std::net::SocketAddrV4;
@@ -240,160 +240,6 @@ fn nack(sender: u8, resp_seq_id: u16, exp_seq_id: u16, code: ErrorCode) -> Pdu {
         exp_seq_id,
         error_code: code as u16,
     }
-}
-
-/// The control sequence id, the receiver and the state id of a request PDU, if it is one.
-struct RequestHeader {
-    seq: u16,
-    receiver: u8,
-    state_id: Option<u8>,
-}
-
-fn request_header(p: &Pdu) -> Option<RequestHeader> {
-    use Pdu::*;
-    let (seq, receiver, state_id) = match p {
-        StcRegister {
-            pdu_seq_id,
-            receiver,
-            state_id,
-            ..
-        }
-        | StcDeregister {
-            pdu_seq_id,
-            receiver,
-            state_id,
-            ..
-        }
-        | StcPrepare {
-            pdu_seq_id,
-            receiver,
-            state_id,
-            ..
-        }
-        | StcConfigure {
-            pdu_seq_id,
-            receiver,
-            state_id,
-            ..
-        }
-        | StcInitialize {
-            pdu_seq_id,
-            receiver,
-            state_id,
-            ..
-        }
-        | StcRun {
-            pdu_seq_id,
-            receiver,
-            state_id,
-            ..
-        }
-        | StcDoStep {
-            pdu_seq_id,
-            receiver,
-            state_id,
-            ..
-        }
-        | StcSendOutputs {
-            pdu_seq_id,
-            receiver,
-            state_id,
-            ..
-        }
-        | StcStop {
-            pdu_seq_id,
-            receiver,
-            state_id,
-            ..
-        }
-        | StcReset {
-            pdu_seq_id,
-            receiver,
-            state_id,
-            ..
-        } => (*pdu_seq_id, *receiver, Some(*state_id)),
-        InfState {
-            pdu_seq_id,
-            receiver,
-            ..
-        }
-        | InfError {
-            pdu_seq_id,
-            receiver,
-            ..
-        }
-        | InfLog {
-            pdu_seq_id,
-            receiver,
-            ..
-        }
-        | CfgTimeRes {
-            pdu_seq_id,
-            receiver,
-            ..
-        }
-        | CfgSteps {
-            pdu_seq_id,
-            receiver,
-            ..
-        }
-        | CfgInput {
-            pdu_seq_id,
-            receiver,
-            ..
-        }
-        | CfgOutput {
-            pdu_seq_id,
-            receiver,
-            ..
-        }
-        | CfgClear {
-            pdu_seq_id,
-            receiver,
-            ..
-        }
-        | CfgTargetNetworkInformation {
-            pdu_seq_id,
-            receiver,
-            ..
-        }
-        | CfgSourceNetworkInformation {
-            pdu_seq_id,
-            receiver,
-            ..
-        }
-        | CfgParameter {
-            pdu_seq_id,
-            receiver,
-            ..
-        }
-        | CfgTunableParameter {
-            pdu_seq_id,
-            receiver,
-            ..
-        }
-        | CfgParamNetworkInformation {
-            pdu_seq_id,
-            receiver,
-            ..
-        }
-        | CfgLogging {
-            pdu_seq_id,
-            receiver,
-            ..
-        }
-        | CfgScope {
-            pdu_seq_id,
-            receiver,
-            ..
-        } => (*pdu_seq_id, *receiver, None),
-        _ => return None,
-    };
-    Some(RequestHeader {
-        seq,
-        receiver,
-        state_id,
-    })
 }
 
 /// `a` is newer than `b` in uint16 sequence arithmetic.
@@ -856,10 +702,10 @@ impl Slave {
             return self.on_data(kind, seq, id, payload, out);
         }
         let Some(RequestHeader {
-            seq,
+            pdu_seq_id: seq,
             receiver,
             state_id,
-        }) = request_header(&pdu)
+        }) = pdu.request_header()
         else {
             self.counters.malformed += 1;
             return None;
@@ -1104,7 +950,7 @@ impl Slave {
 
     /// Checks and carries out a request; returns the response to send, or the error code.
     fn execute(&mut self, pdu: &Pdu, bind: &mut dyn FnMut(u16) -> bool) -> Result<Pdu, ErrorCode> {
-        let seq = request_header(pdu).map_or(0, |h| h.seq);
+        let seq = pdu.request_header().map_or(0, |h| h.pdu_seq_id);
         let ack = Pdu::RspAck {
             resp_seq_id: seq,
             sender: self.id,
