@@ -34,13 +34,16 @@ if [ ${#files[@]} -eq 0 ]; then
   files=(src/control/surface.rs src/control/law.rs src/control/fuzzy.rs cosim/src/tuning/mod.rs
          src/arm/dynamics.rs src/arm/simulator.rs src/arm/validity.rs
          crates/fmi-slave/src/fmi2/state_table.rs crates/fmi-slave/src/core/instance.rs
+         crates/fmi-slave/src/dispatch/mod.rs crates/fmi-slave/src/dispatch/lifecycle.rs
+         crates/fmi-slave/src/fmi2/entry.rs
          crates/fmi-slave/src/core/value_type.rs crates/fmi-slave/src/fmi3/mod.rs
          crates/fmi-slave/src/fmi3/entry.rs crates/fmi-slave/src/core/continuous_time.rs
          crates/fmi-slave/src/fmi2/model_exchange.rs crates/cosim-engine/src/slave.rs
          crates/cosim-engine/src/execution.rs crates/cosim-engine/src/algorithm.rs
          crates/cosim-engine/src/recorder.rs crates/cosim-engine/src/observer.rs
-         crates/dcp/src/master.rs
-         crates/dcp/src/slave.rs
+         crates/dcp/src/master/mod.rs crates/dcp/src/master/configure.rs
+         crates/dcp/src/master/request.rs crates/dcp/src/slave/mod.rs crates/dcp/src/slave/config.rs
+         crates/dcp/src/slave/control.rs crates/dcp/src/slave/data.rs crates/dcp/src/slave/timers.rs
          fmus/rig-proxy/src/link.rs fmus/rig-proxy/src/ports.rs fmus/rig-proxy/src/adapter.rs
          rig/slave/src/rig.rs rig/slave/src/ffi.rs rig/slave/src/rt.rs
          rig/emulator/src/emulator.rs rig/emulator/src/description.rs)
