@@ -22,7 +22,18 @@ fn the_tuning_procedure_reproduces_the_defaults() {
         }
     );
     // and the XML's start values are the same numbers
-    let start = |name: &str| flexarm::declared::ifntsmc::start(name).unwrap();
+    let xml = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../modelDescription/IFNTSMC.xml"
+    ))
+    .unwrap();
+    let md = model_description::parse(&xml).unwrap();
+    let start = |name: &str| -> f64 {
+        let v = md
+            .variable(name)
+            .unwrap_or_else(|| panic!("{name} is not declared"));
+        v.start.as_deref().unwrap().parse().unwrap()
+    };
     assert_eq!(start("kq21"), t.kq21);
     assert_eq!(start("kqd21"), t.kqd21);
     assert_eq!(start("c1"), t.c);

@@ -214,6 +214,193 @@ fn child<'a, 'i>(node: roxmltree::Node<'a, 'i>, name: &str) -> Option<roxmltree:
     node.children().find(|c| c.has_tag_name(name))
 }
 
+/// The operating modes `<OpMode>` offers, and NonRealTime's defaultSteps (1 if absent).
+fn op_modes(root: roxmltree::Node) -> Result<(Vec<OpMode>, u32), DcpxError> {
+    let op = child(root, "OpMode").ok_or_else(|| DcpxError("<OpMode> is missing".into()))?;
+    let mut op_modes = Vec::new();
+    let mut default_steps = 1;
+    for (tag, mode) in [
+        ("HardRealTime", OpMode::Hrt),
+        ("SoftRealTime", OpMode::Srt),
+        ("NonRealTime", OpMode::Nrt),
+    ] {
+        if let Some(n) = child(op, tag) {
+            op_modes.push(mode);
+            if mode == OpMode::Nrt {
+                default_steps = attr(n, "defaultSteps", "NonRealTime")?.unwrap_or(1);
+            }
+        }
+    }
+    if op_modes.is_empty() {
+        return err("<OpMode> offers no operating mode");
+    }
+    Ok((op_modes, default_steps))
+}
+
+/// The fixed resolutions `<TimeRes>` offers (seconds as numerator / denominator).
+fn resolutions(root: roxmltree::Node) -> Result<Vec<(u32, u32)>, DcpxError> {
+    let time_res =
+        child(root, "TimeRes").ok_or_else(|| DcpxError("<TimeRes> is missing".into()))?;
+    let mut resolutions = Vec::new();
+    for r in time_res.children().filter(|c| c.has_tag_name("Resolution")) {
+        let num = attr(r, "numerator", "Resolution")?.unwrap_or(1u32);
+        let den = attr(r, "denominator", "Resolution")?.unwrap_or(1000u32);
+        if num == 0 || den == 0 {
+            return err(format!("Resolution {num}/{den} s has a zero part"));
+        }
+        resolutions.push((num, den));
+    }
+    if resolutions.is_empty() {
+        return err("<TimeRes> offers no fixed <Resolution> (ranges are not supported)");
+    }
+    Ok(resolutions)
+}
+
+/// `<Heartbeat><MaximumPeriodicInterval>`, if declared.
+fn heartbeat(root: roxmltree::Node) -> Result<Option<(u32, u32)>, DcpxError> {
+    let heartbeat = match child(root, "Heartbeat").and_then(|h| child(h, "MaximumPeriodicInterval"))
+    {
+        None => None,
+        Some(m) => {
+            let num = attr(m, "numerator", "MaximumPeriodicInterval")?.unwrap_or(1u32);
+            let den = attr(m, "denominator", "MaximumPeriodicInterval")?.unwrap_or(1u32);
+            if num == 0 || den == 0 {
+                return err(format!("heartbeat interval {num}/{den} s has a zero part"));
+            }
+            Some((num, den))
+        }
+    };
+    Ok(heartbeat)
+}
+
+/// `<TransportProtocols><UDP_IPv4>`, if declared.
+fn udp_endpoints(root: roxmltree::Node) -> Result<Option<UdpEndpoints>, DcpxError> {
+    let udp = match child(root, "TransportProtocols").and_then(|t| child(t, "UDP_IPv4")) {
+        None => None,
+        Some(u) => {
+            let control = child(u, "Control");
+            let data_ports = match child(u, "DAT_input_output") {
+                Some(d) => port_list(d)?,
+                None => Vec::new(),
+            };
+            let param_ports = match child(u, "DAT_parameter") {
+                Some(d) => port_list(d)?,
+                None => Vec::new(),
+            };
+            Some(UdpEndpoints {
+                control_host: control.and_then(|c| c.attribute("host")).map(String::from),
+                control_port: match control {
+                    Some(c) => attr(c, "port", "Control")?,
+                    None => None,
+                },
+                data_ports,
+                param_ports,
+                max_pdu_size: attr(u, "maxPduSize", "UDP_IPv4")?.unwrap_or(65_507),
+            })
+        }
+    };
+    Ok(udp)
+}
+
+/// Every `<Variable>` of `<Variables>`, each checked (module documentation); names and value
+/// references unique.
+fn variables(root: roxmltree::Node) -> Result<Vec<Variable>, DcpxError> {
+    let vars =
+        child(root, "Variables").ok_or_else(|| DcpxError("<Variables> is missing".into()))?;
+    let mut variables: Vec<Variable> = Vec::new();
+    for v in vars.children().filter(|c| c.has_tag_name("Variable")) {
+        let vname = v
+            .attribute("name")
+            .ok_or_else(|| DcpxError("a <Variable> has no name".into()))?
+            .to_string();
+        let what = format!("variable {vname}");
+        let vr: u64 = attr(v, "valueReference", &what)?
+            .ok_or_else(|| DcpxError(format!("{what} has no valueReference")))?;
+        let kind = v
+            .children()
+            .find(|c| c.is_element())
+            .ok_or_else(|| DcpxError(format!("{what} has no causality element")))?;
+        let causality = match kind.tag_name().name() {
+            "Input" => Causality::Input,
+            "Output" => Causality::Output,
+            "Parameter" => Causality::Parameter,
+            other => {
+                return err(format!(
+                    "{what}: causality <{other}> is not supported (Input, Output, Parameter)"
+                ));
+            }
+        };
+        let ty_node = kind
+            .children()
+            .find(|c| c.is_element())
+            .ok_or_else(|| DcpxError(format!("{what} has no data type element")))?;
+        let data_type = type_from_element(ty_node.tag_name().name()).ok_or_else(|| {
+            DcpxError(format!(
+                "{what}: <{}> is not a DCP data type",
+                ty_node.tag_name().name()
+            ))
+        })?;
+        let start: Option<f64> = if data_type.size().is_some() {
+            attr(ty_node, "start", &what)?
+        } else {
+            None
+        };
+        if causality != Causality::Output && data_type.size().is_some() && start.is_none() {
+            return err(format!("{what}: an input or parameter needs a start value"));
+        }
+        let (min, max): (Option<f64>, Option<f64>) = if data_type.size().is_some() {
+            (attr(ty_node, "min", &what)?, attr(ty_node, "max", &what)?)
+        } else {
+            (None, None)
+        };
+        if let (Some(lo), Some(hi)) = (min, max)
+            && lo > hi
+        {
+            return err(format!("{what}: min {lo} > max {hi}"));
+        }
+        let max_consec_missed_pdus: Option<u32> = attr(v, "maxConsecMissedPdus", &what)?;
+        if max_consec_missed_pdus.is_some() && causality == Causality::Output {
+            return err(format!(
+                "{what}: maxConsecMissedPdus is for inputs and parameters, not outputs"
+            ));
+        }
+        if causality == Causality::Output {
+            check_output_initialization(kind, &what)?;
+        }
+        let tunable = match (v.attribute("variability"), causality) {
+            (Some("tunable"), Causality::Parameter) => true,
+            (Some("tunable"), _) => {
+                return err(format!(
+                    "{what}: variability=\"tunable\" is for parameters, not a {causality:?}"
+                ));
+            }
+            _ => false,
+        };
+        if variables.iter().any(|x| x.name == vname) {
+            return err(format!("{what} is declared twice"));
+        }
+        if let Some(x) = variables.iter().find(|x| x.vr == vr) {
+            return err(format!(
+                "{what} has valueReference {vr}, already used by {}",
+                x.name
+            ));
+        }
+        variables.push(Variable {
+            name: vname,
+            vr,
+            causality,
+            data_type,
+            start,
+            min,
+            max,
+            max_consec_missed_pdus,
+            tunable,
+            description: v.attribute("description").unwrap_or("").to_string(),
+        });
+    }
+    Ok(variables)
+}
+
 impl SlaveDescription {
     /// Reads a .dcpx (at most `MAX_DCPX_BYTES`); the error names the element or attribute at fault.
     pub fn parse(text: &str) -> Result<SlaveDescription, DcpxError> {
@@ -245,77 +432,11 @@ impl SlaveDescription {
         let uuid = parse_uuid(uuid_text)
             .ok_or_else(|| DcpxError(format!("uuid \"{uuid_text}\" is not 8-4-4-4-12 hex")))?;
 
-        let op = child(root, "OpMode").ok_or_else(|| DcpxError("<OpMode> is missing".into()))?;
-        let mut op_modes = Vec::new();
-        let mut default_steps = 1;
-        for (tag, mode) in [
-            ("HardRealTime", OpMode::Hrt),
-            ("SoftRealTime", OpMode::Srt),
-            ("NonRealTime", OpMode::Nrt),
-        ] {
-            if let Some(n) = child(op, tag) {
-                op_modes.push(mode);
-                if mode == OpMode::Nrt {
-                    default_steps = attr(n, "defaultSteps", "NonRealTime")?.unwrap_or(1);
-                }
-            }
-        }
-        if op_modes.is_empty() {
-            return err("<OpMode> offers no operating mode");
-        }
+        let (op_modes, default_steps) = op_modes(root)?;
 
-        let time_res =
-            child(root, "TimeRes").ok_or_else(|| DcpxError("<TimeRes> is missing".into()))?;
-        let mut resolutions = Vec::new();
-        for r in time_res.children().filter(|c| c.has_tag_name("Resolution")) {
-            let num = attr(r, "numerator", "Resolution")?.unwrap_or(1u32);
-            let den = attr(r, "denominator", "Resolution")?.unwrap_or(1000u32);
-            if num == 0 || den == 0 {
-                return err(format!("Resolution {num}/{den} s has a zero part"));
-            }
-            resolutions.push((num, den));
-        }
-        if resolutions.is_empty() {
-            return err("<TimeRes> offers no fixed <Resolution> (ranges are not supported)");
-        }
-
-        let heartbeat =
-            match child(root, "Heartbeat").and_then(|h| child(h, "MaximumPeriodicInterval")) {
-                None => None,
-                Some(m) => {
-                    let num = attr(m, "numerator", "MaximumPeriodicInterval")?.unwrap_or(1u32);
-                    let den = attr(m, "denominator", "MaximumPeriodicInterval")?.unwrap_or(1u32);
-                    if num == 0 || den == 0 {
-                        return err(format!("heartbeat interval {num}/{den} s has a zero part"));
-                    }
-                    Some((num, den))
-                }
-            };
-
-        let udp = match child(root, "TransportProtocols").and_then(|t| child(t, "UDP_IPv4")) {
-            None => None,
-            Some(u) => {
-                let control = child(u, "Control");
-                let data_ports = match child(u, "DAT_input_output") {
-                    Some(d) => port_list(d)?,
-                    None => Vec::new(),
-                };
-                let param_ports = match child(u, "DAT_parameter") {
-                    Some(d) => port_list(d)?,
-                    None => Vec::new(),
-                };
-                Some(UdpEndpoints {
-                    control_host: control.and_then(|c| c.attribute("host")).map(String::from),
-                    control_port: match control {
-                        Some(c) => attr(c, "port", "Control")?,
-                        None => None,
-                    },
-                    data_ports,
-                    param_ports,
-                    max_pdu_size: attr(u, "maxPduSize", "UDP_IPv4")?.unwrap_or(65_507),
-                })
-            }
-        };
+        let resolutions = resolutions(root)?;
+        let heartbeat = heartbeat(root)?;
+        let udp = udp_endpoints(root)?;
 
         let flags = child(root, "CapabilityFlags");
         let flag = |n: &str| {
@@ -324,99 +445,7 @@ impl SlaveDescription {
                 .is_some_and(|v| v == "true" || v == "1")
         };
 
-        let vars =
-            child(root, "Variables").ok_or_else(|| DcpxError("<Variables> is missing".into()))?;
-        let mut variables: Vec<Variable> = Vec::new();
-        for v in vars.children().filter(|c| c.has_tag_name("Variable")) {
-            let vname = v
-                .attribute("name")
-                .ok_or_else(|| DcpxError("a <Variable> has no name".into()))?
-                .to_string();
-            let what = format!("variable {vname}");
-            let vr: u64 = attr(v, "valueReference", &what)?
-                .ok_or_else(|| DcpxError(format!("{what} has no valueReference")))?;
-            let kind = v
-                .children()
-                .find(|c| c.is_element())
-                .ok_or_else(|| DcpxError(format!("{what} has no causality element")))?;
-            let causality = match kind.tag_name().name() {
-                "Input" => Causality::Input,
-                "Output" => Causality::Output,
-                "Parameter" => Causality::Parameter,
-                other => {
-                    return err(format!(
-                        "{what}: causality <{other}> is not supported (Input, Output, Parameter)"
-                    ));
-                }
-            };
-            let ty_node = kind
-                .children()
-                .find(|c| c.is_element())
-                .ok_or_else(|| DcpxError(format!("{what} has no data type element")))?;
-            let data_type = type_from_element(ty_node.tag_name().name()).ok_or_else(|| {
-                DcpxError(format!(
-                    "{what}: <{}> is not a DCP data type",
-                    ty_node.tag_name().name()
-                ))
-            })?;
-            let start: Option<f64> = if data_type.size().is_some() {
-                attr(ty_node, "start", &what)?
-            } else {
-                None
-            };
-            if causality != Causality::Output && data_type.size().is_some() && start.is_none() {
-                return err(format!("{what}: an input or parameter needs a start value"));
-            }
-            let (min, max): (Option<f64>, Option<f64>) = if data_type.size().is_some() {
-                (attr(ty_node, "min", &what)?, attr(ty_node, "max", &what)?)
-            } else {
-                (None, None)
-            };
-            if let (Some(lo), Some(hi)) = (min, max)
-                && lo > hi
-            {
-                return err(format!("{what}: min {lo} > max {hi}"));
-            }
-            let max_consec_missed_pdus: Option<u32> = attr(v, "maxConsecMissedPdus", &what)?;
-            if max_consec_missed_pdus.is_some() && causality == Causality::Output {
-                return err(format!(
-                    "{what}: maxConsecMissedPdus is for inputs and parameters, not outputs"
-                ));
-            }
-            if causality == Causality::Output {
-                check_output_initialization(kind, &what)?;
-            }
-            let tunable = match (v.attribute("variability"), causality) {
-                (Some("tunable"), Causality::Parameter) => true,
-                (Some("tunable"), _) => {
-                    return err(format!(
-                        "{what}: variability=\"tunable\" is for parameters, not a {causality:?}"
-                    ));
-                }
-                _ => false,
-            };
-            if variables.iter().any(|x| x.name == vname) {
-                return err(format!("{what} is declared twice"));
-            }
-            if let Some(x) = variables.iter().find(|x| x.vr == vr) {
-                return err(format!(
-                    "{what} has valueReference {vr}, already used by {}",
-                    x.name
-                ));
-            }
-            variables.push(Variable {
-                name: vname,
-                vr,
-                causality,
-                data_type,
-                start,
-                min,
-                max,
-                max_consec_missed_pdus,
-                tunable,
-                description: v.attribute("description").unwrap_or("").to_string(),
-            });
-        }
+        let variables = variables(root)?;
 
         Ok(SlaveDescription {
             name,
@@ -453,12 +482,6 @@ impl SlaveDescription {
     /// takes the canProvideLogOnNotification attribute node as a boolean, so it fails when
     /// the attribute is absent (docs/dcp.md).
     pub fn to_xml(&self) -> String {
-        let esc = |s: &str| {
-            s.replace('&', "&amp;")
-                .replace('<', "&lt;")
-                .replace('>', "&gt;")
-                .replace('"', "&quot;")
-        };
         let mut x = String::new();
         let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
         let _ = writeln!(
@@ -531,56 +554,69 @@ impl SlaveDescription {
         );
         x.push_str("  <Variables>\n");
         for v in &self.variables {
-            let desc = if v.description.is_empty() {
-                String::new()
-            } else {
-                format!(r#" description="{}""#, esc(&v.description))
-            };
-            let variability = match (v.causality, v.data_type) {
-                (Causality::Parameter, _) if v.tunable => "tunable",
-                (Causality::Parameter, _) => "fixed",
-                (_, DataType::Uint8) => "discrete",
-                _ => "continuous",
-            };
-            let missed = v
-                .max_consec_missed_pdus
-                .map(|n| format!(r#" maxConsecMissedPdus="{n}""#))
-                .unwrap_or_default();
-            let _ = writeln!(
-                x,
-                r#"    <Variable name="{}" valueReference="{}" variability="{variability}"{desc}{missed}>"#,
-                esc(&v.name),
-                v.vr
-            );
-            let mut start = String::new();
-            for (name, x) in [("start", v.start), ("min", v.min), ("max", v.max)] {
-                if let Some(x) = x {
-                    let _ = write!(start, r#" {name}="{}""#, fmt_start(x, v.data_type));
-                }
-            }
-            // The schema's assertions test these attributes as written, defaults or not.
-            // `initialization="false"` is the one form of that attribute that the published
-            // assertion (under XPath 2.0, with or without the schema default applied) and
-            // DCPLib's reader both accept without a Dependencies element; the slaves still
-            // send outputs at STC_send_outputs in INITIALIZED (docs/dcp.md).
-            let extra = match v.causality {
-                Causality::Output => format!(
-                    r#" defaultSteps="{}" fixedSteps="true" initialization="false""#,
-                    self.default_steps.max(1)
-                ),
-                _ => String::new(),
-            };
-            let _ = writeln!(
-                x,
-                "      <{c}{extra}><{t}{start}/></{c}>",
-                c = v.causality.element(),
-                t = type_element(v.data_type)
-            );
-            x.push_str("    </Variable>\n");
+            self.write_variable(&mut x, v);
         }
         x.push_str("  </Variables>\n</dcpSlaveDescription>\n");
         x
     }
+
+    /// One `<Variable>` element of `to_xml`.
+    fn write_variable(&self, x: &mut String, v: &Variable) {
+        let desc = if v.description.is_empty() {
+            String::new()
+        } else {
+            format!(r#" description="{}""#, esc(&v.description))
+        };
+        let variability = match (v.causality, v.data_type) {
+            (Causality::Parameter, _) if v.tunable => "tunable",
+            (Causality::Parameter, _) => "fixed",
+            (_, DataType::Uint8) => "discrete",
+            _ => "continuous",
+        };
+        let missed = v
+            .max_consec_missed_pdus
+            .map(|n| format!(r#" maxConsecMissedPdus="{n}""#))
+            .unwrap_or_default();
+        let _ = writeln!(
+            x,
+            r#"    <Variable name="{}" valueReference="{}" variability="{variability}"{desc}{missed}>"#,
+            esc(&v.name),
+            v.vr
+        );
+        let mut start = String::new();
+        for (name, x) in [("start", v.start), ("min", v.min), ("max", v.max)] {
+            if let Some(x) = x {
+                let _ = write!(start, r#" {name}="{}""#, fmt_start(x, v.data_type));
+            }
+        }
+        // The schema's assertions test these attributes as written, defaults or not.
+        // `initialization="false"` is the one form of that attribute that the published
+        // assertion (under XPath 2.0, with or without the schema default applied) and
+        // DCPLib's reader both accept without a Dependencies element; the slaves still
+        // send outputs at STC_send_outputs in INITIALIZED (docs/dcp.md).
+        let extra = match v.causality {
+            Causality::Output => format!(
+                r#" defaultSteps="{}" fixedSteps="true" initialization="false""#,
+                self.default_steps.max(1)
+            ),
+            _ => String::new(),
+        };
+        let _ = writeln!(
+            x,
+            "      <{c}{extra}><{t}{start}/></{c}>",
+            c = v.causality.element(),
+            t = type_element(v.data_type)
+        );
+        x.push_str("    </Variable>\n");
+    }
+}
+
+/// `s` escaped for an attribute value.
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 /// The assertion of dcpVariable.xsd on an Output element, read with XPath 2.0's rules:

@@ -21,7 +21,7 @@ mod check;
 mod emit;
 
 pub use check::check;
-pub use emit::{emit, emit_start_values};
+pub use emit::emit;
 pub use model_description::{Dependency, ModelDescription, Unknown, Variable};
 
 /// Reads a model description (the project's one reader, `model_description::parse`).

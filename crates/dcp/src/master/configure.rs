@@ -39,69 +39,111 @@ impl Master {
             numerator: n,
             denominator: d,
         })?;
+        m.configure_inputs(&binding.inputs)?;
+        m.configure_outputs(&binding.outputs, reply_to)?;
+        m.configure_parameters(binding)?;
+        m.stc("STC_prepare", |seq, st| Pdu::StcPrepare {
+            pdu_seq_id: seq,
+            receiver: rx,
+            state_id: st,
+        })?;
+        m.wait_state(State::Prepared)?;
+        m.stc("STC_configure", |seq, st| Pdu::StcConfigure {
+            pdu_seq_id: seq,
+            receiver: rx,
+            state_id: st,
+        })?;
+        m.wait_state(State::Configured)
+    }
+
+    /// CFG_input for each input, then its scope and where the slave receives them.
+    fn configure_inputs(&mut self, inputs: &[(u64, DataType)]) -> Result<(), LinkError> {
+        if inputs.is_empty() {
+            return Ok(());
+        }
+        let m = self;
+        let rx = m.s.slave_id;
         let endpoint_slave = Ipv4Endpoint::new(
             TransportProtocol::UdpIpv4 as u8,
             SocketAddrV4::new(*m.s.slave.ip(), m.s.slave_data_port),
         );
-        let endpoint_master = Ipv4Endpoint::new(TransportProtocol::UdpIpv4 as u8, reply_to);
-        if !binding.inputs.is_empty() {
-            for (pos, &(vr, t)) in binding.inputs.iter().enumerate() {
-                m.cfg("CFG_input", |seq| Pdu::CfgInput {
-                    pdu_seq_id: seq,
-                    receiver: rx,
-                    data_id: INPUT_DATA_ID,
-                    pos: pos as u16,
-                    target_vr: vr,
-                    source_data_type: t as u8,
-                })?;
-            }
-            m.cfg("CFG_scope", |seq| Pdu::CfgScope {
+        for (pos, &(vr, t)) in inputs.iter().enumerate() {
+            m.cfg("CFG_input", |seq| Pdu::CfgInput {
                 pdu_seq_id: seq,
                 receiver: rx,
                 data_id: INPUT_DATA_ID,
-                scope: Scope::InitializationRunNonRealTime as u8,
-            })?;
-            m.cfg("CFG_source_network_information", |seq| {
-                Pdu::CfgSourceNetworkInformation {
-                    pdu_seq_id: seq,
-                    receiver: rx,
-                    data_id: INPUT_DATA_ID,
-                    endpoint: endpoint_slave,
-                }
+                pos: pos as u16,
+                target_vr: vr,
+                source_data_type: t as u8,
             })?;
         }
-        if !binding.outputs.is_empty() {
-            for (pos, &(vr, _)) in binding.outputs.iter().enumerate() {
-                m.cfg("CFG_output", |seq| Pdu::CfgOutput {
-                    pdu_seq_id: seq,
-                    receiver: rx,
-                    data_id: OUTPUT_DATA_ID,
-                    pos: pos as u16,
-                    source_vr: vr,
-                })?;
+        m.cfg("CFG_scope", |seq| Pdu::CfgScope {
+            pdu_seq_id: seq,
+            receiver: rx,
+            data_id: INPUT_DATA_ID,
+            scope: Scope::InitializationRunNonRealTime as u8,
+        })?;
+        m.cfg("CFG_source_network_information", |seq| {
+            Pdu::CfgSourceNetworkInformation {
+                pdu_seq_id: seq,
+                receiver: rx,
+                data_id: INPUT_DATA_ID,
+                endpoint: endpoint_slave,
             }
-            let steps = m.s.steps;
-            m.cfg("CFG_steps", |seq| Pdu::CfgSteps {
+        })?;
+        Ok(())
+    }
+
+    /// CFG_output for each output, then their steps, scope and where the master receives them.
+    fn configure_outputs(
+        &mut self,
+        outputs: &[(u64, DataType)],
+        reply_to: SocketAddrV4,
+    ) -> Result<(), LinkError> {
+        if outputs.is_empty() {
+            return Ok(());
+        }
+        let m = self;
+        let rx = m.s.slave_id;
+        let endpoint_master = Ipv4Endpoint::new(TransportProtocol::UdpIpv4 as u8, reply_to);
+        for (pos, &(vr, _)) in outputs.iter().enumerate() {
+            m.cfg("CFG_output", |seq| Pdu::CfgOutput {
                 pdu_seq_id: seq,
                 receiver: rx,
-                steps,
                 data_id: OUTPUT_DATA_ID,
-            })?;
-            m.cfg("CFG_scope", |seq| Pdu::CfgScope {
-                pdu_seq_id: seq,
-                receiver: rx,
-                data_id: OUTPUT_DATA_ID,
-                scope: Scope::InitializationRunNonRealTime as u8,
-            })?;
-            m.cfg("CFG_target_network_information", |seq| {
-                Pdu::CfgTargetNetworkInformation {
-                    pdu_seq_id: seq,
-                    receiver: rx,
-                    data_id: OUTPUT_DATA_ID,
-                    endpoint: endpoint_master,
-                }
+                pos: pos as u16,
+                source_vr: vr,
             })?;
         }
+        let steps = m.s.steps;
+        m.cfg("CFG_steps", |seq| Pdu::CfgSteps {
+            pdu_seq_id: seq,
+            receiver: rx,
+            steps,
+            data_id: OUTPUT_DATA_ID,
+        })?;
+        m.cfg("CFG_scope", |seq| Pdu::CfgScope {
+            pdu_seq_id: seq,
+            receiver: rx,
+            data_id: OUTPUT_DATA_ID,
+            scope: Scope::InitializationRunNonRealTime as u8,
+        })?;
+        m.cfg("CFG_target_network_information", |seq| {
+            Pdu::CfgTargetNetworkInformation {
+                pdu_seq_id: seq,
+                receiver: rx,
+                data_id: OUTPUT_DATA_ID,
+                endpoint: endpoint_master,
+            }
+        })?;
+        Ok(())
+    }
+
+    /// CFG_parameter for each parameter value, CFG_tunable_parameter for each tunable one and
+    /// where the slave receives their DAT_parameter.
+    fn configure_parameters(&mut self, binding: &Binding) -> Result<(), LinkError> {
+        let m = self;
+        let rx = m.s.slave_id;
         for &(vr, t, x) in &binding.parameters {
             let mut bytes = Vec::with_capacity(8);
             payload::put(&mut bytes, t, x);
@@ -137,18 +179,7 @@ impl Master {
                 }
             })?;
         }
-        m.stc("STC_prepare", |seq, st| Pdu::StcPrepare {
-            pdu_seq_id: seq,
-            receiver: rx,
-            state_id: st,
-        })?;
-        m.wait_state(State::Prepared)?;
-        m.stc("STC_configure", |seq, st| Pdu::StcConfigure {
-            pdu_seq_id: seq,
-            receiver: rx,
-            state_id: st,
-        })?;
-        m.wait_state(State::Configured)
+        Ok(())
     }
 
     /// After a failed `connect`: takes the slave back to ALIVE if it registered this master,

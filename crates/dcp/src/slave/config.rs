@@ -2,28 +2,19 @@
 //! STC_ through the state table, and the completeness of the configuration before STC_prepare.
 
 use super::*;
+use crate::dcpx::{UdpEndpoints, Variable};
+use crate::pdu::Ipv4Endpoint;
 
 impl Slave {
-    /// Checks and carries out a request; returns the response to send, or the error code.
+    /// Checks and carries out a request; returns the response to send, or the error code. An
+    /// INF_ request is answered with what it asks; a CFG_ one is carried out in Configuration
+    /// only (`configure`); an STC_ one goes through the state table (`control`).
     pub(super) fn execute(
         &mut self,
         pdu: &Pdu,
         bind: &mut dyn FnMut(u16) -> bool,
     ) -> Result<Pdu, ErrorCode> {
         let seq = pdu.request_header().map_or(0, |h| h.pdu_seq_id);
-        let ack = Pdu::RspAck {
-            resp_seq_id: seq,
-            sender: self.id,
-        };
-        let desc = &self.settings.description;
-        let configuring = self.state == State::Configuration;
-        let cfg_allowed = || {
-            if configuring {
-                Ok(())
-            } else {
-                Err(ErrorCode::ProtocolErrorPduNotAllowedInThisState)
-            }
-        };
         match pdu {
             Pdu::InfState { .. } => {
                 return Ok(Pdu::RspStateAck {
@@ -40,19 +31,38 @@ impl Slave {
                 });
             }
             Pdu::InfLog { .. } => return Err(ErrorCode::NotSupportedLogOnRequest),
+            _ => {}
+        }
+        if (type_id::CFG_TIME_RES..=type_id::CFG_SCOPE).contains(&pdu.type_id()) {
+            if self.state != State::Configuration {
+                return Err(ErrorCode::ProtocolErrorPduNotAllowedInThisState);
+            }
+            self.configure(pdu, bind)?;
+        } else {
+            self.control(pdu)?;
+        }
+        Ok(Pdu::RspAck {
+            resp_seq_id: seq,
+            sender: self.id,
+        })
+    }
+
+    /// A CFG_ request in Configuration, each checked against the slave description when it
+    /// arrives.
+    fn configure(&mut self, pdu: &Pdu, bind: &mut dyn FnMut(u16) -> bool) -> Result<(), ErrorCode> {
+        let desc = &self.settings.description;
+        match pdu {
             Pdu::CfgTimeRes {
                 numerator,
                 denominator,
                 ..
             } => {
-                cfg_allowed()?;
                 if !desc.resolutions.contains(&(*numerator, *denominator)) {
                     return Err(ErrorCode::InvalidTimeResolution);
                 }
                 self.config.time_res = Some((*numerator, *denominator));
             }
             Pdu::CfgSteps { steps, data_id, .. } => {
-                cfg_allowed()?;
                 if *steps == 0 {
                     return Err(ErrorCode::InvalidSteps);
                 }
@@ -65,28 +75,10 @@ impl Slave {
                 source_data_type,
                 ..
             } => {
-                cfg_allowed()?;
-                let v = desc
-                    .by_vr(*target_vr)
-                    .filter(|v| v.causality == Causality::Input)
-                    .ok_or(ErrorCode::InvalidValueReference)?;
-                let t = DataType::from_repr(*source_data_type)
-                    .filter(|&t| t == v.data_type && payload::supported(t))
-                    .ok_or(ErrorCode::InvalidSourceDataType)?;
-                // each input once, at one place: the configuration stays as small as the
-                // description whatever a master sends
-                let elsewhere = self.config.inputs.iter().any(|(&id, m)| {
-                    m.iter()
-                        .any(|(&q, x)| x.0 == *target_vr && (id, q) != (*data_id, *pos))
-                });
-                if elsewhere {
-                    return Err(ErrorCode::InvalidValueReference);
-                }
-                self.config
-                    .inputs
-                    .entry(*data_id)
-                    .or_default()
-                    .insert(*pos, (*target_vr, t));
+                let t = checked_type(desc, *target_vr, *source_data_type, |v| {
+                    v.causality == Causality::Input
+                })?;
+                place(&mut self.config.inputs, *data_id, *pos, *target_vr, t)?;
             }
             Pdu::CfgOutput {
                 data_id,
@@ -94,7 +86,6 @@ impl Slave {
                 source_vr,
                 ..
             } => {
-                cfg_allowed()?;
                 desc.by_vr(*source_vr)
                     .filter(|v| v.causality == Causality::Output && payload::supported(v.data_type))
                     .ok_or(ErrorCode::InvalidValueReference)?;
@@ -112,14 +103,12 @@ impl Slave {
                     .insert(*pos, *source_vr);
             }
             Pdu::CfgScope { data_id, scope, .. } => {
-                cfg_allowed()?;
                 let s = Scope::from_repr(*scope).ok_or(ErrorCode::InvalidScope)?;
                 self.config.scopes.insert(*data_id, s);
             }
             Pdu::CfgTargetNetworkInformation {
                 data_id, endpoint, ..
             } => {
-                cfg_allowed()?;
                 if endpoint.transport_protocol != 0 {
                     return Err(ErrorCode::InvalidTransportProtocol);
                 }
@@ -131,21 +120,8 @@ impl Slave {
             Pdu::CfgSourceNetworkInformation {
                 data_id, endpoint, ..
             } => {
-                cfg_allowed()?;
-                if endpoint.transport_protocol != 0 {
-                    return Err(ErrorCode::InvalidTransportProtocol);
-                }
-                // the control port (one socket: inputs keep their order with the requests),
-                // or a port the description offers, if the I/O layer can open it
-                let port = endpoint.port;
-                let offered = desc.udp.as_ref().is_some_and(|u| u.offers_data_port(port));
-                let usable = port == self.settings.local_port
-                    || (port != 0
-                        && offered
-                        && (self.config.sources.values().any(|&p| p == port) || bind(port)));
-                if !usable {
-                    return Err(ErrorCode::InvalidNetworkInformation);
-                }
+                let offered = |u: &UdpEndpoints, port| u.offers_data_port(port);
+                let port = self.receive_port(endpoint, offered, false, bind)?;
                 self.config.sources.insert(*data_id, port);
             }
             Pdu::CfgParameter {
@@ -154,7 +130,6 @@ impl Slave {
                 payload: bytes,
                 ..
             } => {
-                cfg_allowed()?;
                 let v = desc
                     .by_vr(*parameter_vr)
                     .filter(|v| v.causality == Causality::Parameter)
@@ -165,10 +140,7 @@ impl Slave {
                 let x = payload::read(&[t], bytes).map_err(|_| ErrorCode::InvalidPayload)?;
                 self.values.insert(*parameter_vr, x[0]);
             }
-            Pdu::CfgClear { .. } => {
-                cfg_allowed()?;
-                self.reset_run();
-            }
+            Pdu::CfgClear { .. } => self.reset_run(),
             Pdu::CfgTunableParameter {
                 param_id,
                 pos,
@@ -176,54 +148,60 @@ impl Slave {
                 source_data_type,
                 ..
             } => {
-                cfg_allowed()?;
-                let v = desc
-                    .by_vr(*parameter_vr)
-                    .filter(|v| v.causality == Causality::Parameter && v.tunable)
-                    .ok_or(ErrorCode::InvalidValueReference)?;
-                let t = DataType::from_repr(*source_data_type)
-                    .filter(|&t| t == v.data_type && payload::supported(t))
-                    .ok_or(ErrorCode::InvalidSourceDataType)?;
-                let elsewhere = self.config.tunables.iter().any(|(&id, m)| {
-                    m.iter()
-                        .any(|(&q, x)| x.0 == *parameter_vr && (id, q) != (*param_id, *pos))
-                });
-                if elsewhere {
-                    return Err(ErrorCode::InvalidValueReference);
-                }
-                self.config
-                    .tunables
-                    .entry(*param_id)
-                    .or_default()
-                    .insert(*pos, (*parameter_vr, t));
+                let t = checked_type(desc, *parameter_vr, *source_data_type, |v| {
+                    v.causality == Causality::Parameter && v.tunable
+                })?;
+                place(&mut self.config.tunables, *param_id, *pos, *parameter_vr, t)?;
             }
             Pdu::CfgParamNetworkInformation {
                 param_id, endpoint, ..
             } => {
-                cfg_allowed()?;
-                if endpoint.transport_protocol != 0 {
-                    return Err(ErrorCode::InvalidTransportProtocol);
-                }
-                // as for inputs: the control port, or a port the description offers for
-                // DAT_parameter, if the I/O layer can open it
-                let port = endpoint.port;
-                let offered = desc.udp.as_ref().is_some_and(|u| u.offers_param_port(port));
-                let open = |p: &u16| *p == port;
-                let usable = port == self.settings.local_port
-                    || (port != 0
-                        && offered
-                        && (self.config.sources.values().any(open)
-                            || self.config.param_sources.values().any(open)
-                            || bind(port)));
-                if !usable {
-                    return Err(ErrorCode::InvalidNetworkInformation);
-                }
+                let offered = |u: &UdpEndpoints, port| u.offers_param_port(port);
+                let port = self.receive_port(endpoint, offered, true, bind)?;
                 self.config.param_sources.insert(*param_id, port);
             }
-            Pdu::CfgLogging { .. } => {
-                cfg_allowed()?;
-                return Err(ErrorCode::NotSupportedPdu);
-            }
+            // CFG_logging and any CFG_ the table may gain
+            _ => return Err(ErrorCode::NotSupportedPdu),
+        }
+        Ok(())
+    }
+
+    /// The port a CFG_source_network_information or CFG_param_network_information names, if
+    /// data can arrive there: the control port (one socket: data keep their order with the
+    /// requests), or a port the description offers (`offered`) that is already open for
+    /// inputs (or, with `parameters`, for tunable parameters too) or that the I/O layer can
+    /// open (`bind`).
+    fn receive_port(
+        &self,
+        endpoint: &Ipv4Endpoint,
+        offered: impl Fn(&UdpEndpoints, u16) -> bool,
+        parameters: bool,
+        bind: &mut dyn FnMut(u16) -> bool,
+    ) -> Result<u16, ErrorCode> {
+        if endpoint.transport_protocol != 0 {
+            return Err(ErrorCode::InvalidTransportProtocol);
+        }
+        let port = endpoint.port;
+        let desc = &self.settings.description;
+        let offered = desc.udp.as_ref().is_some_and(|u| offered(u, port));
+        let open = |p: &u16| *p == port;
+        let usable = port == self.settings.local_port
+            || (port != 0
+                && offered
+                && (self.config.sources.values().any(open)
+                    || (parameters && self.config.param_sources.values().any(open))
+                    || bind(port)));
+        if usable {
+            Ok(port)
+        } else {
+            Err(ErrorCode::InvalidNetworkInformation)
+        }
+    }
+
+    /// An STC_ request: the state table (section 3.2.5) and each one's own checks.
+    fn control(&mut self, pdu: &Pdu) -> Result<(), ErrorCode> {
+        let desc = &self.settings.description;
+        match pdu {
             Pdu::StcRegister {
                 slave_uuid,
                 op_mode,
@@ -269,7 +247,7 @@ impl Slave {
                 slave_state::on_request(self.state, other.type_id(), self.op_mode)?;
             }
         }
-        Ok(ack)
+        Ok(())
     }
 
     pub(super) fn check_complete(&self) -> Result<(), ErrorCode> {
@@ -322,4 +300,41 @@ impl Slave {
         }
         Ok(())
     }
+}
+
+/// The type a CFG_input or CFG_tunable_parameter gives the variable `vr`: it must be a
+/// variable of the description that `wanted` accepts, of that type, and one the payloads carry.
+fn checked_type(
+    desc: &SlaveDescription,
+    vr: u64,
+    source_data_type: u8,
+    wanted: impl Fn(&Variable) -> bool,
+) -> Result<DataType, ErrorCode> {
+    let v = desc
+        .by_vr(vr)
+        .filter(|v| wanted(v))
+        .ok_or(ErrorCode::InvalidValueReference)?;
+    DataType::from_repr(source_data_type)
+        .filter(|&t| t == v.data_type && payload::supported(t))
+        .ok_or(ErrorCode::InvalidSourceDataType)
+}
+
+/// Puts `vr` at position `pos` of the payload `id` (inputs or tunable parameters): each
+/// variable once, at one place, so the configuration stays as small as the description
+/// whatever a master sends.
+fn place(
+    map: &mut BTreeMap<u16, BTreeMap<u16, (u64, DataType)>>,
+    id: u16,
+    pos: u16,
+    vr: u64,
+    t: DataType,
+) -> Result<(), ErrorCode> {
+    let elsewhere = map
+        .iter()
+        .any(|(&i, m)| m.iter().any(|(&q, x)| x.0 == vr && (i, q) != (id, pos)));
+    if elsewhere {
+        return Err(ErrorCode::InvalidValueReference);
+    }
+    map.entry(id).or_default().insert(pos, (vr, t));
+    Ok(())
 }
