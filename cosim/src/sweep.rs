@@ -518,11 +518,8 @@ pub const MAX_SHARD_BYTES: u64 = 1 << 30;
 /// DOUBLE and `left_validity` BOOLEAN (both null for a case that failed), `error` UTF-8 (null
 /// for a case that ran); the same rows as sweep.csv, in the same order.
 pub fn write_table_parquet(spec: &Spec, table: &str, path: &Path) -> Result<()> {
-    use parquet::basic::{LogicalType, Repetition, Type as Physical};
     use parquet::data_type::{BoolType, ByteArray, ByteArrayType, DoubleType, Int64Type};
     use parquet::file::writer::SerializedFileWriter;
-    use parquet::schema::types::Type;
-    use std::sync::Arc;
     let shown = path.display().to_string();
     let params = spec.names().len();
     let figures = crate::metrics::Figures::COLUMNS.len();
@@ -583,31 +580,7 @@ pub fn write_table_parquet(spec: &Spec, table: &str, path: &Path) -> Result<()> 
             error.1.push(1);
         }
     }
-    let field = |name: &str, ty: Physical, rep: Repetition| -> Result<Arc<Type>> {
-        let mut b = Type::primitive_type_builder(name, ty).with_repetition(rep);
-        if ty == Physical::BYTE_ARRAY {
-            b = b.with_logical_type(Some(LogicalType::String));
-        }
-        Ok(Arc::new(b.build()?))
-    };
-    let mut fields = vec![field("case", Physical::INT64, Repetition::REQUIRED)?];
-    for h in &header[1..1 + params] {
-        fields.push(field(h, Physical::DOUBLE, Repetition::REQUIRED)?);
-    }
-    for h in &header[1 + params..1 + params + figures] {
-        fields.push(field(h, Physical::DOUBLE, Repetition::OPTIONAL)?);
-    }
-    fields.push(field(
-        "left_validity",
-        Physical::BOOLEAN,
-        Repetition::OPTIONAL,
-    )?);
-    fields.push(field("error", Physical::BYTE_ARRAY, Repetition::OPTIONAL)?);
-    let schema = Arc::new(
-        Type::group_type_builder("sweep")
-            .with_fields(fields)
-            .build()?,
-    );
+    let schema = sweep_schema(&header, params, figures)?;
     // a sweep's table repeats parameter values and error texts: a dictionary pays here
     let props = cosim_engine::parquet_properties(true);
     let file = std::fs::File::create(path).with_context(|| format!("cannot write {shown}"))?;
@@ -638,6 +611,42 @@ pub fn write_table_parquet(spec: &Spec, table: &str, path: &Path) -> Result<()> 
         .close()
         .with_context(|| format!("{shown}: writing the Parquet footer"))?;
     Ok(())
+}
+
+/// The Parquet schema of the sweep's table (`write_table_parquet`) with the CSV's `header`.
+fn sweep_schema(
+    header: &[String],
+    params: usize,
+    figures: usize,
+) -> Result<std::sync::Arc<parquet::schema::types::Type>> {
+    use parquet::basic::{LogicalType, Repetition, Type as Physical};
+    use parquet::schema::types::Type;
+    use std::sync::Arc;
+    let field = |name: &str, ty: Physical, rep: Repetition| -> Result<Arc<Type>> {
+        let mut b = Type::primitive_type_builder(name, ty).with_repetition(rep);
+        if ty == Physical::BYTE_ARRAY {
+            b = b.with_logical_type(Some(LogicalType::String));
+        }
+        Ok(Arc::new(b.build()?))
+    };
+    let mut fields = vec![field("case", Physical::INT64, Repetition::REQUIRED)?];
+    for h in &header[1..1 + params] {
+        fields.push(field(h, Physical::DOUBLE, Repetition::REQUIRED)?);
+    }
+    for h in &header[1 + params..1 + params + figures] {
+        fields.push(field(h, Physical::DOUBLE, Repetition::OPTIONAL)?);
+    }
+    fields.push(field(
+        "left_validity",
+        Physical::BOOLEAN,
+        Repetition::OPTIONAL,
+    )?);
+    fields.push(field("error", Physical::BYTE_ARRAY, Repetition::OPTIONAL)?);
+    Ok(Arc::new(
+        Type::group_type_builder("sweep")
+            .with_fields(fields)
+            .build()?,
+    ))
 }
 
 #[cfg(test)]

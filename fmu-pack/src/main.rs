@@ -143,6 +143,21 @@ fn target_dir(root: &Path) -> PathBuf {
         .unwrap_or_else(|| root.join("target"))
 }
 
+/// Where the packer writes (under the target directory).
+struct Out {
+    fmu: PathBuf,
+    fmu3: PathBuf,
+    fmi3_descriptions: PathBuf,
+    test_fmu: PathBuf,
+    test_fmu3: PathBuf,
+    ssp: PathBuf,
+    ssp3: PathBuf,
+}
+
+fn create_dir(dir: &Path) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))
+}
+
 fn run() -> Result<(), String> {
     if std::env::args().any(|a| a == "--help" || a == "-h") {
         println!(
@@ -153,13 +168,74 @@ fn run() -> Result<(), String> {
     let root = workspace_root();
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let fmus = fmu_crates(&cargo, &root)?;
-    let mut cmd = Command::new(&cargo);
-    cmd.current_dir(&root)
+    build_cdylibs(&cargo, &root, &fmus)?;
+    let target = target_dir(&root);
+    let out = Out {
+        fmu: target.join("fmu"),
+        fmu3: target.join("fmu3"),
+        fmi3_descriptions: target.join("fmi3-descriptions"),
+        test_fmu: target.join("test-fmu"),
+        test_fmu3: target.join("test-fmu3"),
+        ssp: target.join("ssp"),
+        ssp3: target.join("ssp3"),
+    };
+    // The FMI 3.0 descriptions, written from the same XML (model_description::fmi3), and the
+    // FMI 3.0 archives with them and the same binary (it exports both sets of entry points).
+    for dir in [&out.fmu, &out.fmi3_descriptions, &out.fmu3] {
+        create_dir(dir)?;
+    }
+    let mut packed = Vec::new();
+    let mut tests = Vec::new();
+    for f in &fmus {
+        let lib = target.join("release").join(format!("lib{}.so", f.lib_name));
+        if f.fmi3_only {
+            tests.push(pack_fmi3_only(f, &lib, &out)?);
+            continue;
+        }
+        let line = pack(f, &lib, &out)?;
+        if f.test {
+            tests.push(line)
+        } else {
+            packed.push(line)
+        }
+    }
+    let assembled = assemble_systems(&root, &out)?;
+    println!("{}: {}", out.fmu.display(), packed.join(", "));
+    println!(
+        "{}: the same {} FMUs as FMI 3.0 Co-Simulation",
+        out.fmu3.display(),
+        packed.len()
+    );
+    println!(
+        "{}: {} systems ({})",
+        out.ssp.display(),
+        assembled.len(),
+        assembled.join(", ")
+    );
+    println!(
+        "{}: the same systems over the FMI 3.0 archives",
+        out.ssp3.display()
+    );
+    if !tests.is_empty() {
+        println!(
+            "{} and {}: the test FMUs {}",
+            out.test_fmu.display(),
+            out.test_fmu3.display(),
+            tests.join(", ")
+        );
+    }
+    Ok(())
+}
+
+/// `cargo build --release` of every FMU crate.
+fn build_cdylibs(cargo: &str, root: &Path, fmus: &[FmuCrate]) -> Result<(), String> {
+    let mut cmd = Command::new(cargo);
+    cmd.current_dir(root)
         .args(["build", "--release", "--locked"]);
     if std::env::args().any(|a| a == "--quiet" || a == "-q") {
         cmd.arg("--quiet");
     }
-    for f in &fmus {
+    for f in fmus {
         cmd.args(["-p", &f.package]);
     }
     let status = cmd
@@ -168,105 +244,90 @@ fn run() -> Result<(), String> {
     if !status.success() {
         return Err(format!("cargo build of the FMU crates failed ({status})"));
     }
-    let target = target_dir(&root);
-    let out_dir = target.join("fmu");
-    std::fs::create_dir_all(&out_dir)
-        .map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
-    // The FMI 3.0 descriptions, written from the same XML (model_description::fmi3), and the
-    // FMI 3.0 archives with them and the same binary (it exports both sets of entry points).
-    let fmi3_dir = target.join("fmi3-descriptions");
-    let fmu3_dir = target.join("fmu3");
-    for dir in [&fmi3_dir, &fmu3_dir] {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    }
-    let (test_dir, test3_dir) = (target.join("test-fmu"), target.join("test-fmu3"));
-    let mut packed = Vec::new();
-    let mut tests = Vec::new();
-    for f in &fmus {
-        let xml_path = &f.xml;
-        let xml = std::fs::read_to_string(xml_path)
-            .map_err(|e| format!("{}: {e}", xml_path.display()))?;
-        let lib = target.join("release").join(format!("lib{}.so", f.lib_name));
-        if f.fmi3_only {
-            std::fs::create_dir_all(&test3_dir)
-                .map_err(|e| format!("cannot create {}: {e}", test3_dir.display()))?;
-            let md = model_description::parse_fmi3(&xml)
-                .map_err(|e| format!("{}: {e}", xml_path.display()))?;
-            archive::check_fmi3_exports(&lib)?;
-            let docs =
-                docs::index_html(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
-            let fmu3 = test3_dir.join(format!("{}.fmu", md.model_identifier));
-            archive::write_fmu(
-                &fmu3,
-                archive::Version::Fmi3,
-                &md.model_identifier,
-                &xml,
-                &lib,
-                &docs,
-                &f.resources,
-            )?;
-            let size = std::fs::metadata(&fmu3).map(|m| m.len()).unwrap_or(0);
-            tests.push(format!(
-                "{}.fmu ({:.0} kB, FMI 3.0 only)",
-                md.model_identifier,
-                size as f64 / 1e3
-            ));
-            continue;
+    Ok(())
+}
+
+/// A test FMU of FMI 3.0 only, into target/test-fmu3/; the line the summary prints.
+fn pack_fmi3_only(f: &FmuCrate, lib: &Path, out: &Out) -> Result<String, String> {
+    let xml_path = &f.xml;
+    let xml =
+        std::fs::read_to_string(xml_path).map_err(|e| format!("{}: {e}", xml_path.display()))?;
+    create_dir(&out.test_fmu3)?;
+    let md =
+        model_description::parse_fmi3(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
+    archive::check_fmi3_exports(lib)?;
+    let docs = docs::index_html(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
+    let fmu3 = out.test_fmu3.join(format!("{}.fmu", md.model_identifier));
+    archive::write_fmu(
+        &fmu3,
+        archive::Version::Fmi3,
+        &md.model_identifier,
+        &xml,
+        lib,
+        &docs,
+        &f.resources,
+    )?;
+    let size = std::fs::metadata(&fmu3).map(|m| m.len()).unwrap_or(0);
+    Ok(format!(
+        "{}.fmu ({:.0} kB, FMI 3.0 only)",
+        md.model_identifier,
+        size as f64 / 1e3
+    ))
+}
+
+/// An FMU of an FMI 2.0 description: its FMI 2.0 and FMI 3.0 archives (a test FMU's into
+/// the test directories), its exports checked; the line the summary prints.
+fn pack(f: &FmuCrate, lib: &Path, out: &Out) -> Result<String, String> {
+    let xml_path = &f.xml;
+    let xml =
+        std::fs::read_to_string(xml_path).map_err(|e| format!("{}: {e}", xml_path.display()))?;
+    let (id, model_exchange) =
+        archive::model_identifier(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
+    let fmi3 = model_description::fmi3::from_fmi2(&xml)
+        .map_err(|e| format!("{}: its FMI 3.0 description: {e}", xml_path.display()))?;
+    let (dir2, dir3) = if f.test {
+        for dir in [&out.test_fmu, &out.test_fmu3] {
+            create_dir(dir)?;
         }
-        let (id, model_exchange) =
-            archive::model_identifier(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
-        let fmi3 = model_description::fmi3::from_fmi2(&xml)
-            .map_err(|e| format!("{}: its FMI 3.0 description: {e}", xml_path.display()))?;
-        let (dir2, dir3) = if f.test {
-            for dir in [&test_dir, &test3_dir] {
-                std::fs::create_dir_all(dir)
-                    .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-            }
-            (&test_dir, &test3_dir)
-        } else {
-            let fmi3_path = fmi3_dir.join(format!("{id}.xml"));
-            std::fs::write(&fmi3_path, &fmi3)
-                .map_err(|e| format!("cannot write {}: {e}", fmi3_path.display()))?;
-            (&out_dir, &fmu3_dir)
-        };
-        archive::check_exports(&lib, model_exchange)?;
-        let docs = docs::index_html(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
-        let fmu = dir2.join(format!("{id}.fmu"));
-        archive::write_fmu(
-            &fmu,
-            archive::Version::Fmi2,
-            &id,
-            &xml,
-            &lib,
-            &docs,
-            &f.resources,
-        )?;
-        let fmu3 = dir3.join(format!("{id}.fmu"));
-        archive::write_fmu(
-            &fmu3,
-            archive::Version::Fmi3,
-            &id,
-            &fmi3,
-            &lib,
-            &docs,
-            &f.resources,
-        )?;
-        let size = std::fs::metadata(&fmu).map(|m| m.len()).unwrap_or(0);
-        let line = format!("{id}.fmu ({:.0} kB)", size as f64 / 1e3);
-        if f.test {
-            tests.push(line)
-        } else {
-            packed.push(line)
-        }
-    }
-    // Systems: every systems/<name>/SystemStructure.ssd becomes target/ssp/<name>.ssp over the
-    // FMI 2.0 archives and target/ssp3/<name>.ssp over the FMI 3.0 ones (the same names).
-    let ssp_dir = target.join("ssp");
-    let ssp3_dir = target.join("ssp3");
-    for dir in [&ssp_dir, &ssp3_dir] {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        (&out.test_fmu, &out.test_fmu3)
+    } else {
+        let fmi3_path = out.fmi3_descriptions.join(format!("{id}.xml"));
+        std::fs::write(&fmi3_path, &fmi3)
+            .map_err(|e| format!("cannot write {}: {e}", fmi3_path.display()))?;
+        (&out.fmu, &out.fmu3)
+    };
+    archive::check_exports(lib, model_exchange)?;
+    let docs = docs::index_html(&xml).map_err(|e| format!("{}: {e}", xml_path.display()))?;
+    let fmu = dir2.join(format!("{id}.fmu"));
+    archive::write_fmu(
+        &fmu,
+        archive::Version::Fmi2,
+        &id,
+        &xml,
+        lib,
+        &docs,
+        &f.resources,
+    )?;
+    let fmu3 = dir3.join(format!("{id}.fmu"));
+    archive::write_fmu(
+        &fmu3,
+        archive::Version::Fmi3,
+        &id,
+        &fmi3,
+        lib,
+        &docs,
+        &f.resources,
+    )?;
+    let size = std::fs::metadata(&fmu).map(|m| m.len()).unwrap_or(0);
+    Ok(format!("{id}.fmu ({:.0} kB)", size as f64 / 1e3))
+}
+
+/// Systems: every systems/<name>/SystemStructure.ssd becomes target/ssp/<name>.ssp over the
+/// FMI 2.0 archives and target/ssp3/<name>.ssp over the FMI 3.0 ones (the same names); the
+/// names, sorted.
+fn assemble_systems(root: &Path, out: &Out) -> Result<Vec<String>, String> {
+    for dir in [&out.ssp, &out.ssp3] {
+        create_dir(dir)?;
     }
     let systems = root.join("systems");
     let mut names: Vec<_> = std::fs::read_dir(&systems)
@@ -276,42 +337,16 @@ fn run() -> Result<(), String> {
         .map(|e| e.file_name().to_string_lossy().into_owned())
         .collect();
     names.sort();
-    let mut assembled = Vec::new();
-    for name in names {
-        for (fmus, ssps) in [(&out_dir, &ssp_dir), (&fmu3_dir, &ssp3_dir)] {
+    for name in &names {
+        for (fmus, ssps) in [(&out.fmu, &out.ssp), (&out.fmu3, &out.ssp3)] {
             cosim_engine::ssp::write::assemble(
-                &systems.join(&name),
+                &systems.join(name),
                 &systems.join("params"),
                 fmus,
                 &ssps.join(format!("{name}.ssp")),
             )
             .map_err(|e| e.to_string())?;
         }
-        assembled.push(name);
     }
-    println!("{}: {}", out_dir.display(), packed.join(", "));
-    println!(
-        "{}: the same {} FMUs as FMI 3.0 Co-Simulation",
-        fmu3_dir.display(),
-        packed.len()
-    );
-    println!(
-        "{}: {} systems ({})",
-        ssp_dir.display(),
-        assembled.len(),
-        assembled.join(", ")
-    );
-    println!(
-        "{}: the same systems over the FMI 3.0 archives",
-        ssp3_dir.display()
-    );
-    if !tests.is_empty() {
-        println!(
-            "{} and {}: the test FMUs {}",
-            test_dir.display(),
-            test3_dir.display(),
-            tests.join(", ")
-        );
-    }
-    Ok(())
+    Ok(names)
 }

@@ -34,7 +34,7 @@ use flexarm::control::law::Controller;
 use flexarm::control::params::{ControllerParams, Method};
 use flexarm::control::stability::{linearised_closed_loop, z_norm_max};
 use flexarm::control::surface::ds_de_dot;
-use grid::{Axis, Edge, Growth, search};
+use grid::{Axis, Edge, Growth, Search, search};
 
 /// The step reference the procedure tunes for (rad).
 pub const STEP_TARGET: [f64; 2] = [0.5, 0.5];
@@ -176,38 +176,7 @@ pub fn tune_with(
 ) -> Result<Tuned, String> {
     let nominal = ArmModel::new(&base.nominal).map_err(|e| e.to_string())?;
     let mut edges = Vec::new();
-    // 1. Kq, Kqd on the NTSMC law: admitted by the FMU's check, ranked by J.
-    let kq_search = search(
-        vec![
-            Axis::new(
-                "kq21",
-                &KQ21_GRID,
-                (f64::NEG_INFINITY, f64::INFINITY),
-                Growth::Double,
-            ),
-            Axis::new(
-                "kqd21",
-                &KQD21_GRID,
-                (f64::NEG_INFINITY, f64::INFINITY),
-                Growth::Double,
-            ),
-        ],
-        MAX_WIDENINGS,
-        |x| {
-            let c = with(base, &nominal, |p| {
-                p.method = Method::Ntsmc;
-                p.kq[(1, 0)] = x[0];
-                p.kqd[(1, 0)] = x[1];
-            });
-            match linearised_closed_loop(&c, STEP_TARGET, H, MAX_INTERNAL_STEP, CHECK_AMPLITUDE) {
-                Ok(lin) if lin.spectral_radius < 1.0 => cost(&c),
-                _ => f64::INFINITY,
-            }
-        },
-    )
-    .map_err(|e| {
-        format!("Kq, Kqd: {e} (no pair passes the closed-loop check with a finite cost)")
-    })?;
+    let kq_search = search_pd_gains(base, &nominal, cost)?;
     edges.extend(kq_search.edges.iter().copied());
     let (kq21, kqd21, kq_cost) = (kq_search.best[0], kq_search.best[1], kq_search.cost);
     let base = {
@@ -216,23 +185,7 @@ pub fn tune_with(
         p.kqd[(1, 0)] = kqd21;
         p
     };
-    // 3. SMC slope.
-    let c_search = search(
-        vec![Axis::new(
-            "c",
-            &C_GRID,
-            (0.0, f64::INFINITY),
-            Growth::Double,
-        )],
-        MAX_WIDENINGS,
-        |x| {
-            cost(&with(&base, &nominal, |p| {
-                p.method = Method::Smc;
-                p.c = [x[0]; 2];
-            }))
-        },
-    )
-    .map_err(|e| format!("SMC slope: {e}"))?;
+    let c_search = search_smc_slope(&base, &nominal, cost)?;
     edges.extend(c_search.edges.iter().copied());
     let (c_best, j_smc) = (c_search.best[0], c_search.cost);
     // 4. Fuzzy: D_s, D_sd from the NTSMC run.
@@ -320,6 +273,67 @@ pub fn tune_with(
         ],
         edges,
     })
+}
+
+/// Step 1: Kq, Kqd on the NTSMC law: admitted by the FMU's check, ranked by J.
+fn search_pd_gains(
+    base: &ControllerParams,
+    nominal: &ArmModel,
+    cost: &dyn Fn(&Controller) -> f64,
+) -> Result<Search, String> {
+    search(
+        vec![
+            Axis::new(
+                "kq21",
+                &KQ21_GRID,
+                (f64::NEG_INFINITY, f64::INFINITY),
+                Growth::Double,
+            ),
+            Axis::new(
+                "kqd21",
+                &KQD21_GRID,
+                (f64::NEG_INFINITY, f64::INFINITY),
+                Growth::Double,
+            ),
+        ],
+        MAX_WIDENINGS,
+        |x| {
+            let c = with(base, nominal, |p| {
+                p.method = Method::Ntsmc;
+                p.kq[(1, 0)] = x[0];
+                p.kqd[(1, 0)] = x[1];
+            });
+            match linearised_closed_loop(&c, STEP_TARGET, H, MAX_INTERNAL_STEP, CHECK_AMPLITUDE) {
+                Ok(lin) if lin.spectral_radius < 1.0 => cost(&c),
+                _ => f64::INFINITY,
+            }
+        },
+    )
+    .map_err(|e| format!("Kq, Kqd: {e} (no pair passes the closed-loop check with a finite cost)"))
+}
+
+/// Step 3: the SMC slope c, with the gains of step 1.
+fn search_smc_slope(
+    base: &ControllerParams,
+    nominal: &ArmModel,
+    cost: &dyn Fn(&Controller) -> f64,
+) -> Result<Search, String> {
+    search(
+        vec![Axis::new(
+            "c",
+            &C_GRID,
+            (0.0, f64::INFINITY),
+            Growth::Double,
+        )],
+        MAX_WIDENINGS,
+        |x| {
+            cost(&with(base, nominal, |p| {
+                p.method = Method::Smc;
+                p.c = [x[0]; 2];
+            }))
+        },
+    )
+    .map_err(|e| format!("SMC slope: {e}"))
 }
 
 #[cfg(test)]

@@ -23,7 +23,7 @@ fn target() -> Target {
 
 #[test]
 fn fmi2_ends_the_simulation_with_discard_and_terminated_at_the_end_time() {
-    let s = target().slave("ending");
+    let s = target().instance("ending");
     assert_eq!(s.set_real(1, 1.0), 0); // end_time
     s.initialize();
     let h = 0.25;
@@ -47,7 +47,7 @@ fn fmi2_ends_the_simulation_with_discard_and_terminated_at_the_end_time() {
     // terminate ends the instance (stepFailed allows it, FMI 2.0.4 section 4.2.4)
     assert_eq!(s.terminate(), fmi2Status_fmi2OK, "{}", s.log.dump());
     // and on another instance, a step after the end is refused naming the state
-    let s = target().slave("after-the-end");
+    let s = target().instance("after-the-end");
     assert_eq!(s.set_real(1, 0.25), 0);
     s.initialize();
     assert_eq!(s.do_step(0.0, h), fmi2Status_fmi2Discard);
@@ -63,7 +63,7 @@ fn fmi3_ends_the_simulation_with_terminate_simulation_at_the_end_time() {
         Counter::DESCRIPTION,
         0.2,
     );
-    let s = t.slave("ending3");
+    let s = t.instance("ending3");
     s.initialize(0.0);
     let mut ends = Vec::new();
     for k in 0..50 {

@@ -56,11 +56,11 @@ type SlaveRun = (State, dcp::slave::Counters, Vec<Event>);
 
 /// Runs the toy slave for at most `life`; returns its final state and counters.
 fn spawn_slave(faults: Faults, life: Duration) -> (u16, thread::JoinHandle<SlaveRun>) {
-    spawn_slave_with(faults, life, |_| {})
+    spawn_instance_with(faults, life, |_| {})
 }
 
 /// `spawn_slave` with its settings (description included) changed by `tweak`.
-fn spawn_slave_with(
+fn spawn_instance_with(
     faults: Faults,
     life: Duration,
     tweak: impl FnOnce(&mut SlaveSettings) + Send + 'static,
@@ -305,7 +305,7 @@ fn a_silent_slave_is_a_timeout_that_names_the_request() {
 
 #[test]
 fn a_silent_master_trips_the_heartbeat_monitor_and_is_forgotten_only_after_the_limit() {
-    let (port, slave) = spawn_slave_with(Faults::none(), Duration::from_secs(20), |s| {
+    let (port, slave) = spawn_instance_with(Faults::none(), Duration::from_secs(20), |s| {
         s.forget_after = Duration::from_millis(1500);
     });
     let desc = description(port);
@@ -349,7 +349,7 @@ fn the_master_keeps_the_heartbeat_while_it_steps_and_without_it_the_slave_trips(
     // do not hold the slave (150 ms: a loaded machine may hold a thread back for tens of ms)
     for (period, holds) in [(None, true), (Some(Duration::from_secs(10)), false)] {
         let (port, slave) =
-            spawn_slave_with(Faults::none(), Duration::from_secs(20), heartbeat_ms(150));
+            spawn_instance_with(Faults::none(), Duration::from_secs(20), heartbeat_ms(150));
         let mut desc = description(port);
         desc.heartbeat = Some((150, 1000));
         let s = MasterSettings {
@@ -401,7 +401,8 @@ fn the_master_keeps_the_heartbeat_while_it_steps_and_without_it_the_slave_trips(
 
 #[test]
 fn after_a_fault_the_master_recovers_the_slave_the_standard_way() {
-    let (port, slave) = spawn_slave_with(Faults::none(), Duration::from_secs(20), heartbeat_ms(50));
+    let (port, slave) =
+        spawn_instance_with(Faults::none(), Duration::from_secs(20), heartbeat_ms(50));
     let mut desc = description(port);
     desc.heartbeat = Some((50, 1000));
     let s = MasterSettings {
@@ -446,7 +447,7 @@ fn inputs_on_an_offered_port_of_their_own_are_received_there() {
         .local_addr()
         .unwrap()
         .port();
-    let (port, slave) = spawn_slave_with(Faults::none(), Duration::from_secs(20), move |s| {
+    let (port, slave) = spawn_instance_with(Faults::none(), Duration::from_secs(20), move |s| {
         s.description.udp.as_mut().unwrap().data_ports = vec![(free, free)];
     });
     let mut desc = description(port);
@@ -490,8 +491,8 @@ fn two_slaves_behind_one_master_socket_answer_as_the_ids_they_were_given() {
     use dcp::Pdu;
     // (this raw master sends no heartbeat: the slaves do not watch it)
     let unwatched = |s: &mut SlaveSettings| s.heartbeat_timeout = None;
-    let (a, slave_a) = spawn_slave_with(Faults::none(), Duration::from_secs(5), unwatched);
-    let (b, slave_b) = spawn_slave_with(Faults::none(), Duration::from_secs(5), unwatched);
+    let (a, slave_a) = spawn_instance_with(Faults::none(), Duration::from_secs(5), unwatched);
+    let (b, slave_b) = spawn_instance_with(Faults::none(), Duration::from_secs(5), unwatched);
     let master = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
     let mut buf = dcp::udp::pdu_buffer();
     let mut ask = |to: u16, pdu: Pdu| -> Vec<Pdu> {
@@ -1506,7 +1507,7 @@ fn make_tunable(d: &mut SlaveDescription) {
 
 #[test]
 fn a_tunable_parameter_set_during_the_run_is_used_from_the_next_step_on() {
-    let (port, slave) = spawn_slave_with(Faults::none(), Duration::from_secs(30), |s| {
+    let (port, slave) = spawn_instance_with(Faults::none(), Duration::from_secs(30), |s| {
         make_tunable(&mut s.description)
     });
     let mut desc = description(port);

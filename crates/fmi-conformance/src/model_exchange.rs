@@ -98,7 +98,7 @@ impl Instance {
 
 impl Target {
     /// A Model Exchange instance named `name`.
-    pub fn slave(&self, name: &str) -> Instance {
+    pub fn instance(&self, name: &str) -> Instance {
         Instance::instantiate(
             self.api,
             self.me,
@@ -110,7 +110,7 @@ impl Target {
 
     /// A Model Exchange instance initialised at t = 0, in continuousTimeMode.
     pub fn running(&self, name: &str) -> Instance {
-        let m = self.slave(name);
+        let m = self.instance(name);
         m.start(0.0);
         m
     }
@@ -237,7 +237,7 @@ impl Instance {
 /// function called outside its states is an error naming the state, and the standard's
 /// sequence (FMI 2.0.4 section 3.2.3) runs from instantiated to terminated and back by reset.
 pub fn model_exchange_state_table(t: &Target) {
-    let m = t.slave("me-table");
+    let m = t.instance("me-table");
     let s = &m.s;
     // instantiated: nominals yes; states, derivatives, mode changes no
     assert!(m.nominals().is_ok(), "{}", s.log.dump());
@@ -422,7 +422,7 @@ pub fn vectors_are_checked(t: &Target) {
 pub fn states_and_derivatives_are_their_variables(t: &Target) {
     let states = t.vrs(|s| s.state);
     let derivatives = t.vrs(|s| s.derivative);
-    let m = t.slave("me-variables");
+    let m = t.instance("me-variables");
     assert_eq!(m.s.setup(0.0), OK);
     assert_eq!(m.s.enter_init(), OK);
     let check = |m: &Instance, when: &str| {
@@ -602,7 +602,7 @@ pub fn what_may_be_set_depends_on_the_mode(t: &Target) {
     );
     // the tolerance is relative to the event's time (1e-9): on a clock at 1e6 s, 0.5 ms before
     // the event is the event, 2 ms before is not
-    let m = t.slave("me-time-3");
+    let m = t.instance("me-time-3");
     m.start(1e6);
     assert_eq!(m.set_time(1e6 - 5e-4), OK, "{}", m.s.log.dump());
     assert_error_logged(
@@ -818,7 +818,7 @@ pub fn random_model_exchange_sequences_end_in_defined_states(t: &Target) {
     });
     runner
         .run(&proptest::collection::vec(me_op(), 1..40), |ops| {
-            let m = t.slave("me-fuzz");
+            let m = t.instance("me-fuzz");
             for op in &ops {
                 me_apply(t, &m, op)?;
             }

@@ -147,7 +147,7 @@ impl FmuModel for Batch {
 fmi_slave::export_fmi2!(Batch);
 
 /// An initialised instance whose model records its requests under `name`.
-fn slave(name: &str) -> Instance {
+fn instance(name: &str) -> Instance {
     let s = Instance::new(
         fmi_conformance::fmi2_api!(self),
         name,
@@ -171,7 +171,7 @@ fn get(s: &Instance, vrs: &[u32]) -> (fmi2Status, Vec<f64>) {
 
 #[test]
 fn a_whole_request_reaches_the_model_in_one_call_in_the_importers_order() {
-    let s = slave("whole");
+    let s = instance("whole");
     let vrs = [3, 0, 5, 2, 2, 1];
     let (st, out) = get(&s, &vrs);
     assert_eq!(st, OK, "{}", s.log.dump());
@@ -187,7 +187,7 @@ fn a_whole_request_reaches_the_model_in_one_call_in_the_importers_order() {
 
 #[test]
 fn an_unknown_reference_is_refused_before_the_model_is_asked() {
-    let s = slave("unknown");
+    let s = instance("unknown");
     let (st, _) = get(&s, &[0, 1, 77, 2]);
     assert_error_logged(&s, st, &["fmi2GetReal", "unknown value reference 77"]);
     assert_eq!(asked("unknown"), (vec![], 0));
@@ -195,7 +195,7 @@ fn an_unknown_reference_is_refused_before_the_model_is_asked() {
 
 #[test]
 fn the_models_error_names_the_variable_at_the_index_it_reports() {
-    let s = slave("fails");
+    let s = instance("fails");
     assert_eq!(s.set_real(4, 2.0), OK); // fail_at = 2: y2 fails
     let (st, _) = get(&s, &[0, 1, 3, 2, 1]);
     assert_error_logged(
@@ -211,7 +211,7 @@ fn the_models_error_names_the_variable_at_the_index_it_reports() {
 
 #[test]
 fn a_non_finite_value_anywhere_in_the_request_is_an_error_naming_it() {
-    let s = slave("nan");
+    let s = instance("nan");
     assert_eq!(s.set_real(5, 3.0), OK); // nan_at = 3: y3 is NaN
     let (st, _) = get(&s, &[0, 1, 2, 3]);
     assert_error_logged(&s, st, &["fmi2GetReal", "(y3)", "non-finite"]);

@@ -55,7 +55,7 @@ mod model_exchange {
     #[test]
     fn a_nominal_that_is_not_positive_is_an_error() {
         for (k, ok) in [(0.0, false), (5e-324, true), (2.0, true)] {
-            let m = target().slave("nominals");
+            let m = target().instance("nominals");
             assert_eq!(m.s.set_real(1, k), 0);
             match m.nominals() {
                 Ok(n) => assert!(ok && n == [k], "k = {k}: {n:?}"),
@@ -77,7 +77,7 @@ mod model_exchange {
 
 #[test]
 fn strings_round_trip_through_the_c_abi() {
-    let s = target().slave("strings");
+    let s = target().instance("strings");
     let v = [0u32];
     let value = [c"a # label".as_ptr()];
     // SAFETY: s.c is live; one vr and one string.
@@ -95,7 +95,7 @@ fn strings_round_trip_through_the_c_abi() {
 
 #[test]
 fn a_non_finite_output_is_an_error_naming_the_variable_not_ok_with_nan() {
-    let s = target().slave("overflow");
+    let s = target().instance("overflow");
     s.initialize();
     assert_eq!(s.set_real(0, 100.0), 0); // u
     assert_eq!(s.set_real(2, 1e308), 0); // gain (tunable, unbounded)
@@ -110,7 +110,7 @@ fn a_non_finite_output_is_an_error_naming_the_variable_not_ok_with_nan() {
 /// with a message naming both numbers, before the model or the clock sees it.
 #[test]
 fn a_step_is_refused_exactly_when_its_end_overflows() {
-    let s = target().slave("huge-finite");
+    let s = target().instance("huge-finite");
     assert_eq!(s.setup(1e200), 0);
     assert_eq!(s.enter_init(), 0);
     assert_eq!(s.exit_init(), 0);
@@ -122,7 +122,7 @@ fn a_step_is_refused_exactly_when_its_end_overflows() {
         s.log.dump()
     );
 
-    let s = target().slave("overflowing");
+    let s = target().instance("overflowing");
     assert_eq!(s.setup(1e308), 0);
     assert_eq!(s.enter_init(), 0);
     assert_eq!(s.exit_init(), 0);

@@ -91,6 +91,41 @@ pub fn emit(md: &ModelDescription) -> Result<String, String> {
         "/// The log categories, in XML order.\npub const LOG_CATEGORIES: &[&str] = &{:?};",
         md.log_categories
     );
+    emit_variables(w, md)?;
+    let _ = writeln!(
+        w,
+        "/// ModelStructure/Outputs.\npub const OUTPUTS: &[Unknown] = {};",
+        unknowns(&md.outputs)
+    );
+    let _ = writeln!(
+        w,
+        "/// ModelStructure/InitialUnknowns.\npub const INITIAL_UNKNOWNS: &[Unknown] = {};",
+        unknowns(&md.initial_unknowns)
+    );
+
+    emit_continuous_states(w, md)?;
+    let _ = writeln!(
+        w,
+        "/// Whether the description declares Model Exchange.\npub const MODEL_EXCHANGE: bool = {};",
+        md.model_exchange_identifier.is_some()
+    );
+
+    // O(1) look-up by (type, value reference): a match per type, index into VARIABLES.
+    let mut by_type: BTreeMap<&str, Vec<(u32, usize)>> = BTreeMap::new();
+    for (i, v) in md.variables.iter().enumerate() {
+        by_type.entry(v.ty).or_default().push((v.vr, i));
+    }
+    emit_lookup(w, &by_type);
+    let _ = writeln!(
+        w,
+        "/// The whole table, as the FMI layer takes it.\npub const DESCRIPTION: ModelDescription = ModelDescription {{ guid: GUID, model_name: MODEL_NAME, model_identifier: MODEL_IDENTIFIER, can_get_and_set_fmu_state: CAN_GET_AND_SET_FMU_STATE, log_categories: LOG_CATEGORIES, variables: VARIABLES, outputs: OUTPUTS, initial_unknowns: INITIAL_UNKNOWNS, continuous_states: CONTINUOUS_STATES, model_exchange: MODEL_EXCHANGE, lookup }};"
+    );
+    emit_value_references(w, md, &by_type);
+    Ok(code)
+}
+
+/// `VARIABLES`: every ScalarVariable, in XML order.
+fn emit_variables(w: &mut String, md: &ModelDescription) -> Result<(), String> {
     let _ = writeln!(
         w,
         "/// Every ScalarVariable, in XML order.\npub const VARIABLES: &[Variable] = &["
@@ -129,17 +164,11 @@ pub fn emit(md: &ModelDescription) -> Result<String, String> {
         );
     }
     let _ = writeln!(w, "];");
-    let _ = writeln!(
-        w,
-        "/// ModelStructure/Outputs.\npub const OUTPUTS: &[Unknown] = {};",
-        unknowns(&md.outputs)
-    );
-    let _ = writeln!(
-        w,
-        "/// ModelStructure/InitialUnknowns.\npub const INITIAL_UNKNOWNS: &[Unknown] = {};",
-        unknowns(&md.initial_unknowns)
-    );
+    Ok(())
+}
 
+/// `CONTINUOUS_STATES`: each state's and its derivative's value reference.
+fn emit_continuous_states(w: &mut String, md: &ModelDescription) -> Result<(), String> {
     let states: Vec<String> = md
         .derivatives
         .iter()
@@ -160,22 +189,16 @@ pub fn emit(md: &ModelDescription) -> Result<String, String> {
         "/// The continuous states (value references of each state and its derivative), in the order of ModelStructure/Derivatives.\npub const CONTINUOUS_STATES: &[ContinuousState] = &[{}];",
         states.join(", ")
     );
-    let _ = writeln!(
-        w,
-        "/// Whether the description declares Model Exchange.\npub const MODEL_EXCHANGE: bool = {};",
-        md.model_exchange_identifier.is_some()
-    );
+    Ok(())
+}
 
-    // O(1) look-up by (type, value reference): a match per type, index into VARIABLES.
-    let mut by_type: BTreeMap<&str, Vec<(u32, usize)>> = BTreeMap::new();
-    for (i, v) in md.variables.iter().enumerate() {
-        by_type.entry(v.ty).or_default().push((v.vr, i));
-    }
+/// `lookup`: the variable of a type and value reference, a match per type.
+fn emit_lookup(w: &mut String, by_type: &BTreeMap<&str, Vec<(u32, usize)>>) {
     let _ = writeln!(
         w,
         "/// The variable of a type and value reference.\npub fn lookup(ty: VarType, vr: u32) -> Option<&'static Variable> {{\n    let index = match ty {{"
     );
-    for (ty, list) in &by_type {
+    for (ty, list) in by_type {
         let _ = writeln!(w, "        VarType::{ty} => match vr {{");
         for (vr, i) in list {
             let _ = writeln!(w, "            {vr} => {i},");
@@ -186,16 +209,20 @@ pub fn emit(md: &ModelDescription) -> Result<String, String> {
         w,
         "        #[allow(unreachable_patterns)]\n        _ => return None,\n    }};\n    Some(&VARIABLES[index])\n}}"
     );
-    let _ = writeln!(
-        w,
-        "/// The whole table, as the FMI layer takes it.\npub const DESCRIPTION: ModelDescription = ModelDescription {{ guid: GUID, model_name: MODEL_NAME, model_identifier: MODEL_IDENTIFIER, can_get_and_set_fmu_state: CAN_GET_AND_SET_FMU_STATE, log_categories: LOG_CATEGORIES, variables: VARIABLES, outputs: OUTPUTS, initial_unknowns: INITIAL_UNKNOWNS, continuous_states: CONTINUOUS_STATES, model_exchange: MODEL_EXCHANGE, lookup }};"
-    );
+}
+
+/// `mod vr`: one constant per variable, grouped by type.
+fn emit_value_references(
+    w: &mut String,
+    md: &ModelDescription,
+    by_type: &BTreeMap<&str, Vec<(u32, usize)>>,
+) {
     let _ = writeln!(
         w,
         "/// Value references, one constant per variable, grouped by type."
     );
     let _ = writeln!(w, "pub mod vr {{");
-    for (ty, list) in &by_type {
+    for (ty, list) in by_type {
         let _ = writeln!(
             w,
             "    /// The value references of the {} variables, one constant per variable.\n    pub mod {} {{",
@@ -214,7 +241,6 @@ pub fn emit(md: &ModelDescription) -> Result<String, String> {
         let _ = writeln!(w, "    }}");
     }
     let _ = writeln!(w, "}}");
-    Ok(code)
 }
 
 #[cfg(test)]

@@ -40,7 +40,7 @@
 //! assert!(fmi3.contains(r#"canGetAndSetFMUState="true""#));
 //! ```
 
-use crate::{Dependency, Error, Unknown, parse};
+use crate::{Dependency, Error, ModelDescription, Unknown, parse};
 use std::fmt::Write;
 
 /// The value reference of FMI 3.0's independent variable `time`.
@@ -208,29 +208,7 @@ pub fn from_fmi2(fmi2: &str) -> Result<String, Error> {
     let md = parse(fmi2)?;
     let doc = roxmltree::Document::parse(fmi2).map_err(|e| format!("not well-formed XML: {e}"))?;
     let root = doc.root_element();
-    let mut vrs = Vec::with_capacity(md.variables.len());
-    for v in &md.variables {
-        if v.element == "Enumeration" {
-            return Err(format!(
-                "{}: an Enumeration (FMI 3.0 gives it Int64 accessors) is not converted",
-                v.name
-            )
-            .into());
-        }
-        let vr3 = value_reference(v.ty, v.vr).ok_or_else(|| {
-            format!(
-                "{}: value reference {} is not below {TYPE_OFFSET_STRIDE}, the width of a type's range in FMI 3.0",
-                v.name, v.vr
-            )
-        })?;
-        if v.name == "time" {
-            return Err(
-                "a variable is named time, the name of FMI 3.0's independent variable".into(),
-            );
-        }
-        vrs.push(vr3);
-    }
-
+    let vrs = fmi3_value_references(&md)?;
     let mut out = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let _ = writeln!(
         out,
@@ -261,9 +239,49 @@ pub fn from_fmi2(fmi2: &str) -> Result<String, Error> {
         }
     }
 
+    write_variables(root, &md, &vrs, &mut out)?;
+    write_structure(&md, &vrs, &mut out)?;
+    Ok(out)
+}
+
+/// The FMI 3.0 value reference of every variable, in order; an Enumeration, a reference
+/// outside its type's range or a variable named `time` is an error.
+fn fmi3_value_references(md: &ModelDescription) -> Result<Vec<u32>, Error> {
+    let mut vrs = Vec::with_capacity(md.variables.len());
+    for v in &md.variables {
+        if v.element == "Enumeration" {
+            return Err(format!(
+                "{}: an Enumeration (FMI 3.0 gives it Int64 accessors) is not converted",
+                v.name
+            )
+            .into());
+        }
+        let vr3 = value_reference(v.ty, v.vr).ok_or_else(|| {
+            format!(
+                "{}: value reference {} is not below {TYPE_OFFSET_STRIDE}, the width of a type's range in FMI 3.0",
+                v.name, v.vr
+            )
+        })?;
+        if v.name == "time" {
+            return Err(
+                "a variable is named time, the name of FMI 3.0's independent variable".into(),
+            );
+        }
+        vrs.push(vr3);
+    }
+    Ok(vrs)
+}
+
+/// `<ModelVariables>`: `time`, then each ScalarVariable as its FMI 3.0 element.
+fn write_variables(
+    root: roxmltree::Node,
+    md: &ModelDescription,
+    vrs: &[u32],
+    out: &mut String,
+) -> Result<(), Error> {
     out.push_str("  <ModelVariables>\n");
     let _ = writeln!(
-        out,
+        *out,
         "    <Float64 name=\"time\" valueReference=\"{TIME_VALUE_REFERENCE}\" causality=\"independent\" variability=\"continuous\" description=\"Simulation time\"/>"
     );
     let scalars = root
@@ -271,7 +289,7 @@ pub fn from_fmi2(fmi2: &str) -> Result<String, Error> {
         .find(|n| n.has_tag_name("ModelVariables"))
         .into_iter()
         .flat_map(|n| n.children().filter(|c| c.has_tag_name("ScalarVariable")));
-    for ((sv, v), vr3) in scalars.zip(&md.variables).zip(&vrs) {
+    for ((sv, v), vr3) in scalars.zip(&md.variables).zip(vrs) {
         let what = format!("variable {}", v.name);
         let mut attrs = copied(sv, &what, SCALAR_VARIABLE)?;
         let typed = sv
@@ -305,19 +323,23 @@ pub fn from_fmi2(fmi2: &str) -> Result<String, Error> {
         match string_start {
             Some(start) => {
                 let _ = writeln!(
-                    out,
+                    *out,
                     "    <{el}{}><Start value=\"{}\"/></{el}>",
                     attributes(&attrs),
                     escape(start)
                 );
             }
             None => {
-                let _ = writeln!(out, "    <{el}{}/>", attributes(&attrs));
+                let _ = writeln!(*out, "    <{el}{}/>", attributes(&attrs));
             }
         }
     }
     out.push_str("  </ModelVariables>\n");
+    Ok(())
+}
 
+/// `<ModelStructure>`: outputs, state derivatives and initial unknowns by value reference.
+fn write_structure(md: &ModelDescription, vrs: &[u32], out: &mut String) -> Result<(), Error> {
     out.push_str("  <ModelStructure>\n");
     let vr_at = |index: usize, section: &str| -> Result<u32, Error> {
         index
@@ -341,16 +363,16 @@ pub fn from_fmi2(fmi2: &str) -> Result<String, Error> {
         Ok::<(), Error>(())
     };
     for u in &md.outputs {
-        unknown(u, "Outputs", "Output", &mut out)?;
+        unknown(u, "Outputs", "Output", out)?;
     }
     for u in &md.derivatives {
-        unknown(u, "Derivatives", "ContinuousStateDerivative", &mut out)?;
+        unknown(u, "Derivatives", "ContinuousStateDerivative", out)?;
     }
     for u in &md.initial_unknowns {
-        unknown(u, "InitialUnknowns", "InitialUnknown", &mut out)?;
+        unknown(u, "InitialUnknowns", "InitialUnknown", out)?;
     }
     out.push_str("  </ModelStructure>\n</fmiModelDescription>\n");
-    Ok(out)
+    Ok(())
 }
 
 #[cfg(test)]

@@ -85,50 +85,74 @@ pub fn parse(text: &str) -> Result<ModelDescription, Error> {
         }
     }
     let structure = child("ModelStructure").ok_or("no ModelStructure")?;
-    let names_left_out = |vr: &str| vr.parse::<u32>().is_ok_and(|vr| left_out.contains(&vr));
-    let unknowns = |element: &str| -> Result<Vec<Unknown>, Error> {
-        let indices_of = |vr: &str, what: &str| -> Result<&Vec<usize>, Error> {
-            vr.parse::<u32>()
-                .ok()
-                .and_then(|vr| index_of.get(&vr))
-                .ok_or_else(|| {
-                    format!("{element}: {what} {vr:?} is no variable's value reference").into()
-                })
-        };
-        let mut out = Vec::new();
-        for u in structure
-            .children()
-            .filter(|n| n.has_tag_name(element))
-            .filter(|u| !u.attribute("valueReference").is_some_and(names_left_out))
-        {
-            let vr = u
-                .attribute("valueReference")
-                .ok_or(format!("{element} without valueReference"))?;
-            let dependencies = match u.attribute("dependencies") {
-                None => Dependency::All,
-                Some(list) => {
-                    let mut on = Vec::new();
-                    for d in list.split_whitespace().filter(|d| !names_left_out(d)) {
-                        on.extend(indices_of(d, "dependency")?);
-                    }
-                    Dependency::On(on)
-                }
-            };
-            for &index in indices_of(vr, "valueReference")? {
-                out.push(Unknown {
-                    index,
-                    dependencies: dependencies.clone(),
-                });
-            }
-        }
-        Ok(out)
-    };
+    let unknowns = |element: &str| unknowns(structure, element, &index_of, &left_out);
     let outputs = unknowns("Output")?;
     let initial_unknowns = unknowns("InitialUnknown")?;
     let derivatives = unknowns("ContinuousStateDerivative")?;
-    // `derivative` names the state by value reference in FMI 3.0: read as its index (an
-    // array's element k is the derivative of its state's element k).
-    for (node, range) in &nodes {
+    link_derivatives(&nodes, &index_of, &mut variables)?;
+    let mut outputs = outputs;
+    add_aliases(&nodes, &mut variables, &mut outputs)?;
+    let mut md = common.with(fmi_version, variables, outputs, initial_unknowns);
+    md.derivatives = derivatives;
+    md.unsupported = unsupported;
+    Ok(md)
+}
+
+/// The ModelStructure entries `element` (Output, InitialUnknown, ContinuousStateDerivative)
+/// as indices: a value reference of an array stands for each of its elements; entries and
+/// dependencies naming a variable the reader left out are dropped.
+fn unknowns(
+    structure: roxmltree::Node,
+    element: &str,
+    index_of: &HashMap<u32, Vec<usize>>,
+    left_out: &std::collections::HashSet<u32>,
+) -> Result<Vec<Unknown>, Error> {
+    let names_left_out = |vr: &str| vr.parse::<u32>().is_ok_and(|vr| left_out.contains(&vr));
+    let indices_of = |vr: &str, what: &str| -> Result<&Vec<usize>, Error> {
+        vr.parse::<u32>()
+            .ok()
+            .and_then(|vr| index_of.get(&vr))
+            .ok_or_else(|| {
+                format!("{element}: {what} {vr:?} is no variable's value reference").into()
+            })
+    };
+    let mut out = Vec::new();
+    for u in structure
+        .children()
+        .filter(|n| n.has_tag_name(element))
+        .filter(|u| !u.attribute("valueReference").is_some_and(names_left_out))
+    {
+        let vr = u
+            .attribute("valueReference")
+            .ok_or(format!("{element} without valueReference"))?;
+        let dependencies = match u.attribute("dependencies") {
+            None => Dependency::All,
+            Some(list) => {
+                let mut on = Vec::new();
+                for d in list.split_whitespace().filter(|d| !names_left_out(d)) {
+                    on.extend(indices_of(d, "dependency")?);
+                }
+                Dependency::On(on)
+            }
+        };
+        for &index in indices_of(vr, "valueReference")? {
+            out.push(Unknown {
+                index,
+                dependencies: dependencies.clone(),
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// `derivative` names the state by value reference in FMI 3.0: read as its index (an array's
+/// element k is the derivative of its state's element k).
+fn link_derivatives(
+    nodes: &[(roxmltree::Node, std::ops::Range<usize>)],
+    index_of: &HashMap<u32, Vec<usize>>,
+    variables: &mut [Variable],
+) -> Result<(), Error> {
+    for (node, range) in nodes {
         if let Some(d) = node.attribute("derivative") {
             let states = d.parse::<u32>().ok().and_then(|vr| index_of.get(&vr));
             for (j, k) in range.clone().enumerate() {
@@ -142,13 +166,20 @@ pub fn parse(text: &str) -> Result<ModelDescription, Error> {
             }
         }
     }
-    // FMI 3.0 section 2.4.7.6: an <Alias> is another name of its variable (same value
-    // reference, type and causality). Aliases go after every variable, so that the indices of
-    // the ModelStructure stay those of the file's variables, and an alias of an output gets
-    // the output's entry again under its own index. An alias of an array names its elements
-    // as the array's are named.
-    let mut outputs = outputs;
-    for (node, range) in &nodes {
+    Ok(())
+}
+
+/// FMI 3.0 section 2.4.7.6: an <Alias> is another name of its variable (same value reference,
+/// type and causality). Aliases go after every variable, so that the indices of the
+/// ModelStructure stay those of the file's variables, and an alias of an output gets the
+/// output's entry again under its own index. An alias of an array names its elements as the
+/// array's are named.
+fn add_aliases(
+    nodes: &[(roxmltree::Node, std::ops::Range<usize>)],
+    variables: &mut Vec<Variable>,
+    outputs: &mut Vec<Unknown>,
+) -> Result<(), Error> {
+    for (node, range) in nodes {
         for a in node.children().filter(|n| n.has_tag_name("Alias")) {
             let name = a.attribute("name").ok_or(format!(
                 "{}: an Alias without name",
@@ -174,10 +205,7 @@ pub fn parse(text: &str) -> Result<ModelDescription, Error> {
             }
         }
     }
-    let mut md = common.with(fmi_version, variables, outputs, initial_unknowns);
-    md.derivatives = derivatives;
-    md.unsupported = unsupported;
-    Ok(md)
+    Ok(())
 }
 
 /// One ModelVariables element: the variables the reader keeps (one, or an array's elements),
@@ -278,25 +306,9 @@ fn variable(
         .ok_or(format!("{name}: no valueReference"))?
         .parse()
         .map_err(|_| format!("{name}: valueReference is not an unsigned integer"))?;
-    let ty = match element.as_str() {
-        "Float64" => "Real",
-        "Int32" => "Integer",
-        "Enumeration" => "Int64",
-        "Float32" => "Float32",
-        "Int8" => "Int8",
-        "UInt8" => "UInt8",
-        "Int16" => "Int16",
-        "UInt16" => "UInt16",
-        "UInt32" => "UInt32",
-        "Int64" => "Int64",
-        "UInt64" => "UInt64",
-        "Boolean" => "Boolean",
-        "String" => "String",
-        "Binary" => "Binary",
-        other => {
-            let why = format!("type {other} is not supported (every FMI 3.0 type but Clock is)");
-            return Ok(Read::Unsupported { name, vr, why });
-        }
+    let Some(ty) = type_of(&element) else {
+        let why = format!("type {element} is not supported (every FMI 3.0 type but Clock is)");
+        return Ok(Read::Unsupported { name, vr, why });
     };
     let sizes = match dimensions(&name, node, elements) {
         Ok(s) => s,
@@ -330,29 +342,7 @@ fn variable(
     let mut min = node.attribute("min").map(str::to_string);
     let mut max = node.attribute("max").map(str::to_string);
     let mut unit = node.attribute("unit").map(str::to_string);
-    let mut items = Vec::new();
-    if let Some(declared) = node.attribute("declaredType") {
-        let types = root
-            .children()
-            .filter(|n| n.has_tag_name("TypeDefinitions"))
-            .flat_map(|t| t.children().filter(|n| n.is_element()))
-            .find(|t| t.attribute("name") == Some(declared));
-        if element == "Enumeration" {
-            let t = types.ok_or(format!("{name}: no type definition {declared}"))?;
-            items = t
-                .children()
-                .filter(|n| n.has_tag_name("Item"))
-                .filter_map(|i| i.attribute("value").and_then(|v| v.parse::<i64>().ok()))
-                .collect();
-            let (Some(lo), Some(hi)) = (items.iter().min(), items.iter().max()) else {
-                return Err(format!("{name}: type {declared} has no items").into());
-            };
-            min = min.or(Some(lo.to_string()));
-            max = max.or(Some(hi.to_string()));
-        } else if let Some(t) = types {
-            unit = unit.or_else(|| t.attribute("unit").map(str::to_string));
-        }
-    }
+    let items = declared_type(root, node, &element, &name, &mut min, &mut max, &mut unit)?;
     let scalar = Variable {
         description: node.attribute("description").unwrap_or("").to_string(),
         name,
@@ -373,14 +363,81 @@ fn variable(
     let Some(sizes) = sizes else {
         return Ok(Read::Kept(vec![scalar]));
     };
-    // an array's start is its elements' values, space-separated, in row-major order
-    let names = element_names(&scalar.name, &sizes);
+    Ok(Read::Kept(array_elements(&scalar, &sizes)))
+}
+
+/// The reader's name of the FMI 3.0 type element `element` (Float64 and Int32 as FMI 2.0 calls
+/// them, an Enumeration read as Int64); None for Clock and any other.
+fn type_of(element: &str) -> Option<&'static str> {
+    Some(match element {
+        "Float64" => "Real",
+        "Int32" => "Integer",
+        "Enumeration" => "Int64",
+        "Float32" => "Float32",
+        "Int8" => "Int8",
+        "UInt8" => "UInt8",
+        "Int16" => "Int16",
+        "UInt16" => "UInt16",
+        "UInt32" => "UInt32",
+        "Int64" => "Int64",
+        "UInt64" => "UInt64",
+        "Boolean" => "Boolean",
+        "String" => "String",
+        "Binary" => "Binary",
+        _ => return None,
+    })
+}
+
+/// What the variable's declaredType adds: an Enumeration's items (and its min and max when
+/// the variable gives none), another type's unit when the variable gives none.
+fn declared_type(
+    root: roxmltree::Node,
+    node: roxmltree::Node,
+    element: &str,
+    name: &str,
+    min: &mut Option<String>,
+    max: &mut Option<String>,
+    unit: &mut Option<String>,
+) -> Result<Vec<i64>, Error> {
+    let mut items = Vec::new();
+    if let Some(declared) = node.attribute("declaredType") {
+        let types = root
+            .children()
+            .filter(|n| n.has_tag_name("TypeDefinitions"))
+            .flat_map(|t| t.children().filter(|n| n.is_element()))
+            .find(|t| t.attribute("name") == Some(declared));
+        if element == "Enumeration" {
+            let t = types.ok_or(format!("{name}: no type definition {declared}"))?;
+            items = t
+                .children()
+                .filter(|n| n.has_tag_name("Item"))
+                .filter_map(|i| i.attribute("value").and_then(|v| v.parse::<i64>().ok()))
+                .collect();
+            let (Some(lo), Some(hi)) = (items.iter().min(), items.iter().max()) else {
+                return Err(format!("{name}: type {declared} has no items").into());
+            };
+            *min = min.take().or(Some(lo.to_string()));
+            *max = max.take().or(Some(hi.to_string()));
+        } else if let Some(t) = types {
+            *unit = unit
+                .take()
+                .or_else(|| t.attribute("unit").map(str::to_string));
+        }
+    }
+    Ok(items)
+}
+
+/// The elements of an array variable `scalar` of `sizes`, named `y[1]`, `A[2,3]`: an array's
+/// start is its elements' values, space-separated, in row-major order (one value: every
+/// element's).
+fn array_elements(scalar: &Variable, sizes: &[usize]) -> Vec<Variable> {
+    let names = element_names(&scalar.name, sizes);
     let len = names.len();
     let starts: Option<Vec<&str>> = scalar
         .start
         .as_deref()
         .map(|s| s.split_whitespace().collect());
-    let kept = names
+    names
         .into_iter()
         .enumerate()
         .map(|(index, name)| Variable {
@@ -393,8 +450,7 @@ fn variable(
             array: Some(crate::ArrayElement { index, len }),
             ..scalar.clone()
         })
-        .collect();
-    Ok(Read::Kept(kept))
+        .collect()
 }
 
 #[cfg(test)]

@@ -9,7 +9,7 @@ fn api() -> Fmi2Api {
     fmi_conformance::fmi2_api!(exact_arm)
 }
 
-fn slave(name: &str) -> Instance {
+fn instance(name: &str) -> Instance {
     Instance::new(api(), name, md::GUID)
 }
 
@@ -22,7 +22,7 @@ fn a_resolution_out_of_range_is_refused_by_name() {
         (vr::integer::N_NODES, 25),
         (vr::integer::DAMPING_LAW, 2),
     ] {
-        let s = slave("resolution");
+        let s = instance("resolution");
         let st = s.set_integer(r, x);
         let name = md::DESCRIPTION
             .variable(fmi_slave::description::VarType::Integer, r)
@@ -40,21 +40,21 @@ fn a_beam_that_cannot_exist_is_refused_naming_the_parameter() {
         (vr::real::L2, "L2"),
     ] {
         for x in [0.0, -1.0] {
-            let s = slave("beam");
+            let s = instance("beam");
             let st = s.set_real(r, x);
             assert_error_logged(&s, st, &["fmi2SetReal", name]);
         }
     }
-    let s = slave("stiffening");
+    let s = instance("stiffening");
     let st = s.set_boolean(vr::boolean::GEOMETRIC_STIFFENING, false);
     assert_error_logged(&s, st, &["geometric_stiffening = false is refused"]);
-    let s = slave("stiffening on");
+    let s = instance("stiffening on");
     assert_eq!(s.set_boolean(vr::boolean::GEOMETRIC_STIFFENING, true), OK);
 }
 
 #[test]
 fn an_initial_shape_past_a_half_turn_is_refused_at_initialisation() {
-    let s = slave("folded");
+    let s = instance("folded");
     // a1 = 2 turns the tip by 2 phi_1'(L2) = 5.3 rad
     assert_eq!(s.set_real(vr::real::Q1_0, 2.0), OK);
     assert_eq!(s.setup(0.0), OK);
@@ -65,7 +65,7 @@ fn an_initial_shape_past_a_half_turn_is_refused_at_initialisation() {
 #[test]
 fn a_step_that_folds_link_2_fails_naming_the_time_and_keeps_the_last_state() {
     let (s, failed_at, before, st) = within(20, "folding torque", || {
-        let s = slave("fold");
+        let s = instance("fold");
         s.initialize();
         let outputs = [vr::real::THETA2, vr::real::W_TIP, vr::real::ENERGY];
         let mut before = s.get_reals(&outputs);
@@ -90,7 +90,7 @@ fn a_step_that_folds_link_2_fails_naming_the_time_and_keeps_the_last_state() {
 #[test]
 fn a_huge_communication_step_is_refused_by_the_sub_step_limit() {
     let (s, st) = within(20, "doStep h = 1e6", || {
-        let s = slave("huge-h");
+        let s = instance("huge-h");
         s.initialize();
         let st = s.do_step(0.0, 1e6);
         (s, st)
@@ -101,7 +101,7 @@ fn a_huge_communication_step_is_refused_by_the_sub_step_limit() {
         &["fmi2DoStep", "sub-steps", "max_substeps = 100000"],
     );
     let (s, st) = within(20, "stiff beam", || {
-        let s = slave("stiff");
+        let s = instance("stiff");
         assert_eq!(s.set_real(vr::real::EI, 1e9), OK);
         assert_eq!(s.set_real(vr::real::L2, 0.05), OK);
         assert_eq!(s.set_real(vr::real::GAUGE2_X, 0.04), OK);

@@ -17,7 +17,7 @@ fn absurd_gains_sub_steps_and_stiffness_are_refused_at_set() {
         (vr::real::THETA1, 1.7e308, "(theta1)"),
         (vr::real::CHECK_STEP, 100.0, "(check_step)"),
     ] {
-        let s = slave("absurd");
+        let s = instance("absurd");
         let st = s.set_real(r, x);
         assert_error_logged(&s, st, &["fmi2SetReal", name, "outside"]);
     }
@@ -26,7 +26,7 @@ fn absurd_gains_sub_steps_and_stiffness_are_refused_at_set() {
 #[test]
 fn a_nominal_model_too_stiff_for_the_closed_loop_check_is_an_error_in_bounded_time() {
     let (s, st) = within(20, "stiff nominal model", || {
-        let s = slave("stiff");
+        let s = instance("stiff");
         assert_eq!(s.set_real(vr::real::EI, 1e9), OK);
         assert_eq!(s.setup(0.0), OK);
         assert_eq!(s.enter_init(), OK, "{}", s.log.dump());
@@ -48,7 +48,7 @@ fn a_nominal_model_too_stiff_for_the_closed_loop_check_is_an_error_in_bounded_ti
 fn the_largest_allowed_gains_and_inputs_give_an_answer_in_bounded_time() {
     // kq22 at its bound makes Pi_B huge but finite: the eigenvalue solve must return.
     let (s, st) = within(20, "kq22 = 1e6", || {
-        let s = slave("big-gain");
+        let s = instance("big-gain");
         assert_eq!(s.set_real(vr::real::KQ22, 1e6), OK);
         assert_eq!(s.setup(0.0), OK);
         assert_eq!(s.enter_init(), OK);
@@ -58,7 +58,7 @@ fn the_largest_allowed_gains_and_inputs_give_an_answer_in_bounded_time() {
     assert!(st == OK || st == ERROR, "{}", s.log.dump());
     // inputs at their bounds: u is either finite (fmi2OK) or an error naming the variable,
     // never fmi2OK with a NaN or an infinity
-    let s = slave("big-inputs");
+    let s = instance("big-inputs");
     s.initialize();
     for r in [
         vr::real::THETA1,

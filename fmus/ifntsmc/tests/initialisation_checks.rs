@@ -9,7 +9,7 @@ use ifntsmc::description::vr;
 
 #[test]
 fn alpha_at_or_beyond_alpha_star_is_refused_at_initialization() {
-    let s = slave("alpha");
+    let s = instance("alpha");
     assert_eq!(s.set_real(vr::real::ALPHA, 0.995), OK);
     assert_eq!(s.setup(0.0), OK);
     let st = s.enter_init();
@@ -40,7 +40,7 @@ fn p_over_v_outside_one_two_or_even_exponents_are_refused() {
         ),
     ];
     for (k, (sets, needles)) in cases.iter().enumerate() {
-        let s = slave(&format!("pv-{k}"));
+        let s = instance(&format!("pv-{k}"));
         for &(r, x) in *sets {
             assert_eq!(s.set_integer(r, x), OK);
         }
@@ -52,7 +52,7 @@ fn p_over_v_outside_one_two_or_even_exponents_are_refused() {
 
 #[test]
 fn an_unstable_linearised_closed_loop_is_refused_with_its_spectral_radius() {
-    let s = slave("unstable");
+    let s = instance("unstable");
     assert_eq!(s.set_real(vr::real::KQD21, -4.0), OK);
     assert_eq!(s.setup(0.0), OK);
     assert_eq!(s.enter_init(), OK);
@@ -71,23 +71,23 @@ fn an_unstable_linearised_closed_loop_is_refused_with_its_spectral_radius() {
 
 #[test]
 fn controller_parameters_are_checked_naming_the_parameter() {
-    let s = slave("method-range");
+    let s = instance("method-range");
     let st = s.set_integer(vr::integer::METHOD, 5);
     assert_error_logged(&s, st, &["fmi2SetInteger", "(method)", "outside [1, 4]"]);
 
-    let s = slave("n-modes");
+    let s = instance("n-modes");
     let st = s.set_integer(vr::integer::N_MODES, 3);
     assert_error_logged(&s, st, &["fmi2SetInteger", "(n_modes)"]);
 
-    let s = slave("nonphysical");
+    let s = instance("nonphysical");
     let st = s.set_real(vr::real::EI, -1.0);
     assert_error_logged(&s, st, &["fmi2SetReal", "(EI)"]);
 
-    let s = slave("tau");
+    let s = instance("tau");
     let st = s.set_real(vr::real::VU_TAU, 1.0);
     assert_error_logged(&s, st, &["fmi2SetReal", "(vu_tau)"]);
 
-    let s = slave("fixed");
+    let s = instance("fixed");
     s.initialize();
     let st = s.set_real(vr::real::KS1, 10.0);
     assert_error_logged(&s, st, &["fmi2SetReal", "(ks1)", "fixed parameter"]);

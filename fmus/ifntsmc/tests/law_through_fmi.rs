@@ -44,7 +44,7 @@ fn core_state(x: [f64; 8]) -> ArmState {
 
 #[test]
 fn defaults_are_the_paper_two_mode_set_with_tuned_gains_and_pass_the_checks() {
-    let s = slave("defaults");
+    let s = instance("defaults");
     s.initialize();
     let p = ControllerParams::paper_two_mode();
     let pairs = [
@@ -92,7 +92,7 @@ fn defaults_are_the_paper_two_mode_set_with_tuned_gains_and_pass_the_checks() {
 
 #[test]
 fn outputs_follow_the_inputs_directly_and_do_step_stores_the_sliding_memory() {
-    let s = slave("sampling");
+    let s = instance("sampling");
     s.initialize();
     let c = {
         let p = ControllerParams::paper_two_mode();
@@ -172,7 +172,7 @@ fn a_restored_state_continues_bit_for_bit_including_the_sliding_memory() {
         set_state(s, [0.25, 0.2, 0.001, 0.0, 0.3, 0.2, 0.0, 0.0]);
         s.get_reals(&[vr::real::U1, vr::real::U2, vr::real::SDOT1, vr::real::UM2])
     };
-    let a = slave("state-a");
+    let a = instance("state-a");
     a.initialize();
     run(&a, 0, 50);
     let mut st: fmi2FMUstate = std::ptr::null_mut();
@@ -205,7 +205,7 @@ fn a_restored_state_continues_bit_for_bit_including_the_sliding_memory() {
         "the memory is not empty at the snapshot"
     );
     let reference = run(&a, 50, 100);
-    let b = slave("state-b");
+    let b = instance("state-b");
     let mut st2: fmi2FMUstate = std::ptr::null_mut();
     unsafe {
         assert_eq!(
@@ -231,7 +231,7 @@ fn a_restored_state_continues_bit_for_bit_including_the_sliding_memory() {
         .unwrap();
     let mut foreign = bytes.clone();
     foreign.splice(pos..pos + md::GUID.len(), plant_guid.bytes());
-    let c = slave("state-foreign");
+    let c = instance("state-foreign");
     let mut st3: fmi2FMUstate = std::ptr::null_mut();
     let status = unsafe {
         (c.api.deserialize_fmu_state)(

@@ -20,7 +20,7 @@ const SENSING: EstimatorParams = EstimatorParams {
 
 #[test]
 fn the_law_runs_on_the_estimated_state_and_ignores_the_state_inputs() {
-    let s = slave("sensors");
+    let s = instance("sensors");
     assert_eq!(s.set_integer(vr::integer::STATE_SOURCE, 1), OK);
     s.initialize();
     let p = ControllerParams::paper_two_mode();
@@ -68,7 +68,7 @@ fn the_law_runs_on_the_estimated_state_and_ignores_the_state_inputs() {
 
 #[test]
 fn gauges_that_cannot_resolve_the_modes_are_refused_at_initialisation() {
-    let s = slave("bad-gauges");
+    let s = instance("bad-gauges");
     assert_eq!(s.set_integer(vr::integer::STATE_SOURCE, 1), OK);
     assert_eq!(s.set_real(vr::real::GAUGE1_X, 0.1), OK);
     assert_eq!(s.set_real(vr::real::GAUGE2_X, 0.1), OK);
@@ -76,7 +76,7 @@ fn gauges_that_cannot_resolve_the_modes_are_refused_at_initialisation() {
     let status = s.enter_init();
     assert_error_logged(&s, status, &["state estimator", "cannot resolve 2 mode(s)"]);
     // with the state inputs the gauges are not used: no error
-    let s = slave("bad-gauges-unused");
+    let s = instance("bad-gauges-unused");
     assert_eq!(s.set_real(vr::real::GAUGE1_X, 0.1), OK);
     assert_eq!(s.set_real(vr::real::GAUGE2_X, 0.1), OK);
     s.initialize();

@@ -138,7 +138,7 @@ fn model_exchange_rhs(c: &mut Criterion) {
         description: md::DESCRIPTION,
     };
     for n in [2, 6] {
-        let m = t.slave("bench-me");
+        let m = t.instance("bench-me");
         assert_eq!(m.s.set_integer(vr::integer::N_MODES, n), OK);
         m.start(0.0);
         assert_eq!(m.s.set_real(vr::real::U1, 0.01), OK);

@@ -11,7 +11,7 @@ use rigid_flexible_arm::description::vr;
 #[test]
 fn a_huge_communication_step_is_refused_by_the_sub_step_limit() {
     let s = within(20, "doStep h = 1e6", || {
-        let s = slave("huge-h");
+        let s = instance("huge-h");
         s.initialize();
         let st = s.do_step(0.0, 1e6);
         (s, st)
@@ -22,7 +22,7 @@ fn a_huge_communication_step_is_refused_by_the_sub_step_limit() {
         &["fmi2DoStep", "sub-steps", "max_substeps = 100000"],
     );
     // and a limit the user sets is the one that applies
-    let s = slave("limit");
+    let s = instance("limit");
     assert_eq!(s.set_integer(vr::integer::MAX_SUBSTEPS, 1), OK);
     s.initialize();
     let st = s.do_step(0.0, 0.002);
@@ -43,7 +43,7 @@ fn denormal_and_absurd_parameters_are_refused_at_set() {
         (vr::real::U1, 1.7e308, "(u1)"),
         (vr::real::Q1_0, 1e3, "(q1_0)"),
     ] {
-        let s = slave("absurd");
+        let s = instance("absurd");
         let st = s.set_real(r, x);
         assert_error_logged(&s, st, &["fmi2SetReal", name, "outside"]);
     }
@@ -52,7 +52,7 @@ fn denormal_and_absurd_parameters_are_refused_at_set() {
 #[test]
 fn a_beam_too_stiff_for_the_smallest_sub_step_is_an_error_not_an_endless_step() {
     let (s, st) = within(20, "stiff beam", || {
-        let s = slave("stiff");
+        let s = instance("stiff");
         assert_eq!(s.set_real(vr::real::EI, 1e9), OK);
         assert_eq!(s.set_real(vr::real::L2, 0.05), OK);
         assert_eq!(s.set_real(vr::real::GAUGE2_X, 0.04), OK);
@@ -65,7 +65,7 @@ fn a_beam_too_stiff_for_the_smallest_sub_step_is_an_error_not_an_endless_step() 
 
 #[test]
 fn a_stale_communication_point_is_refused_whatever_the_step_size() {
-    let s = slave("stale");
+    let s = instance("stale");
     s.initialize();
     assert_eq!(s.do_step(0.0, 0.002), OK);
     let st = s.do_step(5.0, 1e300);
@@ -74,7 +74,7 @@ fn a_stale_communication_point_is_refused_whatever_the_step_size() {
         st,
         &["fmi2DoStep", "does not match the end of the last step"],
     );
-    let s = slave("overflow");
+    let s = instance("overflow");
     s.initialize();
     let st = s.do_step(0.0, f64::MAX);
     assert_error_logged(&s, st, &["fmi2DoStep"]);
@@ -85,11 +85,11 @@ fn a_state_with_a_pending_parameter_that_initialisation_refuses_still_deserialis
     // gauge2_x = 0.8 m lies beyond L2 = 0.5 m, which only initialisation can know: the state
     // taken before it restores by bytes as it does by fmi2SetFMUstate, and initialising the
     // restored instance refuses the gauge as the original would.
-    let a = slave("pending");
+    let a = instance("pending");
     assert_eq!(a.set_real(vr::real::GAUGE2_X, 0.8), OK);
     let mut st = a.get_state().unwrap();
     let bytes = a.serialize(st);
-    let b = slave("restored");
+    let b = instance("restored");
     let mut st2 = std::ptr::null_mut();
     assert_eq!(b.deserialize(&bytes, &mut st2), OK, "{}", b.log.dump());
     assert_eq!(b.set_state(st2), OK);

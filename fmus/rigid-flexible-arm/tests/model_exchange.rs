@@ -64,7 +64,7 @@ fn the_time_outside_the_domain_is_counted_as_in_co_simulation() {
             assert_eq!(s.set_real(vr, x), OK);
         }
     };
-    let m = target().slave("me-validity");
+    let m = target().instance("me-validity");
     setup(&m.s);
     m.start(0.0);
     for (vr, x) in [(r::U1, 0.2), (r::U2, 0.05)] {

@@ -18,12 +18,12 @@ fn non_physical_parameters_are_rejected_naming_the_parameter() {
         (vr::real::ALPHA, 1.5, "(alpha)"),
     ];
     for (k, &(r, x, name)) in cases.iter().enumerate() {
-        let s = slave(&format!("nonphysical-{k}"));
+        let s = instance(&format!("nonphysical-{k}"));
         let st = s.set_real(r, x);
         assert_error_logged(&s, st, &["fmi2SetReal", name]);
     }
     // A gauge outside the link is only known to be wrong once L2 is final: initialization.
-    let s = slave("gauge");
+    let s = instance("gauge");
     assert_eq!(s.set_real(vr::real::GAUGE2_X, 0.8), OK);
     assert_eq!(s.setup(0.0), OK);
     let st = s.enter_init();

@@ -25,7 +25,7 @@ const OUTPUTS: &[u32] = &[
 
 #[test]
 fn xml_start_values_are_parameter_set_a() {
-    let s = slave("starts");
+    let s = instance("starts");
     assert_eq!(s.setup(0.0), OK);
     assert_eq!(s.enter_init(), OK);
     let p = ArmParams::set_a();
@@ -56,7 +56,7 @@ fn xml_start_values_are_parameter_set_a() {
 
 #[test]
 fn a_torque_run_equals_the_physics_core_bit_for_bit() {
-    let s = slave("core");
+    let s = instance("core");
     assert_eq!(s.set_real(vr::real::THETA2_0, 0.2), OK);
     s.initialize();
     let model = ArmModel::new(&ArmParams::set_a()).unwrap();
@@ -137,7 +137,7 @@ fn a_torque_run_equals_the_physics_core_bit_for_bit() {
 
 #[test]
 fn one_mode_keeps_q2_at_zero_and_n_modes_out_of_range_is_an_error() {
-    let s = slave("one-mode");
+    let s = instance("one-mode");
     assert_eq!(s.set_integer(vr::integer::N_MODES, 1), OK);
     s.initialize();
     assert_eq!(s.set_real(vr::real::U2, 0.1), OK);
@@ -148,7 +148,7 @@ fn one_mode_keeps_q2_at_zero_and_n_modes_out_of_range_is_an_error() {
     assert_eq!(s.get_real(vr::real::DQ2).unwrap(), 0.0);
     assert!(s.get_real(vr::real::Q1).unwrap() != 0.0);
     for bad in [0, 7, -1] {
-        let s = slave(&format!("n-modes-{bad}"));
+        let s = instance(&format!("n-modes-{bad}"));
         let st = s.set_integer(vr::integer::N_MODES, bad);
         assert_error_logged(&s, st, &["fmi2SetInteger", "n_modes", &bad.to_string()]);
     }
@@ -156,7 +156,7 @@ fn one_mode_keeps_q2_at_zero_and_n_modes_out_of_range_is_an_error() {
 
 #[test]
 fn reset_returns_to_start_values() {
-    let s = slave("reset");
+    let s = instance("reset");
     assert_eq!(s.set_real(vr::real::THETA1_0, 0.4), OK);
     s.initialize();
     run_steps(&s, 0, 10);
@@ -169,7 +169,7 @@ fn reset_returns_to_start_values() {
 
 #[test]
 fn six_modes_with_stiffening_equal_the_physics_core_bit_for_bit() {
-    let s = slave("truth");
+    let s = instance("truth");
     assert_eq!(s.set_integer(vr::integer::N_MODES, 6), OK);
     assert_eq!(s.set_boolean(vr::boolean::GEOMETRIC_STIFFENING, true), OK);
     assert_eq!(s.set_real(vr::real::Q5_0, 1e-4), OK);
@@ -251,7 +251,7 @@ fn six_modes_with_stiffening_equal_the_physics_core_bit_for_bit() {
 
 #[test]
 fn an_initial_value_of_a_mode_outside_the_model_is_an_error_naming_it() {
-    let s = slave("q3-with-2-modes");
+    let s = instance("q3-with-2-modes");
     assert_eq!(s.set_real(vr::real::Q3_0, 1e-3), OK);
     assert_eq!(s.setup(0.0), OK);
     let st = s.enter_init();
@@ -279,7 +279,7 @@ fn one_request_of_every_real_equals_one_request_per_variable_bit_for_bit() {
             .collect::<Vec<_>>()
     };
     for n in 1..=6 {
-        let s = slave(&format!("batch-{n}"));
+        let s = instance(&format!("batch-{n}"));
         assert_eq!(s.set_integer(vr::integer::N_MODES, n), OK);
         assert_eq!(s.setup(0.0), OK);
         assert_eq!(s.enter_init(), OK);

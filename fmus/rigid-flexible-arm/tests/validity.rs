@@ -10,7 +10,7 @@ use rigid_flexible_arm::description::vr;
 #[test]
 fn validity_warning_fires_on_fast_spin_and_large_deflection_not_in_a_gentle_run() {
     // gentle
-    let s = slave("gentle");
+    let s = instance("gentle");
     s.initialize();
     run_steps(&s, 0, 1000);
     assert!(!s.get_boolean(vr::boolean::VALIDITY_WARNING).unwrap());
@@ -18,7 +18,7 @@ fn validity_warning_fires_on_fast_spin_and_large_deflection_not_in_a_gentle_run(
     // spin past omega_soft with a moderate joint-2 torque (small deflection, high rate)
     // Near omega_soft the softened stiffness lets the deflection grow, so the deflection
     // bound is widened here to see the softening limit on its own.
-    let s = slave("spin");
+    let s = instance("spin");
     assert_eq!(s.set_real(vr::real::DEFLECTION_LIMIT, 2.0), OK);
     s.initialize();
     assert_eq!(s.set_real(vr::real::U2, 0.3), OK);
@@ -44,7 +44,7 @@ fn validity_warning_fires_on_fast_spin_and_large_deflection_not_in_a_gentle_run(
         ("logValidity", fmi2Status_fmi2Warning)
     );
     // deflection beyond L2/10: start bent
-    let s = slave("bent");
+    let s = instance("bent");
     assert_eq!(s.set_real(vr::real::Q1_0, 0.07), OK);
     s.initialize();
     assert!(s.get_boolean(vr::boolean::DEFLECTION_EXCEEDED).unwrap());
@@ -58,7 +58,7 @@ fn validity_warning_fires_on_fast_spin_and_large_deflection_not_in_a_gentle_run(
 /// A free vibration whose first peaks cross the deflection bound several times, with a hold
 /// time of `hold`: returns (warnings logged in logValidity, the summary logged at terminate).
 fn grazing_run(hold: f64) -> (usize, String) {
-    let s = slave(&format!("grazing-{hold}"));
+    let s = instance(&format!("grazing-{hold}"));
     assert_eq!(s.set_real(vr::real::VALIDITY_HOLD_TIME, hold), OK);
     assert_eq!(s.set_real(vr::real::Q1_0, 0.05), OK); // w_tip 0.044 m, 0.88 of the bound
     assert_eq!(s.set_real(vr::real::DQ1_0, 0.8), OK); // first peaks about 1.3 x the bound
@@ -116,7 +116,7 @@ fn an_oscillation_around_the_bound_is_one_episode_reported_once_and_summarised()
 #[test]
 fn leaving_the_validity_domain_returns_warning_or_ok_as_the_policy_parameter_says() {
     let spin = |returns_warning: Option<bool>| {
-        let s = slave("policy");
+        let s = instance("policy");
         assert_eq!(s.set_real(vr::real::DEFLECTION_LIMIT, 2.0), OK);
         if let Some(w) = returns_warning {
             assert_eq!(s.set_boolean(vr::boolean::VALIDITY_RETURNS_WARNING, w), OK);

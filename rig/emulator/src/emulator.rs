@@ -256,19 +256,22 @@ impl Emulator {
             }
         });
         let log = Logger::to_sink(DESCRIPTION.log_categories, false, sink);
-        let mut sensors = Sensors::new(self.config.sensors);
         let end = Instant::now() + self.config.max_time;
-        let mut model: Option<ArmFmu> = None;
-        let mut t = 0.0;
-        let mut run_steps = 0u64;
-        let mut registered = false;
-        let mut trace = match self.config.trace.as_ref().map(std::fs::File::create) {
+        let trace = match self.config.trace.as_ref().map(std::fs::File::create) {
             None => None,
             Some(Ok(f)) => Some(f),
             Some(Err(e)) => {
                 summary.faults.push(format!("trace file: {e}"));
                 return summary;
             }
+        };
+        let mut run = Served {
+            model: None,
+            t: 0.0,
+            steps: 0,
+            registered: false,
+            sensors: Sensors::new(self.config.sensors),
+            trace,
         };
         while Instant::now() < end {
             if self.config.max_runs.is_some_and(|n| summary.runs >= n) {
@@ -287,98 +290,33 @@ impl Emulator {
             };
             match ev {
                 RigEvent::Configure => {
-                    registered = true;
-                    run_steps = 0;
-                    t = 0.0;
-                    sensors = Sensors::new(self.config.sensors);
+                    run.registered = true;
+                    run.steps = 0;
+                    run.t = 0.0;
+                    run.sensors = Sensors::new(self.config.sensors);
                     match self.configure() {
-                        Ok(m) => model = Some(m),
+                        Ok(m) => run.model = Some(m),
                         Err(e) => {
                             summary.faults.push(format!("configuration: {e}"));
                             self.rig.fail(ErrorCode::InvalidPayload);
                         }
                     }
                 }
-                RigEvent::Initialize => {
-                    let r = match model.as_mut() {
-                        None => Err("no model (configuration failed)".to_string()),
-                        Some(m) => {
-                            let mut torques = [0.0; 2];
-                            self.read_inputs(m, &mut torques)
-                                .and_then(|_| m.enter_initialization(0.0, &log))
-                                .and_then(|_| m.exit_initialization(&log))
-                                .map(|_| ())
-                        }
-                    };
-                    let r = r.and_then(|_| {
-                        let mut m = model.take().expect("checked above");
-                        let r = self.write_outputs(&mut m, &mut sensors);
-                        model = Some(m);
-                        r
-                    });
-                    match r {
-                        Ok(()) => self.rig.initialized(),
-                        Err(e) => {
-                            summary.faults.push(format!("initialisation: {e}"));
-                            self.rig.fail(ErrorCode::ProtocolErrorGeneric);
-                        }
-                    }
-                }
-                RigEvent::Step { dt, .. } => {
-                    let Some(mut m) = model.take() else {
+                RigEvent::Initialize => match self.initialize(&mut run, &log) {
+                    Ok(()) => self.rig.initialized(),
+                    Err(e) => {
+                        summary.faults.push(format!("initialisation: {e}"));
                         self.rig.fail(ErrorCode::ProtocolErrorGeneric);
-                        continue;
-                    };
-                    let mut torques = [0.0; 2];
-                    let r = self
-                        .read_tunables(&mut m)
-                        .and_then(|_| self.read_inputs(&mut m, &mut torques))
-                        .and_then(|_| m.do_step(t, dt, &log).map(|_| ()))
-                        .and_then(|_| self.write_outputs(&mut m, &mut sensors));
-                    summary.last_torques = torques;
-                    match r {
-                        Ok(()) => {
-                            t += dt;
-                            summary.steps += 1;
-                            run_steps += 1;
-                            model = Some(m);
-                            // traced before the outputs leave: a step the master has is traced
-                            if let Some(f) = trace.as_mut() {
-                                use std::io::Write;
-                                let line =
-                                    format!("{run_steps},{:?},{:?}\n", torques[0], torques[1]);
-                                if let Err(e) = f.write_all(line.as_bytes()) {
-                                    summary.faults.push(format!("trace file: {e}"));
-                                    trace = None;
-                                }
-                            }
-                            self.rig.step_done();
-                        }
-                        Err(e) => {
-                            summary.faults.push(format!("t = {t} s: model: {e}"));
-                            self.rig.fail(ErrorCode::ProtocolErrorGeneric);
-                        }
                     }
-                    if self
-                        .config
-                        .restart_after_steps
-                        .is_some_and(|n| run_steps == n)
-                    {
-                        summary.restarts += 1;
-                        self.absorb_counters(&mut summary);
-                        model = None;
-                        registered = false;
-                        // the rig reboots: its socket closes, a new slave opens on the port
-                        if let Err(e) = self.rig.reboot() {
-                            summary.faults.push(format!("restart: {e}"));
-                            break;
-                        }
-                        self.config.restart_after_steps = None;
+                },
+                RigEvent::Step { dt, .. } => {
+                    if !self.step(&mut run, dt, &log, &mut summary) {
+                        break;
                     }
                 }
                 RigEvent::Running => {}
                 RigEvent::Stopped => {
-                    model = None;
+                    run.model = None;
                     summary.last_torques = [0.0; 2];
                 }
                 RigEvent::Fault { cause, .. } => {
@@ -386,17 +324,17 @@ impl Emulator {
                         summary.watchdog_reactions.push(s);
                     }
                     summary.faults.push(cause);
-                    model = None;
+                    run.model = None;
                     summary.last_torques = [
                         self.rig.input(self.torque_vrs[0]),
                         self.rig.input(self.torque_vrs[1]),
                     ];
                 }
                 RigEvent::Reset => {
-                    model = None;
-                    if registered && self.rig.state() == State::Alive {
+                    run.model = None;
+                    if run.registered && self.rig.state() == State::Alive {
                         summary.runs += 1;
-                        registered = false;
+                        run.registered = false;
                     }
                 }
             }
@@ -408,6 +346,75 @@ impl Emulator {
         summary
     }
 
+    /// STC_initialize: the inputs read, the model initialised, the first outputs written.
+    fn initialize(&mut self, run: &mut Served, log: &Logger) -> Result<(), String> {
+        let Some(m) = run.model.as_mut() else {
+            return Err("no model (configuration failed)".to_string());
+        };
+        let mut torques = [0.0; 2];
+        self.read_inputs(m, &mut torques)?;
+        m.enter_initialization(0.0, log)?;
+        m.exit_initialization(log)?;
+        self.write_outputs(m, &mut run.sensors)
+    }
+
+    /// One step of `dt`: the tunable parameters and the inputs read, the model stepped, the
+    /// outputs written and traced; then the rig's reboot when the configuration asks for one.
+    /// False when the rig could not reboot (the serving ends).
+    fn step(&mut self, run: &mut Served, dt: f64, log: &Logger, summary: &mut Summary) -> bool {
+        let Some(mut m) = run.model.take() else {
+            self.rig.fail(ErrorCode::ProtocolErrorGeneric);
+            return true;
+        };
+        let mut torques = [0.0; 2];
+        let t = run.t;
+        let r = self
+            .read_tunables(&mut m)
+            .and_then(|_| self.read_inputs(&mut m, &mut torques))
+            .and_then(|_| m.do_step(t, dt, log).map(|_| ()))
+            .and_then(|_| self.write_outputs(&mut m, &mut run.sensors));
+        summary.last_torques = torques;
+        match r {
+            Ok(()) => {
+                run.t += dt;
+                summary.steps += 1;
+                run.steps += 1;
+                run.model = Some(m);
+                // traced before the outputs leave: a step the master has is traced
+                if let Some(f) = run.trace.as_mut() {
+                    use std::io::Write;
+                    let line = format!("{},{:?},{:?}\n", run.steps, torques[0], torques[1]);
+                    if let Err(e) = f.write_all(line.as_bytes()) {
+                        summary.faults.push(format!("trace file: {e}"));
+                        run.trace = None;
+                    }
+                }
+                self.rig.step_done();
+            }
+            Err(e) => {
+                summary.faults.push(format!("t = {t} s: model: {e}"));
+                self.rig.fail(ErrorCode::ProtocolErrorGeneric);
+            }
+        }
+        if self
+            .config
+            .restart_after_steps
+            .is_some_and(|n| run.steps == n)
+        {
+            summary.restarts += 1;
+            self.absorb_counters(summary);
+            run.model = None;
+            run.registered = false;
+            // the rig reboots: its socket closes, a new slave opens on the port
+            if let Err(e) = self.rig.reboot() {
+                summary.faults.push(format!("restart: {e}"));
+                return false;
+            }
+            self.config.restart_after_steps = None;
+        }
+        true
+    }
+
     fn absorb_counters(&self, s: &mut Summary) {
         s.absorb(
             self.rig.counters(),
@@ -415,6 +422,20 @@ impl Emulator {
             self.rig.auth_counters(),
         );
     }
+}
+
+/// What serving keeps between the events of one run.
+struct Served {
+    /// The plant, from a successful configuration to the end of the run.
+    model: Option<ArmFmu>,
+    /// The run's time.
+    t: f64,
+    /// The steps of this run (the trace's first column, and the restart's count).
+    steps: u64,
+    /// A master configured this slave since the last counted run.
+    registered: bool,
+    sensors: Sensors,
+    trace: Option<std::fs::File>,
 }
 
 impl Summary {

@@ -308,6 +308,33 @@ fn read_ssd(
         .children()
         .find(|n| n.has_tag_name("System"))
         .with_kind(crate::Error::System, || format!("{f}: no System element"))?;
+    let fs = f.to_string();
+    let components = read_components(&lines, system, &fs, allow_outside)?;
+    let connections = read_connections(&lines, system, &fs)?;
+    let system_parameter_sources = read_bindings(&lines, system, &fs, "the system", allow_outside)?;
+    let (start_time, stop_time, step_size, algorithm) = read_experiment(&lines, top, &fs)?;
+    Ok(SystemSpec {
+        name: system.attribute("name").unwrap_or("system").to_string(),
+        root,
+        ssd_path: ssd.to_path_buf(),
+        components,
+        connections,
+        system_parameter_sources,
+        start_time,
+        stop_time,
+        step_size,
+        algorithm,
+        _unpacked: unpacked,
+    })
+}
+
+/// The components of the system's Elements: flat FMU components only, names unique.
+fn read_components(
+    lines: &Lines,
+    system: roxmltree::Node,
+    f: &str,
+    allow_outside: bool,
+) -> Result<Vec<ComponentSpec>> {
     let mut components = Vec::new();
     if let Some(elements) = system.children().find(|n| n.has_tag_name("Elements")) {
         for e in elements.children().filter(|n| n.is_element()) {
@@ -346,8 +373,8 @@ fn read_ssd(
                     "{f}:{line}: component {name}: source {source} points outside the system (an absolute path or ..); run with --allow-outside-references to load it"
                 );
             }
-            let connectors = read_connectors(&lines, e, &f.to_string(), &name)?;
-            let parameter_sources = read_bindings(&lines, e, &f.to_string(), &name, allow_outside)?;
+            let connectors = read_connectors(lines, e, f, &name)?;
+            let parameter_sources = read_bindings(lines, e, f, &name, allow_outside)?;
             if components.iter().any(|c: &ComponentSpec| c.name == name) {
                 fail!(System, "{f}:{line}: component name {name} is used twice");
             }
@@ -363,6 +390,15 @@ fn read_ssd(
     if components.is_empty() {
         fail!(System, "{f}: the system has no components");
     }
+    Ok(components)
+}
+
+/// The Connections between components' connectors.
+fn read_connections(
+    lines: &Lines,
+    system: roxmltree::Node,
+    f: &str,
+) -> Result<Vec<ConnectionSpec>> {
     let mut connections = Vec::new();
     if let Some(conns) = system.children().find(|n| n.has_tag_name("Connections")) {
         for c in conns.children().filter(|n| n.has_tag_name("Connection")) {
@@ -387,8 +423,16 @@ fn read_ssd(
             });
         }
     }
-    let system_parameter_sources =
-        read_bindings(&lines, system, &f.to_string(), "the system", allow_outside)?;
+    Ok(connections)
+}
+
+/// DefaultExperiment's start and stop time, and its stepping annotation's step size and
+/// algorithm.
+type DefaultExperiment = (f64, Option<f64>, Option<f64>, Option<String>);
+
+/// DefaultExperiment: start and stop time, and the stepping annotation's step size and
+/// algorithm.
+fn read_experiment(lines: &Lines, top: roxmltree::Node, f: &str) -> Result<DefaultExperiment> {
     let (mut start_time, mut stop_time, mut step_size, mut algorithm) = (0.0, None, None, None);
     if let Some(de) = top.children().find(|n| n.has_tag_name("DefaultExperiment")) {
         let line = lines.of(de);
@@ -424,19 +468,7 @@ fn read_ssd(
             }
         }
     }
-    Ok(SystemSpec {
-        name: system.attribute("name").unwrap_or("system").to_string(),
-        root,
-        ssd_path: ssd.to_path_buf(),
-        components,
-        connections,
-        system_parameter_sources,
-        start_time,
-        stop_time,
-        step_size,
-        algorithm,
-        _unpacked: unpacked,
-    })
+    Ok((start_time, stop_time, step_size, algorithm))
 }
 
 fn read_connectors(

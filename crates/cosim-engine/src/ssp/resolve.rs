@@ -75,42 +75,69 @@ pub(crate) fn resolve(spec: SystemSpec) -> Result<System> {
     b.source(&spec.ssd_path);
     for (c, fmu) in spec.components.iter().zip(loaded) {
         let fmu = fmu.map_err(|e| e.context(format!("{f}:{}: component {}", c.line, c.name)))?;
-        for k in &c.connectors {
-            let Some(v) = fmu.description.variable(&k.name) else {
-                return Err(bad(format!(
-                    "{f}: component {}: connector {} is not a variable of {}",
-                    c.name, k.name, c.source
-                )));
-            };
-            if !kind_matches(k.kind, &v.causality) {
-                return Err(bad(format!(
-                    "{f}: component {}: connector {} is declared {:?} but the FMU variable has causality {}",
-                    c.name, k.name, k.kind, v.causality
-                )));
-            }
-            if let Some(t) = &k.ty
-                && !ssd_type_matches(t, v.ty)
-            {
-                return Err(bad(format!(
-                    "{f}: component {}: type mismatch at connector {}: the SSD declares {t}, the FMU has {}",
-                    c.name,
-                    k.name,
-                    v.ty.name()
-                )));
-            }
-            if let (Some(a), Some(u)) = (&k.unit, &v.unit)
-                && a != u
-            {
-                return Err(bad(format!(
-                    "{f}: component {}: unit mismatch at connector {}: the SSD declares {a}, the FMU has {u}",
-                    c.name, k.name
-                )));
-            }
-        }
+        check_connectors(&f, c, &fmu)?;
         b.add_model(&c.name, Arc::new(fmu))
             .map_err(|e| e.context(format!("{f}:{}", c.line)))?;
     }
 
+    connect(&mut b, &spec, &f)?;
+    bind_parameters(&mut b, &spec)?;
+    b.experiment(Experiment {
+        start_time: spec.start_time,
+        stop_time: spec.stop_time,
+        step_size: spec.step_size,
+        algorithm: spec.algorithm.clone(),
+    });
+    b.build().map_err(|e| match e {
+        // an algebraic loop or a bad experiment: the SSD is the place to look
+        Error::System(m) => Error::System(format!("{f}: {m}")),
+        other => other,
+    })
+}
+
+/// A component's declared connectors against its FMU's variables: each must exist, with a
+/// matching causality, type and unit.
+fn check_connectors(f: &str, c: &super::ComponentSpec, fmu: &Fmu) -> Result<()> {
+    let bad = |m: String| Error::System(m);
+    for k in &c.connectors {
+        let Some(v) = fmu.description.variable(&k.name) else {
+            return Err(bad(format!(
+                "{f}: component {}: connector {} is not a variable of {}",
+                c.name, k.name, c.source
+            )));
+        };
+        if !kind_matches(k.kind, &v.causality) {
+            return Err(bad(format!(
+                "{f}: component {}: connector {} is declared {:?} but the FMU variable has causality {}",
+                c.name, k.name, k.kind, v.causality
+            )));
+        }
+        if let Some(t) = &k.ty
+            && !ssd_type_matches(t, v.ty)
+        {
+            return Err(bad(format!(
+                "{f}: component {}: type mismatch at connector {}: the SSD declares {t}, the FMU has {}",
+                c.name,
+                k.name,
+                v.ty.name()
+            )));
+        }
+        if let (Some(a), Some(u)) = (&k.unit, &v.unit)
+            && a != u
+        {
+            return Err(bad(format!(
+                "{f}: component {}: unit mismatch at connector {}: the SSD declares {a}, the FMU has {u}",
+                c.name, k.name
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The system's connections, each end a known component (and, where the component declares
+/// connectors, one of them).
+fn connect(b: &mut SystemBuilder, spec: &SystemSpec, f: &str) -> Result<()> {
+    let bad = |m: String| Error::System(m);
     for conn in &spec.connections {
         let at = format!("{f}:{}", conn.line);
         let end = |element: &str, connector: &str, role: &str| -> Result<usize> {
@@ -136,8 +163,13 @@ pub(crate) fn resolve(spec: SystemSpec) -> Result<System> {
             (ei, &conn.end_connector),
         )?;
     }
+    Ok(())
+}
 
-    // Parameters: the system's .ssv files apply to every component, a component's to it.
+/// The parameters: the system's .ssv files apply to every component, a component's to it; a
+/// parameter that matches no variable of a component it is bound to is an error.
+fn bind_parameters(b: &mut SystemBuilder, spec: &SystemSpec) -> Result<()> {
+    let bad = |m: String| Error::System(m);
     let mut sources: Vec<(usize, String)> = Vec::new();
     for (ci, c) in spec.components.iter().enumerate() {
         for s in &spec.system_parameter_sources {
@@ -187,17 +219,7 @@ pub(crate) fn resolve(spec: SystemSpec) -> Result<System> {
             unused.join("; ")
         )));
     }
-    b.experiment(Experiment {
-        start_time: spec.start_time,
-        stop_time: spec.stop_time,
-        step_size: spec.step_size,
-        algorithm: spec.algorithm.clone(),
-    });
-    b.build().map_err(|e| match e {
-        // an algebraic loop or a bad experiment: the SSD is the place to look
-        Error::System(m) => Error::System(format!("{f}: {m}")),
-        other => other,
-    })
+    Ok(())
 }
 
 #[cfg(test)]

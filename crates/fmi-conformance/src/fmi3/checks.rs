@@ -51,7 +51,7 @@ impl Target {
 /// Drives a fresh instance to `state` (0 Instantiated, 1 InitializationMode, 2 StepMode,
 /// 3 Terminated).
 fn in_state(t: &Target, state: usize) -> Instance {
-    let s = t.slave("probe");
+    let s = t.instance("probe");
     if state >= 1 {
         assert_eq!(s.enter_init(0.0, None), OK, "{}", s.log.dump());
     }
@@ -144,13 +144,19 @@ pub fn fmi3_version_and_instantiation(t: &Target) {
         },
     ] {
         let s = t
-            .slave_with(how)
+            .instance_with(how)
             .unwrap_or_else(|l| panic!("{how:?}:\n{}", l.dump()));
         s.initialize(0.0);
         let r = s.do_step(0.0, t.step);
         assert!(r.status == OK || r.status == WARNING, "{how:?}: {r:?}");
         assert!(!r.early_return);
     }
+    other_instantiations_are_refused(t, token);
+}
+
+/// fmi3InstantiateModelExchange and fmi3InstantiateScheduledExecution answer NULL, the reason
+/// logged.
+fn other_instantiations_are_refused(t: &Target, token: &str) {
     let name = CString::new("me").unwrap();
     let tok = CString::new(token).unwrap();
     let log = LogSink::new();
@@ -318,7 +324,7 @@ pub fn fmi3_state_table(t: &Target) {
 /// nothing can be set or stepped, and fmi3Reset brings back a working instance with its start
 /// values.
 pub fn fmi3_an_error_leads_to_terminated_and_reset_recovers(t: &Target) {
-    let s = t.slave("error");
+    let s = t.instance("error");
     s.initialize(0.0);
     s.assert_error(
         s.get_f64(&[9_999]).unwrap_err(),
@@ -335,7 +341,7 @@ pub fn fmi3_an_error_leads_to_terminated_and_reset_recovers(t: &Target) {
         &["called in state Terminated"],
     );
     assert_eq!(s.reset(), OK, "{}", s.log.dump());
-    let fresh = t.slave("fresh");
+    let fresh = t.instance("fresh");
     assert_eq!(
         s.get_f64(&reals).unwrap(),
         fresh.get_f64(&reals).unwrap(),
@@ -351,9 +357,9 @@ pub fn fmi3_an_error_leads_to_terminated_and_reset_recovers(t: &Target) {
 /// the same number through another type's getter is unknown; a message about a variable names
 /// its FMI 3.0 reference.
 pub fn fmi3_value_references_follow_the_offset_rule(t: &Target) {
-    let s = t.slave("values");
+    let s = t.instance("values");
     assert_eq!(s.enter_init(0.0, None), OK, "{}", s.log.dump());
-    let two = t.slave2("values2");
+    let two = t.fmi2_instance("values2");
     assert_eq!(two.setup(0.0), crate::OK);
     assert_eq!(two.enter_init(), crate::OK);
     for v in t.vars() {
@@ -405,7 +411,7 @@ pub fn fmi3_value_references_follow_the_offset_rule(t: &Target) {
             && matches!(v.ty, VarType::Real | VarType::Integer)
     });
     if let Some(v) = bounded {
-        let s = t.slave("bounds");
+        let s = t.instance("bounds");
         let over = v.max.unwrap() + 1.0;
         let st = match v.ty {
             VarType::Real => s.set_f64(&[vr3(v)], &[over]),
@@ -425,7 +431,7 @@ pub fn fmi3_value_references_follow_the_offset_rule(t: &Target) {
             && v.causality == Causality::Parameter
             && v.variability != Variability::Constant
     }) {
-        let s = t.slave("param");
+        let s = t.instance("param");
         let x = match (p.min, p.max) {
             (Some(a), Some(b)) => 0.5 * (a + b),
             (Some(a), None) => a + 1.0,
@@ -446,7 +452,7 @@ pub fn fmi3_value_references_follow_the_offset_rule(t: &Target) {
 /// `time` (Float64, value reference 40000) reads as the FMU's time in every state, alone or in
 /// a request with model variables (which keep their values), and cannot be set.
 pub fn fmi3_time_is_the_independent_variable(t: &Target) {
-    let s = t.slave("time");
+    let s = t.instance("time");
     assert_eq!(s.get_f64(&[TIME_VALUE_REFERENCE]).unwrap(), vec![0.0]);
     assert_eq!(s.enter_init(0.25, None), OK, "{}", s.log.dump());
     assert_eq!(s.get_f64(&[TIME_VALUE_REFERENCE]).unwrap(), vec![0.25]);
@@ -479,7 +485,7 @@ pub fn fmi3_time_is_the_independent_variable(t: &Target) {
 /// elements and a NULL output of fmi3DoStep are errors naming the argument.
 pub fn fmi3_counts_and_null_pointers_are_checked(t: &Target) {
     let reals = t.reals();
-    let s = t.slave("counts");
+    let s = t.instance("counts");
     let mut out = vec![0.0; reals.len() + 1];
     // SAFETY: a live instance; `out` holds one more element than asked for.
     let st = unsafe {
@@ -492,11 +498,11 @@ pub fn fmi3_counts_and_null_pointers_are_checked(t: &Target) {
         )
     };
     s.assert_error(st, &["nValues", "nValueReferences"]);
-    let s = t.slave("null");
+    let s = t.instance("null");
     // SAFETY: a live instance; NULL arrays are what is checked.
     let st = unsafe { (t.api.get_float64.unwrap())(s.c, std::ptr::null(), 1, out.as_mut_ptr(), 1) };
     s.assert_error(st, &["vr is NULL"]);
-    let s = t.slave("null-step");
+    let s = t.instance("null-step");
     s.initialize(0.0);
     let (mut a, mut b, mut last) = (false, false, 0.0);
     // SAFETY: a live instance; eventHandlingNeeded is NULL on purpose.
@@ -519,7 +525,7 @@ pub fn fmi3_counts_and_null_pointers_are_checked(t: &Target) {
 /// lastSuccessfulTime is t + h; a step from the wrong point or past the stop time is an error
 /// that leaves lastSuccessfulTime at the FMU's time.
 pub fn fmi3_do_step_reports_a_completed_step(t: &Target) {
-    let s = t.slave("steps");
+    let s = t.instance("steps");
     assert_eq!(s.enter_init(0.0, Some(10.0 * t.step)), OK);
     assert_eq!(s.exit_init(), OK);
     let mut now = 0.0;
@@ -536,7 +542,7 @@ pub fn fmi3_do_step_reports_a_completed_step(t: &Target) {
     let r = s.do_step(now, t.step);
     s.assert_error(r.status, &["stopTime"]);
     assert_eq!(r.last_successful_time, now);
-    let s = t.slave("wrong-point");
+    let s = t.instance("wrong-point");
     s.initialize(0.0);
     let r = s.do_step(1.0, t.step);
     s.assert_error(r.status, &["does not match the end of the last step"]);
@@ -546,8 +552,8 @@ pub fn fmi3_do_step_reports_a_completed_step(t: &Target) {
 /// The FMI 3.0 and FMI 2.0 interfaces of one binary, driven alike, give the same value of every
 /// Real at every communication point, bit for bit.
 pub fn fmi3_runs_bit_for_bit_like_fmi2(t: &Target) {
-    let three = t.slave("three");
-    let two = t.slave2("two");
+    let three = t.instance("three");
+    let two = t.fmi2_instance("two");
     three.initialize(0.0);
     assert_eq!(two.setup(0.0), crate::OK);
     assert_eq!(two.enter_init(), crate::OK);
@@ -584,7 +590,7 @@ pub fn fmi3_runs_bit_for_bit_like_fmi2(t: &Target) {
 /// fmi3GetFMUState / fmi3SetFMUState and their serialised form continue a run bit for bit; an
 /// FMU that declares canGetAndSetFMUstate false refuses them, naming the flag.
 pub fn fmi3_fmu_state_round_trips_bit_for_bit(t: &Target) {
-    let s = t.slave("state");
+    let s = t.instance("state");
     s.initialize(0.0);
     if !t.description.can_get_and_set_fmu_state {
         s.assert_error(s.get_state().unwrap_err(), &["canGetAndSetFMUstate"]);
@@ -621,7 +627,7 @@ pub fn fmi3_fmu_state_round_trips_bit_for_bit(t: &Target) {
     assert_eq!(s.free_state(&mut back), OK);
     // the state itself where the address of its variable belongs (as fmusim 0.0.39 passes it):
     // an error that frees nothing, in an instance of its own (an error ends an instance)
-    let wrong = t.slave("state-wrong-handle");
+    let wrong = t.instance("state-wrong-handle");
     wrong.initialize(0.0);
     // SAFETY: a live instance; `saved` is a live state, passed (wrongly) as the address of one.
     let status =
@@ -640,7 +646,7 @@ pub fn fmi3_fmu_state_round_trips_bit_for_bit(t: &Target) {
 /// out, as the Reference FMUs do). loggingOn = true: the call trace in logCalls.
 /// fmi3SetDebugLogging switches categories and refuses an undeclared one by name.
 pub fn fmi3_logging_follows_logging_on_and_set_debug_logging(t: &Target) {
-    let quiet = t.slave("quiet");
+    let quiet = t.instance("quiet");
     quiet.initialize(0.0);
     let _ = quiet.do_step(0.0, t.step);
     assert!(
@@ -665,7 +671,9 @@ pub fn fmi3_logging_follows_logging_on_and_set_debug_logging(t: &Target) {
         required: &[],
         with_logger: true,
     };
-    let loud = t.slave_with(how).unwrap_or_else(|l| panic!("{}", l.dump()));
+    let loud = t
+        .instance_with(how)
+        .unwrap_or_else(|l| panic!("{}", l.dump()));
     loud.initialize(0.0);
     let _ = loud.do_step(0.0, t.step);
     let trace = loud
@@ -689,7 +697,7 @@ pub fn fmi3_logging_follows_logging_on_and_set_debug_logging(t: &Target) {
 /// reference; the functions of capabilities the FMU does not declare answer fmi3Error naming
 /// the capability.
 pub fn fmi3_types_and_capabilities_the_model_lacks_are_refused(t: &Target) {
-    let s = t.slave("types");
+    let s = t.instance("types");
     let mut f = [0f32];
     let mut u = [0u64];
     // SAFETY: a live instance, empty requests.
@@ -920,7 +928,7 @@ pub fn fmi3_random_call_sequences_follow_the_state_table(t: &Target) {
     });
     runner
         .run(&proptest::collection::vec(op(), 1..30), |ops| {
-            let s = t.slave("random");
+            let s = t.instance("random");
             let mut p = Prediction {
                 state: 0,
                 time: 0.0,

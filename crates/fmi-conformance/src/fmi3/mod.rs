@@ -603,17 +603,17 @@ impl Target {
     }
 
     /// A fresh instance named `name`, prepared as the target says.
-    pub fn slave(&self, name: &str) -> Instance {
+    pub fn instance(&self, name: &str) -> Instance {
         Instance::new(self.api, name, self.description.guid).prepared_with(self.prepare)
     }
 
     /// A fresh instance made as `how` says, prepared as the target says.
-    pub fn slave_with(&self, how: Instantiation) -> Result<Instance, Box<LogSink>> {
+    pub fn instance_with(&self, how: Instantiation) -> Result<Instance, Box<LogSink>> {
         Instance::with(self.api, how).map(|s| s.prepared_with(self.prepare))
     }
 
     /// A fresh FMI 2.0 instance of the same FMU, prepared as the target says.
-    pub fn slave2(&self, name: &str) -> crate::Instance {
+    pub fn fmi2_instance(&self, name: &str) -> crate::Instance {
         let s = crate::Instance::new(self.fmi2, name, self.description.guid);
         match self.prepare2 {
             Some(p) => s.prepared_with(p),

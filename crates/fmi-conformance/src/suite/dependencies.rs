@@ -48,7 +48,7 @@ fn initial_values(
     base: &[(&Variable, f64)],
     change: Option<(&Variable, f64)>,
 ) -> Option<Vec<Option<f64>>> {
-    let s = t.slave("initial-unknowns");
+    let s = t.instance("initial-unknowns");
     for &(v, x) in base.iter().chain(change.iter()) {
         if set_number(&s, v, x) != OK {
             return None;

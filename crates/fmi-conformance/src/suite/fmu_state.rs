@@ -47,7 +47,7 @@ pub fn fmu_state_functions_are_refused(t: &Target) {
     ];
     for (function, call) in calls {
         for initialized in [false, true] {
-            let s = t.slave(&format!("no-state-{function}"));
+            let s = t.instance(&format!("no-state-{function}"));
             if initialized {
                 s.initialize();
             }
@@ -63,7 +63,7 @@ pub fn fmu_state_round_trips_bit_for_bit(t: &Target) {
         return fmu_state_functions_are_refused(t);
     }
     let outputs = t.real_outputs();
-    let a = t.slave("state-a");
+    let a = t.instance("state-a");
     a.initialize();
     t.run_steps(&a, 0, 150, 0);
     let mut st = a.get_state().unwrap();
@@ -74,7 +74,7 @@ pub fn fmu_state_round_trips_bit_for_bit(t: &Target) {
     // the outputs equal those of an uninterrupted run at that point (a direct-feedthrough
     // output that depends on memory, such as a backward difference, must see the restored
     // memory, not a reset one), and the continuation equals the first run.
-    let b = t.slave("state-b");
+    let b = t.instance("state-b");
     b.initialize();
     t.run_steps(&b, 0, 150, 0);
     let after_restore = |s: &Instance| {
@@ -93,7 +93,7 @@ pub fn fmu_state_round_trips_bit_for_bit(t: &Target) {
     assert_eq!(a.free_state(&mut st), OK);
     assert!(st.is_null());
     // A fresh instance restored from the bytes.
-    let c = t.slave("state-c");
+    let c = t.instance("state-c");
     let mut st2: fmi2FMUstate = std::ptr::null_mut();
     assert_eq!(c.deserialize(&bytes, &mut st2), OK, "{}", c.log.dump());
     assert_eq!(c.set_state(st2), OK);
@@ -121,7 +121,7 @@ pub fn corrupt_foreign_and_future_states_are_refused(t: &Target) {
     if !t.has_fmu_state() {
         return fmu_state_functions_are_refused(t);
     }
-    let d = t.slave("state-donor");
+    let d = t.instance("state-donor");
     d.initialize();
     let mut st = d.get_state().unwrap();
     let bytes = d.serialize(st);
@@ -150,7 +150,7 @@ pub fn corrupt_foreign_and_future_states_are_refused(t: &Target) {
         ),
     ];
     for (k, (data, needle)) in cases.into_iter().enumerate() {
-        let c = t.slave(&format!("state-bad-{k}"));
+        let c = t.instance(&format!("state-bad-{k}"));
         let mut st3: fmi2FMUstate = std::ptr::null_mut();
         let status = c.deserialize(&data, &mut st3);
         assert_error_logged(&c, status, &["fmi2DeSerializeFMUstate", needle]);
@@ -161,7 +161,7 @@ pub fn corrupt_foreign_and_future_states_are_refused(t: &Target) {
     let status =
         unsafe { (d.api.serialize_fmu_state)(d.c, st, small.as_mut_ptr() as *mut fmi2Byte, 4) };
     assert_error_logged(&d, status, &["fmi2SerializeFMUstate", "too small"]);
-    let e = t.slave("state-foreign-pointer");
+    let e = t.instance("state-foreign-pointer");
     let mut fake = [0u64; 8];
     let status = e.set_state(fake.as_mut_ptr() as fmi2FMUstate);
     assert_error_logged(&e, status, &["fmi2SetFMUstate", "not created by this FMU"]);
@@ -177,7 +177,7 @@ pub fn fmu_state_handles_an_importer_gets_wrong_are_refused(t: &Target) {
     if !t.has_fmu_state() {
         return fmu_state_functions_are_refused(t);
     }
-    let s = t.slave("state-handles");
+    let s = t.instance("state-handles");
     s.initialize();
     let mut st = s.get_state().unwrap();
     // SAFETY: s.c is live; `st` is a live state, passed (wrongly) where its address belongs.
@@ -188,23 +188,23 @@ pub fn fmu_state_handles_an_importer_gets_wrong_are_refused(t: &Target) {
         &["fmi2FreeFMUstate", "the FMU state itself", "nothing freed"],
     );
     // the state is still alive and restores (in a fresh instance: the first is in error now)
-    let r = t.slave("state-handles-2");
+    let r = t.instance("state-handles-2");
     r.initialize();
     assert_eq!(r.set_state(st), OK, "{}", r.log.dump());
     let freed = st;
     assert_eq!(r.free_state(&mut st), OK);
     assert!(st.is_null());
-    let u = t.slave("state-handles-3");
+    let u = t.instance("state-handles-3");
     u.initialize();
     let status = u.set_state(freed);
     assert_error_logged(&u, status, &["fmi2SetFMUstate", "already freed"]);
-    let v = t.slave("state-handles-4");
+    let v = t.instance("state-handles-4");
     v.initialize();
     let mut n = 0usize;
     // SAFETY: v.c is live; `freed` is not read by the FMU (it is not a live state); `n` is local.
     let status = unsafe { (v.api.serialized_fmu_state_size)(v.c, freed, &mut n) };
     assert_error_logged(&v, status, &["fmi2SerializedFMUstateSize", "already freed"]);
-    let w = t.slave("state-handles-5");
+    let w = t.instance("state-handles-5");
     w.initialize();
     let mut again = freed;
     let status = w.free_state(&mut again);
@@ -232,9 +232,9 @@ pub fn states_from_every_state_restore_by_set_and_by_deserialize(t: &Target) {
         }
         let mut st = a.get_state().unwrap();
         let bytes = a.serialize(st);
-        let by_set = t.slave("restored-by-set");
+        let by_set = t.instance("restored-by-set");
         assert_eq!(by_set.set_state(st), OK, "{state}: {}", by_set.log.dump());
-        let by_bytes = t.slave("restored-by-bytes");
+        let by_bytes = t.instance("restored-by-bytes");
         let mut st2: fmi2FMUstate = std::ptr::null_mut();
         let r = by_bytes.deserialize(&bytes, &mut st2);
         assert_eq!(

@@ -178,7 +178,7 @@ fn run_sequences(t: &Target) {
     let strategy = proptest::collection::vec(op(), 1..MAX_CALLS);
     runner
         .run(&strategy, |ops| {
-            let s = t.slave("fuzz");
+            let s = t.instance("fuzz");
             for op in &ops {
                 apply(t, &s, op)?;
             }

@@ -90,25 +90,25 @@ pub fn null_pointers_are_errors(t: &Target) {
         assert_eq!((a.enter_initialization_mode)(std::ptr::null_mut()), ERROR);
         (a.free_instance)(std::ptr::null_mut());
     }
-    let s = t.slave("null-arrays");
+    let s = t.instance("null-arrays");
     s.initialize();
     // SAFETY: s.c is live; the NULL vr array with n = 3 is what is probed.
     let st = unsafe { (a.get_real)(s.c, std::ptr::null(), 3, [0.0; 3].as_mut_ptr()) };
     assert_error_logged(&s, st, &["fmi2GetReal", "vr is NULL"]);
     if let Some(input) = t.real_inputs().first() {
-        let s = t.slave("null-values");
+        let s = t.instance("null-values");
         s.initialize();
         let v = [input.vr];
         // SAFETY: s.c is live; the NULL value array is what is probed.
         let st = unsafe { (a.set_real)(s.c, v.as_ptr(), 1, std::ptr::null()) };
         assert_error_logged(&s, st, &["fmi2SetReal", "value is NULL"]);
     }
-    let s = t.slave("null-zero");
+    let s = t.instance("null-zero");
     s.initialize();
     // SAFETY: n = 0: no element is read or written.
     let st = unsafe { (a.get_real)(s.c, std::ptr::null(), 0, std::ptr::null_mut()) };
     assert_eq!(st, OK, "nvr = 0 needs no arrays");
-    let s = t.slave("null-state");
+    let s = t.instance("null-state");
     s.initialize();
     // SAFETY: s.c is live; the NULL state slot is what is probed.
     let st = unsafe { (a.get_fmu_state)(s.c, std::ptr::null_mut()) };

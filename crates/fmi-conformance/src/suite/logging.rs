@@ -4,7 +4,7 @@ use super::*;
 
 /// Conformance check: unsupported capabilities answer error.
 pub fn unsupported_capabilities_answer_error(t: &Target) {
-    let s = t.slave("caps");
+    let s = t.instance("caps");
     s.initialize();
     // SAFETY: s.c is live; n = 0 arrays.
     let st = unsafe {
@@ -26,13 +26,13 @@ pub fn unsupported_capabilities_answer_error(t: &Target) {
             "providesDirectionalDerivative",
         ],
     );
-    let s = t.slave("caps2");
+    let s = t.instance("caps2");
     s.initialize();
     let mut status = OK;
     // SAFETY: s.c is live; the value pointer is a local.
     let st = unsafe { (s.api.get_status)(s.c, fmi2StatusKind_fmi2DoStepStatus, &mut status) };
     assert_error_logged(&s, st, &["fmi2GetStatus", "fmi2DoStepStatus"]);
-    let s = t.slave("caps3");
+    let s = t.instance("caps3");
     s.initialize();
     let mut time = f64::NAN;
     // SAFETY: s.c is live; the value pointer is a local.
@@ -43,7 +43,7 @@ pub fn unsupported_capabilities_answer_error(t: &Target) {
 
 /// Conformance check: set debug logging.
 pub fn set_debug_logging(t: &Target) {
-    let s = t.slave("cats");
+    let s = t.instance("cats");
     s.initialize();
     let good = [c"logCalls".as_ptr()];
     // SAFETY: s.c is live; one valid category string.

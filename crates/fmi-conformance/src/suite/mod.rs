@@ -58,7 +58,7 @@ impl Target {
     }
 
     /// A new instance named `name`, prepared as the target says.
-    pub fn slave(&self, name: &str) -> Instance {
+    pub fn instance(&self, name: &str) -> Instance {
         let s = Instance::new(self.api, name, self.description.guid);
         match self.prepare {
             Some(p) => s.prepared_with(p),

@@ -10,7 +10,7 @@ pub(super) const E: &str = "error";
 
 /// A fresh instance driven into `state`.
 pub(super) fn instance_in(t: &Target, state: &str) -> Instance {
-    let s = t.slave(&format!("state-{state}"));
+    let s = t.instance(&format!("state-{state}"));
     match state {
         I => {}
         IM => {
@@ -40,11 +40,12 @@ type Probe<'a> = Box<dyn Fn(&Instance) -> fmi2Status + 'a>;
 /// layer (no asynchronous steps, no fmi2Discard), so the reachable five are probed. Where a
 /// call is legal it must not be refused as illegal; where it is supported it must succeed.
 #[allow(clippy::undocumented_unsafe_blocks)] // one SAFETY note covers every probe below
+// A table (one probe per function and state, in the standard's order), hence its length.
 pub fn state_table(t: &Target) {
     // FMU state calls use a real state where the FMU has them; without, they must be refused
     // with fmi2Error where the table allows them (and as illegal where it does not)
     let fmu_state = t.has_fmu_state();
-    let donor = t.slave("state-donor");
+    let donor = t.instance("state-donor");
     donor.initialize();
     let mut donor_state = if fmu_state {
         donor.get_state().unwrap()

@@ -5,24 +5,24 @@ use super::*;
 /// Conformance check: communication point and step size are checked.
 pub fn communication_point_and_step_size_are_checked(t: &Target) {
     let h = t.step;
-    let s = t.slave("cp");
+    let s = t.instance("cp");
     s.initialize();
     assert_eq!(s.do_step(0.0, h), OK, "{}", s.log.dump());
     let st = s.do_step(0.0, h);
     assert_error_logged(&s, st, &["fmi2DoStep", "currentCommunicationPoint 0"]);
     for (k, bad) in [0.0, -h, f64::NAN].into_iter().enumerate() {
-        let s = t.slave(&format!("h-{k}"));
+        let s = t.instance(&format!("h-{k}"));
         s.initialize();
         let st = s.do_step(0.0, bad);
         assert_error_logged(&s, st, &["fmi2DoStep", "communicationStepSize"]);
     }
     // A variable step size is fine, and rounding in the master's time is tolerated.
-    let s = t.slave("variable-h");
+    let s = t.instance("variable-h");
     s.initialize();
     assert_eq!(s.do_step(0.0, h / 2.0), OK, "{}", s.log.dump());
     assert_eq!(s.do_step(h / 2.0 + 1e-15, 1.5 * h), OK, "{}", s.log.dump());
     // A declared stopTime is enforced.
-    let s = t.slave("stop");
+    let s = t.instance("stop");
     // SAFETY: s.c is live.
     let st = unsafe { (s.api.setup_experiment)(s.c, 0, 0.0, 0.0, 1, h) };
     assert_eq!(st, OK);
@@ -41,10 +41,10 @@ pub fn communication_point_and_step_size_are_checked(t: &Target) {
 fn communication_point_tolerance_is_relative_and_inclusive(t: &Target) {
     use fmi_slave::TIME_TOLERANCE as TOL;
     let h = t.step;
-    let s = t.slave("cp-boundary");
+    let s = t.instance("cp-boundary");
     s.initialize();
     assert_eq!(s.do_step(TOL, h), OK, "{}", s.log.dump());
-    let s = t.slave("cp-beyond");
+    let s = t.instance("cp-beyond");
     s.initialize();
     let st = s.do_step(2.0 * TOL, h);
     assert_error_logged(
@@ -56,7 +56,7 @@ fn communication_point_tolerance_is_relative_and_inclusive(t: &Target) {
         ("late-clock-near", 0.5e-3, true),
         ("late-clock-far", 2e-3, false),
     ] {
-        let s = t.slave(name);
+        let s = t.instance(name);
         assert_eq!(s.setup(1e6), OK);
         assert_eq!(s.enter_init(), OK);
         assert_eq!(s.exit_init(), OK, "{}", s.log.dump());
@@ -86,7 +86,7 @@ fn communication_point_tolerance_is_relative_and_inclusive(t: &Target) {
         ("late-stop-far", late, 2e-3, false),
     ];
     for (name, start, past, accepted) in stops {
-        let s = t.slave(name);
+        let s = t.instance(name);
         // SAFETY: s.c is live.
         let st = unsafe { (s.api.setup_experiment)(s.c, 0, 0.0, start, 1, start + h) };
         assert_eq!(st, OK);
@@ -132,7 +132,7 @@ pub fn setup_experiment_arguments_are_checked(t: &Target) {
         (0, 0.0, 0.0, 0, nan, None),
     ];
     for (k, (td, tol, start, sd, stop, refused)) in cases.into_iter().enumerate() {
-        let s = t.slave(&format!("setup-{k}"));
+        let s = t.instance(&format!("setup-{k}"));
         // SAFETY: s.c is live; the arguments are plain values.
         let st = unsafe { (s.api.setup_experiment)(s.c, td, tol, start, sd, stop) };
         match refused {
@@ -149,11 +149,11 @@ pub fn setup_experiment_arguments_are_checked(t: &Target) {
 
 /// Conformance check: reset returns to start values.
 pub fn reset_returns_to_start_values(t: &Target) {
-    let s = t.slave("reset");
+    let s = t.instance("reset");
     let inputs = t.real_inputs();
     s.initialize();
     t.run_steps(&s, 0, 10, 3);
-    let fresh = t.slave("reset-fresh");
+    let fresh = t.instance("reset-fresh");
     fresh.initialize();
     let all: Vec<u32> = t
         .vars()
@@ -189,7 +189,7 @@ pub fn reset_returns_to_start_values(t: &Target) {
 pub fn threads_equal_serial_runs(t: &Target) {
     let outputs = t.real_outputs();
     let run = |k: usize| -> Vec<f64> {
-        let s = t.slave(&format!("thread-{k}"));
+        let s = t.instance(&format!("thread-{k}"));
         s.initialize();
         t.run_steps(&s, 0, 500, k);
         s.get_reals(&outputs)

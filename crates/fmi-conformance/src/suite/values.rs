@@ -4,7 +4,7 @@ use super::*;
 
 /// Conformance check: unknown value references are named.
 pub fn unknown_value_references_are_named(t: &Target) {
-    let s = t.slave("unknown-vr");
+    let s = t.instance("unknown-vr");
     s.initialize();
     let vr = t.unknown_vr(VarType::Real);
     let st = s.set_real(vr, 1.0);
@@ -13,16 +13,16 @@ pub fn unknown_value_references_are_named(t: &Target) {
         st,
         &["fmi2SetReal", &format!("unknown value reference {vr}")],
     );
-    let s = t.slave("unknown-vr-get");
+    let s = t.instance("unknown-vr-get");
     s.initialize();
     let st = s.get_real(vr).unwrap_err();
     assert_error_logged(&s, st, &["fmi2GetReal", &vr.to_string()]);
-    let s = t.slave("unknown-vr-bool");
+    let s = t.instance("unknown-vr-bool");
     s.initialize();
     let vr = t.unknown_vr(VarType::Boolean);
     let st = s.get_boolean(vr).unwrap_err();
     assert_error_logged(&s, st, &["fmi2GetBoolean", &vr.to_string(), "Boolean"]);
-    let s = t.slave("unknown-vr-int");
+    let s = t.instance("unknown-vr-int");
     s.initialize();
     let vr = t.unknown_vr(VarType::Integer);
     let st = s.set_integer(vr, 1);
@@ -40,7 +40,7 @@ pub fn non_finite_values_are_rejected(t: &Target) {
         .into_iter()
         .enumerate()
     {
-        let s = t.slave(&format!("nan-{i}"));
+        let s = t.instance(&format!("nan-{i}"));
         let st = s.set_real(v.vr, bad);
         assert_error_logged(
             &s,
@@ -57,7 +57,7 @@ pub fn causality_and_variability_decide_what_is_settable(t: &Target) {
             && v.causality == Causality::Parameter
             && v.variability == Variability::Fixed
     }) {
-        let s = t.slave("fixed");
+        let s = t.instance("fixed");
         s.initialize();
         let x = s.get_real(p.vr).unwrap();
         let st = s.set_real(p.vr, x);
@@ -72,7 +72,7 @@ pub fn causality_and_variability_decide_what_is_settable(t: &Target) {
             && v.causality == Causality::Parameter
             && v.variability == Variability::Tunable
     }) {
-        let s = t.slave("tunable");
+        let s = t.instance("tunable");
         s.initialize();
         let x = s.get_real(p.vr).unwrap();
         assert_eq!(
@@ -84,7 +84,7 @@ pub fn causality_and_variability_decide_what_is_settable(t: &Target) {
         );
     }
     if let Some(o) = t.first(|v| v.ty == VarType::Real && v.causality == Causality::Output) {
-        let s = t.slave("output-set");
+        let s = t.instance("output-set");
         s.initialize();
         let st = s.set_real(o.vr, 1.0);
         assert_error_logged(&s, st, &["fmi2SetReal", &format!("({})", o.name), "output"]);
@@ -92,7 +92,7 @@ pub fn causality_and_variability_decide_what_is_settable(t: &Target) {
     if let Some(c) =
         t.first(|v| v.ty == VarType::Real && v.causality == Causality::CalculatedParameter)
     {
-        let s = t.slave("calc-set");
+        let s = t.instance("calc-set");
         let st = s.set_real(c.vr, 1.0);
         assert_error_logged(
             &s,
@@ -120,7 +120,7 @@ pub fn values_outside_min_max_are_rejected(t: &Target) {
             ("max", v.max.map(|m| m + 1.0)),
         ] {
             let Some(x) = x else { continue };
-            let s = t.slave(&format!("range-{k}-{side}"));
+            let s = t.instance(&format!("range-{k}-{side}"));
             let (st, function) = match v.ty {
                 VarType::Real => (s.set_real(v.vr, x), "fmi2SetReal"),
                 _ => (s.set_integer(v.vr, x as i32), "fmi2SetInteger"),

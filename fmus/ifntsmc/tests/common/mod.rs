@@ -9,6 +9,6 @@ pub fn api() -> Fmi2Api {
     fmi_conformance::fmi2_api!(ifntsmc)
 }
 
-pub fn slave(name: &str) -> Instance {
+pub fn instance(name: &str) -> Instance {
     Instance::new(api(), name, md::GUID)
 }

@@ -9,7 +9,7 @@ pub fn api() -> Fmi2Api {
     fmi_conformance::fmi2_api!(rigid_flexible_arm)
 }
 
-pub fn slave(name: &str) -> Instance {
+pub fn instance(name: &str) -> Instance {
     Instance::new(api(), name, md::GUID)
 }
 
