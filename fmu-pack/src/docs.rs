@@ -22,8 +22,8 @@ pub fn index_html(xml: &str) -> Result<String, String> {
         html.push_str(&format!(
             "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
             escape(&v.name),
-            escape(&v.causality),
-            escape(&v.variability),
+            escape(v.causality.name()),
+            escape(v.variability.name()),
             escape(&v.element),
             cell(v.start.as_deref()),
             cell(v.unit.as_deref()),

@@ -222,7 +222,7 @@ impl PySystem {
                 out.push((
                     format!("{}.{}", c.name, v.name),
                     v.ty.name().to_string(),
-                    v.causality.clone(),
+                    v.causality.to_string(),
                 ));
             }
         }

@@ -8,8 +8,8 @@
 //! workspace root, after `cargo run --release -p fmu-pack`.
 
 use cosim_engine::{
-    Execution, MessageLog, Model, ModelDescription, Slave, SlaveResult, System, SystemBuilder,
-    VarType, Variable,
+    Causality, Execution, MessageLog, Model, ModelDescription, Slave, SlaveResult, System,
+    SystemBuilder, VarType, Variable,
 };
 use std::path::Path;
 use std::sync::Arc;
@@ -22,8 +22,8 @@ struct Lag {
 impl Lag {
     fn new(tau: f64) -> cosim_engine::Result<Self> {
         let description = ModelDescription::new("Lag")
-            .with(Variable::new("u", 0, VarType::Real, "input").with_unit("rad"))?
-            .with(Variable::new("y", 1, VarType::Real, "output").with_unit("rad"))?
+            .with(Variable::new("u", 0, VarType::Real, Causality::Input).with_unit("rad"))?
+            .with(Variable::new("y", 1, VarType::Real, Causality::Output).with_unit("rad"))?
             .with_dependencies("y", &[])?;
         Ok(Lag { description, tau })
     }

@@ -21,6 +21,7 @@
 //! # }
 //! ```
 
+use crate::Causality;
 use crate::algorithm::AlgorithmKind;
 use crate::description::{VarType, Variable};
 use crate::fmu::Fmu;
@@ -158,13 +159,13 @@ impl SystemBuilder {
             "{}.{start} -> {}.{end}",
             self.components[si].name, self.components[ei].name
         );
-        if sv.causality != "output" {
+        if sv.causality != Causality::Output {
             return Err(bad(format!(
                 "connection {label}: the start connector has causality {}, not output",
                 sv.causality
             )));
         }
-        if ev.causality != "input" {
+        if ev.causality != Causality::Input {
             return Err(bad(format!(
                 "connection {label}: the end connector has causality {}, not input",
                 ev.causality
@@ -234,7 +235,7 @@ impl SystemBuilder {
             return Ok(false);
         };
         let bad = |m: String| Error::System(format!("{at}: {m}"));
-        if !(v.causality == "parameter" || v.causality == "input") {
+        if !matches!(v.causality, Causality::Parameter | Causality::Input) {
             return Err(bad(format!(
                 "parameter {shown} targets {}.{}, which has causality {}",
                 c.name, v.name, v.causality
@@ -342,7 +343,7 @@ fn feedthrough_order(components: &[Component], links: Vec<Link>) -> Result<Vec<L
     // Link j must come after link i if link i's target input feeds (through feedthrough) the
     // output that is link j's source.
     let n = links.len();
-    let name_of = |c: usize, vr: u32, ty: VarType, want: &str| {
+    let name_of = |c: usize, vr: u32, ty: VarType, want: Causality| {
         components[c]
             .description()
             .variables
@@ -354,10 +355,10 @@ fn feedthrough_order(components: &[Component], links: Vec<Link>) -> Result<Vec<L
     let mut after: Vec<Vec<usize>> = vec![Vec::new(); n];
     for (j, lj) in links.iter().enumerate() {
         let (c, out_vr) = lj.from;
-        let out = name_of(c, out_vr, lj.ty, "output");
+        let out = name_of(c, out_vr, lj.ty, Causality::Output);
         for (i, li) in links.iter().enumerate() {
             if li.to.0 == c {
-                let input = name_of(c, li.to.1, li.ty, "input");
+                let input = name_of(c, li.to.1, li.ty, Causality::Input);
                 if components[c].description().depends_on(&out, &input) {
                     after[j].push(i);
                 }

@@ -9,6 +9,7 @@
 //! Co-Simulation output with none listed does not change when an input is set); any other set
 //! (a parameter, an Integer or Boolean, a String) forgets every value of that FMU.
 
+use crate::Causality;
 use crate::VarType;
 use crate::system::Component;
 
@@ -41,7 +42,7 @@ impl FmuCache {
         let inputs = md
             .variables
             .iter()
-            .filter(|v| v.ty == VarType::Real && v.causality == "input")
+            .filter(|v| v.ty == VarType::Real && v.causality == Causality::Input)
             .map(|v| v.vr)
             .collect();
         let depends = md

@@ -6,6 +6,7 @@
 //! variable is seen with the FMI 2.0 type it exchanges as (Float64 as Real, Int32 as Integer)
 //! and its own value reference (unique per FMU in 3.0).
 
+use crate::Causality;
 use crate::Result;
 use crate::error::{Context as _, err};
 use std::collections::HashMap;
@@ -114,21 +115,20 @@ pub struct Variable {
     pub vr: u32,
     /// Its type (Enumeration is read as Integer).
     pub ty: VarType,
-    /// Its causality as written (`local` when absent).
-    pub causality: String,
+    /// Its causality (`local` when absent).
+    pub causality: Causality,
     /// The unit of its type element, if any.
     pub unit: Option<String>,
 }
 
 impl Variable {
-    /// A variable without a unit; `causality` as FMI writes it (`input`, `output`,
-    /// `parameter`, `calculatedParameter`, `local`).
-    pub fn new(name: &str, vr: u32, ty: VarType, causality: &str) -> Self {
+    /// A variable without a unit.
+    pub fn new(name: &str, vr: u32, ty: VarType, causality: Causality) -> Self {
         Variable {
             name: name.to_string(),
             vr,
             ty,
-            causality: causality.to_string(),
+            causality,
             unit: None,
         }
     }
@@ -252,12 +252,12 @@ impl ModelDescription {
     pub fn with_dependencies(mut self, output: &str, inputs: &[&str]) -> crate::Result<Self> {
         let bad = |m: String| crate::Error::Variable(format!("model {}: {m}", self.name));
         match self.variable(output) {
-            Some(v) if v.causality == "output" => {}
+            Some(v) if v.causality == Causality::Output => {}
             _ => return Err(bad(format!("{output} is not an output"))),
         }
         for i in inputs {
             match self.variable(i) {
-                Some(v) if v.causality == "input" => {}
+                Some(v) if v.causality == Causality::Input => {}
                 _ => {
                     return Err(bad(format!(
                         "{output} depends on {i}, which is not an input"
@@ -329,7 +329,7 @@ impl ModelDescription {
                 name: v.name.clone(),
                 vr,
                 ty: VarType::from_name(v.ty).unwrap_or(VarType::String),
-                causality: v.causality.clone(),
+                causality: v.causality,
                 unit: v.unit.clone(),
             });
         }
@@ -412,14 +412,18 @@ impl ModelDescription {
 
     /// The variables of causality output, in file order.
     pub fn outputs(&self) -> impl Iterator<Item = &Variable> {
-        self.variables.iter().filter(|v| v.causality == "output")
+        self.variables
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
     }
 
     /// Whether `output` depends directly on `input` (direct feedthrough).
     pub fn depends_on(&self, output: &str, input: &str) -> bool {
         match self.output_dependencies.get(output) {
             Some(Some(list)) => list.iter().any(|d| d == input),
-            Some(None) | None => self.variable(input).is_some_and(|v| v.causality == "input"),
+            Some(None) | None => self
+                .variable(input)
+                .is_some_and(|v| v.causality == Causality::Input),
         }
     }
 }

@@ -2,6 +2,7 @@
 //! dependency order, then stepped by hand (`step`) or to a time (`simulate_until`) by an
 //! algorithm, watched by observers; terminated, or reset and run again on the same instances.
 
+use crate::Causality;
 use crate::algorithm::{Algorithm, AlgorithmKind};
 use crate::cache::ValueCache;
 use crate::description::Variable;
@@ -263,7 +264,7 @@ impl Execution {
     fn push_start(&mut self, name: &str, value: Value, origin: &str) -> Result<()> {
         let system = Arc::clone(&self.system);
         let (ci, v) = system.variable(name)?;
-        if !(v.causality == "parameter" || v.causality == "input") {
+        if !matches!(v.causality, Causality::Parameter | Causality::Input) {
             return Err(Error::Variable(format!(
                 "{name} is a {}, not a parameter or an input",
                 v.causality

@@ -86,6 +86,7 @@ pub use instances::Instances;
 pub use manipulator::{Manipulator, ManipulatorResult, Scenario};
 pub use messages::{FIRST_FEW, Forward, MAX_MESSAGES, Message, MessageLog, Messages, log_path};
 pub use model::Model;
+pub use model_description::Causality;
 pub use observer::{
     Observer, ObserverResult, Pacing, Point, Progress, RunStart, STEP_TIME_BUCKETS, StepDone,
     StepTimes,

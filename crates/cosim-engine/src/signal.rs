@@ -2,6 +2,7 @@
 //! a closure (a reference profile, a disturbance, a test input), a component like an FMU's.
 //! It is also the worked example of the [`Model`] / [`Slave`] seam.
 
+use crate::Causality;
 use crate::Result;
 use crate::description::{ModelDescription, VarType, Variable};
 use crate::messages::MessageLog;
@@ -27,7 +28,8 @@ impl Signal {
     ) -> Result<Self> {
         let mut description = ModelDescription::new(name);
         for (k, o) in outputs.iter().enumerate() {
-            description = description.with(Variable::new(o, k as u32, VarType::Real, "output"))?;
+            description =
+                description.with(Variable::new(o, k as u32, VarType::Real, Causality::Output))?;
         }
         Ok(Signal {
             description,

@@ -4,6 +4,7 @@
 //! algorithm). Built in code (`SystemBuilder`) or read from SSP (`System::open`), which builds
 //! through the same API.
 
+use crate::Causality;
 use crate::description::{ModelDescription, VarType, Variable};
 use crate::model::Model;
 use crate::ssp::{SystemSpec, Value};
@@ -121,7 +122,7 @@ pub(crate) fn parse_setting(
         .variable(var)
         .ok_or_else(|| bad(d.missing(comp, var)))?
         .clone();
-    if v.causality != "parameter" && v.causality != "input" {
+    if !matches!(v.causality, Causality::Parameter | Causality::Input) {
         return Err(bad(format!(
             "{comp}.{var} is a {}, not a parameter or an input",
             v.causality

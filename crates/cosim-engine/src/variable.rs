@@ -6,6 +6,7 @@
 //! `i16`, `u16`, `u32`, `i64` (also an FMI 3.0 Enumeration), `u64` and `Vec<u8>` (Binary). A
 //! handle knows the system it came from, and another system's execution refuses it.
 
+use crate::Causality;
 use crate::description::VarType;
 use crate::instances::Instances;
 use crate::ssp::Value;
@@ -137,7 +138,7 @@ pub struct Var<T: Kind> {
     pub(crate) system: u64,
     pub(crate) component: usize,
     pub(crate) vr: u32,
-    pub(crate) causality: Arc<str>,
+    pub(crate) causality: Causality,
     pub(crate) name: Arc<str>,
     _type: PhantomData<fn() -> T>,
 }
@@ -149,7 +150,7 @@ impl<T: Kind> Clone for Var<T> {
             system: self.system,
             component: self.component,
             vr: self.vr,
-            causality: Arc::clone(&self.causality),
+            causality: self.causality,
             name: Arc::clone(&self.name),
             _type: PhantomData,
         }
@@ -180,7 +181,7 @@ impl<T: Kind> Var<T> {
             system,
             component,
             vr: v.vr,
-            causality: Arc::from(v.causality.as_str()),
+            causality: v.causality,
             name: Arc::from(name),
             _type: PhantomData,
         })
@@ -202,8 +203,8 @@ impl<T: Kind> Var<T> {
     }
 
     /// The causality as the model declares it.
-    pub fn causality(&self) -> &str {
-        &self.causality
+    pub fn causality(&self) -> Causality {
+        self.causality
     }
 
     /// An error unless the handle comes from the system `id`.

@@ -65,7 +65,7 @@ fn bx_after(system: &Arc<System>, set: impl FnOnce(&mut Execution)) -> u64 {
 fn an_inputs_start_value_set_by_handle_before_initialisation_is_the_runs() {
     let system = chain("handle-start");
     let u = system.var::<f64>("a.u").unwrap();
-    assert_eq!(u.causality(), "input");
+    assert_eq!(u.causality(), cosim_engine::Causality::Input);
     let by_handle = bx_after(&system, |e| e.set(&u, 0.3).unwrap());
     let by_name = bx_after(&system, |e| {
         e.set_parameter("a.u", Value::Real(0.3)).unwrap()

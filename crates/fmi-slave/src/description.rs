@@ -2,75 +2,7 @@
 //! The FMI layer checks causality, variability, ranges and finiteness against this table
 //! before a model ever sees a value, so a model only handles value references it declared.
 
-/// The four FMI 2.0 scalar types (an Enumeration is an Integer).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum VarType {
-    /// fmi2Real.
-    Real,
-    /// fmi2Integer (also Enumeration).
-    Integer,
-    /// fmi2Boolean.
-    Boolean,
-    /// fmi2String.
-    String,
-}
-
-impl VarType {
-    /// The type element's name ("Real", ...).
-    pub fn name(self) -> &'static str {
-        match self {
-            VarType::Real => "Real",
-            VarType::Integer => "Integer",
-            VarType::Boolean => "Boolean",
-            VarType::String => "String",
-        }
-    }
-}
-
-/// A variable's causality (FMI 2.0 section 2.2.7).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Causality {
-    /// `parameter`: set before initialisation, fixed or tunable.
-    Parameter,
-    /// `calculatedParameter`: computed from parameters at initialisation.
-    CalculatedParameter,
-    /// `input`.
-    Input,
-    /// `output`.
-    Output,
-    /// `local`: readable, not for connections.
-    Local,
-    /// `independent`: the time.
-    Independent,
-}
-
-/// A variable's variability (FMI 2.0 section 2.2.7).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Variability {
-    /// `constant`.
-    Constant,
-    /// `fixed`: changes only before initialisation ends.
-    Fixed,
-    /// `tunable`: may change between steps (parameters).
-    Tunable,
-    /// `discrete`.
-    Discrete,
-    /// `continuous`.
-    Continuous,
-}
-
-/// A variable's initial attribute (FMI 2.0 section 2.2.7, with its defaults applied).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Initial {
-    /// `exact`: the start value is the value.
-    Exact,
-    /// `approx`: the start value is a guess the model may change at initialisation.
-    Approx,
-    /// `calculated`: computed at initialisation.
-    Calculated,
-    /// No initial attribute applies (inputs, independent).
-    None,
-}
+pub use fmi_schema::{Causality, Initial, VarType, Variability};
 
 /// A declared start value.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -2,6 +2,7 @@
 
 use crate::Policy;
 use crate::{Dependency, ModelDescription, Unknown};
+use model_description::{Causality, Initial, Variability};
 use std::collections::HashSet;
 
 /// Checks what the schema cannot express (module documentation) and the project's `policy`; the
@@ -39,8 +40,8 @@ pub fn check(md: &ModelDescription, policy: &Policy) -> Result<(), String> {
                 ));
             }
         }
-        let needs_start =
-            matches!(v.initial.as_str(), "exact" | "approx") || v.causality == "input";
+        let needs_start = matches!(v.initial, Initial::Exact | Initial::Approx)
+            || v.causality == Causality::Input;
         if needs_start && v.start.is_none() {
             return Err(format!(
                 "{}: initial={} (causality {}) needs a start value",
@@ -51,7 +52,7 @@ pub fn check(md: &ModelDescription, policy: &Policy) -> Result<(), String> {
 
     // Outputs: every output listed once, in order.
     let outputs: Vec<usize> = md.outputs.iter().map(|u| u.index).collect();
-    let expected: Vec<usize> = indices(md, |v| v.causality == "output");
+    let expected: Vec<usize> = indices(md, |v| v.causality == Causality::Output);
     if outputs != expected {
         return Err(format!(
             "ModelStructure/Outputs lists indices {outputs:?}, the outputs are at {expected:?}"
@@ -68,9 +69,9 @@ pub fn check(md: &ModelDescription, policy: &Policy) -> Result<(), String> {
         .iter()
         .enumerate()
         .filter(|(i, v)| {
-            let calculated = matches!(v.initial.as_str(), "calculated" | "approx");
-            (v.causality == "output" && calculated)
-                || v.causality == "calculatedParameter"
+            let calculated = matches!(v.initial, Initial::Calculated | Initial::Approx);
+            (v.causality == Causality::Output && calculated)
+                || v.causality == Causality::CalculatedParameter
                 || (in_state_vector(i + 1) && calculated)
         })
         .map(|(i, _)| i + 1)
@@ -81,12 +82,12 @@ pub fn check(md: &ModelDescription, policy: &Policy) -> Result<(), String> {
         ));
     }
     // Dependencies point at knowns of the right kind.
-    let is_input = |i: usize| md.variables[i - 1].causality == "input";
+    let is_input = |i: usize| md.variables[i - 1].causality == Causality::Input;
     let is_known_at_init = |i: usize| {
         let v = &md.variables[i - 1];
-        v.causality == "input"
-            || (matches!(v.causality.as_str(), "parameter" | "independent")
-                && matches!(v.initial.as_str(), "exact" | "approx"))
+        v.causality == Causality::Input
+            || (matches!(v.causality, Causality::Parameter | Causality::Independent)
+                && matches!(v.initial, Initial::Exact | Initial::Approx))
     };
     deps_in(md, &md.outputs, "Outputs", "an input", is_input)?;
     let is_state_or_input = |i: usize| is_input(i) || states.iter().any(|&(s, _)| s == i);
@@ -127,7 +128,8 @@ fn check_states(md: &ModelDescription) -> Result<Vec<(usize, usize)>, String> {
             ));
         }
     }
-    let continuous_real = |v: &crate::Variable| v.ty == "Real" && v.variability == "continuous";
+    let continuous_real =
+        |v: &crate::Variable| v.ty == "Real" && v.variability == Variability::Continuous;
     let mut states = Vec::new();
     for u in &md.derivatives {
         let der = md.at_index(u.index).ok_or(format!(

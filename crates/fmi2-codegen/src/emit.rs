@@ -17,14 +17,6 @@ fn const_name(var: &str) -> String {
         .collect()
 }
 
-fn camel(s: &str) -> String {
-    let mut c = s.chars();
-    match c.next() {
-        Some(f) => f.to_ascii_uppercase().to_string() + c.as_str(),
-        None => String::new(),
-    }
-}
-
 fn float_lit(s: &str) -> Result<String, String> {
     let x: f64 = s.trim().parse().map_err(|_| format!("not a number: {s}"))?;
     if !x.is_finite() {
@@ -151,13 +143,13 @@ fn emit_variables(w: &mut String, md: &ModelDescription) -> Result<(), String> {
         };
         let _ = writeln!(
             w,
-            "    Variable {{ name: {:?}, vr: {}, ty: VarType::{}, causality: Causality::{}, variability: Variability::{}, initial: Initial::{}, start: {start}, min: {}, max: {}, description: {:?} }},",
+            "    Variable {{ name: {:?}, vr: {}, ty: VarType::{}, causality: Causality::{:?}, variability: Variability::{:?}, initial: Initial::{:?}, start: {start}, min: {}, max: {}, description: {:?} }},",
             v.name,
             v.vr,
             v.ty,
-            camel(&v.causality),
-            camel(&v.variability),
-            camel(&v.initial),
+            v.causality,
+            v.variability,
+            v.initial,
             opt(&v.min)?,
             opt(&v.max)?,
             v.description

@@ -43,35 +43,19 @@
 use crate::{Dependency, Error, ModelDescription, Unknown, parse};
 use std::fmt::Write;
 
-/// The value reference of FMI 3.0's independent variable `time`.
-pub const TIME_VALUE_REFERENCE: u32 = 40_000;
-
-/// The offset per FMI 2.0 type: a variable's FMI 3.0 value reference is its FMI 2.0 one plus
-/// this; FMI 2.0 value references must stay below [`TYPE_OFFSET_STRIDE`].
-const OFFSETS: [(&str, &str, u32); 4] = [
-    ("Real", "Float64", 0),
-    ("Integer", "Int32", 10_000),
-    ("Boolean", "Boolean", 20_000),
-    ("String", "String", 30_000),
-];
-
-/// The width of each type's range of value references.
-pub const TYPE_OFFSET_STRIDE: u32 = 10_000;
+use fmi_schema::VarType;
+pub use fmi_schema::fmi3::{TIME_VALUE_REFERENCE, TYPE_OFFSET_STRIDE};
 
 /// The FMI 3.0 value reference of the FMI 2.0 variable of type `ty` ("Real", "Integer",
-/// "Boolean", "String") and value reference `vr`; None for another type or a `vr` outside the
-/// type's range.
+/// "Boolean", "String") and value reference `vr` (the rule of `fmi_schema::fmi3`); None for
+/// another type or a `vr` outside the type's range.
 pub fn value_reference(ty: &str, vr: u32) -> Option<u32> {
-    let (_, _, offset) = OFFSETS.iter().find(|(t, ..)| *t == ty)?;
-    (vr < TYPE_OFFSET_STRIDE).then_some(offset + vr)
+    fmi_schema::fmi3::checked_value_reference(VarType::from_name(ty)?, vr)
 }
 
 /// The FMI 3.0 element of an FMI 2.0 type.
 fn element(ty: &str) -> &'static str {
-    OFFSETS
-        .iter()
-        .find(|(t, ..)| *t == ty)
-        .map_or("?", |(_, e, _)| e)
+    VarType::from_name(ty).map_or("?", fmi_schema::fmi3::type_name)
 }
 
 /// Escapes an attribute value.

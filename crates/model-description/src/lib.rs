@@ -25,13 +25,14 @@
 //! let md = model_description::parse(xml).unwrap();
 //! assert_eq!(md.model_identifier, "M");
 //! assert_eq!(md.variables[0].unit.as_deref(), Some("m"));
-//! assert_eq!(md.variables[0].variability, "continuous"); // FMI's default, filled in
+//! assert_eq!(md.variables[0].variability.name(), "continuous"); // FMI's default, filled in
 //! ```
 #![deny(missing_docs)]
 
 pub mod fmi3;
 mod read3;
 
+pub use fmi_schema::{Causality, Initial, Variability};
 pub use read3::{MAX_ARRAY_ELEMENTS, parse as parse_fmi3};
 
 /// Reads an FMI 2.0 or an FMI 3.0 Co-Simulation description, by its fmiVersion ([`parse`],
@@ -112,12 +113,13 @@ pub struct Variable {
     /// The type element as written ("Enumeration" stays visible here).
     pub element: String,
     /// The causality, `local` when absent.
-    pub causality: String,
-    /// The variability, `continuous` when absent.
-    pub variability: String,
-    /// The initial attribute, FMI 2.0's default for the causality and variability when
-    /// absent (section 2.2.7).
-    pub initial: String,
+    pub causality: Causality,
+    /// The variability, `continuous` when absent (FMI 3.0: `discrete` for a type other than
+    /// Float64 and Float32).
+    pub variability: Variability,
+    /// The initial attribute, the standard's default for the causality and variability when
+    /// absent (FMI 2.0 section 2.2.7, FMI 3.0 section 2.4.7.5).
+    pub initial: Initial,
     /// The start value as written.
     pub start: Option<String>,
     /// The least value as written; for an Enumeration without one, its least item.
@@ -227,13 +229,31 @@ impl ModelDescription {
 }
 
 /// FMI 2.0 section 2.2.7, the table of default `initial` values.
-fn default_initial(causality: &str, variability: &str) -> &'static str {
+fn default_initial(causality: Causality, variability: Variability) -> Initial {
+    use Causality as C;
     match (causality, variability) {
-        ("parameter", _) | ("input", _) => "exact",
-        ("calculatedParameter", _) => "calculated",
-        (_, "constant") => "exact",
-        ("output", _) | ("local", _) => "calculated",
-        _ => "none",
+        (C::Parameter | C::Input, _) => Initial::Exact,
+        (C::CalculatedParameter, _) => Initial::Calculated,
+        (_, Variability::Constant) => Initial::Exact,
+        (C::Output | C::Local, _) => Initial::Calculated,
+        _ => Initial::None,
+    }
+}
+
+/// The attribute `attribute` of `node` as a word of the schema (`read` its spelling), or
+/// `default` when absent; another spelling is an error naming the variable `var`.
+pub(crate) fn word<W>(
+    node: roxmltree::Node,
+    attribute: &str,
+    default: W,
+    read: fn(&str) -> Option<W>,
+    var: &str,
+) -> Result<W, Error> {
+    match node.attribute(attribute) {
+        None => Ok(default),
+        Some(text) => read(text).ok_or_else(|| {
+            format!("{var}: {attribute}=\"{text}\" is not a value of the standard").into()
+        }),
     }
 }
 
@@ -451,15 +471,32 @@ fn variable(root: roxmltree::Node, sv: roxmltree::Node) -> Result<Variable, Erro
         "String" => "String",
         other => return Err(format!("{name}: unsupported type element {other}").into()),
     };
-    let causality = sv.attribute("causality").unwrap_or("local").to_string();
-    let variability = sv
-        .attribute("variability")
-        .unwrap_or("continuous")
-        .to_string();
-    let initial = sv
-        .attribute("initial")
-        .unwrap_or(default_initial(&causality, &variability))
-        .to_string();
+    let causality = word(
+        sv,
+        "causality",
+        Causality::Local,
+        Causality::from_name,
+        &name,
+    )?;
+    if causality == Causality::StructuralParameter {
+        return Err(
+            format!("{name}: causality structuralParameter is FMI 3.0's, not FMI 2.0's").into(),
+        );
+    }
+    let variability = word(
+        sv,
+        "variability",
+        Variability::Continuous,
+        Variability::from_name,
+        &name,
+    )?;
+    let initial = word(
+        sv,
+        "initial",
+        default_initial(causality, variability),
+        Initial::from_name,
+        &name,
+    )?;
     let mut min = tnode.attribute("min").map(str::to_string);
     let mut max = tnode.attribute("max").map(str::to_string);
     let mut items: Vec<i64> = Vec::new();
@@ -557,21 +594,14 @@ mod tests {
         assert_eq!(md.description, "d");
         assert!(md.can_get_and_set_fmu_state && !md.can_serialize_fmu_state);
         let p = md.variable("p").unwrap();
-        assert_eq!(
-            (p.initial.as_str(), p.unit.as_deref()),
-            ("exact", Some("kg"))
-        );
+        assert_eq!((p.initial.name(), p.unit.as_deref()), ("exact", Some("kg")));
         let m = md.variable("m").unwrap();
         assert_eq!((m.ty, m.element.as_str()), ("Integer", "Enumeration"));
         assert_eq!((m.min.as_deref(), m.max.as_deref()), (Some("2"), Some("3")));
         assert_eq!(m.items, [2, 3]);
         let x = md.at_index(3).unwrap();
         assert_eq!(
-            (
-                x.causality.as_str(),
-                x.variability.as_str(),
-                x.initial.as_str()
-            ),
+            (x.causality.name(), x.variability.name(), x.initial.name()),
             ("local", "continuous", "calculated")
         );
         assert_eq!(md.initial_unknowns[0].dependencies, Dependency::All);

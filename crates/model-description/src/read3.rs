@@ -16,19 +16,22 @@
 //! runs with the rest. An `<Alias>` is read as one more variable of its variable's value
 //! reference, type and causality, after every variable of the file.
 
-use crate::{Dependency, Error, ModelDescription, Unknown, Variable, wrong_kind};
+use crate::{
+    Causality, Dependency, Error, Initial, ModelDescription, Unknown, Variability, Variable, word,
+    wrong_kind,
+};
 use std::collections::HashMap;
 
 /// FMI 3.0 section 2.4.7.5, the default `initial` (the table of FMI 2.0, and none for the
 /// independent variable).
-fn default_initial(causality: &str, variability: &str) -> &'static str {
+fn default_initial(causality: Causality, variability: Variability) -> Initial {
+    use Causality as C;
     match (causality, variability) {
-        ("independent", _) => "none",
-        ("parameter", _) | ("input", _) | ("structuralParameter", _) => "exact",
-        ("calculatedParameter", _) => "calculated",
-        (_, "constant") => "exact",
-        ("output", _) | ("local", _) => "calculated",
-        _ => "none",
+        (C::Independent, _) => Initial::None,
+        (C::Parameter | C::Input | C::StructuralParameter, _) => Initial::Exact,
+        (C::CalculatedParameter, _) => Initial::Calculated,
+        (_, Variability::Constant) => Initial::Exact,
+        (C::Output | C::Local, _) => Initial::Calculated,
     }
 }
 
@@ -318,19 +321,32 @@ fn variable(
         let why = format!("a {element} array; arrays of numbers and Booleans are supported");
         return Ok(Read::Unsupported { name, vr, why });
     }
-    let causality = node.attribute("causality").unwrap_or("local").to_string();
-    let variability = node
-        .attribute("variability")
-        .unwrap_or(if matches!(ty, "Real" | "Float32") {
-            "continuous"
-        } else {
-            "discrete"
-        })
-        .to_string();
-    let initial = node
-        .attribute("initial")
-        .unwrap_or(default_initial(&causality, &variability))
-        .to_string();
+    let causality = word(
+        node,
+        "causality",
+        Causality::Local,
+        Causality::from_name,
+        &name,
+    )?;
+    let continuous = if matches!(ty, "Real" | "Float32") {
+        Variability::Continuous
+    } else {
+        Variability::Discrete
+    };
+    let variability = word(
+        node,
+        "variability",
+        continuous,
+        Variability::from_name,
+        &name,
+    )?;
+    let initial = word(
+        node,
+        "initial",
+        default_initial(causality, variability),
+        Initial::from_name,
+        &name,
+    )?;
     let start = match node.attribute("start") {
         Some(s) => Some(s.to_string()),
         None => node
@@ -494,7 +510,7 @@ mod tests {
         assert_eq!(three.default_step_size.as_deref(), Some("0.002"));
         let time = three.variable("time").unwrap();
         assert_eq!(
-            (time.vr, time.ty, time.causality.as_str()),
+            (time.vr, time.ty, time.causality.name()),
             (crate::fmi3::TIME_VALUE_REFERENCE, "Real", "independent")
         );
         for v in &two.variables {
@@ -572,7 +588,7 @@ mod tests {
         assert_eq!(names, ["h", "v", "h_ft"]);
         let (h, alias) = (&md.variables[0], &md.variables[2]);
         assert_eq!(
-            (alias.vr, alias.ty, alias.causality.as_str()),
+            (alias.vr, alias.ty, alias.causality.name()),
             (h.vr, h.ty, "output")
         );
         assert_eq!(
@@ -632,12 +648,12 @@ mod tests {
                 ("b", "Binary", 9),
             ]
         );
-        assert_eq!(md.variables[0].variability, "continuous"); // a float's default
+        assert_eq!(md.variables[0].variability.name(), "continuous"); // a float's default
         let a21 = &md.variables[4];
         assert_eq!(a21.array, Some(crate::ArrayElement { index: 2, len: 6 }));
         let x2 = &md.variables[9];
         assert_eq!(
-            (x2.start.as_deref(), x2.causality.as_str()),
+            (x2.start.as_deref(), x2.causality.name()),
             (Some("2"), "input")
         );
         assert_eq!(md.variables[10].element, "Enumeration");

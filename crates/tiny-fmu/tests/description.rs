@@ -4,38 +4,8 @@
 //! causality, variability, initial, start and range, the outputs and their dependencies.
 
 use fmi_slave::FmuModel;
-use fmi_slave::description::{Causality, Initial, Start, Variability};
+use fmi_slave::description::Start;
 use tiny::Tiny;
-
-fn causality(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::CalculatedParameter => "calculatedParameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local",
-        Causality::Independent => "independent",
-    }
-}
-
-fn variability(v: Variability) -> &'static str {
-    match v {
-        Variability::Constant => "constant",
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
-    }
-}
-
-fn initial(i: Initial) -> &'static str {
-    match i {
-        Initial::Exact => "exact",
-        Initial::Approx => "approx",
-        Initial::Calculated => "calculated",
-        Initial::None => "none",
-    }
-}
 
 fn start(s: Start) -> Option<String> {
     match s {
@@ -69,9 +39,10 @@ fn the_packed_description_is_the_models_own_table() {
         assert_eq!(x.name, n);
         assert_eq!(x.vr, r.vr, "{n}");
         assert_eq!(x.ty, r.ty.name(), "{n}");
-        assert_eq!(x.causality, causality(r.causality), "{n}");
-        assert_eq!(x.variability, variability(r.variability), "{n}");
-        assert_eq!(x.initial, initial(r.initial), "{n}");
+        // one schema: the reader's words and the table's are the same types
+        assert_eq!(x.causality, r.causality, "{n}");
+        assert_eq!(x.variability, r.variability, "{n}");
+        assert_eq!(x.initial, r.initial, "{n}");
         let parse = |s: &Option<String>| s.as_ref().map(|s| s.parse::<f64>().unwrap());
         assert_eq!(parse(&x.min), r.min, "{n} min");
         assert_eq!(parse(&x.max), r.max, "{n} max");

@@ -63,7 +63,7 @@ fn the_description_is_the_model() {
     let outputs = md
         .variables
         .iter()
-        .filter(|v| v.causality == "output")
+        .filter(|v| v.causality == model_description::Causality::Output)
         .count();
     assert_eq!(md.outputs.len(), outputs);
     assert_eq!(outputs, 14 + 3 + 6 + 1);

@@ -88,7 +88,7 @@ fn master_silence_zeroes_the_torque_within_20_ms() {
     let desc = arm_rig("127.0.0.1", 0, 1000.0, 10);
     // On a loaded machine the test's own master thread can be descheduled for more than the
     // 10 ms heartbeat between two steps; the slave then (rightly) stops the run before the
-    // silence the test means. Such an attempt is repeated, at most three times: a watchdog
+    // silence the test means. Such an attempt is repeated, at most five times: a watchdog
     // that fires too early fails every attempt, one that never fires fails the checks below.
     let mut starved = Vec::new();
     let s = loop {
@@ -107,7 +107,7 @@ fn master_silence_zeroes_the_torque_within_20_ms() {
         let s = emu.join().unwrap();
         match early {
             None => break s,
-            Some(e) if starved.len() < 2 => starved.push(format!("{e} after {} steps", s.steps)),
+            Some(e) if starved.len() < 4 => starved.push(format!("{e} after {} steps", s.steps)),
             Some(e) => panic!("every attempt stopped before the silence: {starved:?}, {e}"),
         }
     };

@@ -3,6 +3,7 @@
 //! connectors, .ssv files and their unused entries); connections, parameters, types, units and
 //! the feedthrough order are the builder's checks, with the SSD's file and line in front.
 
+use crate::Causality;
 use crate::builder::SystemBuilder;
 use crate::description::VarType;
 use crate::fmu::Fmu;
@@ -22,13 +23,16 @@ fn ssd_type_matches(declared: &str, ty: VarType) -> bool {
     }
 }
 
-fn kind_matches(kind: ConnectorKind, causality: &str) -> bool {
+fn kind_matches(kind: ConnectorKind, causality: Causality) -> bool {
     matches!(
         (kind, causality),
-        (ConnectorKind::Input, "input")
-            | (ConnectorKind::Output, "output")
-            | (ConnectorKind::Parameter, "parameter")
-            | (ConnectorKind::CalculatedParameter, "calculatedParameter")
+        (ConnectorKind::Input, Causality::Input)
+            | (ConnectorKind::Output, Causality::Output)
+            | (ConnectorKind::Parameter, Causality::Parameter)
+            | (
+                ConnectorKind::CalculatedParameter,
+                Causality::CalculatedParameter
+            )
             | (ConnectorKind::Other, _)
     )
 }
@@ -106,7 +110,7 @@ fn check_connectors(f: &str, c: &super::ComponentSpec, fmu: &Fmu) -> Result<()> 
                 c.name, k.name, c.source
             )));
         };
-        if !kind_matches(k.kind, &v.causality) {
+        if !kind_matches(k.kind, v.causality) {
             return Err(bad(format!(
                 "{f}: component {}: connector {} is declared {:?} but the FMU variable has causality {}",
                 c.name, k.name, k.kind, v.causality

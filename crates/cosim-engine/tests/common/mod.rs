@@ -6,8 +6,8 @@
 #![allow(dead_code)] // each test binary uses a part
 
 use cosim_engine::{
-    AlgorithmKind, Execution, MessageLog, Model, ModelDescription, Output, Recorder, Slave,
-    SlaveResult, System, SystemBuilder, Table, Value, VarType, Variable,
+    AlgorithmKind, Causality, Execution, MessageLog, Model, ModelDescription, Output, Recorder,
+    Slave, SlaveResult, System, SystemBuilder, Table, Value, VarType, Variable,
 };
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -222,8 +222,8 @@ impl Gain {
 
     pub fn with_unit(k: f64, unit: Option<&str>) -> Arc<Self> {
         let (mut u, mut y) = (
-            Variable::new("u", 0, VarType::Real, "input"),
-            Variable::new("y", 1, VarType::Real, "output"),
+            Variable::new("u", 0, VarType::Real, Causality::Input),
+            Variable::new("y", 1, VarType::Real, Causality::Output),
         );
         if let Some(unit) = unit {
             u = u.with_unit(unit);

@@ -315,7 +315,10 @@ impl<M: FmuModel> Instance<M> {
             Causality::CalculatedParameter => {
                 return Err(what("is a calculated parameter and cannot be set"));
             }
-            Causality::Local | Causality::Independent => return Err(what("cannot be set")),
+            // (a structural parameter is FMI 3.0's, which the layer's tables never declare)
+            Causality::Local | Causality::Independent | Causality::StructuralParameter => {
+                return Err(what("cannot be set"));
+            }
         }
         let initialized = matches!(
             self.machine,

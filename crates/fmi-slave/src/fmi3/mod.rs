@@ -7,8 +7,9 @@
 //! What differs from FMI 2.0, and only that, lives here:
 //! - value references: unique per FMU in 3.0, per type in 2.0. A variable's FMI 3.0 reference
 //!   is its 2.0 one plus a fixed offset per type ([`value_reference`]); the independent
-//!   variable `time` that 3.0 declares is Float64 [`TIME_VALUE_REFERENCE`]. The description
-//!   writer (`model_description::fmi3`) applies the same rule; a test checks both agree.
+//!   variable `time` that 3.0 declares is Float64 [`TIME_VALUE_REFERENCE`]. The rule is
+//!   written once, in `fmi-schema`, which the description writer (`model_description::fmi3`)
+//!   applies too.
 //! - the state table (`Call`): fmi3Get* is legal in Instantiated (start values), an
 //!   fmi3Error leads to Terminated instead of an error state (section 2.3.1), and there is no
 //!   fmi3SetupExperiment (fmi3EnterInitializationMode takes its arguments).
@@ -26,50 +27,10 @@ mod export;
 /// The C types of the official FMI 3.0.2 headers (bindgen's output).
 pub use crate::sys::fmi3 as sys;
 
-/// The independent variable `time`: a Float64 every FMI 3.0 description of the project declares
-/// (FMI 3.0 section 2.4.7.4 requires exactly one independent variable).
-pub const TIME_VALUE_REFERENCE: u32 = 40_000;
-
-/// The width of each type's range of FMI 3.0 value references: FMI 2.0 value references must
-/// stay below it.
-pub const TYPE_OFFSET_STRIDE: u32 = 10_000;
-
-/// The offset of a type's FMI 3.0 value references.
-pub const fn offset(ty: VarType) -> u32 {
-    match ty {
-        VarType::Real => 0,
-        VarType::Integer => TYPE_OFFSET_STRIDE,
-        VarType::Boolean => 2 * TYPE_OFFSET_STRIDE,
-        VarType::String => 3 * TYPE_OFFSET_STRIDE,
-    }
-}
-
-/// The FMI 3.0 value reference of the FMI 2.0 variable of type `ty` and reference `vr`.
-pub const fn value_reference(ty: VarType, vr: u32) -> u32 {
-    offset(ty) + vr
-}
-
-/// The FMI 2.0 value reference behind the FMI 3.0 reference `vr3` of type `ty`; None when
-/// `vr3` lies outside the type's range.
-pub const fn fmi2_value_reference(ty: VarType, vr3: u32) -> Option<u32> {
-    let o = offset(ty);
-    if vr3 >= o && vr3 - o < TYPE_OFFSET_STRIDE {
-        Some(vr3 - o)
-    } else {
-        None
-    }
-}
-
-/// The FMI 3.0 name of an FMI 2.0 type (an FMI 2.0 Real is an FMI 3.0 Float64, an Integer an
-/// Int32).
-pub const fn type_name(ty: VarType) -> &'static str {
-    match ty {
-        VarType::Real => "Float64",
-        VarType::Integer => "Int32",
-        VarType::Boolean => "Boolean",
-        VarType::String => "String",
-    }
-}
+pub use fmi_schema::fmi3::{
+    TIME_VALUE_REFERENCE, TYPE_OFFSET_STRIDE, fmi2_value_reference, offset, type_name,
+    value_reference,
+};
 
 /// The states of FMI 3.0 Co-Simulation without event mode, configuration mode or intermediate
 /// update (sections 2.3 and 4.2), as a view of the instance's [`MachineState`]: the layer keeps
@@ -337,29 +298,6 @@ mod tests {
         assert_eq!(State::of(MachineState::Error), State::Terminated);
         assert_eq!(State::of(MachineState::StepComplete), State::StepMode);
         assert_eq!(Rules::state_name(MachineState::StepComplete), "StepMode");
-    }
-
-    #[test]
-    fn value_references_map_both_ways_and_stay_in_their_types_range() {
-        for ty in [
-            VarType::Real,
-            VarType::Integer,
-            VarType::Boolean,
-            VarType::String,
-        ] {
-            for vr in [0, 1, 17, TYPE_OFFSET_STRIDE - 1] {
-                let vr3 = value_reference(ty, vr);
-                assert_eq!(fmi2_value_reference(ty, vr3), Some(vr), "{ty:?} {vr}");
-            }
-            assert_eq!(
-                fmi2_value_reference(ty, offset(ty) + TYPE_OFFSET_STRIDE),
-                None
-            );
-            if offset(ty) > 0 {
-                assert_eq!(fmi2_value_reference(ty, offset(ty) - 1), None);
-            }
-            assert_eq!(fmi2_value_reference(ty, TIME_VALUE_REFERENCE), None);
-        }
     }
 
     /// FMI 2.0 and 3.0 share the status codes the dispatch path returns for both.
