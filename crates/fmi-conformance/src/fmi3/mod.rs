@@ -1,8 +1,8 @@
-//! The FMI 3.0 Co-Simulation conformance suite and its harness (feature `conformance`, tests
-//! only): the entry points as function pointers (`fmi3_api!(crate_name)` for an FMU crate linked
-//! into the test), a logging callback that records into a [`LogSink`] (FMI 3.0's callback is
-//! not variadic, so no C shim), a checked wrapper over one instance ([`Instance`]), and the
-//! checks, one `#[test]` each through `conformance3_tests!(target())`.
+//! The FMI 3.0 Co-Simulation conformance suite and its harness (tests only): the entry points as
+//! function pointers (`fmi3_api!(crate_name)` for an FMU crate linked into the test), a logging
+//! callback that records into a [`LogSink`] (FMI 3.0's callback is not variadic, so no C shim), a
+//! checked wrapper over one instance ([`Instance`]), and the checks, one `#[test]` each through
+//! `conformance3_tests!(target())`.
 //!
 //! The suite takes the expected legality of every call in every state from the standard's
 //! text (sections 2.3 and 4.2), written out in the checks, not from the layer's table; and it
