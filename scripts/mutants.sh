@@ -41,8 +41,10 @@ if [ ${#files[@]} -eq 0 ]; then
          crates/fmi-slave/src/fmi2/model_exchange.rs crates/cosim-engine/src/slave.rs
          crates/cosim-engine/src/execution.rs crates/cosim-engine/src/algorithm.rs
          crates/cosim-engine/src/recorder.rs crates/cosim-engine/src/observer.rs
-         crates/dcp/src/master/mod.rs crates/dcp/src/master/configure.rs
-         crates/dcp/src/master/request.rs crates/dcp/src/slave/mod.rs crates/dcp/src/slave/config.rs
+         crates/dcp/src/master/link.rs crates/dcp/src/master/configure.rs
+         crates/dcp/src/master/request.rs crates/dcp/src/master/operations.rs
+         crates/dcp/src/master/session.rs crates/dcp/src/master/wire.rs
+         crates/dcp/src/master/socket.rs crates/dcp/src/slave/mod.rs crates/dcp/src/slave/config.rs
          crates/dcp/src/slave/control.rs crates/dcp/src/slave/data.rs crates/dcp/src/slave/timers.rs
          fmus/rig-proxy/src/link.rs fmus/rig-proxy/src/ports.rs fmus/rig-proxy/src/adapter.rs
          rig/slave/src/rig.rs rig/slave/src/ffi.rs rig/slave/src/rt.rs

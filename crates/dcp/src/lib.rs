@@ -12,7 +12,7 @@
 //! - `auth`: the authenticated mode, an extension outside the standard (HMAC tags, replay
 //!   window);
 //! - `master`: the master toward one slave (register, configure, NRT steps, SRT exchange,
-//!   heartbeat, stop), every wait bounded.
+//!   heartbeat, stop), every wait bounded: `Session` without I/O, `Master` on a socket.
 //!
 //! docs/dcp.md has the project's notes on the standard, its extensions and the
 //! interoperability observations against DCPLib.
@@ -31,6 +31,6 @@ pub mod udp;
 
 pub use dcpx::SlaveDescription;
 pub use ids::{DataType, ErrorCode, OpMode, Scope, State, TransportProtocol};
-pub use master::{Binding, LinkError, Master, MasterSettings};
+pub use master::{Binding, LinkError, Master, MasterSettings, Session};
 pub use pdu::{DecodeError, MAX_PDU_SIZE, Pdu};
 pub use slave::{Event, Slave, SlaveSettings};

@@ -2,19 +2,33 @@
 //! needs (time resolution, steps, inputs, outputs, scopes, network information, tunable
 //! parameters), STC_prepare and STC_configure; and the abandonment of a link that failed.
 
-use super::*;
+use super::link::Link;
+use super::{Binding, INPUT_DATA_ID, LinkError, OUTPUT_DATA_ID, PARAM_ID};
+use crate::ids::{DataType, ErrorCode, Scope, State, TransportProtocol};
+use crate::payload;
+use crate::pdu::{Ipv4Endpoint, Pdu};
+use std::net::SocketAddrV4;
+use std::time::Duration;
 
-impl Master {
-    /// The body of `connect` once the socket is bound and the binding checked.
-    pub(super) fn register_and_configure(
+/// What configuration needs of the slave description.
+pub(super) struct Registration {
+    /// The slave's UUID (STC_register).
+    pub uuid: [u8; 16],
+    /// The description's MaximumPeriodicInterval in seconds, if it has one.
+    pub heartbeat_seconds: Option<f64>,
+}
+
+impl Link {
+    /// The body of `connect` once the binding is checked.
+    pub(super) async fn register_and_configure(
         &mut self,
-        desc: &SlaveDescription,
+        desc: &Registration,
         binding: &Binding,
-        reply_to: SocketAddrV4,
     ) -> Result<(), LinkError> {
         let m = self;
         let rx = m.s.slave_id;
         let uuid = desc.uuid;
+        let reply_to = m.reply_to;
         let op_mode = m.s.op_mode as u8;
         m.register_seq = m.seq;
         m.stc("STC_register", |seq, st| Pdu::StcRegister {
@@ -25,39 +39,43 @@ impl Master {
             op_mode,
             major_version: 1,
             minor_version: 0,
-        })?;
+        })
+        .await?;
         m.heartbeat = m.s.heartbeat_period.or_else(|| {
-            desc.heartbeat_seconds()
+            desc.heartbeat_seconds
                 .map(|t| Duration::from_secs_f64(t / 2.0))
         });
-        m.last_beat = Instant::now();
-        m.wait_state(State::Configuration)?;
+        m.last_beat = m.now();
+        m.wait_state(State::Configuration).await?;
         let (n, d) = m.s.time_res;
         m.cfg("CFG_time_res", |seq| Pdu::CfgTimeRes {
             pdu_seq_id: seq,
             receiver: rx,
             numerator: n,
             denominator: d,
-        })?;
-        m.configure_inputs(&binding.inputs)?;
-        m.configure_outputs(&binding.outputs, reply_to)?;
-        m.configure_parameters(binding)?;
+        })
+        .await?;
+        m.configure_inputs(&binding.inputs).await?;
+        m.configure_outputs(&binding.outputs, reply_to).await?;
+        m.configure_parameters(binding).await?;
         m.stc("STC_prepare", |seq, st| Pdu::StcPrepare {
             pdu_seq_id: seq,
             receiver: rx,
             state_id: st,
-        })?;
-        m.wait_state(State::Prepared)?;
+        })
+        .await?;
+        m.wait_state(State::Prepared).await?;
         m.stc("STC_configure", |seq, st| Pdu::StcConfigure {
             pdu_seq_id: seq,
             receiver: rx,
             state_id: st,
-        })?;
-        m.wait_state(State::Configured)
+        })
+        .await?;
+        m.wait_state(State::Configured).await
     }
 
     /// CFG_input for each input, then its scope and where the slave receives them.
-    fn configure_inputs(&mut self, inputs: &[(u64, DataType)]) -> Result<(), LinkError> {
+    async fn configure_inputs(&mut self, inputs: &[(u64, DataType)]) -> Result<(), LinkError> {
         if inputs.is_empty() {
             return Ok(());
         }
@@ -75,14 +93,16 @@ impl Master {
                 pos: pos as u16,
                 target_vr: vr,
                 source_data_type: t as u8,
-            })?;
+            })
+            .await?;
         }
         m.cfg("CFG_scope", |seq| Pdu::CfgScope {
             pdu_seq_id: seq,
             receiver: rx,
             data_id: INPUT_DATA_ID,
             scope: Scope::InitializationRunNonRealTime as u8,
-        })?;
+        })
+        .await?;
         m.cfg("CFG_source_network_information", |seq| {
             Pdu::CfgSourceNetworkInformation {
                 pdu_seq_id: seq,
@@ -90,12 +110,13 @@ impl Master {
                 data_id: INPUT_DATA_ID,
                 endpoint: endpoint_slave,
             }
-        })?;
+        })
+        .await?;
         Ok(())
     }
 
     /// CFG_output for each output, then their steps, scope and where the master receives them.
-    fn configure_outputs(
+    async fn configure_outputs(
         &mut self,
         outputs: &[(u64, DataType)],
         reply_to: SocketAddrV4,
@@ -113,7 +134,8 @@ impl Master {
                 data_id: OUTPUT_DATA_ID,
                 pos: pos as u16,
                 source_vr: vr,
-            })?;
+            })
+            .await?;
         }
         let steps = m.s.steps;
         m.cfg("CFG_steps", |seq| Pdu::CfgSteps {
@@ -121,13 +143,15 @@ impl Master {
             receiver: rx,
             steps,
             data_id: OUTPUT_DATA_ID,
-        })?;
+        })
+        .await?;
         m.cfg("CFG_scope", |seq| Pdu::CfgScope {
             pdu_seq_id: seq,
             receiver: rx,
             data_id: OUTPUT_DATA_ID,
             scope: Scope::InitializationRunNonRealTime as u8,
-        })?;
+        })
+        .await?;
         m.cfg("CFG_target_network_information", |seq| {
             Pdu::CfgTargetNetworkInformation {
                 pdu_seq_id: seq,
@@ -135,13 +159,14 @@ impl Master {
                 data_id: OUTPUT_DATA_ID,
                 endpoint: endpoint_master,
             }
-        })?;
+        })
+        .await?;
         Ok(())
     }
 
     /// CFG_parameter for each parameter value, CFG_tunable_parameter for each tunable one and
     /// where the slave receives their DAT_parameter.
-    fn configure_parameters(&mut self, binding: &Binding) -> Result<(), LinkError> {
+    async fn configure_parameters(&mut self, binding: &Binding) -> Result<(), LinkError> {
         let m = self;
         let rx = m.s.slave_id;
         for &(vr, t, x) in &binding.parameters {
@@ -153,7 +178,8 @@ impl Master {
                 parameter_vr: vr,
                 source_data_type: t as u8,
                 payload: bytes.clone(),
-            })?;
+            })
+            .await?;
         }
         if !binding.tunables.is_empty() {
             for (pos, &(vr, t)) in binding.tunables.iter().enumerate() {
@@ -164,7 +190,8 @@ impl Master {
                     pos: pos as u16,
                     parameter_vr: vr,
                     source_data_type: t as u8,
-                })?;
+                })
+                .await?;
             }
             let endpoint_param = Ipv4Endpoint::new(
                 TransportProtocol::UdpIpv4 as u8,
@@ -177,7 +204,8 @@ impl Master {
                     param_id: PARAM_ID,
                     endpoint: endpoint_param,
                 }
-            })?;
+            })
+            .await?;
         }
         Ok(())
     }
@@ -190,7 +218,7 @@ impl Master {
     /// went unanswered (`a_connection_that_gave_up_leaves_the_rig_free_for_the_next_one` in
     /// rig/emulator/tests/proxy_link.rs; seen once in the proxy's random call sequences). A
     /// slave that never registered this master refuses what is sent, or never sees it.
-    pub(super) fn abandon(&mut self, why: &LinkError) {
+    pub(super) async fn abandon(&mut self, why: &LinkError) {
         if self.state == State::Alive && !matches!(why, LinkError::Timeout { .. }) {
             // STC_register was refused (a taken slave, another UUID, ...): nothing registered
             return;
@@ -209,9 +237,9 @@ impl Master {
         self.s.retries = self.s.retries.min(1);
         for _ in 0..2 {
             if self.state != State::Configuration {
-                let _ = self.stop();
+                let _ = self.stop().await;
             }
-            match self.deregister() {
+            match self.deregister().await {
                 // wrong about the id (the request was not executed after all): the slave
                 // named the one it expects, which is ours now
                 Err(LinkError::Refused {

@@ -45,6 +45,8 @@ pub enum LinkError {
     Io(String),
     /// A configuration the master cannot carry out (names the variable or setting).
     Config(String),
+    /// A `Session` asked for an operation (named) while another one was in flight.
+    Busy(String),
 }
 
 impl std::fmt::Display for LinkError {
@@ -102,6 +104,10 @@ impl std::fmt::Display for LinkError {
             ),
             LinkError::Io(e) => write!(f, "socket: {e}"),
             LinkError::Config(e) => write!(f, "configuration: {e}"),
+            LinkError::Busy(op) => write!(
+                f,
+                "{op} asked while another operation of the DCP session is in flight (one at a time; take its outcome first)"
+            ),
         }
     }
 }

@@ -1,29 +1,51 @@
 //! The request machinery under every operation: a CFG_ or STC_ request sent, resent as the
 //! same bytes and answered (the recovery rules of the module documentation), the slave's state
-//! waited for, and one datagram received and authenticated.
+//! waited for, and one datagram received and authenticated. Every wait is on the wire
+//! (`WireEnd::receive`) up to a deadline of the driver's clock.
 
-use super::*;
+use super::link::Link;
+use super::wire::Arrival;
+use super::{LinkError, OUTPUT_DATA_ID, Reply};
+use crate::ids::{ErrorCode, State};
+use crate::payload;
+use crate::pdu::Pdu;
+use crate::slave_state;
+use std::time::Instant;
 
-impl Master {
-    pub(super) fn cfg(&mut self, name: &str, build: impl Fn(u16) -> Pdu) -> Result<(), LinkError> {
-        self.heartbeat_if_due()?;
+/// What one datagram read from the wire was, for the caller.
+pub(super) enum Received {
+    /// The deadline passed.
+    Deadline,
+    /// Taken in (a notification, outputs) or dropped: nothing for the caller.
+    Taken,
+    /// A response (RSP_*), for the caller to match.
+    Response(Pdu),
+}
+
+impl Link {
+    pub(super) async fn cfg(
+        &mut self,
+        name: &str,
+        build: impl Fn(u16) -> Pdu,
+    ) -> Result<(), LinkError> {
+        self.heartbeat_if_due().await?;
         let bytes = build(self.seq).encode();
-        self.exchange_request(name, &bytes).map(|_| ())
+        self.exchange_request(name, &bytes).await.map(|_| ())
     }
 
     /// An STC request built for the current sequence id and slave state; a stale state id is
     /// corrected once after asking the slave.
-    pub(super) fn stc(
+    pub(super) async fn stc(
         &mut self,
         name: &str,
         build: impl Fn(u16, u8) -> Pdu,
     ) -> Result<(), LinkError> {
-        self.heartbeat_if_due()?;
+        self.heartbeat_if_due().await?;
         // the slave's state table decides what may be sent: a request it would refuse is not
         // sent (after asking the state once, in case our view is stale)
         let type_id = build(0, 0).type_id();
         if slave_state::on_request(self.state, type_id, self.s.op_mode).is_err() {
-            self.poll_state()?;
+            self.poll_state().await?;
             if slave_state::on_request(self.state, type_id, self.s.op_mode).is_err() {
                 if matches!(
                     self.state,
@@ -48,22 +70,22 @@ impl Master {
             }
         }
         let bytes = build(self.seq, self.state as u8).encode();
-        let r = match self.exchange_request(name, &bytes) {
+        let r = match self.exchange_request(name, &bytes).await {
             Err(LinkError::Refused {
                 code: ErrorCode::InvalidStateId,
                 ..
             }) => {
                 // our view was stale (a notification lost, or the slave changed state on
                 // its own): ask, and send it once more with the state the slave has
-                self.poll_state()?;
+                self.poll_state().await?;
                 let bytes = build(self.seq, self.state as u8).encode();
-                self.exchange_request(name, &bytes)
+                self.exchange_request(name, &bytes).await
             }
             r => r,
         };
         match r {
             Ok(_) => Ok(()),
-            Err(e) => Err(self.explain(e)),
+            Err(e) => Err(self.explain(e).await),
         }
     }
 
@@ -71,7 +93,7 @@ impl Master {
     /// names is not the slave's) asks the slave's state, to say why: a slave that restarted
     /// (ALIVE) or fell into its error state is reported as such. (A slave whose watchdog trips
     /// between STC_do_step and STC_send_outputs answers the latter with 0x200D.)
-    pub(super) fn explain(&mut self, e: LinkError) -> LinkError {
+    pub(super) async fn explain(&mut self, e: LinkError) -> LinkError {
         if let LinkError::Refused {
             request,
             code: ErrorCode::ProtocolErrorPduNotAllowedInThisState,
@@ -90,7 +112,7 @@ impl Master {
             return e;
         };
         let before = self.state;
-        if let Err(poll) = self.poll_state() {
+        if let Err(poll) = self.poll_state().await {
             return poll;
         }
         if self.state != before
@@ -107,43 +129,36 @@ impl Master {
         e
     }
 
-    pub(super) fn poll_state(&mut self) -> Result<(), LinkError> {
+    pub(super) async fn poll_state(&mut self) -> Result<(), LinkError> {
         self.counters.state_polls += 1;
-        self.inf_state()
+        self.inf_state().await
     }
 
     /// INF_state, answered with the slave's state (each one is a heartbeat too).
-    pub(super) fn inf_state(&mut self) -> Result<(), LinkError> {
+    pub(super) async fn inf_state(&mut self) -> Result<(), LinkError> {
         let rx = self.s.slave_id;
-        self.last_beat = Instant::now();
+        self.last_beat = self.now();
         let bytes = Pdu::InfState {
             pdu_seq_id: self.seq,
             receiver: rx,
         }
         .encode();
-        if let Reply::StateAck(s) = self.exchange_request("INF_state", &bytes)? {
+        if let Reply::StateAck(s) = self.exchange_request("INF_state", &bytes).await? {
             self.set_state(s);
         }
         Ok(())
     }
 
-    pub(super) fn set_state(&mut self, s: u8) {
-        if let Some(st) = State::from_repr(s) {
-            self.state = st;
-            self.state_reports += 1;
-        }
-    }
-
     /// Waits for the slave to reach `target`, asking with INF_state when no notification
     /// comes; fails when the slave is in its error state or nothing answers.
-    pub(super) fn wait_state(&mut self, target: State) -> Result<(), LinkError> {
+    pub(super) async fn wait_state(&mut self, target: State) -> Result<(), LinkError> {
         // An error state seen before this wait began is stale for it: the request just
         // acknowledged (STC_reset, STC_deregister) leads out of it, and the notification of
         // the new state is still on its way.
         let stale_error = matches!(self.state, State::ErrorHandling | State::ErrorResolved);
         let seen = self.state_reports;
         for _ in 0..=self.s.retries {
-            let end = Instant::now() + self.s.reply_timeout;
+            let end = self.now() + self.s.reply_timeout;
             while self.state != target {
                 let fresh = !stale_error || self.state_reports != seen;
                 if fresh && matches!(self.state, State::ErrorHandling | State::ErrorResolved) {
@@ -152,15 +167,14 @@ impl Master {
                         actual: self.state,
                     });
                 }
-                let Some(wait) = end.checked_duration_since(Instant::now()) else {
+                if let Received::Deadline = self.receive_one(end).await? {
                     break;
-                };
-                self.receive_one(wait)?;
+                }
             }
             if self.state == target {
                 return Ok(());
             }
-            self.poll_state()?;
+            self.poll_state().await?;
             if self.state == target {
                 return Ok(());
             }
@@ -172,22 +186,24 @@ impl Master {
     }
 
     /// Sends a request (the same bytes on every attempt) and waits for its response.
-    pub(super) fn exchange_request(
+    pub(super) async fn exchange_request(
         &mut self,
         name: &str,
         bytes: &[u8],
     ) -> Result<Reply, LinkError> {
         let seq = self.seq;
-        let started = Instant::now();
+        let started = self.now();
         for attempt in 0..=self.s.retries {
             if attempt > 0 {
                 self.counters.resends += 1;
             }
             self.send(bytes, self.s.slave)?;
-            let end = Instant::now() + self.s.reply_timeout;
-            while let Some(wait) = end.checked_duration_since(Instant::now()) {
-                let Some(reply) = self.receive_one(wait)? else {
-                    continue;
+            let end = self.now() + self.s.reply_timeout;
+            loop {
+                let reply = match self.receive_one(end).await? {
+                    Received::Deadline => break,
+                    Received::Taken => continue,
+                    Received::Response(reply) => reply,
                 };
                 // only an answer to this request (not a late copy of an earlier one's)
                 if reply.response_seq_id() != Some(seq) {
@@ -234,59 +250,46 @@ impl Master {
         Err(LinkError::Timeout {
             request: name.to_string(),
             attempts: self.s.retries + 1,
-            waited: started.elapsed(),
+            waited: self.now().saturating_duration_since(started),
         })
     }
 
-    /// Datagrams the authenticated mode dropped.
-    pub fn auth_counters(&self) -> AuthCounters {
-        self.auth.as_ref().map(|a| a.counters).unwrap_or_default()
-    }
-
-    /// Sends one PDU's bytes (sealed in the authenticated mode).
-    pub(super) fn send(&mut self, pdu: &[u8], to: SocketAddrV4) -> Result<(), LinkError> {
-        let r = match self.auth.as_mut() {
-            Some(a) => self.sock.send_to(&a.seal(pdu), to),
-            None => self.sock.send_to(pdu, to),
-        };
-        r.map(|_| ()).map_err(io)
-    }
-
-    /// Receives at most one datagram within `wait`; notifications and data are taken in
-    /// here, responses (RSP_*) are returned to the caller, anything else is dropped.
-    pub(super) fn receive_one(&mut self, wait: Duration) -> Result<Option<Pdu>, LinkError> {
-        let Some((n, from)) = recv_within(&self.sock, &mut self.buf, wait).map_err(io)? else {
-            return Ok(None);
+    /// Reads at most one datagram, waiting until `until`; notifications and data are taken
+    /// in here, responses (RSP_*) are returned to the caller, anything else is dropped.
+    pub(super) async fn receive_one(&mut self, until: Instant) -> Result<Received, LinkError> {
+        let (from, datagram) = match self.wire.receive(until).await? {
+            Arrival::Deadline => return Ok(Received::Deadline),
+            Arrival::Datagram(from, datagram) => (from, datagram),
         };
         if from.ip() != self.s.slave.ip()
             || (from.port() != self.s.slave.port() && from.port() != self.s.slave_data_port)
         {
             self.counters.foreign += 1;
-            return Ok(None);
+            return Ok(Received::Taken);
         }
         let bytes = match self.auth.as_mut() {
-            None => &self.buf[..n],
-            Some(a) => match a.open(&self.buf[..n]) {
+            None => &datagram[..],
+            Some(a) => match a.open(&datagram) {
                 Ok(p) => p,
-                Err(_) => return Ok(None),
+                Err(_) => return Ok(Received::Taken),
             },
         };
         let pdu = match Pdu::decode(bytes) {
             Ok(p) => p,
             Err(_) => {
                 self.counters.malformed += 1;
-                return Ok(None);
+                return Ok(Received::Taken);
             }
         };
         if pdu.sender().is_some_and(|id| id != self.s.slave_id) {
             // another slave's answer or notification from the same address
             self.counters.misaddressed += 1;
-            return Ok(None);
+            return Ok(Received::Taken);
         }
         match &pdu {
             Pdu::NtfStateChanged { state_id, .. } => {
                 self.set_state(*state_id);
-                Ok(None)
+                Ok(Received::Taken)
             }
             Pdu::DatInputOutput {
                 pdu_seq_id,
@@ -297,7 +300,7 @@ impl Master {
                     let d = pdu_seq_id.wrapping_sub(last);
                     if d == 0 || d >= 0x8000 {
                         self.counters.stale_outputs += 1;
-                        return Ok(None);
+                        return Ok(Received::Taken);
                     }
                 }
                 match payload::read(&self.output_types, bytes) {
@@ -308,11 +311,12 @@ impl Master {
                     }
                     Err(_) => self.counters.malformed += 1,
                 }
-                Ok(None)
+                Ok(Received::Taken)
             }
             // anything else but a response (the slave's logs, data of another id) is not for
             // the caller either
-            _ => Ok(pdu.response_seq_id().is_some().then_some(pdu)),
+            _ if pdu.response_seq_id().is_some() => Ok(Received::Response(pdu)),
+            _ => Ok(Received::Taken),
         }
     }
 }

@@ -1,6 +1,7 @@
 //! Unit tests of the master's error wording.
 
 use super::*;
+use crate::ids::{ErrorCode, State};
 
 #[test]
 fn errors_say_what_failed_and_what_the_slave_state_means() {

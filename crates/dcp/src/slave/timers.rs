@@ -28,8 +28,10 @@ impl Slave {
             Some(e) => watch.min(e.3 + REORDER_HOLD),
             None => watch,
         };
+        // the slave's own clock ticks in SRT and HRT only: an NRT step is the master's, and
+        // the tick STC_run set would stay in the past (a poll loop spinning between steps)
         match self.next_tick {
-            Some(t) if self.state == State::Running => t.min(watch),
+            Some(t) if self.state == State::Running && self.op_mode != OpMode::Nrt => t.min(watch),
             _ => watch,
         }
     }

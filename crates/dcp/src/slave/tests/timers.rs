@@ -340,3 +340,17 @@ fn once_stopped_an_srt_slave_is_due_only_at_its_watchdog() {
     // for it would spin)
     assert_eq!(r.s.next_deadline(r.t), r.t + Duration::from_millis(100));
 }
+
+#[test]
+fn a_running_nrt_slave_is_due_only_at_its_watchdog_between_steps() {
+    let mut r = Session::new(OpMode::Nrt);
+    r.configure();
+    r.run();
+    assert_eq!(r.s.state(), State::Running);
+    // no clock of its own in NRT: a second after STC_run (no step since) the slave is due at
+    // its heartbeat limit, not at a tick a second in the past (a socket loop waiting for that
+    // spun at 100 % of a core while the master paused between steps)
+    let later = r.t + Duration::from_millis(50);
+    assert_eq!(r.s.next_deadline(later), r.t + Duration::from_millis(100));
+    assert_eq!(r.s.poll(later, &mut r.out), None);
+}
