@@ -11,100 +11,9 @@ use crate::Result;
 use crate::error::{Context as _, err};
 use std::collections::HashMap;
 
-/// A variable's type as the engine exchanges it: FMI 2.0's four (an FMI 3.0 Float64 is a
-/// Real, an Int32 an Integer) and the types FMI 3.0 adds (an FMI 3.0 Enumeration is an Int64,
-/// as its accessors are). Clocks are not exchanged.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum VarType {
-    /// A 64-bit float (fmi2Real, fmi3Float64).
-    Real,
-    /// A 32-bit signed integer (fmi2Integer, fmi3Int32).
-    Integer,
-    /// A boolean.
-    Boolean,
-    /// A text.
-    String,
-    /// fmi3Float32.
-    Float32,
-    /// fmi3Int8.
-    Int8,
-    /// fmi3UInt8.
-    UInt8,
-    /// fmi3Int16.
-    Int16,
-    /// fmi3UInt16.
-    UInt16,
-    /// fmi3UInt32.
-    UInt32,
-    /// fmi3Int64 (and an FMI 3.0 Enumeration).
-    Int64,
-    /// fmi3UInt64.
-    UInt64,
-    /// fmi3Binary: a byte string.
-    Binary,
-}
-
-impl VarType {
-    /// Every type, FMI 2.0's four first.
-    pub const ALL: [VarType; 13] = [
-        VarType::Real,
-        VarType::Integer,
-        VarType::Boolean,
-        VarType::String,
-        VarType::Float32,
-        VarType::Int8,
-        VarType::UInt8,
-        VarType::Int16,
-        VarType::UInt16,
-        VarType::UInt32,
-        VarType::Int64,
-        VarType::UInt64,
-        VarType::Binary,
-    ];
-
-    /// `Real`, `Integer`, `Boolean`, `String`, or the FMI 3.0 type's name (`Float32`, ...).
-    pub fn name(self) -> &'static str {
-        match self {
-            VarType::Real => "Real",
-            VarType::Integer => "Integer",
-            VarType::Boolean => "Boolean",
-            VarType::String => "String",
-            VarType::Float32 => "Float32",
-            VarType::Int8 => "Int8",
-            VarType::UInt8 => "UInt8",
-            VarType::Int16 => "Int16",
-            VarType::UInt16 => "UInt16",
-            VarType::UInt32 => "UInt32",
-            VarType::Int64 => "Int64",
-            VarType::UInt64 => "UInt64",
-            VarType::Binary => "Binary",
-        }
-    }
-
-    /// The type named `name` by [`VarType::name`], or by the model-description reader
-    /// (which also writes FMI 3.0's `Float64` as Real and `Int32` as Integer).
-    pub fn from_name(name: &str) -> Option<VarType> {
-        match name {
-            "Float64" => Some(VarType::Real),
-            "Int32" => Some(VarType::Integer),
-            _ => VarType::ALL.into_iter().find(|t| t.name() == name),
-        }
-    }
-
-    /// Whether the engine exchanges it through the slave's typed calls of FMI 2.0's four
-    /// types (`Slave::get_real`, ...) rather than `Slave::get_values`.
-    pub fn is_fmi2(self) -> bool {
-        matches!(
-            self,
-            VarType::Real | VarType::Integer | VarType::Boolean | VarType::String
-        )
-    }
-
-    /// Whether its values are numbers (all but String and Binary; a Boolean as 0 or 1).
-    pub fn is_numeric(self) -> bool {
-        !matches!(self, VarType::String | VarType::Binary)
-    }
-}
+/// A variable's type as the engine exchanges it: the schema's, shared with the description
+/// reader (FMI 2.0's four, then the types FMI 3.0 adds).
+pub use model_description::VarType;
 
 /// One variable.
 #[derive(Clone, Debug)]
@@ -328,7 +237,7 @@ impl ModelDescription {
             variables.push(Variable {
                 name: v.name.clone(),
                 vr,
-                ty: VarType::from_name(v.ty).unwrap_or(VarType::String),
+                ty: v.ty,
                 causality: v.causality,
                 unit: v.unit.clone(),
             });

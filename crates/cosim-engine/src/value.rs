@@ -383,7 +383,7 @@ mod tests {
 
     #[test]
     fn values_hold_one_type_and_give_back_each_value() {
-        for ty in VarType::ALL {
+        for &ty in VarType::ALL {
             match Values::zeros(ty, 2) {
                 None => assert!(ty.is_fmi2(), "{ty:?}"),
                 Some(v) => {

@@ -29,7 +29,7 @@ mod vr {
 const fn var(
     name: &'static str,
     vr: u32,
-    ty: VarType,
+    ty: Fmi2Type,
     causality: Causality,
     variability: Variability,
     initial: Initial,
@@ -55,7 +55,7 @@ const VARS: &[Variable] = &[
     var(
         "period",
         vr::PERIOD,
-        VarType::Real,
+        Fmi2Type::Real,
         Causality::Parameter,
         Variability::Fixed,
         Initial::Exact,
@@ -66,7 +66,7 @@ const VARS: &[Variable] = &[
     var(
         "end_time",
         vr::END_TIME,
-        VarType::Real,
+        Fmi2Type::Real,
         Causality::Parameter,
         Variability::Fixed,
         Initial::Exact,
@@ -77,7 +77,7 @@ const VARS: &[Variable] = &[
     var(
         "counter",
         vr::COUNTER,
-        VarType::Integer,
+        Fmi2Type::Integer,
         Causality::Output,
         Variability::Discrete,
         Initial::Calculated,
@@ -88,7 +88,7 @@ const VARS: &[Variable] = &[
     var(
         "level",
         vr::LEVEL,
-        VarType::Real,
+        Fmi2Type::Real,
         Causality::Output,
         Variability::Discrete,
         Initial::Calculated,
@@ -98,7 +98,7 @@ const VARS: &[Variable] = &[
     ),
 ];
 
-fn lookup(ty: VarType, vr: u32) -> Option<&'static Variable> {
+fn lookup(ty: Fmi2Type, vr: u32) -> Option<&'static Variable> {
     VARS.iter().find(|v| v.ty == ty && v.vr == vr)
 }
 

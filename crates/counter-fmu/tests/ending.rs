@@ -99,7 +99,10 @@ fn the_packed_description_is_the_models_own_table() {
     assert_eq!(md.model_exchange_identifier.is_some(), own.model_exchange);
     assert_eq!(md.variables.len(), own.variables.len());
     for (x, r) in md.variables.iter().zip(own.variables) {
-        assert_eq!((x.name.as_str(), x.vr, x.ty), (r.name, r.vr, r.ty.name()));
+        assert_eq!(
+            (x.name.as_str(), x.vr, x.ty.name()),
+            (r.name, r.vr, r.ty.name())
+        );
         let start = x.start.as_ref().map(|s| s.parse::<f64>().unwrap());
         let want = match r.start {
             fmi_slave::description::Start::Real(v) => Some(v),

@@ -8,7 +8,7 @@
 //! to probe comes from the variable table.
 
 use super::harness::*;
-use fmi_slave::description::{Causality, ModelDescription, VarType, Variability, Variable};
+use fmi_slave::description::{Causality, Fmi2Type, ModelDescription, Variability, Variable};
 use fmi_slave::sys::*;
 
 /// The ten Model Exchange entry points of an FMU.
@@ -119,7 +119,7 @@ impl Target {
     /// at its start values moves: what the checks that integrate compare.
     fn drive(&self, s: &crate::Instance) {
         for v in self.description.variables.iter().filter(|v| {
-            v.ty == VarType::Real
+            v.ty == Fmi2Type::Real
                 && v.causality == Causality::Input
                 && v.variability == Variability::Continuous
         }) {
@@ -135,7 +135,7 @@ impl Target {
 
     fn variable(&self, vr: u32) -> &'static Variable {
         self.description
-            .variable(VarType::Real, vr)
+            .variable(Fmi2Type::Real, vr)
             .expect("a state of the table is a Real of the table")
     }
 }
@@ -517,7 +517,7 @@ pub fn integrating_the_derivatives_reproduces_a_co_simulation_step(t: &Target) {
 pub fn what_may_be_set_depends_on_the_mode(t: &Target) {
     let find = |f: &dyn Fn(&Variable) -> bool| t.description.variables.iter().find(|v| f(v));
     let input = find(&|v| {
-        v.ty == VarType::Real
+        v.ty == Fmi2Type::Real
             && v.causality == Causality::Input
             && v.variability == Variability::Continuous
     })
@@ -534,7 +534,7 @@ pub fn what_may_be_set_depends_on_the_mode(t: &Target) {
         m.s.log.dump()
     );
     if let Some(tunable) = find(&|v| {
-        v.ty == VarType::Real
+        v.ty == Fmi2Type::Real
             && v.causality == Causality::Parameter
             && v.variability == Variability::Tunable
     }) {
@@ -553,7 +553,7 @@ pub fn what_may_be_set_depends_on_the_mode(t: &Target) {
         );
     }
     if let Some(fixed) = find(&|v| {
-        v.ty == VarType::Real
+        v.ty == Fmi2Type::Real
             && v.causality == Causality::Parameter
             && v.variability == Variability::Fixed
     }) {
@@ -565,7 +565,7 @@ pub fn what_may_be_set_depends_on_the_mode(t: &Target) {
             &[fixed.name, "after initialization"],
         );
     }
-    if let Some(int) = find(&|v| v.ty == VarType::Integer && v.causality == Causality::Parameter) {
+    if let Some(int) = find(&|v| v.ty == Fmi2Type::Integer && v.causality == Causality::Parameter) {
         let m = t.running("me-set-4");
         let x = match int.start {
             fmi_slave::description::Start::Integer(x) => x,
@@ -735,7 +735,7 @@ fn me_apply(
         .description
         .variables
         .iter()
-        .filter(|v| v.ty == VarType::Real)
+        .filter(|v| v.ty == Fmi2Type::Real)
         .map(|v| v.vr)
         .collect();
     let status = match op {

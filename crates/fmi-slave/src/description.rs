@@ -2,7 +2,7 @@
 //! The FMI layer checks causality, variability, ranges and finiteness against this table
 //! before a model ever sees a value, so a model only handles value references it declared.
 
-pub use fmi_schema::{Causality, Initial, VarType, Variability};
+pub use fmi_schema::{Causality, Fmi2Type, Initial, Variability};
 
 /// A declared start value.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -27,7 +27,7 @@ pub struct Variable {
     /// Its value reference (unique per type).
     pub vr: u32,
     /// Its type.
-    pub ty: VarType,
+    pub ty: Fmi2Type,
     /// Its causality.
     pub causality: Causality,
     /// Its variability.
@@ -92,12 +92,12 @@ pub struct ModelDescription {
     /// `export_fmi2_me!`).
     pub model_exchange: bool,
     /// The variable of a type and value reference (generated: a match, no search).
-    pub lookup: fn(VarType, u32) -> Option<&'static Variable>,
+    pub lookup: fn(Fmi2Type, u32) -> Option<&'static Variable>,
 }
 
 impl ModelDescription {
     /// The variable of type `ty` with value reference `vr`.
-    pub fn variable(&self, ty: VarType, vr: u32) -> Option<&'static Variable> {
+    pub fn variable(&self, ty: Fmi2Type, vr: u32) -> Option<&'static Variable> {
         (self.lookup)(ty, vr)
     }
 

@@ -13,7 +13,7 @@ const fn real(name: &'static str, vr: u32, causality: Causality, start: Start) -
     Variable {
         name,
         vr,
-        ty: VarType::Real,
+        ty: Fmi2Type::Real,
         causality,
         variability: if matches!(causality, Causality::Parameter) {
             Variability::Tunable
@@ -41,7 +41,7 @@ const VARS: &[Variable] = &[
     real("nan_at", 5, Causality::Parameter, Start::Real(-1.0)),
 ];
 
-fn lookup(ty: VarType, vr: u32) -> Option<&'static Variable> {
+fn lookup(ty: Fmi2Type, vr: u32) -> Option<&'static Variable> {
     VARS.iter().find(|v| v.ty == ty && v.vr == vr)
 }
 

@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 const VARS: &[Variable] = &[Variable {
     name: "x",
     vr: 0,
-    ty: VarType::Real,
+    ty: Fmi2Type::Real,
     causality: Causality::Input,
     variability: Variability::Continuous,
     initial: Initial::Exact,
@@ -27,7 +27,7 @@ const VARS: &[Variable] = &[Variable {
     description: "",
 }];
 
-fn lookup(ty: VarType, vr: u32) -> Option<&'static Variable> {
+fn lookup(ty: Fmi2Type, vr: u32) -> Option<&'static Variable> {
     VARS.iter().find(|v| v.ty == ty && v.vr == vr)
 }
 

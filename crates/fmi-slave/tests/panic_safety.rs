@@ -16,7 +16,7 @@ const VARS: &[Variable] = &[
     Variable {
         name: "x",
         vr: 0,
-        ty: VarType::Real,
+        ty: Fmi2Type::Real,
         causality: Causality::Input,
         variability: Variability::Continuous,
         initial: Initial::Exact,
@@ -28,7 +28,7 @@ const VARS: &[Variable] = &[
     Variable {
         name: "where",
         vr: 1,
-        ty: VarType::Real,
+        ty: Fmi2Type::Real,
         causality: Causality::Parameter,
         variability: Variability::Tunable,
         initial: Initial::Exact,
@@ -40,7 +40,7 @@ const VARS: &[Variable] = &[
     Variable {
         name: "flag",
         vr: 0,
-        ty: VarType::Boolean,
+        ty: Fmi2Type::Boolean,
         causality: Causality::Output,
         variability: Variability::Discrete,
         initial: Initial::Calculated,
@@ -51,7 +51,7 @@ const VARS: &[Variable] = &[
     },
 ];
 
-fn lookup(ty: VarType, vr: u32) -> Option<&'static Variable> {
+fn lookup(ty: Fmi2Type, vr: u32) -> Option<&'static Variable> {
     VARS.iter().find(|v| v.ty == ty && v.vr == vr)
 }
 

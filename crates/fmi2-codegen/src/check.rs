@@ -2,7 +2,7 @@
 
 use crate::Policy;
 use crate::{Dependency, ModelDescription, Unknown};
-use model_description::{Causality, Initial, Variability};
+use model_description::{Causality, Initial, VarType, Variability};
 use std::collections::HashSet;
 
 /// Checks what the schema cannot express (module documentation) and the project's `policy`; the
@@ -129,7 +129,7 @@ fn check_states(md: &ModelDescription) -> Result<Vec<(usize, usize)>, String> {
         }
     }
     let continuous_real =
-        |v: &crate::Variable| v.ty == "Real" && v.variability == Variability::Continuous;
+        |v: &crate::Variable| v.ty == VarType::Real && v.variability == Variability::Continuous;
     let mut states = Vec::new();
     for u in &md.derivatives {
         let der = md.at_index(u.index).ok_or(format!(

@@ -2,6 +2,7 @@
 //! types; `vr::<type>::<NAME>` constants give the adapter one name per variable.
 
 use crate::{Dependency, ModelDescription, Unknown};
+use model_description::VarType;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
@@ -105,7 +106,7 @@ pub fn emit(md: &ModelDescription) -> Result<String, String> {
     // O(1) look-up by (type, value reference): a match per type, index into VARIABLES.
     let mut by_type: BTreeMap<&str, Vec<(u32, usize)>> = BTreeMap::new();
     for (i, v) in md.variables.iter().enumerate() {
-        by_type.entry(v.ty).or_default().push((v.vr, i));
+        by_type.entry(v.ty.name()).or_default().push((v.vr, i));
     }
     emit_lookup(w, &by_type);
     let _ = writeln!(
@@ -125,14 +126,14 @@ fn emit_variables(w: &mut String, md: &ModelDescription) -> Result<(), String> {
     for v in &md.variables {
         let start = match (&v.start, v.ty) {
             (None, _) => "Start::None".to_string(),
-            (Some(s), "Real") => format!("Start::Real({})", float_lit(s)?),
-            (Some(s), "Integer") => format!(
+            (Some(s), VarType::Real) => format!("Start::Real({})", float_lit(s)?),
+            (Some(s), VarType::Integer) => format!(
                 "Start::Integer({})",
                 s.trim()
                     .parse::<i32>()
                     .map_err(|_| format!("{}: bad Integer start {s:?}", v.name))?
             ),
-            (Some(s), "Boolean") => format!("Start::Boolean({})", s == "true" || s == "1"),
+            (Some(s), VarType::Boolean) => format!("Start::Boolean({})", s == "true" || s == "1"),
             (Some(s), _) => format!("Start::String({s:?})"),
         };
         let opt = |x: &Option<String>| -> Result<String, String> {
@@ -143,7 +144,7 @@ fn emit_variables(w: &mut String, md: &ModelDescription) -> Result<(), String> {
         };
         let _ = writeln!(
             w,
-            "    Variable {{ name: {:?}, vr: {}, ty: VarType::{}, causality: Causality::{:?}, variability: Variability::{:?}, initial: Initial::{:?}, start: {start}, min: {}, max: {}, description: {:?} }},",
+            "    Variable {{ name: {:?}, vr: {}, ty: Fmi2Type::{}, causality: Causality::{:?}, variability: Variability::{:?}, initial: Initial::{:?}, start: {start}, min: {}, max: {}, description: {:?} }},",
             v.name,
             v.vr,
             v.ty,
@@ -188,10 +189,10 @@ fn emit_continuous_states(w: &mut String, md: &ModelDescription) -> Result<(), S
 fn emit_lookup(w: &mut String, by_type: &BTreeMap<&str, Vec<(u32, usize)>>) {
     let _ = writeln!(
         w,
-        "/// The variable of a type and value reference.\npub fn lookup(ty: VarType, vr: u32) -> Option<&'static Variable> {{\n    let index = match ty {{"
+        "/// The variable of a type and value reference.\npub fn lookup(ty: Fmi2Type, vr: u32) -> Option<&'static Variable> {{\n    let index = match ty {{"
     );
     for (ty, list) in by_type {
-        let _ = writeln!(w, "        VarType::{ty} => match vr {{");
+        let _ = writeln!(w, "        Fmi2Type::{ty} => match vr {{");
         for (vr, i) in list {
             let _ = writeln!(w, "            {vr} => {i},");
         }
@@ -296,7 +297,7 @@ mod tests {
         let code = emit(&md).unwrap();
         assert!(code.contains("pub const K_GAIN: u32 = 7;"), "{code}");
         assert!(
-            code.contains("VarType::Real => match vr {\n            7 => 0,"),
+            code.contains("Fmi2Type::Real => match vr {\n            7 => 0,"),
             "{code}"
         );
         assert!(code.contains("start: Start::Real(2.0_f64)"), "{code}");

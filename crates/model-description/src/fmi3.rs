@@ -46,16 +46,16 @@ use std::fmt::Write;
 use fmi_schema::VarType;
 pub use fmi_schema::fmi3::{TIME_VALUE_REFERENCE, TYPE_OFFSET_STRIDE};
 
-/// The FMI 3.0 value reference of the FMI 2.0 variable of type `ty` ("Real", "Integer",
-/// "Boolean", "String") and value reference `vr` (the rule of `fmi_schema::fmi3`); None for
-/// another type or a `vr` outside the type's range.
-pub fn value_reference(ty: &str, vr: u32) -> Option<u32> {
-    fmi_schema::fmi3::checked_value_reference(VarType::from_name(ty)?, vr)
+/// The FMI 3.0 value reference of the FMI 2.0 variable of type `ty` (one of FMI 2.0's four)
+/// and value reference `vr` (the rule of `fmi_schema::fmi3`); None for another type or a `vr`
+/// outside the type's range.
+pub fn value_reference(ty: VarType, vr: u32) -> Option<u32> {
+    fmi_schema::fmi3::checked_value_reference(ty.fmi2()?, vr)
 }
 
 /// The FMI 3.0 element of an FMI 2.0 type.
-fn element(ty: &str) -> &'static str {
-    VarType::from_name(ty).map_or("?", fmi_schema::fmi3::type_name)
+fn element(ty: VarType) -> &'static str {
+    ty.fmi2().map_or("?", fmi_schema::fmi3::type_name)
 }
 
 /// Escapes an attribute value.
@@ -294,7 +294,7 @@ fn write_variables(
                 *value = &state_vr;
             }
         }
-        let string_start = if v.ty == "String" {
+        let string_start = if v.ty == VarType::String {
             let at = type_attrs.iter().position(|(k, _)| *k == "start");
             at.map(|i| type_attrs.remove(i).1)
         } else {
@@ -481,8 +481,10 @@ mod tests {
         let e = from_fmi2(&FMI2.replace("<LogCategories>", "<VendorAnnotations/><LogCategories>"))
             .unwrap_err();
         assert!(e.message.contains("element VendorAnnotations"), "{e}");
-        assert_eq!(value_reference("Real", 9_999), Some(9_999));
-        assert_eq!(value_reference("Boolean", 3), Some(20_003));
-        assert_eq!(value_reference("Enumeration", 3), None);
+        assert_eq!(value_reference(VarType::Real, 9_999), Some(9_999));
+        assert_eq!(value_reference(VarType::Boolean, 3), Some(20_003));
+        assert_eq!(value_reference(VarType::Real, TYPE_OFFSET_STRIDE), None);
+        // FMI 3.0's own types have no FMI 2.0 reference to map
+        assert_eq!(value_reference(VarType::Int64, 3), None);
     }
 }

@@ -32,7 +32,7 @@
 pub mod fmi3;
 mod read3;
 
-pub use fmi_schema::{Causality, Initial, Variability};
+pub use fmi_schema::{Causality, Fmi2Type, Initial, VarType, Variability};
 pub use read3::{MAX_ARRAY_ELEMENTS, parse as parse_fmi3};
 
 /// Reads an FMI 2.0 or an FMI 3.0 Co-Simulation description, by its fmiVersion ([`parse`],
@@ -105,11 +105,11 @@ pub struct Variable {
     pub name: String,
     /// Its value reference.
     pub vr: u32,
-    /// "Real", "Integer" (also for an FMI 2.0 Enumeration), "Boolean" or "String"; for FMI
-    /// 3.0, Float64 is "Real" and Int32 "Integer", the other types keep their element's name
-    /// ("Float32", "Int8", "UInt8", "Int16", "UInt16", "UInt32", "Int64", "UInt64", "Binary"),
-    /// and an Enumeration is "Int64" (its accessors in FMI 3.0).
-    pub ty: &'static str,
+    /// The type: Real, Integer (also for an FMI 2.0 Enumeration), Boolean or String; for FMI
+    /// 3.0, Float64 is a Real and Int32 an Integer, the other types are their element's
+    /// (Float32, Int8, UInt8, Int16, UInt16, UInt32, Int64, UInt64, Binary), and an
+    /// Enumeration is an Int64 (its accessors in FMI 3.0).
+    pub ty: VarType,
     /// The type element as written ("Enumeration" stays visible here).
     pub element: String,
     /// The causality, `local` when absent.
@@ -465,10 +465,10 @@ fn variable(root: roxmltree::Node, sv: roxmltree::Node) -> Result<Variable, Erro
         .ok_or(format!("{name}: no type element"))?;
     let element = tnode.tag_name().name().to_string();
     let ty = match element.as_str() {
-        "Real" => "Real",
-        "Integer" | "Enumeration" => "Integer",
-        "Boolean" => "Boolean",
-        "String" => "String",
+        "Real" => VarType::Real,
+        "Integer" | "Enumeration" => VarType::Integer,
+        "Boolean" => VarType::Boolean,
+        "String" => VarType::String,
         other => return Err(format!("{name}: unsupported type element {other}").into()),
     };
     let causality = word(
@@ -596,7 +596,10 @@ mod tests {
         let p = md.variable("p").unwrap();
         assert_eq!((p.initial.name(), p.unit.as_deref()), ("exact", Some("kg")));
         let m = md.variable("m").unwrap();
-        assert_eq!((m.ty, m.element.as_str()), ("Integer", "Enumeration"));
+        assert_eq!(
+            (m.ty, m.element.as_str()),
+            (VarType::Integer, "Enumeration")
+        );
         assert_eq!((m.min.as_deref(), m.max.as_deref()), (Some("2"), Some("3")));
         assert_eq!(m.items, [2, 3]);
         let x = md.at_index(3).unwrap();

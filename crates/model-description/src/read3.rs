@@ -17,8 +17,8 @@
 //! reference, type and causality, after every variable of the file.
 
 use crate::{
-    Causality, Dependency, Error, Initial, ModelDescription, Unknown, Variability, Variable, word,
-    wrong_kind,
+    Causality, Dependency, Error, Initial, ModelDescription, Unknown, VarType, Variability,
+    Variable, word, wrong_kind,
 };
 use std::collections::HashMap;
 
@@ -317,7 +317,7 @@ fn variable(
         Ok(s) => s,
         Err(why) => return Ok(Read::Unsupported { name, vr, why }),
     };
-    if sizes.is_some() && matches!(ty, "String" | "Binary") {
+    if sizes.is_some() && matches!(ty, VarType::String | VarType::Binary) {
         let why = format!("a {element} array; arrays of numbers and Booleans are supported");
         return Ok(Read::Unsupported { name, vr, why });
     }
@@ -328,7 +328,7 @@ fn variable(
         Causality::from_name,
         &name,
     )?;
-    let continuous = if matches!(ty, "Real" | "Float32") {
+    let continuous = if matches!(ty, VarType::Real | VarType::Float32) {
         Variability::Continuous
     } else {
         Variability::Discrete
@@ -384,24 +384,13 @@ fn variable(
 
 /// The reader's name of the FMI 3.0 type element `element` (Float64 and Int32 as FMI 2.0 calls
 /// them, an Enumeration read as Int64); None for Clock and any other.
-fn type_of(element: &str) -> Option<&'static str> {
-    Some(match element {
-        "Float64" => "Real",
-        "Int32" => "Integer",
-        "Enumeration" => "Int64",
-        "Float32" => "Float32",
-        "Int8" => "Int8",
-        "UInt8" => "UInt8",
-        "Int16" => "Int16",
-        "UInt16" => "UInt16",
-        "UInt32" => "UInt32",
-        "Int64" => "Int64",
-        "UInt64" => "UInt64",
-        "Boolean" => "Boolean",
-        "String" => "String",
-        "Binary" => "Binary",
-        _ => return None,
-    })
+fn type_of(element: &str) -> Option<VarType> {
+    match element {
+        // an Enumeration's accessors are fmi3GetInt64 / fmi3SetInt64
+        "Enumeration" => Some(VarType::Int64),
+        "Real" | "Integer" => None, // FMI 2.0's names: not FMI 3.0 elements
+        other => VarType::from_any_name(other),
+    }
 }
 
 /// What the variable's declaredType adds: an Enumeration's items (and its min and max when
@@ -511,7 +500,11 @@ mod tests {
         let time = three.variable("time").unwrap();
         assert_eq!(
             (time.vr, time.ty, time.causality.name()),
-            (crate::fmi3::TIME_VALUE_REFERENCE, "Real", "independent")
+            (
+                crate::fmi3::TIME_VALUE_REFERENCE,
+                VarType::Real,
+                "independent"
+            )
         );
         for v in &two.variables {
             let w = three.variable(&v.name).unwrap();
@@ -629,7 +622,7 @@ mod tests {
         let got: Vec<(&str, &str, u32)> = md
             .variables
             .iter()
-            .map(|v| (v.name.as_str(), v.ty, v.vr))
+            .map(|v| (v.name.as_str(), v.ty.name(), v.vr))
             .collect();
         assert_eq!(
             got,

@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 const fn var(
     name: &'static str,
     vr: u32,
-    ty: VarType,
+    ty: Fmi2Type,
     causality: Causality,
     variability: Variability,
     initial: Initial,
@@ -40,8 +40,8 @@ const fn var(
 }
 
 use Causality as C;
+use Fmi2Type as T;
 use Initial as In;
-use VarType as T;
 use Variability as V;
 
 const VARS: &[Variable] = &[
@@ -157,7 +157,7 @@ const VARS: &[Variable] = &[
     ),
 ];
 
-fn lookup(ty: VarType, vr: u32) -> Option<&'static Variable> {
+fn lookup(ty: Fmi2Type, vr: u32) -> Option<&'static Variable> {
     VARS.iter().find(|v| v.ty == ty && v.vr == vr)
 }
 

@@ -38,7 +38,7 @@ fn the_packed_description_is_the_models_own_table() {
         let n = r.name;
         assert_eq!(x.name, n);
         assert_eq!(x.vr, r.vr, "{n}");
-        assert_eq!(x.ty, r.ty.name(), "{n}");
+        assert_eq!(x.ty.name(), r.ty.name(), "{n}");
         // one schema: the reader's words and the table's are the same types
         assert_eq!(x.causality, r.causality, "{n}");
         assert_eq!(x.variability, r.variability, "{n}");

@@ -2,24 +2,24 @@
 //! declared type and size there, every input starts at the model's start value, and every
 //! value reference of the model is declared.
 
+use model_description::VarType;
 use types_fmu::model::{Ty, Types, vr};
 
-fn ty(name: &str) -> Ty {
-    match name {
-        "Real" => Ty::Float64,
-        "Integer" => Ty::Int32,
-        "Float32" => Ty::Float32,
-        "Int8" => Ty::Int8,
-        "UInt8" => Ty::UInt8,
-        "Int16" => Ty::Int16,
-        "UInt16" => Ty::UInt16,
-        "UInt32" => Ty::UInt32,
-        "Int64" => Ty::Int64,
-        "UInt64" => Ty::UInt64,
-        "Boolean" => Ty::Boolean,
-        "String" => Ty::String,
-        "Binary" => Ty::Binary,
-        other => panic!("type {other}"),
+fn ty(t: VarType) -> Ty {
+    match t {
+        VarType::Real => Ty::Float64,
+        VarType::Integer => Ty::Int32,
+        VarType::Float32 => Ty::Float32,
+        VarType::Int8 => Ty::Int8,
+        VarType::UInt8 => Ty::UInt8,
+        VarType::Int16 => Ty::Int16,
+        VarType::UInt16 => Ty::UInt16,
+        VarType::UInt32 => Ty::UInt32,
+        VarType::Int64 => Ty::Int64,
+        VarType::UInt64 => Ty::UInt64,
+        VarType::Boolean => Ty::Boolean,
+        VarType::String => Ty::String,
+        VarType::Binary => Ty::Binary,
     }
 }
 

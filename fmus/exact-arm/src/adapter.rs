@@ -82,7 +82,7 @@ fn mode_of(table: &[u32; MAX_MODES], vr: u32) -> Option<usize> {
 /// The name of Real parameter `vr` if it is one of the arm's (set through `ArmParams`).
 fn real_name(vr: u32) -> Option<&'static str> {
     md::DESCRIPTION
-        .variable(fmi_slave::description::VarType::Real, vr)
+        .variable(fmi_slave::description::Fmi2Type::Real, vr)
         .filter(|v| v.causality == fmi_slave::description::Causality::Parameter)
         .map(|v| v.name)
 }

@@ -25,7 +25,7 @@ fn a_resolution_out_of_range_is_refused_by_name() {
         let s = instance("resolution");
         let st = s.set_integer(r, x);
         let name = md::DESCRIPTION
-            .variable(fmi_slave::description::VarType::Integer, r)
+            .variable(fmi_slave::description::Fmi2Type::Integer, r)
             .unwrap()
             .name;
         assert_error_logged(&s, st, &["fmi2SetInteger", name]);

@@ -525,7 +525,7 @@ impl FmuModel for ControllerFmu {
 /// generated table's match alone: the getter asks for every output it serves.
 fn real_name(vr: u32) -> Option<&'static str> {
     md::DESCRIPTION
-        .variable(fmi_slave::description::VarType::Real, vr)
+        .variable(fmi_slave::description::Fmi2Type::Real, vr)
         .filter(|v| v.causality == fmi_slave::description::Causality::Parameter)
         .map(|v| v.name)
 }

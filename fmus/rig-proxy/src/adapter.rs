@@ -11,7 +11,7 @@ use crate::link::{Link, LinkSettings};
 use crate::ports::{Port, Ports, match_ports};
 use dcp::{OpMode, SlaveDescription};
 use fmi_slave::TIME_TOLERANCE;
-use fmi_slave::description::{Causality, VarType, Variability};
+use fmi_slave::description::{Causality, Fmi2Type, Variability};
 use fmi_slave::{FmuModel, Logger, ModelResult, StepOutcome};
 use md::vr::{boolean as b, integer as i, real as r, string as s};
 use serde::{Deserialize, Serialize};
@@ -58,27 +58,27 @@ impl RigProxy {
 
     fn value_of(&self, p: &Port) -> f64 {
         match p.ty {
-            VarType::Real => self.real(p.fmi_vr),
-            VarType::Integer => f64::from(self.integers.get(&p.fmi_vr).copied().unwrap_or(0)),
-            VarType::Boolean => f64::from(u8::from(
+            Fmi2Type::Real => self.real(p.fmi_vr),
+            Fmi2Type::Integer => f64::from(self.integers.get(&p.fmi_vr).copied().unwrap_or(0)),
+            Fmi2Type::Boolean => f64::from(u8::from(
                 self.booleans.get(&p.fmi_vr).copied().unwrap_or(false),
             )),
-            VarType::String => 0.0,
+            Fmi2Type::String => 0.0,
         }
     }
 
     fn store(&mut self, p: &Port, x: f64) {
         match p.ty {
-            VarType::Real => {
+            Fmi2Type::Real => {
                 self.reals.insert(p.fmi_vr, x);
             }
-            VarType::Integer => {
+            Fmi2Type::Integer => {
                 self.integers.insert(p.fmi_vr, x as i32);
             }
-            VarType::Boolean => {
+            Fmi2Type::Boolean => {
                 self.booleans.insert(p.fmi_vr, x != 0.0);
             }
-            VarType::String => {}
+            Fmi2Type::String => {}
         }
     }
 
@@ -224,7 +224,7 @@ impl RigProxy {
     /// A parameter may not change once the slave has it, but for a tunable one the slave
     /// takes as tunable, in step mode (the next doStep sends it). A parameter set before then
     /// may fix what made a connection fail: the next attempt is made afresh.
-    fn settable(&mut self, ty: VarType, vr: u32) -> ModelResult<()> {
+    fn settable(&mut self, ty: Fmi2Type, vr: u32) -> ModelResult<()> {
         let var = DESCRIPTION.variable(ty, vr);
         let is_param = var.is_some_and(|v| v.causality == Causality::Parameter);
         if is_param && let Some(slot) = self.link.0.as_deref() {
@@ -248,7 +248,7 @@ impl RigProxy {
         Ok(())
     }
 
-    fn output_read(&mut self, ty: VarType, vr: u32) -> ModelResult<()> {
+    fn output_read(&mut self, ty: Fmi2Type, vr: u32) -> ModelResult<()> {
         let is_out = DESCRIPTION.variable(ty, vr).is_some_and(|v| {
             matches!(
                 v.causality,
@@ -279,16 +279,16 @@ impl FmuModel for RigProxy {
         };
         for v in DESCRIPTION.variables {
             match v.ty {
-                VarType::Real => {
+                Fmi2Type::Real => {
                     m.reals.insert(v.vr, 0.0);
                 }
-                VarType::Integer => {
+                Fmi2Type::Integer => {
                     m.integers.insert(v.vr, 0);
                 }
-                VarType::Boolean => {
+                Fmi2Type::Boolean => {
                     m.booleans.insert(v.vr, false);
                 }
-                VarType::String => {
+                Fmi2Type::String => {
                     m.strings.insert(v.vr, String::new());
                 }
             }
@@ -297,7 +297,7 @@ impl FmuModel for RigProxy {
     }
 
     fn get_real(&mut self, vr: u32) -> ModelResult<f64> {
-        self.output_read(VarType::Real, vr)?;
+        self.output_read(Fmi2Type::Real, vr)?;
         self.reals
             .get(&vr)
             .copied()
@@ -305,13 +305,13 @@ impl FmuModel for RigProxy {
     }
 
     fn set_real(&mut self, vr: u32, x: f64) -> ModelResult<()> {
-        self.settable(VarType::Real, vr)?;
+        self.settable(Fmi2Type::Real, vr)?;
         self.reals.insert(vr, x);
         Ok(())
     }
 
     fn get_integer(&mut self, vr: u32) -> ModelResult<i32> {
-        self.output_read(VarType::Integer, vr)?;
+        self.output_read(Fmi2Type::Integer, vr)?;
         self.integers
             .get(&vr)
             .copied()
@@ -319,13 +319,13 @@ impl FmuModel for RigProxy {
     }
 
     fn set_integer(&mut self, vr: u32, x: i32) -> ModelResult<()> {
-        self.settable(VarType::Integer, vr)?;
+        self.settable(Fmi2Type::Integer, vr)?;
         self.integers.insert(vr, x);
         Ok(())
     }
 
     fn get_boolean(&mut self, vr: u32) -> ModelResult<bool> {
-        self.output_read(VarType::Boolean, vr)?;
+        self.output_read(Fmi2Type::Boolean, vr)?;
         self.booleans
             .get(&vr)
             .copied()
@@ -333,7 +333,7 @@ impl FmuModel for RigProxy {
     }
 
     fn set_boolean(&mut self, vr: u32, x: bool) -> ModelResult<()> {
-        self.settable(VarType::Boolean, vr)?;
+        self.settable(Fmi2Type::Boolean, vr)?;
         self.booleans.insert(vr, x);
         Ok(())
     }
@@ -346,7 +346,7 @@ impl FmuModel for RigProxy {
     }
 
     fn set_string(&mut self, vr: u32, x: &str) -> ModelResult<()> {
-        self.settable(VarType::String, vr)?;
+        self.settable(Fmi2Type::String, vr)?;
         self.strings.insert(vr, x.to_string());
         Ok(())
     }
@@ -533,13 +533,13 @@ mod tests {
             dcp_vr: 0,
             data_type: dcp::DataType::Uint8,
         };
-        let flag = port(VarType::Boolean, b::VALIDITY_WARNING);
+        let flag = port(Fmi2Type::Boolean, b::VALIDITY_WARNING);
         for (x, want) in [(1.0, true), (0.0, false), (255.0, true)] {
             m.store(&flag, x);
             assert_eq!(m.get_boolean(b::VALIDITY_WARNING), Ok(want), "{x}");
             assert_eq!(m.value_of(&flag), f64::from(u8::from(want)));
         }
-        let count = port(VarType::Integer, i::N_MODES);
+        let count = port(Fmi2Type::Integer, i::N_MODES);
         m.store(&count, 3.0);
         assert_eq!(m.get_integer(i::N_MODES), Ok(3));
     }

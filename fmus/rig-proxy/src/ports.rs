@@ -14,13 +14,13 @@
 
 use dcp::dcpx::{Causality as DcpCausality, SlaveDescription};
 use dcp::{Binding, DataType};
-use fmi_slave::description::{Causality, ModelDescription, VarType, Variability, Variable};
+use fmi_slave::description::{Causality, Fmi2Type, ModelDescription, Variability, Variable};
 
 /// A proxy variable and the slave variable it is matched with.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Port {
     /// The FMI type.
-    pub ty: VarType,
+    pub ty: Fmi2Type,
     /// The proxy's value reference.
     pub fmi_vr: u32,
     /// The slave's value reference.
@@ -45,13 +45,13 @@ pub struct Ports {
     pub missing: Vec<&'static str>,
 }
 
-fn carries(ty: VarType, t: DataType) -> bool {
+fn carries(ty: Fmi2Type, t: DataType) -> bool {
     use DataType::*;
     match ty {
-        VarType::Real => matches!(t, Float64 | Float32),
-        VarType::Integer => matches!(t, Int8 | Int16 | Int32 | Uint8 | Uint16),
-        VarType::Boolean => matches!(t, Uint8),
-        VarType::String => false,
+        Fmi2Type::Real => matches!(t, Float64 | Float32),
+        Fmi2Type::Integer => matches!(t, Int8 | Int16 | Int32 | Uint8 | Uint16),
+        Fmi2Type::Boolean => matches!(t, Uint8),
+        Fmi2Type::String => false,
     }
 }
 

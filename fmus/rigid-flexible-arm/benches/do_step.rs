@@ -11,10 +11,10 @@ use rigid_flexible_arm::description::{self as md, vr};
 
 /// The value references of every Real output, in the order of the XML.
 fn real_outputs() -> Vec<u32> {
-    use fmi_slave::description::{Causality, VarType};
+    use fmi_slave::description::{Causality, Fmi2Type};
     md::VARIABLES
         .iter()
-        .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
+        .filter(|v| v.causality == Causality::Output && v.ty == Fmi2Type::Real)
         .map(|v| v.vr)
         .collect()
 }

@@ -263,10 +263,10 @@ fn an_initial_value_of_a_mode_outside_the_model_is_an_error_naming_it() {
 /// every step of a torque run, for every n_modes, before and after initialisation.
 #[test]
 fn one_request_of_every_real_equals_one_request_per_variable_bit_for_bit() {
-    use fmi_slave::description::VarType;
+    use fmi_slave::description::Fmi2Type;
     let all: Vec<u32> = rigid_flexible_arm::description::VARIABLES
         .iter()
-        .filter(|v| v.ty == VarType::Real)
+        .filter(|v| v.ty == Fmi2Type::Real)
         .map(|v| v.vr)
         .collect();
     let bits = |xs: &[f64]| xs.iter().map(|x| x.to_bits()).collect::<Vec<_>>();

@@ -7,7 +7,7 @@
 
 use dcp::dcpx::{Causality, UdpEndpoints, Variable};
 use dcp::{DataType, OpMode, SlaveDescription};
-use fmi_slave::description::{Causality as FmiCausality, Start, VarType, Variability};
+use fmi_slave::description::{Causality as FmiCausality, Fmi2Type, Start, Variability};
 use rigid_flexible_arm::description::DESCRIPTION;
 
 /// The emulator's uuid (fixed: the proxy checks it at STC_register).
@@ -21,12 +21,12 @@ pub const TORQUES: [&str; 2] = ["u1", "u2"];
 
 /// The emulator's DCP value reference of the plant variable (`ty`, `vr`): Reals keep their value
 /// reference, Integers and Booleans are offset into ranges of their own, Strings have none.
-pub fn dcp_vr(ty: VarType, vr: u32) -> Option<u64> {
+pub fn dcp_vr(ty: Fmi2Type, vr: u32) -> Option<u64> {
     match ty {
-        VarType::Real => Some(u64::from(vr)),
-        VarType::Integer => Some(1000 + u64::from(vr)),
-        VarType::Boolean => Some(2000 + u64::from(vr)),
-        VarType::String => None,
+        Fmi2Type::Real => Some(u64::from(vr)),
+        Fmi2Type::Integer => Some(1000 + u64::from(vr)),
+        Fmi2Type::Boolean => Some(2000 + u64::from(vr)),
+        Fmi2Type::String => None,
     }
 }
 
@@ -45,8 +45,8 @@ pub fn arm_rig(host: &str, port: u16, torque_limit: f64, heartbeat_ms: u32) -> S
             _ => continue,
         };
         let data_type = match v.ty {
-            VarType::Real => DataType::Float64,
-            VarType::Integer => DataType::Int32,
+            Fmi2Type::Real => DataType::Float64,
+            Fmi2Type::Integer => DataType::Int32,
             _ => DataType::Uint8,
         };
         let start = match (causality, v.start) {

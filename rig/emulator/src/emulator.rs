@@ -6,7 +6,7 @@ use dcp::dcpx::{Causality, SlaveDescription};
 use dcp::udp::Faults;
 use dcp::{ErrorCode, State};
 use fmi_slave::FmuModel;
-use fmi_slave::description::VarType;
+use fmi_slave::description::Fmi2Type;
 use fmi_slave::logger::{Level, Logger, Sink};
 use rig_slave::{RigConfig, RigEvent, RigSlave};
 use rigid_flexible_arm::adapter::ArmFmu;
@@ -86,7 +86,7 @@ pub struct Summary {
 #[derive(Clone, Copy, Debug)]
 struct Port {
     dcp_vr: u64,
-    ty: VarType,
+    ty: Fmi2Type,
     fmi_vr: u32,
     causality: Causality,
     /// A tunable parameter: read again before every step (DAT_parameter may change it).
@@ -173,10 +173,10 @@ impl Emulator {
         {
             let x = self.rig.value(p.dcp_vr).unwrap_or(0.0);
             match p.ty {
-                VarType::Real => m.set_real(p.fmi_vr, x)?,
-                VarType::Integer => m.set_integer(p.fmi_vr, x as i32)?,
-                VarType::Boolean => m.set_boolean(p.fmi_vr, x != 0.0)?,
-                VarType::String => {}
+                Fmi2Type::Real => m.set_real(p.fmi_vr, x)?,
+                Fmi2Type::Integer => m.set_integer(p.fmi_vr, x as i32)?,
+                Fmi2Type::Boolean => m.set_boolean(p.fmi_vr, x != 0.0)?,
+                Fmi2Type::String => {}
             }
         }
         Ok(m)
@@ -189,10 +189,10 @@ impl Emulator {
             .filter(|p| p.causality == Causality::Output)
         {
             let x = match p.ty {
-                VarType::Real => m.get_real(p.fmi_vr)?,
-                VarType::Integer => f64::from(m.get_integer(p.fmi_vr)?),
-                VarType::Boolean => f64::from(u8::from(m.get_boolean(p.fmi_vr)?)),
-                VarType::String => continue,
+                Fmi2Type::Real => m.get_real(p.fmi_vr)?,
+                Fmi2Type::Integer => f64::from(m.get_integer(p.fmi_vr)?),
+                Fmi2Type::Boolean => f64::from(u8::from(m.get_boolean(p.fmi_vr)?)),
+                Fmi2Type::String => continue,
             };
             let x = match p.sensor {
                 Some(SensorKind::Encoder) => sensors.encoder(x),
@@ -221,10 +221,10 @@ impl Emulator {
                 ));
             }
             match p.ty {
-                VarType::Real => m.set_real(p.fmi_vr, x)?,
-                VarType::Integer => m.set_integer(p.fmi_vr, x as i32)?,
-                VarType::Boolean => m.set_boolean(p.fmi_vr, x != 0.0)?,
-                VarType::String => {}
+                Fmi2Type::Real => m.set_real(p.fmi_vr, x)?,
+                Fmi2Type::Integer => m.set_integer(p.fmi_vr, x as i32)?,
+                Fmi2Type::Boolean => m.set_boolean(p.fmi_vr, x != 0.0)?,
+                Fmi2Type::String => {}
             }
         }
         Ok(())

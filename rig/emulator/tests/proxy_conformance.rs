@@ -74,7 +74,7 @@ fmi_conformance::conformance_tests!(target());
 mod fmi3 {
     use super::*;
     use fmi_conformance::fmi3;
-    use fmi_slave::description::VarType;
+    use fmi_slave::description::Fmi2Type;
     use fmi_slave::fmi3::value_reference;
 
     fn prepare3(s: &fmi3::Instance, peer: &mut Option<Peer>) {
@@ -82,14 +82,14 @@ mod fmi3 {
             Box::new(Emulator::start(&["--ticks-per-second", TICKS_PER_SECOND]))
         });
         let port = emulator.downcast_ref::<Emulator>().unwrap().port;
-        let port_vr = value_reference(VarType::Integer, vr::integer::RIG_PORT);
+        let port_vr = value_reference(Fmi2Type::Integer, vr::integer::RIG_PORT);
         assert_eq!(
             s.set_i32(&[port_vr], &[i32::from(port)]),
             fmi3::OK,
             "{}",
             s.log.dump()
         );
-        let description_vr = value_reference(VarType::String, vr::string::RIG_DESCRIPTION);
+        let description_vr = value_reference(Fmi2Type::String, vr::string::RIG_DESCRIPTION);
         assert_eq!(
             s.set_str(&[description_vr], &[description_file()]),
             fmi3::OK,

@@ -500,7 +500,7 @@ fn read_connectors(
         let t = c.children().find(|n| {
             n.is_element()
                 && (n.tag_name().name() == "Enumeration"
-                    || crate::VarType::from_name(n.tag_name().name()).is_some())
+                    || crate::VarType::from_any_name(n.tag_name().name()).is_some())
         });
         out.push(ConnectorSpec {
             name,
@@ -609,7 +609,7 @@ fn read_ssv_chain(path: &Path, shown_as: &str) -> Result<Vec<ParameterValue>> {
             }),
             "String" => Value::String(raw.to_string()),
             // SSP 1.0's Binary (hexadecimal), and the FMI 3.0 type names of SSP 2.0
-            other => match crate::VarType::from_name(other) {
+            other => match crate::VarType::from_any_name(other) {
                 Some(ty) => Value::parse(ty, raw).with_kind(crate::Error::System, || bad(other))?,
                 None => fail!(
                     System,

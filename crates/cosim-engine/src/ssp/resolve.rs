@@ -19,7 +19,7 @@ use std::sync::Arc;
 fn ssd_type_matches(declared: &str, ty: VarType) -> bool {
     match declared {
         "Enumeration" => matches!(ty, VarType::Integer | VarType::Int64),
-        other => VarType::from_name(other) == Some(ty),
+        other => VarType::from_any_name(other) == Some(ty),
     }
 }
 

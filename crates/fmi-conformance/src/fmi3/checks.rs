@@ -2,7 +2,7 @@
 //! a [`Target`] and panics with the FMU's log when the FMU does not do what FMI 3.0.2 says.
 
 use super::*;
-use fmi_slave::description::{Causality, Start, VarType, Variability, Variable};
+use fmi_slave::description::{Causality, Fmi2Type, Start, Variability, Variable};
 use fmi_slave::fmi3::{TIME_VALUE_REFERENCE, value_reference};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestCaseError, TestRunner};
@@ -18,14 +18,14 @@ impl Target {
 
     fn real_inputs(&self) -> Vec<&'static Variable> {
         self.vars()
-            .filter(|v| v.ty == VarType::Real && v.causality == Causality::Input)
+            .filter(|v| v.ty == Fmi2Type::Real && v.causality == Causality::Input)
             .collect()
     }
 
     /// Every Real the FMU can be asked for (all but none: every Real is readable).
     fn reals(&self) -> Vec<u32> {
         self.vars()
-            .filter(|v| v.ty == VarType::Real)
+            .filter(|v| v.ty == Fmi2Type::Real)
             .map(|v| v.vr)
             .collect()
     }
@@ -368,7 +368,7 @@ pub fn fmi3_value_references_follow_the_offset_rule(t: &Target) {
             continue;
         }
         match v.ty {
-            VarType::Real => {
+            Fmi2Type::Real => {
                 let x3 = s
                     .get_f64(&[r])
                     .unwrap_or_else(|e| panic!("{}: {e}\n{}", v.name, s.log.dump()))[0];
@@ -376,26 +376,26 @@ pub fn fmi3_value_references_follow_the_offset_rule(t: &Target) {
                 assert_eq!(x3.to_bits(), x2.to_bits(), "{}", v.name);
                 s.log.clear();
             }
-            VarType::Integer => {
+            Fmi2Type::Integer => {
                 let x3 = s
                     .get_i32(&[r])
                     .unwrap_or_else(|e| panic!("{}: {e}\n{}", v.name, s.log.dump()))[0];
                 assert_eq!(x3, two.get_integer(v.vr).unwrap(), "{}", v.name);
             }
-            VarType::Boolean => {
+            Fmi2Type::Boolean => {
                 let x3 = s
                     .get_bool(&[r])
                     .unwrap_or_else(|e| panic!("{}: {e}\n{}", v.name, s.log.dump()))[0];
                 assert_eq!(x3, two.get_boolean(v.vr).unwrap(), "{}", v.name);
             }
-            VarType::String => {
+            Fmi2Type::String => {
                 s.get_str(&[r])
                     .unwrap_or_else(|e| panic!("{}: {e}\n{}", v.name, s.log.dump()));
             }
         }
     }
     // the reference of a Real through the Int32 getter is another type's: unknown
-    if let Some(real) = t.vars().find(|v| v.ty == VarType::Real) {
+    if let Some(real) = t.vars().find(|v| v.ty == Fmi2Type::Real) {
         let r = vr3(real);
         let st = s.get_i32(&[r]).unwrap_err();
         s.assert_error(
@@ -408,13 +408,13 @@ pub fn fmi3_value_references_follow_the_offset_rule(t: &Target) {
         v.max.is_some()
             && matches!(v.causality, Causality::Parameter | Causality::Input)
             && v.variability != Variability::Constant
-            && matches!(v.ty, VarType::Real | VarType::Integer)
+            && matches!(v.ty, Fmi2Type::Real | Fmi2Type::Integer)
     });
     if let Some(v) = bounded {
         let s = t.instance("bounds");
         let over = v.max.unwrap() + 1.0;
         let st = match v.ty {
-            VarType::Real => s.set_f64(&[vr3(v)], &[over]),
+            Fmi2Type::Real => s.set_f64(&[vr3(v)], &[over]),
             _ => s.set_i32(&[vr3(v)], &[over as i32]),
         };
         s.assert_error(
@@ -427,7 +427,7 @@ pub fn fmi3_value_references_follow_the_offset_rule(t: &Target) {
     }
     // a parameter set through FMI 3.0 reads back
     if let Some(p) = t.vars().find(|v| {
-        v.ty == VarType::Real
+        v.ty == Fmi2Type::Real
             && v.causality == Causality::Parameter
             && v.variability != Variability::Constant
     }) {

@@ -7,7 +7,7 @@ use super::*;
 fn initial_knowns(t: &Target) -> Vec<&'static Variable> {
     t.vars()
         .filter(|v| {
-            matches!(v.ty, VarType::Real | VarType::Integer)
+            matches!(v.ty, Fmi2Type::Real | Fmi2Type::Integer)
                 && (v.causality == Causality::Input
                     || (v.causality == Causality::Parameter
                         && matches!(v.initial, fmi_slave::description::Initial::Exact)))
@@ -19,7 +19,7 @@ fn initial_knowns(t: &Target) -> Vec<&'static Variable> {
 fn perturbed(v: &Variable, x: f64) -> Option<f64> {
     let inside = |y: f64| v.min.is_none_or(|m| y >= m) && v.max.is_none_or(|m| y <= m);
     let candidates: Vec<f64> = match v.ty {
-        VarType::Integer => vec![x + 1.0, x - 1.0, x + 2.0, x - 2.0],
+        Fmi2Type::Integer => vec![x + 1.0, x - 1.0, x + 2.0, x - 2.0],
         _ => vec![x * (1.0 + 1e-3) + 1e-4, x * (1.0 - 1e-3) - 1e-4],
     };
     candidates.into_iter().find(|&y| inside(y) && y != x)
@@ -27,15 +27,15 @@ fn perturbed(v: &Variable, x: f64) -> Option<f64> {
 
 fn set_number(s: &Instance, v: &Variable, x: f64) -> fmi2Status {
     match v.ty {
-        VarType::Integer => s.set_integer(v.vr, x as i32),
+        Fmi2Type::Integer => s.set_integer(v.vr, x as i32),
         _ => s.set_real(v.vr, x),
     }
 }
 
 fn get_number(s: &Instance, v: &Variable) -> Option<f64> {
     match v.ty {
-        VarType::Integer => s.get_integer(v.vr).ok().map(f64::from),
-        VarType::Boolean => s.get_boolean(v.vr).ok().map(|b| b as u8 as f64),
+        Fmi2Type::Integer => s.get_integer(v.vr).ok().map(f64::from),
+        Fmi2Type::Boolean => s.get_boolean(v.vr).ok().map(|b| b as u8 as f64),
         _ => s.get_real(v.vr).ok(),
     }
 }
@@ -83,7 +83,7 @@ pub fn initial_unknowns_declare_their_dependencies(t: &Target) {
     };
     let offset: Vec<(&Variable, f64)> = knowns
         .iter()
-        .filter(|v| v.ty == VarType::Real)
+        .filter(|v| v.ty == Fmi2Type::Real)
         .filter_map(|v| {
             let x = start(v);
             let y = x * 1.01 + 0.01;

@@ -221,7 +221,7 @@ pub fn states_from_every_state_restore_by_set_and_by_deserialize(t: &Target) {
     let knowns: Vec<u32> = t
         .vars()
         .filter(|v| {
-            v.ty == VarType::Real && matches!(v.causality, Causality::Input | Causality::Parameter)
+            v.ty == Fmi2Type::Real && matches!(v.causality, Causality::Input | Causality::Parameter)
         })
         .map(|v| v.vr)
         .collect();

@@ -74,7 +74,7 @@ fn op() -> impl Strategy<Value = Op> {
 }
 
 /// A value reference of type `ty`: mostly declared ones, sometimes an unknown one.
-fn pick(t: &Target, ty: VarType, i: usize) -> u32 {
+fn pick(t: &Target, ty: Fmi2Type, i: usize) -> u32 {
     let vrs: Vec<u32> = t.vars().filter(|v| v.ty == ty).map(|v| v.vr).collect();
     if vrs.is_empty() || i.is_multiple_of(7) {
         t.unknown_vr(ty)
@@ -96,9 +96,9 @@ fn apply(t: &Target, s: &Instance, op: &Op) -> Result<(), TestCaseError> {
         Op::Exit => s.exit_init(),
         Op::Terminate => s.terminate(),
         Op::Reset => s.reset(),
-        Op::SetReal(i, x) => s.set_real(pick(t, VarType::Real, *i), *x),
-        Op::SetInteger(i, x) => s.set_integer(pick(t, VarType::Integer, *i), *x),
-        Op::GetReal(i) => match s.get_real(pick(t, VarType::Real, *i)) {
+        Op::SetReal(i, x) => s.set_real(pick(t, Fmi2Type::Real, *i), *x),
+        Op::SetInteger(i, x) => s.set_integer(pick(t, Fmi2Type::Integer, *i), *x),
+        Op::GetReal(i) => match s.get_real(pick(t, Fmi2Type::Real, *i)) {
             Ok(x) => {
                 prop_assert!(x.is_finite(), "fmi2GetReal returned OK with {x}");
                 OK
@@ -106,7 +106,7 @@ fn apply(t: &Target, s: &Instance, op: &Op) -> Result<(), TestCaseError> {
             Err(st) => st,
         },
         Op::GetBoolean(i) => s
-            .get_boolean(pick(t, VarType::Boolean, *i))
+            .get_boolean(pick(t, Fmi2Type::Boolean, *i))
             .map_or_else(|st| st, |_| OK),
         Op::DoStep(time, h) => s.do_step(*time, *h),
         Op::GetSetFreeState => match s.get_state() {

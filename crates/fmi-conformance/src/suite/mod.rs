@@ -8,7 +8,7 @@
 
 pub(crate) use super::harness::*;
 pub(crate) use fmi_slave::description::{
-    Causality, ModelDescription, Start, VarType, Variability, Variable,
+    Causality, Fmi2Type, ModelDescription, Start, Variability, Variable,
 };
 pub(crate) use fmi_slave::sys::*;
 pub(crate) use std::ffi::CString;
@@ -81,20 +81,20 @@ impl Target {
 
     fn real_inputs(&self) -> Vec<&'static Variable> {
         self.vars()
-            .filter(|v| v.ty == VarType::Real && v.causality == Causality::Input)
+            .filter(|v| v.ty == Fmi2Type::Real && v.causality == Causality::Input)
             .collect()
     }
 
     /// Every Real output, for comparing runs.
     fn real_outputs(&self) -> Vec<u32> {
         self.vars()
-            .filter(|v| v.ty == VarType::Real && v.causality == Causality::Output)
+            .filter(|v| v.ty == Fmi2Type::Real && v.causality == Causality::Output)
             .map(|v| v.vr)
             .collect()
     }
 
     /// An unused value reference of type `ty`.
-    fn unknown_vr(&self, ty: VarType) -> u32 {
+    fn unknown_vr(&self, ty: Fmi2Type) -> u32 {
         (1_000_000..)
             .find(|&vr| self.description.variable(ty, vr).is_none())
             .unwrap()

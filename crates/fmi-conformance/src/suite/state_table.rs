@@ -24,7 +24,7 @@ pub(super) fn instance_in(t: &Target, state: &str) -> Instance {
         }
         E => {
             s.initialize();
-            assert_eq!(s.set_real(t.unknown_vr(VarType::Real), 0.0), ERROR);
+            assert_eq!(s.set_real(t.unknown_vr(Fmi2Type::Real), 0.0), ERROR);
         }
         _ => unreachable!(),
     }
@@ -59,13 +59,13 @@ pub fn state_table(t: &Target) {
     };
     let st = donor_state as usize;
     let size = bytes.len();
-    let first = |ty: VarType, c: Option<Causality>| {
+    let first = |ty: Fmi2Type, c: Option<Causality>| {
         t.first(|v| v.ty == ty && c.is_none_or(|c| v.causality == c))
             .map(|v| v.vr)
     };
-    let out_real = first(VarType::Real, Some(Causality::Output));
-    let any_int = first(VarType::Integer, None);
-    let any_bool = first(VarType::Boolean, None);
+    let out_real = first(Fmi2Type::Real, Some(Causality::Output));
+    let any_int = first(Fmi2Type::Integer, None);
+    let any_bool = first(Fmi2Type::Boolean, None);
     let input = t.real_inputs().first().map(|v| (v.vr, v.start));
     // (function, allowed states, supported: OK expected where allowed, probe). Every probe
     // passes valid pointers of the stated lengths (or n = 0 with NULL arrays).

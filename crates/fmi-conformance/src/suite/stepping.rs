@@ -157,7 +157,7 @@ pub fn reset_returns_to_start_values(t: &Target) {
     fresh.initialize();
     let all: Vec<u32> = t
         .vars()
-        .filter(|v| v.ty == VarType::Real && v.causality != Causality::Local)
+        .filter(|v| v.ty == Fmi2Type::Real && v.causality != Causality::Local)
         .map(|v| v.vr)
         .collect();
     assert_ne!(

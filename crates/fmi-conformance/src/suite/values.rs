@@ -6,7 +6,7 @@ use super::*;
 pub fn unknown_value_references_are_named(t: &Target) {
     let s = t.instance("unknown-vr");
     s.initialize();
-    let vr = t.unknown_vr(VarType::Real);
+    let vr = t.unknown_vr(Fmi2Type::Real);
     let st = s.set_real(vr, 1.0);
     assert_error_logged(
         &s,
@@ -19,12 +19,12 @@ pub fn unknown_value_references_are_named(t: &Target) {
     assert_error_logged(&s, st, &["fmi2GetReal", &vr.to_string()]);
     let s = t.instance("unknown-vr-bool");
     s.initialize();
-    let vr = t.unknown_vr(VarType::Boolean);
+    let vr = t.unknown_vr(Fmi2Type::Boolean);
     let st = s.get_boolean(vr).unwrap_err();
     assert_error_logged(&s, st, &["fmi2GetBoolean", &vr.to_string(), "Boolean"]);
     let s = t.instance("unknown-vr-int");
     s.initialize();
-    let vr = t.unknown_vr(VarType::Integer);
+    let vr = t.unknown_vr(Fmi2Type::Integer);
     let st = s.set_integer(vr, 1);
     assert_error_logged(&s, st, &["fmi2SetInteger", &vr.to_string(), "Integer"]);
 }
@@ -32,7 +32,7 @@ pub fn unknown_value_references_are_named(t: &Target) {
 /// Conformance check: non finite values are rejected.
 pub fn non_finite_values_are_rejected(t: &Target) {
     let Some(v) = t.first(|v| {
-        v.ty == VarType::Real && matches!(v.causality, Causality::Input | Causality::Parameter)
+        v.ty == Fmi2Type::Real && matches!(v.causality, Causality::Input | Causality::Parameter)
     }) else {
         return;
     };
@@ -53,7 +53,7 @@ pub fn non_finite_values_are_rejected(t: &Target) {
 /// Conformance check: causality and variability decide what is settable.
 pub fn causality_and_variability_decide_what_is_settable(t: &Target) {
     if let Some(p) = t.first(|v| {
-        v.ty == VarType::Real
+        v.ty == Fmi2Type::Real
             && v.causality == Causality::Parameter
             && v.variability == Variability::Fixed
     }) {
@@ -68,7 +68,7 @@ pub fn causality_and_variability_decide_what_is_settable(t: &Target) {
         );
     }
     if let Some(p) = t.first(|v| {
-        v.ty == VarType::Real
+        v.ty == Fmi2Type::Real
             && v.causality == Causality::Parameter
             && v.variability == Variability::Tunable
     }) {
@@ -83,14 +83,14 @@ pub fn causality_and_variability_decide_what_is_settable(t: &Target) {
             s.log.dump()
         );
     }
-    if let Some(o) = t.first(|v| v.ty == VarType::Real && v.causality == Causality::Output) {
+    if let Some(o) = t.first(|v| v.ty == Fmi2Type::Real && v.causality == Causality::Output) {
         let s = t.instance("output-set");
         s.initialize();
         let st = s.set_real(o.vr, 1.0);
         assert_error_logged(&s, st, &["fmi2SetReal", &format!("({})", o.name), "output"]);
     }
     if let Some(c) =
-        t.first(|v| v.ty == VarType::Real && v.causality == Causality::CalculatedParameter)
+        t.first(|v| v.ty == Fmi2Type::Real && v.causality == Causality::CalculatedParameter)
     {
         let s = t.instance("calc-set");
         let st = s.set_real(c.vr, 1.0);
@@ -110,7 +110,7 @@ pub fn causality_and_variability_decide_what_is_settable(t: &Target) {
 pub fn values_outside_min_max_are_rejected(t: &Target) {
     let bounded = t.vars().filter(|v| {
         matches!(v.causality, Causality::Input | Causality::Parameter)
-            && matches!(v.ty, VarType::Real | VarType::Integer)
+            && matches!(v.ty, Fmi2Type::Real | Fmi2Type::Integer)
             && (v.min.is_some() || v.max.is_some())
     });
     let mut probed = 0;
@@ -122,7 +122,7 @@ pub fn values_outside_min_max_are_rejected(t: &Target) {
             let Some(x) = x else { continue };
             let s = t.instance(&format!("range-{k}-{side}"));
             let (st, function) = match v.ty {
-                VarType::Real => (s.set_real(v.vr, x), "fmi2SetReal"),
+                Fmi2Type::Real => (s.set_real(v.vr, x), "fmi2SetReal"),
                 _ => (s.set_integer(v.vr, x as i32), "fmi2SetInteger"),
             };
             assert_error_logged(&s, st, &[function, &format!("({})", v.name), "outside"]);

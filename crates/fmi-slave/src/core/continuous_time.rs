@@ -61,7 +61,7 @@ impl<M: ContinuousModel> Instance<M> {
             Some(k) => {
                 let name = M::DESCRIPTION.continuous_states.get(k).map_or("?", |s| {
                     M::DESCRIPTION
-                        .variable(crate::description::VarType::Real, s.state)
+                        .variable(crate::description::Fmi2Type::Real, s.state)
                         .map_or("?", |v| v.name)
                 });
                 Err(Fault::error(format!(

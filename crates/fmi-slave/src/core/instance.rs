@@ -5,7 +5,7 @@
 
 use super::machine::MachineState;
 use super::value_type::FmiType;
-use crate::description::{Causality, VarType, Variability, Variable};
+use crate::description::{Causality, Fmi2Type, Variability, Variable};
 use crate::logger::{CATEGORY_CALLS, Level, Logger};
 use crate::model::{FmuModel, StepOutcome};
 use serde::{Deserialize, Serialize};
@@ -19,7 +19,7 @@ pub enum FaultKind {
     /// No variable of type `ty` has the model's value reference `vr`.
     UnknownReference {
         /// The variable's type.
-        ty: VarType,
+        ty: Fmi2Type,
         /// The model's (FMI 2.0) value reference.
         vr: u32,
     },
@@ -52,7 +52,7 @@ impl Fault {
     }
 
     /// A value reference no variable of type `ty` has.
-    pub fn unknown_reference(ty: VarType, vr: u32) -> Self {
+    pub fn unknown_reference(ty: Fmi2Type, vr: u32) -> Self {
         Fault {
             kind: FaultKind::UnknownReference { ty, vr },
             fatal: false,
@@ -74,8 +74,8 @@ impl Fault {
     /// type to the one the interface shows) and types by `type_name`.
     pub fn message(
         &self,
-        reference: fn(VarType, u32) -> u32,
-        type_name: fn(VarType) -> &'static str,
+        reference: fn(Fmi2Type, u32) -> u32,
+        type_name: fn(Fmi2Type) -> &'static str,
     ) -> String {
         match &self.kind {
             FaultKind::Message(text) => text.clone(),
@@ -296,7 +296,7 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    fn variable(&self, ty: VarType, vr: u32) -> CallResult<&'static Variable> {
+    fn variable(&self, ty: Fmi2Type, vr: u32) -> CallResult<&'static Variable> {
         M::DESCRIPTION
             .variable(ty, vr)
             .ok_or_else(|| Fault::unknown_reference(ty, vr))

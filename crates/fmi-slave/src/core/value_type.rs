@@ -3,7 +3,7 @@
 //! type. A type says how its C element maps to the value a model sees and which model method
 //! reads or writes it.
 
-use crate::description::VarType;
+use crate::description::Fmi2Type;
 use crate::model::{FmuModel, ModelResult, ValueError};
 use crate::sys::{fmi2Boolean, fmi2Integer, fmi2Real, fmi2String};
 use std::ffi::CString;
@@ -11,7 +11,7 @@ use std::ffi::CString;
 /// One FMI 2.0 scalar type.
 pub trait FmiType: 'static {
     /// The variable type.
-    const TYPE: VarType;
+    const TYPE: Fmi2Type;
     /// The element type of the C arrays of fmi2Get<Type> / fmi2Set<Type>.
     type C: Copy;
     /// The value the model reads or writes.
@@ -61,7 +61,7 @@ pub struct Boolean;
 pub struct Str;
 
 impl FmiType for Real {
-    const TYPE: VarType = VarType::Real;
+    const TYPE: Fmi2Type = Fmi2Type::Real;
     type C = fmi2Real;
     type Value = f64;
     fn model_get<M: FmuModel>(m: &mut M, vr: u32) -> ModelResult<f64> {
@@ -93,7 +93,7 @@ impl FmiType for Real {
 }
 
 impl FmiType for Integer {
-    const TYPE: VarType = VarType::Integer;
+    const TYPE: Fmi2Type = Fmi2Type::Integer;
     type C = fmi2Integer;
     type Value = i32;
     fn model_get<M: FmuModel>(m: &mut M, vr: u32) -> ModelResult<i32> {
@@ -111,7 +111,7 @@ impl FmiType for Integer {
 }
 
 impl FmiType for Boolean {
-    const TYPE: VarType = VarType::Boolean;
+    const TYPE: Fmi2Type = Fmi2Type::Boolean;
     type C = fmi2Boolean;
     type Value = bool;
     fn model_get<M: FmuModel>(m: &mut M, vr: u32) -> ModelResult<bool> {
@@ -129,7 +129,7 @@ impl FmiType for Boolean {
 }
 
 impl FmiType for Str {
-    const TYPE: VarType = VarType::String;
+    const TYPE: Fmi2Type = Fmi2Type::String;
     type C = fmi2String;
     type Value = String;
     fn model_get<M: FmuModel>(m: &mut M, vr: u32) -> ModelResult<String> {
@@ -158,7 +158,7 @@ impl FmiType for Str {
 pub struct Boolean3;
 
 impl FmiType for Boolean3 {
-    const TYPE: VarType = VarType::Boolean;
+    const TYPE: Fmi2Type = Fmi2Type::Boolean;
     type C = bool;
     type Value = bool;
     fn model_get<M: FmuModel>(m: &mut M, vr: u32) -> ModelResult<bool> {

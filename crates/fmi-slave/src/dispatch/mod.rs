@@ -10,7 +10,7 @@
 //! and the instance method they call.
 
 use crate::core::{CallResult, Fault, Instance, MachineState};
-use crate::description::VarType;
+use crate::description::Fmi2Type;
 use crate::logger::Level;
 use crate::model::FmuModel;
 use crate::sys::*;
@@ -50,9 +50,9 @@ pub trait Interface: 'static {
         None
     }
     /// The value reference this interface shows for the model's reference `vr` of type `ty`.
-    fn reference(ty: VarType, vr: u32) -> u32;
+    fn reference(ty: Fmi2Type, vr: u32) -> u32;
     /// This interface's name of the type `ty`.
-    fn type_name(ty: VarType) -> &'static str;
+    fn type_name(ty: Fmi2Type) -> &'static str;
 }
 
 /// What fmi2Component and fmi3Instance point to.

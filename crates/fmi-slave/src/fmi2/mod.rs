@@ -5,7 +5,7 @@
 //! references and type names are the model description's own.
 
 use crate::core::MachineState;
-use crate::description::VarType;
+use crate::description::Fmi2Type;
 use crate::dispatch::Interface;
 
 pub mod entry;
@@ -43,10 +43,10 @@ impl Interface for Rules {
             _ => None,
         }
     }
-    fn reference(_ty: VarType, vr: u32) -> u32 {
+    fn reference(_ty: Fmi2Type, vr: u32) -> u32 {
         vr
     }
-    fn type_name(ty: VarType) -> &'static str {
+    fn type_name(ty: Fmi2Type) -> &'static str {
         ty.name()
     }
 }

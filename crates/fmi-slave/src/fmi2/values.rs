@@ -51,7 +51,7 @@ pub unsafe fn set<M: FmuModel, T: FmiType>(
     };
     // fmi2SetReal has its own row in the Model Exchange table (continuous inputs in
     // continuousTimeMode).
-    let allowed = if T::TYPE == crate::description::VarType::Real {
+    let allowed = if T::TYPE == crate::description::Fmi2Type::Real {
         Call::SetReal
     } else {
         Call::Set

@@ -7,7 +7,7 @@ use super::sys::*;
 use super::{Call, Rules, TIME_VALUE_REFERENCE, fmi2_value_reference, type_name};
 use crate::core::value_type::FmiType;
 use crate::core::{CallResult, Fault, Instance, Serves};
-use crate::description::VarType;
+use crate::description::Fmi2Type;
 use crate::dispatch::{Component, c_str, call, slice, slice_mut};
 use crate::logger::{CATEGORY_ERROR, Level, Logger};
 use crate::model::{FmuModel, StepOutcome};
@@ -240,7 +240,7 @@ fn mapped<'a, T: FmiType>(vrs: &'a [u32]) -> CallResult<std::borrow::Cow<'a, [u3
             type_name(T::TYPE)
         ))
     };
-    if T::TYPE == VarType::Real {
+    if T::TYPE == Fmi2Type::Real {
         return match vrs
             .iter()
             .find(|&&vr| fmi2_value_reference(T::TYPE, vr).is_none())
@@ -342,7 +342,7 @@ pub unsafe fn set<M: FmuModel, T: FmiType>(
         check_counts(nvr, n_values)?;
         // SAFETY: both arrays hold `nvr` elements per the contract (NULL checked in `slice`).
         let (vrs, values) = unsafe { (slice(vr, nvr, "vr")?, slice(value, nvr, "values")?) };
-        if T::TYPE == VarType::Real && vrs.contains(&TIME_VALUE_REFERENCE) {
+        if T::TYPE == Fmi2Type::Real && vrs.contains(&TIME_VALUE_REFERENCE) {
             return Err(Fault::error(format!(
                 "value reference {TIME_VALUE_REFERENCE} (time) is the independent variable and \
                  cannot be set"

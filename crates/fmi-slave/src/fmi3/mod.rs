@@ -19,7 +19,7 @@
 //!   exist and answer fmi3Error with the reason.
 
 use crate::core::MachineState;
-use crate::description::VarType;
+use crate::description::Fmi2Type;
 use crate::dispatch::Interface;
 
 pub mod entry;
@@ -158,10 +158,10 @@ impl Interface for Rules {
     fn state_name(machine: MachineState) -> &'static str {
         State::of(machine).name()
     }
-    fn reference(ty: VarType, vr: u32) -> u32 {
+    fn reference(ty: Fmi2Type, vr: u32) -> u32 {
         value_reference(ty, vr)
     }
-    fn type_name(ty: VarType) -> &'static str {
+    fn type_name(ty: Fmi2Type) -> &'static str {
         type_name(ty)
     }
 }
