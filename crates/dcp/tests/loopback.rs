@@ -88,7 +88,8 @@ fn spawn_instance_with(
             };
             match &ev {
                 Event::Initialize => {
-                    y = 0.0;
+                    // initial y = the initial u
+                    y = slave.value(U).unwrap();
                     slave.set_output(Y, y);
                     slave.initialized(sock.outbox());
                 }
@@ -149,22 +150,69 @@ fn run_steps(m: &mut Master, n: usize) -> Result<Vec<f64>, LinkError> {
         .collect()
 }
 
+/// The toy with its parameter k tunable, received on the control port.
+fn make_tunable(d: &mut SlaveDescription) {
+    for v in d.variables.iter_mut().filter(|v| v.vr == K) {
+        v.tunable = true;
+    }
+    if let Some(u) = d.udp.as_mut() {
+        u.param_ports = u.data_ports.clone();
+    }
+}
+
 #[test]
 fn an_nrt_run_from_register_to_deregister_is_exact() {
-    let (port, slave) = spawn_slave(Faults::none(), Duration::from_secs(30));
-    let desc = description(port);
-    let mut m = Master::connect(settings(port), &desc, &binding(0.5)).unwrap();
+    // every operation of the socket driver once: the protocol behind it is tests/session.rs's
+    let (port, slave) = spawn_instance_with(Faults::none(), Duration::from_secs(30), |s| {
+        make_tunable(&mut s.description)
+    });
+    let mut desc = description(port);
+    make_tunable(&mut desc);
+    let b = Binding {
+        tunables: vec![(K, DataType::Float64)],
+        ..binding(0.5)
+    };
+    let mut m = Master::connect(settings(port), &desc, &b).unwrap();
     assert_eq!(m.slave_state(), State::Configured);
-    assert_eq!(m.initialize(&[0.0]).unwrap(), vec![0.0]);
+    assert_eq!(m.local_addr().unwrap().ip(), &Ipv4Addr::LOCALHOST);
+    // half the description's 0.5 s
+    assert_eq!(m.heartbeat_period(), Some(Duration::from_millis(250)));
+    assert_eq!(m.tunables(), [0.5]);
+    assert_eq!(
+        m.initialize(&[0.25]).unwrap(),
+        vec![0.25],
+        "the toy starts at u"
+    );
     m.run(0).unwrap();
     assert_eq!(m.slave_state(), State::Running);
-    let ys = run_steps(&mut m, 200).unwrap();
-    assert_eq!(ys, expected(200, 0.5), "float64 carried exactly, lock-step");
+    let mut y = 0.25;
+    for i in 1..=200 {
+        if i == 101 {
+            assert!(m.set_tunables(&[2.0]).unwrap(), "a change");
+            assert!(
+                !m.set_tunables(&[2.0]).unwrap(),
+                "the same value is no change"
+            );
+            assert_eq!(m.tunables(), [2.0]);
+        }
+        let k = if i <= 100 { 0.5 } else { 2.0 };
+        y += k * (i as f64) * 0.002;
+        assert_eq!(
+            m.step(&[i as f64], 2).unwrap(),
+            [y],
+            "step {i}: exact, lock-step"
+        );
+    }
+    thread::sleep(Duration::from_millis(260));
+    assert!(m.heartbeat_if_due().unwrap(), "a heartbeat after 260 ms");
+    assert!(!m.heartbeat_if_due().unwrap(), "and not again at once");
     m.stop().unwrap();
     m.deregister().unwrap();
     assert_eq!(m.slave_state(), State::Alive);
     let c = m.counters();
     assert_eq!((c.resends, c.input_resends, c.foreign), (0, 0, 0), "{c:?}");
+    assert_eq!(c.parameter_pdus, u64::from(dcp::master::PARAMETER_COPIES));
+    assert_eq!(m.auth_counters(), dcp::auth::AuthCounters::default());
     drop(m);
     let (state, counters, events) = slave.join().unwrap();
     assert_eq!(state, State::Alive);

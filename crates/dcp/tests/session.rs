@@ -142,25 +142,65 @@ fn configuration_errors_name_the_cause() {
         e.to_string().contains("does not offer operating mode Hrt"),
         "{e}"
     );
-    // the slave refuses a wrong uuid with INVALID_UUID
+    // the slave refuses a wrong uuid with INVALID_UUID; nothing registered, nothing to release:
+    // the STC_register is all the slave heard
     let mut wrong = desc.clone();
     wrong.uuid = *b"fedcba9876543210";
+    let mut net = Net::new(Toy::plain());
     assert_eq!(
-        fails(quick(), &wrong, &binding(1.0)),
+        net.connect(quick(), &wrong, &binding(1.0)).unwrap_err(),
         LinkError::Refused {
             request: "STC_register".into(),
             code: ErrorCode::InvalidUuid
         }
     );
-    // a data port the description does not offer is refused by the slave
+    assert_eq!(net.peer.heard.len(), 1);
+    // a data port the description does not offer is refused by the slave; the master then
+    // releases the registration: the slave is free for the next master
     let s = MasterSettings {
         slave_data_port: SLAVE.port() + 5,
         ..quick()
     };
+    let mut net = Net::new(Toy::plain());
     assert_eq!(
-        fails(s, &desc, &binding(1.0)).to_string(),
+        net.connect(s, &desc, &binding(1.0))
+            .unwrap_err()
+            .to_string(),
         "CFG_source_network_information refused by the slave: InvalidNetworkInformation (0x2007)"
     );
+    assert_eq!(net.peer.state(), State::Alive);
+    assert_eq!(net.peer.events.last(), Some(&Event::Reset));
+}
+
+#[test]
+fn a_connection_that_timed_out_releases_the_slave_whatever_became_of_the_lost_request() {
+    use dcp::pdu::type_id::CFG_TIME_RES;
+    // CFG_time_res never reaches the slave: the master cannot know whether it was executed,
+    // takes it as executed (its answer lost) and sends STC_deregister with the next id; the
+    // slave expected that id's predecessor (INVALID_SEQUENCE_ID, naming it), so the release
+    // is sent again with the id the slave named, and the slave is ALIVE
+    let mut net = Net::new(Toy::new(
+        Script {
+            lose_in: Some(pick(CFG_TIME_RES, 1, true)),
+            ..Script::default()
+        },
+        |_| {},
+    ));
+    let e = net
+        .connect(quick(), &description(SLAVE.port()), &binding(1.0))
+        .unwrap_err();
+    assert!(
+        matches!(&e, LinkError::Timeout { request, attempts: 4, .. } if request == "CFG_time_res"),
+        "{e}"
+    );
+    assert_eq!(net.peer.state(), State::Alive);
+    assert_eq!(
+        net.peer.counters().refused,
+        1,
+        "the first release, for its id"
+    );
+    let deregisters = net.sent.iter().filter(|d| d[0] == STC_DEREGISTER).count();
+    assert_eq!(deregisters, 2);
 }
 
 #[test]
@@ -421,6 +461,24 @@ fn one_operation_at_a_time() {
 }
 
 #[test]
+fn a_socket_that_fails_ends_the_operation_with_its_error() {
+    let mut m = Net::connected(Toy::plain(), quick(), &binding(1.0));
+    let now = m.now;
+    let session = m.session();
+    session.start(now, Operation::Heartbeat).unwrap();
+    let _ = session.poll_transmit().expect("the INF_state");
+    let e = std::io::Error::new(std::io::ErrorKind::PermissionDenied, "sendto: denied");
+    session.handle_io_error(now, &e);
+    assert_eq!(
+        session.poll_outcome(),
+        Some(Err(LinkError::Io("sendto: denied".into()))),
+        "at once, not after a reply timeout"
+    );
+    // the failure was reported once: the next operation runs
+    assert_eq!(m.heartbeat().unwrap(), State::Configured);
+}
+
+#[test]
 fn srt_the_slave_steps_on_its_own_clock_and_the_outputs_follow() {
     let s = MasterSettings {
         op_mode: OpMode::Srt,
@@ -432,19 +490,19 @@ fn srt_the_slave_steps_on_its_own_clock_and_the_outputs_follow() {
     let t0 = m.now;
     let (mut fresh, mut last) = (0, 0.0);
     for k in 1..=100u32 {
-        // the SRT exchange: inputs now, the newest outputs until the step's end
-        if let Some(out) = m
-            .exchange(&[1.0], t0 + Duration::from_millis(2 * u64::from(k)))
-            .unwrap()
-        {
+        // the SRT exchange: inputs now, the newest outputs until the step's end, half-way
+        // between two of the slave's ticks (every 2 ms from STC_run): one tick per window
+        let until = t0 + Duration::from_micros(2000 * u64::from(k) + 1000);
+        if let Some(out) = m.exchange(&[1.0], until).unwrap() {
             fresh += 1;
-            assert!(out[0] >= last, "y = integral of u dt only grows");
+            assert!(out[0] > last, "y = integral of u dt grows with u = 1");
             last = out[0];
         }
+        assert_eq!(m.now, until, "the exchange takes what comes until its end");
     }
-    // the slave's tick is 2 ms: one outputs PDU in every 2 ms window; y = t with u = k = 1
-    assert!(fresh >= 99, "{fresh} of 100 steps brought new outputs");
-    assert!((last - 0.2).abs() <= 0.004 + 1e-12, "y = {last}");
+    // y = t with u = k = 1: 0.002 per tick, 100 ticks
+    assert_eq!(fresh, 100, "every window brought new outputs");
+    assert!((last - 0.2).abs() < 1e-12, "y = {last}");
     // waiting for outputs returns each newer one once
     let soon = m.now + Duration::from_millis(500);
     let a = m.wait_outputs(soon).unwrap().expect("outputs within 0.5 s");
@@ -696,6 +754,50 @@ fn a_slave_that_failed_between_steps_is_reported_in_its_error_state() {
 }
 
 #[test]
+fn an_error_state_reported_after_stc_reset_is_reported_at_once() {
+    // the slave's fault persists: after STC_reset it reports ERROR_RESOLVED again (its
+    // notification of CONFIGURATION, the second of the session, replaced). That report came
+    // after the request, so it is fresh: the master reports the error state at once, with no
+    // state query that might find the slave elsewhere
+    let mut configurations = 0;
+    let rewrite = move |d: &[u8]| match Pdu::decode(d) {
+        Ok(Pdu::NtfStateChanged { sender, state_id }) if state_id == State::Configuration as u8 => {
+            configurations += 1;
+            (configurations == 2).then(|| {
+                Pdu::NtfStateChanged {
+                    sender,
+                    state_id: State::ErrorResolved as u8,
+                }
+                .encode()
+            })
+        }
+        _ => None,
+    };
+    let mut m = scripted(Script {
+        fail_at_input: Some(1),
+        rewrite_out: Some(Box::new(rewrite)),
+        ..Script::default()
+    });
+    m.initialize(&[0.0]).unwrap();
+    m.run(0).unwrap();
+    let e = m.step(&[1.0], 2).unwrap_err();
+    assert!(e.to_string().contains("error state ErrorResolved"), "{e}");
+    let (t0, polls) = (m.now, m.counters().state_polls);
+    assert_eq!(
+        m.deregister().unwrap_err(),
+        LinkError::SlaveState {
+            expected: State::Configuration,
+            actual: State::ErrorResolved
+        }
+    );
+    assert_eq!(
+        (m.now, m.counters().state_polls),
+        (t0, polls),
+        "at once, unasked"
+    );
+}
+
+#[test]
 fn an_outputs_request_refused_for_its_state_id_asks_the_slaves_state() {
     // a slave whose watchdog trips between STC_do_step and STC_send_outputs answers the latter
     // with INVALID_STATE_ID (its state is no longer COMPUTED): the master asks the state, to
@@ -785,16 +887,26 @@ fn a_resent_request_answered_as_dcplib_does_counts_as_done() {
 
 #[test]
 fn data_on_a_port_of_its_own_is_the_slaves_and_garbage_from_it_is_counted() {
-    // control and data on two ports of the slave; before each answer an undecodable datagram
-    // and an output PDU whose payload is 4 bytes short (its sequence id newer than any real one)
+    // control and data on two ports of the slave; before each answer an undecodable datagram,
+    // an output PDU whose payload is 4 bytes short, and a well-formed data PDU of another data
+    // id (both with sequence ids newer than any real one): counted malformed, ignored
     let short_output = Pdu::DatInputOutput {
         pdu_seq_id: 30_000,
         data_id: dcp::master::OUTPUT_DATA_ID,
         payload: vec![0; 4],
     };
+    let other_id = Pdu::DatInputOutput {
+        pdu_seq_id: 30_001,
+        data_id: 7,
+        payload: 1e6f64.to_le_bytes().to_vec(),
+    };
     let mut m = scripted(Script {
         data_port: true,
-        garbage_before_answers: vec![vec![0xEE, 0x01, 0x02], short_output.encode()],
+        garbage_before_answers: vec![
+            vec![0xEE, 0x01, 0x02],
+            short_output.encode(),
+            other_id.encode(),
+        ],
         ..Script::default()
     });
     let before = m.counters().malformed;

@@ -18,8 +18,9 @@ pub(super) enum Received {
     Deadline,
     /// Taken in (a notification, outputs) or dropped: nothing for the caller.
     Taken,
-    /// A response (RSP_*), for the caller to match.
-    Response(Pdu),
+    /// Any other PDU from the slave: a response (RSP_*), which the caller matches to its
+    /// request by `Pdu::response_seq_id`; the rest (logs, data of another id) matches nothing.
+    Pdu(Pdu),
 }
 
 impl Link {
@@ -203,9 +204,10 @@ impl Link {
                 let reply = match self.receive_one(end).await? {
                     Received::Deadline => break,
                     Received::Taken => continue,
-                    Received::Response(reply) => reply,
+                    Received::Pdu(reply) => reply,
                 };
-                // only an answer to this request (not a late copy of an earlier one's)
+                // only an answer to this request (not a late copy of an earlier one's, nor a
+                // PDU that answers nothing)
                 if reply.response_seq_id() != Some(seq) {
                     continue;
                 }
@@ -313,10 +315,7 @@ impl Link {
                 }
                 Ok(Received::Taken)
             }
-            // anything else but a response (the slave's logs, data of another id) is not for
-            // the caller either
-            _ if pdu.response_seq_id().is_some() => Ok(Received::Response(pdu)),
-            _ => Ok(Received::Taken),
+            _ => Ok(Received::Pdu(pdu)),
         }
     }
 }

@@ -125,6 +125,9 @@ pub trait Peer {
 /// Picks datagrams (given their bytes) for a scripted slave to lose.
 pub type Filter = Box<dyn FnMut(&[u8]) -> bool>;
 
+/// Gives the datagram to send instead of one (given its bytes), or None to send it as it is.
+pub type Rewrite = Box<dyn FnMut(&[u8]) -> Option<Vec<u8>>>;
+
 /// What the toy does wrong on purpose.
 #[derive(Default)]
 pub struct Script {
@@ -153,6 +156,8 @@ pub struct Script {
     pub data_behind_control: bool,
     /// Sent datagrams sent twice (given the bytes).
     pub duplicate_out: Option<Filter>,
+    /// Sent datagrams replaced by others (given the bytes; None: sent as they are).
+    pub rewrite_out: Option<Rewrite>,
 }
 
 /// The toy slave (y += k u dt; initial y = the initial u) following its script, with the
@@ -237,6 +242,10 @@ impl Toy {
     fn flush(&mut self) -> Vec<Sent> {
         let mut sent = Vec::new();
         for (to, d) in std::mem::take(&mut self.out.datagrams) {
+            let d = match self.script.rewrite_out.as_mut().and_then(|f| f(&d)) {
+                Some(other) => other,
+                None => d,
+            };
             if self.script.lose_out.as_mut().is_some_and(|f| f(&d)) {
                 continue;
             }
