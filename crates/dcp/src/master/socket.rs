@@ -184,7 +184,8 @@ impl Master {
 
     /// Drives the operation in flight to its end: every queued datagram sent, then one wait
     /// on the socket until the session's deadline. Ends because every wait of the session
-    /// has a deadline and every operation a bounded number of waits.
+    /// has a deadline and every operation a bounded number of waits; a session that stays on
+    /// a deadline already passed is reported, not spun on.
     fn finish(&mut self) -> Result<Outcome, LinkError> {
         loop {
             while let Some(t) = self.session.poll_transmit() {
@@ -208,7 +209,17 @@ impl Master {
                     self.session
                         .handle_datagram(Instant::now(), from, &self.buf[..n])
                 }
-                Ok(None) => self.session.handle_timeout(Instant::now()),
+                Ok(None) => {
+                    let now = Instant::now();
+                    self.session.handle_timeout(now);
+                    if now >= deadline && self.session.poll_timeout() == Some(deadline) {
+                        // the session ignored its own deadline: a bug, reported rather than
+                        // waited on forever (no wait left: the loop would spin)
+                        return Err(LinkError::Io(
+                            "the DCP session did not act on its deadline".into(),
+                        ));
+                    }
+                }
                 Err(e) => self.session.handle_io_error(Instant::now(), &e),
             }
         }
