@@ -197,3 +197,60 @@ fn a_run_at_a_negative_time_is_refused_by_its_code() {
     assert_eq!(s.state(), State::Configured);
     assert_eq!(ask(&mut s, &mut out, &run(0)), ack(5));
 }
+
+#[test]
+fn an_output_lives_at_one_place_and_that_place_may_be_configured_again() {
+    let mut r = Session::new(OpMode::Nrt);
+    let output = |data_id: u16, pos: u16| {
+        move |q, _| Pdu::CfgOutput {
+            pdu_seq_id: q,
+            receiver: 0,
+            data_id,
+            pos,
+            source_vr: 2,
+        }
+    };
+    r.ack(output(1, 0));
+    // the same place again (a master that reconfigures): taken
+    r.ack(output(1, 0));
+    // the same output at another place, of this data id or another: refused
+    for (data_id, pos) in [(1, 1), (2, 0)] {
+        let seq = r.seq;
+        assert_eq!(
+            r.req(output(data_id, pos)),
+            nack(0, seq, seq + 1, ErrorCode::InvalidValueReference),
+            "({data_id}, {pos})"
+        );
+    }
+}
+
+#[test]
+fn tunable_parameters_live_at_one_place_each() {
+    let t = Instant::now();
+    let mut d = desc_tunable();
+    for v in d.variables.iter_mut().filter(|v| v.vr == 21) {
+        v.tunable = true;
+    }
+    let (s, out) = registered_with(d, t, OpMode::Nrt);
+    let mut r = Session { s, out, seq: 1, t };
+    let tunable = |pos: u16, vr: u64| {
+        move |q, _| Pdu::CfgTunableParameter {
+            pdu_seq_id: q,
+            receiver: 0,
+            param_id: 0,
+            pos,
+            parameter_vr: vr,
+            source_data_type: DataType::Float64 as u8,
+        }
+    };
+    // two parameters at two places; the first's place again
+    r.ack(tunable(0, 20));
+    r.ack(tunable(1, 21));
+    r.ack(tunable(0, 20));
+    // a parameter at a second place: refused
+    let seq = r.seq;
+    assert_eq!(
+        r.req(tunable(2, 20)),
+        nack(0, seq, seq + 1, ErrorCode::InvalidValueReference)
+    );
+}

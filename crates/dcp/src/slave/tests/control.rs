@@ -379,3 +379,95 @@ fn after_stc_reset_either_masters_count_is_taken() {
         assert_eq!(r.s.state(), State::Alive, "after_register {after_register}");
     }
 }
+
+#[test]
+fn a_log_request_is_refused_as_not_supported() {
+    // this slave keeps no log: INF_log is refused with the error code DCP 1.0 has for that,
+    // NOT_SUPPORTED_LOG_ON_REQUEST, not a state error a master would take for a state problem
+    let t0 = Instant::now();
+    let (mut s, mut out) = registered(t0, OpMode::Nrt);
+    out.datagrams.clear();
+    let log = Pdu::InfLog {
+        pdu_seq_id: 1,
+        receiver: 0,
+        log_category: 0,
+        log_max_num: 4,
+    };
+    s.handle(&log.encode(), MASTER, t0, &mut out);
+    assert_eq!(
+        Pdu::decode(&out.datagrams[0].1).unwrap(),
+        Pdu::RspNack {
+            resp_seq_id: 1,
+            sender: 0,
+            exp_seq_id: 2,
+            error_code: ErrorCode::NotSupportedLogOnRequest as u16
+        }
+    );
+    assert_eq!(s.state(), State::Configuration, "nothing else changed");
+}
+
+#[test]
+fn an_undecodable_request_is_answered_only_when_it_names_this_slave() {
+    let t0 = Instant::now();
+    let (mut s, mut out) = registered(t0, OpMode::Nrt);
+    let res = |receiver| {
+        let mut b = Pdu::CfgTimeRes {
+            pdu_seq_id: 1,
+            receiver,
+            numerator: 1,
+            denominator: 1000,
+        }
+        .encode();
+        b.pop(); // one byte short
+        b
+    };
+    // to this slave (its id is 0): refused with the decoder's code and the id expected
+    out.datagrams.clear();
+    s.handle(&res(0), MASTER, t0, &mut out);
+    assert_eq!(
+        out.datagrams
+            .iter()
+            .map(|d| Pdu::decode(&d.1).unwrap())
+            .collect::<Vec<_>>(),
+        [nack(0, 1, 1, ErrorCode::InvalidLength)]
+    );
+    // to another slave behind the same socket: counted, not answered
+    out.datagrams.clear();
+    s.handle(&res(5), MASTER, t0, &mut out);
+    assert!(out.datagrams.is_empty());
+    assert_eq!(s.counters().malformed, 2);
+    assert_eq!(s.counters().refused, 1);
+}
+
+#[test]
+fn a_resent_request_gets_its_answer_again_and_is_counted() {
+    let t0 = Instant::now();
+    let (mut s, mut out) = registered(t0, OpMode::Nrt);
+    let res = Pdu::CfgTimeRes {
+        pdu_seq_id: 1,
+        receiver: 0,
+        numerator: 1,
+        denominator: 1000,
+    }
+    .encode();
+    out.datagrams.clear();
+    s.handle(&res, MASTER, t0, &mut out);
+    let first = std::mem::take(&mut out.datagrams);
+    assert_eq!(
+        Pdu::decode(&first[0].1).unwrap(),
+        Pdu::RspAck {
+            resp_seq_id: 1,
+            sender: 0
+        }
+    );
+    let before = s.counters().refused;
+    for k in 1..=2 {
+        s.handle(&res, MASTER, t0, &mut out);
+        assert_eq!(
+            std::mem::take(&mut out.datagrams),
+            first,
+            "copy {k}: the same answer"
+        );
+        assert_eq!(s.counters().refused, before + k, "copy {k} counted");
+    }
+}

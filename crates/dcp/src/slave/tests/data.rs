@@ -335,3 +335,68 @@ fn a_tunable_parameter_on_an_offered_port_is_received_there() {
     assert_eq!(opened, [30]);
     assert_eq!(m.s.data_ports(), [30]);
 }
+
+#[test]
+fn a_port_open_for_inputs_takes_the_tunable_parameters_without_a_second_bind() {
+    use crate::pdu::Ipv4Endpoint;
+    let t = Instant::now();
+    let mut d = desc_tunable();
+    d.udp.as_mut().unwrap().data_ports = vec![(30, 30)];
+    let (s, out) = registered_with(d, t, OpMode::Nrt);
+    let mut m = Session { s, out, seq: 1, t };
+    // a port binds once, as a socket does (a second bind of it fails: in use)
+    let mut opened: Vec<u16> = Vec::new();
+    let mut send = |m: &mut Session, p: Pdu| {
+        m.out.datagrams.clear();
+        m.s.handle_binding(&p.encode(), MASTER, t, &mut m.out, &mut |port| {
+            let fresh = !opened.contains(&port);
+            opened.push(port);
+            fresh
+        });
+        Pdu::decode(&m.out.datagrams[0].1).unwrap()
+    };
+    let endpoint = Ipv4Endpoint::new(0, SocketAddrV4::new(std::net::Ipv4Addr::LOCALHOST, 30));
+    let requests = [
+        Pdu::CfgInput {
+            pdu_seq_id: 1,
+            receiver: 0,
+            data_id: 3,
+            pos: 0,
+            target_vr: 1,
+            source_data_type: DataType::Float64 as u8,
+        },
+        Pdu::CfgSourceNetworkInformation {
+            pdu_seq_id: 2,
+            receiver: 0,
+            data_id: 3,
+            endpoint,
+        },
+        Pdu::CfgTunableParameter {
+            pdu_seq_id: 3,
+            receiver: 0,
+            param_id: 0,
+            pos: 0,
+            parameter_vr: 20,
+            source_data_type: DataType::Float64 as u8,
+        },
+        Pdu::CfgParamNetworkInformation {
+            pdu_seq_id: 4,
+            receiver: 0,
+            param_id: 0,
+            endpoint,
+        },
+    ];
+    for p in requests {
+        let seq = p.request_header().unwrap().pdu_seq_id;
+        assert_eq!(
+            send(&mut m, p),
+            Pdu::RspAck {
+                resp_seq_id: seq,
+                sender: 0
+            },
+            "request {seq}"
+        );
+    }
+    assert_eq!(opened, [30], "bound once, for the inputs");
+    assert_eq!(m.s.data_ports(), [30]);
+}

@@ -354,3 +354,49 @@ fn a_running_nrt_slave_is_due_only_at_its_watchdog_between_steps() {
     assert_eq!(r.s.next_deadline(later), r.t + Duration::from_millis(100));
     assert_eq!(r.s.poll(later, &mut r.out), None);
 }
+
+#[test]
+fn the_silence_watchdog_trips_once_the_master_said_nothing_for_longer_than_its_limit() {
+    // the extension beside the heartbeat monitor: any PDU of the master is contact
+    let t0 = Instant::now();
+    let ms = |n: u64| t0 + Duration::from_millis(n);
+    let mut settings = SlaveSettings::new(desc(), 9);
+    settings.heartbeat_timeout = None;
+    settings.silence_timeout = Some(Duration::from_millis(50));
+    let mut s = Slave::new(settings, t0);
+    let mut out = Outbox::default();
+    let reg = Pdu::StcRegister {
+        pdu_seq_id: 0,
+        receiver: 0,
+        state_id: 0,
+        slave_uuid: *b"unit-test-slave!",
+        op_mode: OpMode::Nrt as u8,
+        major_version: 1,
+        minor_version: 0,
+    };
+    s.handle(&reg.encode(), MASTER, t0, &mut out);
+    let res = Pdu::CfgTimeRes {
+        pdu_seq_id: 1,
+        receiver: 0,
+        numerator: 1,
+        denominator: 1000,
+    };
+    s.handle(&res.encode(), MASTER, ms(30), &mut out);
+    assert_eq!(
+        s.next_deadline(ms(30)),
+        ms(80),
+        "50 ms after the last contact"
+    );
+    assert_eq!(s.poll(ms(40), &mut out), None, "10 ms of silence");
+    assert_eq!(s.poll(ms(80), &mut out), None, "exactly the limit: not yet");
+    let Some(Event::Fault { code, cause }) = s.poll(ms(81), &mut out) else {
+        panic!("the watchdog did not trip")
+    };
+    assert_eq!(code, ErrorCode::ProtocolErrorHeartbeatMissed);
+    assert_eq!(
+        cause,
+        "master silent for 51.0 ms (limit 50.0 ms): safe state"
+    );
+    assert_eq!(s.state(), State::ErrorResolved);
+    assert_eq!(s.last_silence(), Some(Duration::from_millis(51)));
+}
