@@ -17,16 +17,8 @@ const PAUSE: Duration = Duration::from_millis(1500);
 
 fn description(port: u16) -> SlaveDescription {
     let var = |name: &str, vr, causality, start| Variable {
-        name: name.into(),
-        vr,
-        causality,
-        data_type: DataType::Float64,
         start,
-        min: None,
-        max: None,
-        max_consec_missed_pdus: None,
-        tunable: false,
-        description: String::new(),
+        ..Variable::new(name, vr, causality, DataType::Float64)
     };
     SlaveDescription {
         name: "toy".into(),
@@ -36,13 +28,7 @@ fn description(port: u16) -> SlaveDescription {
         resolutions: vec![(1, 1000)],
         default_steps: 2,
         heartbeat: Some((5, 1)),
-        udp: Some(UdpEndpoints {
-            control_host: Some("127.0.0.1".into()),
-            control_port: Some(port),
-            data_ports: vec![(port, port)],
-            param_ports: vec![],
-            max_pdu_size: 65_507,
-        }),
+        udp: Some(UdpEndpoints::one_port("127.0.0.1", port)),
         can_monitor_heartbeat: true,
         can_handle_reset: true,
         variables: vec![

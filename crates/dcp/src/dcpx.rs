@@ -81,6 +81,31 @@ pub struct Variable {
     pub description: String,
 }
 
+impl Variable {
+    /// A variable with only what every variable has: no start value, no range, no limit on
+    /// missed PDUs, not tunable, no description. Set the other fields on the result, e.g.
+    /// `Variable { start: Some(0.0), ..Variable::new("u", 1, Causality::Input, DataType::Float64) }`.
+    pub fn new(
+        name: impl Into<String>,
+        vr: u64,
+        causality: Causality,
+        data_type: DataType,
+    ) -> Self {
+        Variable {
+            name: name.into(),
+            vr,
+            causality,
+            data_type,
+            start: None,
+            min: None,
+            max: None,
+            max_consec_missed_pdus: None,
+            tunable: false,
+            description: String::new(),
+        }
+    }
+}
+
 /// UDP/IPv4 endpoints of the slave (the `TransportProtocols/UDP_IPv4` element).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct UdpEndpoints {
@@ -98,6 +123,19 @@ pub struct UdpEndpoints {
 }
 
 impl UdpEndpoints {
+    /// Control and inputs on one port of `host`, no DAT_parameter ports listed (a master then
+    /// sends tunable parameters to the control port too), PDUs up to the largest UDP payload
+    /// over IPv4 (65,507 bytes).
+    pub fn one_port(host: impl Into<String>, port: u16) -> Self {
+        UdpEndpoints {
+            control_host: Some(host.into()),
+            control_port: Some(port),
+            data_ports: vec![(port, port)],
+            param_ports: vec![],
+            max_pdu_size: 65_507,
+        }
+    }
+
     /// Whether the description offers `port` for DAT_input_output (an AvailablePort, or a
     /// port of an AvailablePortRange).
     pub fn offers_data_port(&self, port: u16) -> bool {

@@ -29,16 +29,9 @@ const PORT: u16 = 9;
 
 fn description() -> SlaveDescription {
     let var = |name: &str, vr, causality, start, missed| Variable {
-        name: name.into(),
-        vr,
-        causality,
-        data_type: DataType::Float64,
         start,
-        min: None,
-        max: None,
         max_consec_missed_pdus: missed,
-        tunable: false,
-        description: String::new(),
+        ..Variable::new(name, vr, causality, DataType::Float64)
     };
     SlaveDescription {
         name: "hostile".into(),

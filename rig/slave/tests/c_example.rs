@@ -29,16 +29,10 @@ fn the_checked_in_header_is_current() {
 
 fn description() -> SlaveDescription {
     let var = |name: &str, vr, causality, start, range: Option<(f64, f64)>| Variable {
-        name: name.into(),
-        vr,
-        causality,
-        data_type: DataType::Float64,
         start,
         min: range.map(|r| r.0),
         max: range.map(|r| r.1),
-        max_consec_missed_pdus: None,
-        tunable: false,
-        description: String::new(),
+        ..Variable::new(name, vr, causality, DataType::Float64)
     };
     SlaveDescription {
         name: "motor".into(),

@@ -18,16 +18,10 @@ const Y: u64 = 10;
 
 fn description(heartbeat_ms: u32) -> SlaveDescription {
     let var = |name: &str, vr, causality, start, range: Option<(f64, f64)>| Variable {
-        name: name.into(),
-        vr,
-        causality,
-        data_type: DataType::Float64,
         start,
         min: range.map(|r| r.0),
         max: range.map(|r| r.1),
-        max_consec_missed_pdus: None,
-        tunable: false,
-        description: String::new(),
+        ..Variable::new(name, vr, causality, DataType::Float64)
     };
     SlaveDescription {
         name: "two-ranges".into(),

@@ -33,16 +33,8 @@ pub const SLAVE_DATA: SocketAddrV4 = SocketAddrV4::new(Ipv4Addr::new(10, 0, 0, 2
 /// The toy: y += k u dt, control and data on `port`, NRT and SRT, heartbeat 0.5 s.
 pub fn description(port: u16) -> SlaveDescription {
     let var = |name: &str, vr, causality, start| Variable {
-        name: name.into(),
-        vr,
-        causality,
-        data_type: DataType::Float64,
         start,
-        min: None,
-        max: None,
-        max_consec_missed_pdus: None,
-        tunable: false,
-        description: String::new(),
+        ..Variable::new(name, vr, causality, DataType::Float64)
     };
     SlaveDescription {
         name: "toy".into(),
@@ -52,13 +44,7 @@ pub fn description(port: u16) -> SlaveDescription {
         resolutions: vec![(1, 1000)],
         default_steps: 2,
         heartbeat: Some((1, 2)),
-        udp: Some(UdpEndpoints {
-            control_host: Some(SLAVE.ip().to_string()),
-            control_port: Some(port),
-            data_ports: vec![(port, port)],
-            param_ports: vec![],
-            max_pdu_size: 65_507,
-        }),
+        udp: Some(UdpEndpoints::one_port(SLAVE.ip().to_string(), port)),
         can_monitor_heartbeat: true,
         can_handle_reset: true,
         variables: vec![

@@ -21,18 +21,7 @@ fn desc() -> SlaveDescription {
         }),
         can_monitor_heartbeat: true,
         can_handle_reset: true,
-        variables: vec![Variable {
-            name: "y".into(),
-            vr: 2,
-            causality: Causality::Output,
-            data_type: DataType::Float64,
-            start: None,
-            min: None,
-            max: None,
-            max_consec_missed_pdus: None,
-            tunable: false,
-            description: String::new(),
-        }],
+        variables: vec![Variable::new("y", 2, Causality::Output, DataType::Float64)],
     }
 }
 
@@ -43,7 +32,16 @@ fn registered(now: Instant, mode: OpMode) -> (Slave, Outbox) {
 }
 
 fn registered_with(d: SlaveDescription, now: Instant, mode: OpMode) -> (Slave, Outbox) {
-    let mut s = Slave::new(SlaveSettings::new(d, 9), now);
+    registered_with_settings(SlaveSettings::new(d, 9), now, mode)
+}
+
+/// A slave of `settings` after the STC_register of `MASTER` at `now`, in CONFIGURATION.
+fn registered_with_settings(
+    settings: SlaveSettings,
+    now: Instant,
+    mode: OpMode,
+) -> (Slave, Outbox) {
+    let mut s = Slave::new(settings, now);
     let mut out = Outbox::default();
     let reg = Pdu::StcRegister {
         pdu_seq_id: 0,
@@ -62,18 +60,7 @@ fn registered_with(d: SlaveDescription, now: Instant, mode: OpMode) -> (Slave, O
 /// `desc()` with an input `u` (vr 1) and a second output `z` (vr 3).
 fn desc_io() -> SlaveDescription {
     let mut d = desc();
-    let var = |name: &str, vr, causality| Variable {
-        name: name.into(),
-        vr,
-        causality,
-        data_type: DataType::Float64,
-        start: None,
-        min: None,
-        max: None,
-        max_consec_missed_pdus: None,
-        tunable: false,
-        description: String::new(),
-    };
+    let var = |name: &str, vr, causality| Variable::new(name, vr, causality, DataType::Float64);
     d.variables.push(var("u", 1, Causality::Input));
     d.variables.push(var("z", 3, Causality::Output));
     d
@@ -236,16 +223,10 @@ impl Session {
 fn desc_tunable() -> SlaveDescription {
     let mut d = desc_io();
     let param = |name: &str, vr, tunable: bool| Variable {
-        name: name.into(),
-        vr,
-        causality: Causality::Parameter,
-        data_type: DataType::Float64,
         start: Some(1.0),
-        min: None,
-        max: None,
         max_consec_missed_pdus: tunable.then_some(2),
         tunable,
-        description: String::new(),
+        ..Variable::new(name, vr, Causality::Parameter, DataType::Float64)
     };
     d.variables.push(param("k", 20, true));
     d.variables.push(param("f", 21, false));

@@ -14,17 +14,7 @@ fn a_slave_with_nothing_to_watch_is_never_due_in_the_past() {
     let mut settings = SlaveSettings::new(desc(), 9);
     settings.heartbeat_timeout = None;
     settings.silence_timeout = None;
-    let mut s = Slave::new(settings, t0);
-    let reg = Pdu::StcRegister {
-        pdu_seq_id: 0,
-        receiver: 0,
-        state_id: 0,
-        slave_uuid: *b"unit-test-slave!",
-        op_mode: OpMode::Nrt as u8,
-        major_version: 1,
-        minor_version: 0,
-    };
-    s.handle(&reg.encode(), MASTER, t0, &mut Outbox::default());
+    let (s, _) = registered_with_settings(settings, t0, OpMode::Nrt);
     assert_eq!(s.master(), Some(MASTER));
     assert_eq!(s.next_deadline(later), later + IDLE_WAKE);
 }
@@ -363,18 +353,7 @@ fn the_silence_watchdog_trips_once_the_master_said_nothing_for_longer_than_its_l
     let mut settings = SlaveSettings::new(desc(), 9);
     settings.heartbeat_timeout = None;
     settings.silence_timeout = Some(Duration::from_millis(50));
-    let mut s = Slave::new(settings, t0);
-    let mut out = Outbox::default();
-    let reg = Pdu::StcRegister {
-        pdu_seq_id: 0,
-        receiver: 0,
-        state_id: 0,
-        slave_uuid: *b"unit-test-slave!",
-        op_mode: OpMode::Nrt as u8,
-        major_version: 1,
-        minor_version: 0,
-    };
-    s.handle(&reg.encode(), MASTER, t0, &mut out);
+    let (mut s, mut out) = registered_with_settings(settings, t0, OpMode::Nrt);
     let res = Pdu::CfgTimeRes {
         pdu_seq_id: 1,
         receiver: 0,
