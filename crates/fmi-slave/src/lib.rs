@@ -66,7 +66,7 @@ pub mod __private {
     /// The FMI 3.0 front end.
     pub mod fmi3 {
         pub use crate::fmi3::entry::*;
-        pub use crate::fmi3::{Call, Rules, State};
+        pub use crate::fmi3::{Boolean, Call, Rules, State};
     }
 }
 

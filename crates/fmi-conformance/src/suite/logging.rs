@@ -50,10 +50,13 @@ pub fn set_debug_logging(t: &Target) {
     let st = unsafe { (s.api.set_debug_logging)(s.c, 1, 1, good.as_ptr()) };
     assert_eq!(st, OK);
     assert_eq!(s.do_step(0.0, t.step), OK);
+    // a call that succeeds is traced as OK, at status OK, in logCalls
     assert!(
         s.log
             .find(&["fmi2DoStep("])
-            .is_some_and(|e| e.category == "logCalls"),
+            .is_some_and(|e| e.category == "logCalls"
+                && e.text == "fmi2DoStep(): OK"
+                && e.status == OK),
         "{}",
         s.log.dump()
     );

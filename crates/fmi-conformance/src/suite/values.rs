@@ -11,7 +11,10 @@ pub fn unknown_value_references_are_named(t: &Target) {
     assert_error_logged(
         &s,
         st,
-        &["fmi2SetReal", &format!("unknown value reference {vr}")],
+        &[
+            "fmi2SetReal",
+            &format!("unknown value reference {vr} for type Real"),
+        ],
     );
     let s = t.instance("unknown-vr-get");
     s.initialize();
@@ -21,12 +24,15 @@ pub fn unknown_value_references_are_named(t: &Target) {
     s.initialize();
     let vr = t.unknown_vr(Fmi2Type::Boolean);
     let st = s.get_boolean(vr).unwrap_err();
-    assert_error_logged(&s, st, &["fmi2GetBoolean", &vr.to_string(), "Boolean"]);
+    // the type in FMI 2.0's words, not only in the function's name
+    let named = format!("unknown value reference {vr} for type Boolean");
+    assert_error_logged(&s, st, &["fmi2GetBoolean", &named]);
     let s = t.instance("unknown-vr-int");
     s.initialize();
     let vr = t.unknown_vr(Fmi2Type::Integer);
     let st = s.set_integer(vr, 1);
-    assert_error_logged(&s, st, &["fmi2SetInteger", &vr.to_string(), "Integer"]);
+    let named = format!("unknown value reference {vr} for type Integer");
+    assert_error_logged(&s, st, &["fmi2SetInteger", &named]);
 }
 
 /// Conformance check: non finite values are rejected.

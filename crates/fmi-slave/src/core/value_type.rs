@@ -152,25 +152,3 @@ impl FmiType for Str {
         p
     }
 }
-
-/// fmi3Boolean: a C `bool` where fmi2Boolean is an int; the same model methods. (FMI 3.0's
-/// Float64, Int32 and String elements are FMI 2.0's Real, Integer and String ones.)
-pub struct Boolean3;
-
-impl FmiType for Boolean3 {
-    const TYPE: Fmi2Type = Fmi2Type::Boolean;
-    type C = bool;
-    type Value = bool;
-    fn model_get<M: FmuModel>(m: &mut M, vr: u32) -> ModelResult<bool> {
-        m.get_boolean(vr)
-    }
-    fn model_set<M: FmuModel>(m: &mut M, vr: u32, v: bool) -> ModelResult<()> {
-        m.set_boolean(vr, v)
-    }
-    fn as_number(_: &bool) -> Option<f64> {
-        None
-    }
-    fn encode(v: bool, _: &mut Vec<CString>) -> bool {
-        v
-    }
-}

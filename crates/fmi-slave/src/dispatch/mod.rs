@@ -258,3 +258,21 @@ pub mod decode {
             .ok_or_else(|| Fault::error("a string value is NULL or not UTF-8"))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The call trace's level for each status a call returns: Discard and an unusable
+    /// status (the state was not one the layer serves) as a warning. Fatal is never returned
+    /// by the models of this project (no fault is fatal), so no suite reaches its row.
+    #[test]
+    fn each_returned_status_is_traced_at_its_level() {
+        assert_eq!(outcome(OK), Level::Ok);
+        assert_eq!(outcome(WARNING), Level::Warning);
+        assert_eq!(outcome(DISCARD), Level::Warning);
+        assert_eq!(outcome(ERROR), Level::Error);
+        assert_eq!(outcome(FATAL), Level::Fatal);
+        assert_eq!(outcome(99), Level::Warning);
+    }
+}

@@ -56,7 +56,7 @@ macro_rules! export_fmi3 {
         $crate::export_fmi3!(@unsafe_fn fmi3GetUInt64 [fmi3GetUInt64TYPE] (c: __s3::fmi3Instance, vr: *const __s3::fmi3ValueReference, n: usize, _v: *mut __s3::fmi3UInt64, _nv: usize) -> __s3::fmi3Status
             => __api3::no_variables::<$model>(c, "fmi3GetUInt64", __f3::Call::Get, "UInt64", vr, n));
         $crate::export_fmi3!(@unsafe_fn fmi3GetBoolean [fmi3GetBooleanTYPE] (c: __s3::fmi3Instance, vr: *const __s3::fmi3ValueReference, n: usize, v: *mut __s3::fmi3Boolean, nv: usize) -> __s3::fmi3Status
-            => __api3::get::<$model, __vt3::Boolean3>(c, "fmi3GetBoolean", vr, n, v, nv));
+            => __api3::get::<$model, __api3::Boolean>(c, "fmi3GetBoolean", vr, n, v, nv));
         $crate::export_fmi3!(@unsafe_fn fmi3GetString [fmi3GetStringTYPE] (c: __s3::fmi3Instance, vr: *const __s3::fmi3ValueReference, n: usize, v: *mut __s3::fmi3String, nv: usize) -> __s3::fmi3Status
             => __api3::get::<$model, __vt3::Str>(c, "fmi3GetString", vr, n, v, nv));
         $crate::export_fmi3!(@unsafe_fn fmi3GetBinary [fmi3GetBinaryTYPE] (c: __s3::fmi3Instance, vr: *const __s3::fmi3ValueReference, n: usize, _s: *mut usize, _v: *mut __s3::fmi3Binary, _nv: usize) -> __s3::fmi3Status
@@ -84,7 +84,7 @@ macro_rules! export_fmi3 {
         $crate::export_fmi3!(@unsafe_fn fmi3SetUInt64 [fmi3SetUInt64TYPE] (c: __s3::fmi3Instance, vr: *const __s3::fmi3ValueReference, n: usize, _v: *const __s3::fmi3UInt64, _nv: usize) -> __s3::fmi3Status
             => __api3::no_variables::<$model>(c, "fmi3SetUInt64", __f3::Call::Set, "UInt64", vr, n));
         $crate::export_fmi3!(@unsafe_fn fmi3SetBoolean [fmi3SetBooleanTYPE] (c: __s3::fmi3Instance, vr: *const __s3::fmi3ValueReference, n: usize, v: *const __s3::fmi3Boolean, nv: usize) -> __s3::fmi3Status
-            => __api3::set::<$model, __vt3::Boolean3>(c, "fmi3SetBoolean", vr, n, v, nv, __api3::decode::boolean));
+            => __api3::set::<$model, __api3::Boolean>(c, "fmi3SetBoolean", vr, n, v, nv, __api3::decode::boolean));
         $crate::export_fmi3!(@unsafe_fn fmi3SetString [fmi3SetStringTYPE] (c: __s3::fmi3Instance, vr: *const __s3::fmi3ValueReference, n: usize, v: *const __s3::fmi3String, nv: usize) -> __s3::fmi3Status
             => __api3::set::<$model, __vt3::Str>(c, "fmi3SetString", vr, n, v, nv, __api3::decode::string));
         $crate::export_fmi3!(@unsafe_fn fmi3SetBinary [fmi3SetBinaryTYPE] (c: __s3::fmi3Instance, vr: *const __s3::fmi3ValueReference, n: usize, _s: *const usize, _v: *const __s3::fmi3Binary, _nv: usize) -> __s3::fmi3Status

@@ -10,6 +10,8 @@
 //!   variable `time` that 3.0 declares is Float64 [`TIME_VALUE_REFERENCE`]. The rule is
 //!   written once, in `fmi-schema`, which the description writer (`model_description::fmi3`)
 //!   applies too.
+//! - fmi3Boolean is a C `bool` where fmi2Boolean is an int ([`Boolean`]); the other scalar
+//!   types are FMI 2.0's under new names (`core::value_type`).
 //! - the state table (`Call`): fmi3Get* is legal in Instantiated (start values), an
 //!   fmi3Error leads to Terminated instead of an error state (section 2.3.1), and there is no
 //!   fmi3SetupExperiment (fmi3EnterInitializationMode takes its arguments).
@@ -19,8 +21,11 @@
 //!   exist and answer fmi3Error with the reason.
 
 use crate::core::MachineState;
+use crate::core::value_type::FmiType;
 use crate::description::Fmi2Type;
 use crate::dispatch::Interface;
+use crate::model::{FmuModel, ModelResult};
+use std::ffi::CString;
 
 pub mod entry;
 mod export;
@@ -245,6 +250,28 @@ pub const ENTRY_POINTS: &[&str] = &[
     "fmi3DoStep",
     "fmi3ActivateModelPartition",
 ];
+
+/// fmi3Boolean: a C `bool` where fmi2Boolean is an int; the same model methods. (FMI 3.0's
+/// Float64, Int32 and String elements are FMI 2.0's Real, Integer and String ones.)
+pub struct Boolean;
+
+impl FmiType for Boolean {
+    const TYPE: Fmi2Type = Fmi2Type::Boolean;
+    type C = bool;
+    type Value = bool;
+    fn model_get<M: FmuModel>(m: &mut M, vr: u32) -> ModelResult<bool> {
+        m.get_boolean(vr)
+    }
+    fn model_set<M: FmuModel>(m: &mut M, vr: u32, v: bool) -> ModelResult<()> {
+        m.set_boolean(vr, v)
+    }
+    fn as_number(_: &bool) -> Option<f64> {
+        None
+    }
+    fn encode(v: bool, _: &mut Vec<CString>) -> bool {
+        v
+    }
+}
 
 #[cfg(test)]
 mod tests {
