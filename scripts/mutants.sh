@@ -54,7 +54,9 @@ for f in "${files[@]}"; do
   tests=()
   case "$f" in
     src/*) pkgs=(-p flexarm) ;;
-    crates/fmi-slave/*) pkgs=(-p fmi-slave -p rigid-flexible-arm-fmu -p ifntsmc-fmu) ;;
+    # the layer's own tests, both FMUs' conformance suites and counter-fmu's (the layer's test
+    # FMU that ends a run: fmi2Discard, fmi2Terminated, FMI 3.0 terminateSimulation)
+    crates/fmi-slave/*) pkgs=(-p fmi-slave -p rigid-flexible-arm-fmu -p ifntsmc-fmu -p counter-fmu) ;;
     cosim/src/tuning/*|cosim/src/scenario.rs) pkgs=(-p flexarm-cosim)
       tests=(--lib --test tuning) ;;
     cosim/*) pkgs=(-p flexarm-cosim) ;;

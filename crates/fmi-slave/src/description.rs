@@ -106,3 +106,53 @@ impl ModelDescription {
         self.variables.iter().find(|v| v.name == name)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const fn real(name: &'static str, vr: u32) -> Variable {
+        Variable {
+            name,
+            vr,
+            ty: Fmi2Type::Real,
+            causality: Causality::Local,
+            variability: Variability::Continuous,
+            initial: Initial::Calculated,
+            start: Start::None,
+            min: None,
+            max: None,
+            description: "",
+        }
+    }
+
+    const VARIABLES: &[Variable] = &[real("a", 0), real("b", 1)];
+
+    fn lookup(ty: Fmi2Type, vr: u32) -> Option<&'static Variable> {
+        VARIABLES.iter().find(|v| v.ty == ty && v.vr == vr)
+    }
+
+    const TWO: ModelDescription = ModelDescription {
+        guid: "{two}",
+        model_name: "Two",
+        model_identifier: "Two",
+        can_get_and_set_fmu_state: false,
+        log_categories: &[],
+        variables: VARIABLES,
+        outputs: &[],
+        initial_unknowns: &[],
+        continuous_states: &[],
+        model_exchange: false,
+        lookup,
+    };
+
+    /// A variable found by its name is that variable; a name no variable has finds none.
+    #[test]
+    fn a_variable_is_found_by_its_name_and_its_reference() {
+        assert_eq!(TWO.by_name("b").map(|v| v.vr), Some(1));
+        assert_eq!(TWO.by_name("a").map(|v| v.vr), Some(0));
+        assert!(TWO.by_name("c").is_none());
+        assert_eq!(TWO.variable(Fmi2Type::Real, 1).map(|v| v.name), Some("b"));
+        assert!(TWO.variable(Fmi2Type::Integer, 1).is_none());
+    }
+}

@@ -248,3 +248,52 @@ impl Logger {
         self.log(Level::Error, CATEGORY_ERROR, message);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::{Arc, Mutex};
+
+    type Seen = Arc<Mutex<Vec<(Level, String, String)>>>;
+
+    fn logger(categories: &'static [&'static str]) -> (Logger, Seen) {
+        let seen: Seen = Arc::default();
+        let into = seen.clone();
+        let sink: Sink = Arc::new(move |level, category: &str, text: &str| {
+            into.lock()
+                .unwrap()
+                .push((level, category.to_string(), text.to_string()));
+        });
+        (Logger::to_sink(categories, false, sink), seen)
+    }
+
+    /// A message in a category the model did not declare goes out as a warning that names the
+    /// category; without a declared warning category, it is dropped (and does not recurse).
+    #[test]
+    fn an_undeclared_category_is_reported_under_warnings() {
+        let (log, seen) = logger(&[CATEGORY_WARNING, CATEGORY_ERROR]);
+        log.info("logNoSuch", "hello");
+        assert_eq!(
+            *seen.lock().unwrap(),
+            [(
+                Level::Ok,
+                CATEGORY_WARNING.to_string(),
+                "[undeclared category logNoSuch] hello".to_string()
+            )]
+        );
+        let (log, seen) = logger(&[CATEGORY_ERROR]);
+        log.warning("logNoSuch", "hello");
+        log.warning(CATEGORY_WARNING, "again");
+        assert!(seen.lock().unwrap().is_empty());
+        // errors always go out, in the error category
+        log.error("broken");
+        assert_eq!(
+            *seen.lock().unwrap(),
+            [(
+                Level::Error,
+                CATEGORY_ERROR.to_string(),
+                "broken".to_string()
+            )]
+        );
+    }
+}

@@ -32,6 +32,24 @@ pub fn unsupported_capabilities_answer_error(t: &Target) {
     // SAFETY: s.c is live; the value pointer is a local.
     let st = unsafe { (s.api.get_status)(s.c, fmi2StatusKind_fmi2DoStepStatus, &mut status) };
     assert_error_logged(&s, st, &["fmi2GetStatus", "fmi2DoStepStatus"]);
+    // the pending status, which this layer never starts, is named too
+    let s = t.instance("caps-pending");
+    s.initialize();
+    let mut text: fmi2String = std::ptr::null();
+    // SAFETY: s.c is live; the value pointer is a local.
+    let st = unsafe { (s.api.get_string_status)(s.c, fmi2StatusKind_fmi2PendingStatus, &mut text) };
+    assert_error_logged(&s, st, &["fmi2GetStringStatus", "fmi2PendingStatus"]);
+    // fmi2GetBooleanStatus answers fmi2Terminated (false: nothing ended the run) and
+    // refuses the other kinds
+    let s = t.instance("caps-terminated");
+    s.initialize();
+    let mut done: fmi2Boolean = 7;
+    // SAFETY: s.c is live; the value pointer is a local.
+    let st = unsafe { (s.api.get_boolean_status)(s.c, fmi2StatusKind_fmi2Terminated, &mut done) };
+    assert_eq!((st, done), (OK, 0), "{}", s.log.dump());
+    // SAFETY: as above.
+    let st = unsafe { (s.api.get_boolean_status)(s.c, fmi2StatusKind_fmi2DoStepStatus, &mut done) };
+    assert_error_logged(&s, st, &["fmi2GetBooleanStatus", "fmi2DoStepStatus"]);
     let s = t.instance("caps3");
     s.initialize();
     let mut time = f64::NAN;

@@ -123,3 +123,23 @@ pub fn deserialize<M: FmuModel>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
     }
     Ok(snapshot)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A registered state is live until it is unregistered, once. (Addresses 3 and 5: odd,
+    /// so no boxed state of another test in this binary can have them.)
+    #[test]
+    fn a_state_is_live_from_register_to_unregister() {
+        assert!(!is_live(3));
+        register(3).unwrap();
+        register(5).unwrap();
+        assert!(is_live(3) && is_live(5));
+        assert!(unregister(3));
+        assert!(!is_live(3) && is_live(5));
+        assert!(!unregister(3), "a second unregister finds nothing");
+        assert!(unregister(5));
+        assert!(!is_live(5));
+    }
+}

@@ -302,46 +302,12 @@ impl<M: FmuModel> Instance<M> {
             .ok_or_else(|| Fault::unknown_reference(ty, vr))
     }
 
-    /// Whether `var` may be set in the current state (FMI 2.0 section 4.2.4 and the table in
-    /// docs/fmi.md).
+    /// Whether `var` may be set in the current state (`why_not_settable`).
     fn check_settable(&self, var: &'static Variable) -> CallResult {
-        let what = |reason: &str| Fault::variable(var, reason);
-        if var.variability == Variability::Constant {
-            return Err(what("is a constant and cannot be set"));
+        match why_not_settable(var.causality, var.variability, self.machine) {
+            Some(reason) => Err(Fault::variable(var, reason)),
+            None => Ok(()),
         }
-        match var.causality {
-            Causality::Parameter | Causality::Input => {}
-            Causality::Output => return Err(what("is an output and cannot be set")),
-            Causality::CalculatedParameter => {
-                return Err(what("is a calculated parameter and cannot be set"));
-            }
-            // (a structural parameter is FMI 3.0's, which the layer's tables never declare)
-            Causality::Local | Causality::Independent | Causality::StructuralParameter => {
-                return Err(what("cannot be set"));
-            }
-        }
-        let initialized = matches!(
-            self.machine,
-            MachineState::StepComplete | MachineState::EventMode | MachineState::ContinuousTimeMode
-        );
-        if initialized
-            && var.causality == Causality::Parameter
-            && var.variability != Variability::Tunable
-        {
-            return Err(what(
-                "is a fixed parameter and cannot be set after initialization",
-            ));
-        }
-        // FMI 2.0 section 3.2.3, condition 5: the integrator runs, only continuous inputs change
-        // (a tunable parameter waits for Event Mode).
-        if self.machine == MachineState::ContinuousTimeMode
-            && !(var.causality == Causality::Input && var.variability == Variability::Continuous)
-        {
-            return Err(what(
-                "cannot be set in continuousTimeMode: only continuous inputs can (enter Event Mode first)",
-            ));
-        }
-        Ok(())
     }
 
     fn check_range(var: &'static Variable, x: f64) -> CallResult {
@@ -527,4 +493,93 @@ pub fn fresh_model<M: FmuModel>() -> Result<M, String> {
         r.map_err(|e| format!("start value of {} rejected by the model: {e}", v.name))?;
     }
     Ok(m)
+}
+
+/// Why a variable of `causality` and `variability` cannot be set in state `machine`, or None
+/// if it can (FMI 2.0 section 4.2.4, section 3.2.3 for Model Exchange, and the table in
+/// docs/fmi.md).
+pub fn why_not_settable(
+    causality: Causality,
+    variability: Variability,
+    machine: MachineState,
+) -> Option<&'static str> {
+    if variability == Variability::Constant {
+        return Some("is a constant and cannot be set");
+    }
+    match causality {
+        Causality::Parameter | Causality::Input => {}
+        Causality::Output => return Some("is an output and cannot be set"),
+        Causality::CalculatedParameter => {
+            return Some("is a calculated parameter and cannot be set");
+        }
+        // (a structural parameter is FMI 3.0's, which the layer's tables never declare)
+        Causality::Local | Causality::Independent | Causality::StructuralParameter => {
+            return Some("cannot be set");
+        }
+    }
+    let initialized = matches!(
+        machine,
+        MachineState::StepComplete | MachineState::EventMode | MachineState::ContinuousTimeMode
+    );
+    if initialized && causality == Causality::Parameter && variability != Variability::Tunable {
+        return Some("is a fixed parameter and cannot be set after initialization");
+    }
+    // FMI 2.0 section 3.2.3, condition 5: the integrator runs, only continuous inputs change
+    // (a tunable parameter waits for Event Mode).
+    if machine == MachineState::ContinuousTimeMode
+        && !(causality == Causality::Input && variability == Variability::Continuous)
+    {
+        return Some(
+            "cannot be set in continuousTimeMode: only continuous inputs can (enter Event Mode first)",
+        );
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use Causality::*;
+    use MachineState::*;
+    use Variability::*;
+
+    /// The settable rules, case by case from FMI 2.0 sections 4.2.4 and 3.2.3 (condition 5).
+    #[test]
+    fn what_may_be_set_depends_on_causality_variability_and_state() {
+        let settable = |c, v, m| why_not_settable(c, v, m).is_none();
+        // inputs: in every state the layer serves, but in continuousTimeMode only continuous ones
+        for m in [Instantiated, InitializationMode, StepComplete, EventMode] {
+            assert!(settable(Input, Continuous, m), "{m:?}");
+            assert!(settable(Input, Discrete, m), "{m:?}");
+        }
+        assert!(settable(Input, Continuous, ContinuousTimeMode));
+        assert!(!settable(Input, Discrete, ContinuousTimeMode));
+        // a fixed parameter until initialisation ends, a tunable one also after it, except
+        // while the integrator runs
+        for m in [Instantiated, InitializationMode] {
+            assert!(settable(Parameter, Fixed, m), "{m:?}");
+            assert!(settable(Parameter, Tunable, m), "{m:?}");
+        }
+        for m in [StepComplete, EventMode] {
+            assert!(!settable(Parameter, Fixed, m), "{m:?}");
+            assert!(settable(Parameter, Tunable, m), "{m:?}");
+        }
+        assert!(!settable(Parameter, Tunable, ContinuousTimeMode));
+        assert_eq!(
+            why_not_settable(Parameter, Fixed, StepComplete),
+            Some("is a fixed parameter and cannot be set after initialization")
+        );
+        // never: constants, outputs, calculated parameters, locals, the independent variable
+        for m in [Instantiated, InitializationMode, StepComplete] {
+            assert!(!settable(Input, Constant, m), "{m:?}");
+            assert!(!settable(Output, Continuous, m), "{m:?}");
+            assert!(!settable(CalculatedParameter, Fixed, m), "{m:?}");
+            assert!(!settable(Local, Continuous, m), "{m:?}");
+            assert!(!settable(Independent, Continuous, m), "{m:?}");
+        }
+        assert_eq!(
+            why_not_settable(Output, Discrete, Instantiated),
+            Some("is an output and cannot be set")
+        );
+    }
 }
