@@ -50,6 +50,20 @@ pub fn unsupported_capabilities_answer_error(t: &Target) {
     // SAFETY: as above.
     let st = unsafe { (s.api.get_boolean_status)(s.c, fmi2StatusKind_fmi2DoStepStatus, &mut done) };
     assert_error_logged(&s, st, &["fmi2GetBooleanStatus", "fmi2DoStepStatus"]);
+    // a kind asked of another type's getter is refused, named
+    let s = t.instance("caps-kinds");
+    s.initialize();
+    let mut n: fmi2Integer = 0;
+    // SAFETY: s.c is live; the value pointer is a local.
+    let st =
+        unsafe { (s.api.get_integer_status)(s.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut n) };
+    assert_error_logged(&s, st, &["fmi2GetIntegerStatus", "fmi2LastSuccessfulTime"]);
+    let s = t.instance("caps-kinds2");
+    s.initialize();
+    let mut time = 0.0;
+    // SAFETY: s.c is live; the value pointer is a local.
+    let st = unsafe { (s.api.get_real_status)(s.c, fmi2StatusKind_fmi2Terminated, &mut time) };
+    assert_error_logged(&s, st, &["fmi2GetRealStatus", "fmi2Terminated"]);
     let s = t.instance("caps3");
     s.initialize();
     let mut time = f64::NAN;
